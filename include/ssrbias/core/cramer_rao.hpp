@@ -1,0 +1,35 @@
+// Cramér–Rao bound of the network's radar biases for a recorded or simulated
+// plot stream (the yardstick of the Monte Carlo tests and of the scheme
+// comparison). It is computed independently of the estimator: pairs are
+// formed by the DESIGN rule (latest plot of every other radar within the gap,
+// each plot once per radar pair), Jacobians are taken at the TRUE biases,
+// and the information is summed jointly over the 3N radar-bias parameters.
+// With transponder_nuisance, each aircraft's delay is a nuisance parameter
+// with its Gaussian prior N(0, σ_b²) — the Bayesian bound of the model the
+// estimator uses (DESIGN "judge accuracy against the bound of the model you
+// estimate") — marginalised by Schur complement.
+#pragma once
+
+#include "ssrbias/core/options.hpp"
+#include "ssrbias/core/types.hpp"
+
+#include <Eigen/Core>
+#include <vector>
+
+namespace ssrbias {
+
+struct CramerRaoResult {
+  Eigen::MatrixXd information;  ///< 3N×3N, delays marginalised
+  Eigen::MatrixXd covariance;   ///< its inverse (the bound); empty if singular
+  int pairs = 0;
+  [[nodiscard]] bool ok() const { return covariance.size() > 0; }
+  /// Bound of radar r's three biases.
+  [[nodiscard]] Mat3 Radar(RadarIndex r) const { return covariance.block<3, 3>(3 * r, 3 * r); }
+};
+
+/// plots: time-ordered; tracks: time-ordered velocities (may be empty: then
+/// `true_velocity` must give each aircraft's velocity at a time).
+CramerRaoResult CramerRaoBound(const PipelineOptions& options, const std::vector<RadarBias>& truth,
+                               const std::vector<Plot>& plots, const std::vector<TrackState>& tracks);
+
+}  // namespace ssrbias

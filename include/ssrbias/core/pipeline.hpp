@@ -1,0 +1,92 @@
+// The whole per-plot pipeline of ssrbias (DESIGN "Data flow"):
+//   validate → correct with current radar biases → transponder EKF → out,
+//   and pair builder → block accumulator → (every T s of data time) block
+//   estimator → per-pair time filter (scheme 4, paper §6) → per-radar
+//   combination → new corrections for the next block.
+// One Pipeline instance is owned by one thread. No exceptions on the per-plot
+// path; the constructor throws std::invalid_argument on invalid options.
+#pragma once
+
+#include "ssrbias/core/aircraft_registry.hpp"
+#include "ssrbias/core/options.hpp"
+#include "ssrbias/core/types.hpp"
+
+#include <array>
+#include <functional>
+#include <memory>
+#include <vector>
+
+namespace ssrbias {
+
+/// What a block did for one radar pair (diagnostics: why a pair did or did
+/// not move the estimate).
+struct PairReport {
+  RadarIndex i = -1, j = -1;
+  int pairs = 0;               ///< measurement pairs in the block
+  bool observable = false;     ///< the block passed the observability guard
+  const char* reason = "";     ///< why not (static string)
+  double condition = 0.0;      ///< scaled condition number of the block information
+  Vec6 block_estimate = Vec6::Zero();  ///< this block alone: total biases (lin + δ)
+  Vec6 block_sigma = Vec6::Zero();
+};
+
+/// What a block did, for each radar, published once per block.
+struct BlockReport {
+  std::int64_t block = 0;      ///< block index (0-based, counts fired blocks)
+  TimeS time_s = 0.0;          ///< data time at which the block closed
+  std::vector<RadarEstimate> radars;  ///< indexed by RadarIndex
+  int pairs = 0;               ///< measurement pairs accumulated in the block
+  int pair_filters_updated = 0;
+  std::vector<PairReport> pair_reports;  ///< one per radar pair
+};
+
+struct Counters {
+  std::int64_t plots_in = 0;
+  std::int64_t plots_accepted = 0;
+  std::array<std::int64_t, static_cast<int>(Reject::kCount)> rejected{};
+  std::int64_t tracks_in = 0;
+  std::int64_t tracks_rejected = 0;
+  std::int64_t pairs = 0;            ///< pairs accumulated
+  std::int64_t pairs_gated = 0;      ///< pairs refused by the χ² gate
+  std::int64_t blocks = 0;
+  std::int64_t blocks_unobservable = 0;  ///< pair-blocks refused by the observability guard
+  [[nodiscard]] std::int64_t plots_rejected() const;
+};
+
+class Pipeline {
+ public:
+  explicit Pipeline(const PipelineOptions& options);
+  ~Pipeline();
+  Pipeline(const Pipeline&) = delete;
+  Pipeline& operator=(const Pipeline&) = delete;
+
+  /// Process one plot: may first fire the blocks that its time closes; then
+  /// corrects it (written to *out when accepted) and feeds the estimators.
+  /// Returns Reject::kNone when accepted, otherwise the reason (counted).
+  [[nodiscard]] Reject Process(const Plot& plot, CorrectedPlot* out);
+
+  /// Latest tracker velocity of an aircraft. Returns false (counted) when not finite.
+  bool OnTrack(const TrackState& track);
+
+  /// End of data: fires the block in progress if it holds any data.
+  void Finish();
+
+  /// Called after every block with the new estimates.
+  void SetBlockCallback(std::function<void(const BlockReport&)> callback);
+
+  [[nodiscard]] const PipelineOptions& options() const;
+  [[nodiscard]] AircraftRegistry& aircraft();
+  [[nodiscard]] const AircraftRegistry& aircraft() const;
+  [[nodiscard]] const Counters& counters() const;
+  [[nodiscard]] const RadarEstimate& radar_estimate(RadarIndex r) const;
+  /// Transponder estimate of an aircraft (zero/unknown when never updated).
+  [[nodiscard]] TransponderEstimate transponder(AircraftIndex a) const;
+  [[nodiscard]] std::int64_t blocks_fired() const;
+
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace ssrbias

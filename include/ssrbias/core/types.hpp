@@ -1,0 +1,150 @@
+// ssrbias core value types.
+//
+// Reference ("the paper"): A. Soto Jaramillo, J. A. Besada Portas, J. R. Casar
+// Corredera, J. I. Portillo García, "On-line Bias Estimation of Secondary Radar
+// Networks for ATC". Conventions are those of shared/DESIGN.md:
+//   R_m = (1 + K)·R + ΔR + b_aircraft + n_R,   θ_m = θ + Δθ + n_θ    (eqs 1–2)
+//   azimuth clockwise from north; system plane x east, y north;
+//   x = D·sin(az), y = D·cos(az).
+// Interfaces use metres, seconds, degrees; everything in core is radians.
+//
+// The core owns its time type: a plain data-time in seconds (time of day or
+// epoch, one clock per stream). Adapters convert at the edge.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace ssrbias {
+
+/// Data time in seconds on the stream's own clock (never wall-clock).
+using TimeS = double;
+
+using Vec2 = Eigen::Vector2d;
+using Mat2 = Eigen::Matrix2d;
+using Vec3 = Eigen::Vector3d;
+using Mat3 = Eigen::Matrix3d;
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+using Mat6 = Eigen::Matrix<double, 6, 6>;
+using Mat26 = Eigen::Matrix<double, 2, 6>;
+using Mat23 = Eigen::Matrix<double, 2, 3>;
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDegToRad = kPi / 180.0;
+constexpr double kRadToDeg = 180.0 / kPi;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/// Index of a radar in the configured network (0..N-1).
+using RadarIndex = std::int32_t;
+/// Dense index of an aircraft identity, interned by AircraftRegistry.
+using AircraftIndex = std::int32_t;
+constexpr AircraftIndex kNoAircraft = -1;
+
+/// Order of the three radar bias terms in every Vec3 / 3-block of a state.
+/// (DESIGN names them range_bias_m, range_gain, azimuth_bias_deg.)
+enum BiasTerm : int { kRangeBias = 0, kRangeGain = 1, kAzimuthBias = 2 };
+
+/// The three systematic errors of one radar, internal units (m, –, rad).
+struct RadarBias {
+  double range_bias_m = 0.0;   ///< ΔR
+  double range_gain = 0.0;     ///< K
+  double azimuth_bias_rad = 0.0;  ///< Δθ
+
+  [[nodiscard]] Vec3 vec() const { return {range_bias_m, range_gain, azimuth_bias_rad}; }
+  static RadarBias FromVec(const Vec3& v) { return {v[0], v[1], v[2]}; }
+};
+
+/// A radar site in the system plane (flat projection, paper eqs 9–11).
+struct RadarSite {
+  std::string id;
+  int sac = -1;  ///< ASTERIX data source, -1 when not configured
+  int sic = -1;
+  double x_m = 0.0;  ///< east, system plane
+  double y_m = 0.0;  ///< north, system plane
+  // WGS-84 position (used when the projection is wgs84; NaN otherwise).
+  double lat_deg = kNaN;
+  double lon_deg = kNaN;
+  double alt_m = kNaN;
+  double sigma_range_m = 30.0;
+  double sigma_azimuth_rad = 0.05 * kDegToRad;
+  double max_range_m = 474000.0;  ///< 256 NM
+  double scan_period_s = 4.0;
+};
+
+/// One SSR plot as it enters the core. Units: metres, radians, seconds.
+struct Plot {
+  TimeS time_s = 0.0;
+  RadarIndex radar = -1;
+  double range_m = 0.0;        ///< measured range R_m
+  double azimuth_rad = 0.0;    ///< measured azimuth θ_m, clockwise from north
+  AircraftIndex aircraft = kNoAircraft;  ///< identity (track_id > mode_s > mode_3a)
+  double flight_level = kNaN;  ///< Mode C, flight levels (NaN when absent)
+  std::uint64_t seq = 0;       ///< position in the input stream (for output order)
+};
+
+/// Tracker state of one aircraft: velocity in the system plane.
+struct TrackState {
+  TimeS time_s = 0.0;
+  AircraftIndex aircraft = kNoAircraft;
+  double vx_mps = 0.0;  ///< east
+  double vy_mps = 0.0;  ///< north
+};
+
+/// A plot after radar and transponder correction.
+struct CorrectedPlot {
+  Plot plot;                          ///< the input plot, unchanged
+  double range_corrected_m = 0.0;     ///< R = (R_m − ΔR)/(1+K) − b
+  double azimuth_corrected_rad = 0.0; ///< θ = θ_m − Δθ
+  double transponder_bias_m = 0.0;    ///< b applied (0 when unknown)
+  double x_m = 0.0;                   ///< corrected position, system plane
+  double y_m = 0.0;
+};
+
+/// Why an input was refused. Every reason has a counter.
+enum class Reject : int {
+  kNone = 0,
+  kNotFinite,        ///< NaN/inf in a field
+  kUnknownRadar,
+  kNegativeRange,
+  kAzimuthOutOfRange,  ///< outside [0, 360)
+  kTimeBackwards,      ///< time earlier than the last plot of the same radar
+  kBeyondMaxRange,
+  kCount
+};
+const char* ToString(Reject r);
+
+/// State of a radar's estimate after a block.
+enum class EstimateStatus : int {
+  kNoEstimate = 0,   ///< nothing observed yet: corrections are zero
+  kValid,            ///< updated by this block
+  kUnobservable,     ///< this block's information was too weak: estimate kept
+  kStale,            ///< no pairs for several blocks (outage): kept, σ growing
+};
+const char* ToString(EstimateStatus s);
+
+/// The published estimate of one radar (per block).
+struct RadarEstimate {
+  RadarBias bias;
+  Mat3 covariance = Mat3::Zero();  ///< internal units (m, –, rad)
+  EstimateStatus status = EstimateStatus::kNoEstimate;
+  int pairs_in_block = 0;          ///< measurement pairs this radar had in the block
+  int blocks_without_data = 0;
+  [[nodiscard]] bool observable() const {
+    return status != EstimateStatus::kNoEstimate;
+  }
+};
+
+/// Transponder (aircraft) range-bias estimate.
+struct TransponderEstimate {
+  double bias_m = 0.0;
+  double sigma_m = 0.0;
+  std::int64_t plots = 0;  ///< plots of this aircraft seen
+  std::int64_t updates = 0;  ///< pair measurements that updated it
+};
+
+}  // namespace ssrbias

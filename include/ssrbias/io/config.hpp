@@ -1,0 +1,75 @@
+// Service configuration (DESIGN "Configuration"): YAML → plain structs.
+// LoadConfig throws ConfigError whose what() is one line naming the key, the
+// value and the rule it breaks; main() turns it into a message and exit 2.
+#pragma once
+
+#include "ssrbias/core/options.hpp"
+
+#include <stdexcept>
+#include <string>
+
+namespace ssrbias::io {
+
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+enum class Projection { kFlat, kWgs84 };
+
+struct SystemConfig {
+  Projection projection = Projection::kFlat;
+  double origin_lat_deg = 40.0;  ///< wgs84: system-plane tangent point
+  double origin_lon_deg = -3.5;
+  /// wgs84: height used for a plot without Mode C (m above the ellipsoid) when
+  /// no track height is known.
+  double default_height_m = 6000.0;
+};
+
+struct DdsConfig {
+  int domain_id = 0;
+  std::string profiles_file = "config/dds_profiles.xml";  ///< relative to the config file's directory if not absolute
+  std::string participant_profile = "ssrbias_participant";
+  std::string plots_topic_prefix = "ssr/plots/";
+  std::string tracks_topic = "tracker/tracks";
+  std::string corrected_topic = "tracker/corrected_plots";
+  std::string bias_topic_prefix = "ssr/bias/";
+};
+
+struct StateConfig {
+  std::string checkpoint;  ///< empty = no checkpoint
+};
+
+struct LoggingConfig {
+  std::string level = "info";      ///< trace|debug|info|warn|error|critical|off
+  double status_period_s = 10.0;   ///< wall-clock period of the daemon status line
+};
+
+struct ServiceConfig {
+  std::string path;                ///< the file it was loaded from
+  SystemConfig system;
+  PipelineOptions pipeline;
+  DdsConfig dds;
+  StateConfig state;
+  LoggingConfig logging;
+};
+
+/// Loads and validates a config file. Throws ConfigError.
+ServiceConfig LoadConfig(const std::string& path);
+/// Same from YAML text (path only names the source in messages).
+ServiceConfig ParseConfig(const std::string& yaml_text, const std::string& path = "<string>");
+/// Writes a config back as YAML (round-trips through ParseConfig).
+std::string ConfigToYaml(const ServiceConfig& config);
+
+/// Field-by-field equality (NaN equals NaN; `path` is not compared). On a
+/// difference, *difference (if given) names the first differing key.
+bool SameConfig(const ServiceConfig& a, const ServiceConfig& b, std::string* difference = nullptr);
+
+/// `file` as named in the config: relative paths are taken from the config
+/// file's directory (e.g. dds.profiles_file).
+std::string ResolveConfigPath(const ServiceConfig& config, const std::string& file);
+
+/// One of trace|debug|info|warn|error|critical|off (logging.level, --log-level).
+bool IsValidLogLevel(const std::string& level);
+
+}  // namespace ssrbias::io

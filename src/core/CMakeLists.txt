@@ -1,0 +1,19 @@
+# core: Eigen + std only (DESIGN "Layers"). No I/O, no logging, no DDS.
+add_library(ssrbias_core
+  types.cpp
+  options.cpp
+  aircraft_registry.cpp
+  projection.cpp
+  measurement_model.cpp
+  block_accumulator.cpp
+  estimators.cpp
+  pair_filter.cpp
+  combination.cpp
+  transponder_filter.cpp
+  pipeline.cpp
+  cramer_rao.cpp
+)
+target_include_directories(ssrbias_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(ssrbias_core PUBLIC Eigen3::Eigen)
+target_compile_options(ssrbias_core PRIVATE ${SSRBIAS_WARNINGS})
+set_target_properties(ssrbias_core PROPERTIES POSITION_INDEPENDENT_CODE ON)

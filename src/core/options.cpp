@@ -1,0 +1,118 @@
+// Validation of the core options: each message names the field (as its
+// configuration key), the value and the rule (ceres-solver style).
+#include "ssrbias/core/options.hpp"
+
+#include <cmath>
+#include <set>
+#include <sstream>
+
+namespace ssrbias {
+
+const char* ToString(Estimator e) {
+  switch (e) {
+    case Estimator::kLse: return "lse";
+    case Estimator::kMse: return "mse";
+    case Estimator::kEkf: return "ekf";
+  }
+  return "?";
+}
+const char* ToString(Combination c) { return c == Combination::kMean ? "mean" : "bayes"; }
+const char* ToString(PairSelection p) {
+  switch (p) {
+    case PairSelection::kAll: return "all";
+    case PairSelection::kDisjoint: return "disjoint";
+    case PairSelection::kAdjacent: return "adjacent";
+  }
+  return "?";
+}
+
+namespace {
+
+template <class T>
+bool Fail(std::string* error, const std::string& key, T value, const char* rule) {
+  if (error != nullptr) {
+    std::ostringstream os;
+    os.precision(10);
+    os << key << " = " << value << ": " << rule;
+    *error = os.str();
+  }
+  return false;
+}
+
+bool Positive(std::string* err, const std::string& key, double v) {
+  return (std::isfinite(v) && v > 0.0) ? true : Fail(err, key, v, "must be a finite number > 0");
+}
+bool NonNegative(std::string* err, const std::string& key, double v) {
+  return (std::isfinite(v) && v >= 0.0) ? true : Fail(err, key, v, "must be a finite number >= 0");
+}
+
+}  // namespace
+
+bool EstimationOptions::Validate(std::string* error) const {
+  const std::string p = "estimation.";
+  if (!Positive(error, p + "block_period_s", block_period_s)) return false;
+  if (scheme < 1 || scheme > 4) return Fail(error, p + "scheme", scheme, "must be 1, 2, 3 or 4 (paper §6)");
+  if (!NonNegative(error, p + "pair_max_gap_s", pair_max_gap_s)) return false;
+  if (!Positive(error, p + "gate_chi2", gate_chi2)) return false;
+  if (min_pairs_per_block < 1) return Fail(error, p + "min_pairs_per_block", min_pairs_per_block, "must be >= 1");
+  if (!(max_condition_number > 1.0) || !std::isfinite(max_condition_number))
+    return Fail(error, p + "max_condition_number", max_condition_number, "must be a finite number > 1");
+  if (!NonNegative(error, p + "track_velocity_sigma_mps", track_velocity_sigma_mps)) return false;
+  if (!Positive(error, p + "transponder_prior_sigma_m", transponder_prior_sigma_m)) return false;
+  if (!Positive(error, p + "prior_sigma_range_bias_m", prior_sigma_range_bias_m)) return false;
+  if (!Positive(error, p + "prior_sigma_range_gain", prior_sigma_range_gain)) return false;
+  if (!Positive(error, p + "prior_sigma_azimuth_deg", prior_sigma_azimuth_deg)) return false;
+  if (!NonNegative(error, p + "process_noise_range_bias_m", process_noise_range_bias_m)) return false;
+  if (!NonNegative(error, p + "process_noise_range_gain", process_noise_range_gain)) return false;
+  if (!NonNegative(error, p + "process_noise_azimuth_deg", process_noise_azimuth_deg)) return false;
+  if (!NonNegative(error, p + "ekf_plant_noise_range_bias_m", ekf_plant_noise_range_bias_m)) return false;
+  if (!NonNegative(error, p + "ekf_plant_noise_range_gain", ekf_plant_noise_range_gain)) return false;
+  if (!NonNegative(error, p + "ekf_plant_noise_azimuth_deg", ekf_plant_noise_azimuth_deg)) return false;
+  if (!Positive(error, p + "aircraft_timeout_s", aircraft_timeout_s)) return false;
+  if (bootstrap_iterations < 0 || bootstrap_iterations > 50)
+    return Fail(error, p + "bootstrap_iterations", bootstrap_iterations, "must be 0..50");
+  if (stale_after_blocks < 1) return Fail(error, p + "stale_after_blocks", stale_after_blocks, "must be >= 1");
+  if (scheme != 4)
+    return Fail(error, p + "scheme", scheme,
+                "only scheme 4 (coupled per-pair time filtering, the paper's choice) is implemented so far");
+  return true;
+}
+
+bool TransponderOptions::Validate(std::string* error) const {
+  if (!Positive(error, "transponder.prior_sigma_m", prior_sigma_m)) return false;
+  if (!Positive(error, "transponder.apply_below_sigma_m", apply_below_sigma_m)) return false;
+  return true;
+}
+
+RadarIndex NetworkOptions::Find(const std::string& id) const {
+  for (std::size_t i = 0; i < radars.size(); ++i)
+    if (radars[i].id == id) return static_cast<RadarIndex>(i);
+  return -1;
+}
+
+bool NetworkOptions::Validate(std::string* error) const {
+  if (radars.empty()) return Fail(error, "radars", "[]", "at least one radar is required");
+  if (radars.size() > 64) return Fail(error, "radars", radars.size(), "at most 64 radars per service");
+  std::set<std::string> ids;
+  for (std::size_t i = 0; i < radars.size(); ++i) {
+    const RadarSite& r = radars[i];
+    const std::string k = "radars[" + std::to_string(i) + "].";
+    if (r.id.empty()) return Fail(error, k + "id", "\"\"", "must not be empty");
+    if (!ids.insert(r.id).second) return Fail(error, k + "id", r.id, "duplicate radar id");
+    if (!std::isfinite(r.x_m) || !std::isfinite(r.y_m))
+      return Fail(error, k + "position", r.x_m, "must be finite");
+    if (!Positive(error, k + "sigma_range_m", r.sigma_range_m)) return false;
+    if (!Positive(error, k + "sigma_azimuth_deg", r.sigma_azimuth_rad * kRadToDeg)) return false;
+    if (!Positive(error, k + "max_range_m", r.max_range_m)) return false;
+    if (!Positive(error, k + "scan_period_s", r.scan_period_s)) return false;
+    if (r.sac < -1 || r.sac > 255) return Fail(error, k + "sac", r.sac, "must be 0..255");
+    if (r.sic < -1 || r.sic > 255) return Fail(error, k + "sic", r.sic, "must be 0..255");
+  }
+  return true;
+}
+
+bool PipelineOptions::Validate(std::string* error) const {
+  return network.Validate(error) && estimation.Validate(error) && transponder.Validate(error);
+}
+
+}  // namespace ssrbias

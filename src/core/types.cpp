@@ -1,0 +1,29 @@
+#include "ssrbias/core/types.hpp"
+
+namespace ssrbias {
+
+const char* ToString(Reject r) {
+  switch (r) {
+    case Reject::kNone: return "accepted";
+    case Reject::kNotFinite: return "not_finite";
+    case Reject::kUnknownRadar: return "unknown_radar";
+    case Reject::kNegativeRange: return "negative_range";
+    case Reject::kAzimuthOutOfRange: return "azimuth_out_of_range";
+    case Reject::kTimeBackwards: return "time_backwards";
+    case Reject::kBeyondMaxRange: return "beyond_max_range";
+    case Reject::kCount: break;
+  }
+  return "unknown";
+}
+
+const char* ToString(EstimateStatus s) {
+  switch (s) {
+    case EstimateStatus::kNoEstimate: return "no_estimate";
+    case EstimateStatus::kValid: return "valid";
+    case EstimateStatus::kUnobservable: return "unobservable";
+    case EstimateStatus::kStale: return "stale";
+  }
+  return "unknown";
+}
+
+}  // namespace ssrbias

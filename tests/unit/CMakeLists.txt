@@ -1,0 +1,11 @@
+# Unit tests of the core: they link the core only (Eigen + std).
+add_executable(core_tests
+  measurement_model_test.cpp
+  estimators_test.cpp
+  pair_filter_test.cpp
+  pipeline_test.cpp
+  options_test.cpp
+)
+target_link_libraries(core_tests PRIVATE ssrbias_core GTest::gtest_main)
+target_compile_options(core_tests PRIVATE ${SSRBIAS_WARNINGS})
+gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60)

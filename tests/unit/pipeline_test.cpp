@@ -1,0 +1,230 @@
+// The whole per-plot pipeline on the paper-like two-radar geometry.
+#include "ssrbias/core/pipeline.hpp"
+
+#include "ssrbias/core/measurement_model.hpp"
+#include "test_scenario.hpp"
+
+#include <gtest/gtest.h>
+
+#include <map>
+
+namespace ssrbias {
+namespace {
+
+struct RunResult {
+  std::vector<BlockReport> blocks;
+  std::vector<CorrectedPlot> corrected;
+  Counters counters;
+  std::vector<TransponderEstimate> transponders;
+};
+
+RunResult RunPipeline(const test::TestScenario& sc, const PipelineOptions& o, bool tracks = true,
+              const std::vector<Plot>* plots = nullptr) {
+  Pipeline p(o);
+  RunResult r;
+  p.SetBlockCallback([&](const BlockReport& b) { r.blocks.push_back(b); });
+  std::size_t ti = 0;
+  for (const auto& pl : plots ? *plots : sc.plots) {
+    // Tracks merged by time, as the replay does.
+    while (tracks && ti < sc.tracks.size() && sc.tracks[ti].time_s <= pl.time_s) p.OnTrack(sc.tracks[ti++]);
+    CorrectedPlot c;
+    if (p.Process(pl, &c) == Reject::kNone) r.corrected.push_back(c);
+  }
+  p.Finish();
+  r.counters = p.counters();
+  for (std::size_t a = 0; a < sc.aircraft.size(); ++a) r.transponders.push_back(p.transponder(static_cast<AircraftIndex>(a)));
+  return r;
+}
+
+double RelErr(const RadarBias& e, const RadarBias& t) {
+  return std::max({std::abs(e.range_bias_m - t.range_bias_m) / std::abs(t.range_bias_m),
+                   std::abs(e.range_gain - t.range_gain) / std::abs(t.range_gain),
+                   std::abs(e.azimuth_bias_rad - t.azimuth_bias_rad) / std::abs(t.azimuth_bias_rad)});
+}
+
+class NoiselessRecovery : public ::testing::TestWithParam<Estimator> {};
+
+// Differential estimation removes the linearisation bias (paper, end of §4.3):
+// on noiseless data every estimator reaches the true biases within three blocks.
+TEST_P(NoiselessRecovery, AllSixBiasesWithinThreeBlocks) {
+  test::TestScenario sc = test::PaperLike(false, 42);
+  PipelineOptions o = sc.options;
+  o.estimation.estimator = GetParam();
+  o.estimation.block_period_s = 60.0;
+  const RunResult r = RunPipeline(sc, o);
+  ASSERT_GE(r.blocks.size(), 3u);
+  for (int k = 0; k < 3; ++k) {
+    for (int radar = 0; radar < 2; ++radar) {
+      EXPECT_EQ(r.blocks[k].radars[radar].status, EstimateStatus::kValid) << "block " << k;
+    }
+  }
+  const BlockReport& third = r.blocks[2];
+  for (int radar = 0; radar < 2; ++radar) {
+    EXPECT_LT(RelErr(third.radars[radar].bias, sc.truth[radar]), 1e-6) << "radar " << radar;
+  }
+}
+
+// Without the cold-start iterations the first block is linearised at zero
+// biases once (the paper's scheme) and the time filter keeps that error with
+// weight Λ₁/Λ_total: it is there, and it shrinks block after block.
+TEST(Pipeline, OneShotFirstBlockKeepsALinearisationError) {
+  test::TestScenario sc = test::PaperLike(false, 42);
+  PipelineOptions o = sc.options;
+  o.estimation.bootstrap_iterations = 0;
+  const RunResult r = RunPipeline(sc, o);
+  const double e0 = RelErr(r.blocks[0].radars[0].bias, sc.truth[0]);
+  const double e9 = RelErr(r.blocks.back().radars[0].bias, sc.truth[0]);
+  EXPECT_GT(e0, 1e-4);
+  EXPECT_LT(e9, 0.3 * e0);
+}
+
+INSTANTIATE_TEST_SUITE_P(All, NoiselessRecovery, ::testing::Values(Estimator::kLse, Estimator::kMse, Estimator::kEkf),
+                         [](const auto& info) { return std::string(ToString(info.param)); });
+
+TEST(Pipeline, ExtrapolationUsesTheTrackVelocity) {
+  test::TestScenario sc = test::PaperLike(false, 43);
+  // Without velocities (tracks say 0 m/s) the pair differences carry the
+  // aircraft's motion between the two detections and the estimate is wrong.
+  test::TestScenario still = sc;
+  for (auto& t : still.tracks) t.vx_mps = t.vy_mps = 0.0;
+  PipelineOptions o = sc.options;
+  o.estimation.gate_chi2 = 1e12;  // let the wrong pairs in, to see their effect
+  const RunResult good = RunPipeline(sc, o), bad = RunPipeline(still, o);
+  EXPECT_LT(RelErr(good.blocks.back().radars[0].bias, sc.truth[0]), 1e-6);
+  EXPECT_GT(RelErr(bad.blocks.back().radars[0].bias, sc.truth[0]), 1e-2);
+}
+
+TEST(Pipeline, EachPlotIsUsedAtMostOncePerRadarPair) {
+  test::TestScenario sc = test::PaperLike(true, 44);
+  const RunResult r = RunPipeline(sc, sc.options);
+  // Every pair takes one plot of each radar, each plot at most once: per
+  // aircraft, pairs ≤ min(plots of radar 1, plots of radar 2).
+  std::map<std::pair<int, int>, int> n;
+  for (const auto& p : sc.plots) n[{p.aircraft, p.radar}]++;
+  std::int64_t bound = 0;
+  for (std::size_t a = 0; a < sc.aircraft.size(); ++a) {
+    const int ai = static_cast<int>(a);
+    bound += std::min(n[{ai, 0}], n[{ai, 1}]);
+  }
+  EXPECT_LE(r.counters.pairs + r.counters.pairs_gated, bound);
+  // …and almost every plot finds its partner (4 s scans, gap = 4 s).
+  EXPECT_GT(r.counters.pairs, 0.95 * bound);
+}
+
+TEST(Pipeline, CorrectorInvertsTheModelOnceConverged) {
+  test::TestScenario sc = test::PaperLike(false, 45);
+  const RunResult r = RunPipeline(sc, sc.options);
+  FlatProjection proj(sc.options.network.radars);
+  int checked = 0;
+  for (const auto& c : r.corrected) {
+    if (c.plot.time_s < 240.0) continue;  // from the fifth block on
+    const auto& ac = sc.aircraft[c.plot.aircraft];
+    const Vec2 truth = ac.p0 + ac.v * c.plot.time_s;
+    double R, az;
+    proj.Measure(c.plot.radar, truth, kNaN, &R, &az);
+    EXPECT_NEAR(c.range_corrected_m, R, 1e-3);
+    EXPECT_NEAR(std::remainder(c.azimuth_corrected_rad - az, 2 * kPi), 0.0, 1e-9);
+    EXPECT_NEAR((Vec2(c.x_m, c.y_m) - truth).norm(), 0.0, 1e-3);
+    ++checked;
+  }
+  EXPECT_GT(checked, 1000);
+}
+
+// One noisy run as a smoke test (4σ: six terms, so a false alarm is ~4e-4);
+// the statistics are the Monte Carlo test's job (tests/integration).
+TEST(Pipeline, NoisyPaperScenarioWithinFourSigma) {
+  test::TestScenario sc = test::PaperLike(true, 46, 50.0);
+  const RunResult r = RunPipeline(sc, sc.options);
+  const BlockReport& last = r.blocks.back();
+  for (int radar = 0; radar < 2; ++radar) {
+    const RadarEstimate& e = last.radars[radar];
+    EXPECT_EQ(e.status, EstimateStatus::kValid);
+    const Vec3 err = e.bias.vec() - sc.truth[radar].vec();
+    for (int k = 0; k < 3; ++k) EXPECT_LT(std::abs(err[k]), 4.0 * std::sqrt(e.covariance(k, k))) << radar << "," << k;
+  }
+  // The crossing aircraft's delay, judged by its own σ (DESIGN).
+  const TransponderEstimate& t = r.transponders.back();
+  EXPECT_GT(t.updates, 100);
+  EXPECT_LT(std::abs(t.bias_m - 50.0), 4.0 * t.sigma_m) << t.bias_m << " ± " << t.sigma_m;
+  EXPECT_LT(t.sigma_m, 20.0);
+}
+
+TEST(Pipeline, BadInputIsCountedAndDoesNotChangeTheEstimate) {
+  test::TestScenario sc = test::PaperLike(true, 47);
+  std::vector<Plot> dirty;
+  std::size_t k = 0;
+  for (const auto& p : sc.plots) {
+    dirty.push_back(p);
+    if (++k % 97 != 0) continue;
+    Plot b = p;
+    switch ((k / 97) % 6) {
+      case 0: b.range_m = kNaN; break;
+      case 1: b.azimuth_rad = std::numeric_limits<double>::infinity(); break;
+      case 2: b.radar = 7; break;
+      case 3: b.range_m = -5.0; break;
+      case 4: b.azimuth_rad = 2 * kPi; break;
+      case 5: b.time_s -= 50.0; break;  // backwards within its radar
+    }
+    dirty.push_back(b);
+  }
+  const RunResult clean = RunPipeline(sc, sc.options), d = RunPipeline(sc, sc.options, true, &dirty);
+  const auto& rej = d.counters.rejected;
+  EXPECT_GT(rej[static_cast<int>(Reject::kNotFinite)], 0);
+  EXPECT_GT(rej[static_cast<int>(Reject::kUnknownRadar)], 0);
+  EXPECT_GT(rej[static_cast<int>(Reject::kNegativeRange)], 0);
+  EXPECT_GT(rej[static_cast<int>(Reject::kAzimuthOutOfRange)], 0);
+  EXPECT_GT(rej[static_cast<int>(Reject::kTimeBackwards)], 0);
+  EXPECT_EQ(d.counters.plots_rejected(), static_cast<std::int64_t>(dirty.size() - sc.plots.size()));
+  ASSERT_EQ(clean.blocks.size(), d.blocks.size());
+  for (std::size_t b = 0; b < clean.blocks.size(); ++b)
+    for (int radar = 0; radar < 2; ++radar) {
+      EXPECT_EQ(clean.blocks[b].radars[radar].bias.vec(), d.blocks[b].radars[radar].bias.vec());
+      EXPECT_EQ(clean.blocks[b].radars[radar].covariance, d.blocks[b].radars[radar].covariance);
+    }
+}
+
+TEST(Pipeline, OneAircraftIsUnobservableAndMovesNothing) {
+  test::TestScenario sc;
+  sc.options = test::TwoRadarOptions();
+  sc.truth = {RadarBias{100.0, 3e-4, 7e-4}, RadarBias{-50.0, 1e-4, -5e-4}};
+  sc.aircraft = {{Vec2(100000.0, 50000.0), Vec2(0.0, 1.0), 0.0}};  // nearly stationary
+  sc.duration_s = 300.0;
+  test::Generate(&sc, true, 5);
+  const RunResult r = RunPipeline(sc, sc.options);
+  ASSERT_FALSE(r.blocks.empty());
+  for (const auto& b : r.blocks) {
+    for (const auto& e : b.radars) {
+      EXPECT_EQ(e.status, EstimateStatus::kNoEstimate);
+      EXPECT_EQ(e.bias.vec(), Vec3::Zero());
+    }
+  }
+  EXPECT_GT(r.counters.blocks_unobservable, 0);
+  // …and its plots are still corrected (with zero) and forwarded.
+  EXPECT_EQ(r.corrected.size(), sc.plots.size());
+}
+
+TEST(Pipeline, OwnVelocityEstimateWhenNoTrackFeed) {
+  test::TestScenario sc = test::PaperLike(true, 48);
+  const RunResult r = RunPipeline(sc, sc.options, /*tracks=*/false);
+  const BlockReport& last = r.blocks.back();
+  for (int radar = 0; radar < 2; ++radar) {
+    const RadarEstimate& e = last.radars[radar];
+    const Vec3 err = e.bias.vec() - sc.truth[radar].vec();
+    for (int k = 0; k < 3; ++k) EXPECT_LT(std::abs(err[k]), 4.0 * std::sqrt(e.covariance(k, k))) << radar << "," << k;
+  }
+}
+
+TEST(Pipeline, BlocksFireOnDataTime) {
+  test::TestScenario sc = test::PaperLike(true, 49);
+  const RunResult r = RunPipeline(sc, sc.options);
+  // 600 s of data, T = 60 s: blocks close at 60, 120, …, 540 and Finish()
+  // closes the last partial one at the last plot's time.
+  ASSERT_EQ(r.blocks.size(), 10u);
+  for (std::size_t b = 0; b + 1 < r.blocks.size(); ++b) {
+    EXPECT_EQ(r.blocks[b].block, static_cast<std::int64_t>(b));
+    EXPECT_DOUBLE_EQ(r.blocks[b].time_s, 60.0 * (b + 1));
+  }
+}
+
+}  // namespace
+}  // namespace ssrbias
