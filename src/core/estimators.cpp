@@ -227,29 +227,58 @@ void SequentialEkf::Add(const PairSample& s) {
   P.noalias() -= G * PHt.transpose();
 }
 
-BlockEstimate SequentialEkf::Result(const EstimationOptions& o) const {
+BlockEstimate SequentialEkf::Result(const EstimationOptions& o) {
   BlockEstimate e;
-  e.use_arrow = false;
+  e.use_arrow = true;
+  e.pairs = count_;
+  arrow_.Clear();
+  if (count_ == 0) {
+    e.reason = "no data";
+    return e;
+  }
+  const int n = n_;
+  // Posterior information of the whole state [δr; δb…].
+  Eigen::MatrixXd Pn = P_.topLeftCorner(n, n);
+  Pn = 0.5 * (Pn + Pn.transpose()).eval();
+  Eigen::LDLT<Eigen::MatrixXd> ldlt(Pn);
+  if (ldlt.info() != Eigen::Success || (ldlt.vectorD().array() <= 0.0).any()) {
+    e.reason = "EKF covariance not positive definite";
+    return e;
+  }
+  Eigen::MatrixXd Y = ldlt.solve(Eigen::MatrixXd::Identity(n, n));
+  const Eigen::VectorXd eta = Y * x_.head(n);  // prior mean is 0
+  // Data information = posterior − prior (the prior is block-diagonal).
+  Mat6 P0inv;
+  InvertSpd(P0r_, &P0inv);
+  Y.topLeftCorner(6, 6) -= P0inv;
+  for (int k = 6; k < n; ++k) Y(k, k) -= 1.0 / sigma_b2_;
+  // Into the arrow layout (delay–delay cross terms are zero without plant noise).
+  arrow_.EnsureSlots(index_of_slot_.size());
+  arrow_.Lrr = Y.topLeftCorner(6, 6);
+  Symmetrise(arrow_.Lrr);
+  arrow_.er = eta.head(6);
+  for (int s : slots_in_state_) {
+    const int k = index_of_slot_[s];
+    SlotInfo& si = arrow_.slots[s];
+    si.lrb = Y.block(0, k, 6, 1);
+    si.lbb = Y(k, k);
+    si.eb = eta[k];
+    arrow_.is_touched[s] = 1;
+    arrow_.touched.push_back(s);
+  }
+  // Block estimate of δr and its covariance (prior included, as eqs 37–39 give it).
   e.cov = P_.topLeftCorner(6, 6);
   Symmetrise(e.cov);
   e.delta = x_.head(6);
-  Mat6 Pinv;
-  if (count_ == 0 || !InvertSpd(e.cov, &Pinv)) {
-    e.pairs = count_;
-    e.reason = count_ == 0 ? "no data" : "EKF covariance not positive definite";
-    return e;
+  // Observability on the block's marginal data information of δr.
+  Mat6 S = arrow_.Lrr;
+  for (int s : arrow_.touched) {
+    const SlotInfo& si = arrow_.slots[s];
+    const double d = si.lbb + 1.0 / sigma_b2_;
+    S.noalias() -= (si.lrb / d) * si.lrb.transpose();
   }
-  Mat6 P0inv;
-  InvertSpd(P0r_, &P0inv);
-  // What the block's data added, prior removed: P⁻¹ − P0⁻¹ (exact without
-  // plant noise); its information vector P⁻¹ δ (prior mean is 0).
-  e.info = Pinv - P0inv;
-  Symmetrise(e.info);
-  CheckObservability(e.info, count_, o, &e);
-  if (!e.observable) return e;
-  Eigen::SelfAdjointEigenSolver<Mat6> es(e.info, Eigen::EigenvaluesOnly);
-  if (es.eigenvalues()[0] < 0.0) e.info = Pinv;  // plant noise made it indefinite: keep it conservative
-  e.info_vec = Pinv * e.delta;
+  Symmetrise(S);
+  CheckObservability(S, count_, o, &e);
   return e;
 }
 

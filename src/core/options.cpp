@@ -58,6 +58,7 @@ bool EstimationOptions::Validate(std::string* error) const {
   if (!(max_condition_number > 1.0) || !std::isfinite(max_condition_number))
     return Fail(error, p + "max_condition_number", max_condition_number, "must be a finite number > 1");
   if (!NonNegative(error, p + "track_velocity_sigma_mps", track_velocity_sigma_mps)) return false;
+  if (!NonNegative(error, p + "manoeuvre_sigma_mps2", manoeuvre_sigma_mps2)) return false;
   if (!Positive(error, p + "transponder_prior_sigma_m", transponder_prior_sigma_m)) return false;
   if (!Positive(error, p + "prior_sigma_range_bias_m", prior_sigma_range_bias_m)) return false;
   if (!Positive(error, p + "prior_sigma_range_gain", prior_sigma_range_gain)) return false;

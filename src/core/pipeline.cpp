@@ -50,6 +50,10 @@ struct Pipeline::Impl {
     bool has_track = false;
     TimeS track_t = 0.0;
     Vec2 track_v = Vec2::Zero();
+    // acceleration from successive track velocities (turns)
+    bool has_accel = false;
+    Vec2 track_a = Vec2::Zero();
+    double track_a_var = 0.0;
     // own velocity estimate: constant-velocity Kalman filter per axis
     bool kf_init = false;
     TimeS kf_t = 0.0;
@@ -239,9 +243,6 @@ struct Pipeline::Impl {
     cur.height_m = height;
 
     // Pair with the most recent plot of every other radar (DESIGN "pair builder").
-    Vec2 v = Vec2::Zero();
-    double var_v = 0.0;
-    const bool have_v = Velocity(ac, plot.time_s, &v, &var_v);
     for (int k = 0; k < ac.n_last; ++k) {
       StoredPlot& q = ac.last[k];
       if (q.radar == plot.radar) continue;
@@ -250,7 +251,9 @@ struct Pipeline::Impl {
       Pair& pr = *pairs[pi];
       if (std::abs(plot.time_s - q.t) > pr.max_gap_s) continue;
       if (q.used & (1ull << plot.radar)) continue;  // one use per radar pair (eq. 32)
-      if (!have_v) {
+      Vec2 v = Vec2::Zero();
+      double var_v = 0.0;
+      if (!Velocity(ac, 0.5 * (plot.time_s + q.t), &v, &var_v)) {
         counters_pairs_no_velocity++;
         continue;
       }
@@ -336,7 +339,10 @@ struct Pipeline::Impl {
     s->H.rightCols<3>() = Lj.J;
     s->h = Lj.jb - Li.jb;
     s->R = Li.Rn + Lj.Rn;
-    s->R.diagonal().array() += var_v * dt * dt;
+    // Extrapolation error: velocity error over dt, and the unmodelled part of
+    // the acceleration (turn onsets) over dt²/2.
+    const double am = options.estimation.manoeuvre_sigma_mps2 * 0.5 * dt * dt;
+    s->R.diagonal().array() += var_v * dt * dt + am * am;
     s->slot = slot;
   }
 
@@ -383,12 +389,19 @@ struct Pipeline::Impl {
     pr.ekf_ready = true;
   }
 
-  // Velocity for extrapolation: the tracker's if recent, else our own.
-  bool Velocity(const Aircraft& ac, TimeS t, Vec2* v, double* var) const {
-    if (ac.has_track && std::abs(t - ac.track_t) <= kTrackMaxAgeS) {
-      *v = ac.track_v;
+  // Mean velocity over the extrapolation interval = velocity at its middle
+  // t_mid: the tracker's, advanced with the acceleration seen between its last
+  // two states (turns), if recent; else our own estimate.
+  bool Velocity(const Aircraft& ac, TimeS t_mid, Vec2* v, double* var) const {
+    if (ac.has_track && std::abs(t_mid - ac.track_t) <= kTrackMaxAgeS) {
       const double s = options.estimation.track_velocity_sigma_mps;
+      const double tau = t_mid - ac.track_t;
+      *v = ac.track_v;
       *var = s * s;
+      if (ac.has_accel) {
+        *v += ac.track_a * tau;
+        *var += ac.track_a_var * tau * tau;
+      }
       return true;
     }
     if (ac.kf_init && ac.kf_n >= 3) {
@@ -468,9 +481,22 @@ struct Pipeline::Impl {
     }
     EnsureAircraft(t.aircraft);
     Aircraft& ac = aircraft_state[t.aircraft];
+    const Vec2 v(t.vx_mps, t.vy_mps);
+    const double dt = t.time_s - ac.track_t;
+    if (ac.has_track && dt > 0.0 && dt <= 10.0) {
+      // Acceleration from successive velocities, lightly smoothed (gain 1/2);
+      // its variance is that of a difference of two velocities over dt.
+      const double s = options.estimation.track_velocity_sigma_mps;
+      const Vec2 a = (v - ac.track_v) / dt;
+      ac.track_a = ac.has_accel ? Vec2(ac.track_a + 0.5 * (a - ac.track_a)) : a;
+      ac.track_a_var = (ac.has_accel ? 0.67 : 2.0) * s * s / (dt * dt);
+      ac.has_accel = true;
+    } else if (dt > 10.0 || dt < 0.0) {
+      ac.has_accel = false;
+    }
     ac.has_track = true;
     ac.track_t = t.time_s;
-    ac.track_v = Vec2(t.vx_mps, t.vy_mps);
+    ac.track_v = v;
     return true;
   }
 
@@ -508,7 +534,7 @@ struct Pipeline::Impl {
       if (est.observable) {
         if (!pr.filter.initialised() && !pr.bootstrap.empty()) est = Bootstrap(pr, est, &lin);
         if (est.use_arrow)
-          pr.filter.UpdateArrow(pr.acc.info(), lin);
+          pr.filter.UpdateArrow(e.estimator == Estimator::kEkf ? pr.ekf.arrow() : pr.acc.info(), lin);
         else
           pr.filter.UpdatePseudo(est.info, est.info_vec, lin);
         report.pair_filters_updated++;
@@ -579,7 +605,7 @@ struct Pipeline::Impl {
     if (callback) callback(report);
   }
 
-  BlockEstimate SolveBlock(Pair& pr) const {
+  BlockEstimate SolveBlock(Pair& pr) {
     const auto& e = options.estimation;
     switch (e.estimator) {
       case Estimator::kMse: return SolveMse(pr.acc, Mat6::Zero(), slot_prior_info, e);
@@ -666,6 +692,7 @@ struct Pipeline::Impl {
 
   PipelineOptions options;
   FlatProjection flat;
+  std::shared_ptr<const PlaneProjection> custom_projection;
   const PlaneProjection* projection;
   std::vector<Radar> radars;
   std::vector<std::unique_ptr<Pair>> pairs;
@@ -690,6 +717,13 @@ struct Pipeline::Impl {
 };
 
 Pipeline::Pipeline(const PipelineOptions& options) : impl_(std::make_unique<Impl>(options)) {}
+Pipeline::Pipeline(const PipelineOptions& options, std::shared_ptr<const PlaneProjection> projection)
+    : impl_(std::make_unique<Impl>(options)) {
+  if (projection) {
+    impl_->custom_projection = std::move(projection);
+    impl_->projection = impl_->custom_projection.get();
+  }
+}
 Pipeline::~Pipeline() = default;
 
 Reject Pipeline::Process(const Plot& plot, CorrectedPlot* out) { return impl_->Process(plot, out); }

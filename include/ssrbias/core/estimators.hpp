@@ -25,8 +25,9 @@ struct BlockEstimate {
   double condition = 0.0;   ///< scaled condition number of the block information
   Vec6 delta = Vec6::Zero();  ///< block estimate of δr
   Mat6 cov = Mat6::Zero();    ///< its covariance
-  /// true: the time filter takes the block's full arrow information (MSE,
-  /// delays carried across blocks); false: the r-only pseudo-measurement below.
+  /// true: the time filter takes the block's full arrow information (MSE and
+  /// EKF: delays carried across blocks); false: the r-only pseudo-measurement
+  /// below (LSE: its covariance is a sandwich, not an information).
   bool use_arrow = false;
   Mat6 info = Mat6::Zero();     ///< pseudo-measurement information (data only)
   Vec6 info_vec = Vec6::Zero();  ///< info · δ
@@ -55,7 +56,12 @@ class SequentialEkf {
   void Reset(const Mat6& P0r, double sigma_b2, const Vec6& plant);
   void EnsureSlots(std::size_t n);
   void Add(const PairSample& s);
-  [[nodiscard]] BlockEstimate Result(const EstimationOptions& o) const;
+  /// The block estimate; also fills arrow() with the block's data
+  /// information over [δr; δb] (posterior information minus the prior's,
+  /// exact without plant noise), so the time filter carries the delays
+  /// across blocks exactly as with MSE.
+  [[nodiscard]] BlockEstimate Result(const EstimationOptions& o);
+  [[nodiscard]] const ArrowInfo& arrow() const { return arrow_; }
   [[nodiscard]] int count() const { return count_; }
 
  private:
@@ -68,6 +74,7 @@ class SequentialEkf {
   double sigma_b2_ = 900.0;
   Vec6 plant_ = Vec6::Zero();
   int count_ = 0;
+  ArrowInfo arrow_;
 };
 
 /// Observability guard shared by the estimators: enough pairs and a

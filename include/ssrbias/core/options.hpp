@@ -45,6 +45,10 @@ struct EstimationOptions {
 
   /// σ of the tracker's velocity (m/s, each axis): adds σ_v²·Δt² to R_j (eq. 31).
   double track_velocity_sigma_mps = 2.0;
+  /// σ of the unmodelled acceleration (m/s²) during the extrapolation (the
+  /// pair builder already uses the acceleration seen in the track feed):
+  /// adds (σ_a·Δt²/2)² to R_j.
+  double manoeuvre_sigma_mps2 = 0.5;
 
   /// Estimate each aircraft's transponder delay jointly as a nuisance parameter
   /// (DESIGN "what the paper leaves open"): one aircraft's delay cannot then

@@ -9,6 +9,7 @@
 
 #include "ssrbias/core/aircraft_registry.hpp"
 #include "ssrbias/core/options.hpp"
+#include "ssrbias/core/projection.hpp"
 #include "ssrbias/core/types.hpp"
 
 #include <array>
@@ -56,6 +57,9 @@ struct Counters {
 class Pipeline {
  public:
   explicit Pipeline(const PipelineOptions& options);
+  /// With another plane projection (e.g. WGS-84 from the geo layer); the
+  /// default is the paper's flat projection from the radars' x_m, y_m.
+  Pipeline(const PipelineOptions& options, std::shared_ptr<const PlaneProjection> projection);
   ~Pipeline();
   Pipeline(const Pipeline&) = delete;
   Pipeline& operator=(const Pipeline&) = delete;

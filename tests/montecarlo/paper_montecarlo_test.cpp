@@ -1,0 +1,143 @@
+// Monte Carlo of the paper's §8 scenario (config/scenarios/paper_2radar.yaml)
+// with fixed seeds: accuracy against the Cramér–Rao bound of the model the
+// estimator uses (delays as nuisance parameters with their prior, DESIGN),
+// consistency of the reported σ (NEES), and the crossing aircraft's delay.
+//
+// The nine other aircraft get delays drawn from the fleet distribution the
+// estimator assumes, N(0, σ_b²) (the paper's §3: delays as white noise over
+// the fleet). Two experiments:
+//  - consistency: the crossing aircraft's delay is drawn from the prior too,
+//    so the estimator's model is the truth: NEES of the radar biases and of
+//    every delay must sit in the 95% band;
+//  - the paper's case: the crossing aircraft keeps its 50 m (1.7σ of the
+//    prior): accuracy against the bound, and that aircraft's delay judged by
+//    its own σ (DESIGN) — the prior pulls it towards 0 by (σ_post/σ_b)²·50 m.
+#include "ssrbias/core/cramer_rao.hpp"
+#include "ssrbias/core/pipeline.hpp"
+#include "ssrbias/sim/scenario_yaml.hpp"
+#include "ssrbias/sim/simulate.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+namespace ssrbias {
+namespace {
+
+// Two-sided 95% band of the mean of m independent χ²(k) values
+// (Wilson–Hilferty approximation of the χ²(m·k) quantiles).
+std::pair<double, double> NeesBand(int m, int k) {
+  const double n = static_cast<double>(m) * k;
+  auto q = [n](double z) {
+    const double a = 2.0 / (9.0 * n);
+    const double c = 1.0 - a + z * std::sqrt(a);
+    return n * c * c * c;
+  };
+  return {q(-1.959964) / m, q(1.959964) / m};
+}
+
+struct Stats {
+  double se[6] = {0}, crlb[6] = {0};
+  double nees = 0.0;
+  int nees_n = 0;
+  double tp_se = 0.0, tp_nees = 0.0;
+  int tp_n = 0, tp_in3 = 0;
+  double fleet_nees = 0.0;
+  int fleet_n = 0;
+};
+
+Stats RunMonteCarlo(const sim::Scenario& base, int runs, Estimator estimator, bool crossing_from_prior) {
+  Stats st;
+  for (int run = 0; run < runs; ++run) {
+    sim::Scenario scenario = base;
+    std::mt19937_64 rng(9000 + run);
+    const double sb = scenario.estimation.transponder_prior_sigma_m;
+    std::normal_distribution<double> fleet(0.0, sb);
+    for (auto& a : scenario.aircraft)
+      if (a.track_id != "1001" || crossing_from_prior) a.transponder_bias_m = fleet(rng);
+    const sim::SimOutput out = sim::Simulate(scenario, 1000 + run);
+    PipelineOptions o = out.options;
+    o.estimation.estimator = estimator;
+    Pipeline p(o);
+    for (const auto& id : out.aircraft_ids) p.aircraft().Intern(id);
+    std::size_t ti = 0;
+    CorrectedPlot c;
+    for (const auto& pl : out.plots) {
+      while (ti < out.tracks.size() && out.tracks[ti].time_s <= pl.time_s) p.OnTrack(out.tracks[ti++]);
+      (void)p.Process(pl, &c);
+    }
+    p.Finish();
+    const CramerRaoResult crb = CramerRaoBound(o, out.radar_biases, out.plots, out.tracks);
+    EXPECT_TRUE(crb.ok());
+    for (int r = 0; r < 2; ++r) {
+      const RadarEstimate& e = p.radar_estimate(r);
+      const Vec3 err = e.bias.vec() - out.radar_biases[r].vec();
+      st.nees += err.dot(e.covariance.ldlt().solve(err));
+      st.nees_n++;
+      for (int k = 0; k < 3; ++k) {
+        st.se[3 * r + k] += err[k] * err[k];
+        st.crlb[3 * r + k] += crb.covariance(3 * r + k, 3 * r + k);
+      }
+    }
+    for (std::size_t a = 0; a < out.aircraft_ids.size(); ++a) {
+      const TransponderEstimate t = p.transponder(static_cast<AircraftIndex>(a));
+      if (t.updates == 0) continue;
+      const double err = t.bias_m - out.transponder_bias_m[a];
+      st.fleet_nees += err * err / (t.sigma_m * t.sigma_m);
+      st.fleet_n++;
+      if (out.aircraft_ids[a] == "track:1001") {
+        st.tp_se += err * err;
+        st.tp_nees += err * err / (t.sigma_m * t.sigma_m);
+        st.tp_n++;
+        if (std::abs(err) <= 3.0 * t.sigma_m) st.tp_in3++;
+      }
+    }
+  }
+  return st;
+}
+
+class PaperMonteCarlo : public ::testing::TestWithParam<Estimator> {};
+
+TEST_P(PaperMonteCarlo, ReportedSigmaIsHonest) {
+  const sim::Scenario base = sim::LoadScenario(SSRBIAS_SOURCE_DIR "/config/scenarios/paper_2radar.yaml");
+  const Stats st = RunMonteCarlo(base, 150, GetParam(), /*crossing_from_prior=*/true);
+  const double nees = st.nees / st.nees_n;
+  const auto [lo, hi] = NeesBand(st.nees_n, 3);
+  std::printf("radar NEES %.3f  95%% band [%.3f, %.3f]\n", nees, lo, hi);
+  EXPECT_GT(nees, lo);
+  EXPECT_LT(nees, hi);
+  const double fnees = st.fleet_nees / st.fleet_n;
+  const auto [flo, fhi] = NeesBand(st.fleet_n, 1);
+  std::printf("delay NEES %.3f  band [%.3f, %.3f] over %d estimates\n", fnees, flo, fhi, st.fleet_n);
+  EXPECT_GT(fnees, flo);
+  EXPECT_LT(fnees, fhi);
+}
+
+TEST_P(PaperMonteCarlo, PaperCaseAtTheCramerRaoBound) {
+  const sim::Scenario base = sim::LoadScenario(SSRBIAS_SOURCE_DIR "/config/scenarios/paper_2radar.yaml");
+  const int runs = 150;
+  const Stats st = RunMonteCarlo(base, runs, GetParam(), /*crossing_from_prior=*/false);
+  const char* names[3] = {"range_bias", "range_gain", "azimuth_bias"};
+  for (int i = 0; i < 6; ++i) {
+    const double rmse = std::sqrt(st.se[i] / runs), bound = std::sqrt(st.crlb[i] / runs);
+    std::printf("R%d %-12s RMSE %.4g  CRLB %.4g  ratio %.3f\n", i / 3 + 1, names[i % 3], rmse, bound, rmse / bound);
+    EXPECT_LE(rmse, 1.25 * bound) << "R" << i / 3 + 1 << " " << names[i % 3];
+  }
+  std::printf("radar NEES %.3f\n", st.nees / st.nees_n);
+  // The crossing aircraft (50 m): judged by its own σ.
+  const double tp_rmse = std::sqrt(st.tp_se / st.tp_n);
+  std::printf("crossing aircraft delay RMSE %.2f m, NEES %.3f, within 3 sigma in %d/%d runs\n", tp_rmse,
+              st.tp_nees / st.tp_n, st.tp_in3, st.tp_n);
+  EXPECT_EQ(st.tp_n, runs);
+  EXPECT_GE(st.tp_in3, static_cast<int>(0.95 * runs));
+  EXPECT_LT(tp_rmse, 20.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Estimators, PaperMonteCarlo, ::testing::Values(Estimator::kMse, Estimator::kEkf),
+                         [](const auto& info) { return std::string(ToString(info.param)); });
+
+}  // namespace
+}  // namespace ssrbias
