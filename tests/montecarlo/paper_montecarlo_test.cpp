@@ -141,3 +141,49 @@ INSTANTIATE_TEST_SUITE_P(Estimators, PaperMonteCarlo, ::testing::Values(Estimato
 
 }  // namespace
 }  // namespace ssrbias
+
+namespace ssrbias {
+namespace {
+
+// DESIGN, measured fact: a transponder delay treated as white noise (the
+// paper's §3) leaks into the radar biases; estimated as a nuisance it does not.
+TEST(PaperMonteCarloNuisance, DelayAsNoisePoisonsTheRangeBias) {
+  sim::Scenario base = sim::LoadScenario(SSRBIAS_SOURCE_DIR "/config/scenarios/paper_2radar.yaml");
+  const int runs = 60;
+  auto rmse_dr = [&](bool nuisance, double* nees) {
+    double se = 0.0, ne = 0.0;
+    for (int run = 0; run < runs; ++run) {
+      const sim::SimOutput out = sim::Simulate(base, 5000 + run);
+      PipelineOptions o = out.options;
+      o.estimation.transponder_nuisance = nuisance;
+      Pipeline p(o);
+      for (const auto& id : out.aircraft_ids) p.aircraft().Intern(id);
+      std::size_t ti = 0;
+      CorrectedPlot c;
+      for (const auto& pl : out.plots) {
+        while (ti < out.tracks.size() && out.tracks[ti].time_s <= pl.time_s) p.OnTrack(out.tracks[ti++]);
+        (void)p.Process(pl, &c);
+      }
+      p.Finish();
+      for (int r = 0; r < 2; ++r) {
+        const RadarEstimate& e = p.radar_estimate(r);
+        const Vec3 err = e.bias.vec() - out.radar_biases[r].vec();
+        se += err[0] * err[0];
+        ne += err.dot(e.covariance.ldlt().solve(err));
+      }
+    }
+    *nees = ne / (2 * runs);
+    return std::sqrt(se / (2 * runs));
+  };
+  double nees_noise = 0.0, nees_nuisance = 0.0;
+  const double as_noise = rmse_dr(false, &nees_noise);
+  const double as_nuisance = rmse_dr(true, &nees_nuisance);
+  std::printf("delta-R RMSE: delays as noise %.1f m (NEES %.1f), as nuisance %.1f m (NEES %.2f)\n", as_noise,
+              nees_noise, as_nuisance, nees_nuisance);
+  EXPECT_GT(as_noise, 2.0 * as_nuisance);
+  EXPECT_GT(nees_noise, 10.0);   // and its σ is dishonest
+  EXPECT_LT(nees_nuisance, 4.0);
+}
+
+}  // namespace
+}  // namespace ssrbias
