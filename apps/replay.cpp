@@ -1,0 +1,330 @@
+// ssrbias-replay: runs the bias-correction pipeline offline over a plot file,
+// deterministically (DESIGN "Command lines"), or with --dds publishes the file
+// onto DDS. Exit 0 on success, 2 on bad usage or unusable input, 1 on an
+// internal error.
+#include "replay_args.hpp"
+
+#include "ssrbias/io/config.hpp"
+#include "ssrbias/io/csv_reader.hpp"
+#include "ssrbias/io/offline.hpp"
+#ifdef SSRBIAS_HAVE_GEO
+#include "ssrbias/geo/wgs84_projection.hpp"
+#endif
+
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+namespace {
+
+using ssrbias::apps::ReplayArgs;
+
+constexpr const char* kProgram = "ssrbias-replay";
+constexpr int kExitOk = 0;
+constexpr int kExitInternal = 1;
+constexpr int kExitBadInput = 2;
+
+constexpr const char* kUsage =
+    "usage: ssrbias-replay --config C.yaml --plots P.csv [--tracks T.csv]\n"
+    "                      [--summary S.json] [--estimates E.csv] [--corrected X.csv]\n"
+    "                      [--dds [--speed F]] [--log-level L] [--quiet] [--help]\n"
+    "\n"
+    "Runs the SSR bias-estimation pipeline offline over a plot file, in data time,\n"
+    "deterministically, and writes the final estimates and the corrected plots.\n"
+    "\n"
+    "  --config C.yaml    service configuration (radars, estimation options)\n"
+    "  --plots P.csv      plots: time_s,radar,range_m,azimuth_deg[,track_id,mode_s,mode_3a,flight_level]\n"
+    "  --tracks T.csv     tracker velocities: time_s,track_id,vx_mps,vy_mps (optional)\n"
+    "  --summary S.json   final radar and transponder estimates and counts\n"
+    "  --estimates E.csv  one row per radar per block\n"
+    "  --corrected X.csv  the accepted plots + range_corrected_m,azimuth_corrected_deg,transponder_bias_m,x_m,y_m\n"
+    "  --dds              publish the plots (and tracks) onto DDS instead\n"
+    "  --speed F          with --dds: F x real time, 0 = as fast as possible (default 1)\n"
+    "  --log-level L      trace|debug|info|warn|error|critical|off (default: the config's)\n"
+    "  --quiet            errors only, no progress bar\n"
+    "  --help             this text\n"
+    "\n"
+    "Bad plot lines are skipped, reported with file:line and counted in the summary.\n"
+    "Exit status: 0 success, 2 bad usage or unusable input, 1 internal error.\n";
+
+// One-line error on stderr, independent of the log level (--quiet included).
+void PrintError(const std::string& message) { std::fprintf(stderr, "%s: %s\n", kProgram, message.c_str()); }
+
+int UsageError(const std::string& message) {
+  PrintError(message);
+  std::fputs(kUsage, stderr);
+  return kExitBadInput;
+}
+
+// Parses argv into *args. Accepts "--opt value" and "--opt=value".
+bool ParseArgs(int argc, char** argv, ReplayArgs* args, std::string* error) {
+  bool speed_given = false;
+  for (int i = 1; i < argc; ++i) {
+    std::string_view arg = argv[i];
+    std::string_view inline_value;
+    bool has_inline = false;
+    if (const auto eq = arg.find('='); arg.rfind("--", 0) == 0 && eq != std::string_view::npos) {
+      inline_value = arg.substr(eq + 1);
+      arg = arg.substr(0, eq);
+      has_inline = true;
+    }
+    const auto value = [&](std::string* out) {
+      if (has_inline) {
+        *out = std::string(inline_value);
+      } else if (i + 1 < argc) {
+        *out = argv[++i];
+      } else {
+        *error = std::string(arg) + " needs a value";
+        return false;
+      }
+      if (out->empty()) {
+        *error = std::string(arg) + " needs a non-empty value";
+        return false;
+      }
+      return true;
+    };
+    const auto flag = [&](bool* out) {
+      if (has_inline) {
+        *error = std::string(arg) + " takes no value";
+        return false;
+      }
+      *out = true;
+      return true;
+    };
+    bool ok = true;
+    if (arg == "--config") {
+      ok = value(&args->config);
+    } else if (arg == "--plots") {
+      ok = value(&args->plots);
+    } else if (arg == "--tracks") {
+      ok = value(&args->tracks);
+    } else if (arg == "--summary") {
+      ok = value(&args->summary);
+    } else if (arg == "--estimates") {
+      ok = value(&args->estimates);
+    } else if (arg == "--corrected") {
+      ok = value(&args->corrected);
+    } else if (arg == "--log-level") {
+      ok = value(&args->log_level);
+      if (ok && !ssrbias::io::IsValidLogLevel(args->log_level)) {
+        *error = "--log-level " + args->log_level + ": must be one of trace|debug|info|warn|error|critical|off";
+        ok = false;
+      }
+    } else if (arg == "--quiet") {
+      ok = flag(&args->quiet);
+    } else if (arg == "--help" || arg == "-h") {
+      ok = flag(&args->help);
+    } else if (arg == "--dds") {
+      ok = flag(&args->dds);
+    } else if (arg == "--speed") {
+      std::string text;
+      ok = value(&text);
+      if (ok) {
+        char* end = nullptr;
+        args->speed = std::strtod(text.c_str(), &end);
+        if (end == text.c_str() || *end != '\0' || !std::isfinite(args->speed) || args->speed < 0) {
+          *error = "--speed " + text + ": must be a number >= 0 (0 = as fast as possible)";
+          ok = false;
+        }
+        speed_given = true;
+      }
+    } else {
+      *error = "unknown argument " + std::string(argv[i]);
+      ok = false;
+    }
+    if (!ok) return false;
+  }
+  if (args->help) return true;
+  if (args->config.empty()) {
+    *error = "--config is required";
+    return false;
+  }
+  if (args->plots.empty()) {
+    *error = "--plots is required";
+    return false;
+  }
+  if (speed_given && !args->dds) {
+    *error = "--speed needs --dds";
+    return false;
+  }
+  return true;
+}
+
+// Progress on stderr for long runs at a terminal; redrawn at most 5 times a second.
+class ProgressBar {
+ public:
+  explicit ProgressBar(bool enabled) : enabled_(enabled) {}
+  void Update(const ssrbias::io::OfflineProgress& p) {
+    if (!enabled_) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (shown_ && now - last_ < std::chrono::milliseconds(200)) return;
+    last_ = now;
+    const double fraction =
+        p.bytes_total ? std::min(1.0, static_cast<double>(p.bytes_read) / static_cast<double>(p.bytes_total)) : 0.0;
+    constexpr int kWidth = 30;
+    const int filled = static_cast<int>(fraction * kWidth);
+    const double seconds = std::chrono::duration<double>(now - start_).count();
+    const double rate = seconds > 0 ? static_cast<double>(p.plots) / seconds : 0.0;
+    std::fprintf(stderr, "\r%3d%% [%.*s%*s] %.2f M plots, %.2f M plots/s ", static_cast<int>(fraction * 100),
+                 filled, "##############################", kWidth - filled, "",
+                 static_cast<double>(p.plots) / 1e6, rate / 1e6);
+    std::fflush(stderr);
+    shown_ = true;
+  }
+  void Clear() {
+    if (!shown_) return;
+    std::fputs("\r\033[K", stderr);
+    std::fflush(stderr);
+    shown_ = false;
+  }
+
+ private:
+  bool enabled_;
+  bool shown_ = false;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point last_{};
+};
+
+std::shared_ptr<spdlog::logger> MakeLogger(const std::string& level) {
+  auto logger = spdlog::stderr_color_mt(kProgram);
+  logger->set_pattern("%n: %l: %v");
+  logger->set_level(spdlog::level::from_str(level));
+  return logger;
+}
+
+int Run(const ReplayArgs& args) {
+  ssrbias::io::ServiceConfig config;
+  try {
+    config = ssrbias::io::LoadConfig(args.config);
+  } catch (const ssrbias::io::ConfigError& e) {
+    PrintError(e.what());
+    return kExitBadInput;
+  }
+  const std::string level = args.quiet ? "error" : (args.log_level.empty() ? config.logging.level : args.log_level);
+  const auto log = MakeLogger(level);
+
+  if (args.dds) {
+#ifdef SSRBIAS_HAVE_DDS
+    return ssrbias::apps::RunReplayDds(args);
+#else
+    PrintError("--dds: built without DDS");
+    return kExitBadInput;
+#endif
+  }
+
+  // Large files only: a bar that flashes for 50 ms is noise.
+  constexpr std::uintmax_t kProgressMinBytes = 64u << 20;
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(args.plots, ec);
+  ProgressBar bar(!args.quiet && ::isatty(STDERR_FILENO) && !ec && size >= kProgressMinBytes);
+
+  // Every bad line is counted in the summary; the log shows the first ones
+  // only, so a garbage file cannot flood the terminal.
+  constexpr std::uint64_t kMaxIssueMessages = 100;
+  std::uint64_t issues = 0;
+  ssrbias::io::OfflineHooks hooks;
+  hooks.on_issue = [&](const ssrbias::io::LineIssue& issue) {
+    ++issues;
+    if (issues > kMaxIssueMessages || !log->should_log(spdlog::level::warn)) return;
+    bar.Clear();
+    log->warn("{}", issue.message);
+    if (issues == kMaxIssueMessages) log->warn("further bad-line messages suppressed; the summary counts them all");
+  };
+  hooks.on_progress = [&](const ssrbias::io::OfflineProgress& p) { bar.Update(p); };
+
+  std::shared_ptr<const ssrbias::PlaneProjection> projection;  // null: the core's flat one
+  if (config.system.projection == ssrbias::io::Projection::kWgs84) {
+#ifdef SSRBIAS_HAVE_GEO
+    try {
+      // Plane positions of the sites too: the pair selection uses x_m, y_m.
+      ssrbias::geo::AssignPlanePositions(&config.pipeline.network.radars, config.system.origin_lat_deg,
+                                         config.system.origin_lon_deg);
+      ssrbias::geo::Wgs84Options w;
+      w.origin_lat_deg = config.system.origin_lat_deg;
+      w.origin_lon_deg = config.system.origin_lon_deg;
+      w.default_height_m = config.system.default_height_m;
+      projection = ssrbias::geo::MakeWgs84Projection(config.pipeline.network.radars, w);
+    } catch (const std::invalid_argument& e) {
+      PrintError(config.path + ": " + e.what());
+      return kExitBadInput;
+    }
+#endif  // without geo, RunOffline refuses wgs84 with a one-line message
+  }
+
+  ssrbias::io::OfflineFiles files{args.plots, args.tracks, args.summary, args.estimates, args.corrected};
+  ssrbias::io::OfflineResult result;
+  try {
+    result = ssrbias::io::RunOffline(config, files, hooks, projection);
+  } catch (const ssrbias::io::IoError& e) {
+    bar.Clear();
+    PrintError(e.what());
+    return kExitBadInput;
+  } catch (const ssrbias::io::ConfigError& e) {
+    bar.Clear();
+    PrintError(e.what());
+    return kExitBadInput;
+  }
+  bar.Clear();
+
+  const ssrbias::io::Summary& s = result.summary;
+  const auto reader_skipped = static_cast<std::int64_t>(s.plot_file.total_skipped());
+  const std::int64_t plots = s.counters.plots_in + reader_skipped;
+  const std::int64_t rejected = s.counters.plots_rejected() + reader_skipped;
+  log->info("{} plots ({} accepted, {} rejected), {} pairs, {} blocks, {} transponders in {:.3f} s ({:.0f} plots/s)",
+            plots, s.counters.plots_accepted, rejected, s.counters.pairs, s.counters.blocks, s.transponders.size(),
+            result.wall_seconds, result.wall_seconds > 0 ? static_cast<double>(plots) / result.wall_seconds : 0.0);
+  if (rejected > 0) {
+    std::string by_reason;
+    for (int e = 0; e < static_cast<int>(ssrbias::io::LineError::kCount); ++e) {
+      if (const auto n = s.plot_file.skipped[e]) {
+        by_reason += std::string(by_reason.empty() ? "" : ", ") +
+                     ssrbias::io::ToString(static_cast<ssrbias::io::LineError>(e)) + " " + std::to_string(n);
+      }
+    }
+    for (int r = 1; r < static_cast<int>(ssrbias::Reject::kCount); ++r) {
+      if (const auto n = s.counters.rejected[r]) {
+        by_reason += std::string(by_reason.empty() ? "" : ", ") + ssrbias::ToString(static_cast<ssrbias::Reject>(r)) +
+                     " " + std::to_string(n);
+      }
+    }
+    log->warn("rejected plots by reason: {}", by_reason);
+  }
+  for (const auto& r : s.radars) {
+    const auto& e = r.estimate;
+    log->info("radar {}: {} range_bias_m {:.2f} range_gain {:.3e} azimuth_bias_deg {:.4f}", r.id,
+              ssrbias::ToString(e.status), e.bias.range_bias_m, e.bias.range_gain,
+              e.bias.azimuth_bias_rad * ssrbias::kRadToDeg);
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ReplayArgs args;
+  std::string error;
+  if (!ParseArgs(argc, argv, &args, &error)) return UsageError(error);
+  if (args.help) {
+    std::fputs(kUsage, stdout);
+    return kExitOk;
+  }
+  try {
+    return Run(args);
+  } catch (const std::exception& e) {
+    PrintError(std::string("internal error: ") + e.what());
+    return kExitInternal;
+  }
+}

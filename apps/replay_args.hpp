@@ -1,0 +1,29 @@
+// Command line of ssrbias-replay as a plain struct (DESIGN "Command lines"):
+//   ssrbias-replay --config C.yaml --plots P.csv [--tracks T.csv]
+//                  [--summary S.json] [--estimates E.csv] [--corrected X.csv]
+//                  [--dds [--speed F]] [--log-level L] [--quiet] [--help]
+#pragma once
+
+#include <string>
+
+namespace ssrbias::apps {
+
+struct ReplayArgs {
+  std::string config;     ///< --config (required)
+  std::string plots;      ///< --plots (required)
+  std::string tracks;     ///< --tracks ("" = none)
+  std::string summary;    ///< --summary ("" = not written)
+  std::string estimates;  ///< --estimates
+  std::string corrected;  ///< --corrected
+  std::string log_level;  ///< --log-level ("" = the config's logging.level)
+  bool quiet = false;     ///< --quiet: errors only, no progress bar
+  bool help = false;      ///< --help
+  bool dds = false;       ///< --dds: publish the file onto DDS instead of running offline
+  double speed = 1.0;     ///< --speed: F× real time with --dds (0 = as fast as possible)
+};
+
+/// The --dds mode, implemented in apps/replay_dds.cpp when the build has DDS
+/// (SSRBIAS_HAVE_DDS). Returns the process exit code (0, or 2 on bad input).
+int RunReplayDds(const ReplayArgs& args);
+
+}  // namespace ssrbias::apps

@@ -1,0 +1,8 @@
+# ssrbias-sim (DESIGN "Command lines"): scenario → config.yaml, plots.csv,
+# tracks.csv, truth.json.
+if(TARGET ssrbias_sim_yaml)
+  add_executable(ssrbias-sim ${CMAKE_CURRENT_LIST_DIR}/sim.cpp)
+  target_link_libraries(ssrbias-sim PRIVATE ssrbias_sim_yaml)
+  target_compile_options(ssrbias-sim PRIVATE ${SSRBIAS_WARNINGS})
+  install(TARGETS ssrbias-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()

@@ -1,0 +1,179 @@
+// ssrbias-sim: scenario → DIR/{config.yaml, plots.csv, tracks.csv, truth.json}
+// (DESIGN "Command lines"). Exit 0 on success, 2 on bad usage or input.
+#include "ssrbias/sim/scenario_yaml.hpp"
+#include "ssrbias/sim/simulate.hpp"
+#include "ssrbias/sim/writers.hpp"
+
+#include "ssrbias/io/config.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+#include <string>
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: ssrbias-sim --scenario S.yaml --out DIR [--seed N] [--plots-only N]\n"
+    "\n"
+    "Simulates an SSR network scenario (radar biases, transponder delays, noise)\n"
+    "and writes the service's inputs and the truth:\n"
+    "  DIR/config.yaml   service config for the scenario (ssrbias-replay --config)\n"
+    "  DIR/plots.csv     time_s,radar,range_m,azimuth_deg,track_id,mode_s,mode_3a,flight_level\n"
+    "  DIR/tracks.csv    time_s,track_id,mode_s,mode_3a,vx_mps,vy_mps,x_m,y_m\n"
+    "  DIR/truth.json    true radar biases and transponder delays (summary JSON shape)\n"
+    "\n"
+    "  --scenario S.yaml  scenario file (format: include/ssrbias/sim/scenario_yaml.hpp,\n"
+    "                     example: config/scenarios/paper_2radar.yaml)\n"
+    "  --out DIR          output directory (created if missing)\n"
+    "  --seed N           run seed (default: the scenario's seed)\n"
+    "  --plots-only N     throughput input: exactly N plots (the scenario is run for\n"
+    "                     as long as it takes); writes config.yaml and plots.csv only\n"
+    "  --help             this text\n"
+    "\n"
+    "Exit status: 0 success, 2 bad usage or input, 1 I/O failure.\n";
+
+struct Args {
+  std::string scenario;
+  std::string out;
+  std::optional<std::uint64_t> seed;
+  std::optional<std::uint64_t> plots_only;
+};
+
+bool ParseU64(const std::string& s, std::uint64_t* v) {
+  if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos || s.size() > 19) return false;
+  *v = std::stoull(s);
+  return true;
+}
+
+int Usage(const std::string& error) {
+  std::cerr << "ssrbias-sim: " << error << "\n" << "try 'ssrbias-sim --help'\n";
+  return 2;
+}
+
+double Seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  namespace fs = std::filesystem;
+  using ssrbias::sim::SimOutput;
+  Args args;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const auto value = [&](std::string* v) {
+      if (i + 1 >= argc) return false;
+      *v = argv[++i];
+      return true;
+    };
+    std::string v;
+    if (a == "--help" || a == "-h") {
+      std::cout << kUsage;
+      return 0;
+    } else if (a == "--scenario") {
+      if (!value(&args.scenario)) return Usage("--scenario needs a file");
+    } else if (a == "--out") {
+      if (!value(&args.out)) return Usage("--out needs a directory");
+    } else if (a == "--seed") {
+      std::uint64_t s = 0;
+      if (!value(&v) || !ParseU64(v, &s)) return Usage("--seed needs a non-negative integer");
+      args.seed = s;
+    } else if (a == "--plots-only") {
+      std::uint64_t n = 0;
+      if (!value(&v) || !ParseU64(v, &n) || n == 0) return Usage("--plots-only needs an integer > 0");
+      args.plots_only = n;
+    } else {
+      return Usage("unknown argument '" + a + "'");
+    }
+  }
+  if (args.scenario.empty()) return Usage("--scenario is required");
+  if (args.out.empty()) return Usage("--out is required");
+
+  ssrbias::sim::ScenarioFile file;
+  try {
+    file = ssrbias::sim::LoadScenarioFile(args.scenario);
+  } catch (const std::exception& e) {
+    std::cerr << "ssrbias-sim: " << e.what() << "\n";
+    return 2;
+  }
+  ssrbias::sim::Scenario& sc = file.scenario;
+  const std::uint64_t seed = args.seed.value_or(sc.seed);
+
+  const auto t0 = std::chrono::steady_clock::now();
+  SimOutput out;
+  try {
+    if (args.plots_only) {
+      // Run long enough for N plots: scale the duration by the plot rate.
+      sc.generate_tracks = false;
+      const double target = static_cast<double>(*args.plots_only);
+      double previous = 0.0;
+      for (int attempt = 0; attempt < 8; ++attempt) {
+        out = ssrbias::sim::Simulate(sc, seed);
+        const double n = static_cast<double>(out.plots.size());
+        if (n >= target || n <= 1.01 * previous) break;  // reached, or traffic left coverage
+        previous = n;
+        sc.duration_s *= std::max(1.05 * target / std::max(n, 1.0), 1.1);
+      }
+      if (out.plots.size() < *args.plots_only)
+        throw std::invalid_argument(
+            "--plots-only " + std::to_string(*args.plots_only) + ": the traffic leaves coverage after " +
+            std::to_string(out.plots.size()) +
+            " plots; use manoeuvring random_aircraft (config/scenarios/throughput_4radar.yaml)");
+    } else {
+      out = ssrbias::sim::Simulate(sc, seed);
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "ssrbias-sim: " << args.scenario << ": " << e.what() << "\n";
+    return 2;
+  }
+  const double t_sim = Seconds(t0);
+
+  const auto t1 = std::chrono::steady_clock::now();
+  const fs::path dir(args.out);
+  std::size_t n_plots = out.plots.size();
+  try {
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec || !fs::is_directory(dir)) {
+      std::cerr << "ssrbias-sim: --out " << args.out << ": cannot create directory\n";
+      return 2;
+    }
+    const std::string comment = "Generated by ssrbias-sim from " + args.scenario + " (seed " +
+                                std::to_string(seed) + "); the truth is in truth.json.";
+    ssrbias::sim::WriteTextFile((dir / "config.yaml").string(),
+                                ssrbias::sim::ServiceConfigYaml(sc, &file.service, comment));
+    if (args.plots_only) {
+      n_plots = static_cast<std::size_t>(*args.plots_only);
+      ssrbias::sim::WritePlotsCsv(out, (dir / "plots.csv").string(), n_plots);
+    } else {
+      ssrbias::sim::WritePlotsCsv(out, (dir / "plots.csv").string());
+      ssrbias::sim::WriteTracksCsv(out, (dir / "tracks.csv").string());
+      ssrbias::sim::WriteTextFile((dir / "truth.json").string(), ssrbias::sim::TruthJson(out));
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "ssrbias-sim: " << e.what() << "\n";
+    return 1;
+  }
+  const double t_write = Seconds(t1);
+
+  // The contract: config.yaml loads with the service's own loader.
+  try {
+    (void)ssrbias::io::LoadConfig((dir / "config.yaml").string());
+  } catch (const std::exception& e) {
+    std::cerr << "ssrbias-sim: generated config.yaml is refused by the service: " << e.what() << "\n";
+    return 2;
+  }
+
+  std::printf("ssrbias-sim: %zu plots, %zu tracks, %zu aircraft, %zu radars, %.0f s of data, seed %llu"
+              " -> %s (simulate %.3f s, write %.3f s)\n",
+              n_plots, out.tracks.size(), out.aircraft.size(), out.options.network.radars.size(),
+              sc.duration_s, static_cast<unsigned long long>(seed), args.out.c_str(), t_sim, t_write);
+  return 0;
+}

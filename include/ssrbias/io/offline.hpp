@@ -1,0 +1,65 @@
+// Offline, deterministic run of the pipeline over a plot file (and optionally
+// a track file): the body of `ssrbias-replay` without the command line, so
+// other front-ends (e.g. a DDS recorder) write the very same files.
+//
+// Plots and tracks are merged by data time: a track whose time is <= a plot's
+// time is delivered before that plot (stable: equal times keep file order).
+// Tracks later than the last plot are not delivered.
+#pragma once
+
+#include "ssrbias/core/pipeline.hpp"
+#include "ssrbias/core/projection.hpp"
+#include "ssrbias/io/config.hpp"
+#include "ssrbias/io/csv_reader.hpp"
+#include "ssrbias/io/summary.hpp"
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+
+namespace ssrbias::io {
+
+struct OfflineFiles {
+  std::string plots;      ///< required
+  std::string tracks;     ///< optional ("" = none)
+  std::string summary;    ///< outputs: "" = not written
+  std::string estimates;
+  std::string corrected;
+};
+
+struct OfflineProgress {
+  std::uint64_t bytes_read = 0;
+  std::uint64_t bytes_total = 0;  ///< 0 when unknown
+  std::uint64_t plots = 0;        ///< plot lines read so far
+};
+
+struct OfflineHooks {
+  /// Every skipped line (reader) and every plot the pipeline refused, with a
+  /// "file:line: what" message. The run goes on.
+  IssueCallback on_issue;
+  /// Called every 65536 plot lines and once at the end.
+  std::function<void(const OfflineProgress&)> on_progress;
+};
+
+struct OfflineResult {
+  Summary summary;
+  double wall_seconds = 0.0;  ///< reading, processing and writing
+};
+
+/// Runs the whole file through a fresh Pipeline. All output files are opened
+/// before the first plot so a bad path fails at once. `projection`: the plane
+/// projection for system.projection wgs84 (io does not link the geo layer:
+/// the application makes it, e.g. geo::MakeWgs84Projection); null = the
+/// core's flat projection, which is only valid for system.projection flat.
+/// Throws IoError (unusable input/output file, read error) or ConfigError
+/// (options the core refuses, wgs84 without a projection).
+OfflineResult RunOffline(const ServiceConfig& config, const OfflineFiles& files, const OfflineHooks& hooks = {},
+                         std::shared_ptr<const PlaneProjection> projection = nullptr);
+
+/// "plots.csv:17: time_s 12.5 goes backwards for radar "R1" (last plot at 13)"
+/// and the like: the message for a plot the core refused.
+std::string DescribeReject(Reject reason, const PlotRecord& record, const std::string& file,
+                           const RadarSite& site, double last_time_s);
+
+}  // namespace ssrbias::io

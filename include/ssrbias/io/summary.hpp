@@ -1,0 +1,52 @@
+// The summary JSON (DESIGN "Files"): final radar and transponder estimates and
+// the run's counts, written by hand (no JSON library) in DESIGN's shape:
+//   {"radars": {...}, "transponders": {...}, "counts": {...}}
+// Interface units (m, degrees); σ = sqrt of the covariance diagonal.
+#pragma once
+
+#include "ssrbias/core/pipeline.hpp"
+#include "ssrbias/core/types.hpp"
+#include "ssrbias/io/csv_reader.hpp"
+
+#include <string>
+#include <vector>
+
+namespace ssrbias::io {
+
+struct Summary {
+  struct Radar {
+    std::string id;
+    RadarEstimate estimate;
+  };
+  struct Transponder {
+    std::string aircraft;  ///< registry identity, e.g. "track:1234"
+    TransponderEstimate estimate;
+  };
+  std::vector<Radar> radars;              ///< config order
+  std::vector<Transponder> transponders;  ///< sorted by identity
+  Counters counters;                      ///< the pipeline's
+  ReadStats plot_file;                    ///< lines the plot reader skipped (none when not read from a file)
+  ReadStats track_file;
+};
+
+/// Final state of a pipeline; transponders = every aircraft with updates > 0.
+Summary MakeSummary(const Pipeline& pipeline, const ReadStats& plot_file = {}, const ReadStats& track_file = {});
+
+/// The JSON text. counts: plots (every plot data line / plot offered), pairs,
+/// blocks, rejected (reader + pipeline), accepted, tracks, tracks_rejected,
+/// pairs_gated, blocks_unobservable, and rejected_by_reason (every reason,
+/// zeros included, so the shape never changes).
+std::string SummaryToJson(const Summary& summary);
+
+/// Writes the JSON atomically (temporary file + rename). Throws IoError.
+void WriteSummaryJson(const std::string& path, const Summary& summary);
+
+/// Writes any text file atomically (temporary file + rename). Throws IoError.
+void WriteFileAtomically(const std::string& path, const std::string& text);
+
+/// Throws IoError if WriteFileAtomically(path, ...) could not succeed (the
+/// directory is not writable), without touching `path`: lets a long run fail
+/// at start rather than at the end.
+void CheckWritable(const std::string& path);
+
+}  // namespace ssrbias::io

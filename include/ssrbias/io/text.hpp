@@ -1,0 +1,42 @@
+// Small allocation-free text helpers shared by the config, CSV and JSON code:
+// strict number parsing with std::from_chars and shortest round-trip number
+// formatting with std::to_chars. Nothing here throws.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+namespace ssrbias::io {
+
+enum class NumberParse { kOk, kNotANumber, kNotFinite };
+
+/// Parses the whole of `text` as a decimal floating-point number (an optional
+/// leading '+' is accepted). "nan"/"inf" parse as kNotFinite with *value set,
+/// anything else left over is kNotANumber.
+[[nodiscard]] NumberParse ParseDouble(std::string_view text, double* value);
+
+/// Parses the whole of `text` as a decimal integer (optional sign).
+[[nodiscard]] bool ParseInt64(std::string_view text, std::int64_t* value);
+
+/// Exactly `digits` hexadecimal digits (Mode S address: 6).
+[[nodiscard]] bool IsHexDigits(std::string_view text, std::size_t digits);
+/// Exactly `digits` octal digits (Mode 3/A code: 4).
+[[nodiscard]] bool IsOctalDigits(std::string_view text, std::size_t digits);
+
+/// Removes leading and trailing spaces, tabs and carriage returns.
+[[nodiscard]] std::string_view Trim(std::string_view text);
+
+/// Appends the shortest decimal text that reads back as exactly `value`
+/// ("nan", "inf", "-inf" for non-finite values).
+void AppendDouble(std::string* out, double value);
+void AppendInt(std::string* out, std::int64_t value);
+/// Shortest round-trip text of a double as a new string.
+[[nodiscard]] std::string FormatDouble(double value);
+
+/// `text` in double quotes for an error message: non-printable bytes as \xNN,
+/// quotes and backslashes escaped, cut to `max_chars` with "..." so a garbage
+/// line cannot flood the log.
+[[nodiscard]] std::string QuoteForMessage(std::string_view text, std::size_t max_chars = 40);
+
+}  // namespace ssrbias::io

@@ -1,0 +1,138 @@
+// Scenario of the ssrbias simulator: radars with their true biases, aircraft
+// and their trajectories, and the service options to emit with it.
+//
+// Reference ("the paper"): A. Soto Jaramillo et al., "On-line Bias Estimation
+// of Secondary Radar Networks for ATC", §2 (measurement model, eqs 1–2) and §8
+// (the simulated scenario). Conventions of shared/DESIGN.md: system plane x
+// east, y north; azimuth and heading clockwise from north. Units here are the
+// core's internal ones (metres, seconds, radians); the YAML reader converts.
+//
+// Pure data + Validate(): no files, no YAML (scenario_yaml.hpp reads them).
+#pragma once
+
+#include "ssrbias/core/options.hpp"
+#include "ssrbias/core/types.hpp"
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace ssrbias::sim {
+
+/// Scenario-relative interval [start_s, end_s) (seconds after start_time_s).
+struct Interval {
+  double start_s = 0.0;
+  double end_s = 0.0;
+};
+
+/// One radar: its site (as the service will be configured) and its truth.
+struct SimRadar {
+  RadarSite site;
+  RadarBias bias;  ///< true ΔR, K, Δθ injected by eqs (1)–(2)
+  /// Probability that an aircraft in coverage gives a plot on a scan.
+  double detection_probability = 1.0;
+  /// Cone of silence: no plot below this true ground range (azimuth is
+  /// meaningless at the site itself).
+  double min_range_m = 1000.0;
+  /// Scenario-relative periods with no plots from this radar (outage tests).
+  std::vector<Interval> outages;
+  /// Noise actually injected, when it should differ from the σ the service is
+  /// configured with (site.sigma_*; must be > 0 for the service): 0 gives
+  /// noiseless plots for unit tests, other values a mis-modelled service.
+  std::optional<double> noise_sigma_range_m;
+  std::optional<double> noise_sigma_azimuth_rad;
+  /// Antenna phase at start_time_s as a fraction of a turn in [0, 1);
+  /// unset = drawn from the seed (so radars are not synchronised).
+  std::optional<double> antenna_phase;
+};
+
+/// A trajectory segment: constant speed, constant turn rate (0 = straight).
+/// A coordinated turn of rate ω > 0 turns right (heading increases).
+struct Leg {
+  double duration_s = 0.0;
+  double turn_rate_rad_s = 0.0;
+};
+
+/// One aircraft. Its identity columns are the plot CSV's (DESIGN "Files");
+/// an empty string means the column is absent for this aircraft.
+struct AircraftSpec {
+  std::string track_id;  ///< tracker track number
+  std::string mode_s;    ///< 24-bit address, 6 hex digits (upper case)
+  std::string mode_3a;   ///< 4 octal digits
+  double flight_level = 300.0;  ///< Mode C (100 ft units); NaN = no Mode C
+  Vec2 start_m = Vec2::Zero();  ///< position at start_s, system plane
+  double heading_rad = 0.0;     ///< at start_s, clockwise from north
+  double speed_mps = 200.0;
+  double transponder_bias_m = 0.0;  ///< b_aircraft of eq. (1), truth
+  double start_s = 0.0;             ///< scenario-relative time it appears
+  double end_s = kNaN;              ///< time it disappears (NaN = never)
+  /// Flown in order from start_s; straight and level after the last one.
+  std::vector<Leg> legs;
+};
+
+/// Random traffic added to the explicit aircraft.
+struct RandomAircraft {
+  int count = 0;
+  /// Start positions uniform in this rectangle of the system plane.
+  double x_min_m = -200000.0;
+  double x_max_m = 200000.0;
+  double y_min_m = -200000.0;
+  double y_max_m = 200000.0;
+  double speed_min_mps = 100.0;
+  double speed_max_mps = 260.0;
+  double flight_level_min = 100.0;
+  double flight_level_max = 400.0;
+  /// Delay of each random aircraft ~ N(0, σ²); 0 = all delays zero.
+  double transponder_sigma_m = 0.0;
+  /// true: random straight legs and turns that keep the aircraft near the
+  /// area; false: straight and level on a uniform random heading.
+  bool manoeuvres = true;
+  double turn_rate_min_rad_s = 1.0 * kDegToRad;
+  double turn_rate_max_rad_s = 3.0 * kDegToRad;
+  /// Fixed seed of the traffic layout; unset = derived from the run's seed
+  /// (then each Monte Carlo run also draws new traffic).
+  std::optional<std::uint64_t> seed;
+  /// Track numbers of random aircraft start here (after explicit ones).
+  int first_track_id = 5001;
+};
+
+/// Which identity/Mode C columns the plots carry (all aircraft).
+struct Columns {
+  bool track_id = true;
+  bool mode_s = true;
+  bool mode_3a = true;
+  bool flight_level = true;
+};
+
+struct Scenario {
+  std::vector<SimRadar> radars;
+  std::vector<AircraftSpec> aircraft;
+  RandomAircraft random_aircraft;
+  Columns columns;
+
+  TimeS start_time_s = 0.0;  ///< data time of scenario time 0 (e.g. time of day)
+  double duration_s = 600.0;
+  std::uint64_t seed = 1;    ///< default seed of the app (Simulate takes its own)
+
+  /// Track feed: one TrackState per aircraft per period while in coverage
+  /// of at least one radar, true velocity + N(0, σ_v²) per axis.
+  bool generate_tracks = true;
+  double track_period_s = 1.0;
+  double track_velocity_sigma_mps = 1.0;
+  /// Correlation time of that velocity error (first-order Gauss–Markov, as a
+  /// tracker's smoothed output); 0 = white, independent at every state.
+  double track_velocity_correlation_s = 0.0;
+  /// Noise of the track positions written to tracks.csv (x_m, y_m), per axis.
+  double track_position_sigma_m = 0.0;
+
+  /// Service options emitted with the scenario (config.yaml / SimOutput).
+  EstimationOptions estimation;
+  TransponderOptions transponder;
+
+  /// Checks every field; *error names it as the scenario file does
+  /// ("radars[1].scan_period_s = -4: must be > 0").
+  [[nodiscard]] bool Validate(std::string* error) const;
+};
+
+}  // namespace ssrbias::sim

@@ -1,0 +1,460 @@
+#include "ssrbias/io/csv_reader.hpp"
+
+#include "ssrbias/io/text.hpp"
+
+#include <sys/stat.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <utility>
+
+namespace ssrbias::io {
+
+const char* ToString(LineError e) {
+  switch (e) {
+    case LineError::kMalformed: return "malformed";
+    case LineError::kNotFinite: return "not_finite";
+    case LineError::kUnknownRadar: return "unknown_radar";
+    case LineError::kNegativeRange: return "negative_range";
+    case LineError::kAzimuthOutOfRange: return "azimuth_out_of_range";
+    case LineError::kBadModeS: return "bad_mode_s";
+    case LineError::kBadMode3A: return "bad_mode_3a";
+    case LineError::kMissingTrackId: return "missing_track_id";
+    case LineError::kCount: break;
+  }
+  return "unknown";
+}
+
+std::uint64_t ReadStats::total_skipped() const {
+  std::uint64_t n = 0;
+  for (const auto c : skipped) n += c;
+  return n;
+}
+
+// ---------------------------------------------------------------- line source
+
+CsvLineSource CsvLineSource::OpenFile(const std::string& path) {
+  CsvLineSource s;
+  s.name_ = path;
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) throw IoError(path + ": cannot open: " + std::strerror(errno));
+  if (S_ISDIR(st.st_mode)) throw IoError(path + ": cannot open: is a directory");
+  s.file_.reset(std::fopen(path.c_str(), "rb"));
+  if (!s.file_) throw IoError(path + ": cannot open: " + std::strerror(errno));
+  // We read in large chunks ourselves: stdio's buffer would only add a copy.
+  std::setvbuf(s.file_.get(), nullptr, _IONBF, 0);
+  s.size_ = S_ISREG(st.st_mode) ? static_cast<std::uint64_t>(st.st_size) : 0;
+  s.capacity_ = kChunkBytes + kMaxLineBytes;
+  s.storage_ = std::make_unique<char[]>(s.capacity_);
+  s.buffer_ = s.storage_.get();
+  return s;
+}
+
+CsvLineSource CsvLineSource::FromText(std::string text, std::string name) {
+  CsvLineSource s;
+  s.name_ = std::move(name);
+  // Own heap copy: buffer_ must stay valid when the source is moved (a short
+  // std::string would move its characters).
+  s.storage_ = std::make_unique<char[]>(text.size() + 1);
+  std::memcpy(s.storage_.get(), text.data(), text.size());
+  s.buffer_ = s.storage_.get();
+  s.size_ = text.size();
+  s.capacity_ = text.size();
+  s.end_ = text.size();
+  s.eof_ = true;
+  return s;
+}
+
+// Moves the unconsumed tail to the front and reads more. false at end of
+// input or on error (then error_ is set).
+bool CsvLineSource::Refill() {
+  if (eof_ || !file_) return false;
+  const std::size_t pending = end_ - begin_;
+  if (begin_ > 0 && pending > 0) std::memmove(buffer_, buffer_ + begin_, pending);
+  begin_ = 0;
+  end_ = pending;
+  const std::size_t n = std::fread(buffer_ + end_, 1, capacity_ - end_, file_.get());
+  end_ += n;
+  if (n == 0) {
+    eof_ = true;
+    if (std::ferror(file_.get())) {
+      error_ = name_ + ": read error: " + std::strerror(errno);
+      return false;
+    }
+  }
+  return n > 0;
+}
+
+CsvLineSource::Status CsvLineSource::Next(std::string_view* line) {
+  for (;;) {
+    const char* start = buffer_ + begin_;
+    const std::size_t avail = end_ - begin_;
+    const void* nl = avail ? std::memchr(start, '\n', avail) : nullptr;
+    std::string_view text;
+    if (nl != nullptr) {
+      const auto len = static_cast<std::size_t>(static_cast<const char*>(nl) - start);
+      text = std::string_view(start, len);
+      begin_ += len + 1;
+      consumed_ += len + 1;
+    } else if (!eof_ && avail <= kMaxLineBytes) {
+      if (!Refill() && !error_.empty()) return Status::kReadError;
+      continue;
+    } else if (avail > 0) {
+      text = std::string_view(start, avail);
+      begin_ = end_;
+      consumed_ += avail;
+      if (!eof_) {
+        // No newline within kMaxLineBytes (a binary file, lost newlines): report
+        // the line once and drop it up to its newline.
+        if (discarding_) continue;
+        discarding_ = true;
+        first_line_ = false;
+        ++line_number_;
+        return Status::kTooLong;
+      }
+      // else: the last line, without a newline
+    } else {
+      return error_.empty() ? Status::kEnd : Status::kReadError;
+    }
+
+    if (discarding_) {  // the tail of an over-long line, already reported
+      discarding_ = false;
+      continue;
+    }
+    ++line_number_;
+    if (text.size() > kMaxLineBytes) {
+      first_line_ = false;
+      return Status::kTooLong;
+    }
+    if (first_line_) {
+      first_line_ = false;
+      if (text.size() >= 3 && std::memcmp(text.data(), "\xEF\xBB\xBF", 3) == 0) text.remove_prefix(3);
+    }
+    if (!text.empty() && text.back() == '\r') text.remove_suffix(1);
+    const std::string_view trimmed = Trim(text);
+    if (trimmed.empty() || trimmed.front() == '#') continue;
+    *line = text;
+    return Status::kLine;
+  }
+}
+
+std::size_t SplitCsvLine(std::string_view line, std::vector<std::string_view>* fields) {
+  const std::size_t max = fields->size();
+  std::size_t n = 0;
+  const char* p = line.data();
+  const char* const end = p + line.size();
+  for (;;) {
+    const void* comma = std::memchr(p, ',', static_cast<std::size_t>(end - p));
+    const char* stop = comma ? static_cast<const char*>(comma) : end;
+    if (n < max) {
+      std::string_view f = Trim(std::string_view(p, static_cast<std::size_t>(stop - p)));
+      // Spreadsheets quote text fields: "R1" reads as R1 (a comma inside
+      // quotes is not supported: such a line has the wrong field count).
+      if (f.size() >= 2 && f.front() == '"' && f.back() == '"') f = f.substr(1, f.size() - 2);
+      (*fields)[n] = f;
+    }
+    ++n;
+    if (!comma) break;
+    p = stop + 1;
+  }
+  return n;
+}
+
+// ---------------------------------------------------------------- header
+
+CsvHeader::CsvHeader(std::string_view header_line, const std::string& file, std::uint64_t line) : line_(line) {
+  std::size_t count = 1;
+  for (const char c : header_line) count += (c == ',');
+  std::vector<std::string_view> fields(count);
+  SplitCsvLine(header_line, &fields);
+  for (const auto f : fields) {
+    if (!f.empty() && Find(f) >= 0) {
+      throw IoError(file + ":" + std::to_string(line) + ": duplicate column " + QuoteForMessage(f));
+    }
+    names_.emplace_back(f);
+  }
+}
+
+int CsvHeader::Find(std::string_view name) const {
+  for (std::size_t i = 0; i < names_.size(); ++i) {
+    if (names_[i] == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+void CsvHeader::Require(std::string_view name, const std::string& file) const {
+  if (Find(name) >= 0) return;
+  throw IoError(file + ":" + std::to_string(line_) + ": missing required column \"" + std::string(name) + "\"");
+}
+
+namespace {
+
+// Reads the first data line as the header. Throws IoError.
+CsvHeader ReadHeader(CsvLineSource* source, std::string_view what) {
+  std::string_view line;
+  for (;;) {
+    switch (source->Next(&line)) {
+      case CsvLineSource::Status::kLine:
+        return CsvHeader(line, source->name(), source->line_number());
+      case CsvLineSource::Status::kTooLong:
+        throw IoError(source->name() + ":" + std::to_string(source->line_number()) +
+                      ": header line longer than " + std::to_string(CsvLineSource::kMaxLineBytes) + " bytes");
+      case CsvLineSource::Status::kEnd:
+        throw IoError(source->name() + ": no header row (empty " + std::string(what) + " file)");
+      case CsvLineSource::Status::kReadError:
+        throw IoError(source->error());
+    }
+  }
+}
+
+std::string LinePrefix(const std::string& file, std::uint64_t line) {
+  std::string s = file;
+  s += ':';
+  AppendInt(&s, static_cast<std::int64_t>(line));
+  s += ": ";
+  return s;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------- plots
+
+const char* ColumnName(PlotColumn c) {
+  switch (c) {
+    case PlotColumn::kTime: return "time_s";
+    case PlotColumn::kRadar: return "radar";
+    case PlotColumn::kRange: return "range_m";
+    case PlotColumn::kAzimuth: return "azimuth_deg";
+    case PlotColumn::kTrackId: return "track_id";
+    case PlotColumn::kModeS: return "mode_s";
+    case PlotColumn::kMode3A: return "mode_3a";
+    case PlotColumn::kFlightLevel: return "flight_level";
+    case PlotColumn::kCount: break;
+  }
+  return "";
+}
+
+PlotCsvReader::PlotCsvReader(CsvLineSource source, const NetworkOptions& network, AircraftRegistry* aircraft)
+    : source_(std::move(source)), aircraft_(aircraft) {
+  const CsvHeader header = ReadHeader(&source_, "plot");
+  for (int c = 0; c < kPlotColumnCount; ++c) {
+    const auto col = static_cast<PlotColumn>(c);
+    if (c <= static_cast<int>(PlotColumn::kAzimuth)) header.Require(ColumnName(col), source_.name());
+    column_[c] = header.Find(ColumnName(col));
+  }
+  field_count_ = header.size();
+  fields_.resize(field_count_);
+  for (const RadarSite& site : network.radars) radars_.emplace(site.id, network.Find(site.id));
+}
+
+void PlotCsvReader::Skip(LineError reason, const std::string& what) {
+  stats_.skipped[static_cast<int>(reason)]++;
+  if (!on_issue_) return;
+  LineIssue issue;
+  issue.file = source_.name();
+  issue.line = source_.line_number();
+  issue.reason = ToString(reason);
+  issue.message = LinePrefix(source_.name(), issue.line) + what;
+  on_issue_(issue);
+}
+
+AircraftIndex PlotCsvReader::Identity(int kind, std::string_view value) {
+  IdMap& cache = identities_[kind];
+  if (const auto it = cache.find(value); it != cache.end()) return it->second;
+  // First sight of this text: the core decides the identity string (DESIGN
+  // precedence is applied by the caller passing only the winning column).
+  const std::string id = kind == 0 ? AircraftIdentity(value, {}, {})
+                         : kind == 1 ? AircraftIdentity({}, value, {})
+                                     : AircraftIdentity({}, {}, value);
+  const AircraftIndex a = aircraft_->Intern(id);
+  cache.emplace(std::string(value), a);
+  return a;
+}
+
+bool PlotCsvReader::Next(PlotRecord* out) {
+  std::string_view line;
+  for (;;) {
+    switch (source_.Next(&line)) {
+      case CsvLineSource::Status::kLine:
+        stats_.data_lines++;
+        if (ParseLine(line, out)) {
+          out->plot.seq = stats_.records++;
+          return true;
+        }
+        break;
+      case CsvLineSource::Status::kTooLong:
+        stats_.data_lines++;
+        Skip(LineError::kMalformed, "line longer than " + std::to_string(CsvLineSource::kMaxLineBytes) + " bytes");
+        break;
+      case CsvLineSource::Status::kEnd:
+      case CsvLineSource::Status::kReadError:
+        return false;
+    }
+  }
+}
+
+namespace {
+
+// Parses a required numeric field; on failure reports and returns false.
+template <class SkipFn>
+bool NumberField(std::string_view text, const char* column, double* value, SkipFn&& skip) {
+  switch (ParseDouble(text, value)) {
+    case NumberParse::kOk:
+      return true;
+    case NumberParse::kNotFinite:
+      skip(LineError::kNotFinite, std::string(column) + " " + QuoteForMessage(text) + " is not finite");
+      return false;
+    case NumberParse::kNotANumber:
+      break;
+  }
+  skip(LineError::kMalformed, std::string(column) + " " + QuoteForMessage(text) + " is not a number");
+  return false;
+}
+
+}  // namespace
+
+bool PlotCsvReader::ParseLine(std::string_view line, PlotRecord* out) {
+  const std::size_t n = SplitCsvLine(line, &fields_);
+  if (n != field_count_) {
+    Skip(LineError::kMalformed, "expected " + std::to_string(field_count_) + " fields, found " + std::to_string(n));
+    return false;
+  }
+  const auto skip = [this](LineError e, const std::string& what) { Skip(e, what); };
+  for (int c = 0; c < kPlotColumnCount; ++c) {
+    out->text[c] = column_[c] >= 0 ? fields_[column_[c]] : std::string_view();
+  }
+  const auto& t = out->text;
+  Plot& p = out->plot;
+  out->line = source_.line_number();
+
+  if (!NumberField(t[static_cast<int>(PlotColumn::kTime)], "time_s", &p.time_s, skip)) return false;
+
+  const std::string_view radar = t[static_cast<int>(PlotColumn::kRadar)];
+  const auto r = radars_.find(radar);
+  if (r == radars_.end()) {
+    Skip(LineError::kUnknownRadar, "unknown radar " + QuoteForMessage(radar));
+    return false;
+  }
+  p.radar = r->second;
+
+  double range = 0.0;
+  if (!NumberField(t[static_cast<int>(PlotColumn::kRange)], "range_m", &range, skip)) return false;
+  if (range < 0.0) {
+    Skip(LineError::kNegativeRange, "range_m " + FormatDouble(range) + " is negative");
+    return false;
+  }
+  p.range_m = range;
+
+  double azimuth_deg = 0.0;
+  if (!NumberField(t[static_cast<int>(PlotColumn::kAzimuth)], "azimuth_deg", &azimuth_deg, skip)) return false;
+  if (!(azimuth_deg >= 0.0 && azimuth_deg < 360.0)) {
+    Skip(LineError::kAzimuthOutOfRange, "azimuth_deg " + FormatDouble(azimuth_deg) + " is outside [0, 360)");
+    return false;
+  }
+  p.azimuth_rad = azimuth_deg * kDegToRad;
+  // A value just below 360 can round to 2π in radians; the core wants [0, 2π).
+  if (p.azimuth_rad >= 2.0 * kPi) p.azimuth_rad = std::nextafter(2.0 * kPi, 0.0);
+
+  const std::string_view mode_s = t[static_cast<int>(PlotColumn::kModeS)];
+  if (!mode_s.empty() && !IsHexDigits(mode_s, 6)) {
+    Skip(LineError::kBadModeS, "mode_s " + QuoteForMessage(mode_s) + " is not 6 hex digits");
+    return false;
+  }
+  const std::string_view mode_3a = t[static_cast<int>(PlotColumn::kMode3A)];
+  if (!mode_3a.empty() && !IsOctalDigits(mode_3a, 4)) {
+    Skip(LineError::kBadMode3A, "mode_3a " + QuoteForMessage(mode_3a) + " is not 4 octal digits");
+    return false;
+  }
+  p.flight_level = kNaN;
+  const std::string_view fl = t[static_cast<int>(PlotColumn::kFlightLevel)];
+  if (!fl.empty() && !NumberField(fl, "flight_level", &p.flight_level, skip)) return false;
+
+  // DESIGN precedence: track_id, else mode_s, else mode_3a; none → not paired.
+  const std::string_view track_id = t[static_cast<int>(PlotColumn::kTrackId)];
+  if (!track_id.empty()) {
+    p.aircraft = Identity(0, track_id);
+  } else if (!mode_s.empty()) {
+    p.aircraft = Identity(1, mode_s);
+  } else if (!mode_3a.empty()) {
+    p.aircraft = Identity(2, mode_3a);
+  } else {
+    p.aircraft = kNoAircraft;
+  }
+  return true;
+}
+
+// ---------------------------------------------------------------- tracks
+
+TrackCsvReader::TrackCsvReader(CsvLineSource source, AircraftRegistry* aircraft)
+    : source_(std::move(source)), aircraft_(aircraft) {
+  const CsvHeader header = ReadHeader(&source_, "track");
+  for (const char* name : {"time_s", "track_id", "vx_mps", "vy_mps"}) header.Require(name, source_.name());
+  time_ = header.Find("time_s");
+  track_id_ = header.Find("track_id");
+  vx_ = header.Find("vx_mps");
+  vy_ = header.Find("vy_mps");
+  field_count_ = header.size();
+  fields_.resize(field_count_);
+}
+
+void TrackCsvReader::Skip(LineError reason, const std::string& what) {
+  stats_.skipped[static_cast<int>(reason)]++;
+  if (!on_issue_) return;
+  LineIssue issue;
+  issue.file = source_.name();
+  issue.line = source_.line_number();
+  issue.reason = ToString(reason);
+  issue.message = LinePrefix(source_.name(), issue.line) + what;
+  on_issue_(issue);
+}
+
+bool TrackCsvReader::Next(TrackRecord* out) {
+  std::string_view line;
+  for (;;) {
+    switch (source_.Next(&line)) {
+      case CsvLineSource::Status::kLine:
+        stats_.data_lines++;
+        if (ParseLine(line, out)) {
+          stats_.records++;
+          return true;
+        }
+        break;
+      case CsvLineSource::Status::kTooLong:
+        stats_.data_lines++;
+        Skip(LineError::kMalformed, "line longer than " + std::to_string(CsvLineSource::kMaxLineBytes) + " bytes");
+        break;
+      case CsvLineSource::Status::kEnd:
+      case CsvLineSource::Status::kReadError:
+        return false;
+    }
+  }
+}
+
+bool TrackCsvReader::ParseLine(std::string_view line, TrackRecord* out) {
+  const std::size_t n = SplitCsvLine(line, &fields_);
+  if (n != field_count_) {
+    Skip(LineError::kMalformed, "expected " + std::to_string(field_count_) + " fields, found " + std::to_string(n));
+    return false;
+  }
+  const auto skip = [this](LineError e, const std::string& what) { Skip(e, what); };
+  TrackState& s = out->track;
+  out->line = source_.line_number();
+  if (!NumberField(fields_[time_], "time_s", &s.time_s, skip)) return false;
+  const std::string_view id = fields_[track_id_];
+  if (id.empty()) {
+    Skip(LineError::kMissingTrackId, "empty track_id");
+    return false;
+  }
+  if (!NumberField(fields_[vx_], "vx_mps", &s.vx_mps, skip)) return false;
+  if (!NumberField(fields_[vy_], "vy_mps", &s.vy_mps, skip)) return false;
+  if (const auto it = identities_.find(id); it != identities_.end()) {
+    s.aircraft = it->second;
+  } else {
+    s.aircraft = aircraft_->Intern(AircraftIdentity(id, {}, {}));
+    identities_.emplace(std::string(id), s.aircraft);
+  }
+  return true;
+}
+
+}  // namespace ssrbias::io

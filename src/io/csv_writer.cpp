@@ -1,0 +1,168 @@
+#include "ssrbias/io/csv_writer.hpp"
+
+#include "ssrbias/io/text.hpp"
+
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <algorithm>
+#include <utility>
+
+namespace ssrbias::io {
+
+namespace {
+
+// Shortest round-trip text of v at p (32 bytes of room); "nan"/"inf" as in
+// AppendDouble. Returns the end.
+char* PutDouble(char* p, double v) {
+  if (!std::isfinite(v)) {
+    const char* t = std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf");
+    const std::size_t n = std::strlen(t);
+    std::memcpy(p, t, n);
+    return p + n;
+  }
+  return std::to_chars(p, p + 32, v).ptr;
+}
+
+char* PutText(char* p, std::string_view s) {
+  std::memcpy(p, s.data(), s.size());
+  return p + s.size();
+}
+
+}  // namespace
+
+OutputFile::OutputFile(std::string path) : path_(std::move(path)) {
+  file_ = std::fopen(path_.c_str(), "wb");
+  if (file_ == nullptr) throw IoError(path_ + ": cannot write: " + std::strerror(errno));
+  std::setvbuf(file_, nullptr, _IONBF, 0);  // we buffer ourselves
+  buffer_ = std::make_unique<char[]>(kBufferBytes);
+}
+
+OutputFile::~OutputFile() {
+  if (file_ != nullptr) std::fclose(file_);  // error path: the caller already failed
+}
+
+void OutputFile::Append(std::string_view text) {
+  while (!text.empty()) {
+    if (size_ == kBufferBytes) Flush();
+    const std::size_t n = std::min(text.size(), kBufferBytes - size_);
+    std::memcpy(buffer_.get() + size_, text.data(), n);
+    size_ += n;
+    text.remove_prefix(n);
+  }
+}
+
+void OutputFile::Flush() {
+  if (file_ == nullptr) throw IoError(path_ + ": write after close");
+  if (size_ > 0 && std::fwrite(buffer_.get(), 1, size_, file_) != size_) {
+    throw IoError(path_ + ": write error: " + std::strerror(errno));
+  }
+  size_ = 0;
+  if (std::fflush(file_) != 0) throw IoError(path_ + ": write error: " + std::strerror(errno));
+}
+
+void OutputFile::Close() {
+  if (file_ == nullptr) return;
+  Flush();
+  std::FILE* f = file_;
+  file_ = nullptr;
+  if (std::fclose(f) != 0) throw IoError(path_ + ": write error: " + std::strerror(errno));
+}
+
+// ---------------------------------------------------------------- estimates
+
+EstimatesCsvWriter::EstimatesCsvWriter(const std::string& path, std::vector<std::string> radar_ids)
+    : file_(path), radar_ids_(std::move(radar_ids)) {
+  file_.Append(kEstimatesHeader);
+  file_.Append("\n");
+  file_.Flush();
+}
+
+void EstimatesCsvWriter::Write(const BlockReport& report) {
+  std::string b;  // once per block: a std::string is fine here
+  for (std::size_t r = 0; r < report.radars.size(); ++r) {
+    const RadarEstimate& e = report.radars[r];
+    const Mat3& P = e.covariance;
+    const auto sigma = [&](int i) { return std::sqrt(std::max(P(i, i), 0.0)); };
+    AppendInt(&b, report.block);
+    b += ',';
+    AppendDouble(&b, report.time_s);
+    b += ',';
+    b += r < radar_ids_.size() ? radar_ids_[r] : std::to_string(r);
+    b += ',';
+    AppendDouble(&b, e.bias.range_bias_m);
+    b += ',';
+    AppendDouble(&b, e.bias.range_gain);
+    b += ',';
+    AppendDouble(&b, e.bias.azimuth_bias_rad * kRadToDeg);
+    b += ',';
+    AppendDouble(&b, sigma(kRangeBias));
+    b += ',';
+    AppendDouble(&b, sigma(kRangeGain));
+    b += ',';
+    AppendDouble(&b, sigma(kAzimuthBias) * kRadToDeg);
+    b += ',';
+    b += ToString(e.status);
+    b += ',';
+    AppendInt(&b, e.pairs_in_block);
+    b += ',';
+    AppendDouble(&b, P(kRangeBias, kRangeGain));
+    b += ',';
+    AppendDouble(&b, P(kRangeBias, kAzimuthBias) * kRadToDeg);
+    b += ',';
+    AppendDouble(&b, P(kRangeGain, kAzimuthBias) * kRadToDeg);
+    b += '\n';
+  }
+  file_.Append(b);
+  file_.Flush();
+}
+
+// ---------------------------------------------------------------- corrected
+
+CorrectedCsvWriter::CorrectedCsvWriter(const std::string& path, const std::array<bool, kPlotColumnCount>& present)
+    : file_(path), present_(present) {
+  std::string header;
+  for (int c = 0; c < kPlotColumnCount; ++c) {
+    if (!present_[c]) continue;
+    header += ColumnName(static_cast<PlotColumn>(c));
+    header += ',';
+  }
+  header += "range_corrected_m,azimuth_corrected_deg,transponder_bias_m,x_m,y_m\n";
+  file_.Append(header);
+  file_.Flush();
+}
+
+void CorrectedCsvWriter::Write(const std::array<std::string_view, kPlotColumnCount>& text,
+                               const CorrectedPlot& c) {
+  // Input fields are at most a line (CsvLineSource::kMaxLineBytes) in total.
+  std::size_t n = 5 * 33 + 1;
+  for (int i = 0; i < kPlotColumnCount; ++i) n += present_[i] ? text[i].size() + 1 : 0;
+  if (n > OutputFile::kMaxRowBytes) return;  // cannot happen with the reader's limit
+  char* p = file_.Reserve(n);
+  for (int i = 0; i < kPlotColumnCount; ++i) {
+    if (!present_[i]) continue;
+    p = PutText(p, text[i]);
+    *p++ = ',';
+  }
+  // The correction can push an azimuth just across north: keep [0, 360).
+  double az_deg = c.azimuth_corrected_rad * kRadToDeg;
+  if (az_deg < 0.0 || az_deg >= 360.0) {
+    az_deg = std::fmod(az_deg, 360.0);
+    if (az_deg < 0.0) az_deg += 360.0;
+    if (az_deg >= 360.0) az_deg = 0.0;
+  }
+  p = PutDouble(p, c.range_corrected_m);
+  *p++ = ',';
+  p = PutDouble(p, az_deg);
+  *p++ = ',';
+  p = PutDouble(p, c.transponder_bias_m);
+  *p++ = ',';
+  p = PutDouble(p, c.x_m);
+  *p++ = ',';
+  p = PutDouble(p, c.y_m);
+  *p++ = '\n';
+  file_.Commit(p);
+}
+
+}  // namespace ssrbias::io

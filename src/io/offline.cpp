@@ -1,0 +1,132 @@
+#include "ssrbias/io/offline.hpp"
+
+#include "ssrbias/io/csv_writer.hpp"
+#include "ssrbias/io/text.hpp"
+
+#include <chrono>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+
+namespace ssrbias::io {
+
+std::string DescribeReject(Reject reason, const PlotRecord& record, const std::string& file,
+                           const RadarSite& site, double last_time_s) {
+  std::string m = file + ":" + std::to_string(record.line) + ": ";
+  const Plot& p = record.plot;
+  switch (reason) {
+    case Reject::kTimeBackwards:
+      m += "time_s " + FormatDouble(p.time_s) + " goes backwards for radar \"" + site.id + "\" (last plot at " +
+           FormatDouble(last_time_s) + ")";
+      break;
+    case Reject::kBeyondMaxRange:
+      m += "range_m " + FormatDouble(p.range_m) + " is beyond the range radar \"" + site.id +
+           "\" can see (max_range_m " + FormatDouble(site.max_range_m) + ")";
+      break;
+    default:
+      m += std::string("refused by the pipeline: ") + ToString(reason);
+      break;
+  }
+  return m;
+}
+
+OfflineResult RunOffline(const ServiceConfig& config, const OfflineFiles& files, const OfflineHooks& hooks,
+                         std::shared_ptr<const PlaneProjection> projection) {
+  const auto started = std::chrono::steady_clock::now();
+  if (config.system.projection == Projection::kWgs84 && !projection) {
+    // The core's default is the flat projection from x_m, y_m: meaningless
+    // for slant ranges from geodetic sites.
+    throw ConfigError(config.path + ": system.projection = wgs84: this program was built without the geo layer "
+                      "(no WGS-84 projection)");
+  }
+  std::unique_ptr<Pipeline> pipeline;
+  try {
+    pipeline = projection ? std::make_unique<Pipeline>(config.pipeline, std::move(projection))
+                          : std::make_unique<Pipeline>(config.pipeline);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(config.path + ": " + e.what());
+  }
+  const std::vector<RadarSite>& radars = config.pipeline.network.radars;
+
+  // Inputs first (a missing column is the likelier mistake), then outputs.
+  PlotCsvReader plots(CsvLineSource::OpenFile(files.plots), config.pipeline.network, &pipeline->aircraft());
+  std::optional<TrackCsvReader> tracks;
+  if (!files.tracks.empty()) tracks.emplace(CsvLineSource::OpenFile(files.tracks), &pipeline->aircraft());
+  if (hooks.on_issue) {
+    plots.SetIssueCallback(hooks.on_issue);
+    if (tracks) tracks->SetIssueCallback(hooks.on_issue);
+  }
+
+  std::optional<EstimatesCsvWriter> estimates;
+  if (!files.estimates.empty()) {
+    std::vector<std::string> ids;
+    for (const RadarSite& r : radars) ids.push_back(r.id);
+    estimates.emplace(files.estimates, std::move(ids));
+  }
+  std::optional<CorrectedCsvWriter> corrected;
+  if (!files.corrected.empty()) {
+    std::array<bool, kPlotColumnCount> present{};
+    for (int c = 0; c < kPlotColumnCount; ++c) present[c] = plots.has_column(static_cast<PlotColumn>(c));
+    corrected.emplace(files.corrected, present);
+  }
+  if (!files.summary.empty()) {
+    // Fail now, not after an hour of data, if the summary cannot be written.
+    CheckWritable(files.summary);
+  }
+  if (estimates) {
+    pipeline->SetBlockCallback([&estimates](const BlockReport& report) { estimates->Write(report); });
+  }
+
+  // Last accepted time per radar, only to word the time-backwards message.
+  std::vector<double> last_time(radars.size(), -std::numeric_limits<double>::infinity());
+  TrackRecord track;
+  bool have_track = tracks && tracks->Next(&track);
+  PlotRecord record;
+  CorrectedPlot out;
+  std::uint64_t next_progress = 65536;
+  while (plots.Next(&record)) {
+    while (have_track && track.track.time_s <= record.plot.time_s) {
+      if (!pipeline->OnTrack(track.track) && hooks.on_issue) {  // counted by the core
+        LineIssue issue;
+        issue.file = tracks->name();
+        issue.line = track.line;
+        issue.reason = "track_refused";
+        issue.message = tracks->name() + ":" + std::to_string(track.line) + ": track refused by the pipeline";
+        hooks.on_issue(issue);
+      }
+      have_track = tracks->Next(&track);
+    }
+    const Reject r = pipeline->Process(record.plot, corrected ? &out : nullptr);
+    if (r == Reject::kNone) {
+      last_time[record.plot.radar] = record.plot.time_s;
+      if (corrected) corrected->Write(record.text, out);
+    } else if (hooks.on_issue) {
+      LineIssue issue;
+      issue.file = plots.name();
+      issue.line = record.line;
+      issue.reason = ToString(r);
+      issue.message = DescribeReject(r, record, plots.name(), radars[record.plot.radar],
+                                     last_time[record.plot.radar]);
+      hooks.on_issue(issue);
+    }
+    if (hooks.on_progress && plots.stats().data_lines >= next_progress) {
+      next_progress = plots.stats().data_lines + 65536;
+      hooks.on_progress({plots.bytes_consumed(), plots.size_bytes(), plots.stats().data_lines});
+    }
+  }
+  if (!plots.read_error().empty()) throw IoError(plots.read_error());
+  if (tracks && !tracks->read_error().empty()) throw IoError(tracks->read_error());
+  pipeline->Finish();
+
+  if (estimates) estimates->Close();
+  if (corrected) corrected->Close();
+  OfflineResult result;
+  result.summary = MakeSummary(*pipeline, plots.stats(), tracks ? tracks->stats() : ReadStats{});
+  if (!files.summary.empty()) WriteSummaryJson(files.summary, result.summary);
+  if (hooks.on_progress) hooks.on_progress({plots.bytes_consumed(), plots.size_bytes(), plots.stats().data_lines});
+  result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  return result;
+}
+
+}  // namespace ssrbias::io

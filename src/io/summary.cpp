@@ -1,0 +1,199 @@
+#include "ssrbias/io/summary.hpp"
+
+#include "ssrbias/io/text.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <map>
+
+namespace ssrbias::io {
+namespace {
+
+// JSON has no NaN/inf: write null so the file stays parseable.
+void Number(std::string* out, double v) {
+  if (!std::isfinite(v)) {
+    out->append("null");
+    return;
+  }
+  AppendDouble(out, v);
+}
+
+void String(std::string* out, std::string_view s) {
+  static constexpr char kHex[] = "0123456789abcdef";
+  out->push_back('"');
+  for (const char ch : s) {
+    const auto c = static_cast<unsigned char>(ch);
+    switch (c) {
+      case '"': out->append("\\\""); break;
+      case '\\': out->append("\\\\"); break;
+      case '\n': out->append("\\n"); break;
+      case '\r': out->append("\\r"); break;
+      case '\t': out->append("\\t"); break;
+      default:
+        if (c < 0x20) {
+          out->append("\\u00");
+          out->push_back(kHex[c >> 4]);
+          out->push_back(kHex[c & 0xf]);
+        } else {
+          out->push_back(ch);
+        }
+    }
+  }
+  out->push_back('"');
+}
+
+void Key(std::string* out, std::string_view key) {
+  String(out, key);
+  out->append(": ");
+}
+
+double Sigma(const Mat3& P, int i) { return std::sqrt(std::max(P(i, i), 0.0)); }
+
+}  // namespace
+
+Summary MakeSummary(const Pipeline& pipeline, const ReadStats& plot_file, const ReadStats& track_file) {
+  Summary s;
+  const auto& radars = pipeline.options().network.radars;
+  for (std::size_t r = 0; r < radars.size(); ++r) {
+    s.radars.push_back({radars[r].id, pipeline.radar_estimate(static_cast<RadarIndex>(r))});
+  }
+  const AircraftRegistry& aircraft = pipeline.aircraft();
+  for (std::size_t a = 0; a < aircraft.size(); ++a) {
+    const TransponderEstimate t = pipeline.transponder(static_cast<AircraftIndex>(a));
+    if (t.updates > 0) s.transponders.push_back({aircraft.Name(static_cast<AircraftIndex>(a)), t});
+  }
+  std::sort(s.transponders.begin(), s.transponders.end(),
+            [](const Summary::Transponder& x, const Summary::Transponder& y) { return x.aircraft < y.aircraft; });
+  s.counters = pipeline.counters();
+  s.plot_file = plot_file;
+  s.track_file = track_file;
+  return s;
+}
+
+std::string SummaryToJson(const Summary& s) {
+  std::string j;
+  j.reserve(1024 + 128 * s.transponders.size());
+  j += "{\n  \"radars\": {";
+  for (std::size_t i = 0; i < s.radars.size(); ++i) {
+    const RadarEstimate& e = s.radars[i].estimate;
+    j += i ? ",\n    " : "\n    ";
+    Key(&j, s.radars[i].id);
+    j += "{\"range_bias_m\": ";
+    Number(&j, e.bias.range_bias_m);
+    j += ", \"range_gain\": ";
+    Number(&j, e.bias.range_gain);
+    j += ", \"azimuth_bias_deg\": ";
+    Number(&j, e.bias.azimuth_bias_rad * kRadToDeg);
+    j += ",\n     \"sigma_range_bias_m\": ";
+    Number(&j, Sigma(e.covariance, kRangeBias));
+    j += ", \"sigma_range_gain\": ";
+    Number(&j, Sigma(e.covariance, kRangeGain));
+    j += ", \"sigma_azimuth_bias_deg\": ";
+    Number(&j, Sigma(e.covariance, kAzimuthBias) * kRadToDeg);
+    j += ",\n     \"status\": ";
+    String(&j, ToString(e.status));
+    j += "}";
+  }
+  j += s.radars.empty() ? "},\n" : "\n  },\n";
+
+  j += "  \"transponders\": {";
+  for (std::size_t i = 0; i < s.transponders.size(); ++i) {
+    const TransponderEstimate& t = s.transponders[i].estimate;
+    j += i ? ",\n    " : "\n    ";
+    Key(&j, s.transponders[i].aircraft);
+    j += "{\"bias_m\": ";
+    Number(&j, t.bias_m);
+    j += ", \"sigma_m\": ";
+    Number(&j, t.sigma_m);
+    j += ", \"plots\": ";
+    AppendInt(&j, t.plots);
+    j += ", \"updates\": ";
+    AppendInt(&j, t.updates);
+    j += "}";
+  }
+  j += s.transponders.empty() ? "},\n" : "\n  },\n";
+
+  // Reasons from the reader and from the core share names (not_finite, ...):
+  // merge them so each reason has one count.
+  std::map<std::string, std::int64_t> reasons;
+  for (int e = 0; e < static_cast<int>(LineError::kCount); ++e) {
+    if (static_cast<LineError>(e) == LineError::kMissingTrackId) continue;  // tracks only
+    reasons[ToString(static_cast<LineError>(e))] += static_cast<std::int64_t>(s.plot_file.skipped[e]);
+  }
+  for (int r = 1; r < static_cast<int>(Reject::kCount); ++r) {
+    reasons[ToString(static_cast<Reject>(r))] += s.counters.rejected[r];
+  }
+  const Counters& c = s.counters;
+  const auto reader_skipped = static_cast<std::int64_t>(s.plot_file.total_skipped());
+  const auto track_skipped = static_cast<std::int64_t>(s.track_file.total_skipped());
+  const auto count = [&j](const char* key, std::int64_t v) {
+    Key(&j, key);
+    AppendInt(&j, v);
+    j += ",";
+  };
+  j += "  \"counts\": {";
+  count("plots", c.plots_in + reader_skipped);
+  j += ' ';
+  count("pairs", c.pairs);
+  j += ' ';
+  count("blocks", c.blocks);
+  j += ' ';
+  count("rejected", c.plots_rejected() + reader_skipped);
+  j += "\n             ";
+  count("accepted", c.plots_accepted);
+  j += ' ';
+  count("tracks", c.tracks_in + track_skipped);
+  j += ' ';
+  count("tracks_rejected", c.tracks_rejected + track_skipped);
+  j += ' ';
+  count("pairs_gated", c.pairs_gated);
+  j += ' ';
+  count("blocks_unobservable", c.blocks_unobservable);
+  j += "\n             \"rejected_by_reason\": {";
+  bool first = true;
+  for (const auto& [name, n] : reasons) {
+    if (!first) j += ", ";
+    first = false;
+    Key(&j, name);
+    AppendInt(&j, n);
+  }
+  j += "}}\n}\n";
+  return j;
+}
+
+void WriteFileAtomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  std::FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (f == nullptr) throw IoError(path + ": cannot write: " + std::strerror(errno));
+  const bool written = std::fwrite(text.data(), 1, text.size(), f) == text.size();
+  const int saved = errno;
+  const bool closed = std::fclose(f) == 0;
+  if (!written || !closed) {
+    std::remove(tmp.c_str());
+    throw IoError(path + ": write error: " + std::strerror(written ? errno : saved));
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int e = errno;
+    std::remove(tmp.c_str());
+    throw IoError(path + ": cannot write: " + std::strerror(e));
+  }
+}
+
+void CheckWritable(const std::string& path) {
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  std::FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (f == nullptr) throw IoError(path + ": cannot write: " + std::strerror(errno));
+  std::fclose(f);
+  std::remove(tmp.c_str());
+}
+
+void WriteSummaryJson(const std::string& path, const Summary& summary) {
+  WriteFileAtomically(path, SummaryToJson(summary));
+}
+
+}  // namespace ssrbias::io

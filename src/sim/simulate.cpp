@@ -1,0 +1,375 @@
+// Scenario → plots, tracks and truth (paper eqs 1–2 on the flat projection,
+// eqs 9–11). See simulate.hpp for the model and the determinism contract.
+#include "ssrbias/sim/simulate.hpp"
+
+#include "ssrbias/sim/random_streams.hpp"
+#include "ssrbias/sim/trajectory.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <set>
+#include <stdexcept>
+#include <unordered_set>
+
+namespace ssrbias::sim {
+namespace {
+
+constexpr double kTwoPi = 2.0 * kPi;
+
+double U01(std::mt19937_64& g) { return std::uniform_real_distribution<double>(0.0, 1.0)(g); }
+double Uniform(std::mt19937_64& g, double lo, double hi) { return lo + (hi - lo) * U01(g); }
+
+double WrapTwoPi(double a) {
+  a = std::fmod(a, kTwoPi);
+  if (a < 0.0) a += kTwoPi;
+  return a >= kTwoPi ? 0.0 : a;  // a tiny negative a + 2π rounds to 2π
+}
+// (−π, π]
+double WrapPi(double a) {
+  a = WrapTwoPi(a);
+  return a > kPi ? a - kTwoPi : a;
+}
+
+// Flat projection inverse (paper eqs 9–11, ATC azimuth): R = |d|, θ = atan2(dx, dy).
+void RangeAzimuth(const Vec2& p, const RadarSite& site, double* range_m, double* azimuth_rad) {
+  const double dx = p.x() - site.x_m;
+  const double dy = p.y() - site.y_m;
+  *range_m = std::sqrt(dx * dx + dy * dy);  // no overflow at these scales; hypot is 3× slower
+  double az = std::atan2(dx, dy);           // (−π, π]
+  if (az < 0.0) az += kTwoPi;
+  *azimuth_rad = az >= kTwoPi ? 0.0 : az;
+}
+
+std::string Upper(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// Random straight legs and turns. Near the edge of the area (or outside it) a
+// turn points the aircraft back to the centre, so traffic stays in coverage
+// for long scenarios (throughput runs) instead of flying away.
+std::vector<Leg> RandomLegs(const RandomAircraft& ra, const AircraftSpec& spec, double duration_s,
+                            std::mt19937_64& g) {
+  std::vector<Leg> legs;
+  const Vec2 centre(0.5 * (ra.x_min_m + ra.x_max_m), 0.5 * (ra.y_min_m + ra.y_max_m));
+  const Vec2 half(0.5 * (ra.x_max_m - ra.x_min_m), 0.5 * (ra.y_max_m - ra.y_min_m));
+  AircraftSpec probe = spec;
+  double t = 0.0;
+  Vec2 p = spec.start_m;
+  double h = spec.heading_rad;
+  while (t < duration_s) {
+    const Vec2 rel = (p - centre).cwiseQuotient(half);
+    const bool outside = rel.cwiseAbs().maxCoeff() > 0.8;
+    // (1) straight leg: shorter when outside so the return turn comes soon.
+    const double straight = outside ? Uniform(g, 20.0, 60.0) : Uniform(g, 60.0, 300.0);
+    legs.push_back({straight, 0.0});
+    t += straight;
+    p += spec.speed_mps * straight * Vec2(std::sin(h), std::cos(h));
+    // (2) turn: back to the centre if near the edge, else a random change.
+    const Vec2 to_c = centre - p;
+    const double rel_after = ((p - centre).cwiseQuotient(half)).cwiseAbs().maxCoeff();
+    double angle = 0.0;
+    if (rel_after > 0.7) {
+      angle = WrapPi(std::atan2(to_c.x(), to_c.y()) - h) + Uniform(g, -0.3, 0.3);
+    } else {
+      angle = Uniform(g, -2.0, 2.0);
+    }
+    const double rate = Uniform(g, ra.turn_rate_min_rad_s, ra.turn_rate_max_rad_s);
+    const double turn_s = std::abs(angle) / rate;
+    if (turn_s > 1e-3) {
+      const double omega = angle > 0 ? rate : -rate;
+      legs.push_back({turn_s, omega});
+      t += turn_s;
+      probe.legs = legs;
+      const KinematicState end = Trajectory(probe).At(spec.start_s + t);
+      p = end.p;
+      h = end.heading_rad;
+    }
+  }
+  return legs;
+}
+
+}  // namespace
+
+std::string FormatIdentity(std::string_view track_id, std::string_view mode_s,
+                           std::string_view mode_3a) {
+  if (!track_id.empty()) return "track:" + std::string(track_id);
+  if (!mode_s.empty()) {
+    std::string id = "mode_s:";
+    for (char c : mode_s) id.push_back(static_cast<char>(std::toupper(static_cast<unsigned char>(c))));
+    return id;
+  }
+  if (!mode_3a.empty()) return "mode_3a:" + std::string(mode_3a);
+  return {};
+}
+
+std::vector<SimAircraft> ResolveAircraft(const Scenario& sc, std::uint64_t seed) {
+  std::vector<SimAircraft> out;
+  out.reserve(sc.aircraft.size() + static_cast<std::size_t>(sc.random_aircraft.count));
+  std::set<std::string> used_track, used_mode_s, used_mode_3a;
+  for (const AircraftSpec& spec : sc.aircraft) {
+    SimAircraft a;
+    a.spec = spec;
+    a.spec.mode_s = Upper(a.spec.mode_s);
+    used_track.insert(a.spec.track_id);
+    used_mode_s.insert(a.spec.mode_s);
+    used_mode_3a.insert(a.spec.mode_3a);
+    out.push_back(std::move(a));
+  }
+
+  const RandomAircraft& ra = sc.random_aircraft;
+  std::mt19937_64 g = Stream(ra.seed.value_or(seed), kStreamLayout);
+  int next_track = ra.first_track_id;
+  for (int i = 0; i < ra.count; ++i) {
+    SimAircraft a;
+    AircraftSpec& s = a.spec;
+    while (used_track.count(std::to_string(next_track)) != 0) ++next_track;
+    s.track_id = std::to_string(next_track++);
+    char buf[16];
+    for (int tries = 0;; ++tries) {
+      const auto address = static_cast<unsigned>(1 + g() % 0xFFFFFEULL);
+      std::snprintf(buf, sizeof buf, "%06X", address);
+      if (used_mode_s.insert(buf).second || tries > 100) break;
+    }
+    s.mode_s = buf;
+    for (int tries = 0;; ++tries) {
+      const auto code = static_cast<unsigned>(g() % 4096ULL);
+      std::snprintf(buf, sizeof buf, "%04o", code);
+      const bool emergency = code == 07500 || code == 07600 || code == 07700;
+      if ((!emergency && used_mode_3a.insert(buf).second) || tries > 100) break;
+    }
+    s.mode_3a = buf;
+    s.start_m = Vec2(Uniform(g, ra.x_min_m, ra.x_max_m), Uniform(g, ra.y_min_m, ra.y_max_m));
+    s.heading_rad = Uniform(g, 0.0, kTwoPi);
+    s.speed_mps = Uniform(g, ra.speed_min_mps, ra.speed_max_mps);
+    // Mode C resolution is 25 ft = 0.25 FL.
+    s.flight_level = std::round(4.0 * Uniform(g, ra.flight_level_min, ra.flight_level_max)) / 4.0;
+    s.transponder_bias_m =
+        ra.transponder_sigma_m > 0.0
+            ? ra.transponder_sigma_m * std::normal_distribution<double>(0.0, 1.0)(g)
+            : 0.0;
+    s.start_s = 0.0;
+    if (ra.manoeuvres) s.legs = RandomLegs(ra, s, sc.duration_s, g);
+    out.push_back(std::move(a));
+  }
+
+  std::unordered_set<std::string> identities;
+  for (SimAircraft& a : out) {
+    if (!sc.columns.track_id) a.spec.track_id.clear();
+    if (!sc.columns.mode_s) a.spec.mode_s.clear();
+    if (!sc.columns.mode_3a) a.spec.mode_3a.clear();
+    if (!sc.columns.flight_level) a.spec.flight_level = kNaN;
+    a.identity = FormatIdentity(a.spec.track_id, a.spec.mode_s, a.spec.mode_3a);
+    if (a.identity.empty())
+      throw std::invalid_argument("aircraft without identity: the enabled columns are all empty");
+    if (!identities.insert(a.identity).second)
+      throw std::invalid_argument("aircraft identity " + a.identity +
+                                  " is not unique: two aircraft would be paired as one");
+  }
+  return out;
+}
+
+SimOutput Simulate(const Scenario& sc, std::uint64_t seed) {
+  std::string error;
+  if (!sc.Validate(&error)) throw std::invalid_argument("invalid scenario: " + error);
+
+  SimOutput out;
+  out.seed = seed;
+  out.aircraft = ResolveAircraft(sc, seed);
+  const auto n_aircraft = static_cast<AircraftIndex>(out.aircraft.size());
+  const auto n_radars = static_cast<RadarIndex>(sc.radars.size());
+
+  out.options.estimation = sc.estimation;
+  out.options.transponder = sc.transponder;
+  out.options.network.radars.reserve(sc.radars.size());
+  for (const SimRadar& r : sc.radars) {
+    out.options.network.radars.push_back(r.site);
+    out.radar_biases.push_back(r.bias);
+  }
+  out.aircraft_ids.reserve(out.aircraft.size());
+  out.transponder_bias_m.reserve(out.aircraft.size());
+  std::vector<Trajectory> paths;
+  paths.reserve(out.aircraft.size());
+  for (const SimAircraft& a : out.aircraft) {
+    out.aircraft_ids.push_back(a.identity);
+    out.transponder_bias_m.push_back(a.spec.transponder_bias_m);
+    paths.emplace_back(a.spec);
+  }
+
+  // ---- Plots: per radar, per aircraft, per antenna revolution.
+  double expected = 0.0;
+  for (const SimRadar& r : sc.radars) expected += sc.duration_s / r.site.scan_period_s;
+  std::vector<Plot> raw;
+  std::vector<PlotTruth> raw_truth;
+  raw.reserve(static_cast<std::size_t>(expected * n_aircraft * 0.6) + 16);
+  raw_truth.reserve(raw.capacity());
+
+  for (RadarIndex ri = 0; ri < n_radars; ++ri) {
+    const SimRadar& radar = sc.radars[ri];
+    const RadarSite& site = radar.site;
+    const double P = site.scan_period_s;
+    // Antenna azimuth α(t) = 2π(φ + t/P): north at t_k = (k − φ)·P.
+    double phi = 0.0;
+    if (radar.antenna_phase) {
+      phi = *radar.antenna_phase;
+    } else {
+      std::mt19937_64 g = Stream(seed, kStreamPhase, static_cast<std::uint64_t>(ri));
+      phi = U01(g);
+    }
+    const double sigma_r = radar.noise_sigma_range_m.value_or(site.sigma_range_m);
+    const double sigma_t = radar.noise_sigma_azimuth_rad.value_or(site.sigma_azimuth_rad);
+    const RadarBias& b = radar.bias;
+
+    for (AircraftIndex ai = 0; ai < n_aircraft; ++ai) {
+      const Trajectory& path = paths[ai];
+      const AircraftSpec& spec = out.aircraft[ai].spec;
+      const double lo = std::max(0.0, path.start_s());
+      double hi = std::isnan(path.end_s()) ? sc.duration_s : std::min(sc.duration_s, path.end_s());
+      // Past this time it never comes back into coverage: skip those scans
+      // (long --plots-only runs of traffic that flies away).
+      const double leaves = path.LeavesRangeAt(Vec2(site.x_m, site.y_m), site.max_range_m);
+      hi = std::min(hi, std::max(leaves, lo) + P);
+      if (!(hi > lo)) continue;
+      std::mt19937_64 g = Stream(seed, kStreamPlots, static_cast<std::uint64_t>(ri),
+                                 static_cast<std::uint64_t>(ai));
+      std::normal_distribution<double> normal(0.0, 1.0);
+      const auto k_lo = static_cast<std::int64_t>(std::floor(lo / P + phi));
+      const auto k_hi = static_cast<std::int64_t>(std::ceil(hi / P + phi));
+      for (std::int64_t k = k_lo; k <= k_hi; ++k) {
+        // Draws first, whatever happens to this scan: the noise of scan k
+        // does not depend on coverage, outages or detection of other scans.
+        const double u = radar.detection_probability < 1.0 ? U01(g) : 0.0;
+        const double z_r = normal(g);
+        const double z_t = normal(g);
+
+        const double tn = (static_cast<double>(k) - phi) * P;
+        double R = 0.0, theta = 0.0;
+        KinematicState st = path.At(tn);
+        RangeAzimuth(st.p, site, &R, &theta);
+        // Time at which the antenna points at the aircraft: t = t_k + θ(t)/(2π)·P,
+        // two fixed-point steps (the aircraft's azimuth rate ≪ the antenna's).
+        double t = tn + theta / kTwoPi * P;
+        bool next_scan = false;
+        for (int it = 0; it < 2; ++it) {
+          st = path.At(t);
+          double R2 = 0.0, theta2 = 0.0;
+          RangeAzimuth(st.p, site, &R2, &theta2);
+          if (std::abs(theta2 - theta) >= kPi) {
+            // Crossed north while the antenna closed in: clockwise, the antenna
+            // meets it just after north, i.e. on the next scan; counter-
+            // clockwise, it met it just after t_k (t already ≈ t_k).
+            next_scan = theta2 < theta;
+            break;
+          }
+          t = tn + theta2 / kTwoPi * P;
+          theta = theta2;
+        }
+        if (next_scan) continue;
+        st = path.At(t);
+        RangeAzimuth(st.p, site, &R, &theta);
+
+        if (!(t >= lo && t < hi)) continue;
+        bool in_outage = false;
+        for (const Interval& o : radar.outages) in_outage = in_outage || (t >= o.start_s && t < o.end_s);
+        if (in_outage) continue;
+        if (R < radar.min_range_m || R > site.max_range_m) continue;
+        if (u >= radar.detection_probability) continue;
+
+        // Paper eqs (1)–(2).
+        const double n_r = sigma_r * z_r;
+        const double n_t = sigma_t * z_t;
+        const double Rm = (1.0 + b.range_gain) * R + b.range_bias_m + spec.transponder_bias_m + n_r;
+        const double theta_m = WrapTwoPi(theta + b.azimuth_bias_rad + n_t);
+        if (!(Rm > 0.0) || Rm > site.max_range_m) continue;  // instrumented range
+
+        Plot plot;
+        plot.time_s = sc.start_time_s + t;
+        plot.radar = ri;
+        plot.range_m = Rm;
+        plot.azimuth_rad = theta_m;
+        plot.aircraft = ai;
+        plot.flight_level = spec.flight_level;
+        raw.push_back(plot);
+        raw_truth.push_back(PlotTruth{st.p, st.v, R, theta, n_r, n_t});
+      }
+    }
+  }
+
+  // Sort by (time, radar, aircraft): deterministic, per-radar times non-decreasing.
+  struct Key {
+    double t;
+    RadarIndex r;
+    AircraftIndex a;
+    std::uint32_t i;
+  };
+  std::vector<Key> keys(raw.size());
+  for (std::size_t i = 0; i < raw.size(); ++i)
+    keys[i] = Key{raw[i].time_s, raw[i].radar, raw[i].aircraft, static_cast<std::uint32_t>(i)};
+  std::sort(keys.begin(), keys.end(), [](const Key& x, const Key& y) {
+    if (x.t != y.t) return x.t < y.t;
+    if (x.r != y.r) return x.r < y.r;
+    return x.a < y.a;
+  });
+  out.plots.resize(raw.size());
+  out.plot_truth.resize(raw.size());
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    out.plots[i] = raw[keys[i].i];
+    out.plots[i].seq = i;
+    out.plot_truth[i] = raw_truth[keys[i].i];
+    ++out.aircraft[out.plots[i].aircraft].plots;
+  }
+
+  // ---- Track feed: time-major, so already sorted by (time, aircraft).
+  if (sc.generate_tracks) {
+    std::vector<std::mt19937_64> gens;
+    gens.reserve(out.aircraft.size());
+    for (AircraftIndex ai = 0; ai < n_aircraft; ++ai)
+      gens.push_back(Stream(seed, kStreamTracks, static_cast<std::uint64_t>(ai)));
+    std::normal_distribution<double> normal(0.0, 1.0);
+    // Velocity error e_k = ρ·e_{k−1} + √(1−ρ²)·σ_v·w_k, ρ = exp(−Δt/τ):
+    // stationary N(0, σ_v²) per axis; white when τ = 0.
+    const double tau = sc.track_velocity_correlation_s;
+    const double rho = tau > 0.0 ? std::exp(-sc.track_period_s / tau) : 0.0;
+    const double innov = std::sqrt(1.0 - rho * rho);
+    std::vector<Vec2> err(out.aircraft.size(), Vec2::Zero());
+    std::vector<char> started(out.aircraft.size(), 0);
+    const auto steps = static_cast<std::int64_t>(std::ceil(sc.duration_s / sc.track_period_s));
+    out.tracks.reserve(static_cast<std::size_t>(steps) * out.aircraft.size() / 2 + 16);
+    out.track_positions.reserve(out.tracks.capacity());
+    for (std::int64_t j = 0; j < steps; ++j) {
+      const double t = static_cast<double>(j) * sc.track_period_s;
+      if (t >= sc.duration_s) break;
+      for (AircraftIndex ai = 0; ai < n_aircraft; ++ai) {
+        if (!paths[ai].Exists(t)) continue;
+        std::mt19937_64& g = gens[ai];
+        normal.reset();
+        const std::array<double, 4> z{normal(g), normal(g), normal(g), normal(g)};
+        const Vec2 w(z[0], z[1]);
+        err[ai] = started[ai] ? Vec2(rho * err[ai] + innov * w) : w;
+        started[ai] = 1;
+        const KinematicState st = paths[ai].At(t);
+        bool covered = false;
+        for (const SimRadar& r : sc.radars) {
+          const double dx = st.p.x() - r.site.x_m;
+          const double dy = st.p.y() - r.site.y_m;
+          covered = covered || dx * dx + dy * dy <= r.site.max_range_m * r.site.max_range_m;
+        }
+        if (!covered) continue;
+        TrackState ts;
+        ts.time_s = sc.start_time_s + t;
+        ts.aircraft = ai;
+        ts.vx_mps = st.v.x() + sc.track_velocity_sigma_mps * err[ai].x();
+        ts.vy_mps = st.v.y() + sc.track_velocity_sigma_mps * err[ai].y();
+        out.tracks.push_back(ts);
+        out.track_positions.push_back(st.p + sc.track_position_sigma_m * Vec2(z[2], z[3]));
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace ssrbias::sim

@@ -1,0 +1,28 @@
+# Tests of the simulator (src/sim, apps/sim.cpp); sources in tests/sim/.
+if(TARGET ssrbias_sim_yaml)
+  add_executable(sim_tests
+    ${PROJECT_SOURCE_DIR}/tests/sim/simulate_test.cpp
+    ${PROJECT_SOURCE_DIR}/tests/sim/scenario_yaml_test.cpp
+  )
+  target_link_libraries(sim_tests PRIVATE ssrbias_sim_yaml ssrbias_io GTest::gtest_main)
+  target_compile_definitions(sim_tests PRIVATE SSRBIAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_compile_options(sim_tests PRIVATE ${SSRBIAS_WARNINGS})
+  gtest_discover_tests(sim_tests TEST_PREFIX "sim." DISCOVERY_TIMEOUT 60)
+endif()
+
+if(TARGET ssrbias-sim AND SSRBIAS_PYTHON)
+  # ssrbias-sim on the shipped paper scenario: files, truth, exit codes,
+  # reproducibility, --plots-only; then (when built) ssrbias-replay on the
+  # output and the figures tool on the replay's estimates.
+  set(_sim_check ${SSRBIAS_PYTHON} ${PROJECT_SOURCE_DIR}/tests/sim/check_sim_output.py
+      --sim $<TARGET_FILE:ssrbias-sim>
+      --scenario ${PROJECT_SOURCE_DIR}/config/scenarios/paper_2radar.yaml
+      --big-scenario ${PROJECT_SOURCE_DIR}/config/scenarios/throughput_4radar.yaml
+      --work ${CMAKE_CURRENT_BINARY_DIR}/sim_paper)
+  if(TARGET ssrbias-replay)
+    list(APPEND _sim_check --replay $<TARGET_FILE:ssrbias-replay>
+         --plot-tool ${PROJECT_SOURCE_DIR}/tools/plot_estimates.py)
+  endif()
+  add_test(NAME sim.paper_scenario_files COMMAND ${_sim_check})
+  set_tests_properties(sim.paper_scenario_files PROPERTIES TIMEOUT 300)
+endif()

@@ -1,0 +1,11 @@
+# Unit tests of the io layer (config, CSV, summary, offline runner).
+add_executable(io_tests
+  config_test.cpp
+  csv_reader_test.cpp
+  writer_test.cpp
+  offline_test.cpp
+  alloc_test.cpp
+)
+target_link_libraries(io_tests PRIVATE ssrbias_io GTest::gtest_main)
+target_compile_options(io_tests PRIVATE ${SSRBIAS_WARNINGS})
+gtest_discover_tests(io_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS io)

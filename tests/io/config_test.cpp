@@ -1,0 +1,434 @@
+// Config loading: every rejection (one line naming key, value and rule), the
+// defaults, and the round trip ParseConfig(ConfigToYaml(c)) == c.
+#include "ssrbias/io/config.hpp"
+
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace ssrbias::io {
+namespace {
+
+constexpr const char* kMinimal =
+    "radars:\n"
+    "  - id: R1\n"
+    "    position: {x_m: 0, y_m: 0}\n"
+    "  - id: R2\n"
+    "    position: {x_m: 150000, y_m: 0}\n";
+
+// The message of the ConfigError that parsing `yaml` throws ("" if none).
+std::string Error(const std::string& yaml) {
+  try {
+    (void)ParseConfig(yaml, "config.yaml");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// A config with one radar block edited: `radar_extra` is appended to R1.
+std::string WithRadar1(const std::string& radar_extra) {
+  return "radars:\n  - id: R1\n    position: {x_m: 0, y_m: 0}\n" + radar_extra +
+         "  - id: R2\n    position: {x_m: 150000, y_m: 0}\n";
+}
+
+std::string WithSection(const std::string& section) { return std::string(kMinimal) + section; }
+
+TEST(Config, MinimalFileGetsEveryDefault) {
+  const ServiceConfig c = ParseConfig(kMinimal, "config.yaml");
+  EXPECT_EQ(c.path, "config.yaml");
+  ASSERT_EQ(c.pipeline.network.radars.size(), 2u);
+  const RadarSite defaults;
+  const RadarSite& r = c.pipeline.network.radars[1];
+  EXPECT_EQ(r.id, "R2");
+  EXPECT_EQ(r.x_m, 150000.0);
+  EXPECT_EQ(r.sac, -1);
+  EXPECT_EQ(r.sigma_range_m, defaults.sigma_range_m);
+  EXPECT_EQ(r.sigma_azimuth_rad, defaults.sigma_azimuth_rad);
+  EXPECT_EQ(r.max_range_m, defaults.max_range_m);
+  EXPECT_EQ(r.scan_period_s, defaults.scan_period_s);
+  ServiceConfig expected;
+  expected.pipeline.network = c.pipeline.network;
+  std::string diff;
+  EXPECT_TRUE(SameConfig(c, expected, &diff)) << diff;
+}
+
+TEST(Config, ReadsEveryKey) {
+  const std::string yaml = R"(
+system:
+  projection: flat
+  origin: {lat_deg: 41.5, lon_deg: 2.1}
+  default_height_m: 7000
+radars:
+  - id: LEBA
+    sac: 25
+    sic: 11
+    position: {x_m: -1000.5, y_m: 2000}
+    sigma_range_m: 40
+    sigma_azimuth_deg: 0.08
+    max_range_m: 370000
+    scan_period_s: 5
+  - id: R2
+    position: {x_m: 150000, y_m: 0}
+estimation:
+  block_period_s: 30
+  estimator: ekf
+  scheme: 4
+  combination: mean
+  pairs: adjacent
+  pair_max_gap_s: 3
+  gate_chi2: 13.8
+  min_pairs_per_block: 20
+  max_condition_number: 1e8
+  track_velocity_sigma_mps: 1.5
+  manoeuvre_sigma_mps2: 0.25
+  transponder_nuisance: false
+  transponder_prior_sigma_m: 25
+  prior_sigma_range_bias_m: 500
+  prior_sigma_range_gain: 1e-3
+  prior_sigma_azimuth_deg: 0.5
+  process_noise_range_bias_m: 0.01
+  process_noise_range_gain: 1e-8
+  process_noise_azimuth_deg: 1e-5
+  ekf_plant_noise_range_bias_m: 0.001
+  ekf_plant_noise_range_gain: 1e-9
+  ekf_plant_noise_azimuth_deg: 1e-6
+  aircraft_timeout_s: 300
+  stale_after_blocks: 5
+transponder:
+  enabled: false
+  prior_sigma_m: 20
+  apply_below_sigma_m: 10
+dds:
+  domain_id: 7
+  profiles_file: /etc/ssrbias/dds.xml
+  participant_profile: p
+  plots_topic_prefix: a/
+  tracks_topic: b
+  corrected_topic: c
+  bias_topic_prefix: d/
+state:
+  checkpoint: /tmp/state
+logging:
+  level: debug
+  status_period_s: 2.5
+)";
+  const ServiceConfig c = ParseConfig(yaml, "config.yaml");
+  EXPECT_EQ(c.system.origin_lat_deg, 41.5);
+  EXPECT_EQ(c.system.origin_lon_deg, 2.1);
+  EXPECT_EQ(c.system.default_height_m, 7000);
+  const RadarSite& r = c.pipeline.network.radars[0];
+  EXPECT_EQ(r.id, "LEBA");
+  EXPECT_EQ(r.sac, 25);
+  EXPECT_EQ(r.sic, 11);
+  EXPECT_EQ(r.x_m, -1000.5);
+  EXPECT_EQ(r.y_m, 2000);
+  EXPECT_EQ(r.sigma_range_m, 40);
+  EXPECT_DOUBLE_EQ(r.sigma_azimuth_rad, 0.08 * kDegToRad);  // degrees in YAML, radians inside
+  EXPECT_EQ(r.max_range_m, 370000);
+  EXPECT_EQ(r.scan_period_s, 5);
+  const EstimationOptions& e = c.pipeline.estimation;
+  EXPECT_EQ(e.block_period_s, 30);
+  EXPECT_EQ(e.estimator, Estimator::kEkf);
+  EXPECT_EQ(e.combination, Combination::kMean);
+  EXPECT_EQ(e.pairs, PairSelection::kAdjacent);
+  EXPECT_EQ(e.pair_max_gap_s, 3);
+  EXPECT_EQ(e.gate_chi2, 13.8);
+  EXPECT_EQ(e.min_pairs_per_block, 20);
+  EXPECT_EQ(e.max_condition_number, 1e8);
+  EXPECT_EQ(e.track_velocity_sigma_mps, 1.5);
+  EXPECT_EQ(e.manoeuvre_sigma_mps2, 0.25);
+  EXPECT_FALSE(e.transponder_nuisance);
+  EXPECT_EQ(e.transponder_prior_sigma_m, 25);
+  EXPECT_EQ(e.prior_sigma_range_bias_m, 500);
+  EXPECT_EQ(e.prior_sigma_range_gain, 1e-3);
+  EXPECT_EQ(e.prior_sigma_azimuth_deg, 0.5);
+  EXPECT_EQ(e.process_noise_range_bias_m, 0.01);
+  EXPECT_EQ(e.process_noise_range_gain, 1e-8);
+  EXPECT_EQ(e.process_noise_azimuth_deg, 1e-5);
+  EXPECT_EQ(e.ekf_plant_noise_range_bias_m, 0.001);
+  EXPECT_EQ(e.ekf_plant_noise_range_gain, 1e-9);
+  EXPECT_EQ(e.ekf_plant_noise_azimuth_deg, 1e-6);
+  EXPECT_EQ(e.aircraft_timeout_s, 300);
+  EXPECT_EQ(e.stale_after_blocks, 5);
+  EXPECT_FALSE(c.pipeline.transponder.enabled);
+  EXPECT_EQ(c.pipeline.transponder.prior_sigma_m, 20);
+  EXPECT_EQ(c.pipeline.transponder.apply_below_sigma_m, 10);
+  EXPECT_EQ(c.dds.domain_id, 7);
+  EXPECT_EQ(c.dds.profiles_file, "/etc/ssrbias/dds.xml");
+  EXPECT_EQ(c.dds.participant_profile, "p");
+  EXPECT_EQ(c.dds.plots_topic_prefix, "a/");
+  EXPECT_EQ(c.dds.tracks_topic, "b");
+  EXPECT_EQ(c.dds.corrected_topic, "c");
+  EXPECT_EQ(c.dds.bias_topic_prefix, "d/");
+  EXPECT_EQ(c.state.checkpoint, "/tmp/state");
+  EXPECT_EQ(c.logging.level, "debug");
+  EXPECT_EQ(c.logging.status_period_s, 2.5);
+
+  // Round trip of a config where (nearly) every field differs from its default.
+  const std::string text = ConfigToYaml(c);
+  const ServiceConfig back = ParseConfig(text, "roundtrip.yaml");
+  std::string diff;
+  EXPECT_TRUE(SameConfig(c, back, &diff)) << diff << "\n" << text;
+}
+
+TEST(Config, Wgs84PositionsAndRoundTrip) {
+  const std::string yaml = R"(
+system: {projection: wgs84, origin: {lat_deg: 40.0, lon_deg: -3.5}}
+radars:
+  - {id: R1, position: {lat_deg: 40.1, lon_deg: -3.9, alt_m: 700}}
+  - {id: R2, position: {lat_deg: 39.9, lon_deg: -2.1, alt_m: 650.5}}
+)";
+  const ServiceConfig c = ParseConfig(yaml, "config.yaml");
+  EXPECT_EQ(c.system.projection, Projection::kWgs84);
+  EXPECT_EQ(c.pipeline.network.radars[1].lat_deg, 39.9);
+  EXPECT_EQ(c.pipeline.network.radars[1].lon_deg, -2.1);
+  EXPECT_EQ(c.pipeline.network.radars[1].alt_m, 650.5);
+  std::string diff;
+  EXPECT_TRUE(SameConfig(c, ParseConfig(ConfigToYaml(c)), &diff)) << diff;
+}
+
+TEST(Config, RoundTripOfDefaultsAndAwkwardValues) {
+  ServiceConfig c;
+  c.pipeline.network.radars.resize(2);
+  c.pipeline.network.radars[0].id = "R-1.a_b";
+  c.pipeline.network.radars[1].id = "2";  // numeric-looking id stays a string
+  c.pipeline.network.radars[1].x_m = 0.1 + 0.2;  // not a short decimal
+  c.pipeline.network.radars[1].sigma_azimuth_rad = 0.0123456789 * kDegToRad;
+  c.pipeline.network.radars[0].sigma_azimuth_rad = 1e-7;
+  c.dds.plots_topic_prefix = "";
+  c.state.checkpoint = "/var/lib/ssrbias/state \"x\"";
+  std::string diff;
+  EXPECT_TRUE(SameConfig(c, ParseConfig(ConfigToYaml(c)), &diff)) << diff << "\n" << ConfigToYaml(c);
+}
+
+TEST(Config, SameConfigNamesTheDifference) {
+  ServiceConfig a = ParseConfig(kMinimal);
+  ServiceConfig b = a;
+  b.pipeline.estimation.gate_chi2 = 3;
+  std::string diff;
+  EXPECT_FALSE(SameConfig(a, b, &diff));
+  EXPECT_NE(diff.find("estimation.gate_chi2"), std::string::npos) << diff;
+  b = a;
+  b.pipeline.network.radars[1].max_range_m = 1;
+  EXPECT_FALSE(SameConfig(a, b, &diff));
+  EXPECT_NE(diff.find("radars[1]: radars[].max_range_m"), std::string::npos) << diff;
+}
+
+TEST(Config, EmptySectionsMeanDefaults) {
+  EXPECT_EQ(Error(WithSection("estimation:\ntransponder:\ndds:\nstate:\nlogging:\n")), "");
+  EXPECT_EQ(Error(WithSection("state: {checkpoint: }\n")), "");
+}
+
+TEST(Config, BooleansInYamlSpellings) {
+  EXPECT_FALSE(ParseConfig(WithSection("transponder: {enabled: no}\n")).pipeline.transponder.enabled);
+  EXPECT_TRUE(ParseConfig(WithSection("transponder: {enabled: On}\n")).pipeline.transponder.enabled);
+}
+
+// ---- rejections: each one, with the exact wording users see ----------------
+
+struct Rejection {
+  const char* name;
+  std::string yaml;
+  std::string message;  // expected substring
+};
+
+class ConfigRejects : public ::testing::TestWithParam<Rejection> {};
+
+TEST_P(ConfigRejects, OneLineNamingKeyValueAndRule) {
+  const Rejection& r = GetParam();
+  const std::string e = Error(r.yaml);
+  ASSERT_FALSE(e.empty()) << "accepted:\n" << r.yaml;
+  EXPECT_NE(e.find(r.message), std::string::npos) << "message: " << e << "\nexpected: " << r.message;
+  EXPECT_EQ(e.rfind("config.yaml", 0), 0u) << e;   // starts with the file
+  EXPECT_EQ(e.find('\n'), std::string::npos) << e;  // one line
+}
+
+const Rejection kRejections[] = {
+    // The example in the brief, verbatim.
+    {"negative_block_period", WithSection("estimation:\n  block_period_s: -5\n"),
+     "config.yaml: estimation.block_period_s = -5: must be > 0"},
+    {"unknown_key", WithSection("estimation:\n  blok_period_s: 60\n"),
+     "config.yaml: estimation.blok_period_s: unknown key (did you mean estimation.block_period_s?)"},
+    {"unknown_top_key", WithSection("estimaton: {}\n"), "config.yaml: estimaton: unknown key (did you mean estimation?)"},
+    {"unknown_radar_key", WithRadar1("    sigma_rang_m: 3\n"), "radars[0].sigma_rang_m: unknown key"},
+    {"unknown_key_far_from_any", WithSection("logging: {colour: red}\n"), "logging.colour: unknown key"},
+    {"duplicate_key", WithSection("estimation:\n  scheme: 4\n  scheme: 4\n"), "estimation.scheme: duplicate key"},
+    {"syntax_error", "radars: [\n  - id: R1\n", "config.yaml:"},
+    {"syntax_error_has_line", "radars:\n  - id: R1\n    position: {x_m: 0, y_m: 0\n", "YAML syntax error"},
+    {"tab_indentation", "radars:\n\t- id: R1\n", "YAML syntax error"},
+    {"top_level_not_map", "- 1\n- 2\n", "(top level) = (a list): must be a mapping"},
+    {"section_not_map", WithSection("estimation: 5\n"), "estimation = 5: must be a mapping"},
+    {"missing_radars", "system: {projection: flat}\n", "config.yaml: radars: required"},
+    {"empty_file", "", "radars: required"},
+    {"radars_not_list", "radars: {id: R1}\n", "radars = (a mapping): must be a list of radars"},
+    {"radars_empty", "radars: []\n", "radars = (a list): must list at least one radar"},
+    {"radar_not_map", "radars: [R1]\n", "radars[0] = R1: must be a mapping"},
+    {"radar_without_id", "radars:\n  - position: {x_m: 0, y_m: 0}\n", "radars[0].id: required"},
+    {"radar_bad_id", "radars:\n  - id: \"R 1\"\n    position: {x_m: 0, y_m: 0}\n",
+     "radars[0].id = R 1: must be 1 to 64 characters of A-Z a-z 0-9 _ - ."},
+    {"radar_id_with_comma", "radars:\n  - id: \"R1,R2\"\n    position: {x_m: 0, y_m: 0}\n", "radars[0].id = R1,R2: must be"},
+    {"duplicate_radar_id", "radars:\n  - {id: R1, position: {x_m: 0, y_m: 0}}\n  - {id: R1, position: {x_m: 1, y_m: 0}}\n",
+     "radars[1].id = R1: duplicate radar id (also radars[0])"},
+    {"missing_position_flat", "radars:\n  - id: R1\n", "radars[0].position: required ({x_m, y_m} with system.projection flat)"},
+    {"missing_position_wgs84", "system: {projection: wgs84}\nradars:\n  - id: R1\n",
+     "radars[0].position: required ({lat_deg, lon_deg, alt_m} with system.projection wgs84)"},
+    {"flat_position_missing_y", "radars:\n  - {id: R1, position: {x_m: 0}}\n", "radars[0].position.y_m: required with system.projection flat"},
+    {"flat_position_given_latlon", "radars:\n  - {id: R1, position: {lat_deg: 40, lon_deg: -3, alt_m: 0}}\n",
+     "radars[0].position.lat_deg: not valid with system.projection flat (expects x_m, y_m)"},
+    {"wgs84_position_given_xy", "system: {projection: wgs84}\nradars:\n  - {id: R1, position: {x_m: 0, y_m: 0}}\n",
+     "radars[0].position.x_m: not valid with system.projection wgs84"},
+    {"wgs84_missing_alt", "system: {projection: wgs84}\nradars:\n  - {id: R1, position: {lat_deg: 40, lon_deg: -3}}\n",
+     "radars[0].position.alt_m: required with system.projection wgs84"},
+    {"wgs84_lat_out_of_range", "system: {projection: wgs84}\nradars:\n  - {id: R1, position: {lat_deg: 91, lon_deg: -3, alt_m: 0}}\n",
+     "radars[0].position.lat_deg = 91: must be in [-90, 90]"},
+    {"wgs84_lon_out_of_range", "system: {projection: wgs84}\nradars:\n  - {id: R1, position: {lat_deg: 40, lon_deg: 181, alt_m: 0}}\n",
+     "radars[0].position.lon_deg = 181: must be in [-180, 180]"},
+    {"position_not_number", WithRadar1("").replace(WithRadar1("").find("x_m: 0"), 6, "x_m: east"),
+     "radars[0].position.x_m = east: must be a number"},
+    {"position_not_map", "radars:\n  - {id: R1, position: [0, 0]}\n", "radars[0].position = (a list): must be a mapping"},
+    {"zero_sigma_range", WithRadar1("    sigma_range_m: 0\n"), "radars[0].sigma_range_m = 0: must be > 0"},
+    {"negative_sigma_azimuth", WithRadar1("    sigma_azimuth_deg: -0.05\n"), "radars[0].sigma_azimuth_deg = -0.05: must be > 0"},
+    {"zero_max_range", WithRadar1("    max_range_m: 0\n"), "radars[0].max_range_m = 0: must be > 0"},
+    {"negative_scan_period", WithRadar1("    scan_period_s: -4\n"), "radars[0].scan_period_s = -4: must be > 0"},
+    {"sigma_not_number", WithRadar1("    sigma_range_m: thirty\n"), "radars[0].sigma_range_m = thirty: must be a number"},
+    {"sigma_is_list", WithRadar1("    sigma_range_m: [30]\n"), "radars[0].sigma_range_m = (a list): must be a number"},
+    {"sigma_empty", WithRadar1("    sigma_range_m:\n"), "radars[0].sigma_range_m = (empty): must be a number"},
+    {"sigma_infinite", WithRadar1("    sigma_range_m: 1e999\n"), "radars[0].sigma_range_m = 1e999: must be a finite number"},
+    {"sigma_nan", WithRadar1("    sigma_range_m: nan\n"), "radars[0].sigma_range_m = nan: must be a finite number"},
+    {"sac_too_big", WithRadar1("    sac: 256\n    sic: 1\n"), "radars[0].sac = 256: must be in 0..255"},
+    {"sic_negative", WithRadar1("    sac: 1\n    sic: -1\n"), "radars[0].sic = -1: must be in 0..255"},
+    {"sac_not_integer", WithRadar1("    sac: 2.5\n    sic: 1\n"), "radars[0].sac = 2.5: must be an integer"},
+    {"sac_without_sic", WithRadar1("    sac: 25\n"), "radars[0].sic: required when sac is given"},
+    {"duplicate_data_source",
+     "radars:\n  - {id: R1, sac: 1, sic: 2, position: {x_m: 0, y_m: 0}}\n  - {id: R2, sac: 1, sic: 2, position: {x_m: 1, y_m: 0}}\n",
+     "radars[1].sac/sic = 1/2: duplicate ASTERIX data source (also radars[0])"},
+    {"bad_projection", WithSection("system: {projection: utm}\n"), "system.projection = utm: must be one of flat|wgs84"},
+    {"origin_lat", WithSection("system: {origin: {lat_deg: -100, lon_deg: 0}}\n"), "system.origin.lat_deg = -100: must be in [-90, 90]"},
+    {"origin_lon", WithSection("system: {origin: {lat_deg: 0, lon_deg: 200}}\n"), "system.origin.lon_deg = 200: must be in [-180, 180]"},
+    {"default_height", WithSection("system: {default_height_m: 1e6}\n"), "system.default_height_m = 1e6: must be in [-1000, 100000]"},
+    {"bad_estimator", WithSection("estimation: {estimator: kalman}\n"), "estimation.estimator = kalman: must be one of lse|mse|ekf"},
+    {"estimator_wrong_case", WithSection("estimation: {estimator: MSE}\n"), "estimation.estimator = MSE: must be one of lse|mse|ekf"},
+    {"scheme_zero", WithSection("estimation: {scheme: 0}\n"), "estimation.scheme = 0: must be in 1..4"},
+    {"scheme_five", WithSection("estimation: {scheme: 5}\n"), "estimation.scheme = 5: must be in 1..4"},
+    {"scheme_not_integer", WithSection("estimation: {scheme: four}\n"), "estimation.scheme = four: must be an integer"},
+    {"bad_combination", WithSection("estimation: {combination: median}\n"), "estimation.combination = median: must be one of mean|bayes"},
+    {"bad_pairs", WithSection("estimation: {pairs: some}\n"), "estimation.pairs = some: must be one of all|disjoint|adjacent"},
+    {"negative_pair_gap", WithSection("estimation: {pair_max_gap_s: -1}\n"), "estimation.pair_max_gap_s = -1: must be >= 0"},
+    {"negative_manoeuvre_sigma", WithSection("estimation: {manoeuvre_sigma_mps2: -0.5}\n"), "estimation.manoeuvre_sigma_mps2 = -0.5: must be >= 0"},
+    {"zero_gate", WithSection("estimation: {gate_chi2: 0}\n"), "estimation.gate_chi2 = 0: must be > 0"},
+    {"zero_min_pairs", WithSection("estimation: {min_pairs_per_block: 0}\n"), "estimation.min_pairs_per_block = 0: must be in 1..1000000000"},
+    {"condition_number_one", WithSection("estimation: {max_condition_number: 1}\n"), "estimation.max_condition_number = 1: must be > 1"},
+    {"negative_velocity_sigma", WithSection("estimation: {track_velocity_sigma_mps: -2}\n"), "estimation.track_velocity_sigma_mps = -2: must be >= 0"},
+    {"nuisance_not_bool", WithSection("estimation: {transponder_nuisance: maybe}\n"), "estimation.transponder_nuisance = maybe: must be true or false"},
+    {"zero_transponder_prior", WithSection("estimation: {transponder_prior_sigma_m: 0}\n"), "estimation.transponder_prior_sigma_m = 0: must be > 0"},
+    {"zero_prior_range_bias", WithSection("estimation: {prior_sigma_range_bias_m: 0}\n"), "estimation.prior_sigma_range_bias_m = 0: must be > 0"},
+    {"zero_prior_gain", WithSection("estimation: {prior_sigma_range_gain: 0}\n"), "estimation.prior_sigma_range_gain = 0: must be > 0"},
+    {"zero_prior_azimuth", WithSection("estimation: {prior_sigma_azimuth_deg: -1}\n"), "estimation.prior_sigma_azimuth_deg = -1: must be > 0"},
+    {"negative_process_noise_r", WithSection("estimation: {process_noise_range_bias_m: -1}\n"), "estimation.process_noise_range_bias_m = -1: must be >= 0"},
+    {"negative_process_noise_k", WithSection("estimation: {process_noise_range_gain: -1}\n"), "estimation.process_noise_range_gain = -1: must be >= 0"},
+    {"negative_process_noise_a", WithSection("estimation: {process_noise_azimuth_deg: -1}\n"), "estimation.process_noise_azimuth_deg = -1: must be >= 0"},
+    {"negative_plant_noise_r", WithSection("estimation: {ekf_plant_noise_range_bias_m: -1}\n"), "estimation.ekf_plant_noise_range_bias_m = -1: must be >= 0"},
+    {"negative_plant_noise_k", WithSection("estimation: {ekf_plant_noise_range_gain: -1}\n"), "estimation.ekf_plant_noise_range_gain = -1: must be >= 0"},
+    {"negative_plant_noise_a", WithSection("estimation: {ekf_plant_noise_azimuth_deg: -1}\n"), "estimation.ekf_plant_noise_azimuth_deg = -1: must be >= 0"},
+    {"zero_aircraft_timeout", WithSection("estimation: {aircraft_timeout_s: 0}\n"), "estimation.aircraft_timeout_s = 0: must be > 0"},
+    {"zero_stale_blocks", WithSection("estimation: {stale_after_blocks: 0}\n"), "estimation.stale_after_blocks = 0: must be in 1..1000000000"},
+    {"transponder_enabled_not_bool", WithSection("transponder: {enabled: 2}\n"), "transponder.enabled = 2: must be true or false"},
+    {"transponder_prior", WithSection("transponder: {prior_sigma_m: 0}\n"), "transponder.prior_sigma_m = 0: must be > 0"},
+    {"transponder_apply_below", WithSection("transponder: {apply_below_sigma_m: -1}\n"), "transponder.apply_below_sigma_m = -1: must be > 0"},
+    {"domain_id_range", WithSection("dds: {domain_id: 233}\n"), "dds.domain_id = 233: must be in 0..232"},
+    {"domain_id_not_integer", WithSection("dds: {domain_id: zero}\n"), "dds.domain_id = zero: must be an integer"},
+    {"empty_profiles_file", WithSection("dds: {profiles_file: \"\"}\n"), "dds.profiles_file = \"\": must not be empty"},
+    {"profiles_file_null", WithSection("dds: {profiles_file: }\n"), "dds.profiles_file = (empty): must be a string"},
+    {"tracks_topic_list", WithSection("dds: {tracks_topic: [a]}\n"), "dds.tracks_topic = (a list): must be a string"},
+    {"checkpoint_map", WithSection("state: {checkpoint: {a: 1}}\n"), "state.checkpoint = (a mapping): must be a string"},
+    {"bad_log_level", WithSection("logging: {level: verbose}\n"), "logging.level = verbose: must be one of trace|debug|info|warn|error|critical|off"},
+    {"zero_status_period", WithSection("logging: {status_period_s: 0}\n"), "logging.status_period_s = 0: must be > 0"},
+};
+
+INSTANTIATE_TEST_SUITE_P(Every, ConfigRejects, ::testing::ValuesIn(kRejections),
+                         [](const ::testing::TestParamInfo<Rejection>& p) { return p.param.name; });
+
+// A field added to the core's options needs its config key, its YAML output
+// and its SameConfig line (src/io/config.cpp) and a line in ReadsEveryKey.
+// This catches the addition; update the expected sizes with the config code.
+TEST(Config, EveryCoreOptionHasAConfigKey) {
+  EXPECT_EQ(sizeof(EstimationOptions), 184u) << "EstimationOptions changed: update src/io/config.cpp";
+  EXPECT_EQ(sizeof(TransponderOptions), 24u) << "TransponderOptions changed: update src/io/config.cpp";
+  EXPECT_EQ(sizeof(RadarSite), 112u) << "RadarSite changed: update src/io/config.cpp";
+}
+
+// Rules the core owns (PipelineOptions::Validate) come back as a ConfigError too.
+TEST(Config, CoreValidationBecomesConfigError) {
+  std::string yaml = "radars:\n";
+  for (int i = 0; i < 65; ++i) {
+    yaml += "  - {id: R" + std::to_string(i) + ", position: {x_m: " + std::to_string(1000 * i) + ", y_m: 0}}\n";
+  }
+  const std::string e = Error(yaml);
+  EXPECT_EQ(e.rfind("config.yaml: radars", 0), 0u) << e;
+  EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+}
+
+TEST(Config, LoadConfigReadsAFileAndNamesIt) {
+  const auto dir = std::filesystem::temp_directory_path() / ("ssrbias_config_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "c.yaml").string();
+  {
+    std::ofstream(path) << kMinimal << "dds: {profiles_file: profiles.xml}\n";
+  }
+  const ServiceConfig c = LoadConfig(path);
+  EXPECT_EQ(c.path, path);
+  EXPECT_EQ(ResolveConfigPath(c, c.dds.profiles_file), (dir / "profiles.xml").string());
+  EXPECT_EQ(ResolveConfigPath(c, "/abs/p.xml"), "/abs/p.xml");
+  {
+    std::ofstream(path) << kMinimal << "estimation: {block_period_s: -5}\n";
+  }
+  try {
+    (void)LoadConfig(path);
+    ADD_FAILURE() << "accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), path + ": estimation.block_period_s = -5: must be > 0");
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Config, LoadConfigRefusesAMissingFileOrADirectory) {
+  try {
+    (void)LoadConfig("/nonexistent/ssrbias.yaml");
+    ADD_FAILURE() << "accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), "/nonexistent/ssrbias.yaml: cannot read: No such file or directory");
+  }
+  try {
+    (void)LoadConfig("/tmp");
+    ADD_FAILURE() << "accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), "/tmp: cannot read: is a directory");
+  }
+}
+
+TEST(Config, SyntaxErrorNamesTheLine) {
+  const std::string e = Error("radars:\n  - id: R1\n    position: {x_m: 0, y_m: 0\n");
+  EXPECT_EQ(e.rfind("config.yaml:", 0), 0u);
+  EXPECT_NE(e.find(":4:"), std::string::npos) << e;  // yaml-cpp reports the end of the flow map
+}
+
+TEST(Config, GarbageNeverCrashes) {
+  // Bytes that are not YAML, binary, deep nesting: a ConfigError, never a crash.
+  const std::string inputs[] = {
+      std::string("\0\1\2\3radars", 10), "{{{{{{{{{{", "radars: &a [*a]", "radars: !!binary AAAA",
+      std::string(200, '['), "radars:\n  - id: R1\n    position: {x_m: 0, y_m: 0}\n    <<: {a: 1}\n",
+      "? [complex, key]\n: value\n", "radars:\n  - id: [R1]\n    position: {x_m: 0, y_m: 0}\n",
+      "radars:\n  - {id: R1, position: {x_m: 0, y_m: 0}, position: {x_m: 1, y_m: 1}}\n"};
+  for (const std::string& in : inputs) {
+    EXPECT_FALSE(Error(in).empty()) << in;
+  }
+}
+
+}  // namespace
+}  // namespace ssrbias::io
