@@ -1,6 +1,9 @@
 // ssrbias-sim: scenario → DIR/{config.yaml, plots.csv, tracks.csv, truth.json}
 // (DESIGN "Command lines"). Exit 0 on success, 2 on bad usage or input.
 #include "ssrbias/sim/scenario_yaml.hpp"
+#ifdef SSRBIAS_HAVE_GEO
+#include "ssrbias/sim/wgs84_scenario_yaml.hpp"
+#endif
 #include "ssrbias/sim/simulate.hpp"
 #include "ssrbias/sim/writers.hpp"
 
@@ -96,6 +99,13 @@ int main(int argc, char** argv) {
   if (args.scenario.empty()) return Usage("--scenario is required");
   if (args.out.empty()) return Usage("--out is required");
 
+#ifdef SSRBIAS_HAVE_GEO
+  // system: {projection: wgs84} scenarios run the exact ECEF forward model.
+  if (ssrbias::sim::IsWgs84ScenarioFile(args.scenario)) {
+    if (args.plots_only) return Usage("--plots-only is not supported for wgs84 scenarios");
+    return ssrbias::sim::RunWgs84Simulator(args.scenario, args.out, args.seed, std::cout, std::cerr);
+  }
+#endif
   ssrbias::sim::ScenarioFile file;
   try {
     file = ssrbias::sim::LoadScenarioFile(args.scenario);

@@ -11,11 +11,14 @@
 namespace ssrbias {
 
 CramerRaoResult CramerRaoBound(const PipelineOptions& options, const std::vector<RadarBias>& truth,
-                               const std::vector<Plot>& plots, const std::vector<TrackState>& tracks) {
+                               const std::vector<Plot>& plots, const std::vector<TrackState>& tracks,
+                               const PlaneProjection* projection) {
   const auto& rs = options.network.radars;
   const auto& e = options.estimation;
   const int n = static_cast<int>(rs.size());
-  FlatProjection proj(rs);
+  const FlatProjection flat(rs);
+  const PlaneProjection& proj = projection != nullptr ? *projection : flat;
+  auto height = [](const Plot& p) { return std::isfinite(p.flight_level) ? p.flight_level * 30.48 : kNaN; };
   CramerRaoResult out;
   out.information = Eigen::MatrixXd::Zero(3 * n, 3 * n);
 
@@ -57,8 +60,8 @@ CramerRaoResult CramerRaoBound(const PipelineOptions& options, const std::vector
       const Plot& pj = radar < p.radar ? p : q.p;
       const RadarIndex i = pi.radar, j = pj.radar;
       // Linearised at the true biases (delay linearisation point irrelevant to first order).
-      const Linearised Li = Linearise(proj, rs[i], i, pi.range_m, pi.azimuth_rad, kNaN, truth[i], 0.0);
-      const Linearised Lj = Linearise(proj, rs[j], j, pj.range_m, pj.azimuth_rad, kNaN, truth[j], 0.0);
+      const Linearised Li = Linearise(proj, rs[i], i, pi.range_m, pi.azimuth_rad, height(pi), truth[i], 0.0);
+      const Linearised Lj = Linearise(proj, rs[j], j, pj.range_m, pj.azimuth_rad, height(pj), truth[j], 0.0);
       const double dt = pj.time_s - pi.time_s;
       Mat2 R = Li.Rn + Lj.Rn;
       R.diagonal().array() += e.track_velocity_sigma_mps * e.track_velocity_sigma_mps * dt * dt;

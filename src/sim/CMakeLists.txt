@@ -20,3 +20,6 @@ add_library(ssrbias_sim_yaml
 target_link_libraries(ssrbias_sim_yaml PUBLIC ssrbias_sim ssrbias_io PRIVATE yaml-cpp)
 target_compile_options(ssrbias_sim_yaml PRIVATE ${SSRBIAS_WARNINGS})
 set_target_properties(ssrbias_sim_yaml PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# WGS-84 mode (needs the geo layer).
+include(${CMAKE_CURRENT_SOURCE_DIR}/wgs84.cmake)

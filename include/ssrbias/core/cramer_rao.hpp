@@ -11,6 +11,7 @@
 #pragma once
 
 #include "ssrbias/core/options.hpp"
+#include "ssrbias/core/projection.hpp"
 #include "ssrbias/core/types.hpp"
 
 #include <Eigen/Core>
@@ -27,9 +28,12 @@ struct CramerRaoResult {
   [[nodiscard]] Mat3 Radar(RadarIndex r) const { return covariance.block<3, 3>(3 * r, 3 * r); }
 };
 
-/// plots: time-ordered; tracks: time-ordered velocities (may be empty: then
-/// `true_velocity` must give each aircraft's velocity at a time).
+/// plots: time-ordered; tracks: time-ordered velocities (a pair needs a track
+/// state of its aircraft within 30 s, as in the pipeline). projection: the
+/// plane projection the service uses (nullptr = the paper's flat one); plot
+/// heights come from Mode C as in the pipeline.
 CramerRaoResult CramerRaoBound(const PipelineOptions& options, const std::vector<RadarBias>& truth,
-                               const std::vector<Plot>& plots, const std::vector<TrackState>& tracks);
+                               const std::vector<Plot>& plots, const std::vector<TrackState>& tracks,
+                               const PlaneProjection* projection = nullptr);
 
 }  // namespace ssrbias

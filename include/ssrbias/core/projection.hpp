@@ -21,8 +21,10 @@ class PlaneProjection {
  public:
   virtual ~PlaneProjection() = default;
   /// range_m: range as the radar measures it (ground range for flat, slant for
-  /// wgs84), corrected for biases; height_m: aircraft height above the
-  /// ellipsoid (NaN when unknown; the implementation applies its fallback).
+  /// wgs84), corrected for biases; height_m: the aircraft's Mode C height as
+  /// the core passes it — pressure altitude, FL × 30.48 m (ISA) — which the
+  /// projection converts to its own vertical datum; NaN when the plot has no
+  /// Mode C (the implementation applies its documented fallback).
   [[nodiscard]] virtual Projected Project(RadarIndex radar, double range_m, double azimuth_rad,
                                           double height_m) const = 0;
   /// Inverse for the simulator and tests: plane point (+ height) → range, azimuth.
