@@ -252,6 +252,16 @@ int Run(const ReplayArgs& args) {
       // Plane positions of the sites too: the pair selection uses x_m, y_m.
       ssrbias::geo::AssignPlanePositions(&config.pipeline.network.radars, config.system.origin_lat_deg,
                                          config.system.origin_lon_deg);
+      auto& fixed = config.pipeline.network.fixed_transponders;
+      for (std::size_t i = 0; i < fixed.size() && i < config.fixed_transponder_geodetic.size(); ++i) {
+        ssrbias::RadarSite site;  // SitePlanePosition reads lat/lon only
+        site.lat_deg = config.fixed_transponder_geodetic[i].lat_deg;
+        site.lon_deg = config.fixed_transponder_geodetic[i].lon_deg;
+        const ssrbias::Vec2 p =
+            ssrbias::geo::SitePlanePosition(site, config.system.origin_lat_deg, config.system.origin_lon_deg);
+        fixed[i].x_m = p.x();
+        fixed[i].y_m = p.y();
+      }
       ssrbias::geo::Wgs84Options w;
       w.origin_lat_deg = config.system.origin_lat_deg;
       w.origin_lon_deg = config.system.origin_lon_deg;

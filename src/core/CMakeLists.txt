@@ -12,6 +12,11 @@ add_library(ssrbias_core
   transponder_filter.cpp
   pipeline.cpp
   cramer_rao.cpp
+  network_filter.cpp
+  plot_group.cpp
+  radar_filter.cpp
+  fixed_transponder.cpp
+  network_cramer_rao.cpp
 )
 target_include_directories(ssrbias_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(ssrbias_core PUBLIC Eigen3::Eigen)

@@ -1,4 +1,6 @@
-// Paper §5: per-radar combination of pairwise estimates; see header.
+// Paper §5: per-radar combination of pairwise estimates (the "mean value of
+// the group of bias estimations" and the "optimal Bayesian combination"); see
+// header for the rule used with correlated pair estimates.
 #include "ssrbias/core/combination.hpp"
 
 #include "ssrbias/core/arrow_solver.hpp"

@@ -26,6 +26,28 @@ const char* ToString(PairSelection p) {
   return "?";
 }
 
+const char* ToString(Coupling c) {
+  switch (c) {
+    case Coupling::kAuto: return "auto";
+    case Coupling::kNetwork: return "network";
+    case Coupling::kPair: return "pair";
+  }
+  return "?";
+}
+const char* ToString(FixedTransponderMode m) {
+  return m == FixedTransponderMode::kCentralised ? "centralised" : "distributed";
+}
+
+bool EstimationOptions::UsesNetworkFilter() const {
+  if (scheme != 4) return false;
+  switch (coupling) {
+    case Coupling::kNetwork: return true;
+    case Coupling::kPair: return false;
+    case Coupling::kAuto: return estimator == Estimator::kMse && pairs == PairSelection::kAll;
+  }
+  return false;
+}
+
 namespace {
 
 template <class T>
@@ -73,9 +95,15 @@ bool EstimationOptions::Validate(std::string* error) const {
   if (bootstrap_iterations < 0 || bootstrap_iterations > 50)
     return Fail(error, p + "bootstrap_iterations", bootstrap_iterations, "must be 0..50");
   if (stale_after_blocks < 1) return Fail(error, p + "stale_after_blocks", stale_after_blocks, "must be >= 1");
-  if (scheme != 4)
-    return Fail(error, p + "scheme", scheme,
-                "only scheme 4 (coupled per-pair time filtering, the paper's choice) is implemented so far");
+  if (!Positive(error, p + "fixed_transponder_range_gain_sigma", fixed_transponder_range_gain_sigma)) return false;
+  if (coupling == Coupling::kNetwork) {
+    if (scheme != 4) return Fail(error, p + "coupling", "network", "applies to scheme 4 only");
+    if (estimator != Estimator::kMse)
+      return Fail(error, p + "coupling", "network",
+                  "needs estimator mse (the joint filter works on information sums; lse and ekf run with coupling pair)");
+    if (pairs != PairSelection::kAll)
+      return Fail(error, p + "coupling", "network", "needs pairs all (disjoint and adjacent are pair-wise by definition)");
+  }
   return true;
 }
 
@@ -109,11 +137,31 @@ bool NetworkOptions::Validate(std::string* error) const {
     if (r.sac < -1 || r.sac > 255) return Fail(error, k + "sac", r.sac, "must be 0..255");
     if (r.sic < -1 || r.sic > 255) return Fail(error, k + "sic", r.sic, "must be 0..255");
   }
+  std::set<std::string> ft_ids, ft_identities;
+  for (std::size_t i = 0; i < fixed_transponders.size(); ++i) {
+    const FixedTransponderSite& f = fixed_transponders[i];
+    const std::string k = "fixed_transponders[" + std::to_string(i) + "].";
+    if (f.id.empty()) return Fail(error, k + "id", "\"\"", "must not be empty");
+    if (!ft_ids.insert(f.id).second) return Fail(error, k + "id", f.id, "duplicate fixed transponder id");
+    if (f.identity.empty()) return Fail(error, k + "identity", "\"\"", "must not be empty (mode_s, mode_3a or track_id)");
+    if (!ft_identities.insert(f.identity).second)
+      return Fail(error, k + "identity", f.identity, "duplicate fixed transponder identity");
+    if (!std::isfinite(f.x_m) || !std::isfinite(f.y_m)) return Fail(error, k + "position", f.x_m, "must be finite");
+    if (!std::isfinite(f.delay_m)) return Fail(error, k + "delay_m", f.delay_m, "must be finite");
+    if (!Positive(error, k + "sigma_delay_m", f.sigma_delay_m)) return false;
+    if (!NonNegative(error, k + "sigma_position_m", f.sigma_position_m)) return false;
+  }
   return true;
 }
 
 bool PipelineOptions::Validate(std::string* error) const {
-  return network.Validate(error) && estimation.Validate(error) && transponder.Validate(error);
+  if (!(network.Validate(error) && estimation.Validate(error) && transponder.Validate(error))) return false;
+  if (!network.fixed_transponders.empty() &&
+      estimation.fixed_transponder_mode == FixedTransponderMode::kCentralised && !estimation.UsesNetworkFilter())
+    return Fail(error, "estimation.fixed_transponder_mode", "centralised",
+                "needs the network filter (scheme 4, coupling network or auto with estimator mse and pairs all); "
+                "use distributed");
+  return true;
 }
 
 }  // namespace ssrbias

@@ -1,15 +1,35 @@
 // The per-plot pipeline and the block path (DESIGN "Data flow"); paper §3–§7.
+//
+// Block path by scheme (paper §6, options.hpp):
+//   1  pair block estimates → per-radar combination of the totals (lin + δ)
+//      → 3-state time filter per radar (RadarFilter);
+//   2  the same with the differential corrections δ combined (equal to 1:
+//      every pair of a radar is linearised at that radar's correction);
+//   3  per pair, two uncoupled 3-state filters fed with the block marginals
+//      → per-radar combination;
+//   4  coupled time filtering: coupling network (default) = one joint filter
+//      over the 3N biases and the delays, fed with plot groups
+//      (network_filter.hpp, plot_group.hpp); coupling pair = the paper's
+//      Fig. 5, one 6-state PairFilter per radar pair, then combination.
+// Fixed transponders (fixed_transponder.hpp): centralised = samples in the
+// network information; distributed = a one-radar NetworkFilter per radar,
+// fused with the traffic estimate at publication.
 #include "ssrbias/core/pipeline.hpp"
 
 #include "ssrbias/core/arrow_solver.hpp"
 #include "ssrbias/core/combination.hpp"
 #include "ssrbias/core/estimators.hpp"
+#include "ssrbias/core/fixed_transponder.hpp"
 #include "ssrbias/core/measurement_model.hpp"
+#include "ssrbias/core/network_filter.hpp"
 #include "ssrbias/core/pair_filter.hpp"
+#include "ssrbias/core/plot_group.hpp"
 #include "ssrbias/core/projection.hpp"
+#include "ssrbias/core/radar_filter.hpp"
 #include "ssrbias/core/transponder_filter.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -18,10 +38,13 @@ namespace ssrbias {
 
 namespace {
 constexpr int kMaxRadarsPerAircraft = 8;  // most recent plot kept per radar
-constexpr int kMaxPairsPerAircraft = 16;
+// Delay slots per aircraft (pair coupling): every pair of the radars that see
+// it over its life; beyond this a pair takes the delay as noise.
+constexpr int kMaxPairsPerAircraft = 64;
 constexpr double kTrackMaxAgeS = 30.0;     // older track velocities are not used
 constexpr std::int64_t kMaxEmptyBlocks = 10000;  // a larger time jump restarts block counting
 constexpr double kDiffuse = 1e-6;                // filter prior information = configured × this
+constexpr int kUnresolved = -2;                  // fixed-transponder lookup not done yet
 }  // namespace
 
 std::int64_t Counters::plots_rejected() const {
@@ -40,6 +63,21 @@ struct Pipeline::Impl {
   struct PairSlotRef {
     int pair = -1;
     int slot = -1;
+  };
+  /// A plot of a group, with its extrapolation to the group's first time.
+  struct GroupMember {
+    StoredPlot plot;
+    Vec2 shift = Vec2::Zero();  ///< v·(t₀ − t)
+    double q = 0.0;             ///< extrapolation variance to t₀ (per axis)
+  };
+  /// The aircraft's open plot group (network coupling, plot_group.hpp).
+  struct Group {
+    int n = 0;
+    int counted = 0;  ///< members whose information is already in a block
+    int slot = -1;    ///< delay slot of the group's information
+    std::array<GroupMember, kMaxGroupRadars> m{};
+    PlotGroup fused;          ///< the members, linearised at epoch
+    std::uint64_t epoch = 0;  ///< linearisation epoch of `fused`
   };
   struct Aircraft {
     bool active = false;
@@ -62,6 +100,13 @@ struct Pipeline::Impl {
     int kf_n = 0;
     std::array<PairSlotRef, kMaxPairsPerAircraft> slots{};
     int n_slots = 0;
+    // network coupling
+    Group group;
+    int net_slot = -1;
+    std::uint64_t slot_radars = 0;  ///< radars coupled with net_slot (filter + block)
+    bool reslot = false;            ///< coupling full: fresh slot at the next block
+    double slot_var = 0.0;          ///< cached net->slot_variance(net_slot)
+    std::uint64_t slot_var_epoch = 0;
   };
   /// A measurement pair as received, kept only during a pair's first
   /// observable block (bootstrap, see FireBlock).
@@ -71,6 +116,13 @@ struct Pipeline::Impl {
     double var_v;
     int slot;
   };
+  /// A plot group's information as flushed during the network's first block
+  /// (cold start): its members, and how many were counted before.
+  struct BootGroup {
+    int slot = -1;
+    int counted = 0;
+    std::vector<GroupMember> members;
+  };
   struct Pair {
     RadarIndex i, j;
     bool for_i = true, for_j = true;  ///< contributes to the combination of radar i / j
@@ -78,17 +130,34 @@ struct Pipeline::Impl {
     PairFilter filter;
     BlockAccumulator acc;
     SequentialEkf ekf;
+    RadarFilter fi, fj;  ///< scheme 3: uncoupled filters of radar i and radar j
     int block_pairs = 0;
     bool ekf_ready = false;
-    std::vector<RawPair> bootstrap;  ///< until the filter has its first estimate
+    bool bootstrapped = false;       ///< schemes 1–3: first observable block done
+    std::vector<RawPair> bootstrap;  ///< until the pair has its first estimate
     Pair(RadarIndex a, RadarIndex b, double gap, const Mat6& prior, double slot_prior, BlockAccumulator::Mode m)
-        : i(a), j(b), max_gap_s(gap), filter(a, b, prior, slot_prior), acc(m) {}
+        : i(a),
+          j(b),
+          max_gap_s(gap),
+          filter(a, b, prior, slot_prior),
+          acc(m),
+          fi(prior.diagonal().head<3>()),
+          fj(prior.diagonal().tail<3>()) {}
   };
   struct Radar {
     TimeS last_time = -std::numeric_limits<double>::infinity();
     RadarBias bias;  ///< current correction (combined estimate)
     RadarEstimate estimate;
     bool ever_estimated = false;
+    RadarFilter filter;  ///< schemes 1–2
+    int block_samples = 0;
+    int block_ft_plots = 0;
+    std::int64_t ft_plots = 0;  ///< fixed-transponder plots ever seen
+    bool constrained = false;
+  };
+  struct FixedTransponderState {
+    int net_slot = -1;            ///< centralised: delay slot in the network filter
+    std::vector<int> radar_slot;  ///< distributed: delay slot in ft_filter[radar]
   };
 
   explicit Impl(const PipelineOptions& o)
@@ -97,14 +166,15 @@ struct Pipeline::Impl {
     if (!o.Validate(&error)) throw std::invalid_argument(error);
     const auto& e = o.estimation;
     const int n = static_cast<int>(o.network.radars.size());
-    radars.resize(n);
-    pair_index.assign(static_cast<std::size_t>(n) * n, -1);
+    n_radars = n;
+    network_mode = e.UsesNetworkFilter();
     // The filters start diffuse (σ ×1000 of the configured prior): the prior
     // must not pull the estimate; the configured σ sizes the χ² gate until a
     // pair has its first estimate.
     gate_prior_info = PairPriorInformation(e);
     prior_info = gate_prior_info * kDiffuse;
     InvertSpd(gate_prior_info, &gate_prior_cov);
+    radar_prior_info = prior_info.diagonal().head<3>();
     slot_prior_info = 1.0 / (e.transponder_prior_sigma_m * e.transponder_prior_sigma_m);
     const double ta = e.process_noise_azimuth_deg * kDegToRad;
     q_per_s << e.process_noise_range_bias_m * e.process_noise_range_bias_m,
@@ -112,10 +182,49 @@ struct Pipeline::Impl {
         e.process_noise_range_bias_m * e.process_noise_range_bias_m,
         e.process_noise_range_gain * e.process_noise_range_gain, ta * ta;
     plant = EkfPlantNoise(e);
-    BuildPairs();
+    radars.resize(n);
     for (auto& r : radars) {
+      r.filter = RadarFilter(radar_prior_info);
       r.estimate.covariance = Mat3::Zero();
       r.estimate.status = EstimateStatus::kNoEstimate;
+    }
+    pair_index.assign(static_cast<std::size_t>(n) * n, -1);
+    BuildPairs();
+    if (network_mode) {
+      net = std::make_unique<NetworkFilter>(n, radar_prior_info);
+      net_block = NetworkBlock(n);
+      net_ft_block = NetworkBlock(n);
+      net_scratch = NetworkBlock(n);
+      diffuse_diag = Eigen::VectorXd(3 * n);
+      for (int r = 0; r < n; ++r) diffuse_diag.segment<3>(3 * r) = radar_prior_info;
+    }
+    // Fixed transponders: one delay slot each (prior: the calibration).
+    const auto& fts = o.network.fixed_transponders;
+    ft_state.resize(fts.size());
+    const bool distributed = e.fixed_transponder_mode == FixedTransponderMode::kDistributed;
+    for (std::size_t f = 0; f < fts.size(); ++f) {
+      const double info = 1.0 / (fts[f].sigma_delay_m * fts[f].sigma_delay_m);
+      if (!distributed && net) {
+        ft_state[f].net_slot = net->AddSlot(info, fts[f].delay_m);
+      } else {
+        ft_state[f].radar_slot.assign(n, -1);
+      }
+    }
+    if (network_mode) {
+      net_block.EnsureSlots(net->slot_capacity());
+      net_ft_block.EnsureSlots(net->slot_capacity());
+      net_scratch.EnsureSlots(net->slot_capacity());
+    }
+    if (distributed && !fts.empty()) {
+      for (int r = 0; r < n; ++r) {
+        ft_filter.push_back(std::make_unique<NetworkFilter>(1, radar_prior_info));
+        ft_block.emplace_back(1);
+        for (std::size_t f = 0; f < fts.size(); ++f) {
+          const double info = 1.0 / (fts[f].sigma_delay_m * fts[f].sigma_delay_m);
+          ft_state[f].radar_slot[r] = ft_filter[r]->AddSlot(info, fts[f].delay_m);
+        }
+        ft_block[r].EnsureSlots(ft_filter[r]->slot_capacity());
+      }
     }
   }
 
@@ -217,7 +326,13 @@ struct Pipeline::Impl {
     const RadarSite& site = options.network.radars[plot.radar];
     const bool have_aircraft = plot.aircraft >= 0;
     if (have_aircraft) EnsureAircraft(plot.aircraft);
-    const double b_t = have_aircraft && options.transponder.enabled ? AppliedTransponder(plot.aircraft) : 0.0;
+    const int ft = have_aircraft ? FixedTransponderOf(plot.aircraft) : -1;
+    double b_t = 0.0;
+    if (ft >= 0) {
+      b_t = FixedTransponderDelay(ft, plot.radar);
+    } else if (have_aircraft && options.transponder.enabled) {
+      b_t = AppliedTransponder(plot.aircraft);
+    }
     const double height = HeightOf(plot);
     if (out != nullptr) {
       out->plot = plot;
@@ -230,64 +345,279 @@ struct Pipeline::Impl {
     }
     if (!have_aircraft) return Reject::kNone;
 
-    Aircraft& ac = aircraft_state[plot.aircraft];
-    ac.active = true;
-    ac.last_seen = plot.time_s;
-    transponder.CountPlot(plot.aircraft);
-
     StoredPlot cur;
     cur.radar = plot.radar;
     cur.t = plot.time_s;
     cur.range_m = plot.range_m;
     cur.azimuth_rad = plot.azimuth_rad;
     cur.height_m = height;
+    if (ft >= 0) {
+      ProcessFixedTransponder(ft, cur);
+      return Reject::kNone;
+    }
 
-    // Pair with the most recent plot of every other radar (DESIGN "pair builder").
+    Aircraft& ac = aircraft_state[plot.aircraft];
+    ac.active = true;
+    ac.last_seen = plot.time_s;
+    transponder.CountPlot(plot.aircraft);
+    if (network_mode) {
+      ProcessGroup(ac, plot.aircraft, cur);
+    } else {
+      ProcessPairs(ac, plot.aircraft, cur);
+      Store(ac, cur);
+    }
+    UpdateOwnVelocity(ac, plot, site);
+    return Reject::kNone;
+  }
+
+  // Pair with the most recent plot of every other radar (DESIGN "pair builder").
+  void ProcessPairs(Aircraft& ac, AircraftIndex aircraft, StoredPlot& cur) {
     for (int k = 0; k < ac.n_last; ++k) {
       StoredPlot& q = ac.last[k];
-      if (q.radar == plot.radar) continue;
-      const int pi = pair_index[q.radar * static_cast<int>(radars.size()) + plot.radar];
+      if (q.radar == cur.radar) continue;
+      const int pi = pair_index[q.radar * n_radars + cur.radar];
       if (pi < 0) continue;
       Pair& pr = *pairs[pi];
-      if (std::abs(plot.time_s - q.t) > pr.max_gap_s) continue;
-      if (q.used & (1ull << plot.radar)) continue;  // one use per radar pair (eq. 32)
+      if (std::abs(cur.t - q.t) > pr.max_gap_s) continue;
+      if (q.used & (1ull << cur.radar)) continue;  // one use per radar pair (eq. 32)
       Vec2 v = Vec2::Zero();
       double var_v = 0.0;
-      if (!Velocity(ac, 0.5 * (plot.time_s + q.t), &v, &var_v)) {
+      if (!Velocity(ac, 0.5 * (cur.t + q.t), &v, &var_v)) {
         counters_pairs_no_velocity++;
         continue;
       }
-      const bool cur_is_i = plot.radar == pr.i;
+      const bool cur_is_i = cur.radar == pr.i;
       const StoredPlot& pi_plot = cur_is_i ? cur : q;
       const StoredPlot& pj_plot = cur_is_i ? q : cur;
-      const int slot = SlotOf(ac, plot.aircraft, pi);
+      const int slot = SlotOf(ac, aircraft, pi);
       PairSample s;
-      double b_lin = 0.0;
       const bool nuisance = options.estimation.transponder_nuisance && slot >= 0;
-      b_lin = nuisance ? pr.filter.slot_bias(slot) : 0.0;
+      const double b_lin = nuisance ? pr.filter.slot_bias(slot) : 0.0;
       BuildSample(pr, radars[pr.i].bias, radars[pr.j].bias, b_lin, pi_plot, pj_plot, v, var_v, slot, &s);
       if (!Gate(pr, s, slot)) {
         counters.pairs_gated++;
         continue;
       }
-      q.used |= 1ull << plot.radar;
+      q.used |= 1ull << cur.radar;
       cur.used |= 1ull << q.radar;
       if (!options.estimation.transponder_nuisance) s.slot = -1;
       Accumulate(pr, s);
-      if (!pr.filter.initialised() && options.estimation.bootstrap_iterations > 0)
+      if (!PairInitialised(pr) && options.estimation.bootstrap_iterations > 0)
         pr.bootstrap.push_back({pi_plot, pj_plot, v, var_v, s.slot});
       counters.pairs++;
       pr.block_pairs++;
       block_pairs++;
-      if (options.transponder.enabled) transponder.Update(plot.aircraft, pi, s, b_lin);
+      radars[pr.i].block_samples++;
+      radars[pr.j].block_samples++;
+      if (options.transponder.enabled) transponder.Update(aircraft, pi, s, b_lin);
     }
-    UpdateOwnVelocity(ac, plot, site);
-    Store(ac, cur);
-    return Reject::kNone;
+  }
+
+  // Network coupling: the plot joins the aircraft's open group or starts a
+  // new one (plot_group.hpp). A plot of a radar already in the group, too
+  // late for the group's first plot, without velocity, or refused by the
+  // gate, closes the group and starts a new one: every plot is used once,
+  // and with two radars the groups are the measurement pairs of the pair
+  // builder. O(size of the group) per plot; the group's information goes to
+  // the block when it closes or when the block fires (Flush).
+  void ProcessGroup(Aircraft& ac, AircraftIndex aircraft, const StoredPlot& cur) {
+    Group& G = ac.group;
+    const RadarIndex r = cur.radar;
+    const int slot = options.estimation.transponder_nuisance ? NetSlotOf(ac) : -1;
+    if (slot >= 0 && (ac.reslot || std::popcount(ac.slot_radars | (1ull << r)) > kMaxSlotRadars)) {
+      // The delay slot's coupling is full (an aircraft seen by more than
+      // kMaxSlotRadars radars over its life): its plots wait for a fresh
+      // slot, given at the next block.
+      ac.reslot = true;
+      FlushGroup(G);
+      G.n = 0;
+      return;
+    }
+    const double b_lin = slot >= 0 ? net->slot_bias(slot) : 0.0;
+    const Linearised L = LinearisePlot(cur, radars[r].bias, b_lin);
+    Vec2 v = Vec2::Zero();
+    double var_v = 0.0;
+    bool join = G.n > 0 && G.n < kMaxGroupRadars && !G.fused.Has(r) && G.slot == slot &&
+                std::abs(cur.t - G.m[0].plot.t) <= GapOf(G.m[0].plot.radar, r);
+    if (join && !Velocity(ac, 0.5 * (cur.t + G.m[0].plot.t), &v, &var_v)) {
+      counters_pairs_no_velocity++;
+      join = false;
+    }
+    const double dt = G.n > 0 ? G.m[0].plot.t - cur.t : 0.0;  // to the group's first time
+    const Vec2 shift = v * dt;
+    const double q = ExtrapolationVariance(var_v, dt);
+    if (join) {
+      if (G.epoch != lin_epoch) Relinearise(G);
+      const GroupPrediction pred = G.fused.Predict(L, shift, q);
+      Mat3 P;
+      Vec3 d;
+      GateTerms(r, &P, &d);
+      const double delay_var = slot >= 0 ? SlotVariance(ac, slot) : PriorDelayVariance();
+      if (G.fused.Gate(pred, L.J, P, d, delay_var) <= options.estimation.gate_chi2) {
+        if (options.transponder.enabled) TransponderUpdateFromGroup(aircraft, G, r, L, pred, b_lin);
+        G.fused.Add(r, L, shift, q, P, d);
+        G.m[G.n++] = GroupMember{cur, shift, q};
+        if (slot >= 0) ac.slot_radars |= 1ull << r;
+        counters.pairs++;  // one innovation = one measurement pair's worth
+        block_pairs++;
+        for (int k = 0; k < G.n; ++k) radars[G.m[k].plot.radar].block_samples++;
+        const int pi = pair_index[r * n_radars + G.m[0].plot.radar];
+        if (pi >= 0) pairs[pi]->block_pairs++;
+        return;
+      }
+      counters.pairs_gated++;
+    }
+    FlushGroup(G);
+    G.n = 1;
+    G.counted = 0;
+    G.slot = slot;
+    G.m[0] = GroupMember{cur, Vec2::Zero(), 0.0};
+    G.fused.Clear();
+    Mat3 P;
+    Vec3 d;
+    GateTerms(r, &P, &d);
+    G.fused.Add(r, L, Vec2::Zero(), 0.0, P, d);
+    G.epoch = lin_epoch;
+    if (slot >= 0) ac.slot_radars |= 1ull << r;
+  }
+
+  // The group's information not yet in a block goes into the current one.
+  void FlushGroup(Group& G) {
+    if (G.n < 2 || G.counted >= G.n) return;
+    if (G.epoch != lin_epoch) Relinearise(G);
+    G.fused.Flush(G.counted, G.slot, &net_block);
+    if (!net->initialised() && options.estimation.bootstrap_iterations > 0)
+      net_boot.push_back(BootGroup{G.slot, G.counted, std::vector<GroupMember>(G.m.begin(), G.m.begin() + G.n)});
+    G.counted = G.n;
+  }
+
+  double PriorDelayVariance() const {
+    return options.estimation.transponder_prior_sigma_m * options.estimation.transponder_prior_sigma_m;
+  }
+
+  // The delay's marginal variance changes only when the network filter does
+  // (at a block): cached per aircraft and linearisation epoch.
+  double SlotVariance(Aircraft& ac, int slot) const {
+    if (ac.slot_var_epoch != lin_epoch) {
+      ac.slot_var = net->slot_variance(slot);
+      ac.slot_var_epoch = lin_epoch;
+    }
+    return ac.slot_var;
+  }
+
+  // The group's members linearised again at the current corrections and
+  // delay (a block changed them since).
+  void Relinearise(Group& G) const {
+    const double b_lin = G.slot >= 0 ? net->slot_bias(G.slot) : 0.0;
+    G.fused.Clear();
+    for (int k = 0; k < G.n; ++k) {
+      const StoredPlot& p = G.m[k].plot;
+      Mat3 P;
+      Vec3 d;
+      GateTerms(p.radar, &P, &d);
+      G.fused.Add(p.radar, LinearisePlot(p, radars[p.radar].bias, b_lin), G.m[k].shift, G.m[k].q, P, d);
+    }
+    G.epoch = lin_epoch;
+  }
+
+  // A recorded group's information at biases x (3N) and delay 0 (the network
+  // is not initialised yet), into *block.
+  void ReplayBoot(const BootGroup& bg, const Eigen::VectorXd& x, NetworkBlock* block) const {
+    PlotGroup g;
+    for (const GroupMember& m : bg.members) {
+      const RadarIndex r = m.plot.radar;
+      g.Add(r, LinearisePlot(m.plot, RadarBias::FromVec(x.segment<3>(3 * r)), 0.0), m.shift, m.q);
+    }
+    g.Flush(bg.counted, bg.slot, block);
+  }
+
+  void ProcessFixedTransponder(int ft, const StoredPlot& cur) {
+    const FixedTransponderSite& site = options.network.fixed_transponders[ft];
+    const RadarIndex r = cur.radar;
+    counters.fixed_transponder_plots++;
+    Radar& rd = radars[r];
+    rd.block_ft_plots++;
+    rd.ft_plots++;
+    const double height = std::isfinite(cur.height_m) ? cur.height_m : site.height_m;
+    StoredPlot p = cur;
+    p.height_m = height;
+    if (network_mode && ft_state[ft].net_slot >= 0) {  // centralised
+      const int slot = ft_state[ft].net_slot;
+      const Linearised L = LinearisePlot(p, rd.bias, net->slot_bias(slot));
+      NetSample s;
+      FixedTransponderSample(r, L, site, slot, &s);
+      if (!GateNetwork(s, net->slot_variance(slot))) {
+        counters.pairs_gated++;
+        return;
+      }
+      if (net_ft_block.Add(s)) {
+        rd.block_samples++;
+        ft_block_samples++;
+      }
+      return;
+    }
+    if (ft_filter.empty()) return;
+    // Distributed: the radar's own fixed-transponder estimator (radar index 0).
+    NetworkFilter& f = *ft_filter[r];
+    const int slot = ft_state[ft].radar_slot[r];
+    const Linearised L = LinearisePlot(p, rd.bias, f.slot_bias(slot));
+    NetSample s;
+    FixedTransponderSample(0, L, site, slot, &s);
+    // Gate against the fixed-transponder estimator's own prediction.
+    const Vec3 d = f.initialised() && rd.ever_estimated ? Vec3(f.RadarMean(0) - rd.bias.vec()) : Vec3::Zero();
+    const Mat3 P = f.initialised() && rd.ever_estimated ? f.RadarCovariance(0) : Mat3(gate_prior_cov.topLeftCorner<3, 3>());
+    const Vec2 nu = s.z - s.H[0] * d;
+    Mat2 S = s.R + s.H[0] * P * s.H[0].transpose() + s.h * s.h.transpose() * f.slot_variance(slot);
+    if (!WithinGate(nu, S)) {
+      counters.pairs_gated++;
+      return;
+    }
+    if (ft_block[r].Add(s)) {
+      rd.block_samples++;
+      ft_block_samples++;
+    }
   }
 
   double HeightOf(const Plot& p) const {
     return std::isfinite(p.flight_level) ? p.flight_level * 30.48 : kNaN;  // FL → ft·100 → m (pressure height)
+  }
+
+  Linearised LinearisePlot(const StoredPlot& p, const RadarBias& bias, double b_lin) const {
+    const auto& rs = options.network.radars;
+    return Linearise(*projection, rs[p.radar], p.radar, p.range_m, p.azimuth_rad, p.height_m, bias, b_lin);
+  }
+
+  double GapOf(RadarIndex a, RadarIndex b) const {
+    const auto& rs = options.network.radars;
+    return options.estimation.pair_max_gap_s > 0 ? options.estimation.pair_max_gap_s
+                                                 : std::max(rs[a].scan_period_s, rs[b].scan_period_s);
+  }
+
+  // Extrapolation error over dt: the velocity error, and the unmodelled part
+  // of the acceleration (turn onsets) over dt²/2 (per axis).
+  double ExtrapolationVariance(double var_v, double dt) const {
+    const double am = options.estimation.manoeuvre_sigma_mps2 * 0.5 * dt * dt;
+    return var_v * dt * dt + am * am;
+  }
+
+  int FixedTransponderOf(AircraftIndex a) {
+    if (options.network.fixed_transponders.empty()) return -1;
+    int& f = ft_of_aircraft[a];
+    if (f != kUnresolved) return f;
+    if (static_cast<std::size_t>(a) >= registry.size()) return -1;  // not interned (yet): not cached
+    f = -1;
+    const std::string& name = registry.Name(a);
+    const auto& fts = options.network.fixed_transponders;
+    for (std::size_t k = 0; k < fts.size(); ++k)
+      if (fts[k].identity == name) f = static_cast<int>(k);
+    return f;
+  }
+
+  double FixedTransponderDelay(int ft, RadarIndex r) const {
+    const FixedTransponderState& st = ft_state[ft];
+    if (st.net_slot >= 0) return net->slot_bias(st.net_slot);
+    if (!ft_filter.empty()) return ft_filter[r]->slot_bias(st.radar_slot[r]);
+    return options.network.fixed_transponders[ft].delay_m;
   }
 
   double AppliedTransponder(AircraftIndex a) const {
@@ -299,8 +629,24 @@ struct Pipeline::Impl {
     return transponder.bias(a);
   }
 
+  // Covariance of a pair's six radar biases, as the transponder filter's
+  // consider parameters and the schemes 1–3 gate see it.
+  Mat6 PairCovariance(int pair) const {
+    const Pair& pr = *pairs[pair];
+    if (network_mode) return net->PairCovariance(pr.i, pr.j);
+    if (options.estimation.scheme == 4) return pr.filter.P();
+    Mat6 C = gate_prior_cov;
+    if (radars[pr.i].ever_estimated) {
+      C.topLeftCorner<3, 3>() = radars[pr.i].estimate.covariance;
+    }
+    if (radars[pr.j].ever_estimated) {
+      C.bottomRightCorner<3, 3>() = radars[pr.j].estimate.covariance;
+    }
+    return C;
+  }
+
   double TransponderVariance(AircraftIndex a) const {
-    return transponder.variance(a, [&](int pair) -> const Mat6& { return pairs[pair]->filter.P(); });
+    return transponder.variance(a, [&](int pair) { return PairCovariance(pair); });
   }
 
   void EnsureAircraft(AircraftIndex a) {
@@ -309,6 +655,7 @@ struct Pipeline::Impl {
       aircraft_state.resize(n);
       transponder.EnsureAircraft(n);
       transponder_restarted.resize(n, 0);
+      ft_of_aircraft.resize(n, kUnresolved);
     }
   }
 
@@ -322,6 +669,18 @@ struct Pipeline::Impl {
     pr.ekf.EnsureSlots(pr.filter.slot_capacity());
     ac.slots[ac.n_slots++] = {pair, slot};
     return slot;
+  }
+
+  int NetSlotOf(Aircraft& ac) {
+    if (ac.net_slot >= 0) return ac.net_slot;
+    ac.net_slot = net->AddSlot(slot_prior_info, 0.0);
+    ac.slot_radars = 0;
+    ac.slot_var_epoch = 0;
+    const std::size_t cap = net->slot_capacity();
+    net_block.EnsureSlots(cap);
+    net_ft_block.EnsureSlots(cap);
+    net_scratch.EnsureSlots(cap);
+    return ac.net_slot;
   }
 
   // One measurement pair linearised at the biases (bi, bj) and delay b_lin
@@ -339,19 +698,25 @@ struct Pipeline::Impl {
     s->H.rightCols<3>() = Lj.J;
     s->h = Lj.jb - Li.jb;
     s->R = Li.Rn + Lj.Rn;
-    // Extrapolation error: velocity error over dt, and the unmodelled part of
-    // the acceleration (turn onsets) over dt²/2.
-    const double am = options.estimation.manoeuvre_sigma_mps2 * 0.5 * dt * dt;
-    s->R.diagonal().array() += var_v * dt * dt + am * am;
+    s->R.diagonal().array() += ExtrapolationVariance(var_v, dt);
     s->slot = slot;
+  }
+
+  bool WithinGate(const Vec2& nu, const Mat2& S) const {
+    const double det = S(0, 0) * S(1, 1) - S(0, 1) * S(1, 0);
+    if (!(det > 0.0)) return false;
+    const double d2 = (S(1, 1) * nu.x() * nu.x() - 2.0 * S(0, 1) * nu.x() * nu.y() + S(0, 0) * nu.y() * nu.y()) / det;
+    return d2 <= options.estimation.gate_chi2;
   }
 
   bool Gate(const Pair& pr, const PairSample& s, int slot) const {
     // Predicted covariance of the difference: noise + current bias
     // uncertainty (+ the delay's); innovation relative to the pair filter.
-    const Vec6 d = pr.filter.x() - LinR(pr);
+    const bool scheme4 = options.estimation.scheme == 4;
+    const Vec6 d = scheme4 ? Vec6(pr.filter.x() - LinR(pr)) : Vec6::Zero();
     const Vec2 nu = s.z - s.H * d;
-    const Mat6& P = pr.filter.initialised() ? pr.filter.P() : gate_prior_cov;
+    const Mat6 P = scheme4 ? (pr.filter.initialised() ? pr.filter.P() : gate_prior_cov)
+                           : PairCovariance(pair_index[pr.i * n_radars + pr.j]);
     Mat2 S = s.R + s.H * P * s.H.transpose();
     if (slot >= 0 && options.estimation.transponder_nuisance) {
       S.noalias() += s.h * s.h.transpose() * pr.filter.slot_variance(slot);
@@ -359,10 +724,61 @@ struct Pipeline::Impl {
       const double sb = options.estimation.transponder_prior_sigma_m;
       S.noalias() += s.h * s.h.transpose() * (sb * sb);
     }
-    const double det = S(0, 0) * S(1, 1) - S(0, 1) * S(1, 0);
-    if (!(det > 0.0)) return false;
-    const double d2 = (S(1, 1) * nu.x() * nu.x() - 2.0 * S(0, 1) * nu.x() * nu.y() + S(0, 0) * nu.y() * nu.y()) / det;
-    return d2 <= options.estimation.gate_chi2;
+    return WithinGate(nu, S);
+  }
+
+  // χ² gate of a network sample against the network's prediction: each
+  // radar's marginal covariance (radars without an estimate yet: the
+  // configured prior, as the pair gate). The cross-covariances between the
+  // radars are left out: O(m) instead of O(m²) per plot, and once the biases
+  // are known the noise dominates S anyway. Only the gate is approximate.
+  bool GateNetwork(const NetSample& s, double delay_var) const {
+    const Eigen::VectorXd& x = net->x();
+    const Eigen::MatrixXd& P = net->P();
+    Vec2 nu = s.z;
+    Mat2 S = s.R + s.h * s.h.transpose() * delay_var;
+    for (int k = 0; k < s.m; ++k) {
+      const RadarIndex a = s.radar[k];
+      if (radars[a].ever_estimated) {
+        nu.noalias() -= s.H[k] * (x.segment<3>(3 * a) - radars[a].bias.vec());
+        S.noalias() += s.H[k] * P.block<3, 3>(3 * a, 3 * a) * s.H[k].transpose();
+      } else {
+        S.noalias() += s.H[k] * gate_prior_cov.topLeftCorner<3, 3>() * s.H[k].transpose();
+      }
+    }
+    return WithinGate(nu, S);
+  }
+
+  // A radar's terms in the gate: its marginal covariance and the filter's
+  // offset from the correction; the configured prior before its first estimate.
+  void GateTerms(RadarIndex r, Mat3* P, Vec3* d) const {
+    if (radars[r].ever_estimated) {
+      *P = net->RadarCovariance(r);
+      *d = net->RadarMean(r) - radars[r].bias.vec();
+    } else {
+      *P = gate_prior_cov.topLeftCorner<3, 3>();
+      d->setZero();
+    }
+  }
+
+  void TransponderUpdateFromGroup(AircraftIndex a, const Group& G, RadarIndex r, const Linearised& L,
+                                  const GroupPrediction& pred, double b_lin) {
+    // The transponder EKF works per radar pair: the pair of the new plot's
+    // radar and the group's first plot's (for two radars, the exact sample).
+    const RadarIndex first = G.m[0].plot.radar;
+    const int pi = pair_index[r * n_radars + first];
+    if (pi < 0) return;
+    const Pair& pr = *pairs[pi];
+    PairSample ps;
+    ps.z = pred.z;
+    ps.h = pred.h;
+    ps.R = pred.R;
+    ps.slot = G.slot;
+    const Mat23 Hf = -G.fused.Sensitivity(0);
+    const bool new_is_i = r == pr.i;
+    ps.H.leftCols<3>() = new_is_i ? L.J : Hf;
+    ps.H.rightCols<3>() = new_is_i ? Hf : L.J;
+    transponder.Update(a, pi, ps, b_lin);
   }
 
   Vec6 LinR(const Pair& pr) const {
@@ -370,6 +786,16 @@ struct Pipeline::Impl {
     c.head<3>() = radars[pr.i].bias.vec();
     c.tail<3>() = radars[pr.j].bias.vec();
     return c;
+  }
+
+  Eigen::VectorXd LinNetwork() const {
+    Eigen::VectorXd lin(3 * n_radars);
+    for (int r = 0; r < n_radars; ++r) lin.segment<3>(3 * r) = radars[r].bias.vec();
+    return lin;
+  }
+
+  bool PairInitialised(const Pair& pr) const {
+    return options.estimation.scheme == 4 ? pr.filter.initialised() : pr.bootstrapped;
   }
 
   void Accumulate(Pair& pr, const PairSample& s) {
@@ -516,30 +942,292 @@ struct Pipeline::Impl {
     current_block = k;
   }
 
+  /// A radar's candidate estimate for publication.
+  struct Candidate {
+    bool have = false;
+    Vec3 x = Vec3::Zero();
+    Mat3 P = Mat3::Zero();
+    Mat3 info = Mat3::Zero();  ///< data information (for the observability guard)
+  };
+
   void FireBlock(TimeS close_time, double dt) {
     const auto& e = options.estimation;
+    const int n = n_radars;
     BlockReport report;
     report.time_s = close_time;
     report.pairs = block_pairs;
-    const int n = static_cast<int>(radars.size());
-    std::vector<int> radar_pairs(n, 0);
+    report.radar_reports.resize(n);
     std::vector<char> updated(n, 0);
+    std::vector<Candidate> cand(n);
+    if (network_mode) {
+      FireNetwork(dt, &report, &updated, &cand);
+    } else {
+      FirePairs(dt, &report, &updated, &cand);
+    }
+    // Distributed fixed transponders: each radar's own estimator.
+    std::vector<Candidate> ftc(n);
+    if (!ft_filter.empty()) {
+      for (int r = 0; r < n; ++r) {
+        NetworkFilter& f = *ft_filter[r];
+        f.Predict(q_per_s.head<3>(), dt);
+        NetworkBlock& b = ft_block[r];
+        b.Complete();
+        if (b.samples() > 0) {
+          const Eigen::VectorXd lin = radars[r].bias.vec();
+          f.Update(b, lin);
+          if (b.samples() >= e.min_pairs_per_block) updated[r] = 1;
+        }
+        if (f.initialised()) ftc[r] = {true, f.RadarMean(0), f.RadarCovariance(0), f.RadarDataInformation(0)};
+        ft_block[r].Clear();
+      }
+    }
+    // Publication: traffic (or network) estimate, fused with the distributed
+    // fixed-transponder estimate; observability guard; single-transponder rule.
+    for (int r = 0; r < n; ++r) {
+      Radar& rd = radars[r];
+      RadarEstimate& est = rd.estimate;
+      est.pairs_in_block = rd.block_samples;
+      RadarReport& rr = report.radar_reports[r];
+      rr.samples = rd.block_samples;
+      rr.fixed_transponder_plots = rd.block_ft_plots;
+      Candidate c = cand[r];
+      if (ftc[r].have) {
+        if (c.have) {
+          Candidate f;
+          f.have = FuseIndependent(c.x, c.P, ftc[r].x, ftc[r].P, &f.x, &f.P);
+          f.info = c.info + ftc[r].info;
+          if (f.have) c = f;
+        } else {
+          c = ftc[r];
+        }
+      }
+      bool publish = false;
+      bool constrained = false;
+      // First publication only in a block that passed the radar's guard.
+      if (c.have && (rd.ever_estimated || updated[r])) {
+        if (ScaledConditionNumber3(c.info) < e.max_condition_number && WithinPrior(c.P)) {
+          publish = true;
+        } else if (rd.ft_plots >= e.min_pairs_per_block) {
+          Mat3 ic = c.info;
+          const double sk = e.fixed_transponder_range_gain_sigma;
+          ic(kRangeGain, kRangeGain) += 1.0 / (sk * sk);
+          if (ScaledConditionNumber3(ic) < e.max_condition_number) {
+            ConstrainRangeGain(sk, &c.x, &c.P);
+            publish = constrained = WithinPrior(c.P);
+          }
+        }
+      }
+      if (publish) {
+        rd.bias = RadarBias::FromVec(c.x);
+        est.bias = rd.bias;
+        est.covariance = c.P;
+        rd.ever_estimated = true;
+        rd.constrained = constrained;
+      }
+      rr.range_gain_constrained = rd.ever_estimated && rd.constrained;
+      if (!rd.ever_estimated) {
+        est.status = EstimateStatus::kNoEstimate;
+      } else if (updated[r]) {
+        est.status = EstimateStatus::kValid;
+        est.blocks_without_data = 0;
+      } else {
+        est.blocks_without_data++;
+        est.status = est.blocks_without_data >= e.stale_after_blocks ? EstimateStatus::kStale
+                                                                     : EstimateStatus::kUnobservable;
+      }
+      rd.block_samples = 0;
+      rd.block_ft_plots = 0;
+    }
+    // Transponder filters restart from the joint posteriors (nuisance mode).
+    if (e.transponder_nuisance && options.transponder.enabled) RestartTransponders();
+    RetireAircraft(close_time);
+    ++lin_epoch;  // corrections and delays changed: open groups are rebuilt
+    block_pairs = 0;
+    ft_block_samples = 0;
+    counters.blocks++;
+    report.block = counters.blocks - 1;
+    report.radars.reserve(n);
+    for (const auto& r : radars) report.radars.push_back(r.estimate);
+    if (callback) callback(report);
+  }
+
+  // Observed at all: the posterior σ of every term below the configured
+  // (weak) prior σ. A radar's marginal can be well-conditioned and still carry
+  // nothing but the other radars' weak priors (one aircraft at one place).
+  bool WithinPrior(const Mat3& P) const {
+    for (int k = 0; k < 3; ++k)
+      if (!(P(k, k) < gate_prior_cov(k, k))) return false;
+    return true;
+  }
+
+  // Scheme 4, network coupling: one update of the joint filter.
+  void FireNetwork(double dt, BlockReport* report, std::vector<char>* updated, std::vector<Candidate>* cand) {
+    const auto& e = options.estimation;
+    const int n = n_radars;
+    net->Predict(q_per_s.head<3>(), dt);
+    for (auto& ac : aircraft_state)  // open groups: their information so far
+      if (ac.active) FlushGroup(ac.group);
+    net_block.Complete();
+    net_ft_block.Complete();
+    Eigen::VectorXd lin = LinNetwork();
+    // Cold start (see Bootstrap): Gauss–Newton over the first block's groups.
+    if (!net->initialised() && !net_boot.empty() && net_block.samples() > 0 && e.bootstrap_iterations > 0)
+      BootstrapNetwork(&lin);
+    if (net_ft_block.samples() > 0) {
+      net_ft_block.Shift(lin - LinNetwork());
+      net_block.AddBlock(net_ft_block);
+    }
+    // Per-radar observability guard on the block: enough measurements, and
+    // a well-conditioned diagonal block of the block's information with the
+    // delays eliminated (the radar's information given the others').
+    // O(slots · radars per slot); the block-alone solve is not needed.
+    std::vector<Mat3> reduced(n, Mat3::Zero());
+    for (int r = 0; r < n; ++r) reduced[r] = net_block.Lrr.block<3, 3>(3 * r, 3 * r);
+    const std::vector<double>& sp = net->slot_prior_info();
+    for (int sidx : net_block.touched) {
+      const NetworkBlock::Slot& sl = net_block.slots[sidx];
+      const double d = sl.lbb + sp[sidx];
+      if (!(d > 0.0)) continue;
+      for (int k = 0; k < sl.lrb.n; ++k) reduced[sl.lrb.radar[k]].noalias() -= sl.lrb.v[k] * sl.lrb.v[k].transpose() / d;
+    }
+    for (int r = 0; r < n; ++r) {
+      const int cnt = net_block.count(r);
+      if (cnt == 0) continue;
+      bool ok = cnt >= e.min_pairs_per_block;
+      if (ok) {
+        Mat3 D = reduced[r];
+        ok = ScaledConditionNumber3(D) < e.max_condition_number;
+        if (!ok && radars[r].block_ft_plots > 0) {
+          const double sk = e.fixed_transponder_range_gain_sigma;
+          D(kRangeGain, kRangeGain) += 1.0 / (sk * sk);
+          ok = ScaledConditionNumber3(D) < e.max_condition_number;
+        }
+      }
+      if (ok) {
+        (*updated)[r] = 1;
+      } else {
+        counters.blocks_unobservable++;
+      }
+    }
+    if (net_block.samples() > 0) {
+      net->Update(net_block, lin);
+      report->pair_filters_updated = 1;
+    }
+    for (auto& pp : pairs) {
+      Pair& pr = *pp;
+      PairReport rep;
+      rep.i = pr.i;
+      rep.j = pr.j;
+      rep.pairs = pr.block_pairs;
+      rep.observable = (*updated)[pr.i] && (*updated)[pr.j] && pr.block_pairs > 0;
+      rep.reason = rep.observable ? "" : (pr.block_pairs == 0 ? "no data" : "radar not observable in this block");
+      if (rep.observable) {  // network coupling: the joint filter's estimate (no pair-alone estimate)
+        rep.block_estimate.head<3>() = net->RadarMean(pr.i);
+        rep.block_estimate.tail<3>() = net->RadarMean(pr.j);
+        rep.block_sigma = net->PairCovariance(pr.i, pr.j).diagonal().cwiseSqrt();
+      }
+      report->pair_reports.push_back(rep);
+      pr.block_pairs = 0;
+    }
+    if (net->initialised()) {
+      for (int r = 0; r < n; ++r)
+        (*cand)[r] = {true, net->RadarMean(r), net->RadarCovariance(r), net->RadarDataInformation(r)};
+    }
+    net_block.Clear();
+    net_ft_block.Clear();
+    if (net->initialised()) std::vector<BootGroup>().swap(net_boot);
+    else net_boot.clear();
+    // Aircraft whose delay slot's coupling filled up get a fresh slot.
+    for (auto& ac : aircraft_state) {
+      if (!ac.reslot || ac.net_slot < 0) continue;
+      net->RemoveSlot(ac.net_slot);
+      ac.net_slot = -1;
+      ac.reslot = false;
+      ac.slot_radars = 0;
+      ac.group.n = 0;  // flushed above; the next plot starts a group on the new slot
+    }
+  }
+
+  // Gauss–Newton over the network's first block, as Bootstrap does for a pair.
+  void BootstrapNetwork(Eigen::VectorXd* lin) {
+    Eigen::VectorXd delta;
+    Eigen::MatrixXd cov;
+    const std::vector<double>& sp = net->slot_prior_info();
+    if (!SolveNetworkBlock(net_block, sp, diffuse_diag, &delta, &cov)) return;
+    Eigen::VectorXd x = *lin;
+    bool replayed = false;
+    for (int it = 0; it < options.estimation.bootstrap_iterations; ++it) {
+      const Eigen::VectorXd step = delta;
+      x += step;
+      net_scratch.Clear();
+      for (const BootGroup& bg : net_boot) ReplayBoot(bg, x, &net_scratch);
+      net_scratch.Complete();
+      Eigen::VectorXd next;
+      Eigen::MatrixXd next_cov;
+      if (!SolveNetworkBlock(net_scratch, sp, diffuse_diag, &next, &next_cov)) {
+        x -= step;
+        break;
+      }
+      replayed = true;
+      delta = next;
+      cov = next_cov;
+      bool small = true;
+      for (Eigen::Index k = 0; k < step.size(); ++k)
+        small = small && std::abs(step[k]) < 1e-9 * std::sqrt(cov(k, k)) + 1e-15;
+      if (small) break;
+    }
+    if (!replayed) return;
+    std::swap(net_block, net_scratch);
+    *lin = x;
+  }
+
+  // Schemes 1–3 and scheme 4 with coupling pair: the pairs' block estimates.
+  void FirePairs(double dt, BlockReport* report, std::vector<char>* updated, std::vector<Candidate>* cand) {
+    const auto& e = options.estimation;
+    const int n = n_radars;
+    const int scheme = e.scheme;
+    const Vec3 q3 = q_per_s.head<3>();
+    // Schemes 1–2: per radar, the pairs' block estimates of this block.
+    std::vector<std::vector<Contribution>> block_contrib(scheme <= 2 ? n : 0);
     for (auto& pp : pairs) {
       Pair& pr = *pp;
       BlockEstimate est = SolveBlock(pr);
-      radar_pairs[pr.i] += pr.block_pairs;
-      radar_pairs[pr.j] += pr.block_pairs;
-      pr.filter.Predict(q_per_s, dt);
+      if (scheme == 4) pr.filter.Predict(q_per_s, dt);
+      if (scheme == 3) {
+        pr.fi.Predict(q3, dt);
+        pr.fj.Predict(q3, dt);
+      }
       Vec6 lin = LinR(pr);
+      const Vec6 lin0 = lin;
       if (est.observable) {
-        if (!pr.filter.initialised() && !pr.bootstrap.empty()) est = Bootstrap(pr, est, &lin);
-        if (est.use_arrow)
-          pr.filter.UpdateArrow(e.estimator == Estimator::kEkf ? pr.ekf.arrow() : pr.acc.info(), lin);
-        else
-          pr.filter.UpdatePseudo(est.info, est.info_vec, lin);
-        report.pair_filters_updated++;
-        if (pr.for_i) updated[pr.i] = 1;
-        if (pr.for_j) updated[pr.j] = 1;
+        if (!PairInitialised(pr) && !pr.bootstrap.empty()) est = Bootstrap(pr, est, &lin);
+        const Vec6 total = lin + est.delta;
+        switch (scheme) {
+          case 4:
+            if (est.use_arrow)
+              pr.filter.UpdateArrow(e.estimator == Estimator::kEkf ? pr.ekf.arrow() : pr.acc.info(), lin);
+            else
+              pr.filter.UpdatePseudo(est.info, est.info_vec, lin);
+            break;
+          case 3:
+            pr.fi.Update(total.head<3>(), est.cov.topLeftCorner<3, 3>());
+            pr.fj.Update(total.tail<3>(), est.cov.bottomRightCorner<3, 3>());
+            break;
+          default:
+            // Scheme 1 combines the totals, scheme 2 the differential
+            // corrections over the radar's current correction lin0.
+            if (pr.for_i)
+              block_contrib[pr.i].push_back({scheme == 1 ? Vec3(total.head<3>()) : Vec3(total.head<3>() - lin0.head<3>()),
+                                             est.cov.topLeftCorner<3, 3>()});
+            if (pr.for_j)
+              block_contrib[pr.j].push_back({scheme == 1 ? Vec3(total.tail<3>()) : Vec3(total.tail<3>() - lin0.tail<3>()),
+                                             est.cov.bottomRightCorner<3, 3>()});
+            break;
+        }
+        pr.bootstrapped = true;
+        report->pair_filters_updated++;
+        if (pr.for_i) (*updated)[pr.i] = 1;
+        if (pr.for_j) (*updated)[pr.j] = 1;
       } else if (pr.block_pairs > 0) {
         counters.blocks_unobservable++;
       }
@@ -554,55 +1242,51 @@ struct Pipeline::Impl {
         rep.block_estimate = lin + est.delta;
         rep.block_sigma = est.cov.diagonal().cwiseSqrt();
       }
-      report.pair_reports.push_back(rep);
+      report->pair_reports.push_back(rep);
       pr.acc.Clear();
-      if (pr.filter.initialised()) std::vector<RawPair>().swap(pr.bootstrap);
+      if (PairInitialised(pr)) std::vector<RawPair>().swap(pr.bootstrap);
       else pr.bootstrap.clear();
       pr.ekf_ready = false;
       if (e.estimator == Estimator::kEkf) ResetEkf(pr);
       pr.block_pairs = 0;
     }
-    // Per-radar combination (paper §5–6, scheme 4: filter per pair, then combine).
     std::vector<Contribution> contrib;
     for (int r = 0; r < n; ++r) {
-      contrib.clear();
-      for (auto& pp : pairs) {
-        const Pair& pr = *pp;
-        if (!pr.filter.initialised()) continue;
-        if (pr.i == r && pr.for_i) contrib.push_back({pr.filter.x().head<3>(), pr.filter.P().topLeftCorner<3, 3>()});
-        if (pr.j == r && pr.for_j) contrib.push_back({pr.filter.x().tail<3>(), pr.filter.P().bottomRightCorner<3, 3>()});
-      }
-      Radar& rd = radars[r];
-      RadarEstimate& est = rd.estimate;
-      est.pairs_in_block = radar_pairs[r];
-      Vec3 x;
-      Mat3 P;
-      if (Combine(contrib, e.combination, &x, &P)) {
-        rd.bias = RadarBias::FromVec(x);
-        est.bias = rd.bias;
-        est.covariance = P;
-        rd.ever_estimated = true;
-      }
-      if (!rd.ever_estimated) {
-        est.status = EstimateStatus::kNoEstimate;
-      } else if (updated[r]) {
-        est.status = EstimateStatus::kValid;
-        est.blocks_without_data = 0;
+      Candidate& c = (*cand)[r];
+      if (scheme <= 2) {
+        // Combination of this block's estimates, then the radar's time filter.
+        Radar& rd = radars[r];
+        rd.filter.Predict(q3, dt);
+        Vec3 m;
+        Mat3 C;
+        if (Combine(block_contrib[r], e.combination, &m, &C)) {
+          if (scheme == 2) m += rd.bias.vec();  // measured totals = correction + combined δ
+          rd.filter.Update(m, C);
+        }
+        if (rd.filter.initialised()) c = {true, rd.filter.x(), rd.filter.P(), Mat3::Zero()};
       } else {
-        est.blocks_without_data++;
-        est.status = est.blocks_without_data >= e.stale_after_blocks ? EstimateStatus::kStale
-                                                                     : EstimateStatus::kUnobservable;
+        // Per-radar combination of the pair filters (paper §5–6).
+        contrib.clear();
+        for (auto& pp : pairs) {
+          const Pair& pr = *pp;
+          if (!PairInitialised(pr)) continue;
+          if (scheme == 4) {
+            if (pr.i == r && pr.for_i) contrib.push_back({pr.filter.x().head<3>(), pr.filter.P().topLeftCorner<3, 3>()});
+            if (pr.j == r && pr.for_j)
+              contrib.push_back({pr.filter.x().tail<3>(), pr.filter.P().bottomRightCorner<3, 3>()});
+          } else {
+            if (pr.i == r && pr.for_i && pr.fi.initialised()) contrib.push_back({pr.fi.x(), pr.fi.P()});
+            if (pr.j == r && pr.for_j && pr.fj.initialised()) contrib.push_back({pr.fj.x(), pr.fj.P()});
+          }
+        }
+        Vec3 x;
+        Mat3 P;
+        if (Combine(contrib, e.combination, &x, &P)) c = {true, x, P, Mat3::Zero()};
       }
+      // The pairs' guard already judged observability: the combined
+      // information passes the publication guard.
+      if (c.have && !InvertSpd3(c.P, &c.info)) c.have = false;
     }
-    // Transponder filters restart from the pairs' joint posteriors (nuisance mode).
-    if (e.transponder_nuisance && options.transponder.enabled) RestartTransponders();
-    RetireAircraft(close_time);
-    block_pairs = 0;
-    counters.blocks++;
-    report.block = counters.blocks - 1;
-    report.radars.reserve(n);
-    for (const auto& r : radars) report.radars.push_back(r.estimate);
-    if (callback) callback(report);
   }
 
   BlockEstimate SolveBlock(Pair& pr) {
@@ -651,6 +1335,20 @@ struct Pipeline::Impl {
   }
 
   void RestartTransponders() {
+    if (network_mode) {
+      for (std::size_t a = 0; a < aircraft_state.size(); ++a) {
+        Aircraft& ac = aircraft_state[a];
+        if (!ac.active || ac.net_slot < 0 || !net->initialised()) continue;
+        if (transponder.updates(static_cast<AircraftIndex>(a)) == 0) continue;
+        const double var = net->slot_variance(ac.net_slot);
+        transponder.Restart(static_cast<AircraftIndex>(a), net->slot_bias(ac.net_slot), var);
+        transponder_restarted[a] = 1;
+        ac.slot_var = var;  // the gate's cache for the next block (FireBlock increments the epoch)
+        ac.slot_var_epoch = lin_epoch + 1;
+      }
+      return;
+    }
+    if (options.estimation.scheme != 4) return;  // schemes 1–3 carry no delay across blocks
     // Best (smallest σ) joint posterior of each aircraft over its pairs.
     for (std::size_t a = 0; a < aircraft_state.size(); ++a) {
       const Aircraft& ac = aircraft_state[a];
@@ -675,15 +1373,14 @@ struct Pipeline::Impl {
       Aircraft& ac = aircraft_state[a];
       if (!ac.active || now - ac.last_seen <= timeout) continue;
       for (int k = 0; k < ac.n_slots; ++k) pairs[ac.slots[k].pair]->filter.RemoveSlot(ac.slots[k].slot);
+      if (ac.net_slot >= 0) net->RemoveSlot(ac.net_slot);
       ac = Aircraft{};  // its transponder estimate stays readable (TransponderFilter)
     }
   }
 
   void Finish() {
     if (!started) return;
-    bool any = false;
-    for (auto& p : pairs) any = any || p->block_pairs > 0;
-    if (!any) return;
+    if (block_pairs == 0 && ft_block_samples == 0) return;
     const double T = options.estimation.block_period_s;
     // The partial block closes at the last data time.
     FireBlock(std::max(data_time, current_block * T), data_time - current_block * T);
@@ -694,6 +1391,8 @@ struct Pipeline::Impl {
   FlatProjection flat;
   std::shared_ptr<const PlaneProjection> custom_projection;
   const PlaneProjection* projection;
+  int n_radars = 0;
+  bool network_mode = false;
   std::vector<Radar> radars;
   std::vector<std::unique_ptr<Pair>> pairs;
   std::vector<int> pair_index;
@@ -706,6 +1405,7 @@ struct Pipeline::Impl {
   Mat6 prior_info;       ///< filters' initial information (diffuse)
   Mat6 gate_prior_info;  ///< configured prior
   Mat6 gate_prior_cov;
+  Vec3 radar_prior_info = Vec3::Zero();
   double slot_prior_info = 0.0;
   Vec6 q_per_s = Vec6::Zero();
   Vec6 plant = Vec6::Zero();
@@ -713,6 +1413,18 @@ struct Pipeline::Impl {
   std::int64_t current_block = 0;
   TimeS data_time = -std::numeric_limits<double>::infinity();
   int block_pairs = 0;
+  int ft_block_samples = 0;
+  // network coupling
+  std::unique_ptr<NetworkFilter> net;
+  NetworkBlock net_block, net_ft_block, net_scratch;
+  Eigen::VectorXd diffuse_diag;
+  std::vector<BootGroup> net_boot;
+  std::uint64_t lin_epoch = 1;
+  // fixed transponders
+  std::vector<FixedTransponderState> ft_state;
+  std::vector<int> ft_of_aircraft;
+  std::vector<std::unique_ptr<NetworkFilter>> ft_filter;  ///< distributed, per radar
+  std::vector<NetworkBlock> ft_block;
   std::function<void(const BlockReport&)> callback;
 };
 

@@ -6,6 +6,7 @@
 // to a default.
 #include "ssrbias/io/config.hpp"
 
+#include "ssrbias/core/aircraft_registry.hpp"
 #include "ssrbias/io/text.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -302,6 +303,83 @@ void ParseRadars(const Parser& p, const YAML::Node& node, Projection projection,
   }
 }
 
+// Fixed transponders (site monitors): a surveyed position and the identity
+// their plots carry, given as exactly one of track_id, mode_s, mode_3a.
+void ParseFixedTransponders(const Parser& p, const YAML::Node& node, Projection projection,
+                            std::vector<FixedTransponderSite>* sites, std::vector<GeodeticPoint>* geodetic) {
+  if (node.IsNull()) return;
+  if (!node.IsSequence()) p.Fail("fixed_transponders", node, "must be a list");
+  std::map<std::string, std::size_t> ids;
+  std::map<std::string, std::size_t> identities;
+  for (std::size_t i = 0; i < node.size(); ++i) {
+    const std::string prefix = "fixed_transponders[" + std::to_string(i) + "]";
+    FixedTransponderSite f;
+    GeodeticPoint g;
+    bool has_id = false;
+    bool has_position = false;
+    std::string identity_key;
+    const auto identity = [&](const char* which) {
+      return [&, which](const YAML::Node& v, const std::string& k) {
+        if (!identity_key.empty()) p.FailKey(k, "give one of track_id, mode_s, mode_3a (also " + identity_key + ")");
+        identity_key = which;
+        const std::string text = p.NonEmptyString(v, k);
+        const std::string_view w = which;
+        if (w == "mode_s" && !IsHexDigits(text, 6)) p.Fail(k, v, "must be 6 hex digits");
+        if (w == "mode_3a" && !IsOctalDigits(text, 4)) p.Fail(k, v, "must be 4 octal digits");
+        f.identity = w == "track_id" ? AircraftIdentity(text, {}, {})
+                     : w == "mode_s" ? AircraftIdentity({}, text, {})
+                                     : AircraftIdentity({}, {}, text);
+      };
+    };
+    p.Map(node[i], prefix,
+          {{"id",
+            [&](const YAML::Node& v, const std::string& k) {
+              f.id = p.NonEmptyString(v, k);
+              has_id = true;
+            }},
+           {"track_id", identity("track_id")},
+           {"mode_s", identity("mode_s")},
+           {"mode_3a", identity("mode_3a")},
+           {"position",
+            [&](const YAML::Node& v, const std::string& k) {
+              has_position = true;
+              bool x = false, y = false, lat = false, lon = false;
+              if (projection == Projection::kFlat) {
+                p.Map(v, k,
+                      {{"x_m", [&](const YAML::Node& n, const std::string& kk) { f.x_m = p.Number(n, kk); x = true; }},
+                       {"y_m", [&](const YAML::Node& n, const std::string& kk) { f.y_m = p.Number(n, kk); y = true; }},
+                       {"height_m", [&](const YAML::Node& n, const std::string& kk) { f.height_m = p.InRange(n, kk, -1000, 10000); }}});
+                if (!x) p.FailKey(k + ".x_m", "required with system.projection flat");
+                if (!y) p.FailKey(k + ".y_m", "required with system.projection flat");
+              } else {
+                p.Map(v, k,
+                      {{"lat_deg", [&](const YAML::Node& n, const std::string& kk) { g.lat_deg = p.InRange(n, kk, -90, 90); lat = true; }},
+                       {"lon_deg", [&](const YAML::Node& n, const std::string& kk) { g.lon_deg = p.InRange(n, kk, -180, 180); lon = true; }},
+                       {"alt_m", [&](const YAML::Node& n, const std::string& kk) { f.height_m = p.InRange(n, kk, -1000, 10000); }}});
+                if (!lat) p.FailKey(k + ".lat_deg", "required with system.projection wgs84");
+                if (!lon) p.FailKey(k + ".lon_deg", "required with system.projection wgs84");
+              }
+            }},
+           {"delay_m", [&](const YAML::Node& v, const std::string& k) { f.delay_m = p.Number(v, k); }},
+           {"sigma_delay_m", [&](const YAML::Node& v, const std::string& k) { f.sigma_delay_m = p.Positive(v, k); }},
+           {"sigma_position_m", [&](const YAML::Node& v, const std::string& k) { f.sigma_position_m = p.NonNegative(v, k); }}});
+    if (!node[i].IsMap()) p.Fail(prefix, node[i], "must be a mapping");
+    if (!has_id) p.FailKey(prefix + ".id", "required");
+    if (identity_key.empty()) p.FailKey(prefix, "needs the identity of its plots: one of track_id, mode_s, mode_3a");
+    if (!has_position) p.FailKey(prefix + ".position", "required");
+    if (const auto [it, fresh] = ids.emplace(f.id, i); !fresh) {
+      p.Fail(prefix + ".id", node[i]["id"], "duplicate fixed transponder id (also fixed_transponders[" +
+                                               std::to_string(it->second) + "])");
+    }
+    if (const auto [it, fresh] = identities.emplace(f.identity, i); !fresh) {
+      p.Fail(prefix + "." + identity_key, node[i][identity_key],
+             "duplicate fixed transponder identity (also fixed_transponders[" + std::to_string(it->second) + "])");
+    }
+    sites->push_back(std::move(f));
+    geodetic->push_back(g);
+  }
+}
+
 void ParseEstimation(const Parser& p, const YAML::Node& node, EstimationOptions* e) {
   const auto positive = [&](double* field) {
     return [&p, field](const YAML::Node& v, const std::string& k) { *field = p.Positive(v, k); };
@@ -325,6 +403,11 @@ void ParseEstimation(const Parser& p, const YAML::Node& node, EstimationOptions*
             e->pairs = p.Choice<PairSelection>(
                 v, k, {{"all", PairSelection::kAll}, {"disjoint", PairSelection::kDisjoint}, {"adjacent", PairSelection::kAdjacent}});
           }},
+         {"coupling",
+          [&](const YAML::Node& v, const std::string& k) {
+            e->coupling = p.Choice<Coupling>(
+                v, k, {{"auto", Coupling::kAuto}, {"network", Coupling::kNetwork}, {"pair", Coupling::kPair}});
+          }},
          {"pair_max_gap_s", non_negative(&e->pair_max_gap_s)},
          {"gate_chi2", positive(&e->gate_chi2)},
          {"min_pairs_per_block",
@@ -347,9 +430,17 @@ void ParseEstimation(const Parser& p, const YAML::Node& node, EstimationOptions*
          {"ekf_plant_noise_range_bias_m", non_negative(&e->ekf_plant_noise_range_bias_m)},
          {"ekf_plant_noise_range_gain", non_negative(&e->ekf_plant_noise_range_gain)},
          {"ekf_plant_noise_azimuth_deg", non_negative(&e->ekf_plant_noise_azimuth_deg)},
+         {"bootstrap_iterations",
+          [&](const YAML::Node& v, const std::string& k) { e->bootstrap_iterations = p.Integer(v, k, 0, 50); }},
          {"aircraft_timeout_s", positive(&e->aircraft_timeout_s)},
          {"stale_after_blocks",
-          [&](const YAML::Node& v, const std::string& k) { e->stale_after_blocks = p.Integer(v, k, 1, 1000000000); }}});
+          [&](const YAML::Node& v, const std::string& k) { e->stale_after_blocks = p.Integer(v, k, 1, 1000000000); }},
+         {"fixed_transponder_mode",
+          [&](const YAML::Node& v, const std::string& k) {
+            e->fixed_transponder_mode = p.Choice<FixedTransponderMode>(
+                v, k, {{"centralised", FixedTransponderMode::kCentralised}, {"distributed", FixedTransponderMode::kDistributed}});
+          }},
+         {"fixed_transponder_range_gain_sigma", positive(&e->fixed_transponder_range_gain_sigma)}});
 }
 
 void ParseTransponder(const Parser& p, const YAML::Node& node, TransponderOptions* t) {
@@ -474,8 +565,8 @@ ServiceConfig ParseConfig(const std::string& yaml_text, const std::string& path)
     std::map<std::string, YAML::Node> sections;
     const auto keep = [&](const YAML::Node& v, const std::string& k) { sections[k] = v; };
     p.Map(root, "",
-          {{"system", keep}, {"radars", keep}, {"estimation", keep}, {"transponder", keep},
-           {"dds", keep}, {"state", keep}, {"logging", keep}});
+          {{"system", keep}, {"radars", keep}, {"fixed_transponders", keep}, {"estimation", keep},
+           {"transponder", keep}, {"dds", keep}, {"state", keep}, {"logging", keep}});
     const auto section = [&](const char* name) {
       const auto it = sections.find(name);
       return it == sections.end() ? YAML::Node(YAML::NodeType::Null) : it->second;
@@ -483,6 +574,8 @@ ServiceConfig ParseConfig(const std::string& yaml_text, const std::string& path)
     ParseSystem(p, section("system"), &config.system);
     if (sections.count("radars") == 0) p.FailKey("radars", "required (a list of at least one radar)");
     ParseRadars(p, section("radars"), config.system.projection, &config.pipeline.network.radars);
+    ParseFixedTransponders(p, section("fixed_transponders"), config.system.projection,
+                           &config.pipeline.network.fixed_transponders, &config.fixed_transponder_geodetic);
     ParseEstimation(p, section("estimation"), &config.pipeline.estimation);
     ParseTransponder(p, section("transponder"), &config.pipeline.transponder);
     ParseDds(p, section("dds"), &config.dds);
@@ -542,12 +635,42 @@ std::string ConfigToYaml(const ServiceConfig& c) {
     y << "    max_range_m: " << Num(r.max_range_m) << "\n";
     y << "    scan_period_s: " << Num(r.scan_period_s) << "\n";
   }
+  const auto& fts = c.pipeline.network.fixed_transponders;
+  if (!fts.empty()) y << "fixed_transponders:\n";
+  for (std::size_t i = 0; i < fts.size(); ++i) {
+    const FixedTransponderSite& f = fts[i];
+    y << "  - id: " << Quoted(f.id) << "\n";
+    // Back from the identity AircraftIdentity() built to the column it came from.
+    const std::string_view identity = f.identity;
+    for (const auto& [prefix, key] : {std::pair<std::string_view, const char*>{"track:", "track_id"},
+                                      {"mode_s:", "mode_s"},
+                                      {"mode_3a:", "mode_3a"}}) {
+      if (identity.substr(0, prefix.size()) == prefix) {
+        y << "    " << key << ": " << Quoted(std::string(identity.substr(prefix.size()))) << "\n";
+        break;
+      }
+    }
+    if (s.projection == Projection::kFlat) {
+      y << "    position: {x_m: " << Num(f.x_m) << ", y_m: " << Num(f.y_m);
+      if (std::isfinite(f.height_m)) y << ", height_m: " << Num(f.height_m);
+      y << "}\n";
+    } else {
+      const GeodeticPoint g = i < c.fixed_transponder_geodetic.size() ? c.fixed_transponder_geodetic[i] : GeodeticPoint{};
+      y << "    position: {lat_deg: " << Num(g.lat_deg) << ", lon_deg: " << Num(g.lon_deg);
+      if (std::isfinite(f.height_m)) y << ", alt_m: " << Num(f.height_m);
+      y << "}\n";
+    }
+    y << "    delay_m: " << Num(f.delay_m) << "\n";
+    y << "    sigma_delay_m: " << Num(f.sigma_delay_m) << "\n";
+    y << "    sigma_position_m: " << Num(f.sigma_position_m) << "\n";
+  }
   y << "estimation:\n";
   y << "  block_period_s: " << Num(e.block_period_s) << "\n";
   y << "  estimator: " << ToString(e.estimator) << "\n";
   y << "  scheme: " << e.scheme << "\n";
   y << "  combination: " << ToString(e.combination) << "\n";
   y << "  pairs: " << ToString(e.pairs) << "\n";
+  y << "  coupling: " << ToString(e.coupling) << "\n";
   y << "  pair_max_gap_s: " << Num(e.pair_max_gap_s) << "\n";
   y << "  gate_chi2: " << Num(e.gate_chi2) << "\n";
   y << "  min_pairs_per_block: " << e.min_pairs_per_block << "\n";
@@ -565,8 +688,11 @@ std::string ConfigToYaml(const ServiceConfig& c) {
   y << "  ekf_plant_noise_range_bias_m: " << Num(e.ekf_plant_noise_range_bias_m) << "\n";
   y << "  ekf_plant_noise_range_gain: " << Num(e.ekf_plant_noise_range_gain) << "\n";
   y << "  ekf_plant_noise_azimuth_deg: " << Num(e.ekf_plant_noise_azimuth_deg) << "\n";
+  y << "  bootstrap_iterations: " << e.bootstrap_iterations << "\n";
   y << "  aircraft_timeout_s: " << Num(e.aircraft_timeout_s) << "\n";
   y << "  stale_after_blocks: " << e.stale_after_blocks << "\n";
+  y << "  fixed_transponder_mode: " << ToString(e.fixed_transponder_mode) << "\n";
+  y << "  fixed_transponder_range_gain_sigma: " << Num(e.fixed_transponder_range_gain_sigma) << "\n";
   y << "transponder:\n";
   y << "  enabled: " << (t.enabled ? "true" : "false") << "\n";
   y << "  prior_sigma_m: " << Num(t.prior_sigma_m) << "\n";
@@ -617,6 +743,26 @@ bool SameConfig(const ServiceConfig& a, const ServiceConfig& b, std::string* dif
     num("radars[].scan_period_s", ra[i].scan_period_s, rb[i].scan_period_s);
     if (!diff.empty()) diff = "radars[" + std::to_string(i) + "]: " + diff;
   }
+  const auto& fa = a.pipeline.network.fixed_transponders;
+  const auto& fb = b.pipeline.network.fixed_transponders;
+  num("fixed_transponders (count)", static_cast<double>(fa.size()), static_cast<double>(fb.size()));
+  for (std::size_t i = 0; i < std::min(fa.size(), fb.size()) && diff.empty(); ++i) {
+    str("fixed_transponders[].id", fa[i].id, fb[i].id);
+    str("fixed_transponders[].identity", fa[i].identity, fb[i].identity);
+    num("fixed_transponders[].position.x_m", fa[i].x_m, fb[i].x_m);
+    num("fixed_transponders[].position.y_m", fa[i].y_m, fb[i].y_m);
+    num("fixed_transponders[].position.height_m", fa[i].height_m, fb[i].height_m);
+    num("fixed_transponders[].delay_m", fa[i].delay_m, fb[i].delay_m);
+    num("fixed_transponders[].sigma_delay_m", fa[i].sigma_delay_m, fb[i].sigma_delay_m);
+    num("fixed_transponders[].sigma_position_m", fa[i].sigma_position_m, fb[i].sigma_position_m);
+    if (i < a.fixed_transponder_geodetic.size() && i < b.fixed_transponder_geodetic.size()) {
+      num("fixed_transponders[].position.lat_deg", a.fixed_transponder_geodetic[i].lat_deg,
+          b.fixed_transponder_geodetic[i].lat_deg);
+      num("fixed_transponders[].position.lon_deg", a.fixed_transponder_geodetic[i].lon_deg,
+          b.fixed_transponder_geodetic[i].lon_deg);
+    }
+    if (!diff.empty()) diff = "fixed_transponders[" + std::to_string(i) + "]: " + diff;
+  }
   const EstimationOptions& x = a.pipeline.estimation;
   const EstimationOptions& z = b.pipeline.estimation;
   num("estimation.block_period_s", x.block_period_s, z.block_period_s);
@@ -624,6 +770,7 @@ bool SameConfig(const ServiceConfig& a, const ServiceConfig& b, std::string* dif
   num("estimation.scheme", x.scheme, z.scheme);
   num("estimation.combination", static_cast<int>(x.combination), static_cast<int>(z.combination));
   num("estimation.pairs", static_cast<int>(x.pairs), static_cast<int>(z.pairs));
+  num("estimation.coupling", static_cast<int>(x.coupling), static_cast<int>(z.coupling));
   num("estimation.pair_max_gap_s", x.pair_max_gap_s, z.pair_max_gap_s);
   num("estimation.gate_chi2", x.gate_chi2, z.gate_chi2);
   num("estimation.min_pairs_per_block", x.min_pairs_per_block, z.min_pairs_per_block);
@@ -643,6 +790,11 @@ bool SameConfig(const ServiceConfig& a, const ServiceConfig& b, std::string* dif
   num("estimation.ekf_plant_noise_azimuth_deg", x.ekf_plant_noise_azimuth_deg, z.ekf_plant_noise_azimuth_deg);
   num("estimation.aircraft_timeout_s", x.aircraft_timeout_s, z.aircraft_timeout_s);
   num("estimation.stale_after_blocks", x.stale_after_blocks, z.stale_after_blocks);
+  num("estimation.bootstrap_iterations", x.bootstrap_iterations, z.bootstrap_iterations);
+  num("estimation.fixed_transponder_mode", static_cast<int>(x.fixed_transponder_mode),
+      static_cast<int>(z.fixed_transponder_mode));
+  num("estimation.fixed_transponder_range_gain_sigma", x.fixed_transponder_range_gain_sigma,
+      z.fixed_transponder_range_gain_sigma);
   const TransponderOptions& ta = a.pipeline.transponder;
   const TransponderOptions& tb = b.pipeline.transponder;
   num("transponder.enabled", ta.enabled, tb.enabled);

@@ -202,6 +202,28 @@ bool Scenario::Validate(std::string* error) const {
       return Fail(error, "random_aircraft.first_track_id", ra.first_track_id, "must be >= 0");
   }
 
+  std::set<std::string> ft_ids;
+  for (std::size_t i = 0; i < fixed_transponders.size(); ++i) {
+    const SimFixedTransponder& f = fixed_transponders[i];
+    const std::string p = "fixed_transponders[" + std::to_string(i) + "].";
+    if (f.id.empty()) return Fail(error, p + "id", "\"\"", "must not be empty");
+    if (!ft_ids.insert(f.id).second) return Fail(error, p + "id", f.id, "duplicate fixed transponder id");
+    if (f.mode_s.empty() && f.mode_3a.empty())
+      return Fail(error, p + "mode_s", "<missing>", "a fixed transponder needs mode_s or mode_3a");
+    if (!f.mode_s.empty() && !(f.mode_s.size() == 6 && AllOf(f.mode_s, IsHex)))
+      return Fail(error, p + "mode_s", f.mode_s, "must be 6 hex digits");
+    if (!f.mode_3a.empty() && !(f.mode_3a.size() == 4 && AllOf(f.mode_3a, IsOctal)))
+      return Fail(error, p + "mode_3a", f.mode_3a, "must be 4 octal digits");
+    if (!Finite(f.position_m.x()) || !Finite(f.position_m.y()))
+      return Fail(error, p + "position", f.position_m.x(), "must be finite");
+    if (!Finite(f.delay_m)) return Fail(error, p + "delay_m", f.delay_m, "must be finite");
+    if (!(f.sigma_delay_m > 0.0) || !Finite(f.sigma_delay_m))
+      return Fail(error, p + "sigma_delay_m", f.sigma_delay_m, "must be > 0");
+  }
+  for (std::size_t i = 0; i < radars.size(); ++i)
+    if (!radars[i].bias_rate.vec().allFinite())
+      return Fail(error, "radars[" + std::to_string(i) + "].bias_rate", "nan", "must be finite");
+
   std::string sub;
   if (!estimation.Validate(&sub)) {
     if (error != nullptr) *error = "service.estimation: " + sub;

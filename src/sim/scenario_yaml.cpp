@@ -177,6 +177,13 @@ void ParseRadar(Map& m, SimRadar* r) {
   r->detection_probability = m.Num("detection_probability", r->detection_probability);
   r->min_range_m = m.Num("min_range_m", r->min_range_m);
   if (m.Has("antenna_phase")) r->antenna_phase = m.Num("antenna_phase", 0.0);
+  if (m.Has("bias_rate")) {
+    Map rate = m.Sub("bias_rate");
+    r->bias_rate.range_bias_m = rate.Num("range_bias_m_per_s", 0.0);
+    r->bias_rate.range_gain = rate.Num("range_gain_per_s", 0.0);
+    r->bias_rate.azimuth_bias_rad = rate.Num("azimuth_bias_deg_per_s", 0.0) * kDegToRad;
+    rate.Done();
+  }
   const auto outages = m.Seq("outages");
   for (std::size_t k = 0; k < outages.size(); ++k) {
     Map o(outages[k], Index(m.Key("outages"), k), &m.source());
@@ -356,6 +363,23 @@ ScenarioFile ParseScenarioFile(const std::string& yaml_text, const std::string& 
       AircraftSpec a;
       ParseAircraft(m, i, &a);
       sc.aircraft.push_back(std::move(a));
+    }
+    const auto fixed = top.Seq("fixed_transponders");
+    for (std::size_t i = 0; i < fixed.size(); ++i) {
+      Map m(fixed[i], Index("fixed_transponders", i), &file.source);
+      SimFixedTransponder f;
+      f.id = m.StrReq("id");
+      f.mode_s = m.Str("mode_s").value_or("");
+      f.mode_3a = m.Str("mode_3a").value_or("");
+      if (!m.Has("position")) Throw(m.source(), m.Key("position"), "<missing>", "required");
+      Map pos = m.Sub("position");
+      f.position_m = Vec2(pos.NumReq("x_m"), pos.NumReq("y_m"));
+      pos.Done();
+      f.delay_m = m.Num("delay_m", 0.0);
+      if (m.Has("configured_delay_m")) f.configured_delay_m = m.Num("configured_delay_m", 0.0);
+      f.sigma_delay_m = m.Num("sigma_delay_m", f.sigma_delay_m);
+      m.Done();
+      sc.fixed_transponders.push_back(std::move(f));
     }
     Map random = top.Sub("random_aircraft");
     ParseRandom(random, &sc.random_aircraft);

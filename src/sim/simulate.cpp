@@ -156,6 +156,17 @@ std::vector<SimAircraft> ResolveAircraft(const Scenario& sc, std::uint64_t seed)
     if (ra.manoeuvres) s.legs = RandomLegs(ra, s, sc.duration_s, g);
     out.push_back(std::move(a));
   }
+  // Fixed transponders: stationary, at the ground (no Mode C), after the rest.
+  for (const SimFixedTransponder& f : sc.fixed_transponders) {
+    SimAircraft a;
+    a.spec.mode_s = Upper(f.mode_s);
+    a.spec.mode_3a = f.mode_3a;
+    a.spec.flight_level = kNaN;
+    a.spec.start_m = f.position_m;
+    a.spec.speed_mps = 0.0;
+    a.spec.transponder_bias_m = f.delay_m;
+    out.push_back(std::move(a));
+  }
 
   std::unordered_set<std::string> identities;
   for (SimAircraft& a : out) {
@@ -189,6 +200,19 @@ SimOutput Simulate(const Scenario& sc, std::uint64_t seed) {
   for (const SimRadar& r : sc.radars) {
     out.options.network.radars.push_back(r.site);
     out.radar_biases.push_back(r.bias);
+    out.radar_bias_rates.push_back(r.bias_rate);
+  }
+  const std::size_t first_ft = out.aircraft.size() - sc.fixed_transponders.size();
+  for (std::size_t f = 0; f < sc.fixed_transponders.size(); ++f) {
+    const SimFixedTransponder& s = sc.fixed_transponders[f];
+    FixedTransponderSite site;
+    site.id = s.id;
+    site.identity = out.aircraft[first_ft + f].identity;
+    site.x_m = s.position_m.x();
+    site.y_m = s.position_m.y();
+    site.delay_m = s.configured_delay_m.value_or(s.delay_m);
+    site.sigma_delay_m = s.sigma_delay_m;
+    out.options.network.fixed_transponders.push_back(site);
   }
   out.aircraft_ids.reserve(out.aircraft.size());
   out.transponder_bias_m.reserve(out.aircraft.size());
@@ -282,8 +306,9 @@ SimOutput Simulate(const Scenario& sc, std::uint64_t seed) {
         // Paper eqs (1)–(2).
         const double n_r = sigma_r * z_r;
         const double n_t = sigma_t * z_t;
-        const double Rm = (1.0 + b.range_gain) * R + b.range_bias_m + spec.transponder_bias_m + n_r;
-        const double theta_m = WrapTwoPi(theta + b.azimuth_bias_rad + n_t);
+        const RadarBias bt = RadarBias::FromVec(b.vec() + radar.bias_rate.vec() * t);  // drift (ramp tests)
+        const double Rm = (1.0 + bt.range_gain) * R + bt.range_bias_m + spec.transponder_bias_m + n_r;
+        const double theta_m = WrapTwoPi(theta + bt.azimuth_bias_rad + n_t);
         if (!(Rm > 0.0) || Rm > site.max_range_m) continue;  // instrumented range
 
         Plot plot;
@@ -370,6 +395,11 @@ SimOutput Simulate(const Scenario& sc, std::uint64_t seed) {
     }
   }
   return out;
+}
+
+RadarBias TrueRadarBias(const SimOutput& out, const Scenario& scenario, RadarIndex r, TimeS t) {
+  const Vec3 rate = r < static_cast<RadarIndex>(out.radar_bias_rates.size()) ? out.radar_bias_rates[r].vec() : Vec3::Zero();
+  return RadarBias::FromVec(out.radar_biases[r].vec() + rate * (t - scenario.start_time_s));
 }
 
 }  // namespace ssrbias::sim

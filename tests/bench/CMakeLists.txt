@@ -2,3 +2,16 @@ find_package(benchmark REQUIRED)
 add_executable(core_bench core_bench.cpp)
 target_include_directories(core_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit)
 target_link_libraries(core_bench PRIVATE ssrbias_core benchmark::benchmark)
+
+# Radar networks: the scale benchmark (30 radars, 2,000 aircraft) and the
+# scheme comparison behind the README table (tools/compare_schemes.sh).
+if(TARGET ssrbias_sim)
+  add_executable(network_bench network_bench.cpp)
+  target_link_libraries(network_bench PRIVATE ssrbias_sim ssrbias_core benchmark::benchmark)
+  target_compile_options(network_bench PRIVATE ${SSRBIAS_WARNINGS})
+endif()
+if(TARGET ssrbias_sim_yaml)
+  add_executable(compare_schemes compare_schemes.cpp)
+  target_link_libraries(compare_schemes PRIVATE ssrbias_sim_yaml ssrbias_core)
+  target_compile_options(compare_schemes PRIVATE ${SSRBIAS_WARNINGS})
+endif()

@@ -4,8 +4,13 @@ add_executable(io_tests
   csv_reader_test.cpp
   writer_test.cpp
   offline_test.cpp
-  alloc_test.cpp
 )
 target_link_libraries(io_tests PRIVATE ssrbias_io GTest::gtest_main)
 target_compile_options(io_tests PRIVATE ${SSRBIAS_WARNINGS})
 gtest_discover_tests(io_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS io)
+
+# Replaces the global operator new to count allocations: kept apart.
+add_executable(io_alloc_tests alloc_test.cpp)
+target_link_libraries(io_alloc_tests PRIVATE ssrbias_io GTest::gtest_main)
+target_compile_options(io_alloc_tests PRIVATE ${SSRBIAS_WARNINGS})
+gtest_discover_tests(io_alloc_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS io)

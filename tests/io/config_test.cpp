@@ -6,6 +6,7 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -75,12 +76,23 @@ radars:
     scan_period_s: 5
   - id: R2
     position: {x_m: 150000, y_m: 0}
+fixed_transponders:
+  - id: PARROT1
+    mode_3a: "7776"
+    position: {x_m: 50000, y_m: -20000.5, height_m: 650}
+    delay_m: 12.5
+    sigma_delay_m: 2
+    sigma_position_m: 0.5
+  - id: PARROT2
+    mode_s: 3c0f01
+    position: {x_m: 1, y_m: 2}
 estimation:
   block_period_s: 30
   estimator: ekf
   scheme: 4
   combination: mean
   pairs: adjacent
+  coupling: pair
   pair_max_gap_s: 3
   gate_chi2: 13.8
   min_pairs_per_block: 20
@@ -98,8 +110,11 @@ estimation:
   ekf_plant_noise_range_bias_m: 0.001
   ekf_plant_noise_range_gain: 1e-9
   ekf_plant_noise_azimuth_deg: 1e-6
+  bootstrap_iterations: 7
   aircraft_timeout_s: 300
   stale_after_blocks: 5
+  fixed_transponder_mode: distributed
+  fixed_transponder_range_gain_sigma: 2e-4
 transponder:
   enabled: false
   prior_sigma_m: 20
@@ -154,8 +169,25 @@ logging:
   EXPECT_EQ(e.ekf_plant_noise_range_bias_m, 0.001);
   EXPECT_EQ(e.ekf_plant_noise_range_gain, 1e-9);
   EXPECT_EQ(e.ekf_plant_noise_azimuth_deg, 1e-6);
+  EXPECT_EQ(e.coupling, Coupling::kPair);
+  EXPECT_EQ(e.bootstrap_iterations, 7);
   EXPECT_EQ(e.aircraft_timeout_s, 300);
   EXPECT_EQ(e.stale_after_blocks, 5);
+  EXPECT_EQ(e.fixed_transponder_mode, FixedTransponderMode::kDistributed);
+  EXPECT_EQ(e.fixed_transponder_range_gain_sigma, 2e-4);
+  const auto& ft = c.pipeline.network.fixed_transponders;
+  ASSERT_EQ(ft.size(), 2u);
+  EXPECT_EQ(ft[0].id, "PARROT1");
+  EXPECT_EQ(ft[0].identity, "mode_3a:7776");  // the identity the plot reader builds
+  EXPECT_EQ(ft[0].x_m, 50000);
+  EXPECT_EQ(ft[0].y_m, -20000.5);
+  EXPECT_EQ(ft[0].height_m, 650);
+  EXPECT_EQ(ft[0].delay_m, 12.5);
+  EXPECT_EQ(ft[0].sigma_delay_m, 2);
+  EXPECT_EQ(ft[0].sigma_position_m, 0.5);
+  EXPECT_EQ(ft[1].identity, "mode_s:3C0F01");
+  EXPECT_TRUE(std::isnan(ft[1].height_m));
+  EXPECT_EQ(ft[1].sigma_delay_m, FixedTransponderSite{}.sigma_delay_m);
   EXPECT_FALSE(c.pipeline.transponder.enabled);
   EXPECT_EQ(c.pipeline.transponder.prior_sigma_m, 20);
   EXPECT_EQ(c.pipeline.transponder.apply_below_sigma_m, 10);
@@ -183,12 +215,20 @@ system: {projection: wgs84, origin: {lat_deg: 40.0, lon_deg: -3.5}}
 radars:
   - {id: R1, position: {lat_deg: 40.1, lon_deg: -3.9, alt_m: 700}}
   - {id: R2, position: {lat_deg: 39.9, lon_deg: -2.1, alt_m: 650.5}}
+fixed_transponders:
+  - {id: P1, track_id: "99", position: {lat_deg: 40.05, lon_deg: -3.0, alt_m: 600}}
+estimation: {fixed_transponder_mode: distributed}
 )";
   const ServiceConfig c = ParseConfig(yaml, "config.yaml");
   EXPECT_EQ(c.system.projection, Projection::kWgs84);
   EXPECT_EQ(c.pipeline.network.radars[1].lat_deg, 39.9);
   EXPECT_EQ(c.pipeline.network.radars[1].lon_deg, -2.1);
   EXPECT_EQ(c.pipeline.network.radars[1].alt_m, 650.5);
+  ASSERT_EQ(c.fixed_transponder_geodetic.size(), 1u);
+  EXPECT_EQ(c.fixed_transponder_geodetic[0].lat_deg, 40.05);
+  EXPECT_EQ(c.fixed_transponder_geodetic[0].lon_deg, -3.0);
+  EXPECT_EQ(c.pipeline.network.fixed_transponders[0].identity, "track:99");
+  EXPECT_EQ(c.pipeline.network.fixed_transponders[0].height_m, 600);
   std::string diff;
   EXPECT_TRUE(SameConfig(c, ParseConfig(ConfigToYaml(c)), &diff)) << diff;
 }
@@ -321,6 +361,45 @@ const Rejection kRejections[] = {
     {"bad_pairs", WithSection("estimation: {pairs: some}\n"), "estimation.pairs = some: must be one of all|disjoint|adjacent"},
     {"negative_pair_gap", WithSection("estimation: {pair_max_gap_s: -1}\n"), "estimation.pair_max_gap_s = -1: must be >= 0"},
     {"negative_manoeuvre_sigma", WithSection("estimation: {manoeuvre_sigma_mps2: -0.5}\n"), "estimation.manoeuvre_sigma_mps2 = -0.5: must be >= 0"},
+    {"bad_coupling", WithSection("estimation: {coupling: tight}\n"), "estimation.coupling = tight: must be one of auto|network|pair"},
+    {"bootstrap_too_many", WithSection("estimation: {bootstrap_iterations: 51}\n"), "estimation.bootstrap_iterations = 51: must be in 0..50"},
+    {"bad_fixed_mode", WithSection("estimation: {fixed_transponder_mode: central}\n"),
+     "estimation.fixed_transponder_mode = central: must be one of centralised|distributed"},
+    {"zero_fixed_gain_sigma", WithSection("estimation: {fixed_transponder_range_gain_sigma: 0}\n"),
+     "estimation.fixed_transponder_range_gain_sigma = 0: must be > 0"},
+    {"fixed_not_list", WithSection("fixed_transponders: {id: P}\n"), "fixed_transponders = (a mapping): must be a list"},
+    {"fixed_without_id", WithSection("fixed_transponders:\n  - {mode_3a: \"7776\", position: {x_m: 0, y_m: 0}}\n"),
+     "fixed_transponders[0].id: required"},
+    {"fixed_without_identity", WithSection("fixed_transponders:\n  - {id: P, position: {x_m: 0, y_m: 0}}\n"),
+     "fixed_transponders[0]: needs the identity of its plots: one of track_id, mode_s, mode_3a"},
+    {"fixed_two_identities", WithSection("fixed_transponders:\n  - {id: P, mode_3a: \"7776\", mode_s: 3C0F01, position: {x_m: 0, y_m: 0}}\n"),
+     "fixed_transponders[0].mode_s: give one of track_id, mode_s, mode_3a (also mode_3a)"},
+    {"fixed_bad_mode_s", WithSection("fixed_transponders:\n  - {id: P, mode_s: 3C0F0, position: {x_m: 0, y_m: 0}}\n"),
+     "fixed_transponders[0].mode_s = 3C0F0: must be 6 hex digits"},
+    {"fixed_bad_mode_3a", WithSection("fixed_transponders:\n  - {id: P, mode_3a: \"7778\", position: {x_m: 0, y_m: 0}}\n"),
+     "fixed_transponders[0].mode_3a = 7778: must be 4 octal digits"},
+    {"fixed_without_position", WithSection("fixed_transponders:\n  - {id: P, mode_3a: \"7776\"}\n"),
+     "fixed_transponders[0].position: required"},
+    {"fixed_missing_y", WithSection("fixed_transponders:\n  - {id: P, mode_3a: \"7776\", position: {x_m: 0}}\n"),
+     "fixed_transponders[0].position.y_m: required with system.projection flat"},
+    {"fixed_wgs84_missing_lat",
+     "system: {projection: wgs84}\nradars:\n  - {id: R1, position: {lat_deg: 40, lon_deg: -3, alt_m: 0}}\n"
+     "fixed_transponders:\n  - {id: P, mode_3a: \"7776\", position: {lon_deg: -3}}\n",
+     "fixed_transponders[0].position.lat_deg: required with system.projection wgs84"},
+    {"fixed_duplicate_id",
+     WithSection("fixed_transponders:\n  - {id: P, mode_3a: \"7776\", position: {x_m: 0, y_m: 0}}\n"
+                 "  - {id: P, mode_3a: \"7775\", position: {x_m: 0, y_m: 0}}\n"),
+     "fixed_transponders[1].id = P: duplicate fixed transponder id (also fixed_transponders[0])"},
+    {"fixed_duplicate_identity",
+     WithSection("fixed_transponders:\n  - {id: P, mode_s: 3c0f01, position: {x_m: 0, y_m: 0}}\n"
+                 "  - {id: Q, mode_s: 3C0F01, position: {x_m: 0, y_m: 0}}\n"),
+     "fixed_transponders[1].mode_s = 3C0F01: duplicate fixed transponder identity (also fixed_transponders[0])"},
+    {"fixed_zero_sigma_delay", WithSection("fixed_transponders:\n  - {id: P, mode_3a: \"7776\", position: {x_m: 0, y_m: 0}, sigma_delay_m: 0}\n"),
+     "fixed_transponders[0].sigma_delay_m = 0: must be > 0"},
+    {"fixed_negative_sigma_position", WithSection("fixed_transponders:\n  - {id: P, mode_3a: \"7776\", position: {x_m: 0, y_m: 0}, sigma_position_m: -1}\n"),
+     "fixed_transponders[0].sigma_position_m = -1: must be >= 0"},
+    {"fixed_unknown_key", WithSection("fixed_transponders:\n  - {id: P, mode_3a: \"7776\", position: {x_m: 0, y_m: 0}, delay: 3}\n"),
+     "fixed_transponders[0].delay: unknown key (did you mean fixed_transponders[0].delay_m?)"},
     {"zero_gate", WithSection("estimation: {gate_chi2: 0}\n"), "estimation.gate_chi2 = 0: must be > 0"},
     {"zero_min_pairs", WithSection("estimation: {min_pairs_per_block: 0}\n"), "estimation.min_pairs_per_block = 0: must be in 1..1000000000"},
     {"condition_number_one", WithSection("estimation: {max_condition_number: 1}\n"), "estimation.max_condition_number = 1: must be > 1"},
@@ -358,9 +437,11 @@ INSTANTIATE_TEST_SUITE_P(Every, ConfigRejects, ::testing::ValuesIn(kRejections),
 // and its SameConfig line (src/io/config.cpp) and a line in ReadsEveryKey.
 // This catches the addition; update the expected sizes with the config code.
 TEST(Config, EveryCoreOptionHasAConfigKey) {
-  EXPECT_EQ(sizeof(EstimationOptions), 184u) << "EstimationOptions changed: update src/io/config.cpp";
+  EXPECT_EQ(sizeof(EstimationOptions), 200u) << "EstimationOptions changed: update src/io/config.cpp";
   EXPECT_EQ(sizeof(TransponderOptions), 24u) << "TransponderOptions changed: update src/io/config.cpp";
   EXPECT_EQ(sizeof(RadarSite), 112u) << "RadarSite changed: update src/io/config.cpp";
+  EXPECT_EQ(sizeof(NetworkOptions), 48u) << "NetworkOptions changed: update src/io/config.cpp";
+  EXPECT_EQ(sizeof(FixedTransponderSite), 112u) << "FixedTransponderSite changed: update src/io/config.cpp";
 }
 
 // Rules the core owns (PipelineOptions::Validate) come back as a ConfigError too.

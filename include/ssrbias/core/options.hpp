@@ -18,19 +18,41 @@ enum class Combination { kMean, kBayes };
 /// Which radar pairs are formed (paper §5): all combinations (default),
 /// disjoint pairs, or each radar with an adjacent one.
 enum class PairSelection { kAll, kDisjoint, kAdjacent };
+/// How scheme 4 couples the radars in its time filter:
+///  - network: one joint filter over the 3N biases of the network and one
+///    delay per aircraft, fed with plot groups whose reuse of a plot in
+///    several radar pairs is accounted for exactly (see network_filter.hpp);
+///  - pair: the paper's Fig. 5 literally, one coupled 6-state filter per radar
+///    pair, then the per-radar combination;
+///  - auto: network when it applies (estimator mse, pairs all), else pair.
+enum class Coupling { kAuto, kNetwork, kPair };
+/// How fixed-transponder (site monitor) plots are used (paper end of §4):
+/// centralised = extra measurements in the network information; distributed =
+/// a separate per-radar estimator whose result is combined with the traffic's.
+enum class FixedTransponderMode { kCentralised, kDistributed };
 
 const char* ToString(Estimator e);
 const char* ToString(Combination c);
 const char* ToString(PairSelection p);
+const char* ToString(Coupling c);
+const char* ToString(FixedTransponderMode m);
 
 struct EstimationOptions {
   /// T: a block fires every block_period_s of data time (paper §3).
   double block_period_s = 60.0;
   Estimator estimator = Estimator::kMse;
-  /// Paper §6 scheme 1..4; 4 = coupled per-pair time filtering then combination.
+  /// Paper §6 scheme 1..4 (Figs 2–5): 1 = combination of totals then time
+  /// filtering, 2 = combination of differential corrections then time
+  /// filtering, 3 = uncoupled per-pair time filtering then combination,
+  /// 4 = coupled time filtering (then combination; see `coupling`).
   int scheme = 4;
+  /// Per-radar combination of the pair estimates (schemes 1–3 and scheme 4
+  /// with coupling pair). The network coupling needs none: its per-radar
+  /// result is the marginal of one joint posterior.
   Combination combination = Combination::kBayes;
   PairSelection pairs = PairSelection::kAll;
+  /// Scheme 4 only: see Coupling.
+  Coupling coupling = Coupling::kAuto;
 
   /// Largest time between the two plots of a pair; 0 = the larger of the two
   /// radars' scan periods (DESIGN).
@@ -85,6 +107,17 @@ struct EstimationOptions {
   /// A radar with no pairs for this many blocks is reported stale.
   int stale_after_blocks = 3;
 
+  /// Fixed transponders (NetworkOptions::fixed_transponders): how they enter.
+  FixedTransponderMode fixed_transponder_mode = FixedTransponderMode::kCentralised;
+  /// With a single fixed transponder (and no traffic) ΔR and K of a radar are
+  /// not separable (paper end of §4): the estimate is then published with K
+  /// constrained to 0 ± this σ, so that ΔR carries the range offset seen at
+  /// the transponder with an honest σ. 1e-4 ≈ 47 m at 474 km, the order of
+  /// the tropospheric range-gain errors.
+  double fixed_transponder_range_gain_sigma = 1e-4;
+
+  /// true when scheme 4 runs the joint network filter (Coupling).
+  [[nodiscard]] bool UsesNetworkFilter() const;
   [[nodiscard]] bool Validate(std::string* error) const;
 };
 
@@ -99,8 +132,28 @@ struct TransponderOptions {
   [[nodiscard]] bool Validate(std::string* error) const;
 };
 
+/// A fixed transponder (site monitor, "parrot") at a surveyed position. Its
+/// plots are recognised by their aircraft identity.
+struct FixedTransponderSite {
+  std::string id;        ///< name in messages and reports
+  /// Aircraft identity of its plots, as AircraftIdentity() builds it
+  /// ("mode_s:3C0F01", "mode_3a:7776" or "track:…").
+  std::string identity;
+  double x_m = 0.0;      ///< surveyed position, system plane
+  double y_m = 0.0;
+  double height_m = kNaN;  ///< antenna height (m above the ellipsoid; NaN = unknown)
+  /// Calibrated transponder delay (range offset, m) and its σ: the delay is
+  /// estimated as a nuisance with this prior, shared by every radar that sees
+  /// the transponder (a wrong calibration must not be counted once per plot).
+  double delay_m = 0.0;
+  double sigma_delay_m = 1.0;
+  /// σ of the surveyed position (m, each axis), added to the plot noise.
+  double sigma_position_m = 0.0;
+};
+
 struct NetworkOptions {
   std::vector<RadarSite> radars;
+  std::vector<FixedTransponderSite> fixed_transponders;
   [[nodiscard]] bool Validate(std::string* error) const;
   /// Index of a radar id, -1 if unknown.
   [[nodiscard]] RadarIndex Find(const std::string& id) const;

@@ -1,8 +1,10 @@
 // The whole per-plot pipeline of ssrbias (DESIGN "Data flow"):
 //   validate → correct with current radar biases → transponder EKF → out,
 //   and pair builder → block accumulator → (every T s of data time) block
-//   estimator → per-pair time filter (scheme 4, paper §6) → per-radar
-//   combination → new corrections for the next block.
+//   estimator → time filter and combination (paper §6 schemes 1–4; scheme 4
+//   by default with the joint network filter, network_filter.hpp) → new
+//   corrections for the next block. Fixed transponders (fixed_transponder.hpp)
+//   enter centralised or distributed.
 // One Pipeline instance is owned by one thread. No exceptions on the per-plot
 // path; the constructor throws std::invalid_argument on invalid options.
 #pragma once
@@ -27,8 +29,20 @@ struct PairReport {
   bool observable = false;     ///< the block passed the observability guard
   const char* reason = "";     ///< why not (static string)
   double condition = 0.0;      ///< scaled condition number of the block information
-  Vec6 block_estimate = Vec6::Zero();  ///< this block alone: total biases (lin + δ)
+  /// This block alone: total biases (lin + δ) and σ. Network coupling: the
+  /// joint filter's estimate of the two radars after the block (there is no
+  /// estimate of a pair alone).
+  Vec6 block_estimate = Vec6::Zero();
   Vec6 block_sigma = Vec6::Zero();
+};
+
+/// What a block did for one radar, beyond RadarEstimate (diagnostics).
+struct RadarReport {
+  int samples = 0;                  ///< measurements of the radar in the block (pairs, group innovations, fixed-transponder plots)
+  int fixed_transponder_plots = 0;  ///< plots of fixed transponders seen by the radar in the block
+  /// ΔR and K were not separable (a single fixed transponder, no traffic):
+  /// the estimate is published with K constrained to 0 ± fixed_transponder_range_gain_sigma.
+  bool range_gain_constrained = false;
 };
 
 /// What a block did, for each radar, published once per block.
@@ -39,6 +53,7 @@ struct BlockReport {
   int pairs = 0;               ///< measurement pairs accumulated in the block
   int pair_filters_updated = 0;
   std::vector<PairReport> pair_reports;  ///< one per radar pair
+  std::vector<RadarReport> radar_reports;  ///< indexed by RadarIndex
 };
 
 struct Counters {
@@ -50,7 +65,8 @@ struct Counters {
   std::int64_t pairs = 0;            ///< pairs accumulated
   std::int64_t pairs_gated = 0;      ///< pairs refused by the χ² gate
   std::int64_t blocks = 0;
-  std::int64_t blocks_unobservable = 0;  ///< pair-blocks refused by the observability guard
+  std::int64_t blocks_unobservable = 0;  ///< pair-blocks (network: radar-blocks) refused by the observability guard
+  std::int64_t fixed_transponder_plots = 0;  ///< plots recognised as fixed transponders
   [[nodiscard]] std::int64_t plots_rejected() const;
 };
 

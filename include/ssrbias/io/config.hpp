@@ -7,6 +7,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace ssrbias::io {
 
@@ -45,10 +46,21 @@ struct LoggingConfig {
   double status_period_s = 10.0;   ///< wall-clock period of the daemon status line
 };
 
+/// A geodetic position (degrees), NaN when not given.
+struct GeodeticPoint {
+  double lat_deg = kNaN;
+  double lon_deg = kNaN;
+};
+
 struct ServiceConfig {
   std::string path;                ///< the file it was loaded from
   SystemConfig system;
   PipelineOptions pipeline;
+  /// system.projection wgs84: the lat/lon of each fixed transponder, parallel
+  /// to pipeline.network.fixed_transponders (whose x_m, y_m are then 0: the
+  /// application fills them with the geo layer, as it does the radars'
+  /// x_m, y_m). Empty positions (NaN) in flat mode.
+  std::vector<GeodeticPoint> fixed_transponder_geodetic;
   DdsConfig dds;
   StateConfig state;
   LoggingConfig logging;
@@ -58,7 +70,10 @@ struct ServiceConfig {
 ServiceConfig LoadConfig(const std::string& path);
 /// Same from YAML text (path only names the source in messages).
 ServiceConfig ParseConfig(const std::string& yaml_text, const std::string& path = "<string>");
-/// Writes a config back as YAML (round-trips through ParseConfig).
+/// Writes a config back as YAML (round-trips through ParseConfig). With
+/// system.projection wgs84 the fixed transponders' positions are written from
+/// fixed_transponder_geodetic (x_m, y_m cannot be turned back into lat/lon
+/// here): leave it empty and the file will not load ("nan" positions).
 std::string ConfigToYaml(const ServiceConfig& config);
 
 /// Field-by-field equality (NaN equals NaN; `path` is not compared). On a

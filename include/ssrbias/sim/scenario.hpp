@@ -45,6 +45,24 @@ struct SimRadar {
   /// Antenna phase at start_time_s as a fraction of a turn in [0, 1);
   /// unset = drawn from the seed (so radars are not synchronised).
   std::optional<double> antenna_phase;
+  /// Drift of the true biases per second: at scenario time t the radar's
+  /// biases are bias + bias_rate·t (bias-ramp tests; default: constant).
+  RadarBias bias_rate{0.0, 0.0, 0.0};
+};
+
+/// A fixed transponder (site monitor) at a surveyed position: a stationary
+/// target every radar in range detects on every scan. The service is told
+/// its position, identity and calibrated delay (fixed_transponders in
+/// config, core FixedTransponderSite).
+struct SimFixedTransponder {
+  std::string id;
+  std::string mode_s;   ///< identity (6 hex digits) — mode_s or mode_3a required
+  std::string mode_3a;  ///< 4 octal digits
+  Vec2 position_m = Vec2::Zero();
+  double delay_m = 0.0;  ///< true transponder delay (range offset)
+  /// Delay the service is configured with (unset = the true one) and its σ.
+  std::optional<double> configured_delay_m;
+  double sigma_delay_m = 1.0;
 };
 
 /// A trajectory segment: constant speed, constant turn rate (0 = straight).
@@ -109,6 +127,8 @@ struct Scenario {
   std::vector<SimRadar> radars;
   std::vector<AircraftSpec> aircraft;
   RandomAircraft random_aircraft;
+  /// Site monitors; simulated as stationary aircraft after the random ones.
+  std::vector<SimFixedTransponder> fixed_transponders;
   Columns columns;
 
   TimeS start_time_s = 0.0;  ///< data time of scenario time 0 (e.g. time of day)

@@ -66,7 +66,8 @@ struct SimOutput {
   std::vector<SimAircraft> aircraft;  ///< parallel to aircraft_ids
 
   // Truth.
-  std::vector<RadarBias> radar_biases;     ///< by RadarIndex
+  std::vector<RadarBias> radar_biases;     ///< by RadarIndex, at scenario time 0
+  std::vector<RadarBias> radar_bias_rates;  ///< by RadarIndex, per second (SimRadar::bias_rate)
   std::vector<double> transponder_bias_m;  ///< by AircraftIndex
   std::uint64_t seed = 0;
 };
@@ -82,5 +83,8 @@ std::vector<SimAircraft> ResolveAircraft(const Scenario& scenario, std::uint64_t
 
 /// Runs the scenario. Throws std::invalid_argument if !scenario.Validate().
 SimOutput Simulate(const Scenario& scenario, std::uint64_t seed);
+
+/// True biases of radar r at data time t (radar_biases + rates·(t − start)).
+RadarBias TrueRadarBias(const SimOutput& out, const Scenario& scenario, RadarIndex r, TimeS t);
 
 }  // namespace ssrbias::sim

@@ -1,0 +1,85 @@
+// One plot group of an aircraft (network_filter.hpp): at most one plot per
+// radar, all extrapolated to the time t₀ of the first one with the track
+// velocity; its information about the biases of the member radars and the
+// aircraft's delay, with the unknown position eliminated, in closed form.
+//
+// Reference ("the paper"): A. Soto Jaramillo et al., "On-line Bias Estimation
+// of Secondary Radar Networks for ATC", §4 eqs (5)–(8), (29)–(34), (44). With
+// two members the group is the paper's measurement pair and its information
+// is that of eqs (7)–(8) weighted as eq. (34).
+//
+// Model of member k, corrected at the current estimate (measurement_model.hpp)
+// and extrapolated to t₀:  y_k = g_k + v_k·(t₀ − t_k) ≈ x + A_k θ + n_k,
+//   A_k θ = J_k δr_k + j_k δb,  Cov(n_k) = R_k (eq. 31) + q_k·I  (extrapolation),
+// x the unknown position at t₀. Generalised least squares (eq. 29) with x
+// eliminated, W_k = Cov(n_k)⁻¹, B = Σ W_k A_k, U = (Σ W_k)⁻¹:
+//   F = Σ A_kᵀ W_k A_k − Bᵀ U B,   e = Σ A_kᵀ W_k y_k − Bᵀ U Σ W_k y_k.
+// Flush() adds F(n) − F(c), e(n) − e(c) — the information of members c..n−1
+// given members 0..c−1 (the chain rule: the innovations of those members
+// against the fusion of the earlier ones) — so a group can straddle blocks,
+// and every plot's information is counted once. O(1) per plot, O(n²) per flush.
+#pragma once
+
+#include "ssrbias/core/measurement_model.hpp"
+#include "ssrbias/core/network_filter.hpp"
+#include "ssrbias/core/types.hpp"
+
+#include <array>
+
+namespace ssrbias {
+
+/// A new plot against the group so far (for the χ² gate and the transponder
+/// filter): z = y − x̂ ≈ Σ H_k δr + h δb + ε, Cov(ε) = R (noise only).
+struct GroupPrediction {
+  Vec2 z = Vec2::Zero();
+  Vec2 h = Vec2::Zero();
+  Mat2 R = Mat2::Zero();
+};
+
+class PlotGroup {
+ public:
+  void Clear() { m_ = 0; }
+  /// Adds a member: L linearised at the current estimate, shift = v·(t₀ − t),
+  /// q the extrapolation variance to t₀ (per axis). For the gate (Gate):
+  /// the radar's bias covariance P and the filter's offset d = x̂ − lin.
+  void Add(RadarIndex radar, const Linearised& L, const Vec2& shift, double q, const Mat3& P = Mat3::Zero(),
+           const Vec3& d = Vec3::Zero());
+  /// A plot of a radar not in the group against the fusion of the members.
+  [[nodiscard]] GroupPrediction Predict(const Linearised& L, const Vec2& shift, double q) const;
+  /// χ² statistic of that prediction against the filter: the new radar's
+  /// (P, d) and the members' (given to Add), each radar's marginal only (the
+  /// cross-covariances between radars are left out: O(1) per plot), the
+  /// delay's variance. +inf when the covariance is not positive definite.
+  [[nodiscard]] double Gate(const GroupPrediction& p, const Mat23& J, const Mat3& P, const Vec3& d,
+                            double delay_var) const;
+  /// Adds F(n) − F(counted), e(n) − e(counted) to the block, the delay in
+  /// `slot` (-1: no delay column). counted ≤ size().
+  void Flush(int counted, int slot, NetworkBlock* block) const;
+
+  [[nodiscard]] int size() const { return m_; }
+  [[nodiscard]] RadarIndex radar(int k) const { return radar_[k]; }
+  [[nodiscard]] bool Has(RadarIndex r) const {
+    for (int k = 0; k < m_; ++k)
+      if (radar_[k] == r) return true;
+    return false;
+  }
+  /// ∂x̂/∂δr_k of the fusion of all members (2×3).
+  [[nodiscard]] Mat23 Sensitivity(int k) const { return U_ * (W_[k] * J_[k]); }
+  [[nodiscard]] const Mat23& J(int k) const { return J_[k]; }
+
+ private:
+  int m_ = 0;
+  std::array<RadarIndex, kMaxGroupRadars> radar_{};
+  std::array<Mat23, kMaxGroupRadars> J_{};
+  std::array<Vec2, kMaxGroupRadars> jb_{};
+  std::array<Vec2, kMaxGroupRadars> y_{};
+  std::array<Mat2, kMaxGroupRadars> W_{};
+  Mat2 Wsum_ = Mat2::Zero();  ///< Σ W_k
+  Mat2 U_ = Mat2::Zero();     ///< (Σ W_k)⁻¹: covariance of the fused position
+  Vec2 Wy_ = Vec2::Zero();    ///< Σ W_k y_k
+  Vec2 Wjb_ = Vec2::Zero();   ///< Σ W_k j_k
+  Mat2 M_ = Mat2::Zero();     ///< Σ (W_k J_k) P_k (W_k J_k)ᵀ   (gate)
+  Vec2 Wjd_ = Vec2::Zero();   ///< Σ W_k J_k d_k                (gate)
+};
+
+}  // namespace ssrbias

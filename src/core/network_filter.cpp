@@ -1,0 +1,332 @@
+// Joint network time filter (scheme 4, coupling network); see header.
+#include "ssrbias/core/network_filter.hpp"
+
+#include "ssrbias/core/arrow_solver.hpp"
+
+#include <Eigen/Dense>
+#include <cassert>
+#include <cmath>
+
+namespace ssrbias {
+
+int SparseCoupling::Insert(RadarIndex r) {
+  const int k = Find(r);
+  if (k >= 0) return k;
+  if (n == kMaxSlotRadars) return -1;
+  radar[n] = r;
+  v[n].setZero();
+  return n++;
+}
+
+double SparseCoupling::Dot(const Eigen::VectorXd& x) const {
+  double s = 0.0;
+  for (int k = 0; k < n; ++k) s += v[k].dot(x.segment<3>(3 * radar[k]));
+  return s;
+}
+
+namespace {
+
+// S −= a aᵀ / d for a sparse a.
+void SubtractOuter(const SparseCoupling& a, double d, Eigen::MatrixXd* S) {
+  for (int k = 0; k < a.n; ++k) {
+    const Vec3 ak = a.v[k] / d;
+    for (int l = 0; l < a.n; ++l) S->block<3, 3>(3 * a.radar[k], 3 * a.radar[l]).noalias() -= ak * a.v[l].transpose();
+  }
+}
+
+// y −= a · c for a sparse a.
+void SubtractScaled(const SparseCoupling& a, double c, Eigen::VectorXd* y) {
+  for (int k = 0; k < a.n; ++k) y->segment<3>(3 * a.radar[k]).noalias() -= a.v[k] * c;
+}
+
+bool Inverse2(const Mat2& R, Mat2* W) {
+  const double det = R(0, 0) * R(1, 1) - R(0, 1) * R(1, 0);
+  if (!(det > 0.0) || !(R(0, 0) > 0.0)) return false;
+  *W << R(1, 1), -R(0, 1), -R(1, 0), R(0, 0);
+  *W /= det;
+  return true;
+}
+
+}  // namespace
+
+bool InvertSpdScaled(const Eigen::MatrixXd& S, Eigen::MatrixXd* inverse) {
+  const Eigen::Index n = S.rows();
+  Eigen::VectorXd d = S.diagonal();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    if (!(d[i] > 0.0) || !std::isfinite(d[i])) return false;
+    d[i] = 1.0 / std::sqrt(d[i]);
+  }
+  const Eigen::MatrixXd N = d.asDiagonal() * S * d.asDiagonal();
+  Eigen::LLT<Eigen::MatrixXd> llt(N);
+  if (llt.info() != Eigen::Success) return false;
+  Eigen::MatrixXd Ninv = llt.solve(Eigen::MatrixXd::Identity(n, n));
+  *inverse = d.asDiagonal() * Ninv * d.asDiagonal();
+  Symmetrise(*inverse);
+  return inverse->allFinite();
+}
+
+// ------------------------------------------------------------------ block
+
+NetworkBlock::NetworkBlock(int n_radars)
+    : Lrr(Eigen::MatrixXd::Zero(3 * n_radars, 3 * n_radars)),
+      er(Eigen::VectorXd::Zero(3 * n_radars)),
+      n_(n_radars),
+      count_(n_radars, 0) {}
+
+void NetworkBlock::EnsureSlots(std::size_t n) {
+  if (slots.size() < n) {
+    slots.resize(n);
+    is_touched.resize(n, 0);
+  }
+}
+
+void NetworkBlock::Clear() {
+  Lrr.setZero();
+  complete_ = true;
+  er.setZero();
+  for (int s : touched) {
+    slots[s] = Slot{};
+    is_touched[s] = 0;
+  }
+  touched.clear();
+  samples_ = 0;
+  std::fill(count_.begin(), count_.end(), 0);
+}
+
+void NetworkBlock::Touch(int slot) {
+  if (!is_touched[slot]) {
+    is_touched[slot] = 1;
+    touched.push_back(slot);
+  }
+}
+
+bool NetworkBlock::Add(const NetSample& s) {
+  Mat2 W;
+  if (!Inverse2(s.R, &W)) return false;
+  if (s.slot >= 0 && slots[s.slot].lrb.n + s.m > kMaxSlotRadars) {  // room in the slot's coupling?
+    const SparseCoupling& c = slots[s.slot].lrb;
+    int extra = 0;
+    for (int k = 0; k < s.m; ++k) extra += c.Find(s.radar[k]) < 0 ? 1 : 0;
+    if (c.n + extra > kMaxSlotRadars) return false;
+  }
+  std::array<Eigen::Matrix<double, 3, 2>, kMaxGroupRadars + 1> HtW;
+  for (int k = 0; k < s.m; ++k) HtW[k].noalias() = s.H[k].transpose() * W;
+  // Upper block triangle only (radar_k ≤ radar_l): Complete() mirrors it.
+  for (int k = 0; k < s.m; ++k) {
+    const RadarIndex rk = s.radar[k];
+    const int a = 3 * rk;
+    for (int l = 0; l < s.m; ++l)
+      if (rk <= s.radar[l]) Lrr.block<3, 3>(a, 3 * s.radar[l]).noalias() += HtW[k] * s.H[l];
+    er.segment<3>(a).noalias() += HtW[k] * s.z;
+    count_[rk]++;
+  }
+  complete_ = false;
+  if (s.slot >= 0) {
+    Slot& sl = slots[s.slot];
+    Touch(s.slot);
+    const Vec2 Wh = W * s.h;
+    for (int k = 0; k < s.m; ++k) sl.lrb.v[sl.lrb.Insert(s.radar[k])].noalias() += s.H[k].transpose() * Wh;
+    sl.lbb += s.h.dot(Wh);
+    sl.eb += Wh.dot(s.z);
+  }
+  ++samples_;
+  return true;
+}
+
+void NetworkBlock::Complete() {
+  if (complete_) return;
+  for (int a = 0; a < n_; ++a) {
+    Lrr.block<3, 3>(3 * a, 3 * a) = (0.5 * (Lrr.block<3, 3>(3 * a, 3 * a) + Lrr.block<3, 3>(3 * a, 3 * a).transpose())).eval();
+    for (int b = a + 1; b < n_; ++b) Lrr.block<3, 3>(3 * b, 3 * a) = Lrr.block<3, 3>(3 * a, 3 * b).transpose();
+  }
+  complete_ = true;
+}
+
+void NetworkBlock::AddBlock(const NetworkBlock& o) {
+  Complete();
+  assert(o.complete_);
+  Lrr += o.Lrr;
+  er += o.er;
+  EnsureSlots(o.slots.size());
+  for (int s : o.touched) {
+    const Slot& os = o.slots[s];
+    Slot& sl = slots[s];
+    Touch(s);
+    for (int k = 0; k < os.lrb.n; ++k) {
+      const int idx = sl.lrb.Insert(os.lrb.radar[k]);
+      if (idx >= 0) sl.lrb.v[idx] += os.lrb.v[k];
+    }
+    sl.lbb += os.lbb;
+    sl.eb += os.eb;
+  }
+  samples_ += o.samples_;
+  for (int r = 0; r < n_; ++r) count_[r] += o.count_[r];
+}
+
+void NetworkBlock::Shift(const Eigen::VectorXd& d) {
+  assert(complete_);
+  er.noalias() -= Lrr * d;
+  for (int s : touched) slots[s].eb -= slots[s].lrb.Dot(d);
+}
+
+bool SolveNetworkBlock(const NetworkBlock& b, const std::vector<double>& slot_prior_info,
+                       const Eigen::VectorXd& radar_prior_info, Eigen::VectorXd* delta, Eigen::MatrixXd* cov,
+                       Eigen::MatrixXd* reduced) {
+  assert(b.complete());
+  Eigen::MatrixXd S = b.Lrr;
+  Eigen::VectorXd y = b.er;
+  for (int s : b.touched) {
+    const NetworkBlock::Slot& sl = b.slots[s];
+    const double d = sl.lbb + (static_cast<std::size_t>(s) < slot_prior_info.size() ? slot_prior_info[s] : 0.0);
+    if (!(d > 0.0)) continue;
+    SubtractOuter(sl.lrb, d, &S);
+    SubtractScaled(sl.lrb, sl.eb / d, &y);
+  }
+  Symmetrise(S);
+  if (reduced != nullptr) *reduced = S;
+  S.diagonal() += radar_prior_info;
+  if (!InvertSpdScaled(S, cov)) return false;
+  *delta = *cov * y;  // eq. (34), network-wide
+  return delta->allFinite();
+}
+
+// ----------------------------------------------------------------- filter
+
+NetworkFilter::NetworkFilter(int n_radars, const Vec3& prior_info)
+    : n_(n_radars),
+      prior_info_(prior_info),
+      x_(Eigen::VectorXd::Zero(3 * n_radars)),
+      Lrr_(Eigen::MatrixXd::Zero(3 * n_radars, 3 * n_radars)) {
+  for (int r = 0; r < n_; ++r) Lrr_.diagonal().segment<3>(3 * r) = prior_info_;
+  Refresh();
+}
+
+int NetworkFilter::AddSlot(double prior_info, double prior_mean) {
+  int s;
+  if (!free_.empty()) {
+    s = free_.back();
+    free_.pop_back();
+  } else {
+    s = static_cast<int>(slots_.size());
+    slots_.emplace_back();
+    slot_prior_.push_back(0.0);
+    nu_b_.push_back(0.0);
+  }
+  Slot& sl = slots_[s];
+  sl.used = true;
+  sl.b = prior_mean;
+  sl.lrb.Clear();
+  sl.lbb = prior_info;
+  slot_prior_[s] = prior_info;
+  return s;
+}
+
+void NetworkFilter::RemoveSlot(int slot) {
+  Slot& sl = slots_[slot];
+  if (!sl.used) return;
+  // Exact marginalisation of the delay: its Schur complement moves into Λ_rr
+  // (S and P are unchanged, up to rounding).
+  SubtractOuter(sl.lrb, sl.lbb, &Lrr_);
+  Symmetrise(Lrr_);
+  sl = Slot{};
+  slot_prior_[slot] = 0.0;
+  free_.push_back(slot);
+}
+
+double NetworkFilter::slot_variance(int slot) const {
+  const Slot& sl = slots_[slot];
+  double v = 1.0 / sl.lbb;
+  for (int k = 0; k < sl.lrb.n; ++k)
+    for (int l = 0; l < sl.lrb.n; ++l)
+      v += sl.lrb.v[k].dot(P_.block<3, 3>(3 * sl.lrb.radar[k], 3 * sl.lrb.radar[l]) * sl.lrb.v[l]) /
+           (sl.lbb * sl.lbb);
+  return v;
+}
+
+Mat6 NetworkFilter::PairCovariance(RadarIndex i, RadarIndex j) const {
+  Mat6 C;
+  C.topLeftCorner<3, 3>() = P_.block<3, 3>(3 * i, 3 * i);
+  C.topRightCorner<3, 3>() = P_.block<3, 3>(3 * i, 3 * j);
+  C.bottomLeftCorner<3, 3>() = P_.block<3, 3>(3 * j, 3 * i);
+  C.bottomRightCorner<3, 3>() = P_.block<3, 3>(3 * j, 3 * j);
+  return C;
+}
+
+Mat3 NetworkFilter::RadarDataInformation(RadarIndex r) const {
+  Mat3 I;
+  if (!InvertSpd3(RadarCovariance(r), &I)) return Mat3::Zero();
+  I.diagonal() -= prior_info_;
+  Symmetrise(I);
+  return I;
+}
+
+void NetworkFilter::Refresh() {
+  S_ = Lrr_;
+  for (const Slot& sl : slots_)
+    if (sl.used) SubtractOuter(sl.lrb, sl.lbb, &S_);
+  Symmetrise(S_);
+  Eigen::MatrixXd P;
+  if (InvertSpdScaled(S_, &P)) {
+    P_ = std::move(P);
+  } else if (P_.size() == 0) {  // cannot happen with a proper prior
+    P_ = Eigen::MatrixXd::Identity(3 * n_, 3 * n_);
+  }
+}
+
+void NetworkFilter::Predict(const Vec3& q_per_s, double dt) {
+  if (!(dt > 0.0) || q_per_s.isZero(0.0)) return;
+  Eigen::MatrixXd Ppred = P_;
+  for (int r = 0; r < n_; ++r) Ppred.diagonal().segment<3>(3 * r) += q_per_s * dt;
+  Eigen::MatrixXd Spred;
+  if (!InvertSpdScaled(Ppred, &Spred)) return;
+  // Λ_rr ← Λ_rr − S + (S⁻¹ + Q)⁻¹: the marginal of r gets Q, each delay keeps
+  // its conditional on r (as PairFilter). Approximate: the delays are
+  // constant, so their conditional on the drifted r is in truth looser and
+  // their regression on r weaker; the exact prediction couples every pair of
+  // delays and has no arrow form. Measured consequence (README): a drifting
+  // ΔR is partly taken by the delays and leaks into the other radars' range
+  // gains. Exact when Q = 0.
+  Lrr_ += Spred - S_;
+  Symmetrise(Lrr_);
+  Refresh();
+}
+
+void NetworkFilter::Update(const NetworkBlock& block, const Eigen::VectorXd& lin) {
+  assert(block.complete());
+  // (1) innovation of the block at the filter's state: η_k − Λ_k (x − x_lin);
+  // the delays were linearised at the slots' own values.
+  const Eigen::VectorXd d = x_ - lin;
+  Eigen::VectorXd nu_r = block.er;
+  nu_r.noalias() -= block.Lrr * d;
+  // (2) information update.
+  Lrr_ += block.Lrr;
+  Symmetrise(Lrr_);
+  for (int s : block.touched) {
+    const NetworkBlock::Slot& bs = block.slots[s];
+    Slot& sl = slots_[s];
+    nu_b_[s] = bs.eb - bs.lrb.Dot(d);
+    for (int k = 0; k < bs.lrb.n; ++k) {
+      const int idx = sl.lrb.Insert(bs.lrb.radar[k]);
+      if (idx >= 0) sl.lrb.v[idx] += bs.lrb.v[k];  // the pipeline keeps room (kMaxSlotRadars)
+    }
+    sl.lbb += bs.lbb;
+  }
+  // (3) solve by Schur complement over the slots (arrow_solver.hpp).
+  Refresh();
+  Eigen::VectorXd y = nu_r;
+  for (int s : block.touched) {
+    const Slot& sl = slots_[s];
+    SubtractScaled(sl.lrb, nu_b_[s] / sl.lbb, &y);
+  }
+  const Eigen::VectorXd dr = P_ * y;
+  x_ += dr;
+  for (std::size_t s = 0; s < slots_.size(); ++s) {
+    Slot& sl = slots_[s];
+    if (!sl.used) continue;
+    sl.b += (nu_b_[s] - sl.lrb.Dot(dr)) / sl.lbb;
+    nu_b_[s] = 0.0;
+  }
+  ++updates_;
+}
+
+}  // namespace ssrbias

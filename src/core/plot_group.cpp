@@ -1,0 +1,141 @@
+// Plot group information in closed form (see header); paper eqs (7)–(8),
+// (29)–(34), (44).
+#include "ssrbias/core/plot_group.hpp"
+
+#include <Eigen/LU>
+#include <limits>
+
+namespace ssrbias {
+
+namespace {
+Mat2 Inverse2(const Mat2& A) {
+  Mat2 W;
+  W << A(1, 1), -A(0, 1), -A(1, 0), A(0, 0);
+  return W / (A(0, 0) * A(1, 1) - A(0, 1) * A(1, 0));
+}
+}  // namespace
+
+void PlotGroup::Add(RadarIndex radar, const Linearised& L, const Vec2& shift, double q, const Mat3& P,
+                    const Vec3& d) {
+  if (m_ == 0) {
+    Wsum_.setZero();
+    Wy_.setZero();
+    Wjb_.setZero();
+    M_.setZero();
+    Wjd_.setZero();
+  }
+  const int k = m_++;
+  radar_[k] = radar;
+  J_[k] = L.J;
+  jb_[k] = L.jb;
+  y_[k] = L.g + shift;
+  Mat2 C = L.Rn;
+  C.diagonal().array() += q;
+  W_[k] = Inverse2(C);
+  Wsum_ += W_[k];
+  U_ = Inverse2(Wsum_);
+  Wy_.noalias() += W_[k] * y_[k];
+  Wjb_.noalias() += W_[k] * jb_[k];
+  const Mat23 WJ = W_[k] * J_[k];
+  M_.noalias() += WJ * P * WJ.transpose();
+  Wjd_.noalias() += WJ * d;
+}
+
+double PlotGroup::Gate(const GroupPrediction& p, const Mat23& J, const Mat3& P, const Vec3& d,
+                       double delay_var) const {
+  // ν = z − J d + U Σ W_k J_k d_k;  S = R + J P Jᵀ + U M U + h hᵀ σ_b².
+  const Vec2 nu = p.z - J * d + U_ * Wjd_;
+  Mat2 S = p.R + J * P * J.transpose() + U_ * M_ * U_ + p.h * p.h.transpose() * delay_var;
+  const double det = S(0, 0) * S(1, 1) - S(0, 1) * S(1, 0);
+  if (!(det > 0.0)) return std::numeric_limits<double>::infinity();
+  return (S(1, 1) * nu.x() * nu.x() - 2.0 * S(0, 1) * nu.x() * nu.y() + S(0, 0) * nu.y() * nu.y()) / det;
+}
+
+GroupPrediction PlotGroup::Predict(const Linearised& L, const Vec2& shift, double q) const {
+  GroupPrediction p;
+  p.z = L.g + shift - U_ * Wy_;  // y − x̂
+  p.h = L.jb - U_ * Wjb_;
+  p.R = L.Rn + U_;
+  p.R.diagonal().array() += q;
+  return p;
+}
+
+void PlotGroup::Flush(int counted, int slot, NetworkBlock* block) const {
+  const int n = m_;
+  if (n < 2 || counted >= n) return;
+  const int c = counted < 1 ? 0 : counted;  // F(0) = F(1) = 0: one plot alone says nothing
+  // Members' terms: Σ_{c≤k<n} A_kᵀ W_k A_k and A_kᵀ W_k y_k (only member k's blocks).
+  // Fusion terms: − Bᵀ U B over all n members, + the same over the first c.
+  std::array<Eigen::Matrix<double, 3, 2>, kMaxGroupRadars> WJt;  // (W_k J_k)ᵀ
+  for (int k = 0; k < n; ++k) WJt[k].noalias() = (W_[k] * J_[k]).transpose();
+  Mat2 Uc = Mat2::Zero();
+  Vec2 Wy_c = Vec2::Zero(), Wjb_c = Vec2::Zero();
+  if (c >= 2) {
+    Mat2 Wc = Mat2::Zero();
+    for (int k = 0; k < c; ++k) {
+      Wc += W_[k];
+      Wy_c.noalias() += W_[k] * y_[k];
+      Wjb_c.noalias() += W_[k] * jb_[k];
+    }
+    Uc = Inverse2(Wc);
+  }
+  Eigen::MatrixXd& L = block->Lrr;
+  Eigen::VectorXd& er = block->er;
+  NetworkBlock::Slot* sl = slot >= 0 ? &block->TouchSlot(slot) : nullptr;
+  // T_k = (W_k J_k)ᵀ U (fusion of all n) and, for k < c, minus the fusion of
+  // the first c; block (k, l) of −BᵀUB + B_cᵀU_cB_c is then T_k (W_l J_l)ᵀ
+  // with the two parts merged for k, l < c.
+  using M32 = Eigen::Matrix<double, 3, 2>;
+  std::array<M32, kMaxGroupRadars> Tn, Td;  // Td = T_c − T_n for k < c
+  for (int k = 0; k < n; ++k) {
+    Tn[k].noalias() = WJt[k] * U_;
+    if (k < c) Td[k].noalias() = WJt[k] * Uc - Tn[k];
+  }
+  const Eigen::Index ld = L.outerStride();
+  double* base = L.data();
+  for (int k = 0; k < n; ++k) {
+    const int a = 3 * radar_[k];
+    const bool in_c = k < c;
+    for (int l = 0; l < n; ++l) {
+      const int b = 3 * radar_[l];
+      if (a > b) continue;  // upper block triangle (NetworkBlock::Complete)
+      Eigen::Map<Mat3, 0, Eigen::OuterStride<>> blk(base + a + b * ld, Eigen::OuterStride<>(ld));
+      if (in_c && l < c) {
+        blk.noalias() += Td[k] * WJt[l].transpose();
+      } else {
+        blk.noalias() -= Tn[k] * WJt[l].transpose();
+      }
+      if (l == k && !in_c) blk.noalias() += WJt[k] * J_[k];
+    }
+    Vec3 ek = -(Tn[k] * Wy_);
+    if (in_c) ek.noalias() += (Td[k] + Tn[k]) * Wy_c;
+    else ek.noalias() += WJt[k] * y_[k];
+    er.segment<3>(a) += ek;
+    if (sl != nullptr) {
+      Vec3 lk = -(Tn[k] * Wjb_);
+      if (in_c) lk.noalias() += (Td[k] + Tn[k]) * Wjb_c;
+      else lk.noalias() += WJt[k] * jb_[k];
+      const int idx = sl->lrb.Insert(radar_[k]);
+      if (idx >= 0) sl->lrb.v[idx] += lk;
+    }
+  }
+  if (sl != nullptr) {
+    double lbb = -Wjb_.dot(U_ * Wjb_), eb = -Wjb_.dot(U_ * Wy_);
+    if (c >= 2) {
+      lbb += Wjb_c.dot(Uc * Wjb_c);
+      eb += Wjb_c.dot(Uc * Wy_c);
+    }
+    for (int k = c; k < n; ++k) {
+      lbb += jb_[k].dot(W_[k] * jb_[k]);
+      eb += jb_[k].dot(W_[k] * y_[k]);
+    }
+    sl->lbb += lbb;
+    sl->eb += eb;
+  }
+  // Innovations in this flush (members max(c, 1)..n−1): each touches every member so far.
+  const int first = c < 1 ? 1 : c;
+  for (int k = 0; k < n; ++k) block->AddCount(radar_[k], n - std::max(first, k));
+  block->AddSamples(n - first);
+}
+
+}  // namespace ssrbias

@@ -1,0 +1,78 @@
+// The per-plot path allocates nothing in steady state (DESIGN), also on a
+// radar network with the joint filter: counted with a replaced global
+// operator new, armed only around the Process() calls that do not close a
+// block (the block path may allocate). Its own executable: the replacement
+// must not count in the other tests.
+#include "ssrbias/core/pipeline.hpp"
+#include "test_scenario.hpp"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+void* operator new(std::size_t size) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size ? size : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace ssrbias {
+namespace {
+
+class SteadyState : public ::testing::TestWithParam<int> {};
+
+TEST_P(SteadyState, PerPlotPathAllocatesNothing) {
+  test::TestScenario sc;
+  RadarSite s;
+  const double xy[4][2] = {{-100000, -100000}, {100000, -100000}, {100000, 100000}, {-100000, 100000}};
+  for (int r = 0; r < 4; ++r) {
+    s.id = std::string(1, 'R') += std::to_string(r + 1);
+    s.x_m = xy[r][0];
+    s.y_m = xy[r][1];
+    s.scan_period_s = 4.0 + 0.5 * r;
+    sc.options.network.radars.push_back(s);
+  }
+  sc.truth.assign(4, RadarBias{50.0, 1e-4, 5e-4});
+  for (int k = 0; k < 30; ++k)
+    sc.aircraft.push_back({Vec2(-200000.0 + 13000.0 * k, 150000.0 - 9000.0 * k), Vec2(120.0 + k, -80.0 + 3 * k), 0.0});
+  sc.duration_s = 600.0;
+  test::Generate(&sc, true, 9);
+  PipelineOptions o = sc.options;
+  const int variant = GetParam();
+  o.estimation.scheme = variant == 2 ? 2 : 4;
+  o.estimation.coupling = variant == 1 ? Coupling::kPair : Coupling::kAuto;
+  Pipeline p(o);
+  std::size_t ti = 0;
+  CorrectedPlot c;
+  long plots = 0;
+  for (const auto& pl : sc.plots) {
+    while (ti < sc.tracks.size() && sc.tracks[ti].time_s <= pl.time_s) p.OnTrack(sc.tracks[ti++]);
+    const bool steady = pl.time_s > 150.0;  // every aircraft seen, first blocks done
+    const std::int64_t before = p.blocks_fired();
+    g_counting = steady;
+    const long a0 = g_allocations.load();
+    (void)p.Process(pl, &c);
+    g_counting = false;
+    if (p.blocks_fired() != before) g_allocations = a0;  // this plot ran the block path
+    if (steady) ++plots;
+  }
+  p.Finish();
+  EXPECT_GT(plots, 5000);
+  EXPECT_EQ(g_allocations.load(), 0) << "variant " << variant;
+  EXPECT_EQ(p.radar_estimate(0).status, EstimateStatus::kValid);
+}
+
+INSTANTIATE_TEST_SUITE_P(Couplings, SteadyState, ::testing::Values(0, 1, 2),
+                         [](const auto& i) { return i.param == 0 ? "network" : (i.param == 1 ? "pair" : "scheme2"); });
+
+}  // namespace
+}  // namespace ssrbias
