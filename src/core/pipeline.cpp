@@ -1030,6 +1030,9 @@ struct Pipeline::Impl {
       } else if (updated[r]) {
         est.status = EstimateStatus::kValid;
         est.blocks_without_data = 0;
+      } else if (finishing && est.status == EstimateStatus::kValid) {
+        // The partial block at the end of the data is short by construction:
+        // too few pairs there is no sign of an outage, so a valid radar stays valid.
       } else {
         est.blocks_without_data++;
         est.status = est.blocks_without_data >= e.stale_after_blocks ? EstimateStatus::kStale
@@ -1383,10 +1386,13 @@ struct Pipeline::Impl {
     if (block_pairs == 0 && ft_block_samples == 0) return;
     const double T = options.estimation.block_period_s;
     // The partial block closes at the last data time.
+    finishing = true;
     FireBlock(std::max(data_time, current_block * T), data_time - current_block * T);
+    finishing = false;
     current_block++;
   }
 
+  bool finishing = false;  ///< FireBlock called by Finish() for the partial last block
   PipelineOptions options;
   FlatProjection flat;
   std::shared_ptr<const PlaneProjection> custom_projection;

@@ -228,3 +228,21 @@ TEST(Pipeline, BlocksFireOnDataTime) {
 
 }  // namespace
 }  // namespace ssrbias
+
+namespace ssrbias {
+namespace {
+
+// A tiny partial block at the end of a file (a few pairs) is no outage: the
+// final status stays valid.
+TEST(Pipeline, ShortLastBlockKeepsAValidStatus) {
+  test::TestScenario sc = test::PaperLike(true, 50);
+  sc.duration_s = 361.5;  // six full blocks and 1.5 s more
+  test::Generate(&sc, true, 50);
+  const RunResult r = RunPipeline(sc, sc.options);
+  ASSERT_EQ(r.blocks.size(), 7u);
+  EXPECT_LT(r.blocks.back().pairs, sc.options.estimation.min_pairs_per_block);
+  for (const auto& e : r.blocks.back().radars) EXPECT_EQ(e.status, EstimateStatus::kValid);
+}
+
+}  // namespace
+}  // namespace ssrbias
