@@ -1,0 +1,93 @@
+// Conversions between the DDS types (idl/ssrbias_msgs.idl, generated) and the
+// core types. Units: the wire carries degrees, the core radians; everything
+// else is the same number. Identities travel as text (track_id, mode_s,
+// mode_3a) and are interned on the processing thread, the one that owns the
+// AircraftRegistry (DESIGN: track_id, else mode_s, else mode_3a).
+//
+// Azimuths: deg → rad is `deg * kDegToRad`, the same expression as the CSV
+// reader, so a plot replayed over DDS reaches the core with the same bits as
+// the offline replay when the replay sends the degrees it read.
+#pragma once
+
+#include "ssrbias/core/aircraft_registry.hpp"
+#include "ssrbias/core/options.hpp"
+#include "ssrbias/core/pipeline.hpp"
+#include "ssrbias/core/types.hpp"
+
+#include "ssrbias_msgs.h"
+
+#include <string>
+#include <string_view>
+
+namespace ssrbias::dds {
+
+/// The identity columns of a plot or track as text ("" = absent).
+struct Identity {
+  std::string track_id;
+  std::string mode_s;
+  std::string mode_3a;
+};
+
+/// Why a DDS sample could not be mapped to the core (counted by the daemon).
+enum class EdgeError : int {
+  kNone = 0,
+  kUnknownRadar,    ///< radar id not configured
+  kRadarMismatch,   ///< the sample's radar differs from its topic's
+  kFieldTooLong,    ///< a string does not fit its IDL bound (sender side)
+  kCount
+};
+const char* ToString(EdgeError e);
+
+// ---- Plot ------------------------------------------------------------------
+
+/// Core plot (+ its radar id and identity text) → wire. kFieldTooLong when a
+/// string exceeds its bound (fixed_string would silently truncate it).
+/// `azimuth_deg`: the degrees as read, when known (NaN: from plot.azimuth_rad).
+EdgeError ToMsg(const Plot& plot, std::string_view radar_id, const Identity& identity,
+                msg::Plot* out, double azimuth_deg = kNaN);
+
+/// Wire → core. `topic_radar` is the radar of the topic the sample came on
+/// (-1: take it from the sample's radar field). Interns the identity.
+/// Numbers are not checked here: the Pipeline refuses NaN / out-of-range
+/// values with its own counted Reject reasons, as offline.
+EdgeError FromMsg(const msg::Plot& in, RadarIndex topic_radar, const NetworkOptions& network,
+                  AircraftRegistry* aircraft, Plot* out);
+
+/// Identity text of a wire plot / track.
+Identity IdentityOf(const msg::Plot& in);
+Identity IdentityOf(const msg::TrackState& in);
+/// Interned identity string ("track:1234", ...), empty when none.
+std::string IdentityString(const Identity& id);
+
+// ---- TrackState ------------------------------------------------------------
+
+EdgeError ToMsg(const TrackState& track, const Identity& identity, msg::TrackState* out,
+                double x_m = kNaN, double y_m = kNaN);
+/// Wire → core; interns the identity (an empty identity gives kNoAircraft,
+/// which the Pipeline counts as a rejected track).
+void FromMsg(const msg::TrackState& in, AircraftRegistry* aircraft, TrackState* out);
+
+// ---- CorrectedPlot -----------------------------------------------------------
+
+/// Core corrected plot → wire; `input` is the plot as received (forwarded unchanged).
+void ToMsg(const CorrectedPlot& corrected, const msg::Plot& input, msg::CorrectedPlot* out);
+/// Wire → core (the recorder side).
+EdgeError FromMsg(const msg::CorrectedPlot& in, const NetworkOptions& network,
+                  AircraftRegistry* aircraft, CorrectedPlot* out);
+
+// ---- BiasEstimate ------------------------------------------------------------
+
+/// Internal covariance (m, –, rad) ↔ interface covariance (m, –, deg), row-major.
+void CovarianceToWire(const Mat3& internal, std::array<double, 9>* wire);
+Mat3 CovarianceFromWire(const std::array<double, 9>& wire);
+
+msg::EstimateStatus ToMsg(EstimateStatus s);
+EstimateStatus FromMsg(msg::EstimateStatus s);
+
+void ToMsg(const RadarEstimate& estimate, std::string_view radar_id, std::int64_t block,
+           TimeS time_s, msg::BiasEstimate* out);
+/// Wire → core estimate; block and time in *block / *time_s when not null.
+RadarEstimate FromMsg(const msg::BiasEstimate& in, std::int64_t* block = nullptr,
+                      TimeS* time_s = nullptr);
+
+}  // namespace ssrbias::dds

@@ -1,0 +1,86 @@
+// ssrbias-replay --dds: a recorded plot file (and track file) published onto
+// the per-radar topics at F× real time, and the daemon's outputs recorded back
+// into the same summary / estimates / corrected files as the offline mode.
+//
+// What makes the files equal to the offline run's:
+//  - plots and tracks are merged exactly as io::RunOffline merges them (a
+//    track whose time is <= a plot's is delivered before it; tracks after
+//    the last plot are not delivered) and numbered 1, 2, 3, ... (`seq`) under
+//    a random `stream` id; the daemon processes them in seq order;
+//  - the azimuth travels as the degrees read from the file, so the daemon's
+//    deg → rad gives the reader's bits;
+//  - after the last sample the replay sends END_OF_STREAM; the daemon then
+//    runs Pipeline::Finish() (the last, partial block, as offline) and answers
+//    with the final counters, radar and transponder estimates;
+//  - the corrected file is written in file order from the plot text as read
+//    (a second pass over the plot file), the estimates file block by block.
+// Equality needs a daemon that starts with this stream (a long-running one
+// carries its state over, which is the point of an online estimator).
+//
+// Flow control: the replay keeps at most `window` samples ahead of the seq
+// the daemon reports as processed (ServiceStatus every 50 ms), so even at
+// speed 0 the daemon's input queue never overflows.
+//
+// No Fast DDS header here: apps/replay_dds.cpp needs none.
+#pragma once
+
+#include "ssrbias/io/config.hpp"
+#include "ssrbias/io/csv_reader.hpp"
+
+#include <atomic>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+namespace ssrbias::dds {
+
+struct ReplayDdsOptions {
+  io::ServiceConfig config;
+  std::string plots;      ///< required
+  std::string tracks;     ///< "" = none
+  std::string summary;    ///< outputs, "" = not written; any of them turns recording on
+  std::string estimates;
+  std::string corrected;
+  /// F× real time in data time; 0 = as fast as the daemon takes it.
+  double speed = 1.0;
+  /// Samples in flight beyond the daemon's processed seq.
+  std::uint64_t window = 8192;
+  double match_timeout_s = 15.0;   ///< waiting for ssrbiasd's endpoints
+  double settle_s = 0.5;           ///< after matching, for the daemon's side of discovery
+  double finish_timeout_s = 60.0;  ///< END_OF_STREAM → all outputs received
+  io::IssueCallback on_issue;      ///< bad input lines (as offline)
+};
+
+struct ReplayDdsResult {
+  std::uint32_t stream = 0;
+  std::uint64_t plots_published = 0;
+  std::uint64_t tracks_published = 0;
+  bool recorded = false;                    ///< outputs were recorded
+  bool complete = false;                    ///< every expected output arrived
+  std::int64_t corrected_received = 0;      ///< distinct seqs
+  std::int64_t corrected_duplicates = 0;    ///< a seq received more than once
+  std::int64_t corrected_expected = 0;      ///< the daemon's stream_plots_out
+  std::int64_t blocks_expected = 0;
+  std::int64_t estimates_received = 0;      ///< BiasEstimate samples of this stream's blocks
+  std::int64_t estimates_missing = 0;
+  std::int64_t daemon_gaps = 0;             ///< seqs the daemon never received
+  std::int64_t daemon_dropped = 0;          ///< daemon input-queue drops (all time)
+  io::ReadStats plot_file;
+  io::ReadStats track_file;
+  double publish_seconds = 0.0;
+  double wall_seconds = 0.0;
+};
+
+/// No ssrbiasd answered on the configured domain within match_timeout_s, or
+/// it stopped answering (a run-time failure, not bad input).
+class NoDaemonError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Runs the replay. Throws io::IoError (files), io::ConfigError, DdsError
+/// (entities), NoDaemonError. `stop` (may be null) interrupts it: then
+/// result.complete is false.
+ReplayDdsResult RunReplayOverDds(const ReplayDdsOptions& options, const std::atomic<bool>* stop);
+
+}  // namespace ssrbias::dds

@@ -1,0 +1,81 @@
+// ssrbiasd, the deployed service (DESIGN "Data flow", "DDS"): Fast DDS in,
+// the core Pipeline in the middle, Fast DDS out.
+//
+//   ssr/plots/<radar> ──┐  listeners only enqueue     one processing thread
+//   tracker/tracks ─────┼─▶ (bounded, drop-and-count) ─▶ owns the Pipeline ─┬─▶ tracker/corrected_plots
+//   ssrbias/control ────┘                                                  ├─▶ ssr/bias/<radar> (per block)
+//                                                                          └─▶ ssrbias/status
+//
+// Structure after the Fast DDS examples: a plain options struct, run()/stop(),
+// every entity created and checked in the constructor (a failure throws: an
+// error at start-up), shutdown by an atomic flag plus a condition variable.
+// No Fast DDS header here: apps/daemon.cpp needs none.
+#pragma once
+
+#include "ssrbias/core/projection.hpp"
+#include "ssrbias/io/config.hpp"
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+namespace ssrbias::dds {
+
+struct ServiceOptions {
+  io::ServiceConfig config;
+  /// system.projection wgs84: the plane projection the application made with
+  /// the geo layer (as ssrbias-replay does); null = the core's flat one.
+  std::shared_ptr<const PlaneProjection> projection;
+  /// Listener → processing thread queue, in samples. Beyond it samples are
+  /// dropped and counted (the DDS threads never block). 32768 ≈ 0.6 s at 50k/s.
+  std::size_t queue_capacity = 32768;
+  /// Re-sequencing window of a replayed stream, in samples.
+  std::size_t reorder_capacity = 16384;
+  /// A missing seq of a replayed stream is given up after this long (wall clock).
+  double reorder_timeout_s = 2.0;
+  /// Status line and ServiceStatus period (wall clock); config logging.status_period_s.
+  double status_period_s = 10.0;
+};
+
+/// Counters of the DDS edge and the processing thread (thread-safe snapshot).
+struct ServiceStats {
+  std::int64_t plots_received = 0;   ///< plot samples taken by the listeners
+  std::int64_t tracks_received = 0;
+  std::int64_t dropped_queue_full = 0;
+  std::int64_t invalid_samples = 0;  ///< refused at the edge (EdgeError)
+  std::int64_t plots_out = 0;        ///< corrected plots published
+  std::int64_t estimates_out = 0;    ///< BiasEstimate samples published
+  std::int64_t write_retries = 0;    ///< write() returned false and was retried
+  std::int64_t write_failures = 0;   ///< given up (only while stopping)
+  std::int64_t sequence_gaps = 0;    ///< replayed seqs skipped after the reorder timeout
+  std::int64_t late_samples = 0;     ///< replayed samples older than the reorder window
+  std::int64_t streams_finished = 0; ///< END_OF_STREAM handled
+};
+
+class Service {
+ public:
+  /// Creates the Pipeline and every DDS entity. Throws (DdsError,
+  /// std::invalid_argument from the Pipeline, io::ConfigError): start-up errors.
+  explicit Service(ServiceOptions options);
+  ~Service();
+  Service(const Service&) = delete;
+  Service& operator=(const Service&) = delete;
+
+  /// Processes until stop(); returns 0 (clean stop).
+  int run();
+  /// Thread-safe; run() returns promptly after it.
+  void stop();
+
+  [[nodiscard]] ServiceStats stats() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// spdlog level from a config name (io::IsValidLogLevel names).
+void SetLogLevel(const std::string& level);
+/// Routes Fast DDS's own log (warnings and errors) into spdlog.
+void RouteFastDdsLogToSpdlog();
+
+}  // namespace ssrbias::dds

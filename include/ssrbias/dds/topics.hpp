@@ -1,0 +1,42 @@
+// Topic and QoS-profile names of the DDS interface (DESIGN "DDS"). No Fast DDS
+// header here: the names are plain strings.
+//
+// Topic names come from the config (io::DdsConfig); the two service topics
+// below are not in DESIGN's table and have fixed names:
+//   ssrbias/control  StreamControl  replay -> daemon (end of a replayed stream)
+//   ssrbias/status   ServiceStatus  daemon -> anyone (counters; end-of-stream summary)
+//
+// QoS lives in the XML profile file named by dds.profiles_file; each endpoint
+// is created from the profile named here, so a site tunes QoS without code.
+#pragma once
+
+#include "ssrbias/io/config.hpp"
+
+#include <string>
+
+namespace ssrbias::dds {
+
+inline constexpr const char* kControlTopic = "ssrbias/control";
+inline constexpr const char* kStatusTopic = "ssrbias/status";
+
+// DataWriter / DataReader profile names (config/dds_profiles*.xml).
+inline constexpr const char* kInputWriterProfile = "ssrbias_input_writer";      // plots, tracks
+inline constexpr const char* kInputReaderProfile = "ssrbias_input_reader";
+inline constexpr const char* kCorrectedWriterProfile = "ssrbias_corrected_writer";
+inline constexpr const char* kCorrectedReaderProfile = "ssrbias_corrected_reader";
+inline constexpr const char* kBiasWriterProfile = "ssrbias_bias_writer";
+inline constexpr const char* kBiasReaderProfile = "ssrbias_bias_reader";        // a front-end: current estimate
+inline constexpr const char* kBiasRecorderProfile = "ssrbias_bias_recorder";    // every block
+inline constexpr const char* kControlWriterProfile = "ssrbias_control_writer";
+inline constexpr const char* kControlReaderProfile = "ssrbias_control_reader";
+inline constexpr const char* kStatusWriterProfile = "ssrbias_status_writer";
+inline constexpr const char* kStatusReaderProfile = "ssrbias_status_reader";
+
+inline std::string PlotsTopic(const io::DdsConfig& dds, const std::string& radar_id) {
+  return dds.plots_topic_prefix + radar_id;
+}
+inline std::string BiasTopic(const io::DdsConfig& dds, const std::string& radar_id) {
+  return dds.bias_topic_prefix + radar_id;
+}
+
+}  // namespace ssrbias::dds

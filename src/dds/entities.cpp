@@ -1,0 +1,172 @@
+// Fast DDS entities from XML profiles, every creation checked.
+#include "ssrbias/dds/entities.hpp"
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+
+#include <filesystem>
+#include <system_error>
+#include <thread>
+
+namespace ssrbias::dds {
+
+using ReturnCode = eprosima::fastrtps::types::ReturnCode_t;
+
+ParticipantOptions ParticipantOptionsFrom(const io::ServiceConfig& config, std::string name) {
+  ParticipantOptions o;
+  o.domain_id = config.dds.domain_id;
+  o.profiles_file = config.dds.profiles_file.empty()
+                        ? std::string{}
+                        : io::ResolveConfigPath(config, config.dds.profiles_file);
+  o.participant_profile = config.dds.participant_profile;
+  o.name = std::move(name);
+  return o;
+}
+
+Participant::Participant(const ParticipantOptions& options) {
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  if (options.profiles_file.empty()) {
+    throw DdsError("dds.profiles_file is empty: a QoS profile file is required");
+  }
+  std::error_code ec;
+  const std::filesystem::path file = std::filesystem::canonical(options.profiles_file, ec);
+  if (ec) {
+    throw DdsError("dds.profiles_file \"" + options.profiles_file + "\": " + ec.message());
+  }
+  // The same file may already be loaded (FASTRTPS_DEFAULT_PROFILES_FILE, or a
+  // second participant of this process): Fast DDS skips a file it knows by
+  // name, hence the canonical path.
+  if (factory->load_XML_profiles_file(file.string()) != ReturnCode::RETCODE_OK) {
+    throw DdsError("dds.profiles_file \"" + file.string() + "\": not a valid Fast DDS XML profile file");
+  }
+  fdds::DomainParticipantQos qos;
+  if (factory->get_participant_qos_from_profile(options.participant_profile, qos) !=
+      ReturnCode::RETCODE_OK) {
+    throw DdsError("dds.participant_profile \"" + options.participant_profile +
+                   "\": no such participant profile in " + file.string());
+  }
+  if (!options.name.empty()) qos.name(options.name);
+  if (options.domain_id < 0 || options.domain_id > 232) {
+    throw DdsError("dds.domain_id " + std::to_string(options.domain_id) + ": must be in [0, 232]");
+  }
+  participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(options.domain_id), qos);
+  if (participant_ == nullptr) {
+    throw DdsError("cannot create the DDS participant (domain " + std::to_string(options.domain_id) +
+                   ", profile \"" + options.participant_profile + "\" of " + file.string() + ")");
+  }
+  publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  if (publisher_ == nullptr || subscriber_ == nullptr) {
+    participant_->delete_contained_entities();
+    factory->delete_participant(participant_);
+    participant_ = nullptr;
+    throw DdsError("cannot create the DDS publisher/subscriber");
+  }
+}
+
+Participant::~Participant() {
+  if (participant_ == nullptr) return;
+  participant_->delete_contained_entities();
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+void Participant::DeleteEndpoints() {
+  if (publisher_ != nullptr) publisher_->delete_contained_entities();
+  if (subscriber_ != nullptr) subscriber_->delete_contained_entities();
+}
+
+fdds::Topic* Participant::TopicImpl(const std::string& name, fdds::TopicDataType* (*make)()) {
+  if (auto it = topics_.find(name); it != topics_.end()) return it->second;
+  fdds::TypeSupport type(make());
+  const std::string type_name = type.get_type_name();
+  // Registering a type twice is fine (same name, same type): RETCODE_OK.
+  if (type.register_type(participant_) != ReturnCode::RETCODE_OK) {
+    throw DdsError("cannot register DDS type " + type_name);
+  }
+  fdds::Topic* topic = participant_->create_topic(name, type_name, fdds::TOPIC_QOS_DEFAULT);
+  if (topic == nullptr) {
+    throw DdsError("cannot create DDS topic \"" + name + "\" of type " + type_name);
+  }
+  topics_.emplace(name, topic);
+  return topic;
+}
+
+fdds::DataWriter* Participant::CreateWriter(fdds::Topic* topic, const std::string& profile,
+                                            fdds::DataWriterListener* listener,
+                                            const fdds::StatusMask& mask) {
+  fdds::DataWriterQos qos;
+  if (publisher_->get_datawriter_qos_from_profile(profile, qos) != ReturnCode::RETCODE_OK) {
+    throw DdsError("no data_writer profile \"" + profile + "\" in the DDS profile file (topic \"" +
+                   topic->get_name() + "\")");
+  }
+  fdds::DataWriter* writer = publisher_->create_datawriter(topic, qos, listener, mask);
+  if (writer == nullptr) {
+    throw DdsError("cannot create the DDS writer of \"" + topic->get_name() + "\" (profile \"" +
+                   profile + "\")");
+  }
+  return writer;
+}
+
+fdds::DataReader* Participant::CreateReader(fdds::Topic* topic, const std::string& profile,
+                                            fdds::DataReaderListener* listener,
+                                            const fdds::StatusMask& mask) {
+  fdds::DataReaderQos qos;
+  if (subscriber_->get_datareader_qos_from_profile(profile, qos) != ReturnCode::RETCODE_OK) {
+    throw DdsError("no data_reader profile \"" + profile + "\" in the DDS profile file (topic \"" +
+                   topic->get_name() + "\")");
+  }
+  fdds::DataReader* reader = subscriber_->create_datareader(topic, qos, listener, mask);
+  if (reader == nullptr) {
+    throw DdsError("cannot create the DDS reader of \"" + topic->get_name() + "\" (profile \"" +
+                   profile + "\")");
+  }
+  return reader;
+}
+
+WriteResult WriteReliable(fdds::DataWriter* writer, void* sample, const std::atomic<bool>* stop,
+                          std::chrono::milliseconds give_up) {
+  WriteResult result;
+  const auto start = std::chrono::steady_clock::now();
+  while (true) {
+    if (writer->write(sample)) {
+      result.ok = true;
+      return result;
+    }
+    ++result.retries;
+    if (stop != nullptr && stop->load(std::memory_order_relaxed)) return result;
+    if (give_up.count() > 0 && std::chrono::steady_clock::now() - start > give_up) return result;
+    std::this_thread::sleep_for(std::chrono::microseconds{200});
+  }
+}
+
+namespace {
+template <class Entity, class Status, class Get>
+bool WaitFor(Entity* entity, int count, std::chrono::milliseconds timeout,
+             const std::atomic<bool>* stop, Get get) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (true) {
+    Status status;
+    if (get(entity, status) == ReturnCode::RETCODE_OK && status.current_count >= count) return true;
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    if (stop != nullptr && stop->load()) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds{10});
+  }
+}
+}  // namespace
+
+bool WaitForReaders(fdds::DataWriter* writer, int count, std::chrono::milliseconds timeout,
+                    const std::atomic<bool>* stop) {
+  return WaitFor<fdds::DataWriter, fdds::PublicationMatchedStatus>(
+      writer, count, timeout, stop,
+      [](fdds::DataWriter* w, fdds::PublicationMatchedStatus& s) { return w->get_publication_matched_status(s); });
+}
+
+bool WaitForWriters(fdds::DataReader* reader, int count, std::chrono::milliseconds timeout,
+                    const std::atomic<bool>* stop) {
+  return WaitFor<fdds::DataReader, fdds::SubscriptionMatchedStatus>(
+      reader, count, timeout, stop,
+      [](fdds::DataReader* r, fdds::SubscriptionMatchedStatus& s) { return r->get_subscription_matched_status(s); });
+}
+
+}  // namespace ssrbias::dds

@@ -1,0 +1,729 @@
+// ssrbiasd: DDS edge + processing thread around the core Pipeline (service.hpp).
+//
+// Ordering and the offline equality (DESIGN "Command lines", issue 5):
+//  - live samples (stream 0, seq 0) are processed in arrival order;
+//  - a replayed stream is processed in `seq` order (ReorderBuffer), which is
+//    the order of the offline replay's time merge of plots and tracks;
+//  - StreamControl END_OF_STREAM fires the block in progress
+//    (Pipeline::Finish, as offline at the end of the file) once every seq up
+//    to last_seq has been processed, then ServiceStatus.end_of_stream carries
+//    the final counters and transponder estimates for the replay's summary.
+#include "ssrbias/dds/service.hpp"
+
+#include "ssrbias/core/pipeline.hpp"
+#include "ssrbias/dds/entities.hpp"
+#include "ssrbias/dds/input_queue.hpp"
+#include "ssrbias/dds/mapping.hpp"
+#include "ssrbias/dds/reorder_buffer.hpp"
+#include "ssrbias/dds/topics.hpp"
+
+#include "ssrbias_msgsPubSubTypes.h"
+
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <deque>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <variant>
+#include <vector>
+
+namespace ssrbias::dds {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using ReturnCode = eprosima::fastrtps::types::ReturnCode_t;
+
+struct InputEvent {
+  std::variant<msg::Plot, msg::TrackState, msg::StreamControl> sample;
+  RadarIndex radar = -1;  ///< radar of the topic a plot came on
+};
+
+/// At most one log line per key and period; the next one says how many were
+/// suppressed (bad input must never flood the log).
+class RateLimiter {
+ public:
+  explicit RateLimiter(double period_s) : period_(std::chrono::duration<double>(period_s)) {}
+  /// true: log now; *suppressed = messages swallowed since the last one.
+  bool Allow(int key, std::int64_t* suppressed) {
+    Entry& e = entries_[static_cast<std::size_t>(key) % entries_.size()];
+    const auto now = Clock::now();
+    if (e.last.time_since_epoch().count() != 0 && now - e.last < period_) {
+      ++e.suppressed;
+      return false;
+    }
+    *suppressed = e.suppressed;
+    e.suppressed = 0;
+    e.last = now;
+    return true;
+  }
+
+ private:
+  struct Entry {
+    Clock::time_point last{};
+    std::int64_t suppressed = 0;
+  };
+  std::chrono::duration<double> period_;
+  std::array<Entry, 64> entries_{};
+};
+
+// Rate-limiter keys.
+enum LogKey : int {
+  kLogEdge = 0,                       // + EdgeError
+  kLogReject = 8,                     // + Reject
+  kLogTrack = 24,
+  kLogDropped,
+  kLogWriteRetry,
+  kLogLate,
+  kLogGap,
+  kLogWriteFail,
+};
+
+}  // namespace
+
+struct Service::Impl {
+  // Listener of one input topic: takes every sample and enqueues it, nothing else.
+  template <class Msg>
+  class InputListener final : public fdds::DataReaderListener {
+   public:
+    InputListener(Impl* impl, RadarIndex radar, std::string topic)
+        : impl_(impl), radar_(radar), topic_(std::move(topic)) {}
+
+    void on_data_available(fdds::DataReader* reader) override {
+      fdds::SampleInfo info;
+      while (reader->take_next_sample(&sample_, &info) == ReturnCode::RETCODE_OK) {
+        if (!info.valid_data) continue;  // dispose / unregister
+        event_.radar = radar_;
+        event_.sample = sample_;
+        impl_->Enqueue<Msg>(event_);
+      }
+    }
+    void on_subscription_matched(fdds::DataReader*,
+                                 const fdds::SubscriptionMatchedStatus& s) override {
+      spdlog::debug("{}: {} writer(s) matched", topic_, s.current_count);
+    }
+
+   private:
+    Impl* impl_;
+    RadarIndex radar_;
+    std::string topic_;
+    Msg sample_;
+    InputEvent event_;
+  };
+
+  class OutputListener final : public fdds::DataWriterListener {
+   public:
+    explicit OutputListener(std::string topic) : topic_(std::move(topic)) {}
+    void on_publication_matched(fdds::DataWriter*,
+                                const fdds::PublicationMatchedStatus& s) override {
+      spdlog::debug("{}: {} reader(s) matched", topic_, s.current_count);
+    }
+
+   private:
+    std::string topic_;
+  };
+
+  explicit Impl(ServiceOptions o);
+  ~Impl();
+
+  template <class Msg>
+  void Enqueue(const InputEvent& e) {
+    if constexpr (std::is_same_v<Msg, msg::Plot>) {
+      plots_received.fetch_add(1, std::memory_order_relaxed);
+    } else if constexpr (std::is_same_v<Msg, msg::TrackState>) {
+      tracks_received.fetch_add(1, std::memory_order_relaxed);
+    }
+    if (!queue.TryPush(e)) dropped_pending.store(true, std::memory_order_relaxed);
+  }
+
+  void Worker();
+  void Dispatch(const InputEvent& e);
+  void Sequenced(const InputEvent& e, std::uint32_t stream, std::uint64_t seq);
+  void Process(const InputEvent& e);
+  void ProcessPlot(const msg::Plot& m, RadarIndex topic_radar);
+  void ProcessTrack(const msg::TrackState& m);
+  void HandleControl(const msg::StreamControl& c);
+  void StartStream(std::uint32_t stream);
+  void Pump(Clock::time_point now);
+  void Drain();
+  void FinishStream();
+  bool Finished(std::uint32_t stream) const;
+  void PublishBlock(const BlockReport& report);
+  void PublishStatus(bool end_of_stream);
+  void StatusLine(Clock::time_point now);
+  bool Write(fdds::DataWriter* writer, void* sample, const char* what);
+
+  ServiceOptions opt;
+  const io::ServiceConfig& cfg;
+  Pipeline pipeline;
+  std::atomic<bool> stopping{false};
+  std::mutex stop_mutex;
+  std::condition_variable stop_cv;
+
+  InputQueue<InputEvent> queue;
+  ReorderBuffer<InputEvent> reorder;
+  RateLimiter limiter{10.0};
+
+  // Replayed-stream state (processing thread only).
+  std::uint32_t stream = 0;
+  std::deque<std::uint32_t> finished_streams;  // last few, to ignore stragglers
+  bool end_pending = false;
+  std::uint64_t end_last_seq = 0;
+  Clock::time_point progress_at{};             // last time reorder.next() moved
+  std::uint64_t progress_seq = 0;
+  std::int64_t stream_plots_out = 0;
+  std::int64_t stream_gaps = 0;
+  Clock::time_point last_sequenced_at{};
+  bool stream_idle = false;
+  static constexpr auto kStreamIdleTimeout = std::chrono::seconds{30};
+
+  // Counters (atomics: read by stats() from other threads).
+  std::atomic<std::int64_t> plots_received{0}, tracks_received{0}, invalid{0}, plots_out{0},
+      estimates_out{0}, write_retries{0}, write_failures{0}, gaps{0}, late{0},
+      streams_finished{0};
+  std::atomic<bool> dropped_pending{false};
+
+  TimeS last_block_time = kNaN;
+
+  // Status line bookkeeping.
+  Clock::duration period_process_max{};  // longest Pipeline::Process (a block solve) this period
+  Clock::duration period_write_max{};    // longest corrected-plot write() this period
+  Clock::time_point last_status_at{};
+  std::int64_t last_status_plots = 0;
+
+  // Scratch samples (processing thread).
+  CorrectedPlot corrected;
+  msg::CorrectedPlot corrected_msg;
+  msg::BiasEstimate bias_msg;
+  InputEvent ready;
+
+  // DDS. Listeners are declared before the participant, so they outlive the
+  // readers and writers that call them (members are destroyed in reverse).
+  std::vector<std::unique_ptr<InputListener<msg::Plot>>> plot_listeners;
+  std::unique_ptr<InputListener<msg::TrackState>> track_listener;
+  std::unique_ptr<InputListener<msg::StreamControl>> control_listener;
+  std::vector<std::unique_ptr<OutputListener>> output_listeners;
+  std::unique_ptr<Participant> participant;
+  fdds::DataWriter* corrected_writer = nullptr;
+  std::vector<fdds::DataWriter*> bias_writers;
+  fdds::DataWriter* status_writer = nullptr;
+  std::vector<fdds::DataReader*> readers;
+
+  std::thread worker;
+};
+
+Service::Impl::Impl(ServiceOptions o)
+    : opt(std::move(o)),
+      cfg(opt.config),
+      pipeline(cfg.pipeline, opt.projection),
+      queue(opt.queue_capacity),
+      reorder(opt.reorder_capacity) {
+  const auto& radars = cfg.pipeline.network.radars;
+  for (std::size_t r = 0; r < radars.size(); ++r) {
+    if (radars[r].id.size() > 32) {
+      throw DdsError("radars[" + std::to_string(r) + "].id \"" + radars[r].id +
+                     "\": longer than 32 characters, the bound of Plot.radar on DDS");
+    }
+  }
+  pipeline.SetBlockCallback([this](const BlockReport& report) { PublishBlock(report); });
+
+  participant = std::make_unique<Participant>(ParticipantOptionsFrom(cfg, "ssrbiasd"));
+  Participant& p = *participant;
+  const fdds::StatusMask reader_mask =
+      fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched();
+  const fdds::StatusMask writer_mask = fdds::StatusMask::publication_matched();
+
+  // Outputs first: the processing thread may publish as soon as it starts.
+  auto out_listener = [&](const std::string& topic) {
+    output_listeners.push_back(std::make_unique<OutputListener>(topic));
+    return output_listeners.back().get();
+  };
+  corrected_writer = p.CreateWriter(p.Topic<msg::CorrectedPlotPubSubType>(cfg.dds.corrected_topic),
+                                    kCorrectedWriterProfile, out_listener(cfg.dds.corrected_topic),
+                                    writer_mask);
+  for (const RadarSite& site : radars) {
+    const std::string topic = BiasTopic(cfg.dds, site.id);
+    bias_writers.push_back(p.CreateWriter(p.Topic<msg::BiasEstimatePubSubType>(topic),
+                                          kBiasWriterProfile, out_listener(topic), writer_mask));
+  }
+  status_writer = p.CreateWriter(p.Topic<msg::ServiceStatusPubSubType>(kStatusTopic),
+                                 kStatusWriterProfile, out_listener(kStatusTopic), writer_mask);
+
+  for (std::size_t r = 0; r < radars.size(); ++r) {
+    const std::string topic = PlotsTopic(cfg.dds, radars[r].id);
+    plot_listeners.push_back(
+        std::make_unique<InputListener<msg::Plot>>(this, static_cast<RadarIndex>(r), topic));
+    readers.push_back(p.CreateReader(p.Topic<msg::PlotPubSubType>(topic), kInputReaderProfile,
+                                     plot_listeners.back().get(), reader_mask));
+  }
+  track_listener = std::make_unique<InputListener<msg::TrackState>>(this, -1, cfg.dds.tracks_topic);
+  readers.push_back(p.CreateReader(p.Topic<msg::TrackStatePubSubType>(cfg.dds.tracks_topic),
+                                   kInputReaderProfile, track_listener.get(), reader_mask));
+  control_listener = std::make_unique<InputListener<msg::StreamControl>>(this, -1, kControlTopic);
+  readers.push_back(p.CreateReader(p.Topic<msg::StreamControlPubSubType>(kControlTopic),
+                                   kControlReaderProfile, control_listener.get(), reader_mask));
+}
+
+Service::Impl::~Impl() {
+  stopping.store(true);
+  queue.Close();
+  if (worker.joinable()) worker.join();
+  // Endpoints go first so no listener runs while the members it touches die.
+  if (participant) participant->DeleteEndpoints();
+}
+
+bool Service::Impl::Write(fdds::DataWriter* writer, void* sample, const char* what) {
+  // KEEP_ALL writers block while a reader is behind (back-pressure, zero
+  // loss); a reader that stays stuck for 10 s is a fault: drop and say so.
+  const WriteResult w = WriteReliable(writer, sample, &stopping, std::chrono::seconds{10});
+  if (w.retries > 0) {
+    write_retries.fetch_add(w.retries, std::memory_order_relaxed);
+    std::int64_t suppressed = 0;
+    if (limiter.Allow(kLogWriteRetry, &suppressed)) {
+      spdlog::warn("{}: readers behind, write retried {} time(s) ({} similar suppressed)", what,
+                   w.retries, suppressed);
+    }
+  }
+  if (!w.ok) {
+    write_failures.fetch_add(1, std::memory_order_relaxed);
+    if (!stopping.load()) {
+      std::int64_t suppressed = 0;
+      if (limiter.Allow(kLogWriteFail, &suppressed)) {
+        spdlog::error("{}: write() refused for 10 s (a reader is stuck): sample dropped ({} similar suppressed)",
+                      what, suppressed);
+      }
+    }
+    return false;
+  }
+  return true;
+}
+
+// ---- processing thread -----------------------------------------------------
+
+void Service::Impl::Worker() {
+  std::vector<InputEvent> batch;
+  batch.reserve(queue.capacity());
+  const auto period = std::chrono::duration_cast<Clock::duration>(
+      std::chrono::duration<double>(std::max(0.1, opt.status_period_s)));
+  constexpr auto kProgressPeriod = std::chrono::milliseconds{50};
+  last_status_at = Clock::now();
+  auto next_status = last_status_at + period;
+  auto next_progress = last_status_at + kProgressPeriod;
+  PublishStatus(false);  // at once: a replay reads the block count before it starts
+  // Busy (the last batch held several samples: they come faster than we
+  // wake): collect for a short while instead of being woken for every
+  // sample. A wake-up is two context switches, tens of µs of CPU on a
+  // virtualised host; at 50,000 plots/s that alone is a good part of a core.
+  // Otherwise block until the next sample arrives: a lone plot is not delayed.
+  constexpr auto kBusyPoll = std::chrono::microseconds{100};
+  bool busy = false;
+  while (true) {
+    if (busy && !stopping.load(std::memory_order_relaxed)) std::this_thread::sleep_for(kBusyPoll);
+    const auto deadline =
+        busy ? Clock::now() : std::min({next_status, next_progress, Clock::now() + std::chrono::milliseconds{100}});
+    const bool open = queue.PopAll(&batch, deadline);
+    busy = batch.size() >= 2;
+    for (const InputEvent& e : batch) Dispatch(e);
+    const auto now = Clock::now();
+    Pump(now);
+    if (dropped_pending.exchange(false, std::memory_order_relaxed)) {
+      std::int64_t suppressed = 0;
+      const auto dropped = static_cast<std::int64_t>(queue.dropped());
+      if (limiter.Allow(kLogDropped, &suppressed)) {
+        spdlog::warn("input queue full ({} samples): {} sample(s) dropped so far", queue.capacity(),
+                     dropped);
+      }
+    }
+    if (now >= next_status) {
+      StatusLine(now);
+      PublishStatus(false);
+      next_status = now + period;
+      next_progress = now + kProgressPeriod;
+    } else if (now >= next_progress) {
+      // A replay in progress paces itself on the processed seq.
+      if (stream != 0 && !Finished(stream) && !stream_idle) PublishStatus(false);
+      next_progress = now + kProgressPeriod;
+    }
+    if (!open) break;
+  }
+}
+
+void Service::Impl::Dispatch(const InputEvent& e) {
+  if (const auto* plot = std::get_if<msg::Plot>(&e.sample)) {
+    if (plot->seq() == 0) {
+      ProcessPlot(*plot, e.radar);
+    } else {
+      Sequenced(e, plot->stream(), plot->seq());
+    }
+  } else if (const auto* track = std::get_if<msg::TrackState>(&e.sample)) {
+    if (track->seq() == 0) {
+      ProcessTrack(*track);
+    } else {
+      Sequenced(e, track->stream(), track->seq());
+    }
+  } else {
+    const auto& c = std::get<msg::StreamControl>(e.sample);
+    if (c.kind() == msg::CONTROL_INTERN && c.seq() != 0) {
+      Sequenced(e, c.stream(), c.seq());
+    } else {
+      HandleControl(c);
+    }
+  }
+}
+
+bool Service::Impl::Finished(std::uint32_t s) const {
+  return std::find(finished_streams.begin(), finished_streams.end(), s) != finished_streams.end();
+}
+
+void Service::Impl::StartStream(std::uint32_t s) {
+  if (stream != 0 && !Finished(stream)) {
+    // A new replay while another was unfinished: process what is buffered of
+    // the old one (gaps skipped) and forget it.
+    while (!reorder.empty()) {
+      const auto skipped = reorder.SkipGap();
+      gaps.fetch_add(static_cast<std::int64_t>(skipped), std::memory_order_relaxed);
+      Drain();
+    }
+    spdlog::warn("replayed stream {:08x} abandoned unfinished: stream {:08x} started", stream, s);
+    finished_streams.push_back(stream);
+  }
+  stream = s;
+  stream_idle = false;
+  reorder.Reset(1);
+  end_pending = false;
+  stream_plots_out = 0;
+  stream_gaps = 0;
+  progress_at = Clock::now();
+  progress_seq = 1;
+  spdlog::info("replayed stream {:08x} started", s);
+}
+
+void Service::Impl::Sequenced(const InputEvent& e, std::uint32_t s, std::uint64_t seq) {
+  last_sequenced_at = Clock::now();
+  stream_idle = false;
+  if (s != stream) {
+    if (Finished(s)) {  // straggler of a finished stream
+      late.fetch_add(1, std::memory_order_relaxed);
+      return;
+    }
+    StartStream(s);
+  }
+  auto r = reorder.Put(seq, e);
+  while (r == ReorderBuffer<InputEvent>::Insert::kTooFarAhead) {
+    // Beyond the window: give up on the oldest gap (or, empty, jump to seq).
+    std::uint64_t skipped = 0;
+    if (reorder.empty()) {
+      skipped = seq - reorder.next();
+      reorder.Reset(seq);
+    } else {
+      skipped = reorder.SkipGap();
+      Drain();
+    }
+    gaps.fetch_add(static_cast<std::int64_t>(skipped), std::memory_order_relaxed);
+    stream_gaps += static_cast<std::int64_t>(skipped);
+    r = reorder.Put(seq, e);
+  }
+  if (r == ReorderBuffer<InputEvent>::Insert::kLate ||
+      r == ReorderBuffer<InputEvent>::Insert::kDuplicate) {
+    late.fetch_add(1, std::memory_order_relaxed);
+    std::int64_t suppressed = 0;
+    if (limiter.Allow(kLogLate, &suppressed)) {
+      spdlog::warn("stream {:08x}: seq {} arrived after its turn (expected {}), dropped ({} similar suppressed)",
+                   s, seq, reorder.next(), suppressed);
+    }
+    return;
+  }
+  Drain();
+}
+
+void Service::Impl::Drain() {
+  while (reorder.PopReady(&ready)) Process(ready);
+}
+
+void Service::Impl::Process(const InputEvent& e) {
+  if (const auto* plot = std::get_if<msg::Plot>(&e.sample)) {
+    ProcessPlot(*plot, e.radar);
+  } else if (const auto* track = std::get_if<msg::TrackState>(&e.sample)) {
+    ProcessTrack(*track);
+  } else if (const auto* c = std::get_if<msg::StreamControl>(&e.sample)) {
+    // The offline readers' numbering of aircraft (idl: CONTROL_INTERN).
+    if (c->kind() == msg::CONTROL_INTERN) pipeline.aircraft().Intern(c->identity().to_string());
+  }
+}
+
+void Service::Impl::Pump(Clock::time_point now) {
+  if (stream == 0 || Finished(stream)) return;
+  if (!stream_idle && reorder.empty() && !end_pending && now - last_sequenced_at > kStreamIdleTimeout) {
+    // Nothing for a while and no END_OF_STREAM: a quiet stretch of the
+    // recording, or a replay that went away. Stop the progress statuses; the
+    // next sample of the stream resumes it, another stream replaces it.
+    stream_idle = true;
+    spdlog::info("replayed stream {:08x}: no sample for {} s (idle)", stream,
+                 std::chrono::duration_cast<std::chrono::seconds>(kStreamIdleTimeout).count());
+  }
+  if (reorder.next() != progress_seq) {
+    progress_seq = reorder.next();
+    progress_at = now;
+  }
+  const bool waiting = !reorder.empty() || (end_pending && reorder.next() <= end_last_seq);
+  if (waiting && now - progress_at > std::chrono::duration<double>(opt.reorder_timeout_s)) {
+    std::uint64_t skipped = 0;
+    if (!reorder.empty()) {
+      skipped = reorder.SkipGap();
+    } else {  // end announced, the tail never came
+      skipped = end_last_seq + 1 - reorder.next();
+      reorder.Reset(end_last_seq + 1);
+    }
+    gaps.fetch_add(static_cast<std::int64_t>(skipped), std::memory_order_relaxed);
+    stream_gaps += static_cast<std::int64_t>(skipped);
+    std::int64_t suppressed = 0;
+    if (limiter.Allow(kLogGap, &suppressed)) {
+      spdlog::warn("stream {:08x}: {} sample(s) from seq {} never arrived within {} s, skipped",
+                   stream, skipped, progress_seq, opt.reorder_timeout_s);
+    }
+    Drain();
+    progress_seq = reorder.next();
+    progress_at = now;
+  }
+  if (end_pending && reorder.next() > end_last_seq) FinishStream();
+}
+
+void Service::Impl::ProcessPlot(const msg::Plot& m, RadarIndex topic_radar) {
+  Plot plot;
+  const EdgeError err = FromMsg(m, topic_radar, cfg.pipeline.network, &pipeline.aircraft(), &plot);
+  if (err != EdgeError::kNone) {
+    invalid.fetch_add(1, std::memory_order_relaxed);
+    std::int64_t suppressed = 0;
+    if (limiter.Allow(kLogEdge + static_cast<int>(err), &suppressed)) {
+      spdlog::warn("plot refused at the DDS edge: {} (radar field \"{}\" on {}) ({} similar suppressed)",
+                   ToString(err), m.radar().c_str(),
+                   topic_radar >= 0 ? PlotsTopic(cfg.dds, cfg.pipeline.network.radars[static_cast<std::size_t>(topic_radar)].id)
+                                    : std::string("?"),
+                   suppressed);
+    }
+    return;
+  }
+  const auto t0 = Clock::now();
+  const Reject reject = pipeline.Process(plot, &corrected);
+  const auto t1 = Clock::now();
+  period_process_max = std::max(period_process_max, t1 - t0);
+  if (reject != Reject::kNone) {
+    std::int64_t suppressed = 0;
+    if (limiter.Allow(kLogReject + static_cast<int>(reject), &suppressed)) {
+      spdlog::warn("plot rejected: {} (radar {}, t={}, range={}, az={}) ({} similar suppressed)",
+                   ToString(reject), m.radar().c_str(), m.time_s(), m.range_m(), m.azimuth_deg(),
+                   suppressed);
+    }
+    return;
+  }
+  ToMsg(corrected, m, &corrected_msg);
+  if (!corrected_msg.input().radar().size()) {
+    corrected_msg.input().radar(cfg.pipeline.network.radars[static_cast<std::size_t>(plot.radar)].id);
+  }
+  if (Write(corrected_writer, &corrected_msg, "tracker/corrected_plots")) {
+    plots_out.fetch_add(1, std::memory_order_relaxed);
+    if (m.stream() != 0 && m.stream() == stream) ++stream_plots_out;
+  }
+  period_write_max = std::max(period_write_max, Clock::now() - t1);
+}
+
+void Service::Impl::ProcessTrack(const msg::TrackState& m) {
+  TrackState track;
+  FromMsg(m, &pipeline.aircraft(), &track);
+  if (!pipeline.OnTrack(track)) {
+    std::int64_t suppressed = 0;
+    if (limiter.Allow(kLogTrack, &suppressed)) {
+      spdlog::warn("track rejected (track_id \"{}\", t={}, v=({}, {})) ({} similar suppressed)",
+                   m.track_id().c_str(), m.time_s(), m.vx_mps(), m.vy_mps(), suppressed);
+    }
+  }
+}
+
+void Service::Impl::HandleControl(const msg::StreamControl& c) {
+  if (c.kind() != msg::CONTROL_END_OF_STREAM || c.stream() == 0) return;
+  if (Finished(c.stream())) return;  // repeated END
+  if (c.stream() != stream) StartStream(c.stream());  // empty stream, or all of it lost
+  end_pending = true;
+  end_last_seq = c.last_seq();
+  progress_at = Clock::now();
+  spdlog::info("replayed stream {:08x}: end announced at seq {}", stream, end_last_seq);
+  Pump(progress_at);
+}
+
+void Service::Impl::FinishStream() {
+  end_pending = false;
+  pipeline.Finish();
+  finished_streams.push_back(stream);
+  if (finished_streams.size() > 16) finished_streams.pop_front();
+  streams_finished.fetch_add(1, std::memory_order_relaxed);
+  PublishStatus(true);
+  const Counters& n = pipeline.counters();
+  spdlog::info("replayed stream {:08x} finished: {} plots out, {} gaps; totals: plots {} rejected {} pairs {} blocks {}",
+               stream, stream_plots_out, stream_gaps, n.plots_in, n.plots_rejected(), n.pairs,
+               n.blocks);
+}
+
+void Service::Impl::PublishBlock(const BlockReport& report) {
+  last_block_time = report.time_s;
+  const auto& radars = cfg.pipeline.network.radars;
+  for (std::size_t r = 0; r < radars.size() && r < report.radars.size(); ++r) {
+    ToMsg(report.radars[r], radars[r].id, report.block, report.time_s, &bias_msg);
+    if (Write(bias_writers[r], &bias_msg, "ssr/bias")) {
+      estimates_out.fetch_add(1, std::memory_order_relaxed);
+    }
+  }
+  // ssr/bias/<radar> is KEEP_LAST 1 (DESIGN): the next block replaces this
+  // estimate in the writer's history. Live, blocks are a minute apart and
+  // reliability has all that time; a replay fires them as fast as it is fed,
+  // so wait until every matched reader (the replay's recorder) has this one
+  // before going on. Bounded: a stuck reader costs at most 1 s per block.
+  if (stream != 0 && !Finished(stream)) {
+    const eprosima::fastrtps::Duration_t max_wait(1, 0);
+    for (fdds::DataWriter* w : bias_writers) {
+      if (w->wait_for_acknowledgments(max_wait) != ReturnCode::RETCODE_OK) {
+        std::int64_t suppressed = 0;
+        if (limiter.Allow(kLogWriteRetry, &suppressed)) {
+          spdlog::warn("{}: a reader did not acknowledge block {} within 1 s ({} similar suppressed)",
+                       w->get_topic()->get_name(), report.block, suppressed);
+        }
+      }
+    }
+  }
+  if (spdlog::should_log(spdlog::level::debug)) {
+    spdlog::debug("block {} closed at t={:.3f}: {} pairs, {} pair filters updated", report.block,
+                  report.time_s, report.pairs, report.pair_filters_updated);
+  }
+}
+
+void Service::Impl::PublishStatus(bool end_of_stream) {
+  msg::ServiceStatus s;
+  const Counters& n = pipeline.counters();
+  s.stream(stream);
+  s.end_of_stream(end_of_stream);
+  s.last_seq(end_of_stream ? end_last_seq : reorder.next() - 1);
+  s.stream_plots_out(stream_plots_out);
+  s.stream_gaps(stream_gaps);
+  s.plots_in(n.plots_in);
+  s.plots_accepted(n.plots_accepted);
+  s.plots_rejected(n.plots_rejected());
+  s.tracks_in(n.tracks_in);
+  s.tracks_rejected(n.tracks_rejected);
+  s.pairs(n.pairs);
+  s.pairs_gated(n.pairs_gated);
+  s.blocks(n.blocks);
+  s.blocks_unobservable(n.blocks_unobservable);
+  s.plots_out(plots_out.load());
+  s.dropped_queue_full(static_cast<std::int64_t>(queue.dropped()));
+  s.invalid_samples(invalid.load());
+  s.rejected().assign(n.rejected.begin(), n.rejected.end());
+  if (end_of_stream) {
+    const auto& radars = cfg.pipeline.network.radars;
+    for (std::size_t r = 0; r < radars.size(); ++r) {
+      msg::BiasEstimate e;
+      ToMsg(pipeline.radar_estimate(static_cast<RadarIndex>(r)), radars[r].id,
+            pipeline.blocks_fired() - 1, last_block_time, &e);
+      s.radars().push_back(e);
+    }
+    const AircraftRegistry& reg = pipeline.aircraft();
+    for (AircraftIndex a = 0; a < static_cast<AircraftIndex>(reg.size()); ++a) {
+      const TransponderEstimate t = pipeline.transponder(a);
+      msg::TransponderEntry entry;
+      entry.aircraft(reg.Name(a).substr(0, 40));
+      entry.bias_m(t.bias_m);
+      entry.sigma_m(t.sigma_m);
+      entry.plots(t.plots);
+      entry.updates(t.updates);
+      s.transponders().push_back(entry);
+    }
+  }
+  Write(status_writer, &s, kStatusTopic);
+}
+
+void Service::Impl::StatusLine(Clock::time_point now) {
+  const Counters& n = pipeline.counters();
+  const double dt = std::chrono::duration<double>(now - last_status_at).count();
+  const double rate = dt > 0 ? static_cast<double>(n.plots_in - last_status_plots) / dt : 0.0;
+  last_status_at = now;
+  last_status_plots = n.plots_in;
+  std::string line = fmt::format(
+      "status: plots in {} out {} ({:.0f}/s) rejected {} pairs {} blocks {} tracks {} | dropped {} "
+      "invalid {} gaps {} | max process {:.3f} ms write {:.3f} ms",
+      n.plots_in, plots_out.load(), rate, n.plots_rejected(), n.pairs, n.blocks, n.tracks_in,
+      queue.dropped(), invalid.load(), gaps.load(),
+      std::chrono::duration<double, std::milli>(period_process_max).count(),
+      std::chrono::duration<double, std::milli>(period_write_max).count());
+  period_process_max = Clock::duration::zero();
+  period_write_max = Clock::duration::zero();
+  const auto& radars = cfg.pipeline.network.radars;
+  for (std::size_t r = 0; r < radars.size(); ++r) {
+    const RadarEstimate& e = pipeline.radar_estimate(static_cast<RadarIndex>(r));
+    const auto sd = [&](int i) { return std::sqrt(std::max(0.0, e.covariance(i, i))); };
+    line += fmt::format(" | {} dR {:.2f}±{:.2f} m K {:.3e}±{:.1e} dAz {:.4f}±{:.4f} deg ({})",
+                        radars[r].id, e.bias.range_bias_m, sd(kRangeBias), e.bias.range_gain,
+                        sd(kRangeGain), e.bias.azimuth_bias_rad * kRadToDeg,
+                        sd(kAzimuthBias) * kRadToDeg, ToString(e.status));
+  }
+  spdlog::info("{}", line);
+}
+
+// ---- Service -----------------------------------------------------------------
+
+Service::Service(ServiceOptions options) : impl_(std::make_unique<Impl>(std::move(options))) {}
+
+Service::~Service() = default;
+
+int Service::run() {
+  Impl& m = *impl_;
+  const auto& radars = m.cfg.pipeline.network.radars;
+  std::string names;
+  for (const auto& r : radars) names += (names.empty() ? "" : ", ") + r.id;
+  spdlog::info("ssrbiasd running: domain {}, profile \"{}\", radars [{}], block {} s of data time",
+               m.cfg.dds.domain_id, m.cfg.dds.participant_profile, names,
+               m.cfg.pipeline.estimation.block_period_s);
+  m.worker = std::thread([&m] { m.Worker(); });
+  {
+    std::unique_lock<std::mutex> lock(m.stop_mutex);
+    m.stop_cv.wait(lock, [&] { return m.stopping.load(); });
+  }
+  m.queue.Close();
+  m.worker.join();
+  const ServiceStats s = stats();
+  spdlog::info("ssrbiasd stopped: plots received {} out {}, dropped {}, invalid {}, gaps {}",
+               s.plots_received, s.plots_out, s.dropped_queue_full, s.invalid_samples,
+               s.sequence_gaps);
+  return 0;
+}
+
+void Service::stop() {
+  {
+    std::lock_guard<std::mutex> lock(impl_->stop_mutex);
+    impl_->stopping.store(true);
+  }
+  impl_->stop_cv.notify_all();
+}
+
+ServiceStats Service::stats() const {
+  const Impl& m = *impl_;
+  ServiceStats s;
+  s.plots_received = m.plots_received.load();
+  s.tracks_received = m.tracks_received.load();
+  s.dropped_queue_full = static_cast<std::int64_t>(m.queue.dropped());
+  s.invalid_samples = m.invalid.load();
+  s.plots_out = m.plots_out.load();
+  s.estimates_out = m.estimates_out.load();
+  s.write_retries = m.write_retries.load();
+  s.write_failures = m.write_failures.load();
+  s.sequence_gaps = m.gaps.load();
+  s.late_samples = m.late.load();
+  s.streams_finished = m.streams_finished.load();
+  return s;
+}
+
+}  // namespace ssrbias::dds

@@ -1,0 +1,387 @@
+// ssrbias-dds-bench: load generator and latency probe for ssrbiasd
+// (tools/bench_daemon.py drives it; all traffic on the loopback profile of
+// the daemon's config).
+//
+// Publishes synthetic plots of `--aircraft` aircraft on circular tracks seen by
+// every configured radar (true geometry + the radar biases + noise), at a
+// fixed `--rate` plots/s for `--duration` s (0 = closed loop: at most
+// `--window` plots in flight). Data time advances at whatever pace the plot
+// rate implies (rate·scan/(radars·aircraft) × real time), so blocks fire often:
+// the latency includes block solves. Subscribes tracker/corrected_plots and
+// matches each corrected plot to its send time: one writer per radar and one
+// processing thread keep each radar's order, so the k-th corrected plot of
+// radar r is the k-th plot sent for r (checked against time_s).
+//
+// Prints one JSON object: sent, received, lost, mismatched, achieved rate,
+// latency percentiles (µs, after --warmup s), the daemon's drop/gap counters.
+#include "ssrbias/dds/entities.hpp"
+#include "ssrbias/dds/service.hpp"
+#include "ssrbias/dds/topics.hpp"
+#include "ssrbias/io/config.hpp"
+
+#include "ssrbias_msgsPubSubTypes.h"
+
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <mutex>
+#include <optional>
+#include <queue>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace {
+
+using namespace ssrbias;
+using namespace ssrbias::dds;
+using Clock = std::chrono::steady_clock;
+using ReturnCode = eprosima::fastrtps::types::ReturnCode_t;
+
+std::int64_t NowNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch()).count();
+}
+
+struct Args {
+  std::string config;
+  double rate = 2000.0;     // plots/s; 0 = closed loop
+  double duration_s = 10.0;
+  double warmup_s = 1.0;
+  int aircraft = 200;
+  std::uint64_t window = 4096;
+  bool sequenced = false;   // replay-style seq numbering (default: live, seq 0)
+  unsigned seed = 1;
+};
+
+/// Synthetic plots in data-time order.
+class Generator {
+ public:
+  Generator(const std::vector<RadarSite>& radars, int aircraft, unsigned seed) : radars_(radars), rng_(seed) {
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    for (int a = 0; a < aircraft; ++a) {
+      Aircraft ac;
+      ac.cx = (u(rng_) - 0.5) * 300000.0;
+      ac.cy = (u(rng_) - 0.5) * 300000.0;
+      ac.radius = 30000.0 + u(rng_) * 100000.0;
+      ac.omega = (u(rng_) < 0.5 ? -1.0 : 1.0) * (130.0 + u(rng_) * 120.0) / ac.radius;
+      ac.phase = u(rng_) * 2.0 * kPi;
+      ac.id = std::to_string(10000 + a);
+      aircraft_.push_back(ac);
+      for (std::size_t r = 0; r < radars_.size(); ++r) {
+        const double T = radars_[r].scan_period_s;
+        // distinct phases per radar: unique plot times per radar
+        const double t = T * (static_cast<double>(a) + 0.5 * static_cast<double>(r) / radars_.size()) / aircraft;
+        heap_.push({t, a, static_cast<int>(r)});
+      }
+    }
+    for (std::size_t r = 0; r < radars_.size(); ++r) {
+      const double s = r % 2 ? -1.0 : 1.0;
+      bias_.push_back({100.0 * s, 2e-4, s * 0.04 * kDegToRad});
+    }
+  }
+
+  struct Out {
+    int radar;
+    double time_s, range_m, azimuth_deg;
+    const std::string* track_id;
+  };
+
+  Out Next() {
+    const Event e = heap_.top();
+    heap_.pop();
+    heap_.push({e.t + radars_[static_cast<std::size_t>(e.r)].scan_period_s, e.a, e.r});
+    const Aircraft& ac = aircraft_[static_cast<std::size_t>(e.a)];
+    const RadarSite& site = radars_[static_cast<std::size_t>(e.r)];
+    const double th = ac.phase + ac.omega * e.t;
+    const double x = ac.cx + ac.radius * std::cos(th), y = ac.cy + ac.radius * std::sin(th);
+    const double dx = x - site.x_m, dy = y - site.y_m;
+    const double R = std::hypot(dx, dy);
+    const RadarBias& b = bias_[static_cast<std::size_t>(e.r)];
+    std::normal_distribution<double> n(0.0, 1.0);
+    const double rm = (1.0 + b.range_gain) * R + b.range_bias_m + site.sigma_range_m * n(rng_);
+    double az = std::atan2(dx, dy) + b.azimuth_bias_rad + site.sigma_azimuth_rad * n(rng_);
+    az = std::fmod(az, 2.0 * kPi);
+    if (az < 0) az += 2.0 * kPi;
+    double deg = az * kRadToDeg;
+    if (deg >= 360.0) deg = 0.0;
+    return {e.r, e.t, rm, deg, &ac.id};
+  }
+
+ private:
+  struct Aircraft {
+    double cx, cy, radius, omega, phase;
+    std::string id;
+  };
+  struct Event {
+    double t;
+    int a, r;
+    bool operator>(const Event& o) const { return t > o.t; }
+  };
+  std::vector<RadarSite> radars_;
+  std::mt19937 rng_;
+  std::vector<Aircraft> aircraft_;
+  std::vector<RadarBias> bias_;
+  std::priority_queue<Event, std::vector<Event>, std::greater<Event>> heap_;
+};
+
+/// Per-radar send records and the receive side (listener thread).
+struct Tracker {
+  struct Sent {
+    std::int64_t ns;
+    double time_s;
+  };
+  explicit Tracker(std::size_t radars, std::size_t reserve) : sent(radars), got(radars, 0) {
+    for (auto& s : sent) s.reserve(reserve);
+    latency_ns.reserve(reserve * radars);
+  }
+  std::mutex m;  // sender appends, listener reads; uncontended in practice
+  std::vector<std::vector<Sent>> sent;
+  std::vector<std::size_t> got;
+  std::vector<std::int64_t> latency_ns;  // (receive - send) for plots sent after warm-up
+  std::vector<std::int64_t> latency_send_ns;
+  std::int64_t received = 0, mismatched = 0, foreign = 0;
+  std::int64_t warmup_end_ns = 0;
+  std::atomic<std::int64_t> received_atomic{0};
+};
+
+class CorrectedListener final : public fdds::DataReaderListener {
+ public:
+  CorrectedListener(Tracker* t, const std::vector<RadarSite>& radars, std::uint32_t stream)
+      : t_(t), radars_(radars), stream_(stream) {}
+  void on_data_available(fdds::DataReader* reader) override {
+    fdds::SampleInfo info;
+    while (reader->take_next_sample(&sample_, &info) == ReturnCode::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      const std::int64_t now = NowNs();
+      const msg::Plot& in = sample_.input();
+      if (in.stream() != stream_) {
+        ++t_->foreign;
+        continue;
+      }
+      int r = -1;
+      for (std::size_t i = 0; i < radars_.size(); ++i) {
+        if (in.radar() == radars_[i].id) r = static_cast<int>(i);
+      }
+      std::lock_guard<std::mutex> lock(t_->m);
+      if (r < 0) {
+        ++t_->foreign;
+        continue;
+      }
+      auto& sent = t_->sent[static_cast<std::size_t>(r)];
+      std::size_t& k = t_->got[static_cast<std::size_t>(r)];
+      if (k >= sent.size() || sent[k].time_s != in.time_s()) {
+        ++t_->mismatched;
+        continue;
+      }
+      if (sent[k].ns >= t_->warmup_end_ns) {
+        t_->latency_ns.push_back(now - sent[k].ns);
+        t_->latency_send_ns.push_back(sent[k].ns);
+      }
+      ++k;
+      ++t_->received;
+      t_->received_atomic.store(t_->received, std::memory_order_relaxed);
+    }
+  }
+
+ private:
+  Tracker* t_;
+  std::vector<RadarSite> radars_;
+  std::uint32_t stream_;
+  msg::CorrectedPlot sample_;
+};
+
+class StatusListener final : public fdds::DataReaderListener {
+ public:
+  void on_data_available(fdds::DataReader* reader) override {
+    fdds::SampleInfo info;
+    while (reader->take_next_sample(&sample_, &info) == ReturnCode::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      std::lock_guard<std::mutex> lock(m);
+      latest = sample_;
+    }
+  }
+  std::mutex m;
+  std::optional<msg::ServiceStatus> latest;
+
+ private:
+  msg::ServiceStatus sample_;
+};
+
+double Percentile(std::vector<std::int64_t> v, double q) {
+  if (v.empty()) return 0.0;
+  const auto k = static_cast<std::size_t>(std::min<double>(static_cast<double>(v.size() - 1),
+                                                           std::floor(q * static_cast<double>(v.size()))));
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return static_cast<double>(v[k]) / 1000.0;
+}
+
+int Run(const Args& args) {
+  const io::ServiceConfig cfg = io::LoadConfig(args.config);
+  const auto& radars = cfg.pipeline.network.radars;
+  spdlog::set_default_logger(spdlog::stderr_color_mt("ssrbias-dds-bench"));  // stdout is for the JSON
+  RouteFastDdsLogToSpdlog();
+  const std::uint32_t stream = args.sequenced ? (std::random_device{}() | 1u) : 0u;
+  const double max_plots = (args.rate > 0 ? args.rate : 200000.0) * args.duration_s * 1.05 + 1000.0;
+  Tracker tracker(radars.size(), static_cast<std::size_t>(max_plots / static_cast<double>(radars.size())) + 1000);
+  CorrectedListener corrected_listener(&tracker, radars, stream);
+  StatusListener status_listener;
+  Participant p(ParticipantOptionsFrom(cfg, "ssrbias-dds-bench"));
+  std::vector<fdds::DataWriter*> writers;
+  for (const RadarSite& r : radars) {
+    writers.push_back(p.CreateWriter(p.Topic<msg::PlotPubSubType>(PlotsTopic(cfg.dds, r.id)), kInputWriterProfile));
+  }
+  auto* corrected_reader = p.CreateReader(p.Topic<msg::CorrectedPlotPubSubType>(cfg.dds.corrected_topic),
+                                          kCorrectedReaderProfile, &corrected_listener,
+                                          fdds::StatusMask::data_available());
+  auto* status_reader = p.CreateReader(p.Topic<msg::ServiceStatusPubSubType>(kStatusTopic), kStatusReaderProfile,
+                                       &status_listener, fdds::StatusMask::data_available());
+  const auto wait = std::chrono::seconds{15};
+  for (auto* w : writers) {
+    if (!WaitForReaders(w, 1, wait)) throw std::runtime_error("no ssrbiasd (plot topic unmatched)");
+  }
+  if (!WaitForWriters(corrected_reader, 1, wait) || !WaitForWriters(status_reader, 1, wait)) {
+    throw std::runtime_error("no ssrbiasd (corrected/status unmatched)");
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds{700});
+
+  Generator gen(radars, args.aircraft, args.seed);
+  msg::Plot plot;
+  plot.stream(stream);
+  plot.flight_level(std::numeric_limits<double>::quiet_NaN());
+  std::uint64_t seq = 0, sent = 0, write_retries = 0;
+  const std::int64_t t0 = NowNs();
+  tracker.warmup_end_ns = t0 + static_cast<std::int64_t>(args.warmup_s * 1e9);
+  const std::int64_t t_end = t0 + static_cast<std::int64_t>(args.duration_s * 1e9);
+  const double ns_per_plot = args.rate > 0 ? 1e9 / args.rate : 0.0;
+  std::int64_t now = t0;
+  while ((now = NowNs()) < t_end) {
+    std::uint64_t due = 0;
+    if (args.rate > 0) {
+      due = static_cast<std::uint64_t>(static_cast<double>(now - t0) / ns_per_plot) + 1;
+    } else {
+      const auto in_flight = sent - static_cast<std::uint64_t>(tracker.received_atomic.load());
+      due = sent + (in_flight < args.window ? args.window - in_flight : 0);
+      if (due == sent) {
+        std::this_thread::sleep_for(std::chrono::microseconds{100});
+        continue;
+      }
+    }
+    while (sent < due) {
+      const Generator::Out o = gen.Next();
+      plot.time_s(o.time_s);
+      plot.radar(radars[static_cast<std::size_t>(o.radar)].id);
+      plot.range_m(o.range_m);
+      plot.azimuth_deg(o.azimuth_deg);
+      plot.track_id(*o.track_id);
+      if (args.sequenced) plot.seq(++seq);
+      {
+        std::lock_guard<std::mutex> lock(tracker.m);
+        tracker.sent[static_cast<std::size_t>(o.radar)].push_back({NowNs(), o.time_s});
+      }
+      const WriteResult w = WriteReliable(writers[static_cast<std::size_t>(o.radar)], &plot, nullptr,
+                                          std::chrono::milliseconds{5000});
+      write_retries += static_cast<std::uint64_t>(w.retries);
+      if (!w.ok) throw std::runtime_error("write failed for 5 s");
+      ++sent;
+    }
+    if (args.rate > 0) {
+      const std::int64_t next = t0 + static_cast<std::int64_t>(static_cast<double>(sent) * ns_per_plot);
+      const std::int64_t dt = next - NowNs();
+      if (dt > 20000) std::this_thread::sleep_for(std::chrono::nanoseconds{dt});
+    }
+  }
+  const double send_s = static_cast<double>(NowNs() - t0) / 1e9;
+  // Drain: everything sent must come back.
+  const std::int64_t drain_deadline = NowNs() + 15'000'000'000LL;
+  while (static_cast<std::uint64_t>(tracker.received_atomic.load()) < sent && NowNs() < drain_deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds{5});
+  }
+  const double total_s = static_cast<double>(NowNs() - t0) / 1e9;
+  std::this_thread::sleep_for(std::chrono::milliseconds{1200});  // a fresh status (≥ 1 per status period)
+  p.DeleteEndpoints();
+
+  std::lock_guard<std::mutex> lock(tracker.m);
+  std::optional<msg::ServiceStatus> st;
+  {
+    std::lock_guard<std::mutex> l2(status_listener.m);
+    st = status_listener.latest;
+  }
+  const auto& lat = tracker.latency_ns;
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  const double client_cpu_s = static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+                              static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec) / 1e6;
+  std::printf(
+      "{\"rate_target\": %.0f, \"duration_s\": %.3f, \"aircraft\": %d, \"radars\": %zu, \"sequenced\": %s, "
+      "\"sent\": %llu, \"received\": %lld, \"lost\": %lld, \"mismatched\": %lld, \"foreign\": %lld, "
+      "\"send_rate\": %.1f, \"throughput\": %.1f, \"write_retries\": %llu, \"latency_samples\": %zu, "
+      "\"latency_us\": {\"p50\": %.1f, \"p90\": %.1f, \"p99\": %.1f, \"p999\": %.1f, \"max\": %.1f}, "
+      "\"daemon\": {\"plots_in\": %lld, \"plots_out\": %lld, \"blocks\": %lld, \"pairs\": %lld, "
+      "\"dropped_queue_full\": %lld, \"invalid\": %lld, \"rejected\": %lld}, \"client_cpu_s\": %.3f}\n",
+      args.rate, send_s, args.aircraft, radars.size(), args.sequenced ? "true" : "false",
+      static_cast<unsigned long long>(sent), static_cast<long long>(tracker.received),
+      static_cast<long long>(static_cast<std::int64_t>(sent) - tracker.received),
+      static_cast<long long>(tracker.mismatched), static_cast<long long>(tracker.foreign),
+      static_cast<double>(sent) / send_s, static_cast<double>(tracker.received) / total_s,
+      static_cast<unsigned long long>(write_retries), lat.size(), Percentile(lat, 0.50), Percentile(lat, 0.90),
+      Percentile(lat, 0.99), Percentile(lat, 0.999), Percentile(lat, 1.0),
+      st ? static_cast<long long>(st->plots_in()) : -1LL, st ? static_cast<long long>(st->plots_out()) : -1LL,
+      st ? static_cast<long long>(st->blocks()) : -1LL, st ? static_cast<long long>(st->pairs()) : -1LL,
+      st ? static_cast<long long>(st->dropped_queue_full()) : -1LL,
+      st ? static_cast<long long>(st->invalid_samples()) : -1LL,
+      st ? static_cast<long long>(st->plots_rejected()) : -1LL, client_cpu_s);
+  std::fflush(stdout);
+  return static_cast<std::int64_t>(sent) == tracker.received && tracker.mismatched == 0 ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string s = argv[i];
+    const auto next = [&]() -> const char* {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "ssrbias-dds-bench: %s needs a value\n", s.c_str());
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (s == "--config") a.config = next();
+    else if (s == "--rate") a.rate = std::atof(next());
+    else if (s == "--duration") a.duration_s = std::atof(next());
+    else if (s == "--warmup") a.warmup_s = std::atof(next());
+    else if (s == "--aircraft") a.aircraft = std::atoi(next());
+    else if (s == "--window") a.window = std::strtoull(next(), nullptr, 10);
+    else if (s == "--seed") a.seed = static_cast<unsigned>(std::atoi(next()));
+    else if (s == "--sequenced") a.sequenced = true;
+    else if (s == "--help") {
+      std::puts("usage: ssrbias-dds-bench --config C.yaml [--rate R (0 = closed loop)] [--duration S] [--warmup S]\n"
+                "                         [--aircraft N] [--window W] [--sequenced] [--seed K]");
+      return 0;
+    } else {
+      std::fprintf(stderr, "ssrbias-dds-bench: unknown argument %s\n", s.c_str());
+      return 2;
+    }
+  }
+  if (a.config.empty()) {
+    std::fprintf(stderr, "ssrbias-dds-bench: --config is required\n");
+    return 2;
+  }
+  try {
+    return Run(a);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ssrbias-dds-bench: %s\n", e.what());
+    return 2;
+  }
+}

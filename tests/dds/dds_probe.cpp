@@ -1,0 +1,282 @@
+// ssrbias-dds-probe: a small DDS peer of ssrbiasd for the integration test
+// (tests/dds/dds_loopback_test.py). Uses the daemon's config (domain, QoS
+// profile file, topic names). Prints one JSON object per result on stdout.
+//
+//   late-bias [--timeout S]  a front-end started after the first block: a
+//                            TRANSIENT_LOCAL keep-last-1 reader of every
+//                            ssr/bias/<radar>; prints the sample each radar
+//                            delivered and how long after the reader was
+//                            created. Exit 0 when every radar delivered one.
+//   bad-input [--timeout S]  live (unsequenced) samples the daemon must refuse
+//                            and count without stopping — a plot whose radar
+//                            field contradicts its topic, NaN range, azimuth
+//                            400°, negative range, a track with NaN velocity —
+//                            and one good live plot that must come out
+//                            corrected. Exit 0 when the status shows them
+//                            counted and the good plot came back.
+#include "ssrbias/dds/entities.hpp"
+#include "ssrbias/dds/mapping.hpp"
+#include "ssrbias/dds/service.hpp"
+#include "ssrbias/dds/topics.hpp"
+#include "ssrbias/io/config.hpp"
+
+#include "ssrbias_msgsPubSubTypes.h"
+
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace {
+
+using namespace ssrbias;
+using namespace ssrbias::dds;
+using Clock = std::chrono::steady_clock;
+using ReturnCode = eprosima::fastrtps::types::ReturnCode_t;
+
+template <class Msg, class On>
+class TakeListener final : public fdds::DataReaderListener {
+ public:
+  explicit TakeListener(On on) : on_(std::move(on)) {}
+  void on_data_available(fdds::DataReader* reader) override {
+    fdds::SampleInfo info;
+    while (reader->take_next_sample(&sample_, &info) == ReturnCode::RETCODE_OK) {
+      if (info.valid_data) on_(sample_);
+    }
+  }
+
+ private:
+  On on_;
+  Msg sample_;
+};
+
+template <class Msg, class On>
+std::unique_ptr<fdds::DataReaderListener> Listen(On on) {
+  return std::make_unique<TakeListener<Msg, On>>(std::move(on));
+}
+
+std::string Num(double v) {
+  if (!std::isfinite(v)) return "null";
+  char b[64];
+  std::snprintf(b, sizeof b, "%.17g", v);
+  return b;
+}
+
+int LateBias(const io::ServiceConfig& cfg, double timeout_s) {
+  const auto& radars = cfg.pipeline.network.radars;
+  std::mutex m;
+  std::condition_variable cv;
+  std::vector<std::optional<msg::BiasEstimate>> got(radars.size());
+  std::vector<double> after_s(radars.size(), 0.0);
+  std::vector<int> samples(radars.size(), 0);
+  std::vector<std::unique_ptr<fdds::DataReaderListener>> listeners;
+  Participant p(ParticipantOptionsFrom(cfg, "ssrbias-dds-probe"));
+  const auto created = Clock::now();
+  std::vector<fdds::DataReader*> readers;
+  for (std::size_t r = 0; r < radars.size(); ++r) {
+    listeners.push_back(Listen<msg::BiasEstimate>([&, r](const msg::BiasEstimate& b) {
+      std::lock_guard<std::mutex> lock(m);
+      ++samples[r];
+      if (got[r]) return;  // the first one must be the current estimate
+      got[r] = b;
+      after_s[r] = std::chrono::duration<double>(Clock::now() - created).count();
+      cv.notify_all();
+    }));
+    readers.push_back(p.CreateReader(p.Topic<msg::BiasEstimatePubSubType>(BiasTopic(cfg.dds, radars[r].id)),
+                                     kBiasReaderProfile, listeners.back().get(), fdds::StatusMask::data_available()));
+  }
+  // Discovery time, to tell it apart from the delivery of the historical sample.
+  std::vector<double> matched_s(radars.size(), -1.0);
+  for (std::size_t r = 0; r < radars.size(); ++r) {
+    if (WaitForWriters(readers[r], 1, std::chrono::milliseconds{static_cast<int>(timeout_s * 1000)})) {
+      matched_s[r] = std::chrono::duration<double>(Clock::now() - created).count();
+    }
+  }
+  std::unique_lock<std::mutex> lock(m);
+  const bool all = cv.wait_for(lock, std::chrono::duration<double>(timeout_s), [&] {
+    for (const auto& g : got) {
+      if (!g) return false;
+    }
+    return true;
+  });
+  // Anything older would follow at once: give it the time to show up.
+  lock.unlock();
+  std::this_thread::sleep_for(std::chrono::milliseconds{300});
+  lock.lock();
+  for (std::size_t r = 0; r < radars.size(); ++r) {
+    if (!got[r]) {
+      std::printf("{\"radar\": \"%s\", \"received\": false}\n", radars[r].id.c_str());
+      continue;
+    }
+    const msg::BiasEstimate& b = *got[r];
+    std::printf(
+        "{\"radar\": \"%s\", \"received\": true, \"samples\": %d, \"after_s\": %s, \"matched_after_s\": %s, \"block\": %lld, \"time_s\": %s, "
+        "\"range_bias_m\": %s, \"range_gain\": %s, \"azimuth_bias_deg\": %s, \"valid\": %s}\n",
+        b.radar().c_str(), samples[r], Num(after_s[r]).c_str(), Num(matched_s[r]).c_str(), static_cast<long long>(b.block()), Num(b.time_s()).c_str(),
+        Num(b.range_bias_m()).c_str(), Num(b.range_gain()).c_str(), Num(b.azimuth_bias_deg()).c_str(),
+        b.valid() ? "true" : "false");
+  }
+  std::fflush(stdout);
+  lock.unlock();
+  p.DeleteEndpoints();
+  return all ? 0 : 1;
+}
+
+int BadInput(const io::ServiceConfig& cfg, double timeout_s) {
+  const auto& radars = cfg.pipeline.network.radars;
+  if (radars.size() < 2) {
+    std::fprintf(stderr, "bad-input needs two radars\n");
+    return 2;
+  }
+  std::mutex m;
+  std::condition_variable cv;
+  std::optional<msg::ServiceStatus> status;
+  int good_back = 0;
+  constexpr double kGoodTime = 9.0e6;  // later than any replayed plot: not "time backwards"
+  std::vector<std::unique_ptr<fdds::DataReaderListener>> listeners;
+  Participant p(ParticipantOptionsFrom(cfg, "ssrbias-dds-probe"));
+  listeners.push_back(Listen<msg::ServiceStatus>([&](const msg::ServiceStatus& s) {
+    std::lock_guard<std::mutex> lock(m);
+    status = s;
+    cv.notify_all();
+  }));
+  auto* status_reader = p.CreateReader(p.Topic<msg::ServiceStatusPubSubType>(kStatusTopic), kStatusReaderProfile,
+                                       listeners.back().get(), fdds::StatusMask::data_available());
+  listeners.push_back(Listen<msg::CorrectedPlot>([&](const msg::CorrectedPlot& c) {
+    std::lock_guard<std::mutex> lock(m);
+    if (c.input().stream() == 0 && c.input().time_s() == kGoodTime) ++good_back;
+    cv.notify_all();
+  }));
+  auto* corrected_reader = p.CreateReader(p.Topic<msg::CorrectedPlotPubSubType>(cfg.dds.corrected_topic),
+                                          kCorrectedReaderProfile, listeners.back().get(),
+                                          fdds::StatusMask::data_available());
+  auto* w1 = p.CreateWriter(p.Topic<msg::PlotPubSubType>(PlotsTopic(cfg.dds, radars[0].id)), kInputWriterProfile);
+  auto* wt = p.CreateWriter(p.Topic<msg::TrackStatePubSubType>(cfg.dds.tracks_topic), kInputWriterProfile);
+  const auto wait = std::chrono::milliseconds{static_cast<int>(timeout_s * 1000)};
+  if (!WaitForReaders(w1, 1, wait) || !WaitForReaders(wt, 1, wait) || !WaitForWriters(status_reader, 1, wait) ||
+      !WaitForWriters(corrected_reader, 1, wait)) {
+    std::printf("{\"error\": \"daemon not matched\"}\n");
+    return 1;
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds{500});
+  msg::ServiceStatus before;
+  {
+    std::unique_lock<std::mutex> lock(m);
+    if (!cv.wait_for(lock, wait, [&] { return status.has_value(); })) {
+      std::printf("{\"error\": \"no status\"}\n");
+      return 1;
+    }
+    before = *status;
+  }
+  const auto at = [](const msg::ServiceStatus& s, Reject r) {
+    const auto i = static_cast<std::size_t>(r);
+    return i < s.rejected().size() ? s.rejected()[i] : 0;
+  };
+
+  msg::Plot plot;
+  const auto good = [&] {
+    plot = msg::Plot();
+    plot.time_s(kGoodTime);
+    plot.radar(radars[0].id);
+    plot.range_m(150000.0);
+    plot.azimuth_deg(45.0);
+    plot.track_id("9999");
+    plot.flight_level(std::numeric_limits<double>::quiet_NaN());
+  };
+  good();
+  plot.radar(radars[1].id);  // contradicts the topic (ssr/plots/<radars[0]>)
+  w1->write(&plot);
+  good();
+  plot.range_m(std::numeric_limits<double>::quiet_NaN());
+  w1->write(&plot);
+  good();
+  plot.azimuth_deg(400.0);
+  w1->write(&plot);
+  good();
+  plot.range_m(-5.0);
+  w1->write(&plot);
+  msg::TrackState track;
+  track.time_s(kGoodTime);
+  track.track_id("9999");
+  track.vx_mps(std::numeric_limits<double>::quiet_NaN());
+  track.vy_mps(0.0);
+  track.x_m(std::numeric_limits<double>::quiet_NaN());
+  track.y_m(std::numeric_limits<double>::quiet_NaN());
+  wt->write(&track);
+  good();
+  w1->write(&plot);
+
+  std::unique_lock<std::mutex> lock(m);
+  const bool ok = cv.wait_for(lock, wait + std::chrono::seconds{static_cast<int>(cfg.logging.status_period_s) + 1}, [&] {
+    const msg::ServiceStatus& s = *status;
+    return good_back == 1 && s.invalid_samples() >= before.invalid_samples() + 1 &&
+           at(s, Reject::kNotFinite) >= at(before, Reject::kNotFinite) + 1 &&
+           at(s, Reject::kAzimuthOutOfRange) >= at(before, Reject::kAzimuthOutOfRange) + 1 &&
+           at(s, Reject::kNegativeRange) >= at(before, Reject::kNegativeRange) + 1 &&
+           s.tracks_rejected() >= before.tracks_rejected() + 1;
+  });
+  const msg::ServiceStatus& s = *status;
+  std::printf(
+      "{\"ok\": %s, \"good_plot_corrected\": %d, \"invalid_samples\": %lld, \"not_finite\": %lld, "
+      "\"azimuth_out_of_range\": %lld, \"negative_range\": %lld, \"tracks_rejected\": %lld}\n",
+      ok ? "true" : "false", good_back, static_cast<long long>(s.invalid_samples() - before.invalid_samples()),
+      static_cast<long long>(at(s, Reject::kNotFinite) - at(before, Reject::kNotFinite)),
+      static_cast<long long>(at(s, Reject::kAzimuthOutOfRange) - at(before, Reject::kAzimuthOutOfRange)),
+      static_cast<long long>(at(s, Reject::kNegativeRange) - at(before, Reject::kNegativeRange)),
+      static_cast<long long>(s.tracks_rejected() - before.tracks_rejected()));
+  std::fflush(stdout);
+  lock.unlock();
+  p.DeleteEndpoints();
+  return ok ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string config_path, command;
+  double timeout_s = 5.0;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--config" && i + 1 < argc) {
+      config_path = argv[++i];
+    } else if (a == "--timeout" && i + 1 < argc) {
+      timeout_s = std::atof(argv[++i]);
+    } else if (a == "--help") {
+      std::puts("usage: ssrbias-dds-probe --config C.yaml (late-bias|bad-input) [--timeout S]");
+      return 0;
+    } else if (command.empty() && a[0] != '-') {
+      command = a;
+    } else {
+      std::fprintf(stderr, "ssrbias-dds-probe: unknown argument %s\n", a.c_str());
+      return 2;
+    }
+  }
+  if (config_path.empty() || command.empty()) {
+    std::fprintf(stderr, "usage: ssrbias-dds-probe --config C.yaml (late-bias|bad-input) [--timeout S]\n");
+    return 2;
+  }
+  try {
+    const io::ServiceConfig cfg = io::LoadConfig(config_path);
+    spdlog::set_default_logger(spdlog::stderr_color_mt("ssrbias-dds-probe"));  // stdout is for the JSON
+  RouteFastDdsLogToSpdlog();
+    if (command == "late-bias") return LateBias(cfg, timeout_s);
+    if (command == "bad-input") return BadInput(cfg, timeout_s);
+    std::fprintf(stderr, "ssrbias-dds-probe: unknown command %s\n", command.c_str());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ssrbias-dds-probe: %s\n", e.what());
+    return 2;
+  }
+}

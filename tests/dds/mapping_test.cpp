@@ -1,0 +1,253 @@
+// Round trips of the DDS mapping (include/ssrbias/dds/mapping.hpp): core →
+// wire → core gives the same values (azimuths to the last bit where the wire
+// carries the degrees as read, else within 1 ulp of the deg↔rad conversion),
+// and every type survives CDR serialisation by the generated PubSubTypes.
+#include "ssrbias/dds/mapping.hpp"
+
+#include "ssrbias_msgsPubSubTypes.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+namespace ssrbias::dds {
+namespace {
+
+NetworkOptions TwoRadars() {
+  NetworkOptions n;
+  RadarSite a;
+  a.id = "R1";
+  RadarSite b;
+  b.id = "R2";
+  b.x_m = 200000.0;
+  n.radars = {a, b};
+  return n;
+}
+
+// Serialises with the generated type and reads it back.
+template <class PubSubType, class Msg>
+Msg CdrRoundTrip(const Msg& in) {
+  PubSubType type;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(const_cast<Msg*>(&in))());
+  EXPECT_TRUE(type.serialize(const_cast<Msg*>(&in), &payload));
+  Msg out;
+  EXPECT_TRUE(type.deserialize(&payload, &out));
+  return out;
+}
+
+TEST(DdsMapping, PlotRoundTripKeepsEveryField) {
+  const NetworkOptions net = TwoRadars();
+  AircraftRegistry reg;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> az(0.0, 360.0), range(1000.0, 474000.0);
+  for (int i = 0; i < 1000; ++i) {
+    Plot p;
+    p.time_s = 1000.0 + i * 0.37;
+    p.radar = i % 2;
+    p.range_m = range(rng);
+    const double deg = az(rng);
+    p.azimuth_rad = deg * kDegToRad;
+    p.flight_level = (i % 3 == 0) ? kNaN : 330.0;
+    p.seq = static_cast<std::uint64_t>(i + 1);
+    const Identity id{i % 4 == 0 ? "" : std::to_string(1000 + i % 10), "3C4A2" + std::to_string(i % 10), "2101"};
+    msg::Plot m;
+    ASSERT_EQ(ToMsg(p, net.radars[static_cast<std::size_t>(p.radar)].id, id, &m, deg), EdgeError::kNone);
+    const msg::Plot wire = CdrRoundTrip<msg::PlotPubSubType>(m);
+    Plot q;
+    ASSERT_EQ(FromMsg(wire, p.radar, net, &reg, &q), EdgeError::kNone);
+    EXPECT_EQ(q.time_s, p.time_s);
+    EXPECT_EQ(q.radar, p.radar);
+    EXPECT_EQ(q.range_m, p.range_m);
+    EXPECT_EQ(q.azimuth_rad, p.azimuth_rad) << "degrees as read → the reader's radians, bit for bit";
+    EXPECT_EQ(std::isnan(q.flight_level), std::isnan(p.flight_level));
+    if (!std::isnan(p.flight_level)) {
+      EXPECT_EQ(q.flight_level, p.flight_level);
+    }
+    EXPECT_EQ(q.seq, p.seq);
+    EXPECT_EQ(reg.Name(q.aircraft), IdentityString(id));
+    // Without the degrees as read, the radians go through one rad→deg→rad trip.
+    msg::Plot m2;
+    ASSERT_EQ(ToMsg(p, "R1", id, &m2), EdgeError::kNone);
+    Plot q2;
+    ASSERT_EQ(FromMsg(m2, -1, net, &reg, &q2), EdgeError::kNone);
+    EXPECT_NEAR(q2.azimuth_rad, p.azimuth_rad, 4 * std::numeric_limits<double>::epsilon() * 2 * kPi);
+    EXPECT_EQ(q2.radar, 0);
+  }
+}
+
+TEST(DdsMapping, PlotIdentityPrecedenceMatchesTheCore) {
+  const NetworkOptions net = TwoRadars();
+  AircraftRegistry reg;
+  msg::Plot m;
+  m.radar("R2");
+  m.mode_s("3c4a21");
+  m.mode_3a("2101");
+  Plot q;
+  ASSERT_EQ(FromMsg(m, 1, net, &reg, &q), EdgeError::kNone);
+  EXPECT_EQ(reg.Name(q.aircraft), AircraftIdentity("", "3c4a21", "2101"));
+  m.mode_s("");
+  m.mode_3a("");
+  ASSERT_EQ(FromMsg(m, 1, net, &reg, &q), EdgeError::kNone);
+  EXPECT_EQ(q.aircraft, kNoAircraft);
+}
+
+TEST(DdsMapping, PlotEdgeErrors) {
+  const NetworkOptions net = TwoRadars();
+  AircraftRegistry reg;
+  msg::Plot m;
+  Plot q;
+  m.radar("R2");
+  EXPECT_EQ(FromMsg(m, 0, net, &reg, &q), EdgeError::kRadarMismatch);
+  m.radar("");
+  EXPECT_EQ(FromMsg(m, 0, net, &reg, &q), EdgeError::kNone) << "empty radar = the topic's";
+  EXPECT_EQ(q.radar, 0);
+  m.radar("R9");
+  EXPECT_EQ(FromMsg(m, -1, net, &reg, &q), EdgeError::kUnknownRadar);
+  // Too long for the IDL bound: refused on the sending side, not truncated.
+  Plot p;
+  EXPECT_EQ(ToMsg(p, std::string(33, 'R'), {}, &m), EdgeError::kFieldTooLong);
+  EXPECT_EQ(ToMsg(p, "R1", {std::string(17, '1'), "", ""}, &m), EdgeError::kFieldTooLong);
+  EXPECT_EQ(ToMsg(p, "R1", {std::string(16, '1'), "", ""}, &m), EdgeError::kNone);
+}
+
+TEST(DdsMapping, TrackRoundTrip) {
+  AircraftRegistry reg;
+  TrackState t;
+  t.time_s = 12.5;
+  t.vx_mps = -123.25;
+  t.vy_mps = 200.5;
+  msg::TrackState m;
+  ASSERT_EQ(ToMsg(t, {"1001", "3C4A21", ""}, &m, 1.0, 2.0), EdgeError::kNone);
+  const msg::TrackState wire = CdrRoundTrip<msg::TrackStatePubSubType>(m);
+  EXPECT_EQ(wire.x_m(), 1.0);
+  EXPECT_EQ(wire.y_m(), 2.0);
+  TrackState u;
+  FromMsg(wire, &reg, &u);
+  EXPECT_EQ(u.time_s, t.time_s);
+  EXPECT_EQ(u.vx_mps, t.vx_mps);
+  EXPECT_EQ(u.vy_mps, t.vy_mps);
+  EXPECT_EQ(reg.Name(u.aircraft), "track:1001");
+}
+
+TEST(DdsMapping, CorrectedPlotRoundTrip) {
+  const NetworkOptions net = TwoRadars();
+  AircraftRegistry reg;
+  CorrectedPlot c;
+  c.plot.time_s = 99.0;
+  c.plot.radar = 1;
+  c.plot.range_m = 250000.0;
+  c.plot.azimuth_rad = 1.25;
+  c.range_corrected_m = 249900.5;
+  c.azimuth_corrected_rad = 1.2493;
+  c.transponder_bias_m = 48.7;
+  c.x_m = -1234.5;
+  c.y_m = 6789.25;
+  msg::Plot input;
+  ASSERT_EQ(ToMsg(c.plot, "R2", {"1001", "", ""}, &input), EdgeError::kNone);
+  input.seq(42);
+  input.stream(7);
+  msg::CorrectedPlot m;
+  ToMsg(c, input, &m);
+  const msg::CorrectedPlot wire = CdrRoundTrip<msg::CorrectedPlotPubSubType>(m);
+  EXPECT_EQ(wire.input().seq(), 42u);
+  EXPECT_EQ(wire.input().stream(), 7u);
+  CorrectedPlot d;
+  ASSERT_EQ(FromMsg(wire, net, &reg, &d), EdgeError::kNone);
+  EXPECT_EQ(d.plot.radar, 1);
+  EXPECT_EQ(d.plot.range_m, c.plot.range_m);
+  EXPECT_EQ(d.range_corrected_m, c.range_corrected_m);
+  EXPECT_NEAR(d.azimuth_corrected_rad, c.azimuth_corrected_rad, 1e-15);
+  EXPECT_EQ(d.transponder_bias_m, c.transponder_bias_m);
+  EXPECT_EQ(d.x_m, c.x_m);
+  EXPECT_EQ(d.y_m, c.y_m);
+}
+
+TEST(DdsMapping, BiasEstimateRoundTripWithCovarianceInDegrees) {
+  RadarEstimate e;
+  e.bias = {99.2, 3.1e-4, 0.0398 * kDegToRad};
+  Mat3 a;
+  a << 35.0, 1e-4, 2e-5, 0.0, 8e-10, 1e-9, 0.0, 0.0, 7e-10;
+  e.covariance = a.transpose() * a;  // symmetric positive definite
+  e.status = EstimateStatus::kStale;
+  e.pairs_in_block = 150;
+  e.blocks_without_data = 3;
+  msg::BiasEstimate m;
+  ToMsg(e, "R1", 9, 600.0, &m);
+  EXPECT_EQ(m.radar(), std::string("R1"));
+  EXPECT_TRUE(m.valid());
+  EXPECT_EQ(m.status(), msg::ESTIMATE_STALE);
+  EXPECT_NEAR(m.azimuth_bias_deg(), 0.0398, 1e-15);
+  // σ of Δθ on the wire is in degrees: sqrt(C22_wire) = sqrt(C22)·180/π.
+  EXPECT_NEAR(std::sqrt(m.covariance()[8]), std::sqrt(e.covariance(2, 2)) * kRadToDeg, 1e-15);
+  EXPECT_EQ(m.covariance()[1], m.covariance()[3]);
+  const msg::BiasEstimate wire = CdrRoundTrip<msg::BiasEstimatePubSubType>(m);
+  std::int64_t block = -1;
+  TimeS t = 0;
+  const RadarEstimate f = FromMsg(wire, &block, &t);
+  EXPECT_EQ(block, 9);
+  EXPECT_EQ(t, 600.0);
+  EXPECT_EQ(f.bias.range_bias_m, e.bias.range_bias_m);
+  EXPECT_EQ(f.bias.range_gain, e.bias.range_gain);
+  EXPECT_NEAR(f.bias.azimuth_bias_rad, e.bias.azimuth_bias_rad, 1e-18);
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      EXPECT_NEAR(f.covariance(i, j), e.covariance(i, j), 1e-15 * std::abs(e.covariance(i, j)) + 1e-300);
+    }
+  }
+  EXPECT_EQ(f.status, e.status);
+  EXPECT_EQ(f.pairs_in_block, 150);
+  EXPECT_EQ(f.blocks_without_data, 3);
+  // Every status survives.
+  for (auto s : {EstimateStatus::kNoEstimate, EstimateStatus::kValid, EstimateStatus::kUnobservable,
+                 EstimateStatus::kStale}) {
+    EXPECT_EQ(FromMsg(ToMsg(s)), s);
+  }
+  RadarEstimate none;
+  ToMsg(none, "R2", 0, 0.0, &m);
+  EXPECT_FALSE(m.valid());
+}
+
+TEST(DdsMapping, BiasEstimateIsKeyedByRadar) {
+  msg::BiasEstimatePubSubType type;
+  msg::BiasEstimate a, b;
+  a.radar("R1");
+  b.radar("R2");
+  eprosima::fastrtps::rtps::InstanceHandle_t ha, hb, ha2;
+  ASSERT_TRUE(type.getKey(&a, &ha));
+  ASSERT_TRUE(type.getKey(&b, &hb));
+  a.block(5);
+  a.range_bias_m(1.0);
+  ASSERT_TRUE(type.getKey(&a, &ha2));
+  EXPECT_NE(ha, hb);
+  EXPECT_EQ(ha, ha2) << "the key is the radar only";
+}
+
+TEST(DdsMapping, ServiceStatusSequencesRoundTrip) {
+  msg::ServiceStatus s;
+  s.stream(0xdeadbeef);
+  s.end_of_stream(true);
+  s.rejected({0, 1, 2, 3, 4, 5, 6});
+  msg::TransponderEntry t;
+  t.aircraft("track:1001");
+  t.bias_m(48.7);
+  t.updates(12);
+  s.transponders().push_back(t);
+  msg::BiasEstimate e;
+  e.radar("R1");
+  s.radars().push_back(e);
+  const msg::ServiceStatus w = CdrRoundTrip<msg::ServiceStatusPubSubType>(s);
+  EXPECT_EQ(w.stream(), 0xdeadbeefu);
+  EXPECT_TRUE(w.end_of_stream());
+  ASSERT_EQ(w.rejected().size(), 7u);
+  EXPECT_EQ(w.rejected()[6], 6);
+  ASSERT_EQ(w.transponders().size(), 1u);
+  EXPECT_EQ(w.transponders()[0].aircraft(), std::string("track:1001"));
+  EXPECT_EQ(w.transponders()[0].bias_m(), 48.7);
+  ASSERT_EQ(w.radars().size(), 1u);
+  EXPECT_EQ(w.radars()[0].radar(), std::string("R1"));
+}
+
+}  // namespace
+}  // namespace ssrbias::dds

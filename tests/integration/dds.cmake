@@ -1,0 +1,60 @@
+# DDS layer tests (issue 5). Everything stays on the loopback interface: the
+# configs the tests write load config/dds_profiles_loopback.xml (builtin
+# transports off, SHM + UDPv4 on 127.0.0.1, unicast discovery). The DDS tests
+# run serially (RUN_SERIAL) and each run takes a random domain id in
+# [100, 230] (--domain 0), so two builds' ctest on one host do not cross-talk.
+# /dev/shm is cleaned ("fastdds shm clean") by each test's teardown.
+if(NOT TARGET ssrbias_dds)
+  return()
+endif()
+
+set(SSRBIAS_DDS_TEST_DIR ${PROJECT_SOURCE_DIR}/tests/dds)
+
+# Unit tests: mapping round trips (CDR included), queue, re-sequencer. No network.
+add_executable(ssrbias_dds_tests
+  ${SSRBIAS_DDS_TEST_DIR}/mapping_test.cpp
+  ${SSRBIAS_DDS_TEST_DIR}/queue_test.cpp)
+target_link_libraries(ssrbias_dds_tests PRIVATE ssrbias_dds GTest::gtest_main Threads::Threads)
+target_compile_options(ssrbias_dds_tests PRIVATE ${SSRBIAS_WARNINGS})
+gtest_discover_tests(ssrbias_dds_tests TEST_PREFIX "dds." DISCOVERY_TIMEOUT 30)
+
+# DDS peers of the daemon for the integration test and the benchmark.
+add_executable(ssrbias-dds-probe ${SSRBIAS_DDS_TEST_DIR}/dds_probe.cpp)
+target_link_libraries(ssrbias-dds-probe PRIVATE ssrbias_dds ssrbias_io spdlog::spdlog)
+target_compile_options(ssrbias-dds-probe PRIVATE ${SSRBIAS_WARNINGS})
+add_executable(ssrbias-dds-bench ${SSRBIAS_DDS_TEST_DIR}/bench_client.cpp)
+target_link_libraries(ssrbias-dds-bench PRIVATE ssrbias_dds ssrbias_io spdlog::spdlog Threads::Threads)
+target_compile_options(ssrbias-dds-bench PRIVATE ${SSRBIAS_WARNINGS})
+
+# ssrbiasd + ssrbias-replay --dds over loopback: estimates equal offline to
+# 1e-9, every plot corrected exactly once, a late subscriber gets the current
+# BiasEstimate at once, bad samples counted, SIGTERM stops cleanly.
+if(TARGET ssrbiasd AND TARGET ssrbias-replay AND SSRBIAS_PYTHON)
+  set(_sim_arg "")
+  if(TARGET ssrbias-sim)
+    set(_sim_arg --sim $<TARGET_FILE:ssrbias-sim>)
+  endif()
+  add_test(NAME dds.loopback_daemon_replay
+    COMMAND ${SSRBIAS_PYTHON} ${SSRBIAS_DDS_TEST_DIR}/dds_loopback_test.py
+      --daemon $<TARGET_FILE:ssrbiasd>
+      --replay $<TARGET_FILE:ssrbias-replay>
+      --probe $<TARGET_FILE:ssrbias-dds-probe>
+      ${_sim_arg}
+      --scenario ${PROJECT_SOURCE_DIR}/config/scenarios/paper_2radar.yaml
+      --scenario-wgs84 ${PROJECT_SOURCE_DIR}/config/scenarios/paper_2radar_wgs84.yaml
+      --profiles ${PROJECT_SOURCE_DIR}/config/dds_profiles_loopback.xml
+      --domain 0
+      --work ${CMAKE_CURRENT_BINARY_DIR}/dds_loopback)
+  set_tests_properties(dds.loopback_daemon_replay PROPERTIES
+    RUN_SERIAL TRUE TIMEOUT 300 LABELS "dds;integration")
+
+  # A bad config or profile is refused at start-up: one line, exit 2.
+  add_test(NAME dds.daemon_refuses_bad_profile
+    COMMAND ${SSRBIAS_PYTHON} ${SSRBIAS_DDS_TEST_DIR}/dds_loopback_test.py
+      --daemon $<TARGET_FILE:ssrbiasd> --replay $<TARGET_FILE:ssrbias-replay>
+      --probe $<TARGET_FILE:ssrbias-dds-probe>
+      --profiles ${PROJECT_SOURCE_DIR}/config/dds_profiles_loopback.xml
+      --domain 0 --work ${CMAKE_CURRENT_BINARY_DIR}/dds_startup --startup-errors-only)
+  set_tests_properties(dds.daemon_refuses_bad_profile PROPERTIES
+    RUN_SERIAL TRUE TIMEOUT 60 LABELS "dds;integration")
+endif()
