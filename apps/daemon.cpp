@@ -170,10 +170,6 @@ int Run(const DaemonArgs& args) {
 #endif
   }
   SetUpLogging(args.log_level.empty() ? config.logging.level : args.log_level);
-  if (!config.state.checkpoint.empty()) {
-    spdlog::warn("state.checkpoint \"{}\": checkpoints are not implemented yet; the service starts from no "
-                 "estimate and keeps its state in memory only", config.state.checkpoint);
-  }
 
   // SIGINT/SIGTERM are taken by sigtimedwait on one thread: block them here,
   // before any thread exists, so every DDS and worker thread inherits the mask.

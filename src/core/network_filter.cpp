@@ -1,6 +1,8 @@
 // Joint network time filter (scheme 4, coupling network); see header.
 #include "ssrbias/core/network_filter.hpp"
 
+#include <algorithm>
+
 #include "ssrbias/core/arrow_solver.hpp"
 
 #include <Eigen/Dense>
@@ -327,6 +329,13 @@ void NetworkFilter::Update(const NetworkBlock& block, const Eigen::VectorXd& lin
     nu_b_[s] = 0.0;
   }
   ++updates_;
+}
+
+void NetworkFilter::Resume(const Eigen::VectorXd& x, const Eigen::MatrixXd& info) {
+  x_ = x;
+  Lrr_ = info;
+  updates_ = std::max(updates_, 1);
+  Refresh();
 }
 
 }  // namespace ssrbias

@@ -1381,6 +1381,94 @@ struct Pipeline::Impl {
     }
   }
 
+  // ------------------------------------------------------------ checkpoint
+  PipelineCheckpoint Checkpoint() const {
+    PipelineCheckpoint cp;
+    cp.blocks = counters.blocks;
+    cp.data_time = data_time;
+    for (int r = 0; r < n_radars; ++r) cp.radars.push_back({options.network.radars[r].id, radars[r].estimate});
+    for (std::size_t a = 0; a < registry.size(); ++a) {
+      const auto ai = static_cast<AircraftIndex>(a);
+      if (ai >= static_cast<AircraftIndex>(transponder.size()) || transponder.updates(ai) == 0) continue;
+      TransponderEstimate t;
+      t.bias_m = transponder.bias(ai);
+      t.sigma_m = std::sqrt(TransponderVariance(ai));
+      t.plots = transponder.plots(ai);
+      t.updates = transponder.updates(ai);
+      cp.transponders.push_back({registry.Name(ai), t});
+    }
+    return cp;
+  }
+
+  bool Resume(const PipelineCheckpoint& cp, std::string* error) {
+    auto fail = [&](const std::string& m) {
+      if (error) *error = m;
+      return false;
+    };
+    if (started || counters.plots_in > 0) return fail("resume must come before the first plot");
+    std::vector<char> have(n_radars, 0);
+    std::vector<Mat3> info(n_radars, Mat3::Zero());
+    for (const auto& cr : cp.radars) {
+      const RadarIndex r = options.network.Find(cr.id);
+      if (r < 0 || cr.estimate.status == EstimateStatus::kNoEstimate) continue;
+      const RadarEstimate& e = cr.estimate;
+      if (!e.bias.vec().allFinite() || !InvertSpd3(e.covariance, &info[r]))
+        return fail("radar " + cr.id + ": estimate or covariance not finite / not positive definite");
+      have[r] = 1;
+    }
+    for (int r = 0; r < n_radars; ++r) {
+      if (!have[r]) continue;
+      const RadarEstimate* e = nullptr;
+      for (const auto& cr : cp.radars)
+        if (cr.id == options.network.radars[r].id) e = &cr.estimate;
+      Radar& rd = radars[r];
+      rd.bias = e->bias;
+      rd.estimate = *e;
+      rd.estimate.pairs_in_block = 0;
+      rd.ever_estimated = true;
+      rd.filter.Resume(e->bias.vec(), e->covariance);
+    }
+    // Filters start from the checkpointed estimates as priors.
+    auto radar_info = [&](int r) { return have[r] ? info[r] : Mat3(radar_prior_info.asDiagonal()); };
+    for (auto& pp : pairs) {
+      Pair& pr = *pp;
+      if (!have[pr.i] && !have[pr.j]) continue;
+      Vec6 x;
+      x.head<3>() = radars[pr.i].bias.vec();
+      x.tail<3>() = radars[pr.j].bias.vec();
+      Mat6 L = Mat6::Zero();
+      L.topLeftCorner<3, 3>() = radar_info(pr.i);
+      L.bottomRightCorner<3, 3>() = radar_info(pr.j);
+      pr.filter.Restore(x, L, {}, 1);
+      if (have[pr.i]) pr.fi.Resume(radars[pr.i].estimate.bias.vec(), radars[pr.i].estimate.covariance);
+      if (have[pr.j]) pr.fj.Resume(radars[pr.j].estimate.bias.vec(), radars[pr.j].estimate.covariance);
+    }
+    if (net) {
+      Eigen::VectorXd x = Eigen::VectorXd::Zero(3 * n_radars);
+      Eigen::MatrixXd L = Eigen::MatrixXd::Zero(3 * n_radars, 3 * n_radars);
+      for (int r = 0; r < n_radars; ++r) {
+        x.segment<3>(3 * r) = radars[r].bias.vec();
+        L.block<3, 3>(3 * r, 3 * r) = radar_info(r);
+      }
+      net->Resume(x, L);
+    }
+    for (const auto& t : cp.transponders) {
+      if (!std::isfinite(t.estimate.bias_m) || !(t.estimate.sigma_m > 0.0) || !std::isfinite(t.estimate.sigma_m))
+        return fail("transponder " + t.aircraft + ": bias or sigma not finite / not positive");
+      const AircraftIndex a = registry.Intern(t.aircraft);
+      if (a < 0) continue;
+      EnsureAircraft(a);
+      transponder.Restart(a, t.estimate.bias_m, t.estimate.sigma_m * t.estimate.sigma_m);
+      TransponderFilter::State st = transponder.state(a);
+      st.plots = t.estimate.plots;
+      st.updates = std::max<std::int64_t>(t.estimate.updates, 1);
+      transponder.SetState(a, st);
+      transponder_restarted[a] = 1;
+    }
+    counters.blocks = cp.blocks;
+    return true;
+  }
+
   void Finish() {
     if (!started) return;
     if (block_pairs == 0 && ft_block_samples == 0) return;
@@ -1447,6 +1535,10 @@ Pipeline::~Pipeline() = default;
 Reject Pipeline::Process(const Plot& plot, CorrectedPlot* out) { return impl_->Process(plot, out); }
 bool Pipeline::OnTrack(const TrackState& track) { return impl_->OnTrack(track); }
 void Pipeline::Finish() { impl_->Finish(); }
+PipelineCheckpoint Pipeline::Checkpoint() const { return impl_->Checkpoint(); }
+bool Pipeline::Resume(const PipelineCheckpoint& checkpoint, std::string* error) {
+  return impl_->Resume(checkpoint, error);
+}
 void Pipeline::SetBlockCallback(std::function<void(const BlockReport&)> callback) {
   impl_->callback = std::move(callback);
 }

@@ -50,4 +50,13 @@ bool RadarFilter::Update(const Vec3& m, const Mat3& C) {
   return true;
 }
 
+void RadarFilter::Resume(const Vec3& x, const Mat3& P) {
+  Mat3 Y;
+  if (!InvertSpd3(P, &Y)) return;
+  x_ = x;
+  Y_ = Y;
+  P_ = P;
+  updates_ = std::max(updates_, 1);
+}
+
 }  // namespace ssrbias

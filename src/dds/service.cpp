@@ -8,6 +8,9 @@
 //    (Pipeline::Finish, as offline at the end of the file) once every seq up
 //    to last_seq has been processed, then ServiceStatus.end_of_stream carries
 //    the final counters and transponder estimates for the replay's summary.
+#include "ssrbias/io/checkpoint.hpp"
+
+#include <cstdio>
 #include "ssrbias/dds/service.hpp"
 
 #include "ssrbias/core/pipeline.hpp"
@@ -163,6 +166,7 @@ struct Service::Impl {
   ServiceOptions opt;
   const io::ServiceConfig& cfg;
   Pipeline pipeline;
+  std::atomic<std::int64_t> checkpoint_failures{0};
   std::atomic<bool> stopping{false};
   std::mutex stop_mutex;
   std::condition_variable stop_cv;
@@ -232,7 +236,35 @@ Service::Impl::Impl(ServiceOptions o)
                      "\": longer than 32 characters, the bound of Plot.radar on DDS");
     }
   }
-  pipeline.SetBlockCallback([this](const BlockReport& report) { PublishBlock(report); });
+  // Warm restart (DESIGN state.checkpoint): what was estimated before a
+  // restart applies from the first plot. An unusable file does not stop the
+  // service: it is set aside and the service starts from no estimate.
+  if (!cfg.state.checkpoint.empty()) {
+    std::string error;
+    const auto cp = io::LoadCheckpoint(cfg.state.checkpoint, &error);
+    if (cp) {
+      if (pipeline.Resume(*cp, &error)) {
+        spdlog::info("resumed from {}: {} radars, {} transponders, block {}", cfg.state.checkpoint,
+                     cp->radars.size(), cp->transponders.size(), cp->blocks);
+      } else {
+        spdlog::error("{}: {}; starting from no estimate", cfg.state.checkpoint, error);
+      }
+    } else if (!error.empty()) {
+      const std::string aside = cfg.state.checkpoint + ".bad";
+      std::rename(cfg.state.checkpoint.c_str(), aside.c_str());
+      spdlog::error("{}; moved to {}, starting from no estimate", error, aside);
+    }
+  }
+  pipeline.SetBlockCallback([this](const BlockReport& report) {
+    PublishBlock(report);
+    if (!cfg.state.checkpoint.empty()) {
+      std::string error;
+      if (!io::SaveCheckpoint(cfg.state.checkpoint, pipeline.Checkpoint(), &error)) {
+        checkpoint_failures.fetch_add(1, std::memory_order_relaxed);
+        spdlog::error("{}", error);
+      }
+    }
+  });
 
   participant = std::make_unique<Participant>(ParticipantOptionsFrom(cfg, "ssrbiasd"));
   Participant& p = *participant;

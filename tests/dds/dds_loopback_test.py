@@ -186,11 +186,13 @@ def drop_top_level(text, keys):
     return "\n".join(out) + "\n"
 
 
-def write_config(base_yaml, path, domain, profiles, status_period=1.0):
+def write_config(base_yaml, path, domain, profiles, status_period=1.0, checkpoint=None):
     text = drop_top_level(open(base_yaml).read(), {"dds", "logging", "state"})
     text += ("\n# DDS on loopback only (test).\ndds:\n  domain_id: %d\n  profiles_file: %s\n"
              "  participant_profile: ssrbias_participant\nlogging:\n  level: info\n  status_period_s: %g\n"
              % (domain, profiles, status_period))
+    if checkpoint:
+        text += "state:\n  checkpoint: %s\n" % checkpoint
     with open(path, "w") as f:
         f.write(text)
 
@@ -453,6 +455,34 @@ def main():
                          json.load(open(os.path.join(w, "dds84_summary.json"))))
             check_exactly_once(c_off, c_dds, replay_line(p.stdout))
             d.stop()
+        # 8. restart: nothing estimated is lost. The daemon writes its
+        #    checkpoint after every block; a restarted daemon resumes from it.
+        state = os.path.join(w, "state")
+        cfgs = os.path.join(w, "config_state.yaml")
+        write_config(os.path.join(data, "config.yaml"), cfgs, args.domain, args.profiles, checkpoint=state)
+        d = Daemon(args.daemon, cfgs, env, os.path.join(w, "daemon4.log"))
+        run([args.replay] + ["--config", cfgs] + inputs[2:] +
+            ["--estimates", os.path.join(w, "state_estimates.csv"), "--dds", "--speed", "0"], env, timeout=120)
+        d.stop()
+        if not os.path.exists(state):
+            fail("no checkpoint written at %s" % state)
+        radars = {}
+        for line in open(state):
+            f = line.split()
+            if f and f[0] == "radar":
+                radars[f[1]] = float(f[3])
+        last = {}
+        for row in csv.DictReader(open(os.path.join(w, "offline_estimates.csv"))):
+            last[row["radar"]] = float(row["range_bias_m"])
+        for rid, v in last.items():
+            if rid not in radars or not close(radars[rid], v):
+                fail("checkpoint range bias of %s: %s, last block %s" % (rid, radars.get(rid), v))
+        log("checkpoint holds the last block's estimates of %d radars" % len(radars))
+        d = Daemon(args.daemon, cfgs, env, os.path.join(w, "daemon5.log"))
+        text = d.stop()
+        if "resumed from" not in text:
+            fail("the restarted daemon did not resume from its checkpoint:\n" + text)
+        log("restarted daemon resumed from the checkpoint")
         log("PASS")
         return 0
     finally:

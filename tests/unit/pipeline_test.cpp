@@ -246,3 +246,86 @@ TEST(Pipeline, ShortLastBlockKeepsAValidStatus) {
 
 }  // namespace
 }  // namespace ssrbias
+
+namespace ssrbias {
+namespace {
+
+// A restart loses nothing estimated: the second half of the data, resumed
+// from a checkpoint taken at the half, starts with the corrections at once
+// and ends consistent with the truth and at least as certain as before.
+TEST(Pipeline, ResumeFromACheckpointKeepsTheEstimates) {
+  test::TestScenario sc = test::PaperLike(true, 51, 50.0);
+  std::vector<Plot> first, second;
+  for (const auto& p : sc.plots) (p.time_s < 300.0 ? first : second).push_back(p);
+  PipelineCheckpoint cp;
+  {
+    Pipeline p(sc.options);
+    // The test scenario's aircraft are not named: name them in index order.
+    for (std::size_t a = 0; a < sc.aircraft.size(); ++a) p.aircraft().Intern(std::to_string(a));
+    std::size_t ti = 0;
+    for (const auto& pl : first) {
+      while (ti < sc.tracks.size() && sc.tracks[ti].time_s <= pl.time_s) p.OnTrack(sc.tracks[ti++]);
+      (void)p.Process(pl, nullptr);
+    }
+    cp = p.Checkpoint();  // as the daemon writes it after block 4
+  }
+  ASSERT_EQ(cp.radars.size(), 2u);
+  ASSERT_EQ(cp.blocks, 4);
+  ASSERT_FALSE(cp.transponders.empty());
+  Pipeline p(sc.options);
+  for (std::size_t a = 0; a < sc.aircraft.size(); ++a) p.aircraft().Intern(std::to_string(a));
+  for (auto& t : cp.transponders) EXPECT_NE(p.aircraft().Find(t.aircraft), kNoAircraft) << t.aircraft;
+  std::string error;
+  ASSERT_TRUE(p.Resume(cp, &error)) << error;
+  EXPECT_EQ(p.radar_estimate(0).bias.vec(), cp.radars[0].estimate.bias.vec());
+  std::vector<BlockReport> blocks;
+  p.SetBlockCallback([&](const BlockReport& b) { blocks.push_back(b); });
+  std::size_t ti = 0;
+  bool first_plot = true;
+  for (const auto& pl : second) {
+    while (ti < sc.tracks.size() && sc.tracks[ti].time_s <= pl.time_s) p.OnTrack(sc.tracks[ti++]);
+    CorrectedPlot c;
+    ASSERT_EQ(p.Process(pl, &c), Reject::kNone);
+    if (first_plot) {  // corrected with the checkpointed biases at once
+      const RadarBias& b = cp.radars[pl.radar].estimate.bias;
+      EXPECT_NEAR(c.azimuth_corrected_rad, WrapTwoPi(pl.azimuth_rad - b.azimuth_bias_rad), 1e-15);
+      first_plot = false;
+    }
+  }
+  p.Finish();
+  ASSERT_FALSE(blocks.empty());
+  EXPECT_EQ(blocks.front().block, 4);  // block numbering goes on
+  for (int r = 0; r < 2; ++r) {
+    const RadarEstimate& e = p.radar_estimate(r);
+    EXPECT_EQ(e.status, EstimateStatus::kValid);
+    const Vec3 err = e.bias.vec() - sc.truth[r].vec();
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_LT(std::abs(err[k]), 4.0 * std::sqrt(e.covariance(k, k))) << r << "," << k;
+      EXPECT_LT(e.covariance(k, k), cp.radars[r].estimate.covariance(k, k)) << r << "," << k;
+    }
+  }
+}
+
+TEST(Pipeline, ResumeIsRefusedAfterDataOrWithABadCovariance) {
+  test::TestScenario sc = test::PaperLike(true, 52);
+  PipelineCheckpoint cp;
+  cp.radars.push_back({"R1", RadarEstimate{}});
+  cp.radars[0].estimate.status = EstimateStatus::kValid;
+  cp.radars[0].estimate.covariance = Mat3::Identity() * -1.0;
+  std::string error;
+  {
+    Pipeline p(sc.options);
+    EXPECT_FALSE(p.Resume(cp, &error));
+    EXPECT_NE(error.find("radar R1"), std::string::npos) << error;
+  }
+  {
+    Pipeline p(sc.options);
+    (void)p.Process(sc.plots[0], nullptr);
+    cp.radars[0].estimate.covariance = Mat3::Identity();
+    EXPECT_FALSE(p.Resume(cp, &error));
+    EXPECT_EQ(error, "resume must come before the first plot");
+  }
+}
+
+}  // namespace
+}  // namespace ssrbias

@@ -184,6 +184,9 @@ class NetworkFilter {
   /// Information about the radar biases carried by the data (posterior
   /// information of radar r minus its prior): for the observability guard.
   [[nodiscard]] Mat3 RadarDataInformation(RadarIndex r) const;
+  /// Warm restart (checkpoint): the biases x (3N) with information `info`
+  /// (3N×3N) become the prior of the radar biases (before any data).
+  void Resume(const Eigen::VectorXd& x, const Eigen::MatrixXd& info);
 
  private:
   struct Slot {

@@ -16,6 +16,7 @@
 
 #include <array>
 #include <functional>
+#include <string>
 #include <memory>
 #include <vector>
 
@@ -70,6 +71,25 @@ struct Counters {
   [[nodiscard]] std::int64_t plots_rejected() const;
 };
 
+/// What a restart must not lose (DESIGN `state.checkpoint`): each radar's
+/// published estimate and each aircraft's transponder delay. Identities are
+/// by name, so a checkpoint survives a change of radar order or aircraft
+/// numbering.
+struct PipelineCheckpoint {
+  std::int64_t blocks = 0;  ///< blocks fired before the checkpoint
+  TimeS data_time = 0.0;    ///< data time of the last block
+  struct Radar {
+    std::string id;
+    RadarEstimate estimate;
+  };
+  std::vector<Radar> radars;
+  struct Transponder {
+    std::string aircraft;
+    TransponderEstimate estimate;
+  };
+  std::vector<Transponder> transponders;
+};
+
 class Pipeline {
  public:
   explicit Pipeline(const PipelineOptions& options);
@@ -90,6 +110,17 @@ class Pipeline {
 
   /// End of data: fires the block in progress if it holds any data.
   void Finish();
+
+  /// The state to write after a block (see PipelineCheckpoint).
+  [[nodiscard]] PipelineCheckpoint Checkpoint() const;
+  /// Warm restart: before the first plot, resume from a checkpoint. The
+  /// radars' corrections apply at once and their filters start from the
+  /// checkpointed estimates and covariances as priors (cross-radar
+  /// correlations and per-aircraft couplings are not kept: a restart costs
+  /// a little information, never the estimate). Radars and aircraft are
+  /// matched by name; unknown ones are skipped. False (*error says why)
+  /// when called after data or with a malformed checkpoint.
+  bool Resume(const PipelineCheckpoint& checkpoint, std::string* error);
 
   /// Called after every block with the new estimates.
   void SetBlockCallback(std::function<void(const BlockReport&)> callback);

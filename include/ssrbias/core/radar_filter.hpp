@@ -24,6 +24,8 @@ class RadarFilter {
   [[nodiscard]] const Mat3& P() const { return P_; }
   [[nodiscard]] bool initialised() const { return updates_ > 0; }
   [[nodiscard]] int updates() const { return updates_; }
+  /// Warm restart from a checkpointed estimate (x, P): the prior becomes it.
+  void Resume(const Vec3& x, const Mat3& P);
 
  private:
   Vec3 x_ = Vec3::Zero();

@@ -1,0 +1,105 @@
+// Checkpoint file: round trip, atomic replacement, every rejection.
+#include "ssrbias/io/checkpoint.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+namespace ssrbias::io {
+namespace {
+
+PipelineCheckpoint Sample() {
+  PipelineCheckpoint cp;
+  cp.blocks = 17;
+  cp.data_time = 43210.125;
+  PipelineCheckpoint::Radar r;
+  r.id = "LE Madrid 1";  // a space: escaped
+  r.estimate.status = EstimateStatus::kValid;
+  r.estimate.bias = RadarBias{99.25, 3.1e-4, 6.98e-4};
+  r.estimate.covariance << 34.0, 1e-4, 2e-6, 1e-4, 1.2e-9, 3e-11, 2e-6, 3e-11, 9e-10;
+  cp.radars.push_back(r);
+  r.id = "R2%";
+  r.estimate.status = EstimateStatus::kStale;
+  cp.radars.push_back(r);
+  cp.transponders.push_back({"track:1001", TransponderEstimate{48.5, 12.25, 300, 150}});
+  return cp;
+}
+
+TEST(Checkpoint, RoundTripIsExact) {
+  const PipelineCheckpoint cp = Sample();
+  std::string error;
+  const auto back = ParseCheckpoint(CheckpointToText(cp), "x", &error);
+  ASSERT_TRUE(back) << error;
+  EXPECT_EQ(back->blocks, cp.blocks);
+  EXPECT_EQ(back->data_time, cp.data_time);
+  ASSERT_EQ(back->radars.size(), 2u);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_EQ(back->radars[i].id, cp.radars[i].id);
+    EXPECT_EQ(back->radars[i].estimate.status, cp.radars[i].estimate.status);
+    EXPECT_EQ(back->radars[i].estimate.bias.vec(), cp.radars[i].estimate.bias.vec());
+    EXPECT_EQ(back->radars[i].estimate.covariance, cp.radars[i].estimate.covariance);
+  }
+  ASSERT_EQ(back->transponders.size(), 1u);
+  EXPECT_EQ(back->transponders[0].aircraft, "track:1001");
+  EXPECT_EQ(back->transponders[0].estimate.bias_m, 48.5);
+  EXPECT_EQ(back->transponders[0].estimate.sigma_m, 12.25);
+  EXPECT_EQ(back->transponders[0].estimate.plots, 300);
+  EXPECT_EQ(back->transponders[0].estimate.updates, 150);
+}
+
+TEST(Checkpoint, SaveReplacesAtomicallyAndLoadSaysWhenThereIsNone) {
+  const auto dir = std::filesystem::temp_directory_path() / "ssrbias_checkpoint_test";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "state").string();
+  std::filesystem::remove(path);
+  std::string error = "x";
+  EXPECT_FALSE(LoadCheckpoint(path, &error));
+  EXPECT_TRUE(error.empty());  // no file: a first start, not an error
+  ASSERT_TRUE(SaveCheckpoint(path, Sample(), &error)) << error;
+  PipelineCheckpoint second = Sample();
+  second.blocks = 18;
+  ASSERT_TRUE(SaveCheckpoint(path, second, &error)) << error;
+  EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
+  const auto back = LoadCheckpoint(path, &error);
+  ASSERT_TRUE(back) << error;
+  EXPECT_EQ(back->blocks, 18);
+  // An unwritable place fails and says so.
+  EXPECT_FALSE(SaveCheckpoint((dir / "no" / "such" / "dir" / "state").string(), Sample(), &error));
+  EXPECT_NE(error.find("cannot write"), std::string::npos) << error;
+}
+
+struct Bad {
+  const char* name;
+  const char* text;
+  const char* message;
+};
+class CheckpointRejects : public ::testing::TestWithParam<Bad> {};
+
+TEST_P(CheckpointRejects, WithFileLineAndReason) {
+  std::string error;
+  EXPECT_FALSE(ParseCheckpoint(GetParam().text, "state", &error));
+  EXPECT_NE(error.find(GetParam().message), std::string::npos) << error;
+  EXPECT_EQ(error.rfind("state.checkpoint state:", 0), 0u) << error;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    All, CheckpointRejects,
+    ::testing::Values(
+        Bad{"empty", "", "empty file"},
+        Bad{"not_ours", "hello 1\n", "not an ssrbias checkpoint"},
+        Bad{"version", "ssrbias-checkpoint 2\n", "version 2 not supported"},
+        Bad{"blocks", "ssrbias-checkpoint 1\nblocks -1 data_time 0\n", "malformed blocks line"},
+        Bad{"radar_short", "ssrbias-checkpoint 1\nradar R1 valid 1 2\n", "malformed radar line"},
+        Bad{"radar_cov", "ssrbias-checkpoint 1\nradar R1 valid 1 2 3 1 0 0 0 1 0 0 0\n", "malformed radar covariance"},
+        Bad{"status", "ssrbias-checkpoint 1\nradar R1 great 1 2 3 1 0 0 0 1 0 0 0 1\n", "unknown status"},
+        Bad{"nan", "ssrbias-checkpoint 1\nradar R1 valid nan 2 3 1 0 0 0 1 0 0 0 1\n", "malformed radar"},
+        Bad{"escape", "ssrbias-checkpoint 1\nradar R%G valid 1 2 3 1 0 0 0 1 0 0 0 1\n", "bad radar id"},
+        Bad{"tp", "ssrbias-checkpoint 1\ntransponder track:1 5\n", "malformed transponder line"},
+        Bad{"tp_sigma", "ssrbias-checkpoint 1\ntransponder track:1 5 0 1 1\n", "not finite / not positive"},
+        Bad{"unknown", "ssrbias-checkpoint 1\nplot 1 2 3\n", "unknown line \"plot\""}),
+    [](const auto& info) { return std::string(info.param.name); });
+
+}  // namespace
+}  // namespace ssrbias::io
