@@ -13,7 +13,6 @@
 // NetworkCramerRaoBound); the pairwise bound is printed beside it. Each
 // scenario also runs its flat twin — the same scenario, seeds and noise
 // draws simulated and processed flat — for "the same accuracy as flat".
-#include "cramer_rao_projection.hpp"
 
 #include "ssrbias/core/cramer_rao.hpp"
 #include "ssrbias/core/network_cramer_rao.hpp"
@@ -74,10 +73,10 @@ Stats RunMonteCarlo(const sim::Wgs84Scenario& base, int runs, bool keep_crossing
       (void)p.Process(pl, &c);
     }
     p.Finish();
-    const CramerRaoResult crb = geo_test::NetworkCramerRaoBoundWith(*projection, out.options, out.radar_biases,
-                                                                    out.plots, out.tracks, &out.aircraft_ids);
-    const CramerRaoResult crp = geo_test::CramerRaoBoundWith(*projection, out.options, out.radar_biases, out.plots,
-                                                             out.tracks);
+    const CramerRaoResult crb = NetworkCramerRaoBound(out.options, out.radar_biases, out.plots, out.tracks,
+                                                      &out.aircraft_ids, projection.get());
+    const CramerRaoResult crp =
+        CramerRaoBound(out.options, out.radar_biases, out.plots, out.tracks, projection.get());
     EXPECT_TRUE(crb.ok() && crp.ok());
     if (!crb.ok() || !crp.ok()) continue;
     for (int r = 0; r < nr; ++r) {
