@@ -21,6 +21,8 @@
 #include "ssrbias/sim/wgs84_scenario_yaml.hpp"
 #include "ssrbias/sim/wgs84_simulate.hpp"
 
+#include "../common/monte_carlo.hpp"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -31,16 +33,7 @@
 namespace ssrbias {
 namespace {
 
-// Two-sided 95% band of the mean of m independent χ²(k) (Wilson–Hilferty).
-std::pair<double, double> NeesBand(int m, int k) {
-  const double n = static_cast<double>(m) * k;
-  auto q = [n](double z) {
-    const double a = 2.0 / (9.0 * n);
-    const double c = 1.0 - a + z * std::sqrt(a);
-    return n * c * c * c;
-  };
-  return {q(-1.959964) / m, q(1.959964) / m};
-}
+using test::NeesBand;
 
 struct Stats {
   std::vector<double> se, crlb, crlb_pair;  ///< crlb: network bound (the model estimated); crlb_pair: pairwise
@@ -65,14 +58,7 @@ Stats RunMonteCarlo(const sim::Wgs84Scenario& base, int runs, bool keep_crossing
     const sim::Wgs84SimOutput w = sim::SimulateWgs84(scenario, seed0 + run);
     const sim::SimOutput& out = w.sim;
     Pipeline p(out.options, projection);
-    for (const auto& id : out.aircraft_ids) p.aircraft().Intern(id);
-    std::size_t ti = 0;
-    CorrectedPlot c;
-    for (const auto& pl : out.plots) {
-      while (ti < out.tracks.size() && out.tracks[ti].time_s <= pl.time_s) p.OnTrack(out.tracks[ti++]);
-      (void)p.Process(pl, &c);
-    }
-    p.Finish();
+    test::Feed(out.aircraft_ids, out.plots, out.tracks, &p);
     const CramerRaoResult crb = NetworkCramerRaoBound(out.options, out.radar_biases, out.plots, out.tracks,
                                                       &out.aircraft_ids, projection.get());
     const CramerRaoResult crp =
@@ -112,14 +98,7 @@ Stats RunFlatMonteCarlo(const sim::Wgs84Scenario& base, int runs, std::uint64_t 
     for (auto& a : scenario.aircraft) a.transponder_bias_m = fleet(rng);
     const sim::SimOutput out = sim::Simulate(scenario, seed0 + run);
     Pipeline p(out.options);
-    for (const auto& id : out.aircraft_ids) p.aircraft().Intern(id);
-    std::size_t ti = 0;
-    CorrectedPlot c;
-    for (const auto& pl : out.plots) {
-      while (ti < out.tracks.size() && out.tracks[ti].time_s <= pl.time_s) p.OnTrack(out.tracks[ti++]);
-      (void)p.Process(pl, &c);
-    }
-    p.Finish();
+    test::Feed(out.aircraft_ids, out.plots, out.tracks, &p);
     const CramerRaoResult crb =
         NetworkCramerRaoBound(out.options, out.radar_biases, out.plots, out.tracks, &out.aircraft_ids);
     const CramerRaoResult crp = CramerRaoBound(out.options, out.radar_biases, out.plots, out.tracks);

@@ -15,6 +15,8 @@
 #include "ssrbias/sim/scenario_yaml.hpp"
 #include "ssrbias/sim/simulate.hpp"
 
+#include "../common/monte_carlo.hpp"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -27,17 +29,7 @@ namespace {
 
 const char* const kTerm[3] = {"range_bias", "range_gain", "azimuth_bias"};
 
-// Two-sided 95% band of the mean of m independent χ²(k) values
-// (Wilson–Hilferty approximation of the χ²(m·k) quantiles).
-std::pair<double, double> NeesBand(int m, int k) {
-  const double n = static_cast<double>(m) * k;
-  auto q = [n](double z) {
-    const double a = 2.0 / (9.0 * n);
-    const double c = 1.0 - a + z * std::sqrt(a);
-    return n * c * c * c;
-  };
-  return {q(-1.959964) / m, q(1.959964) / m};
-}
+using test::NeesBand;
 
 sim::Scenario Load(const char* name) {
   return sim::LoadScenario(std::string(SSRBIAS_SOURCE_DIR "/config/scenarios/") + name);
@@ -46,16 +38,9 @@ sim::Scenario Load(const char* name) {
 // Runs the pipeline over one simulated run; `on_block` sees every block.
 void Replay(const sim::SimOutput& out, const PipelineOptions& o, Pipeline* p,
             const std::function<void(const BlockReport&)>& on_block = {}) {
-  for (const auto& id : out.aircraft_ids) p->aircraft().Intern(id);
   if (on_block) p->SetBlockCallback(on_block);
   (void)o;
-  std::size_t ti = 0;
-  CorrectedPlot c;
-  for (const auto& pl : out.plots) {
-    while (ti < out.tracks.size() && out.tracks[ti].time_s <= pl.time_s) p->OnTrack(out.tracks[ti++]);
-    (void)p->Process(pl, &c);
-  }
-  p->Finish();
+  test::Feed(out.aircraft_ids, out.plots, out.tracks, p);
 }
 
 struct BoundStats {

@@ -17,6 +17,8 @@
 #include "ssrbias/sim/scenario_yaml.hpp"
 #include "ssrbias/sim/simulate.hpp"
 
+#include "../common/monte_carlo.hpp"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -27,17 +29,7 @@
 namespace ssrbias {
 namespace {
 
-// Two-sided 95% band of the mean of m independent χ²(k) values
-// (Wilson–Hilferty approximation of the χ²(m·k) quantiles).
-std::pair<double, double> NeesBand(int m, int k) {
-  const double n = static_cast<double>(m) * k;
-  auto q = [n](double z) {
-    const double a = 2.0 / (9.0 * n);
-    const double c = 1.0 - a + z * std::sqrt(a);
-    return n * c * c * c;
-  };
-  return {q(-1.959964) / m, q(1.959964) / m};
-}
+using test::NeesBand;
 
 struct Stats {
   double se[6] = {0}, crlb[6] = {0};
@@ -62,14 +54,7 @@ Stats RunMonteCarlo(const sim::Scenario& base, int runs, Estimator estimator, bo
     PipelineOptions o = out.options;
     o.estimation.estimator = estimator;
     Pipeline p(o);
-    for (const auto& id : out.aircraft_ids) p.aircraft().Intern(id);
-    std::size_t ti = 0;
-    CorrectedPlot c;
-    for (const auto& pl : out.plots) {
-      while (ti < out.tracks.size() && out.tracks[ti].time_s <= pl.time_s) p.OnTrack(out.tracks[ti++]);
-      (void)p.Process(pl, &c);
-    }
-    p.Finish();
+    test::Feed(out.aircraft_ids, out.plots, out.tracks, &p);
     const CramerRaoResult crb = CramerRaoBound(o, out.radar_biases, out.plots, out.tracks);
     EXPECT_TRUE(crb.ok());
     for (int r = 0; r < 2; ++r) {
@@ -157,14 +142,7 @@ TEST(PaperMonteCarloNuisance, DelayAsNoisePoisonsTheRangeBias) {
       PipelineOptions o = out.options;
       o.estimation.transponder_nuisance = nuisance;
       Pipeline p(o);
-      for (const auto& id : out.aircraft_ids) p.aircraft().Intern(id);
-      std::size_t ti = 0;
-      CorrectedPlot c;
-      for (const auto& pl : out.plots) {
-        while (ti < out.tracks.size() && out.tracks[ti].time_s <= pl.time_s) p.OnTrack(out.tracks[ti++]);
-        (void)p.Process(pl, &c);
-      }
-      p.Finish();
+      test::Feed(out.aircraft_ids, out.plots, out.tracks, &p);
       for (int r = 0; r < 2; ++r) {
         const RadarEstimate& e = p.radar_estimate(r);
         const Vec3 err = e.bias.vec() - out.radar_biases[r].vec();
