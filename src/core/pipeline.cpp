@@ -41,7 +41,8 @@ constexpr int kMaxRadarsPerAircraft = 8;  // most recent plot kept per radar
 // Delay slots per aircraft (pair coupling): every pair of the radars that see
 // it over its life; beyond this a pair takes the delay as noise.
 constexpr int kMaxPairsPerAircraft = 64;
-constexpr double kTrackMaxAgeS = 30.0;     // older track velocities are not used
+constexpr double kTrackMaxAgeS = 30.0;
+constexpr double kHeightMaxAgeS = 60.0;    // an older Mode C is not used for a plot without one     // older track velocities are not used
 constexpr std::int64_t kMaxEmptyBlocks = 10000;  // a larger time jump restarts block counting
 constexpr double kDiffuse = 1e-6;                // filter prior information = configured × this
 constexpr int kUnresolved = -2;                  // fixed-transponder lookup not done yet
@@ -85,6 +86,8 @@ struct Pipeline::Impl {
     std::array<StoredPlot, kMaxRadarsPerAircraft> last{};
     int n_last = 0;
     // tracker velocity
+    double last_height_m = kNaN;  ///< last Mode C height (fallback for plots without)
+    TimeS last_height_t = 0.0;
     bool has_track = false;
     TimeS track_t = 0.0;
     Vec2 track_v = Vec2::Zero();
@@ -333,8 +336,23 @@ struct Pipeline::Impl {
     } else if (have_aircraft && options.transponder.enabled) {
       b_t = AppliedTransponder(plot.aircraft);
     }
-    const double height = HeightOf(plot);
+    // Height: the plot's Mode C, else the aircraft's last one (≤ 60 s), else
+    // NaN (the projection's configured default); flagged in the output.
+    double height = HeightOf(plot);
+    HeightSource height_source = HeightSource::kModeC;
+    if (have_aircraft) {
+      Aircraft& a = aircraft_state[plot.aircraft];
+      if (std::isfinite(height)) {
+        a.last_height_m = height;
+        a.last_height_t = plot.time_s;
+      } else if (std::isfinite(a.last_height_m) && std::abs(plot.time_s - a.last_height_t) <= kHeightMaxAgeS) {
+        height = a.last_height_m;
+        height_source = HeightSource::kLastModeC;
+      }
+    }
+    if (!std::isfinite(height)) height_source = HeightSource::kDefault;
     if (out != nullptr) {
+      out->height_source = height_source;
       out->plot = plot;
       CorrectMeasurement(plot.range_m, plot.azimuth_rad, radars[plot.radar].bias, b_t,
                          &out->range_corrected_m, &out->azimuth_corrected_rad);

@@ -16,6 +16,15 @@ const char* ToString(Reject r) {
   return "unknown";
 }
 
+const char* ToString(HeightSource s) {
+  switch (s) {
+    case HeightSource::kModeC: return "mode_c";
+    case HeightSource::kLastModeC: return "last_mode_c";
+    case HeightSource::kDefault: return "default";
+  }
+  return "unknown";
+}
+
 const char* ToString(EstimateStatus s) {
   switch (s) {
     case EstimateStatus::kNoEstimate: return "no_estimate";

@@ -120,6 +120,7 @@ void ToMsg(const CorrectedPlot& corrected, const msg::Plot& input, msg::Correcte
   out->transponder_bias_m(corrected.transponder_bias_m);
   out->x_m(corrected.x_m);
   out->y_m(corrected.y_m);
+  out->height_source(static_cast<std::uint8_t>(corrected.height_source));
 }
 
 EdgeError FromMsg(const msg::CorrectedPlot& in, const NetworkOptions& network,
@@ -131,6 +132,10 @@ EdgeError FromMsg(const msg::CorrectedPlot& in, const NetworkOptions& network,
   out->transponder_bias_m = in.transponder_bias_m();
   out->x_m = in.x_m();
   out->y_m = in.y_m();
+  // An unknown code (a newer sender) reads as "default height".
+  out->height_source = in.height_source() <= static_cast<std::uint8_t>(HeightSource::kDefault)
+                           ? static_cast<HeightSource>(in.height_source())
+                           : HeightSource::kDefault;
   return EdgeError::kNone;
 }
 

@@ -44,6 +44,7 @@ class Recording {
     double transponder_bias_m = 0.0;
     double x_m = 0.0;
     double y_m = 0.0;
+    HeightSource height_source = HeightSource::kDefault;
   };
   struct Block {
     TimeS time_s = kNaN;
@@ -68,6 +69,9 @@ class Recording {
     slot.transponder_bias_m = c.transponder_bias_m();
     slot.x_m = c.x_m();
     slot.y_m = c.y_m();
+    slot.height_source = c.height_source() <= static_cast<std::uint8_t>(HeightSource::kDefault)
+                             ? static_cast<HeightSource>(c.height_source())
+                             : HeightSource::kDefault;
     ++received_;
     cv_.notify_all();
   }
@@ -490,6 +494,7 @@ ReplayDdsResult RunReplayOverDds(const ReplayDdsOptions& options, const std::ato
       out.transponder_bias_m = slots[s].transponder_bias_m;
       out.x_m = slots[s].x_m;
       out.y_m = slots[s].y_m;
+      out.height_source = slots[s].height_source;
       corrected->Write(record.text, out);
     }
     corrected->Close();

@@ -144,6 +144,7 @@ TEST(DdsMapping, CorrectedPlotRoundTrip) {
   c.transponder_bias_m = 48.7;
   c.x_m = -1234.5;
   c.y_m = 6789.25;
+  c.height_source = HeightSource::kLastModeC;
   msg::Plot input;
   ASSERT_EQ(ToMsg(c.plot, "R2", {"1001", "", ""}, &input), EdgeError::kNone);
   input.seq(42);
@@ -162,6 +163,7 @@ TEST(DdsMapping, CorrectedPlotRoundTrip) {
   EXPECT_EQ(d.transponder_bias_m, c.transponder_bias_m);
   EXPECT_EQ(d.x_m, c.x_m);
   EXPECT_EQ(d.y_m, c.y_m);
+  EXPECT_EQ(d.height_source, HeightSource::kLastModeC);
 }
 
 TEST(DdsMapping, BiasEstimateRoundTripWithCovarianceInDegrees) {

@@ -329,3 +329,35 @@ TEST(Pipeline, ResumeIsRefusedAfterDataOrWithABadCovariance) {
 
 }  // namespace
 }  // namespace ssrbias
+
+namespace ssrbias {
+namespace {
+
+// Plots without Mode C use the aircraft's last Mode C (≤ 60 s), else the
+// configured default — and the corrected plot says which.
+TEST(Pipeline, HeightFallbackIsFlagged) {
+  test::TestScenario sc = test::PaperLike(true, 53);
+  Pipeline p(sc.options);
+  Plot a = sc.plots[0];
+  a.flight_level = 300.0;
+  Plot b = a;
+  b.time_s += 4.0;
+  b.flight_level = kNaN;
+  Plot c = b;
+  c.time_s += 120.0;  // its last Mode C is now too old
+  Plot d = c;
+  d.aircraft = kNoAircraft;  // no identity: nothing to fall back on
+  CorrectedPlot out;
+  ASSERT_EQ(p.Process(a, &out), Reject::kNone);
+  EXPECT_EQ(out.height_source, HeightSource::kModeC);
+  ASSERT_EQ(p.Process(b, &out), Reject::kNone);
+  EXPECT_EQ(out.height_source, HeightSource::kLastModeC);
+  ASSERT_EQ(p.Process(c, &out), Reject::kNone);
+  EXPECT_EQ(out.height_source, HeightSource::kDefault);
+  ASSERT_EQ(p.Process(d, &out), Reject::kNone);
+  EXPECT_EQ(out.height_source, HeightSource::kDefault);
+  EXPECT_STREQ(ToString(HeightSource::kLastModeC), "last_mode_c");
+}
+
+}  // namespace
+}  // namespace ssrbias

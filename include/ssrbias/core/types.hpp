@@ -95,6 +95,16 @@ struct TrackState {
   double vy_mps = 0.0;  ///< north
 };
 
+/// Where the height used to place a plot came from (wgs84: slant range needs
+/// it; flat ignores it). DESIGN "plots without Mode C: a documented fallback,
+/// flagged in the corrected plot".
+enum class HeightSource : std::uint8_t {
+  kModeC = 0,      ///< the plot's own Mode C
+  kLastModeC = 1,  ///< no Mode C: the aircraft's last Mode C (≤ 60 s old)
+  kDefault = 2,    ///< none: the projection's configured default height
+};
+const char* ToString(HeightSource s);
+
 /// A plot after radar and transponder correction.
 struct CorrectedPlot {
   Plot plot;                          ///< the input plot, unchanged
@@ -103,6 +113,7 @@ struct CorrectedPlot {
   double transponder_bias_m = 0.0;    ///< b applied (0 when unknown)
   double x_m = 0.0;                   ///< corrected position, system plane
   double y_m = 0.0;
+  HeightSource height_source = HeightSource::kDefault;
 };
 
 /// Why an input was refused. Every reason has a counter.

@@ -78,7 +78,8 @@ class EstimatesCsvWriter {
 
 /// The corrected plots: the input's known plot columns (those present in the
 /// input, in canonical order) as read, then
-/// range_corrected_m,azimuth_corrected_deg,transponder_bias_m,x_m,y_m.
+/// range_corrected_m,azimuth_corrected_deg,transponder_bias_m,x_m,y_m,height_source
+/// (mode_c | last_mode_c | default: where the height that placed the plot came from).
 class CorrectedCsvWriter {
  public:
   /// present[c]: column c is written. Throws IoError.
