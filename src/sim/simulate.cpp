@@ -2,6 +2,7 @@
 // eqs 9–11). See simulate.hpp for the model and the determinism contract.
 #include "ssrbias/sim/simulate.hpp"
 
+#include "ssrbias/core/measurement_model.hpp"
 #include "ssrbias/sim/random_streams.hpp"
 #include "ssrbias/sim/trajectory.hpp"
 
@@ -20,14 +21,7 @@ namespace {
 
 constexpr double kTwoPi = 2.0 * kPi;
 
-double U01(std::mt19937_64& g) { return std::uniform_real_distribution<double>(0.0, 1.0)(g); }
-double Uniform(std::mt19937_64& g, double lo, double hi) { return lo + (hi - lo) * U01(g); }
 
-double WrapTwoPi(double a) {
-  a = std::fmod(a, kTwoPi);
-  if (a < 0.0) a += kTwoPi;
-  return a >= kTwoPi ? 0.0 : a;  // a tiny negative a + 2π rounds to 2π
-}
 // (−π, π]
 double WrapPi(double a) {
   a = WrapTwoPi(a);
@@ -237,13 +231,7 @@ SimOutput Simulate(const Scenario& sc, std::uint64_t seed) {
     const RadarSite& site = radar.site;
     const double P = site.scan_period_s;
     // Antenna azimuth α(t) = 2π(φ + t/P): north at t_k = (k − φ)·P.
-    double phi = 0.0;
-    if (radar.antenna_phase) {
-      phi = *radar.antenna_phase;
-    } else {
-      std::mt19937_64 g = Stream(seed, kStreamPhase, static_cast<std::uint64_t>(ri));
-      phi = U01(g);
-    }
+    const double phi = AntennaPhase(radar.antenna_phase, seed, static_cast<std::uint64_t>(ri));
     const double sigma_r = radar.noise_sigma_range_m.value_or(site.sigma_range_m);
     const double sigma_t = radar.noise_sigma_azimuth_rad.value_or(site.sigma_azimuth_rad);
     const RadarBias& b = radar.bias;

@@ -2,6 +2,7 @@
 #include "ssrbias/sim/wgs84_simulate.hpp"
 
 #include "ssrbias/geo/mode_c_height.hpp"
+#include "ssrbias/core/measurement_model.hpp"
 #include "ssrbias/sim/random_streams.hpp"
 #include "ssrbias/sim/trajectory.hpp"
 
@@ -18,19 +19,8 @@ namespace {
 constexpr double kTwoPi = 2.0 * kPi;
 constexpr double kEarthRadiusM = 6371000.0;  // radio-horizon rule of thumb only
 
-// The flat simulator's streams (random_streams.hpp), so a wgs84 run draws the
-// same phases and noise as the flat run of the same seed. The vertical
-// profiles of random aircraft get their own tag (to be added to StreamTag).
-constexpr std::uint64_t kStreamVertical = 11;
 
-double U01(std::mt19937_64& g) { return std::uniform_real_distribution<double>(0.0, 1.0)(g); }
-double Uniform(std::mt19937_64& g, double lo, double hi) { return lo + (hi - lo) * U01(g); }
 
-double WrapTwoPi(double a) {
-  a = std::fmod(a, kTwoPi);
-  if (a < 0.0) a += kTwoPi;
-  return a >= kTwoPi ? 0.0 : a;
-}
 
 bool Fail(std::string* error, const std::string& field, double v, const std::string& rule) {
   if (error != nullptr) {
@@ -261,13 +251,7 @@ Wgs84SimOutput SimulateWgs84(const Wgs84Scenario& sc, std::uint64_t seed) {
     const SimRadar& radar = base.radars[ri];
     const RadarSite& site = radar.site;
     const double P = site.scan_period_s;
-    double phi = 0.0;
-    if (radar.antenna_phase) {
-      phi = *radar.antenna_phase;
-    } else {
-      std::mt19937_64 g = Stream(seed, kStreamPhase, static_cast<std::uint64_t>(ri));
-      phi = U01(g);
-    }
+    const double phi = AntennaPhase(radar.antenna_phase, seed, static_cast<std::uint64_t>(ri));
     const double sigma_r = radar.noise_sigma_range_m.value_or(site.sigma_range_m);
     const double sigma_t = radar.noise_sigma_azimuth_rad.value_or(site.sigma_azimuth_rad);
     const RadarBias& b = radar.bias;

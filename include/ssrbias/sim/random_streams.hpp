@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <random>
 
 namespace ssrbias::sim {
@@ -16,6 +17,7 @@ enum StreamTag : std::uint64_t {
   kStreamPhase = 2,   ///< antenna phase of a radar (a = radar)
   kStreamPlots = 3,   ///< detection and noise of a radar–aircraft (a = radar, b = aircraft)
   kStreamTracks = 4,  ///< track-feed noise of an aircraft (a = aircraft)
+  kStreamVertical = 11,  ///< vertical profile of a random aircraft, wgs84 (a = aircraft)
 };
 
 constexpr std::uint64_t SplitMix64(std::uint64_t x) {
@@ -32,6 +34,18 @@ inline std::mt19937_64 Stream(std::uint64_t seed, std::uint64_t tag, std::uint64
   h = SplitMix64(h ^ (a + 0x1000003ULL));
   h = SplitMix64(h ^ (b + 0x2000005ULL));
   return std::mt19937_64(h);
+}
+
+/// Uniform in [0, 1) and in [lo, hi).
+inline double U01(std::mt19937_64& g) { return std::uniform_real_distribution<double>(0.0, 1.0)(g); }
+inline double Uniform(std::mt19937_64& g, double lo, double hi) { return lo + (hi - lo) * U01(g); }
+
+/// A radar's antenna phase at scenario time 0, as a fraction of a turn:
+/// the configured one, else drawn from the run's seed.
+inline double AntennaPhase(const std::optional<double>& configured, std::uint64_t seed, std::uint64_t radar) {
+  if (configured) return *configured;
+  std::mt19937_64 g = Stream(seed, kStreamPhase, radar);
+  return U01(g);
 }
 
 }  // namespace ssrbias::sim
