@@ -401,7 +401,7 @@ struct Pipeline::Impl {
       Vec2 v = Vec2::Zero();
       double var_v = 0.0;
       if (!Velocity(ac, 0.5 * (cur.t + q.t), &v, &var_v)) {
-        counters_pairs_no_velocity++;
+        counters.pairs_no_velocity++;
         continue;
       }
       const bool cur_is_i = cur.radar == pr.i;
@@ -458,7 +458,7 @@ struct Pipeline::Impl {
     bool join = G.n > 0 && G.n < kMaxGroupRadars && !G.fused.Has(r) && G.slot == slot &&
                 std::abs(cur.t - G.m[0].plot.t) <= GapOf(G.m[0].plot.radar, r);
     if (join && !Velocity(ac, 0.5 * (cur.t + G.m[0].plot.t), &v, &var_v)) {
-      counters_pairs_no_velocity++;
+      counters.pairs_no_velocity++;
       join = false;
     }
     const double dt = G.n > 0 ? G.m[0].plot.t - cur.t : 0.0;  // to the group's first time
@@ -1513,7 +1513,6 @@ struct Pipeline::Impl {
   TransponderFilter transponder;
   AircraftRegistry registry;
   Counters counters;
-  std::int64_t counters_pairs_no_velocity = 0;
   Mat6 prior_info;       ///< filters' initial information (diffuse)
   Mat6 gate_prior_info;  ///< configured prior
   Mat6 gate_prior_cov;

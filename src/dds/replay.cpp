@@ -189,6 +189,7 @@ Counters CountersFrom(const msg::ServiceStatus& s) {
   c.tracks_rejected = s.tracks_rejected();
   c.pairs = s.pairs();
   c.pairs_gated = s.pairs_gated();
+  c.pairs_no_velocity = s.pairs_no_velocity();
   c.blocks = s.blocks();
   c.blocks_unobservable = s.blocks_unobservable();
   return c;

@@ -649,6 +649,7 @@ void Service::Impl::PublishStatus(bool end_of_stream) {
   s.tracks_rejected(n.tracks_rejected);
   s.pairs(n.pairs);
   s.pairs_gated(n.pairs_gated);
+  s.pairs_no_velocity(n.pairs_no_velocity);
   s.blocks(n.blocks);
   s.blocks_unobservable(n.blocks_unobservable);
   s.plots_out(plots_out.load());

@@ -153,6 +153,8 @@ std::string SummaryToJson(const Summary& s) {
   j += ' ';
   count("pairs_gated", c.pairs_gated);
   j += ' ';
+  count("pairs_no_velocity", c.pairs_no_velocity);
+  j += ' ';
   count("blocks_unobservable", c.blocks_unobservable);
   j += "\n             \"rejected_by_reason\": {";
   bool first = true;

@@ -206,6 +206,10 @@ TEST(Pipeline, OneAircraftIsUnobservableAndMovesNothing) {
 TEST(Pipeline, OwnVelocityEstimateWhenNoTrackFeed) {
   test::TestScenario sc = test::PaperLike(true, 48);
   const RunResult r = RunPipeline(sc, sc.options, /*tracks=*/false);
+  // Until its own velocity filter has three plots an aircraft cannot be
+  // extrapolated: those pairs are counted, not formed.
+  EXPECT_GT(r.counters.pairs_no_velocity, 0);
+  EXPECT_LT(r.counters.pairs_no_velocity, r.counters.pairs / 10);
   const BlockReport& last = r.blocks.back();
   for (int radar = 0; radar < 2; ++radar) {
     const RadarEstimate& e = last.radars[radar];

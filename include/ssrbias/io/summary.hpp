@@ -34,7 +34,7 @@ Summary MakeSummary(const Pipeline& pipeline, const ReadStats& plot_file = {}, c
 
 /// The JSON text. counts: plots (every plot data line / plot offered), pairs,
 /// blocks, rejected (reader + pipeline), accepted, tracks, tracks_rejected,
-/// pairs_gated, blocks_unobservable, and rejected_by_reason (every reason,
+/// pairs_gated, pairs_no_velocity, blocks_unobservable, and rejected_by_reason (every reason,
 /// zeros included, so the shape never changes).
 std::string SummaryToJson(const Summary& summary);
 
