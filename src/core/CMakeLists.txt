@@ -10,6 +10,13 @@ add_library(ssrbias_core
   pair_filter.cpp
   combination.cpp
   transponder_filter.cpp
+  pipeline_context.cpp
+  radar_pairs.cpp
+  aircraft_table.cpp
+  pair_filter_bank.cpp
+  network_filter_bank.cpp
+  fixed_transponder_stage.cpp
+  publication.cpp
   pipeline.cpp
   cramer_rao.cpp
   network_filter.cpp

@@ -2,6 +2,8 @@
 #include "ssrbias/core/cramer_rao.hpp"
 
 #include "ssrbias/core/measurement_model.hpp"
+#include "ssrbias/core/radar_pairs.hpp"
+#include "ssrbias/core/units.hpp"
 #include "ssrbias/core/projection.hpp"
 
 #include <Eigen/Dense>
@@ -18,7 +20,7 @@ CramerRaoResult CramerRaoBound(const PipelineOptions& options, const std::vector
   const int n = static_cast<int>(rs.size());
   const FlatProjection flat(rs);
   const PlaneProjection& proj = projection != nullptr ? *projection : flat;
-  auto height = [](const Plot& p) { return std::isfinite(p.flight_level) ? p.flight_level * 30.48 : kNaN; };
+  auto height = [](const Plot& p) { return FlightLevelToMetres(p.flight_level); };
   CramerRaoResult out;
   out.information = Eigen::MatrixXd::Zero(3 * n, 3 * n);
 
@@ -52,7 +54,7 @@ CramerRaoResult CramerRaoBound(const PipelineOptions& options, const std::vector
     const bool have_v = std::abs(p.time_s - a.tv) <= 30.0;
     for (auto& [radar, q] : a.last) {
       if (radar == p.radar || !have_v) continue;
-      const double gap = e.pair_max_gap_s > 0 ? e.pair_max_gap_s : std::max(rs[radar].scan_period_s, rs[p.radar].scan_period_s);
+      const double gap = PairMaxGapS(e, rs[radar], rs[p.radar]);
       if (std::abs(p.time_s - q.p.time_s) > gap || (q.used & (1ull << p.radar))) continue;
       q.used |= 1ull << p.radar;
       cur.used |= 1ull << radar;

@@ -3,6 +3,8 @@
 #include "ssrbias/core/network_cramer_rao.hpp"
 
 #include "ssrbias/core/measurement_model.hpp"
+#include "ssrbias/core/radar_pairs.hpp"
+#include "ssrbias/core/units.hpp"
 #include "ssrbias/core/network_filter.hpp"
 #include "ssrbias/core/projection.hpp"
 
@@ -51,7 +53,7 @@ CramerRaoResult NetworkCramerRaoBound(const PipelineOptions& options, const std:
   auto linearise = [&](const Plot& p, double height) {
     return Linearise(proj, rs[p.radar], p.radar, p.range_m, p.azimuth_rad, height, truth[p.radar], 0.0);
   };
-  auto height_of = [](const Plot& p) { return std::isfinite(p.flight_level) ? p.flight_level * 30.48 : kNaN; };
+  auto height_of = [](const Plot& p) { return FlightLevelToMetres(p.flight_level); };
 
   // Closed-form information of one group (header), scattered into the sums.
   auto close_group = [&](AircraftInfo& a) {
@@ -122,8 +124,7 @@ CramerRaoResult NetworkCramerRaoBound(const PipelineOptions& options, const std:
       bool repeat = false;
       for (const Member& m : a.group) repeat = repeat || m.p.radar == p.radar;
       const Plot& first = a.group.front().p;
-      const double gap = e.pair_max_gap_s > 0 ? e.pair_max_gap_s
-                                              : std::max(rs[first.radar].scan_period_s, rs[p.radar].scan_period_s);
+      const double gap = PairMaxGapS(e, rs[first.radar], rs[p.radar]);
       const double mid = 0.5 * (p.time_s + first.time_s);
       if (!repeat && std::abs(p.time_s - first.time_s) <= gap && std::abs(mid - a.tv) <= 30.0) {
         join = true;

@@ -150,6 +150,7 @@ struct Service::Impl {
   void Dispatch(const InputEvent& e);
   void Sequenced(const InputEvent& e, std::uint32_t stream, std::uint64_t seq);
   void Process(const InputEvent& e);
+  void HandleBlockReports();
   void ProcessPlot(const msg::Plot& m, RadarIndex topic_radar);
   void ProcessTrack(const msg::TrackState& m);
   void HandleControl(const msg::StreamControl& c);
@@ -255,16 +256,6 @@ Service::Impl::Impl(ServiceOptions o)
       spdlog::error("{}; moved to {}, starting from no estimate", error, aside);
     }
   }
-  pipeline.SetBlockCallback([this](const BlockReport& report) {
-    PublishBlock(report);
-    if (!cfg.state.checkpoint.empty()) {
-      std::string error;
-      if (!io::SaveCheckpoint(cfg.state.checkpoint, pipeline.Checkpoint(), &error)) {
-        checkpoint_failures.fetch_add(1, std::memory_order_relaxed);
-        spdlog::error("{}", error);
-      }
-    }
-  });
 
   participant = std::make_unique<Participant>(ParticipantOptionsFrom(cfg, "ssrbiasd"));
   Participant& p = *participant;
@@ -564,6 +555,22 @@ void Service::Impl::ProcessPlot(const msg::Plot& m, RadarIndex topic_radar) {
     if (m.stream() != 0 && m.stream() == stream) ++stream_plots_out;
   }
   period_write_max = std::max(period_write_max, Clock::now() - t1);
+  HandleBlockReports();
+}
+
+// The blocks this plot closed, after its corrected plot is out: publication
+// and the checkpoint never delay the correction path (core hands the reports
+// back as values).
+void Service::Impl::HandleBlockReports() {
+  if (!pipeline.has_reports()) return;
+  for (const BlockReport& report : pipeline.TakeReports()) PublishBlock(report);
+  if (!cfg.state.checkpoint.empty()) {
+    std::string error;
+    if (!io::SaveCheckpoint(cfg.state.checkpoint, pipeline.Checkpoint(), &error)) {
+      checkpoint_failures.fetch_add(1, std::memory_order_relaxed);
+      spdlog::error("{}", error);
+    }
+  }
 }
 
 void Service::Impl::ProcessTrack(const msg::TrackState& m) {
@@ -592,6 +599,7 @@ void Service::Impl::HandleControl(const msg::StreamControl& c) {
 void Service::Impl::FinishStream() {
   end_pending = false;
   pipeline.Finish();
+  HandleBlockReports();
   finished_streams.push_back(stream);
   if (finished_streams.size() > 16) finished_streams.pop_front();
   streams_finished.fetch_add(1, std::memory_order_relaxed);

@@ -74,9 +74,12 @@ OfflineResult RunOffline(const ServiceConfig& config, const OfflineFiles& files,
     // Fail now, not after an hour of data, if the summary cannot be written.
     CheckWritable(files.summary);
   }
-  if (estimates) {
-    pipeline->SetBlockCallback([&estimates](const BlockReport& report) { estimates->Write(report); });
-  }
+  // Block reports come back as values after Process/Finish.
+  auto write_blocks = [&] {
+    if (!pipeline->has_reports()) return;
+    for (const BlockReport& report : pipeline->TakeReports())
+      if (estimates) estimates->Write(report);
+  };
 
   // Last accepted time per radar, only to word the time-backwards message.
   std::vector<double> last_time(radars.size(), -std::numeric_limits<double>::infinity());
@@ -98,6 +101,7 @@ OfflineResult RunOffline(const ServiceConfig& config, const OfflineFiles& files,
       have_track = tracks->Next(&track);
     }
     const Reject r = pipeline->Process(record.plot, corrected ? &out : nullptr);
+    write_blocks();
     if (r == Reject::kNone) {
       last_time[record.plot.radar] = record.plot.time_s;
       if (corrected) corrected->Write(record.text, out);
@@ -118,6 +122,7 @@ OfflineResult RunOffline(const ServiceConfig& config, const OfflineFiles& files,
   if (!plots.read_error().empty()) throw IoError(plots.read_error());
   if (tracks && !tracks->read_error().empty()) throw IoError(tracks->read_error());
   pipeline->Finish();
+  write_blocks();
 
   if (estimates) estimates->Close();
   if (corrected) corrected->Close();

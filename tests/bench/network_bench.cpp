@@ -82,7 +82,6 @@ void Run(benchmark::State& state, int cols, int rows, int aircraft, int scheme, 
     const std::size_t heap0 = mallinfo2().uordblks;
     auto p = std::make_unique<Pipeline>(o);
     for (const auto& id : out.aircraft_ids) p->aircraft().Intern(id);
-    p->SetBlockCallback([&](const BlockReport& b) { pairs = static_cast<int>(b.pair_reports.size()); });
     std::size_t ti = 0;
     CorrectedPlot c;
     double plot_total = 0.0;
@@ -96,6 +95,7 @@ void Run(benchmark::State& state, int cols, int rows, int aircraft, int scheme, 
       const double ns = std::chrono::duration<double, std::nano>(t1 - t0).count();
       if (p->blocks_fired() != before) {
         blocks.push_back(ns * 1e-6);
+        for (const BlockReport& b : p->TakeReports()) pairs = static_cast<int>(b.pair_reports.size());
       } else {
         plot_total += ns;
         ++plot_count;

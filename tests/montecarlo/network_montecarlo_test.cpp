@@ -38,9 +38,8 @@ sim::Scenario Load(const char* name) {
 // Runs the pipeline over one simulated run; `on_block` sees every block.
 void Replay(const sim::SimOutput& out, const PipelineOptions& o, Pipeline* p,
             const std::function<void(const BlockReport&)>& on_block = {}) {
-  if (on_block) p->SetBlockCallback(on_block);
   (void)o;
-  test::Feed(out.aircraft_ids, out.plots, out.tracks, p);
+  test::Feed(out.aircraft_ids, out.plots, out.tracks, p, on_block);
 }
 
 struct BoundStats {

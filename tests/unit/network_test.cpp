@@ -55,14 +55,15 @@ struct RunResult {
 RunResult RunPipeline(const test::TestScenario& sc, const PipelineOptions& o) {
   Pipeline p(o);
   RunResult r;
-  p.SetBlockCallback([&](const BlockReport& b) { r.blocks.push_back(b); });
   std::size_t ti = 0;
   CorrectedPlot c;
   for (const auto& pl : sc.plots) {
     while (ti < sc.tracks.size() && sc.tracks[ti].time_s <= pl.time_s) p.OnTrack(sc.tracks[ti++]);
     (void)p.Process(pl, &c);
+    for (auto& b : p.TakeReports()) r.blocks.push_back(std::move(b));
   }
   p.Finish();
+  for (auto& b : p.TakeReports()) r.blocks.push_back(std::move(b));
   r.counters = p.counters();
   return r;
 }
@@ -319,14 +320,15 @@ RunResult RunWithIdentities(const test::TestScenario& sc, const PipelineOptions&
   for (int a = 0; a < n_traffic; ++a) p.aircraft().Intern(std::string("track:") += std::to_string(1000 + a));
   for (const auto& ft : o.network.fixed_transponders) p.aircraft().Intern(ft.identity);
   RunResult r;
-  p.SetBlockCallback([&](const BlockReport& b) { r.blocks.push_back(b); });
   std::size_t ti = 0;
   CorrectedPlot c;
   for (const auto& pl : sc.plots) {
     while (ti < sc.tracks.size() && sc.tracks[ti].time_s <= pl.time_s) p.OnTrack(sc.tracks[ti++]);
     (void)p.Process(pl, &c);
+    for (auto& b : p.TakeReports()) r.blocks.push_back(std::move(b));
   }
   p.Finish();
+  for (auto& b : p.TakeReports()) r.blocks.push_back(std::move(b));
   r.counters = p.counters();
   return r;
 }

@@ -22,15 +22,16 @@ RunResult RunPipeline(const test::TestScenario& sc, const PipelineOptions& o, bo
               const std::vector<Plot>* plots = nullptr) {
   Pipeline p(o);
   RunResult r;
-  p.SetBlockCallback([&](const BlockReport& b) { r.blocks.push_back(b); });
   std::size_t ti = 0;
   for (const auto& pl : plots ? *plots : sc.plots) {
     // Tracks merged by time, as the replay does.
     while (tracks && ti < sc.tracks.size() && sc.tracks[ti].time_s <= pl.time_s) p.OnTrack(sc.tracks[ti++]);
     CorrectedPlot c;
     if (p.Process(pl, &c) == Reject::kNone) r.corrected.push_back(c);
+    for (auto& b : p.TakeReports()) r.blocks.push_back(std::move(b));
   }
   p.Finish();
+  for (auto& b : p.TakeReports()) r.blocks.push_back(std::move(b));
   r.counters = p.counters();
   for (std::size_t a = 0; a < sc.aircraft.size(); ++a) r.transponders.push_back(p.transponder(static_cast<AircraftIndex>(a)));
   return r;
@@ -283,7 +284,6 @@ TEST(Pipeline, ResumeFromACheckpointKeepsTheEstimates) {
   ASSERT_TRUE(p.Resume(cp, &error)) << error;
   EXPECT_EQ(p.radar_estimate(0).bias.vec(), cp.radars[0].estimate.bias.vec());
   std::vector<BlockReport> blocks;
-  p.SetBlockCallback([&](const BlockReport& b) { blocks.push_back(b); });
   std::size_t ti = 0;
   bool first_plot = true;
   for (const auto& pl : second) {
@@ -295,8 +295,10 @@ TEST(Pipeline, ResumeFromACheckpointKeepsTheEstimates) {
       EXPECT_NEAR(c.azimuth_corrected_rad, WrapTwoPi(pl.azimuth_rad - b.azimuth_bias_rad), 1e-15);
       first_plot = false;
     }
+    for (auto& b : p.TakeReports()) blocks.push_back(std::move(b));
   }
   p.Finish();
+  for (auto& b : p.TakeReports()) blocks.push_back(std::move(b));
   ASSERT_FALSE(blocks.empty());
   EXPECT_EQ(blocks.front().block, 4);  // block numbering goes on
   for (int r = 0; r < 2; ++r) {

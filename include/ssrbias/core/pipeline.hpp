@@ -1,12 +1,23 @@
-// The whole per-plot pipeline of ssrbias (DESIGN "Data flow"):
-//   validate → correct with current radar biases → transponder EKF → out,
-//   and pair builder → block accumulator → (every T s of data time) block
-//   estimator → time filter and combination (paper §6 schemes 1–4; scheme 4
-//   by default with the joint network filter, network_filter.hpp) → new
-//   corrections for the next block. Fixed transponders (fixed_transponder.hpp)
-//   enter centralised or distributed.
-// One Pipeline instance is owned by one thread. No exceptions on the per-plot
-// path; the constructor throws std::invalid_argument on invalid options.
+// The whole per-plot pipeline of ssrbias (DESIGN "Data flow"): a thin facade
+// over the stages, each a class with its own state in its own file:
+//
+//   plot ─▶ PlotIntake (plot_intake.hpp: validation, counted rejections)
+//        ─▶ AircraftTable (aircraft_table.hpp: Mode C fallback, kinematics)
+//        ─▶ Corrector (corrector.hpp: the applying half — reads the
+//           CorrectionTable and the TransponderDelays) ─▶ corrected plot
+//        ─▶ FixedTransponderStage (fixed_transponder_stage.hpp) or
+//           BlockBank (block_bank.hpp: PairFilterBank for schemes 1–3 and
+//           scheme 4 coupling pair, NetworkFilterBank for scheme 4 coupling
+//           network — the estimating half)
+//   every T s of data time (BlockClock, block_clock.hpp):
+//           BlockBank::Fire ─▶ Publication (publication.hpp: fusion,
+//           observability and staleness guards) ─▶ the next CorrectionTable
+//           ─▶ BlockReport, queued for TakeReports().
+//
+// A block's results leave the core as values: the caller publishes and
+// checkpoints after Process returns, so the correction of a plot never waits
+// for them. One Pipeline instance is owned by one thread. No exceptions on the
+// per-plot path; the constructor throws std::invalid_argument on invalid options.
 #pragma once
 
 #include "ssrbias/core/aircraft_registry.hpp"
@@ -15,7 +26,6 @@
 #include "ssrbias/core/types.hpp"
 
 #include <array>
-#include <functional>
 #include <string>
 #include <memory>
 #include <vector>
@@ -101,9 +111,10 @@ class Pipeline {
   Pipeline(const Pipeline&) = delete;
   Pipeline& operator=(const Pipeline&) = delete;
 
-  /// Process one plot: may first fire the blocks that its time closes; then
-  /// corrects it (written to *out when accepted) and feeds the estimators.
-  /// Returns Reject::kNone when accepted, otherwise the reason (counted).
+  /// Process one plot: may first fire the blocks that its time closes (their
+  /// reports are queued, see TakeReports); then corrects it (written to *out
+  /// when accepted) and feeds the estimators. Returns Reject::kNone when
+  /// accepted, otherwise the reason (counted).
   [[nodiscard]] Reject Process(const Plot& plot, CorrectedPlot* out);
 
   /// Latest tracker velocity of an aircraft. Returns false (counted) when not finite.
@@ -123,8 +134,11 @@ class Pipeline {
   /// when called after data or with a malformed checkpoint.
   bool Resume(const PipelineCheckpoint& checkpoint, std::string* error);
 
-  /// Called after every block with the new estimates.
-  void SetBlockCallback(std::function<void(const BlockReport&)> callback);
+  /// The reports of the blocks fired since the last call, oldest first
+  /// (moved out; empty, without allocating, when none fired).
+  [[nodiscard]] std::vector<BlockReport> TakeReports();
+  /// Blocks fired and not yet taken.
+  [[nodiscard]] bool has_reports() const;
 
   [[nodiscard]] const PipelineOptions& options() const;
   [[nodiscard]] AircraftRegistry& aircraft();

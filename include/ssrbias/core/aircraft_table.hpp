@@ -1,0 +1,89 @@
+// The aircraft table: what the pipeline knows of each aircraft's motion and
+// height, for the pair builder's extrapolation (paper §4: the first plot of a
+// pair is extrapolated to the second's time with the track's velocity) and
+// for the Mode C fallback of plots without Mode C.
+//
+// Velocity, in order of preference:
+//  - the tracker's (TrackState), if recent, advanced by the acceleration seen
+//    between its last two states (turns);
+//  - else the service's own constant-velocity Kalman filter per axis on the
+//    radar-corrected plots.
+#pragma once
+
+#include "ssrbias/core/pipeline_context.hpp"
+#include "ssrbias/core/types.hpp"
+
+#include <vector>
+
+namespace ssrbias {
+
+class AircraftTable {
+ public:
+  explicit AircraftTable(const PipelineContext& ctx) : ctx_(ctx) {}
+
+  /// Room for aircraft indices < n (grows by doubling; allocates only then).
+  void Ensure(AircraftIndex a);
+  [[nodiscard]] std::size_t size() const { return state_.size(); }
+
+  /// Height to place a plot: its Mode C, else the aircraft's last Mode C
+  /// (≤ 60 s old), else NaN (the projection's default); with the source for
+  /// the corrected plot. Remembers the plot's own Mode C.
+  double HeightFor(AircraftIndex a, TimeS t, double mode_c_height_m, HeightSource* source);
+
+  /// A traffic plot of the aircraft was seen (it is active until retired).
+  void Seen(AircraftIndex a, TimeS t);
+  [[nodiscard]] bool active(AircraftIndex a) const { return state_[a].active; }
+
+  /// Latest tracker velocity. False (not used) when not finite or faster than
+  /// any aircraft (1500 m/s).
+  bool OnTrack(const TrackState& t);
+
+  /// Mean velocity over an extrapolation interval = velocity at its middle
+  /// t_mid, with its variance per axis. False when there is none yet.
+  bool Velocity(AircraftIndex a, TimeS t_mid, Vec2* v, double* var) const;
+
+  /// The service's own velocity filter, with the plot corrected by the radar's
+  /// current biases (skipped while the tracker's velocity is recent).
+  void UpdateOwnVelocity(AircraftIndex a, const Plot& plot, const RadarBias& bias);
+
+  /// Aircraft not seen for aircraft_timeout_s before `now`, in index order;
+  /// their kinematic state is forgotten.
+  template <class OnRetire>
+  void Retire(TimeS now, OnRetire&& on_retire) {
+    const double timeout = ctx_.options.estimation.aircraft_timeout_s;
+    for (std::size_t a = 0; a < state_.size(); ++a) {
+      Aircraft& ac = state_[a];
+      if (!ac.active || now - ac.last_seen <= timeout) continue;
+      on_retire(static_cast<AircraftIndex>(a));
+      ac = Aircraft{};
+    }
+  }
+
+ private:
+  struct Aircraft {
+    bool active = false;
+    TimeS last_seen = 0.0;
+    double last_height_m = kNaN;  ///< last Mode C height (fallback for plots without)
+    TimeS last_height_t = 0.0;
+    // tracker velocity
+    bool has_track = false;
+    TimeS track_t = 0.0;
+    Vec2 track_v = Vec2::Zero();
+    // acceleration from successive track velocities (turns)
+    bool has_accel = false;
+    Vec2 track_a = Vec2::Zero();
+    double track_a_var = 0.0;
+    // own velocity estimate: constant-velocity Kalman filter per axis
+    bool kf_init = false;
+    TimeS kf_t = 0.0;
+    Vec2 kf_p = Vec2::Zero(), kf_v = Vec2::Zero();
+    std::array<Mat2, 2> kf_P{Mat2::Zero(), Mat2::Zero()};  // per axis [pos, vel]
+    int kf_n = 0;
+  };
+  [[nodiscard]] bool TrackRecent(const Aircraft& ac, TimeS t) const;
+
+  const PipelineContext& ctx_;
+  std::vector<Aircraft> state_;
+};
+
+}  // namespace ssrbias

@@ -1,0 +1,52 @@
+// The block clock: blocks close every T seconds of data time (plot time
+// stamps, never wall-clock), at multiples of T, so a replay at any speed
+// gives the same estimates (DESIGN "Data flow").
+#pragma once
+
+#include "ssrbias/core/types.hpp"
+
+#include <cmath>
+#include <cstdint>
+
+namespace ssrbias {
+
+class BlockClock {
+ public:
+  explicit BlockClock(double period_s) : T_(period_s) {}
+
+  /// Blocks that a plot at time t closes: the first block's index and how
+  /// many (0 when t is inside the current block). A larger jump than
+  /// kMaxEmptyBlocks fires only that many and restarts counting at t.
+  struct Closing {
+    std::int64_t first = 0;  ///< index of the first block to close (it closes at (first + 1)·T)
+    std::int64_t count = 0;
+  };
+  Closing AdvanceTo(TimeS t) {
+    const auto k = static_cast<std::int64_t>(std::floor(t / T_));
+    if (!started_) {
+      started_ = true;
+      current_ = k;
+      return {};
+    }
+    if (k <= current_) return {};
+    const Closing c{current_, std::min(k - current_, kMaxEmptyBlocks)};
+    current_ = k;
+    return c;
+  }
+  /// Close time of block `index`.
+  [[nodiscard]] TimeS CloseTime(std::int64_t index) const { return static_cast<double>(index + 1) * T_; }
+  /// Start of the current block.
+  [[nodiscard]] TimeS current_start() const { return static_cast<double>(current_) * T_; }
+  [[nodiscard]] double period() const { return T_; }
+  [[nodiscard]] bool started() const { return started_; }
+  /// The current block closed early (end of data): the next one starts.
+  void Step() { ++current_; }
+
+ private:
+  static constexpr std::int64_t kMaxEmptyBlocks = 10000;  // a larger time jump restarts block counting
+  double T_;
+  bool started_ = false;
+  std::int64_t current_ = 0;
+};
+
+}  // namespace ssrbias

@@ -1,0 +1,101 @@
+// Block bank of the joint network filter: scheme 4 with coupling network
+// (network_filter.hpp, plot_group.hpp), the default.
+//
+// Per plot: the plot joins its aircraft's open plot group or starts a new
+// one. A group holds at most one plot per radar, all within the pairing gap
+// of its first plot; each new member is extrapolated to the first plot's
+// time and gated against the group's fused prediction with the current
+// estimate's covariance. Every plot is used once, so no measurement is
+// counted twice however many radars see the aircraft (with two radars the
+// groups are the pair builder's measurement pairs).
+//
+// Per block: the groups' information (3N radar biases + one delay slot per
+// aircraft) updates one joint filter; the first block is Gauss–Newton
+// iterated over its own groups (cold start). Fixed transponders, centralised,
+// add their samples to the same information with their own delay slots.
+#pragma once
+
+#include "ssrbias/core/block_bank.hpp"
+#include "ssrbias/core/network_filter.hpp"
+#include "ssrbias/core/plot_group.hpp"
+
+#include <array>
+#include <memory>
+#include <vector>
+
+namespace ssrbias {
+
+class NetworkFilterBank final : public BlockBank {
+ public:
+  explicit NetworkFilterBank(const BankEnvironment& env);
+
+  void EnsureAircraft(std::size_t n) override;
+  void AddPlot(AircraftIndex a, const StoredPlot& p) override;
+  void Fire(double dt, BlockReport* report, std::vector<char>* updated, std::vector<Candidate>* cand) override;
+  void RestartTransponders(TransponderDelays* t) override;
+  void Retire(AircraftIndex a) override;
+  void EndBlock() override { ++lin_epoch_; }
+  [[nodiscard]] Mat6 PairCovariance(int pair) const override;
+  void Resume(const std::vector<char>& have, const std::vector<Mat3>& info) override;
+
+  int AddFixedTransponderSlot(double info, double delay_m) override;
+  [[nodiscard]] double SlotBias(int slot) const override { return net_->slot_bias(slot); }
+  void AddFixedTransponderPlot(int slot, const StoredPlot& p, const FixedTransponderSite& site) override;
+
+ private:
+  /// A plot of a group, with its extrapolation to the group's first time.
+  struct GroupMember {
+    StoredPlot plot;
+    Vec2 shift = Vec2::Zero();  ///< v·(t₀ − t)
+    double q = 0.0;             ///< extrapolation variance to t₀ (per axis)
+  };
+  /// The aircraft's open plot group.
+  struct Group {
+    int n = 0;
+    int counted = 0;  ///< members whose information is already in a block
+    int slot = -1;    ///< delay slot of the group's information
+    std::array<GroupMember, kMaxGroupRadars> m{};
+    PlotGroup fused;          ///< the members, linearised at epoch
+    std::uint64_t epoch = 0;  ///< linearisation epoch of `fused`
+  };
+  struct Aircraft {
+    Group group;
+    int net_slot = -1;
+    std::uint64_t slot_radars = 0;  ///< radars coupled with net_slot (filter + block)
+    bool reslot = false;            ///< coupling full: fresh slot at the next block
+    double slot_var = 0.0;          ///< cached net->slot_variance(net_slot)
+    std::uint64_t slot_var_epoch = 0;
+  };
+  /// A plot group's information as flushed during the network's first block
+  /// (cold start): its members, and how many were counted before.
+  struct BootGroup {
+    int slot = -1;
+    int counted = 0;
+    std::vector<GroupMember> members;
+  };
+
+  void FlushGroup(Group& G);
+  double SlotVariance(Aircraft& ac, int slot) const;
+  void Relinearise(Group& G) const;
+  void ReplayBoot(const BootGroup& bg, const Eigen::VectorXd& x, NetworkBlock* block) const;
+  [[nodiscard]] bool GateNetwork(const NetSample& s, double delay_var) const;
+  void GateTerms(RadarIndex r, Mat3* P, Vec3* d) const;
+  void TransponderUpdateFromGroup(AircraftIndex a, const Group& G, RadarIndex r, const Linearised& L,
+                                  const GroupPrediction& pred, double b_lin);
+  [[nodiscard]] Eigen::VectorXd LinNetwork() const;
+  int NetSlotOf(Aircraft& ac);
+  void EnsureBlockSlots();
+  void BootstrapNetwork(Eigen::VectorXd* lin);
+
+  BankEnvironment env_;
+  const EstimationOptions& e_;
+  std::unique_ptr<NetworkFilter> net_;
+  NetworkBlock block_, ft_block_, scratch_;
+  Eigen::VectorXd diffuse_diag_;
+  std::vector<BootGroup> boot_;
+  std::uint64_t lin_epoch_ = 1;
+  std::vector<Aircraft> aircraft_;
+  std::vector<int> pair_block_pairs_;  ///< group innovations of each radar pair in the block (reports)
+};
+
+}  // namespace ssrbias

@@ -1,0 +1,142 @@
+// Aircraft kinematics and height fallback (aircraft_table.hpp).
+#include "ssrbias/core/aircraft_table.hpp"
+
+#include "ssrbias/core/measurement_model.hpp"
+#include "ssrbias/core/units.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ssrbias {
+
+namespace {
+constexpr double kTrackMaxAgeS = 30.0;   // older track velocities are not used
+constexpr double kHeightMaxAgeS = 60.0;  // an older Mode C is not used for a plot without one
+constexpr double kMaxSpeedMps = 1500.0;  // a track velocity above this is refused
+constexpr double kOwnAccel = 1.0;        // m/s², manoeuvre noise of the own CV model
+}  // namespace
+
+void AircraftTable::Ensure(AircraftIndex a) {
+  if (static_cast<std::size_t>(a) >= state_.size())
+    state_.resize(std::max<std::size_t>(a + 1, state_.size() * 2));
+}
+
+double AircraftTable::HeightFor(AircraftIndex a, TimeS t, double mode_c_height_m, HeightSource* source) {
+  double height = mode_c_height_m;
+  *source = HeightSource::kModeC;
+  if (a >= 0) {
+    Aircraft& ac = state_[a];
+    if (std::isfinite(height)) {
+      ac.last_height_m = height;
+      ac.last_height_t = t;
+    } else if (std::isfinite(ac.last_height_m) && std::abs(t - ac.last_height_t) <= kHeightMaxAgeS) {
+      height = ac.last_height_m;
+      *source = HeightSource::kLastModeC;
+    }
+  }
+  if (!std::isfinite(height)) *source = HeightSource::kDefault;
+  return height;
+}
+
+void AircraftTable::Seen(AircraftIndex a, TimeS t) {
+  state_[a].active = true;
+  state_[a].last_seen = t;
+}
+
+bool AircraftTable::TrackRecent(const Aircraft& ac, TimeS t) const {
+  return ac.has_track && std::abs(t - ac.track_t) <= kTrackMaxAgeS;
+}
+
+bool AircraftTable::OnTrack(const TrackState& t) {
+  if (t.aircraft < 0 || !std::isfinite(t.time_s) || !std::isfinite(t.vx_mps) || !std::isfinite(t.vy_mps) ||
+      std::hypot(t.vx_mps, t.vy_mps) > kMaxSpeedMps)
+    return false;
+  Ensure(t.aircraft);
+  Aircraft& ac = state_[t.aircraft];
+  const Vec2 v(t.vx_mps, t.vy_mps);
+  const double dt = t.time_s - ac.track_t;
+  if (ac.has_track && dt > 0.0 && dt <= 10.0) {
+    // Acceleration from successive velocities, lightly smoothed (gain 1/2);
+    // its variance is that of a difference of two velocities over dt.
+    const double s = ctx_.options.estimation.track_velocity_sigma_mps;
+    const Vec2 acc = (v - ac.track_v) / dt;
+    ac.track_a = ac.has_accel ? Vec2(ac.track_a + 0.5 * (acc - ac.track_a)) : acc;
+    ac.track_a_var = (ac.has_accel ? 0.67 : 2.0) * s * s / (dt * dt);
+    ac.has_accel = true;
+  } else if (dt > 10.0 || dt < 0.0) {
+    ac.has_accel = false;
+  }
+  ac.has_track = true;
+  ac.track_t = t.time_s;
+  ac.track_v = v;
+  return true;
+}
+
+bool AircraftTable::Velocity(AircraftIndex a, TimeS t_mid, Vec2* v, double* var) const {
+  const Aircraft& ac = state_[a];
+  if (TrackRecent(ac, t_mid)) {
+    const double s = ctx_.options.estimation.track_velocity_sigma_mps;
+    const double tau = t_mid - ac.track_t;
+    *v = ac.track_v;
+    *var = s * s;
+    if (ac.has_accel) {
+      *v += ac.track_a * tau;
+      *var += ac.track_a_var * tau * tau;
+    }
+    return true;
+  }
+  if (ac.kf_init && ac.kf_n >= 3) {
+    *v = ac.kf_v;
+    *var = 0.5 * (ac.kf_P[0](1, 1) + ac.kf_P[1](1, 1));
+    return true;
+  }
+  return false;
+}
+
+void AircraftTable::UpdateOwnVelocity(AircraftIndex a, const Plot& plot, const RadarBias& bias) {
+  Aircraft& ac = state_[a];
+  if (TrackRecent(ac, plot.time_s)) return;
+  const RadarSite& site = ctx_.site(plot.radar);
+  // Corrected position of this plot (radar biases only).
+  double rc, ac_az;
+  CorrectMeasurement(plot.range_m, plot.azimuth_rad, bias, 0.0, &rc, &ac_az);
+  const Projected P = ctx_.projection->Project(plot.radar, rc, ac_az, FlightLevelToMetres(plot.flight_level));
+  const double var_pos =
+      0.5 * (site.sigma_range_m * site.sigma_range_m + rc * rc * site.sigma_azimuth_rad * site.sigma_azimuth_rad);
+  if (!ac.kf_init) {
+    ac.kf_init = true;
+    ac.kf_t = plot.time_s;
+    ac.kf_p = P.p;
+    ac.kf_v.setZero();
+    for (auto& m : ac.kf_P) m << var_pos, 0, 0, 300.0 * 300.0;
+    ac.kf_n = 1;
+    return;
+  }
+  const double dt = plot.time_s - ac.kf_t;
+  ac.kf_t = plot.time_s;
+  for (int ax = 0; ax < 2; ++ax) {
+    double& x = ac.kf_p[ax];
+    double& vx = ac.kf_v[ax];
+    Mat2& Pm = ac.kf_P[ax];
+    // (1) predict
+    x += vx * dt;
+    Mat2 F;
+    F << 1, dt, 0, 1;
+    Mat2 Q;
+    const double q = kOwnAccel * kOwnAccel;
+    Q << q * dt * dt * dt * dt / 4, q * dt * dt * dt / 2, q * dt * dt * dt / 2, q * dt * dt;
+    Pm = F * Pm * F.transpose() + Q;
+    // (2) update with the position
+    const double S = Pm(0, 0) + var_pos;
+    const double k0 = Pm(0, 0) / S, k1 = Pm(1, 0) / S;
+    const double nu = P.p[ax] - x;
+    x += k0 * nu;
+    vx += k1 * nu;
+    Mat2 Pn;
+    Pn << (1 - k0) * Pm(0, 0), (1 - k0) * Pm(0, 1), Pm(1, 0) - k1 * Pm(0, 0), Pm(1, 1) - k1 * Pm(0, 1);
+    Pm = 0.5 * (Pn + Pn.transpose());
+  }
+  ac.kf_n++;
+}
+
+}  // namespace ssrbias

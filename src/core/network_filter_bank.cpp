@@ -1,0 +1,397 @@
+// Block bank of the joint network filter (network_filter_bank.hpp); paper §6
+// scheme 4, built past the paper with plot groups (no plot counted twice)
+// and every aircraft's delay as a nuisance parameter (DESIGN).
+#include "ssrbias/core/network_filter_bank.hpp"
+
+#include "ssrbias/core/fixed_transponder.hpp"
+#include "ssrbias/core/pipeline.hpp"
+
+#include <bit>
+#include <cmath>
+
+namespace ssrbias {
+
+NetworkFilterBank::NetworkFilterBank(const BankEnvironment& env)
+    : env_(env), e_(env.ctx.options.estimation), pair_block_pairs_(env.pairs.size(), 0) {
+  const int n = env_.ctx.n_radars;
+  net_ = std::make_unique<NetworkFilter>(n, env_.ctx.radar_prior_info);
+  block_ = NetworkBlock(n);
+  ft_block_ = NetworkBlock(n);
+  scratch_ = NetworkBlock(n);
+  diffuse_diag_ = Eigen::VectorXd(3 * n);
+  for (int r = 0; r < n; ++r) diffuse_diag_.segment<3>(3 * r) = env_.ctx.radar_prior_info;
+  EnsureBlockSlots();
+}
+
+void NetworkFilterBank::EnsureAircraft(std::size_t n) {
+  if (n > aircraft_.size()) aircraft_.resize(n);
+}
+
+void NetworkFilterBank::EnsureBlockSlots() {
+  const std::size_t cap = net_->slot_capacity();
+  block_.EnsureSlots(cap);
+  ft_block_.EnsureSlots(cap);
+  scratch_.EnsureSlots(cap);
+}
+
+int NetworkFilterBank::AddFixedTransponderSlot(double info, double delay_m) {
+  const int slot = net_->AddSlot(info, delay_m);
+  EnsureBlockSlots();
+  return slot;
+}
+
+int NetworkFilterBank::NetSlotOf(Aircraft& ac) {
+  if (ac.net_slot >= 0) return ac.net_slot;
+  ac.net_slot = net_->AddSlot(env_.ctx.slot_prior_info, 0.0);
+  ac.slot_radars = 0;
+  ac.slot_var_epoch = 0;
+  EnsureBlockSlots();
+  return ac.net_slot;
+}
+
+// ------------------------------------------------------------------ per plot
+// A plot of a radar already in the group, too late for the group's first
+// plot, without velocity, or refused by the gate, closes the group and starts
+// a new one. O(size of the group) per plot; the group's information goes to
+// the block when it closes or when the block fires (FlushGroup).
+void NetworkFilterBank::AddPlot(AircraftIndex aircraft, const StoredPlot& cur) {
+  Aircraft& ac = aircraft_[aircraft];
+  Group& G = ac.group;
+  const RadarIndex r = cur.radar;
+  const int slot = e_.transponder_nuisance ? NetSlotOf(ac) : -1;
+  if (slot >= 0 && (ac.reslot || std::popcount(ac.slot_radars | (1ull << r)) > kMaxSlotRadars)) {
+    // The delay slot's coupling is full (an aircraft seen by more than
+    // kMaxSlotRadars radars over its life): its plots wait for a fresh
+    // slot, given at the next block.
+    ac.reslot = true;
+    FlushGroup(G);
+    G.n = 0;
+    return;
+  }
+  const double b_lin = slot >= 0 ? net_->slot_bias(slot) : 0.0;
+  const Linearised L = env_.ctx.LinearisePlot(cur, env_.table.bias[r], b_lin);
+  Vec2 v = Vec2::Zero();
+  double var_v = 0.0;
+  bool join = G.n > 0 && G.n < kMaxGroupRadars && !G.fused.Has(r) && G.slot == slot &&
+              std::abs(cur.t - G.m[0].plot.t) <= PairMaxGapS(e_, env_.ctx.site(G.m[0].plot.radar), env_.ctx.site(r));
+  if (join && !env_.aircraft.Velocity(aircraft, 0.5 * (cur.t + G.m[0].plot.t), &v, &var_v)) {
+    env_.counters.pairs_no_velocity++;
+    join = false;
+  }
+  const double dt = G.n > 0 ? G.m[0].plot.t - cur.t : 0.0;  // to the group's first time
+  const Vec2 shift = v * dt;
+  const double q = env_.ctx.ExtrapolationVariance(var_v, dt);
+  if (join) {
+    if (G.epoch != lin_epoch_) Relinearise(G);
+    const GroupPrediction pred = G.fused.Predict(L, shift, q);
+    Mat3 P;
+    Vec3 d;
+    GateTerms(r, &P, &d);
+    const double delay_var = slot >= 0 ? SlotVariance(ac, slot) : env_.ctx.PriorDelayVariance();
+    if (G.fused.Gate(pred, L.J, P, d, delay_var) <= e_.gate_chi2) {
+      if (env_.ctx.options.transponder.enabled) TransponderUpdateFromGroup(aircraft, G, r, L, pred, b_lin);
+      G.fused.Add(r, L, shift, q, P, d);
+      G.m[G.n++] = GroupMember{cur, shift, q};
+      if (slot >= 0) ac.slot_radars |= 1ull << r;
+      env_.counters.pairs++;  // one innovation = one measurement pair's worth
+      env_.tally.pairs++;
+      for (int k = 0; k < G.n; ++k) env_.tally.radar_samples[G.m[k].plot.radar]++;
+      const int pi = env_.pairs.Index(r, G.m[0].plot.radar);
+      if (pi >= 0) pair_block_pairs_[pi]++;
+      return;
+    }
+    env_.counters.pairs_gated++;
+  }
+  FlushGroup(G);
+  G.n = 1;
+  G.counted = 0;
+  G.slot = slot;
+  G.m[0] = GroupMember{cur, Vec2::Zero(), 0.0};
+  G.fused.Clear();
+  Mat3 P;
+  Vec3 d;
+  GateTerms(r, &P, &d);
+  G.fused.Add(r, L, Vec2::Zero(), 0.0, P, d);
+  G.epoch = lin_epoch_;
+  if (slot >= 0) ac.slot_radars |= 1ull << r;
+}
+
+// The group's information not yet in a block goes into the current one.
+void NetworkFilterBank::FlushGroup(Group& G) {
+  if (G.n < 2 || G.counted >= G.n) return;
+  if (G.epoch != lin_epoch_) Relinearise(G);
+  G.fused.Flush(G.counted, G.slot, &block_);
+  if (!net_->initialised() && e_.bootstrap_iterations > 0)
+    boot_.push_back(BootGroup{G.slot, G.counted, std::vector<GroupMember>(G.m.begin(), G.m.begin() + G.n)});
+  G.counted = G.n;
+}
+
+// The delay's marginal variance changes only when the network filter does
+// (at a block): cached per aircraft and linearisation epoch.
+double NetworkFilterBank::SlotVariance(Aircraft& ac, int slot) const {
+  if (ac.slot_var_epoch != lin_epoch_) {
+    ac.slot_var = net_->slot_variance(slot);
+    ac.slot_var_epoch = lin_epoch_;
+  }
+  return ac.slot_var;
+}
+
+// The group's members linearised again at the current corrections and delay
+// (a block changed them since).
+void NetworkFilterBank::Relinearise(Group& G) const {
+  const double b_lin = G.slot >= 0 ? net_->slot_bias(G.slot) : 0.0;
+  G.fused.Clear();
+  for (int k = 0; k < G.n; ++k) {
+    const StoredPlot& p = G.m[k].plot;
+    Mat3 P;
+    Vec3 d;
+    GateTerms(p.radar, &P, &d);
+    G.fused.Add(p.radar, env_.ctx.LinearisePlot(p, env_.table.bias[p.radar], b_lin), G.m[k].shift, G.m[k].q, P, d);
+  }
+  G.epoch = lin_epoch_;
+}
+
+// A recorded group's information at biases x (3N) and delay 0 (the network
+// is not initialised yet), into *block.
+void NetworkFilterBank::ReplayBoot(const BootGroup& bg, const Eigen::VectorXd& x, NetworkBlock* block) const {
+  PlotGroup g;
+  for (const GroupMember& m : bg.members) {
+    const RadarIndex r = m.plot.radar;
+    g.Add(r, env_.ctx.LinearisePlot(m.plot, RadarBias::FromVec(x.segment<3>(3 * r)), 0.0), m.shift, m.q);
+  }
+  g.Flush(bg.counted, bg.slot, block);
+}
+
+// χ² gate of a network sample against the network's prediction: each radar's
+// marginal covariance (radars without an estimate yet: the configured prior,
+// as the pair gate). The cross-covariances between the radars are left out:
+// O(m) instead of O(m²) per plot, and once the biases are known the noise
+// dominates S anyway. Only the gate is approximate.
+bool NetworkFilterBank::GateNetwork(const NetSample& s, double delay_var) const {
+  const Eigen::VectorXd& x = net_->x();
+  const Eigen::MatrixXd& P = net_->P();
+  Vec2 nu = s.z;
+  Mat2 S = s.R + s.h * s.h.transpose() * delay_var;
+  for (int k = 0; k < s.m; ++k) {
+    const RadarIndex a = s.radar[k];
+    if (env_.table.estimated[a]) {
+      nu.noalias() -= s.H[k] * (x.segment<3>(3 * a) - env_.table.bias[a].vec());
+      S.noalias() += s.H[k] * P.block<3, 3>(3 * a, 3 * a) * s.H[k].transpose();
+    } else {
+      S.noalias() += s.H[k] * env_.ctx.gate_prior_cov.topLeftCorner<3, 3>() * s.H[k].transpose();
+    }
+  }
+  return env_.ctx.WithinGate(nu, S);
+}
+
+// A radar's terms in the gate: its marginal covariance and the filter's
+// offset from the correction; the configured prior before its first estimate.
+void NetworkFilterBank::GateTerms(RadarIndex r, Mat3* P, Vec3* d) const {
+  if (env_.table.estimated[r]) {
+    *P = net_->RadarCovariance(r);
+    *d = net_->RadarMean(r) - env_.table.bias[r].vec();
+  } else {
+    *P = env_.ctx.gate_prior_cov.topLeftCorner<3, 3>();
+    d->setZero();
+  }
+}
+
+void NetworkFilterBank::TransponderUpdateFromGroup(AircraftIndex a, const Group& G, RadarIndex r,
+                                                   const Linearised& L, const GroupPrediction& pred, double b_lin) {
+  // The transponder EKF works per radar pair: the pair of the new plot's
+  // radar and the group's first plot's (for two radars, the exact sample).
+  const RadarIndex first = G.m[0].plot.radar;
+  const int pi = env_.pairs.Index(r, first);
+  if (pi < 0) return;
+  const RadarPair& pr = env_.pairs[pi];
+  PairSample ps;
+  ps.z = pred.z;
+  ps.h = pred.h;
+  ps.R = pred.R;
+  ps.slot = G.slot;
+  const Mat23 Hf = -G.fused.Sensitivity(0);
+  const bool new_is_i = r == pr.i;
+  ps.H.leftCols<3>() = new_is_i ? L.J : Hf;
+  ps.H.rightCols<3>() = new_is_i ? Hf : L.J;
+  env_.transponders.filter().Update(a, pi, ps, b_lin);
+}
+
+Mat6 NetworkFilterBank::PairCovariance(int pair) const {
+  const RadarPair& pr = env_.pairs[pair];
+  return net_->PairCovariance(pr.i, pr.j);
+}
+
+Eigen::VectorXd NetworkFilterBank::LinNetwork() const {
+  Eigen::VectorXd lin(3 * env_.ctx.n_radars);
+  for (int r = 0; r < env_.ctx.n_radars; ++r) lin.segment<3>(3 * r) = env_.table.bias[r].vec();
+  return lin;
+}
+
+void NetworkFilterBank::AddFixedTransponderPlot(int slot, const StoredPlot& p, const FixedTransponderSite& site) {
+  const RadarIndex r = p.radar;
+  const Linearised L = env_.ctx.LinearisePlot(p, env_.table.bias[r], net_->slot_bias(slot));
+  NetSample s;
+  FixedTransponderSample(r, L, site, slot, &s);
+  if (!GateNetwork(s, net_->slot_variance(slot))) {
+    env_.counters.pairs_gated++;
+    return;
+  }
+  if (ft_block_.Add(s)) {
+    env_.tally.radar_samples[r]++;
+    env_.tally.ft_samples++;
+  }
+}
+
+// ----------------------------------------------------------------- per block
+void NetworkFilterBank::Fire(double dt, BlockReport* report, std::vector<char>* updated,
+                             std::vector<Candidate>* cand) {
+  const int n = env_.ctx.n_radars;
+  net_->Predict(env_.ctx.q_per_s.head<3>(), dt);
+  for (auto& ac : aircraft_) FlushGroup(ac.group);  // open groups: their information so far
+  block_.Complete();
+  ft_block_.Complete();
+  Eigen::VectorXd lin = LinNetwork();
+  // Cold start: Gauss–Newton over the first block's groups.
+  if (!net_->initialised() && !boot_.empty() && block_.samples() > 0 && e_.bootstrap_iterations > 0)
+    BootstrapNetwork(&lin);
+  if (ft_block_.samples() > 0) {
+    ft_block_.Shift(lin - LinNetwork());
+    block_.AddBlock(ft_block_);
+  }
+  // Per-radar observability guard on the block: enough measurements, and a
+  // well-conditioned diagonal block of the block's information with the
+  // delays eliminated (the radar's information given the others').
+  // O(slots · radars per slot); the block-alone solve is not needed.
+  std::vector<Mat3> reduced(n, Mat3::Zero());
+  for (int r = 0; r < n; ++r) reduced[r] = block_.Lrr.block<3, 3>(3 * r, 3 * r);
+  const std::vector<double>& sp = net_->slot_prior_info();
+  for (int sidx : block_.touched) {
+    const NetworkBlock::Slot& sl = block_.slots[sidx];
+    const double d = sl.lbb + sp[sidx];
+    if (!(d > 0.0)) continue;
+    for (int k = 0; k < sl.lrb.n; ++k) reduced[sl.lrb.radar[k]].noalias() -= sl.lrb.v[k] * sl.lrb.v[k].transpose() / d;
+  }
+  for (int r = 0; r < n; ++r) {
+    const int cnt = block_.count(r);
+    if (cnt == 0) continue;
+    bool ok = cnt >= e_.min_pairs_per_block;
+    if (ok) {
+      Mat3 D = reduced[r];
+      ok = ScaledConditionNumber3(D) < e_.max_condition_number;
+      if (!ok && env_.tally.radar_ft_plots[r] > 0) {
+        const double sk = e_.fixed_transponder_range_gain_sigma;
+        D(kRangeGain, kRangeGain) += 1.0 / (sk * sk);
+        ok = ScaledConditionNumber3(D) < e_.max_condition_number;
+      }
+    }
+    if (ok) {
+      (*updated)[r] = 1;
+    } else {
+      env_.counters.blocks_unobservable++;
+    }
+  }
+  if (block_.samples() > 0) {
+    net_->Update(block_, lin);
+    report->pair_filters_updated = 1;
+  }
+  for (int k = 0; k < env_.pairs.size(); ++k) {
+    const RadarPair& pr = env_.pairs[k];
+    PairReport rep;
+    rep.i = pr.i;
+    rep.j = pr.j;
+    rep.pairs = pair_block_pairs_[k];
+    rep.observable = (*updated)[pr.i] && (*updated)[pr.j] && rep.pairs > 0;
+    rep.reason = rep.observable ? "" : (rep.pairs == 0 ? "no data" : "radar not observable in this block");
+    if (rep.observable) {  // network coupling: the joint filter's estimate (no pair-alone estimate)
+      rep.block_estimate.head<3>() = net_->RadarMean(pr.i);
+      rep.block_estimate.tail<3>() = net_->RadarMean(pr.j);
+      rep.block_sigma = net_->PairCovariance(pr.i, pr.j).diagonal().cwiseSqrt();
+    }
+    report->pair_reports.push_back(rep);
+    pair_block_pairs_[k] = 0;
+  }
+  if (net_->initialised()) {
+    for (int r = 0; r < n; ++r)
+      (*cand)[r] = {true, net_->RadarMean(r), net_->RadarCovariance(r), net_->RadarDataInformation(r)};
+  }
+  block_.Clear();
+  ft_block_.Clear();
+  if (net_->initialised()) std::vector<BootGroup>().swap(boot_);
+  else boot_.clear();
+  // Aircraft whose delay slot's coupling filled up get a fresh slot.
+  for (auto& ac : aircraft_) {
+    if (!ac.reslot || ac.net_slot < 0) continue;
+    net_->RemoveSlot(ac.net_slot);
+    ac.net_slot = -1;
+    ac.reslot = false;
+    ac.slot_radars = 0;
+    ac.group.n = 0;  // flushed above; the next plot starts a group on the new slot
+  }
+}
+
+// Gauss–Newton over the network's first block, as the pair bank's Bootstrap
+// does for a pair.
+void NetworkFilterBank::BootstrapNetwork(Eigen::VectorXd* lin) {
+  Eigen::VectorXd delta;
+  Eigen::MatrixXd cov;
+  const std::vector<double>& sp = net_->slot_prior_info();
+  if (!SolveNetworkBlock(block_, sp, diffuse_diag_, &delta, &cov)) return;
+  Eigen::VectorXd x = *lin;
+  bool replayed = false;
+  for (int it = 0; it < e_.bootstrap_iterations; ++it) {
+    const Eigen::VectorXd step = delta;
+    x += step;
+    scratch_.Clear();
+    for (const BootGroup& bg : boot_) ReplayBoot(bg, x, &scratch_);
+    scratch_.Complete();
+    Eigen::VectorXd next;
+    Eigen::MatrixXd next_cov;
+    if (!SolveNetworkBlock(scratch_, sp, diffuse_diag_, &next, &next_cov)) {
+      x -= step;
+      break;
+    }
+    replayed = true;
+    delta = next;
+    cov = next_cov;
+    bool small = true;
+    for (Eigen::Index k = 0; k < step.size(); ++k)
+      small = small && std::abs(step[k]) < 1e-9 * std::sqrt(cov(k, k)) + 1e-15;
+    if (small) break;
+  }
+  if (!replayed) return;
+  std::swap(block_, scratch_);
+  *lin = x;
+}
+
+void NetworkFilterBank::RestartTransponders(TransponderDelays* t) {
+  if (!net_->initialised()) return;
+  for (std::size_t a = 0; a < aircraft_.size(); ++a) {
+    Aircraft& ac = aircraft_[a];
+    const auto ai = static_cast<AircraftIndex>(a);
+    if (ac.net_slot < 0 || t->filter().updates(ai) == 0) continue;
+    const double var = net_->slot_variance(ac.net_slot);
+    t->Restart(ai, net_->slot_bias(ac.net_slot), var);
+    ac.slot_var = var;  // the gate's cache for the next block (EndBlock increments the epoch)
+    ac.slot_var_epoch = lin_epoch_ + 1;
+  }
+}
+
+void NetworkFilterBank::Retire(AircraftIndex a) {
+  if (static_cast<std::size_t>(a) >= aircraft_.size()) return;
+  Aircraft& ac = aircraft_[a];
+  if (ac.net_slot >= 0) net_->RemoveSlot(ac.net_slot);
+  ac = Aircraft{};
+}
+
+void NetworkFilterBank::Resume(const std::vector<char>& have, const std::vector<Mat3>& info) {
+  const int n = env_.ctx.n_radars;
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(3 * n);
+  Eigen::MatrixXd L = Eigen::MatrixXd::Zero(3 * n, 3 * n);
+  for (int r = 0; r < n; ++r) {
+    x.segment<3>(3 * r) = env_.table.bias[r].vec();
+    L.block<3, 3>(3 * r, 3 * r) = have[r] ? info[r] : Mat3(env_.ctx.radar_prior_info.asDiagonal());
+  }
+  net_->Resume(x, L);
+}
+
+}  // namespace ssrbias
