@@ -17,6 +17,7 @@ add_library(ssrbias_core
   network_filter_bank.cpp
   fixed_transponder_stage.cpp
   publication.cpp
+  network_clock.cpp
   pipeline.cpp
   cramer_rao.cpp
   network_filter.cpp

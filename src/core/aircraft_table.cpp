@@ -21,21 +21,24 @@ void AircraftTable::Ensure(AircraftIndex a) {
     state_.resize(std::max<std::size_t>(a + 1, state_.size() * 2));
 }
 
-double AircraftTable::HeightFor(AircraftIndex a, TimeS t, double mode_c_height_m, HeightSource* source) {
+double AircraftTable::Height(AircraftIndex a, TimeS t, double mode_c_height_m, HeightSource* source) const {
   double height = mode_c_height_m;
   *source = HeightSource::kModeC;
-  if (a >= 0) {
-    Aircraft& ac = state_[a];
-    if (std::isfinite(height)) {
-      ac.last_height_m = height;
-      ac.last_height_t = t;
-    } else if (std::isfinite(ac.last_height_m) && std::abs(t - ac.last_height_t) <= kHeightMaxAgeS) {
+  if (a >= 0 && !std::isfinite(height)) {
+    const Aircraft& ac = state_[a];
+    if (std::isfinite(ac.last_height_m) && std::abs(t - ac.last_height_t) <= kHeightMaxAgeS) {
       height = ac.last_height_m;
       *source = HeightSource::kLastModeC;
     }
   }
   if (!std::isfinite(height)) *source = HeightSource::kDefault;
   return height;
+}
+
+void AircraftTable::RememberHeight(AircraftIndex a, TimeS t, double mode_c_height_m) {
+  if (a < 0 || !std::isfinite(mode_c_height_m)) return;
+  state_[a].last_height_m = mode_c_height_m;
+  state_[a].last_height_t = t;
 }
 
 void AircraftTable::Seen(AircraftIndex a, TimeS t) {
@@ -53,6 +56,7 @@ bool AircraftTable::OnTrack(const TrackState& t) {
     return false;
   Ensure(t.aircraft);
   Aircraft& ac = state_[t.aircraft];
+  if (ac.has_track && t.time_s < ac.track_t) return false;  // a late state must not overwrite a newer one
   const Vec2 v(t.vx_mps, t.vy_mps);
   const double dt = t.time_s - ac.track_t;
   if (ac.has_track && dt > 0.0 && dt <= 10.0) {
@@ -113,6 +117,7 @@ void AircraftTable::UpdateOwnVelocity(AircraftIndex a, const Plot& plot, const R
     return;
   }
   const double dt = plot.time_s - ac.kf_t;
+  if (dt < 0.0) return;  // a late plot (within the late tolerance): the filter does not run backwards
   ac.kf_t = plot.time_s;
   for (int ax = 0; ax < 2; ++ax) {
     double& x = ac.kf_p[ax];

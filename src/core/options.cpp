@@ -95,6 +95,10 @@ bool EstimationOptions::Validate(std::string* error) const {
   if (bootstrap_iterations < 0 || bootstrap_iterations > 50)
     return Fail(error, p + "bootstrap_iterations", bootstrap_iterations, "must be 0..50");
   if (stale_after_blocks < 1) return Fail(error, p + "stale_after_blocks", stale_after_blocks, "must be >= 1");
+  if (!(clock_window_s >= 10.0 && clock_window_s <= 86400.0))
+    return Fail(error, p + "clock_window_s", clock_window_s, "must be in [10, 86400]");
+  if (!(late_tolerance_s >= 0.0 && late_tolerance_s <= clock_window_s))
+    return Fail(error, p + "late_tolerance_s", late_tolerance_s, "must be in [0, clock_window_s]");
   if (!Positive(error, p + "fixed_transponder_range_gain_sigma", fixed_transponder_range_gain_sigma)) return false;
   if (coupling == Coupling::kNetwork) {
     if (scheme != 4) return Fail(error, p + "coupling", "network", "applies to scheme 4 only");

@@ -9,6 +9,7 @@
 #include "ssrbias/core/block_clock.hpp"
 #include "ssrbias/core/corrector.hpp"
 #include "ssrbias/core/fixed_transponder_stage.hpp"
+#include "ssrbias/core/network_clock.hpp"
 #include "ssrbias/core/network_filter_bank.hpp"
 #include "ssrbias/core/pair_filter_bank.hpp"
 #include "ssrbias/core/pipeline_context.hpp"
@@ -20,6 +21,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace ssrbias {
@@ -54,7 +56,8 @@ struct Pipeline::Impl {
         env{ctx, pairs, publication.table(), aircraft, transponders, counters, tally},
         bank(MakeBank(env)),
         fixed(env, registry, bank.get()),
-        clock(options.estimation.block_period_s) {}
+        clock(ctx),
+        clock_blocks(options.estimation.block_period_s) {}
 
   static std::unique_ptr<BlockBank> MakeBank(const BankEnvironment& env) {
     if (env.ctx.options.estimation.UsesNetworkFilter()) return std::make_unique<NetworkFilterBank>(env);
@@ -62,31 +65,41 @@ struct Pipeline::Impl {
   }
 
   // ---------------------------------------------------------------- per plot
+  // Every plot leaves with *out filled (the in-line guarantee): corrected and
+  // estimated; corrected and kept out of estimation (the returned reason);
+  // or, when its values cannot be corrected, as measured.
   Reject Process(const Plot& plot, CorrectedPlot* out) {
     counters.plots_in++;
-    const Reject r = intake.Check(plot);
-    if (r != Reject::kNone) {
-      counters.rejected[static_cast<int>(r)]++;
-      return r;
+    CorrectedPlot scratch;
+    CorrectedPlot* o = out != nullptr ? out : &scratch;
+    const Reject bad = intake.CheckFields(plot);
+    if (bad != Reject::kNone) {
+      corrector.PassThrough(plot, StatusOf(bad), o);
+      return Count(bad);
+    }
+    switch (clock.Judge(plot.radar, plot.time_s)) {
+      case NetworkClock::Verdict::kOnTime: break;
+      case NetworkClock::Verdict::kJump: NewEpoch(); break;
+      case NetworkClock::Verdict::kBackwards:
+        CorrectOnly(plot, PlotStatus::kTimeBackwards, o);
+        return Count(Reject::kTimeBackwards);
+      case NetworkClock::Verdict::kOutlier:
+        CorrectOnly(plot, PlotStatus::kClockOutlier, o);
+        return Count(Reject::kClockOutlier);
+    }
+    if (intake.IsDuplicate(plot)) {
+      CorrectOnly(plot, PlotStatus::kDuplicate, o);
+      return Count(Reject::kDuplicate);
     }
     counters.plots_accepted++;
     AdvanceBlocks(plot.time_s);
-    intake.Accept(plot);
+    data_time = std::max(data_time, plot.time_s);
 
     const bool have_aircraft = plot.aircraft >= 0;
     if (have_aircraft) EnsureAircraft(plot.aircraft);
     const int ft = have_aircraft ? fixed.Of(plot.aircraft) : -1;
-    double b_t = 0.0;
-    if (ft >= 0) {
-      b_t = fixed.Delay(ft, plot.radar);
-    } else if (have_aircraft && options.transponder.enabled) {
-      b_t = transponders.Applied(plot.aircraft, [&](int pair) { return bank->PairCovariance(pair); });
-    }
-    HeightSource height_source = HeightSource::kDefault;
-    const double height =
-        have_aircraft ? aircraft.HeightFor(plot.aircraft, plot.time_s, FlightLevelToMetres(plot.flight_level), &height_source)
-                      : NoAircraftHeight(plot, &height_source);
-    if (out != nullptr) corrector.Apply(plot, b_t, height, height_source, out);
+    double height = kNaN;
+    Correct(plot, ft, o, &height);
     if (!have_aircraft) return Reject::kNone;
 
     StoredPlot cur;
@@ -106,10 +119,89 @@ struct Pipeline::Impl {
     return Reject::kNone;
   }
 
-  static double NoAircraftHeight(const Plot& plot, HeightSource* source) {
-    const double h = FlightLevelToMetres(plot.flight_level);
-    *source = std::isfinite(h) ? HeightSource::kModeC : HeightSource::kDefault;
-    return h;
+  Reject Count(Reject r) {
+    counters.rejected[static_cast<int>(r)]++;
+    return r;
+  }
+
+  static PlotStatus StatusOf(Reject r) {
+    switch (r) {
+      case Reject::kNotFinite: return PlotStatus::kNotFinite;
+      case Reject::kUnknownRadar: return PlotStatus::kUnknownRadar;
+      case Reject::kNegativeRange: return PlotStatus::kNegativeRange;
+      case Reject::kAzimuthOutOfRange: return PlotStatus::kAzimuthOutOfRange;
+      case Reject::kBeyondMaxRange: return PlotStatus::kBeyondMaxRange;
+      case Reject::kTimeBackwards: return PlotStatus::kTimeBackwards;
+      case Reject::kClockOutlier: return PlotStatus::kClockOutlier;
+      case Reject::kDuplicate: return PlotStatus::kDuplicate;
+      case Reject::kNone:
+      case Reject::kCount: break;
+    }
+    return PlotStatus::kCorrected;
+  }
+
+  // The correction of an accepted plot: the transponder delay (a fixed
+  // transponder's, or the aircraft's as the transponder stage applies it),
+  // the height (Mode C if plausible and reachable, else the fallback), and
+  // the current table. *height: what the estimation path uses.
+  void Correct(const Plot& plot, int ft, CorrectedPlot* o, double* height) {
+    const AircraftIndex a = plot.aircraft;
+    double b_t = 0.0;
+    if (ft >= 0) {
+      b_t = fixed.Delay(ft, plot.radar);
+    } else if (a >= 0 && options.transponder.enabled) {
+      b_t = transponders.Applied(a, [&](int pair) { return bank->PairCovariance(pair); });
+    }
+    const bool plausible = PlotIntake::PlausibleFlightLevel(plot.flight_level);
+    const double mode_c = plausible ? FlightLevelToMetres(plot.flight_level) : kNaN;
+    HeightSource source = HeightSource::kDefault;
+    *height = aircraft.Height(a, plot.time_s, mode_c, &source);
+    const bool reachable = corrector.Apply(plot, b_t, *height, source, o);
+    if (source == HeightSource::kModeC && !reachable) {
+      // No point at that height has this slant range: a gross Mode C error.
+      *height = aircraft.Height(a, plot.time_s, kNaN, &source);
+      (void)corrector.Apply(plot, b_t, *height, source, o);
+      o->status = PlotStatus::kModeCImplausible;
+      counters.mode_c_implausible++;
+      return;
+    }
+    if (!plausible) {
+      o->status = PlotStatus::kModeCImplausible;
+      counters.mode_c_implausible++;
+    }
+    if (source == HeightSource::kModeC) aircraft.RememberHeight(a, plot.time_s, mode_c);
+  }
+
+  // A plot kept out of estimation still leaves corrected with the current
+  // corrections (no stage's state changes).
+  void CorrectOnly(const Plot& plot, PlotStatus status, CorrectedPlot* o) {
+    const AircraftIndex a = plot.aircraft;
+    if (a >= 0) EnsureAircraft(a);
+    const int ft = a >= 0 ? fixed.Of(a) : -1;
+    double b_t = 0.0;
+    if (ft >= 0) {
+      b_t = fixed.Delay(ft, plot.radar);
+    } else if (a >= 0 && options.transponder.enabled) {
+      b_t = transponders.Applied(a, [&](int pair) { return bank->PairCovariance(pair); });
+    }
+    const double mode_c =
+        PlotIntake::PlausibleFlightLevel(plot.flight_level) ? FlightLevelToMetres(plot.flight_level) : kNaN;
+    HeightSource source = HeightSource::kDefault;
+    double height = aircraft.Height(a, plot.time_s, mode_c, &source);
+    if (!corrector.Apply(plot, b_t, height, source, o) && source == HeightSource::kModeC) {
+      height = aircraft.Height(a, plot.time_s, kNaN, &source);
+      (void)corrector.Apply(plot, b_t, height, source, o);
+    }
+    o->status = status;
+  }
+
+  // The network moved to a new epoch (NetworkClock): the block in progress
+  // closes as at the end of data, and block counting restarts at the new time.
+  void NewEpoch() {
+    counters.clock_jumps++;
+    Finish();
+    clock_blocks.Restart();
+    data_time = -std::numeric_limits<double>::infinity();
   }
 
   void EnsureAircraft(AircraftIndex a) {
@@ -132,8 +224,8 @@ struct Pipeline::Impl {
 
   // ------------------------------------------------------------- block path
   void AdvanceBlocks(TimeS t) {
-    const BlockClock::Closing c = clock.AdvanceTo(t);
-    for (std::int64_t m = 0; m < c.count; ++m) FireBlock(clock.CloseTime(c.first + m), clock.period());
+    const BlockClock::Closing c = clock_blocks.AdvanceTo(t);
+    for (std::int64_t m = 0; m < c.count; ++m) FireBlock(clock_blocks.CloseTime(c.first + m), clock_blocks.period());
   }
 
   void FireBlock(TimeS close_time, double dt) {
@@ -160,14 +252,14 @@ struct Pipeline::Impl {
   }
 
   void Finish() {
-    if (!clock.started()) return;
+    if (!clock_blocks.started()) return;
     if (tally.pairs == 0 && tally.ft_samples == 0) return;
     // The partial block closes at the last data time.
-    const TimeS start = clock.current_start();
+    const TimeS start = clock_blocks.current_start();
     finishing = true;
-    FireBlock(std::max(intake.data_time(), start), intake.data_time() - start);
+    FireBlock(std::max(data_time, start), data_time - start);
     finishing = false;
-    clock.Step();
+    clock_blocks.Step();
   }
 
   // ------------------------------------------------------------ checkpoint
@@ -178,7 +270,7 @@ struct Pipeline::Impl {
   PipelineCheckpoint Checkpoint() const {
     PipelineCheckpoint cp;
     cp.blocks = counters.blocks;
-    cp.data_time = intake.data_time();
+    cp.data_time = data_time;
     for (int r = 0; r < ctx.n_radars; ++r) cp.radars.push_back({options.network.radars[r].id, publication.table().estimate[r]});
     const TransponderFilter& tf = transponders.filter();
     for (std::size_t a = 0; a < registry.size(); ++a) {
@@ -199,7 +291,7 @@ struct Pipeline::Impl {
       if (error) *error = m;
       return false;
     };
-    if (clock.started() || counters.plots_in > 0) return fail("resume must come before the first plot");
+    if (clock_blocks.started() || counters.plots_in > 0) return fail("resume must come before the first plot");
     const int n = ctx.n_radars;
     std::vector<char> have(n, 0);
     std::vector<Mat3> info(n, Mat3::Zero());
@@ -250,7 +342,9 @@ struct Pipeline::Impl {
   BankEnvironment env;
   std::unique_ptr<BlockBank> bank;
   FixedTransponderStage fixed;
-  BlockClock clock;
+  NetworkClock clock;
+  BlockClock clock_blocks;
+  TimeS data_time = -std::numeric_limits<double>::infinity();  ///< latest accepted plot time (segment)
   bool finishing = false;  ///< FireBlock called by Finish() for the partial last block
   std::vector<BlockReport> reports;  ///< fired, not yet taken
 };

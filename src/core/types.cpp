@@ -11,7 +11,27 @@ const char* ToString(Reject r) {
     case Reject::kAzimuthOutOfRange: return "azimuth_out_of_range";
     case Reject::kTimeBackwards: return "time_backwards";
     case Reject::kBeyondMaxRange: return "beyond_max_range";
+    case Reject::kClockOutlier: return "clock_outlier";
+    case Reject::kDuplicate: return "duplicate";
     case Reject::kCount: break;
+  }
+  return "unknown";
+}
+
+const char* ToString(PlotStatus s) {
+  switch (s) {
+    case PlotStatus::kCorrected: return "corrected";
+    case PlotStatus::kModeCImplausible: return "mode_c_implausible";
+    case PlotStatus::kClockOutlier: return "clock_outlier";
+    case PlotStatus::kTimeBackwards: return "time_backwards";
+    case PlotStatus::kDuplicate: return "duplicate";
+    case PlotStatus::kShed: return "shed";
+    case PlotStatus::kNotFinite: return "not_finite";
+    case PlotStatus::kUnknownRadar: return "unknown_radar";
+    case PlotStatus::kNegativeRange: return "negative_range";
+    case PlotStatus::kAzimuthOutOfRange: return "azimuth_out_of_range";
+    case PlotStatus::kBeyondMaxRange: return "beyond_max_range";
+    case PlotStatus::kCount: break;
   }
   return "unknown";
 }

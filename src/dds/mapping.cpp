@@ -121,6 +121,7 @@ void ToMsg(const CorrectedPlot& corrected, const msg::Plot& input, msg::Correcte
   out->x_m(corrected.x_m);
   out->y_m(corrected.y_m);
   out->height_source(static_cast<std::uint8_t>(corrected.height_source));
+  out->status(static_cast<std::uint8_t>(corrected.status));
 }
 
 EdgeError FromMsg(const msg::CorrectedPlot& in, const NetworkOptions& network,
@@ -136,6 +137,9 @@ EdgeError FromMsg(const msg::CorrectedPlot& in, const NetworkOptions& network,
   out->height_source = in.height_source() <= static_cast<std::uint8_t>(HeightSource::kDefault)
                            ? static_cast<HeightSource>(in.height_source())
                            : HeightSource::kDefault;
+  // An unknown status code (a newer sender) reads as "forwarded as measured".
+  out->status = in.status() < static_cast<std::uint8_t>(PlotStatus::kCount) ? static_cast<PlotStatus>(in.status())
+                                                                             : PlotStatus::kNotFinite;
   return EdgeError::kNone;
 }
 

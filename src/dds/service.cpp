@@ -151,6 +151,7 @@ struct Service::Impl {
   void Sequenced(const InputEvent& e, std::uint32_t stream, std::uint64_t seq);
   void Process(const InputEvent& e);
   void HandleBlockReports();
+  void Forward(const msg::Plot& m, RadarIndex radar);
   void ProcessPlot(const msg::Plot& m, RadarIndex topic_radar);
   void ProcessTrack(const msg::TrackState& m);
   void HandleControl(const msg::StreamControl& c);
@@ -531,6 +532,13 @@ void Service::Impl::ProcessPlot(const msg::Plot& m, RadarIndex topic_radar) {
                                     : std::string("?"),
                    suppressed);
     }
+    // Forwarded as measured all the same: the tracker never loses a plot.
+    corrected = CorrectedPlot{};
+    corrected.status = PlotStatus::kUnknownRadar;
+    corrected.range_corrected_m = m.range_m();
+    corrected.azimuth_corrected_rad = m.azimuth_deg() * kDegToRad;
+    corrected.x_m = corrected.y_m = kNaN;
+    Forward(m, topic_radar);
     return;
   }
   const auto t0 = Clock::now();
@@ -544,18 +552,22 @@ void Service::Impl::ProcessPlot(const msg::Plot& m, RadarIndex topic_radar) {
                    ToString(reject), m.radar().c_str(), m.time_s(), m.range_m(), m.azimuth_deg(),
                    suppressed);
     }
-    return;
   }
+  // Every plot goes out, corrected or with the status that says why not.
+  Forward(m, plot.radar);
+  period_write_max = std::max(period_write_max, Clock::now() - t1);
+  HandleBlockReports();
+}
+
+void Service::Impl::Forward(const msg::Plot& m, RadarIndex radar) {
   ToMsg(corrected, m, &corrected_msg);
-  if (!corrected_msg.input().radar().size()) {
-    corrected_msg.input().radar(cfg.pipeline.network.radars[static_cast<std::size_t>(plot.radar)].id);
+  if (!corrected_msg.input().radar().size() && radar >= 0) {
+    corrected_msg.input().radar(cfg.pipeline.network.radars[static_cast<std::size_t>(radar)].id);
   }
   if (Write(corrected_writer, &corrected_msg, "tracker/corrected_plots")) {
     plots_out.fetch_add(1, std::memory_order_relaxed);
     if (m.stream() != 0 && m.stream() == stream) ++stream_plots_out;
   }
-  period_write_max = std::max(period_write_max, Clock::now() - t1);
-  HandleBlockReports();
 }
 
 // The blocks this plot closed, after its corrected plot is out: publication

@@ -104,7 +104,7 @@ double Wgs84Projection::EllipsoidHeight(double height_m) const {
 
 Projected Wgs84Projection::Project(RadarIndex radar, double range_m, double azimuth_rad, double height_m) const {
   const SlantSolution s = Solve(radar, range_m, azimuth_rad, height_m);
-  return {s.p, s.dp_drange, s.dp_dazimuth};
+  return {s.p, s.dp_drange, s.dp_dazimuth, s.reachable};
 }
 
 SlantSolution Wgs84Projection::Solve(RadarIndex radar, double range_m, double azimuth_rad, double height_m) const {

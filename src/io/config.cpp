@@ -435,6 +435,10 @@ void ParseEstimation(const Parser& p, const YAML::Node& node, EstimationOptions*
          {"aircraft_timeout_s", positive(&e->aircraft_timeout_s)},
          {"stale_after_blocks",
           [&](const YAML::Node& v, const std::string& k) { e->stale_after_blocks = p.Integer(v, k, 1, 1000000000); }},
+         {"clock_window_s",
+          [&](const YAML::Node& v, const std::string& k) { e->clock_window_s = p.InRange(v, k, 10, 86400); }},
+         {"late_tolerance_s",
+          [&](const YAML::Node& v, const std::string& k) { e->late_tolerance_s = p.InRange(v, k, 0, 86400); }},
          {"fixed_transponder_mode",
           [&](const YAML::Node& v, const std::string& k) {
             e->fixed_transponder_mode = p.Choice<FixedTransponderMode>(
@@ -691,6 +695,8 @@ std::string ConfigToYaml(const ServiceConfig& c) {
   y << "  bootstrap_iterations: " << e.bootstrap_iterations << "\n";
   y << "  aircraft_timeout_s: " << Num(e.aircraft_timeout_s) << "\n";
   y << "  stale_after_blocks: " << e.stale_after_blocks << "\n";
+  y << "  clock_window_s: " << Num(e.clock_window_s) << "\n";
+  y << "  late_tolerance_s: " << Num(e.late_tolerance_s) << "\n";
   y << "  fixed_transponder_mode: " << ToString(e.fixed_transponder_mode) << "\n";
   y << "  fixed_transponder_range_gain_sigma: " << Num(e.fixed_transponder_range_gain_sigma) << "\n";
   y << "transponder:\n";
@@ -790,6 +796,8 @@ bool SameConfig(const ServiceConfig& a, const ServiceConfig& b, std::string* dif
   num("estimation.ekf_plant_noise_azimuth_deg", x.ekf_plant_noise_azimuth_deg, z.ekf_plant_noise_azimuth_deg);
   num("estimation.aircraft_timeout_s", x.aircraft_timeout_s, z.aircraft_timeout_s);
   num("estimation.stale_after_blocks", x.stale_after_blocks, z.stale_after_blocks);
+  num("estimation.clock_window_s", x.clock_window_s, z.clock_window_s);
+  num("estimation.late_tolerance_s", x.late_tolerance_s, z.late_tolerance_s);
   num("estimation.bootstrap_iterations", x.bootstrap_iterations, z.bootstrap_iterations);
   num("estimation.fixed_transponder_mode", static_cast<int>(x.fixed_transponder_mode),
       static_cast<int>(z.fixed_transponder_mode));

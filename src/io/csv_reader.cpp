@@ -279,7 +279,7 @@ bool PlotCsvReader::Next(PlotRecord* out) {
       case CsvLineSource::Status::kLine:
         stats_.data_lines++;
         if (ParseLine(line, out)) {
-          out->plot.seq = stats_.records++;
+          if (!out->forward_only) out->plot.seq = stats_.records++;
           return true;
         }
         break;
@@ -320,7 +320,18 @@ bool PlotCsvReader::ParseLine(std::string_view line, PlotRecord* out) {
     Skip(LineError::kMalformed, "expected " + std::to_string(field_count_) + " fields, found " + std::to_string(n));
     return false;
   }
-  const auto skip = [this](LineError e, const std::string& what) { Skip(e, what); };
+  out->forward_only = false;
+  // A value that parsed but cannot be used: skipped, or (SetForwardInvalid)
+  // delivered as a forward_only record. Malformed text is always skipped.
+  const auto skip = [this, out](LineError e, const std::string& what) {
+    Skip(e, what);
+    if (forward_invalid_ && e != LineError::kMalformed) {
+      out->forward_only = true;
+      out->reason = e;
+      out->plot.radar = -1;
+      out->plot.aircraft = kNoAircraft;
+    }
+  };
   for (int c = 0; c < kPlotColumnCount; ++c) {
     out->text[c] = column_[c] >= 0 ? fields_[column_[c]] : std::string_view();
   }
@@ -328,29 +339,29 @@ bool PlotCsvReader::ParseLine(std::string_view line, PlotRecord* out) {
   Plot& p = out->plot;
   out->line = source_.line_number();
 
-  if (!NumberField(t[static_cast<int>(PlotColumn::kTime)], "time_s", &p.time_s, skip)) return false;
+  if (!NumberField(t[static_cast<int>(PlotColumn::kTime)], "time_s", &p.time_s, skip)) return out->forward_only;
 
   const std::string_view radar = t[static_cast<int>(PlotColumn::kRadar)];
   const auto r = radars_.find(radar);
   if (r == radars_.end()) {
-    Skip(LineError::kUnknownRadar, "unknown radar " + QuoteForMessage(radar));
-    return false;
+    skip(LineError::kUnknownRadar, "unknown radar " + QuoteForMessage(radar));
+    return out->forward_only;
   }
   p.radar = r->second;
 
   double range = 0.0;
-  if (!NumberField(t[static_cast<int>(PlotColumn::kRange)], "range_m", &range, skip)) return false;
+  if (!NumberField(t[static_cast<int>(PlotColumn::kRange)], "range_m", &range, skip)) return out->forward_only;
   if (range < 0.0) {
-    Skip(LineError::kNegativeRange, "range_m " + FormatDouble(range) + " is negative");
-    return false;
+    skip(LineError::kNegativeRange, "range_m " + FormatDouble(range) + " is negative");
+    return out->forward_only;
   }
   p.range_m = range;
 
   double azimuth_deg = 0.0;
-  if (!NumberField(t[static_cast<int>(PlotColumn::kAzimuth)], "azimuth_deg", &azimuth_deg, skip)) return false;
+  if (!NumberField(t[static_cast<int>(PlotColumn::kAzimuth)], "azimuth_deg", &azimuth_deg, skip)) return out->forward_only;
   if (!(azimuth_deg >= 0.0 && azimuth_deg < 360.0)) {
-    Skip(LineError::kAzimuthOutOfRange, "azimuth_deg " + FormatDouble(azimuth_deg) + " is outside [0, 360)");
-    return false;
+    skip(LineError::kAzimuthOutOfRange, "azimuth_deg " + FormatDouble(azimuth_deg) + " is outside [0, 360)");
+    return out->forward_only;
   }
   p.azimuth_rad = azimuth_deg * kDegToRad;
   // A value just below 360 can round to 2π in radians; the core wants [0, 2π).
@@ -358,17 +369,17 @@ bool PlotCsvReader::ParseLine(std::string_view line, PlotRecord* out) {
 
   const std::string_view mode_s = t[static_cast<int>(PlotColumn::kModeS)];
   if (!mode_s.empty() && !IsHexDigits(mode_s, 6)) {
-    Skip(LineError::kBadModeS, "mode_s " + QuoteForMessage(mode_s) + " is not 6 hex digits");
-    return false;
+    skip(LineError::kBadModeS, "mode_s " + QuoteForMessage(mode_s) + " is not 6 hex digits");
+    return out->forward_only;
   }
   const std::string_view mode_3a = t[static_cast<int>(PlotColumn::kMode3A)];
   if (!mode_3a.empty() && !IsOctalDigits(mode_3a, 4)) {
-    Skip(LineError::kBadMode3A, "mode_3a " + QuoteForMessage(mode_3a) + " is not 4 octal digits");
-    return false;
+    skip(LineError::kBadMode3A, "mode_3a " + QuoteForMessage(mode_3a) + " is not 4 octal digits");
+    return out->forward_only;
   }
   p.flight_level = kNaN;
   const std::string_view fl = t[static_cast<int>(PlotColumn::kFlightLevel)];
-  if (!fl.empty() && !NumberField(fl, "flight_level", &p.flight_level, skip)) return false;
+  if (!fl.empty() && !NumberField(fl, "flight_level", &p.flight_level, skip)) return out->forward_only;
 
   // DESIGN precedence: track_id, else mode_s, else mode_3a; none → not paired.
   const std::string_view track_id = t[static_cast<int>(PlotColumn::kTrackId)];

@@ -128,7 +128,7 @@ CorrectedCsvWriter::CorrectedCsvWriter(const std::string& path, const std::array
     header += ColumnName(static_cast<PlotColumn>(c));
     header += ',';
   }
-  header += "range_corrected_m,azimuth_corrected_deg,transponder_bias_m,x_m,y_m,height_source\n";
+  header += "range_corrected_m,azimuth_corrected_deg,transponder_bias_m,x_m,y_m,height_source,status\n";
   file_.Append(header);
   file_.Flush();
 }
@@ -136,7 +136,7 @@ CorrectedCsvWriter::CorrectedCsvWriter(const std::string& path, const std::array
 void CorrectedCsvWriter::Write(const std::array<std::string_view, kPlotColumnCount>& text,
                                const CorrectedPlot& c) {
   // Input fields are at most a line (CsvLineSource::kMaxLineBytes) in total.
-  std::size_t n = 5 * 33 + 16;
+  std::size_t n = 5 * 33 + 16 + 24;
   for (int i = 0; i < kPlotColumnCount; ++i) n += present_[i] ? text[i].size() + 1 : 0;
   if (n > OutputFile::kMaxRowBytes) return;  // cannot happen with the reader's limit
   char* p = file_.Reserve(n);
@@ -163,6 +163,28 @@ void CorrectedCsvWriter::Write(const std::array<std::string_view, kPlotColumnCou
   p = PutDouble(p, c.y_m);
   *p++ = ',';
   p = PutText(p, ToString(c.height_source));
+  *p++ = ',';
+  p = PutText(p, ToString(c.status));
+  *p++ = '\n';
+  file_.Commit(p);
+}
+
+void CorrectedCsvWriter::WriteAsMeasured(const std::array<std::string_view, kPlotColumnCount>& text,
+                                         std::string_view status) {
+  std::size_t n = 64 + status.size();
+  for (int i = 0; i < kPlotColumnCount; ++i) n += present_[i] ? 2 * text[i].size() + 1 : 0;
+  if (n > OutputFile::kMaxRowBytes) return;  // cannot happen with the reader's limit
+  char* p = file_.Reserve(n);
+  for (int i = 0; i < kPlotColumnCount; ++i) {
+    if (!present_[i]) continue;
+    p = PutText(p, text[i]);
+    *p++ = ',';
+  }
+  p = PutText(p, text[static_cast<int>(PlotColumn::kRange)]);
+  *p++ = ',';
+  p = PutText(p, text[static_cast<int>(PlotColumn::kAzimuth)]);
+  p = PutText(p, ",0,nan,nan,default,");
+  p = PutText(p, status);
   *p++ = '\n';
   file_.Commit(p);
 }

@@ -24,6 +24,13 @@ std::string DescribeReject(Reject reason, const PlotRecord& record, const std::s
       m += "range_m " + FormatDouble(p.range_m) + " is beyond the range radar \"" + site.id +
            "\" can see (max_range_m " + FormatDouble(site.max_range_m) + ")";
       break;
+    case Reject::kClockOutlier:
+      m += "time_s " + FormatDouble(p.time_s) + " of radar \"" + site.id +
+           "\" is far from the network's time: forwarded corrected, kept out of estimation";
+      break;
+    case Reject::kDuplicate:
+      m += "duplicate of a recent plot of radar \"" + site.id + "\" (same time, range, azimuth): kept out of estimation";
+      break;
     default:
       m += std::string("refused by the pipeline: ") + ToString(reason);
       break;
@@ -88,7 +95,12 @@ OfflineResult RunOffline(const ServiceConfig& config, const OfflineFiles& files,
   PlotRecord record;
   CorrectedPlot out;
   std::uint64_t next_progress = 65536;
+  plots.SetForwardInvalid(true);  // every parsed line leaves on the corrected output
   while (plots.Next(&record)) {
+    if (record.forward_only) {  // counted and reported by the reader
+      if (corrected) corrected->WriteAsMeasured(record.text, ToString(record.reason));
+      continue;
+    }
     while (have_track && track.track.time_s <= record.plot.time_s) {
       if (!pipeline->OnTrack(track.track) && hooks.on_issue) {  // counted by the core
         LineIssue issue;
@@ -102,9 +114,9 @@ OfflineResult RunOffline(const ServiceConfig& config, const OfflineFiles& files,
     }
     const Reject r = pipeline->Process(record.plot, corrected ? &out : nullptr);
     write_blocks();
+    if (corrected) corrected->Write(record.text, out);  // every plot, with its status
     if (r == Reject::kNone) {
       last_time[record.plot.radar] = record.plot.time_s;
-      if (corrected) corrected->Write(record.text, out);
     } else if (hooks.on_issue) {
       LineIssue issue;
       issue.file = plots.name();

@@ -143,7 +143,8 @@ int BadInput(const io::ServiceConfig& cfg, double timeout_s) {
   std::mutex m;
   std::condition_variable cv;
   std::optional<msg::ServiceStatus> status;
-  int good_back = 0;
+  int good_back = 0;     // the good plot, corrected (a clock outlier: far after the replay)
+  int as_measured = 0;   // the bad plots, forwarded as measured (in-line guarantee)
   constexpr double kGoodTime = 9.0e6;  // later than any replayed plot: not "time backwards"
   std::vector<std::unique_ptr<fdds::DataReaderListener>> listeners;
   Participant p(ParticipantOptionsFrom(cfg, "ssrbias-dds-probe"));
@@ -156,7 +157,10 @@ int BadInput(const io::ServiceConfig& cfg, double timeout_s) {
                                        listeners.back().get(), fdds::StatusMask::data_available());
   listeners.push_back(Listen<msg::CorrectedPlot>([&](const msg::CorrectedPlot& c) {
     std::lock_guard<std::mutex> lock(m);
-    if (c.input().stream() == 0 && c.input().time_s() == kGoodTime) ++good_back;
+    if (c.input().stream() == 0 && c.input().time_s() == kGoodTime) {
+      if (IsCorrected(static_cast<PlotStatus>(c.status()))) ++good_back;
+      else ++as_measured;
+    }
     cv.notify_all();
   }));
   auto* corrected_reader = p.CreateReader(p.Topic<msg::CorrectedPlotPubSubType>(cfg.dds.corrected_topic),
@@ -221,7 +225,7 @@ int BadInput(const io::ServiceConfig& cfg, double timeout_s) {
   std::unique_lock<std::mutex> lock(m);
   const bool ok = cv.wait_for(lock, wait + std::chrono::seconds{static_cast<int>(cfg.logging.status_period_s) + 1}, [&] {
     const msg::ServiceStatus& s = *status;
-    return good_back == 1 && s.invalid_samples() >= before.invalid_samples() + 1 &&
+    return good_back == 1 && as_measured == 4 && s.invalid_samples() >= before.invalid_samples() + 1 &&
            at(s, Reject::kNotFinite) >= at(before, Reject::kNotFinite) + 1 &&
            at(s, Reject::kAzimuthOutOfRange) >= at(before, Reject::kAzimuthOutOfRange) + 1 &&
            at(s, Reject::kNegativeRange) >= at(before, Reject::kNegativeRange) + 1 &&
@@ -229,9 +233,9 @@ int BadInput(const io::ServiceConfig& cfg, double timeout_s) {
   });
   const msg::ServiceStatus& s = *status;
   std::printf(
-      "{\"ok\": %s, \"good_plot_corrected\": %d, \"invalid_samples\": %lld, \"not_finite\": %lld, "
+      "{\"ok\": %s, \"good_plot_corrected\": %d, \"bad_plots_forwarded_as_measured\": %d, \"invalid_samples\": %lld, \"not_finite\": %lld, "
       "\"azimuth_out_of_range\": %lld, \"negative_range\": %lld, \"tracks_rejected\": %lld}\n",
-      ok ? "true" : "false", good_back, static_cast<long long>(s.invalid_samples() - before.invalid_samples()),
+      ok ? "true" : "false", good_back, as_measured, static_cast<long long>(s.invalid_samples() - before.invalid_samples()),
       static_cast<long long>(at(s, Reject::kNotFinite) - at(before, Reject::kNotFinite)),
       static_cast<long long>(at(s, Reject::kAzimuthOutOfRange) - at(before, Reject::kAzimuthOutOfRange)),
       static_cast<long long>(at(s, Reject::kNegativeRange) - at(before, Reject::kNegativeRange)),

@@ -130,6 +130,80 @@ def same(a, b, rtol):
     return True, worst
 
 
+def leaves(obj, prefix=""):
+    if isinstance(obj, dict):
+        for k, v in obj.items():
+            yield from leaves(v, prefix + "/" + k)
+    else:
+        yield prefix, obj
+
+
+def compare(rec, want, rtol):
+    """Compares a run with its golden record. The estimates (E lines) must be
+    equal row by row. The summary (S) and the corrected plots (CH/CN/CS/CR)
+    are compared field by field for what the golden record has: an output
+    that gained a field (a new counter, a new column) still compares, a new
+    counter must be 0, and a changed or missing field fails."""
+    worst = 0.0
+    def num_same(a, b, where):
+        nonlocal worst
+        ok, info = same(str(a), str(b), rtol)
+        if not ok:
+            return "%s: %s vs %s (%s)" % (where, a, b, info)
+        worst = max(worst, info)
+        return None
+    got = {"E": [], "S": None, "CH": None, "CN": None, "CS": {}, "CR": []}
+    gold = {"E": [], "S": None, "CH": None, "CN": None, "CS": {}, "CR": []}
+    for lines, d in ((rec, got), (want, gold)):
+        for l in lines:
+            tag, _, rest = l.partition(" ")
+            if tag == "E":
+                d["E"].append(rest)
+            elif tag == "S":
+                d["S"] = json.loads(rest)
+            elif tag == "CH":
+                d["CH"] = rest.split(",")
+            elif tag == "CN":
+                d["CN"] = int(rest)
+            elif tag == "CS":
+                col, a, b = rest.split(" ")
+                d["CS"][col] = (a, b)
+            elif tag == "CR":
+                d["CR"].append(rest)
+    if len(got["E"]) != len(gold["E"]):
+        return False, "estimates: %d rows, golden %d" % (len(got["E"]), len(gold["E"]))
+    for i, (a, b) in enumerate(zip(got["E"], gold["E"])):
+        e = num_same(a, b, "estimates row %d" % i)
+        if e:
+            return False, e
+    gs, ws = dict(leaves(got["S"])), dict(leaves(gold["S"]))
+    for k, v in ws.items():
+        if k not in gs:
+            return False, "summary %s missing" % k
+        e = num_same(gs[k], v, "summary " + k)
+        if e:
+            return False, e
+    for k, v in gs.items():
+        if k not in ws and k.startswith("/counts/") and v not in (0, 0.0):
+            return False, "summary %s = %s (new counter, not 0)" % (k, v)
+    if got["CN"] != gold["CN"]:
+        return False, "corrected plots: %s rows, golden %s" % (got["CN"], gold["CN"])
+    for col, v in gold["CS"].items():
+        if col not in got["CS"]:
+            return False, "corrected column %s missing" % col
+        e = num_same(" ".join(got["CS"][col]), " ".join(v), "corrected column sums " + col)
+        if e:
+            return False, e
+    gi = {c: i for i, c in enumerate(got["CH"])}
+    for r, (a, b) in enumerate(zip(got["CR"], gold["CR"])):
+        av, bv = next(csv.reader([a])), next(csv.reader([b]))
+        for j, col in enumerate(gold["CH"]):
+            e = num_same(av[gi[col]], bv[j], "corrected sample row %d column %s" % (r, col))
+            if e:
+                return False, e
+    return True, worst
+
+
 def main():
     if len(sys.argv) < 4 or sys.argv[1] not in ("record", "check"):
         print(__doc__)
@@ -152,22 +226,14 @@ def main():
                 print("recorded", name, len(rec), "lines")
                 continue
             want = open(path).read().rstrip("\n").split("\n")
-            if len(want) != len(rec):
-                print("FAIL %s: %d lines, golden %d" % (name, len(rec), len(want)))
+            ok, info = compare(rec, want, rtol)
+            if not ok:
+                print("FAIL %s: %s" % (name, info))
                 bad += 1
                 continue
-            run_worst = 0.0
-            for i, (a, b) in enumerate(zip(rec, want)):
-                ok, info = same(a, b, rtol)
-                if not ok:
-                    print("FAIL %s line %d: %s\n  got:    %s\n  golden: %s" % (name, i + 1, info, a[:300], b[:300]))
-                    bad += 1
-                    break
-                run_worst = max(run_worst, info)
-            else:
-                exact += run_worst == 0.0
-                worst_all = max(worst_all, run_worst)
-                print("ok %s (worst relative difference %.3g)" % (name, run_worst))
+            exact += info == 0.0
+            worst_all = max(worst_all, info)
+            print("ok %s (worst relative difference %.3g)" % (name, info))
     if mode == "check":
         print("%d runs bit-identical, worst relative difference %.3g, %d failed" % (exact, worst_all, bad))
     return 1 if bad else 0

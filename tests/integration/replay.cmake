@@ -43,7 +43,8 @@ add_test(NAME replay.dirty_estimates_equal_clean
          COMMAND ${CMAKE_COMMAND} -E compare_files clean_estimates.csv dirty_estimates.csv
          WORKING_DIRECTORY ${REPLAY_DATA})
 add_test(NAME replay.dirty_corrected_equal_clean
-         COMMAND ${CMAKE_COMMAND} -E compare_files clean_corrected.csv dirty_corrected.csv
+         COMMAND ${CMAKE_COMMAND} -DCLEAN=clean_corrected.csv -DDIRTY=dirty_corrected.csv
+                 -P ${CMAKE_CURRENT_LIST_DIR}/replay_corrected_rows.cmake
          WORKING_DIRECTORY ${REPLAY_DATA})
 add_test(NAME replay.dirty_counts_bad_lines
          COMMAND ${CMAKE_COMMAND} -DSUMMARY=dirty.json -DCLEAN=clean.json -DEXPECTED=dirty_expected.cmake

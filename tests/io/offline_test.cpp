@@ -102,11 +102,41 @@ TEST_F(OfflineTest, CleanRunProcessesEveryPlotAndFiresEveryBlock) {
   EXPECT_EQ(Slurp("clean.json"), SummaryToJson(s));
 }
 
+std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  for (std::size_t i = 0; i <= text.size(); ++i) {
+    if (i == text.size() || text[i] == '\n') {
+      out.push_back(text.substr(start, i - start));
+      start = i + 1;
+    }
+  }
+  return out;
+}
+
 TEST_F(OfflineTest, BadLinesAreCountedAndDoNotChangeTheEstimates) {
   const Run clean = Replay("plots.csv", "clean2");
   const Run dirty = Replay("dirty.csv", "dirty");
   EXPECT_EQ(Slurp("dirty_estimates.csv"), Slurp("clean2_estimates.csv"));
-  EXPECT_EQ(Slurp("dirty_corrected.csv"), Slurp("clean2_corrected.csv"));
+  // In-line guarantee: every line that parses leaves on the corrected output,
+  // the bad ones forwarded as measured with their reason; the corrected rows
+  // are those of the clean file, in order.
+  std::string kept;
+  std::map<std::string, int> forwarded;
+  for (const std::string& line : Lines(Slurp("dirty_corrected.csv"))) {
+    if (line.empty()) continue;
+    const std::string status = line.substr(line.rfind(',') + 1);
+    if (status == "corrected" || status == "status") {
+      kept += line + "\n";
+    } else {
+      forwarded[status]++;
+    }
+  }
+  EXPECT_EQ(kept, Slurp("clean2_corrected.csv"));
+  EXPECT_GT(forwarded.size(), 0u);
+  for (const auto& [status, n] : forwarded) {
+    EXPECT_NE(status, "malformed") << "an unparseable line cannot be forwarded";
+  }
 
   const Summary& s = dirty.result.summary;
   std::map<std::string, std::int64_t> counted;

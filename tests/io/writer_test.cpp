@@ -182,9 +182,10 @@ TEST(CorrectedCsv, InputColumnsAsReadThenTheCorrection) {
   const std::vector<std::string> lines = Split(Slurp(path), '\n');
   ASSERT_EQ(lines.size(), 4u);
   EXPECT_EQ(lines[0], "time_s,radar,range_m,azimuth_deg,track_id,range_corrected_m,azimuth_corrected_deg,"
-                      "transponder_bias_m,x_m,y_m,height_source");
+                      "transponder_bias_m,x_m,y_m,height_source,status");
   const std::vector<std::string> f = Split(lines[1], ',');
-  ASSERT_EQ(f.size(), 11u);
+  ASSERT_EQ(f.size(), 12u);
+  EXPECT_EQ(f[11], "corrected");
   EXPECT_EQ(f[0], "36000.50");  // verbatim
   EXPECT_EQ(f[10], "default");  // no Mode C, no fallback
   EXPECT_EQ(f[2], "1.2e5");

@@ -353,6 +353,7 @@ TEST(Pipeline, HeightFallbackIsFlagged) {
   c.time_s += 120.0;  // its last Mode C is now too old
   Plot d = c;
   d.aircraft = kNoAircraft;  // no identity: nothing to fall back on
+  d.time_s += 4.0;           // (not a duplicate of c)
   CorrectedPlot out;
   ASSERT_EQ(p.Process(a, &out), Reject::kNone);
   EXPECT_EQ(out.height_source, HeightSource::kModeC);

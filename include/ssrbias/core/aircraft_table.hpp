@@ -27,15 +27,18 @@ class AircraftTable {
 
   /// Height to place a plot: its Mode C, else the aircraft's last Mode C
   /// (≤ 60 s old), else NaN (the projection's default); with the source for
-  /// the corrected plot. Remembers the plot's own Mode C.
-  double HeightFor(AircraftIndex a, TimeS t, double mode_c_height_m, HeightSource* source);
+  /// the corrected plot. a = kNoAircraft: the plot's own Mode C or NaN.
+  [[nodiscard]] double Height(AircraftIndex a, TimeS t, double mode_c_height_m, HeightSource* source) const;
+  /// The plot's own Mode C placed it (reachable): remember it for the
+  /// aircraft's next plots without one.
+  void RememberHeight(AircraftIndex a, TimeS t, double mode_c_height_m);
 
   /// A traffic plot of the aircraft was seen (it is active until retired).
   void Seen(AircraftIndex a, TimeS t);
   [[nodiscard]] bool active(AircraftIndex a) const { return state_[a].active; }
 
-  /// Latest tracker velocity. False (not used) when not finite or faster than
-  /// any aircraft (1500 m/s).
+  /// Latest tracker velocity. False (not used) when not finite, faster than
+  /// any aircraft (1500 m/s), or older than the aircraft's last track state.
   bool OnTrack(const TrackState& t);
 
   /// Mean velocity over an extrapolation interval = velocity at its middle

@@ -22,7 +22,9 @@ class BlockClock {
     std::int64_t count = 0;
   };
   Closing AdvanceTo(TimeS t) {
-    const auto k = static_cast<std::int64_t>(std::floor(t / T_));
+    const double kd = std::floor(t / T_);
+    if (!(std::abs(kd) < kMaxIndex)) return {};  // never an out-of-range float → integer conversion
+    const auto k = static_cast<std::int64_t>(kd);
     if (!started_) {
       started_ = true;
       current_ = k;
@@ -41,9 +43,12 @@ class BlockClock {
   [[nodiscard]] bool started() const { return started_; }
   /// The current block closed early (end of data): the next one starts.
   void Step() { ++current_; }
+  /// A new epoch (NetworkClock::kJump): the next plot starts counting again.
+  void Restart() { started_ = false; }
 
  private:
   static constexpr std::int64_t kMaxEmptyBlocks = 10000;  // a larger time jump restarts block counting
+  static constexpr double kMaxIndex = 4e15;                // |block index| < 2^52: exact in a double
   double T_;
   bool started_ = false;
   std::int64_t current_ = 0;

@@ -14,8 +14,11 @@ class Corrector {
  public:
   Corrector(const PipelineContext& ctx, const CorrectionTable& table) : ctx_(ctx), table_(table) {}
 
-  void Apply(const Plot& plot, double transponder_bias_m, double height_m, HeightSource height_source,
+  /// Corrects with the current table; false when the projection found no
+  /// point at that height (Projected::reachable).
+  bool Apply(const Plot& plot, double transponder_bias_m, double height_m, HeightSource height_source,
              CorrectedPlot* out) const {
+    out->status = PlotStatus::kCorrected;
     out->height_source = height_source;
     out->plot = plot;
     CorrectMeasurement(plot.range_m, plot.azimuth_rad, table_.bias[plot.radar], transponder_bias_m,
@@ -24,6 +27,26 @@ class Corrector {
     out->x_m = P.p.x();
     out->y_m = P.p.y();
     out->transponder_bias_m = transponder_bias_m;
+    return P.reachable;
+  }
+
+  /// Forwarded as measured: no correction; the position is the measured
+  /// one's where the radar and values allow it, NaN otherwise.
+  void PassThrough(const Plot& plot, PlotStatus status, CorrectedPlot* out) const {
+    out->plot = plot;
+    out->status = status;
+    out->height_source = HeightSource::kDefault;
+    out->range_corrected_m = plot.range_m;
+    out->azimuth_corrected_rad = plot.azimuth_rad;
+    out->transponder_bias_m = 0.0;
+    out->x_m = out->y_m = kNaN;
+    const bool placeable = plot.radar >= 0 && plot.radar < ctx_.n_radars && std::isfinite(plot.range_m) &&
+                           std::isfinite(plot.azimuth_rad) && plot.range_m >= 0.0;
+    if (placeable) {
+      const Projected P = ctx_.projection->Project(plot.radar, plot.range_m, plot.azimuth_rad, kNaN);
+      out->x_m = P.p.x();
+      out->y_m = P.p.y();
+    }
   }
 
  private:

@@ -107,6 +107,16 @@ struct EstimationOptions {
   /// A radar with no pairs for this many blocks is reported stale.
   int stale_after_blocks = 3;
 
+  /// Time rules (DESIGN "Data flow", network_clock.hpp). A plot more than
+  /// this far (s) from the network's current data time is a clock outlier:
+  /// forwarded with the current corrections, kept out of estimation, and it
+  /// never moves the block clock; the network's clock moves to a new epoch
+  /// only when most active radars have gone there.
+  double clock_window_s = 120.0;
+  /// A plot this much (s) earlier than its radar's previous plot is still
+  /// used (queues reorder); earlier than that it is time_backwards.
+  double late_tolerance_s = 1.0;
+
   /// Fixed transponders (NetworkOptions::fixed_transponders): how they enter.
   FixedTransponderMode fixed_transponder_mode = FixedTransponderMode::kCentralised;
   /// With a single fixed transponder (and no traffic) ΔR and K of a radar are

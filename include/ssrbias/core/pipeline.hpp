@@ -79,6 +79,8 @@ struct Counters {
   std::int64_t blocks = 0;
   std::int64_t blocks_unobservable = 0;  ///< pair-blocks (network: radar-blocks) refused by the observability guard
   std::int64_t fixed_transponder_plots = 0;  ///< plots recognised as fixed transponders
+  std::int64_t mode_c_implausible = 0;  ///< plots whose Mode C was not used (FL range, unreachable slant range)
+  std::int64_t clock_jumps = 0;         ///< network epochs changed (NetworkClock)
   [[nodiscard]] std::int64_t plots_rejected() const;
 };
 

@@ -15,6 +15,10 @@ struct Projected {
   Vec2 p;          ///< system-plane position (x east, y north), m
   Vec2 dp_drange;  ///< ∂p/∂R
   Vec2 dp_dazimuth;  ///< ∂p/∂θ (per radian)
+  /// False when no point at the given height has this range (WGS-84: the
+  /// slant range is shorter than the height difference — a gross Mode C
+  /// error); p is then only a placeholder above the radar.
+  bool reachable = true;
 };
 
 class PlaneProjection {

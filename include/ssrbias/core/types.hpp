@@ -105,6 +105,28 @@ enum class HeightSource : std::uint8_t {
 };
 const char* ToString(HeightSource s);
 
+/// What happened to a plot on its way to the tracker (DESIGN "in-line
+/// guarantee": every parsed plot leaves exactly once, with this status).
+enum class PlotStatus : std::uint8_t {
+  kCorrected = 0,     ///< corrected, and used for estimation when it has an identity
+  kModeCImplausible,  ///< corrected with the fallback height: its Mode C is impossible (FL range, slant range)
+  // Corrected with the current corrections, kept out of estimation:
+  kClockOutlier,   ///< time far from the network's current time (bad clock, garbled record)
+  kTimeBackwards,  ///< earlier than its radar's previous plot by more than the late tolerance
+  kDuplicate,      ///< the same radar, time and position as a recent plot (A/B duplicate)
+  kShed,           ///< estimation shed under overload (set by the service, never by the core)
+  // Forwarded as measured (no correction can be computed or trusted):
+  kNotFinite,
+  kUnknownRadar,
+  kNegativeRange,
+  kAzimuthOutOfRange,
+  kBeyondMaxRange,
+  kCount
+};
+const char* ToString(PlotStatus s);
+/// The plot's position was corrected (false: forwarded as measured).
+[[nodiscard]] constexpr bool IsCorrected(PlotStatus s) { return s < PlotStatus::kNotFinite; }
+
 /// A plot after radar and transponder correction.
 struct CorrectedPlot {
   Plot plot;                          ///< the input plot, unchanged
@@ -114,17 +136,21 @@ struct CorrectedPlot {
   double x_m = 0.0;                   ///< corrected position, system plane
   double y_m = 0.0;
   HeightSource height_source = HeightSource::kDefault;
+  PlotStatus status = PlotStatus::kCorrected;
 };
 
-/// Why an input was refused. Every reason has a counter.
+/// Why a plot was kept out of estimation. Every reason has a counter; the
+/// plot itself is still forwarded (PlotStatus says how).
 enum class Reject : int {
   kNone = 0,
   kNotFinite,        ///< NaN/inf in a field
   kUnknownRadar,
   kNegativeRange,
   kAzimuthOutOfRange,  ///< outside [0, 360)
-  kTimeBackwards,      ///< time earlier than the last plot of the same radar
+  kTimeBackwards,      ///< earlier than its radar's last plot by more than the late tolerance
   kBeyondMaxRange,
+  kClockOutlier,       ///< far from the network's current time (see NetworkClock)
+  kDuplicate,          ///< same radar, time and position as a recent plot
   kCount
 };
 const char* ToString(Reject r);

@@ -163,6 +163,13 @@ struct PlotRecord {
   /// Text of each known column as read (empty when the column is absent or the
   /// field empty); valid until the next Next() call.
   std::array<std::string_view, kPlotColumnCount> text{};
+  /// With SetForwardInvalid(true): the line parsed but a value is unusable
+  /// (unknown radar, NaN, negative range, azimuth outside [0, 360), a bad
+  /// Mode S or Mode 3/A): the record is delivered for the in-line output
+  /// ("forwarded as measured", status = ToString(reason)) and must not reach
+  /// the pipeline. Counted and reported like a skipped line.
+  bool forward_only = false;
+  LineError reason = LineError::kMalformed;
 };
 
 class PlotCsvReader {
@@ -174,6 +181,9 @@ class PlotCsvReader {
 
   /// Called for every skipped line (no logging in the reader itself).
   void SetIssueCallback(IssueCallback callback) { on_issue_ = std::move(callback); }
+  /// Deliver lines whose values are unusable as forward_only records instead
+  /// of skipping them (the in-line guarantee: only an unparseable line is lost).
+  void SetForwardInvalid(bool on) { forward_invalid_ = on; }
 
   /// Next good plot; skips (counts, reports) bad lines. false at the end of
   /// the file or on a read error (then read_error() is not empty).
@@ -202,6 +212,7 @@ class PlotCsvReader {
   std::array<IdMap, 3> identities_;  // by track_id, mode_s, mode_3a text
   ReadStats stats_;
   IssueCallback on_issue_;
+  bool forward_invalid_ = false;
 };
 
 /// One accepted track line.

@@ -86,6 +86,9 @@ class CorrectedCsvWriter {
   CorrectedCsvWriter(const std::string& path, const std::array<bool, kPlotColumnCount>& present);
   /// `text` holds the input text of each column (PlotRecord::text).
   void Write(const std::array<std::string_view, kPlotColumnCount>& text, const CorrectedPlot& corrected);
+  /// A line whose values cannot be corrected (PlotRecord::forward_only): the
+  /// measured range and azimuth as read, no position, `status` the reason.
+  void WriteAsMeasured(const std::array<std::string_view, kPlotColumnCount>& text, std::string_view status);
   void Close() { file_.Close(); }
 
  private:

@@ -1,0 +1,72 @@
+// The network clock: which plots are on time (DESIGN "time rules").
+//
+// The block path runs on data time, so a wrong time stamp must not be able to
+// move it: one plot stamped t = 1e5 in a ten-minute file would otherwise fire
+// a thousand empty blocks and leave every later plot "backwards". Rules:
+//  - the network's current time `now` is the latest on-time plot;
+//  - a plot within clock_window_s of now is on time, unless it is earlier
+//    than its own radar's previous plot by more than late_tolerance_s
+//    (time_backwards);
+//  - any other plot is a clock outlier: forwarded with the current
+//    corrections, kept out of estimation; it moves nothing;
+//  - epochs: a radar whose plots keep arriving consistently away from now
+//    (at least kConsensusPlots of them, each within the window of the
+//    previous) has moved to a new epoch. When most radars active in the
+//    network (a strict majority, the movers counted) have moved, the network
+//    follows: a data gap, a recording restarted, or a wrong first plot. One
+//    radar whose clock jumps stays an outlier until its clock comes back, and
+//    never stops the others.
+//  - a time beyond ±kMaxTimeS is an outlier whatever the epoch (no float →
+//    integer conversion of it happens anywhere).
+#pragma once
+
+#include "ssrbias/core/pipeline_context.hpp"
+#include "ssrbias/core/types.hpp"
+
+#include <limits>
+#include <vector>
+
+namespace ssrbias {
+
+class NetworkClock {
+ public:
+  /// Larger |t| is refused: 1e11 s is over 3000 years of seconds.
+  static constexpr double kMaxTimeS = 1e11;
+  /// Consistent plots of one radar that make it a mover to a new epoch.
+  static constexpr int kConsensusPlots = 3;
+
+  enum class Verdict {
+    kOnTime,     ///< use it
+    kJump,       ///< on time in a new epoch the network just moved to (the block clock restarts)
+    kBackwards,  ///< earlier than its radar's previous plot beyond the tolerance
+    kOutlier,    ///< far from the network's time
+  };
+
+  explicit NetworkClock(const PipelineContext& ctx)
+      : window_(ctx.options.estimation.clock_window_s),
+        late_(ctx.options.estimation.late_tolerance_s),
+        radar_(ctx.n_radars) {}
+
+  Verdict Judge(RadarIndex r, TimeS t);
+
+  [[nodiscard]] bool started() const { return started_; }
+  /// The network's current data time (latest on-time plot).
+  [[nodiscard]] TimeS now() const { return now_; }
+  /// Epoch changes so far.
+  [[nodiscard]] std::int64_t jumps() const { return jumps_; }
+
+ private:
+  struct Radar {
+    bool on_time_once = false;
+    TimeS last = -std::numeric_limits<double>::infinity();  ///< latest on-time plot
+    int pending = 0;                ///< consecutive consistent outliers (a candidate epoch)
+    TimeS pending_last = 0.0;
+  };
+  double window_, late_;
+  std::vector<Radar> radar_;
+  bool started_ = false;
+  TimeS now_ = -std::numeric_limits<double>::infinity();
+  std::int64_t jumps_ = 0;
+};
+
+}  // namespace ssrbias
