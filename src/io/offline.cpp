@@ -101,7 +101,8 @@ OfflineResult RunOffline(const ServiceConfig& config, const OfflineFiles& files,
       if (corrected) corrected->WriteAsMeasured(record.text, ToString(record.reason));
       continue;
     }
-    while (have_track && track.track.time_s <= record.plot.time_s) {
+    const TimeS horizon = pipeline->TrackHorizon(record.plot);
+    while (have_track && track.track.time_s <= horizon) {
       if (!pipeline->OnTrack(track.track) && hooks.on_issue) {  // counted by the core
         LineIssue issue;
         issue.file = tracks->name();

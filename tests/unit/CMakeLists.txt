@@ -4,6 +4,8 @@ add_executable(core_tests
   estimators_test.cpp
   pair_filter_test.cpp
   pipeline_test.cpp
+  pipeline_inline_test.cpp
+  network_clock_test.cpp
   options_test.cpp
   network_test.cpp
   network_options_test.cpp

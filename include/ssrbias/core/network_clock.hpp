@@ -23,6 +23,7 @@
 #include "ssrbias/core/pipeline_context.hpp"
 #include "ssrbias/core/types.hpp"
 
+#include <cmath>
 #include <limits>
 #include <vector>
 
@@ -50,6 +51,10 @@ class NetworkClock {
   Verdict Judge(RadarIndex r, TimeS t);
 
   [[nodiscard]] bool started() const { return started_; }
+  /// Would a plot at t be on time now (ignoring its radar's own order)?
+  [[nodiscard]] bool WithinWindow(TimeS t) const {
+    return !started_ ? std::abs(t) <= kMaxTimeS : (t >= now_ - window_ && t <= now_ + window_);
+  }
   /// The network's current data time (latest on-time plot).
   [[nodiscard]] TimeS now() const { return now_; }
   /// Epoch changes so far.

@@ -119,6 +119,12 @@ class Pipeline {
   /// accepted, otherwise the reason (counted).
   [[nodiscard]] Reject Process(const Plot& plot, CorrectedPlot* out);
 
+  /// Merging a track feed with the plots by time: the tracks with time ≤ this
+  /// go in before `plot`. The plot's time when it is on the network's clock;
+  /// otherwise the earlier of the network's time and the plot's, so that a
+  /// wild time stamp cannot pull the whole track feed in early.
+  [[nodiscard]] TimeS TrackHorizon(const Plot& plot) const;
+
   /// Latest tracker velocity of an aircraft. Returns false (counted) when not finite.
   bool OnTrack(const TrackState& track);
 
