@@ -8,6 +8,8 @@
 #include "ssrbias/dds/entities.hpp"
 #include "ssrbias/dds/service.hpp"
 #include "ssrbias/io/config.hpp"
+#include "ssrbias/ops/http_server.hpp"
+#include "ssrbias/ops/systemd.hpp"
 #ifdef SSRBIAS_HAVE_GEO
 #include "ssrbias/geo/wgs84_projection.hpp"
 #endif
@@ -137,8 +139,9 @@ std::shared_ptr<const ssrbias::PlaneProjection> PrepareWgs84(ssrbias::io::Servic
 
 void SetUpLogging(const std::string& level) {
   auto logger = spdlog::stderr_color_mt(kProgram);
-  // Under systemd the journal stamps each line itself.
-  logger->set_pattern(std::getenv("JOURNAL_STREAM") != nullptr ? "%l: %v" : "%Y-%m-%d %H:%M:%S.%e %n %l: %v");
+  // Under systemd the journal stamps each line itself and takes its priority
+  // from a "<N>" prefix.
+  logger->set_formatter(ssrbias::ops::DaemonLogFormatter(ssrbias::ops::StderrIsJournal()));
   spdlog::set_default_logger(logger);
   ssrbias::dds::SetLogLevel(level);
   spdlog::flush_on(spdlog::level::warn);
@@ -183,6 +186,11 @@ int Run(const DaemonArgs& args) {
   options.config = config;
   options.projection = projection;
   options.status_period_s = config.logging.status_period_s;
+  // Operations (issue 14): the watchdog is pinged from the processing loop;
+  // the notifier exists before run() starts that loop.
+  std::unique_ptr<ssrbias::ops::SystemdNotifier> notifier;
+  std::unique_ptr<ssrbias::ops::MetricsServer> metrics_server;
+  options.loop_hook = [&notifier](auto now, auto backlog) { notifier->Tick(now, backlog); };
   std::unique_ptr<ssrbias::dds::Service> service;
   try {
     service = std::make_unique<ssrbias::dds::Service>(std::move(options));
@@ -196,6 +204,21 @@ int Run(const DaemonArgs& args) {
     PrintError(config.path + ": " + e.what());
     return kExitBadInput;
   }
+  notifier = std::make_unique<ssrbias::ops::SystemdNotifier>(service->metrics(), config.logging.status_period_s);
+  if (!config.ops.metrics_listen.empty()) {
+    try {
+      metrics_server = std::make_unique<ssrbias::ops::MetricsServer>(service->metrics(), config.ops.metrics_listen);
+    } catch (const ssrbias::ops::ListenError& e) {
+      PrintError(config.path + ": " + e.what());
+      return kExitBadInput;
+    }
+    spdlog::info("metrics on http://{}/metrics, health on /health", metrics_server->address());
+  }
+  if (notifier->watchdog_interval() > std::chrono::steady_clock::duration::zero()) {
+    spdlog::info("systemd watchdog: pinged every {} ms while the processing loop keeps up",
+                 std::chrono::duration_cast<std::chrono::milliseconds>(notifier->watchdog_interval()).count() / 2);
+  }
+  notifier->Ready();  // DDS entities and the metrics endpoint are up
 
   std::atomic<bool> done{false};
   std::thread waiter([&] {
@@ -204,6 +227,7 @@ int Run(const DaemonArgs& args) {
       const int sig = sigtimedwait(&signals, nullptr, &tick);
       if (sig == SIGINT || sig == SIGTERM) {
         spdlog::info("{} received: stopping", sig == SIGINT ? "SIGINT" : "SIGTERM");
+        notifier->Stopping();
         service->stop();
         return;
       }
@@ -212,6 +236,7 @@ int Run(const DaemonArgs& args) {
   const int rc = service->run();
   done.store(true);
   waiter.join();
+  metrics_server.reset();
   service.reset();  // entities deleted before the logger goes
   spdlog::shutdown();
   return rc;

@@ -38,6 +38,6 @@ add_library(ssrbias_dds
   log_bridge.cpp)
 target_include_directories(ssrbias_dds PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(ssrbias_dds
-  PUBLIC ssrbias_io ssrbias_core ssrbias_dds_msgs fastrtps fastcdr
+  PUBLIC ssrbias_io ssrbias_ops ssrbias_core ssrbias_dds_msgs fastrtps fastcdr
   PRIVATE spdlog::spdlog Threads::Threads)
 target_compile_options(ssrbias_dds PRIVATE ${SSRBIAS_WARNINGS})

@@ -1,11 +1,14 @@
 // spdlog level from the config and Fast DDS's log routed into spdlog, so the
-// daemon has one log stream (journald when run by systemd).
+// daemon has one log stream (journald when run by systemd), rate-limited like
+// the service's own messages (log_rate_limiter.hpp).
+#include "ssrbias/dds/log_rate_limiter.hpp"
 #include "ssrbias/dds/service.hpp"
 
 #include <fastdds/dds/log/Log.hpp>
 #include <spdlog/spdlog.h>
 
 #include <memory>
+#include <mutex>
 
 namespace ssrbias::dds {
 namespace {
@@ -26,18 +29,29 @@ class SpdlogConsumer final : public flog::LogConsumer {
       spdlog::debug("fastdds [{}] {}", category, entry.message);
       return;
     }
+    std::int64_t suppressed = 0;
+    {
+      // Fast DDS calls consumers from its one logging thread; the lock is
+      // for safety only and never contended.
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (!limiter_.Allow(category, entry.message, LogRateLimiter::Clock::now(), &suppressed)) return;
+    }
     switch (entry.kind) {
       case flog::Log::Kind::Error:
-        spdlog::error("fastdds [{}] {}", category, entry.message);
+        spdlog::error("fastdds [{}] {} ({} similar suppressed)", category, entry.message, suppressed);
         break;
       case flog::Log::Kind::Warning:
-        spdlog::warn("fastdds [{}] {}", category, entry.message);
+        spdlog::warn("fastdds [{}] {} ({} similar suppressed)", category, entry.message, suppressed);
         break;
       default:
-        spdlog::debug("fastdds [{}] {}", category, entry.message);
+        spdlog::debug("fastdds [{}] {} ({} similar suppressed)", category, entry.message, suppressed);
         break;
     }
   }
+
+ private:
+  std::mutex mutex_;
+  LogRateLimiter limiter_{10.0, 20};  // the service's own period (service.cpp RateLimiter)
 };
 
 }  // namespace

@@ -242,14 +242,14 @@ ReplayDdsResult RunReplayOverDds(const ReplayDdsOptions& options, const std::ato
       tracks ? p.CreateWriter(p.Topic<msg::TrackStatePubSubType>(cfg.dds.tracks_topic), kInputWriterProfile)
              : nullptr;
   fdds::DataWriter* control_writer =
-      p.CreateWriter(p.Topic<msg::StreamControlPubSubType>(kControlTopic), kControlWriterProfile);
+      p.CreateWriter(p.Topic<msg::StreamControlPubSubType>(cfg.dds.control_topic), kControlWriterProfile);
 
   std::vector<fdds::DataReader*> readers;  // each must match the daemon's writer
   std::vector<std::string> reader_topics;
   listeners.push_back(MakeListener<msg::ServiceStatus>([&rec](const msg::ServiceStatus& s) { rec.OnStatus(s); }));
-  readers.push_back(p.CreateReader(p.Topic<msg::ServiceStatusPubSubType>(kStatusTopic), kStatusReaderProfile,
+  readers.push_back(p.CreateReader(p.Topic<msg::ServiceStatusPubSubType>(cfg.dds.status_topic), kStatusReaderProfile,
                                    listeners.back().get(), data));
-  reader_topics.emplace_back(kStatusTopic);
+  reader_topics.emplace_back(cfg.dds.status_topic);
   if (recording) {
     listeners.push_back(
         MakeListener<msg::CorrectedPlot>([&rec](const msg::CorrectedPlot& c) { rec.OnCorrected(c); }));
@@ -278,7 +278,7 @@ ReplayDdsResult RunReplayOverDds(const ReplayDdsOptions& options, const std::ato
   if (track_writer != nullptr && !WaitForReaders(track_writer, 1, match_timeout, stop)) {
     throw no_daemon(cfg.dds.tracks_topic);
   }
-  if (!WaitForReaders(control_writer, 1, match_timeout, stop)) throw no_daemon(kControlTopic);
+  if (!WaitForReaders(control_writer, 1, match_timeout, stop)) throw no_daemon(cfg.dds.control_topic);
   for (std::size_t i = 0; i < readers.size(); ++i) {
     if (!WaitForWriters(readers[i], 1, match_timeout, stop)) throw no_daemon(reader_topics[i]);
   }
@@ -286,7 +286,7 @@ ReplayDdsResult RunReplayOverDds(const ReplayDdsOptions& options, const std::ato
   // (its writers must know our readers before it writes what we record).
   std::this_thread::sleep_for(Ms(options.settle_s));
   if (!rec.WaitFor(match_timeout, stop, [&] { return rec.latest().has_value(); })) {
-    throw no_daemon(kStatusTopic);
+    throw no_daemon(cfg.dds.status_topic);
   }
   std::int64_t blocks_before = 0;
   {

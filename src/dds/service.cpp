@@ -19,6 +19,7 @@
 #include "ssrbias/dds/mapping.hpp"
 #include "ssrbias/dds/reorder_buffer.hpp"
 #include "ssrbias/dds/topics.hpp"
+#include "ssrbias/ops/metrics.hpp"
 
 #include "ssrbias_msgsPubSubTypes.h"
 
@@ -47,6 +48,7 @@ using ReturnCode = eprosima::fastrtps::types::ReturnCode_t;
 struct InputEvent {
   std::variant<msg::Plot, msg::TrackState, msg::StreamControl> sample;
   RadarIndex radar = -1;  ///< radar of the topic a plot came on
+  Clock::time_point received{};  ///< taken by the listener (metrics: queue and total latency)
 };
 
 /// At most one log line per key and period; the next one says how many were
@@ -89,6 +91,24 @@ enum LogKey : int {
   kLogWriteFail,
 };
 
+// Metrics reasons: the pipeline's Reject reasons, then the DDS edge's as edge_*.
+constexpr int kRejectReasons = static_cast<int>(Reject::kCount) - 1;
+int MetricsReason(Reject r) { return static_cast<int>(r) - 1; }
+int MetricsReason(EdgeError e) { return kRejectReasons + static_cast<int>(e) - 1; }
+
+ops::MetricsOptions MetricsOptionsFor(const io::ServiceConfig& cfg) {
+  ops::MetricsOptions m;
+  for (const RadarSite& r : cfg.pipeline.network.radars) m.radars.push_back(r.id);
+  for (int r = 1; r < static_cast<int>(Reject::kCount); ++r) m.reject_reasons.emplace_back(ToString(static_cast<Reject>(r)));
+  for (int e = 1; e < static_cast<int>(EdgeError::kCount); ++e) {
+    m.reject_reasons.push_back(std::string("edge_") + ToString(static_cast<EdgeError>(e)));
+  }
+  m.block_period_s = cfg.pipeline.estimation.block_period_s;
+  m.health_input_timeout_s = cfg.ops.health_input_timeout_s;
+  m.health_block_timeout_s = cfg.ops.health_block_timeout_s;
+  return m;
+}
+
 }  // namespace
 
 struct Service::Impl {
@@ -105,6 +125,7 @@ struct Service::Impl {
         if (!info.valid_data) continue;  // dispose / unregister
         event_.radar = radar_;
         event_.sample = sample_;
+        event_.received = Clock::now();
         impl_->Enqueue<Msg>(event_);
       }
     }
@@ -140,8 +161,10 @@ struct Service::Impl {
   void Enqueue(const InputEvent& e) {
     if constexpr (std::is_same_v<Msg, msg::Plot>) {
       plots_received.fetch_add(1, std::memory_order_relaxed);
+      metrics.PlotReceived(e.radar);
     } else if constexpr (std::is_same_v<Msg, msg::TrackState>) {
       tracks_received.fetch_add(1, std::memory_order_relaxed);
+      metrics.TrackReceived();
     }
     if (!queue.TryPush(e)) dropped_pending.store(true, std::memory_order_relaxed);
   }
@@ -150,7 +173,7 @@ struct Service::Impl {
   void Dispatch(const InputEvent& e);
   void Sequenced(const InputEvent& e, std::uint32_t stream, std::uint64_t seq);
   void Process(const InputEvent& e);
-  void ProcessPlot(const msg::Plot& m, RadarIndex topic_radar);
+  void ProcessPlot(const msg::Plot& m, RadarIndex topic_radar, Clock::time_point received);
   void ProcessTrack(const msg::TrackState& m);
   void HandleControl(const msg::StreamControl& c);
   void StartStream(std::uint32_t stream);
@@ -160,6 +183,7 @@ struct Service::Impl {
   bool Finished(std::uint32_t stream) const;
   void PublishBlock(const BlockReport& report);
   void PublishStatus(bool end_of_stream);
+  void PublishMetrics(Clock::time_point now, std::size_t batch);
   void StatusLine(Clock::time_point now);
   bool Write(fdds::DataWriter* writer, void* sample, const char* what);
 
@@ -193,6 +217,7 @@ struct Service::Impl {
       estimates_out{0}, write_retries{0}, write_failures{0}, gaps{0}, late{0},
       streams_finished{0};
   std::atomic<bool> dropped_pending{false};
+  ops::Metrics metrics;  // /metrics, /health, systemd STATUS= (ops layer)
 
   TimeS last_block_time = kNaN;
 
@@ -228,7 +253,8 @@ Service::Impl::Impl(ServiceOptions o)
       cfg(opt.config),
       pipeline(cfg.pipeline, opt.projection),
       queue(opt.queue_capacity),
-      reorder(opt.reorder_capacity) {
+      reorder(opt.reorder_capacity),
+      metrics(MetricsOptionsFor(cfg)) {
   const auto& radars = cfg.pipeline.network.radars;
   for (std::size_t r = 0; r < radars.size(); ++r) {
     if (radars[r].id.size() > 32) {
@@ -285,8 +311,8 @@ Service::Impl::Impl(ServiceOptions o)
     bias_writers.push_back(p.CreateWriter(p.Topic<msg::BiasEstimatePubSubType>(topic),
                                           kBiasWriterProfile, out_listener(topic), writer_mask));
   }
-  status_writer = p.CreateWriter(p.Topic<msg::ServiceStatusPubSubType>(kStatusTopic),
-                                 kStatusWriterProfile, out_listener(kStatusTopic), writer_mask);
+  status_writer = p.CreateWriter(p.Topic<msg::ServiceStatusPubSubType>(cfg.dds.status_topic),
+                                 kStatusWriterProfile, out_listener(cfg.dds.status_topic), writer_mask);
 
   for (std::size_t r = 0; r < radars.size(); ++r) {
     const std::string topic = PlotsTopic(cfg.dds, radars[r].id);
@@ -298,8 +324,8 @@ Service::Impl::Impl(ServiceOptions o)
   track_listener = std::make_unique<InputListener<msg::TrackState>>(this, -1, cfg.dds.tracks_topic);
   readers.push_back(p.CreateReader(p.Topic<msg::TrackStatePubSubType>(cfg.dds.tracks_topic),
                                    kInputReaderProfile, track_listener.get(), reader_mask));
-  control_listener = std::make_unique<InputListener<msg::StreamControl>>(this, -1, kControlTopic);
-  readers.push_back(p.CreateReader(p.Topic<msg::StreamControlPubSubType>(kControlTopic),
+  control_listener = std::make_unique<InputListener<msg::StreamControl>>(this, -1, cfg.dds.control_topic);
+  readers.push_back(p.CreateReader(p.Topic<msg::StreamControlPubSubType>(cfg.dds.control_topic),
                                    kControlReaderProfile, control_listener.get(), reader_mask));
 }
 
@@ -349,6 +375,7 @@ void Service::Impl::Worker() {
   auto next_status = last_status_at + period;
   auto next_progress = last_status_at + kProgressPeriod;
   PublishStatus(false);  // at once: a replay reads the block count before it starts
+  PublishMetrics(last_status_at, 0);  // /health: the loop is alive from the start
   // Busy (the last batch held several samples: they come faster than we
   // wake): collect for a short while instead of being woken for every
   // sample. A wake-up is two context switches, tens of µs of CPU on a
@@ -362,9 +389,13 @@ void Service::Impl::Worker() {
         busy ? Clock::now() : std::min({next_status, next_progress, Clock::now() + std::chrono::milliseconds{100}});
     const bool open = queue.PopAll(&batch, deadline);
     busy = batch.size() >= 2;
+    const auto woke = Clock::now();
+    const Clock::duration backlog = batch.empty() ? Clock::duration::zero() : woke - batch.front().received;
     for (const InputEvent& e : batch) Dispatch(e);
     const auto now = Clock::now();
     Pump(now);
+    PublishMetrics(now, batch.size());
+    if (opt.loop_hook) opt.loop_hook(now, backlog);
     if (dropped_pending.exchange(false, std::memory_order_relaxed)) {
       std::int64_t suppressed = 0;
       const auto dropped = static_cast<std::int64_t>(queue.dropped());
@@ -390,7 +421,7 @@ void Service::Impl::Worker() {
 void Service::Impl::Dispatch(const InputEvent& e) {
   if (const auto* plot = std::get_if<msg::Plot>(&e.sample)) {
     if (plot->seq() == 0) {
-      ProcessPlot(*plot, e.radar);
+      ProcessPlot(*plot, e.radar, e.received);
     } else {
       Sequenced(e, plot->stream(), plot->seq());
     }
@@ -481,7 +512,7 @@ void Service::Impl::Drain() {
 
 void Service::Impl::Process(const InputEvent& e) {
   if (const auto* plot = std::get_if<msg::Plot>(&e.sample)) {
-    ProcessPlot(*plot, e.radar);
+    ProcessPlot(*plot, e.radar, e.received);
   } else if (const auto* track = std::get_if<msg::TrackState>(&e.sample)) {
     ProcessTrack(*track);
   } else if (const auto* c = std::get_if<msg::StreamControl>(&e.sample)) {
@@ -527,11 +558,13 @@ void Service::Impl::Pump(Clock::time_point now) {
   if (end_pending && reorder.next() > end_last_seq) FinishStream();
 }
 
-void Service::Impl::ProcessPlot(const msg::Plot& m, RadarIndex topic_radar) {
+void Service::Impl::ProcessPlot(const msg::Plot& m, RadarIndex topic_radar, Clock::time_point received) {
   Plot plot;
+  metrics.PlotIn(topic_radar);
   const EdgeError err = FromMsg(m, topic_radar, cfg.pipeline.network, &pipeline.aircraft(), &plot);
   if (err != EdgeError::kNone) {
     invalid.fetch_add(1, std::memory_order_relaxed);
+    metrics.PlotRejected(topic_radar, MetricsReason(err));
     std::int64_t suppressed = 0;
     if (limiter.Allow(kLogEdge + static_cast<int>(err), &suppressed)) {
       spdlog::warn("plot refused at the DDS edge: {} (radar field \"{}\" on {}) ({} similar suppressed)",
@@ -546,7 +579,10 @@ void Service::Impl::ProcessPlot(const msg::Plot& m, RadarIndex topic_radar) {
   const Reject reject = pipeline.Process(plot, &corrected);
   const auto t1 = Clock::now();
   period_process_max = std::max(period_process_max, t1 - t0);
+  metrics.ObserveStage(ops::Stage::kQueue, t0 - received);
+  metrics.ObserveStage(ops::Stage::kProcess, t1 - t0);
   if (reject != Reject::kNone) {
+    metrics.PlotRejected(topic_radar, MetricsReason(reject));
     std::int64_t suppressed = 0;
     if (limiter.Allow(kLogReject + static_cast<int>(reject), &suppressed)) {
       spdlog::warn("plot rejected: {} (radar {}, t={}, range={}, az={}) ({} similar suppressed)",
@@ -562,8 +598,12 @@ void Service::Impl::ProcessPlot(const msg::Plot& m, RadarIndex topic_radar) {
   if (Write(corrected_writer, &corrected_msg, "tracker/corrected_plots")) {
     plots_out.fetch_add(1, std::memory_order_relaxed);
     if (m.stream() != 0 && m.stream() == stream) ++stream_plots_out;
+    metrics.PlotOut(topic_radar);
   }
-  period_write_max = std::max(period_write_max, Clock::now() - t1);
+  const auto t2 = Clock::now();
+  period_write_max = std::max(period_write_max, t2 - t1);
+  metrics.ObserveStage(ops::Stage::kWrite, t2 - t1);
+  metrics.ObserveStage(ops::Stage::kTotal, t2 - received);
 }
 
 void Service::Impl::ProcessTrack(const msg::TrackState& m) {
@@ -604,6 +644,7 @@ void Service::Impl::FinishStream() {
 
 void Service::Impl::PublishBlock(const BlockReport& report) {
   last_block_time = report.time_s;
+  metrics.OnBlock(report, Clock::now());
   const auto& radars = cfg.pipeline.network.radars;
   for (std::size_t r = 0; r < radars.size() && r < report.radars.size(); ++r) {
     ToMsg(report.radars[r], radars[r].id, report.block, report.time_s, &bias_msg);
@@ -676,7 +717,20 @@ void Service::Impl::PublishStatus(bool end_of_stream) {
       s.transponders().push_back(entry);
     }
   }
-  Write(status_writer, &s, kStatusTopic);
+  Write(status_writer, &s, cfg.dds.status_topic.c_str());
+}
+
+void Service::Impl::PublishMetrics(Clock::time_point now, std::size_t batch) {
+  metrics.LoopIteration(now, pipeline.counters(), batch, static_cast<std::int64_t>(queue.dropped()));
+  ops::Metrics::ServiceCounters c;
+  c.invalid_samples = invalid.load(std::memory_order_relaxed);
+  c.write_retries = write_retries.load(std::memory_order_relaxed);
+  c.write_failures = write_failures.load(std::memory_order_relaxed);
+  c.sequence_gaps = gaps.load(std::memory_order_relaxed);
+  c.late_samples = late.load(std::memory_order_relaxed);
+  c.checkpoint_failures = checkpoint_failures.load(std::memory_order_relaxed);
+  c.estimates_out = estimates_out.load(std::memory_order_relaxed);
+  metrics.SetServiceCounters(c);
 }
 
 void Service::Impl::StatusLine(Clock::time_point now) {
@@ -741,6 +795,8 @@ void Service::stop() {
   }
   impl_->stop_cv.notify_all();
 }
+
+const ops::Metrics& Service::metrics() const { return impl_->metrics; }
 
 ServiceStats Service::stats() const {
   const Impl& m = *impl_;

@@ -7,6 +7,7 @@
 #include "ssrbias/io/config.hpp"
 
 #include "ssrbias/core/aircraft_registry.hpp"
+#include "ssrbias/io/listen_address.hpp"
 #include "ssrbias/io/text.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -466,7 +467,9 @@ void ParseDds(const Parser& p, const YAML::Node& node, DdsConfig* d) {
          {"plots_topic_prefix", any_string(&d->plots_topic_prefix)},
          {"tracks_topic", non_empty(&d->tracks_topic)},
          {"corrected_topic", non_empty(&d->corrected_topic)},
-         {"bias_topic_prefix", any_string(&d->bias_topic_prefix)}});
+         {"bias_topic_prefix", any_string(&d->bias_topic_prefix)},
+         {"status_topic", non_empty(&d->status_topic)},
+         {"control_topic", non_empty(&d->control_topic)}});
 }
 
 void ParseState(const Parser& p, const YAML::Node& node, StateConfig* s) {
@@ -474,6 +477,19 @@ void ParseState(const Parser& p, const YAML::Node& node, StateConfig* s) {
         {{"checkpoint", [&](const YAML::Node& v, const std::string& k) {
             s->checkpoint = v.IsNull() ? std::string() : p.String(v, k);  // empty = no checkpoint
           }}});
+}
+
+void ParseOps(const Parser& p, const YAML::Node& node, OpsConfig* o) {
+  p.Map(node, "ops",
+        {{"metrics_listen",
+          [&](const YAML::Node& v, const std::string& k) {
+            o->metrics_listen = v.IsNull() ? std::string() : p.String(v, k);  // empty = off
+            std::string host, error;
+            int port = 0;
+            if (!o->metrics_listen.empty() && !ParseListenAddress(o->metrics_listen, &host, &port, &error)) p.Fail(k, v, error);
+          }},
+         {"health_input_timeout_s", [&](const YAML::Node& v, const std::string& k) { o->health_input_timeout_s = p.Positive(v, k); }},
+         {"health_block_timeout_s", [&](const YAML::Node& v, const std::string& k) { o->health_block_timeout_s = p.NonNegative(v, k); }}});
 }
 
 void ParseLogging(const Parser& p, const YAML::Node& node, LoggingConfig* l) {
@@ -566,7 +582,7 @@ ServiceConfig ParseConfig(const std::string& yaml_text, const std::string& path)
     const auto keep = [&](const YAML::Node& v, const std::string& k) { sections[k] = v; };
     p.Map(root, "",
           {{"system", keep}, {"radars", keep}, {"fixed_transponders", keep}, {"estimation", keep},
-           {"transponder", keep}, {"dds", keep}, {"state", keep}, {"logging", keep}});
+           {"transponder", keep}, {"dds", keep}, {"state", keep}, {"ops", keep}, {"logging", keep}});
     const auto section = [&](const char* name) {
       const auto it = sections.find(name);
       return it == sections.end() ? YAML::Node(YAML::NodeType::Null) : it->second;
@@ -580,6 +596,7 @@ ServiceConfig ParseConfig(const std::string& yaml_text, const std::string& path)
     ParseTransponder(p, section("transponder"), &config.pipeline.transponder);
     ParseDds(p, section("dds"), &config.dds);
     ParseState(p, section("state"), &config.state);
+    ParseOps(p, section("ops"), &config.ops);
     ParseLogging(p, section("logging"), &config.logging);
   } catch (const YAML::Exception& e) {
     // Should not happen (every access above is type-checked); keep it one line.
@@ -705,8 +722,14 @@ std::string ConfigToYaml(const ServiceConfig& c) {
   y << "  tracks_topic: " << Quoted(c.dds.tracks_topic) << "\n";
   y << "  corrected_topic: " << Quoted(c.dds.corrected_topic) << "\n";
   y << "  bias_topic_prefix: " << Quoted(c.dds.bias_topic_prefix) << "\n";
+  y << "  status_topic: " << Quoted(c.dds.status_topic) << "\n";
+  y << "  control_topic: " << Quoted(c.dds.control_topic) << "\n";
   y << "state:\n";
   y << "  checkpoint: " << Quoted(c.state.checkpoint) << "\n";
+  y << "ops:\n";
+  y << "  metrics_listen: " << Quoted(c.ops.metrics_listen) << "\n";
+  y << "  health_input_timeout_s: " << Num(c.ops.health_input_timeout_s) << "\n";
+  y << "  health_block_timeout_s: " << Num(c.ops.health_block_timeout_s) << "\n";
   y << "logging:\n";
   y << "  level: " << c.logging.level << "\n";
   y << "  status_period_s: " << Num(c.logging.status_period_s) << "\n";
@@ -807,7 +830,12 @@ bool SameConfig(const ServiceConfig& a, const ServiceConfig& b, std::string* dif
   str("dds.tracks_topic", a.dds.tracks_topic, b.dds.tracks_topic);
   str("dds.corrected_topic", a.dds.corrected_topic, b.dds.corrected_topic);
   str("dds.bias_topic_prefix", a.dds.bias_topic_prefix, b.dds.bias_topic_prefix);
+  str("dds.status_topic", a.dds.status_topic, b.dds.status_topic);
+  str("dds.control_topic", a.dds.control_topic, b.dds.control_topic);
   str("state.checkpoint", a.state.checkpoint, b.state.checkpoint);
+  str("ops.metrics_listen", a.ops.metrics_listen, b.ops.metrics_listen);
+  num("ops.health_input_timeout_s", a.ops.health_input_timeout_s, b.ops.health_input_timeout_s);
+  num("ops.health_block_timeout_s", a.ops.health_block_timeout_s, b.ops.health_block_timeout_s);
   str("logging.level", a.logging.level, b.logging.level);
   num("logging.status_period_s", a.logging.status_period_s, b.logging.status_period_s);
   if (difference != nullptr) *difference = diff;

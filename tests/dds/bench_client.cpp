@@ -243,7 +243,7 @@ int Run(const Args& args) {
   auto* corrected_reader = p.CreateReader(p.Topic<msg::CorrectedPlotPubSubType>(cfg.dds.corrected_topic),
                                           kCorrectedReaderProfile, &corrected_listener,
                                           fdds::StatusMask::data_available());
-  auto* status_reader = p.CreateReader(p.Topic<msg::ServiceStatusPubSubType>(kStatusTopic), kStatusReaderProfile,
+  auto* status_reader = p.CreateReader(p.Topic<msg::ServiceStatusPubSubType>(cfg.dds.status_topic), kStatusReaderProfile,
                                        &status_listener, fdds::StatusMask::data_available());
   const auto wait = std::chrono::seconds{15};
   for (auto* w : writers) {

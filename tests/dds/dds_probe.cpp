@@ -152,7 +152,7 @@ int BadInput(const io::ServiceConfig& cfg, double timeout_s) {
     status = s;
     cv.notify_all();
   }));
-  auto* status_reader = p.CreateReader(p.Topic<msg::ServiceStatusPubSubType>(kStatusTopic), kStatusReaderProfile,
+  auto* status_reader = p.CreateReader(p.Topic<msg::ServiceStatusPubSubType>(cfg.dds.status_topic), kStatusReaderProfile,
                                        listeners.back().get(), fdds::StatusMask::data_available());
   listeners.push_back(Listen<msg::CorrectedPlot>([&](const msg::CorrectedPlot& c) {
     std::lock_guard<std::mutex> lock(m);

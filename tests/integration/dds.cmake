@@ -58,3 +58,20 @@ if(TARGET ssrbiasd AND TARGET ssrbias-replay AND SSRBIAS_PYTHON)
   set_tests_properties(dds.daemon_refuses_bad_profile PROPERTIES
     RUN_SERIAL TRUE TIMEOUT 60 LABELS "dds;integration")
 endif()
+
+# The metrics endpoint of a running daemon (issue 14): counters against a
+# replay's known counts, estimates against the offline run, /health 200 while
+# fed and 503 once the inputs stop, a taken port refused. HTTP and DDS on
+# loopback only.
+if(TARGET ssrbiasd AND TARGET ssrbias-replay AND SSRBIAS_PYTHON)
+  add_test(NAME dds.metrics_endpoint
+    COMMAND ${SSRBIAS_PYTHON} ${SSRBIAS_DDS_TEST_DIR}/metrics_test.py
+      --daemon $<TARGET_FILE:ssrbiasd>
+      --replay $<TARGET_FILE:ssrbias-replay>
+      --probe $<TARGET_FILE:ssrbias-dds-probe>
+      --profiles ${PROJECT_SOURCE_DIR}/config/dds_profiles_loopback.xml
+      --domain 0
+      --work ${CMAKE_CURRENT_BINARY_DIR}/dds_metrics)
+  set_tests_properties(dds.metrics_endpoint PROPERTIES
+    RUN_SERIAL TRUE TIMEOUT 120 LABELS "dds;integration")
+endif()

@@ -14,8 +14,11 @@
 
 #include "ssrbias/core/projection.hpp"
 #include "ssrbias/io/config.hpp"
+#include "ssrbias/ops/metrics.hpp"
 
+#include <chrono>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -35,6 +38,10 @@ struct ServiceOptions {
   double reorder_timeout_s = 2.0;
   /// Status line and ServiceStatus period (wall clock); config logging.status_period_s.
   double status_period_s = 10.0;
+  /// Called on the processing thread once per loop iteration (at least every
+  /// 100 ms) with the time and how long the oldest sample of the iteration
+  /// waited in the queue: the daemon pings the systemd watchdog from it.
+  std::function<void(std::chrono::steady_clock::time_point, std::chrono::steady_clock::duration)> loop_hook;
 };
 
 /// Counters of the DDS edge and the processing thread (thread-safe snapshot).
@@ -67,6 +74,8 @@ class Service {
   void stop();
 
   [[nodiscard]] ServiceStats stats() const;
+  /// Counters, latencies, estimates and health (read by the metrics endpoint).
+  [[nodiscard]] const ops::Metrics& metrics() const;
 
  private:
   struct Impl;

@@ -1,10 +1,10 @@
 // Topic and QoS-profile names of the DDS interface (DESIGN "DDS"). No Fast DDS
 // header here: the names are plain strings.
 //
-// Topic names come from the config (io::DdsConfig); the two service topics
-// below are not in DESIGN's table and have fixed names:
-//   ssrbias/control  StreamControl  replay -> daemon (end of a replayed stream)
-//   ssrbias/status   ServiceStatus  daemon -> anyone (counters; end-of-stream summary)
+// Topic names come from the config (io::DdsConfig), the two service topics
+// that are not in DESIGN's table included:
+//   dds.control_topic (ssrbias/control)  StreamControl  replay -> daemon (end of a replayed stream)
+//   dds.status_topic  (ssrbias/status)   ServiceStatus  daemon -> anyone (counters; end-of-stream summary)
 //
 // QoS lives in the XML profile file named by dds.profiles_file; each endpoint
 // is created from the profile named here, so a site tunes QoS without code.
@@ -15,9 +15,6 @@
 #include <string>
 
 namespace ssrbias::dds {
-
-inline constexpr const char* kControlTopic = "ssrbias/control";
-inline constexpr const char* kStatusTopic = "ssrbias/status";
 
 // DataWriter / DataReader profile names (config/dds_profiles*.xml).
 inline constexpr const char* kInputWriterProfile = "ssrbias_input_writer";      // plots, tracks

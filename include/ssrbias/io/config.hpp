@@ -35,10 +35,19 @@ struct DdsConfig {
   std::string tracks_topic = "tracker/tracks";
   std::string corrected_topic = "tracker/corrected_plots";
   std::string bias_topic_prefix = "ssr/bias/";
+  std::string status_topic = "ssrbias/status";    ///< ServiceStatus, daemon -> anyone
+  std::string control_topic = "ssrbias/control";  ///< StreamControl, replay -> daemon
 };
 
 struct StateConfig {
   std::string checkpoint;  ///< empty = no checkpoint
+};
+
+/// Operations (issue 14): the metrics / health endpoint.
+struct OpsConfig {
+  std::string metrics_listen = "127.0.0.1:9464";  ///< host:port of /metrics and /health; "" = off
+  double health_input_timeout_s = 30.0;  ///< /health: inputs live while a plot came within this
+  double health_block_timeout_s = 0.0;   ///< /health: estimates fresh while a block fired within this; 0 = 3 × block_period_s
 };
 
 struct LoggingConfig {
@@ -63,6 +72,7 @@ struct ServiceConfig {
   std::vector<GeodeticPoint> fixed_transponder_geodetic;
   DdsConfig dds;
   StateConfig state;
+  OpsConfig ops;
   LoggingConfig logging;
 };
 
