@@ -49,10 +49,10 @@ if(SSRBIAS_BUILD_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/dds/CMakeLists.t
   add_subdirectory(src/dds)
 endif()
 add_subdirectory(apps)
+include(deploy/install.cmake)
 
 if(SSRBIAS_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
 
-install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/ssrbias)

@@ -3,9 +3,12 @@
 #
 #   ssrbiasd --config config/ssrbiasd.yaml
 #
-# Installed by `cmake --install` as <prefix>/etc/ssrbias/ssrbiasd.yaml and run
-# by deploy/ssrbiasd.service. Relative paths are taken from this file's
-# directory. Every key not shown has a documented default.
+# Installed by `cmake --install` as <sysconfdir>/ssrbias/ssrbiasd.yaml
+# (/etc/ssrbias for the /usr prefix) and run by deploy/ssrbiasd.service; an
+# edited copy is never overwritten (the new default lands beside it as
+# ssrbiasd.yaml.example). Relative paths are taken from this file's
+# directory. Every key not shown has a documented default
+# (docs/reference/configuration.md).
 system:
   projection: flat              # the paper's 2-D model
 radars:
@@ -44,6 +47,15 @@ dds:
   tracks_topic: tracker/tracks
   corrected_topic: tracker/corrected_plots
   bias_topic_prefix: ssr/bias/
+  status_topic: ssrbias/status      # ServiceStatus: counters, end-of-stream summary
+  control_topic: ssrbias/control    # StreamControl: a replay's end of stream
+state:
+  # Installed configuration (cmake --install): the checkpoint is on, in the
+  # systemd unit's StateDirectory; here (a development run) it is off.
+  #   checkpoint: /var/lib/ssrbias/checkpoint
+ops:
+  metrics_listen: 127.0.0.1:9464  # /metrics (Prometheus) and /health; "" = off; 0.0.0.0:9464 for a remote Prometheus
+  health_input_timeout_s: 30      # /health: inputs live while a plot came within 30 s
 logging:
   level: info                   # trace|debug|info|warn|error|critical|off
   status_period_s: 10           # the status line: plots in/out, pairs, rejected, estimates ±σ
