@@ -1,8 +1,13 @@
 #!/usr/bin/python3
 """Figures of the paper's §8 (Figs 6-12) from an ssrbias run.
 
-  /usr/bin/python3 tools/plot_estimates.py --estimates E.csv --truth truth.json \
+  /usr/bin/python3 tools/plot_estimates.py --estimates E.csv [--truth truth.json] \
       [--corrected X.csv] [--summary S.json] --out DIR
+
+Without --truth (a real recording: ssrbias-replay's or the daemon's
+estimates) the same figures show the estimates and σ only, and Fig. 12 is
+drawn for the aircraft with the largest |delay| in --summary (else the
+largest last applied delay in --corrected).
 
 For each radar: ΔR, Δθ (degrees) and K against the number of measures (the
 cumulative measurement pairs of that radar, from the `pairs` column of the
@@ -116,7 +121,7 @@ def read_transponder(path, identity):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--estimates", required=True, help="estimates CSV (ssrbias-replay --estimates)")
-    ap.add_argument("--truth", required=True, help="truth.json (ssrbias-sim)")
+    ap.add_argument("--truth", help="truth.json (ssrbias-sim); without it no true values are drawn")
     ap.add_argument("--corrected", help="corrected plots CSV (ssrbias-replay --corrected), for Fig. 12")
     ap.add_argument("--summary", help="summary JSON (ssrbias-replay --summary): final σ of Fig. 12")
     ap.add_argument("--aircraft", help="identity for Fig. 12 (default: largest true |delay|)")
@@ -127,7 +132,7 @@ def main():
     a = ap.parse_args()
 
     try:
-        truth = json.load(open(a.truth))
+        truth = json.load(open(a.truth)) if a.truth else {}
         order, est = read_estimates(a.estimates, a.pairs)
     except (OSError, ValueError, KeyError) as e:
         sys.exit("plot_estimates: %s" % e)
@@ -164,6 +169,8 @@ def main():
     # Fig. 12: the aircraft with the largest true |delay| (the baseline crosser).
     tx = truth.get("transponders", {})
     ident = a.aircraft or (max(tx, key=lambda k: abs(tx[k]["bias_m"])) if tx else None)
+    if ident is None and not tx:
+        ident = largest_estimated_delay(a.summary, a.corrected)
     trans = None
     if a.corrected and ident:
         x, b, s = read_transponder(a.corrected, ident)
@@ -207,6 +214,28 @@ def main():
     for p in written:
         print("wrote", p)
     return 0
+
+
+def largest_estimated_delay(summary, corrected):
+    """Identity of the aircraft with the largest estimated |delay| (no truth):
+    from the summary's final estimates, else the last delay applied per
+    aircraft in the corrected-plots CSV."""
+    if summary:
+        t = json.load(open(summary)).get("transponders", {})
+        if t:
+            return max(t, key=lambda k: abs(t[k].get("bias_m", 0.0)))
+    if corrected:
+        last = {}
+        with open(corrected) as f:
+            for r in csv.DictReader(line for line in f if not line.startswith("#")):
+                ident = ("track:" + r["track_id"] if r.get("track_id") else
+                         "mode_s:" + r["mode_s"] if r.get("mode_s") else
+                         "mode_3a:" + r["mode_3a"] if r.get("mode_3a") else None)
+                if ident and r.get("transponder_bias_m"):
+                    last[ident] = float(r["transponder_bias_m"])
+        if last:
+            return max(last, key=lambda k: abs(last[k]))
+    return None
 
 
 def draw_transponder(ax, ident, x, b, s, true_b, final, num):

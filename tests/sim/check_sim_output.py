@@ -182,6 +182,13 @@ def main():
                          "fig12_transponder.png", "overview.png"):
                 path = os.path.join(figs, name)
                 check(os.path.isfile(path) and os.path.getsize(path) > 5000, "figure " + name)
+            # A real recording has no truth: the same figures, estimates and σ only.
+            figs = os.path.join(out, "figures_no_truth")
+            p = run([sys.executable, a.plot_tool, "--estimates", est, "--corrected", cor, "--out", figs], 0)
+            check("(true None)" in p.stdout, "without --truth no true value is claimed")
+            for name in ("fig06_range_bias_R1.png", "fig12_transponder.png", "overview.png"):
+                path = os.path.join(figs, name)
+                check(os.path.isfile(path) and os.path.getsize(path) > 5000, "figure without truth " + name)
 
     print("%d failure(s)" % len(failures))
     return 1 if failures else 0
