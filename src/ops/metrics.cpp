@@ -30,6 +30,10 @@ std::string Value(double v) {
   if (std::isnan(v)) return "NaN";
   if (std::isinf(v)) return v > 0 ? "+Inf" : "-Inf";
   char buf[32];
+  if (v == std::trunc(v) && std::fabs(v) < 1e15) {  // counters: "1500", not "1.5e+03"
+    std::snprintf(buf, sizeof buf, "%.0f", v);
+    return buf;
+  }
   std::snprintf(buf, sizeof buf, "%.17g", v);
   // Prefer the shortest text that reads back exactly.
   for (int precision = 1; precision < 17; ++precision) {

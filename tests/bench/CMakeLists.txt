@@ -15,3 +15,10 @@ if(TARGET ssrbias_sim_yaml)
   target_link_libraries(compare_schemes PRIVATE ssrbias_sim_yaml ssrbias_core)
   target_compile_options(compare_schemes PRIVATE ${SSRBIAS_WARNINGS})
 endif()
+
+# Metrics: per-plot cost and one scrape (README "Operations").
+if(TARGET ssrbias_ops)
+  add_executable(ops_bench ops_bench.cpp)
+  target_link_libraries(ops_bench PRIVATE ssrbias_ops benchmark::benchmark)
+  target_compile_options(ops_bench PRIVATE ${SSRBIAS_WARNINGS})
+endif()

@@ -179,7 +179,9 @@ def main():
                               "etc/ssrbias/dds_profiles.xml", "etc/ssrbias/dds_profiles_loopback.xml",
                               "share/ssrbias/config/ssrbiasd.yaml", "share/ssrbias/idl/ssrbias_msgs.idl",
                               "share/ssrbias/scenarios/paper_2radar.yaml", "share/doc/ssrbias/README.md",
-                              ])
+                              "share/doc/ssrbias/operations.md", "share/doc/ssrbias/reference/configuration.md",
+                              "share/doc/ssrbias/reference/metrics.md", "share/doc/ssrbias/reference/dds.md",
+                              "share/doc/ssrbias/reference/file-formats.md"])
         if os.path.exists(os.path.join(prefix, "etc", "ssrbias", "scenarios")):
             fail("scenarios installed under etc/")
         text = open(conf).read()
