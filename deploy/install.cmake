@@ -45,3 +45,21 @@ install(CODE "
   set(SSRBIAS_WITH_DAEMON ${_daemon})
 ")
 install(SCRIPT deploy/install_site.cmake)
+
+# A Debian package: `cpack --config build/CPackConfig.cmake -B build/package`.
+# Installed with the /usr prefix (configuration in /etc/ssrbias, marked as
+# dpkg conffiles so that an upgrade asks before replacing an edited one).
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME ssrbias)
+set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
+set(CPACK_PACKAGE_CONTACT "ssrbias maintainers <ssrbias@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "On-line bias estimation and correction for SSR radar networks (ssrbiasd on Fast DDS)")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION net)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "fastdds-tools")  # `fastdds shm clean` after a stop
+file(WRITE ${PROJECT_BINARY_DIR}/debian/conffiles
+     "/etc/ssrbias/ssrbiasd.yaml\n/etc/ssrbias/dds_profiles.xml\n/etc/ssrbias/dds_profiles_loopback.xml\n")
+set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA ${PROJECT_BINARY_DIR}/debian/conffiles)
+include(CPack)

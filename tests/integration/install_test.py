@@ -15,7 +15,9 @@
   4. with --prefix /usr and DESTDIR the configuration lands in DESTDIR/etc and
      the unit names /usr/bin and /etc/ssrbias (no DESTDIR inside);
   5. systemd-analyze verify accepts the installed unit and systemd-analyze
-     security rates it at most 2.5.
+     security rates it at most 2.5;
+  6. (--cpack) the Debian package holds the /usr tree, marks the three
+     configuration files as conffiles and its unit names /usr/bin and /etc.
 DDS stays on loopback (the installed loopback profile, a random test domain).
 """
 import argparse
@@ -166,6 +168,7 @@ def main():
     ap.add_argument("--build", required=True)
     ap.add_argument("--work", required=True)
     ap.add_argument("--daemon", action="store_true", help="the build has ssrbiasd (Fast DDS)")
+    ap.add_argument("--cpack", help="cpack program: also build and inspect the .deb")
     args = ap.parse_args()
     shutil.rmtree(args.work, ignore_errors=True)
     os.makedirs(args.work)
@@ -251,6 +254,31 @@ def main():
             if float(m.group(1)) > 2.5:
                 fail("systemd-analyze security rates the unit %s (> 2.5):\n%s" % (m.group(1), p.stdout))
             log("systemd-analyze verify: clean; systemd-analyze security: %s" % m.group(0))
+        # 6. the Debian package
+        if args.cpack and shutil.which("dpkg-deb"):
+            pkgdir = os.path.join(os.path.realpath(args.work), "package")
+            p = subprocess.run([args.cpack, "--config", os.path.join(args.build, "CPackConfig.cmake"), "-B", pkgdir],
+                               stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=300)
+            debs = [f for f in os.listdir(pkgdir) if f.endswith(".deb")] if os.path.isdir(pkgdir) else []
+            if p.returncode != 0 or len(debs) != 1:
+                fail("cpack:\n" + p.stdout)
+            deb = os.path.join(pkgdir, debs[0])
+            files = subprocess.run(["dpkg-deb", "-c", deb], stdout=subprocess.PIPE, text=True).stdout
+            for f in ("./etc/ssrbias/ssrbiasd.yaml", "./usr/share/ssrbias/idl/ssrbias_msgs.idl",
+                      "./usr/share/doc/ssrbias/operations.md"):
+                if f not in files:
+                    fail("%s not in %s" % (f, debs[0]))
+            ctrl = subprocess.run("dpkg-deb --ctrl-tarfile '%s' | tar -xO ./conffiles" % deb, shell=True,
+                                  stdout=subprocess.PIPE, text=True).stdout.split()
+            if sorted(ctrl) != ["/etc/ssrbias/dds_profiles.xml", "/etc/ssrbias/dds_profiles_loopback.xml",
+                                "/etc/ssrbias/ssrbiasd.yaml"]:
+                fail("conffiles: %r" % ctrl)
+            if args.daemon:
+                u = subprocess.run("dpkg-deb --fsys-tarfile '%s' | tar -xO ./usr/lib/systemd/system/ssrbiasd.service"
+                                   % deb, shell=True, stdout=subprocess.PIPE, text=True).stdout
+                if "ExecStart=/usr/bin/ssrbiasd --config /etc/ssrbias/ssrbiasd.yaml" not in u:
+                    fail("the packaged unit:\n" + u)
+            log("%s: /usr tree, conffiles %s, unit names /usr/bin and /etc" % (debs[0], " ".join(ctrl)))
         log("PASS")
         return 0
     finally:
