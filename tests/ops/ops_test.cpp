@@ -10,7 +10,13 @@
 #include <gtest/gtest.h>
 #include <spdlog/details/log_msg.h>
 
+#include <sys/socket.h>
+#include <sys/un.h>
+#include <unistd.h>
+
 #include <cstdlib>
+#include <cstring>
+#include <vector>
 #include <map>
 #include <regex>
 #include <sstream>
@@ -277,6 +283,78 @@ TEST(Journal, StreamIsRecognisedOnlyWhenItIsStderr) {
   ::setenv("JOURNAL_STREAM", mine.c_str(), 1);
   EXPECT_TRUE(StderrIsJournal());
   ::unsetenv("JOURNAL_STREAM");
+}
+
+// A NOTIFY_SOCKET this test listens on, as systemd would.
+class NotifySocket {
+ public:
+  NotifySocket() {
+    path_ = "/tmp/ssrbias_ops_test_" + std::to_string(::getpid()) + ".sock";
+    ::unlink(path_.c_str());
+    fd_ = ::socket(AF_UNIX, SOCK_DGRAM | SOCK_NONBLOCK, 0);
+    sockaddr_un a{};
+    a.sun_family = AF_UNIX;
+    std::strncpy(a.sun_path, path_.c_str(), sizeof a.sun_path - 1);
+    EXPECT_EQ(::bind(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+    ::setenv("NOTIFY_SOCKET", path_.c_str(), 1);
+  }
+  ~NotifySocket() {
+    ::unsetenv("NOTIFY_SOCKET");
+    ::unsetenv("WATCHDOG_USEC");
+    ::close(fd_);
+    ::unlink(path_.c_str());
+  }
+  std::vector<std::string> Read() {
+    std::vector<std::string> out;
+    char buf[4096];
+    for (ssize_t n; (n = ::recv(fd_, buf, sizeof buf, 0)) > 0;) out.emplace_back(buf, static_cast<std::size_t>(n));
+    return out;
+  }
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+};
+
+TEST(Systemd, WatchdogIsPingedOnlyWhileTheLoopKeepsUp) {
+  NotifySocket sock;
+  ::setenv("WATCHDOG_USEC", "2000000", 1);  // WatchdogSec=2: a ping at most every 1 s
+  Metrics m(TwoRadars());
+  SystemdNotifier n(m, 10.0);
+  ASSERT_TRUE(n.under_systemd());
+  EXPECT_EQ(n.watchdog_interval(), std::chrono::seconds{2});
+  n.Ready();
+  auto got = sock.Read();
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(got[0], "READY=1\nSTATUS=running: plots in 0 out 0, blocks 0, dropped 0, R1 no_estimate, R2 no_estimate");
+  const auto t0 = Clock::now();
+  using std::chrono::milliseconds;
+  n.Tick(t0, milliseconds{5});                          // keeping up: ping
+  n.Tick(t0 + milliseconds{500}, milliseconds{5});      // within half the interval: no second ping
+  n.Tick(t0 + milliseconds{1100}, milliseconds{1500});  // the oldest sample waited 1.5 s: no ping
+  n.Tick(t0 + milliseconds{2500}, milliseconds{1500});
+  EXPECT_EQ(sock.Read(), std::vector<std::string>{"WATCHDOG=1"});
+  n.Tick(t0 + milliseconds{2600}, milliseconds{2});     // caught up: pings again
+  EXPECT_EQ(sock.Read(), std::vector<std::string>{"WATCHDOG=1"});
+  EXPECT_EQ(n.pings(), 2);
+  n.Tick(t0 + std::chrono::seconds{11}, milliseconds{2});  // status period 10 s: STATUS= too
+  got = sock.Read();
+  ASSERT_EQ(got.size(), 2u);
+  EXPECT_EQ(got[1].rfind("STATUS=plots in 0", 0), 0u);
+  n.Stopping();
+  EXPECT_EQ(sock.Read(), std::vector<std::string>{"STOPPING=1\nSTATUS=stopping"});
+}
+
+TEST(Systemd, OutsideSystemdNothingIsSent) {
+  ::unsetenv("NOTIFY_SOCKET");
+  ::unsetenv("WATCHDOG_USEC");
+  Metrics m(TwoRadars());
+  SystemdNotifier n(m, 10.0);
+  EXPECT_FALSE(n.under_systemd());
+  EXPECT_EQ(n.watchdog_interval(), Clock::duration::zero());
+  n.Ready();
+  n.Tick(Clock::now(), std::chrono::seconds{0});
+  EXPECT_EQ(n.pings(), 0);
 }
 
 TEST(FastDdsLog, OneLinePerMessagePerPeriodWithTheSuppressedCount) {
