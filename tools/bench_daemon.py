@@ -65,6 +65,8 @@ dds:
   domain_id: %d
   profiles_file: %s
   participant_profile: ssrbias_participant
+ops:
+  metrics_listen: 127.0.0.1:%d    # on, as deployed (a free port: no clash with another daemon)
 logging:
   level: warn
   status_period_s: 1
@@ -165,7 +167,11 @@ def main():
     profiles = os.path.realpath(args.profiles)
     config = os.path.join(args.work, "bench.yaml")
     with open(config, "w") as f:
-        f.write(CONFIG % (args.domain, profiles))
+        import socket
+        with socket.socket() as sock:
+            sock.bind(("127.0.0.1", 0))
+            port = sock.getsockname()[1]
+        f.write(CONFIG % (args.domain, profiles, port))
     env = dict(os.environ)
     env["FASTRTPS_DEFAULT_PROFILES_FILE"] = profiles
 
