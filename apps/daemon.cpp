@@ -218,7 +218,7 @@ int Run(const DaemonArgs& args) {
     spdlog::info("systemd watchdog: pinged every {} ms while the processing loop keeps up",
                  std::chrono::duration_cast<std::chrono::milliseconds>(notifier->watchdog_interval()).count() / 2);
   }
-  notifier->Ready();  // DDS entities and the metrics endpoint are up
+  notifier->Ready();  // DDS entities and the metrics endpoint are up: READY=1 from the loop's first iteration
 
   std::atomic<bool> done{false};
   std::thread waiter([&] {

@@ -75,12 +75,7 @@ SystemdNotifier::SystemdNotifier(const Metrics& metrics, double status_period_s)
   status_period_ = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(std::max(1.0, status_period_s)));
 }
 
-void SystemdNotifier::Ready() {
-  if (!notify_) return;
-  const std::string msg = "READY=1\nSTATUS=running: " + metrics_.StatusLine();
-  sd_notify(0, msg.c_str());
-  last_status_ = Clock::now();
-}
+void SystemdNotifier::Ready() { ready_pending_ = notify_; }
 
 void SystemdNotifier::Stopping() {
   if (notify_) sd_notify(0, "STOPPING=1\nSTATUS=stopping");
@@ -88,6 +83,12 @@ void SystemdNotifier::Stopping() {
 
 void SystemdNotifier::Tick(Clock::time_point now, Clock::duration backlog) {
   if (!notify_) return;
+  if (ready_pending_) {
+    const std::string msg = "READY=1\nSTATUS=running: " + metrics_.StatusLine();
+    sd_notify(0, msg.c_str());
+    last_status_ = now;
+    ready_pending_ = false;
+  }
   if (watchdog_ > Clock::duration::zero() && now - last_ping_ >= watchdog_ / 2 && backlog < watchdog_ / 2) {
     sd_notify(0, "WATCHDOG=1");
     last_ping_ = now;

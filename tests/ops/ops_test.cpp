@@ -324,16 +324,18 @@ TEST(Systemd, WatchdogIsPingedOnlyWhileTheLoopKeepsUp) {
   ASSERT_TRUE(n.under_systemd());
   EXPECT_EQ(n.watchdog_interval(), std::chrono::seconds{2});
   n.Ready();
-  auto got = sock.Read();
-  ASSERT_EQ(got.size(), 1u);
-  EXPECT_EQ(got[0], "READY=1\nSTATUS=running: plots in 0 out 0, blocks 0, dropped 0, R1 no_estimate, R2 no_estimate");
+  EXPECT_TRUE(sock.Read().empty());  // READY=1 waits for the processing loop's first iteration
   const auto t0 = Clock::now();
   using std::chrono::milliseconds;
-  n.Tick(t0, milliseconds{5});                          // keeping up: ping
+  n.Tick(t0, milliseconds{5});                          // READY=1, and keeping up: ping
+  auto got = sock.Read();
+  ASSERT_EQ(got.size(), 2u);
+  EXPECT_EQ(got[0], "READY=1\nSTATUS=running: plots in 0 out 0, blocks 0, dropped 0, R1 no_estimate, R2 no_estimate");
+  EXPECT_EQ(got[1], "WATCHDOG=1");
   n.Tick(t0 + milliseconds{500}, milliseconds{5});      // within half the interval: no second ping
   n.Tick(t0 + milliseconds{1100}, milliseconds{1500});  // the oldest sample waited 1.5 s: no ping
   n.Tick(t0 + milliseconds{2500}, milliseconds{1500});
-  EXPECT_EQ(sock.Read(), std::vector<std::string>{"WATCHDOG=1"});
+  EXPECT_TRUE(sock.Read().empty());
   n.Tick(t0 + milliseconds{2600}, milliseconds{2});     // caught up: pings again
   EXPECT_EQ(sock.Read(), std::vector<std::string>{"WATCHDOG=1"});
   EXPECT_EQ(n.pings(), 2);

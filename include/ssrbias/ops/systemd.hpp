@@ -21,7 +21,9 @@ class SystemdNotifier {
   /// refreshed from the metrics.
   SystemdNotifier(const Metrics& metrics, double status_period_s);
 
-  /// READY=1 with a first STATUS= (after the DDS entities exist).
+  /// Before the processing loop starts (the DDS entities exist): READY=1,
+  /// with a first STATUS=, goes out on the loop's first Tick, so that
+  /// "started" means processing and /health already sees the loop alive.
   void Ready();
   /// STOPPING=1 (SIGTERM received).
   void Stopping();
@@ -47,6 +49,7 @@ class SystemdNotifier {
   Clock::time_point last_ping_{};
   Clock::time_point last_status_{};
   std::int64_t pings_ = 0;
+  bool ready_pending_ = false;
 };
 
 /// True when stderr is the journal's stream: JOURNAL_STREAM ("dev:inode")
