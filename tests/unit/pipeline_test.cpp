@@ -2,6 +2,7 @@
 #include "ssrbias/core/pipeline.hpp"
 
 #include "ssrbias/core/measurement_model.hpp"
+#include "test_network.hpp"
 #include "test_scenario.hpp"
 
 #include <gtest/gtest.h>
@@ -364,6 +365,80 @@ TEST(Pipeline, HeightFallbackIsFlagged) {
   EXPECT_EQ(out.height_source, HeightSource::kDefault);
   EXPECT_STREQ(ToString(HeightSource::kLastModeC), "last_mode_c");
 }
+
+}  // namespace
+}  // namespace ssrbias
+
+// The pipeline in network mode (scheme 4, coupling network vs pair) on the
+// four-radar scenario of test_network.hpp.
+namespace ssrbias {
+namespace {
+
+using test::FourRadar;
+
+// With two radars a plot group is a measurement pair and the joint filter is
+// the paper's coupled six-state filter: the two couplings give one result.
+TEST(NetworkCoupling, EqualsThePairFilterWithTwoRadars) {
+  const test::TestScenario sc = test::PaperLike(true, 46, 50.0, 20.0);
+  PipelineOptions net = sc.options, pair = sc.options;
+  net.estimation.coupling = Coupling::kNetwork;
+  pair.estimation.coupling = Coupling::kPair;
+  const RunResult a = RunPipeline(sc, net), b = RunPipeline(sc, pair);
+  ASSERT_EQ(a.blocks.size(), b.blocks.size());
+  EXPECT_EQ(a.counters.pairs, b.counters.pairs);
+  for (std::size_t k = 0; k < a.blocks.size(); ++k) {
+    for (int r = 0; r < 2; ++r) {
+      const RadarEstimate &x = a.blocks[k].radars[r], &y = b.blocks[k].radars[r];
+      EXPECT_EQ(x.status, y.status);
+      const Vec3 sd = y.covariance.diagonal().cwiseSqrt();
+      for (int t = 0; t < 3; ++t) {
+        EXPECT_NEAR(x.bias.vec()[t], y.bias.vec()[t], 1e-6 * sd[t]) << "block " << k << " radar " << r;
+        EXPECT_NEAR(x.covariance(t, t), y.covariance(t, t), 1e-6 * y.covariance(t, t));
+      }
+    }
+  }
+}
+
+// Every scheme, every coupling and pair selection reaches the truth on
+// noiseless data (differential estimation, end of §4.3).
+struct Variant {
+  const char* name;
+  int scheme;
+  Coupling coupling;
+  PairSelection pairs;
+  Combination combination;
+};
+
+class NoiselessNetwork : public ::testing::TestWithParam<Variant> {};
+
+TEST_P(NoiselessNetwork, RecoversAllTwelveBiases) {
+  const test::TestScenario sc = FourRadar(false, 3, 12, 0.0);  // delays would be shrunk by their prior
+  PipelineOptions o = sc.options;
+  o.estimation.scheme = GetParam().scheme;
+  o.estimation.coupling = GetParam().coupling;
+  o.estimation.pairs = GetParam().pairs;
+  o.estimation.combination = GetParam().combination;
+  const RunResult r = RunPipeline(sc, o);
+  ASSERT_GE(r.blocks.size(), 4u);
+  const BlockReport& last = r.blocks.back();
+  for (int radar = 0; radar < 4; ++radar) {
+    EXPECT_EQ(last.radars[radar].status, EstimateStatus::kValid) << radar;
+    EXPECT_LT(RelErr(last.radars[radar].bias, sc.truth[radar]), 1e-5) << "radar " << radar;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    All, NoiselessNetwork,
+    ::testing::Values(Variant{"s1", 1, Coupling::kAuto, PairSelection::kAll, Combination::kBayes},
+                      Variant{"s2", 2, Coupling::kAuto, PairSelection::kAll, Combination::kBayes},
+                      Variant{"s3", 3, Coupling::kAuto, PairSelection::kAll, Combination::kBayes},
+                      Variant{"s3_mean", 3, Coupling::kAuto, PairSelection::kAll, Combination::kMean},
+                      Variant{"s4_pair", 4, Coupling::kPair, PairSelection::kAll, Combination::kBayes},
+                      Variant{"s4_network", 4, Coupling::kNetwork, PairSelection::kAll, Combination::kBayes},
+                      Variant{"s4_disjoint", 4, Coupling::kAuto, PairSelection::kDisjoint, Combination::kBayes},
+                      Variant{"s4_adjacent", 4, Coupling::kAuto, PairSelection::kAdjacent, Combination::kBayes},
+                      Variant{"s2_adjacent", 2, Coupling::kAuto, PairSelection::kAdjacent, Combination::kMean}),
+    [](const auto& i) { return std::string(i.param.name); });
 
 }  // namespace
 }  // namespace ssrbias
