@@ -1,19 +1,35 @@
 # Unit tests of the core: they link the core only (Eigen + std). One file per
 # src/core/X.cpp (and per header-only stage): tests/unit/X_test.cpp.
 add_executable(core_tests
+  aircraft_registry_test.cpp
+  aircraft_table_test.cpp
+  block_accumulator_test.cpp
+  block_clock_test.cpp
+  combination_test.cpp
+  corrector_test.cpp
+  cramer_rao_test.cpp
   estimators_test.cpp
   fixed_transponder_test.cpp
   fixed_transponder_stage_test.cpp
   measurement_model_test.cpp
   network_cramer_rao_test.cpp
   network_filter_test.cpp
+  network_filter_bank_test.cpp
   options_test.cpp
   pair_filter_test.cpp
   pair_filter_bank_test.cpp
   pipeline_test.cpp
+  pipeline_context_test.cpp
   plot_group_test.cpp
+  plot_intake_test.cpp
+  projection_test.cpp
   publication_test.cpp
+  radar_filter_test.cpp
   radar_pairs_test.cpp
+  transponder_delays_test.cpp
+  transponder_filter_test.cpp
+  types_test.cpp
+  units_test.cpp
 )
 target_link_libraries(core_tests PRIVATE ssrbias_core GTest::gtest_main)
 target_compile_options(core_tests PRIVATE ${SSRBIAS_WARNINGS})

@@ -57,5 +57,84 @@ TEST_P(SchemeOneAndTwo, GiveTheSameEstimates) {
 INSTANTIATE_TEST_SUITE_P(Rules, SchemeOneAndTwo, ::testing::Values(Combination::kBayes, Combination::kMean),
                          [](const auto& i) { return std::string(ToString(i.param)); });
 
+// The bank alone, driven through BankEnvironment: on noiseless pairs the
+// first block's candidate is the truth (Gauss–Newton cold start), for every
+// scheme and estimator.
+struct BankVariant {
+  const char* name;
+  int scheme;
+  Estimator estimator;
+};
+
+class PairBank : public ::testing::TestWithParam<BankVariant> {};
+
+TEST_P(PairBank, FirstBlockCandidateRecoversTheInjectedBiases) {
+  const test::TestScenario sc = test::PaperLike(false, 61);
+  PipelineOptions o = sc.options;
+  o.estimation.scheme = GetParam().scheme;
+  o.estimation.estimator = GetParam().estimator;
+  o.estimation.coupling = Coupling::kPair;
+  test::BankHarness h(o);
+  PairFilterBank bank(h.env);
+  h.Feed(bank, sc, sc.plots, 0.0, 60.0);
+  EXPECT_GT(h.counters.pairs, 50);
+  EXPECT_EQ(h.counters.pairs_gated, 0);
+  EXPECT_EQ(h.tally.pairs, h.counters.pairs);
+  EXPECT_EQ(h.tally.radar_samples[0], h.tally.pairs);  // two radars: every pair is both radars'
+  const auto f = h.Fire(bank, 60.0);
+  ASSERT_EQ(f.report.pair_reports.size(), 1u);
+  EXPECT_TRUE(f.report.pair_reports[0].observable);
+  EXPECT_EQ(f.report.pair_reports[0].pairs, h.counters.pairs);
+  for (int r = 0; r < 2; ++r) {
+    EXPECT_TRUE(f.updated[r]) << r;
+    ASSERT_TRUE(f.cand[r].have) << r;
+    EXPECT_LT(RelErr(RadarBias::FromVec(f.cand[r].x), sc.truth[r]), 1e-6) << "radar " << r;
+    for (int k = 0; k < 3; ++k) EXPECT_GT(f.cand[r].P(k, k), 0.0);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(All, PairBank,
+                         ::testing::Values(BankVariant{"s1_mse", 1, Estimator::kMse},
+                                           BankVariant{"s2_mse", 2, Estimator::kMse},
+                                           BankVariant{"s3_mse", 3, Estimator::kMse},
+                                           BankVariant{"s4_lse", 4, Estimator::kLse},
+                                           BankVariant{"s4_mse", 4, Estimator::kMse},
+                                           BankVariant{"s4_ekf", 4, Estimator::kEkf}),
+                         [](const auto& i) { return std::string(i.param.name); });
+
+// A garbled plot (50 km off) fails the χ² gate: counted, kept out of the
+// block, and the estimate is as without it.
+TEST(PairBank, GatedPairsAreCountedAndKeptOut) {
+  const test::TestScenario sc = test::PaperLike(false, 62);
+  std::vector<Plot> plots = sc.plots;
+  std::size_t bad = 0;
+  while (!(plots[bad].radar == 0 && plots[bad].time_s > 30.0)) ++bad;
+  plots[bad].range_m += 50000.0;
+  test::BankHarness h(sc.options);
+  PairFilterBank bank(h.env);
+  h.Feed(bank, sc, plots, 0.0, 60.0);
+  EXPECT_GE(h.counters.pairs_gated, 1);
+  const auto f = h.Fire(bank, 60.0);
+  for (int r = 0; r < 2; ++r) {
+    ASSERT_TRUE(f.cand[r].have);
+    EXPECT_LT(RelErr(RadarBias::FromVec(f.cand[r].x), sc.truth[r]), 1e-6) << "radar " << r;
+  }
+}
+
+// Too few measurement pairs: the block is refused by the pair's guard.
+TEST(PairBank, TooFewPairsAreNotObservable) {
+  const test::TestScenario sc = test::PaperLike(false, 63);
+  PipelineOptions o = sc.options;
+  o.estimation.min_pairs_per_block = 100000;
+  test::BankHarness h(o);
+  PairFilterBank bank(h.env);
+  h.Feed(bank, sc, sc.plots, 0.0, 60.0);
+  const auto f = h.Fire(bank, 60.0);
+  EXPECT_FALSE(f.report.pair_reports[0].observable);
+  EXPECT_FALSE(f.updated[0]);
+  EXPECT_FALSE(f.cand[0].have);
+  EXPECT_EQ(h.counters.blocks_unobservable, 1);
+}
+
 }  // namespace
 }  // namespace ssrbias

@@ -4,7 +4,14 @@
 // statistics are the Monte Carlo tests' job.
 #pragma once
 
+#include "ssrbias/core/aircraft_table.hpp"
+#include "ssrbias/core/block_bank.hpp"
+#include "ssrbias/core/correction_table.hpp"
 #include "ssrbias/core/pipeline.hpp"
+#include "ssrbias/core/pipeline_context.hpp"
+#include "ssrbias/core/projection.hpp"
+#include "ssrbias/core/radar_pairs.hpp"
+#include "ssrbias/core/transponder_delays.hpp"
 #include "test_scenario.hpp"
 
 #include <algorithm>
@@ -70,5 +77,63 @@ inline double RelErr(const RadarBias& e, const RadarBias& t) {
                    std::abs(e.range_gain - t.range_gain) / std::abs(t.range_gain),
                    std::abs(e.azimuth_bias_rad - t.azimuth_bias_rad) / std::abs(t.azimuth_bias_rad)});
 }
+
+/// What a block bank reads and writes (BankEnvironment), owned by the test:
+/// the bank is driven through its public interface as the pipeline drives it.
+struct BankHarness {
+  PipelineOptions options;
+  FlatProjection proj;
+  PipelineContext ctx;
+  RadarPairs pairs;
+  CorrectionTable table;
+  AircraftTable aircraft;
+  TransponderDelays transponders;
+  Counters counters;
+  BlockTally tally;
+  BankEnvironment env;
+  std::size_t next_track = 0;
+
+  explicit BankHarness(const PipelineOptions& o)
+      : options(o), proj(options.network.radars), ctx(options, &proj), pairs(options), table(ctx.n_radars),
+        aircraft(ctx), transponders(options.transponder), tally(ctx.n_radars),
+        env{ctx, pairs, table, aircraft, transponders, counters, tally} {}
+
+  void Ensure(BlockBank& bank, AircraftIndex a) {
+    aircraft.Ensure(a);
+    transponders.Ensure(aircraft.size());
+    bank.EnsureAircraft(aircraft.size());
+  }
+  /// The scenario's tracks and plots with t0 ≤ t < t1 (track states merged by time).
+  void Feed(BlockBank& bank, const TestScenario& sc, const std::vector<Plot>& plots, double t0, double t1) {
+    std::size_t& ti = next_track;
+    for (const Plot& p : plots) {
+      if (p.time_s < t0 || p.time_s >= t1) continue;
+      for (; ti < sc.tracks.size() && sc.tracks[ti].time_s <= p.time_s; ++ti) {
+        if (aircraft.OnTrack(sc.tracks[ti])) Ensure(bank, sc.tracks[ti].aircraft);
+      }
+      Ensure(bank, p.aircraft);
+      aircraft.Seen(p.aircraft, p.time_s);
+      StoredPlot s;
+      s.radar = p.radar;
+      s.t = p.time_s;
+      s.range_m = p.range_m;
+      s.azimuth_rad = p.azimuth_rad;
+      bank.AddPlot(p.aircraft, s);
+    }
+  }
+  struct Fired {
+    BlockReport report;
+    std::vector<char> updated;
+    std::vector<Candidate> cand;
+  };
+  Fired Fire(BlockBank& bank, double dt) {
+    Fired f;
+    f.report.radar_reports.resize(ctx.n_radars);
+    f.updated.assign(ctx.n_radars, 0);
+    f.cand.assign(ctx.n_radars, Candidate{});
+    bank.Fire(dt, &f.report, &f.updated, &f.cand);
+    return f;
+  }
+};
 
 }  // namespace ssrbias::test
