@@ -2,7 +2,16 @@
 // wgs84 data: prints a markdown table of the systematic error each
 // processing leaves in every bias term (README "WGS-84").
 //
-//   geo_flat_vs_wgs84 [--scenario S.yaml] [--runs N] [--seed S]
+//   geo_flat_vs_wgs84 [--scenario S.yaml] [--runs N] [--seed S] [--check]
+//
+// --check (how ctest runs it, geo.flat_vs_wgs84_table) asserts what the
+// README's table says, and exits 1 when a claim fails:
+//   - wgs84 leaves no systematic error: |mean| ≤ 3 standard errors in every
+//     term of every radar;
+//   - the paper's flat model does: ΔR off by more than 50 m and Δθ by more
+//     than 0.1°, each more than 10 standard errors from zero;
+//   - that azimuth error is the meridian convergence: the convergence
+//     correction removes at least 90 % of it.
 //
 // Data: SimulateWgs84 on the scenario (exact ECEF forward model), N runs with
 // fixed seeds (noise and antenna phases redrawn). Transponder delays are set
@@ -120,20 +129,60 @@ std::string Cell(const Acc& a, std::size_t i, int term) {
   return buf;
 }
 
+// One claim of the README's table; prints it and returns whether it holds.
+bool Claim(bool ok, const std::string& what) {
+  std::printf("%s %s\n", ok ? "ok  " : "FAIL", what.c_str());
+  return ok;
+}
+
+// The README's claims about the table (see the header); returns the number that fail.
+int Check(const std::vector<RadarSite>& sites, const Acc& wgs84, const Acc& flat, const Acc& conv) {
+  const char* names[3] = {"ΔR", "K", "Δθ"};
+  int failed = 0;
+  char buf[256];
+  std::printf("\n");
+  for (std::size_t r = 0; r < sites.size(); ++r) {
+    for (int k = 0; k < 3; ++k) {
+      const std::size_t i = 3 * r + k;
+      const double m = wgs84.Mean(i), se = wgs84.StdErr(i);
+      std::snprintf(buf, sizeof buf, "%s %s wgs84: |mean| %.3g <= 3 standard errors (%.3g)", sites[r].id.c_str(),
+                    names[k], std::abs(m), 3.0 * se);
+      failed += !Claim(std::abs(m) <= 3.0 * se, buf);
+    }
+    const std::size_t ir = 3 * r + kRangeBias, ia = 3 * r + kAzimuthBias;
+    const double fr = flat.Mean(ir), fa = flat.Mean(ia);
+    std::snprintf(buf, sizeof buf, "%s ΔR flat: |mean| %.1f m > 50 m and > 10 standard errors (%.1f m)",
+                  sites[r].id.c_str(), std::abs(fr), 10.0 * flat.StdErr(ir));
+    failed += !Claim(std::abs(fr) > 50.0 && std::abs(fr) > 10.0 * flat.StdErr(ir), buf);
+    std::snprintf(buf, sizeof buf, "%s Δθ flat: |mean| %.4f° > 0.1° and > 10 standard errors (%.4f°)",
+                  sites[r].id.c_str(), std::abs(fa) * kRadToDeg, 10.0 * flat.StdErr(ia) * kRadToDeg);
+    failed += !Claim(std::abs(fa) > 0.1 * kDegToRad && std::abs(fa) > 10.0 * flat.StdErr(ia), buf);
+    std::snprintf(buf, sizeof buf, "%s Δθ flat + convergence: |mean| %.4f° < 10 %% of flat's", sites[r].id.c_str(),
+                  std::abs(conv.Mean(ia)) * kRadToDeg);
+    failed += !Claim(std::abs(conv.Mean(ia)) < 0.1 * std::abs(fa), buf);
+  }
+  return failed;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string scenario = SSRBIAS_SOURCE_DIR "/config/scenarios/paper_2radar_wgs84.yaml";
   int runs = 30;
   std::uint64_t seed = 50000;
+  bool check = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help" || a == "-h") {
-      std::cout << "usage: geo_flat_vs_wgs84 [--scenario S.yaml] [--runs N] [--seed S]\n"
-                   "Markdown table: systematic error in each bias term, wgs84 vs the paper's flat model.\n";
+      std::cout << "usage: geo_flat_vs_wgs84 [--scenario S.yaml] [--runs N] [--seed S] [--check]\n"
+                   "Markdown table: systematic error in each bias term, wgs84 vs the paper's flat model.\n"
+                   "--check: exit 1 unless the table shows what the README says (wgs84 unbiased,\n"
+                   "flat biased in range and azimuth, the azimuth bias the meridian convergence).\n";
       return 0;
     } else if (a == "--scenario" && i + 1 < argc) {
       scenario = argv[++i];
+    } else if (a == "--check") {
+      check = true;
     } else if (a == "--runs" && i + 1 < argc) {
       runs = std::atoi(argv[++i]);
     } else if (a == "--seed" && i + 1 < argc) {
@@ -143,8 +192,8 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  if (runs < 1) {
-    std::cerr << "geo_flat_vs_wgs84: --runs must be >= 1\n";
+  if (runs < 1 || (check && runs < 2)) {
+    std::cerr << "geo_flat_vs_wgs84: --runs must be >= 1 (>= 2 with --check: standard errors)\n";
     return 2;
   }
   sim::Wgs84ScenarioFile file;
@@ -192,6 +241,13 @@ int main(int argc, char** argv) {
       const std::size_t i = 3 * r + k;
       std::printf("| %s | %s | %s | %s | %s | %s | %s |\n", sites[r].id.c_str(), names[k], truth,
                   Cell(a_w, i, k).c_str(), Cell(a_f, i, k).c_str(), Cell(a_s, i, k).c_str(), Cell(a_c, i, k).c_str());
+    }
+  }
+  if (check) {
+    const int failed = Check(sites, a_w, a_f, a_c);
+    if (failed > 0) {
+      std::printf("%d claim(s) of the README's WGS-84 table do not hold\n", failed);
+      return 1;
     }
   }
   return 0;

@@ -31,13 +31,14 @@ if(TARGET ssrbias_geo)
     gtest_discover_tests(geo_montecarlo_tests TEST_PREFIX "geo." DISCOVERY_TIMEOUT 60
                          PROPERTIES TIMEOUT 300 LABELS montecarlo)
 
-    # The paper's flat simplification against wgs84 on the same data (README table).
+    # The paper's flat simplification against wgs84 on the same data: prints the
+    # README table and, with --check, fails unless it shows what the README says.
     add_executable(geo_flat_vs_wgs84 ${PROJECT_SOURCE_DIR}/tests/geo/flat_vs_wgs84.cpp)
     target_link_libraries(geo_flat_vs_wgs84 PRIVATE ssrbias_sim_wgs84_yaml)
     target_compile_definitions(geo_flat_vs_wgs84 PRIVATE SSRBIAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     target_compile_options(geo_flat_vs_wgs84 PRIVATE ${SSRBIAS_WARNINGS})
     add_test(NAME geo.flat_vs_wgs84_table
-             COMMAND geo_flat_vs_wgs84 --runs 5
+             COMMAND geo_flat_vs_wgs84 --runs 30 --check
                      --scenario ${PROJECT_SOURCE_DIR}/config/scenarios/paper_2radar_wgs84.yaml)
     set_tests_properties(geo.flat_vs_wgs84_table PROPERTIES TIMEOUT 120)
   endif()
