@@ -14,8 +14,6 @@ namespace ssrbias {
 namespace {
 
 using test::FourRadar;
-using test::RelErr;
-using test::RunScenario;
 using test::ScenarioRun;
 
 // Fixed transponders: R3 sees no traffic, only site monitors.

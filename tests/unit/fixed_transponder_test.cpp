@@ -2,23 +2,16 @@
 #include "ssrbias/core/fixed_transponder.hpp"
 
 #include "ssrbias/core/projection.hpp"
-#include "test_network.hpp"
-
-#include <limits>
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <limits>
 #include <random>
 
 namespace ssrbias {
 namespace {
-
-using test::FourRadar;
-using test::RelErr;
-using test::RunScenario;
-using test::ScenarioRun;
 
 TEST(FixedTransponderRule, ConstraintConditionsOnZeroGain) {
   Vec3 x(110.0, 2e-4, 1e-3);

@@ -13,9 +13,6 @@ namespace ssrbias {
 namespace {
 
 using test::FourRadar;
-using test::RelErr;
-using test::RunScenario;
-using test::ScenarioRun;
 
 // The estimator's reported covariance and the independently computed network
 // bound agree on noiseless data (same groups, no gate at work).

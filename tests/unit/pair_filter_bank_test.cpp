@@ -18,7 +18,6 @@ using test::RelErr;
 using test::RunScenario;
 using test::ScenarioRun;
 
-
 // Paper §6: "the first method is totally equivalent to the second one". The
 // pairs of a radar are all linearised at that radar's correction, so
 // combining totals (lin + δ) or differential corrections δ is the same

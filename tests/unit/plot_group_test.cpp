@@ -7,20 +7,15 @@
 
 #include <gtest/gtest.h>
 
-#include <limits>
-
 #include <Eigen/Dense>
 #include <cmath>
+#include <limits>
 #include <random>
 
 namespace ssrbias {
 namespace {
 
 using test::FourRadar;
-using test::RelErr;
-using test::RunScenario;
-using test::ScenarioRun;
-
 
 // A plot group's information, flushed in two parts (as when a block fires
 // in the middle of the group), equals the dense generalised least squares of

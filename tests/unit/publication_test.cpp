@@ -16,7 +16,6 @@ namespace ssrbias {
 namespace {
 
 using test::FourRadar;
-using test::RelErr;
 using test::RunScenario;
 using test::ScenarioRun;
 
