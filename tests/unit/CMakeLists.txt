@@ -33,10 +33,10 @@ add_executable(core_tests
 )
 target_link_libraries(core_tests PRIVATE ssrbias_core GTest::gtest_main)
 target_compile_options(core_tests PRIVATE ${SSRBIAS_WARNINGS})
-gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(core_tests TEST_PREFIX "core." DISCOVERY_TIMEOUT 60)
 
 # Allocation counting replaces the global operator new: its own executable.
 add_executable(core_alloc_tests network_alloc_test.cpp)
 target_link_libraries(core_alloc_tests PRIVATE ssrbias_core GTest::gtest_main)
 target_compile_options(core_alloc_tests PRIVATE ${SSRBIAS_WARNINGS} -Wno-mismatched-new-delete)
-gtest_discover_tests(core_alloc_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(core_alloc_tests TEST_PREFIX "core.alloc." DISCOVERY_TIMEOUT 60)
