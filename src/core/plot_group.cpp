@@ -47,7 +47,7 @@ double PlotGroup::Gate(const GroupPrediction& p, const Mat23& J, const Mat3& P, 
   const Vec2 nu = p.z - J * d + U_ * Wjd_;
   Mat2 S = p.R + J * P * J.transpose() + U_ * M_ * U_ + p.h * p.h.transpose() * delay_var;
   const double det = S(0, 0) * S(1, 1) - S(0, 1) * S(1, 0);
-  if (!(det > 0.0)) return std::numeric_limits<double>::infinity();
+  if (!(det > 0.0 && S(0, 0) > 0.0)) return std::numeric_limits<double>::infinity();  // positive definite
   return (S(1, 1) * nu.x() * nu.x() - 2.0 * S(0, 1) * nu.x() * nu.y() + S(0, 0) * nu.y() * nu.y()) / det;
 }
 

@@ -55,7 +55,7 @@ struct PipelineContext {
   /// χ² gate on a 2-D innovation ν with covariance S.
   [[nodiscard]] bool WithinGate(const Vec2& nu, const Mat2& S) const {
     const double det = S(0, 0) * S(1, 1) - S(0, 1) * S(1, 0);
-    if (!(det > 0.0)) return false;
+    if (!(det > 0.0 && S(0, 0) > 0.0)) return false;  // S positive definite
     const double d2 = (S(1, 1) * nu.x() * nu.x() - 2.0 * S(0, 1) * nu.x() * nu.y() + S(0, 0) * nu.y() * nu.y()) / det;
     return d2 <= options.estimation.gate_chi2;
   }
