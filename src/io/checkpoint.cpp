@@ -1,6 +1,8 @@
 // Checkpoint file: see include/ssrbias/io/checkpoint.hpp.
 #include "ssrbias/io/checkpoint.hpp"
 
+#include "ssrbias/io/text.hpp"
+
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -112,9 +114,9 @@ std::optional<PipelineCheckpoint> ParseCheckpoint(const std::string& text, const
           if (!(ls >> e.covariance(i, j))) return fail("malformed radar covariance");
       bool ok = false;
       e.status = StatusFrom(status, &ok);
-      if (!ok) return fail("unknown status \"" + status + "\"");
+      if (!ok) return fail("unknown status " + QuoteForMessage(status));
       if (!Unescape(id, &r.id) || r.id.empty()) return fail("bad radar id");
-      if (!e.bias.vec().allFinite() || !e.covariance.allFinite()) return fail("radar " + r.id + ": not finite");
+      if (!e.bias.vec().allFinite() || !e.covariance.allFinite()) return fail("radar " + QuoteForMessage(r.id) + ": not finite");
       cp.radars.push_back(std::move(r));
     } else if (kind == "transponder") {
       std::string id;
@@ -123,10 +125,10 @@ std::optional<PipelineCheckpoint> ParseCheckpoint(const std::string& text, const
         return fail("malformed transponder line");
       if (!Unescape(id, &t.aircraft) || t.aircraft.empty()) return fail("bad aircraft id");
       if (!std::isfinite(t.estimate.bias_m) || !(t.estimate.sigma_m > 0.0) || !std::isfinite(t.estimate.sigma_m))
-        return fail("transponder " + t.aircraft + ": bias or sigma not finite / not positive");
+        return fail("transponder " + QuoteForMessage(t.aircraft) + ": bias or sigma not finite / not positive");
       cp.transponders.push_back(std::move(t));
     } else {
-      return fail("unknown line \"" + kind + "\"");
+      return fail("unknown line " + QuoteForMessage(kind));
     }
   }
   if (!header) return fail("empty file");

@@ -17,12 +17,12 @@ std::string DescribeReject(Reject reason, const PlotRecord& record, const std::s
   const Plot& p = record.plot;
   switch (reason) {
     case Reject::kTimeBackwards:
-      m += "time_s " + FormatDouble(p.time_s) + " goes backwards for radar \"" + site.id + "\" (last plot at " +
+      m += "time_s " + FormatDouble(p.time_s) + " goes backwards for radar " + QuoteForMessage(site.id) + " (last plot at " +
            FormatDouble(last_time_s) + ")";
       break;
     case Reject::kBeyondMaxRange:
-      m += "range_m " + FormatDouble(p.range_m) + " is beyond the range radar \"" + site.id +
-           "\" can see (max_range_m " + FormatDouble(site.max_range_m) + ")";
+      m += "range_m " + FormatDouble(p.range_m) + " is beyond the range radar " + QuoteForMessage(site.id) +
+           " can see (max_range_m " + FormatDouble(site.max_range_m) + ")";
       break;
     case Reject::kClockOutlier:
       m += "time_s " + FormatDouble(p.time_s) + " of radar \"" + site.id +

@@ -135,28 +135,53 @@ std::string FormatDouble(double value) {
   return s;
 }
 
-std::string QuoteForMessage(std::string_view text, std::size_t max_chars) {
+namespace {
+
+void AppendEscaped(std::string* out, std::string_view text, std::size_t max_chars, bool quote) {
   static constexpr char kHex[] = "0123456789abcdef";
-  std::string out = "\"";
   std::size_t n = 0;
   for (const char ch : text) {
     if (n == max_chars) {
-      out += "...";
-      break;
-    }
-    const auto c = static_cast<unsigned char>(ch);
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += ch;
-    } else if (c < 0x20 || c >= 0x7f) {
-      out += "\\x";
-      out += kHex[c >> 4];
-      out += kHex[c & 0xf];
-    } else {
-      out += ch;
+      *out += "...";
+      return;
     }
     ++n;
+    const auto c = static_cast<unsigned char>(ch);
+    switch (c) {
+      case '\\': *out += "\\\\"; continue;
+      case '\n': *out += "\\n"; continue;
+      case '\r': *out += "\\r"; continue;
+      case '\t': *out += "\\t"; continue;
+      case '"':
+        if (quote) {
+          *out += "\\\"";
+          continue;
+        }
+        break;
+      default:
+        break;
+    }
+    if (c < 0x20 || c >= 0x7f) {
+      *out += "\\x";
+      *out += kHex[c >> 4];
+      *out += kHex[c & 0xf];
+    } else {
+      *out += ch;
+    }
   }
+}
+
+}  // namespace
+
+std::string EscapeForMessage(std::string_view text, std::size_t max_chars) {
+  std::string out;
+  AppendEscaped(&out, text, max_chars, false);
+  return out;
+}
+
+std::string QuoteForMessage(std::string_view text, std::size_t max_chars) {
+  std::string out = "\"";
+  AppendEscaped(&out, text, max_chars, true);
   out += '"';
   return out;
 }

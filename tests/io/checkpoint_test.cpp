@@ -82,6 +82,7 @@ TEST_P(CheckpointRejects, WithFileLineAndReason) {
   EXPECT_FALSE(ParseCheckpoint(GetParam().text, "state", &error));
   EXPECT_NE(error.find(GetParam().message), std::string::npos) << error;
   EXPECT_EQ(error.rfind("state.checkpoint state:", 0), 0u) << error;
+  for (const char ch : error) EXPECT_TRUE(ch >= 0x20 && ch < 0x7f) << error;
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -98,7 +99,12 @@ INSTANTIATE_TEST_SUITE_P(
         Bad{"escape", "ssrbias-checkpoint 1\nradar R%G valid 1 2 3 1 0 0 0 1 0 0 0 1\n", "bad radar id"},
         Bad{"tp", "ssrbias-checkpoint 1\ntransponder track:1 5\n", "malformed transponder line"},
         Bad{"tp_sigma", "ssrbias-checkpoint 1\ntransponder track:1 5 0 1 1\n", "not finite / not positive"},
-        Bad{"unknown", "ssrbias-checkpoint 1\nplot 1 2 3\n", "unknown line \"plot\""}),
+        Bad{"unknown", "ssrbias-checkpoint 1\nplot 1 2 3\n", "unknown line \"plot\""},
+        // User text in the message arrives escaped (issue 9 §8): no ESC, no line break.
+        Bad{"unknown_escaped", "ssrbias-checkpoint 1\n\x1b[2Jplot 1 2 3\n", "unknown line \"\\x1b[2Jplot\""},
+        Bad{"status_escaped", "ssrbias-checkpoint 1\nradar R1 \x1b]0;x\x07 1 2 3 1 0 0 0 1 0 0 0 1\n",
+            "unknown status \"\\x1b]0;x\\x07\""},
+        Bad{"tp_id_escaped", "ssrbias-checkpoint 1\ntransponder a%0Ab 5 0 1 1\n", "transponder \"a\\nb\": bias or sigma"}),
     [](const auto& info) { return std::string(info.param.name); });
 
 }  // namespace

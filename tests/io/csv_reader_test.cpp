@@ -227,6 +227,9 @@ const BadLine kBadLines[] = {
     {"mode_s_not_hex", "1,R1,100,10,T1,4CA2FG,7421,350", LineError::kBadModeS, "mode_s \"4CA2FG\" is not 6 hex digits"},
     {"mode_3a_not_octal", "1,R1,100,10,T1,4CA2F1,7428,350", LineError::kBadMode3A, "mode_3a \"7428\" is not 4 octal digits"},
     {"mode_3a_short", "1,R1,100,10,T1,4CA2F1,742,350", LineError::kBadMode3A, "mode_3a \"742\" is not 4 octal digits"},
+    {"terminal_escape_radar", "1,R\x1b[2J,100,10,T1,4CA2F1,7421,350", LineError::kUnknownRadar,
+     "unknown radar \"R\\x1b[2J\""},
+    {"tab_in_mode_s", "1,R1,100,10,T1,4C\tA2F,7421,350", LineError::kBadModeS, "mode_s \"4C\\tA2F\" is not 6 hex digits"},
     {"binary_garbage", "\x01\x02\xff,R1,100,10,T1,4CA2F1,7421,350", LineError::kMalformed,
      "time_s \"\\x01\\x02\\xff\" is not a number"},
 };

@@ -34,9 +34,16 @@ void AppendInt(std::string* out, std::int64_t value);
 /// Shortest round-trip text of a double as a new string.
 [[nodiscard]] std::string FormatDouble(double value);
 
-/// `text` in double quotes for an error message: non-printable bytes as \xNN,
-/// quotes and backslashes escaped, cut to `max_chars` with "..." so a garbage
-/// line cannot flood the log.
+/// User text (a YAML key or value, a CSV field, a radar id) made safe for a
+/// one-line message: printable ASCII as is, a backslash doubled, newline,
+/// carriage return and tab as \n \r \t, every other control byte, DEL and
+/// every byte >= 0x80 as \xNN — so no line break and no terminal escape
+/// sequence (ESC = \x1b, or a UTF-8 C1 control) reaches the log. Cut to
+/// `max_chars` input bytes with "..." so a garbage line cannot flood it.
+/// Every message that quotes user text goes through this function.
+[[nodiscard]] std::string EscapeForMessage(std::string_view text, std::size_t max_chars = 60);
+
+/// EscapeForMessage in double quotes, a double quote inside escaped too.
 [[nodiscard]] std::string QuoteForMessage(std::string_view text, std::size_t max_chars = 40);
 
 }  // namespace ssrbias::io
