@@ -2,6 +2,7 @@
 // configuration key), the value and the rule (ceres-solver style).
 #include "ssrbias/core/options.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <set>
 #include <sstream>
@@ -38,6 +39,23 @@ const char* ToString(FixedTransponderMode m) {
   return m == FixedTransponderMode::kCentralised ? "centralised" : "distributed";
 }
 
+namespace {
+// Text people read: whole numbers as integers ("100000", not "1e+05"),
+// others in the shortest form that reads back as `v` ("1e-09", "0.001").
+std::string Shortest(double v) {
+  char buf[64];
+  const bool whole = std::isfinite(v) && v == std::trunc(v) && std::fabs(v) < 1e15;
+  const auto [end, ec] = whole ? std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed)
+                               : std::to_chars(buf, buf + sizeof buf, v);
+  (void)ec;  // 64 bytes hold any double in either form
+  return std::string(buf, end);
+}
+}  // namespace
+
+std::string Range::Rule() const {
+  return std::string("must be in ") + (lo_open ? "(" : "[") + Shortest(lo) + ", " + Shortest(hi) + "]";
+}
+
 bool EstimationOptions::UsesNetworkFilter() const {
   if (scheme != 4) return false;
   switch (coupling) {
@@ -61,45 +79,40 @@ bool Fail(std::string* error, const std::string& key, T value, const char* rule)
   return false;
 }
 
-bool Positive(std::string* err, const std::string& key, double v) {
-  return (std::isfinite(v) && v > 0.0) ? true : Fail(err, key, v, "must be a finite number > 0");
-}
-bool NonNegative(std::string* err, const std::string& key, double v) {
-  return (std::isfinite(v) && v >= 0.0) ? true : Fail(err, key, v, "must be a finite number >= 0");
+bool InRange(std::string* err, const std::string& key, double v, const Range& range) {
+  return range.Contains(v) ? true : Fail(err, key, v, range.Rule().c_str());
 }
 
 }  // namespace
 
 bool EstimationOptions::Validate(std::string* error) const {
   const std::string p = "estimation.";
-  if (!Positive(error, p + "block_period_s", block_period_s)) return false;
+  if (!InRange(error, p + "block_period_s", block_period_s, limits::kBlockPeriodS)) return false;
   if (scheme < 1 || scheme > 4) return Fail(error, p + "scheme", scheme, "must be 1, 2, 3 or 4 (paper §6)");
-  if (!NonNegative(error, p + "pair_max_gap_s", pair_max_gap_s)) return false;
-  if (!Positive(error, p + "gate_chi2", gate_chi2)) return false;
+  if (!InRange(error, p + "pair_max_gap_s", pair_max_gap_s, limits::kPairMaxGapS)) return false;
+  if (!InRange(error, p + "gate_chi2", gate_chi2, limits::kGateChi2)) return false;
   if (min_pairs_per_block < 1) return Fail(error, p + "min_pairs_per_block", min_pairs_per_block, "must be >= 1");
-  if (!(max_condition_number > 1.0) || !std::isfinite(max_condition_number))
-    return Fail(error, p + "max_condition_number", max_condition_number, "must be a finite number > 1");
-  if (!NonNegative(error, p + "track_velocity_sigma_mps", track_velocity_sigma_mps)) return false;
-  if (!NonNegative(error, p + "manoeuvre_sigma_mps2", manoeuvre_sigma_mps2)) return false;
-  if (!Positive(error, p + "transponder_prior_sigma_m", transponder_prior_sigma_m)) return false;
-  if (!Positive(error, p + "prior_sigma_range_bias_m", prior_sigma_range_bias_m)) return false;
-  if (!Positive(error, p + "prior_sigma_range_gain", prior_sigma_range_gain)) return false;
-  if (!Positive(error, p + "prior_sigma_azimuth_deg", prior_sigma_azimuth_deg)) return false;
-  if (!NonNegative(error, p + "process_noise_range_bias_m", process_noise_range_bias_m)) return false;
-  if (!NonNegative(error, p + "process_noise_range_gain", process_noise_range_gain)) return false;
-  if (!NonNegative(error, p + "process_noise_azimuth_deg", process_noise_azimuth_deg)) return false;
-  if (!NonNegative(error, p + "ekf_plant_noise_range_bias_m", ekf_plant_noise_range_bias_m)) return false;
-  if (!NonNegative(error, p + "ekf_plant_noise_range_gain", ekf_plant_noise_range_gain)) return false;
-  if (!NonNegative(error, p + "ekf_plant_noise_azimuth_deg", ekf_plant_noise_azimuth_deg)) return false;
-  if (!Positive(error, p + "aircraft_timeout_s", aircraft_timeout_s)) return false;
+  if (!InRange(error, p + "max_condition_number", max_condition_number, limits::kMaxConditionNumber)) return false;
+  if (!InRange(error, p + "track_velocity_sigma_mps", track_velocity_sigma_mps, limits::kTrackVelocitySigmaMps)) return false;
+  if (!InRange(error, p + "manoeuvre_sigma_mps2", manoeuvre_sigma_mps2, limits::kManoeuvreSigmaMps2)) return false;
+  if (!InRange(error, p + "transponder_prior_sigma_m", transponder_prior_sigma_m, limits::kTransponderPriorSigmaM)) return false;
+  if (!InRange(error, p + "prior_sigma_range_bias_m", prior_sigma_range_bias_m, limits::kPriorSigmaRangeBiasM)) return false;
+  if (!InRange(error, p + "prior_sigma_range_gain", prior_sigma_range_gain, limits::kPriorSigmaRangeGain)) return false;
+  if (!InRange(error, p + "prior_sigma_azimuth_deg", prior_sigma_azimuth_deg, limits::kPriorSigmaAzimuthDeg)) return false;
+  if (!InRange(error, p + "process_noise_range_bias_m", process_noise_range_bias_m, limits::kNoiseRangeBiasM)) return false;
+  if (!InRange(error, p + "process_noise_range_gain", process_noise_range_gain, limits::kNoiseRangeGain)) return false;
+  if (!InRange(error, p + "process_noise_azimuth_deg", process_noise_azimuth_deg, limits::kNoiseAzimuthDeg)) return false;
+  if (!InRange(error, p + "ekf_plant_noise_range_bias_m", ekf_plant_noise_range_bias_m, limits::kNoiseRangeBiasM)) return false;
+  if (!InRange(error, p + "ekf_plant_noise_range_gain", ekf_plant_noise_range_gain, limits::kNoiseRangeGain)) return false;
+  if (!InRange(error, p + "ekf_plant_noise_azimuth_deg", ekf_plant_noise_azimuth_deg, limits::kNoiseAzimuthDeg)) return false;
+  if (!InRange(error, p + "aircraft_timeout_s", aircraft_timeout_s, limits::kAircraftTimeoutS)) return false;
   if (bootstrap_iterations < 0 || bootstrap_iterations > 50)
     return Fail(error, p + "bootstrap_iterations", bootstrap_iterations, "must be 0..50");
   if (stale_after_blocks < 1) return Fail(error, p + "stale_after_blocks", stale_after_blocks, "must be >= 1");
-  if (!(clock_window_s >= 10.0 && clock_window_s <= 86400.0))
-    return Fail(error, p + "clock_window_s", clock_window_s, "must be in [10, 86400]");
+  if (!InRange(error, p + "clock_window_s", clock_window_s, limits::kClockWindowS)) return false;
   if (!(late_tolerance_s >= 0.0 && late_tolerance_s <= clock_window_s))
     return Fail(error, p + "late_tolerance_s", late_tolerance_s, "must be in [0, clock_window_s]");
-  if (!Positive(error, p + "fixed_transponder_range_gain_sigma", fixed_transponder_range_gain_sigma)) return false;
+  if (!InRange(error, p + "fixed_transponder_range_gain_sigma", fixed_transponder_range_gain_sigma, limits::kFixedRangeGainSigma)) return false;
   if (coupling == Coupling::kNetwork) {
     if (scheme != 4) return Fail(error, p + "coupling", "network", "applies to scheme 4 only");
     if (estimator != Estimator::kMse)
@@ -112,8 +125,8 @@ bool EstimationOptions::Validate(std::string* error) const {
 }
 
 bool TransponderOptions::Validate(std::string* error) const {
-  if (!Positive(error, "transponder.prior_sigma_m", prior_sigma_m)) return false;
-  if (!Positive(error, "transponder.apply_below_sigma_m", apply_below_sigma_m)) return false;
+  if (!InRange(error, "transponder.prior_sigma_m", prior_sigma_m, limits::kTransponderSigmaM)) return false;
+  if (!InRange(error, "transponder.apply_below_sigma_m", apply_below_sigma_m, limits::kApplyBelowSigmaM)) return false;
   return true;
 }
 
@@ -132,12 +145,12 @@ bool NetworkOptions::Validate(std::string* error) const {
     const std::string k = "radars[" + std::to_string(i) + "].";
     if (r.id.empty()) return Fail(error, k + "id", "\"\"", "must not be empty");
     if (!ids.insert(r.id).second) return Fail(error, k + "id", r.id, "duplicate radar id");
-    if (!std::isfinite(r.x_m) || !std::isfinite(r.y_m))
-      return Fail(error, k + "position", r.x_m, "must be finite");
-    if (!Positive(error, k + "sigma_range_m", r.sigma_range_m)) return false;
-    if (!Positive(error, k + "sigma_azimuth_deg", r.sigma_azimuth_rad * kRadToDeg)) return false;
-    if (!Positive(error, k + "max_range_m", r.max_range_m)) return false;
-    if (!Positive(error, k + "scan_period_s", r.scan_period_s)) return false;
+    if (!InRange(error, k + "position.x_m", r.x_m, limits::kPlaneCoordinateM)) return false;
+    if (!InRange(error, k + "position.y_m", r.y_m, limits::kPlaneCoordinateM)) return false;
+    if (!InRange(error, k + "sigma_range_m", r.sigma_range_m, limits::kSigmaRangeM)) return false;
+    if (!InRange(error, k + "sigma_azimuth_deg", r.sigma_azimuth_rad * kRadToDeg, limits::kSigmaAzimuthDeg)) return false;
+    if (!InRange(error, k + "max_range_m", r.max_range_m, limits::kMaxRangeM)) return false;
+    if (!InRange(error, k + "scan_period_s", r.scan_period_s, limits::kScanPeriodS)) return false;
     if (r.sac < -1 || r.sac > 255) return Fail(error, k + "sac", r.sac, "must be 0..255");
     if (r.sic < -1 || r.sic > 255) return Fail(error, k + "sic", r.sic, "must be 0..255");
   }
@@ -150,10 +163,11 @@ bool NetworkOptions::Validate(std::string* error) const {
     if (f.identity.empty()) return Fail(error, k + "identity", "\"\"", "must not be empty (mode_s, mode_3a or track_id)");
     if (!ft_identities.insert(f.identity).second)
       return Fail(error, k + "identity", f.identity, "duplicate fixed transponder identity");
-    if (!std::isfinite(f.x_m) || !std::isfinite(f.y_m)) return Fail(error, k + "position", f.x_m, "must be finite");
-    if (!std::isfinite(f.delay_m)) return Fail(error, k + "delay_m", f.delay_m, "must be finite");
-    if (!Positive(error, k + "sigma_delay_m", f.sigma_delay_m)) return false;
-    if (!NonNegative(error, k + "sigma_position_m", f.sigma_position_m)) return false;
+    if (!InRange(error, k + "position.x_m", f.x_m, limits::kPlaneCoordinateM)) return false;
+    if (!InRange(error, k + "position.y_m", f.y_m, limits::kPlaneCoordinateM)) return false;
+    if (!InRange(error, k + "delay_m", f.delay_m, limits::kFixedDelayM)) return false;
+    if (!InRange(error, k + "sigma_delay_m", f.sigma_delay_m, limits::kFixedSigmaDelayM)) return false;
+    if (!InRange(error, k + "sigma_position_m", f.sigma_position_m, limits::kFixedSigmaPositionM)) return false;
   }
   return true;
 }

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <string>
 
 namespace ssrbias::io {
@@ -240,7 +241,7 @@ TEST(Config, RoundTripOfDefaultsAndAwkwardValues) {
   c.pipeline.network.radars[1].id = "2";  // numeric-looking id stays a string
   c.pipeline.network.radars[1].x_m = 0.1 + 0.2;  // not a short decimal
   c.pipeline.network.radars[1].sigma_azimuth_rad = 0.0123456789 * kDegToRad;
-  c.pipeline.network.radars[0].sigma_azimuth_rad = 1e-7;
+  c.pipeline.network.radars[0].sigma_azimuth_rad = 1e-6;
   c.dds.plots_topic_prefix = "";
   c.state.checkpoint = "/var/lib/ssrbias/state \"x\"";
   std::string diff;
@@ -258,6 +259,67 @@ TEST(Config, SameConfigNamesTheDifference) {
   b.pipeline.network.radars[1].max_range_m = 1;
   EXPECT_FALSE(SameConfig(a, b, &diff));
   EXPECT_NE(diff.find("radars[1]: radars[].max_range_m"), std::string::npos) << diff;
+}
+
+// The one key table drives writing and comparison: every key the writer
+// emits is one the parser knows (the round trip), and a change to any field
+// is named by SameConfig with its key.
+TEST(Config, SameConfigNamesEveryKeyOfTheTable) {
+  const ServiceConfig base = ParseConfig(kMinimal);
+  struct Change {
+    const char* key;
+    std::function<void(ServiceConfig&)> apply;
+  };
+  const Change changes[] = {
+      {"system.projection", [](auto& c) { c.system.projection = Projection::kWgs84; }},
+      {"system.origin", [](auto& c) { c.system.origin_lon_deg = 2.0; }},
+      {"system.default_height_m", [](auto& c) { c.system.default_height_m = 1.0; }},
+      {"radars (count)", [](auto& c) { c.pipeline.network.radars.pop_back(); }},
+      {"radars[0]: radars[].id", [](auto& c) { c.pipeline.network.radars[0].id = std::string("X"); }},
+      {"radars[0]: radars[].sac", [](auto& c) { c.pipeline.network.radars[0].sac = 3; }},
+      {"radars[1]: radars[].position", [](auto& c) { c.pipeline.network.radars[1].y_m = 1.0; }},
+      {"radars[1]: radars[].sigma_azimuth_deg", [](auto& c) { c.pipeline.network.radars[1].sigma_azimuth_rad *= 2; }},
+      {"radars[0]: radars[].scan_period_s", [](auto& c) { c.pipeline.network.radars[0].scan_period_s = 5; }},
+      {"estimation.block_period_s", [](auto& c) { c.pipeline.estimation.block_period_s = 30; }},
+      {"estimation.estimator", [](auto& c) { c.pipeline.estimation.estimator = Estimator::kEkf; }},
+      {"estimation.coupling", [](auto& c) { c.pipeline.estimation.coupling = Coupling::kPair; }},
+      {"estimation.transponder_nuisance", [](auto& c) { c.pipeline.estimation.transponder_nuisance = false; }},
+      {"estimation.bootstrap_iterations", [](auto& c) { c.pipeline.estimation.bootstrap_iterations = 1; }},
+      {"estimation.fixed_transponder_mode",
+       [](auto& c) { c.pipeline.estimation.fixed_transponder_mode = FixedTransponderMode::kDistributed; }},
+      {"transponder.apply_below_sigma_m", [](auto& c) { c.pipeline.transponder.apply_below_sigma_m = 5; }},
+      {"dds.domain_id", [](auto& c) { c.dds.domain_id = 9; }},
+      {"dds.profiles_file", [](auto& c) { c.dds.profiles_file = std::string("x.xml"); }},
+      {"dds.plots_topic_prefix", [](auto& c) { c.dds.plots_topic_prefix.clear(); }},
+      {"state.checkpoint", [](auto& c) { c.state.checkpoint = std::string("/tmp/s"); }},
+      {"logging.level", [](auto& c) { c.logging.level = std::string("warn"); }},
+      {"logging.status_period_s", [](auto& c) { c.logging.status_period_s = 1; }},
+  };
+  for (const Change& change : changes) {
+    ServiceConfig changed = base;
+    change.apply(changed);
+    std::string diff;
+    EXPECT_FALSE(SameConfig(base, changed, &diff)) << change.key;
+    EXPECT_EQ(diff.rfind(change.key, 0), 0u) << "expected " << change.key << ", got " << diff;
+  }
+}
+
+TEST(Config, WrittenKeysAreTheParsedOnes) {
+  // Every "key:" line of the written file parses: a key the writer emits but
+  // the parser did not know would be refused as unknown here.
+  ServiceConfig c = ParseConfig(kMinimal);
+  c.pipeline.network.radars[0].sac = 1;
+  c.pipeline.network.radars[0].sic = 2;
+  c.state.checkpoint = "/var/lib/ssrbias/state";
+  c.dds.profiles_file = "p.xml";
+  const std::string text = ConfigToYaml(c);
+  for (const char* key : {"block_period_s:", "fixed_transponder_range_gain_sigma:", "apply_below_sigma_m:",
+                          "bias_topic_prefix:", "checkpoint:", "status_period_s:", "sac: 1", "sic: 2",
+                          "origin: {lat_deg: 40, lon_deg: -3.5}", "position: {x_m: 150000, y_m: 0}"}) {
+    EXPECT_NE(text.find(key), std::string::npos) << key << "\n" << text;
+  }
+  std::string diff;
+  EXPECT_TRUE(SameConfig(c, ParseConfig(text), &diff)) << diff << "\n" << text;
 }
 
 TEST(Config, EmptySectionsMeanDefaults) {
@@ -287,12 +349,17 @@ TEST_P(ConfigRejects, OneLineNamingKeyValueAndRule) {
   EXPECT_NE(e.find(r.message), std::string::npos) << "message: " << e << "\nexpected: " << r.message;
   EXPECT_EQ(e.rfind("config.yaml", 0), 0u) << e;   // starts with the file
   EXPECT_EQ(e.find('\n'), std::string::npos) << e;  // one line
+  // No control byte, no ESC, no non-ASCII byte: user text arrives escaped.
+  for (const char ch : e) {
+    const auto c = static_cast<unsigned char>(ch);
+    EXPECT_TRUE(c >= 0x20 && c < 0x7f) << "byte " << static_cast<int>(c) << " in: " << e;
+  }
 }
 
 const Rejection kRejections[] = {
     // The example in the brief, verbatim.
     {"negative_block_period", WithSection("estimation:\n  block_period_s: -5\n"),
-     "config.yaml: estimation.block_period_s = -5: must be > 0"},
+     "config.yaml: estimation.block_period_s = -5: must be in [1, 86400]"},
     {"unknown_key", WithSection("estimation:\n  blok_period_s: 60\n"),
      "config.yaml: estimation.blok_period_s: unknown key (did you mean estimation.block_period_s?)"},
     {"unknown_top_key", WithSection("estimaton: {}\n"), "config.yaml: estimaton: unknown key (did you mean estimation?)"},
@@ -332,10 +399,10 @@ const Rejection kRejections[] = {
     {"position_not_number", WithRadar1("").replace(WithRadar1("").find("x_m: 0"), 6, "x_m: east"),
      "radars[0].position.x_m = east: must be a number"},
     {"position_not_map", "radars:\n  - {id: R1, position: [0, 0]}\n", "radars[0].position = (a list): must be a mapping"},
-    {"zero_sigma_range", WithRadar1("    sigma_range_m: 0\n"), "radars[0].sigma_range_m = 0: must be > 0"},
-    {"negative_sigma_azimuth", WithRadar1("    sigma_azimuth_deg: -0.05\n"), "radars[0].sigma_azimuth_deg = -0.05: must be > 0"},
-    {"zero_max_range", WithRadar1("    max_range_m: 0\n"), "radars[0].max_range_m = 0: must be > 0"},
-    {"negative_scan_period", WithRadar1("    scan_period_s: -4\n"), "radars[0].scan_period_s = -4: must be > 0"},
+    {"zero_sigma_range", WithRadar1("    sigma_range_m: 0\n"), "radars[0].sigma_range_m = 0: must be in [0.1, 10000]"},
+    {"negative_sigma_azimuth", WithRadar1("    sigma_azimuth_deg: -0.05\n"), "radars[0].sigma_azimuth_deg = -0.05: must be in [1e-05, 10]"},
+    {"zero_max_range", WithRadar1("    max_range_m: 0\n"), "radars[0].max_range_m = 0: must be in [1000, 1000000]"},
+    {"negative_scan_period", WithRadar1("    scan_period_s: -4\n"), "radars[0].scan_period_s = -4: must be in [0.5, 60]"},
     {"sigma_not_number", WithRadar1("    sigma_range_m: thirty\n"), "radars[0].sigma_range_m = thirty: must be a number"},
     {"sigma_is_list", WithRadar1("    sigma_range_m: [30]\n"), "radars[0].sigma_range_m = (a list): must be a number"},
     {"sigma_empty", WithRadar1("    sigma_range_m:\n"), "radars[0].sigma_range_m = (empty): must be a number"},
@@ -359,14 +426,14 @@ const Rejection kRejections[] = {
     {"scheme_not_integer", WithSection("estimation: {scheme: four}\n"), "estimation.scheme = four: must be an integer"},
     {"bad_combination", WithSection("estimation: {combination: median}\n"), "estimation.combination = median: must be one of mean|bayes"},
     {"bad_pairs", WithSection("estimation: {pairs: some}\n"), "estimation.pairs = some: must be one of all|disjoint|adjacent"},
-    {"negative_pair_gap", WithSection("estimation: {pair_max_gap_s: -1}\n"), "estimation.pair_max_gap_s = -1: must be >= 0"},
-    {"negative_manoeuvre_sigma", WithSection("estimation: {manoeuvre_sigma_mps2: -0.5}\n"), "estimation.manoeuvre_sigma_mps2 = -0.5: must be >= 0"},
+    {"negative_pair_gap", WithSection("estimation: {pair_max_gap_s: -1}\n"), "estimation.pair_max_gap_s = -1: must be in [0, 600]"},
+    {"negative_manoeuvre_sigma", WithSection("estimation: {manoeuvre_sigma_mps2: -0.5}\n"), "estimation.manoeuvre_sigma_mps2 = -0.5: must be in [0, 100]"},
     {"bad_coupling", WithSection("estimation: {coupling: tight}\n"), "estimation.coupling = tight: must be one of auto|network|pair"},
     {"bootstrap_too_many", WithSection("estimation: {bootstrap_iterations: 51}\n"), "estimation.bootstrap_iterations = 51: must be in 0..50"},
     {"bad_fixed_mode", WithSection("estimation: {fixed_transponder_mode: central}\n"),
      "estimation.fixed_transponder_mode = central: must be one of centralised|distributed"},
     {"zero_fixed_gain_sigma", WithSection("estimation: {fixed_transponder_range_gain_sigma: 0}\n"),
-     "estimation.fixed_transponder_range_gain_sigma = 0: must be > 0"},
+     "estimation.fixed_transponder_range_gain_sigma = 0: must be in [1e-09, 0.1]"},
     {"fixed_not_list", WithSection("fixed_transponders: {id: P}\n"), "fixed_transponders = (a mapping): must be a list"},
     {"fixed_without_id", WithSection("fixed_transponders:\n  - {mode_3a: \"7776\", position: {x_m: 0, y_m: 0}}\n"),
      "fixed_transponders[0].id: required"},
@@ -395,31 +462,31 @@ const Rejection kRejections[] = {
                  "  - {id: Q, mode_s: 3C0F01, position: {x_m: 0, y_m: 0}}\n"),
      "fixed_transponders[1].mode_s = 3C0F01: duplicate fixed transponder identity (also fixed_transponders[0])"},
     {"fixed_zero_sigma_delay", WithSection("fixed_transponders:\n  - {id: P, mode_3a: \"7776\", position: {x_m: 0, y_m: 0}, sigma_delay_m: 0}\n"),
-     "fixed_transponders[0].sigma_delay_m = 0: must be > 0"},
+     "fixed_transponders[0].sigma_delay_m = 0: must be in [0.001, 10000]"},
     {"fixed_negative_sigma_position", WithSection("fixed_transponders:\n  - {id: P, mode_3a: \"7776\", position: {x_m: 0, y_m: 0}, sigma_position_m: -1}\n"),
-     "fixed_transponders[0].sigma_position_m = -1: must be >= 0"},
+     "fixed_transponders[0].sigma_position_m = -1: must be in [0, 10000]"},
     {"fixed_unknown_key", WithSection("fixed_transponders:\n  - {id: P, mode_3a: \"7776\", position: {x_m: 0, y_m: 0}, delay: 3}\n"),
      "fixed_transponders[0].delay: unknown key (did you mean fixed_transponders[0].delay_m?)"},
-    {"zero_gate", WithSection("estimation: {gate_chi2: 0}\n"), "estimation.gate_chi2 = 0: must be > 0"},
+    {"zero_gate", WithSection("estimation: {gate_chi2: 0}\n"), "estimation.gate_chi2 = 0: must be in [1, 10000]"},
     {"zero_min_pairs", WithSection("estimation: {min_pairs_per_block: 0}\n"), "estimation.min_pairs_per_block = 0: must be in 1..1000000000"},
-    {"condition_number_one", WithSection("estimation: {max_condition_number: 1}\n"), "estimation.max_condition_number = 1: must be > 1"},
-    {"negative_velocity_sigma", WithSection("estimation: {track_velocity_sigma_mps: -2}\n"), "estimation.track_velocity_sigma_mps = -2: must be >= 0"},
+    {"condition_number_one", WithSection("estimation: {max_condition_number: 1}\n"), "estimation.max_condition_number = 1: must be in (1, 1e+15]"},
+    {"negative_velocity_sigma", WithSection("estimation: {track_velocity_sigma_mps: -2}\n"), "estimation.track_velocity_sigma_mps = -2: must be in [0, 100]"},
     {"nuisance_not_bool", WithSection("estimation: {transponder_nuisance: maybe}\n"), "estimation.transponder_nuisance = maybe: must be true or false"},
-    {"zero_transponder_prior", WithSection("estimation: {transponder_prior_sigma_m: 0}\n"), "estimation.transponder_prior_sigma_m = 0: must be > 0"},
-    {"zero_prior_range_bias", WithSection("estimation: {prior_sigma_range_bias_m: 0}\n"), "estimation.prior_sigma_range_bias_m = 0: must be > 0"},
-    {"zero_prior_gain", WithSection("estimation: {prior_sigma_range_gain: 0}\n"), "estimation.prior_sigma_range_gain = 0: must be > 0"},
-    {"zero_prior_azimuth", WithSection("estimation: {prior_sigma_azimuth_deg: -1}\n"), "estimation.prior_sigma_azimuth_deg = -1: must be > 0"},
-    {"negative_process_noise_r", WithSection("estimation: {process_noise_range_bias_m: -1}\n"), "estimation.process_noise_range_bias_m = -1: must be >= 0"},
-    {"negative_process_noise_k", WithSection("estimation: {process_noise_range_gain: -1}\n"), "estimation.process_noise_range_gain = -1: must be >= 0"},
-    {"negative_process_noise_a", WithSection("estimation: {process_noise_azimuth_deg: -1}\n"), "estimation.process_noise_azimuth_deg = -1: must be >= 0"},
-    {"negative_plant_noise_r", WithSection("estimation: {ekf_plant_noise_range_bias_m: -1}\n"), "estimation.ekf_plant_noise_range_bias_m = -1: must be >= 0"},
-    {"negative_plant_noise_k", WithSection("estimation: {ekf_plant_noise_range_gain: -1}\n"), "estimation.ekf_plant_noise_range_gain = -1: must be >= 0"},
-    {"negative_plant_noise_a", WithSection("estimation: {ekf_plant_noise_azimuth_deg: -1}\n"), "estimation.ekf_plant_noise_azimuth_deg = -1: must be >= 0"},
-    {"zero_aircraft_timeout", WithSection("estimation: {aircraft_timeout_s: 0}\n"), "estimation.aircraft_timeout_s = 0: must be > 0"},
+    {"zero_transponder_prior", WithSection("estimation: {transponder_prior_sigma_m: 0}\n"), "estimation.transponder_prior_sigma_m = 0: must be in [0.001, 10000]"},
+    {"zero_prior_range_bias", WithSection("estimation: {prior_sigma_range_bias_m: 0}\n"), "estimation.prior_sigma_range_bias_m = 0: must be in [0.001, 100000]"},
+    {"zero_prior_gain", WithSection("estimation: {prior_sigma_range_gain: 0}\n"), "estimation.prior_sigma_range_gain = 0: must be in [1e-09, 0.1]"},
+    {"zero_prior_azimuth", WithSection("estimation: {prior_sigma_azimuth_deg: -1}\n"), "estimation.prior_sigma_azimuth_deg = -1: must be in [1e-06, 10]"},
+    {"negative_process_noise_r", WithSection("estimation: {process_noise_range_bias_m: -1}\n"), "estimation.process_noise_range_bias_m = -1: must be in [0, 100]"},
+    {"negative_process_noise_k", WithSection("estimation: {process_noise_range_gain: -1}\n"), "estimation.process_noise_range_gain = -1: must be in [0, 0.01]"},
+    {"negative_process_noise_a", WithSection("estimation: {process_noise_azimuth_deg: -1}\n"), "estimation.process_noise_azimuth_deg = -1: must be in [0, 1]"},
+    {"negative_plant_noise_r", WithSection("estimation: {ekf_plant_noise_range_bias_m: -1}\n"), "estimation.ekf_plant_noise_range_bias_m = -1: must be in [0, 100]"},
+    {"negative_plant_noise_k", WithSection("estimation: {ekf_plant_noise_range_gain: -1}\n"), "estimation.ekf_plant_noise_range_gain = -1: must be in [0, 0.01]"},
+    {"negative_plant_noise_a", WithSection("estimation: {ekf_plant_noise_azimuth_deg: -1}\n"), "estimation.ekf_plant_noise_azimuth_deg = -1: must be in [0, 1]"},
+    {"zero_aircraft_timeout", WithSection("estimation: {aircraft_timeout_s: 0}\n"), "estimation.aircraft_timeout_s = 0: must be in [1, 86400]"},
     {"zero_stale_blocks", WithSection("estimation: {stale_after_blocks: 0}\n"), "estimation.stale_after_blocks = 0: must be in 1..1000000000"},
     {"transponder_enabled_not_bool", WithSection("transponder: {enabled: 2}\n"), "transponder.enabled = 2: must be true or false"},
-    {"transponder_prior", WithSection("transponder: {prior_sigma_m: 0}\n"), "transponder.prior_sigma_m = 0: must be > 0"},
-    {"transponder_apply_below", WithSection("transponder: {apply_below_sigma_m: -1}\n"), "transponder.apply_below_sigma_m = -1: must be > 0"},
+    {"transponder_prior", WithSection("transponder: {prior_sigma_m: 0}\n"), "transponder.prior_sigma_m = 0: must be in [0.001, 10000]"},
+    {"transponder_apply_below", WithSection("transponder: {apply_below_sigma_m: -1}\n"), "transponder.apply_below_sigma_m = -1: must be in (0, 1000000000]"},
     {"domain_id_range", WithSection("dds: {domain_id: 233}\n"), "dds.domain_id = 233: must be in 0..232"},
     {"domain_id_not_integer", WithSection("dds: {domain_id: zero}\n"), "dds.domain_id = zero: must be an integer"},
     {"empty_profiles_file", WithSection("dds: {profiles_file: \"\"}\n"), "dds.profiles_file = \"\": must not be empty"},
@@ -427,7 +494,48 @@ const Rejection kRejections[] = {
     {"tracks_topic_list", WithSection("dds: {tracks_topic: [a]}\n"), "dds.tracks_topic = (a list): must be a string"},
     {"checkpoint_map", WithSection("state: {checkpoint: {a: 1}}\n"), "state.checkpoint = (a mapping): must be a string"},
     {"bad_log_level", WithSection("logging: {level: verbose}\n"), "logging.level = verbose: must be one of trace|debug|info|warn|error|critical|off"},
-    {"zero_status_period", WithSection("logging: {status_period_s: 0}\n"), "logging.status_period_s = 0: must be > 0"},
+    // Issue 9 §3: nonsense that used to be accepted (exit 0, no estimate or silent overflow).
+    {"block_period_milli", WithSection("estimation: {block_period_s: 1e-3}\n"),
+     "config.yaml: estimation.block_period_s = 1e-3: must be in [1, 86400]"},
+    {"block_period_denormal", WithSection("estimation: {block_period_s: 1e-300}\n"),
+     "estimation.block_period_s = 1e-300: must be in [1, 86400]"},
+    {"block_period_two_days", WithSection("estimation: {block_period_s: 172800}\n"),
+     "estimation.block_period_s = 172800: must be in [1, 86400]"},
+    {"process_noise_huge", WithSection("estimation: {process_noise_range_bias_m: 1e300}\n"),
+     "estimation.process_noise_range_bias_m = 1e300: must be in [0, 100]"},
+    {"plant_noise_huge", WithSection("estimation: {ekf_plant_noise_azimuth_deg: 1e200}\n"),
+     "estimation.ekf_plant_noise_azimuth_deg = 1e200: must be in [0, 1]"},
+    {"gate_denormal", WithSection("estimation: {gate_chi2: 1e-300}\n"), "estimation.gate_chi2 = 1e-300: must be in [1, 10000]"},
+    {"gate_huge", WithSection("estimation: {gate_chi2: 1e9}\n"), "estimation.gate_chi2 = 1e9: must be in [1, 10000]"},
+    {"condition_number_huge", WithSection("estimation: {max_condition_number: 1e300}\n"),
+     "estimation.max_condition_number = 1e300: must be in (1, 1e+15]"},
+    {"timeout_huge", WithSection("estimation: {aircraft_timeout_s: 1e300}\n"),
+     "estimation.aircraft_timeout_s = 1e300: must be in [1, 86400]"},
+    {"prior_gain_huge", WithSection("estimation: {prior_sigma_range_gain: 1e10}\n"),
+     "estimation.prior_sigma_range_gain = 1e10: must be in [1e-09, 0.1]"},
+    {"scan_period_tiny", WithRadar1("    scan_period_s: 1e-300\n"), "radars[0].scan_period_s = 1e-300: must be in [0.5, 60]"},
+    {"scan_period_hour", WithRadar1("    scan_period_s: 3600\n"), "radars[0].scan_period_s = 3600: must be in [0.5, 60]"},
+    {"sigma_range_huge", WithRadar1("    sigma_range_m: 1e300\n"), "radars[0].sigma_range_m = 1e300: must be in [0.1, 10000]"},
+    {"sigma_azimuth_huge", WithRadar1("    sigma_azimuth_deg: 90\n"), "radars[0].sigma_azimuth_deg = 90: must be in [1e-05, 10]"},
+    {"max_range_huge", WithRadar1("    max_range_m: 1e9\n"), "radars[0].max_range_m = 1e9: must be in [1000, 1000000]"},
+    {"position_huge", WithRadar1("").replace(WithRadar1("").find("x_m: 0"), 6, "x_m: 1e300"),
+     "radars[0].position.x_m = 1e300: must be in [-10000000, 10000000]"},
+    {"fixed_delay_huge", WithSection("fixed_transponders:\n  - {id: P, mode_3a: \"7776\", position: {x_m: 0, y_m: 0}, delay_m: 1e300}\n"),
+     "fixed_transponders[0].delay_m = 1e300: must be in [-10000, 10000]"},
+    {"transponder_prior_huge", WithSection("transponder: {prior_sigma_m: 1e300}\n"),
+     "transponder.prior_sigma_m = 1e300: must be in [0.001, 10000]"},
+    {"status_period_tiny", WithSection("logging: {status_period_s: 1e-9}\n"), "logging.status_period_s = 1e-9: must be in [0.1, 86400]"},
+    // Issue 9 §8: user text in a message is escaped (a key, a value, a radar id).
+    {"escaped_key", WithSection("estimation:\n  \"blo\\x1b[31mk\": 1\n"), "estimation.blo\\x1b[31mk: unknown key"},
+    {"escaped_key_newline", WithSection("logging:\n  \"a\\nb\": 1\n"), "logging.a\\nb: unknown key"},
+    {"escaped_radar_id", "radars:\n  - id: \"R\\n1\"\n    position: {x_m: 0, y_m: 0}\n",
+     "radars[0].id = \"R\\n1\": must be 1 to 64 characters"},
+    {"escaped_value_esc", WithSection("estimation: {estimator: \"\\e[2Jmse\"}\n"),
+     "estimation.estimator = \"\\x1b[2Jmse\": must be one of lse|mse|ekf"},
+    {"escaped_value_utf8_c1", WithSection("logging: {level: \"\\u009b31m\"}\n"),
+     "logging.level = \"\\xc2\\x9b31m\": must be one of"},
+    {"escaped_backslash", WithSection("estimation: {pairs: \"a\\\\b\"}\n"), "estimation.pairs = \"a\\\\b\": must be one of"},
+    {"zero_status_period", WithSection("logging: {status_period_s: 0}\n"), "logging.status_period_s = 0: must be in [0.1, 86400]"},
 };
 
 INSTANTIATE_TEST_SUITE_P(Every, ConfigRejects, ::testing::ValuesIn(kRejections),
@@ -473,7 +581,7 @@ TEST(Config, LoadConfigReadsAFileAndNamesIt) {
     (void)LoadConfig(path);
     ADD_FAILURE() << "accepted";
   } catch (const ConfigError& e) {
-    EXPECT_EQ(std::string(e.what()), path + ": estimation.block_period_s = -5: must be > 0");
+    EXPECT_EQ(std::string(e.what()), path + ": estimation.block_period_s = -5: must be in [1, 86400]");
   }
   std::filesystem::remove_all(dir);
 }

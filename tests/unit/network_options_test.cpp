@@ -109,7 +109,7 @@ INSTANTIATE_TEST_SUITE_P(
                   "estimation.fixed_transponder_mode = centralised: needs the network filter (scheme 4, coupling "
                   "network or auto with estimator mse and pairs all); use distributed"},
         Rejection{"gain_sigma", [](auto& o) { o.estimation.fixed_transponder_range_gain_sigma = 0; },
-                  "estimation.fixed_transponder_range_gain_sigma = 0: must be a finite number > 0"},
+                  "estimation.fixed_transponder_range_gain_sigma = 0: must be in [1e-09, 0.1]"},
         Rejection{"ft_id", [](auto& o) { o.network.fixed_transponders[0].id = ""; },
                   "fixed_transponders[0].id = \"\": must not be empty"},
         Rejection{"ft_dup", [](auto& o) { o.network.fixed_transponders.push_back(o.network.fixed_transponders[0]); },
@@ -123,13 +123,13 @@ INSTANTIATE_TEST_SUITE_P(
         Rejection{"ft_identity", [](auto& o) { o.network.fixed_transponders[0].identity = ""; },
                   "fixed_transponders[0].identity = \"\": must not be empty (mode_s, mode_3a or track_id)"},
         Rejection{"ft_position", [](auto& o) { o.network.fixed_transponders[0].y_m = std::nan(""); },
-                  "fixed_transponders[0].position = 1000: must be finite"},
+                  "fixed_transponders[0].position.y_m = nan: must be in [-10000000, 10000000]"},
         Rejection{"ft_delay", [](auto& o) { o.network.fixed_transponders[0].delay_m = std::nan(""); },
-                  "fixed_transponders[0].delay_m = nan: must be finite"},
+                  "fixed_transponders[0].delay_m = nan: must be in [-10000, 10000]"},
         Rejection{"ft_sigma_delay", [](auto& o) { o.network.fixed_transponders[0].sigma_delay_m = 0; },
-                  "fixed_transponders[0].sigma_delay_m = 0: must be a finite number > 0"},
+                  "fixed_transponders[0].sigma_delay_m = 0: must be in [0.001, 10000]"},
         Rejection{"ft_sigma_position", [](auto& o) { o.network.fixed_transponders[0].sigma_position_m = -1; },
-                  "fixed_transponders[0].sigma_position_m = -1: must be a finite number >= 0"}),
+                  "fixed_transponders[0].sigma_position_m = -1: must be in [0, 10000]"}),
     [](const auto& i) { return std::string(i.param.name); });
 
 }  // namespace

@@ -3,7 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <functional>
+#include <limits>
 
 namespace ssrbias {
 namespace {
@@ -41,58 +43,115 @@ INSTANTIATE_TEST_SUITE_P(
                   "radars[1].id = R1: duplicate radar id"},
         Rejection{"empty_id", [](auto& o) { o.network.radars[0].id = ""; }, "radars[0].id = \"\": must not be empty"},
         Rejection{"sigma_range", [](auto& o) { o.network.radars[0].sigma_range_m = 0; },
-                  "radars[0].sigma_range_m = 0: must be a finite number > 0"},
+                  "radars[0].sigma_range_m = 0: must be in [0.1, 10000]"},
         Rejection{"sigma_azimuth", [](auto& o) { o.network.radars[0].sigma_azimuth_rad = -1e-3; },
-                  "radars[0].sigma_azimuth_deg = -0.05729577951: must be a finite number > 0"},
+                  "radars[0].sigma_azimuth_deg = -0.05729577951: must be in [1e-05, 10]"},
         Rejection{"max_range", [](auto& o) { o.network.radars[0].max_range_m = std::nan(""); },
-                  "radars[0].max_range_m = nan: must be a finite number > 0"},
+                  "radars[0].max_range_m = nan: must be in [1000, 1000000]"},
         Rejection{"scan", [](auto& o) { o.network.radars[0].scan_period_s = 0; },
-                  "radars[0].scan_period_s = 0: must be a finite number > 0"},
+                  "radars[0].scan_period_s = 0: must be in [0.5, 60]"},
         Rejection{"sac", [](auto& o) { o.network.radars[0].sac = 300; }, "radars[0].sac = 300: must be 0..255"},
         Rejection{"sic", [](auto& o) { o.network.radars[0].sic = -7; }, "radars[0].sic = -7: must be 0..255"},
         Rejection{"position", [](auto& o) { o.network.radars[0].x_m = std::numeric_limits<double>::infinity(); },
-                  "radars[0].position = inf: must be finite"},
+                  "radars[0].position.x_m = inf: must be in [-10000000, 10000000]"},
         Rejection{"block", [](auto& o) { o.estimation.block_period_s = -5; },
-                  "estimation.block_period_s = -5: must be a finite number > 0"},
+                  "estimation.block_period_s = -5: must be in [1, 86400]"},
         Rejection{"scheme", [](auto& o) { o.estimation.scheme = 5; }, "estimation.scheme = 5: must be 1, 2, 3 or 4 (paper §6)"},
         Rejection{"gap", [](auto& o) { o.estimation.pair_max_gap_s = -1; },
-                  "estimation.pair_max_gap_s = -1: must be a finite number >= 0"},
-        Rejection{"gate", [](auto& o) { o.estimation.gate_chi2 = 0; }, "estimation.gate_chi2 = 0: must be a finite number > 0"},
+                  "estimation.pair_max_gap_s = -1: must be in [0, 600]"},
+        Rejection{"gate", [](auto& o) { o.estimation.gate_chi2 = 0; }, "estimation.gate_chi2 = 0: must be in [1, 10000]"},
         Rejection{"min_pairs", [](auto& o) { o.estimation.min_pairs_per_block = 0; },
                   "estimation.min_pairs_per_block = 0: must be >= 1"},
         Rejection{"cond", [](auto& o) { o.estimation.max_condition_number = 0.5; },
-                  "estimation.max_condition_number = 0.5: must be a finite number > 1"},
+                  "estimation.max_condition_number = 0.5: must be in (1, 1e+15]"},
         Rejection{"track_sigma", [](auto& o) { o.estimation.track_velocity_sigma_mps = -1; },
-                  "estimation.track_velocity_sigma_mps = -1: must be a finite number >= 0"},
+                  "estimation.track_velocity_sigma_mps = -1: must be in [0, 100]"},
         Rejection{"tp_prior", [](auto& o) { o.estimation.transponder_prior_sigma_m = 0; },
-                  "estimation.transponder_prior_sigma_m = 0: must be a finite number > 0"},
+                  "estimation.transponder_prior_sigma_m = 0: must be in [0.001, 10000]"},
         Rejection{"prior_r", [](auto& o) { o.estimation.prior_sigma_range_bias_m = 0; },
-                  "estimation.prior_sigma_range_bias_m = 0: must be a finite number > 0"},
+                  "estimation.prior_sigma_range_bias_m = 0: must be in [0.001, 100000]"},
         Rejection{"prior_k", [](auto& o) { o.estimation.prior_sigma_range_gain = -1; },
-                  "estimation.prior_sigma_range_gain = -1: must be a finite number > 0"},
+                  "estimation.prior_sigma_range_gain = -1: must be in [1e-09, 0.1]"},
         Rejection{"prior_a", [](auto& o) { o.estimation.prior_sigma_azimuth_deg = 0; },
-                  "estimation.prior_sigma_azimuth_deg = 0: must be a finite number > 0"},
+                  "estimation.prior_sigma_azimuth_deg = 0: must be in [1e-06, 10]"},
         Rejection{"q_r", [](auto& o) { o.estimation.process_noise_range_bias_m = -1; },
-                  "estimation.process_noise_range_bias_m = -1: must be a finite number >= 0"},
+                  "estimation.process_noise_range_bias_m = -1: must be in [0, 100]"},
         Rejection{"q_k", [](auto& o) { o.estimation.process_noise_range_gain = -1; },
-                  "estimation.process_noise_range_gain = -1: must be a finite number >= 0"},
+                  "estimation.process_noise_range_gain = -1: must be in [0, 0.01]"},
         Rejection{"q_a", [](auto& o) { o.estimation.process_noise_azimuth_deg = -1; },
-                  "estimation.process_noise_azimuth_deg = -1: must be a finite number >= 0"},
+                  "estimation.process_noise_azimuth_deg = -1: must be in [0, 1]"},
         Rejection{"ekf_r", [](auto& o) { o.estimation.ekf_plant_noise_range_bias_m = -1; },
-                  "estimation.ekf_plant_noise_range_bias_m = -1: must be a finite number >= 0"},
+                  "estimation.ekf_plant_noise_range_bias_m = -1: must be in [0, 100]"},
         Rejection{"ekf_k", [](auto& o) { o.estimation.ekf_plant_noise_range_gain = -1; },
-                  "estimation.ekf_plant_noise_range_gain = -1: must be a finite number >= 0"},
+                  "estimation.ekf_plant_noise_range_gain = -1: must be in [0, 0.01]"},
         Rejection{"ekf_a", [](auto& o) { o.estimation.ekf_plant_noise_azimuth_deg = -1; },
-                  "estimation.ekf_plant_noise_azimuth_deg = -1: must be a finite number >= 0"},
+                  "estimation.ekf_plant_noise_azimuth_deg = -1: must be in [0, 1]"},
         Rejection{"timeout", [](auto& o) { o.estimation.aircraft_timeout_s = 0; },
-                  "estimation.aircraft_timeout_s = 0: must be a finite number > 0"},
+                  "estimation.aircraft_timeout_s = 0: must be in [1, 86400]"},
         Rejection{"stale", [](auto& o) { o.estimation.stale_after_blocks = 0; },
                   "estimation.stale_after_blocks = 0: must be >= 1"},
         Rejection{"tp_sigma", [](auto& o) { o.transponder.prior_sigma_m = 0; },
-                  "transponder.prior_sigma_m = 0: must be a finite number > 0"},
+                  "transponder.prior_sigma_m = 0: must be in [0.001, 10000]"},
+        // Issue 9 §3: values that used to be accepted and ran to nonsense.
+        Rejection{"block_tiny", [](auto& o) { o.estimation.block_period_s = 1e-3; },
+                  "estimation.block_period_s = 0.001: must be in [1, 86400]"},
+        Rejection{"block_denormal", [](auto& o) { o.estimation.block_period_s = 1e-300; },
+                  "estimation.block_period_s = 1e-300: must be in [1, 86400]"},
+        Rejection{"block_over_a_day", [](auto& o) { o.estimation.block_period_s = 86401; },
+                  "estimation.block_period_s = 86401: must be in [1, 86400]"},
+        Rejection{"q_r_huge", [](auto& o) { o.estimation.process_noise_range_bias_m = 1e300; },
+                  "estimation.process_noise_range_bias_m = 1e+300: must be in [0, 100]"},
+        Rejection{"q_r_inf", [](auto& o) { o.estimation.process_noise_range_bias_m = HUGE_VAL; },
+                  "estimation.process_noise_range_bias_m = inf: must be in [0, 100]"},
+        Rejection{"gate_tiny", [](auto& o) { o.estimation.gate_chi2 = 1e-300; },
+                  "estimation.gate_chi2 = 1e-300: must be in [1, 10000]"},
+        Rejection{"gate_huge", [](auto& o) { o.estimation.gate_chi2 = 1e5; },
+                  "estimation.gate_chi2 = 100000: must be in [1, 10000]"},
+        Rejection{"cond_huge", [](auto& o) { o.estimation.max_condition_number = 1e300; },
+                  "estimation.max_condition_number = 1e+300: must be in (1, 1e+15]"},
+        Rejection{"sigma_range_huge", [](auto& o) { o.network.radars[0].sigma_range_m = 1e200; },
+                  "radars[0].sigma_range_m = 1e+200: must be in [0.1, 10000]"},
+        Rejection{"scan_too_long", [](auto& o) { o.network.radars[0].scan_period_s = 3600; },
+                  "radars[0].scan_period_s = 3600: must be in [0.5, 60]"},
+        Rejection{"max_range_huge", [](auto& o) { o.network.radars[0].max_range_m = 1e7; },
+                  "radars[0].max_range_m = 10000000: must be in [1000, 1000000]"},
+        Rejection{"position_y_far", [](auto& o) { o.network.radars[0].y_m = 2e7; },
+                  "radars[0].position.y_m = 20000000: must be in [-10000000, 10000000]"},
+        Rejection{"gain_prior_huge", [](auto& o) { o.estimation.prior_sigma_range_gain = 1; },
+                  "estimation.prior_sigma_range_gain = 1: must be in [1e-09, 0.1]"},
+        Rejection{"timeout_huge", [](auto& o) { o.estimation.aircraft_timeout_s = 1e300; },
+                  "estimation.aircraft_timeout_s = 1e+300: must be in [1, 86400]"},
+        Rejection{"fixed_delay_inf",
+                  [](auto& o) {
+                    o.network.fixed_transponders = {FixedTransponderSite{.id = std::string("P"),
+                                                                         .identity = std::string("mode_3a:7776"),
+                                                                         .delay_m = HUGE_VAL}};
+                  },
+                  "fixed_transponders[0].delay_m = inf: must be in [-10000, 10000]"},
         Rejection{"tp_apply", [](auto& o) { o.transponder.apply_below_sigma_m = -1; },
-                  "transponder.apply_below_sigma_m = -1: must be a finite number > 0"}),
+                  "transponder.apply_below_sigma_m = -1: must be in (0, 1000000000]"}),
     [](const auto& info) { return std::string(info.param.name); });
+
+// The limits include every default, and Rule() says what Contains() checks.
+TEST(Options, RangesAreConsistent) {
+  EXPECT_EQ((Range{1.0, 86400.0}).Rule(), "must be in [1, 86400]");
+  EXPECT_EQ((Range{0.0, 1e9, true}).Rule(), "must be in (0, 1000000000]");
+  EXPECT_FALSE((Range{0.0, 1e9, true}).Contains(0.0));
+  EXPECT_TRUE((Range{0.0, 1e9, true}).Contains(1e9));
+  EXPECT_FALSE((Range{0.0, 1.0}).Contains(std::nan("")));
+  EXPECT_FALSE((Range{-HUGE_VAL, HUGE_VAL}).Contains(std::nan("")));
+  const EstimationOptions e;
+  EXPECT_TRUE(limits::kBlockPeriodS.Contains(e.block_period_s));
+  EXPECT_TRUE(limits::kGateChi2.Contains(e.gate_chi2));
+  EXPECT_TRUE(limits::kMaxConditionNumber.Contains(e.max_condition_number));
+  EXPECT_TRUE(limits::kPriorSigmaRangeGain.Contains(e.prior_sigma_range_gain));
+  EXPECT_TRUE(limits::kApplyBelowSigmaM.Contains(TransponderOptions{}.apply_below_sigma_m));
+  const RadarSite r;
+  EXPECT_TRUE(limits::kSigmaAzimuthDeg.Contains(r.sigma_azimuth_rad * kRadToDeg));
+  EXPECT_TRUE(limits::kMaxRangeM.Contains(r.max_range_m));
+  // The largest process noise over a day stays finite (no overflow to inf).
+  EXPECT_TRUE(std::isfinite(limits::kNoiseRangeBiasM.hi * limits::kNoiseRangeBiasM.hi * limits::kAircraftTimeoutS.hi));
+}
 
 TEST(Options, DefaultsAreValid) {
   std::string error;

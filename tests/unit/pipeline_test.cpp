@@ -89,7 +89,7 @@ TEST(Pipeline, ExtrapolationUsesTheTrackVelocity) {
   test::TestScenario still = sc;
   for (auto& t : still.tracks) t.vx_mps = t.vy_mps = 0.0;
   PipelineOptions o = sc.options;
-  o.estimation.gate_chi2 = 1e12;  // let the wrong pairs in, to see their effect
+  o.estimation.gate_chi2 = limits::kGateChi2.hi;  // let the wrong pairs in, to see their effect
   const RunResult good = RunPipeline(sc, o), bad = RunPipeline(still, o);
   EXPECT_LT(RelErr(good.blocks.back().radars[0].bias, sc.truth[0]), 1e-6);
   EXPECT_GT(RelErr(bad.blocks.back().radars[0].bias, sc.truth[0]), 1e-2);

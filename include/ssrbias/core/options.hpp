@@ -37,6 +37,59 @@ const char* ToString(PairSelection p);
 const char* ToString(Coupling c);
 const char* ToString(FixedTransponderMode m);
 
+/// The sensible values of a numeric option: [lo, hi], or (lo, hi] with
+/// lo_open. Each limit below is the one home of its rule: Validate() checks
+/// it and the config loader (io) refuses a value outside it with Rule().
+/// Bounds are physical (an SSR scans in seconds, sees at most a few hundred
+/// km) and keep every product the filters form finite: a σ² or a q²·T with T
+/// up to a day cannot overflow or vanish.
+struct Range {
+  double lo;
+  double hi;
+  bool lo_open = false;
+  /// false for NaN and ±inf.
+  [[nodiscard]] bool Contains(double v) const { return (lo_open ? v > lo : v >= lo) && v <= hi; }
+  /// "must be in [1, 86400]" ("(0, 1000000000]" with lo_open).
+  [[nodiscard]] std::string Rule() const;
+};
+
+namespace limits {
+// Radar sites (RadarSite, radars[] in the config).
+inline constexpr Range kPlaneCoordinateM{-1e7, 1e7};     ///< x_m, y_m: within 10,000 km of the origin
+inline constexpr Range kSigmaRangeM{0.1, 10000.0};       ///< SSR range noise is 10–100 m
+inline constexpr Range kSigmaAzimuthDeg{1e-5, 10.0};     ///< SSR azimuth noise is 0.02–0.2°
+inline constexpr Range kMaxRangeM{1000.0, 1e6};          ///< 256 NM = 474 km for an en-route SSR
+inline constexpr Range kScanPeriodS{0.5, 60.0};          ///< 4–12 s for an SSR
+// Fixed transponders (site monitors).
+inline constexpr Range kFixedDelayM{-10000.0, 10000.0};
+inline constexpr Range kFixedSigmaDelayM{1e-3, 10000.0};
+inline constexpr Range kFixedSigmaPositionM{0.0, 10000.0};
+// Estimation options.
+inline constexpr Range kBlockPeriodS{1.0, 86400.0};      ///< at least a scan's worth, at most a day
+inline constexpr Range kPairMaxGapS{0.0, 600.0};         ///< 0 = the larger scan period
+inline constexpr Range kGateChi2{1.0, 1e4};              ///< χ²(2): 1 ≈ 39%, 1e4 = no gate at all
+inline constexpr Range kMaxConditionNumber{1.0, 1e15, true};  ///< above 1e15 double precision has no digit left
+inline constexpr Range kTrackVelocitySigmaMps{0.0, 100.0};
+inline constexpr Range kManoeuvreSigmaMps2{0.0, 100.0};  ///< 10 g
+inline constexpr Range kTransponderPriorSigmaM{1e-3, 10000.0};
+inline constexpr Range kPriorSigmaRangeBiasM{1e-3, 1e5};
+inline constexpr Range kPriorSigmaRangeGain{1e-9, 0.1};
+inline constexpr Range kPriorSigmaAzimuthDeg{1e-6, 10.0};
+/// Random walks per √s (process noise) and per pair (EKF plant noise):
+/// 100 m/√s is 29 km over a day, already meaningless; q²·86400 stays finite.
+inline constexpr Range kNoiseRangeBiasM{0.0, 100.0};
+inline constexpr Range kNoiseRangeGain{0.0, 1e-2};
+inline constexpr Range kNoiseAzimuthDeg{0.0, 1.0};
+inline constexpr Range kAircraftTimeoutS{1.0, 86400.0};
+inline constexpr Range kClockWindowS{10.0, 86400.0};     ///< clock_window_s
+/// late_tolerance_s: [0, 86400] on its own; Validate() also bounds it by clock_window_s.
+inline constexpr Range kLateToleranceS{0.0, 86400.0};
+inline constexpr Range kFixedRangeGainSigma{1e-9, 0.1};
+// Transponder options.
+inline constexpr Range kTransponderSigmaM{1e-3, 10000.0};
+inline constexpr Range kApplyBelowSigmaM{0.0, 1e9, true};  ///< 1e9 (the default) = always apply
+}  // namespace limits
+
 struct EstimationOptions {
   /// T: a block fires every block_period_s of data time (paper §3).
   double block_period_s = 60.0;
