@@ -16,9 +16,7 @@ using ReturnCode = eprosima::fastrtps::types::ReturnCode_t;
 ParticipantOptions ParticipantOptionsFrom(const io::ServiceConfig& config, std::string name) {
   ParticipantOptions o;
   o.domain_id = config.dds.domain_id;
-  o.profiles_file = config.dds.profiles_file.empty()
-                        ? std::string{}
-                        : io::ResolveConfigPath(config, config.dds.profiles_file);
+  o.profiles_file = io::ResolveDdsProfilesFile(config);
   o.participant_profile = config.dds.participant_profile;
   o.name = std::move(name);
   return o;

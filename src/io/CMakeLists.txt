@@ -14,3 +14,10 @@ target_link_libraries(ssrbias_io PUBLIC ssrbias_core PRIVATE yaml-cpp spdlog::sp
 target_compile_features(ssrbias_io PUBLIC cxx_std_20)
 target_compile_options(ssrbias_io PRIVATE ${SSRBIAS_WARNINGS})
 set_target_properties(ssrbias_io PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# dds.profiles_file absent: the installed profile (config/dds_profiles.xml,
+# installed into <sysconfdir>/ssrbias), its path baked in here. A program run
+# from the build tree before `cmake --install` finds no installed file and
+# takes the source tree's copy instead (DefaultDdsProfilesFile in config.cpp).
+target_compile_definitions(ssrbias_io PRIVATE
+  SSRBIAS_INSTALLED_DDS_PROFILES="${CMAKE_INSTALL_FULL_SYSCONFDIR}/ssrbias/dds_profiles.xml"
+  SSRBIAS_SOURCE_DDS_PROFILES="${PROJECT_SOURCE_DIR}/config/dds_profiles.xml")

@@ -34,6 +34,13 @@
 #include <utility>
 #include <vector>
 
+#ifndef SSRBIAS_INSTALLED_DDS_PROFILES
+#define SSRBIAS_INSTALLED_DDS_PROFILES ""
+#endif
+#ifndef SSRBIAS_SOURCE_DDS_PROFILES
+#define SSRBIAS_SOURCE_DDS_PROFILES ""
+#endif
+
 namespace ssrbias::io {
 namespace {
 
@@ -640,6 +647,7 @@ const Table<DdsConfig>& DdsTable() {
   static const Table<D> t = {
       // Fast DDS maps a domain to UDP ports; 232 is the largest that fits.
       IntKey("domain_id", &D::domain_id, 0, 232),
+      // Absent = the installed profile (DefaultDdsProfilesFile); "" is refused.
       StringKey("profiles_file", &D::profiles_file, true),
       StringKey("participant_profile", &D::participant_profile, true),
       // A topic prefix may be "": written as "" so that it does not fall back to the default.
@@ -832,6 +840,23 @@ std::string ResolveConfigPath(const ServiceConfig& config, const std::string& fi
   const std::filesystem::path p(file);
   if (p.is_absolute() || config.path.empty() || config.path.front() == '<') return file;
   return (std::filesystem::path(config.path).parent_path() / p).lexically_normal().string();
+}
+
+std::string DefaultDdsProfilesFile() {
+  // Both paths come from src/io/CMakeLists.txt. The installed file wins; the
+  // source tree's copy serves programs run from the build tree (tests, trials
+  // before `cmake --install`), so the default works in both places.
+  const std::string installed = SSRBIAS_INSTALLED_DDS_PROFILES;
+  const std::string source = SSRBIAS_SOURCE_DDS_PROFILES;
+  std::error_code ec;
+  if (!installed.empty() && std::filesystem::exists(installed, ec)) return installed;
+  if (!source.empty() && std::filesystem::exists(source, ec)) return source;
+  return installed;  // neither exists: name the one a deployment should have
+}
+
+std::string ResolveDdsProfilesFile(const ServiceConfig& config) {
+  if (config.dds.profiles_file.empty()) return DefaultDdsProfilesFile();
+  return ResolveConfigPath(config, config.dds.profiles_file);
 }
 
 std::string ConfigToYaml(const ServiceConfig& c) {

@@ -586,6 +586,25 @@ TEST(Config, LoadConfigReadsAFileAndNamesIt) {
   std::filesystem::remove_all(dir);
 }
 
+// Issue 14: no dds.profiles_file = the installed profile (or, from the build
+// tree, the source tree's copy); a relative one is taken from the config's directory.
+TEST(Config, DdsProfilesFileDefaultAndRelative) {
+  const ServiceConfig c = ParseConfig(kMinimal, "/srv/site/c.yaml");
+  EXPECT_TRUE(c.dds.profiles_file.empty());
+  const std::string def = ResolveDdsProfilesFile(c);
+  EXPECT_EQ(def, DefaultDdsProfilesFile());
+  EXPECT_TRUE(std::filesystem::path(def).is_absolute()) << def;
+  EXPECT_TRUE(std::filesystem::exists(def)) << def;  // installed, or config/dds_profiles.xml of this tree
+  EXPECT_EQ(std::filesystem::path(def).filename(), "dds_profiles.xml");
+  EXPECT_EQ(ConfigToYaml(c).find("profiles_file"), std::string::npos);  // absent stays absent
+  EXPECT_EQ(ResolveDdsProfilesFile(ParseConfig(WithSection("dds: {profiles_file: q/p.xml}\n"), "/srv/site/c.yaml")),
+            "/srv/site/q/p.xml");
+  EXPECT_EQ(ResolveDdsProfilesFile(ParseConfig(WithSection("dds: {profiles_file: ../p.xml}\n"), "/srv/site/c.yaml")),
+            "/srv/p.xml");
+  EXPECT_EQ(ResolveDdsProfilesFile(ParseConfig(WithSection("dds: {profiles_file: /etc/p.xml}\n"), "/srv/site/c.yaml")),
+            "/etc/p.xml");
+}
+
 TEST(Config, LoadConfigRefusesAMissingFileOrADirectory) {
   try {
     (void)LoadConfig("/nonexistent/ssrbias.yaml");

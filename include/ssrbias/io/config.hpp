@@ -29,7 +29,9 @@ struct SystemConfig {
 
 struct DdsConfig {
   int domain_id = 0;
-  std::string profiles_file = "config/dds_profiles.xml";  ///< relative to the config file's directory if not absolute
+  /// Fast DDS XML profiles. Empty (the key absent) = DefaultDdsProfilesFile();
+  /// a relative path is taken from the config file's directory.
+  std::string profiles_file;
   std::string participant_profile = "ssrbias_participant";
   std::string plots_topic_prefix = "ssr/plots/";
   std::string tracks_topic = "tracker/tracks";
@@ -83,6 +85,16 @@ bool SameConfig(const ServiceConfig& a, const ServiceConfig& b, std::string* dif
 /// `file` as named in the config: relative paths are taken from the config
 /// file's directory (e.g. dds.profiles_file).
 std::string ResolveConfigPath(const ServiceConfig& config, const std::string& file);
+
+/// The profile file used when dds.profiles_file is absent: the installed
+/// `<sysconfdir>/ssrbias/dds_profiles.xml` (path fixed at build time), or,
+/// when that file does not exist — a program run from the build tree before
+/// `cmake --install` — the source tree's `config/dds_profiles.xml`.
+std::string DefaultDdsProfilesFile();
+
+/// dds.profiles_file as the DDS layer opens it: DefaultDdsProfilesFile() when
+/// absent, else resolved against the config file's directory.
+std::string ResolveDdsProfilesFile(const ServiceConfig& config);
 
 /// One of trace|debug|info|warn|error|critical|off (logging.level, --log-level).
 bool IsValidLogLevel(const std::string& level);
