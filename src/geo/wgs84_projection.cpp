@@ -242,4 +242,23 @@ void AssignPlanePositions(std::vector<RadarSite>* sites, double origin_lat_deg, 
   }
 }
 
+std::shared_ptr<const PlaneProjection> PrepareWgs84Network(NetworkOptions* network,
+                                                           const std::vector<GeodeticSite>& fixed_geodetic,
+                                                           const Wgs84Options& options) {
+  const double lat0 = options.origin_lat_deg;
+  const double lon0 = options.origin_lon_deg;
+  AssignPlanePositions(&network->radars, lat0, lon0);  // (1)
+  const ObliqueStereographic plane(lat0, lon0);
+  auto& fixed = network->fixed_transponders;
+  for (std::size_t i = 0; i < fixed.size() && i < fixed_geodetic.size(); ++i) {  // (2)
+    const GeodeticSite& g = fixed_geodetic[i];
+    if (!(std::abs(g.lat_deg) <= 90.0) || !std::isfinite(g.lon_deg))
+      throw std::invalid_argument("fixed transponder " + fixed[i].id + ": lat_deg, lon_deg must be finite");
+    const Vec2 p = plane.Forward(g.lat_deg, g.lon_deg);
+    fixed[i].x_m = p.x();
+    fixed[i].y_m = p.y();
+  }
+  return MakeWgs84Projection(network->radars, options);  // (3)
+}
+
 }  // namespace ssrbias::geo

@@ -260,6 +260,36 @@ TEST(Wgs84Projection, FactoryAndPlanePositions) {
   EXPECT_NEAR(sites[1].y_m, 50.0e3, 1e3);
 }
 
+// The set-up ssrbiasd and ssrbias-replay share: radar and fixed-transponder
+// plane positions and the projection, all from one origin.
+TEST(Wgs84Projection, PrepareNetworkPlacesRadarsAndFixedTransponders) {
+  NetworkOptions network;
+  network.radars = Sites();
+  network.fixed_transponders.resize(2);
+  const std::vector<GeodeticSite> fixed = {{40.05, -3.0}, {39.8, -3.9}};
+  Wgs84Options w;
+  w.origin_lat_deg = 40.0;
+  w.origin_lon_deg = -3.5;
+  w.default_height_m = 7000.0;
+  const auto base = PrepareWgs84Network(&network, fixed, w);
+  const auto* proj = dynamic_cast<const Wgs84Projection*>(base.get());
+  ASSERT_NE(proj, nullptr);
+  EXPECT_EQ(proj->options().default_height_m, 7000.0);
+  for (RadarIndex r = 0; r < static_cast<RadarIndex>(network.radars.size()); ++r) {
+    EXPECT_DOUBLE_EQ(network.radars[r].x_m, proj->site_plane(r).x());
+    EXPECT_DOUBLE_EQ(network.radars[r].y_m, proj->site_plane(r).y());
+  }
+  for (std::size_t i = 0; i < fixed.size(); ++i) {
+    const Vec2 q = proj->plane().Forward(fixed[i].lat_deg, fixed[i].lon_deg);
+    EXPECT_DOUBLE_EQ(network.fixed_transponders[i].x_m, q.x());
+    EXPECT_DOUBLE_EQ(network.fixed_transponders[i].y_m, q.y());
+  }
+  // 0.5° east of the origin at 40°N ≈ 42.7 km.
+  EXPECT_NEAR(network.fixed_transponders[0].x_m, 42.7e3, 0.5e3);
+  network.fixed_transponders[0].id = std::string("P");
+  EXPECT_THROW(PrepareWgs84Network(&network, {{kNaN, -3.0}}, w), std::invalid_argument);
+}
+
 TEST(Wgs84Projection, RejectsSitesWithoutGeodeticPosition) {
   std::vector<RadarSite> s = {RadarSite{}};
   s[0].id = "R1";

@@ -43,6 +43,7 @@
 // The aircraft height h: see HeightInput and mode_c_height.hpp.
 #pragma once
 
+#include "ssrbias/core/options.hpp"
 #include "ssrbias/core/projection.hpp"
 #include "ssrbias/core/types.hpp"
 #include "ssrbias/geo/oblique_stereographic.hpp"
@@ -158,5 +159,22 @@ Vec2 SitePlanePosition(const RadarSite& site, double origin_lat_deg, double orig
 /// users of RadarSite::x_m/y_m (e.g. the paper's flat processing) still make
 /// sense. Throws std::invalid_argument on a site without finite lat/lon.
 void AssignPlanePositions(std::vector<RadarSite>* sites, double origin_lat_deg, double origin_lon_deg);
+
+/// A surveyed position, degrees (a fixed transponder's in the config).
+struct GeodeticSite {
+  double lat_deg = kNaN;
+  double lon_deg = kNaN;
+};
+
+/// system.projection wgs84, the one set-up every program uses (ssrbiasd and
+/// ssrbias-replay must prepare it identically for their estimates to agree):
+///  (1) each radar's x_m, y_m = its system-plane position (the pair selection
+///      and the coverage tests read them);
+///  (2) each fixed transponder's x_m, y_m likewise from fixed_geodetic[i];
+///  (3) the projection, with options' origin and default height.
+/// Throws std::invalid_argument (a site without finite lat/lon, bad options).
+std::shared_ptr<const PlaneProjection> PrepareWgs84Network(NetworkOptions* network,
+                                                           const std::vector<GeodeticSite>& fixed_geodetic,
+                                                           const Wgs84Options& options);
 
 }  // namespace ssrbias::geo
