@@ -1,7 +1,7 @@
 # ssrbiasd: the deployed service on Fast DDS (DESIGN "Command lines", issue 5).
 if(TARGET ssrbias_dds)
   add_executable(ssrbiasd ${CMAKE_CURRENT_SOURCE_DIR}/daemon.cpp)
-  target_link_libraries(ssrbiasd PRIVATE ssrbias_dds ssrbias_io spdlog::spdlog Threads::Threads)
+  target_link_libraries(ssrbiasd PRIVATE ssrbias_apps_common ssrbias_dds ssrbias_io spdlog::spdlog Threads::Threads)
   target_compile_options(ssrbiasd PRIVATE ${SSRBIAS_WARNINGS})
   # system.projection wgs84 needs the geo layer's projection (as ssrbias-replay).
   if(TARGET ssrbias_geo)

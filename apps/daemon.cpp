@@ -5,12 +5,12 @@
 // Exit status: 0 after SIGINT/SIGTERM (clean stop), 2 on bad usage, a bad
 // config or a DDS entity that cannot be created (one line on stderr), 1 on an
 // internal error.
+#include "cli.hpp"
+#include "plane_projection.hpp"
+
 #include "ssrbias/dds/entities.hpp"
 #include "ssrbias/dds/service.hpp"
 #include "ssrbias/io/config.hpp"
-#ifdef SSRBIAS_HAVE_GEO
-#include "ssrbias/geo/wgs84_projection.hpp"
-#endif
 
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
@@ -32,108 +32,18 @@
 
 namespace {
 
-constexpr const char* kProgram = "ssrbiasd";
-constexpr int kExitOk = 0;
-constexpr int kExitInternal = 1;
-constexpr int kExitBadInput = 2;
+using ssrbias::apps::kExitBadInput;
+using ssrbias::apps::kExitInternal;
 
-constexpr const char* kUsage =
-    "usage: ssrbiasd --config C.yaml [--log-level L] [--help]\n"
-    "\n"
-    "SSR bias-correction service on DDS: subscribes ssr/plots/<radar> for every\n"
-    "configured radar and tracker/tracks, forwards every plot corrected on\n"
-    "tracker/corrected_plots and publishes each block's estimates on\n"
-    "ssr/bias/<radar>. Stops cleanly on SIGINT/SIGTERM.\n"
-    "\n"
-    "  --config C.yaml  service configuration (radars, estimation, dds, logging)\n"
-    "  --log-level L    trace|debug|info|warn|error|critical|off (default: logging.level)\n"
-    "  --help           this text\n"
-    "\n"
-    "Exit status: 0 clean stop, 2 bad usage, bad config or DDS set-up failure, 1 internal error.\n";
+constexpr const char* kProgram = "ssrbiasd";
 
 /// The command line as a plain struct (Fast DDS examples).
 struct DaemonArgs {
   std::string config;
   std::string log_level;
-  bool help = false;
 };
 
 void PrintError(const std::string& message) { std::fprintf(stderr, "%s: %s\n", kProgram, message.c_str()); }
-
-bool ParseArgs(int argc, char** argv, DaemonArgs* args, std::string* error) {
-  for (int i = 1; i < argc; ++i) {
-    std::string_view arg = argv[i];
-    std::string value;
-    bool has_value = false;
-    if (const auto eq = arg.find('='); arg.rfind("--", 0) == 0 && eq != std::string_view::npos) {
-      value = std::string(arg.substr(eq + 1));
-      arg = arg.substr(0, eq);
-      has_value = true;
-    }
-    const auto take = [&](std::string* out) {
-      if (!has_value) {
-        if (i + 1 >= argc) {
-          *error = std::string(arg) + " needs a value";
-          return false;
-        }
-        value = argv[++i];
-      }
-      if (value.empty()) {
-        *error = std::string(arg) + " needs a non-empty value";
-        return false;
-      }
-      *out = value;
-      return true;
-    };
-    if (arg == "--config") {
-      if (!take(&args->config)) return false;
-    } else if (arg == "--log-level") {
-      if (!take(&args->log_level)) return false;
-      if (!ssrbias::io::IsValidLogLevel(args->log_level)) {
-        *error = "--log-level " + args->log_level + ": must be one of trace|debug|info|warn|error|critical|off";
-        return false;
-      }
-    } else if (arg == "--help" || arg == "-h") {
-      if (has_value) {
-        *error = "--help takes no value";
-        return false;
-      }
-      args->help = true;
-    } else {
-      *error = "unknown argument " + std::string(argv[i]);
-      return false;
-    }
-  }
-  if (!args->help && args->config.empty()) {
-    *error = "--config is required";
-    return false;
-  }
-  return true;
-}
-
-#ifdef SSRBIAS_HAVE_GEO
-// Plane positions of the sites and fixed transponders (the pair selection uses
-// x_m, y_m) and the WGS-84 projection: the same steps as apps/replay.cpp.
-std::shared_ptr<const ssrbias::PlaneProjection> PrepareWgs84(ssrbias::io::ServiceConfig* config) {
-  const double lat0 = config->system.origin_lat_deg;
-  const double lon0 = config->system.origin_lon_deg;
-  ssrbias::geo::AssignPlanePositions(&config->pipeline.network.radars, lat0, lon0);
-  auto& fixed = config->pipeline.network.fixed_transponders;
-  for (std::size_t i = 0; i < fixed.size() && i < config->fixed_transponder_geodetic.size(); ++i) {
-    ssrbias::RadarSite site;  // SitePlanePosition reads lat/lon only
-    site.lat_deg = config->fixed_transponder_geodetic[i].lat_deg;
-    site.lon_deg = config->fixed_transponder_geodetic[i].lon_deg;
-    const ssrbias::Vec2 p = ssrbias::geo::SitePlanePosition(site, lat0, lon0);
-    fixed[i].x_m = p.x();
-    fixed[i].y_m = p.y();
-  }
-  ssrbias::geo::Wgs84Options w;
-  w.origin_lat_deg = lat0;
-  w.origin_lon_deg = lon0;
-  w.default_height_m = config->system.default_height_m;
-  return ssrbias::geo::MakeWgs84Projection(config->pipeline.network.radars, w);
-}
-#endif
 
 void SetUpLogging(const std::string& level) {
   auto logger = spdlog::stderr_color_mt(kProgram);
@@ -156,18 +66,11 @@ int Run(const DaemonArgs& args) {
   // system.projection wgs84: the plane projection comes from the geo layer,
   // prepared exactly as ssrbias-replay prepares it (same estimates).
   std::shared_ptr<const ssrbias::PlaneProjection> projection;  // null: the core's flat one
-  if (config.system.projection == ssrbias::io::Projection::kWgs84) {
-#ifdef SSRBIAS_HAVE_GEO
-    try {
-      projection = PrepareWgs84(&config);
-    } catch (const std::invalid_argument& e) {
-      PrintError(config.path + ": " + e.what());
-      return kExitBadInput;
-    }
-#else
-    PrintError(config.path + ": system.projection = wgs84: this build has no geo layer");
+  try {
+    projection = ssrbias::apps::MakePlaneProjection(&config);
+  } catch (const ssrbias::io::ConfigError& e) {
+    PrintError(e.what());
     return kExitBadInput;
-#endif
   }
   SetUpLogging(args.log_level.empty() ? config.logging.level : args.log_level);
 
@@ -197,6 +100,10 @@ int Run(const DaemonArgs& args) {
     return kExitBadInput;
   }
 
+  // After the set-up, so that a start-up failure stays the one line above.
+  spdlog::info("{} starting: config {}, DDS profiles {}", ssrbias::apps::VersionLine(kProgram), config.path,
+               ssrbias::io::ResolveDdsProfilesFile(config));
+
   std::atomic<bool> done{false};
   std::thread waiter([&] {
     const timespec tick{0, 200 * 1000 * 1000};
@@ -221,16 +128,23 @@ int Run(const DaemonArgs& args) {
 
 int main(int argc, char** argv) {
   DaemonArgs args;
-  std::string error;
-  if (!ParseArgs(argc, argv, &args, &error)) {
-    PrintError(error);
-    std::fputs(kUsage, stderr);
-    return kExitBadInput;
-  }
-  if (args.help) {
-    std::fputs(kUsage, stdout);
-    return kExitOk;
-  }
+  ssrbias::apps::CommandLine cli(
+      kProgram, "--config C.yaml [--log-level L] [--help] [--version]",
+      "SSR bias-correction service on DDS: subscribes ssr/plots/<radar> for every\n"
+      "configured radar and tracker/tracks, forwards every plot corrected on\n"
+      "tracker/corrected_plots and publishes each block's estimates on\n"
+      "ssr/bias/<radar>. Stops cleanly on SIGINT/SIGTERM.",
+      "Exit status: 0 clean stop, 2 bad usage, bad config or DDS set-up failure, 1 internal error.");
+  cli.app()
+      .add_option("--config", args.config, "service configuration (radars, estimation, dds, logging)")
+      ->required()
+      ->type_name("C.yaml")
+      ->check(ssrbias::apps::NonEmpty());
+  cli.app()
+      .add_option("--log-level", args.log_level, "trace|debug|info|warn|error|critical|off (default: logging.level)")
+      ->type_name("L")
+      ->check(ssrbias::apps::LogLevel());
+  if (const int rc = cli.Parse(argc, argv); rc >= 0) return rc;
   try {
     return Run(args);
   } catch (const std::exception& e) {

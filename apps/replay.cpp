@@ -2,14 +2,13 @@
 // deterministically (DESIGN "Command lines"), or with --dds publishes the file
 // onto DDS. Exit 0 on success, 2 on bad usage or unusable input, 1 on an
 // internal error.
+#include "cli.hpp"
+#include "plane_projection.hpp"
 #include "replay_args.hpp"
 
 #include "ssrbias/io/config.hpp"
 #include "ssrbias/io/csv_reader.hpp"
 #include "ssrbias/io/offline.hpp"
-#ifdef SSRBIAS_HAVE_GEO
-#include "ssrbias/geo/wgs84_projection.hpp"
-#endif
 
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
@@ -30,137 +29,39 @@
 
 namespace {
 
+using ssrbias::apps::kExitBadInput;
+using ssrbias::apps::kExitInternal;
+using ssrbias::apps::kExitOk;
 using ssrbias::apps::ReplayArgs;
 
 constexpr const char* kProgram = "ssrbias-replay";
-constexpr int kExitOk = 0;
-constexpr int kExitInternal = 1;
-constexpr int kExitBadInput = 2;
-
-constexpr const char* kUsage =
-    "usage: ssrbias-replay --config C.yaml --plots P.csv [--tracks T.csv]\n"
-    "                      [--summary S.json] [--estimates E.csv] [--corrected X.csv]\n"
-    "                      [--dds [--speed F]] [--log-level L] [--quiet] [--help]\n"
-    "\n"
-    "Runs the SSR bias-estimation pipeline offline over a plot file, in data time,\n"
-    "deterministically, and writes the final estimates and the corrected plots.\n"
-    "\n"
-    "  --config C.yaml    service configuration (radars, estimation options)\n"
-    "  --plots P.csv      plots: time_s,radar,range_m,azimuth_deg[,track_id,mode_s,mode_3a,flight_level]\n"
-    "  --tracks T.csv     tracker velocities: time_s,track_id,vx_mps,vy_mps (optional)\n"
-    "  --summary S.json   final radar and transponder estimates and counts\n"
-    "  --estimates E.csv  one row per radar per block\n"
-    "  --corrected X.csv  the accepted plots + range_corrected_m,azimuth_corrected_deg,transponder_bias_m,x_m,y_m\n"
-    "  --dds              publish the plots (and tracks) onto DDS instead\n"
-    "  --speed F          with --dds: F x real time, 0 = as fast as possible (default 1)\n"
-    "  --log-level L      trace|debug|info|warn|error|critical|off (default: the config's)\n"
-    "  --quiet            errors only, no progress bar\n"
-    "  --help             this text\n"
-    "\n"
-    "Bad plot lines are skipped, reported with file:line and counted in the summary.\n"
-    "Exit status: 0 success, 2 bad usage or unusable input, 1 internal error.\n";
 
 // One-line error on stderr, independent of the log level (--quiet included).
 void PrintError(const std::string& message) { std::fprintf(stderr, "%s: %s\n", kProgram, message.c_str()); }
 
-int UsageError(const std::string& message) {
-  PrintError(message);
-  std::fputs(kUsage, stderr);
-  return kExitBadInput;
-}
-
-// Parses argv into *args. Accepts "--opt value" and "--opt=value".
-bool ParseArgs(int argc, char** argv, ReplayArgs* args, std::string* error) {
-  bool speed_given = false;
-  for (int i = 1; i < argc; ++i) {
-    std::string_view arg = argv[i];
-    std::string_view inline_value;
-    bool has_inline = false;
-    if (const auto eq = arg.find('='); arg.rfind("--", 0) == 0 && eq != std::string_view::npos) {
-      inline_value = arg.substr(eq + 1);
-      arg = arg.substr(0, eq);
-      has_inline = true;
-    }
-    const auto value = [&](std::string* out) {
-      if (has_inline) {
-        *out = std::string(inline_value);
-      } else if (i + 1 < argc) {
-        *out = argv[++i];
-      } else {
-        *error = std::string(arg) + " needs a value";
-        return false;
-      }
-      if (out->empty()) {
-        *error = std::string(arg) + " needs a non-empty value";
-        return false;
-      }
-      return true;
-    };
-    const auto flag = [&](bool* out) {
-      if (has_inline) {
-        *error = std::string(arg) + " takes no value";
-        return false;
-      }
-      *out = true;
-      return true;
-    };
-    bool ok = true;
-    if (arg == "--config") {
-      ok = value(&args->config);
-    } else if (arg == "--plots") {
-      ok = value(&args->plots);
-    } else if (arg == "--tracks") {
-      ok = value(&args->tracks);
-    } else if (arg == "--summary") {
-      ok = value(&args->summary);
-    } else if (arg == "--estimates") {
-      ok = value(&args->estimates);
-    } else if (arg == "--corrected") {
-      ok = value(&args->corrected);
-    } else if (arg == "--log-level") {
-      ok = value(&args->log_level);
-      if (ok && !ssrbias::io::IsValidLogLevel(args->log_level)) {
-        *error = "--log-level " + args->log_level + ": must be one of trace|debug|info|warn|error|critical|off";
-        ok = false;
-      }
-    } else if (arg == "--quiet") {
-      ok = flag(&args->quiet);
-    } else if (arg == "--help" || arg == "-h") {
-      ok = flag(&args->help);
-    } else if (arg == "--dds") {
-      ok = flag(&args->dds);
-    } else if (arg == "--speed") {
-      std::string text;
-      ok = value(&text);
-      if (ok) {
-        char* end = nullptr;
-        args->speed = std::strtod(text.c_str(), &end);
-        if (end == text.c_str() || *end != '\0' || !std::isfinite(args->speed) || args->speed < 0) {
-          *error = "--speed " + text + ": must be a number >= 0 (0 = as fast as possible)";
-          ok = false;
-        }
-        speed_given = true;
-      }
-    } else {
-      *error = "unknown argument " + std::string(argv[i]);
-      ok = false;
-    }
-    if (!ok) return false;
-  }
-  if (args->help) return true;
-  if (args->config.empty()) {
-    *error = "--config is required";
-    return false;
-  }
-  if (args->plots.empty()) {
-    *error = "--plots is required";
-    return false;
-  }
-  if (speed_given && !args->dds) {
-    *error = "--speed needs --dds";
-    return false;
-  }
-  return true;
+// The command line (DESIGN "Command lines"); the options as apps/replay_args.hpp.
+void DefineOptions(ssrbias::apps::CommandLine* cli, ReplayArgs* args) {
+  using ssrbias::apps::NonEmpty;
+  CLI::App& app = cli->app();
+  app.add_option("--config", args->config, "service configuration (radars, estimation options)")
+      ->required()->type_name("C.yaml")->check(NonEmpty());
+  app.add_option("--plots", args->plots, "plots: time_s,radar,range_m,azimuth_deg[,track_id,mode_s,mode_3a,flight_level]")
+      ->required()->type_name("P.csv")->check(NonEmpty());
+  app.add_option("--tracks", args->tracks, "tracker velocities: time_s,track_id,vx_mps,vy_mps (optional)")
+      ->type_name("T.csv")->check(NonEmpty());
+  app.add_option("--summary", args->summary, "final radar and transponder estimates and counts")
+      ->type_name("S.json")->check(NonEmpty());
+  app.add_option("--estimates", args->estimates, "one row per radar per block")->type_name("E.csv")->check(NonEmpty());
+  app.add_option("--corrected", args->corrected,
+                 "every plot + range_corrected_m,azimuth_corrected_deg,transponder_bias_m,x_m,y_m,status")
+      ->type_name("X.csv")->check(NonEmpty());
+  CLI::Option* dds =
+      app.add_flag("--dds", args->dds, "publish the plots (and tracks) onto DDS instead")->disable_flag_override();
+  app.add_option("--speed", args->speed, "with --dds: F x real time, 0 = as fast as possible (default 1)")
+      ->type_name("F")->check(ssrbias::apps::NonNegativeNumber("0 = as fast as possible"))->needs(dds);
+  app.add_option("--log-level", args->log_level, "trace|debug|info|warn|error|critical|off (default: the config's)")
+      ->type_name("L")->check(ssrbias::apps::LogLevel());
+  app.add_flag("--quiet", args->quiet, "errors only, no progress bar")->disable_flag_override();
 }
 
 // Progress on stderr for long runs at a terminal; redrawn at most 5 times a second.
@@ -246,32 +147,11 @@ int Run(const ReplayArgs& args) {
   hooks.on_progress = [&](const ssrbias::io::OfflineProgress& p) { bar.Update(p); };
 
   std::shared_ptr<const ssrbias::PlaneProjection> projection;  // null: the core's flat one
-  if (config.system.projection == ssrbias::io::Projection::kWgs84) {
-#ifdef SSRBIAS_HAVE_GEO
-    try {
-      // Plane positions of the sites too: the pair selection uses x_m, y_m.
-      ssrbias::geo::AssignPlanePositions(&config.pipeline.network.radars, config.system.origin_lat_deg,
-                                         config.system.origin_lon_deg);
-      auto& fixed = config.pipeline.network.fixed_transponders;
-      for (std::size_t i = 0; i < fixed.size() && i < config.fixed_transponder_geodetic.size(); ++i) {
-        ssrbias::RadarSite site;  // SitePlanePosition reads lat/lon only
-        site.lat_deg = config.fixed_transponder_geodetic[i].lat_deg;
-        site.lon_deg = config.fixed_transponder_geodetic[i].lon_deg;
-        const ssrbias::Vec2 p =
-            ssrbias::geo::SitePlanePosition(site, config.system.origin_lat_deg, config.system.origin_lon_deg);
-        fixed[i].x_m = p.x();
-        fixed[i].y_m = p.y();
-      }
-      ssrbias::geo::Wgs84Options w;
-      w.origin_lat_deg = config.system.origin_lat_deg;
-      w.origin_lon_deg = config.system.origin_lon_deg;
-      w.default_height_m = config.system.default_height_m;
-      projection = ssrbias::geo::MakeWgs84Projection(config.pipeline.network.radars, w);
-    } catch (const std::invalid_argument& e) {
-      PrintError(config.path + ": " + e.what());
-      return kExitBadInput;
-    }
-#endif  // without geo, RunOffline refuses wgs84 with a one-line message
+  try {
+    projection = ssrbias::apps::MakePlaneProjection(&config);
+  } catch (const ssrbias::io::ConfigError& e) {
+    PrintError(e.what());
+    return kExitBadInput;
   }
 
   ssrbias::io::OfflineFiles files{args.plots, args.tracks, args.summary, args.estimates, args.corrected};
@@ -325,12 +205,18 @@ int Run(const ReplayArgs& args) {
 
 int main(int argc, char** argv) {
   ReplayArgs args;
-  std::string error;
-  if (!ParseArgs(argc, argv, &args, &error)) return UsageError(error);
-  if (args.help) {
-    std::fputs(kUsage, stdout);
-    return kExitOk;
-  }
+  ssrbias::apps::CommandLine cli(
+      kProgram,
+      "--config C.yaml --plots P.csv [--tracks T.csv]\n"
+      "                      [--summary S.json] [--estimates E.csv] [--corrected X.csv]\n"
+      "                      [--dds [--speed F]] [--log-level L] [--quiet] [--help] [--version]",
+      "Runs the SSR bias-estimation pipeline offline over a plot file, in data time,\n"
+      "deterministically, and writes the final estimates and the corrected plots;\n"
+      "with --dds publishes the file onto DDS for ssrbiasd and records its outputs.",
+      "Bad plot lines are skipped, reported with file:line and counted in the summary.\n"
+      "Exit status: 0 success, 2 bad usage or unusable input, 1 internal error.");
+  DefineOptions(&cli, &args);
+  if (const int rc = cli.Parse(argc, argv); rc >= 0) return rc;
   try {
     return Run(args);
   } catch (const std::exception& e) {

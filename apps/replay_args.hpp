@@ -1,7 +1,8 @@
 // Command line of ssrbias-replay as a plain struct (DESIGN "Command lines"):
 //   ssrbias-replay --config C.yaml --plots P.csv [--tracks T.csv]
 //                  [--summary S.json] [--estimates E.csv] [--corrected X.csv]
-//                  [--dds [--speed F]] [--log-level L] [--quiet] [--help]
+//                  [--dds [--speed F]] [--log-level L] [--quiet] [--help] [--version]
+// parsed with CLI11 (apps/replay.cpp, apps/cli.hpp).
 #pragma once
 
 #include <string>
@@ -17,7 +18,6 @@ struct ReplayArgs {
   std::string corrected;  ///< --corrected
   std::string log_level;  ///< --log-level ("" = the config's logging.level)
   bool quiet = false;     ///< --quiet: errors only, no progress bar
-  bool help = false;      ///< --help
   bool dds = false;       ///< --dds: publish the file onto DDS instead of running offline
   double speed = 1.0;     ///< --speed: F× real time with --dds (0 = as fast as possible)
 };

@@ -2,6 +2,7 @@
 // tracks) onto DDS at --speed F× real time and, with --summary / --estimates /
 // --corrected, records ssrbiasd's outputs into the same files as the offline
 // mode. The work is in the dds layer (ssrbias/dds/replay.hpp).
+#include "cli.hpp"
 #include "replay_args.hpp"
 
 #include "ssrbias/dds/entities.hpp"
@@ -20,9 +21,7 @@
 namespace ssrbias::apps {
 namespace {
 
-constexpr int kExitOk = 0;
-constexpr int kExitFailed = 1;
-constexpr int kExitBadInput = 2;
+constexpr int kExitFailed = kExitInternal;  // the daemon did not answer: a run-time failure, not bad input
 
 std::atomic<bool> g_stop{false};
 extern "C" void OnSignal(int) { g_stop.store(true); }

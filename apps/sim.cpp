@@ -1,5 +1,6 @@
 // ssrbias-sim: scenario → DIR/{config.yaml, plots.csv, tracks.csv, truth.json}
-// (DESIGN "Command lines"). Exit 0 on success, 2 on bad usage or input.
+// (DESIGN "Command lines"). Exit 0 on success, 2 on bad usage or input, 1 on
+// an I/O failure. The command line is the programs' shared one (apps/cli.hpp).
 #include "ssrbias/sim/scenario_yaml.hpp"
 #ifdef SSRBIAS_HAVE_GEO
 #include "ssrbias/sim/wgs84_scenario_yaml.hpp"
@@ -8,6 +9,8 @@
 #include "ssrbias/sim/writers.hpp"
 
 #include "ssrbias/io/config.hpp"
+
+#include "cli.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -21,43 +24,12 @@
 
 namespace {
 
-constexpr const char* kUsage =
-    "usage: ssrbias-sim --scenario S.yaml --out DIR [--seed N] [--plots-only N]\n"
-    "\n"
-    "Simulates an SSR network scenario (radar biases, transponder delays, noise)\n"
-    "and writes the service's inputs and the truth:\n"
-    "  DIR/config.yaml   service config for the scenario (ssrbias-replay --config)\n"
-    "  DIR/plots.csv     time_s,radar,range_m,azimuth_deg,track_id,mode_s,mode_3a,flight_level\n"
-    "  DIR/tracks.csv    time_s,track_id,mode_s,mode_3a,vx_mps,vy_mps,x_m,y_m\n"
-    "  DIR/truth.json    true radar biases and transponder delays (summary JSON shape)\n"
-    "\n"
-    "  --scenario S.yaml  scenario file (format: include/ssrbias/sim/scenario_yaml.hpp,\n"
-    "                     example: config/scenarios/paper_2radar.yaml)\n"
-    "  --out DIR          output directory (created if missing)\n"
-    "  --seed N           run seed (default: the scenario's seed)\n"
-    "  --plots-only N     throughput input: exactly N plots (the scenario is run for\n"
-    "                     as long as it takes); writes config.yaml and plots.csv only\n"
-    "  --help             this text\n"
-    "\n"
-    "Exit status: 0 success, 2 bad usage or input, 1 I/O failure.\n";
-
 struct Args {
   std::string scenario;
   std::string out;
   std::optional<std::uint64_t> seed;
   std::optional<std::uint64_t> plots_only;
 };
-
-bool ParseU64(const std::string& s, std::uint64_t* v) {
-  if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos || s.size() > 19) return false;
-  *v = std::stoull(s);
-  return true;
-}
-
-int Usage(const std::string& error) {
-  std::cerr << "ssrbias-sim: " << error << "\n" << "try 'ssrbias-sim --help'\n";
-  return 2;
-}
 
 double Seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
@@ -69,40 +41,44 @@ int main(int argc, char** argv) {
   namespace fs = std::filesystem;
   using ssrbias::sim::SimOutput;
   Args args;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    const auto value = [&](std::string* v) {
-      if (i + 1 >= argc) return false;
-      *v = argv[++i];
-      return true;
-    };
-    std::string v;
-    if (a == "--help" || a == "-h") {
-      std::cout << kUsage;
-      return 0;
-    } else if (a == "--scenario") {
-      if (!value(&args.scenario)) return Usage("--scenario needs a file");
-    } else if (a == "--out") {
-      if (!value(&args.out)) return Usage("--out needs a directory");
-    } else if (a == "--seed") {
-      std::uint64_t s = 0;
-      if (!value(&v) || !ParseU64(v, &s)) return Usage("--seed needs a non-negative integer");
-      args.seed = s;
-    } else if (a == "--plots-only") {
-      std::uint64_t n = 0;
-      if (!value(&v) || !ParseU64(v, &n) || n == 0) return Usage("--plots-only needs an integer > 0");
-      args.plots_only = n;
-    } else {
-      return Usage("unknown argument '" + a + "'");
-    }
-  }
-  if (args.scenario.empty()) return Usage("--scenario is required");
-  if (args.out.empty()) return Usage("--out is required");
+  ssrbias::apps::CommandLine cli(
+      "ssrbias-sim", "--scenario S.yaml --out DIR [--seed N] [--plots-only N] [--help] [--version]",
+      "Simulates an SSR network scenario (radar biases, transponder delays, noise)\n"
+      "and writes the service's inputs and the truth:\n"
+      "  DIR/config.yaml   service config for the scenario (ssrbias-replay --config, ssrbiasd --config)\n"
+      "  DIR/plots.csv     time_s,radar,range_m,azimuth_deg,track_id,mode_s,mode_3a,flight_level\n"
+      "  DIR/tracks.csv    time_s,track_id,mode_s,mode_3a,vx_mps,vy_mps,x_m,y_m\n"
+      "  DIR/truth.json    true radar biases and transponder delays (summary JSON shape)",
+      "Scenario format: include/ssrbias/sim/scenario_yaml.hpp; examples in config/scenarios/.\n"
+      "Exit status: 0 success, 2 bad usage or input, 1 I/O failure.");
+  CLI::App& app = cli.app();
+  app.add_option("--scenario", args.scenario, "scenario file (e.g. config/scenarios/paper_2radar.yaml)")
+      ->required()->type_name("S.yaml")->check(ssrbias::apps::NonEmpty());
+  app.add_option("--out", args.out, "output directory (created if missing)")
+      ->required()->type_name("DIR")->check(ssrbias::apps::NonEmpty());
+  std::uint64_t seed_arg = 0;
+  std::uint64_t plots_only = 0;
+  CLI::Option* seed_opt = app.add_option("--seed", seed_arg, "run seed (default: the scenario's seed)")
+                                ->type_name("N")
+                                ->check(ssrbias::apps::Count(true));
+  CLI::Option* plots_opt =
+      app.add_option("--plots-only", plots_only,
+                     "throughput input: exactly N plots (the scenario is run for as long as it takes); "
+                     "writes config.yaml and plots.csv only")
+          ->type_name("N")
+          ->check(ssrbias::apps::Count(false));
+  if (const int rc = cli.Parse(argc, argv); rc >= 0) return rc;
+  if (seed_opt->count() > 0) args.seed = seed_arg;
+  if (plots_opt->count() > 0) args.plots_only = plots_only;
+  const auto usage_error = [&](const std::string& what) {
+    cli.PrintError(what + " (see --help)");
+    return ssrbias::apps::kExitBadInput;
+  };
 
 #ifdef SSRBIAS_HAVE_GEO
   // system: {projection: wgs84} scenarios run the exact ECEF forward model.
   if (ssrbias::sim::IsWgs84ScenarioFile(args.scenario)) {
-    if (args.plots_only) return Usage("--plots-only is not supported for wgs84 scenarios");
+    if (args.plots_only) return usage_error("--plots-only is not supported for wgs84 scenarios");
     return ssrbias::sim::RunWgs84Simulator(args.scenario, args.out, args.seed, std::cout, std::cerr);
   }
 #endif

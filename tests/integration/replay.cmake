@@ -69,14 +69,15 @@ function(replay_expect name exit_code args)
 endfunction()
 
 replay_expect(help_exits_0 0 "--help" "-DEXPECT_STDOUT=usage: ssrbias-replay")
-replay_expect(no_arguments_exits_2 2 "" "-DEXPECT_STDERR=--config is required.*usage:")
+replay_expect(no_arguments_exits_2 2 "" "-DEXPECT_STDERR=--config is required" -DONE_LINE=ON)
 replay_expect(unknown_option_exits_2 2 "--config|config.yaml|--plots|plots.csv|--plot|x"
-              "-DEXPECT_STDERR=unknown argument --plot")
-replay_expect(missing_value_exits_2 2 "--config|config.yaml|--plots" "-DEXPECT_STDERR=--plots needs a value")
+              "-DEXPECT_STDERR=unknown argument --plot" -DONE_LINE=ON)
+replay_expect(missing_value_exits_2 2 "--config|config.yaml|--plots" "-DEXPECT_STDERR=--plots: 1 required P.csv missing"
+              -DONE_LINE=ON)
 replay_expect(bad_log_level_exits_2 2 "--config|config.yaml|--plots|plots.csv|--log-level|loud"
-              "-DEXPECT_STDERR=--log-level loud: must be one of")
+              "-DEXPECT_STDERR=--log-level: loud: must be one of" -DONE_LINE=ON)
 replay_expect(speed_without_dds_exits_2 2 "--config|config.yaml|--plots|plots.csv|--speed|2"
-              "-DEXPECT_STDERR=--speed needs --dds")
+              "-DEXPECT_STDERR=--speed requires --dds" -DONE_LINE=ON)
 replay_expect(missing_plots_exits_2 2 "--config|config.yaml|--plots|missing.csv"
               "-DEXPECT_STDERR=^ssrbias-replay: missing.csv: cannot open: No such file or directory\n$" -DONE_LINE=ON)
 replay_expect(missing_column_exits_2 2 "--config|config.yaml|--plots|plots_missing_column.csv"

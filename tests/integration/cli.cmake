@@ -1,0 +1,50 @@
+# The command line shared by the three programs (apps/cli.hpp): --version,
+# --help and a usage error for each, with the exit codes of DESIGN
+# "Command lines" (0 success, 2 bad usage; one line on stderr).
+set(CLI_EXPECT ${CMAKE_CURRENT_LIST_DIR}/replay_expect.cmake)
+function(cli_expect program name exit_code args)
+  if(NOT TARGET ${program})
+    return()
+  endif()
+  add_test(NAME cli.${program}.${name}
+           COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:${program}> "-DARGS=${args}"
+                   -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR} -DEXPECT_EXIT=${exit_code} ${ARGN} -P ${CLI_EXPECT})
+  set_tests_properties(cli.${program}.${name} PROPERTIES LABELS cli)
+endfunction()
+
+foreach(program ssrbias-replay ssrbias-sim ssrbiasd)
+  # "ssrbias-replay 0.1.0 (git 40cbad2)": project version + build-time git revision.
+  cli_expect(${program} version 0 "--version"
+             "-DEXPECT_STDOUT=^${program} ${PROJECT_VERSION} \\(git [^ )]+\\)\n$" "-DEXPECT_STDERR=^$")
+  cli_expect(${program} help 0 "--help"
+             "-DEXPECT_STDOUT=^usage: ${program} --.*Options:.*--help.*--version.*Exit status: 0" "-DEXPECT_STDERR=^$")
+  cli_expect(${program} short_help 0 "-h" "-DEXPECT_STDOUT=^usage: ${program} ")
+  cli_expect(${program} unknown_option 2 "--no-such-option|x"
+             "-DEXPECT_STDERR=^${program}: .* \\(see --help\\)\n$" -DONE_LINE=ON)
+  cli_expect(${program} no_arguments 2 "" "-DEXPECT_STDERR=^${program}: --[a-z]+ is required \\(see --help\\)\n$"
+             -DONE_LINE=ON)
+endforeach()
+
+# GNU conventions: --opt value and --opt=value; a missing value, an empty one.
+cli_expect(ssrbias-sim unknown_option_named 2 "--scenario|s.yaml|--out|o|--bogus"
+           "-DEXPECT_STDERR=^ssrbias-sim: unknown argument --bogus \\(see --help\\)\n$" -DONE_LINE=ON)
+cli_expect(ssrbias-sim bad_seed 2 "--scenario=s.yaml|--out=o|--seed=-1"
+           "-DEXPECT_STDERR=--seed: -1: must be an integer >= 0" -DONE_LINE=ON)
+cli_expect(ssrbias-sim zero_plots 2 "--scenario|s.yaml|--out|o|--plots-only|0"
+           "-DEXPECT_STDERR=--plots-only: 0: must be an integer > 0" -DONE_LINE=ON)
+cli_expect(ssrbias-sim missing_value 2 "--scenario|s.yaml|--out"
+           "-DEXPECT_STDERR=--out: 1 required DIR missing" -DONE_LINE=ON)
+cli_expect(ssrbiasd unknown_option_named 2 "--config|c.yaml|--bogus"
+           "-DEXPECT_STDERR=^ssrbiasd: unknown argument --bogus \\(see --help\\)\n$" -DONE_LINE=ON)
+cli_expect(ssrbiasd empty_config 2 "--config="
+           "-DEXPECT_STDERR=--config: 1 required C.yaml missing" -DONE_LINE=ON)
+cli_expect(ssrbiasd bad_log_level 2 "--config=c.yaml|--log-level=loud"
+           "-DEXPECT_STDERR=--log-level: loud: must be one of" -DONE_LINE=ON)
+cli_expect(ssrbiasd missing_config_file 2 "--config=missing.yaml"
+           "-DEXPECT_STDERR=^ssrbiasd: missing.yaml: cannot read: No such file or directory\n$" -DONE_LINE=ON)
+cli_expect(ssrbias-replay equals_form 2 "--config=missing.yaml|--plots=p.csv"
+           "-DEXPECT_STDERR=^ssrbias-replay: missing.yaml: cannot read" -DONE_LINE=ON)
+cli_expect(ssrbias-replay flag_with_value 2 "--config=c.yaml|--plots=p.csv|--quiet=3"
+           "-DEXPECT_STDERR=quiet was given a disallowed flag override" -DONE_LINE=ON)
+cli_expect(ssrbias-replay negative_speed 2 "--config=c.yaml|--plots=p.csv|--dds|--speed=-1"
+           "-DEXPECT_STDERR=--speed: -1: must be a number >= 0" -DONE_LINE=ON)
