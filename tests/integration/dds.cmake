@@ -58,3 +58,16 @@ if(TARGET ssrbiasd AND TARGET ssrbias-replay AND SSRBIAS_PYTHON)
   set_tests_properties(dds.daemon_refuses_bad_profile PROPERTIES
     RUN_SERIAL TRUE TIMEOUT 60 LABELS "dds;integration")
 endif()
+
+# Issue 14: the config.yaml ssrbias-sim writes (no dds.profiles_file) runs as
+# written with ssrbiasd. The default profile uses multicast, so the daemon runs
+# in its own network namespace and /dev/shm (unshare): nothing leaves the host.
+if(TARGET ssrbiasd AND TARGET ssrbias-sim AND SSRBIAS_PYTHON)
+  add_test(NAME dds.sim_config_runs_with_the_daemon
+    COMMAND ${SSRBIAS_PYTHON} ${SSRBIAS_DDS_TEST_DIR}/sim_config_daemon_test.py
+      --sim $<TARGET_FILE:ssrbias-sim> --daemon $<TARGET_FILE:ssrbiasd>
+      --scenario ${PROJECT_SOURCE_DIR}/config/scenarios/paper_2radar.yaml
+      --work ${CMAKE_CURRENT_BINARY_DIR}/dds_sim_config)
+  set_tests_properties(dds.sim_config_runs_with_the_daemon PROPERTIES
+    RUN_SERIAL TRUE TIMEOUT 90 SKIP_RETURN_CODE 77 LABELS "dds;integration")
+endif()
