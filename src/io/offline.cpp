@@ -2,6 +2,7 @@
 
 #include "ssrbias/io/csv_writer.hpp"
 #include "ssrbias/io/text.hpp"
+#include "ssrbias/io/time_merge.hpp"
 
 #include <chrono>
 #include <limits>
@@ -90,18 +91,13 @@ OfflineResult RunOffline(const ServiceConfig& config, const OfflineFiles& files,
 
   // Last accepted time per radar, only to word the time-backwards message.
   std::vector<double> last_time(radars.size(), -std::numeric_limits<double>::infinity());
-  TrackRecord track;
-  bool have_track = tracks && tracks->Next(&track);
-  PlotRecord record;
+  plots.SetForwardInvalid(true);  // every parsed line leaves on the corrected output
+  TimeMerge merge(&plots, tracks ? &*tracks : nullptr);
   CorrectedPlot out;
   std::uint64_t next_progress = 65536;
-  plots.SetForwardInvalid(true);  // every parsed line leaves on the corrected output
-  while (plots.Next(&record)) {
-    if (record.forward_only) {  // counted and reported by the reader
-      if (corrected) corrected->WriteAsMeasured(record.text, ToString(record.reason));
-      continue;
-    }
-    while (have_track && track.track.time_s <= record.plot.time_s) {
+  for (TimeMerge::Kind kind; (kind = merge.Next()) != TimeMerge::Kind::kEnd;) {
+    if (kind == TimeMerge::Kind::kTrack) {
+      const TrackRecord& track = merge.track();
       if (!pipeline->OnTrack(track.track) && hooks.on_issue) {  // counted by the core
         LineIssue issue;
         issue.file = tracks->name();
@@ -110,7 +106,12 @@ OfflineResult RunOffline(const ServiceConfig& config, const OfflineFiles& files,
         issue.message = tracks->name() + ":" + std::to_string(track.line) + ": track refused by the pipeline";
         hooks.on_issue(issue);
       }
-      have_track = tracks->Next(&track);
+      continue;
+    }
+    const PlotRecord& record = merge.plot();
+    if (record.forward_only) {  // counted and reported by the reader
+      if (corrected) corrected->WriteAsMeasured(record.text, ToString(record.reason));
+      continue;
     }
     const Reject r = pipeline->Process(record.plot, corrected ? &out : nullptr);
     write_blocks();

@@ -2,9 +2,10 @@
 // a track file): the body of `ssrbias-replay` without the command line, so
 // other front-ends (e.g. a DDS recorder) write the very same files.
 //
-// Plots and tracks are merged by data time: a track whose time is <= a plot's
-// time is delivered before that plot (stable: equal times keep file order).
-// Tracks later than the last plot are not delivered.
+// Plots and tracks are merged by data time (io::TimeMerge, time_merge.hpp):
+// a track whose time is <= a plot's time is delivered before that plot
+// (stable: equal times keep file order). Tracks later than the last plot are
+// not delivered.
 #pragma once
 
 #include "ssrbias/core/pipeline.hpp"
