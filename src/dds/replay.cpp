@@ -1,4 +1,7 @@
-// ssrbias-replay --dds: publisher and recorder (replay.hpp).
+// ssrbias-replay --dds: publisher and recorder (replay.hpp). RunReplayOverDds
+// is a ReplaySession run step by step: (1) files, (2) DDS entities, (3) wait
+// for ssrbiasd, (4) publish with pacing, (5) end of stream, (6) the daemon's
+// answer and outputs, (7) the files.
 #include "ssrbias/dds/replay.hpp"
 
 #include "ssrbias/dds/entities.hpp"
@@ -7,6 +10,7 @@
 #include "ssrbias/io/csv_writer.hpp"
 #include "ssrbias/io/summary.hpp"
 #include "ssrbias/io/text.hpp"
+#include "ssrbias/io/time_merge.hpp"
 
 #include "ssrbias_msgsPubSubTypes.h"
 
@@ -17,6 +21,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <random>
@@ -195,190 +200,208 @@ Counters CountersFrom(const msg::ServiceStatus& s) {
   return c;
 }
 
-}  // namespace
-
-ReplayDdsResult RunReplayOverDds(const ReplayDdsOptions& options, const std::atomic<bool>* stop) {
-  const auto started = Clock::now();
-  const io::ServiceConfig& cfg = options.config;
-  const auto& radars = cfg.pipeline.network.radars;
-  const bool recording = !options.summary.empty() || !options.estimates.empty() || !options.corrected.empty();
-  ReplayDdsResult result;
-  result.stream = RandomStreamId();
-  result.recorded = recording;
-
-  // Inputs and outputs first, as offline: a bad path fails before any DDS.
-  AircraftRegistry aircraft;
-  io::PlotCsvReader plots(io::CsvLineSource::OpenFile(options.plots), cfg.pipeline.network, &aircraft);
-  std::optional<io::TrackCsvReader> tracks;
-  if (!options.tracks.empty()) tracks.emplace(io::CsvLineSource::OpenFile(options.tracks), &aircraft);
-  if (options.on_issue) {
-    plots.SetIssueCallback(options.on_issue);
-    if (tracks) tracks->SetIssueCallback(options.on_issue);
+/// One replay, in the steps of RunReplayOverDds: open the files, create the
+/// DDS entities, wait for ssrbiasd, publish (paced), end the stream, collect
+/// the daemon's outputs, write the files.
+class ReplaySession {
+ public:
+  ReplaySession(const ReplayDdsOptions& options, const std::atomic<bool>* stop)
+      : options_(options),
+        stop_(stop),
+        cfg_(options.config),
+        radars_(options.config.pipeline.network.radars),
+        recording_(!options.summary.empty() || !options.estimates.empty() || !options.corrected.empty()) {
+    result_.stream = RandomStreamId();
+    result_.recorded = recording_;
+    rec_ = std::make_unique<Recording>(result_.stream, radars_.size());
   }
-  std::optional<io::EstimatesCsvWriter> estimates;
-  if (!options.estimates.empty()) {
-    std::vector<std::string> ids;
-    for (const RadarSite& r : radars) ids.push_back(r.id);
-    estimates.emplace(options.estimates, std::move(ids));
+
+  ReplayDdsResult Run() {
+    OpenFiles();
+    CreateEntities();
+    WaitForDaemon();
+    Publish();
+    if (stopped()) return Finished();
+    EndStream();
+    msg::ServiceStatus fin;
+    if (!AwaitFinalStatus(&fin)) return result_;  // stopped while waiting
+    if (!recording_) {
+      result_.complete = fin.stream_gaps() == 0;
+      return Finished();
+    }
+    // The outputs travel on other topics than the status: wait for them.
+    const bool all = rec_->WaitFor(Ms(options_.finish_timeout_s), stop_, [&] {
+      return rec_->received() >= fin.stream_plots_out() &&
+             rec_->CompleteBlocks(blocks_before_, fin.blocks()) >= fin.blocks() - blocks_before_;
+    });
+    std::lock_guard<std::mutex> lock(rec_->mutex());  // listeners may still run (stragglers)
+    CountOutputs(fin, all);
+    WriteEstimates(fin);
+    WriteCorrected();
+    WriteSummary(fin);
+    return Finished();
   }
-  std::optional<io::CorrectedCsvWriter> corrected;
-  std::array<bool, io::kPlotColumnCount> present{};
-  for (int c = 0; c < io::kPlotColumnCount; ++c) present[c] = plots.has_column(static_cast<io::PlotColumn>(c));
-  if (!options.corrected.empty()) corrected.emplace(options.corrected, present);
-  if (!options.summary.empty()) io::WriteFileAtomically(options.summary, "{}\n");
 
-  // ---- DDS entities -----------------------------------------------------------
-  Recording rec(result.stream, radars.size());
-  std::vector<std::unique_ptr<fdds::DataReaderListener>> listeners;  // outlive the participant's readers
-  Participant p(ParticipantOptionsFrom(cfg, "ssrbias-replay"));
-  const fdds::StatusMask data = fdds::StatusMask::data_available();
+ private:
+  [[nodiscard]] bool stopped() const { return stop_ != nullptr && stop_->load(); }
 
-  std::vector<fdds::DataWriter*> plot_writers;
-  for (const RadarSite& site : radars) {
-    plot_writers.push_back(
-        p.CreateWriter(p.Topic<msg::PlotPubSubType>(PlotsTopic(cfg.dds, site.id)), kInputWriterProfile));
+  ReplayDdsResult Finished() {
+    result_.wall_seconds = std::chrono::duration<double>(Clock::now() - started_).count();
+    return result_;
   }
-  fdds::DataWriter* track_writer =
-      tracks ? p.CreateWriter(p.Topic<msg::TrackStatePubSubType>(cfg.dds.tracks_topic), kInputWriterProfile)
-             : nullptr;
-  fdds::DataWriter* control_writer =
-      p.CreateWriter(p.Topic<msg::StreamControlPubSubType>(kControlTopic), kControlWriterProfile);
 
-  std::vector<fdds::DataReader*> readers;  // each must match the daemon's writer
-  std::vector<std::string> reader_topics;
-  listeners.push_back(MakeListener<msg::ServiceStatus>([&rec](const msg::ServiceStatus& s) { rec.OnStatus(s); }));
-  readers.push_back(p.CreateReader(p.Topic<msg::ServiceStatusPubSubType>(kStatusTopic), kStatusReaderProfile,
-                                   listeners.back().get(), data));
-  reader_topics.emplace_back(kStatusTopic);
-  if (recording) {
-    listeners.push_back(
+  // ---- (1) inputs and outputs first, as offline: a bad path fails before any DDS
+  void OpenFiles() {
+    plots_.emplace(io::CsvLineSource::OpenFile(options_.plots), cfg_.pipeline.network, &aircraft_);
+    if (!options_.tracks.empty()) tracks_.emplace(io::CsvLineSource::OpenFile(options_.tracks), &aircraft_);
+    if (options_.on_issue) {
+      plots_->SetIssueCallback(options_.on_issue);
+      if (tracks_) tracks_->SetIssueCallback(options_.on_issue);
+    }
+    if (!options_.estimates.empty()) {
+      std::vector<std::string> ids;
+      for (const RadarSite& r : radars_) ids.push_back(r.id);
+      estimates_.emplace(options_.estimates, std::move(ids));
+    }
+    std::array<bool, io::kPlotColumnCount> present{};
+    for (int c = 0; c < io::kPlotColumnCount; ++c) present[c] = plots_->has_column(static_cast<io::PlotColumn>(c));
+    if (!options_.corrected.empty()) corrected_.emplace(options_.corrected, present);
+    if (!options_.summary.empty()) io::WriteFileAtomically(options_.summary, "{}\n");
+  }
+
+  // ---- (2) DDS entities
+  void CreateEntities() {
+    participant_ = std::make_unique<Participant>(ParticipantOptionsFrom(cfg_, "ssrbias-replay"));
+    Participant& p = *participant_;
+    const fdds::StatusMask data = fdds::StatusMask::data_available();
+    for (const RadarSite& site : radars_) {
+      plot_writers_.push_back(
+          p.CreateWriter(p.Topic<msg::PlotPubSubType>(PlotsTopic(cfg_.dds, site.id)), kInputWriterProfile));
+    }
+    track_writer_ =
+        tracks_ ? p.CreateWriter(p.Topic<msg::TrackStatePubSubType>(cfg_.dds.tracks_topic), kInputWriterProfile)
+                : nullptr;
+    control_writer_ = p.CreateWriter(p.Topic<msg::StreamControlPubSubType>(kControlTopic), kControlWriterProfile);
+
+    Recording& rec = *rec_;
+    listeners_.push_back(MakeListener<msg::ServiceStatus>([&rec](const msg::ServiceStatus& s) { rec.OnStatus(s); }));
+    readers_.push_back(p.CreateReader(p.Topic<msg::ServiceStatusPubSubType>(kStatusTopic), kStatusReaderProfile,
+                                      listeners_.back().get(), data));
+    reader_topics_.emplace_back(kStatusTopic);
+    if (!recording_) return;
+    listeners_.push_back(
         MakeListener<msg::CorrectedPlot>([&rec](const msg::CorrectedPlot& c) { rec.OnCorrected(c); }));
-    readers.push_back(p.CreateReader(p.Topic<msg::CorrectedPlotPubSubType>(cfg.dds.corrected_topic),
-                                     kCorrectedReaderProfile, listeners.back().get(), data));
-    reader_topics.push_back(cfg.dds.corrected_topic);
-    for (std::size_t r = 0; r < radars.size(); ++r) {
-      listeners.push_back(
+    readers_.push_back(p.CreateReader(p.Topic<msg::CorrectedPlotPubSubType>(cfg_.dds.corrected_topic),
+                                      kCorrectedReaderProfile, listeners_.back().get(), data));
+    reader_topics_.push_back(cfg_.dds.corrected_topic);
+    for (std::size_t r = 0; r < radars_.size(); ++r) {
+      listeners_.push_back(
           MakeListener<msg::BiasEstimate>([&rec, r](const msg::BiasEstimate& b) { rec.OnBias(r, b); }));
-      const std::string topic = BiasTopic(cfg.dds, radars[r].id);
-      readers.push_back(p.CreateReader(p.Topic<msg::BiasEstimatePubSubType>(topic), kBiasRecorderProfile,
-                                       listeners.back().get(), data));
-      reader_topics.push_back(topic);
+      const std::string topic = BiasTopic(cfg_.dds, radars_[r].id);
+      readers_.push_back(p.CreateReader(p.Topic<msg::BiasEstimatePubSubType>(topic), kBiasRecorderProfile,
+                                        listeners_.back().get(), data));
+      reader_topics_.push_back(topic);
     }
   }
 
-  // ---- wait for ssrbiasd ---------------------------------------------------------
-  const auto match_timeout = Ms(options.match_timeout_s);
-  const auto no_daemon = [&](const std::string& topic) {
-    return NoDaemonError("no ssrbiasd on DDS domain " + std::to_string(cfg.dds.domain_id) + ": topic \"" + topic +
-                         "\" unmatched after " + io::FormatDouble(options.match_timeout_s) + " s");
-  };
-  for (std::size_t r = 0; r < radars.size(); ++r) {
-    if (!WaitForReaders(plot_writers[r], 1, match_timeout, stop)) throw no_daemon(PlotsTopic(cfg.dds, radars[r].id));
+  // ---- (3) wait for ssrbiasd: every endpoint matched, its first status read
+  [[nodiscard]] NoDaemonError NoDaemon(const std::string& topic) const {
+    return NoDaemonError("no ssrbiasd on DDS domain " + std::to_string(cfg_.dds.domain_id) + ": topic \"" + topic +
+                         "\" unmatched after " + io::FormatDouble(options_.match_timeout_s) + " s");
   }
-  if (track_writer != nullptr && !WaitForReaders(track_writer, 1, match_timeout, stop)) {
-    throw no_daemon(cfg.dds.tracks_topic);
-  }
-  if (!WaitForReaders(control_writer, 1, match_timeout, stop)) throw no_daemon(kControlTopic);
-  for (std::size_t i = 0; i < readers.size(); ++i) {
-    if (!WaitForWriters(readers[i], 1, match_timeout, stop)) throw no_daemon(reader_topics[i]);
-  }
-  // Our side has matched; give the daemon's side of discovery the same chance
-  // (its writers must know our readers before it writes what we record).
-  std::this_thread::sleep_for(Ms(options.settle_s));
-  if (!rec.WaitFor(match_timeout, stop, [&] { return rec.latest().has_value(); })) {
-    throw no_daemon(kStatusTopic);
-  }
-  std::int64_t blocks_before = 0;
-  {
-    std::lock_guard<std::mutex> lock(rec.mutex());
-    blocks_before = rec.latest()->blocks();
-  }
-  if (blocks_before > 0) {
-    spdlog::warn("ssrbiasd has already fired {} block(s): its state carries over, the outputs will not equal "
-                 "an offline run (start a fresh daemon for that)", blocks_before);
-  }
-  spdlog::info("replaying {} as stream {:08x} at {}", options.plots, result.stream,
-               options.speed > 0 ? io::FormatDouble(options.speed) + "x real time" : std::string("full speed"));
 
-  // ---- publish: the offline merge, numbered ------------------------------------
-  const auto publish_started = Clock::now();
-  std::uint64_t seq = 0;
-  std::vector<std::uint64_t> plot_seq;  // seq of the i-th plot record (corrected file, second pass)
-  msg::Plot pm;
-  msg::TrackState tm;
-  pm.stream(result.stream);
-  tm.stream(result.stream);
-  bool paced = false;
-  TimeS t0 = 0.0;
-  Clock::time_point wall0;
-  const auto pace = [&](TimeS t) {
-    if (options.speed > 0) {
-      if (!paced) {
-        paced = true;
-        t0 = t;
-        wall0 = Clock::now();
+  void WaitForDaemon() {
+    const auto match_timeout = Ms(options_.match_timeout_s);
+    for (std::size_t r = 0; r < radars_.size(); ++r) {
+      if (!WaitForReaders(plot_writers_[r], 1, match_timeout, stop_)) throw NoDaemon(PlotsTopic(cfg_.dds, radars_[r].id));
+    }
+    if (track_writer_ != nullptr && !WaitForReaders(track_writer_, 1, match_timeout, stop_)) {
+      throw NoDaemon(cfg_.dds.tracks_topic);
+    }
+    if (!WaitForReaders(control_writer_, 1, match_timeout, stop_)) throw NoDaemon(kControlTopic);
+    for (std::size_t i = 0; i < readers_.size(); ++i) {
+      if (!WaitForWriters(readers_[i], 1, match_timeout, stop_)) throw NoDaemon(reader_topics_[i]);
+    }
+    // Our side has matched; give the daemon's side of discovery the same chance
+    // (its writers must know our readers before it writes what we record).
+    std::this_thread::sleep_for(Ms(options_.settle_s));
+    if (!rec_->WaitFor(match_timeout, stop_, [&] { return rec_->latest().has_value(); })) {
+      throw NoDaemon(kStatusTopic);
+    }
+    {
+      std::lock_guard<std::mutex> lock(rec_->mutex());
+      blocks_before_ = rec_->latest()->blocks();
+    }
+    if (blocks_before_ > 0) {
+      spdlog::warn("ssrbiasd has already fired {} block(s): its state carries over, the outputs will not equal "
+                   "an offline run (start a fresh daemon for that)", blocks_before_);
+    }
+    spdlog::info("replaying {} as stream {:08x} at {}", options_.plots, result_.stream,
+                 options_.speed > 0 ? io::FormatDouble(options_.speed) + "x real time" : std::string("full speed"));
+  }
+
+  // ---- (4) publish: the offline merge (io::TimeMerge), numbered and paced
+  // Sleeps until data time t is due at --speed, then keeps at most `window`
+  // samples beyond what the daemon has processed (flow control).
+  void Pace(TimeS t) {
+    if (options_.speed > 0) {
+      if (!paced_) {
+        paced_ = true;
+        t0_ = t;
+        wall0_ = Clock::now();
       }
-      const auto target = wall0 + std::chrono::duration_cast<Clock::duration>(
-                                      std::chrono::duration<double>((t - t0) / options.speed));
+      const auto target = wall0_ + std::chrono::duration_cast<Clock::duration>(
+                                       std::chrono::duration<double>((t - t0_) / options_.speed));
       if (target > Clock::now()) std::this_thread::sleep_until(target);
     }
-    // Flow control: at most `window` samples beyond what the daemon processed.
-    if (seq > options.window) {
-      const bool ok = rec.WaitFor(Ms(options.finish_timeout_s), stop,
-                                  [&] { return seq - rec.processed() <= options.window; });
-      if (!ok && !(stop != nullptr && stop->load())) {
+    if (seq_ > options_.window) {
+      const bool ok = rec_->WaitFor(Ms(options_.finish_timeout_s), stop_,
+                                    [&] { return seq_ - rec_->processed() <= options_.window; });
+      if (!ok && !stopped()) {
         throw NoDaemonError("ssrbiasd stopped processing (no progress for " +
-                            io::FormatDouble(options.finish_timeout_s) + " s at seq " + std::to_string(seq) + ")");
+                            io::FormatDouble(options_.finish_timeout_s) + " s at seq " + std::to_string(seq_) + ")");
       }
     }
-  };
-  const auto stopped = [&] { return stop != nullptr && stop->load(); };
-  const auto write = [&](fdds::DataWriter* w, void* sample) {
-    if (!WriteReliable(w, sample, stop).ok && !stopped()) throw DdsError("write failed");
-  };
+  }
+
+  void Write(fdds::DataWriter* w, void* sample) {
+    if (!WriteReliable(w, sample, stop_).ok && !stopped()) throw DdsError("write failed");
+  }
+
   // The readers intern identities as they read (the track reader one line
   // ahead), exactly as offline; announce each new one, in order, before the
   // next sample, so the daemon numbers the aircraft as the offline run does.
-  std::size_t announced = 0;
-  msg::StreamControl intern;
-  intern.kind(msg::CONTROL_INTERN);
-  intern.stream(result.stream);
-  const auto announce = [&] {
-    for (; announced < aircraft.size(); ++announced) {
-      const std::string& name = aircraft.Name(static_cast<AircraftIndex>(announced));
+  void Announce() {
+    for (; announced_ < aircraft_.size(); ++announced_) {
+      const std::string& name = aircraft_.Name(static_cast<AircraftIndex>(announced_));
       if (name.size() > 40) {
         spdlog::warn("aircraft identity \"{}\" longer than 40 characters: numbering not replayed", name);
         continue;
       }
-      intern.identity(name);
-      intern.seq(++seq);
-      write(control_writer, &intern);
+      intern_.identity(name);
+      intern_.seq(++seq_);
+      Write(control_writer_, &intern_);
     }
-  };
+  }
 
-  io::TrackRecord track;
-  bool have_track = tracks && tracks->Next(&track);
-  io::PlotRecord record;
-  const Identity no_identity;
-  while (!stopped() && plots.Next(&record)) {
-    while (have_track && track.track.time_s <= record.plot.time_s && !stopped()) {
-      // The reader interned "track:<id>"; the wire carries the id.
-      Identity id;
-      std::string name = aircraft.Name(track.track.aircraft);
-      id.track_id = name.rfind("track:", 0) == 0 ? name.substr(6) : name;
-      pace(track.track.time_s);
-      announce();
-      if (ToMsg(track.track, id, &tm) == EdgeError::kNone) {
-        tm.stream(result.stream);
-        tm.seq(++seq);
-        write(track_writer, &tm);
-        ++result.tracks_published;
-      } else {
-        spdlog::warn("{}:{}: track_id longer than 16 characters: not published", tracks->name(), track.line);
-      }
-      have_track = tracks->Next(&track);
+  void PublishTrack(const io::TrackRecord& track) {
+    // The reader interned "track:<id>"; the wire carries the id.
+    Identity id;
+    std::string name = aircraft_.Name(track.track.aircraft);
+    id.track_id = name.rfind("track:", 0) == 0 ? name.substr(6) : name;
+    Pace(track.track.time_s);
+    Announce();
+    if (ToMsg(track.track, id, &tm_) == EdgeError::kNone) {
+      tm_.stream(result_.stream);
+      tm_.seq(++seq_);
+      Write(track_writer_, &tm_);
+      ++result_.tracks_published;
+    } else {
+      spdlog::warn("{}:{}: track_id longer than 16 characters: not published", tracks_->name(), track.line);
     }
-    if (stopped()) break;
+  }
+
+  void PublishPlot(const io::PlotRecord& record) {
     const auto& text = record.text;
     Identity id{std::string(text[static_cast<int>(io::PlotColumn::kTrackId)]),
                 std::string(text[static_cast<int>(io::PlotColumn::kModeS)]),
@@ -388,79 +411,89 @@ ReplayDdsResult RunReplayOverDds(const ReplayDdsOptions& options, const std::ato
     if (io::ParseDouble(text[static_cast<int>(io::PlotColumn::kAzimuth)], &azimuth_deg) != io::NumberParse::kOk) {
       azimuth_deg = kNaN;
     }
-    pace(record.plot.time_s);
-    announce();
+    Pace(record.plot.time_s);
+    Announce();
     const RadarIndex r = record.plot.radar;
-    if (ToMsg(record.plot, radars[static_cast<std::size_t>(r)].id, id, &pm, azimuth_deg) != EdgeError::kNone) {
-      spdlog::warn("{}:{}: an identity is longer than its DDS bound: not published", plots.name(), record.line);
-      plot_seq.push_back(0);
-      continue;
+    if (ToMsg(record.plot, radars_[static_cast<std::size_t>(r)].id, id, &pm_, azimuth_deg) != EdgeError::kNone) {
+      spdlog::warn("{}:{}: an identity is longer than its DDS bound: not published", plots_->name(), record.line);
+      plot_seq_.push_back(0);
+      return;
     }
-    pm.stream(result.stream);
-    pm.seq(++seq);
-    write(plot_writers[static_cast<std::size_t>(r)], &pm);
-    plot_seq.push_back(seq);
-    ++result.plots_published;
-  }
-  if (!plots.read_error().empty()) throw io::IoError(plots.read_error());
-  if (tracks && !tracks->read_error().empty()) throw io::IoError(tracks->read_error());
-  result.plot_file = plots.stats();
-  if (tracks) result.track_file = tracks->stats();
-  if (stopped()) {
-    result.wall_seconds = std::chrono::duration<double>(Clock::now() - started).count();
-    return result;
+    pm_.stream(result_.stream);
+    pm_.seq(++seq_);
+    Write(plot_writers_[static_cast<std::size_t>(r)], &pm_);
+    plot_seq_.push_back(seq_);
+    ++result_.plots_published;
   }
 
-  // Everything acknowledged by the daemon's readers, then the end marker.
-  const eprosima::fastrtps::Duration_t ack_timeout(static_cast<std::int32_t>(options.finish_timeout_s), 0);
-  for (auto* w : plot_writers) w->wait_for_acknowledgments(ack_timeout);
-  if (track_writer != nullptr) track_writer->wait_for_acknowledgments(ack_timeout);
-  result.publish_seconds = std::chrono::duration<double>(Clock::now() - publish_started).count();
-  msg::StreamControl end;
-  end.kind(msg::CONTROL_END_OF_STREAM);
-  end.stream(result.stream);
-  end.last_seq(seq);
-  write(control_writer, &end);
-  spdlog::info("published {} plots and {} tracks in {:.3f} s; end of stream sent", result.plots_published,
-               result.tracks_published, result.publish_seconds);
-
-  // ---- the daemon's answer ---------------------------------------------------------
-  if (!rec.WaitFor(Ms(options.finish_timeout_s), stop, [&] { return rec.end().has_value(); })) {
-    if (stopped()) return result;
-    throw NoDaemonError("ssrbiasd did not finish stream " + fmt::format("{:08x}", result.stream) + " within " +
-                        io::FormatDouble(options.finish_timeout_s) + " s");
+  void Publish() {
+    publish_started_ = Clock::now();
+    pm_.stream(result_.stream);
+    tm_.stream(result_.stream);
+    intern_.kind(msg::CONTROL_INTERN);
+    intern_.stream(result_.stream);
+    io::TimeMerge merge(&*plots_, tracks_ ? &*tracks_ : nullptr);
+    for (io::TimeMerge::Kind kind; !stopped() && (kind = merge.Next()) != io::TimeMerge::Kind::kEnd;) {
+      if (kind == io::TimeMerge::Kind::kTrack) {
+        PublishTrack(merge.track());
+      } else {
+        PublishPlot(merge.plot());
+      }
+    }
+    if (!plots_->read_error().empty()) throw io::IoError(plots_->read_error());
+    if (tracks_ && !tracks_->read_error().empty()) throw io::IoError(tracks_->read_error());
+    result_.plot_file = plots_->stats();
+    if (tracks_) result_.track_file = tracks_->stats();
   }
-  msg::ServiceStatus fin;
-  {
-    std::lock_guard<std::mutex> lock(rec.mutex());
-    fin = *rec.end();
-  }
-  result.corrected_expected = fin.stream_plots_out();
-  result.blocks_expected = fin.blocks() - blocks_before;
-  result.daemon_gaps = fin.stream_gaps();
-  result.daemon_dropped = fin.dropped_queue_full();
-  if (!recording) {
-    result.complete = fin.stream_gaps() == 0;
-    result.wall_seconds = std::chrono::duration<double>(Clock::now() - started).count();
-    return result;
-  }
-  // The outputs travel on other topics than the status: wait for them.
-  const bool all = rec.WaitFor(Ms(options.finish_timeout_s), stop, [&] {
-    return rec.received() >= fin.stream_plots_out() &&
-           rec.CompleteBlocks(blocks_before, fin.blocks()) >= fin.blocks() - blocks_before;
-  });
 
-  std::lock_guard<std::mutex> lock(rec.mutex());  // listeners may still run (stragglers)
-  result.corrected_received = rec.received();
-  result.corrected_duplicates = rec.duplicates();
-  result.estimates_received = rec.CompleteBlocks(blocks_before, fin.blocks());
-  result.estimates_missing = result.blocks_expected - result.estimates_received;
-  result.complete = all && result.corrected_duplicates == 0 && fin.stream_gaps() == 0 &&
-                    result.corrected_received == result.corrected_expected;
+  // ---- (5) everything acknowledged by the daemon's readers, then the end marker
+  void EndStream() {
+    const eprosima::fastrtps::Duration_t ack_timeout(static_cast<std::int32_t>(options_.finish_timeout_s), 0);
+    for (auto* w : plot_writers_) w->wait_for_acknowledgments(ack_timeout);
+    if (track_writer_ != nullptr) track_writer_->wait_for_acknowledgments(ack_timeout);
+    result_.publish_seconds = std::chrono::duration<double>(Clock::now() - publish_started_).count();
+    msg::StreamControl end;
+    end.kind(msg::CONTROL_END_OF_STREAM);
+    end.stream(result_.stream);
+    end.last_seq(seq_);
+    Write(control_writer_, &end);
+    spdlog::info("published {} plots and {} tracks in {:.3f} s; end of stream sent", result_.plots_published,
+                 result_.tracks_published, result_.publish_seconds);
+  }
 
-  // ---- the files, as offline ---------------------------------------------------------
-  if (estimates) {
-    for (auto it = rec.blocks().lower_bound(blocks_before); it != rec.blocks().end() && it->first < fin.blocks();
+  // ---- (6) the daemon's answer: its final status for this stream
+  // false when stopped while waiting.
+  bool AwaitFinalStatus(msg::ServiceStatus* fin) {
+    if (!rec_->WaitFor(Ms(options_.finish_timeout_s), stop_, [&] { return rec_->end().has_value(); })) {
+      if (stopped()) return false;
+      throw NoDaemonError("ssrbiasd did not finish stream " + fmt::format("{:08x}", result_.stream) + " within " +
+                          io::FormatDouble(options_.finish_timeout_s) + " s");
+    }
+    {
+      std::lock_guard<std::mutex> lock(rec_->mutex());
+      *fin = *rec_->end();
+    }
+    result_.corrected_expected = fin->stream_plots_out();
+    result_.blocks_expected = fin->blocks() - blocks_before_;
+    result_.daemon_gaps = fin->stream_gaps();
+    result_.daemon_dropped = fin->dropped_queue_full();
+    return true;
+  }
+
+  // Under rec_->mutex().
+  void CountOutputs(const msg::ServiceStatus& fin, bool all) {
+    result_.corrected_received = rec_->received();
+    result_.corrected_duplicates = rec_->duplicates();
+    result_.estimates_received = rec_->CompleteBlocks(blocks_before_, fin.blocks());
+    result_.estimates_missing = result_.blocks_expected - result_.estimates_received;
+    result_.complete = all && result_.corrected_duplicates == 0 && fin.stream_gaps() == 0 &&
+                       result_.corrected_received == result_.corrected_expected;
+  }
+
+  // ---- (7) the files, as offline (under rec_->mutex())
+  void WriteEstimates(const msg::ServiceStatus& fin) {
+    if (!estimates_) return;
+    for (auto it = rec_->blocks().lower_bound(blocks_before_); it != rec_->blocks().end() && it->first < fin.blocks();
          ++it) {
       BlockReport report;
       report.block = it->first;
@@ -473,20 +506,23 @@ ReplayDdsResult RunReplayOverDds(const ReplayDdsOptions& options, const std::ato
         }
         report.radars.push_back(*e);
       }
-      if (complete) estimates->Write(report);
+      if (complete) estimates_->Write(report);
     }
-    estimates->Close();
+    estimates_->Close();
   }
-  if (corrected) {
+
+  void WriteCorrected() {
+    if (!corrected_) return;
     // Second pass over the plot file: the same records in the same order, so
     // the rows carry the text as read, exactly like the offline writer's.
     AircraftRegistry again;
-    io::PlotCsvReader reader(io::CsvLineSource::OpenFile(options.plots), cfg.pipeline.network, &again);
-    const auto& slots = rec.corrected();
+    io::PlotCsvReader reader(io::CsvLineSource::OpenFile(options_.plots), cfg_.pipeline.network, &again);
+    const auto& slots = rec_->corrected();
     std::size_t i = 0;
+    io::PlotRecord record;
     CorrectedPlot out;
     while (reader.Next(&record)) {
-      const std::uint64_t s = i < plot_seq.size() ? plot_seq[i] : 0;
+      const std::uint64_t s = i < plot_seq_.size() ? plot_seq_[i] : 0;
       ++i;
       if (s == 0 || s >= slots.size() || !slots[s].has) continue;  // refused by the daemon
       out.plot = record.plot;
@@ -496,16 +532,18 @@ ReplayDdsResult RunReplayOverDds(const ReplayDdsOptions& options, const std::ato
       out.x_m = slots[s].x_m;
       out.y_m = slots[s].y_m;
       out.height_source = slots[s].height_source;
-      corrected->Write(record.text, out);
+      corrected_->Write(record.text, out);
     }
-    corrected->Close();
+    corrected_->Close();
   }
-  if (!options.summary.empty()) {
+
+  void WriteSummary(const msg::ServiceStatus& fin) {
+    if (options_.summary.empty()) return;
     io::Summary summary;
-    for (std::size_t r = 0; r < radars.size(); ++r) {
+    for (std::size_t r = 0; r < radars_.size(); ++r) {
       RadarEstimate e;
       if (r < fin.radars().size()) e = FromMsg(fin.radars()[r]);
-      summary.radars.push_back({radars[r].id, e});
+      summary.radars.push_back({radars_[r].id, e});
     }
     for (const msg::TransponderEntry& t : fin.transponders()) {
       if (t.updates() <= 0) continue;
@@ -519,12 +557,56 @@ ReplayDdsResult RunReplayOverDds(const ReplayDdsOptions& options, const std::ato
     std::sort(summary.transponders.begin(), summary.transponders.end(),
               [](const auto& x, const auto& y) { return x.aircraft < y.aircraft; });
     summary.counters = CountersFrom(fin);
-    summary.plot_file = result.plot_file;
-    summary.track_file = result.track_file;
-    io::WriteSummaryJson(options.summary, summary);
+    summary.plot_file = result_.plot_file;
+    summary.track_file = result_.track_file;
+    io::WriteSummaryJson(options_.summary, summary);
   }
-  result.wall_seconds = std::chrono::duration<double>(Clock::now() - started).count();
-  return result;
+
+  const ReplayDdsOptions& options_;
+  const std::atomic<bool>* stop_;
+  const io::ServiceConfig& cfg_;
+  const std::vector<RadarSite>& radars_;
+  const bool recording_;
+  const Clock::time_point started_ = Clock::now();
+  ReplayDdsResult result_;
+
+  // Files.
+  AircraftRegistry aircraft_;
+  std::optional<io::PlotCsvReader> plots_;
+  std::optional<io::TrackCsvReader> tracks_;
+  std::optional<io::EstimatesCsvWriter> estimates_;
+  std::optional<io::CorrectedCsvWriter> corrected_;
+
+  // DDS. Destroyed in reverse order: the participant (and its readers) before
+  // the listeners, the listeners before the recording they write into.
+  std::unique_ptr<Recording> rec_;
+  std::vector<std::unique_ptr<fdds::DataReaderListener>> listeners_;
+  std::unique_ptr<Participant> participant_;
+  std::vector<fdds::DataWriter*> plot_writers_;
+  fdds::DataWriter* track_writer_ = nullptr;
+  fdds::DataWriter* control_writer_ = nullptr;
+  std::vector<fdds::DataReader*> readers_;  // each must match the daemon's writer
+  std::vector<std::string> reader_topics_;
+  std::int64_t blocks_before_ = 0;
+
+  // Publishing.
+  Clock::time_point publish_started_;
+  std::uint64_t seq_ = 0;
+  std::vector<std::uint64_t> plot_seq_;  // seq of the i-th plot record (corrected file, second pass)
+  msg::Plot pm_;
+  msg::TrackState tm_;
+  msg::StreamControl intern_;
+  std::size_t announced_ = 0;
+  bool paced_ = false;
+  TimeS t0_ = 0.0;
+  Clock::time_point wall0_;
+};
+
+}  // namespace
+
+ReplayDdsResult RunReplayOverDds(const ReplayDdsOptions& options, const std::atomic<bool>* stop) {
+  ReplaySession session(options, stop);
+  return session.Run();
 }
 
 }  // namespace ssrbias::dds
