@@ -541,8 +541,9 @@ const Rejection kRejections[] = {
 INSTANTIATE_TEST_SUITE_P(Every, ConfigRejects, ::testing::ValuesIn(kRejections),
                          [](const ::testing::TestParamInfo<Rejection>& p) { return p.param.name; });
 
-// A field added to the core's options needs its config key, its YAML output
-// and its SameConfig line (src/io/config.cpp) and a line in ReadsEveryKey.
+// A field added to the core's options needs its row in the section's key
+// table (src/io/config.cpp: parse, write and compare in one) and a line in
+// ReadsEveryKey.
 // This catches the addition; update the expected sizes with the config code.
 TEST(Config, EveryCoreOptionHasAConfigKey) {
   EXPECT_EQ(sizeof(EstimationOptions), 224u) << "EstimationOptions changed: update src/io/config.cpp";
