@@ -21,9 +21,10 @@ NetworkOptions OneRadar() {
 
 // "P<line>" / "T<line>" in merge order; also checks the interning order.
 std::vector<std::string> Merge(const std::string& plots_csv, const std::string& tracks_csv,
-                               std::vector<std::string>* interned = nullptr) {
+                               std::vector<std::string>* interned = nullptr, bool forward_invalid = false) {
   AircraftRegistry aircraft;
   PlotCsvReader plots(CsvLineSource::FromText(plots_csv, "p.csv"), OneRadar(), &aircraft);
+  plots.SetForwardInvalid(forward_invalid);
   std::optional<TrackCsvReader> tracks;
   if (!tracks_csv.empty()) tracks.emplace(CsvLineSource::FromText(tracks_csv, "t.csv"), &aircraft);
   TimeMerge merge(&plots, tracks ? &*tracks : nullptr);
@@ -64,6 +65,18 @@ TEST(TimeMerge, WithoutTracksThePlotsInFileOrder) {
 
 TEST(TimeMerge, OnlyTracksBeforeNoPlotMeansNothing) {
   EXPECT_TRUE(Merge("time_s,radar,range_m,azimuth_deg\n", kTracks).empty());
+}
+
+// A forward-only record (a value the pipeline cannot use, e.g. an unknown
+// radar) comes out as soon as it is read: no track is delivered for it.
+TEST(TimeMerge, ForwardOnlyRecordsDoNotMoveTheTracks) {
+  const std::string plots =
+      "time_s,radar,range_m,azimuth_deg,track_id\n"
+      "10,R1,1000,1,A\n"   // line 2
+      "25,R9,1000,1,B\n"   // line 3: unknown radar, forwarded as measured
+      "30,R1,1000,1,C\n";  // line 4
+  EXPECT_EQ(Merge(plots, kTracks, nullptr, true), (std::vector<std::string>{"T2", "T3", "P2", "P3", "T4", "T5", "P4"}));
+  EXPECT_EQ(Merge(plots, kTracks, nullptr, false), (std::vector<std::string>{"T2", "T3", "P2", "T4", "T5", "P4"}));
 }
 
 TEST(TimeMerge, IdentitiesAreInternedInTheOfflineReadOrder) {
