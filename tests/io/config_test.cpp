@@ -285,6 +285,8 @@ TEST(Config, SameConfigNamesEveryKeyOfTheTable) {
       {"estimation.coupling", [](auto& c) { c.pipeline.estimation.coupling = Coupling::kPair; }},
       {"estimation.transponder_nuisance", [](auto& c) { c.pipeline.estimation.transponder_nuisance = false; }},
       {"estimation.bootstrap_iterations", [](auto& c) { c.pipeline.estimation.bootstrap_iterations = 1; }},
+      {"estimation.clock_window_s", [](auto& c) { c.pipeline.estimation.clock_window_s = 60; }},
+      {"estimation.late_tolerance_s", [](auto& c) { c.pipeline.estimation.late_tolerance_s = 2; }},
       {"estimation.fixed_transponder_mode",
        [](auto& c) { c.pipeline.estimation.fixed_transponder_mode = FixedTransponderMode::kDistributed; }},
       {"transponder.apply_below_sigma_m", [](auto& c) { c.pipeline.transponder.apply_below_sigma_m = 5; }},
@@ -524,6 +526,9 @@ const Rejection kRejections[] = {
      "fixed_transponders[0].delay_m = 1e300: must be in [-10000, 10000]"},
     {"transponder_prior_huge", WithSection("transponder: {prior_sigma_m: 1e300}\n"),
      "transponder.prior_sigma_m = 1e300: must be in [0.001, 10000]"},
+    {"clock_window_short", WithSection("estimation: {clock_window_s: 5}\n"), "estimation.clock_window_s = 5: must be in [10, 86400]"},
+    {"late_tolerance_over_window", WithSection("estimation: {clock_window_s: 20, late_tolerance_s: 30}\n"),
+     "config.yaml: estimation.late_tolerance_s = 30: must be in [0, clock_window_s]"},  // the core's cross-field rule
     {"status_period_tiny", WithSection("logging: {status_period_s: 1e-9}\n"), "logging.status_period_s = 1e-9: must be in [0.1, 86400]"},
     // Issue 9 §8: user text in a message is escaped (a key, a value, a radar id).
     {"escaped_key", WithSection("estimation:\n  \"blo\\x1b[31mk\": 1\n"), "estimation.blo\\x1b[31mk: unknown key"},
