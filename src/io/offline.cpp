@@ -2,6 +2,7 @@
 
 #include "ssrbias/io/csv_writer.hpp"
 #include "ssrbias/io/text.hpp"
+#include "ssrbias/io/time_merge.hpp"
 
 #include <chrono>
 #include <limits>
@@ -17,12 +18,12 @@ std::string DescribeReject(Reject reason, const PlotRecord& record, const std::s
   const Plot& p = record.plot;
   switch (reason) {
     case Reject::kTimeBackwards:
-      m += "time_s " + FormatDouble(p.time_s) + " goes backwards for radar \"" + site.id + "\" (last plot at " +
+      m += "time_s " + FormatDouble(p.time_s) + " goes backwards for radar " + QuoteForMessage(site.id) + " (last plot at " +
            FormatDouble(last_time_s) + ")";
       break;
     case Reject::kBeyondMaxRange:
-      m += "range_m " + FormatDouble(p.range_m) + " is beyond the range radar \"" + site.id +
-           "\" can see (max_range_m " + FormatDouble(site.max_range_m) + ")";
+      m += "range_m " + FormatDouble(p.range_m) + " is beyond the range radar " + QuoteForMessage(site.id) +
+           " can see (max_range_m " + FormatDouble(site.max_range_m) + ")";
       break;
     case Reject::kClockOutlier:
       m += "time_s " + FormatDouble(p.time_s) + " of radar \"" + site.id +
@@ -90,19 +91,16 @@ OfflineResult RunOffline(const ServiceConfig& config, const OfflineFiles& files,
 
   // Last accepted time per radar, only to word the time-backwards message.
   std::vector<double> last_time(radars.size(), -std::numeric_limits<double>::infinity());
-  TrackRecord track;
-  bool have_track = tracks && tracks->Next(&track);
-  PlotRecord record;
+  plots.SetForwardInvalid(true);  // every parsed line leaves on the corrected output
+  // Tracks go in up to the pipeline's horizon: a wild plot time cannot pull
+  // the track file in early (Pipeline::TrackHorizon).
+  TimeMerge merge(&plots, tracks ? &*tracks : nullptr,
+                  [&pipeline](const Plot& p) { return pipeline->TrackHorizon(p); });
   CorrectedPlot out;
   std::uint64_t next_progress = 65536;
-  plots.SetForwardInvalid(true);  // every parsed line leaves on the corrected output
-  while (plots.Next(&record)) {
-    if (record.forward_only) {  // counted and reported by the reader
-      if (corrected) corrected->WriteAsMeasured(record.text, ToString(record.reason));
-      continue;
-    }
-    const TimeS horizon = pipeline->TrackHorizon(record.plot);
-    while (have_track && track.track.time_s <= horizon) {
+  for (TimeMerge::Kind kind; (kind = merge.Next()) != TimeMerge::Kind::kEnd;) {
+    if (kind == TimeMerge::Kind::kTrack) {
+      const TrackRecord& track = merge.track();
       if (!pipeline->OnTrack(track.track) && hooks.on_issue) {  // counted by the core
         LineIssue issue;
         issue.file = tracks->name();
@@ -111,7 +109,12 @@ OfflineResult RunOffline(const ServiceConfig& config, const OfflineFiles& files,
         issue.message = tracks->name() + ":" + std::to_string(track.line) + ": track refused by the pipeline";
         hooks.on_issue(issue);
       }
-      have_track = tracks->Next(&track);
+      continue;
+    }
+    const PlotRecord& record = merge.plot();
+    if (record.forward_only) {  // counted and reported by the reader
+      if (corrected) corrected->WriteAsMeasured(record.text, ToString(record.reason));
+      continue;
     }
     const Reject r = pipeline->Process(record.plot, corrected ? &out : nullptr);
     write_blocks();
