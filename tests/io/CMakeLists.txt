@@ -15,3 +15,11 @@ add_executable(io_alloc_tests alloc_test.cpp)
 target_link_libraries(io_alloc_tests PRIVATE ssrbias_io GTest::gtest_main)
 target_compile_options(io_alloc_tests PRIVATE ${SSRBIAS_WARNINGS})
 gtest_discover_tests(io_alloc_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS io)
+
+# ASTERIX decoder, encoders, framings (link io only).
+add_executable(asterix_tests
+  asterix_decode_test.cpp
+)
+target_link_libraries(asterix_tests PRIVATE ssrbias_io GTest::gtest_main)
+target_compile_options(asterix_tests PRIVATE ${SSRBIAS_WARNINGS})
+gtest_discover_tests(asterix_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS io)
