@@ -3,6 +3,7 @@
 #pragma once
 
 #include "ssrbias/io/asterix.hpp"
+#include "ssrbias/io/asterix_encode.hpp"
 
 #include <cstdint>
 #include <initializer_list>
@@ -46,6 +47,31 @@ inline Decoded DecodeFrame(const Bytes& frame) {
   while (decoder.Next(&r)) d.records.push_back(r);
   d.stats = decoder.stats();
   return d;
+}
+
+/// A plausible CAT048 plot.
+inline Cat048Report Plot048(double tod, std::uint32_t address, double range_m, double azimuth_deg) {
+  Cat048Report r;
+  r.source = DataSource{25, 11};
+  r.time_of_day_s = tod;
+  r.descriptor = Cat048Descriptor{};
+  r.descriptor->typ = 5;
+  r.range_m = range_m;
+  r.azimuth_deg = azimuth_deg;
+  r.mode_3a = Mode3A{01234, false, false, false};
+  r.flight_level = 350.0;
+  r.aircraft_address = address;
+  r.track_number = 42;
+  r.ground_speed_mps = 231.5;
+  r.heading_deg = 87.0;
+  return r;
+}
+
+inline Bytes Encode048(const Cat048Report& r) {
+  Bytes out;
+  std::string error;
+  if (!EncodeCat048(r, &out, &error)) return {};
+  return out;
 }
 
 }  // namespace ssrbias::io::asterix::testing

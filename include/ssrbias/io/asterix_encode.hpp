@@ -1,0 +1,54 @@
+// ASTERIX encoders: CAT048 target reports (every field the decoder reads, so
+// encode → decode round trips exist for each) and CAT063 sensor status (the
+// bias estimates per radar), data blocks, and the framings the reader accepts
+// (pcap / pcapng of UDP datagrams, the "final" recording format).
+//
+// Values are SI at the edge, rounded to the nearest LSB of each item. A value
+// that does not fit its item (a range beyond 256 NM, a gain beyond ±0.327, a
+// NaN) is refused with a message naming the item; nothing is clamped.
+#pragma once
+
+#include "ssrbias/io/asterix.hpp"
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace ssrbias::io::asterix {
+
+/// Appends one CAT048 record (FSPEC and the present items in UAP order) to
+/// *out. I048/040 needs both range and azimuth, I048/200 both speed and
+/// heading. false (nothing appended) with *error set when a value does not fit.
+[[nodiscard]] bool EncodeCat048(const Cat048Report& report, std::vector<std::uint8_t>* out,
+                                std::string* error);
+
+/// Appends one CAT063 record. I063/080 needs both range gain and range bias.
+[[nodiscard]] bool EncodeCat063(const Cat063Status& status, std::vector<std::uint8_t>* out,
+                                std::string* error);
+
+/// Appends a data block: CAT, LEN, then `records` (already encoded, concatenated).
+/// false when the block would exceed 65535 bytes.
+[[nodiscard]] bool AppendDataBlock(int category, std::span<const std::uint8_t> records,
+                                   std::vector<std::uint8_t>* out);
+
+/// UDP port the captures use (Wireshark's default port for ASTERIX).
+inline constexpr std::uint16_t kAsterixUdpPort = 8600;
+
+/// Classic pcap (microsecond time stamps, Ethernet link type).
+void AppendPcapHeader(std::vector<std::uint8_t>* out);
+/// One Ethernet/IPv4/UDP frame 127.0.0.1 → 127.0.0.1:`port` carrying
+/// `payload`, captured at `time_s` (seconds since the epoch or of the day).
+void AppendPcapUdp(double time_s, std::span<const std::uint8_t> payload, std::vector<std::uint8_t>* out,
+                   std::uint16_t port = kAsterixUdpPort);
+/// pcapng: section header and one Ethernet interface.
+void AppendPcapngHeader(std::vector<std::uint8_t>* out);
+/// One enhanced packet block (microsecond resolution) with the same frame.
+void AppendPcapngUdp(double time_s, std::span<const std::uint8_t> payload, std::vector<std::uint8_t>* out,
+                     std::uint16_t port = kAsterixUdpPort);
+/// One "final" recording record: 8-byte header (length, board, line, day,
+/// time of day in 1/100 s), the data blocks, the A5A5A5A5 trailer.
+void AppendFinalRecord(double time_of_day_s, std::span<const std::uint8_t> blocks,
+                       std::vector<std::uint8_t>* out);
+
+}  // namespace ssrbias::io::asterix

@@ -1,0 +1,360 @@
+// ASTERIX encoders (see ssrbias/io/asterix_encode.hpp).
+#include "ssrbias/io/asterix_encode.hpp"
+
+#include <array>
+#include <cmath>
+
+namespace ssrbias::io::asterix {
+namespace {
+
+constexpr double kTodLsb = 1.0 / 128.0;
+constexpr double kRhoLsb = kMetresPerNm / 256.0;
+constexpr double kAngle16Lsb = 360.0 / 65536.0;
+constexpr double kSpeedLsb = kMetresPerNm / 16384.0;
+
+/// FSPEC and items of one record under construction.
+class RecordBuilder {
+ public:
+  /// Starts item `frn`; items must be started in increasing FRN order.
+  void Item(int frn) { fspec_bits_[static_cast<std::size_t>(frn - 1)] = true; }
+  void Byte(std::uint32_t v) { items_.push_back(static_cast<std::uint8_t>(v & 0xFFU)); }
+  void U16(std::uint32_t v) { Byte(v >> 8); Byte(v); }
+  void U24(std::uint32_t v) { Byte(v >> 16); Byte(v >> 8); Byte(v); }
+
+  void AppendTo(std::vector<std::uint8_t>* out) const {
+    int last = -1;
+    for (int i = 0; i < kMaxFrn; ++i) {
+      if (fspec_bits_[static_cast<std::size_t>(i)]) last = i;
+    }
+    const int octets = last < 0 ? 1 : last / 7 + 1;
+    for (int o = 0; o < octets; ++o) {
+      std::uint8_t b = 0;
+      for (int bit = 0; bit < 7; ++bit) {
+        if (fspec_bits_[static_cast<std::size_t>(o * 7 + bit)]) b = static_cast<std::uint8_t>(b | (0x80U >> bit));
+      }
+      if (o + 1 < octets) b |= 1U;
+      out->push_back(b);
+    }
+    out->insert(out->end(), items_.begin(), items_.end());
+  }
+
+ private:
+  static constexpr int kMaxFrn = 35;
+  std::array<bool, kMaxFrn> fspec_bits_{};
+  std::vector<std::uint8_t> items_;
+};
+
+/// Nearest integer of value/lsb when it lies in [lo, hi]; false otherwise.
+bool Quantise(double value, double lsb, std::int64_t lo, std::int64_t hi, std::int64_t* raw) {
+  if (!std::isfinite(value)) return false;
+  const double q = std::nearbyint(value / lsb);
+  if (q < static_cast<double>(lo) || q > static_cast<double>(hi)) return false;
+  *raw = static_cast<std::int64_t>(q);
+  return true;
+}
+
+/// An angle in degrees as a 16-bit fraction of a turn (wrapped into [0, 360)).
+bool Angle16(double deg, std::uint32_t* raw) {
+  if (!std::isfinite(deg)) return false;
+  const double q = std::nearbyint(deg / kAngle16Lsb);
+  const double wrapped = q - 65536.0 * std::floor(q / 65536.0);
+  *raw = static_cast<std::uint32_t>(wrapped) & 0xFFFFU;
+  return true;
+}
+
+bool Fail(std::string* error, const std::string& what) {
+  if (error != nullptr) *error = what;
+  return false;
+}
+
+bool TimeOfDay(double t, std::uint32_t* raw) {
+  std::int64_t v = 0;
+  if (!Quantise(t, kTodLsb, 0, static_cast<std::int64_t>(kSecondsPerDay * 128.0) - 1, &v)) return false;
+  *raw = static_cast<std::uint32_t>(v);
+  return true;
+}
+
+std::uint32_t Mode3ABits(const Mode3A& m) {
+  return (m.not_validated ? 0x8000U : 0U) | (m.garbled ? 0x4000U : 0U) | (m.smoothed ? 0x2000U : 0U) |
+         (m.code & 0x0FFFU);
+}
+
+void PutU16(std::uint32_t v, std::vector<std::uint8_t>* out) {
+  out->push_back(static_cast<std::uint8_t>(v >> 8));
+  out->push_back(static_cast<std::uint8_t>(v));
+}
+void PutLe16(std::uint32_t v, std::vector<std::uint8_t>* out) {
+  out->push_back(static_cast<std::uint8_t>(v));
+  out->push_back(static_cast<std::uint8_t>(v >> 8));
+}
+void PutLe32(std::uint32_t v, std::vector<std::uint8_t>* out) {
+  PutLe16(v & 0xFFFFU, out);
+  PutLe16(v >> 16, out);
+}
+
+/// Ethernet + IPv4 + UDP headers and payload, 127.0.0.1 → 127.0.0.1:port.
+std::vector<std::uint8_t> UdpFrame(std::span<const std::uint8_t> payload, std::uint16_t port) {
+  std::vector<std::uint8_t> f(42 + payload.size(), 0);
+  auto put16 = [&f](std::size_t at, std::uint32_t v) {
+    f[at] = static_cast<std::uint8_t>(v >> 8);
+    f[at + 1] = static_cast<std::uint8_t>(v);
+  };
+  f[0] = 0x02;  // locally administered MAC addresses
+  f[5] = 0x01;
+  f[6] = 0x02;
+  f[11] = 0x02;
+  put16(12, 0x0800);  // IPv4
+  constexpr std::size_t ip = 14;
+  f[ip] = 0x45;
+  put16(ip + 2, static_cast<std::uint32_t>(20 + 8 + payload.size()));
+  put16(ip + 6, 0x4000);  // don't fragment
+  f[ip + 8] = 64;         // TTL
+  f[ip + 9] = 17;         // UDP
+  put16(ip + 12, 0x7F00);
+  put16(ip + 14, 0x0001);  // 127.0.0.1
+  put16(ip + 16, 0x7F00);
+  put16(ip + 18, 0x0001);
+  std::uint32_t sum = 0;
+  for (std::size_t i = ip; i < ip + 20; i += 2) sum += (std::uint32_t{f[i]} << 8) | f[i + 1];
+  while (sum >> 16) sum = (sum & 0xFFFFU) + (sum >> 16);
+  put16(ip + 10, ~sum & 0xFFFFU);
+  constexpr std::size_t udp = ip + 20;
+  put16(udp, port);
+  put16(udp + 2, port);
+  put16(udp + 4, static_cast<std::uint32_t>(8 + payload.size()));
+  // UDP checksum 0: optional over IPv4.
+  for (std::size_t i = 0; i < payload.size(); ++i) f[udp + 8 + i] = payload[i];
+  return f;
+}
+
+}  // namespace
+
+bool EncodeCat048(const Cat048Report& r, std::vector<std::uint8_t>* out, std::string* error) {
+  RecordBuilder b;
+  if (r.source) {  // I048/010
+    b.Item(1);
+    b.Byte(r.source->sac);
+    b.Byte(r.source->sic);
+  }
+  if (r.time_of_day_s) {  // I048/140
+    std::uint32_t raw = 0;
+    if (!TimeOfDay(*r.time_of_day_s, &raw)) return Fail(error, "I048/140: time of day outside [0, 86400) s");
+    b.Item(2);
+    b.U24(raw);
+  }
+  if (r.descriptor) {  // I048/020
+    const Cat048Descriptor& d = *r.descriptor;
+    if (d.typ > 7 || d.foefri > 3) return Fail(error, "I048/020: TYP > 7 or FOE/FRI > 3");
+    b.Item(3);
+    b.Byte((std::uint32_t{d.typ} << 5) | (d.sim ? 0x10U : 0U) | (d.rdp ? 0x08U : 0U) | (d.spi ? 0x04U : 0U) |
+           (d.rab ? 0x02U : 0U) | (d.has_second_octet ? 1U : 0U));
+    if (d.has_second_octet) {
+      b.Byte((d.tst ? 0x80U : 0U) | (d.err ? 0x40U : 0U) | (d.xpp ? 0x20U : 0U) | (d.me ? 0x10U : 0U) |
+             (d.mi ? 0x08U : 0U) | (std::uint32_t{d.foefri} << 1));
+    }
+  }
+  if (r.range_m || r.azimuth_deg) {  // I048/040
+    if (!r.range_m || !r.azimuth_deg) return Fail(error, "I048/040: range and azimuth go together");
+    std::int64_t rho = 0;
+    std::uint32_t theta = 0;
+    if (!Quantise(*r.range_m, kRhoLsb, 0, 65535, &rho)) return Fail(error, "I048/040: range outside [0, 256) NM");
+    if (!Angle16(*r.azimuth_deg, &theta)) return Fail(error, "I048/040: azimuth not finite");
+    b.Item(4);
+    b.U16(static_cast<std::uint32_t>(rho));
+    b.U16(theta);
+  }
+  if (r.mode_3a) {  // I048/070
+    if (r.mode_3a->code > 07777) return Fail(error, "I048/070: Mode 3/A code beyond 7777 octal");
+    b.Item(5);
+    b.U16(Mode3ABits(*r.mode_3a));
+  }
+  if (r.flight_level) {  // I048/090
+    std::int64_t fl = 0;
+    if (!Quantise(*r.flight_level, 0.25, -8192, 8191, &fl)) {
+      return Fail(error, "I048/090: flight level outside [-2048, 2048)");
+    }
+    b.Item(6);
+    b.U16((r.flight_level_not_validated ? 0x8000U : 0U) | (r.flight_level_garbled ? 0x4000U : 0U) |
+          (static_cast<std::uint32_t>(fl) & 0x3FFFU));
+  }
+  if (r.aircraft_address) {  // I048/220
+    if (*r.aircraft_address > 0xFFFFFFU) return Fail(error, "I048/220: address beyond 24 bits");
+    b.Item(8);
+    b.U24(*r.aircraft_address);
+  }
+  if (r.track_number) {  // I048/161
+    if (*r.track_number > 0x0FFFU) return Fail(error, "I048/161: track number beyond 12 bits");
+    b.Item(11);
+    b.U16(*r.track_number);
+  }
+  if (r.ground_speed_mps || r.heading_deg) {  // I048/200
+    if (!r.ground_speed_mps || !r.heading_deg) return Fail(error, "I048/200: speed and heading go together");
+    std::int64_t gs = 0;
+    std::uint32_t hdg = 0;
+    if (!Quantise(*r.ground_speed_mps, kSpeedLsb, 0, 65535, &gs)) {
+      return Fail(error, "I048/200: ground speed outside [0, 4) NM/s");
+    }
+    if (!Angle16(*r.heading_deg, &hdg)) return Fail(error, "I048/200: heading not finite");
+    b.Item(13);
+    b.U16(static_cast<std::uint32_t>(gs));
+    b.U16(hdg);
+  }
+  b.AppendTo(out);
+  return true;
+}
+
+bool EncodeCat063(const Cat063Status& s, std::vector<std::uint8_t>* out, std::string* error) {
+  RecordBuilder b;
+  if (s.source) {  // I063/010
+    b.Item(1);
+    b.Byte(s.source->sac);
+    b.Byte(s.source->sic);
+  }
+  if (s.service_id) {  // I063/015
+    b.Item(2);
+    b.Byte(*s.service_id);
+  }
+  if (s.time_of_day_s) {  // I063/030
+    std::uint32_t raw = 0;
+    if (!TimeOfDay(*s.time_of_day_s, &raw)) return Fail(error, "I063/030: time of day outside [0, 86400) s");
+    b.Item(3);
+    b.U24(raw);
+  }
+  if (s.sensor) {  // I063/050
+    b.Item(4);
+    b.Byte(s.sensor->sac);
+    b.Byte(s.sensor->sic);
+  }
+  if (s.config) {  // I063/060
+    const Cat063Config& c = *s.config;
+    if (c.con > 3) return Fail(error, "I063/060: CON > 3");
+    b.Item(5);
+    b.Byte((std::uint32_t{c.con} << 6) | (c.psr ? 0x20U : 0U) | (c.ssr ? 0x10U : 0U) | (c.mds ? 0x08U : 0U) |
+           (c.ads ? 0x04U : 0U) | (c.mlt ? 0x02U : 0U) | (c.has_second_octet ? 1U : 0U));
+    if (c.has_second_octet) {
+      b.Byte((c.ops ? 0x80U : 0U) | (c.odp ? 0x40U : 0U) | (c.oxt ? 0x20U : 0U) | (c.msc ? 0x10U : 0U) |
+             (c.tsv ? 0x08U : 0U) | (c.npw ? 0x04U : 0U));
+    }
+  }
+  if (s.time_bias_s) {  // I063/070: t_m = t + Δt, ms
+    std::int64_t ms = 0;
+    if (!Quantise(*s.time_bias_s, 1e-3, -32768, 32767, &ms)) {
+      return Fail(error, "I063/070: time stamping bias outside ±32.767 s");
+    }
+    b.Item(6);
+    b.U16(static_cast<std::uint32_t>(ms) & 0xFFFFU);
+  }
+  if (s.range_gain || s.range_bias_m) {  // I063/080: R_m = (1 + SRG)·R + SRB
+    if (!s.range_gain || !s.range_bias_m) return Fail(error, "I063/080: range gain and range bias go together");
+    std::int64_t srg = 0;
+    std::int64_t srb = 0;
+    if (!Quantise(*s.range_gain, 1e-5, -32768, 32767, &srg)) {
+      return Fail(error, "I063/080: range gain outside ±0.32767");
+    }
+    if (!Quantise(*s.range_bias_m, kMetresPerNm / 128.0, -32768, 32767, &srb)) {
+      return Fail(error, "I063/080: range bias outside ±256 NM");
+    }
+    b.Item(7);
+    b.U16(static_cast<std::uint32_t>(srg) & 0xFFFFU);
+    b.U16(static_cast<std::uint32_t>(srb) & 0xFFFFU);
+  }
+  if (s.azimuth_bias_deg) {  // I063/081: θ_m = θ + Δθ
+    std::int64_t az = 0;
+    if (!Quantise(*s.azimuth_bias_deg, kAngle16Lsb, -32768, 32767, &az)) {
+      return Fail(error, "I063/081: azimuth bias outside ±180°");
+    }
+    b.Item(8);
+    b.U16(static_cast<std::uint32_t>(az) & 0xFFFFU);
+  }
+  b.AppendTo(out);
+  return true;
+}
+
+bool AppendDataBlock(int category, std::span<const std::uint8_t> records, std::vector<std::uint8_t>* out) {
+  const std::size_t len = records.size() + 3;
+  if (len > 0xFFFFU || category < 0 || category > 255) return false;
+  out->push_back(static_cast<std::uint8_t>(category));
+  PutU16(static_cast<std::uint32_t>(len), out);
+  out->insert(out->end(), records.begin(), records.end());
+  return true;
+}
+
+void AppendPcapHeader(std::vector<std::uint8_t>* out) {
+  PutLe32(0xA1B2C3D4U, out);
+  PutLe16(2, out);
+  PutLe16(4, out);
+  PutLe32(0, out);       // thiszone
+  PutLe32(0, out);       // sigfigs
+  PutLe32(65535, out);   // snaplen
+  PutLe32(1, out);       // LINKTYPE_ETHERNET
+}
+
+void AppendPcapUdp(double time_s, std::span<const std::uint8_t> payload, std::vector<std::uint8_t>* out,
+                   std::uint16_t port) {
+  const std::vector<std::uint8_t> frame = UdpFrame(payload, port);
+  const double whole = std::floor(time_s);
+  auto usec = static_cast<std::uint32_t>(std::nearbyint((time_s - whole) * 1e6));
+  auto sec = static_cast<std::uint32_t>(whole);
+  if (usec >= 1000000U) {
+    usec -= 1000000U;
+    ++sec;
+  }
+  PutLe32(sec, out);
+  PutLe32(usec, out);
+  PutLe32(static_cast<std::uint32_t>(frame.size()), out);
+  PutLe32(static_cast<std::uint32_t>(frame.size()), out);
+  out->insert(out->end(), frame.begin(), frame.end());
+}
+
+void AppendPcapngHeader(std::vector<std::uint8_t>* out) {
+  // Section header block.
+  PutLe32(0x0A0D0D0AU, out);
+  PutLe32(28, out);
+  PutLe32(0x1A2B3C4DU, out);
+  PutLe16(1, out);
+  PutLe16(0, out);
+  PutLe32(0xFFFFFFFFU, out);  // section length unknown
+  PutLe32(0xFFFFFFFFU, out);
+  PutLe32(28, out);
+  // Interface description block: Ethernet, snaplen 65535, default µs resolution.
+  PutLe32(1, out);
+  PutLe32(20, out);
+  PutLe16(1, out);
+  PutLe16(0, out);
+  PutLe32(65535, out);
+  PutLe32(20, out);
+}
+
+void AppendPcapngUdp(double time_s, std::span<const std::uint8_t> payload, std::vector<std::uint8_t>* out,
+                     std::uint16_t port) {
+  const std::vector<std::uint8_t> frame = UdpFrame(payload, port);
+  const std::size_t padded = (frame.size() + 3U) & ~std::size_t{3};
+  const auto total = static_cast<std::uint32_t>(32 + padded);
+  const auto ticks = static_cast<std::uint64_t>(std::nearbyint(time_s * 1e6));
+  PutLe32(6, out);
+  PutLe32(total, out);
+  PutLe32(0, out);  // interface 0
+  PutLe32(static_cast<std::uint32_t>(ticks >> 32), out);
+  PutLe32(static_cast<std::uint32_t>(ticks & 0xFFFFFFFFU), out);
+  PutLe32(static_cast<std::uint32_t>(frame.size()), out);
+  PutLe32(static_cast<std::uint32_t>(frame.size()), out);
+  out->insert(out->end(), frame.begin(), frame.end());
+  out->insert(out->end(), padded - frame.size(), 0);
+  PutLe32(total, out);
+}
+
+void AppendFinalRecord(double time_of_day_s, std::span<const std::uint8_t> blocks, std::vector<std::uint8_t>* out) {
+  const auto len = static_cast<std::uint32_t>(8 + blocks.size() + 4);
+  PutU16(len, out);
+  out->push_back(0);  // board
+  out->push_back(0);  // line
+  out->push_back(0);  // recording day
+  const auto hundredths = static_cast<std::uint32_t>(std::nearbyint(time_of_day_s * 100.0)) & 0xFFFFFFU;
+  out->push_back(static_cast<std::uint8_t>(hundredths >> 16));
+  out->push_back(static_cast<std::uint8_t>(hundredths >> 8));
+  out->push_back(static_cast<std::uint8_t>(hundredths));
+  out->insert(out->end(), blocks.begin(), blocks.end());
+  for (int i = 0; i < 4; ++i) out->push_back(0xA5);
+}
+
+}  // namespace ssrbias::io::asterix
