@@ -4,6 +4,7 @@
 
 #include "ssrbias/io/asterix.hpp"
 #include "ssrbias/io/asterix_encode.hpp"
+#include "ssrbias/io/asterix_reader.hpp"
 
 #include <cstdint>
 #include <initializer_list>
@@ -47,6 +48,32 @@ inline Decoded DecodeFrame(const Bytes& frame) {
   while (decoder.Next(&r)) d.records.push_back(r);
   d.stats = decoder.stats();
   return d;
+}
+
+struct ReadAll {
+  std::vector<Record> records;
+  std::vector<Issue> issues;          ///< everything but foreign categories
+  std::vector<Issue> unknown_issues;  ///< kUnknownCategory (reported once per category)
+  DecodeStats decode;
+  ReaderStats stats;
+  Framing framing = Framing::kUnknown;
+};
+
+inline ReadAll ReadBytes(Bytes bytes, ReaderOptions options = {}) {
+  ReadAll a;
+  Reader reader(std::move(bytes), "test", options);
+  reader.SetIssueCallback([&a](const Issue& i) {
+    (i.error == Error::kUnknownCategory ? a.unknown_issues : a.issues).push_back(i);
+  });
+  Record r;
+  while (reader.Next(&r)) {
+    a.records.push_back(r);
+    a.records.back().bytes = {};  // the span points into the reader's buffer
+  }
+  a.decode = reader.decode_stats();
+  a.stats = reader.stats();
+  a.framing = reader.framing();
+  return a;
 }
 
 /// A plausible CAT048 plot.
