@@ -11,4 +11,5 @@ $SUDO apt-get install -y -q --no-install-recommends \
   libeigen3-dev libgeographiclib-dev \
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools default-jre-headless \
   libgtest-dev libgmock-dev libbenchmark-dev libspdlog-dev libyaml-cpp-dev \
-  python3 python3-matplotlib python3-numpy
+  python3 python3-matplotlib python3-numpy \
+  tshark

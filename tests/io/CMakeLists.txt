@@ -25,3 +25,13 @@ add_executable(asterix_tests
 target_link_libraries(asterix_tests PRIVATE ssrbias_io GTest::gtest_main)
 target_compile_options(asterix_tests PRIVATE ${SSRBIAS_WARNINGS})
 gtest_discover_tests(asterix_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS io)
+
+# Wireshark's ASTERIX dissector as an independent decoder (skipped without tshark).
+find_program(SSRBIAS_TSHARK_EXE tshark)
+add_executable(asterix_tshark_tests asterix_tshark_test.cpp)
+target_link_libraries(asterix_tshark_tests PRIVATE ssrbias_io GTest::gtest_main)
+target_compile_options(asterix_tshark_tests PRIVATE ${SSRBIAS_WARNINGS})
+if(SSRBIAS_TSHARK_EXE)
+  target_compile_definitions(asterix_tshark_tests PRIVATE SSRBIAS_TSHARK="${SSRBIAS_TSHARK_EXE}")
+endif()
+gtest_discover_tests(asterix_tshark_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS io)
