@@ -15,3 +15,10 @@ if(TARGET ssrbias_sim_yaml)
   target_link_libraries(compare_schemes PRIVATE ssrbias_sim_yaml ssrbias_core)
   target_compile_options(compare_schemes PRIVATE ${SSRBIAS_WARNINGS})
 endif()
+
+# ASTERIX decoding throughput (io layer).
+if(TARGET ssrbias_io)
+  add_executable(asterix_bench asterix_bench.cpp)
+  target_link_libraries(asterix_bench PRIVATE ssrbias_io benchmark::benchmark)
+  target_compile_options(asterix_bench PRIVATE ${SSRBIAS_WARNINGS})
+endif()
