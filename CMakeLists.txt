@@ -12,6 +12,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(SSRBIAS_BUILD_DDS "Build the Fast DDS layer, ssrbiasd and replay --dds" ON)
 option(SSRBIAS_BUILD_TESTS "Build the tests" ON)
 option(SSRBIAS_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(SSRBIAS_FUZZ "Build the libFuzzer harness of the ASTERIX decoder (clang only)" OFF)
 
 # GeographicLib on Debian ships only a Find module.
 list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)

@@ -12,4 +12,5 @@ $SUDO apt-get install -y -q --no-install-recommends \
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools default-jre-headless \
   libgtest-dev libgmock-dev libbenchmark-dev libspdlog-dev libyaml-cpp-dev \
   python3 python3-matplotlib python3-numpy \
-  tshark
+  tshark \
+  clang libclang-rt-14-dev

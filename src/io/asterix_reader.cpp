@@ -197,7 +197,7 @@ double DayUnwrapper::Unwrap(double tod) {
 Reader::Reader(const std::string& path, ReaderOptions options)
     : options_(options),
       decoder_(path),
-      duplicates_(options.duplicate_window_s),
+      duplicates_(options.duplicate_window_s, options.duplicate_capacity),
       clock_(options.max_clock_jump_s, options.clock_reanchor_records) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) throw IoError(path + ": cannot open: " + std::strerror(errno));
@@ -226,7 +226,7 @@ Reader::Reader(std::vector<std::uint8_t> bytes, std::string name, ReaderOptions 
     : options_(options),
       owned_(std::move(bytes)),
       decoder_(std::move(name)),
-      duplicates_(options.duplicate_window_s),
+      duplicates_(options.duplicate_window_s, options.duplicate_capacity),
       clock_(options.max_clock_jump_s, options.clock_reanchor_records) {
   data_ = {owned_.data(), owned_.size()};
   Init();

@@ -47,6 +47,9 @@ const char* ToString(Framing f);
 struct ReaderOptions {
   /// Identical records within this many seconds are one (A/B). 0: keep all.
   double duplicate_window_s = 1.0;
+  /// Records the duplicate table remembers (4-way sets; allocated once).
+  /// 16384 covers a window of 1 s at 16,000 records/s.
+  std::size_t duplicate_capacity = 16384;
   /// A time of day further than this from the clock does not move it.
   double max_clock_jump_s = 300.0;
   /// ... unless this many such records come in a row.
