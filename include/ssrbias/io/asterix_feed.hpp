@@ -1,0 +1,119 @@
+// A decoded ASTERIX recording as the pipeline's inputs: the same PlotRecord
+// and TrackRecord the CSV readers produce (csv_reader.hpp), so that
+// `ssrbias-replay --asterix FILE` is the CSV replay with another source.
+//
+//  - CAT048 target reports → plots. The radar is the configured radar whose
+//    `sac`/`sic` match I048/010; an unconfigured SAC/SIC is counted per source
+//    and reported once. Time = I048/140 unwrapped (Reader), range/azimuth =
+//    I048/040. Identity (DESIGN precedence; CAT048 carries no system track):
+//    the Mode S address I048/220, else a validated, ungarbled Mode 3/A
+//    (I048/070 V = G = 0), else none. Flight level I048/090 only when
+//    validated and ungarbled. Records without position (no I048/040), without
+//    time or source, and primary-only reports (TYP 0/1: the SSR bias model does
+//    not cover them) are counted, not plots. Simulated or test reports
+//    (I048/020 SIM/TST) are plots flagged `use_for_estimation = false`
+//    (forwarded, never estimated); field-monitor reports (RAB) are flagged.
+//  - CAT062 system tracks → tracks: time I062/070, velocity I062/185 (east,
+//    north); identity the I062/380 address, else a valid I062/060 Mode 3/A,
+//    else the I062/040 track number, so that a track serves the radar plots
+//    of its aircraft through the address they share.
+//  - CAT021 ADS-B reports are handed over decoded (DESIGN `--adsb`).
+// The text of each plot column holds the decoded value (the corrected CSV
+// writes it), valid until the next call.
+#pragma once
+
+#include "ssrbias/core/aircraft_registry.hpp"
+#include "ssrbias/core/options.hpp"
+#include "ssrbias/io/asterix_reader.hpp"
+#include "ssrbias/io/csv_reader.hpp"
+
+#include <array>
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace ssrbias::io {
+
+/// Why a decoded record gave no plot or track. Each reason has a counter.
+enum class AsterixSkip : int {
+  kNoPosition = 0,      ///< CAT048 without I048/040
+  kNoTime,              ///< CAT048 without I048/140, CAT062 without I062/070
+  kNoSource,            ///< CAT048 without I048/010
+  kUnconfiguredSource,  ///< SAC/SIC of no configured radar
+  kPrimaryOnly,         ///< I048/020 TYP 0 or 1
+  kNoVelocity,          ///< CAT062 without I062/185
+  kNoTrackIdentity,     ///< CAT062 with no address, valid Mode 3/A or track number
+  kCount
+};
+const char* ToString(AsterixSkip s);
+
+struct AsterixFeedStats {
+  std::array<std::uint64_t, static_cast<int>(AsterixSkip::kCount)> skipped{};
+  std::uint64_t plots = 0;
+  std::uint64_t tracks = 0;
+  std::uint64_t adsb = 0;
+  std::uint64_t service_messages = 0;   ///< CAT034
+  std::uint64_t sensor_status = 0;      ///< CAT063 (not an input of the estimator)
+  std::uint64_t without_address = 0;    ///< plots without I048/220
+  std::uint64_t mode_3a_not_used = 0;   ///< garbled or not validated: not an identity
+  std::uint64_t flight_level_not_used = 0;  ///< garbled or not validated
+  std::uint64_t simulated_or_test = 0;  ///< plots kept out of estimation
+  std::uint64_t field_monitor = 0;      ///< plots from fixed transponders (RAB)
+  /// Records per unconfigured source, key SAC·256 + SIC.
+  std::map<int, std::uint64_t> unconfigured_sources;
+  [[nodiscard]] std::uint64_t count(AsterixSkip s) const { return skipped[static_cast<int>(s)]; }
+};
+
+struct AsterixPlot {
+  PlotRecord record;               ///< as PlotCsvReader gives it (line = 0)
+  std::uint64_t offset = 0;        ///< byte offset of the record in the recording
+  bool use_for_estimation = true;  ///< false: SIM/TST report, forward only
+  bool field_monitor = false;      ///< I048/020 RAB
+};
+
+struct AsterixTrack {
+  TrackRecord record;
+  std::uint64_t offset = 0;
+};
+
+class AsterixFeed {
+ public:
+  enum class Kind { kPlot, kTrack, kAdsb, kEnd };
+
+  /// `reader` and `aircraft` must outlive the feed.
+  AsterixFeed(asterix::Reader* reader, const NetworkOptions& network, AircraftRegistry* aircraft);
+
+  /// Skips (unconfigured sources, once each) are reported here as LineIssue
+  /// with line 0 and the byte offset in the message.
+  void SetIssueCallback(IssueCallback callback) { on_issue_ = std::move(callback); }
+
+  /// Next plot, track or ADS-B report; kEnd at the end of the recording.
+  [[nodiscard]] Kind Next();
+  [[nodiscard]] const AsterixPlot& plot() const { return plot_; }
+  [[nodiscard]] const AsterixTrack& track() const { return track_; }
+  /// The decoded CAT021 report and its unwrapped time (Kind::kAdsb).
+  [[nodiscard]] const asterix::Record& record() const { return record_; }
+
+  [[nodiscard]] const AsterixFeedStats& stats() const { return stats_; }
+
+ private:
+  bool MakePlot();
+  bool MakeTrack();
+  AircraftIndex Identity(int kind, std::uint32_t value);
+  void Skip(AsterixSkip reason);
+
+  asterix::Reader* reader_;
+  AircraftRegistry* aircraft_;
+  std::vector<std::string> radar_ids_;
+  std::vector<RadarIndex> radar_of_source_;  // SAC·256 + SIC → radar, -1
+  std::array<std::map<std::uint32_t, AircraftIndex>, 3> identities_;  // track, mode_s, mode_3a
+  asterix::Record record_;
+  AsterixPlot plot_;
+  AsterixTrack track_;
+  std::array<char, 128> text_{};
+  AsterixFeedStats stats_;
+  IssueCallback on_issue_;
+};
+
+}  // namespace ssrbias::io

@@ -1,0 +1,213 @@
+// ASTERIX records → pipeline inputs (see ssrbias/io/asterix_feed.hpp).
+#include "ssrbias/io/asterix_feed.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+
+namespace ssrbias::io {
+
+const char* ToString(AsterixSkip s) {
+  switch (s) {
+    case AsterixSkip::kNoPosition: return "asterix_no_position";
+    case AsterixSkip::kNoTime: return "asterix_no_time";
+    case AsterixSkip::kNoSource: return "asterix_no_source";
+    case AsterixSkip::kUnconfiguredSource: return "asterix_unconfigured_source";
+    case AsterixSkip::kPrimaryOnly: return "asterix_primary_only";
+    case AsterixSkip::kNoVelocity: return "asterix_no_velocity";
+    case AsterixSkip::kNoTrackIdentity: return "asterix_no_track_identity";
+    case AsterixSkip::kCount: break;
+  }
+  return "unknown";
+}
+
+AsterixFeed::AsterixFeed(asterix::Reader* reader, const NetworkOptions& network, AircraftRegistry* aircraft)
+    : reader_(reader), aircraft_(aircraft), radar_of_source_(65536, -1) {
+  for (std::size_t i = 0; i < network.radars.size(); ++i) {
+    const RadarSite& r = network.radars[i];
+    radar_ids_.push_back(r.id);
+    if (r.sac >= 0 && r.sac < 256 && r.sic >= 0 && r.sic < 256) {
+      radar_of_source_[static_cast<std::size_t>(r.sac * 256 + r.sic)] = static_cast<RadarIndex>(i);
+    }
+  }
+}
+
+void AsterixFeed::Skip(AsterixSkip reason) { ++stats_.skipped[static_cast<int>(reason)]; }
+
+AircraftIndex AsterixFeed::Identity(int kind, std::uint32_t value) {
+  auto& cache = identities_[static_cast<std::size_t>(kind)];
+  if (const auto it = cache.find(value); it != cache.end()) return it->second;
+  char buf[16];
+  std::string id;
+  if (kind == 0) {
+    std::snprintf(buf, sizeof buf, "%u", value);
+    id = AircraftIdentity(buf, {}, {});
+  } else if (kind == 1) {
+    std::snprintf(buf, sizeof buf, "%06X", value);
+    id = AircraftIdentity({}, buf, {});
+  } else {
+    std::snprintf(buf, sizeof buf, "%04o", value);
+    id = AircraftIdentity({}, {}, buf);
+  }
+  const AircraftIndex a = aircraft_->Intern(id);
+  cache.emplace(value, a);
+  return a;
+}
+
+AsterixFeed::Kind AsterixFeed::Next() {
+  while (reader_->Next(&record_)) {
+    switch (record_.category) {
+      case asterix::Category::kCat048:
+        if (MakePlot()) return Kind::kPlot;
+        break;
+      case asterix::Category::kCat062:
+        if (MakeTrack()) return Kind::kTrack;
+        break;
+      case asterix::Category::kCat021:
+        ++stats_.adsb;
+        return Kind::kAdsb;
+      case asterix::Category::kCat034:
+        ++stats_.service_messages;
+        break;
+      case asterix::Category::kCat063:
+        ++stats_.sensor_status;
+        break;
+    }
+  }
+  return Kind::kEnd;
+}
+
+bool AsterixFeed::MakePlot() {
+  const asterix::Cat048Report& r = record_.cat048;
+  if (!r.source) {
+    Skip(AsterixSkip::kNoSource);
+    return false;
+  }
+  const int source = r.source->sac * 256 + r.source->sic;
+  const RadarIndex radar = radar_of_source_[static_cast<std::size_t>(source)];
+  if (radar < 0) {
+    Skip(AsterixSkip::kUnconfiguredSource);
+    if (stats_.unconfigured_sources[source]++ == 0 && on_issue_) {
+      LineIssue issue;
+      issue.file = reader_->name();
+      issue.reason = ToString(AsterixSkip::kUnconfiguredSource);
+      issue.message = reader_->name() + ": byte " + std::to_string(record_.offset) + ": CAT048 from SAC " +
+                      std::to_string(r.source->sac) + " SIC " + std::to_string(r.source->sic) +
+                      " matches no configured radar (sac/sic); its plots are skipped (reported once per source)";
+      on_issue_(issue);
+    }
+    return false;
+  }
+  if (!r.range_m) {
+    Skip(AsterixSkip::kNoPosition);
+    return false;
+  }
+  if (!r.time_of_day_s || !std::isfinite(record_.time_s)) {
+    Skip(AsterixSkip::kNoTime);
+    return false;
+  }
+  if (r.descriptor && !r.descriptor->secondary()) {
+    Skip(AsterixSkip::kPrimaryOnly);
+    return false;
+  }
+  Plot& p = plot_.record.plot;
+  p.time_s = record_.time_s;
+  p.radar = radar;
+  p.range_m = *r.range_m;
+  p.azimuth_rad = *r.azimuth_deg * kDegToRad;
+  if (p.azimuth_rad >= 2.0 * kPi) p.azimuth_rad = std::nextafter(2.0 * kPi, 0.0);
+  p.flight_level = kNaN;
+  if (r.flight_level) {
+    if (!r.flight_level_not_validated && !r.flight_level_garbled) {
+      p.flight_level = *r.flight_level;
+    } else {
+      ++stats_.flight_level_not_used;
+    }
+  }
+  const bool mode_3a_usable = r.mode_3a && r.mode_3a->usable();
+  if (r.mode_3a && !mode_3a_usable) ++stats_.mode_3a_not_used;
+  if (!r.aircraft_address) ++stats_.without_address;
+  if (r.aircraft_address) {
+    p.aircraft = Identity(1, *r.aircraft_address);
+  } else if (mode_3a_usable) {
+    p.aircraft = Identity(2, r.mode_3a->code);
+  } else {
+    p.aircraft = kNoAircraft;
+  }
+  p.seq = stats_.plots++;
+  plot_.offset = record_.offset;
+  plot_.record.line = 0;
+  plot_.use_for_estimation = !r.simulated_or_test();
+  plot_.field_monitor = r.field_monitor();
+  if (!plot_.use_for_estimation) ++stats_.simulated_or_test;
+  if (plot_.field_monitor) ++stats_.field_monitor;
+
+  // Text of each column: the decoded values, as a CSV of the same plots reads.
+  auto& t = plot_.record.text;
+  t.fill(std::string_view());
+  char* out = text_.data();
+  char* const end = text_.data() + text_.size();
+  auto put = [&out, end](PlotColumn c, auto&& write, std::array<std::string_view, kPlotColumnCount>* texts) {
+    char* const begin = out;
+    out = write(out, end);
+    (*texts)[static_cast<int>(c)] = std::string_view(begin, static_cast<std::size_t>(out - begin));
+  };
+  auto number = [](double v) {
+    return [v](char* b, char* e) { return std::to_chars(b, e, v).ptr; };
+  };
+  put(PlotColumn::kTime, number(p.time_s), &t);
+  t[static_cast<int>(PlotColumn::kRadar)] = radar_ids_[static_cast<std::size_t>(radar)];
+  put(PlotColumn::kRange, number(p.range_m), &t);
+  put(PlotColumn::kAzimuth, number(*r.azimuth_deg), &t);
+  if (r.aircraft_address) {
+    const std::uint32_t a = *r.aircraft_address;
+    put(PlotColumn::kModeS, [a](char* b, char*) {
+      static constexpr char kHex[] = "0123456789ABCDEF";
+      for (int i = 0; i < 6; ++i) b[i] = kHex[(a >> (20 - 4 * i)) & 0xFU];
+      return b + 6;
+    }, &t);
+  }
+  if (mode_3a_usable) {
+    const std::uint32_t code = r.mode_3a->code;
+    put(PlotColumn::kMode3A, [code](char* b, char*) {
+      for (int i = 0; i < 4; ++i) b[i] = static_cast<char>('0' + ((code >> (9 - 3 * i)) & 7U));
+      return b + 4;
+    }, &t);
+  }
+  if (std::isfinite(p.flight_level)) put(PlotColumn::kFlightLevel, number(p.flight_level), &t);
+  return true;
+}
+
+bool AsterixFeed::MakeTrack() {
+  const asterix::Cat062Track& r = record_.cat062;
+  if (!r.time_of_day_s || !std::isfinite(record_.time_s)) {
+    Skip(AsterixSkip::kNoTime);
+    return false;
+  }
+  if (!r.vx_mps) {
+    Skip(AsterixSkip::kNoVelocity);
+    return false;
+  }
+  AircraftIndex a = kNoAircraft;
+  if (r.aircraft_address) {
+    a = Identity(1, *r.aircraft_address);
+  } else if (r.mode_3a && r.mode_3a->usable()) {
+    a = Identity(2, r.mode_3a->code);
+  } else if (r.track_number) {
+    a = Identity(0, *r.track_number);
+  } else {
+    Skip(AsterixSkip::kNoTrackIdentity);
+    return false;
+  }
+  TrackState& s = track_.record.track;
+  s.time_s = record_.time_s;
+  s.aircraft = a;
+  s.vx_mps = *r.vx_mps;
+  s.vy_mps = *r.vy_mps;
+  track_.record.line = 0;
+  track_.offset = record_.offset;
+  ++stats_.tracks;
+  return true;
+}
+
+}  // namespace ssrbias::io

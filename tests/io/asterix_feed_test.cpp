@@ -1,0 +1,214 @@
+// A decoded recording as pipeline inputs: the same PlotRecord/TrackRecord the
+// CSV readers give for the same plots, SAC/SIC → configured radar, and every
+// record that is not a plot counted by reason.
+#include "asterix_test_util.hpp"
+
+#include "ssrbias/io/asterix_feed.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace ssrbias::io {
+namespace {
+
+using asterix::Cat048Report;
+using asterix::DataSource;
+using asterix::testing::Bytes;
+using asterix::testing::Encode048;
+using asterix::testing::Plot048;
+
+NetworkOptions Network() {
+  NetworkOptions n;
+  RadarSite r1;
+  r1.id = "R1";
+  r1.sac = 25;
+  r1.sic = 11;
+  RadarSite r2 = r1;
+  r2.id = "R2";
+  r2.sic = 12;
+  r2.x_m = 200000.0;
+  n.radars = {r1, r2};
+  return n;
+}
+
+struct Recording {
+  Bytes pcap;
+  int plots = 0;
+};
+
+Recording MakeRecording() {
+  std::vector<Cat048Report> recs;
+  auto add = [&recs](Cat048Report r) { recs.push_back(r); };
+  add(Plot048(100.0, 0x400001, 90000.0, 45.0));                     // 0 R1, address
+  Cat048Report r = Plot048(100.5, 0x400002, 120000.0, 300.0);        // 1 R2, garbled Mode 3/A
+  r.source->sic = 12;
+  r.mode_3a->garbled = true;
+  add(r);
+  r = Plot048(101.0, 0, 50000.0, 10.0);                              // 2 no address, valid Mode 3/A
+  r.aircraft_address.reset();
+  add(r);
+  r = Plot048(101.5, 0, 50000.0, 10.0);                              // 3 no address, Mode 3/A not validated
+  r.aircraft_address.reset();
+  r.mode_3a->not_validated = true;
+  add(r);
+  r = Plot048(102.0, 0x400003, 60000.0, 20.0);                       // 4, 5 unconfigured source
+  r.source->sic = 99;
+  add(r);
+  r.time_of_day_s = 102.5;
+  add(r);
+  r = Plot048(103.0, 0x400004, 60000.0, 20.0);                       // 6 no position
+  r.range_m.reset();
+  r.azimuth_deg.reset();
+  add(r);
+  r = Plot048(103.5, 0x400005, 60000.0, 20.0);                       // 7 primary only
+  r.descriptor->typ = 1;
+  add(r);
+  r = Plot048(104.0, 0x400006, 60000.0, 20.0);                       // 8 simulated
+  r.descriptor->sim = true;
+  add(r);
+  r = Plot048(104.5, 0x400007, 70000.0, 30.0);                       // 9 field monitor, FL garbled
+  r.descriptor->rab = true;
+  r.flight_level_garbled = true;
+  add(r);
+  r = Plot048(105.0, 0x400008, 80000.0, 359.999);                    // 10 test target, negative FL
+  r.descriptor->has_second_octet = true;
+  r.descriptor->tst = true;
+  r.flight_level = -3.25;
+  add(r);
+
+  Recording out;
+  asterix::AppendPcapHeader(&out.pcap);
+  double t = 1000.0;
+  for (const auto& rec : recs) {
+    Bytes block;
+    EXPECT_TRUE(asterix::AppendDataBlock(48, Encode048(rec), &block));
+    asterix::AppendPcapUdp(t += 0.1, block, &out.pcap);
+  }
+  // CAT062: track of 0x400001 with velocity; one without velocity; one with a
+  // track number only. CAT034 and CAT021 on the side.
+  const Bytes tracks = asterix::testing::Block(62, {
+      0x93, 0x10,                    // 010 070 185 | 380
+      0x19, 0x64, 0x00, 0x32, 0x40,  // 010, 070 = 100.5 s
+      0x01, 0x00, 0xFF, 0x00,        // 185: 64, −64 m/s
+      0x80, 0x40, 0x00, 0x01,        // 380 ADR 0x400001
+      0x90, 0x19, 0x64, 0x00, 0x32, 0x80,  // 010 070 only
+      0x93, 0x08,                    // 010 070 185 | 040
+      0x19, 0x64, 0x00, 0x33, 0x00, 0x00, 0x10, 0x00, 0x20, 0x12, 0x34});
+  asterix::AppendPcapUdp(t += 0.1, tracks, &out.pcap);
+  const Bytes sector = asterix::testing::Block(34, {0xE0, 0x19, 0x0B, 0x02, 0x00, 0x33, 0x00});
+  asterix::AppendPcapUdp(t += 0.1, sector, &out.pcap);
+  const Bytes adsb = asterix::testing::Block(21, {0x8C, 0x00, 0x01, 0x00, 0x33, 0x00, 0x20, 0x00, 0x00, 0xFF,
+                                                  0x00, 0x00});  // 010 071 130
+  asterix::AppendPcapUdp(t += 0.1, adsb, &out.pcap);
+  return out;
+}
+
+TEST(AsterixFeed, PlotsTracksAndEverySkipCounted) {
+  const Recording rec = MakeRecording();
+  asterix::Reader reader(rec.pcap, "rec.pcap");
+  AircraftRegistry aircraft;
+  AsterixFeed feed(&reader, Network(), &aircraft);
+  std::vector<LineIssue> issues;
+  feed.SetIssueCallback([&issues](const LineIssue& i) { issues.push_back(i); });
+  std::vector<AsterixPlot> plots;
+  std::vector<AsterixTrack> tracks;
+  int adsb = 0;
+  for (auto kind = feed.Next(); kind != AsterixFeed::Kind::kEnd; kind = feed.Next()) {
+    if (kind == AsterixFeed::Kind::kPlot) plots.push_back(feed.plot());
+    if (kind == AsterixFeed::Kind::kTrack) tracks.push_back(feed.track());
+    if (kind == AsterixFeed::Kind::kAdsb) {
+      ++adsb;
+      EXPECT_DOUBLE_EQ(feed.record().time_s, 102.0);
+      EXPECT_DOUBLE_EQ(*feed.record().cat021.lat_deg, 45.0);
+    }
+  }
+  const AsterixFeedStats& s = feed.stats();
+  ASSERT_EQ(plots.size(), 7U);
+  EXPECT_EQ(s.plots, 7U);
+  EXPECT_EQ(s.count(AsterixSkip::kUnconfiguredSource), 2U);
+  EXPECT_EQ(s.unconfigured_sources.at(25 * 256 + 99), 2U);
+  EXPECT_EQ(s.count(AsterixSkip::kNoPosition), 1U);
+  EXPECT_EQ(s.count(AsterixSkip::kPrimaryOnly), 1U);
+  EXPECT_EQ(s.count(AsterixSkip::kNoVelocity), 1U);
+  EXPECT_EQ(s.without_address, 2U);
+  EXPECT_EQ(s.mode_3a_not_used, 2U);
+  EXPECT_EQ(s.flight_level_not_used, 1U);
+  EXPECT_EQ(s.simulated_or_test, 2U);
+  EXPECT_EQ(s.field_monitor, 1U);
+  EXPECT_EQ(s.service_messages, 1U);
+  EXPECT_EQ(adsb, 1);
+  ASSERT_EQ(issues.size(), 1U);  // one per unconfigured source
+  EXPECT_NE(issues[0].message.find("rec.pcap: byte "), std::string::npos);
+  EXPECT_NE(issues[0].message.find("SAC 25 SIC 99"), std::string::npos);
+
+  // Radars, identities, flags.
+  EXPECT_EQ(plots[0].record.plot.radar, 0);
+  EXPECT_EQ(aircraft.Name(plots[0].record.plot.aircraft), "mode_s:400001");
+  EXPECT_EQ(plots[1].record.plot.radar, 1);
+  EXPECT_EQ(aircraft.Name(plots[1].record.plot.aircraft), "mode_s:400002");
+  EXPECT_EQ(aircraft.Name(plots[2].record.plot.aircraft), "mode_3a:1234");
+  EXPECT_EQ(plots[3].record.plot.aircraft, kNoAircraft);  // Mode 3/A not validated: no identity
+  EXPECT_FALSE(plots[4].use_for_estimation);              // SIM
+  EXPECT_TRUE(plots[5].field_monitor);
+  EXPECT_TRUE(std::isnan(plots[5].record.plot.flight_level));  // garbled FL not used
+  EXPECT_FALSE(plots[6].use_for_estimation);              // TST
+  EXPECT_DOUBLE_EQ(plots[6].record.plot.flight_level, -3.25);
+  EXPECT_TRUE(plots[0].use_for_estimation);
+  EXPECT_LT(plots[6].record.plot.azimuth_rad, 2.0 * kPi);
+  for (std::size_t i = 0; i < plots.size(); ++i) EXPECT_EQ(plots[i].record.plot.seq, i);
+
+  // Tracks: the address links the track to the plots of its aircraft.
+  ASSERT_EQ(tracks.size(), 2U);
+  EXPECT_EQ(tracks[0].record.track.aircraft, plots[0].record.plot.aircraft);
+  EXPECT_DOUBLE_EQ(tracks[0].record.track.time_s, 100.5);
+  EXPECT_DOUBLE_EQ(tracks[0].record.track.vx_mps, 64.0);
+  EXPECT_DOUBLE_EQ(tracks[0].record.track.vy_mps, -64.0);
+  EXPECT_EQ(aircraft.Name(tracks[1].record.track.aircraft), "track:4660");
+}
+
+TEST(AsterixFeed, PlotsEqualTheCsvReadersPlotsOfTheSameValues) {
+  // The text columns written as a plot CSV and read back by PlotCsvReader give
+  // the very same Plot values and identities.
+  const Recording rec = MakeRecording();
+  asterix::Reader reader(rec.pcap, "rec.pcap");
+  AircraftRegistry aircraft;
+  const NetworkOptions network = Network();
+  AsterixFeed feed(&reader, network, &aircraft);
+  std::vector<Plot> plots;
+  std::string csv = "time_s,radar,range_m,azimuth_deg,track_id,mode_s,mode_3a,flight_level\n";
+  for (auto kind = feed.Next(); kind != AsterixFeed::Kind::kEnd; kind = feed.Next()) {
+    if (kind != AsterixFeed::Kind::kPlot) continue;
+    const auto& r = feed.plot().record;
+    plots.push_back(r.plot);
+    for (int c = 0; c < kPlotColumnCount; ++c) {
+      csv += std::string(r.text[static_cast<std::size_t>(c)]);
+      csv += c + 1 < kPlotColumnCount ? ',' : '\n';
+    }
+  }
+  AircraftRegistry csv_aircraft;
+  PlotCsvReader csv_reader(CsvLineSource::FromText(csv, "plots.csv"), network, &csv_aircraft);
+  PlotRecord c;
+  std::size_t i = 0;
+  while (csv_reader.Next(&c)) {
+    ASSERT_LT(i, plots.size());
+    const Plot& a = plots[i];
+    EXPECT_EQ(c.plot.time_s, a.time_s) << i;
+    EXPECT_EQ(c.plot.radar, a.radar) << i;
+    EXPECT_EQ(c.plot.range_m, a.range_m) << i;
+    EXPECT_EQ(c.plot.azimuth_rad, a.azimuth_rad) << i;
+    EXPECT_TRUE(c.plot.flight_level == a.flight_level || (std::isnan(c.plot.flight_level) && std::isnan(a.flight_level)))
+        << i;
+    if (a.aircraft == kNoAircraft) {
+      EXPECT_EQ(c.plot.aircraft, kNoAircraft);
+    } else {
+      EXPECT_EQ(csv_aircraft.Name(c.plot.aircraft), aircraft.Name(a.aircraft)) << i;
+    }
+    ++i;
+  }
+  EXPECT_EQ(i, plots.size());
+  EXPECT_EQ(csv_reader.stats().total_skipped(), 0U);
+}
+
+}  // namespace
+}  // namespace ssrbias::io
