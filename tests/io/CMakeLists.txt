@@ -36,3 +36,9 @@ if(SSRBIAS_TSHARK_EXE)
   target_compile_definitions(asterix_tshark_tests PRIVATE SSRBIAS_TSHARK="${SSRBIAS_TSHARK_EXE}")
 endif()
 gtest_discover_tests(asterix_tshark_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS io)
+
+# The ASTERIX read path allocates nothing per record (replaces operator new: kept apart).
+add_executable(asterix_alloc_tests asterix_alloc_test.cpp)
+target_link_libraries(asterix_alloc_tests PRIVATE ssrbias_io GTest::gtest_main)
+target_compile_options(asterix_alloc_tests PRIVATE ${SSRBIAS_WARNINGS})
+gtest_discover_tests(asterix_alloc_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS io)
