@@ -394,29 +394,56 @@ std::string ItemName(const Uap& uap, int frn) {
   return s;
 }
 
+/// Where a record went wrong; the message is composed off the hot path.
+struct Fault {
+  Error error = Error::kCount;
+  int frn = 0;
+  std::size_t need = 0;
+  std::size_t left = 0;
+  bool absent = false;  // the FRN itself is undefined (not a subfield)
+};
+
+[[gnu::cold]] [[gnu::noinline]] std::string Describe(const Uap& uap, const Fault& f) {
+  switch (f.error) {
+    case Error::kFspecTruncated: return "FSPEC runs past the block (" + std::to_string(f.left) + " bytes left)";
+    case Error::kFspecTooLong:
+      return "FSPEC longer than the UAP (" + std::to_string((uap.frns + 6) / 7) + " octets)";
+    case Error::kItemTruncated:
+      return ItemName(uap, f.frn) + " needs " + std::to_string(f.need) + " bytes, " + std::to_string(f.left) +
+             " left";
+    case Error::kBadExplicitLength: return ItemName(uap, f.frn) + " has length octet 0";
+    case Error::kUndefinedItem:
+      if (f.frn == 0) return "empty FSPEC (no item)";
+      if (f.frn > uap.frns) return "FSPEC bit of FRN " + std::to_string(f.frn) + " beyond the UAP";
+      return f.absent ? "FSPEC bit of undefined FRN " + std::to_string(f.frn)
+                      : ItemName(uap, f.frn) + " marks an undefined subfield";
+    default: break;
+  }
+  return ToString(f.error);
+}
+
 /// Walks the FSPEC and the items of one record, calling on_item(frn, ptr, len)
-/// for every present item. Returns false on a malformed record.
+/// for every present item. Returns false on a malformed record (*fault set).
 template <class OnItem>
-bool WalkRecord(const Uap& uap, const std::uint8_t* p, std::size_t n, std::size_t* used,
-                Error* error, std::string* what, OnItem&& on_item) {
+bool WalkRecord(const Uap& uap, const std::uint8_t* p, std::size_t n, std::size_t* used, Fault* fault,
+                OnItem&& on_item) {
   const std::size_t max_fspec = (static_cast<std::size_t>(uap.frns) + 6U) / 7U;
   std::size_t fspec = 0;
   for (;;) {
-    if (fspec >= n) {
-      *error = Error::kFspecTruncated;
-      *what = "FSPEC runs past the block (" + std::to_string(n) + " bytes left)";
+    if (fspec >= n) [[unlikely]] {
+      fault->error = Error::kFspecTruncated;
+      fault->left = n;
       return false;
     }
     if (!(p[fspec++] & 1U)) break;
-    if (fspec >= max_fspec) {
-      *error = Error::kFspecTooLong;
-      *what = "FSPEC longer than the UAP (" + std::to_string(max_fspec) + " octets)";
+    if (fspec >= max_fspec) [[unlikely]] {
+      fault->error = Error::kFspecTooLong;
       return false;
     }
   }
-  if (fspec == 1 && p[0] == 0) {
-    *error = Error::kUndefinedItem;
-    *what = "empty FSPEC (no item)";
+  if (fspec == 1 && p[0] == 0) [[unlikely]] {
+    fault->error = Error::kUndefinedItem;
+    fault->frn = 0;
     return false;
   }
   std::size_t pos = fspec;
@@ -426,35 +453,30 @@ bool WalkRecord(const Uap& uap, const std::uint8_t* p, std::size_t n, std::size_
       const int bit = __builtin_clz(bits) - 24;  // 0 = most significant
       bits &= ~(0x80U >> bit);
       const int frn = static_cast<int>(i) * 7 + bit + 1;
-      if (frn > uap.frns) {
-        *error = Error::kUndefinedItem;
-        *what = "FSPEC bit of FRN " + std::to_string(frn) + " beyond the UAP";
+      if (frn > uap.frns) [[unlikely]] {
+        fault->error = Error::kUndefinedItem;
+        fault->frn = frn;
         return false;
       }
       const ItemRule& rule = uap.entries[frn - 1].rule;
       std::size_t len;
-      if (rule.rule == Rule::kFixed) {
+      if (rule.rule == Rule::kFixed) [[likely]] {
         len = rule.size;
-        if (len > n - pos) {
-          *error = Error::kItemTruncated;
-          *what = ItemName(uap, frn) + " needs " + std::to_string(len) + " bytes, " +
-                  std::to_string(n - pos) + " left";
+        if (len > n - pos) [[unlikely]] {
+          fault->error = Error::kItemTruncated;
+          fault->frn = frn;
+          fault->need = len;
+          fault->left = n - pos;
           return false;
         }
       } else {
         std::size_t need = 0;
-        len = detail::ItemLength(rule, p + pos, n - pos, error, &need);
-        if (len == 0) {
-          if (*error == Error::kItemTruncated) {
-            *what = ItemName(uap, frn) + " needs " + std::to_string(need) + " bytes, " +
-                    std::to_string(n - pos) + " left";
-          } else if (*error == Error::kBadExplicitLength) {
-            *what = ItemName(uap, frn) + " has length octet 0";
-          } else {
-            *what = rule.rule == Rule::kAbsent
-                        ? "FSPEC bit of undefined FRN " + std::to_string(frn)
-                        : ItemName(uap, frn) + " marks an undefined subfield";
-          }
+        len = detail::ItemLength(rule, p + pos, n - pos, &fault->error, &need);
+        if (len == 0) [[unlikely]] {
+          fault->frn = frn;
+          fault->need = need;
+          fault->left = n - pos;
+          fault->absent = rule.rule == Rule::kAbsent;
           return false;
         }
       }
@@ -493,28 +515,38 @@ bool DecodeRecord(Category category, std::span<const std::uint8_t> bytes, Record
   out->category = category;
   const std::uint8_t* p = bytes.data();
   const std::size_t n = bytes.size();
+  Fault fault;
+  bool ok = false;
   switch (category) {
     case Category::kCat048:
       out->cat048 = Cat048Report{};
-      return WalkRecord(*uap, p, n, used, error, what,
-                        [out](int frn, const std::uint8_t* q, std::size_t len) { Item048(frn, q, len, &out->cat048); });
+      ok = WalkRecord(*uap, p, n, used, &fault,
+                      [out](int frn, const std::uint8_t* q, std::size_t len) { Item048(frn, q, len, &out->cat048); });
+      break;
     case Category::kCat034:
       out->cat034 = Cat034Message{};
-      return WalkRecord(*uap, p, n, used, error, what,
-                        [out](int frn, const std::uint8_t* q, std::size_t len) { Item034(frn, q, len, &out->cat034); });
+      ok = WalkRecord(*uap, p, n, used, &fault,
+                      [out](int frn, const std::uint8_t* q, std::size_t len) { Item034(frn, q, len, &out->cat034); });
+      break;
     case Category::kCat062:
       out->cat062 = Cat062Track{};
-      return WalkRecord(*uap, p, n, used, error, what,
-                        [out](int frn, const std::uint8_t* q, std::size_t len) { Item062(frn, q, len, &out->cat062); });
+      ok = WalkRecord(*uap, p, n, used, &fault,
+                      [out](int frn, const std::uint8_t* q, std::size_t len) { Item062(frn, q, len, &out->cat062); });
+      break;
     case Category::kCat021:
       out->cat021 = Cat021Report{};
-      return WalkRecord(*uap, p, n, used, error, what,
-                        [out](int frn, const std::uint8_t* q, std::size_t len) { Item021(frn, q, len, &out->cat021); });
+      ok = WalkRecord(*uap, p, n, used, &fault,
+                      [out](int frn, const std::uint8_t* q, std::size_t len) { Item021(frn, q, len, &out->cat021); });
+      break;
     case Category::kCat063:
       out->cat063 = Cat063Status{};
-      return WalkRecord(*uap, p, n, used, error, what,
-                        [out](int frn, const std::uint8_t* q, std::size_t len) { Item063(frn, q, len, &out->cat063); });
+      ok = WalkRecord(*uap, p, n, used, &fault,
+                      [out](int frn, const std::uint8_t* q, std::size_t len) { Item063(frn, q, len, &out->cat063); });
+      break;
   }
+  if (ok) [[likely]] return true;
+  *error = fault.error;
+  *what = Describe(*uap, fault);
   return false;
 }
 
