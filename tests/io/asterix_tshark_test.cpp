@@ -1,7 +1,7 @@
-// Independent check of the CAT048 and CAT063 encoders and decoder against
-// Wireshark's ASTERIX dissector: a pcap written by the encoder is decoded by
-// `tshark -T fields` and every field compared with ours. Skipped where tshark
-// is absent (SSRBIAS_TSHARK empty).
+// Independent check against Wireshark's ASTERIX dissector: a pcap written by
+// our CAT048 and CAT063 encoders, and one of CAT062/021/034 records of random
+// raw field values, are decoded by `tshark -T fields` and every field compared
+// with our decoder's. Skipped where tshark is absent (SSRBIAS_TSHARK empty).
 #include "asterix_test_util.hpp"
 
 #include <gtest/gtest.h>
@@ -202,6 +202,202 @@ TEST_F(AsterixTshark, Cat063FieldsAgreeWithWireshark) {
     EXPECT_NEAR(Num(t[7]) * 1852.0, *s.range_bias_m, 1e-6);  // NM
     EXPECT_NEAR(Num(t[8]), *s.azimuth_bias_deg, 1e-9);
   }
+}
+
+}  // namespace
+}  // namespace ssrbias::io::asterix
+
+namespace ssrbias::io::asterix {
+namespace {
+
+/// Random raw field values, encoded byte by byte, decoded by both.
+class RawRecord {
+ public:
+  explicit RawRecord(std::mt19937* rng) : rng_(rng) {}
+  std::uint32_t Rand(std::uint32_t n) { return static_cast<std::uint32_t>((*rng_)() % n); }
+  void Put(std::uint32_t v, int bytes) {
+    for (int i = bytes - 1; i >= 0; --i) b.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
+  }
+  std::uint32_t PutRand(int bytes) {
+    const std::uint32_t v = static_cast<std::uint32_t>((*rng_)()) & (bytes == 4 ? 0xFFFFFFFFU : ((1U << (8 * bytes)) - 1U));
+    Put(v, bytes);
+    return v;
+  }
+  Bytes b;
+
+ private:
+  std::mt19937* rng_;
+};
+
+std::int32_t Sx(std::uint32_t v, int bits) {
+  const std::uint32_t sign = 1U << (bits - 1);
+  const std::uint32_t mask = bits == 32 ? 0xFFFFFFFFU : (1U << bits) - 1U;
+  return static_cast<std::int32_t>(((v & mask) ^ sign) - sign);
+}
+
+TEST_F(AsterixTshark, Cat062Cat021Cat034DecodingAgreesWithWireshark) {
+  std::mt19937 rng(2162);
+  Bytes pcap;
+  AppendPcapHeader(&pcap);
+  const int n = 60;
+  for (int i = 0; i < n; ++i) {
+    RawRecord r62(&rng);
+    r62.Put(0xBF, 1);
+    r62.Put(0x59, 1);
+    r62.Put(0x20, 1);               // 010 015 070 105 100 185 | 060 380 040 | 136
+    r62.PutRand(2);
+    r62.PutRand(1);
+    r62.Put(r62.Rand(86400 * 128), 3);
+    r62.Put(static_cast<std::uint32_t>(Sx(r62.Rand(1U << 25), 25)), 4);  // |lat| < 90°
+    r62.Put(static_cast<std::uint32_t>(Sx(r62.Rand(1U << 26), 26)), 4);
+    r62.PutRand(3);
+    r62.PutRand(3);
+    r62.PutRand(2);
+    r62.PutRand(2);
+    r62.Put(r62.Rand(65536) & 0xEFFFU, 2);  // 060 without the spare bit
+    r62.Put(0x80, 1);
+    r62.PutRand(3);                          // 380 ADR
+    r62.PutRand(2);
+    r62.PutRand(2);
+    RawRecord r21(&rng);
+    const bool high = i % 2 == 0;
+    r21.Put(high ? 0x8B : 0x8D, 1);  // 010 071 (131 | 130) FX
+    r21.Put(0x19, 1);                // 080 073 FX
+    r21.Put(0x6B, 1);                // 140 090 070 145 FX
+    r21.Put(0x28, 1);                // 155 160
+    r21.PutRand(2);
+    r21.Put(r21.Rand(86400 * 128), 3);
+    if (high) {
+      r21.Put(static_cast<std::uint32_t>(Sx(r21.Rand(1U << 30), 30)), 4);
+      r21.Put(static_cast<std::uint32_t>(Sx(r21.Rand(1U << 31), 31)), 4);
+    } else {
+      r21.Put(static_cast<std::uint32_t>(Sx(r21.Rand(1U << 23), 23)), 3);
+      r21.PutRand(3);
+    }
+    r21.PutRand(3);                                 // 080
+    r21.Put(r21.Rand(86400 * 128), 3);              // 073
+    r21.PutRand(2);                                 // 140
+    r21.Put(r21.Rand(256) | 1U, 1);                 // 090, three octets
+    r21.Put(r21.Rand(256) | 1U, 1);
+    r21.Put(r21.Rand(256) & 0x3EU, 1);
+    r21.Put(r21.Rand(4096), 2);                     // 070
+    r21.PutRand(2);                                 // 145
+    r21.PutRand(2);                                 // 155
+    r21.PutRand(4);                                 // 160
+    RawRecord r34(&rng);
+    r34.Put(0xFD, 1);
+    r34.Put(0x10, 1);
+    r34.PutRand(2);
+    r34.Put(1 + r34.Rand(3), 1);
+    r34.Put(r34.Rand(86400 * 128), 3);
+    r34.PutRand(1);
+    r34.PutRand(2);
+    r34.Put(0x9C, 1);                        // 050: COM PSR SSR MDS
+    r34.Put(r34.Rand(256) & 0xFEU, 1);
+    r34.Put(r34.Rand(256) & 0xF8U, 1);
+    r34.Put(r34.Rand(256) & 0xF8U, 1);
+    r34.Put(r34.Rand(65536) & 0xFF80U, 2);
+    r34.PutRand(2);                          // 120
+    r34.Put(static_cast<std::uint32_t>(Sx(r34.Rand(1U << 23), 23)), 3);
+    r34.PutRand(3);
+    for (const auto& [cat, rec] : {std::pair<int, const Bytes*>{62, &r62.b}, {21, &r21.b}, {34, &r34.b}}) {
+      Bytes block;
+      ASSERT_TRUE(AppendDataBlock(cat, *rec, &block));
+      AppendPcapUdp(3000.0 + i, block, &pcap);
+    }
+  }
+  const std::string path = Write("other.pcap", pcap);
+  const std::vector<std::string> f62 = {
+      "asterix.062_010_SAC", "asterix.062_015_VALUE", "asterix.062_070_VALUE", "asterix.062_105_LAT",
+      "asterix.062_105_LON", "asterix.062_100_X",     "asterix.062_100_Y",     "asterix.062_185_VX",
+      "asterix.062_185_VY",  "asterix.062_060_V",     "asterix.062_060_G",     "asterix.062_060_CH",
+      "asterix.062_060_MODE3A", "asterix.062_380_ADR_VALUE", "asterix.062_040_VALUE", "asterix.062_136_VALUE"};
+  const std::vector<std::string> f21 = {
+      "asterix.021_010_SIC", "asterix.021_071_VALUE", "asterix.021_131_LAT", "asterix.021_131_LON",
+      "asterix.021_130_LAT", "asterix.021_130_LON",   "asterix.021_080_VALUE", "asterix.021_073_VALUE",
+      "asterix.021_140_VALUE", "asterix.021_090_NUCRNACV", "asterix.021_090_NUCPNIC", "asterix.021_090_NICBARO",
+      "asterix.021_090_SIL", "asterix.021_090_NACP", "asterix.021_090_SILS", "asterix.021_090_SDA",
+      "asterix.021_090_GVA", "asterix.021_070_MODE3A", "asterix.021_145_VALUE", "asterix.021_155_BVR",
+      "asterix.021_160_RE", "asterix.021_160_GS", "asterix.021_160_TA"};
+  const std::vector<std::string> f34 = {
+      "asterix.034_010_SAC", "asterix.034_000_VALUE", "asterix.034_030_VALUE", "asterix.034_020_VALUE",
+      "asterix.034_041_VALUE", "asterix.034_050_COM_NOGO", "asterix.034_050_COM_RDPC", "asterix.034_050_COM_TSV",
+      "asterix.034_120_HGT", "asterix.034_120_LAT", "asterix.034_120_LON"};
+  const auto t62 = RunTshark(path, f62);
+  const auto t21 = RunTshark(path, f21);
+  const auto t34 = RunTshark(path, f34);
+  ASSERT_EQ(t62.size(), static_cast<std::size_t>(3 * n));
+  const auto ours = testing::ReadBytes(pcap);
+  ASSERT_TRUE(ours.issues.empty()) << ours.issues.front().message;
+  ASSERT_EQ(ours.records.size(), static_cast<std::size_t>(3 * n));
+  int negative_heights = 0;
+  for (int i = 0; i < n; ++i) {
+    SCOPED_TRACE("record set " + std::to_string(i));
+    const auto& a = t62[static_cast<std::size_t>(3 * i)];
+    const Cat062Track& t = ours.records[static_cast<std::size_t>(3 * i)].cat062;
+    EXPECT_EQ(Int(a[0]), t.source->sac);
+    EXPECT_EQ(Int(a[1]), *t.service_id);
+    EXPECT_NEAR(Num(a[2]), *t.time_of_day_s, 1e-9);
+    EXPECT_NEAR(Num(a[3]), *t.lat_deg, 1e-9);
+    EXPECT_NEAR(Num(a[4]), *t.lon_deg, 1e-9);
+    EXPECT_NEAR(Num(a[5]), *t.x_m, 1e-9);
+    EXPECT_NEAR(Num(a[6]), *t.y_m, 1e-9);
+    EXPECT_NEAR(Num(a[7]), *t.vx_mps, 1e-9);
+    EXPECT_NEAR(Num(a[8]), *t.vy_mps, 1e-9);
+    EXPECT_EQ(Int(a[9]), t.mode_3a->not_validated ? 1 : 0);
+    EXPECT_EQ(Int(a[10]), t.mode_3a->garbled ? 1 : 0);
+    EXPECT_EQ(Int(a[11]), t.mode_3a->smoothed ? 1 : 0);
+    EXPECT_EQ(Int(a[12]), t.mode_3a->code);
+    EXPECT_EQ(Int(a[13]), static_cast<long>(*t.aircraft_address));
+    EXPECT_EQ(Int(a[14]), *t.track_number);
+    EXPECT_NEAR(Num(a[15]), *t.flight_level, 1e-9);
+
+    const auto& b = t21[static_cast<std::size_t>(3 * i + 1)];
+    const Cat021Report& s = ours.records[static_cast<std::size_t>(3 * i + 1)].cat021;
+    EXPECT_EQ(Int(b[0]), s.source->sic);
+    EXPECT_NEAR(Num(b[1]), *s.time_of_applicability_position_s, 1e-9);
+    EXPECT_NEAR(Num(s.high_resolution_position ? b[2] : b[4]), *s.lat_deg, 1e-9);
+    EXPECT_NEAR(Num(s.high_resolution_position ? b[3] : b[5]), *s.lon_deg, 1e-9);
+    EXPECT_EQ(Int(b[6]), static_cast<long>(*s.target_address));
+    EXPECT_NEAR(Num(b[7]), *s.time_of_reception_position_s, 1e-9);
+    EXPECT_NEAR(Num(b[8]) * 0.3048, *s.geometric_height_m, 1e-9);  // Wireshark: ft
+    EXPECT_EQ(Int(b[9]), s.quality->nucr_nacv);
+    EXPECT_EQ(Int(b[10]), s.quality->nucp_nic);
+    EXPECT_EQ(Int(b[11]), s.quality->nic_baro);
+    EXPECT_EQ(Int(b[12]), s.quality->sil);
+    EXPECT_EQ(Int(b[13]), s.quality->nacp);
+    EXPECT_EQ(Int(b[14]), s.quality->sil_supplement);
+    EXPECT_EQ(Int(b[15]), s.quality->sda);
+    EXPECT_EQ(Int(b[16]), s.quality->gva);
+    EXPECT_EQ(Int(b[17]), s.mode_3a->code);
+    EXPECT_NEAR(Num(b[18]), *s.flight_level, 1e-9);
+    EXPECT_NEAR(Num(b[19]) * 0.3048 / 60.0, *s.barometric_vertical_rate_mps, 1e-9);  // ft/min
+    EXPECT_EQ(Int(b[20]), s.ground_speed_range_exceeded ? 1 : 0);
+    EXPECT_NEAR(Num(b[21]) * 1852.0, *s.ground_speed_mps, 1e-6);  // NM/s
+    EXPECT_NEAR(Num(b[22]), *s.track_angle_deg, 1e-9);
+
+    const auto& c = t34[static_cast<std::size_t>(3 * i + 2)];
+    const Cat034Message& m = ours.records[static_cast<std::size_t>(3 * i + 2)].cat034;
+    EXPECT_EQ(Int(c[0]), m.source->sac);
+    EXPECT_EQ(Int(c[1]), *m.message_type);
+    EXPECT_NEAR(Num(c[2]), *m.time_of_day_s, 1e-9);
+    EXPECT_NEAR(Num(c[3]), *m.sector_deg, 1e-9);
+    EXPECT_NEAR(Num(c[4]), *m.antenna_period_s, 1e-9);
+    EXPECT_EQ(Int(c[5]), m.status->nogo ? 1 : 0);
+    EXPECT_EQ(Int(c[6]), m.status->rdpc ? 1 : 0);
+    EXPECT_EQ(Int(c[7]), m.status->tsv ? 1 : 0);
+    // I034/120 HGT is signed (asterix-specs CAT034 1.29, fixed upstream in
+    // 2023: "I034/120/HGT is signed"); Wireshark 4.0 reads it unsigned.
+    if (*m.height_m >= 0.0) {
+      EXPECT_NEAR(Num(c[8]), *m.height_m, 1e-9);
+    } else {
+      EXPECT_NEAR(Num(c[8]), *m.height_m + 65536.0, 1e-9);
+      ++negative_heights;
+    }
+    EXPECT_NEAR(Num(c[9]), *m.lat_deg, 1e-9);
+    EXPECT_NEAR(Num(c[10]), *m.lon_deg, 1e-9);
+  }
+  EXPECT_GT(negative_heights, 0);
 }
 
 }  // namespace
