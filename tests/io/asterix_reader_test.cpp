@@ -137,6 +137,63 @@ TEST(AsterixReader, BigEndianAndNanosecondPcap) {
   EXPECT_NEAR(all.records[2].frame_time_s, 1001.25, 1e-6);
 }
 
+/// The IPv4/UDP part of the frame AppendPcapUdp writes (after Ethernet).
+Bytes IpPacket(const Bytes& payload) {
+  Bytes one;
+  AppendPcapUdp(0.0, payload, &one);
+  return Bytes(one.begin() + 16 + 14, one.end());
+}
+
+/// A pcap of link type `link` whose frames are `prefix` + the IPv4 packet.
+Bytes PcapWithLink(std::uint32_t link, const Bytes& prefix, const std::vector<Bytes>& dgrams) {
+  Bytes f;
+  AppendPcapHeader(&f);
+  f[20] = static_cast<std::uint8_t>(link);
+  f[21] = static_cast<std::uint8_t>(link >> 8);
+  for (std::size_t i = 0; i < dgrams.size(); ++i) {
+    Bytes frame = prefix;
+    const Bytes ip = IpPacket(dgrams[i]);
+    frame.insert(frame.end(), ip.begin(), ip.end());
+    const std::uint32_t n = static_cast<std::uint32_t>(frame.size());
+    const std::uint32_t sec = 100 + static_cast<std::uint32_t>(i);
+    for (const std::uint32_t v : {sec, 0U, n, n}) {
+      for (int k = 0; k < 4; ++k) f.push_back(static_cast<std::uint8_t>(v >> (8 * k)));
+    }
+    f.insert(f.end(), frame.begin(), frame.end());
+  }
+  return f;
+}
+
+TEST(AsterixReader, LinkLayersVlanCookedRawAndLoopback) {
+  const auto dgrams = Datagrams(3, 2, 100.0);
+  Bytes eth(12, 0x02);
+  Bytes vlan = eth;
+  for (const std::uint8_t b : {0x81, 0x00, 0x00, 0x2A, 0x81, 0x00, 0x00, 0x2B, 0x08, 0x00}) vlan.push_back(b);
+  Bytes sll(14, 0);
+  sll.push_back(0x08);
+  sll.push_back(0x00);
+  Bytes sll2{0x08, 0x00};
+  sll2.resize(20, 0);
+  const Bytes null_le{2, 0, 0, 0};
+  const struct {
+    const char* name;
+    std::uint32_t link;
+    Bytes prefix;
+  } cases[] = {{"ethernet_qinq", 1, vlan}, {"linux_sll", 113, sll}, {"linux_sll2", 276, sll2},
+               {"raw_ipv4", 101, {}}, {"bsd_loopback", 0, null_le}};
+  for (const auto& c : cases) {
+    const auto all = ReadBytes(PcapWithLink(c.link, c.prefix, dgrams));
+    EXPECT_EQ(all.records.size(), 3U * 3U) << c.name;
+    EXPECT_TRUE(all.issues.empty()) << c.name << ": " << all.issues.front().message;
+    EXPECT_EQ(all.stats.frames_not_udp, 0U) << c.name;
+  }
+  // An unsupported link type ends the read with one located message.
+  const auto other = ReadBytes(PcapWithLink(147, {}, dgrams));
+  EXPECT_EQ(other.records.size(), 0U);
+  ASSERT_EQ(other.issues.size(), 1U);
+  EXPECT_NE(other.issues[0].message.find("link type 147 not supported"), std::string::npos);
+}
+
 TEST(AsterixReader, UnknownContentIsRefusedAtOpen) {
   const std::string text = "time_s,radar,range_m\n1,R1,1000\n";
   EXPECT_THROW(Reader(Bytes(text.begin(), text.end()), "plots.csv"), IoError);
