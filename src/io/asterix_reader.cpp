@@ -145,8 +145,11 @@ bool DuplicateFilter::Seen(std::span<const std::uint8_t> bytes, int category, do
   const std::uint64_t h = HashRecord(bytes, category);
   Slot* set = &slots_[(h & set_mask_) * 4];
   for (int way = 0; way < 4; ++way) {
-    const Slot& s = set[way];
-    if (s.hash == h && std::fabs(now_s - s.time_s) <= window_s_) return true;
+    Slot& s = set[way];
+    if (s.hash != h) continue;
+    if (std::fabs(now_s - s.time_s) <= window_s_) return true;
+    s.time_s = now_s;  // the same record again, long after: remembered anew
+    return false;
   }
   Slot* oldest = set;
   // Replace an empty way, else the one seen longest ago.

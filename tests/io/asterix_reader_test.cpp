@@ -194,6 +194,41 @@ TEST(AsterixReader, LinkLayersVlanCookedRawAndLoopback) {
   EXPECT_NE(other.issues[0].message.find("link type 147 not supported"), std::string::npos);
 }
 
+TEST(AsterixReader, PcapngNanosecondResolutionAndSeveralInterfaces) {
+  const auto dgrams = Datagrams(2, 1, 100.0);
+  Bytes f;
+  AppendPcapngHeader(&f);  // interface 0: µs
+  // Interface 1: Ethernet with if_tsresol = 9 (ns).
+  for (const std::uint32_t v : {1U, 32U}) {
+    for (int k = 0; k < 4; ++k) f.push_back(static_cast<std::uint8_t>(v >> (8 * k)));
+  }
+  for (const std::uint8_t b : {1, 0, 0, 0, 0xFF, 0xFF, 0, 0, 9, 0, 1, 0, 9, 0, 0, 0, 0, 0, 0, 0}) f.push_back(b);
+  for (int k = 0; k < 4; ++k) f.push_back(static_cast<std::uint8_t>(32U >> (8 * k)));
+  // A packet on interface 1: the writer's µs ticks for 5,250,000 s
+  // (5.25e12) read as ns ticks are 5250 s.
+  Bytes epb;
+  AppendPcapngUdp(5250000.0, dgrams[0], &epb);
+  epb[8] = 1;  // interface id 1
+  f.insert(f.end(), epb.begin(), epb.end());
+  AppendPcapngUdp(7.5, dgrams[1], &f);  // interface 0, µs
+  const auto all = ReadBytes(f);
+  ASSERT_EQ(all.records.size(), 4U);
+  EXPECT_TRUE(all.issues.empty()) << all.issues.front().message;
+  EXPECT_NEAR(all.records[0].frame_time_s, 5250.0, 1e-6);
+  EXPECT_NEAR(all.records[2].frame_time_s, 7.5, 1e-6);
+  // A packet on an undeclared interface is reported and skipped.
+  Bytes g;
+  AppendPcapngHeader(&g);
+  Bytes bad;
+  AppendPcapngUdp(1.0, dgrams[0], &bad);
+  bad[8] = 5;
+  g.insert(g.end(), bad.begin(), bad.end());
+  AppendPcapngUdp(2.0, dgrams[1], &g);
+  const auto some = ReadBytes(g);
+  EXPECT_EQ(some.records.size(), 2U);
+  EXPECT_EQ(some.decode.count(Error::kFrameCorrupt), 1U);
+}
+
 TEST(AsterixReader, UnknownContentIsRefusedAtOpen) {
   const std::string text = "time_s,radar,range_m\n1,R1,1000\n";
   EXPECT_THROW(Reader(Bytes(text.begin(), text.end()), "plots.csv"), IoError);
@@ -264,7 +299,8 @@ TEST(AsterixReader, DuplicateFilterIsBoundedAndForgets) {
   EXPECT_TRUE(filter.Seen(a, 48, 0.5));
   EXPECT_FALSE(filter.Seen(a, 34, 0.5));  // same bytes, other category
   EXPECT_FALSE(filter.Seen(b, 48, 0.5));
-  EXPECT_FALSE(filter.Seen(a, 48, 2.0));  // beyond the window
+  EXPECT_FALSE(filter.Seen(a, 48, 2.0));  // beyond the window: remembered anew
+  EXPECT_TRUE(filter.Seen(a, 48, 2.5));
   // Many distinct records through a small table: never a false duplicate.
   for (std::uint32_t i = 0; i < 100000; ++i) {
     const Bytes r{static_cast<std::uint8_t>(i), static_cast<std::uint8_t>(i >> 8), static_cast<std::uint8_t>(i >> 16)};
