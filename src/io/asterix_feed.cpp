@@ -32,7 +32,11 @@ AsterixFeed::AsterixFeed(asterix::Reader* reader, const NetworkOptions& network,
   }
 }
 
-void AsterixFeed::Skip(AsterixSkip reason) { ++stats_.skipped[static_cast<int>(reason)]; }
+AsterixFeed::Kind AsterixFeed::Skip(AsterixSkip reason) {
+  ++stats_.skipped[static_cast<int>(reason)];
+  forward_reason_ = reason;
+  return Kind::kEnd;
+}
 
 AircraftIndex AsterixFeed::Identity(int kind, std::uint32_t value) {
   auto& cache = identities_[static_cast<std::size_t>(kind)];
@@ -57,9 +61,12 @@ AircraftIndex AsterixFeed::Identity(int kind, std::uint32_t value) {
 AsterixFeed::Kind AsterixFeed::Next() {
   while (reader_->Next(&record_)) {
     switch (record_.category) {
-      case asterix::Category::kCat048:
-        if (MakePlot()) return Kind::kPlot;
+      case asterix::Category::kCat048: {
+        const Kind k = MakePlot();
+        if (k == Kind::kPlot) return k;
+        if (forward_unusable_) return Kind::kForward;
         break;
+      }
       case asterix::Category::kCat062:
         if (MakeTrack()) return Kind::kTrack;
         break;
@@ -77,11 +84,10 @@ AsterixFeed::Kind AsterixFeed::Next() {
   return Kind::kEnd;
 }
 
-bool AsterixFeed::MakePlot() {
+AsterixFeed::Kind AsterixFeed::MakePlot() {
   const asterix::Cat048Report& r = record_.cat048;
   if (!r.source) {
-    Skip(AsterixSkip::kNoSource);
-    return false;
+    return Skip(AsterixSkip::kNoSource);
   }
   const int source = r.source->sac * 256 + r.source->sic;
   const RadarIndex radar = radar_of_source_[static_cast<std::size_t>(source)];
@@ -96,19 +102,16 @@ bool AsterixFeed::MakePlot() {
                       " matches no configured radar (sac/sic); its plots are skipped (reported once per source)";
       on_issue_(issue);
     }
-    return false;
+    return Kind::kEnd;
   }
   if (!r.range_m) {
-    Skip(AsterixSkip::kNoPosition);
-    return false;
+    return Skip(AsterixSkip::kNoPosition);
   }
   if (!r.time_of_day_s || !std::isfinite(record_.time_s)) {
-    Skip(AsterixSkip::kNoTime);
-    return false;
+    return Skip(AsterixSkip::kNoTime);
   }
   if (r.descriptor && !r.descriptor->secondary()) {
-    Skip(AsterixSkip::kPrimaryOnly);
-    return false;
+    return Skip(AsterixSkip::kPrimaryOnly);
   }
   Plot& p = plot_.record.plot;
   p.time_s = record_.time_s;
@@ -175,7 +178,7 @@ bool AsterixFeed::MakePlot() {
     }, &t);
   }
   if (std::isfinite(p.flight_level)) put(PlotColumn::kFlightLevel, number(p.flight_level), &t);
-  return true;
+  return Kind::kPlot;
 }
 
 bool AsterixFeed::MakeTrack() {

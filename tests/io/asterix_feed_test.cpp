@@ -212,3 +212,31 @@ TEST(AsterixFeed, PlotsEqualTheCsvReadersPlotsOfTheSameValues) {
 
 }  // namespace
 }  // namespace ssrbias::io
+
+namespace ssrbias::io {
+namespace {
+
+TEST(AsterixFeed, UnusableRecordsCanBeForwardedForTheInLineOutput) {
+  const Recording rec = MakeRecording();
+  asterix::Reader reader(rec.pcap, "rec.pcap");
+  AircraftRegistry aircraft;
+  AsterixFeed feed(&reader, Network(), &aircraft);
+  feed.SetForwardUnusable(true);
+  std::vector<AsterixSkip> forwarded;
+  int plots = 0;
+  for (auto kind = feed.Next(); kind != AsterixFeed::Kind::kEnd; kind = feed.Next()) {
+    if (kind == AsterixFeed::Kind::kPlot) ++plots;
+    if (kind == AsterixFeed::Kind::kForward) {
+      forwarded.push_back(feed.forward_reason());
+      EXPECT_EQ(feed.record().category, asterix::Category::kCat048);
+    }
+  }
+  EXPECT_EQ(plots, 7);
+  const std::vector<AsterixSkip> expected = {AsterixSkip::kUnconfiguredSource, AsterixSkip::kUnconfiguredSource,
+                                             AsterixSkip::kNoPosition, AsterixSkip::kPrimaryOnly};
+  EXPECT_EQ(forwarded, expected);
+  EXPECT_EQ(feed.stats().count(AsterixSkip::kUnconfiguredSource), 2U);  // still counted
+}
+
+}  // namespace
+}  // namespace ssrbias::io

@@ -79,7 +79,10 @@ struct AsterixTrack {
 
 class AsterixFeed {
  public:
-  enum class Kind { kPlot, kTrack, kAdsb, kEnd };
+  /// kForward: a CAT048 record that is no plot (an AsterixSkip reason), handed
+  /// over only with SetForwardUnusable(true) so that the in-line output can
+  /// still carry it as measured (DESIGN "in-line guarantee").
+  enum class Kind { kPlot, kTrack, kAdsb, kForward, kEnd };
 
   /// `reader` and `aircraft` must outlive the feed.
   AsterixFeed(asterix::Reader* reader, const NetworkOptions& network, AircraftRegistry* aircraft);
@@ -87,21 +90,28 @@ class AsterixFeed {
   /// Skips (unconfigured sources, once each) are reported here as LineIssue
   /// with line 0 and the byte offset in the message.
   void SetIssueCallback(IssueCallback callback) { on_issue_ = std::move(callback); }
+  /// Hand CAT048 records that give no plot over as Kind::kForward (counted as
+  /// skipped all the same) instead of dropping them.
+  void SetForwardUnusable(bool on) { forward_unusable_ = on; }
 
   /// Next plot, track or ADS-B report; kEnd at the end of the recording.
   [[nodiscard]] Kind Next();
   [[nodiscard]] const AsterixPlot& plot() const { return plot_; }
   [[nodiscard]] const AsterixTrack& track() const { return track_; }
-  /// The decoded CAT021 report and its unwrapped time (Kind::kAdsb).
+  /// The decoded record of the last item (the CAT021 report for kAdsb, the
+  /// CAT048 record for kForward), time unwrapped.
   [[nodiscard]] const asterix::Record& record() const { return record_; }
+  /// Why the last kForward record is no plot.
+  [[nodiscard]] AsterixSkip forward_reason() const { return forward_reason_; }
 
   [[nodiscard]] const AsterixFeedStats& stats() const { return stats_; }
 
  private:
-  bool MakePlot();
+  /// kPlot, kForward, or kEnd meaning "nothing to hand over".
+  Kind MakePlot();
   bool MakeTrack();
   AircraftIndex Identity(int kind, std::uint32_t value);
-  void Skip(AsterixSkip reason);
+  Kind Skip(AsterixSkip reason);
 
   asterix::Reader* reader_;
   AircraftRegistry* aircraft_;
@@ -114,6 +124,8 @@ class AsterixFeed {
   std::array<char, 128> text_{};
   AsterixFeedStats stats_;
   IssueCallback on_issue_;
+  bool forward_unusable_ = false;
+  AsterixSkip forward_reason_ = AsterixSkip::kCount;
 };
 
 }  // namespace ssrbias::io
