@@ -22,3 +22,10 @@ if(TARGET ssrbias_ops)
   target_link_libraries(ops_bench PRIVATE ssrbias_ops benchmark::benchmark)
   target_compile_options(ops_bench PRIVATE ${SSRBIAS_WARNINGS})
 endif()
+
+# ASTERIX decoding throughput (io layer).
+if(TARGET ssrbias_io)
+  add_executable(asterix_bench asterix_bench.cpp)
+  target_link_libraries(asterix_bench PRIVATE ssrbias_io benchmark::benchmark)
+  target_compile_options(asterix_bench PRIVATE ${SSRBIAS_WARNINGS})
+endif()

@@ -17,3 +17,31 @@ add_executable(io_alloc_tests alloc_test.cpp)
 target_link_libraries(io_alloc_tests PRIVATE ssrbias_io GTest::gtest_main)
 target_compile_options(io_alloc_tests PRIVATE ${SSRBIAS_WARNINGS})
 gtest_discover_tests(io_alloc_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS io)
+
+# ASTERIX decoder, encoders, framings (link io only).
+add_executable(asterix_tests
+  asterix_decode_test.cpp
+  asterix_encode_test.cpp
+  asterix_reader_test.cpp
+  asterix_feed_test.cpp
+  asterix_output_test.cpp
+)
+target_link_libraries(asterix_tests PRIVATE ssrbias_io GTest::gtest_main)
+target_compile_options(asterix_tests PRIVATE ${SSRBIAS_WARNINGS})
+gtest_discover_tests(asterix_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS io)
+
+# Wireshark's ASTERIX dissector as an independent decoder (skipped without tshark).
+find_program(SSRBIAS_TSHARK_EXE tshark)
+add_executable(asterix_tshark_tests asterix_tshark_test.cpp)
+target_link_libraries(asterix_tshark_tests PRIVATE ssrbias_io GTest::gtest_main)
+target_compile_options(asterix_tshark_tests PRIVATE ${SSRBIAS_WARNINGS})
+if(SSRBIAS_TSHARK_EXE)
+  target_compile_definitions(asterix_tshark_tests PRIVATE SSRBIAS_TSHARK="${SSRBIAS_TSHARK_EXE}")
+endif()
+gtest_discover_tests(asterix_tshark_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS io)
+
+# The ASTERIX read path allocates nothing per record (replaces operator new: kept apart).
+add_executable(asterix_alloc_tests asterix_alloc_test.cpp)
+target_link_libraries(asterix_alloc_tests PRIVATE ssrbias_io GTest::gtest_main)
+target_compile_options(asterix_alloc_tests PRIVATE ${SSRBIAS_WARNINGS})
+gtest_discover_tests(asterix_alloc_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS io)
