@@ -30,3 +30,13 @@ target_include_directories(ssrbias_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(ssrbias_core PUBLIC Eigen3::Eigen)
 target_compile_options(ssrbias_core PRIVATE ${SSRBIAS_WARNINGS})
 set_target_properties(ssrbias_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# The stages live in their own translation units; link-time optimisation lets
+# the per-plot path inline across them as it did when they were one class
+# (core benchmark: README "Speed and memory"). Results are bit-identical
+# (tests/golden): x86-64 baseline code has no FMA to contract into.
+include(CheckIPOSupported)
+check_ipo_supported(RESULT SSRBIAS_IPO OUTPUT SSRBIAS_IPO_ERROR LANGUAGES CXX)
+if(SSRBIAS_IPO AND CMAKE_BUILD_TYPE STREQUAL "Release")
+  set_property(TARGET ssrbias_core PROPERTY INTERPROCEDURAL_OPTIMIZATION TRUE)
+endif()

@@ -70,7 +70,6 @@ struct Pipeline::Impl {
   // or, when its values cannot be corrected, as measured.
   Reject Process(const Plot& plot, CorrectedPlot* out) {
     counters.plots_in++;
-    CorrectedPlot scratch;
     CorrectedPlot* o = out != nullptr ? out : &scratch;
     const Reject bad = intake.CheckFields(plot);
     if (bad != Reject::kNone) {
@@ -347,6 +346,7 @@ struct Pipeline::Impl {
   TimeS data_time = -std::numeric_limits<double>::infinity();  ///< latest accepted plot time (segment)
   bool finishing = false;  ///< FireBlock called by Finish() for the partial last block
   std::vector<BlockReport> reports;  ///< fired, not yet taken
+  CorrectedPlot scratch;             ///< the corrected plot when the caller wants none
 };
 
 Pipeline::Pipeline(const PipelineOptions& options) : impl_(std::make_unique<Impl>(options, nullptr)) {}

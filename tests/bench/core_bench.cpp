@@ -33,6 +33,7 @@ void Feed(Pipeline& p, const test::TestScenario& sc, CorrectedPlot* out) {
   for (const auto& pl : sc.plots) {
     while (ti < sc.tracks.size() && sc.tracks[ti].time_s <= pl.time_s) p.OnTrack(sc.tracks[ti++]);
     benchmark::DoNotOptimize(p.Process(pl, out));
+    if (p.has_reports()) benchmark::DoNotOptimize(p.TakeReports());  // as the service does after each plot
   }
 }
 
