@@ -12,6 +12,14 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(SSRBIAS_BUILD_DDS "Build the Fast DDS layer, ssrbiasd and replay --dds" ON)
 option(SSRBIAS_BUILD_TESTS "Build the tests" ON)
 option(SSRBIAS_BUILD_BENCHMARKS "Build the benchmarks" ON)
+# AddressSanitizer + UndefinedBehaviorSanitizer over the whole build (tests
+# included); an error stops the test that hit it. Use a Debug or RelWithDebInfo
+# build type. Suppressions for findings inside Fast DDS only: tests/sanitizers/.
+option(SSRBIAS_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(SSRBIAS_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 option(SSRBIAS_FUZZ "Build the libFuzzer harness of the ASTERIX decoder (clang only)" OFF)
 
 # GeographicLib on Debian ships only a Find module.

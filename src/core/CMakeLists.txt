@@ -37,6 +37,6 @@ set_target_properties(ssrbias_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # (tests/golden): x86-64 baseline code has no FMA to contract into.
 include(CheckIPOSupported)
 check_ipo_supported(RESULT SSRBIAS_IPO OUTPUT SSRBIAS_IPO_ERROR LANGUAGES CXX)
-if(SSRBIAS_IPO AND CMAKE_BUILD_TYPE STREQUAL "Release")
+if(SSRBIAS_IPO AND CMAKE_BUILD_TYPE STREQUAL "Release" AND NOT SSRBIAS_SANITIZE)
   set_property(TARGET ssrbias_core PROPERTY INTERPROCEDURAL_OPTIMIZATION TRUE)
 endif()

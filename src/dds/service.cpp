@@ -282,6 +282,10 @@ Service::Impl::Impl(ServiceOptions o)
       std::rename(cfg.state.checkpoint.c_str(), aside.c_str());
       spdlog::error("{}; moved to {}, starting from no estimate", error, aside);
     }
+    // Written once now: an unwritable state directory is found at start, not
+    // after the first hour of data (the state resumed, or none, is kept).
+    std::string werror;
+    if (!io::SaveCheckpoint(cfg.state.checkpoint, pipeline.Checkpoint(), &werror)) throw io::ConfigError(werror);
   }
 
   participant = std::make_unique<Participant>(ParticipantOptionsFrom(cfg, "ssrbiasd"));

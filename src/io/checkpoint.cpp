@@ -3,7 +3,12 @@
 
 #include "ssrbias/io/text.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <atomic>
 #include <cerrno>
+#include <cinttypes>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -53,12 +58,29 @@ EstimateStatus StatusFrom(const std::string& s, bool* ok) {
   return EstimateStatus::kNoEstimate;
 }
 
+// FNV-1a, 64 bit: the completeness check of the end line (not a security
+// measure — a torn or truncated write, a lost line, trailing garbage).
+std::uint64_t Fnv1a(const std::string& s) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : s) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+std::string EndLine(const std::string& body, std::size_t radars, std::size_t transponders) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "end %zu %zu %016" PRIx64 "\n", radars, transponders, Fnv1a(body));
+  return buf;
+}
+
 }  // namespace
 
 std::string CheckpointToText(const PipelineCheckpoint& cp) {
   std::ostringstream os;
   os.precision(17);
-  os << "ssrbias-checkpoint 1\n";
+  os << "ssrbias-checkpoint 2\n";
   os << "blocks " << cp.blocks << " data_time " << cp.data_time << "\n";
   for (const auto& r : cp.radars) {
     const RadarEstimate& e = r.estimate;
@@ -72,7 +94,12 @@ std::string CheckpointToText(const PipelineCheckpoint& cp) {
     os << "transponder " << Escape(t.aircraft) << ' ' << t.estimate.bias_m << ' ' << t.estimate.sigma_m << ' '
        << t.estimate.plots << ' ' << t.estimate.updates << '\n';
   }
-  return os.str();
+  // Version 2: an end line with the record counts and a checksum of all that
+  // precedes it, so a file cut short, missing a line or with trailing bytes
+  // is refused instead of resumed silently.
+  std::string body = os.str();
+  body += EndLine(body, cp.radars.size(), cp.transponders.size());
+  return body;
 }
 
 std::optional<PipelineCheckpoint> ParseCheckpoint(const std::string& text, const std::string& source,
@@ -86,17 +113,35 @@ std::optional<PipelineCheckpoint> ParseCheckpoint(const std::string& text, const
   };
   PipelineCheckpoint cp;
   bool header = false;
+  int version = 0;
+  bool ended = false;
+  std::size_t consumed = 0;  // bytes of text before the current line
   while (std::getline(in, line)) {
     ++n;
+    const std::size_t line_start = consumed;
+    consumed += line.size() + 1;
+    if (ended) return fail("data after the end line (trailing bytes)");
     if (line.empty()) continue;
     std::istringstream ls(line);
     std::string kind;
     ls >> kind;
     if (!header) {
-      int version = 0;
       if (kind != "ssrbias-checkpoint" || !(ls >> version)) return fail("not an ssrbias checkpoint");
-      if (version != 1) return fail("version " + std::to_string(version) + " not supported (1)");
+      if (version != 1 && version != 2) return fail("version " + std::to_string(version) + " not supported (1, 2)");
       header = true;
+      continue;
+    }
+    if (kind == "end") {
+      std::size_t radars = 0, transponders = 0;
+      std::string sum;
+      if (version < 2 || !(ls >> radars >> transponders >> sum)) return fail("malformed end line");
+      if (radars != cp.radars.size() || transponders != cp.transponders.size())
+        return fail("incomplete: " + std::to_string(cp.radars.size()) + " radar and " +
+                    std::to_string(cp.transponders.size()) + " transponder lines, the end line says " +
+                    std::to_string(radars) + " and " + std::to_string(transponders));
+      if (EndLine(text.substr(0, line_start), radars, transponders) != line + "\n")
+        return fail("checksum mismatch (the file was altered or torn)");
+      ended = true;
       continue;
     }
     if (kind == "blocks") {
@@ -132,24 +177,59 @@ std::optional<PipelineCheckpoint> ParseCheckpoint(const std::string& text, const
     }
   }
   if (!header) return fail("empty file");
+  // Version 1 files (before the end line) are read as they are, once: the next
+  // save writes version 2.
+  if (version >= 2 && !ended) return fail("incomplete: no end line (cut short?)");
   return cp;
 }
 
 bool SaveCheckpoint(const std::string& path, const PipelineCheckpoint& cp, std::string* error) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << CheckpointToText(cp);
-    out.flush();
-    if (!out) {
-      if (error) *error = "state.checkpoint " + path + ": cannot write " + tmp + ": " + std::strerror(errno);
-      return false;
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    if (error) *error = "state.checkpoint " + path + ": rename failed: " + std::strerror(errno);
-    std::remove(tmp.c_str());
+  // A temporary name of our own (two writers never share one), the data and
+  // the file's metadata on disk (fsync) before the rename, and the directory
+  // entry on disk after it: a crash at any moment leaves the old or the new
+  // checkpoint, never a torn one.
+  static std::atomic<unsigned> counter{0};
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
+  auto fail = [&](const std::string& what) {
+    if (error) *error = "state.checkpoint " + path + ": " + what + ": " + std::strerror(errno);
     return false;
+  };
+  const std::string text = CheckpointToText(cp);
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) return fail("cannot create " + tmp);
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t w = ::write(fd, text.data() + done, text.size() - done);
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0) {
+      const int saved = errno;
+      ::close(fd);
+      ::unlink(tmp.c_str());
+      errno = saved;
+      return fail("cannot write " + tmp);
+    }
+    done += static_cast<std::size_t>(w);
+  }
+  if (::fsync(fd) != 0) {
+    const int saved = errno;
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    errno = saved;
+    return fail("fsync " + tmp);
+  }
+  ::close(fd);
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int saved = errno;
+    ::unlink(tmp.c_str());
+    errno = saved;
+    return fail("rename failed");
+  }
+  const std::size_t slash = path.find_last_of('/');
+  const std::string dir = slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
+  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dfd >= 0) {
+    ::fsync(dfd);
+    ::close(dfd);
   }
   return true;
 }

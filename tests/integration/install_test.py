@@ -206,7 +206,12 @@ def main():
         edited = (text.replace("domain_id: 0", "domain_id: %d" % domain)
                       .replace("metrics_listen: 127.0.0.1:9464", "metrics_listen: 127.0.0.1:%d" % port)
                       .replace("status_period_s: 10", "status_period_s: 1")
+                      # outside systemd there is no StateDirectory=: the site names its own
+                      # (the daemon checks at start that it can write its checkpoint there)
+                      .replace("checkpoint: /var/lib/ssrbias/checkpoint",
+                               "checkpoint: %s/var/lib/ssrbias/checkpoint" % prefix)
                   + "# edited by the site\n")
+        os.makedirs(os.path.join(prefix, "var", "lib", "ssrbias"), exist_ok=True)
         if edited.count("domain_id: %d" % domain) != 1 or ("127.0.0.1:%d" % port) not in edited:
             fail("cannot edit the installed configuration")
         open(conf, "w").write(edited)

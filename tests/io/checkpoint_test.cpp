@@ -67,7 +67,36 @@ TEST(Checkpoint, SaveReplacesAtomicallyAndLoadSaysWhenThereIsNone) {
   EXPECT_EQ(back->blocks, 18);
   // An unwritable place fails and says so.
   EXPECT_FALSE(SaveCheckpoint((dir / "no" / "such" / "dir" / "state").string(), Sample(), &error));
-  EXPECT_NE(error.find("cannot write"), std::string::npos) << error;
+  EXPECT_NE(error.find("cannot create"), std::string::npos) << error;
+  // No temporary file is left behind by a successful save.
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    EXPECT_EQ(e.path().filename().string().find("state.tmp"), std::string::npos) << e.path();
+}
+
+// A file missing anything is refused, not resumed silently (issue 9 §5):
+// cut at a line boundary, a line removed, trailing bytes, a changed digit.
+TEST(Checkpoint, CompletenessCheckRefusesWhatIsMissing) {
+  PipelineCheckpoint cp = Sample();
+  const std::string text = CheckpointToText(cp);
+  std::string error;
+  ASSERT_TRUE(ParseCheckpoint(text, "state", &error)) << error;
+  const std::size_t end_at = text.rfind("end ");
+  ASSERT_NE(end_at, std::string::npos);
+  EXPECT_FALSE(ParseCheckpoint(text.substr(0, end_at), "state", &error));  // cut before the end line
+  EXPECT_NE(error.find("no end line"), std::string::npos) << error;
+  const std::size_t radar_at = text.find("radar ");
+  const std::size_t radar_end = text.find('\n', radar_at) + 1;
+  EXPECT_FALSE(ParseCheckpoint(text.substr(0, radar_at) + text.substr(radar_end), "state", &error));  // a radar lost
+  EXPECT_NE(error.find("incomplete"), std::string::npos) << error;
+  EXPECT_FALSE(ParseCheckpoint(text + "garbage\n", "state", &error));
+  EXPECT_NE(error.find("trailing"), std::string::npos) << error;
+  std::string altered = text;
+  altered[radar_at + 10] = altered[radar_at + 10] == '1' ? '2' : '1';
+  EXPECT_FALSE(ParseCheckpoint(altered, "state", &error));
+  // A version 1 file (before the end line) is still read once after an upgrade.
+  std::string v1 = text.substr(0, end_at);
+  v1.replace(v1.find("checkpoint 2"), 12, "checkpoint 1");
+  EXPECT_TRUE(ParseCheckpoint(v1, "state", &error)) << error;
 }
 
 struct Bad {
@@ -90,7 +119,7 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         Bad{"empty", "", "empty file"},
         Bad{"not_ours", "hello 1\n", "not an ssrbias checkpoint"},
-        Bad{"version", "ssrbias-checkpoint 2\n", "version 2 not supported"},
+        Bad{"version", "ssrbias-checkpoint 3\n", "version 3 not supported"},
         Bad{"blocks", "ssrbias-checkpoint 1\nblocks -1 data_time 0\n", "malformed blocks line"},
         Bad{"radar_short", "ssrbias-checkpoint 1\nradar R1 valid 1 2\n", "malformed radar line"},
         Bad{"radar_cov", "ssrbias-checkpoint 1\nradar R1 valid 1 2 3 1 0 0 0 1 0 0 0\n", "malformed radar covariance"},
