@@ -45,10 +45,20 @@ void DefineOptions(ssrbias::apps::CommandLine* cli, ReplayArgs* args) {
   CLI::App& app = cli->app();
   app.add_option("--config", args->config, "service configuration (radars, estimation options)")
       ->required()->type_name("C.yaml")->check(NonEmpty());
-  app.add_option("--plots", args->plots, "plots: time_s,radar,range_m,azimuth_deg[,track_id,mode_s,mode_3a,flight_level]")
-      ->required()->type_name("P.csv")->check(NonEmpty());
-  app.add_option("--tracks", args->tracks, "tracker velocities: time_s,track_id,vx_mps,vy_mps (optional)")
-      ->type_name("T.csv")->check(NonEmpty());
+  CLI::Option* plots =
+      app.add_option("--plots", args->plots, "plots: time_s,radar,range_m,azimuth_deg[,track_id,mode_s,mode_3a,flight_level]")
+          ->type_name("P.csv")->check(NonEmpty());
+  CLI::Option* tracks =
+      app.add_option("--tracks", args->tracks, "tracker velocities: time_s,track_id,vx_mps,vy_mps (optional)")
+          ->type_name("T.csv")->check(NonEmpty());
+  CLI::Option* asterix =
+      app.add_option("--asterix", args->asterix,
+                     "an ASTERIX recording instead of --plots/--tracks: CAT048 plots, CAT062 tracks "
+                     "(raw data blocks, final format, pcap or pcapng; radars by their sac/sic)")
+          ->type_name("FILE")->check(NonEmpty())->excludes(plots)->excludes(tracks);
+  app.callback([plots, asterix] {
+    if (plots->count() == 0 && asterix->count() == 0) throw CLI::RequiredError("--plots or --asterix");
+  });
   app.add_option("--summary", args->summary, "final radar and transponder estimates and counts")
       ->type_name("S.json")->check(NonEmpty());
   app.add_option("--estimates", args->estimates, "one row per radar per block")->type_name("E.csv")->check(NonEmpty());
@@ -117,6 +127,10 @@ int Run(const ReplayArgs& args) {
   const std::string level = args.quiet ? "error" : (args.log_level.empty() ? config.logging.level : args.log_level);
   const auto log = MakeLogger(level);
 
+  if (args.dds && !args.asterix.empty()) {
+    PrintError("--dds with --asterix: not supported yet (replay the recording offline, or convert it)");
+    return kExitBadInput;
+  }
   if (args.dds) {
 #ifdef SSRBIAS_HAVE_DDS
     return ssrbias::apps::RunReplayDds(args);
@@ -129,7 +143,7 @@ int Run(const ReplayArgs& args) {
   // Large files only: a bar that flashes for 50 ms is noise.
   constexpr std::uintmax_t kProgressMinBytes = 64u << 20;
   std::error_code ec;
-  const std::uintmax_t size = std::filesystem::file_size(args.plots, ec);
+  const std::uintmax_t size = std::filesystem::file_size(args.asterix.empty() ? args.plots : args.asterix, ec);
   ProgressBar bar(!args.quiet && ::isatty(STDERR_FILENO) && !ec && size >= kProgressMinBytes);
 
   // Every bad line is counted in the summary; the log shows the first ones
@@ -154,7 +168,7 @@ int Run(const ReplayArgs& args) {
     return kExitBadInput;
   }
 
-  ssrbias::io::OfflineFiles files{args.plots, args.tracks, args.summary, args.estimates, args.corrected};
+  ssrbias::io::OfflineFiles files{args.plots, args.tracks, args.summary, args.estimates, args.corrected, args.asterix};
   ssrbias::io::OfflineResult result;
   try {
     result = ssrbias::io::RunOffline(config, files, hooks, projection);
@@ -207,7 +221,7 @@ int main(int argc, char** argv) {
   ReplayArgs args;
   ssrbias::apps::CommandLine cli(
       kProgram,
-      "--config C.yaml --plots P.csv [--tracks T.csv]\n"
+      "--config C.yaml (--plots P.csv [--tracks T.csv] | --asterix FILE)\n"
       "                      [--summary S.json] [--estimates E.csv] [--corrected X.csv]\n"
       "                      [--dds [--speed F]] [--log-level L] [--quiet] [--help] [--version]",
       "Runs the SSR bias-estimation pipeline offline over a plot file, in data time,\n"

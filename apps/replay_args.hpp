@@ -11,7 +11,8 @@ namespace ssrbias::apps {
 
 struct ReplayArgs {
   std::string config;     ///< --config (required)
-  std::string plots;      ///< --plots (required)
+  std::string plots;      ///< --plots (required unless --asterix)
+  std::string asterix;    ///< --asterix: a recording instead of --plots/--tracks
   std::string tracks;     ///< --tracks ("" = none)
   std::string summary;    ///< --summary ("" = not written)
   std::string estimates;  ///< --estimates

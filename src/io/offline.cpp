@@ -1,5 +1,8 @@
 #include "ssrbias/io/offline.hpp"
 
+#include "ssrbias/io/asterix_feed.hpp"
+#include "ssrbias/io/asterix_reader.hpp"
+
 #include "ssrbias/io/csv_writer.hpp"
 #include "ssrbias/io/text.hpp"
 #include "ssrbias/io/time_merge.hpp"
@@ -39,6 +42,68 @@ std::string DescribeReject(Reject reason, const PlotRecord& record, const std::s
   return m;
 }
 
+namespace {
+
+// --asterix: the recording's CAT048 plots and CAT062 tracks in recording order
+// (a recorder writes them as they arrived), through the same pipeline and
+// writers as the CSV run. The corrected CSV carries the decoded values with
+// the radar's config id; simulated/test reports leave as measured.
+OfflineResult RunOfflineAsterix(const ServiceConfig& config, const OfflineFiles& files, const OfflineHooks& hooks,
+                                Pipeline* pipeline, std::chrono::steady_clock::time_point started) {
+  asterix::Reader reader(files.asterix);
+  AsterixFeed feed(&reader, config.pipeline.network, &pipeline->aircraft());
+  if (hooks.on_issue) feed.SetIssueCallback(hooks.on_issue);
+  std::optional<EstimatesCsvWriter> estimates;
+  if (!files.estimates.empty()) {
+    std::vector<std::string> ids;
+    for (const RadarSite& r : config.pipeline.network.radars) ids.push_back(r.id);
+    estimates.emplace(files.estimates, std::move(ids));
+  }
+  std::optional<CorrectedCsvWriter> corrected;
+  if (!files.corrected.empty()) {
+    std::array<bool, kPlotColumnCount> present{};
+    present.fill(true);
+    present[static_cast<int>(PlotColumn::kTrackId)] = false;  // CAT048 carries no system track number
+    corrected.emplace(files.corrected, present);
+  }
+  if (!files.summary.empty()) CheckWritable(files.summary);
+  auto write_blocks = [&] {
+    if (!pipeline->has_reports()) return;
+    for (const BlockReport& report : pipeline->TakeReports())
+      if (estimates) estimates->Write(report);
+  };
+  CorrectedPlot out;
+  ReadStats plot_stats;
+  for (AsterixFeed::Kind kind; (kind = feed.Next()) != AsterixFeed::Kind::kEnd;) {
+    if (kind == AsterixFeed::Kind::kTrack) {
+      (void)pipeline->OnTrack(feed.track().record.track);  // refusals counted by the core
+      continue;
+    }
+    if (kind != AsterixFeed::Kind::kPlot) continue;  // ADS-B (not an input yet)
+    const AsterixPlot& ap = feed.plot();
+    plot_stats.data_lines++;
+    if (!ap.use_for_estimation) {
+      if (corrected) corrected->WriteAsMeasured(ap.record.text, "simulated_or_test");
+      continue;
+    }
+    plot_stats.records++;
+    (void)pipeline->Process(ap.record.plot, corrected ? &out : nullptr);
+    write_blocks();
+    if (corrected) corrected->Write(ap.record.text, out);
+  }
+  pipeline->Finish();
+  write_blocks();
+  if (estimates) estimates->Close();
+  if (corrected) corrected->Close();
+  OfflineResult result;
+  result.summary = MakeSummary(*pipeline, plot_stats, ReadStats{});
+  if (!files.summary.empty()) WriteSummaryJson(files.summary, result.summary);
+  result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  return result;
+}
+
+}  // namespace
+
 OfflineResult RunOffline(const ServiceConfig& config, const OfflineFiles& files, const OfflineHooks& hooks,
                          std::shared_ptr<const PlaneProjection> projection) {
   const auto started = std::chrono::steady_clock::now();
@@ -56,6 +121,7 @@ OfflineResult RunOffline(const ServiceConfig& config, const OfflineFiles& files,
     throw ConfigError(config.path + ": " + e.what());
   }
   const std::vector<RadarSite>& radars = config.pipeline.network.radars;
+  if (!files.asterix.empty()) return RunOfflineAsterix(config, files, hooks, pipeline.get(), started);
 
   // Inputs first (a missing column is the likelier mistake), then outputs.
   PlotCsvReader plots(CsvLineSource::OpenFile(files.plots), config.pipeline.network, &pipeline->aircraft());

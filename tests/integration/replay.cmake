@@ -115,3 +115,19 @@ if(NOT TARGET ssrbias_dds)
   replay_expect(dds_without_dds_exits_2 2 "--config|config.yaml|--plots|plots.csv|--dds"
                 "-DEXPECT_STDERR=built without DDS" -DONE_LINE=ON)
 endif()
+
+# --asterix (issue 11): the paper scenario written as CAT048 and replayed from
+# the recording gives the CSV replay's estimates within the format's
+# quantisation (tests/integration/asterix_replay_test.py).
+if(TARGET ssrbias-sim AND SSRBIAS_PYTHON)
+  add_executable(asterix_from_csv ${CMAKE_CURRENT_LIST_DIR}/asterix_from_csv.cpp)
+  target_link_libraries(asterix_from_csv PRIVATE ssrbias_io)
+  target_compile_options(asterix_from_csv PRIVATE ${SSRBIAS_WARNINGS})
+  add_test(NAME replay.asterix_equals_csv
+           COMMAND ${SSRBIAS_PYTHON} ${CMAKE_CURRENT_LIST_DIR}/asterix_replay_test.py
+                   --sim $<TARGET_FILE:ssrbias-sim> --replay $<TARGET_FILE:ssrbias-replay>
+                   --convert $<TARGET_FILE:asterix_from_csv>
+                   --scenario ${PROJECT_SOURCE_DIR}/config/scenarios/paper_2radar.yaml
+                   --work ${CMAKE_CURRENT_BINARY_DIR}/asterix_replay)
+  set_tests_properties(replay.asterix_equals_csv PROPERTIES LABELS replay TIMEOUT 120)
+endif()

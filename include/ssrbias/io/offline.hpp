@@ -27,6 +27,9 @@ struct OfflineFiles {
   std::string summary;    ///< outputs: "" = not written
   std::string estimates;
   std::string corrected;
+  /// An ASTERIX recording (raw blocks, "final", pcap or pcapng) instead of
+  /// `plots`/`tracks`: CAT048 plots, CAT062 track velocities (asterix_feed.hpp).
+  std::string asterix;
 };
 
 struct OfflineProgress {
