@@ -12,13 +12,14 @@ using V = NetworkClock::Verdict;
 
 PipelineOptions Radars(int n) {
   PipelineOptions o = test::TwoRadarOptions();
-  while (static_cast<int>(o.network.radars.size()) < n) {
+  const char* const ids[] = {"R1", "R2", "R3", "R4"};
+  for (int k = 2; k < n; ++k) {
     RadarSite s = o.network.radars[0];
-    s.id = "R" + std::to_string(o.network.radars.size() + 1);
-    s.x_m = 100000.0 * static_cast<double>(o.network.radars.size());
+    s.id = ids[k];
+    s.x_m = 100000.0 * k;
     o.network.radars.push_back(s);
   }
-  o.network.radars.resize(n);
+  o.network.radars.resize(static_cast<std::size_t>(n));
   return o;
 }
 
