@@ -10,16 +10,15 @@ namespace {
 
 using V = NetworkClock::Verdict;
 
+// One, two or three radars on a line 100 km apart.
 PipelineOptions Radars(int n) {
   PipelineOptions o = test::TwoRadarOptions();
-  const char* const ids[] = {"R1", "R2", "R3", "R4"};
-  for (int k = 2; k < n; ++k) {
-    RadarSite s = o.network.radars[0];
-    s.id = ids[k];
-    s.x_m = 100000.0 * k;
-    o.network.radars.push_back(s);
+  if (n == 1) o.network.radars.pop_back();
+  if (n == 3) {
+    o.network.radars.push_back(o.network.radars[0]);
+    o.network.radars.back().id = "R3";
+    o.network.radars.back().x_m = 100000.0;
   }
-  o.network.radars.resize(static_cast<std::size_t>(n));
   return o;
 }
 
@@ -64,7 +63,9 @@ TEST(NetworkClock, ScatteredStampsNeverMoveIt) {
   for (int k = 0; k < 200; ++k) {
     t += 4.0;
     ASSERT_EQ(c.Judge(0, t), V::kOnTime);
-    if (k % 10 == 5) EXPECT_EQ(c.Judge(0, k % 20 == 5 ? 1e6 + k * 1e4 : -1e6 - k * 1e4), V::kOutlier);
+    if (k % 10 == 5) {
+      EXPECT_EQ(c.Judge(0, k % 20 == 5 ? 1e6 + k * 1e4 : -1e6 - k * 1e4), V::kOutlier);
+    }
   }
   EXPECT_EQ(c.jumps(), 0);
 }
