@@ -144,6 +144,30 @@ struct Pipeline::Impl {
   // the height (Mode C if plausible and reachable, else the fallback), and
   // the current table. *height: what the estimation path uses.
   void Correct(const Plot& plot, int ft, CorrectedPlot* o, double* height) {
+    double mode_c_used = kNaN;
+    if (!Place(plot, ft, o, height, &mode_c_used)) {
+      o->status = PlotStatus::kModeCImplausible;
+      counters.mode_c_implausible++;
+    }
+    aircraft.RememberHeight(plot.aircraft, plot.time_s, mode_c_used);  // NaN: nothing to remember
+  }
+
+  // A plot kept out of estimation still leaves corrected with the current
+  // corrections (no stage's state changes).
+  void CorrectOnly(const Plot& plot, PlotStatus status, CorrectedPlot* o) {
+    const AircraftIndex a = plot.aircraft;
+    if (a >= 0) EnsureAircraft(a);
+    double height = kNaN, mode_c_used = kNaN;
+    (void)Place(plot, a >= 0 ? fixed.Of(a) : -1, o, &height, &mode_c_used);
+    o->status = status;
+  }
+
+  // Both: the delay and the height a plot is corrected with, and the
+  // correction. False when its Mode C was not usable (outside −15…1500 FL, or
+  // no point at that height has the slant range — a gross Mode C error): the
+  // fallback height placed it. *mode_c_used: the Mode C height that placed
+  // it, NaN when none did.
+  bool Place(const Plot& plot, int ft, CorrectedPlot* o, double* height, double* mode_c_used) {
     const AircraftIndex a = plot.aircraft;
     double b_t = 0.0;
     if (ft >= 0) {
@@ -155,43 +179,14 @@ struct Pipeline::Impl {
     const double mode_c = plausible ? FlightLevelToMetres(plot.flight_level) : kNaN;
     HeightSource source = HeightSource::kDefault;
     *height = aircraft.Height(a, plot.time_s, mode_c, &source);
-    const bool reachable = corrector.Apply(plot, b_t, *height, source, o);
-    if (source == HeightSource::kModeC && !reachable) {
-      // No point at that height has this slant range: a gross Mode C error.
-      *height = aircraft.Height(a, plot.time_s, kNaN, &source);
-      (void)corrector.Apply(plot, b_t, *height, source, o);
-      o->status = PlotStatus::kModeCImplausible;
-      counters.mode_c_implausible++;
-      return;
+    if (corrector.Apply(plot, b_t, *height, source, o) || source != HeightSource::kModeC) {
+      *mode_c_used = source == HeightSource::kModeC ? mode_c : kNaN;
+      return plausible;
     }
-    if (!plausible) {
-      o->status = PlotStatus::kModeCImplausible;
-      counters.mode_c_implausible++;
-    }
-    if (source == HeightSource::kModeC) aircraft.RememberHeight(a, plot.time_s, mode_c);
-  }
-
-  // A plot kept out of estimation still leaves corrected with the current
-  // corrections (no stage's state changes).
-  void CorrectOnly(const Plot& plot, PlotStatus status, CorrectedPlot* o) {
-    const AircraftIndex a = plot.aircraft;
-    if (a >= 0) EnsureAircraft(a);
-    const int ft = a >= 0 ? fixed.Of(a) : -1;
-    double b_t = 0.0;
-    if (ft >= 0) {
-      b_t = fixed.Delay(ft, plot.radar);
-    } else if (a >= 0 && options.transponder.enabled) {
-      b_t = transponders.Applied(a, [&](int pair) { return bank->PairCovariance(pair); });
-    }
-    const double mode_c =
-        PlotIntake::PlausibleFlightLevel(plot.flight_level) ? FlightLevelToMetres(plot.flight_level) : kNaN;
-    HeightSource source = HeightSource::kDefault;
-    double height = aircraft.Height(a, plot.time_s, mode_c, &source);
-    if (!corrector.Apply(plot, b_t, height, source, o) && source == HeightSource::kModeC) {
-      height = aircraft.Height(a, plot.time_s, kNaN, &source);
-      (void)corrector.Apply(plot, b_t, height, source, o);
-    }
-    o->status = status;
+    *height = aircraft.Height(a, plot.time_s, kNaN, &source);
+    (void)corrector.Apply(plot, b_t, *height, source, o);
+    *mode_c_used = kNaN;
+    return false;
   }
 
   // The network moved to a new epoch (NetworkClock): the block in progress
