@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <mutex>
 #include <numeric>
 #include <random>
 #include <thread>
@@ -60,6 +61,55 @@ TEST(InputQueue, ProducersAndOneConsumerLoseNothingWithinCapacity) {
   EXPECT_EQ(q.dropped(), 0u);
   std::sort(all.begin(), all.end());
   std::vector<int> expected(3 * kPerProducer);
+  std::iota(expected.begin(), expected.end(), 0);
+  EXPECT_EQ(all, expected);
+}
+
+TEST(InputQueue, AFloodedLaneDropsOnlyItsOwnItems) {
+  // Lane 0 is flooded far beyond its capacity; lane 1 (another radar) keeps
+  // every item, and the batch comes back in arrival order across lanes.
+  InputQueue<int> q(16, 3);
+  std::vector<int> expected;
+  for (int i = 0; i < 100; ++i) {
+    if (q.TryPush(1000 + i, 0)) expected.push_back(1000 + i);
+    if (i % 10 == 0) {
+      ASSERT_TRUE(q.TryPush(i, 1)) << "lane 1 must never be full";
+      expected.push_back(i);
+    }
+  }
+  EXPECT_EQ(q.dropped(0), 84u);
+  EXPECT_EQ(q.dropped(1), 0u);
+  EXPECT_EQ(q.dropped(2), 0u);
+  EXPECT_EQ(q.dropped(), 84u);
+  EXPECT_EQ(q.high_water(), 16u);
+  std::vector<int> batch;
+  ASSERT_TRUE(q.PopAll(&batch, Clock::now()));
+  EXPECT_EQ(batch, expected);
+}
+
+TEST(InputQueue, LanesMergeBackIntoArrivalOrderUnderConcurrentProducers) {
+  // Three producers on three lanes, each tagging its items with a global
+  // order taken under a shared lock at push time: the consumer must see that
+  // order exactly (the processing order a single queue gives).
+  InputQueue<int> q(1 << 16, 3);
+  std::mutex order_lock;
+  int next = 0;
+  std::vector<std::thread> producers;
+  for (int p = 0; p < 3; ++p) {
+    producers.emplace_back([&, p] {
+      for (int i = 0; i < 20000; ++i) {
+        std::lock_guard<std::mutex> lock(order_lock);
+        ASSERT_TRUE(q.TryPush(next++, static_cast<std::size_t>(p)));
+      }
+    });
+  }
+  std::vector<int> all, batch;
+  while (all.size() < 60000u) {
+    q.PopAll(&batch, Clock::now() + std::chrono::milliseconds{50});
+    all.insert(all.end(), batch.begin(), batch.end());
+  }
+  for (auto& t : producers) t.join();
+  std::vector<int> expected(60000);
   std::iota(expected.begin(), expected.end(), 0);
   EXPECT_EQ(all, expected);
 }
