@@ -118,6 +118,19 @@ struct Pipeline::Impl {
     return Reject::kNone;
   }
 
+  Reject Shed(const Plot& plot, CorrectedPlot* out) {
+    counters.plots_in++;
+    CorrectedPlot* o = out != nullptr ? out : &scratch;
+    const Reject bad = intake.CheckFields(plot);
+    if (bad != Reject::kNone) {
+      corrector.PassThrough(plot, StatusOf(bad), o);
+      return Count(bad);
+    }
+    counters.plots_shed++;
+    CorrectOnly(plot, PlotStatus::kShed, o);
+    return Reject::kNone;
+  }
+
   Reject Count(Reject r) {
     counters.rejected[static_cast<int>(r)]++;
     return r;
@@ -350,6 +363,7 @@ Pipeline::Pipeline(const PipelineOptions& options, std::shared_ptr<const PlanePr
 Pipeline::~Pipeline() = default;
 
 Reject Pipeline::Process(const Plot& plot, CorrectedPlot* out) { return impl_->Process(plot, out); }
+Reject Pipeline::Shed(const Plot& plot, CorrectedPlot* out) { return impl_->Shed(plot, out); }
 bool Pipeline::OnTrack(const TrackState& track) { return impl_->OnTrack(track); }
 TimeS Pipeline::TrackHorizon(const Plot& plot) const {
   const NetworkClock& c = impl_->clock;

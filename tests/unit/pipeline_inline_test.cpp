@@ -196,6 +196,47 @@ TEST(InLine, DuplicatesEnterEstimationOnce) {
   ExpectSameEstimates(d, clean);
 }
 
+// Overload: the service sheds estimation for a burst of plots. They leave
+// corrected with the corrections of that moment (the same position Process
+// gives them), status shed, and the estimates are bit-equal to the data
+// without them: shedding changes no stage's state and fires no block.
+TEST(InLine, ShedPlotsAreCorrectedAndChangeNoEstimate) {
+  const test::TestScenario sc = test::PaperLike(true, 17);
+  const std::size_t from = sc.plots.size() / 2, to = from + 200;
+  Pipeline p(sc.options, nullptr);
+  std::vector<std::size_t> shed;
+  std::vector<BlockReport> blocks;
+  std::size_t ti = 0;
+  for (std::size_t i = 0; i < sc.plots.size(); ++i) {
+    const Plot& pl = sc.plots[i];
+    while (ti < sc.tracks.size() && sc.tracks[ti].time_s <= p.TrackHorizon(pl)) p.OnTrack(sc.tracks[ti++]);
+    CorrectedPlot c;
+    if (i >= from && i < to) {
+      ASSERT_EQ(p.Shed(pl, &c), Reject::kNone);
+      EXPECT_EQ(c.status, PlotStatus::kShed);
+      EXPECT_TRUE(std::isfinite(c.x_m) && std::isfinite(c.y_m));
+      shed.push_back(i);
+    } else {
+      (void)p.Process(pl, &c);
+    }
+    for (auto& b : p.TakeReports()) blocks.push_back(std::move(b));
+  }
+  p.Finish();
+  for (auto& b : p.TakeReports()) blocks.push_back(std::move(b));
+  EXPECT_EQ(p.counters().plots_shed, 200);
+  EXPECT_EQ(p.counters().plots_in, static_cast<std::int64_t>(sc.plots.size()));
+  Outcome d;
+  d.blocks = std::move(blocks);
+  const Outcome clean = Feed(Without(sc.plots, shed), sc.tracks, sc.options);
+  ExpectSameEstimates(d, clean);
+  // An uncorrectable plot shed leaves as measured with its own reason.
+  Plot bad = sc.plots[0];
+  bad.range_m = std::nan("");
+  CorrectedPlot c;
+  EXPECT_EQ(p.Shed(bad, &c), Reject::kNotFinite);
+  EXPECT_EQ(c.status, PlotStatus::kNotFinite);
+}
+
 // A plot a little earlier than its radar's previous one (queues reorder) is
 // used; one beyond the late tolerance is time_backwards, forwarded corrected.
 TEST(InLine, LateToleranceAndTimeBackwards) {

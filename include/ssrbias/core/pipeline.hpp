@@ -81,6 +81,7 @@ struct Counters {
   std::int64_t fixed_transponder_plots = 0;  ///< plots recognised as fixed transponders
   std::int64_t mode_c_implausible = 0;  ///< plots whose Mode C was not used (FL range, unreachable slant range)
   std::int64_t clock_jumps = 0;         ///< network epochs changed (NetworkClock)
+  std::int64_t plots_shed = 0;          ///< corrected and kept out of estimation under overload (Pipeline::Shed)
   [[nodiscard]] std::int64_t plots_rejected() const;
 };
 
@@ -118,6 +119,13 @@ class Pipeline {
   /// when accepted) and feeds the estimators. Returns Reject::kNone when
   /// accepted, otherwise the reason (counted).
   [[nodiscard]] Reject Process(const Plot& plot, CorrectedPlot* out);
+
+  /// Overload (the service sheds estimation, never correction): the plot is
+  /// corrected with the current corrections and kept out of estimation — no
+  /// stage's state changes and no block fires — with status kShed; a plot
+  /// whose values cannot be corrected leaves as measured, as from Process.
+  /// Counted in plots_in and plots_shed (or the reject reason).
+  [[nodiscard]] Reject Shed(const Plot& plot, CorrectedPlot* out);
 
   /// Merging a track feed with the plots by time: the tracks with time ≤ this
   /// go in before `plot`. The plot's time when it is on the network's clock;
