@@ -43,6 +43,7 @@ constexpr const char* kProgram = "ssrbiasd";
 struct DaemonArgs {
   std::string config;
   std::string log_level;
+  std::string mode;  ///< "" = the config's dds.mode
 };
 
 void PrintError(const std::string& message) { std::fprintf(stderr, "%s: %s\n", kProgram, message.c_str()); }
@@ -74,6 +75,9 @@ int Run(const DaemonArgs& args) {
   } catch (const ssrbias::io::ConfigError& e) {
     PrintError(e.what());
     return kExitBadInput;
+  }
+  if (!args.mode.empty()) {
+    config.dds.mode = args.mode == "replay" ? ssrbias::io::DaemonMode::kReplay : ssrbias::io::DaemonMode::kLive;
   }
   SetUpLogging(args.log_level.empty() ? config.logging.level : args.log_level);
 
@@ -154,17 +158,22 @@ int Run(const DaemonArgs& args) {
 int main(int argc, char** argv) {
   DaemonArgs args;
   ssrbias::apps::CommandLine cli(
-      kProgram, "--config C.yaml [--log-level L] [--help] [--version]",
+      kProgram, "--config C.yaml [--mode live|replay] [--log-level L] [--help] [--version]",
       "SSR bias-correction service on DDS: subscribes ssr/plots/<radar> for every\n"
       "configured radar and tracker/tracks, forwards every plot corrected on\n"
       "tracker/corrected_plots and publishes each block's estimates on\n"
-      "ssr/bias/<radar>. Stops cleanly on SIGINT/SIGTERM.",
+      "ssr/bias/<radar>. Stops cleanly on SIGINT/SIGTERM. A live daemon refuses\n"
+      "replayed streams (ssrbias-replay --dds); --mode replay serves them instead.",
       "Exit status: 0 clean stop, 2 bad usage, bad config or DDS set-up failure, 1 internal error.");
   cli.app()
       .add_option("--config", args.config, "service configuration (radars, estimation, dds, logging)")
       ->required()
       ->type_name("C.yaml")
       ->check(ssrbias::apps::NonEmpty());
+  cli.app()
+      .add_option("--mode", args.mode, "live|replay (default: dds.mode, live): what the daemon serves")
+      ->type_name("M")
+      ->check(CLI::IsMember({"live", "replay"}));
   cli.app()
       .add_option("--log-level", args.log_level, "trace|debug|info|warn|error|critical|off (default: logging.level)")
       ->type_name("L")

@@ -57,6 +57,31 @@
         <nackResponseDelay><sec>0</sec><nanosec>1000000</nanosec></nackResponseDelay>
       </times>
     </data_writer>
+    <!--
+      A live front-end's plot writer (the benchmark's live mode, the ASTERIX
+      bridge): KEEP_LAST, so a reader that dies (a killed primary ssrbiasd of
+      a hot-standby pair) can never stall the front-end until its
+      participant lease expires — the standby keeps receiving every plot.
+    -->
+    <data_writer profile_name="ssrbias_frontend_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>5000</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+          <max_blocking_time><sec>0</sec><nanosec>50000000</nanosec></max_blocking_time>
+        </reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times>
+        <initialHeartbeatDelay><sec>0</sec><nanosec>5000000</nanosec></initialHeartbeatDelay>
+        <heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><sec>0</sec><nanosec>1000000</nanosec></nackResponseDelay>
+      </times>
+    </data_writer>
     <!-- ssrbiasd side of the same topics. -->
     <data_reader profile_name="ssrbias_input_reader">
       <topic>
@@ -77,6 +102,30 @@
     <data_writer profile_name="ssrbias_corrected_writer">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>5000</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+          <max_blocking_time><sec>0</sec><nanosec>50000000</nanosec></max_blocking_time>
+        </reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times>
+        <initialHeartbeatDelay><sec>0</sec><nanosec>5000000</nanosec></initialHeartbeatDelay>
+        <heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><sec>0</sec><nanosec>1000000</nanosec></nackResponseDelay>
+      </times>
+    </data_writer>
+    <!-- Replay (dds.mode: replay): KEEP_ALL back-pressure, zero loss to the replay's recorder. -->
+    <data_writer profile_name="ssrbias_corrected_writer_replay">
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos>
+          <max_samples>1000</max_samples>
+          <allocated_samples>1000</allocated_samples>
+        </resourceLimitsQos>
       </topic>
       <qos>
         <reliability>

@@ -109,6 +109,35 @@
         <nackResponseDelay><sec>0</sec><nanosec>1000000</nanosec></nackResponseDelay>
       </times>
     </data_writer>
+    <!--
+      A live front-end's plot writer (the benchmark's live mode, the ASTERIX
+      bridge): KEEP_LAST, so a reader that dies (a killed primary ssrbiasd of
+      a hot-standby pair) can never stall the front-end until its
+      participant lease expires — the standby keeps receiving every plot.
+    -->
+    <data_writer profile_name="ssrbias_frontend_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>5000</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>5000</max_samples>
+          <allocated_samples>5000</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+          <max_blocking_time><sec>0</sec><nanosec>50000000</nanosec></max_blocking_time>
+        </reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times>
+        <initialHeartbeatDelay><sec>0</sec><nanosec>5000000</nanosec></initialHeartbeatDelay>
+        <heartbeatPeriod><sec>0</sec><nanosec>10000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><sec>0</sec><nanosec>1000000</nanosec></nackResponseDelay>
+      </times>
+    </data_writer>
     <!-- ssrbiasd side of the same topics. -->
     <data_reader profile_name="ssrbias_input_reader">
       <topic>
@@ -130,7 +159,43 @@
     </data_reader>
 
     <!-- tracker/corrected_plots: ssrbiasd writes, the tracker (or the replay recorder) reads. -->
+    <!--
+      Live (dds.mode: live): KEEP_LAST, so a consumer that stops (a stuck or
+      SIGSTOPped tracker) can never block the writer: its oldest
+      unacknowledged samples are overwritten instead, it alone loses them, and
+      every other reader and the service carry on (issue 9). 5000 samples are
+      100 ms at 50,000 plots/s: a reader that falls behind longer than that
+      loses what it did not take.
+    -->
     <data_writer profile_name="ssrbias_corrected_writer">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>5000</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>5000</max_samples>
+          <allocated_samples>5000</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+          <max_blocking_time><sec>0</sec><nanosec>50000000</nanosec></max_blocking_time>
+        </reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <times>
+        <initialHeartbeatDelay><sec>0</sec><nanosec>5000000</nanosec></initialHeartbeatDelay>
+        <heartbeatPeriod><sec>0</sec><nanosec>10000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><sec>0</sec><nanosec>1000000</nanosec></nackResponseDelay>
+      </times>
+    </data_writer>
+    <!--
+      Replay (dds.mode: replay): KEEP_ALL back-pressure, zero loss — the
+      reader is the replay's recorder, which takes everything, and a replay's
+      equality with the offline run relies on it.
+    -->
+    <data_writer profile_name="ssrbias_corrected_writer_replay">
       <topic>
         <historyQos><kind>KEEP_ALL</kind></historyQos>
         <resourceLimitsQos>

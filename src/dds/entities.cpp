@@ -19,10 +19,20 @@ ParticipantOptions ParticipantOptionsFrom(const io::ServiceConfig& config, std::
   o.profiles_file = io::ResolveDdsProfilesFile(config);
   o.participant_profile = config.dds.participant_profile;
   o.name = std::move(name);
+  o.ownership_strength = config.dds.ownership_strength;
+  o.liveliness_lease_s = config.dds.liveliness_lease_s;
   return o;
 }
 
-Participant::Participant(const ParticipantOptions& options) {
+namespace {
+eprosima::fastrtps::Duration_t Seconds(double s) {
+  const auto sec = static_cast<std::int32_t>(s);
+  return {sec, static_cast<std::uint32_t>((s - sec) * 1e9)};
+}
+}  // namespace
+
+Participant::Participant(const ParticipantOptions& options)
+    : ownership_strength_(options.ownership_strength), liveliness_lease_s_(options.liveliness_lease_s) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   if (options.profiles_file.empty()) {
     throw DdsError("dds.profiles_file is empty: a QoS profile file is required");
@@ -45,6 +55,16 @@ Participant::Participant(const ParticipantOptions& options) {
                    "\": no such participant profile in " + file.string());
   }
   if (!options.name.empty()) qos.name(options.name);
+  if (options.ownership_strength > 0) {
+    // Hot standby: a killed daemon must lose ownership of its outputs within
+    // dds.liveliness_lease_s. Fast DDS 2.9 notices a dead remote writer only
+    // when its participant's lease expires (eProsima/Fast-DDS#4373: the
+    // writer liveliness lease alone does not end ownership), so the
+    // participant announces the same lease, asserted three times in it.
+    auto& discovery = qos.wire_protocol().builtin.discovery_config;
+    discovery.leaseDuration = Seconds(options.liveliness_lease_s);
+    discovery.leaseDuration_announcementperiod = Seconds(options.liveliness_lease_s / 3.0);
+  }
   if (options.domain_id < 0 || options.domain_id > 232) {
     throw DdsError("dds.domain_id " + std::to_string(options.domain_id) + ": must be in [0, 232]");
   }
@@ -91,12 +111,39 @@ fdds::Topic* Participant::TopicImpl(const std::string& name, fdds::TopicDataType
 }
 
 fdds::DataWriter* Participant::CreateWriter(fdds::Topic* topic, const std::string& profile,
-                                            fdds::DataWriterListener* listener,
-                                            const fdds::StatusMask& mask) {
+                                            fdds::DataWriterListener* listener, const fdds::StatusMask& mask) {
+  return MakeWriter(topic, profile, listener, mask, false);
+}
+fdds::DataWriter* Participant::CreateOutputWriter(fdds::Topic* topic, const std::string& profile,
+                                                  fdds::DataWriterListener* listener, const fdds::StatusMask& mask) {
+  return MakeWriter(topic, profile, listener, mask, true);
+}
+fdds::DataReader* Participant::CreateReader(fdds::Topic* topic, const std::string& profile,
+                                            fdds::DataReaderListener* listener, const fdds::StatusMask& mask) {
+  return MakeReader(topic, profile, listener, mask, false);
+}
+fdds::DataReader* Participant::CreateOutputReader(fdds::Topic* topic, const std::string& profile,
+                                                  fdds::DataReaderListener* listener, const fdds::StatusMask& mask) {
+  return MakeReader(topic, profile, listener, mask, true);
+}
+
+fdds::DataWriter* Participant::MakeWriter(fdds::Topic* topic, const std::string& profile,
+                                          fdds::DataWriterListener* listener, const fdds::StatusMask& mask,
+                                          bool output) {
   fdds::DataWriterQos qos;
   if (publisher_->get_datawriter_qos_from_profile(profile, qos) != ReturnCode::RETCODE_OK) {
     throw DdsError("no data_writer profile \"" + profile + "\" in the DDS profile file (topic \"" +
                    topic->get_name() + "\")");
+  }
+  if (output && ownership_strength_ > 0) {
+    // DESIGN "Redundancy": the tracker reads the strongest live daemon. The
+    // lease bounds the failover: a writer that stops asserting (its process
+    // died) loses ownership after it; assertions three times per lease.
+    qos.ownership().kind = fdds::EXCLUSIVE_OWNERSHIP_QOS;
+    qos.ownership_strength().value = static_cast<std::uint32_t>(ownership_strength_);
+    qos.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
+    qos.liveliness().lease_duration = Seconds(liveliness_lease_s_);
+    qos.liveliness().announcement_period = Seconds(liveliness_lease_s_ / 3.0);
   }
   fdds::DataWriter* writer = publisher_->create_datawriter(topic, qos, listener, mask);
   if (writer == nullptr) {
@@ -106,13 +153,21 @@ fdds::DataWriter* Participant::CreateWriter(fdds::Topic* topic, const std::strin
   return writer;
 }
 
-fdds::DataReader* Participant::CreateReader(fdds::Topic* topic, const std::string& profile,
-                                            fdds::DataReaderListener* listener,
-                                            const fdds::StatusMask& mask) {
+fdds::DataReader* Participant::MakeReader(fdds::Topic* topic, const std::string& profile,
+                                          fdds::DataReaderListener* listener, const fdds::StatusMask& mask,
+                                          bool output) {
   fdds::DataReaderQos qos;
   if (subscriber_->get_datareader_qos_from_profile(profile, qos) != ReturnCode::RETCODE_OK) {
     throw DdsError("no data_reader profile \"" + profile + "\" in the DDS profile file (topic \"" +
                    topic->get_name() + "\")");
+  }
+  if (output && ownership_strength_ > 0) {
+    // The reader monitors each writer's liveliness with its own requested
+    // lease (≥ the writer's offered one): the same lease, so the owner's
+    // death is seen within it and ownership passes to the standby.
+    qos.ownership().kind = fdds::EXCLUSIVE_OWNERSHIP_QOS;
+    qos.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
+    qos.liveliness().lease_duration = Seconds(liveliness_lease_s_);
   }
   fdds::DataReader* reader = subscriber_->create_datareader(topic, qos, listener, mask);
   if (reader == nullptr) {

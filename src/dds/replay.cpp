@@ -285,20 +285,20 @@ class ReplaySession {
 
     Recording& rec = *rec_;
     listeners_.push_back(MakeListener<msg::ServiceStatus>([&rec](const msg::ServiceStatus& s) { rec.OnStatus(s); }));
-    readers_.push_back(p.CreateReader(p.Topic<msg::ServiceStatusPubSubType>(cfg_.dds.status_topic), kStatusReaderProfile,
+    readers_.push_back(p.CreateOutputReader(p.Topic<msg::ServiceStatusPubSubType>(cfg_.dds.status_topic), kStatusReaderProfile,
                                       listeners_.back().get(), data));
     reader_topics_.emplace_back(cfg_.dds.status_topic);
     if (!recording_) return;
     listeners_.push_back(
         MakeListener<msg::CorrectedPlot>([&rec](const msg::CorrectedPlot& c) { rec.OnCorrected(c); }));
-    readers_.push_back(p.CreateReader(p.Topic<msg::CorrectedPlotPubSubType>(cfg_.dds.corrected_topic),
+    readers_.push_back(p.CreateOutputReader(p.Topic<msg::CorrectedPlotPubSubType>(cfg_.dds.corrected_topic),
                                       kCorrectedReaderProfile, listeners_.back().get(), data));
     reader_topics_.push_back(cfg_.dds.corrected_topic);
     for (std::size_t r = 0; r < radars_.size(); ++r) {
       listeners_.push_back(
           MakeListener<msg::BiasEstimate>([&rec, r](const msg::BiasEstimate& b) { rec.OnBias(r, b); }));
       const std::string topic = BiasTopic(cfg_.dds, radars_[r].id);
-      readers_.push_back(p.CreateReader(p.Topic<msg::BiasEstimatePubSubType>(topic), kBiasRecorderProfile,
+      readers_.push_back(p.CreateOutputReader(p.Topic<msg::BiasEstimatePubSubType>(topic), kBiasRecorderProfile,
                                         listeners_.back().get(), data));
       reader_topics_.push_back(topic);
     }
@@ -331,6 +331,14 @@ class ReplaySession {
     {
       std::lock_guard<std::mutex> lock(rec_->mutex());
       blocks_before_ = rec_->latest()->blocks();
+      if (!rec_->latest()->replay_mode()) {
+        // Replay isolation (issue 9): never mix a replay into live estimates,
+        // the live checkpoint or the tracker's feed.
+        throw DdsError("the ssrbiasd on DDS domain " + std::to_string(cfg_.dds.domain_id) +
+                       " serves live traffic (dds.mode: live): a replay would mix its plots into the live "
+                       "estimates, checkpoint and tracker feed; replay onto a daemon started with --mode replay, "
+                       "or on another dds.domain_id");
+      }
     }
     if (blocks_before_ > 0) {
       spdlog::warn("ssrbiasd has already fired {} block(s): its state carries over, the outputs will not equal "
@@ -350,9 +358,36 @@ class ReplaySession {
         t0_ = t;
         wall0_ = Clock::now();
       }
-      const auto target = wall0_ + std::chrono::duration_cast<Clock::duration>(
-                                       std::chrono::duration<double>((t - t0_) / options_.speed));
-      if (target > Clock::now()) std::this_thread::sleep_until(target);
+      // Sleep until data time t is due, in slices so that a signal stops the
+      // replay at once, and never longer than kMaxPause for one sample: a
+      // wild time stamp (one line an hour ahead) is sent without waiting and
+      // the pacing goes on; two such samples in a row are a real gap in the
+      // recording, and the pacing restarts from the second.
+      constexpr double kMaxPauseS = 10.0;
+      const double wait_s = (t - t0_) / options_.speed -
+                            std::chrono::duration<double>(Clock::now() - wall0_).count();
+      if (!(wait_s <= kMaxPauseS)) {  // NaN too
+        if (ahead_) {
+          spdlog::info("a gap of {} s of wall time at {}x in the data: pacing restarts at data time {} s",
+                       io::FormatDouble(wait_s), io::FormatDouble(options_.speed), io::FormatDouble(t));
+          t0_ = t;
+          wall0_ = Clock::now();
+          ahead_ = false;
+        } else {
+          spdlog::warn("data time {} s is {} s of wall time ahead at {}x: sent without waiting (pauses are capped at "
+                       "{} s)", io::FormatDouble(t), io::FormatDouble(wait_s), io::FormatDouble(options_.speed),
+                       io::FormatDouble(kMaxPauseS));
+          ahead_ = true;
+        }
+      } else if (ahead_ = false; wait_s > 0) {
+        const auto target = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                               std::chrono::duration<double>(wait_s));
+        while (!stopped()) {
+          const auto now = Clock::now();
+          if (now >= target) break;
+          std::this_thread::sleep_for(std::min<Clock::duration>(target - now, std::chrono::milliseconds{50}));
+        }
+      }
     }
     if (seq_ > options_.window) {
       const bool ok = rec_->WaitFor(Ms(options_.finish_timeout_s), stop_,
@@ -598,6 +633,7 @@ class ReplaySession {
   msg::StreamControl intern_;
   std::size_t announced_ = 0;
   bool paced_ = false;
+  bool ahead_ = false;  // the previous sample was beyond the pause cap
   TimeS t0_ = 0.0;
   Clock::time_point wall0_;
 };

@@ -89,12 +89,17 @@ enum LogKey : int {
   kLogLate,
   kLogGap,
   kLogWriteFail,
+  kLogShed,
+  kLogRefused,
+  kLogDroppedLane = 40,               // + lane (radar), modulo the limiter's table
 };
 
 // Metrics reasons: the pipeline's Reject reasons, then the DDS edge's as edge_*.
 constexpr int kRejectReasons = static_cast<int>(Reject::kCount) - 1;
 int MetricsReason(Reject r) { return static_cast<int>(r) - 1; }
 int MetricsReason(EdgeError e) { return kRejectReasons + static_cast<int>(e) - 1; }
+// Then the service's own: estimation shed under overload.
+constexpr int kMetricsShed = kRejectReasons + static_cast<int>(EdgeError::kCount) - 1;
 
 ops::MetricsOptions MetricsOptionsFor(const io::ServiceConfig& cfg) {
   ops::MetricsOptions m;
@@ -103,6 +108,7 @@ ops::MetricsOptions MetricsOptionsFor(const io::ServiceConfig& cfg) {
   for (int e = 1; e < static_cast<int>(EdgeError::kCount); ++e) {
     m.reject_reasons.push_back(std::string("edge_") + ToString(static_cast<EdgeError>(e)));
   }
+  m.reject_reasons.emplace_back("shed");
   m.block_period_s = cfg.pipeline.estimation.block_period_s;
   m.health_input_timeout_s = cfg.ops.health_input_timeout_s;
   m.health_block_timeout_s = cfg.ops.health_block_timeout_s;
@@ -166,7 +172,9 @@ struct Service::Impl {
       tracks_received.fetch_add(1, std::memory_order_relaxed);
       metrics.TrackReceived();
     }
-    if (!queue.TryPush(e)) dropped_pending.store(true, std::memory_order_relaxed);
+    // Each radar's plots have their own lane; tracks and control share the last.
+    const std::size_t lane = e.radar >= 0 ? static_cast<std::size_t>(e.radar) : queue.lanes() - 1;
+    if (!queue.TryPush(e, lane)) dropped_pending.store(true, std::memory_order_relaxed);
   }
 
   void Worker();
@@ -175,7 +183,10 @@ struct Service::Impl {
   void Process(const InputEvent& e);
   void HandleBlockReports();
   void Forward(const msg::Plot& m, RadarIndex radar);
-  void ProcessPlot(const msg::Plot& m, RadarIndex topic_radar, Clock::time_point received);
+  void ProcessPlot(const msg::Plot& m, RadarIndex topic_radar, Clock::time_point received, bool may_shed);
+  bool ShouldShed(Clock::duration waited);
+  bool RefuseReplayed(std::uint32_t stream);
+  void LogDrops();
   void ProcessTrack(const msg::TrackState& m);
   void HandleControl(const msg::StreamControl& c);
   void StartStream(std::uint32_t stream);
@@ -219,6 +230,16 @@ struct Service::Impl {
       estimates_out{0}, write_retries{0}, write_failures{0}, gaps{0}, late{0},
       streams_finished{0};
   std::atomic<bool> dropped_pending{false};
+  std::atomic<std::int64_t> replay_refused{0};
+
+  // Replay isolation (dds.mode) and overload shedding (processing thread).
+  const bool replay_mode;
+  const Clock::duration shed_after;
+  bool shedding = false;
+  std::int64_t shed_at_start = 0;  // plots_shed when the episode began
+  Clock::time_point shed_since{};
+  std::uint32_t refused_stream = 0;
+  std::vector<std::uint64_t> lane_dropped_logged;
   ops::Metrics metrics;  // /metrics, /health, systemd STATUS= (ops layer)
 
   TimeS last_block_time = kNaN;
@@ -254,8 +275,11 @@ Service::Impl::Impl(ServiceOptions o)
     : opt(std::move(o)),
       cfg(opt.config),
       pipeline(cfg.pipeline, opt.projection),
-      queue(opt.queue_capacity),
+      queue(static_cast<std::size_t>(cfg.dds.input_queue_capacity), cfg.pipeline.network.radars.size() + 1),
       reorder(opt.reorder_capacity),
+      replay_mode(cfg.dds.mode == io::DaemonMode::kReplay),
+      shed_after(std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(cfg.dds.shed_backlog_s))),
+      lane_dropped_logged(cfg.pipeline.network.radars.size() + 1, 0),
       metrics(MetricsOptionsFor(cfg)) {
   const auto& radars = cfg.pipeline.network.radars;
   for (std::size_t r = 0; r < radars.size(); ++r) {
@@ -299,15 +323,17 @@ Service::Impl::Impl(ServiceOptions o)
     output_listeners.push_back(std::make_unique<OutputListener>(topic));
     return output_listeners.back().get();
   };
-  corrected_writer = p.CreateWriter(p.Topic<msg::CorrectedPlotPubSubType>(cfg.dds.corrected_topic),
-                                    kCorrectedWriterProfile, out_listener(cfg.dds.corrected_topic),
-                                    writer_mask);
+  // Live, a consumer that stops must not block the writer (KEEP_LAST);
+  // a replay's recorder must get everything (KEEP_ALL back-pressure).
+  corrected_writer = p.CreateOutputWriter(p.Topic<msg::CorrectedPlotPubSubType>(cfg.dds.corrected_topic),
+                                          replay_mode ? kCorrectedReplayWriterProfile : kCorrectedWriterProfile,
+                                          out_listener(cfg.dds.corrected_topic), writer_mask);
   for (const RadarSite& site : radars) {
     const std::string topic = BiasTopic(cfg.dds, site.id);
-    bias_writers.push_back(p.CreateWriter(p.Topic<msg::BiasEstimatePubSubType>(topic),
+    bias_writers.push_back(p.CreateOutputWriter(p.Topic<msg::BiasEstimatePubSubType>(topic),
                                           kBiasWriterProfile, out_listener(topic), writer_mask));
   }
-  status_writer = p.CreateWriter(p.Topic<msg::ServiceStatusPubSubType>(cfg.dds.status_topic),
+  status_writer = p.CreateOutputWriter(p.Topic<msg::ServiceStatusPubSubType>(cfg.dds.status_topic),
                                  kStatusWriterProfile, out_listener(cfg.dds.status_topic), writer_mask);
 
   for (std::size_t r = 0; r < radars.size(); ++r) {
@@ -392,14 +418,7 @@ void Service::Impl::Worker() {
     Pump(now);
     PublishMetrics(now, batch.size());
     if (opt.loop_hook) opt.loop_hook(now, backlog);
-    if (dropped_pending.exchange(false, std::memory_order_relaxed)) {
-      std::int64_t suppressed = 0;
-      const auto dropped = static_cast<std::int64_t>(queue.dropped());
-      if (limiter.Allow(kLogDropped, &suppressed)) {
-        spdlog::warn("input queue full ({} samples): {} sample(s) dropped so far", queue.capacity(),
-                     dropped);
-      }
-    }
+    if (dropped_pending.exchange(false, std::memory_order_relaxed)) LogDrops();
     if (now >= next_status) {
       StatusLine(now);
       PublishStatus(false);
@@ -415,25 +434,83 @@ void Service::Impl::Worker() {
 }
 
 void Service::Impl::Dispatch(const InputEvent& e) {
+  // Live samples (seq 0) are processed as they come and may be shed under
+  // overload; a replayed stream's are re-sequenced and never shed (the
+  // replay's flow control bounds their backlog) — and refused outright by a
+  // live daemon (replay isolation).
   if (const auto* plot = std::get_if<msg::Plot>(&e.sample)) {
     if (plot->seq() == 0) {
-      ProcessPlot(*plot, e.radar, e.received);
-    } else {
+      ProcessPlot(*plot, e.radar, e.received, true);
+    } else if (!RefuseReplayed(plot->stream())) {
       Sequenced(e, plot->stream(), plot->seq());
     }
   } else if (const auto* track = std::get_if<msg::TrackState>(&e.sample)) {
     if (track->seq() == 0) {
       ProcessTrack(*track);
-    } else {
+    } else if (!RefuseReplayed(track->stream())) {
       Sequenced(e, track->stream(), track->seq());
     }
   } else {
     const auto& c = std::get<msg::StreamControl>(e.sample);
+    if (c.stream() != 0 && RefuseReplayed(c.stream())) return;
     if (c.kind() == msg::CONTROL_INTERN && c.seq() != 0) {
       Sequenced(e, c.stream(), c.seq());
     } else {
       HandleControl(c);
     }
+  }
+}
+
+bool Service::Impl::RefuseReplayed(std::uint32_t s) {
+  if (replay_mode) return false;
+  replay_refused.fetch_add(1, std::memory_order_relaxed);
+  std::int64_t suppressed = 0;
+  if (s != refused_stream || limiter.Allow(kLogRefused, &suppressed)) {
+    refused_stream = s;
+    spdlog::error(
+        "replayed stream {:08x} refused: this ssrbiasd serves live traffic (dds.mode: live), and a replay would mix "
+        "its plots into the live estimates, checkpoint and tracker feed; replay onto a daemon started with "
+        "--mode replay, or on another dds.domain_id ({} refused sample(s) so far)",
+        s, replay_refused.load(std::memory_order_relaxed));
+  }
+  return true;
+}
+
+// Overload (issue 9): a live plot that waited in its input queue longer than
+// dds.shed_backlog_s is still corrected and forwarded at once, but kept out
+// of estimation, until the backlog has fallen below half of that
+// (hysteresis: no flapping at the threshold).
+bool Service::Impl::ShouldShed(Clock::duration waited) {
+  const std::int64_t shed_now = pipeline.counters().plots_shed;
+  if (!shedding && waited > shed_after) {
+    shedding = true;
+    shed_at_start = shed_now;
+    shed_since = Clock::now();
+    std::int64_t suppressed = 0;
+    if (limiter.Allow(kLogShed, &suppressed)) {
+      spdlog::warn("overload: a plot waited {:.1f} ms in the input queue (dds.shed_backlog_s {} s): estimation shed, "
+                   "every plot still corrected and forwarded (status shed) ({} similar suppressed)",
+                   std::chrono::duration<double, std::milli>(waited).count(), cfg.dds.shed_backlog_s, suppressed);
+    }
+  } else if (shedding && waited < shed_after / 2) {
+    shedding = false;
+    spdlog::info("overload over after {:.1f} s: {} plot(s) kept out of estimation",
+                 std::chrono::duration<double>(Clock::now() - shed_since).count(), shed_now - shed_at_start);
+  }
+  return shedding;
+}
+
+void Service::Impl::LogDrops() {
+  const auto& radars = cfg.pipeline.network.radars;
+  for (std::size_t lane = 0; lane < queue.lanes(); ++lane) {
+    const std::uint64_t dropped = queue.dropped(lane);
+    if (dropped == lane_dropped_logged[lane]) continue;
+    std::int64_t suppressed = 0;
+    if (!limiter.Allow(kLogDroppedLane + static_cast<int>(lane % 16), &suppressed)) continue;
+    lane_dropped_logged[lane] = dropped;
+    spdlog::warn("input queue of {} full ({} samples): {} sample(s) dropped so far ({} similar suppressed)",
+                 lane < radars.size() ? PlotsTopic(cfg.dds, radars[lane].id) : std::string("tracks and control"),
+                 queue.capacity(), dropped, suppressed);
   }
 }
 
@@ -508,7 +585,7 @@ void Service::Impl::Drain() {
 
 void Service::Impl::Process(const InputEvent& e) {
   if (const auto* plot = std::get_if<msg::Plot>(&e.sample)) {
-    ProcessPlot(*plot, e.radar, e.received);
+    ProcessPlot(*plot, e.radar, e.received, false);
   } else if (const auto* track = std::get_if<msg::TrackState>(&e.sample)) {
     ProcessTrack(*track);
   } else if (const auto* c = std::get_if<msg::StreamControl>(&e.sample)) {
@@ -554,7 +631,8 @@ void Service::Impl::Pump(Clock::time_point now) {
   if (end_pending && reorder.next() > end_last_seq) FinishStream();
 }
 
-void Service::Impl::ProcessPlot(const msg::Plot& m, RadarIndex topic_radar, Clock::time_point received) {
+void Service::Impl::ProcessPlot(const msg::Plot& m, RadarIndex topic_radar, Clock::time_point received,
+                                bool may_shed) {
   Plot plot;
   metrics.PlotIn(topic_radar);
   const EdgeError err = FromMsg(m, topic_radar, cfg.pipeline.network, &pipeline.aircraft(), &plot);
@@ -579,8 +657,10 @@ void Service::Impl::ProcessPlot(const msg::Plot& m, RadarIndex topic_radar, Cloc
     return;
   }
   const auto t0 = Clock::now();
-  const Reject reject = pipeline.Process(plot, &corrected);
+  const bool shed = may_shed && ShouldShed(t0 - received);
+  const Reject reject = shed ? pipeline.Shed(plot, &corrected) : pipeline.Process(plot, &corrected);
   const auto t1 = Clock::now();
+  if (shed && reject == Reject::kNone) metrics.PlotRejected(topic_radar, kMetricsShed);
   period_process_max = std::max(period_process_max, t1 - t0);
   metrics.ObserveStage(ops::Stage::kQueue, t0 - received);
   metrics.ObserveStage(ops::Stage::kProcess, t1 - t0);
@@ -720,6 +800,9 @@ void Service::Impl::PublishStatus(bool end_of_stream) {
   s.plots_out(plots_out.load());
   s.dropped_queue_full(static_cast<std::int64_t>(queue.dropped()));
   s.invalid_samples(invalid.load());
+  s.replay_mode(replay_mode);
+  s.plots_shed(n.plots_shed);
+  s.replay_refused(replay_refused.load());
   s.rejected().assign(n.rejected.begin(), n.rejected.end());
   if (end_of_stream) {
     const auto& radars = cfg.pipeline.network.radars;
@@ -795,9 +878,13 @@ int Service::run() {
   const auto& radars = m.cfg.pipeline.network.radars;
   std::string names;
   for (const auto& r : radars) names += (names.empty() ? "" : ", ") + r.id;
-  spdlog::info("ssrbiasd running: domain {}, profile \"{}\", radars [{}], block {} s of data time",
+  spdlog::info("ssrbiasd running: domain {}, profile \"{}\", radars [{}], block {} s of data time, mode {}{}",
                m.cfg.dds.domain_id, m.cfg.dds.participant_profile, names,
-               m.cfg.pipeline.estimation.block_period_s);
+               m.cfg.pipeline.estimation.block_period_s, m.replay_mode ? "replay" : "live",
+               m.cfg.dds.ownership_strength > 0
+                   ? fmt::format(", exclusive outputs of strength {} (lease {} s)", m.cfg.dds.ownership_strength,
+                                 m.cfg.dds.liveliness_lease_s)
+                   : std::string());
   m.worker = std::thread([&m] { m.Worker(); });
   {
     std::unique_lock<std::mutex> lock(m.stop_mutex);
@@ -836,6 +923,7 @@ ServiceStats Service::stats() const {
   s.sequence_gaps = m.gaps.load();
   s.late_samples = m.late.load();
   s.streams_finished = m.streams_finished.load();
+  s.replay_refused = m.replay_refused.load();
   return s;
 }
 

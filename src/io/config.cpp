@@ -648,6 +648,12 @@ const Table<DdsConfig>& DdsTable() {
   static const Table<D> t = {
       // Fast DDS maps a domain to UDP ports; 232 is the largest that fits.
       IntKey("domain_id", &D::domain_id, 0, 232),
+      ChoiceKey<D, DaemonMode>("mode", &D::mode, {{"live", DaemonMode::kLive}, {"replay", DaemonMode::kReplay}}),
+      IntKey("ownership_strength", &D::ownership_strength, 0, 1000000000),
+      // Below 50 ms the liveliness assertions themselves become a load.
+      RealKey("liveliness_lease_s", &D::liveliness_lease_s, Range{0.05, 3600.0}),
+      IntKey("input_queue_capacity", &D::input_queue_capacity, 16, 16777216),
+      RealKey("shed_backlog_s", &D::shed_backlog_s, Range{0.001, 3600.0}),
       // Absent = the installed profile (DefaultDdsProfilesFile); "" is refused.
       StringKey("profiles_file", &D::profiles_file, true),
       StringKey("participant_profile", &D::participant_profile, true),

@@ -60,6 +60,12 @@ struct Args {
   int aircraft = 200;
   std::uint64_t window = 4096;
   bool sequenced = false;   // replay-style seq numbering (default: live, seq 0)
+  double drain_s = 15.0;    // after sending: how long to wait for the last corrected plots
+  // Failover: match each corrected plot to its sent plot by (radar, time_s)
+  // instead of by order, counting duplicates (a plot delivered twice, by two
+  // daemons) and losses (never delivered) rather than calling them mismatches.
+  bool match_by_time = false;
+  int corrected_writers = 1;  // wait for this many daemons' corrected-plot writers (hot standby: 2)
   unsigned seed = 1;
 };
 
@@ -149,7 +155,10 @@ struct Tracker {
   std::vector<std::size_t> got;
   std::vector<std::int64_t> latency_ns;  // (receive - send) for plots sent after warm-up
   std::vector<std::int64_t> latency_send_ns;
-  std::int64_t received = 0, mismatched = 0, foreign = 0;
+  std::int64_t received = 0, mismatched = 0, foreign = 0, duplicates = 0;
+  bool match_by_time = false;
+  std::vector<std::vector<char>> delivered;  // match_by_time: per radar, per sent plot
+  std::int64_t last_receive_ns = 0, max_gap_ns = 0, max_gap_at_ns = 0;  // longest silence of the corrected stream
   std::int64_t warmup_end_ns = 0;
   std::atomic<std::int64_t> received_atomic{0};
 };
@@ -163,6 +172,14 @@ class CorrectedListener final : public fdds::DataReaderListener {
     while (reader->take_next_sample(&sample_, &info) == ReturnCode::RETCODE_OK) {
       if (!info.valid_data) continue;
       const std::int64_t now = NowNs();
+      {
+        std::lock_guard<std::mutex> lock(t_->m);
+        if (t_->last_receive_ns != 0 && now - t_->last_receive_ns > t_->max_gap_ns) {
+          t_->max_gap_ns = now - t_->last_receive_ns;
+          t_->max_gap_at_ns = now;
+        }
+        t_->last_receive_ns = now;
+      }
       const msg::Plot& in = sample_.input();
       if (in.stream() != stream_) {
         ++t_->foreign;
@@ -178,6 +195,29 @@ class CorrectedListener final : public fdds::DataReaderListener {
         continue;
       }
       auto& sent = t_->sent[static_cast<std::size_t>(r)];
+      if (t_->match_by_time) {
+        // Plot times of one radar are increasing: a binary search finds it.
+        auto& del = t_->delivered[static_cast<std::size_t>(r)];
+        const auto it = std::lower_bound(sent.begin(), sent.end(), in.time_s(),
+                                         [](const Tracker::Sent& x, double t) { return x.time_s < t; });
+        if (it == sent.end() || it->time_s != in.time_s()) {
+          ++t_->mismatched;
+          continue;
+        }
+        const auto k = static_cast<std::size_t>(it - sent.begin());
+        if (del.size() < sent.size()) del.resize(sent.capacity(), 0);
+        if (del[k]) {
+          ++t_->duplicates;
+          std::fprintf(stderr, "duplicate: radar %d plot %zu of %zu sent, delivered %lld\n", r, k, sent.size(),
+                       static_cast<long long>(t_->received));
+          continue;
+        }
+        del[k] = 1;
+        if (it->ns >= t_->warmup_end_ns) t_->latency_ns.push_back(now - it->ns);
+        ++t_->received;
+        t_->received_atomic.store(t_->received, std::memory_order_relaxed);
+        continue;
+      }
       std::size_t& k = t_->got[static_cast<std::size_t>(r)];
       if (k >= sent.size() || sent[k].time_s != in.time_s()) {
         ++t_->mismatched;
@@ -233,23 +273,27 @@ int Run(const Args& args) {
   const std::uint32_t stream = args.sequenced ? (std::random_device{}() | 1u) : 0u;
   const double max_plots = (args.rate > 0 ? args.rate : 200000.0) * args.duration_s * 1.05 + 1000.0;
   Tracker tracker(radars.size(), static_cast<std::size_t>(max_plots / static_cast<double>(radars.size())) + 1000);
+  tracker.match_by_time = args.match_by_time;
+  tracker.delivered.assign(radars.size(), {});
   CorrectedListener corrected_listener(&tracker, radars, stream);
   StatusListener status_listener;
   Participant p(ParticipantOptionsFrom(cfg, "ssrbias-dds-bench"));
   std::vector<fdds::DataWriter*> writers;
   for (const RadarSite& r : radars) {
-    writers.push_back(p.CreateWriter(p.Topic<msg::PlotPubSubType>(PlotsTopic(cfg.dds, r.id)), kInputWriterProfile));
+    // A live front-end never blocks on a reader (a dead primary); a replay-style stream wants zero loss.
+    writers.push_back(p.CreateWriter(p.Topic<msg::PlotPubSubType>(PlotsTopic(cfg.dds, r.id)),
+                                     args.sequenced ? kInputWriterProfile : kFrontendWriterProfile));
   }
-  auto* corrected_reader = p.CreateReader(p.Topic<msg::CorrectedPlotPubSubType>(cfg.dds.corrected_topic),
+  auto* corrected_reader = p.CreateOutputReader(p.Topic<msg::CorrectedPlotPubSubType>(cfg.dds.corrected_topic),
                                           kCorrectedReaderProfile, &corrected_listener,
                                           fdds::StatusMask::data_available());
-  auto* status_reader = p.CreateReader(p.Topic<msg::ServiceStatusPubSubType>(cfg.dds.status_topic), kStatusReaderProfile,
+  auto* status_reader = p.CreateOutputReader(p.Topic<msg::ServiceStatusPubSubType>(cfg.dds.status_topic), kStatusReaderProfile,
                                        &status_listener, fdds::StatusMask::data_available());
   const auto wait = std::chrono::seconds{15};
   for (auto* w : writers) {
     if (!WaitForReaders(w, 1, wait)) throw std::runtime_error("no ssrbiasd (plot topic unmatched)");
   }
-  if (!WaitForWriters(corrected_reader, 1, wait) || !WaitForWriters(status_reader, 1, wait)) {
+  if (!WaitForWriters(corrected_reader, args.corrected_writers, wait) || !WaitForWriters(status_reader, 1, wait)) {
     throw std::runtime_error("no ssrbiasd (corrected/status unmatched)");
   }
   std::this_thread::sleep_for(std::chrono::milliseconds{700});
@@ -302,7 +346,7 @@ int Run(const Args& args) {
   }
   const double send_s = static_cast<double>(NowNs() - t0) / 1e9;
   // Drain: everything sent must come back.
-  const std::int64_t drain_deadline = NowNs() + 15'000'000'000LL;
+  const std::int64_t drain_deadline = NowNs() + static_cast<std::int64_t>(args.drain_s * 1e9);
   while (static_cast<std::uint64_t>(tracker.received_atomic.load()) < sent && NowNs() < drain_deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds{5});
   }
@@ -323,18 +367,20 @@ int Run(const Args& args) {
                               static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec) / 1e6;
   std::printf(
       "{\"rate_target\": %.0f, \"duration_s\": %.3f, \"aircraft\": %d, \"radars\": %zu, \"sequenced\": %s, "
-      "\"sent\": %llu, \"received\": %lld, \"lost\": %lld, \"mismatched\": %lld, \"foreign\": %lld, "
+      "\"sent\": %llu, \"received\": %lld, \"lost\": %lld, \"mismatched\": %lld, \"duplicates\": %lld, \"foreign\": %lld, "
       "\"send_rate\": %.1f, \"throughput\": %.1f, \"write_retries\": %llu, \"latency_samples\": %zu, "
       "\"latency_us\": {\"p50\": %.1f, \"p90\": %.1f, \"p99\": %.1f, \"p999\": %.1f, \"max\": %.1f}, "
-      "\"daemon\": {\"plots_in\": %lld, \"plots_out\": %lld, \"blocks\": %lld, \"pairs\": %lld, "
+      "\"max_gap_ms\": %.1f, \"max_gap_at_s\": %.3f, \"daemon\": {\"plots_in\": %lld, \"plots_out\": %lld, \"blocks\": %lld, \"pairs\": %lld, "
       "\"dropped_queue_full\": %lld, \"invalid\": %lld, \"rejected\": %lld}, \"client_cpu_s\": %.3f}\n",
       args.rate, send_s, args.aircraft, radars.size(), args.sequenced ? "true" : "false",
       static_cast<unsigned long long>(sent), static_cast<long long>(tracker.received),
       static_cast<long long>(static_cast<std::int64_t>(sent) - tracker.received),
-      static_cast<long long>(tracker.mismatched), static_cast<long long>(tracker.foreign),
+      static_cast<long long>(tracker.mismatched), static_cast<long long>(tracker.duplicates),
+      static_cast<long long>(tracker.foreign),
       static_cast<double>(sent) / send_s, static_cast<double>(tracker.received) / total_s,
       static_cast<unsigned long long>(write_retries), lat.size(), Percentile(lat, 0.50), Percentile(lat, 0.90),
       Percentile(lat, 0.99), Percentile(lat, 0.999), Percentile(lat, 1.0),
+      static_cast<double>(tracker.max_gap_ns) / 1e6, static_cast<double>(tracker.max_gap_at_ns - t0) / 1e9,
       st ? static_cast<long long>(st->plots_in()) : -1LL, st ? static_cast<long long>(st->plots_out()) : -1LL,
       st ? static_cast<long long>(st->blocks()) : -1LL, st ? static_cast<long long>(st->pairs()) : -1LL,
       st ? static_cast<long long>(st->dropped_queue_full()) : -1LL,
@@ -365,9 +411,13 @@ int main(int argc, char** argv) {
     else if (s == "--window") a.window = std::strtoull(next(), nullptr, 10);
     else if (s == "--seed") a.seed = static_cast<unsigned>(std::atoi(next()));
     else if (s == "--sequenced") a.sequenced = true;
+    else if (s == "--drain") a.drain_s = std::atof(next());
+    else if (s == "--match-by-time") a.match_by_time = true;
+    else if (s == "--corrected-writers") a.corrected_writers = std::atoi(next());
     else if (s == "--help") {
       std::puts("usage: ssrbias-dds-bench --config C.yaml [--rate R (0 = closed loop)] [--duration S] [--warmup S]\n"
-                "                         [--aircraft N] [--window W] [--sequenced] [--seed K]");
+                "                         [--aircraft N] [--window W] [--sequenced] [--seed K] [--drain S]\n"
+                "                         [--match-by-time] [--corrected-writers N]");
       return 0;
     } else {
       std::fprintf(stderr, "ssrbias-dds-bench: unknown argument %s\n", s.c_str());

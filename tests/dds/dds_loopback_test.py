@@ -155,13 +155,17 @@ def drop_top_level(text, keys):
     return "\n".join(out) + "\n"
 
 
-def write_config(base_yaml, path, domain, profiles, status_period=1.0, checkpoint=None, ops=None):
+def write_config(base_yaml, path, domain, profiles, status_period=1.0, checkpoint=None, ops=None,
+                 mode="replay", dds_extra=""):
     """ops: the text of the ops section's keys (default: the metrics endpoint
-    off, so that concurrent test runs on one host cannot collide on a port)."""
+    off, so that concurrent test runs on one host cannot collide on a port).
+    mode: dds.mode — replay by default, since these daemons serve
+    ssrbias-replay --dds (a live daemon refuses replayed streams)."""
     text = drop_top_level(open(base_yaml).read(), {"dds", "logging", "state", "ops"})
     text += ("\n# DDS on loopback only (test).\ndds:\n  domain_id: %d\n  profiles_file: %s\n"
-             "  participant_profile: ssrbias_participant\nlogging:\n  level: info\n  status_period_s: %g\n"
-             % (domain, profiles, status_period))
+             "  participant_profile: ssrbias_participant\n  mode: %s\n%s"
+             "logging:\n  level: info\n  status_period_s: %g\n"
+             % (domain, profiles, mode, dds_extra, status_period))
     text += "ops:\n" + (ops if ops is not None else '  metrics_listen: ""\n')
     if checkpoint:
         text += "state:\n  checkpoint: %s\n" % checkpoint

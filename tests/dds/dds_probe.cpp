@@ -14,6 +14,11 @@
 //                            and one good live plot that must come out
 //                            corrected. Exit 0 when the status shows them
 //                            counted and the good plot came back.
+//   sink [--timeout S]       a consumer of tracker/corrected_plots that takes
+//                            samples for S seconds, printing "matched" once
+//                            its reader matched; the test stops it with
+//                            SIGSTOP (a stuck tracker) to show the daemon's
+//                            writer is not blocked by it. Prints the count.
 #include "ssrbias/dds/entities.hpp"
 #include "ssrbias/dds/mapping.hpp"
 #include "ssrbias/dds/service.hpp"
@@ -94,7 +99,7 @@ int LateBias(const io::ServiceConfig& cfg, double timeout_s) {
       after_s[r] = std::chrono::duration<double>(Clock::now() - created).count();
       cv.notify_all();
     }));
-    readers.push_back(p.CreateReader(p.Topic<msg::BiasEstimatePubSubType>(BiasTopic(cfg.dds, radars[r].id)),
+    readers.push_back(p.CreateOutputReader(p.Topic<msg::BiasEstimatePubSubType>(BiasTopic(cfg.dds, radars[r].id)),
                                      kBiasReaderProfile, listeners.back().get(), fdds::StatusMask::data_available()));
   }
   // Discovery time, to tell it apart from the delivery of the historical sample.
@@ -153,7 +158,7 @@ int BadInput(const io::ServiceConfig& cfg, double timeout_s) {
     status = s;
     cv.notify_all();
   }));
-  auto* status_reader = p.CreateReader(p.Topic<msg::ServiceStatusPubSubType>(cfg.dds.status_topic), kStatusReaderProfile,
+  auto* status_reader = p.CreateOutputReader(p.Topic<msg::ServiceStatusPubSubType>(cfg.dds.status_topic), kStatusReaderProfile,
                                        listeners.back().get(), fdds::StatusMask::data_available());
   listeners.push_back(Listen<msg::CorrectedPlot>([&](const msg::CorrectedPlot& c) {
     std::lock_guard<std::mutex> lock(m);
@@ -163,7 +168,7 @@ int BadInput(const io::ServiceConfig& cfg, double timeout_s) {
     }
     cv.notify_all();
   }));
-  auto* corrected_reader = p.CreateReader(p.Topic<msg::CorrectedPlotPubSubType>(cfg.dds.corrected_topic),
+  auto* corrected_reader = p.CreateOutputReader(p.Topic<msg::CorrectedPlotPubSubType>(cfg.dds.corrected_topic),
                                           kCorrectedReaderProfile, listeners.back().get(),
                                           fdds::StatusMask::data_available());
   auto* w1 = p.CreateWriter(p.Topic<msg::PlotPubSubType>(PlotsTopic(cfg.dds, radars[0].id)), kInputWriterProfile);
@@ -248,6 +253,24 @@ int BadInput(const io::ServiceConfig& cfg, double timeout_s) {
 
 }  // namespace
 
+int Sink(const io::ServiceConfig& cfg, double timeout_s) {
+  std::atomic<long long> taken{0};
+  auto listener = Listen<msg::CorrectedPlot>([&](const msg::CorrectedPlot&) { taken.fetch_add(1); });
+  Participant p(ParticipantOptionsFrom(cfg, "ssrbias-dds-probe-sink"));
+  auto* reader = p.CreateOutputReader(p.Topic<msg::CorrectedPlotPubSubType>(cfg.dds.corrected_topic),
+                                      kCorrectedReaderProfile, listener.get(), fdds::StatusMask::data_available());
+  if (!WaitForWriters(reader, 1, std::chrono::seconds{15})) {
+    std::fprintf(stderr, "ssrbias-dds-probe: no ssrbiasd (corrected plots unmatched)\n");
+    return 1;
+  }
+  std::printf("matched\n");
+  std::fflush(stdout);
+  std::this_thread::sleep_for(std::chrono::duration<double>(timeout_s));
+  p.DeleteEndpoints();
+  std::printf("{\"taken\": %lld}\n", taken.load());
+  return 0;
+}
+
 int main(int argc, char** argv) {
   std::string config_path, command;
   double timeout_s = 5.0;
@@ -258,7 +281,7 @@ int main(int argc, char** argv) {
     } else if (a == "--timeout" && i + 1 < argc) {
       timeout_s = std::atof(argv[++i]);
     } else if (a == "--help") {
-      std::puts("usage: ssrbias-dds-probe --config C.yaml (late-bias|bad-input) [--timeout S]");
+      std::puts("usage: ssrbias-dds-probe --config C.yaml (late-bias|bad-input|sink) [--timeout S]");
       return 0;
     } else if (command.empty() && a[0] != '-') {
       command = a;
@@ -268,7 +291,7 @@ int main(int argc, char** argv) {
     }
   }
   if (config_path.empty() || command.empty()) {
-    std::fprintf(stderr, "usage: ssrbias-dds-probe --config C.yaml (late-bias|bad-input) [--timeout S]\n");
+    std::fprintf(stderr, "usage: ssrbias-dds-probe --config C.yaml (late-bias|bad-input|sink) [--timeout S]\n");
     return 2;
   }
   try {
@@ -277,6 +300,7 @@ int main(int argc, char** argv) {
   RouteFastDdsLogToSpdlog();
     if (command == "late-bias") return LateBias(cfg, timeout_s);
     if (command == "bad-input") return BadInput(cfg, timeout_s);
+    if (command == "sink") return Sink(cfg, timeout_s);
     std::fprintf(stderr, "ssrbias-dds-probe: unknown command %s\n", command.c_str());
     return 2;
   } catch (const std::exception& e) {

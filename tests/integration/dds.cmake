@@ -76,6 +76,24 @@ if(TARGET ssrbiasd AND TARGET ssrbias-replay AND SSRBIAS_PYTHON)
     RUN_SERIAL TRUE TIMEOUT 120 LABELS "dds;integration")
 endif()
 
+# The in-line guarantee over DDS (issue 9): a live daemon refuses replays
+# (its checkpoint untouched), a frozen consumer costs the healthy one
+# nothing, and a hot standby takes over from a killed primary within the
+# liveliness lease with zero duplicates. Loopback only.
+if(TARGET ssrbiasd AND TARGET ssrbias-replay AND SSRBIAS_PYTHON)
+  add_test(NAME dds.inline_isolation_consumer_failover
+    COMMAND ${SSRBIAS_PYTHON} ${SSRBIAS_DDS_TEST_DIR}/inline_dds_test.py
+      --daemon $<TARGET_FILE:ssrbiasd>
+      --replay $<TARGET_FILE:ssrbias-replay>
+      --probe $<TARGET_FILE:ssrbias-dds-probe>
+      --bench $<TARGET_FILE:ssrbias-dds-bench>
+      --profiles ${PROJECT_SOURCE_DIR}/config/dds_profiles_loopback.xml
+      --domain 0
+      --work ${CMAKE_CURRENT_BINARY_DIR}/dds_inline)
+  set_tests_properties(dds.inline_isolation_consumer_failover PROPERTIES
+    RUN_SERIAL TRUE TIMEOUT 240 LABELS "dds;integration")
+endif()
+
 # Issue 14: the config.yaml ssrbias-sim writes (no dds.profiles_file) runs as
 # written with ssrbiasd. The default profile uses multicast, so the daemon runs
 # in its own network namespace and /dev/shm (unshare): nothing leaves the host.

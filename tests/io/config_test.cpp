@@ -124,6 +124,11 @@ dds:
   domain_id: 7
   profiles_file: /etc/ssrbias/dds.xml
   participant_profile: p
+  mode: replay
+  ownership_strength: 20
+  liveliness_lease_s: 0.2
+  input_queue_capacity: 1024
+  shed_backlog_s: 0.5
   plots_topic_prefix: a/
   tracks_topic: b
   corrected_topic: c
@@ -195,6 +200,11 @@ logging:
   EXPECT_EQ(c.dds.domain_id, 7);
   EXPECT_EQ(c.dds.profiles_file, "/etc/ssrbias/dds.xml");
   EXPECT_EQ(c.dds.participant_profile, "p");
+  EXPECT_EQ(c.dds.mode, DaemonMode::kReplay);
+  EXPECT_EQ(c.dds.ownership_strength, 20);
+  EXPECT_EQ(c.dds.liveliness_lease_s, 0.2);
+  EXPECT_EQ(c.dds.input_queue_capacity, 1024);
+  EXPECT_EQ(c.dds.shed_backlog_s, 0.5);
   EXPECT_EQ(c.dds.plots_topic_prefix, "a/");
   EXPECT_EQ(c.dds.tracks_topic, "b");
   EXPECT_EQ(c.dds.corrected_topic, "c");
@@ -292,6 +302,11 @@ TEST(Config, SameConfigNamesEveryKeyOfTheTable) {
       {"transponder.apply_below_sigma_m", [](auto& c) { c.pipeline.transponder.apply_below_sigma_m = 5; }},
       {"dds.domain_id", [](auto& c) { c.dds.domain_id = 9; }},
       {"dds.profiles_file", [](auto& c) { c.dds.profiles_file = std::string("x.xml"); }},
+      {"dds.mode", [](auto& c) { c.dds.mode = DaemonMode::kReplay; }},
+      {"dds.ownership_strength", [](auto& c) { c.dds.ownership_strength = 3; }},
+      {"dds.liveliness_lease_s", [](auto& c) { c.dds.liveliness_lease_s = 1.0; }},
+      {"dds.input_queue_capacity", [](auto& c) { c.dds.input_queue_capacity = 64; }},
+      {"dds.shed_backlog_s", [](auto& c) { c.dds.shed_backlog_s = 1.0; }},
       {"dds.plots_topic_prefix", [](auto& c) { c.dds.plots_topic_prefix.clear(); }},
       {"state.checkpoint", [](auto& c) { c.state.checkpoint = std::string("/tmp/s"); }},
       {"logging.level", [](auto& c) { c.logging.level = std::string("warn"); }},
@@ -491,6 +506,11 @@ const Rejection kRejections[] = {
     {"transponder_apply_below", WithSection("transponder: {apply_below_sigma_m: -1}\n"), "transponder.apply_below_sigma_m = -1: must be in (0, 1000000000]"},
     {"domain_id_range", WithSection("dds: {domain_id: 233}\n"), "dds.domain_id = 233: must be in 0..232"},
     {"domain_id_not_integer", WithSection("dds: {domain_id: zero}\n"), "dds.domain_id = zero: must be an integer"},
+    {"mode_unknown", WithSection("dds: {mode: test}\n"), "dds.mode = test: must be one of live|replay"},
+    {"ownership_negative", WithSection("dds: {ownership_strength: -1}\n"), "dds.ownership_strength = -1: must be in 0..1000000000"},
+    {"lease_too_short", WithSection("dds: {liveliness_lease_s: 0.001}\n"), "dds.liveliness_lease_s = 0.001: must be in [0.05, 3600]"},
+    {"queue_too_small", WithSection("dds: {input_queue_capacity: 4}\n"), "dds.input_queue_capacity = 4: must be in 16..16777216"},
+    {"shed_zero", WithSection("dds: {shed_backlog_s: 0}\n"), "dds.shed_backlog_s = 0: must be in [0.001, 3600]"},
     {"empty_profiles_file", WithSection("dds: {profiles_file: \"\"}\n"), "dds.profiles_file = \"\": must not be empty"},
     {"profiles_file_null", WithSection("dds: {profiles_file: }\n"), "dds.profiles_file = (empty): must be a string"},
     {"tracks_topic_list", WithSection("dds: {tracks_topic: [a]}\n"), "dds.tracks_topic = (a list): must be a string"},

@@ -39,6 +39,12 @@ struct ParticipantOptions {
   std::string profiles_file;        ///< XML profiles; empty = Fast DDS defaults (not for tests)
   std::string participant_profile;  ///< participant profile in that file
   std::string name;                 ///< participant name shown by discovery tools
+  /// Hot standby (dds.ownership_strength, dds.liveliness_lease_s): > 0 makes
+  /// the service's outputs EXCLUSIVE-ownership writers of this strength with
+  /// an AUTOMATIC liveliness lease, and the readers of those outputs
+  /// EXCLUSIVE (ownership kinds must match for a reader to match a writer).
+  int ownership_strength = 0;
+  double liveliness_lease_s = 0.5;
 };
 
 /// The participant options of a service config (profiles file resolved
@@ -70,6 +76,16 @@ class Participant {
                                  fdds::DataReaderListener* listener = nullptr,
                                  const fdds::StatusMask& mask = fdds::StatusMask::all());
 
+  /// A writer / reader of one of the service's outputs (corrected plots,
+  /// estimates, status): as CreateWriter/CreateReader, with the ownership
+  /// and liveliness of ParticipantOptions applied over the profile.
+  fdds::DataWriter* CreateOutputWriter(fdds::Topic* topic, const std::string& profile,
+                                       fdds::DataWriterListener* listener = nullptr,
+                                       const fdds::StatusMask& mask = fdds::StatusMask::all());
+  fdds::DataReader* CreateOutputReader(fdds::Topic* topic, const std::string& profile,
+                                       fdds::DataReaderListener* listener = nullptr,
+                                       const fdds::StatusMask& mask = fdds::StatusMask::all());
+
   /// Deletes every reader and writer (and so detaches their listeners). Call
   /// before destroying listener objects that outlive nothing else.
   void DeleteEndpoints();
@@ -78,6 +94,13 @@ class Participant {
 
  private:
   fdds::Topic* TopicImpl(const std::string& name, fdds::TopicDataType* (*make)());
+  fdds::DataWriter* MakeWriter(fdds::Topic* topic, const std::string& profile, fdds::DataWriterListener* listener,
+                               const fdds::StatusMask& mask, bool output);
+  fdds::DataReader* MakeReader(fdds::Topic* topic, const std::string& profile, fdds::DataReaderListener* listener,
+                               const fdds::StatusMask& mask, bool output);
+
+  int ownership_strength_ = 0;
+  double liveliness_lease_s_ = 0.5;
 
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Publisher* publisher_ = nullptr;

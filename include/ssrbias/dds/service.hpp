@@ -29,9 +29,6 @@ struct ServiceOptions {
   /// system.projection wgs84: the plane projection the application made with
   /// the geo layer (as ssrbias-replay does); null = the core's flat one.
   std::shared_ptr<const PlaneProjection> projection;
-  /// Listener → processing thread queue, in samples. Beyond it samples are
-  /// dropped and counted (the DDS threads never block). 32768 ≈ 0.6 s at 50k/s.
-  std::size_t queue_capacity = 32768;
   /// Re-sequencing window of a replayed stream, in samples.
   std::size_t reorder_capacity = 16384;
   /// A missing seq of a replayed stream is given up after this long (wall clock).
@@ -57,6 +54,7 @@ struct ServiceStats {
   std::int64_t sequence_gaps = 0;    ///< replayed seqs skipped after the reorder timeout
   std::int64_t late_samples = 0;     ///< replayed samples older than the reorder window
   std::int64_t streams_finished = 0; ///< END_OF_STREAM handled
+  std::int64_t replay_refused = 0;   ///< live mode: replayed samples refused (replay isolation)
 };
 
 class Service {

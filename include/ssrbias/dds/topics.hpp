@@ -18,8 +18,10 @@ namespace ssrbias::dds {
 
 // DataWriter / DataReader profile names (config/dds_profiles*.xml).
 inline constexpr const char* kInputWriterProfile = "ssrbias_input_writer";      // plots, tracks
+inline constexpr const char* kFrontendWriterProfile = "ssrbias_frontend_writer";  // live front-end: never blocks
 inline constexpr const char* kInputReaderProfile = "ssrbias_input_reader";
-inline constexpr const char* kCorrectedWriterProfile = "ssrbias_corrected_writer";
+inline constexpr const char* kCorrectedWriterProfile = "ssrbias_corrected_writer";  // live: never blocks
+inline constexpr const char* kCorrectedReplayWriterProfile = "ssrbias_corrected_writer_replay";  // replay: zero loss
 inline constexpr const char* kCorrectedReaderProfile = "ssrbias_corrected_reader";
 inline constexpr const char* kBiasWriterProfile = "ssrbias_bias_writer";
 inline constexpr const char* kBiasReaderProfile = "ssrbias_bias_reader";        // a front-end: current estimate

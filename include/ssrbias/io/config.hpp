@@ -27,8 +27,28 @@ struct SystemConfig {
   double default_height_m = 6000.0;
 };
 
+/// What a daemon serves (DESIGN "Replay isolation"): live traffic for the
+/// tracker, or replayed streams (ssrbias-replay --dds) for a test or a study.
+enum class DaemonMode { kLive, kReplay };
+
 struct DdsConfig {
   int domain_id = 0;
+  /// live: replayed streams are refused (they would mix test plots into the
+  /// live estimates, checkpoint and tracker feed); replay: they are served.
+  DaemonMode mode = DaemonMode::kLive;
+  /// > 0: the outputs are EXCLUSIVE-ownership writers of this strength (hot
+  /// standby: the tracker reads the strongest live daemon); 0: shared.
+  int ownership_strength = 0;
+  /// The outputs' liveliness lease when ownership_strength > 0: a dead
+  /// primary is replaced by the standby within this (wall clock).
+  double liveliness_lease_s = 0.5;
+  /// Samples each input queue holds (one per radar topic, one for tracks and
+  /// control): a flood on one radar cannot fill another's.
+  int input_queue_capacity = 32768;
+  /// Overload: when the oldest queued plot has waited longer than this
+  /// (wall clock), plots are corrected and forwarded but kept out of
+  /// estimation (status shed) until the backlog is gone.
+  double shed_backlog_s = 0.25;
   /// Fast DDS XML profiles. Empty (the key absent) = DefaultDdsProfilesFile();
   /// a relative path is taken from the config file's directory.
   std::string profiles_file;
