@@ -66,6 +66,7 @@ struct Args {
   // daemons) and losses (never delivered) rather than calling them mismatches.
   bool match_by_time = false;
   int corrected_writers = 1;  // wait for this many daemons' corrected-plot writers (hot standby: 2)
+  int only_radar = -1;        // >= 0: publish only this radar's plots (a flood on one topic); others' are foreign
   unsigned seed = 1;
 };
 
@@ -158,6 +159,7 @@ struct Tracker {
   std::int64_t received = 0, mismatched = 0, foreign = 0, duplicates = 0;
   bool match_by_time = false;
   std::vector<std::vector<char>> delivered;  // match_by_time: per radar, per sent plot
+  int only_radar = -1;
   std::int64_t last_receive_ns = 0, max_gap_ns = 0, max_gap_at_ns = 0;  // longest silence of the corrected stream
   std::int64_t warmup_end_ns = 0;
   std::atomic<std::int64_t> received_atomic{0};
@@ -190,7 +192,7 @@ class CorrectedListener final : public fdds::DataReaderListener {
         if (in.radar() == radars_[i].id) r = static_cast<int>(i);
       }
       std::lock_guard<std::mutex> lock(t_->m);
-      if (r < 0) {
+      if (r < 0 || (t_->only_radar >= 0 && r != t_->only_radar)) {
         ++t_->foreign;
         continue;
       }
@@ -274,6 +276,7 @@ int Run(const Args& args) {
   const double max_plots = (args.rate > 0 ? args.rate : 200000.0) * args.duration_s * 1.05 + 1000.0;
   Tracker tracker(radars.size(), static_cast<std::size_t>(max_plots / static_cast<double>(radars.size())) + 1000);
   tracker.match_by_time = args.match_by_time;
+  tracker.only_radar = args.only_radar;
   tracker.delivered.assign(radars.size(), {});
   CorrectedListener corrected_listener(&tracker, radars, stream);
   StatusListener status_listener;
@@ -321,7 +324,8 @@ int Run(const Args& args) {
       }
     }
     while (sent < due) {
-      const Generator::Out o = gen.Next();
+      Generator::Out o = gen.Next();
+      while (args.only_radar >= 0 && o.radar != args.only_radar) o = gen.Next();
       plot.time_s(o.time_s);
       plot.radar(radars[static_cast<std::size_t>(o.radar)].id);
       plot.range_m(o.range_m);
@@ -414,10 +418,11 @@ int main(int argc, char** argv) {
     else if (s == "--drain") a.drain_s = std::atof(next());
     else if (s == "--match-by-time") a.match_by_time = true;
     else if (s == "--corrected-writers") a.corrected_writers = std::atoi(next());
+    else if (s == "--only-radar") a.only_radar = std::atoi(next());
     else if (s == "--help") {
       std::puts("usage: ssrbias-dds-bench --config C.yaml [--rate R (0 = closed loop)] [--duration S] [--warmup S]\n"
                 "                         [--aircraft N] [--window W] [--sequenced] [--seed K] [--drain S]\n"
-                "                         [--match-by-time] [--corrected-writers N]");
+                "                         [--match-by-time] [--corrected-writers N] [--only-radar R]");
       return 0;
     } else {
       std::fprintf(stderr, "ssrbias-dds-bench: unknown argument %s\n", s.c_str());
