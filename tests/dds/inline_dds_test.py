@@ -15,6 +15,9 @@
      ownership) receives the primary's corrected plots; the primary is
      killed with SIGKILL mid-stream; the standby's take over within the
      liveliness lease: zero duplicates, loss within the lease's worth.
+  4. Paced replay: one line stamped an hour ahead does not stall a
+     --speed 20 replay (before: it slept ~14 h), and SIGTERM stops a paced
+     replay at once.
 """
 import argparse
 import json
@@ -144,6 +147,47 @@ def failover(args, env, w, data):
     return r, lost
 
 
+def pacing(args, env, w, data):
+    cfg = os.path.join(w, "pacing.yaml")
+    t.write_config(os.path.join(data, "config.yaml"), cfg, args.domain, args.profiles, mode="replay")
+    plots = open(os.path.join(data, "plots.csv")).read().splitlines()
+    header, rows = plots[0], plots[1:]
+    k = 200
+    f = rows[k].split(",")
+    f[0] = repr(float(f[0]) + 3600.0)
+    rows[k] = ",".join(f)
+    wild = os.path.join(w, "wild_plots.csv")
+    with open(wild, "w") as out:
+        out.write("\n".join([header] + rows[: k + 1] + rows[k + 1: k + 400]) + "\n")
+    d = t.Daemon(args.daemon, cfg, env, os.path.join(w, "pacing.log"))
+    t0 = time.time()
+    # 600 lines, about 120 s of data: 6 s at 20x — and 180 s more if the +3600 s line were waited for.
+    p = run([args.replay, "--config", cfg, "--plots", wild, "--dds", "--speed", "20"], env, timeout=90, check=False)
+    took = time.time() - t0
+    if p.returncode != 0:
+        fail("paced replay with a wild stamp: exit %d\n%s" % (p.returncode, p.stderr[-2000:]))
+    if "sent without waiting" not in p.stderr:
+        fail("the replay did not report the capped pause:\n" + p.stderr[-2000:])
+    log("paced replay (--speed 20) of %d lines with one stamped +3600 s: %.1f s, the wild line sent without waiting"
+        % (len(rows[: k + 400]), took))
+    # SIGTERM during a paced replay (600 s of data at 1x).
+    proc = subprocess.Popen([args.replay, "--config", cfg, "--plots", os.path.join(data, "plots.csv"),
+                             "--dds", "--speed", "1"], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True)
+    t.PROCS.append(proc)
+    time.sleep(4.0)
+    ts = time.time()
+    proc.send_signal(signal.SIGTERM)
+    try:
+        proc.communicate(timeout=10)
+    except subprocess.TimeoutExpired:
+        fail("a paced replay did not stop within 10 s of SIGTERM")
+    log("paced replay stopped %.2f s after SIGTERM (exit %d)" % (time.time() - ts, proc.returncode))
+    if time.time() - ts > 3.0:
+        fail("a paced replay took %.1f s to stop after SIGTERM" % (time.time() - ts))
+    d.stop()
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--daemon", required=True)
@@ -153,7 +197,7 @@ def main():
     ap.add_argument("--profiles", required=True)
     ap.add_argument("--domain", type=int, default=0)
     ap.add_argument("--work", required=True)
-    ap.add_argument("--only", choices=["isolation", "consumer", "failover"])
+    ap.add_argument("--only", choices=["isolation", "consumer", "failover", "pacing"])
     args = ap.parse_args()
     args.profiles = os.path.realpath(args.profiles)
     if args.domain == 0:
@@ -173,6 +217,8 @@ def main():
             stopped_consumer(args, env, w, data)
         if args.only in (None, "failover"):
             failover(args, env, w, data)
+        if args.only in (None, "pacing"):
+            pacing(args, env, w, data)
         log("PASS")
         return 0
     finally:
