@@ -148,16 +148,60 @@ struct Service::Impl {
     InputEvent event_;
   };
 
+  // Listener of a radar's batch topic: each plot of the batch becomes one
+  // input event, all pushed under one lock (the per-sample DDS cost is paid
+  // once per batch, not once per plot).
+  class BatchListener final : public fdds::DataReaderListener {
+   public:
+    BatchListener(Impl* impl, RadarIndex radar, std::string topic)
+        : impl_(impl), radar_(radar), topic_(std::move(topic)) {}
+
+    void on_data_available(fdds::DataReader* reader) override {
+      fdds::SampleInfo info;
+      while (reader->take_next_sample(&sample_, &info) == ReturnCode::RETCODE_OK) {
+        if (!info.valid_data) continue;
+        const auto& plots = sample_.plots();
+        const auto received = Clock::now();
+        impl_->plots_received.fetch_add(static_cast<std::int64_t>(plots.size()), std::memory_order_relaxed);
+        impl_->batches_received.fetch_add(1, std::memory_order_relaxed);
+        for (std::size_t i = 0; i < plots.size(); ++i) impl_->metrics.PlotReceived(radar_);
+        const std::size_t pushed = impl_->queue.PushEach(plots.size(), static_cast<std::size_t>(radar_),
+                                                         [&](std::size_t i) {
+                                                           event_.radar = radar_;
+                                                           event_.sample = plots[i];
+                                                           event_.received = received;
+                                                           return event_;
+                                                         });
+        if (pushed < plots.size()) impl_->dropped_pending.store(true, std::memory_order_relaxed);
+      }
+    }
+    void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& s) override {
+      spdlog::debug("{}: {} writer(s) matched", topic_, s.current_count);
+    }
+
+   private:
+    Impl* impl_;
+    RadarIndex radar_;
+    std::string topic_;
+    msg::PlotBatch sample_;
+    InputEvent event_;
+  };
+
+  // Counts the matched readers of an output: the corrected plots go on the
+  // single-plot topic, the batch topic, or both, as readers are matched.
   class OutputListener final : public fdds::DataWriterListener {
    public:
     explicit OutputListener(std::string topic) : topic_(std::move(topic)) {}
     void on_publication_matched(fdds::DataWriter*,
                                 const fdds::PublicationMatchedStatus& s) override {
+      readers_.store(s.current_count, std::memory_order_relaxed);
       spdlog::debug("{}: {} reader(s) matched", topic_, s.current_count);
     }
+    [[nodiscard]] int readers() const { return readers_.load(std::memory_order_relaxed); }
 
    private:
     std::string topic_;
+    std::atomic<int> readers_{0};
   };
 
   explicit Impl(ServiceOptions o);
@@ -183,6 +227,7 @@ struct Service::Impl {
   void Process(const InputEvent& e);
   void HandleBlockReports();
   void Forward(const msg::Plot& m, RadarIndex radar);
+  void FlushBatch();
   void ProcessPlot(const msg::Plot& m, RadarIndex topic_radar, Clock::time_point received, bool may_shed);
   bool ShouldShed(Clock::duration waited);
   bool RefuseReplayed(std::uint32_t stream);
@@ -231,6 +276,7 @@ struct Service::Impl {
       streams_finished{0};
   std::atomic<bool> dropped_pending{false};
   std::atomic<std::int64_t> replay_refused{0};
+  std::atomic<std::int64_t> batches_received{0}, batches_out{0};
 
   // Replay isolation (dds.mode) and overload shedding (processing thread).
   const bool replay_mode;
@@ -253,17 +299,22 @@ struct Service::Impl {
   // Scratch samples (processing thread).
   CorrectedPlot corrected;
   msg::CorrectedPlot corrected_msg;
+  msg::CorrectedPlotBatch batch_msg;          // pending corrected plots of this loop pass
   msg::BiasEstimate bias_msg;
   InputEvent ready;
 
   // DDS. Listeners are declared before the participant, so they outlive the
   // readers and writers that call them (members are destroyed in reverse).
   std::vector<std::unique_ptr<InputListener<msg::Plot>>> plot_listeners;
+  std::vector<std::unique_ptr<BatchListener>> batch_listeners;
   std::unique_ptr<InputListener<msg::TrackState>> track_listener;
   std::unique_ptr<InputListener<msg::StreamControl>> control_listener;
   std::vector<std::unique_ptr<OutputListener>> output_listeners;
   std::unique_ptr<Participant> participant;
   fdds::DataWriter* corrected_writer = nullptr;
+  fdds::DataWriter* corrected_batch_writer = nullptr;
+  OutputListener* corrected_listener = nullptr;
+  OutputListener* corrected_batch_listener = nullptr;
   std::vector<fdds::DataWriter*> bias_writers;
   fdds::DataWriter* status_writer = nullptr;
   std::vector<fdds::DataReader*> readers;
@@ -325,9 +376,16 @@ Service::Impl::Impl(ServiceOptions o)
   };
   // Live, a consumer that stops must not block the writer (KEEP_LAST);
   // a replay's recorder must get everything (KEEP_ALL back-pressure).
+  corrected_listener = out_listener(cfg.dds.corrected_topic);
   corrected_writer = p.CreateOutputWriter(p.Topic<msg::CorrectedPlotPubSubType>(cfg.dds.corrected_topic),
                                           replay_mode ? kCorrectedReplayWriterProfile : kCorrectedWriterProfile,
-                                          out_listener(cfg.dds.corrected_topic), writer_mask);
+                                          corrected_listener, writer_mask);
+  corrected_batch_listener = out_listener(cfg.dds.corrected_batches_topic);
+  corrected_batch_writer =
+      p.CreateOutputWriter(p.Topic<msg::CorrectedPlotBatchPubSubType>(cfg.dds.corrected_batches_topic),
+                           replay_mode ? kCorrectedBatchReplayWriterProfile : kCorrectedBatchWriterProfile,
+                           corrected_batch_listener, writer_mask);
+  batch_msg.plots().reserve(256);
   for (const RadarSite& site : radars) {
     const std::string topic = BiasTopic(cfg.dds, site.id);
     bias_writers.push_back(p.CreateOutputWriter(p.Topic<msg::BiasEstimatePubSubType>(topic),
@@ -342,6 +400,12 @@ Service::Impl::Impl(ServiceOptions o)
         std::make_unique<InputListener<msg::Plot>>(this, static_cast<RadarIndex>(r), topic));
     readers.push_back(p.CreateReader(p.Topic<msg::PlotPubSubType>(topic), kInputReaderProfile,
                                      plot_listeners.back().get(), reader_mask));
+  }
+  for (std::size_t r = 0; r < radars.size(); ++r) {
+    const std::string topic = PlotBatchesTopic(cfg.dds, radars[r].id);
+    batch_listeners.push_back(std::make_unique<BatchListener>(this, static_cast<RadarIndex>(r), topic));
+    readers.push_back(p.CreateReader(p.Topic<msg::PlotBatchPubSubType>(topic), kBatchReaderProfile,
+                                     batch_listeners.back().get(), reader_mask));
   }
   track_listener = std::make_unique<InputListener<msg::TrackState>>(this, -1, cfg.dds.tracks_topic);
   readers.push_back(p.CreateReader(p.Topic<msg::TrackStatePubSubType>(cfg.dds.tracks_topic),
@@ -414,6 +478,7 @@ void Service::Impl::Worker() {
     const auto woke = Clock::now();
     const Clock::duration backlog = batch.empty() ? Clock::duration::zero() : woke - batch.front().received;
     for (const InputEvent& e : batch) Dispatch(e);
+    FlushBatch();
     const auto now = Clock::now();
     Pump(now);
     PublishMetrics(now, batch.size());
@@ -682,16 +747,38 @@ void Service::Impl::ProcessPlot(const msg::Plot& m, RadarIndex topic_radar, Cloc
   HandleBlockReports();
 }
 
+// A corrected plot goes on the single-plot topic when a reader of it is
+// matched (or no reader of either: then as before, to the single topic), and
+// into the pending batch when a reader of the batch topic is matched; the
+// batch goes out at the end of the loop pass, when full, and before a
+// block's publication (so the estimates never overtake a corrected plot).
 void Service::Impl::Forward(const msg::Plot& m, RadarIndex radar) {
   ToMsg(corrected, m, &corrected_msg);
   if (!corrected_msg.input().radar().size() && radar >= 0) {
     corrected_msg.input().radar(cfg.pipeline.network.radars[static_cast<std::size_t>(radar)].id);
   }
-  if (Write(corrected_writer, &corrected_msg, "tracker/corrected_plots")) {
+  const bool to_batch = corrected_batch_listener->readers() > 0;
+  const bool to_single = corrected_listener->readers() > 0 || !to_batch;
+  bool out = false;
+  if (to_single && Write(corrected_writer, &corrected_msg, "tracker/corrected_plots")) out = true;
+  if (to_batch) {
+    batch_msg.plots().push_back(corrected_msg);
+    if (!to_single) out = true;  // counted when the batch is written
+    if (batch_msg.plots().size() >= 256) FlushBatch();
+  }
+  if (out) {
     plots_out.fetch_add(1, std::memory_order_relaxed);
     if (m.stream() != 0 && m.stream() == stream) ++stream_plots_out;
     metrics.PlotOut(radar);
   }
+}
+
+void Service::Impl::FlushBatch() {
+  if (batch_msg.plots().empty()) return;
+  if (Write(corrected_batch_writer, &batch_msg, "tracker/corrected_plot_batches")) {
+    batches_out.fetch_add(1, std::memory_order_relaxed);
+  }
+  batch_msg.plots().clear();
 }
 
 // The blocks this plot closed, after its corrected plot is out: publication
@@ -699,6 +786,7 @@ void Service::Impl::Forward(const msg::Plot& m, RadarIndex radar) {
 // back as values).
 void Service::Impl::HandleBlockReports() {
   if (!pipeline.has_reports()) return;
+  FlushBatch();
   for (const BlockReport& report : pipeline.TakeReports()) PublishBlock(report);
   if (!cfg.state.checkpoint.empty()) {
     std::string error;
@@ -733,6 +821,7 @@ void Service::Impl::HandleControl(const msg::StreamControl& c) {
 }
 
 void Service::Impl::FinishStream() {
+  FlushBatch();
   end_pending = false;
   pipeline.Finish();
   HandleBlockReports();

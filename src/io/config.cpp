@@ -665,6 +665,8 @@ const Table<DdsConfig>& DdsTable() {
        [](const D& d, const Context&) { return Quoted(d.plots_topic_prefix); }},
       StringKey("tracks_topic", &D::tracks_topic, true),
       StringKey("corrected_topic", &D::corrected_topic, true),
+      StringKey("plot_batches_topic_prefix", &D::plot_batches_topic_prefix, true),
+      StringKey("corrected_batches_topic", &D::corrected_batches_topic, true),
       {"bias_topic_prefix",
        [](const Parser& p, const YAML::Node& v, const std::string& k, const Context&, D* d) {
          d->bias_topic_prefix = p.String(v, k);

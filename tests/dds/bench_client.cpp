@@ -67,6 +67,8 @@ struct Args {
   bool match_by_time = false;
   int corrected_writers = 1;  // wait for this many daemons' corrected-plot writers (hot standby: 2)
   int only_radar = -1;        // >= 0: publish only this radar's plots (a flood on one topic); others' are foreign
+  int batch = 0;              // > 0: PlotBatch samples of up to this many plots per radar, corrected batches back
+  double batch_delay_ms = 1.0;  // a partly filled batch goes out once its first plot is this old
   unsigned seed = 1;
 };
 
@@ -171,9 +173,21 @@ class CorrectedListener final : public fdds::DataReaderListener {
       : t_(t), radars_(radars), stream_(stream) {}
   void on_data_available(fdds::DataReader* reader) override {
     fdds::SampleInfo info;
+    if (batches_) {
+      while (reader->take_next_sample(&batch_, &info) == ReturnCode::RETCODE_OK) {
+        if (!info.valid_data) continue;
+        const std::int64_t now = NowNs();
+        for (const msg::CorrectedPlot& c : batch_.plots()) On(c, now);
+      }
+      return;
+    }
     while (reader->take_next_sample(&sample_, &info) == ReturnCode::RETCODE_OK) {
-      if (!info.valid_data) continue;
-      const std::int64_t now = NowNs();
+      if (info.valid_data) On(sample_, NowNs());
+    }
+  }
+
+ private:
+  void On(const msg::CorrectedPlot& c, std::int64_t now) {
       {
         std::lock_guard<std::mutex> lock(t_->m);
         if (t_->last_receive_ns != 0 && now - t_->last_receive_ns > t_->max_gap_ns) {
@@ -182,10 +196,10 @@ class CorrectedListener final : public fdds::DataReaderListener {
         }
         t_->last_receive_ns = now;
       }
-      const msg::Plot& in = sample_.input();
+      const msg::Plot& in = c.input();
       if (in.stream() != stream_) {
         ++t_->foreign;
-        continue;
+        return;
       }
       int r = -1;
       for (std::size_t i = 0; i < radars_.size(); ++i) {
@@ -194,7 +208,7 @@ class CorrectedListener final : public fdds::DataReaderListener {
       std::lock_guard<std::mutex> lock(t_->m);
       if (r < 0 || (t_->only_radar >= 0 && r != t_->only_radar)) {
         ++t_->foreign;
-        continue;
+        return;
       }
       auto& sent = t_->sent[static_cast<std::size_t>(r)];
       if (t_->match_by_time) {
@@ -204,7 +218,7 @@ class CorrectedListener final : public fdds::DataReaderListener {
                                          [](const Tracker::Sent& x, double t) { return x.time_s < t; });
         if (it == sent.end() || it->time_s != in.time_s()) {
           ++t_->mismatched;
-          continue;
+          return;
         }
         const auto k = static_cast<std::size_t>(it - sent.begin());
         if (del.size() < sent.size()) del.resize(sent.capacity(), 0);
@@ -212,18 +226,18 @@ class CorrectedListener final : public fdds::DataReaderListener {
           ++t_->duplicates;
           std::fprintf(stderr, "duplicate: radar %d plot %zu of %zu sent, delivered %lld\n", r, k, sent.size(),
                        static_cast<long long>(t_->received));
-          continue;
+          return;
         }
         del[k] = 1;
         if (it->ns >= t_->warmup_end_ns) t_->latency_ns.push_back(now - it->ns);
         ++t_->received;
         t_->received_atomic.store(t_->received, std::memory_order_relaxed);
-        continue;
+        return;
       }
       std::size_t& k = t_->got[static_cast<std::size_t>(r)];
       if (k >= sent.size() || sent[k].time_s != in.time_s()) {
         ++t_->mismatched;
-        continue;
+        return;
       }
       if (sent[k].ns >= t_->warmup_end_ns) {
         t_->latency_ns.push_back(now - sent[k].ns);
@@ -232,14 +246,17 @@ class CorrectedListener final : public fdds::DataReaderListener {
       ++k;
       ++t_->received;
       t_->received_atomic.store(t_->received, std::memory_order_relaxed);
-    }
   }
 
- private:
   Tracker* t_;
   std::vector<RadarSite> radars_;
   std::uint32_t stream_;
+  bool batches_ = false;
   msg::CorrectedPlot sample_;
+  msg::CorrectedPlotBatch batch_;
+
+ public:
+  void set_batches(bool b) { batches_ = b; }
 };
 
 class StatusListener final : public fdds::DataReaderListener {
@@ -279,23 +296,47 @@ int Run(const Args& args) {
   tracker.only_radar = args.only_radar;
   tracker.delivered.assign(radars.size(), {});
   CorrectedListener corrected_listener(&tracker, radars, stream);
+  corrected_listener.set_batches(args.batch > 0);
   StatusListener status_listener;
   Participant p(ParticipantOptionsFrom(cfg, "ssrbias-dds-bench"));
-  std::vector<fdds::DataWriter*> writers;
+  std::vector<fdds::DataWriter*> writers, batch_writers;
+  std::vector<msg::PlotBatch> pending(radars.size());
+  std::vector<std::int64_t> pending_since(radars.size(), 0);
   for (const RadarSite& r : radars) {
+    if (args.batch > 0) {
+      batch_writers.push_back(p.CreateWriter(p.Topic<msg::PlotBatchPubSubType>(PlotBatchesTopic(cfg.dds, r.id)),
+                                             args.sequenced ? kBatchWriterProfile : kFrontendBatchWriterProfile));
+      pending[batch_writers.size() - 1].plots().reserve(static_cast<std::size_t>(args.batch));
+      continue;
+    }
     // A live front-end never blocks on a reader (a dead primary); a replay-style stream wants zero loss.
     writers.push_back(p.CreateWriter(p.Topic<msg::PlotPubSubType>(PlotsTopic(cfg.dds, r.id)),
                                      args.sequenced ? kInputWriterProfile : kFrontendWriterProfile));
   }
-  auto* corrected_reader = p.CreateOutputReader(p.Topic<msg::CorrectedPlotPubSubType>(cfg.dds.corrected_topic),
-                                          kCorrectedReaderProfile, &corrected_listener,
-                                          fdds::StatusMask::data_available());
+  auto* corrected_reader =
+      args.batch > 0
+          ? p.CreateOutputReader(p.Topic<msg::CorrectedPlotBatchPubSubType>(cfg.dds.corrected_batches_topic),
+                                 kCorrectedBatchReaderProfile, &corrected_listener, fdds::StatusMask::data_available())
+          : p.CreateOutputReader(p.Topic<msg::CorrectedPlotPubSubType>(cfg.dds.corrected_topic),
+                                 kCorrectedReaderProfile, &corrected_listener, fdds::StatusMask::data_available());
   auto* status_reader = p.CreateOutputReader(p.Topic<msg::ServiceStatusPubSubType>(cfg.dds.status_topic), kStatusReaderProfile,
                                        &status_listener, fdds::StatusMask::data_available());
   const auto wait = std::chrono::seconds{15};
   for (auto* w : writers) {
     if (!WaitForReaders(w, 1, wait)) throw std::runtime_error("no ssrbiasd (plot topic unmatched)");
   }
+  for (auto* w : batch_writers) {
+    if (!WaitForReaders(w, 1, wait)) throw std::runtime_error("no ssrbiasd (plot batch topic unmatched)");
+  }
+  std::uint64_t batches_sent = 0;
+  const auto flush = [&](std::size_t r) {
+    if (pending[r].plots().empty()) return;
+    const WriteResult w = WriteReliable(batch_writers[r], &pending[r], nullptr, std::chrono::milliseconds{5000});
+    if (!w.ok) throw std::runtime_error("batch write failed for 5 s");
+    pending[r].plots().clear();
+    ++batches_sent;
+  };
+  const auto delay_ns = static_cast<std::int64_t>(args.batch_delay_ms * 1e6);
   if (!WaitForWriters(corrected_reader, args.corrected_writers, wait) || !WaitForWriters(status_reader, 1, wait)) {
     throw std::runtime_error("no ssrbiasd (corrected/status unmatched)");
   }
@@ -336,18 +377,35 @@ int Run(const Args& args) {
         std::lock_guard<std::mutex> lock(tracker.m);
         tracker.sent[static_cast<std::size_t>(o.radar)].push_back({NowNs(), o.time_s});
       }
+      ++sent;
+      if (args.batch > 0) {
+        // A batch's latency counts from its first plot (its send time above).
+        const auto r = static_cast<std::size_t>(o.radar);
+        if (pending[r].plots().empty()) pending_since[r] = NowNs();
+        pending[r].plots().push_back(plot);
+        if (pending[r].plots().size() >= static_cast<std::size_t>(args.batch)) flush(r);
+        continue;
+      }
       const WriteResult w = WriteReliable(writers[static_cast<std::size_t>(o.radar)], &plot, nullptr,
                                           std::chrono::milliseconds{5000});
       write_retries += static_cast<std::uint64_t>(w.retries);
       if (!w.ok) throw std::runtime_error("write failed for 5 s");
-      ++sent;
+    }
+    if (args.batch > 0) {
+      const std::int64_t t = NowNs();
+      for (std::size_t r = 0; r < pending.size(); ++r) {
+        if (!pending[r].plots().empty() && (args.rate <= 0 || t - pending_since[r] >= delay_ns)) flush(r);
+      }
     }
     if (args.rate > 0) {
       const std::int64_t next = t0 + static_cast<std::int64_t>(static_cast<double>(sent) * ns_per_plot);
       const std::int64_t dt = next - NowNs();
-      if (dt > 20000) std::this_thread::sleep_for(std::chrono::nanoseconds{dt});
+      // With batches, wake at least every batch delay to send the partial ones.
+      const std::int64_t nap = args.batch > 0 ? std::min<std::int64_t>(dt, delay_ns) : dt;
+      if (nap > 20000) std::this_thread::sleep_for(std::chrono::nanoseconds{nap});
     }
   }
+  for (std::size_t r = 0; r < pending.size() && args.batch > 0; ++r) flush(r);
   const double send_s = static_cast<double>(NowNs() - t0) / 1e9;
   // Drain: everything sent must come back.
   const std::int64_t drain_deadline = NowNs() + static_cast<std::int64_t>(args.drain_s * 1e9);
@@ -372,6 +430,7 @@ int Run(const Args& args) {
   std::printf(
       "{\"rate_target\": %.0f, \"duration_s\": %.3f, \"aircraft\": %d, \"radars\": %zu, \"sequenced\": %s, "
       "\"sent\": %llu, \"received\": %lld, \"lost\": %lld, \"mismatched\": %lld, \"duplicates\": %lld, \"foreign\": %lld, "
+      "\"batch\": %d, \"batch_delay_ms\": %.3f, \"batches_sent\": %llu, "
       "\"send_rate\": %.1f, \"throughput\": %.1f, \"write_retries\": %llu, \"latency_samples\": %zu, "
       "\"latency_us\": {\"p50\": %.1f, \"p90\": %.1f, \"p99\": %.1f, \"p999\": %.1f, \"max\": %.1f}, "
       "\"max_gap_ms\": %.1f, \"max_gap_at_s\": %.3f, \"daemon\": {\"plots_in\": %lld, \"plots_out\": %lld, \"blocks\": %lld, \"pairs\": %lld, "
@@ -381,6 +440,7 @@ int Run(const Args& args) {
       static_cast<long long>(static_cast<std::int64_t>(sent) - tracker.received),
       static_cast<long long>(tracker.mismatched), static_cast<long long>(tracker.duplicates),
       static_cast<long long>(tracker.foreign),
+      args.batch, args.batch_delay_ms, static_cast<unsigned long long>(batches_sent),
       static_cast<double>(sent) / send_s, static_cast<double>(tracker.received) / total_s,
       static_cast<unsigned long long>(write_retries), lat.size(), Percentile(lat, 0.50), Percentile(lat, 0.90),
       Percentile(lat, 0.99), Percentile(lat, 0.999), Percentile(lat, 1.0),
@@ -419,10 +479,13 @@ int main(int argc, char** argv) {
     else if (s == "--match-by-time") a.match_by_time = true;
     else if (s == "--corrected-writers") a.corrected_writers = std::atoi(next());
     else if (s == "--only-radar") a.only_radar = std::atoi(next());
+    else if (s == "--batch") a.batch = std::atoi(next());
+    else if (s == "--batch-delay-ms") a.batch_delay_ms = std::atof(next());
     else if (s == "--help") {
       std::puts("usage: ssrbias-dds-bench --config C.yaml [--rate R (0 = closed loop)] [--duration S] [--warmup S]\n"
                 "                         [--aircraft N] [--window W] [--sequenced] [--seed K] [--drain S]\n"
-                "                         [--match-by-time] [--corrected-writers N] [--only-radar R]");
+                "                         [--match-by-time] [--corrected-writers N] [--only-radar R]\n"
+                "                         [--batch N (<= 256)] [--batch-delay-ms D]");
       return 0;
     } else {
       std::fprintf(stderr, "ssrbias-dds-bench: unknown argument %s\n", s.c_str());

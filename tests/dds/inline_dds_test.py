@@ -15,6 +15,9 @@
      ownership) receives the primary's corrected plots; the primary is
      killed with SIGKILL mid-stream; the standby's take over within the
      liveliness lease: zero duplicates, loss within the lease's worth.
+  5. Batches (issue 12): plots published as PlotBatch samples come back as
+     CorrectedPlotBatch samples, every one, in order, while a reader of the
+     single-plot topic beside it receives every one too.
   4. Paced replay: one line stamped an hour ahead does not stall a
      --speed 20 replay (before: it slept ~14 h), and SIGTERM stops a paced
      replay at once.
@@ -188,6 +191,29 @@ def pacing(args, env, w, data):
     d.stop()
 
 
+def batches(args, env, w, data):
+    cfg = os.path.join(w, "batches.yaml")
+    t.write_config(os.path.join(data, "config.yaml"), cfg, args.domain, args.profiles, mode="live")
+    d = t.Daemon(args.daemon, cfg, env, os.path.join(w, "batches.log"))
+    sink = subprocess.Popen([args.probe, "--config", cfg, "sink", "--timeout", "12"], env=env,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    t.PROCS.append(sink)
+    if sink.stdout.readline().strip() != "matched":
+        fail("the sink did not match the daemon")
+    r = bench(args, env, cfg, ["--rate", "20000", "--duration", "4", "--warmup", "1", "--drain", "5",
+                               "--batch", "64", "--batch-delay-ms", "1"])
+    out, _ = sink.communicate(timeout=30)
+    taken = json.loads([l for l in out.splitlines() if l.startswith("{")][-1])["taken"]
+    d.stop()
+    log("batches: sent %d plots in %d batches, %d came back in batches in order, %d on the single-plot topic; "
+        "p50 %.0f us p99 %.0f us from each batch's first plot"
+        % (r["sent"], r["batches_sent"], r["received"], taken, r["latency_us"]["p50"], r["latency_us"]["p99"]))
+    if r["lost"] != 0 or r["mismatched"] != 0 or r["batches_sent"] == 0:
+        fail("batches: %r" % r)
+    if taken != r["sent"]:
+        fail("the single-plot reader got %d of %d" % (taken, r["sent"]))
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--daemon", required=True)
@@ -197,7 +223,7 @@ def main():
     ap.add_argument("--profiles", required=True)
     ap.add_argument("--domain", type=int, default=0)
     ap.add_argument("--work", required=True)
-    ap.add_argument("--only", choices=["isolation", "consumer", "failover", "pacing"])
+    ap.add_argument("--only", choices=["isolation", "consumer", "failover", "pacing", "batches"])
     args = ap.parse_args()
     args.profiles = os.path.realpath(args.profiles)
     if args.domain == 0:
@@ -219,6 +245,8 @@ def main():
             failover(args, env, w, data)
         if args.only in (None, "pacing"):
             pacing(args, env, w, data)
+        if args.only in (None, "batches"):
+            batches(args, env, w, data)
         log("PASS")
         return 0
     finally:

@@ -114,6 +114,18 @@ TEST(InputQueue, LanesMergeBackIntoArrivalOrderUnderConcurrentProducers) {
   EXPECT_EQ(all, expected);
 }
 
+TEST(InputQueue, PushEachTakesABatchUnderOneLockAndDropsTheOverflow) {
+  InputQueue<int> q(10, 2);
+  EXPECT_EQ(q.PushEach(4, 1, [](std::size_t i) { return 100 + static_cast<int>(i); }), 4u);
+  ASSERT_TRUE(q.TryPush(7, 0));
+  EXPECT_EQ(q.PushEach(8, 1, [](std::size_t i) { return 200 + static_cast<int>(i); }), 6u);
+  EXPECT_EQ(q.dropped(1), 2u);
+  EXPECT_EQ(q.dropped(0), 0u);
+  std::vector<int> batch;
+  ASSERT_TRUE(q.PopAll(&batch, Clock::now()));
+  EXPECT_EQ(batch, (std::vector<int>{100, 101, 102, 103, 7, 200, 201, 202, 203, 204, 205}));
+}
+
 TEST(ReorderBuffer, ReleasesInSeqOrderWhateverTheInterleaving) {
   // Two "topics" each in order, interleaved at random: the order of a replay.
   std::mt19937 rng(3);

@@ -51,6 +51,32 @@ class InputQueue {
     return true;
   }
 
+  /// n items at once under one lock (a batch sample): make(i) builds the
+  /// i-th. What does not fit in the lane is dropped and counted. Returns the
+  /// number pushed.
+  template <class Make>
+  std::size_t PushEach(std::size_t n, std::size_t lane, Make make) {
+    std::size_t pushed = 0;
+    bool wake = false;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      Lane& l = lanes_[lane < lanes_.size() ? lane : 0];
+      for (std::size_t i = 0; i < n; ++i) {
+        if (closed_ || l.pending.size() >= capacity_) {
+          l.dropped += n - i;
+          break;
+        }
+        l.pending.push_back({ticket_++, make(i)});
+        ++pushed;
+      }
+      if (l.pending.size() > l.high_water) l.high_water = l.pending.size();
+      size_ += pushed;
+      wake = waiting_ && pushed > 0;
+    }
+    if (wake) cv_.notify_one();
+    return pushed;
+  }
+
   /// Moves every pending item of every lane to *batch (cleared first,
   /// capacity kept) in arrival order, waiting until there is one, the
   /// deadline passes or Close()/Wake(). Returns false once closed and empty.

@@ -20,6 +20,13 @@ namespace ssrbias::dds {
 inline constexpr const char* kInputWriterProfile = "ssrbias_input_writer";      // plots, tracks
 inline constexpr const char* kFrontendWriterProfile = "ssrbias_frontend_writer";  // live front-end: never blocks
 inline constexpr const char* kInputReaderProfile = "ssrbias_input_reader";
+// Batches: the same QoS with a short history (a sample holds up to 256 plots).
+inline constexpr const char* kBatchWriterProfile = "ssrbias_batch_writer";                  // replay
+inline constexpr const char* kFrontendBatchWriterProfile = "ssrbias_frontend_batch_writer"; // live front-end
+inline constexpr const char* kBatchReaderProfile = "ssrbias_batch_reader";
+inline constexpr const char* kCorrectedBatchWriterProfile = "ssrbias_corrected_batch_writer";
+inline constexpr const char* kCorrectedBatchReplayWriterProfile = "ssrbias_corrected_batch_writer_replay";
+inline constexpr const char* kCorrectedBatchReaderProfile = "ssrbias_corrected_batch_reader";
 inline constexpr const char* kCorrectedWriterProfile = "ssrbias_corrected_writer";  // live: never blocks
 inline constexpr const char* kCorrectedReplayWriterProfile = "ssrbias_corrected_writer_replay";  // replay: zero loss
 inline constexpr const char* kCorrectedReaderProfile = "ssrbias_corrected_reader";
@@ -33,6 +40,9 @@ inline constexpr const char* kStatusReaderProfile = "ssrbias_status_reader";
 
 inline std::string PlotsTopic(const io::DdsConfig& dds, const std::string& radar_id) {
   return dds.plots_topic_prefix + radar_id;
+}
+inline std::string PlotBatchesTopic(const io::DdsConfig& dds, const std::string& radar_id) {
+  return dds.plot_batches_topic_prefix + radar_id;
 }
 inline std::string BiasTopic(const io::DdsConfig& dds, const std::string& radar_id) {
   return dds.bias_topic_prefix + radar_id;

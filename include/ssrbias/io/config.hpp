@@ -56,6 +56,8 @@ struct DdsConfig {
   std::string plots_topic_prefix = "ssr/plots/";
   std::string tracks_topic = "tracker/tracks";
   std::string corrected_topic = "tracker/corrected_plots";
+  std::string plot_batches_topic_prefix = "ssr/plot_batches/";        ///< PlotBatch, front-end -> daemon
+  std::string corrected_batches_topic = "tracker/corrected_plot_batches";  ///< CorrectedPlotBatch
   std::string bias_topic_prefix = "ssr/bias/";
   std::string status_topic = "ssrbias/status";    ///< ServiceStatus, daemon -> anyone
   std::string control_topic = "ssrbias/control";  ///< StreamControl, replay -> daemon
