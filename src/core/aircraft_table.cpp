@@ -2,6 +2,7 @@
 #include "ssrbias/core/aircraft_table.hpp"
 
 #include "ssrbias/core/measurement_model.hpp"
+#include "ssrbias/core/state_stream.hpp"
 #include "ssrbias/core/units.hpp"
 
 #include <algorithm>
@@ -142,6 +143,57 @@ void AircraftTable::UpdateOwnVelocity(AircraftIndex a, const Plot& plot, const R
     Pm = 0.5 * (Pn + Pn.transpose());
   }
   ac.kf_n++;
+}
+
+void AircraftTable::Save(StateOut* out) const {
+  out->PutInt(static_cast<std::int64_t>(state_.size()));
+  for (const Aircraft& ac : state_) {
+    out->PutInt(ac.active ? 1 : 0);
+    out->Put(ac.last_seen);
+    out->Put(ac.last_height_m);
+    out->Put(ac.last_height_t);
+    out->PutInt(ac.has_track ? 1 : 0);
+    out->Put(ac.track_t);
+    out->PutMatrix(ac.track_v);
+    out->PutInt(ac.has_accel ? 1 : 0);
+    out->PutMatrix(ac.track_a);
+    out->Put(ac.track_a_var);
+    out->PutInt(ac.kf_init ? 1 : 0);
+    out->Put(ac.kf_t);
+    out->PutMatrix(ac.kf_p);
+    out->PutMatrix(ac.kf_v);
+    out->PutMatrix(ac.kf_P[0]);
+    out->PutMatrix(ac.kf_P[1]);
+    out->PutInt(ac.kf_n);
+  }
+}
+
+bool AircraftTable::Load(StateIn* in) {
+  const auto n = static_cast<std::size_t>(in->GetInt(0, 1 << 26));
+  if (!in->ok()) return false;
+  std::vector<Aircraft> state(n);
+  for (Aircraft& ac : state) {
+    ac.active = in->GetBool();
+    ac.last_seen = in->Get();
+    ac.last_height_m = in->Get();  // NaN: none
+    ac.last_height_t = in->Get();
+    ac.has_track = in->GetBool();
+    ac.track_t = in->Get();
+    in->GetMatrix(ac.track_v);
+    ac.has_accel = in->GetBool();
+    in->GetMatrix(ac.track_a);
+    ac.track_a_var = in->Get();
+    ac.kf_init = in->GetBool();
+    ac.kf_t = in->Get();
+    in->GetMatrix(ac.kf_p);
+    in->GetMatrix(ac.kf_v);
+    in->GetMatrix(ac.kf_P[0]);
+    in->GetMatrix(ac.kf_P[1]);
+    ac.kf_n = static_cast<int>(in->GetInt(0, 1ll << 31));
+    if (!in->ok()) return false;
+  }
+  state_ = std::move(state);
+  return true;
 }
 
 }  // namespace ssrbias

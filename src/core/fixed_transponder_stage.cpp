@@ -3,6 +3,7 @@
 
 #include "ssrbias/core/fixed_transponder.hpp"
 #include "ssrbias/core/pipeline.hpp"
+#include "ssrbias/core/state_stream.hpp"
 
 #include <cmath>
 
@@ -109,6 +110,25 @@ void FixedTransponderStage::Fire(double dt, std::vector<char>* updated, std::vec
     if (f.initialised()) (*cand)[r] = {true, f.RadarMean(0), f.RadarCovariance(0), f.RadarDataInformation(0)};
     block_[r].Clear();
   }
+}
+
+void FixedTransponderStage::Save(StateOut* out) const {
+  out->PutInt(static_cast<std::int64_t>(radar_plots_.size()));
+  for (std::int64_t n : radar_plots_) out->PutInt(n);
+  out->PutInt(static_cast<std::int64_t>(filter_.size()));
+  for (const auto& f : filter_) f->Save(out);
+}
+
+bool FixedTransponderStage::Load(StateIn* in) {
+  if (in->GetInt(0, 1 << 20) != static_cast<std::int64_t>(radar_plots_.size())) return false;
+  for (std::int64_t& n : radar_plots_) n = in->GetInt(0, 1ll << 52);
+  if (in->GetInt(0, 1 << 20) != static_cast<std::int64_t>(filter_.size()) || !in->ok()) return false;
+  for (std::size_t r = 0; r < filter_.size(); ++r) {
+    if (!filter_[r]->Load(in)) return false;
+    block_[r].EnsureSlots(filter_[r]->slot_capacity());
+    block_[r].Clear();
+  }
+  return in->ok();
 }
 
 }  // namespace ssrbias

@@ -4,6 +4,7 @@
 #include <algorithm>
 
 #include "ssrbias/core/arrow_solver.hpp"
+#include "ssrbias/core/state_stream.hpp"
 
 #include <Eigen/Dense>
 #include <cassert>
@@ -336,6 +337,80 @@ void NetworkFilter::Resume(const Eigen::VectorXd& x, const Eigen::MatrixXd& info
   Lrr_ = info;
   updates_ = std::max(updates_, 1);
   Refresh();
+}
+
+// ------------------------------------------------------------- checkpoint
+
+void NetworkFilter::Save(StateOut* out) const {
+  out->PutInt(n_);
+  out->PutInt(updates_);
+  out->PutMatrix(x_);
+  out->PutMatrix(Lrr_);
+  out->PutMatrix(S_);
+  out->PutMatrix(P_);
+  out->PutInt(static_cast<std::int64_t>(slots_.size()));
+  for (std::size_t s = 0; s < slots_.size(); ++s) {
+    const Slot& sl = slots_[s];
+    out->PutInt(sl.used ? 1 : 0);
+    if (!sl.used) continue;
+    out->Put(sl.b);
+    out->Put(sl.lbb);
+    out->Put(slot_prior_[s]);
+    out->PutInt(sl.lrb.n);
+    for (int k = 0; k < sl.lrb.n; ++k) {
+      out->PutInt(sl.lrb.radar[k]);
+      out->PutMatrix(sl.lrb.v[k]);
+    }
+  }
+  out->PutInt(static_cast<std::int64_t>(free_.size()));
+  for (int f : free_) out->PutInt(f);
+}
+
+bool NetworkFilter::Load(StateIn* in) {
+  if (in->GetInt(0, 1 << 20) != n_) return false;
+  const int updates = static_cast<int>(in->GetInt(0, 1ll << 31));
+  const int m = 3 * n_;
+  Eigen::VectorXd x(m);
+  Eigen::MatrixXd L(m, m), S(m, m), P(m, m);
+  in->GetFinite(x);
+  in->GetFinite(L);
+  in->GetFinite(S);
+  in->GetFinite(P);
+  const auto n_slots = static_cast<std::size_t>(in->GetInt(0, 1 << 26));
+  if (!in->ok()) return false;
+  std::vector<Slot> slots(n_slots);
+  std::vector<double> prior(n_slots, 0.0);
+  for (std::size_t s = 0; s < n_slots && in->ok(); ++s) {
+    Slot& sl = slots[s];
+    sl.used = in->GetBool();
+    if (!sl.used) continue;
+    sl.b = in->Get();
+    sl.lbb = in->Get();
+    prior[s] = in->Get();
+    if (!std::isfinite(sl.b) || !(sl.lbb > 0.0) || !std::isfinite(sl.lbb) || !std::isfinite(prior[s])) in->Fail();
+    sl.lrb.n = static_cast<int>(in->GetInt(0, kMaxSlotRadars));
+    for (int k = 0; k < sl.lrb.n; ++k) {
+      sl.lrb.radar[k] = static_cast<RadarIndex>(in->GetInt(0, n_ - 1));
+      in->GetFinite(sl.lrb.v[k]);
+    }
+  }
+  const auto n_free = static_cast<std::size_t>(in->GetInt(0, static_cast<std::int64_t>(n_slots)));
+  std::vector<int> free(n_free);
+  for (auto& f : free) {
+    f = static_cast<int>(in->GetInt(0, static_cast<std::int64_t>(n_slots) - 1));
+    if (in->ok() && slots[f].used) in->Fail();  // a free slot is unused
+  }
+  if (!in->ok()) return false;
+  x_ = std::move(x);
+  Lrr_ = std::move(L);
+  S_ = std::move(S);
+  P_ = std::move(P);
+  slots_ = std::move(slots);
+  slot_prior_ = std::move(prior);
+  free_ = std::move(free);
+  nu_b_.assign(slots_.size(), 0.0);  // zero between blocks
+  updates_ = updates;
+  return true;
 }
 
 }  // namespace ssrbias

@@ -5,6 +5,7 @@
 
 #include "ssrbias/core/fixed_transponder.hpp"
 #include "ssrbias/core/pipeline.hpp"
+#include "ssrbias/core/state_stream.hpp"
 
 #include <bit>
 #include <cmath>
@@ -392,6 +393,68 @@ void NetworkFilterBank::Resume(const std::vector<char>& have, const std::vector<
     L.block<3, 3>(3 * r, 3 * r) = have[r] ? info[r] : Mat3(env_.ctx.radar_prior_info.asDiagonal());
   }
   net_->Resume(x, L);
+}
+
+// ------------------------------------------------------------- checkpoint
+// At a block boundary the blocks are empty and every group's information is
+// in the filter (Fire flushed it): what carries over is the joint filter
+// (radar biases with all their correlations, every delay slot with its
+// coupling), and per aircraft its slot and its open plot group — the group's
+// members, which the next plots may join (linearised again on first use, as
+// after any block).
+void NetworkFilterBank::Save(StateOut* out) const {
+  net_->Save(out);
+  out->PutInt(static_cast<std::int64_t>(aircraft_.size()));
+  for (const Aircraft& ac : aircraft_) {
+    out->PutInt(ac.net_slot);
+    out->PutMask(ac.slot_radars);
+    out->PutInt(ac.reslot ? 1 : 0);
+    const Group& G = ac.group;
+    out->PutInt(G.n);
+    out->PutInt(G.counted);
+    out->PutInt(G.slot);
+    for (int k = 0; k < G.n; ++k) {
+      PutPlot(out, G.m[k].plot);
+      out->PutMatrix(G.m[k].shift);
+      out->Put(G.m[k].q);
+    }
+  }
+}
+
+bool NetworkFilterBank::Load(StateIn* in) {
+  const int n = env_.ctx.n_radars;
+  if (!net_->Load(in)) return false;
+  EnsureBlockSlots();
+  const auto cap = static_cast<std::int64_t>(net_->slot_capacity());
+  auto slot_ok = [&](std::int64_t s) { return s == -1 || net_->slot_used(static_cast<int>(s)); };
+  const auto n_aircraft = static_cast<std::size_t>(in->GetInt(0, 1 << 26));
+  if (!in->ok()) return false;
+  aircraft_.assign(n_aircraft, Aircraft{});
+  for (Aircraft& ac : aircraft_) {
+    ac.net_slot = static_cast<int>(in->GetInt(-1, cap - 1));
+    ac.slot_radars = in->GetMask();
+    ac.reslot = in->GetBool();
+    Group& G = ac.group;
+    G.n = static_cast<int>(in->GetInt(0, kMaxGroupRadars));
+    G.counted = static_cast<int>(in->GetInt(0, G.n));
+    G.slot = static_cast<int>(in->GetInt(-1, cap - 1));
+    for (int k = 0; k < G.n; ++k) {
+      GetPlot(in, n, &G.m[k].plot);
+      in->GetFinite(G.m[k].shift);
+      G.m[k].q = in->Get();
+    }
+    if (!in->ok() || !slot_ok(ac.net_slot) || !slot_ok(G.slot)) return false;
+    ac.slot_var_epoch = 0;
+  }
+  // The open groups linearised at the restored corrections and delays, as
+  // their first use after the block would (the publication is loaded first).
+  for (Aircraft& ac : aircraft_)
+    if (ac.group.n > 0) Relinearise(ac.group);
+  block_.Clear();
+  ft_block_.Clear();
+  boot_.clear();
+  std::fill(pair_block_pairs_.begin(), pair_block_pairs_.end(), 0);
+  return in->ok();
 }
 
 }  // namespace ssrbias

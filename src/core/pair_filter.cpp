@@ -2,6 +2,7 @@
 #include "ssrbias/core/pair_filter.hpp"
 
 #include "ssrbias/core/arrow_solver.hpp"
+#include "ssrbias/core/state_stream.hpp"
 
 #include <Eigen/Dense>
 
@@ -129,6 +130,63 @@ void PairFilter::Restore(const Vec6& x, const Mat6& Lrr, std::vector<Slot> slots
     if (!slots_[s].used) free_.push_back(static_cast<int>(s));
   updates_ = updates;
   Refresh();
+}
+
+void PairFilter::Save(StateOut* out) const {
+  out->PutInt(updates_);
+  out->PutMatrix(x_);
+  out->PutMatrix(Lrr_);
+  out->PutMatrix(S_);
+  out->PutMatrix(P_);
+  out->PutInt(static_cast<std::int64_t>(slots_.size()));
+  for (const Slot& sl : slots_) {
+    out->PutInt(sl.used ? 1 : 0);
+    if (!sl.used) continue;
+    out->PutInt(sl.aircraft);
+    out->Put(sl.b);
+    out->PutMatrix(sl.lrb);
+    out->Put(sl.lbb);
+  }
+  out->PutInt(static_cast<std::int64_t>(free_.size()));
+  for (int f : free_) out->PutInt(f);
+}
+
+bool PairFilter::Load(StateIn* in, AircraftIndex n_aircraft) {
+  const int updates = static_cast<int>(in->GetInt(0, 1ll << 31));
+  Vec6 x;
+  Mat6 L, S, P;
+  in->GetFinite(x);
+  in->GetFinite(L);
+  in->GetFinite(S);
+  in->GetFinite(P);
+  const auto n = static_cast<std::size_t>(in->GetInt(0, 1 << 26));
+  if (!in->ok()) return false;
+  std::vector<Slot> slots(n);
+  for (std::size_t s = 0; s < n && in->ok(); ++s) {
+    Slot& sl = slots[s];
+    sl.used = in->GetBool();
+    if (!sl.used) continue;
+    sl.aircraft = static_cast<AircraftIndex>(in->GetInt(0, std::max<AircraftIndex>(n_aircraft - 1, 0)));
+    sl.b = in->Get();
+    in->GetFinite(sl.lrb);
+    sl.lbb = in->Get();
+    if (!std::isfinite(sl.b) || !(sl.lbb > 0.0) || !std::isfinite(sl.lbb)) in->Fail();
+  }
+  std::vector<int> free(static_cast<std::size_t>(in->GetInt(0, static_cast<std::int64_t>(n))));
+  for (auto& f : free) {
+    f = static_cast<int>(in->GetInt(0, static_cast<std::int64_t>(n) - 1));
+    if (in->ok() && slots[f].used) in->Fail();
+  }
+  if (!in->ok()) return false;
+  updates_ = updates;
+  x_ = x;
+  Lrr_ = L;
+  S_ = S;
+  P_ = P;
+  slots_ = std::move(slots);
+  free_ = std::move(free);
+  nu_b_.assign(slots_.size(), 0.0);
+  return true;
 }
 
 }  // namespace ssrbias

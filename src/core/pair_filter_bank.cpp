@@ -4,6 +4,7 @@
 #include "ssrbias/core/arrow_solver.hpp"
 #include "ssrbias/core/combination.hpp"
 #include "ssrbias/core/pipeline.hpp"
+#include "ssrbias/core/state_stream.hpp"
 
 #include <cmath>
 #include <limits>
@@ -360,6 +361,70 @@ void PairFilterBank::Resume(const std::vector<char>& have, const std::vector<Mat
     if (have[pr.i]) pr.fi.Resume(env_.table.estimate[pr.i].bias.vec(), env_.table.estimate[pr.i].covariance);
     if (have[pr.j]) pr.fj.Resume(env_.table.estimate[pr.j].bias.vec(), env_.table.estimate[pr.j].covariance);
   }
+}
+
+// ------------------------------------------------------------- checkpoint
+// At a block boundary the accumulators are empty, the cold-start pairs
+// dropped and the EKFs reset (Fire): what carries over is each pair's time
+// filters, the per-radar filters, and per aircraft its last plot of each
+// radar (with the pairing marks) and its delay slots.
+void PairFilterBank::Save(StateOut* out) const {
+  out->PutInt(static_cast<std::int64_t>(aircraft_.size()));
+  out->PutInt(static_cast<std::int64_t>(pairs_.size()));
+  for (const auto& pp : pairs_) {
+    const Pair& pr = *pp;
+    pr.filter.Save(out);
+    pr.fi.Save(out);
+    pr.fj.Save(out);
+    out->PutInt(pr.bootstrapped ? 1 : 0);
+  }
+  out->PutInt(static_cast<std::int64_t>(radar_filter_.size()));
+  for (const RadarFilter& f : radar_filter_) f.Save(out);
+  for (const Aircraft& ac : aircraft_) {
+    out->PutInt(ac.n_last);
+    for (int k = 0; k < ac.n_last; ++k) PutPlot(out, ac.last[k]);
+    out->PutInt(ac.n_slots);
+    for (int k = 0; k < ac.n_slots; ++k) {
+      out->PutInt(ac.slots[k].pair);
+      out->PutInt(ac.slots[k].slot);
+    }
+  }
+}
+
+bool PairFilterBank::Load(StateIn* in) {
+  const int n = env_.ctx.n_radars;
+  const auto n_aircraft = static_cast<std::size_t>(in->GetInt(0, 1 << 26));
+  if (in->GetInt(0, 1 << 20) != static_cast<std::int64_t>(pairs_.size()) || !in->ok()) return false;
+  for (auto& pp : pairs_) {
+    Pair& pr = *pp;
+    if (!pr.filter.Load(in, static_cast<AircraftIndex>(n_aircraft)) || !pr.fi.Load(in) || !pr.fj.Load(in)) return false;
+    pr.bootstrapped = in->GetBool();
+    // As Fire leaves them: empty accumulators, the EKF reset for the next block.
+    pr.acc.Clear();
+    pr.acc.EnsureSlots(pr.filter.slot_capacity());
+    pr.ekf.EnsureSlots(pr.filter.slot_capacity());
+    pr.ekf_ready = false;
+    if (e_.estimator == Estimator::kEkf) ResetEkf(pr);
+    pr.block_pairs = 0;
+    pr.bootstrap.clear();
+  }
+  if (in->GetInt(0, 1 << 20) != static_cast<std::int64_t>(radar_filter_.size())) return false;
+  for (RadarFilter& f : radar_filter_)
+    if (!f.Load(in)) return false;
+  aircraft_.assign(n_aircraft, Aircraft{});
+  for (Aircraft& ac : aircraft_) {
+    ac.n_last = static_cast<int>(in->GetInt(0, kMaxRadarsPerAircraft));
+    for (int k = 0; k < ac.n_last; ++k) GetPlot(in, n, &ac.last[k]);
+    ac.n_slots = static_cast<int>(in->GetInt(0, kMaxPairsPerAircraft));
+    for (int k = 0; k < ac.n_slots && in->ok(); ++k) {
+      const int pi = static_cast<int>(in->GetInt(0, static_cast<std::int64_t>(pairs_.size()) - 1));
+      const int slot = static_cast<int>(in->GetInt(0, 1 << 26));
+      if (!in->ok() || static_cast<std::size_t>(slot) >= pairs_[pi]->filter.slot_capacity()) return false;
+      ac.slots[k] = {pi, slot};
+    }
+    if (!in->ok()) return false;
+  }
+  return in->ok();
 }
 
 }  // namespace ssrbias

@@ -16,6 +16,7 @@
 #include "ssrbias/core/plot_intake.hpp"
 #include "ssrbias/core/publication.hpp"
 #include "ssrbias/core/radar_pairs.hpp"
+#include "ssrbias/core/state_stream.hpp"
 #include "ssrbias/core/transponder_delays.hpp"
 #include "ssrbias/core/units.hpp"
 
@@ -196,6 +197,7 @@ struct Pipeline::Impl {
     Finish();
     clock_blocks.Restart();
     data_time = -std::numeric_limits<double>::infinity();
+    if (keep_boundary) boundary = Capture();
   }
 
   void EnsureAircraft(AircraftIndex a) {
@@ -220,6 +222,9 @@ struct Pipeline::Impl {
   void AdvanceBlocks(TimeS t) {
     const BlockClock::Closing c = clock_blocks.AdvanceTo(t);
     for (std::int64_t m = 0; m < c.count; ++m) FireBlock(clock_blocks.CloseTime(c.first + m), clock_blocks.period());
+    // The boundary state: the closing plot has been judged by the clocks but
+    // reached no other stage yet.
+    if (c.count > 0 && keep_boundary) boundary = Capture();
   }
 
   void FireBlock(TimeS close_time, double dt) {
@@ -254,6 +259,7 @@ struct Pipeline::Impl {
     FireBlock(std::max(data_time, start), data_time - start);
     finishing = false;
     clock_blocks.Step();
+    if (keep_boundary) boundary = Capture();
   }
 
   // ------------------------------------------------------------ checkpoint
@@ -261,7 +267,31 @@ struct Pipeline::Impl {
     return transponders.filter().variance(a, [&](int pair) { return bank->PairCovariance(pair); });
   }
 
-  PipelineCheckpoint Checkpoint() const {
+  // Section names; the bank's says which kind it is (a checkpoint of the
+  // other kind does not fit).
+  static constexpr const char* kSectionPipeline = "pipeline";
+  static constexpr const char* kSectionPublication = "publication";
+  static constexpr const char* kSectionAircraft = "aircraft_table";
+  static constexpr const char* kSectionTransponders = "transponders";
+  static constexpr const char* kSectionFixed = "fixed_transponders";
+  [[nodiscard]] const char* BankSection() const {
+    return options.estimation.UsesNetworkFilter() ? "bank.network" : "bank.pair";
+  }
+
+  // What the state's numbers depend on besides the radars (checked on load).
+  void PutConfiguration(StateOut* out) const {
+    const EstimationOptions& e = options.estimation;
+    out->PutInt(ctx.n_radars);
+    out->PutInt(e.scheme);
+    out->PutInt(static_cast<int>(e.estimator));
+    out->PutInt(e.UsesNetworkFilter() ? 1 : 0);
+    out->PutInt(e.transponder_nuisance ? 1 : 0);
+    out->PutInt(options.transponder.enabled ? 1 : 0);
+    out->PutInt(static_cast<std::int64_t>(options.network.fixed_transponders.size()));
+    out->PutInt(static_cast<int>(e.fixed_transponder_mode));
+  }
+
+  PipelineCheckpoint Capture() const {
     PipelineCheckpoint cp;
     cp.blocks = counters.blocks;
     cp.data_time = data_time;
@@ -269,6 +299,7 @@ struct Pipeline::Impl {
     const TransponderFilter& tf = transponders.filter();
     for (std::size_t a = 0; a < registry.size(); ++a) {
       const auto ai = static_cast<AircraftIndex>(a);
+      cp.aircraft.push_back(registry.Name(ai));
       if (ai >= static_cast<AircraftIndex>(tf.size()) || tf.updates(ai) == 0) continue;
       TransponderEstimate t;
       t.bias_m = tf.bias(ai);
@@ -277,44 +308,128 @@ struct Pipeline::Impl {
       t.updates = tf.updates(ai);
       cp.transponders.push_back({registry.Name(ai), t});
     }
+    auto section = [&](const char* name) -> StateOut {
+      cp.state.push_back({name, {}});
+      return StateOut(&cp.state.back().values);
+    };
+    {
+      StateOut o = section(kSectionPipeline);
+      PutConfiguration(&o);
+      clock_blocks.Save(&o);
+      clock.Save(&o);
+      o.Put(data_time);
+    }
+    {
+      StateOut o = section(kSectionPublication);
+      publication.Save(&o);
+    }
+    {
+      StateOut o = section(kSectionAircraft);
+      aircraft.Save(&o);
+    }
+    {
+      StateOut o = section(kSectionTransponders);
+      transponders.Save(&o);
+    }
+    {
+      StateOut o = section(BankSection());
+      bank->Save(&o);
+    }
+    {
+      StateOut o = section(kSectionFixed);
+      fixed.Save(&o);
+    }
     return cp;
   }
 
-  bool Resume(const PipelineCheckpoint& cp, std::string* error) {
+  PipelineCheckpoint Checkpoint() const {
+    if (!keep_boundary) {
+      keep_boundary = true;
+      return Capture();
+    }
+    return have_boundary() ? boundary : Capture();
+  }
+  [[nodiscard]] bool have_boundary() const { return !boundary.state.empty(); }
+
+  // The full state into this (fresh) pipeline; false with *why when it
+  // does not fit (this pipeline is then discarded).
+  bool LoadState(const PipelineCheckpoint& cp, std::string* why) {
+    auto fail = [&](const std::string& m) {
+      *why = m;
+      return false;
+    };
+    const int n = ctx.n_radars;
+    if (cp.radars.size() != static_cast<std::size_t>(n)) return fail("the radars differ from the configuration's");
+    for (int r = 0; r < n; ++r)
+      if (cp.radars[r].id != options.network.radars[r].id) return fail("the radars differ from the configuration's");
+    for (std::size_t a = 0; a < cp.aircraft.size(); ++a)
+      if (registry.Intern(cp.aircraft[a]) != static_cast<AircraftIndex>(a))
+        return fail("aircraft numbering differs (identities already interned in another order)");
+    auto find = [&](const char* name) -> const std::vector<double>* {
+      for (const auto& s : cp.state)
+        if (s.name == name) return &s.values;
+      return nullptr;
+    };
+    auto load = [&](const char* name, auto&& loader) {
+      const std::vector<double>* v = find(name);
+      if (v == nullptr) return fail(std::string("no ") + name + " section");
+      StateIn in(*v);
+      if (!loader(&in) || !in.done()) return fail(std::string(name) + " section does not fit this configuration");
+      return true;
+    };
+    std::vector<double> config;
+    StateOut co(&config);
+    PutConfiguration(&co);
+    const bool ok =
+        load(kSectionPipeline,
+             [&](StateIn* in) {
+               for (double c : config)
+                 if (in->Get() != c) return false;
+               if (!clock_blocks.Load(in) || !clock.Load(in)) return false;
+               data_time = in->Get();
+               return in->ok() && !std::isnan(data_time);
+             }) &&
+        load(kSectionPublication, [&](StateIn* in) { return publication.Load(in); }) &&
+        load(kSectionAircraft, [&](StateIn* in) { return aircraft.Load(in); }) &&
+        load(kSectionTransponders, [&](StateIn* in) { return transponders.Load(in, pairs.size()); }) &&
+        load(BankSection(), [&](StateIn* in) { return bank->Load(in); }) &&
+        load(kSectionFixed, [&](StateIn* in) { return fixed.Load(in); });
+    if (!ok) return false;
+    if (registry.size() > 0) EnsureAircraft(static_cast<AircraftIndex>(registry.size() - 1));
+    counters.blocks = cp.blocks;
+    return true;
+  }
+
+  // Conservative resume from the published estimates alone (no full state).
+  bool ResumeEstimates(const PipelineCheckpoint& cp, std::string* error) {
     auto fail = [&](const std::string& m) {
       if (error) *error = m;
       return false;
     };
-    if (clock_blocks.started() || counters.plots_in > 0) return fail("resume must come before the first plot");
     const int n = ctx.n_radars;
     std::vector<char> have(n, 0);
-    std::vector<Mat3> info(n, Mat3::Zero());
     std::vector<const RadarEstimate*> found(n, nullptr);
     for (const auto& cr : cp.radars) {
       const RadarIndex r = options.network.Find(cr.id);
       if (r < 0 || cr.estimate.status == EstimateStatus::kNoEstimate) continue;
       const RadarEstimate& e = cr.estimate;
-      if (!e.bias.vec().allFinite() || !InvertSpd3(e.covariance, &info[r]))
+      Mat3 info;
+      if (!e.bias.vec().allFinite() || !InvertSpd3(e.covariance, &info))
         return fail("radar " + cr.id + ": estimate or covariance not finite / not positive definite");
       have[r] = 1;
       found[r] = &cr.estimate;  // the last entry of a radar wins
     }
+    // The corrections apply at once; the filters start afresh, as at a first
+    // start (linearised at the restored corrections). The file has no joint
+    // state, and a prior made from the per-radar marginals is not
+    // conservative: besides the dropped correlations, each live aircraft's
+    // delay prior is already inside those marginals and would be counted
+    // again by its new delay slot (measured: σ_ΔR 0.79× the uninterrupted
+    // run's even with the information divided by the number of radars).
+    // Starting afresh only loses information: no σ smaller. The published
+    // estimates stay until the filters publish their own.
     for (int r = 0; r < n; ++r)
       if (have[r]) publication.Restore(r, *found[r]);
-    // Filters start from the checkpointed estimates as priors.
-    bank->Resume(have, info);
-    for (const auto& t : cp.transponders) {
-      if (!std::isfinite(t.estimate.bias_m) || !(t.estimate.sigma_m > 0.0) || !std::isfinite(t.estimate.sigma_m))
-        return fail("transponder " + t.aircraft + ": bias or sigma not finite / not positive");
-      const AircraftIndex a = registry.Intern(t.aircraft);
-      if (a < 0) continue;
-      EnsureAircraft(a);
-      transponders.Restart(a, t.estimate.bias_m, t.estimate.sigma_m * t.estimate.sigma_m);
-      TransponderFilter::State st = transponders.filter().state(a);
-      st.plots = t.estimate.plots;
-      st.updates = std::max<std::int64_t>(t.estimate.updates, 1);
-      transponders.filter().SetState(a, st);
-    }
     counters.blocks = cp.blocks;
     return true;
   }
@@ -341,6 +456,10 @@ struct Pipeline::Impl {
   TimeS data_time = -std::numeric_limits<double>::infinity();  ///< latest accepted plot time (segment)
   bool finishing = false;  ///< FireBlock called by Finish() for the partial last block
   std::vector<BlockReport> reports;  ///< fired, not yet taken
+  mutable bool keep_boundary = false;  ///< Checkpoint() was called: keep the boundary state
+  PipelineCheckpoint boundary;         ///< the state at the last block boundary
+  bool full_state = false;             ///< the last Resume restored the full state
+  std::string resume_note;             ///< why it did not
   CorrectedPlot scratch;             ///< the corrected plot when the caller wants none
 };
 
@@ -364,8 +483,37 @@ TimeS Pipeline::TrackHorizon(const Plot& plot) const {
 void Pipeline::Finish() { impl_->Finish(); }
 PipelineCheckpoint Pipeline::Checkpoint() const { return impl_->Checkpoint(); }
 bool Pipeline::Resume(const PipelineCheckpoint& checkpoint, std::string* error) {
-  return impl_->Resume(checkpoint, error);
+  Impl& cur = *impl_;
+  if (cur.clock_blocks.started() || cur.counters.plots_in > 0) {
+    if (error) *error = "resume must come before the first plot";
+    return false;
+  }
+  const bool keep = cur.keep_boundary;
+  std::string why = "no full state in the checkpoint (an older version)";
+  if (!checkpoint.state.empty()) {
+    // Loaded into a fresh pipeline, kept only when all of it fits: a
+    // checkpoint is resumed whole or not at all.
+    auto fresh = std::make_unique<Impl>(cur.options, cur.projection);
+    for (std::size_t a = 0; a < cur.registry.size(); ++a)
+      (void)fresh->registry.Intern(cur.registry.Name(static_cast<AircraftIndex>(a)));
+    if (fresh->LoadState(checkpoint, &why)) {
+      fresh->keep_boundary = keep;
+      fresh->full_state = true;
+      impl_ = std::move(fresh);
+      return true;
+    }
+  }
+  auto fresh = std::make_unique<Impl>(cur.options, cur.projection);
+  for (std::size_t a = 0; a < cur.registry.size(); ++a)
+    (void)fresh->registry.Intern(cur.registry.Name(static_cast<AircraftIndex>(a)));
+  if (!fresh->ResumeEstimates(checkpoint, error)) return false;
+  fresh->keep_boundary = keep;
+  fresh->resume_note = why;
+  impl_ = std::move(fresh);
+  return true;
 }
+bool Pipeline::resumed_full_state() const { return impl_->full_state; }
+const std::string& Pipeline::resume_note() const { return impl_->resume_note; }
 std::vector<BlockReport> Pipeline::TakeReports() {
   std::vector<BlockReport> out;
   if (!impl_->reports.empty()) out.swap(impl_->reports);

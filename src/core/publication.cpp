@@ -3,6 +3,7 @@
 
 #include "ssrbias/core/fixed_transponder.hpp"
 #include "ssrbias/core/pipeline.hpp"
+#include "ssrbias/core/state_stream.hpp"
 
 namespace ssrbias {
 
@@ -71,6 +72,45 @@ void Publication::Restore(RadarIndex r, const RadarEstimate& e) {
   table_.estimate[r] = e;
   table_.estimate[r].pairs_in_block = 0;
   table_.estimated[r] = 1;
+}
+
+void Publication::Save(StateOut* out) const {
+  out->PutInt(ctx_.n_radars);
+  for (int r = 0; r < ctx_.n_radars; ++r) {
+    const RadarEstimate& e = table_.estimate[r];
+    out->PutMatrix(table_.bias[r].vec());
+    out->PutMatrix(e.bias.vec());
+    out->PutMatrix(e.covariance);
+    out->PutInt(static_cast<int>(e.status));
+    out->PutInt(e.pairs_in_block);
+    out->PutInt(e.blocks_without_data);
+    out->PutInt(table_.estimated[r]);
+    out->PutInt(constrained_[r]);
+  }
+}
+
+bool Publication::Load(StateIn* in) {
+  if (in->GetInt(0, 1 << 20) != ctx_.n_radars) return false;
+  CorrectionTable t(ctx_.n_radars);
+  std::vector<char> constrained(ctx_.n_radars, 0);
+  for (int r = 0; r < ctx_.n_radars; ++r) {
+    RadarEstimate& e = t.estimate[r];
+    Vec3 b, eb;
+    in->GetFinite(b);
+    in->GetFinite(eb);
+    in->GetFinite(e.covariance);
+    t.bias[r] = RadarBias::FromVec(b);
+    e.bias = RadarBias::FromVec(eb);
+    e.status = static_cast<EstimateStatus>(in->GetInt(0, static_cast<int>(EstimateStatus::kStale)));
+    e.pairs_in_block = static_cast<int>(in->GetInt(0, 1ll << 31));
+    e.blocks_without_data = static_cast<int>(in->GetInt(0, 1ll << 31));
+    t.estimated[r] = static_cast<char>(in->GetBool());
+    constrained[r] = static_cast<char>(in->GetBool());
+  }
+  if (!in->ok()) return false;
+  table_ = std::move(t);
+  constrained_ = std::move(constrained);
+  return true;
 }
 
 }  // namespace ssrbias

@@ -2,6 +2,7 @@
 #include "ssrbias/core/radar_filter.hpp"
 
 #include "ssrbias/core/arrow_solver.hpp"
+#include "ssrbias/core/state_stream.hpp"
 
 #include <Eigen/Dense>
 
@@ -57,6 +58,28 @@ void RadarFilter::Resume(const Vec3& x, const Mat3& P) {
   Y_ = Y;
   P_ = P;
   updates_ = std::max(updates_, 1);
+}
+
+void RadarFilter::Save(StateOut* out) const {
+  out->PutInt(updates_);
+  out->PutMatrix(x_);
+  out->PutMatrix(Y_);
+  out->PutMatrix(P_);
+}
+
+bool RadarFilter::Load(StateIn* in) {
+  const int updates = static_cast<int>(in->GetInt(0, 1ll << 31));
+  Vec3 x;
+  Mat3 Y, P;
+  in->GetFinite(x);
+  in->GetFinite(Y);
+  in->GetFinite(P);
+  if (!in->ok()) return false;
+  updates_ = updates;
+  x_ = x;
+  Y_ = Y;
+  P_ = P;
+  return true;
 }
 
 }  // namespace ssrbias

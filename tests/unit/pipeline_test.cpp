@@ -291,8 +291,8 @@ TEST(Pipeline, ResumeFromACheckpointKeepsTheEstimates) {
     while (ti < sc.tracks.size() && sc.tracks[ti].time_s <= pl.time_s) p.OnTrack(sc.tracks[ti++]);
     CorrectedPlot c;
     ASSERT_EQ(p.Process(pl, &c), Reject::kNone);
-    if (first_plot) {  // corrected with the checkpointed biases at once
-      const RadarBias& b = cp.radars[pl.radar].estimate.bias;
+    if (first_plot) {  // corrected with the checkpointed biases at once (or the block this plot closed)
+      const RadarBias& b = p.has_reports() ? p.radar_estimate(pl.radar).bias : cp.radars[pl.radar].estimate.bias;
       EXPECT_NEAR(c.azimuth_corrected_rad, WrapTwoPi(pl.azimuth_rad - b.azimuth_bias_rad), 1e-15);
       first_plot = false;
     }

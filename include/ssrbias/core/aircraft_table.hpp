@@ -17,6 +17,9 @@
 
 namespace ssrbias {
 
+class StateOut;
+class StateIn;
+
 class AircraftTable {
  public:
   explicit AircraftTable(const PipelineContext& ctx) : ctx_(ctx) {}
@@ -61,6 +64,11 @@ class AircraftTable {
       ac = Aircraft{};
     }
   }
+
+  /// Checkpoint (state_stream.hpp): every aircraft's kinematics, height
+  /// memory and activity, as they are.
+  void Save(StateOut* out) const;
+  bool Load(StateIn* in);
 
  private:
   struct Aircraft {

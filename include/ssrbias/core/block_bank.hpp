@@ -23,6 +23,8 @@ namespace ssrbias {
 
 struct Counters;
 struct BlockReport;
+class StateOut;
+class StateIn;
 
 /// What the current block has seen so far, per radar and in all.
 struct BlockTally {
@@ -81,6 +83,15 @@ class BlockBank {
   /// Warm restart: radar r's filters start from (table.bias[r], info[r]) for
   /// every r with have[r]; the configured diffuse prior otherwise.
   virtual void Resume(const std::vector<char>& have, const std::vector<Mat3>& info) = 0;
+  /// Checkpoint (state_stream.hpp), at a block boundary (after Fire and
+  /// EndBlock, before the next plot): everything the bank carries to the
+  /// next block — the time filters' full state, each aircraft's delay slots
+  /// and the plots it keeps for pairing or grouping.
+  virtual void Save(StateOut* out) const = 0;
+  /// Restores what Save wrote into a bank of the same configuration before
+  /// any data. False when it does not fit (the bank may then be partly
+  /// loaded: the caller discards it).
+  virtual bool Load(StateIn* in) = 0;
 
   // Fixed transponders, centralised (only the network bank takes them).
   /// A delay slot for a fixed transponder (prior: its calibration); -1 when

@@ -3,6 +3,7 @@
 // gives the same estimates (DESIGN "Data flow").
 #pragma once
 
+#include "ssrbias/core/state_stream.hpp"
 #include "ssrbias/core/types.hpp"
 
 #include <cmath>
@@ -45,6 +46,22 @@ class BlockClock {
   void Step() { ++current_; }
   /// A new epoch (NetworkClock::kJump): the next plot starts counting again.
   void Restart() { started_ = false; }
+  /// Checkpoint (state_stream.hpp): the period (a checkpoint of another T
+  /// does not fit) and the current block.
+  void Save(StateOut* out) const {
+    out->Put(T_);
+    out->PutInt(started_ ? 1 : 0);
+    out->PutInt(current_);
+  }
+  bool Load(StateIn* in) {
+    const double T = in->Get();
+    const bool started = in->GetBool();
+    const auto current = in->GetInt(-static_cast<std::int64_t>(kMaxIndex), static_cast<std::int64_t>(kMaxIndex));
+    if (!in->ok() || T != T_) return false;
+    started_ = started;
+    current_ = current;
+    return true;
+  }
 
  private:
   static constexpr std::int64_t kMaxEmptyBlocks = 10000;  // a larger time jump restarts block counting

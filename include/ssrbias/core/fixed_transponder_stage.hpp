@@ -33,6 +33,10 @@ class FixedTransponderStage {
   void Fire(double dt, std::vector<char>* updated, std::vector<Candidate>* cand);
   /// Fixed-transponder plots radar r has seen since the start.
   [[nodiscard]] std::int64_t plots(RadarIndex r) const { return radar_plots_[r]; }
+  /// Checkpoint (state_stream.hpp), at a block boundary: the plot counts and,
+  /// distributed, each radar's filter (centralised slots are the bank's).
+  void Save(StateOut* out) const;
+  bool Load(StateIn* in);
 
  private:
   static constexpr int kUnresolved = -2;  // identity lookup not done yet

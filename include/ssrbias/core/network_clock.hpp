@@ -21,6 +21,7 @@
 #pragma once
 
 #include "ssrbias/core/pipeline_context.hpp"
+#include "ssrbias/core/state_stream.hpp"
 #include "ssrbias/core/types.hpp"
 
 #include <cmath>
@@ -59,6 +60,39 @@ class NetworkClock {
   [[nodiscard]] TimeS now() const { return now_; }
   /// Epoch changes so far.
   [[nodiscard]] std::int64_t jumps() const { return jumps_; }
+
+  /// Checkpoint (state_stream.hpp): the network's time and each radar's.
+  void Save(StateOut* out) const {
+    out->PutInt(started_ ? 1 : 0);
+    out->Put(now_);
+    out->PutInt(jumps_);
+    out->PutInt(static_cast<std::int64_t>(radar_.size()));
+    for (const Radar& r : radar_) {
+      out->PutInt(r.on_time_once ? 1 : 0);
+      out->Put(r.last);
+      out->PutInt(r.pending);
+      out->Put(r.pending_last);
+    }
+  }
+  bool Load(StateIn* in) {
+    const bool started = in->GetBool();
+    const double now = in->Get();
+    const auto jumps = in->GetInt(0, 1ll << 52);
+    if (in->GetInt(0, 1 << 20) != static_cast<std::int64_t>(radar_.size()) || !in->ok()) return false;
+    std::vector<Radar> radar(radar_.size());
+    for (Radar& r : radar) {
+      r.on_time_once = in->GetBool();
+      r.last = in->Get();
+      r.pending = static_cast<int>(in->GetInt(0, 1ll << 31));
+      r.pending_last = in->Get();
+    }
+    if (!in->ok() || std::isnan(now)) return false;
+    started_ = started;
+    now_ = now;
+    jumps_ = jumps;
+    radar_ = std::move(radar);
+    return true;
+  }
 
  private:
   struct Radar {

@@ -51,6 +51,8 @@ constexpr int kMaxSlotRadars = 16;
 /// radar and the members': kMaxGroupRadars + 1).
 constexpr int kMaxGroupRadars = 8;
 class PlotGroup;
+class StateOut;
+class StateIn;
 
 /// Sparse 3N-vector: a few radar blocks of three.
 struct SparseCoupling {
@@ -187,6 +189,13 @@ class NetworkFilter {
   /// Warm restart (checkpoint): the biases x (3N) with information `info`
   /// (3N×3N) become the prior of the radar biases (before any data).
   void Resume(const Eigen::VectorXd& x, const Eigen::MatrixXd& info);
+  /// Checkpoint (state_stream.hpp): the whole joint state as it stands
+  /// between blocks — x, Λ_rr with every cross-radar block, S and P as they
+  /// are (no recomputation: a restart continues bit for bit), every delay
+  /// slot with its coupling to the radars, the free list in its order.
+  void Save(StateOut* out) const;
+  /// False (the filter unchanged) when the state does not fit this filter.
+  bool Load(StateIn* in);
 
  private:
   struct Slot {

@@ -37,6 +37,8 @@ class NetworkFilterBank final : public BlockBank {
   void EndBlock() override { ++lin_epoch_; }
   [[nodiscard]] Mat6 PairCovariance(int pair) const override;
   void Resume(const std::vector<char>& have, const std::vector<Mat3>& info) override;
+  void Save(StateOut* out) const override;
+  bool Load(StateIn* in) override;
 
   int AddFixedTransponderSlot(double info, double delay_m) override;
   [[nodiscard]] double SlotBias(int slot) const override { return net_->slot_bias(slot); }

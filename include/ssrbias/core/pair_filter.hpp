@@ -18,6 +18,9 @@
 
 namespace ssrbias {
 
+class StateOut;
+class StateIn;
+
 class PairFilter {
  public:
   PairFilter(RadarIndex i, RadarIndex j, const Mat6& prior_information, double slot_prior_information);
@@ -61,6 +64,11 @@ class PairFilter {
   [[nodiscard]] const Mat6& information_rr() const { return Lrr_; }
   [[nodiscard]] const std::vector<Slot>& slots() const { return slots_; }
   void Restore(const Vec6& x, const Mat6& Lrr, std::vector<Slot> slots, int updates);
+  /// Checkpoint (state_stream.hpp): x, Λ_rr, S and P as they are, every slot
+  /// (aircraft, delay, coupling) and the free list in its order, so that a
+  /// restart continues bit for bit. Load: false (unchanged) when it does not fit.
+  void Save(StateOut* out) const;
+  bool Load(StateIn* in, AircraftIndex n_aircraft);
 
  private:
   /// x ← x + Λ⁻¹ν with ν_b given for the slots in touched (zero elsewhere).

@@ -42,6 +42,8 @@ class PairFilterBank final : public BlockBank {
   void Retire(AircraftIndex a) override;
   [[nodiscard]] Mat6 PairCovariance(int pair) const override;
   void Resume(const std::vector<char>& have, const std::vector<Mat3>& info) override;
+  void Save(StateOut* out) const override;
+  bool Load(StateIn* in) override;
 
  private:
   static constexpr int kMaxRadarsPerAircraft = 8;  // most recent plot kept per radar

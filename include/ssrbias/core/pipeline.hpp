@@ -84,10 +84,17 @@ struct Counters {
   [[nodiscard]] std::int64_t plots_rejected() const;
 };
 
-/// What a restart must not lose (DESIGN `state.checkpoint`): each radar's
-/// published estimate and each aircraft's transponder delay. Identities are
-/// by name, so a checkpoint survives a change of radar order or aircraft
-/// numbering.
+/// What a restart must not lose (DESIGN `state.checkpoint`): the whole state
+/// the pipeline carries from one block to the next, taken at a block
+/// boundary — the joint filter's biases with their full covariance (every
+/// cross-radar block), each aircraft's delay state with its coupling to the
+/// radar biases, the pair filters' 6×6 states, the §7 transponder EKFs, the
+/// aircraft kinematics and the clocks (`state`, one section per stage, in
+/// the registry's aircraft numbering `aircraft`). A restart from it at the
+/// boundary continues exactly as the uninterrupted run. The published
+/// estimates (`radars`, `transponders`) are there too, readable and for a
+/// checkpoint without `state` (an older version, or a configuration the
+/// state does not fit): that one is resumed conservatively (see Resume).
 struct PipelineCheckpoint {
   std::int64_t blocks = 0;  ///< blocks fired before the checkpoint
   TimeS data_time = 0.0;    ///< data time of the last block
@@ -101,6 +108,14 @@ struct PipelineCheckpoint {
     TransponderEstimate estimate;
   };
   std::vector<Transponder> transponders;
+  /// Aircraft identities in registry index order (the numbering of `state`).
+  std::vector<std::string> aircraft;
+  /// One stage's state (state_stream.hpp): name and numbers.
+  struct Section {
+    std::string name;
+    std::vector<double> values;
+  };
+  std::vector<Section> state;  ///< empty: estimates only
 };
 
 class Pipeline {
@@ -131,16 +146,31 @@ class Pipeline {
   /// End of data: fires the block in progress if it holds any data.
   void Finish();
 
-  /// The state to write after a block (see PipelineCheckpoint).
+  /// The state to write after a block (see PipelineCheckpoint): the state
+  /// as of the last block boundary. The first call turns on keeping that
+  /// boundary state (a copy taken when a block fires, on the block path,
+  /// never per plot); before the first boundary after it, the state as it
+  /// is now (before data: exact; mid-block: without the block's
+  /// accumulated information — a restart from it has less information,
+  /// never more).
   [[nodiscard]] PipelineCheckpoint Checkpoint() const;
-  /// Warm restart: before the first plot, resume from a checkpoint. The
-  /// radars' corrections apply at once and their filters start from the
-  /// checkpointed estimates and covariances as priors (cross-radar
-  /// correlations and per-aircraft couplings are not kept: a restart costs
-  /// a little information, never the estimate). Radars and aircraft are
-  /// matched by name; unknown ones are skipped. False (*error says why)
-  /// when called after data or with a malformed checkpoint.
+  /// Warm restart, before the first plot. With the full state (`state`) of
+  /// the same configuration (radars in the same order, scheme, estimator,
+  /// block period, aircraft numbering consistent with the registry): every
+  /// stage continues where the checkpoint left it — at a boundary, exactly
+  /// the uninterrupted run. Otherwise (no state: an older file; or a state
+  /// that does not fit, resumed_note() says why) conservatively from the
+  /// published estimates: the corrections apply at once, the filters start
+  /// afresh as at a first start (a prior built from per-radar marginals
+  /// would drop the correlations and count each live aircraft's delay prior
+  /// twice: more certain than the uninterrupted run). False (*error says
+  /// why) when called after data or with a malformed checkpoint; the
+  /// pipeline is then unchanged.
   bool Resume(const PipelineCheckpoint& checkpoint, std::string* error);
+  /// The last Resume restored the full state.
+  [[nodiscard]] bool resumed_full_state() const;
+  /// Why the last Resume fell back to the estimates (empty otherwise).
+  [[nodiscard]] const std::string& resume_note() const;
 
   /// The reports of the blocks fired since the last call, oldest first
   /// (moved out; empty, without allocating, when none fired).

@@ -40,6 +40,10 @@ class Publication {
 
   /// Warm restart: radar r publishes `e` at once (the corrections apply).
   void Restore(RadarIndex r, const RadarEstimate& e);
+  /// Checkpoint (state_stream.hpp): the table as published and the guards'
+  /// state (staleness count, constrained K), every radar.
+  void Save(StateOut* out) const;
+  bool Load(StateIn* in);
 
  private:
   void PublishRadar(RadarIndex r, Candidate c, const Candidate& ftc, bool updated, const BlockTally& tally,

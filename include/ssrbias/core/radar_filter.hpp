@@ -13,6 +13,9 @@
 
 namespace ssrbias {
 
+class StateOut;
+class StateIn;
+
 class RadarFilter {
  public:
   /// prior_info: diagonal prior information (weak) about the biases, zero mean.
@@ -26,6 +29,9 @@ class RadarFilter {
   [[nodiscard]] int updates() const { return updates_; }
   /// Warm restart from a checkpointed estimate (x, P): the prior becomes it.
   void Resume(const Vec3& x, const Mat3& P);
+  /// Checkpoint (state_stream.hpp): x, Y, P and the update count as they are.
+  void Save(StateOut* out) const;
+  bool Load(StateIn* in);
 
  private:
   Vec3 x_ = Vec3::Zero();
