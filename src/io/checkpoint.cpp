@@ -3,14 +3,19 @@
 
 #include "ssrbias/io/text.hpp"
 
+#include <dirent.h>
 #include <fcntl.h>
+#include <signal.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -75,13 +80,42 @@ std::string EndLine(const std::string& body, std::size_t radars, std::size_t tra
   return buf;
 }
 
+// Version 3: the counts of all four kinds of record.
+std::string EndLine3(const std::string& body, std::size_t radars, std::size_t transponders, std::size_t aircraft,
+                     std::size_t states) {
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "end %zu %zu %zu %zu %016" PRIx64 "\n", radars, transponders, aircraft, states,
+                Fnv1a(body));
+  return buf;
+}
+
+// A double exactly as it is: 17 significant digits (nan, inf, -inf spelled so).
+void PutDouble(std::string* out, double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  out->append(buf);
+}
+
+// strtod of a whole token (istream >> double reads neither "nan" nor "inf").
+bool ParseDouble(const std::string& token, double* v) {
+  if (token.empty()) return false;
+  char* end = nullptr;
+  errno = 0;
+  *v = std::strtod(token.c_str(), &end);
+  // ERANGE on underflow still gives the (subnormal) value printed: kept;
+  // on overflow the token was not one of ours.
+  return end == token.c_str() + token.size() && !(errno == ERANGE && std::isinf(*v));
+}
+
 }  // namespace
 
 std::string CheckpointToText(const PipelineCheckpoint& cp) {
   std::ostringstream os;
   os.precision(17);
-  os << "ssrbias-checkpoint 2\n";
-  os << "blocks " << cp.blocks << " data_time " << cp.data_time << "\n";
+  os << "ssrbias-checkpoint 3\n";
+  std::string dt;
+  PutDouble(&dt, cp.data_time);  // -inf before the first plot
+  os << "blocks " << cp.blocks << " data_time " << dt << "\n";
   for (const auto& r : cp.radars) {
     const RadarEstimate& e = r.estimate;
     os << "radar " << Escape(r.id) << ' ' << ToString(e.status) << ' ' << e.bias.range_bias_m << ' '
@@ -94,11 +128,21 @@ std::string CheckpointToText(const PipelineCheckpoint& cp) {
     os << "transponder " << Escape(t.aircraft) << ' ' << t.estimate.bias_m << ' ' << t.estimate.sigma_m << ' '
        << t.estimate.plots << ' ' << t.estimate.updates << '\n';
   }
-  // Version 2: an end line with the record counts and a checksum of all that
-  // precedes it, so a file cut short, missing a line or with trailing bytes
-  // is refused instead of resumed silently.
   std::string body = os.str();
-  body += EndLine(body, cp.radars.size(), cp.transponders.size());
+  for (std::size_t a = 0; a < cp.aircraft.size(); ++a)
+    body += "aircraft " + std::to_string(a) + ' ' + Escape(cp.aircraft[a]) + '\n';
+  for (const auto& sec : cp.state) {
+    body += "state " + Escape(sec.name) + ' ' + std::to_string(sec.values.size());
+    for (double v : sec.values) {
+      body.push_back(' ');
+      PutDouble(&body, v);
+    }
+    body.push_back('\n');
+  }
+  // An end line with the record counts and a checksum of all that precedes
+  // it, so a file cut short, missing a line or with trailing bytes is
+  // refused instead of resumed silently.
+  body += EndLine3(body, cp.radars.size(), cp.transponders.size(), cp.aircraft.size(), cp.state.size());
   return body;
 }
 
@@ -127,26 +171,34 @@ std::optional<PipelineCheckpoint> ParseCheckpoint(const std::string& text, const
     ls >> kind;
     if (!header) {
       if (kind != "ssrbias-checkpoint" || !(ls >> version)) return fail("not an ssrbias checkpoint");
-      if (version != 1 && version != 2) return fail("version " + std::to_string(version) + " not supported (1, 2)");
+      if (version < 1 || version > 3) return fail("version " + std::to_string(version) + " not supported (1, 2, 3)");
       header = true;
       continue;
     }
     if (kind == "end") {
-      std::size_t radars = 0, transponders = 0;
+      std::size_t radars = 0, transponders = 0, aircraft = 0, states = 0;
       std::string sum;
-      if (version < 2 || !(ls >> radars >> transponders >> sum)) return fail("malformed end line");
-      if (radars != cp.radars.size() || transponders != cp.transponders.size())
-        return fail("incomplete: " + std::to_string(cp.radars.size()) + " radar and " +
-                    std::to_string(cp.transponders.size()) + " transponder lines, the end line says " +
-                    std::to_string(radars) + " and " + std::to_string(transponders));
-      if (EndLine(text.substr(0, line_start), radars, transponders) != line + "\n")
-        return fail("checksum mismatch (the file was altered or torn)");
+      if (version < 2 || !(ls >> radars >> transponders)) return fail("malformed end line");
+      if (version >= 3 && !(ls >> aircraft >> states)) return fail("malformed end line");
+      if (!(ls >> sum)) return fail("malformed end line");
+      if (radars != cp.radars.size() || transponders != cp.transponders.size() || aircraft != cp.aircraft.size() ||
+          states != cp.state.size())
+        return fail("incomplete: " + std::to_string(cp.radars.size()) + " radar, " +
+                    std::to_string(cp.transponders.size()) + " transponder, " + std::to_string(cp.aircraft.size()) +
+                    " aircraft and " + std::to_string(cp.state.size()) + " state lines, the end line says " +
+                    std::to_string(radars) + ", " + std::to_string(transponders) + ", " + std::to_string(aircraft) +
+                    " and " + std::to_string(states));
+      const std::string body = text.substr(0, line_start);
+      const std::string expect = version >= 3 ? EndLine3(body, radars, transponders, aircraft, states)
+                                              : EndLine(body, radars, transponders);
+      if (expect != line + "\n") return fail("checksum mismatch (the file was altered or torn)");
       ended = true;
       continue;
     }
     if (kind == "blocks") {
-      std::string dt;
-      if (!(ls >> cp.blocks >> dt >> cp.data_time) || dt != "data_time" || cp.blocks < 0)
+      std::string dt, tv;
+      if (!(ls >> cp.blocks >> dt >> tv) || dt != "data_time" || cp.blocks < 0 || !ParseDouble(tv, &cp.data_time) ||
+          std::isnan(cp.data_time))
         return fail("malformed blocks line");
     } else if (kind == "radar") {
       std::string id, status;
@@ -172,13 +224,36 @@ std::optional<PipelineCheckpoint> ParseCheckpoint(const std::string& text, const
       if (!std::isfinite(t.estimate.bias_m) || !(t.estimate.sigma_m > 0.0) || !std::isfinite(t.estimate.sigma_m))
         return fail("transponder " + QuoteForMessage(t.aircraft) + ": bias or sigma not finite / not positive");
       cp.transponders.push_back(std::move(t));
+    } else if (kind == "aircraft" && version >= 3) {
+      std::size_t index = 0;
+      std::string id, name;
+      if (!(ls >> index >> id) || index != cp.aircraft.size()) return fail("malformed aircraft line (index out of order)");
+      if (!Unescape(id, &name) || name.empty()) return fail("bad aircraft id");
+      cp.aircraft.push_back(std::move(name));
+    } else if (kind == "state" && version >= 3) {
+      std::string id, tok;
+      std::size_t count = 0;
+      PipelineCheckpoint::Section sec;
+      if (!(ls >> id >> count) || !Unescape(id, &sec.name) || sec.name.empty()) return fail("malformed state line");
+      if (count > text.size()) return fail("malformed state line (count)");
+      sec.values.reserve(count);
+      while (ls >> tok) {
+        double v = 0.0;
+        if (!ParseDouble(tok, &v)) return fail("state " + QuoteForMessage(sec.name) + ": not a number " + QuoteForMessage(tok));
+        sec.values.push_back(v);
+      }
+      if (sec.values.size() != count)
+        return fail("state " + QuoteForMessage(sec.name) + ": " + std::to_string(sec.values.size()) +
+                    " values, the line says " + std::to_string(count));
+      cp.state.push_back(std::move(sec));
     } else {
       return fail("unknown line " + QuoteForMessage(kind));
     }
   }
   if (!header) return fail("empty file");
-  // Version 1 files (before the end line) are read as they are, once: the next
-  // save writes version 2.
+  // Version 1 files (before the end line) are read as they are, once; versions
+  // 1 and 2 carry no full state and are resumed conservatively (Resume). The
+  // next save writes version 3.
   if (version >= 2 && !ended) return fail("incomplete: no end line (cut short?)");
   return cp;
 }
@@ -218,6 +293,11 @@ bool SaveCheckpoint(const std::string& path, const PipelineCheckpoint& cp, std::
     return fail("fsync " + tmp);
   }
   ::close(fd);
+  static const long pause_ms = [] {
+    const char* v = std::getenv("SSRBIAS_TEST_CHECKPOINT_PAUSE_MS");
+    return v != nullptr ? std::max(0L, std::strtol(v, nullptr, 10)) : 0L;
+  }();
+  if (pause_ms > 0) ::usleep(static_cast<useconds_t>(std::min(pause_ms, 10000L) * 1000));
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     const int saved = errno;
     ::unlink(tmp.c_str());
@@ -232,6 +312,41 @@ bool SaveCheckpoint(const std::string& path, const PipelineCheckpoint& cp, std::
     ::close(dfd);
   }
   return true;
+}
+
+int RemoveStaleCheckpointTemporaries(const std::string& path) {
+  const std::size_t slash = path.find_last_of('/');
+  const std::string dir = slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
+  const std::string prefix = (slash == std::string::npos ? path : path.substr(slash + 1)) + ".tmp.";
+  DIR* d = ::opendir(dir.c_str());
+  if (d == nullptr) return 0;
+  int removed = 0;
+  while (const dirent* e = ::readdir(d)) {
+    const std::string name = e->d_name;
+    if (name.compare(0, prefix.size(), prefix) != 0) continue;
+    const long pid = std::strtol(name.c_str() + prefix.size(), nullptr, 10);
+    if (pid <= 0 || (::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH)) {
+      if (::unlink((dir + "/" + name).c_str()) == 0) ++removed;
+    }
+  }
+  ::closedir(d);
+  return removed;
+}
+
+std::string MoveCheckpointAside(const std::string& path, std::string* error) {
+  if (error) error->clear();
+  for (int n = 1; n < 100000; ++n) {
+    const std::string aside = path + ".rejected-" + std::to_string(n);
+    struct stat st {};
+    if (::lstat(aside.c_str(), &st) == 0 || errno != ENOENT) continue;
+    if (std::rename(path.c_str(), aside.c_str()) != 0) {
+      if (error) *error = "state.checkpoint " + path + ": cannot move aside to " + aside + ": " + std::strerror(errno);
+      return {};
+    }
+    return aside;
+  }
+  if (error) *error = "state.checkpoint " + path + ": cannot move aside (no free .rejected-<n> name)";
+  return {};
 }
 
 std::optional<PipelineCheckpoint> LoadCheckpoint(const std::string& path, std::string* error) {

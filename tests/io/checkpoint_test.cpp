@@ -3,9 +3,15 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <limits>
 
 namespace ssrbias::io {
 namespace {
@@ -24,6 +30,10 @@ PipelineCheckpoint Sample() {
   r.estimate.status = EstimateStatus::kStale;
   cp.radars.push_back(r);
   cp.transponders.push_back({"track:1001", TransponderEstimate{48.5, 12.25, 300, 150}});
+  cp.aircraft = {"track:1001", "mode_s:4CA 2F1"};
+  cp.state.push_back({"bank.network", {1.0, -0.0, 0.1, 1e-300, 4.9e-324, 1.7976931348623157e308,
+                                       std::nan(""), -std::numeric_limits<double>::infinity(), 2.0 / 3.0}});
+  cp.state.push_back({"empty", {}});
   return cp;
 }
 
@@ -47,6 +57,44 @@ TEST(Checkpoint, RoundTripIsExact) {
   EXPECT_EQ(back->transponders[0].estimate.sigma_m, 12.25);
   EXPECT_EQ(back->transponders[0].estimate.plots, 300);
   EXPECT_EQ(back->transponders[0].estimate.updates, 150);
+  // The full state: every number exactly, NaN and infinities included.
+  EXPECT_EQ(back->aircraft, cp.aircraft);
+  ASSERT_EQ(back->state.size(), cp.state.size());
+  for (std::size_t k = 0; k < cp.state.size(); ++k) {
+    EXPECT_EQ(back->state[k].name, cp.state[k].name);
+    ASSERT_EQ(back->state[k].values.size(), cp.state[k].values.size());
+    for (std::size_t i = 0; i < cp.state[k].values.size(); ++i) {
+      const double a = cp.state[k].values[i], b = back->state[k].values[i];
+      EXPECT_TRUE(std::memcmp(&a, &b, sizeof a) == 0 || (std::isnan(a) && std::isnan(b))) << k << "," << i << ": " << a << " " << b;
+    }
+  }
+}
+
+// A refused file is kept for inspection under the first free .rejected-<n>.
+TEST(Checkpoint, RefusedFilesAreMovedAsideUnderFreshNames) {
+  const auto dir = std::filesystem::temp_directory_path() / "ssrbias_checkpoint_aside_test";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "state").string();
+  std::string error;
+  for (int n = 1; n <= 2; ++n) {
+    std::ofstream(path) << "torn " << n;
+    const std::string aside = MoveCheckpointAside(path, &error);
+    EXPECT_EQ(aside, path + ".rejected-" + std::to_string(n)) << error;
+    EXPECT_FALSE(std::filesystem::exists(path));
+  }
+  std::ifstream in(path + ".rejected-1");
+  std::string first((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(first, "torn 1");  // never overwritten
+  EXPECT_TRUE(MoveCheckpointAside(path, &error).empty());  // nothing there: says so
+  EXPECT_NE(error.find("cannot move aside"), std::string::npos) << error;
+  // Temporaries of writers that are gone are removed, a live one's kept.
+  std::ofstream(path + ".tmp.999999999.0") << "x";
+  std::ofstream(path + ".tmp." + std::to_string(::getpid()) + ".7") << "x";
+  EXPECT_EQ(RemoveStaleCheckpointTemporaries(path), 1);
+  EXPECT_FALSE(std::filesystem::exists(path + ".tmp.999999999.0"));
+  EXPECT_TRUE(std::filesystem::exists(path + ".tmp." + std::to_string(::getpid()) + ".7"));
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Checkpoint, SaveReplacesAtomicallyAndLoadSaysWhenThereIsNone) {
@@ -93,9 +141,14 @@ TEST(Checkpoint, CompletenessCheckRefusesWhatIsMissing) {
   std::string altered = text;
   altered[radar_at + 10] = altered[radar_at + 10] == '1' ? '2' : '1';
   EXPECT_FALSE(ParseCheckpoint(altered, "state", &error));
-  // A version 1 file (before the end line) is still read once after an upgrade.
-  std::string v1 = text.substr(0, end_at);
-  v1.replace(v1.find("checkpoint 2"), 12, "checkpoint 1");
+  // A version 1 file (before the end line; no full state) is still read once
+  // after an upgrade.
+  PipelineCheckpoint estimates_only = cp;
+  estimates_only.aircraft.clear();
+  estimates_only.state.clear();
+  const std::string text1 = CheckpointToText(estimates_only);
+  std::string v1 = text1.substr(0, text1.rfind("end "));
+  v1.replace(v1.find("checkpoint 3"), 12, "checkpoint 1");
   EXPECT_TRUE(ParseCheckpoint(v1, "state", &error)) << error;
 }
 
@@ -119,7 +172,7 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         Bad{"empty", "", "empty file"},
         Bad{"not_ours", "hello 1\n", "not an ssrbias checkpoint"},
-        Bad{"version", "ssrbias-checkpoint 3\n", "version 3 not supported"},
+        Bad{"version", "ssrbias-checkpoint 4\n", "version 4 not supported"},
         Bad{"blocks", "ssrbias-checkpoint 1\nblocks -1 data_time 0\n", "malformed blocks line"},
         Bad{"radar_short", "ssrbias-checkpoint 1\nradar R1 valid 1 2\n", "malformed radar line"},
         Bad{"radar_cov", "ssrbias-checkpoint 1\nradar R1 valid 1 2 3 1 0 0 0 1 0 0 0\n", "malformed radar covariance"},
@@ -133,6 +186,11 @@ INSTANTIATE_TEST_SUITE_P(
         Bad{"unknown_escaped", "ssrbias-checkpoint 1\n\x1b[2Jplot 1 2 3\n", "unknown line \"\\x1b[2Jplot\""},
         Bad{"status_escaped", "ssrbias-checkpoint 1\nradar R1 \x1b]0;x\x07 1 2 3 1 0 0 0 1 0 0 0 1\n",
             "unknown status \"\\x1b]0;x\\x07\""},
+        Bad{"state_count", "ssrbias-checkpoint 3\nstate bank.network 3 1 2\n", "2 values, the line says 3"},
+        Bad{"state_number", "ssrbias-checkpoint 3\nstate bank.network 2 1 x\n", "not a number \"x\""},
+        Bad{"state_in_v2", "ssrbias-checkpoint 2\nstate bank.network 1 1\n", "unknown line \"state\""},
+        Bad{"aircraft_order", "ssrbias-checkpoint 3\naircraft 1 track:1\n", "index out of order"},
+        Bad{"no_end_v3", "ssrbias-checkpoint 3\naircraft 0 track:1\n", "no end line"},
         Bad{"tp_id_escaped", "ssrbias-checkpoint 1\ntransponder a%0Ab 5 0 1 1\n", "transponder \"a\\nb\": bias or sigma"}),
     [](const auto& info) { return std::string(info.param.name); });
 
