@@ -269,18 +269,28 @@ Service::Impl::Impl(ServiceOptions o)
   // service: it is set aside and the service starts from no estimate.
   if (!cfg.state.checkpoint.empty()) {
     std::string error;
+    io::RemoveStaleCheckpointTemporaries(cfg.state.checkpoint);
     const auto cp = io::LoadCheckpoint(cfg.state.checkpoint, &error);
+    bool refused = !cp && !error.empty();
     if (cp) {
       if (pipeline.Resume(*cp, &error)) {
-        spdlog::info("resumed from {}: {} radars, {} transponders, block {}", cfg.state.checkpoint,
-                     cp->radars.size(), cp->transponders.size(), cp->blocks);
+        if (pipeline.resumed_full_state()) {
+          spdlog::info("resumed from {}: {} radars, {} transponders, block {} (full state)", cfg.state.checkpoint,
+                       cp->radars.size(), cp->transponders.size(), cp->blocks);
+        } else {
+          spdlog::warn("resumed from {}: {} radars, block {} (estimates only, conservative: {})",
+                       cfg.state.checkpoint, cp->radars.size(), cp->blocks, pipeline.resume_note());
+        }
       } else {
-        spdlog::error("{}: {}; starting from no estimate", cfg.state.checkpoint, error);
+        error = cfg.state.checkpoint + ": " + error;
+        refused = true;
       }
-    } else if (!error.empty()) {
-      const std::string aside = cfg.state.checkpoint + ".bad";
-      std::rename(cfg.state.checkpoint.c_str(), aside.c_str());
-      spdlog::error("{}; moved to {}, starting from no estimate", error, aside);
+    }
+    if (refused) {  // kept for inspection, never resumed
+      std::string merror;
+      const std::string aside = io::MoveCheckpointAside(cfg.state.checkpoint, &merror);
+      if (aside.empty()) spdlog::error("{}; {}; starting from no estimate", error, merror);
+      else spdlog::error("{}; moved aside to {}, starting from no estimate", error, aside);
     }
     // Written once now: an unwritable state directory is found at start, not
     // after the first hour of data (the state resumed, or none, is kept).
