@@ -88,3 +88,22 @@ if(TARGET ssrbiasd AND TARGET ssrbias-sim AND SSRBIAS_PYTHON)
   set_tests_properties(dds.sim_config_runs_with_the_daemon PROPERTIES
     RUN_SERIAL TRUE TIMEOUT 90 SKIP_RETURN_CODE 77 LABELS "dds;integration")
 endif()
+
+# Issue 9 (restarts): ssrbiasd with state.checkpoint killed with SIGKILL 21
+# times at seeded random moments (inside checkpoint writes too) while
+# ssrbias-replay --dds feeds it: every restart resumes the full state, the
+# checkpoint is never torn, no σ ends below the uninterrupted run's; a file
+# cut short is refused and moved aside.
+if(TARGET ssrbiasd AND TARGET ssrbias-replay AND TARGET ssrbias-sim AND SSRBIAS_PYTHON)
+  add_test(NAME dds.checkpoint_kill_loop
+    COMMAND ${SSRBIAS_PYTHON} ${SSRBIAS_DDS_TEST_DIR}/checkpoint_kill_test.py
+      --daemon $<TARGET_FILE:ssrbiasd>
+      --replay $<TARGET_FILE:ssrbias-replay>
+      --sim $<TARGET_FILE:ssrbias-sim>
+      --scenario ${PROJECT_SOURCE_DIR}/config/scenarios/network_4radar.yaml
+      --profiles ${PROJECT_SOURCE_DIR}/config/dds_profiles_loopback.xml
+      --domain 0
+      --work ${CMAKE_CURRENT_BINARY_DIR}/dds_checkpoint_kill)
+  set_tests_properties(dds.checkpoint_kill_loop PROPERTIES
+    RUN_SERIAL TRUE TIMEOUT 180 LABELS "dds;integration")
+endif()
