@@ -151,7 +151,7 @@ def write_config(base_yaml, path, domain, profiles, checkpoint, block_period_s):
         fail("no estimation.block_period_s in %s" % base_yaml)
     text = "\n".join(out) + "\n"
     text += ("\n# DDS on loopback only (test).\ndds:\n  domain_id: %d\n  profiles_file: %s\n"
-             "  participant_profile: ssrbias_participant\nlogging:\n  level: info\n  status_period_s: 0.2\n"
+             "  participant_profile: ssrbias_participant\n  mode: replay\nlogging:\n  level: info\n  status_period_s: 0.2\n"
              "ops:\n  metrics_listen: \"\"\nstate:\n  checkpoint: %s\n" % (domain, profiles, checkpoint))
     with open(path, "w") as f:
         f.write(text)
