@@ -65,8 +65,22 @@ void DefineOptions(ssrbias::apps::CommandLine* cli, ReplayArgs* args) {
   app.add_option("--corrected", args->corrected,
                  "every plot + range_corrected_m,azimuth_corrected_deg,transponder_bias_m,x_m,y_m,status")
       ->type_name("X.csv")->check(NonEmpty());
+  CLI::Option* asterix_out =
+      app.add_option("--asterix-out", args->asterix_out,
+                     "ASTERIX output: the corrected plots as CAT048 (the input record with I048/040 replaced, "
+                     "or encoded from CSV) and a CAT063 sensor status per radar per block (raw data blocks)")
+          ->type_name("FILE")->check(NonEmpty());
+  app.add_option("--asterix-source", args->asterix_source,
+                 "with --asterix-out: the data source (I063/010) ssrbias reports under (default 0/0)")
+      ->type_name("SAC/SIC")->needs(asterix_out)->check(CLI::Validator(
+          [](std::string& s) {
+            ssrbias::io::asterix::DataSource d;
+            return ssrbias::io::asterix::ParseDataSource(s, &d) ? std::string() : std::string("expected SAC/SIC, each 0..255");
+          },
+          "SAC/SIC"));
   CLI::Option* dds =
       app.add_flag("--dds", args->dds, "publish the plots (and tracks) onto DDS instead")->disable_flag_override();
+  asterix_out->excludes(dds);
   app.add_option("--speed", args->speed, "with --dds: F x real time, 0 = as fast as possible (default 1)")
       ->type_name("F")->check(ssrbias::apps::NonNegativeNumber("0 = as fast as possible"))->needs(dds);
   app.add_option("--log-level", args->log_level, "trace|debug|info|warn|error|critical|off (default: the config's)")
@@ -169,6 +183,8 @@ int Run(const ReplayArgs& args) {
   }
 
   ssrbias::io::OfflineFiles files{args.plots, args.tracks, args.summary, args.estimates, args.corrected, args.asterix};
+  files.asterix_out = args.asterix_out;
+  (void)ssrbias::io::asterix::ParseDataSource(args.asterix_source, &files.asterix_system);  // checked by the parser
   ssrbias::io::OfflineResult result;
   try {
     result = ssrbias::io::RunOffline(config, files, hooks, projection);
@@ -206,6 +222,15 @@ int Run(const ReplayArgs& args) {
     }
     log->warn("rejected plots by reason: {}", by_reason);
   }
+  if (!args.asterix_out.empty()) {
+    const auto& o = result.asterix_out;
+    log->info("{}: {} corrected CAT048, {} CAT048 copied unchanged, {} CAT063, {} data blocks, {} bytes", args.asterix_out,
+              o.cat048, o.cat048_copied, o.cat063, o.blocks, o.bytes);
+    if (o.unencodable > 0) {
+      log->warn("{}: {} plot(s) not writable as CAT048 (a value outside its item), forwarded unchanged or left out",
+                args.asterix_out, o.unencodable);
+    }
+  }
   for (const auto& r : s.radars) {
     const auto& e = r.estimate;
     log->info("radar {}: {} range_bias_m {:.2f} range_gain {:.3e} azimuth_bias_deg {:.4f}", r.id,
@@ -223,6 +248,7 @@ int main(int argc, char** argv) {
       kProgram,
       "--config C.yaml (--plots P.csv [--tracks T.csv] | --asterix FILE)\n"
       "                      [--summary S.json] [--estimates E.csv] [--corrected X.csv]\n"
+      "                      [--asterix-out FILE [--asterix-source SAC/SIC]]\n"
       "                      [--dds [--speed F]] [--log-level L] [--quiet] [--help] [--version]",
       "Runs the SSR bias-estimation pipeline offline over a plot file, in data time,\n"
       "deterministically, and writes the final estimates and the corrected plots;\n"

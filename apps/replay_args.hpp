@@ -1,6 +1,7 @@
 // Command line of ssrbias-replay as a plain struct (DESIGN "Command lines"):
 //   ssrbias-replay --config C.yaml --plots P.csv [--tracks T.csv]
 //                  [--summary S.json] [--estimates E.csv] [--corrected X.csv]
+//                  [--asterix-out FILE [--asterix-source SAC/SIC]]
 //                  [--dds [--speed F]] [--log-level L] [--quiet] [--help] [--version]
 // parsed with CLI11 (apps/replay.cpp, apps/cli.hpp).
 #pragma once
@@ -17,6 +18,8 @@ struct ReplayArgs {
   std::string summary;    ///< --summary ("" = not written)
   std::string estimates;  ///< --estimates
   std::string corrected;  ///< --corrected
+  std::string asterix_out;     ///< --asterix-out: corrected CAT048 + CAT063 per radar per block
+  std::string asterix_source = "0/0";  ///< --asterix-source: I063/010 of that output
   std::string log_level;  ///< --log-level ("" = the config's logging.level)
   bool quiet = false;     ///< --quiet: errors only, no progress bar
   bool dds = false;       ///< --dds: publish the file onto DDS instead of running offline

@@ -203,6 +203,83 @@ bool EncodeCat048(const Cat048Report& r, std::vector<std::uint8_t>* out, std::st
   return true;
 }
 
+bool EncodeCat062(const Cat062Track& t, std::vector<std::uint8_t>* out, std::string* error) {
+  RecordBuilder b;
+  if (t.source) {  // I062/010
+    b.Item(1);
+    b.Byte(t.source->sac);
+    b.Byte(t.source->sic);
+  }
+  if (t.service_id) {  // I062/015
+    b.Item(3);
+    b.Byte(*t.service_id);
+  }
+  if (t.time_of_day_s) {  // I062/070
+    std::uint32_t raw = 0;
+    if (!TimeOfDay(*t.time_of_day_s, &raw)) return Fail(error, "I062/070: time of day outside [0, 86400) s");
+    b.Item(4);
+    b.U24(raw);
+  }
+  if (t.lat_deg || t.lon_deg) {  // I062/105, 180/2^25 °
+    if (!t.lat_deg || !t.lon_deg) return Fail(error, "I062/105: latitude and longitude go together");
+    std::int64_t lat = 0, lon = 0;
+    constexpr double kLsb = 180.0 / 33554432.0;
+    if (!Quantise(*t.lat_deg, kLsb, -(std::int64_t{1} << 31), (std::int64_t{1} << 31) - 1, &lat) ||
+        !Quantise(*t.lon_deg, kLsb, -(std::int64_t{1} << 31), (std::int64_t{1} << 31) - 1, &lon)) {
+      return Fail(error, "I062/105: position not finite");
+    }
+    b.Item(5);
+    const auto la = static_cast<std::uint32_t>(lat), lo = static_cast<std::uint32_t>(lon);
+    b.U16(la >> 16); b.U16(la);
+    b.U16(lo >> 16); b.U16(lo);
+  }
+  if (t.x_m || t.y_m) {  // I062/100, 0.5 m
+    if (!t.x_m || !t.y_m) return Fail(error, "I062/100: x and y go together");
+    std::int64_t x = 0, y = 0;
+    if (!Quantise(*t.x_m, 0.5, -(1 << 23), (1 << 23) - 1, &x) || !Quantise(*t.y_m, 0.5, -(1 << 23), (1 << 23) - 1, &y)) {
+      return Fail(error, "I062/100: position outside ±4194 km");
+    }
+    b.Item(6);
+    b.U24(static_cast<std::uint32_t>(x) & 0xFFFFFFU);
+    b.U24(static_cast<std::uint32_t>(y) & 0xFFFFFFU);
+  }
+  if (t.vx_mps || t.vy_mps) {  // I062/185, 0.25 m/s
+    if (!t.vx_mps || !t.vy_mps) return Fail(error, "I062/185: vx and vy go together");
+    std::int64_t vx = 0, vy = 0;
+    if (!Quantise(*t.vx_mps, 0.25, -32768, 32767, &vx) || !Quantise(*t.vy_mps, 0.25, -32768, 32767, &vy)) {
+      return Fail(error, "I062/185: velocity outside ±8192 m/s");
+    }
+    b.Item(7);
+    b.U16(static_cast<std::uint32_t>(vx) & 0xFFFFU);
+    b.U16(static_cast<std::uint32_t>(vy) & 0xFFFFU);
+  }
+  if (t.mode_3a) {  // I062/060
+    if (t.mode_3a->code > 07777) return Fail(error, "I062/060: Mode 3/A code beyond 7777 octal");
+    b.Item(9);
+    b.U16(Mode3ABits(*t.mode_3a));
+  }
+  if (t.aircraft_address) {  // I062/380: primary subfield with ADR only
+    if (*t.aircraft_address > 0xFFFFFFU) return Fail(error, "I062/380: address beyond 24 bits");
+    b.Item(11);
+    b.Byte(0x80U);
+    b.U24(*t.aircraft_address);
+  }
+  if (t.track_number) {  // I062/040
+    b.Item(12);
+    b.U16(*t.track_number);
+  }
+  b.Item(13);  // I062/080: confirmed, multisensor, no extension
+  b.Byte(0x00U);
+  if (t.flight_level) {  // I062/136
+    std::int64_t fl = 0;
+    if (!Quantise(*t.flight_level, 0.25, -32768, 32767, &fl)) return Fail(error, "I062/136: flight level out of range");
+    b.Item(17);
+    b.U16(static_cast<std::uint32_t>(fl) & 0xFFFFU);
+  }
+  b.AppendTo(out);
+  return true;
+}
+
 bool EncodeCat063(const Cat063Status& s, std::vector<std::uint8_t>* out, std::string* error) {
   RecordBuilder b;
   if (s.source) {  // I063/010

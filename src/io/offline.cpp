@@ -67,10 +67,17 @@ OfflineResult RunOfflineAsterix(const ServiceConfig& config, const OfflineFiles&
     corrected.emplace(files.corrected, present);
   }
   if (!files.summary.empty()) CheckWritable(files.summary);
+  std::optional<asterix::OutputRecording> asterix_out;
+  if (!files.asterix_out.empty()) {
+    asterix_out.emplace(files.asterix_out, config.pipeline.network.radars, files.asterix_system);
+    feed.SetForwardUnusable(true);  // CAT048 records that are no plot still go out, unchanged
+  }
   auto write_blocks = [&] {
     if (!pipeline->has_reports()) return;
-    for (const BlockReport& report : pipeline->TakeReports())
+    for (const BlockReport& report : pipeline->TakeReports()) {
       if (estimates) estimates->Write(report);
+      if (asterix_out) asterix_out->stream().Block(report);
+    }
   };
   CorrectedPlot out;
   ReadStats plot_stats;
@@ -79,23 +86,33 @@ OfflineResult RunOfflineAsterix(const ServiceConfig& config, const OfflineFiles&
       (void)pipeline->OnTrack(feed.track().record.track);  // refusals counted by the core
       continue;
     }
+    if (kind == AsterixFeed::Kind::kForward) {
+      if (asterix_out) asterix_out->stream().CopyRecord(feed.record().bytes);
+      continue;
+    }
     if (kind != AsterixFeed::Kind::kPlot) continue;  // ADS-B (not an input yet)
     const AsterixPlot& ap = feed.plot();
     plot_stats.data_lines++;
     if (!ap.use_for_estimation) {
       if (corrected) corrected->WriteAsMeasured(ap.record.text, "simulated_or_test");
+      if (asterix_out) asterix_out->stream().CopyRecord(feed.record().bytes);
       continue;
     }
     plot_stats.records++;
-    (void)pipeline->Process(ap.record.plot, corrected ? &out : nullptr);
+    (void)pipeline->Process(ap.record.plot, (corrected || asterix_out) ? &out : nullptr);
     write_blocks();
     if (corrected) corrected->Write(ap.record.text, out);
+    if (asterix_out) asterix_out->stream().CorrectedFromRecord(feed.record().bytes, out);
   }
   pipeline->Finish();
   write_blocks();
   if (estimates) estimates->Close();
   if (corrected) corrected->Close();
   OfflineResult result;
+  if (asterix_out) {
+    asterix_out->Close();
+    result.asterix_out = asterix_out->stream().stats();
+  }
   result.summary = MakeSummary(*pipeline, plot_stats, ReadStats{});
   if (!files.summary.empty()) WriteSummaryJson(files.summary, result.summary);
   result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
@@ -148,11 +165,23 @@ OfflineResult RunOffline(const ServiceConfig& config, const OfflineFiles& files,
     // Fail now, not after an hour of data, if the summary cannot be written.
     CheckWritable(files.summary);
   }
+  std::optional<asterix::OutputRecording> asterix_out;
+  if (!files.asterix_out.empty()) {
+    for (const RadarSite& r : radars) {
+      if (r.sac < 0 || r.sic < 0) {
+        throw ConfigError(config.path + ": radar " + QuoteForMessage(r.id) +
+                          " has no sac/sic: --asterix-out needs them to write its plots as CAT048");
+      }
+    }
+    asterix_out.emplace(files.asterix_out, radars, files.asterix_system);
+  }
   // Block reports come back as values after Process/Finish.
   auto write_blocks = [&] {
     if (!pipeline->has_reports()) return;
-    for (const BlockReport& report : pipeline->TakeReports())
+    for (const BlockReport& report : pipeline->TakeReports()) {
       if (estimates) estimates->Write(report);
+      if (asterix_out) asterix_out->stream().Block(report);
+    }
   };
 
   // Last accepted time per radar, only to word the time-backwards message.
@@ -180,11 +209,18 @@ OfflineResult RunOffline(const ServiceConfig& config, const OfflineFiles& files,
     const PlotRecord& record = merge.plot();
     if (record.forward_only) {  // counted and reported by the reader
       if (corrected) corrected->WriteAsMeasured(record.text, ToString(record.reason));
+      if (asterix_out) {  // as measured, when its values fit CAT048 at all (else counted)
+        CorrectedPlot as_measured;
+        as_measured.plot = record.plot;
+        as_measured.status = PlotStatus::kNotFinite;
+        asterix_out->stream().CorrectedFromCsv(record.text, as_measured);
+      }
       continue;
     }
-    const Reject r = pipeline->Process(record.plot, corrected ? &out : nullptr);
+    const Reject r = pipeline->Process(record.plot, (corrected || asterix_out) ? &out : nullptr);
     write_blocks();
     if (corrected) corrected->Write(record.text, out);  // every plot, with its status
+    if (asterix_out) asterix_out->stream().CorrectedFromCsv(record.text, out);
     if (r == Reject::kNone) {
       last_time[record.plot.radar] = record.plot.time_s;
     } else if (hooks.on_issue) {
@@ -209,6 +245,10 @@ OfflineResult RunOffline(const ServiceConfig& config, const OfflineFiles& files,
   if (estimates) estimates->Close();
   if (corrected) corrected->Close();
   OfflineResult result;
+  if (asterix_out) {
+    asterix_out->Close();
+    result.asterix_out = asterix_out->stream().stats();
+  }
   result.summary = MakeSummary(*pipeline, plots.stats(), tracks ? tracks->stats() : ReadStats{});
   if (!files.summary.empty()) WriteSummaryJson(files.summary, result.summary);
   if (hooks.on_progress) hooks.on_progress({plots.bytes_consumed(), plots.size_bytes(), plots.stats().data_lines});

@@ -23,6 +23,11 @@ namespace ssrbias::io::asterix {
 [[nodiscard]] bool EncodeCat048(const Cat048Report& report, std::vector<std::uint8_t>* out,
                                 std::string* error);
 
+/// Appends one CAT062 system track record: I062/010, /015, /070, /105 or
+/// /100, /185, /060, /380 (subfield ADR only), /040, /080 (one octet: a
+/// confirmed track) and /136, each when present (I062/080 always).
+[[nodiscard]] bool EncodeCat062(const Cat062Track& track, std::vector<std::uint8_t>* out, std::string* error);
+
 /// Appends one CAT063 record. I063/080 needs both range gain and range bias.
 [[nodiscard]] bool EncodeCat063(const Cat063Status& status, std::vector<std::uint8_t>* out,
                                 std::string* error);

@@ -10,6 +10,7 @@
 
 #include "ssrbias/core/pipeline.hpp"
 #include "ssrbias/core/projection.hpp"
+#include "ssrbias/io/asterix_out.hpp"
 #include "ssrbias/io/config.hpp"
 #include "ssrbias/io/csv_reader.hpp"
 #include "ssrbias/io/summary.hpp"
@@ -30,6 +31,12 @@ struct OfflineFiles {
   /// An ASTERIX recording (raw blocks, "final", pcap or pcapng) instead of
   /// `plots`/`tracks`: CAT048 plots, CAT062 track velocities (asterix_feed.hpp).
   std::string asterix;
+  /// ASTERIX output (asterix_out.hpp): the corrected plots as CAT048 (the
+  /// input's bytes with I048/040 replaced, or encoded fully from CSV) and a
+  /// CAT063 per radar per block, raw data blocks. "" = not written.
+  std::string asterix_out;
+  /// I063/010 of that output: the data source ssrbias reports under.
+  asterix::DataSource asterix_system{};
 };
 
 struct OfflineProgress {
@@ -49,6 +56,7 @@ struct OfflineHooks {
 struct OfflineResult {
   Summary summary;
   double wall_seconds = 0.0;  ///< reading, processing and writing
+  asterix::OutputStats asterix_out;  ///< what went to files.asterix_out
 };
 
 /// Runs the whole file through a fresh Pipeline. All output files are opened
