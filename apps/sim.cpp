@@ -29,6 +29,7 @@ struct Args {
   std::string out;
   std::optional<std::uint64_t> seed;
   std::optional<std::uint64_t> plots_only;
+  std::string asterix;
 };
 
 double Seconds(std::chrono::steady_clock::time_point since) {
@@ -42,13 +43,15 @@ int main(int argc, char** argv) {
   using ssrbias::sim::SimOutput;
   Args args;
   ssrbias::apps::CommandLine cli(
-      "ssrbias-sim", "--scenario S.yaml --out DIR [--seed N] [--plots-only N] [--help] [--version]",
+      "ssrbias-sim", "--scenario S.yaml --out DIR [--seed N] [--plots-only N] [--asterix FILE] [--help] [--version]",
       "Simulates an SSR network scenario (radar biases, transponder delays, noise)\n"
       "and writes the service's inputs and the truth:\n"
       "  DIR/config.yaml   service config for the scenario (ssrbias-replay --config, ssrbiasd --config)\n"
       "  DIR/plots.csv     time_s,radar,range_m,azimuth_deg,track_id,mode_s,mode_3a,flight_level\n"
       "  DIR/tracks.csv    time_s,track_id,mode_s,mode_3a,vx_mps,vy_mps,x_m,y_m\n"
-      "  DIR/truth.json    true radar biases and transponder delays (summary JSON shape)",
+      "  DIR/truth.json    true radar biases and transponder delays (summary JSON shape)\n"
+      "  --asterix FILE    the same plots (and tracks) as an ASTERIX recording: CAT048, CAT062\n"
+      "                    (FILE.pcap / FILE.pcapng: UDP datagrams in a capture; else raw data blocks)",
       "Scenario format: include/ssrbias/sim/scenario_yaml.hpp; examples in config/scenarios/.\n"
       "Exit status: 0 success, 2 bad usage or input, 1 I/O failure.");
   CLI::App& app = cli.app();
@@ -67,6 +70,10 @@ int main(int argc, char** argv) {
                      "writes config.yaml and plots.csv only")
           ->type_name("N")
           ->check(ssrbias::apps::Count(false));
+  app.add_option("--asterix", args.asterix,
+                 "also write the run as an ASTERIX recording (CAT048 plots, CAT062 tracks); radars without "
+                 "sac/sic get SAC 25, SIC 1, 2, ... in config.yaml")
+      ->type_name("FILE")->check(ssrbias::apps::NonEmpty());
   if (const int rc = cli.Parse(argc, argv); rc >= 0) return rc;
   if (seed_opt->count() > 0) args.seed = seed_arg;
   if (plots_opt->count() > 0) args.plots_only = plots_only;
@@ -79,6 +86,7 @@ int main(int argc, char** argv) {
   // system: {projection: wgs84} scenarios run the exact ECEF forward model.
   if (ssrbias::sim::IsWgs84ScenarioFile(args.scenario)) {
     if (args.plots_only) return usage_error("--plots-only is not supported for wgs84 scenarios");
+    if (!args.asterix.empty()) return usage_error("--asterix is not supported for wgs84 scenarios yet");
     return ssrbias::sim::RunWgs84Simulator(args.scenario, args.out, args.seed, std::cout, std::cerr);
   }
 #endif
@@ -91,6 +99,17 @@ int main(int argc, char** argv) {
   }
   ssrbias::sim::Scenario& sc = file.scenario;
   const std::uint64_t seed = args.seed.value_or(sc.seed);
+  if (!args.asterix.empty()) {
+    // An ASTERIX source needs a data source identity; the simulation itself
+    // never reads it, so the plots are the same as without --asterix.
+    for (std::size_t r = 0; r < sc.radars.size(); ++r) {
+      ssrbias::RadarSite& site = sc.radars[r].site;
+      if (site.sac < 0 || site.sic < 0) {
+        site.sac = 25;
+        site.sic = static_cast<int>(r) + 1;
+      }
+    }
+  }
 
   const auto t0 = std::chrono::steady_clock::now();
   SimOutput out;
@@ -142,6 +161,11 @@ int main(int argc, char** argv) {
       ssrbias::sim::WritePlotsCsv(out, (dir / "plots.csv").string());
       ssrbias::sim::WriteTracksCsv(out, (dir / "tracks.csv").string());
       ssrbias::sim::WriteTextFile((dir / "truth.json").string(), ssrbias::sim::TruthJson(out));
+    }
+    if (!args.asterix.empty()) {
+      if (args.plots_only) out.plots.resize(std::min<std::size_t>(out.plots.size(), n_plots));
+      const auto [n48, n62] = ssrbias::sim::WriteAsterixRecording(out, args.asterix);
+      std::printf("ssrbias-sim: %zu CAT048 plots, %zu CAT062 tracks -> %s\n", n48, n62, args.asterix.c_str());
     }
   } catch (const std::exception& e) {
     std::cerr << "ssrbias-sim: " << e.what() << "\n";

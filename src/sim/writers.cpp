@@ -1,12 +1,16 @@
 // Writers of a simulated run: buffered, std::to_chars for every number.
 #include "ssrbias/sim/writers.hpp"
 
+#include "ssrbias/io/asterix_encode.hpp"
+
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <stdexcept>
 #include <string_view>
+#include <vector>
 
 namespace ssrbias::sim {
 namespace {
@@ -173,6 +177,111 @@ void WriteTracksCsv(const SimOutput& out, const std::string& path) {
     f.Put('\n');
   }
   f.Close();
+}
+
+std::pair<std::size_t, std::size_t> WriteAsterixRecording(const SimOutput& out, const std::string& path,
+                                                          int sdps_sac, int sdps_sic) {
+  namespace ax = io::asterix;
+  const auto& radars = out.options.network.radars;
+  for (const RadarSite& r : radars) {
+    if (r.sac < 0 || r.sac > 255 || r.sic < 0 || r.sic > 255)
+      throw std::runtime_error("radar " + r.id + " has no sac/sic: cannot write it as ASTERIX");
+  }
+  enum class Framing { kRaw, kPcap, kPcapng } framing = Framing::kRaw;
+  auto ends = [&path](std::string_view suffix) {
+    return path.size() >= suffix.size() && path.compare(path.size() - suffix.size(), suffix.size(), suffix) == 0;
+  };
+  if (ends(".pcap")) framing = Framing::kPcap;
+  if (ends(".pcapng")) framing = Framing::kPcapng;
+
+  std::vector<std::uint8_t> file, records, block;
+  if (framing == Framing::kPcap) ax::AppendPcapHeader(&file);
+  if (framing == Framing::kPcapng) ax::AppendPcapngHeader(&file);
+  // Pending data block: category, radar (-1 for tracks), second, first time.
+  int cat = -1, radar = -2;
+  double second = kNaN, block_time = 0.0;
+  auto flush = [&] {
+    if (records.empty()) return;
+    block.clear();
+    if (!ax::AppendDataBlock(cat, records, &block)) throw std::runtime_error(path + ": data block too long");
+    if (framing == Framing::kRaw) file.insert(file.end(), block.begin(), block.end());
+    if (framing == Framing::kPcap) ax::AppendPcapUdp(block_time, block, &file);
+    if (framing == Framing::kPcapng) ax::AppendPcapngUdp(block_time, block, &file);
+    records.clear();
+  };
+  auto start = [&](int c, int r, double t, std::size_t next_size) {
+    const double s = std::floor(t);
+    if (c != cat || r != radar || s != second || records.size() + next_size + 3 > 1400) {
+      flush();
+      cat = c;
+      radar = r;
+      second = s;
+      block_time = t;
+    }
+  };
+  auto tod = [](double t) { return t - ax::kSecondsPerDay * std::floor(t / ax::kSecondsPerDay); };
+  auto parse = [](const std::string& s, int base, std::uint32_t* v) {
+    if (s.empty()) return false;
+    char* end = nullptr;
+    const unsigned long x = std::strtoul(s.c_str(), &end, base);
+    if (*end != '\0' || x > 0xFFFFFFUL) return false;
+    *v = static_cast<std::uint32_t>(x);
+    return true;
+  };
+  std::vector<std::uint8_t> rec;
+  std::string error;
+  std::size_t n48 = 0, n62 = 0, ti = 0;
+  auto write_track = [&](std::size_t i) {
+    const TrackState& t = out.tracks[i];
+    const AircraftSpec& a = out.aircraft[static_cast<std::size_t>(t.aircraft)].spec;
+    ax::Cat062Track r;
+    r.source = ax::DataSource{static_cast<std::uint8_t>(sdps_sac), static_cast<std::uint8_t>(sdps_sic)};
+    r.time_of_day_s = tod(t.time_s);
+    r.x_m = out.track_positions[i].x();
+    r.y_m = out.track_positions[i].y();
+    r.vx_mps = t.vx_mps;
+    r.vy_mps = t.vy_mps;
+    std::uint32_t v = 0;
+    if (parse(a.mode_s, 16, &v)) r.aircraft_address = v;
+    if (parse(a.mode_3a, 8, &v) && v <= 07777) r.mode_3a = ax::Mode3A{static_cast<std::uint16_t>(v)};
+    if (parse(a.track_id, 10, &v) && v <= 0xFFFF) r.track_number = static_cast<std::uint16_t>(v);
+    rec.clear();
+    if (!ax::EncodeCat062(r, &rec, &error)) throw std::runtime_error(path + ": track " + a.track_id + ": " + error);
+    start(62, -1, t.time_s, rec.size());
+    records.insert(records.end(), rec.begin(), rec.end());
+    ++n62;
+  };
+  for (const Plot& p : out.plots) {
+    for (; ti < out.tracks.size() && out.tracks[ti].time_s <= p.time_s; ++ti) write_track(ti);
+    const AircraftSpec& a = out.aircraft[static_cast<std::size_t>(p.aircraft)].spec;
+    const RadarSite& site = radars[static_cast<std::size_t>(p.radar)];
+    ax::Cat048Report r;
+    r.source = ax::DataSource{static_cast<std::uint8_t>(site.sac), static_cast<std::uint8_t>(site.sic)};
+    r.time_of_day_s = tod(p.time_s);
+    ax::Cat048Descriptor d;
+    std::uint32_t v = 0;
+    const bool has_address = parse(a.mode_s, 16, &v);
+    if (has_address) r.aircraft_address = v;
+    d.typ = has_address ? 5 : 2;
+    r.descriptor = d;
+    r.range_m = p.range_m;
+    r.azimuth_deg = AzimuthDeg(p.azimuth_rad);
+    if (parse(a.mode_3a, 8, &v) && v <= 07777) r.mode_3a = ax::Mode3A{static_cast<std::uint16_t>(v)};
+    if (!std::isnan(p.flight_level)) r.flight_level = p.flight_level;
+    rec.clear();
+    if (!ax::EncodeCat048(r, &rec, &error)) {
+      throw std::runtime_error(path + ": plot at " + Shortest(p.time_s) + " s of radar " + site.id + ": " + error);
+    }
+    start(48, p.radar, p.time_s, rec.size());
+    records.insert(records.end(), rec.begin(), rec.end());
+    ++n48;
+  }
+  for (; ti < out.tracks.size(); ++ti) write_track(ti);
+  flush();
+  Out f(path);
+  f.Put(std::string_view(reinterpret_cast<const char*>(file.data()), file.size()));
+  f.Close();
+  return {n48, n62};
 }
 
 std::string TruthJson(const SimOutput& out) {

@@ -10,6 +10,7 @@
 #include <cstddef>
 #include <limits>
 #include <string>
+#include <utility>
 
 namespace ssrbias::sim {
 
@@ -27,6 +28,19 @@ void WritePlotsCsv(const SimOutput& out, const std::string& path,
                    std::size_t max_plots = std::numeric_limits<std::size_t>::max());
 /// tracks.csv: time_s,track_id,mode_s,mode_3a,vx_mps,vy_mps,x_m,y_m.
 void WriteTracksCsv(const SimOutput& out, const std::string& path);
+/// The run as an ASTERIX recording (DESIGN `ssrbias-sim --asterix`): CAT048
+/// target reports (I048/010 the radar's sac/sic, /140 time of day, /020 TYP 5
+/// Mode S roll-call or 2 SSR, /040, /070, /090, /220) and, when the run has a
+/// track feed, CAT062 system tracks (I062/010 `sdps`, /070, /100, /185,
+/// /060, /380 ADR, /040, /080), in time order: a track update whose time is
+/// <= a plot's comes before it (the offline replay's merge). Records share
+/// a data block per radar per second (tracks: per second), at most 1400 bytes.
+/// Framing by the file name: ".pcap" pcap, ".pcapng" pcapng (UDP datagrams to
+/// port 8600, captured at the block's data time), otherwise raw data blocks.
+/// Every radar needs sac/sic. Throws std::runtime_error (I/O, a value that
+/// does not fit its item). Returns {CAT048 records, CAT062 records}.
+std::pair<std::size_t, std::size_t> WriteAsterixRecording(const SimOutput& out, const std::string& path,
+                                                          int sdps_sac = 25, int sdps_sic = 100);
 /// truth.json, the shape of the summary JSON with σ = 0.
 std::string TruthJson(const SimOutput& out);
 void WriteTextFile(const std::string& path, const std::string& text);
