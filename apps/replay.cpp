@@ -141,10 +141,6 @@ int Run(const ReplayArgs& args) {
   const std::string level = args.quiet ? "error" : (args.log_level.empty() ? config.logging.level : args.log_level);
   const auto log = MakeLogger(level);
 
-  if (args.dds && !args.asterix.empty()) {
-    PrintError("--dds with --asterix: not supported yet (replay the recording offline, or convert it)");
-    return kExitBadInput;
-  }
   if (args.dds) {
 #ifdef SSRBIAS_HAVE_DDS
     return ssrbias::apps::RunReplayDds(args);

@@ -48,6 +48,7 @@ int RunReplayDds(const ReplayArgs& args) {
   options.config = config;
   options.plots = args.plots;
   options.tracks = args.tracks;
+  options.asterix = args.asterix;
   options.summary = args.summary;
   options.estimates = args.estimates;
   options.corrected = args.corrected;
@@ -80,11 +81,12 @@ int RunReplayDds(const ReplayArgs& args) {
   }
   // One machine-readable line (tests and the benchmark read it).
   std::printf(
-      "dds-replay: stream %08x plots_published %llu tracks_published %llu corrected_expected %lld "
+      "dds-replay: stream %08x plots_published %llu tracks_published %llu plots_not_published %llu corrected_expected %lld "
       "corrected_received %lld corrected_duplicates %lld blocks %lld estimates_missing %lld "
       "daemon_gaps %lld daemon_dropped %lld publish_s %.3f wall_s %.3f complete %d\n",
       r.stream, static_cast<unsigned long long>(r.plots_published),
-      static_cast<unsigned long long>(r.tracks_published), static_cast<long long>(r.corrected_expected),
+      static_cast<unsigned long long>(r.tracks_published), static_cast<unsigned long long>(r.plots_not_published),
+      static_cast<long long>(r.corrected_expected),
       static_cast<long long>(r.corrected_received), static_cast<long long>(r.corrected_duplicates),
       static_cast<long long>(r.blocks_expected), static_cast<long long>(r.estimates_missing),
       static_cast<long long>(r.daemon_gaps), static_cast<long long>(r.daemon_dropped), r.publish_seconds,

@@ -7,6 +7,8 @@
 #include "ssrbias/dds/entities.hpp"
 #include "ssrbias/dds/mapping.hpp"
 #include "ssrbias/dds/topics.hpp"
+#include "ssrbias/io/asterix_feed.hpp"
+#include "ssrbias/io/asterix_reader.hpp"
 #include "ssrbias/io/csv_writer.hpp"
 #include "ssrbias/io/summary.hpp"
 #include "ssrbias/io/text.hpp"
@@ -252,6 +254,10 @@ class ReplaySession {
 
   // ---- (1) inputs and outputs first, as offline: a bad path fails before any DDS
   void OpenFiles() {
+    if (!options_.asterix.empty()) {
+      OpenAsterix();
+      return;
+    }
     plots_.emplace(io::CsvLineSource::OpenFile(options_.plots), cfg_.pipeline.network, &aircraft_);
     if (!options_.tracks.empty()) tracks_.emplace(io::CsvLineSource::OpenFile(options_.tracks), &aircraft_);
     if (options_.on_issue) {
@@ -269,6 +275,31 @@ class ReplaySession {
     if (!options_.summary.empty()) io::WriteFileAtomically(options_.summary, "{}\n");
   }
 
+  void OpenOutputs(const std::array<bool, io::kPlotColumnCount>& present) {
+    if (!options_.estimates.empty()) {
+      std::vector<std::string> ids;
+      for (const RadarSite& r : radars_) ids.push_back(r.id);
+      estimates_.emplace(options_.estimates, std::move(ids));
+    }
+    if (!options_.corrected.empty()) corrected_.emplace(options_.corrected, present);
+    if (!options_.summary.empty()) io::WriteFileAtomically(options_.summary, "{}\n");
+  }
+
+  // --asterix: the recording through io::AsterixFeed, as the offline run reads it.
+  void OpenAsterix() {
+    asterix_reader_.emplace(options_.asterix);
+    feed_.emplace(&*asterix_reader_, cfg_.pipeline.network, &aircraft_);
+    if (options_.on_issue) feed_->SetIssueCallback(options_.on_issue);
+    std::array<bool, io::kPlotColumnCount> present{};
+    present.fill(true);
+    present[static_cast<int>(io::PlotColumn::kTrackId)] = false;  // as offline: CAT048 has no system track number
+    OpenOutputs(present);
+  }
+
+  [[nodiscard]] const std::string& InputName() const {
+    return feed_ ? asterix_reader_->name() : plots_->name();
+  }
+
   // ---- (2) DDS entities
   void CreateEntities() {
     participant_ = std::make_unique<Participant>(ParticipantOptionsFrom(cfg_, "ssrbias-replay"));
@@ -279,7 +310,7 @@ class ReplaySession {
           p.CreateWriter(p.Topic<msg::PlotPubSubType>(PlotsTopic(cfg_.dds, site.id)), kInputWriterProfile));
     }
     track_writer_ =
-        tracks_ ? p.CreateWriter(p.Topic<msg::TrackStatePubSubType>(cfg_.dds.tracks_topic), kInputWriterProfile)
+        (tracks_ || feed_) ? p.CreateWriter(p.Topic<msg::TrackStatePubSubType>(cfg_.dds.tracks_topic), kInputWriterProfile)
                 : nullptr;
     control_writer_ = p.CreateWriter(p.Topic<msg::StreamControlPubSubType>(cfg_.dds.control_topic), kControlWriterProfile);
 
@@ -336,7 +367,7 @@ class ReplaySession {
       spdlog::warn("ssrbiasd has already fired {} block(s): its state carries over, the outputs will not equal "
                    "an offline run (start a fresh daemon for that)", blocks_before_);
     }
-    spdlog::info("replaying {} as stream {:08x} at {}", options_.plots, result_.stream,
+    spdlog::info("replaying {} as stream {:08x} at {}", feed_ ? options_.asterix : options_.plots, result_.stream,
                  options_.speed > 0 ? io::FormatDouble(options_.speed) + "x real time" : std::string("full speed"));
   }
 
@@ -385,10 +416,17 @@ class ReplaySession {
   }
 
   void PublishTrack(const io::TrackRecord& track) {
-    // The reader interned "track:<id>"; the wire carries the id.
+    // The reader interned "track:<id>" (CSV) or "mode_s:<hex>" / "mode_3a:<oct>"
+    // (a CAT062 track linked by address); the wire carries the bare value.
     Identity id;
-    std::string name = aircraft_.Name(track.track.aircraft);
-    id.track_id = name.rfind("track:", 0) == 0 ? name.substr(6) : name;
+    const std::string name = aircraft_.Name(track.track.aircraft);
+    if (name.rfind("mode_s:", 0) == 0) {
+      id.mode_s = name.substr(7);
+    } else if (name.rfind("mode_3a:", 0) == 0) {
+      id.mode_3a = name.substr(8);
+    } else {
+      id.track_id = name.rfind("track:", 0) == 0 ? name.substr(6) : name;
+    }
     Pace(track.track.time_s);
     Announce();
     if (ToMsg(track.track, id, &tm_) == EdgeError::kNone) {
@@ -397,7 +435,8 @@ class ReplaySession {
       Write(track_writer_, &tm_);
       ++result_.tracks_published;
     } else {
-      spdlog::warn("{}:{}: track_id longer than 16 characters: not published", tracks_->name(), track.line);
+      spdlog::warn("{}:{}: track_id longer than 16 characters: not published",
+                   feed_ ? asterix_reader_->name() : tracks_->name(), track.line);
     }
   }
 
@@ -415,7 +454,7 @@ class ReplaySession {
     Announce();
     const RadarIndex r = record.plot.radar;
     if (ToMsg(record.plot, radars_[static_cast<std::size_t>(r)].id, id, &pm_, azimuth_deg) != EdgeError::kNone) {
-      spdlog::warn("{}:{}: an identity is longer than its DDS bound: not published", plots_->name(), record.line);
+      spdlog::warn("{}:{}: an identity is longer than its DDS bound: not published", InputName(), record.line);
       plot_seq_.push_back(0);
       return;
     }
@@ -432,6 +471,10 @@ class ReplaySession {
     tm_.stream(result_.stream);
     intern_.kind(msg::CONTROL_INTERN);
     intern_.stream(result_.stream);
+    if (feed_) {
+      PublishAsterix();
+      return;
+    }
     io::TimeMerge merge(&*plots_, tracks_ ? &*tracks_ : nullptr);
     for (io::TimeMerge::Kind kind; !stopped() && (kind = merge.Next()) != io::TimeMerge::Kind::kEnd;) {
       if (kind == io::TimeMerge::Kind::kTrack) {
@@ -444,6 +487,24 @@ class ReplaySession {
     if (tracks_ && !tracks_->read_error().empty()) throw io::IoError(tracks_->read_error());
     result_.plot_file = plots_->stats();
     if (tracks_) result_.track_file = tracks_->stats();
+  }
+
+  // Recording order, as io::RunOffline's --asterix run processes it.
+  void PublishAsterix() {
+    for (io::AsterixFeed::Kind kind; !stopped() && (kind = feed_->Next()) != io::AsterixFeed::Kind::kEnd;) {
+      if (kind == io::AsterixFeed::Kind::kTrack) {
+        PublishTrack(feed_->track().record);
+      } else if (kind == io::AsterixFeed::Kind::kPlot) {
+        ++result_.plot_file.data_lines;
+        if (!feed_->plot().use_for_estimation) {  // SIM/TST: offline keeps it out of the pipeline
+          plot_seq_.push_back(0);
+          ++result_.plots_not_published;
+          continue;
+        }
+        ++result_.plot_file.records;
+        PublishPlot(feed_->plot().record);
+      }
+    }
   }
 
   // ---- (5) everything acknowledged by the daemon's readers, then the end marker
@@ -515,6 +576,10 @@ class ReplaySession {
     if (!corrected_) return;
     // Second pass over the plot file: the same records in the same order, so
     // the rows carry the text as read, exactly like the offline writer's.
+    if (feed_) {
+      WriteCorrectedAsterix();
+      return;
+    }
     AircraftRegistry again;
     io::PlotCsvReader reader(io::CsvLineSource::OpenFile(options_.plots), cfg_.pipeline.network, &again);
     const auto& slots = rec_->corrected();
@@ -533,6 +598,36 @@ class ReplaySession {
       out.y_m = slots[s].y_m;
       out.height_source = slots[s].height_source;
       corrected_->Write(record.text, out);
+    }
+    corrected_->Close();
+  }
+
+  // Second pass over the recording, as the CSV's: rows in recording order.
+  void WriteCorrectedAsterix() {
+    AircraftRegistry again;
+    io::asterix::Reader reader(options_.asterix);
+    io::AsterixFeed feed(&reader, cfg_.pipeline.network, &again);
+    const auto& slots = rec_->corrected();
+    std::size_t i = 0;
+    CorrectedPlot out;
+    for (io::AsterixFeed::Kind kind; (kind = feed.Next()) != io::AsterixFeed::Kind::kEnd;) {
+      if (kind != io::AsterixFeed::Kind::kPlot) continue;
+      const io::AsterixPlot& ap = feed.plot();
+      const std::uint64_t s = i < plot_seq_.size() ? plot_seq_[i] : 0;
+      ++i;
+      if (!ap.use_for_estimation) {
+        corrected_->WriteAsMeasured(ap.record.text, "simulated_or_test");
+        continue;
+      }
+      if (s == 0 || s >= slots.size() || !slots[s].has) continue;  // refused by the daemon
+      out.plot = ap.record.plot;
+      out.range_corrected_m = slots[s].range_corrected_m;
+      out.azimuth_corrected_rad = slots[s].azimuth_corrected_rad;
+      out.transponder_bias_m = slots[s].transponder_bias_m;
+      out.x_m = slots[s].x_m;
+      out.y_m = slots[s].y_m;
+      out.height_source = slots[s].height_source;
+      corrected_->Write(ap.record.text, out);
     }
     corrected_->Close();
   }
@@ -574,6 +669,8 @@ class ReplaySession {
   AircraftRegistry aircraft_;
   std::optional<io::PlotCsvReader> plots_;
   std::optional<io::TrackCsvReader> tracks_;
+  std::optional<io::asterix::Reader> asterix_reader_;  // --asterix instead of plots_/tracks_
+  std::optional<io::AsterixFeed> feed_;
   std::optional<io::EstimatesCsvWriter> estimates_;
   std::optional<io::CorrectedCsvWriter> corrected_;
 

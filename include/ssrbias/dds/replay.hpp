@@ -36,8 +36,14 @@ namespace ssrbias::dds {
 
 struct ReplayDdsOptions {
   io::ServiceConfig config;
-  std::string plots;      ///< required
+  std::string plots;      ///< required unless `asterix`
   std::string tracks;     ///< "" = none
+  /// An ASTERIX recording instead of plots/tracks (io::AsterixFeed): its
+  /// CAT048 plots and CAT062 tracks are published in recording order, as the
+  /// offline --asterix run processes them. SIM/TST reports, which offline
+  /// keeps out of the pipeline, are not published (the corrected file shows
+  /// them as measured, as offline).
+  std::string asterix;
   std::string summary;    ///< outputs, "" = not written; any of them turns recording on
   std::string estimates;
   std::string corrected;
@@ -55,6 +61,7 @@ struct ReplayDdsResult {
   std::uint32_t stream = 0;
   std::uint64_t plots_published = 0;
   std::uint64_t tracks_published = 0;
+  std::uint64_t plots_not_published = 0;    ///< --asterix: SIM/TST reports (offline keeps them out too)
   bool recorded = false;                    ///< outputs were recorded
   bool complete = false;                    ///< every expected output arrived
   std::int64_t corrected_received = 0;      ///< distinct seqs

@@ -1,0 +1,293 @@
+#!/usr/bin/python3
+"""ASTERIX over DDS and UDP, loopback only (issue 11).
+
+--part replay: `ssrbias-replay --asterix REC --dds` into a fresh ssrbiasd
+    gives the offline `--asterix REC` run's estimates, corrected plots and
+    summary to 1e-9 (as dds_loopback_test.py does for --plots).
+--part bridge: the paper scenario's recording (ssrbias-sim --asterix) sent as
+    UDP datagrams to 127.0.0.1, one data block each, through
+    ssrbias-asterix-bridge into ssrbiasd, with malformed datagrams and an A/B
+    duplicate mixed in:
+      - the bridge counts the malformed datagrams and the duplicate, and
+        publishes every plot and track of the recording;
+      - the corrected CAT048 it sends back over UDP decode, one per plot, and
+        are byte for byte the offline `--asterix-out` records;
+      - its CAT063 are the offline run's for every block the live daemon fired
+        (all but the last, which offline fires at the end of the file);
+      - the daemon's current BiasEstimate (a late subscriber) equals the
+        offline estimate of that block to 1e-9.
+DDS: config/dds_profiles_loopback.xml (SHM + UDPv4 on 127.0.0.1), a random
+domain in [100, 230]; UDP: 127.0.0.1 only.
+"""
+import argparse
+import csv
+import json
+import os
+import random
+import shutil
+import signal
+import socket
+import subprocess
+import sys
+import threading
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+sys.path.insert(0, os.path.join(HERE, "..", "integration"))
+import dds_loopback_test as dl  # noqa: E402
+import asterix_py as ax  # noqa: E402
+from dds_loopback_test import log, fail, run, Daemon, write_config, compare_csv, compare_json, close  # noqa: E402
+
+
+def free_udp_port():
+    s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    s.bind(("127.0.0.1", 0))
+    port = s.getsockname()[1]
+    s.close()
+    return port
+
+
+class Collector:
+    """Datagrams arriving on a 127.0.0.1 port, on a thread."""
+
+    def __init__(self):
+        self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        self.sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 4 << 20)
+        self.sock.bind(("127.0.0.1", 0))
+        self.sock.settimeout(0.1)
+        self.port = self.sock.getsockname()[1]
+        self.datagrams = []
+        self.stop = False
+        self.thread = threading.Thread(target=self.loop, daemon=True)
+        self.thread.start()
+
+    def loop(self):
+        while not self.stop:
+            try:
+                self.datagrams.append(self.sock.recv(65536))
+            except socket.timeout:
+                pass
+
+    def records(self, cat, uap):
+        return [r for d in list(self.datagrams) for c, p in ax.blocks(d) if c == cat for r in ax.records(p, uap)]
+
+    def close(self):
+        self.stop = True
+        self.thread.join()
+        self.sock.close()
+
+
+def bridge_line(text):
+    for line in text.splitlines():
+        if line.startswith("asterix-bridge:"):
+            f = line.split()[1:]
+            return {f[i]: int(f[i + 1]) for i in range(0, len(f) - 1, 2)}
+    fail("no asterix-bridge line in:\n" + text)
+
+
+def part_replay(a, env, cfg, rec, w):
+    d = Daemon(a.daemon, cfg, env, os.path.join(w, "daemon_replay.log"))
+    p = run([a.replay, "--config", cfg, "--asterix", rec, "--summary", os.path.join(w, "dds_summary.json"),
+             "--estimates", os.path.join(w, "dds_estimates.csv"), "--corrected", os.path.join(w, "dds_corrected.csv"),
+             "--dds", "--speed", "0"], env, timeout=120)
+    line = dl.replay_line(p.stdout)
+    if line["complete"] != "1":
+        fail("replay --asterix --dds incomplete: %s" % line)
+    compare_csv("estimates (--asterix --dds)", os.path.join(w, "offline_estimates.csv"),
+                os.path.join(w, "dds_estimates.csv"), key_columns={"block", "radar", "status"})
+    compare_csv("corrected (--asterix --dds)", os.path.join(w, "offline_corrected.csv"),
+                os.path.join(w, "dds_corrected.csv"))
+    compare_json("summary (--asterix --dds)", json.load(open(os.path.join(w, "offline_summary.json"))),
+                 json.load(open(os.path.join(w, "dds_summary.json"))))
+    log("replay --asterix --dds: %s plots and %s tracks published; outputs equal the offline run's"
+        % (line["plots_published"], line["tracks_published"]))
+    d.stop()
+
+
+MALFORMED = [
+    b"",                                       # empty datagram
+    b"\x30\x00",                               # shorter than a block header
+    b"\x30\x00\x40\x80\x19",                   # LEN 64 past the end of the datagram
+    b"\x30\x00\x05\xff\xff",                   # FSPEC runs past the block
+    b"\x30\x00\x08\x10\x01\x02",               # I048/040 cut short (LEN 8 > 6 bytes)
+    b"\x30\x00\x03",                           # a block with no record
+    bytes([0x30, 0x00, 0x04, 0x01]),           # FX set, FSPEC cut
+]
+
+
+def part_bridge(a, env, cfg, rec, w):
+    data = open(rec, "rb").read()
+    blocks = []
+    i = 0
+    while i < len(data):
+        n = int.from_bytes(data[i + 1:i + 3], "big")
+        blocks.append(data[i:i + n])
+        i += n
+    off_out = open(os.path.join(w, "offline_out.ast"), "rb").read()
+    off048 = ax.all_records(off_out, 48, ax.CAT048)
+    off063 = ax.all_records(off_out, 63, ax.CAT063)
+    in048 = ax.all_records(data, 48, ax.CAT048)
+
+    d = Daemon(a.daemon, cfg, env, os.path.join(w, "daemon_bridge.log"))
+    corrected, status = Collector(), Collector()
+    port = free_udp_port()
+    blog = open(os.path.join(w, "bridge.log"), "w")
+    cmd = [a.bridge, "--config", cfg, "--listen", "127.0.0.1:%d" % port,
+           "--send-corrected", "127.0.0.1:%d" % corrected.port, "--send-status", "127.0.0.1:%d" % status.port,
+           "--source", "7/9", "--wait-for-daemon", "15", "--stats-period", "0"]
+    log("$ " + " ".join(cmd) + " &")
+    bridge = subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=blog, text=True)
+    dl.PROCS.append(bridge)
+    deadline = time.time() + 30
+    while "ssrbias-asterix-bridge running" not in open(os.path.join(w, "bridge.log")).read():
+        if bridge.poll() is not None or time.time() > deadline:
+            fail("the bridge did not start:\n" + open(os.path.join(w, "bridge.log")).read())
+        time.sleep(0.05)
+
+    tx = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    sent = malformed = 0
+    duplicate_records = 0
+    rng = random.Random(11)
+    spots = sorted(rng.sample(range(5, len(blocks) - 5), len(MALFORMED)))
+    dup_at = len(blocks) // 2
+    t0 = time.time()
+    for k, b in enumerate(blocks):
+        tx.sendto(b, ("127.0.0.1", port))
+        sent += 1
+        if k == dup_at:  # the A/B copy of the same block
+            tx.sendto(b, ("127.0.0.1", port))
+            sent += 1
+            duplicate_records = len(ax.records(b[3:], ax.CAT048)) if b[0] == 48 else -1
+        if k in spots:
+            tx.sendto(MALFORMED[spots.index(k)], ("127.0.0.1", port))
+            sent += 1
+            malformed += 1
+        time.sleep(0.0015)
+    log("sent %d datagrams (%d data blocks, %d malformed, 1 duplicate) in %.2f s"
+        % (sent, len(blocks), malformed, time.time() - t0))
+    if duplicate_records < 0:
+        fail("test set-up: the duplicated block is not CAT048")
+
+    want063 = len(off063) - len(set(it[4] for _, it in off063))  # every block but the last
+    deadline = time.time() + 60
+    while time.time() < deadline:
+        if len(corrected.records(48, ax.CAT048)) >= len(off048) and len(status.records(63, ax.CAT063)) >= want063:
+            break
+        time.sleep(0.1)
+    time.sleep(0.5)  # nothing more should come
+    bridge.send_signal(signal.SIGTERM)
+    out, _ = bridge.communicate(timeout=20)
+    blog.close()
+    if bridge.returncode != 0:
+        fail("bridge exit %d:\n%s" % (bridge.returncode, open(os.path.join(w, "bridge.log")).read()))
+    log(out.strip())
+    s = bridge_line(out)
+    got048 = corrected.records(48, ax.CAT048)
+    got063 = status.records(63, ax.CAT063)
+    corrected.close()
+    status.close()
+
+    # Counters.
+    if s["datagrams"] != sent:
+        fail("bridge counted %d datagrams, %d sent" % (s["datagrams"], sent))
+    if s["malformed"] < malformed - 1:  # the empty datagram holds no error, only nothing
+        fail("bridge counted %d malformed datagrams, %d sent" % (s["malformed"], malformed))
+    if s["duplicates"] != duplicate_records:
+        fail("bridge dropped %d duplicates, the copied block held %d records" % (s["duplicates"], duplicate_records))
+    if s["plots_published"] != len(in048):
+        fail("bridge published %d plots, the recording holds %d" % (s["plots_published"], len(in048)))
+    for k in ("publish_failures", "send_failures", "corrected_without_input", "unencodable"):
+        if s[k] != 0:
+            fail("bridge %s = %d" % (k, s[k]))
+    log("bridge: %d datagrams, %d malformed (%d decode errors) skipped, %d duplicate records dropped, "
+        "%d plots and %d tracks published" % (s["datagrams"], s["malformed"], s["decode_errors"], s["duplicates"],
+                                             s["plots_published"], s["tracks_published"]))
+
+    # Corrected CAT048 over UDP = the offline --asterix-out records.
+    if len(got048) != len(off048):
+        fail("%d corrected CAT048 over UDP, %d offline" % (len(got048), len(off048)))
+    same_order = [b for b, _ in got048] == [b for b, _ in off048]
+    if sorted(b for b, _ in got048) != sorted(b for b, _ in off048):
+        diff = sum(1 for x, y in zip(sorted(b for b, _ in got048), sorted(b for b, _ in off048)) if x != y)
+        fail("corrected CAT048 over UDP differ from offline --asterix-out (%d of %d)" % (diff, len(off048)))
+    log("corrected CAT048 over UDP: %d records, byte for byte the offline --asterix-out's (%s order)"
+        % (len(got048), "same" if same_order else "another"))
+
+    # CAT063: the offline run's, for every block the daemon fired.
+    if len(got063) != want063:
+        fail("%d CAT063 over UDP, %d expected (offline %d minus the last block's)" % (len(got063), want063, len(off063)))
+    if sorted(b for b, _ in got063) != sorted(b for b, _ in off063[:want063]):
+        fail("CAT063 over UDP differ from the offline run's")
+    if any(items[1] != bytes([7, 9]) for _, items in got063):
+        fail("I063/010 is not --source 7/9")
+    log("CAT063 over UDP: %d records = the offline run's first %d" % (len(got063), want063))
+
+    # The daemon's current estimate = offline's, same block, to 1e-9.
+    p = run([a.probe, "--config", cfg, "late-bias", "--timeout", "5"], env, timeout=30)
+    rows = list(csv.DictReader(open(os.path.join(w, "offline_estimates.csv"))))
+    for g in (json.loads(l) for l in p.stdout.splitlines() if l.startswith("{")):
+        if not g["received"]:
+            fail("no BiasEstimate of %s" % g["radar"])
+        row = [r for r in rows if r["radar"] == g["radar"] and int(r["block"]) == g["block"]]
+        if not row:
+            fail("offline has no block %d of %s" % (g["block"], g["radar"]))
+        worst = 0.0
+        for k in ("range_bias_m", "range_gain", "azimuth_bias_deg"):
+            v = float(row[0][k])
+            worst = max(worst, abs(g[k] - v) / max(abs(v), 1e-300))
+            if not close(g[k], v):
+                fail("%s block %d %s: daemon %r, offline %r" % (g["radar"], g["block"], k, g[k], v))
+        log("daemon estimate of %s at block %d = offline (max rel diff %.2g)" % (g["radar"], g["block"], worst))
+    d.stop()
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    for k in ("--daemon", "--replay", "--sim", "--probe", "--scenario", "--profiles", "--work"):
+        ap.add_argument(k, required=True)
+    ap.add_argument("--bridge")
+    ap.add_argument("--part", choices=("replay", "bridge"), required=True)
+    ap.add_argument("--domain", type=int, default=0)
+    a = ap.parse_args()
+    a.profiles = os.path.realpath(a.profiles)
+    if a.domain == 0:
+        a.domain = random.SystemRandom().randint(100, 230)
+    log("DDS domain %d, profiles %s" % (a.domain, a.profiles))
+    shutil.rmtree(a.work, ignore_errors=True)
+    os.makedirs(a.work)
+    env = dict(os.environ)
+    env["FASTRTPS_DEFAULT_PROFILES_FILE"] = a.profiles
+    w = a.work
+    try:
+        data = os.path.join(w, "data")
+        rec = os.path.join(data, "run.ast")
+        run([a.sim, "--scenario", a.scenario, "--out", data, "--asterix", rec], env)
+        cfg = os.path.join(w, "config.yaml")
+        write_config(os.path.join(data, "config.yaml"), cfg, a.domain, a.profiles)
+        run([a.replay, "--config", cfg, "--asterix", rec, "--summary", os.path.join(w, "offline_summary.json"),
+             "--estimates", os.path.join(w, "offline_estimates.csv"),
+             "--corrected", os.path.join(w, "offline_corrected.csv"),
+             "--asterix-out", os.path.join(w, "offline_out.ast"), "--asterix-source", "7/9"], env)
+        if a.part == "replay":
+            part_replay(a, env, cfg, rec, w)
+        else:
+            if not a.bridge:
+                fail("--part bridge needs --bridge")
+            part_bridge(a, env, cfg, rec, w)
+        log("PASS")
+        return 0
+    finally:
+        for proc in dl.PROCS:
+            if proc.poll() is None:
+                proc.kill()
+                proc.wait()
+        dl.shm_clean(a.domain)
+
+
+if __name__ == "__main__":
+    try:
+        sys.exit(main())
+    except AssertionError as e:
+        print("FAIL: %s" % e, flush=True)
+        sys.exit(1)
