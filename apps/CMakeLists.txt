@@ -16,7 +16,7 @@ target_link_libraries(ssrbias_apps_common PUBLIC ssrbias_io CLI11::CLI11)
 target_compile_options(ssrbias_apps_common PRIVATE ${SSRBIAS_WARNINGS})
 
 # Each application adds itself in its own file.
-foreach(app replay sim daemon)
+foreach(app replay sim daemon bridge)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${app}.cmake)
     include(${CMAKE_CURRENT_SOURCE_DIR}/${app}.cmake)
   endif()

@@ -35,6 +35,7 @@ add_library(ssrbias_dds
   mapping.cpp
   service.cpp
   replay.cpp
+  bridge.cpp
   log_bridge.cpp)
 target_include_directories(ssrbias_dds PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(ssrbias_dds

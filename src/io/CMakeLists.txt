@@ -15,6 +15,7 @@ add_library(ssrbias_io
   asterix_feed.cpp
   asterix_output.cpp
   asterix_out.cpp
+  udp.cpp
 )
 target_include_directories(ssrbias_io PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(ssrbias_io PUBLIC ssrbias_core PRIVATE yaml-cpp spdlog::spdlog)

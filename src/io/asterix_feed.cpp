@@ -22,7 +22,12 @@ const char* ToString(AsterixSkip s) {
 }
 
 AsterixFeed::AsterixFeed(asterix::Reader* reader, const NetworkOptions& network, AircraftRegistry* aircraft)
-    : reader_(reader), aircraft_(aircraft), radar_of_source_(65536, -1) {
+    : AsterixFeed(reader->name(), network, aircraft) {
+  reader_ = reader;
+}
+
+AsterixFeed::AsterixFeed(std::string name, const NetworkOptions& network, AircraftRegistry* aircraft)
+    : reader_(nullptr), name_(std::move(name)), aircraft_(aircraft), radar_of_source_(65536, -1) {
   for (std::size_t i = 0; i < network.radars.size(); ++i) {
     const RadarSite& r = network.radars[i];
     radar_ids_.push_back(r.id);
@@ -59,27 +64,38 @@ AircraftIndex AsterixFeed::Identity(int kind, std::uint32_t value) {
 }
 
 AsterixFeed::Kind AsterixFeed::Next() {
+  if (reader_ == nullptr) return Kind::kEnd;
   while (reader_->Next(&record_)) {
-    switch (record_.category) {
-      case asterix::Category::kCat048: {
-        const Kind k = MakePlot();
-        if (k == Kind::kPlot) return k;
-        if (forward_unusable_) return Kind::kForward;
-        break;
-      }
-      case asterix::Category::kCat062:
-        if (MakeTrack()) return Kind::kTrack;
-        break;
-      case asterix::Category::kCat021:
-        ++stats_.adsb;
-        return Kind::kAdsb;
-      case asterix::Category::kCat034:
-        ++stats_.service_messages;
-        break;
-      case asterix::Category::kCat063:
-        ++stats_.sensor_status;
-        break;
+    if (const Kind k = Classify(); k != Kind::kEnd) return k;
+  }
+  return Kind::kEnd;
+}
+
+AsterixFeed::Kind AsterixFeed::Take(const asterix::Record& record) {
+  record_ = record;
+  return Classify();
+}
+
+AsterixFeed::Kind AsterixFeed::Classify() {
+  switch (record_.category) {
+    case asterix::Category::kCat048: {
+      const Kind k = MakePlot();
+      if (k == Kind::kPlot) return k;
+      if (forward_unusable_) return Kind::kForward;
+      break;
     }
+    case asterix::Category::kCat062:
+      if (MakeTrack()) return Kind::kTrack;
+      break;
+    case asterix::Category::kCat021:
+      ++stats_.adsb;
+      return Kind::kAdsb;
+    case asterix::Category::kCat034:
+      ++stats_.service_messages;
+      break;
+    case asterix::Category::kCat063:
+      ++stats_.sensor_status;
+      break;
   }
   return Kind::kEnd;
 }
@@ -95,9 +111,9 @@ AsterixFeed::Kind AsterixFeed::MakePlot() {
     Skip(AsterixSkip::kUnconfiguredSource);
     if (stats_.unconfigured_sources[source]++ == 0 && on_issue_) {
       LineIssue issue;
-      issue.file = reader_->name();
+ issue.file = name_;
       issue.reason = ToString(AsterixSkip::kUnconfiguredSource);
-      issue.message = reader_->name() + ": byte " + std::to_string(record_.offset) + ": CAT048 from SAC " +
+      issue.message = name_ + ": byte " + std::to_string(record_.offset) + ": CAT048 from SAC " +
                       std::to_string(r.source->sac) + " SIC " + std::to_string(r.source->sic) +
                       " matches no configured radar (sac/sic); its plots are skipped (reported once per source)";
       on_issue_(issue);

@@ -191,7 +191,7 @@ def part_bridge(a, env, cfg, rec, w):
     # Counters.
     if s["datagrams"] != sent:
         fail("bridge counted %d datagrams, %d sent" % (s["datagrams"], sent))
-    if s["malformed"] < malformed - 1:  # the empty datagram holds no error, only nothing
+    if s["malformed"] != malformed:
         fail("bridge counted %d malformed datagrams, %d sent" % (s["malformed"], malformed))
     if s["duplicates"] != duplicate_records:
         fail("bridge dropped %d duplicates, the copied block held %d records" % (s["duplicates"], duplicate_records))

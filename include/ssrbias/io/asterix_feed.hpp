@@ -86,6 +86,9 @@ class AsterixFeed {
 
   /// `reader` and `aircraft` must outlive the feed.
   AsterixFeed(asterix::Reader* reader, const NetworkOptions& network, AircraftRegistry* aircraft);
+  /// A feed without a reader, for records decoded elsewhere (a live UDP
+  /// stream): hand each record to Take(). `name` prefixes issue messages.
+  AsterixFeed(std::string name, const NetworkOptions& network, AircraftRegistry* aircraft);
 
   /// Skips (unconfigured sources, once each) are reported here as LineIssue
   /// with line 0 and the byte offset in the message.
@@ -96,6 +99,9 @@ class AsterixFeed {
 
   /// Next plot, track or ADS-B report; kEnd at the end of the recording.
   [[nodiscard]] Kind Next();
+  /// One record decoded elsewhere (time already unwrapped: Record::time_s):
+  /// what it gives, kEnd when nothing (counted as Next() counts it).
+  [[nodiscard]] Kind Take(const asterix::Record& record);
   [[nodiscard]] const AsterixPlot& plot() const { return plot_; }
   [[nodiscard]] const AsterixTrack& track() const { return track_; }
   /// The decoded record of the last item (the CAT021 report for kAdsb, the
@@ -112,8 +118,10 @@ class AsterixFeed {
   bool MakeTrack();
   AircraftIndex Identity(int kind, std::uint32_t value);
   Kind Skip(AsterixSkip reason);
+  Kind Classify();
 
   asterix::Reader* reader_;
+  std::string name_;
   AircraftRegistry* aircraft_;
   std::vector<std::string> radar_ids_;
   std::vector<RadarIndex> radar_of_source_;  // SAC·256 + SIC → radar, -1

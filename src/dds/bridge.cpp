@@ -1,0 +1,457 @@
+// ssrbias-asterix-bridge (see ssrbias/dds/bridge.hpp). One receive loop (UDP
+// → decoder → feed → DDS writers) on the calling thread; the DDS listeners of
+// the outputs only enqueue, and a sender thread turns the queue into CAT048 /
+// CAT063 datagrams (Fast DDS examples: the listener enqueues, the work runs
+// on its own thread).
+#include "ssrbias/dds/bridge.hpp"
+
+#include "ssrbias/dds/entities.hpp"
+#include "ssrbias/dds/mapping.hpp"
+#include "ssrbias/dds/topics.hpp"
+#include "ssrbias/io/asterix_feed.hpp"
+#include "ssrbias/io/asterix_out.hpp"
+#include "ssrbias/io/asterix_reader.hpp"
+
+#include "ssrbias_msgsPubSubTypes.h"
+
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <spdlog/spdlog.h>
+
+#include <bit>
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <thread>
+#include <unordered_map>
+#include <variant>
+
+namespace ssrbias::dds {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using ReturnCode = eprosima::fastrtps::types::ReturnCode_t;
+
+double Seconds(Clock::time_point t) { return std::chrono::duration<double>(t.time_since_epoch()).count(); }
+
+/// What a corrected plot is looked up by: its input as it travelled.
+struct PlotKey {
+  int radar = -1;
+  std::uint64_t time = 0, range = 0, azimuth = 0;  // the doubles' bits
+  friend bool operator==(const PlotKey&, const PlotKey&) = default;
+};
+struct PlotKeyHash {
+  std::size_t operator()(const PlotKey& k) const {
+    std::uint64_t h = static_cast<std::uint64_t>(k.radar) * 0x9E3779B97F4A7C15ULL;
+    for (std::uint64_t v : {k.time, k.range, k.azimuth}) h = (h ^ v) * 0xBF58476D1CE4E5B9ULL + (h >> 29);
+    return static_cast<std::size_t>(h);
+  }
+};
+PlotKey KeyOf(int radar, double time_s, double range_m, double azimuth_deg) {
+  return {radar, std::bit_cast<std::uint64_t>(time_s), std::bit_cast<std::uint64_t>(range_m),
+          std::bit_cast<std::uint64_t>(azimuth_deg)};
+}
+
+/// The last N input CAT048 records by PlotKey (receive thread writes, sender reads).
+class RecordMemory {
+ public:
+  explicit RecordMemory(std::size_t capacity) : capacity_(std::max<std::size_t>(capacity, 1)) {}
+  void Put(const PlotKey& key, std::span<const std::uint8_t> bytes) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (order_.size() >= capacity_) {
+      map_.erase(order_.front());
+      order_.pop_front();
+    }
+    map_[key].assign(bytes.begin(), bytes.end());
+    order_.push_back(key);
+  }
+  /// Copies the record into *out; false when forgotten.
+  bool Get(const PlotKey& key, std::vector<std::uint8_t>* out) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto it = map_.find(key);
+    if (it == map_.end()) return false;
+    *out = it->second;
+    return true;
+  }
+
+ private:
+  std::size_t capacity_;
+  std::mutex mutex_;
+  std::unordered_map<PlotKey, std::vector<std::uint8_t>, PlotKeyHash> map_;
+  std::deque<PlotKey> order_;
+};
+
+/// Takes every sample of a reader and hands it to `on` (which only enqueues).
+template <class Msg, class On>
+class TakeListener final : public fdds::DataReaderListener {
+ public:
+  explicit TakeListener(On on) : on_(std::move(on)) {}
+  void on_data_available(fdds::DataReader* reader) override {
+    fdds::SampleInfo info;
+    while (reader->take_next_sample(&sample_, &info) == ReturnCode::RETCODE_OK) {
+      if (info.valid_data) on_(sample_);
+    }
+  }
+
+ private:
+  On on_;
+  Msg sample_;
+};
+
+class Bridge {
+ public:
+  Bridge(const BridgeOptions& options, const std::atomic<bool>* stop)
+      : o_(options), stop_(stop), radars_(options.config.pipeline.network.radars),
+        decoder_("udp"), duplicates_(options.duplicate_window_s), clock_(300.0, 16),
+        feed_("udp", options.config.pipeline.network, &aircraft_), memory_(options.remember_records) {
+    for (std::size_t r = 0; r < radars_.size(); ++r) radar_index_[radars_[r].id] = static_cast<int>(r);
+    decoder_.SetIssueCallback([this](const io::asterix::Issue& issue) {
+      if (++issues_logged_ <= 20) spdlog::warn("{}", issue.message);
+      if (issues_logged_ == 20) spdlog::warn("further decode messages suppressed; the counters count them all");
+    });
+    feed_.SetIssueCallback([](const io::LineIssue& issue) { spdlog::warn("{}", issue.message); });
+  }
+
+  BridgeStats Run(const std::function<void(const BridgeStats&)>& on_stats) {
+    io::UdpReceiver receiver(o_.listen, o_.multicast_interface);
+    const bool out_corrected = o_.corrected_to.port != 0;
+    const bool out_status = o_.status_to.port != 0;
+    if (out_corrected) {
+      corrected_sender_ = std::make_unique<io::UdpSender>(o_.corrected_to, o_.multicast_ttl, o_.multicast_interface);
+    }
+    if (out_status) {
+      status_sender_ = std::make_unique<io::UdpSender>(o_.status_to, o_.multicast_ttl, o_.multicast_interface);
+    }
+    auto sink = [this](io::UdpSender* s) {
+      return [this, s](std::span<const std::uint8_t> block) {
+        if (s == nullptr) return;
+        if (s->Send(block)) {
+          ++out_.datagrams_sent;
+        } else {
+          ++out_.send_failures;
+        }
+      };
+    };
+    corrected_out_.emplace(radars_, o_.system, sink(corrected_sender_.get()));
+    status_out_.emplace(radars_, o_.system, sink(status_sender_.get()));
+    CreateEntities(out_corrected, out_status);
+    if (o_.wait_for_daemon_s > 0) WaitForDaemon(out_corrected || out_status);
+
+    std::string listening;
+    for (const auto& e : o_.listen) listening += (listening.empty() ? "" : ", ") + e.ToString();
+    spdlog::info("ssrbias-asterix-bridge running: ASTERIX from udp {} -> DDS domain {}{}{}", listening,
+                 o_.config.dds.domain_id,
+                 out_corrected ? "; corrected CAT048 -> udp " + o_.corrected_to.ToString() : std::string(),
+                 out_status ? "; CAT063 -> udp " + o_.status_to.ToString() : std::string());
+    std::thread sender([this] { SenderLoop(); });
+
+    std::vector<std::uint8_t> buffer;
+    buffer.reserve(65536);
+    auto next_stats = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                         std::chrono::duration<double>(std::max(o_.stats_period_s, 0.1)));
+    while (!stopped()) {
+      std::size_t endpoint = 0;
+      bool truncated = false;
+      if (receiver.Receive(std::chrono::milliseconds{100}, &buffer, &endpoint, &truncated)) {
+        if (truncated) ++in_.datagrams_truncated;
+        OnDatagram(buffer);
+      }
+      if (o_.stats_period_s > 0 && on_stats && Clock::now() >= next_stats) {
+        next_stats = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                        std::chrono::duration<double>(o_.stats_period_s));
+        on_stats(Snapshot());
+      }
+    }
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      quit_ = true;
+    }
+    cv_.notify_all();
+    sender.join();
+    participant_->DeleteEndpoints();  // listeners go after their readers
+    const BridgeStats s = Snapshot();
+    if (on_stats) on_stats(s);
+    return s;
+  }
+
+ private:
+  [[nodiscard]] bool stopped() const { return stop_ != nullptr && stop_->load(); }
+
+  void CreateEntities(bool out_corrected, bool out_status) {
+    participant_ = std::make_unique<Participant>(ParticipantOptionsFrom(o_.config, "ssrbias-asterix-bridge"));
+    Participant& p = *participant_;
+    for (const RadarSite& site : radars_) {
+      plot_writers_.push_back(
+          p.CreateWriter(p.Topic<msg::PlotPubSubType>(PlotsTopic(o_.config.dds, site.id)), kInputWriterProfile));
+    }
+    track_writer_ = p.CreateWriter(p.Topic<msg::TrackStatePubSubType>(o_.config.dds.tracks_topic), kInputWriterProfile);
+    const fdds::StatusMask data = fdds::StatusMask::data_available();
+    if (out_corrected) {
+      auto on = [this](const msg::CorrectedPlot& c) { Enqueue(Item{c}); };
+      listeners_.push_back(std::make_unique<TakeListener<msg::CorrectedPlot, decltype(on)>>(on));
+      readers_.push_back(p.CreateReader(p.Topic<msg::CorrectedPlotPubSubType>(o_.config.dds.corrected_topic),
+                                        kCorrectedReaderProfile, listeners_.back().get(), data));
+    }
+    if (out_status) {
+      for (std::size_t r = 0; r < radars_.size(); ++r) {
+        auto on = [this, r](const msg::BiasEstimate& b) { Enqueue(Item{Estimate{static_cast<int>(r), b}}); };
+        listeners_.push_back(std::make_unique<TakeListener<msg::BiasEstimate, decltype(on)>>(on));
+        readers_.push_back(p.CreateReader(p.Topic<msg::BiasEstimatePubSubType>(BiasTopic(o_.config.dds, radars_[r].id)),
+                                          kBiasRecorderProfile, listeners_.back().get(), data));
+      }
+    }
+  }
+
+  void WaitForDaemon(bool outputs) {
+    const auto timeout = std::chrono::milliseconds{static_cast<std::int64_t>(o_.wait_for_daemon_s * 1000.0)};
+    bool all = true;
+    for (auto* w : plot_writers_) all = WaitForReaders(w, 1, timeout, stop_) && all;
+    all = WaitForReaders(track_writer_, 1, timeout, stop_) && all;
+    if (outputs) {
+      for (auto* r : readers_) all = WaitForWriters(r, 1, timeout, stop_) && all;
+    }
+    if (!all) {
+      spdlog::warn("ssrbiasd not matched on every topic within {} s: publishing anyway (live data)",
+                   o_.wait_for_daemon_s);
+      return;
+    }
+    // Our side has matched; give the daemon's side of discovery the same chance.
+    std::this_thread::sleep_for(std::chrono::milliseconds{500});
+  }
+
+  // ---- in: one datagram
+  void OnDatagram(std::span<const std::uint8_t> datagram) {
+    ++in_.datagrams;
+    in_.bytes += datagram.size();
+    if (datagram.empty()) {  // holds no block at all: not ASTERIX
+      ++in_.datagrams_malformed;
+      return;
+    }
+    const std::uint64_t errors_before = decoder_.stats().total_errors();
+    decoder_.Reset(datagram, offset_);
+    offset_ += datagram.size();
+    const double now_s = Seconds(Clock::now());
+    while (decoder_.Next(&record_)) {
+      ++in_.records;
+      if (o_.duplicate_window_s > 0 &&
+          duplicates_.Seen(record_.bytes, static_cast<int>(record_.category), now_s)) {
+        ++in_.duplicates;
+        continue;
+      }
+      const auto tod = record_.time_of_day_s();
+      record_.time_s = tod ? clock_.Unwrap(*tod) : kNaN;
+      switch (feed_.Take(record_)) {
+        case io::AsterixFeed::Kind::kPlot:
+          PublishPlot();
+          break;
+        case io::AsterixFeed::Kind::kTrack:
+          PublishTrack();
+          break;
+        default:
+          ++in_.records_not_published;
+          break;
+      }
+    }
+    const std::uint64_t errors = decoder_.stats().total_errors();
+    if (errors > errors_before) {
+      ++in_.datagrams_malformed;
+      in_.decode_errors += errors - errors_before;
+    }
+  }
+
+  void Write(fdds::DataWriter* w, void* sample, std::uint64_t* published) {
+    if (WriteReliable(w, sample, stop_, std::chrono::milliseconds{500}).ok) {
+      ++*published;
+    } else {
+      ++in_.publish_failures;
+    }
+  }
+
+  void PublishPlot() {
+    const io::AsterixPlot& ap = feed_.plot();
+    if (!ap.use_for_estimation) {  // SIM/TST: the offline run keeps them out of the pipeline too
+      ++in_.records_not_published;
+      return;
+    }
+    const auto& text = ap.record.text;
+    const Identity id{std::string(), std::string(text[static_cast<int>(io::PlotColumn::kModeS)]),
+                      std::string(text[static_cast<int>(io::PlotColumn::kMode3A)])};
+    const double azimuth_deg = *record_.cat048.azimuth_deg;  // as decoded: the daemon's deg → rad = offline's
+    const RadarIndex r = ap.record.plot.radar;
+    const std::string& radar_id = radars_[static_cast<std::size_t>(r)].id;
+    if (ToMsg(ap.record.plot, radar_id, id, &pm_, azimuth_deg) != EdgeError::kNone) {
+      ++in_.publish_failures;
+      return;
+    }
+    memory_.Put(KeyOf(r, pm_.time_s(), pm_.range_m(), pm_.azimuth_deg()), record_.bytes);
+    Write(plot_writers_[static_cast<std::size_t>(r)], &pm_, &in_.plots_published);
+  }
+
+  void PublishTrack() {
+    const TrackState& t = feed_.track().record.track;
+    const std::string name = aircraft_.Name(t.aircraft);
+    Identity id;
+    if (name.rfind("mode_s:", 0) == 0) {
+      id.mode_s = name.substr(7);
+    } else if (name.rfind("mode_3a:", 0) == 0) {
+      id.mode_3a = name.substr(8);
+    } else {
+      id.track_id = name.rfind("track:", 0) == 0 ? name.substr(6) : name;
+    }
+    const auto& c = record_.cat062;
+    if (ToMsg(t, id, &tm_, c.x_m.value_or(kNaN), c.y_m.value_or(kNaN)) != EdgeError::kNone) {
+      ++in_.publish_failures;
+      return;
+    }
+    Write(track_writer_, &tm_, &in_.tracks_published);
+  }
+
+  // ---- out: the daemon's corrected plots and estimates
+  struct Estimate {
+    int radar = -1;
+    msg::BiasEstimate sample;
+  };
+  using Item = std::variant<msg::CorrectedPlot, Estimate>;
+
+  void Enqueue(Item item) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      queue_.push_back(std::move(item));
+    }
+    cv_.notify_one();
+  }
+
+  void SenderLoop() {
+    std::vector<std::uint8_t> bytes;
+    std::deque<Item> batch;
+    while (true) {
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        cv_.wait(lock, [this] { return quit_ || !queue_.empty(); });
+        if (queue_.empty() && quit_) break;
+        batch.swap(queue_);
+      }
+      for (Item& item : batch) {
+        if (auto* c = std::get_if<msg::CorrectedPlot>(&item)) {
+          SendCorrected(*c, &bytes);
+        } else {
+          const Estimate& e = std::get<Estimate>(item);
+          std::int64_t block = 0;
+          TimeS time_s = 0.0;
+          const RadarEstimate estimate = FromMsg(e.sample, &block, &time_s);
+          std::lock_guard<std::mutex> lock(out_mutex_);
+          ++out_.estimates_in;
+          status_out_->SensorStatus(e.radar, estimate, time_s);
+        }
+      }
+      batch.clear();
+      std::lock_guard<std::mutex> lock(out_mutex_);
+      corrected_out_->Flush();  // the batch leaves now: latency over packing
+      status_out_->Flush();
+    }
+    std::lock_guard<std::mutex> lock(out_mutex_);
+    corrected_out_->Flush();
+    status_out_->Flush();
+  }
+
+  void SendCorrected(const msg::CorrectedPlot& c, std::vector<std::uint8_t>* bytes) {
+    const msg::Plot& in = c.input();
+    const auto it = radar_index_.find(in.radar().to_string());
+    const int radar = it == radar_index_.end() ? -1 : it->second;
+    const auto status = static_cast<PlotStatus>(
+        std::min<int>(c.status(), static_cast<int>(PlotStatus::kCount) - 1));
+    std::lock_guard<std::mutex> lock(out_mutex_);
+    ++out_.corrected_in;
+    if (radar >= 0 && memory_.Get(KeyOf(radar, in.time_s(), in.range_m(), in.azimuth_deg()), bytes)) {
+      corrected_out_->CorrectedFromRecord(*bytes, status, c.range_corrected_m(), c.azimuth_corrected_deg());
+      return;
+    }
+    // Not from this bridge, or forgotten: the whole record from the sample.
+    ++out_.corrected_without_input;
+    CorrectedPlot cp;
+    cp.plot.time_s = in.time_s();
+    cp.plot.radar = radar;
+    cp.plot.range_m = in.range_m();
+    cp.plot.azimuth_rad = in.azimuth_deg() * kDegToRad;
+    cp.plot.flight_level = in.flight_level();
+    cp.range_corrected_m = c.range_corrected_m();
+    cp.azimuth_corrected_rad = c.azimuth_corrected_deg() * kDegToRad;
+    cp.status = status;
+    const std::string mode_s = in.mode_s().to_string(), mode_3a = in.mode_3a().to_string();
+    std::array<std::string_view, io::kPlotColumnCount> text{};
+    text[static_cast<int>(io::PlotColumn::kModeS)] = mode_s;
+    text[static_cast<int>(io::PlotColumn::kMode3A)] = mode_3a;
+    corrected_out_->CorrectedFromCsv(text, cp);
+  }
+
+  BridgeStats Snapshot() {
+    BridgeStats s = in_;
+    std::lock_guard<std::mutex> lock(out_mutex_);
+    s.corrected_in = out_.corrected_in;
+    s.corrected_without_input = out_.corrected_without_input;
+    s.estimates_in = out_.estimates_in;
+    s.datagrams_sent = out_.datagrams_sent;
+    s.send_failures = out_.send_failures;
+    s.corrected_sent = corrected_out_ ? corrected_out_->stats().cat048 : 0;
+    s.status_sent = status_out_ ? status_out_->stats().cat063 : 0;
+    s.unencodable = (corrected_out_ ? corrected_out_->stats().unencodable : 0) +
+                    (status_out_ ? status_out_->stats().unencodable : 0);
+    return s;
+  }
+
+  const BridgeOptions& o_;
+  const std::atomic<bool>* stop_;
+  const std::vector<RadarSite>& radars_;
+  std::map<std::string, int> radar_index_;
+
+  // In (receive thread).
+  io::asterix::BlockDecoder decoder_;
+  io::asterix::DuplicateFilter duplicates_;
+  io::asterix::DayUnwrapper clock_;
+  AircraftRegistry aircraft_;
+  io::AsterixFeed feed_;
+  io::asterix::Record record_;
+  std::uint64_t offset_ = 0;
+  std::uint64_t issues_logged_ = 0;
+  msg::Plot pm_;
+  msg::TrackState tm_;
+  BridgeStats in_;
+  RecordMemory memory_;
+
+  // Out (sender thread; Snapshot reads under out_mutex_).
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::deque<Item> queue_;
+  bool quit_ = false;
+  std::mutex out_mutex_;
+  BridgeStats out_;
+  std::unique_ptr<io::UdpSender> corrected_sender_;
+  std::unique_ptr<io::UdpSender> status_sender_;
+  std::optional<io::asterix::OutputStream> corrected_out_;
+  std::optional<io::asterix::OutputStream> status_out_;
+
+  // DDS: the participant (and its readers) is destroyed before the listeners.
+  std::vector<std::unique_ptr<fdds::DataReaderListener>> listeners_;
+  std::unique_ptr<Participant> participant_;
+  std::vector<fdds::DataWriter*> plot_writers_;
+  fdds::DataWriter* track_writer_ = nullptr;
+  std::vector<fdds::DataReader*> readers_;
+};
+
+}  // namespace
+
+BridgeStats RunBridge(const BridgeOptions& options, const std::atomic<bool>* stop,
+                      const std::function<void(const BridgeStats&)>& on_stats) {
+  if (options.listen.empty()) throw io::ConfigError("the bridge needs at least one udp endpoint to listen on");
+  try {
+    Bridge bridge(options, stop);
+    return bridge.Run(on_stats);
+  } catch (const DdsError& e) {
+    throw BridgeSetupError(e.what());
+  }
+}
+
+}  // namespace ssrbias::dds
