@@ -178,7 +178,13 @@ int Run(const ReplayArgs& args) {
     return kExitBadInput;
   }
 
-  ssrbias::io::OfflineFiles files{args.plots, args.tracks, args.summary, args.estimates, args.corrected, args.asterix};
+  ssrbias::io::OfflineFiles files;
+  files.plots = args.plots;
+  files.tracks = args.tracks;
+  files.summary = args.summary;
+  files.estimates = args.estimates;
+  files.corrected = args.corrected;
+  files.asterix = args.asterix;
   files.asterix_out = args.asterix_out;
   (void)ssrbias::io::asterix::ParseDataSource(args.asterix_source, &files.asterix_system);  // checked by the parser
   ssrbias::io::OfflineResult result;

@@ -12,7 +12,7 @@ function(cli_expect program name exit_code args)
   set_tests_properties(cli.${program}.${name} PROPERTIES LABELS cli)
 endfunction()
 
-foreach(program ssrbias-replay ssrbias-sim ssrbiasd)
+foreach(program ssrbias-replay ssrbias-sim ssrbiasd ssrbias-asterix-bridge)
   # "ssrbias-replay 0.1.0 (git 40cbad2)": project version + build-time git revision.
   cli_expect(${program} version 0 "--version"
              "-DEXPECT_STDOUT=^${program} ${PROJECT_VERSION} \\(git [^ )]+\\)\n$" "-DEXPECT_STDERR=^$")
@@ -48,3 +48,18 @@ cli_expect(ssrbias-replay flag_with_value 2 "--config=c.yaml|--plots=p.csv|--qui
            "-DEXPECT_STDERR=quiet was given a disallowed flag override" -DONE_LINE=ON)
 cli_expect(ssrbias-replay negative_speed 2 "--config=c.yaml|--plots=p.csv|--dds|--speed=-1"
            "-DEXPECT_STDERR=--speed: -1: must be a number >= 0" -DONE_LINE=ON)
+# ASTERIX options (issue 11).
+cli_expect(ssrbias-replay asterix_out_with_dds 2 "--config=c.yaml|--plots=p.csv|--dds|--asterix-out=o.ast"
+           "-DEXPECT_STDERR=excludes" -DONE_LINE=ON)
+cli_expect(ssrbias-replay asterix_source_alone 2 "--config=c.yaml|--plots=p.csv|--asterix-source=1/2"
+           "-DEXPECT_STDERR=--asterix-source requires --asterix-out" -DONE_LINE=ON)
+cli_expect(ssrbias-replay bad_asterix_source 2 "--config=c.yaml|--plots=p.csv|--asterix-out=o.ast|--asterix-source=300/1"
+           "-DEXPECT_STDERR=expected SAC/SIC, each 0..255" -DONE_LINE=ON)
+cli_expect(ssrbias-asterix-bridge listen_not_ipv4 2 "--config=c.yaml|--listen=localhost:8600"
+           "-DEXPECT_STDERR=host must be a dotted IPv4 address" -DONE_LINE=ON)
+cli_expect(ssrbias-asterix-bridge listen_port_zero 2 "--config=c.yaml|--listen=127.0.0.1:0"
+           "-DEXPECT_STDERR=port must be an integer in 1..65535" -DONE_LINE=ON)
+cli_expect(ssrbias-asterix-bridge bad_source 2 "--config=c.yaml|--listen=127.0.0.1:8600|--source=1-2"
+           "-DEXPECT_STDERR=expected SAC/SIC, each 0..255" -DONE_LINE=ON)
+cli_expect(ssrbias-asterix-bridge missing_config_file 2 "--config=missing.yaml|--listen=127.0.0.1:8600"
+           "-DEXPECT_STDERR=^ssrbias-asterix-bridge: missing.yaml: cannot read: No such file or directory\n$" -DONE_LINE=ON)
