@@ -30,6 +30,7 @@
 #include <array>
 #include <cstdint>
 #include <map>
+#include <unordered_map>
 #include <string>
 #include <vector>
 
@@ -125,7 +126,9 @@ class AsterixFeed {
   AircraftRegistry* aircraft_;
   std::vector<std::string> radar_ids_;
   std::vector<RadarIndex> radar_of_source_;  // SAC·256 + SIC → radar, -1
-  std::array<std::map<std::uint32_t, AircraftIndex>, 3> identities_;  // track, mode_s, mode_3a
+  // Value → interned aircraft, per kind (track, mode_s, mode_3a): looked up for
+  // every plot, so hashed (a std::map here was 10 % of a whole --asterix replay).
+  std::array<std::unordered_map<std::uint32_t, AircraftIndex>, 3> identities_;
   asterix::Record record_;
   AsterixPlot plot_;
   AsterixTrack track_;
