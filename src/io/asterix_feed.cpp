@@ -174,10 +174,12 @@ AsterixFeed::Kind AsterixFeed::MakePlot() {
   auto number = [](double v) {
     return [v](char* b, char* e) { return std::to_chars(b, e, v).ptr; };
   };
-  put(PlotColumn::kTime, number(p.time_s), &t);
   t[static_cast<int>(PlotColumn::kRadar)] = radar_ids_[static_cast<std::size_t>(radar)];
-  put(PlotColumn::kRange, number(p.range_m), &t);
-  put(PlotColumn::kAzimuth, number(*r.azimuth_deg), &t);
+  if (number_text_) {
+    put(PlotColumn::kTime, number(p.time_s), &t);
+    put(PlotColumn::kRange, number(p.range_m), &t);
+    put(PlotColumn::kAzimuth, number(*r.azimuth_deg), &t);
+  }
   if (r.aircraft_address) {
     const std::uint32_t a = *r.aircraft_address;
     put(PlotColumn::kModeS, [a](char* b, char*) {
@@ -193,7 +195,7 @@ AsterixFeed::Kind AsterixFeed::MakePlot() {
       return b + 4;
     }, &t);
   }
-  if (std::isfinite(p.flight_level)) put(PlotColumn::kFlightLevel, number(p.flight_level), &t);
+  if (number_text_ && std::isfinite(p.flight_level)) put(PlotColumn::kFlightLevel, number(p.flight_level), &t);
   return Kind::kPlot;
 }
 

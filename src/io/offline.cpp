@@ -67,6 +67,7 @@ OfflineResult RunOfflineAsterix(const ServiceConfig& config, const OfflineFiles&
     corrected.emplace(files.corrected, present);
   }
   if (!files.summary.empty()) CheckWritable(files.summary);
+  feed.SetNumberText(corrected.has_value());  // only the corrected CSV reads them
   std::optional<asterix::OutputRecording> asterix_out;
   if (!files.asterix_out.empty()) {
     asterix_out.emplace(files.asterix_out, config.pipeline.network.radars, files.asterix_system);

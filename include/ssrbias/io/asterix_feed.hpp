@@ -97,6 +97,10 @@ class AsterixFeed {
   /// Hand CAT048 records that give no plot over as Kind::kForward (counted as
   /// skipped all the same) instead of dropping them.
   void SetForwardUnusable(bool on) { forward_unusable_ = on; }
+  /// false: leave the numeric text columns (time, range, azimuth, flight
+  /// level) empty — formatting them costs ~0.2 µs a plot, and only the
+  /// corrected CSV and the DDS replay read them. Identity columns are always set.
+  void SetNumberText(bool on) { number_text_ = on; }
 
   /// Next plot, track or ADS-B report; kEnd at the end of the recording.
   [[nodiscard]] Kind Next();
@@ -136,6 +140,7 @@ class AsterixFeed {
   AsterixFeedStats stats_;
   IssueCallback on_issue_;
   bool forward_unusable_ = false;
+  bool number_text_ = true;
   AsterixSkip forward_reason_ = AsterixSkip::kCount;
 };
 
