@@ -131,9 +131,12 @@ def part_bridge(a, env, cfg, rec, w):
 
     d = Daemon(a.daemon, cfg, env, os.path.join(w, "daemon_bridge.log"))
     corrected, status = Collector(), Collector()
-    port = free_udp_port()
+    # Two endpoints: the first radar's plots on one port, the rest (the other
+    # radar, the tracks) on another — per-radar ports and a shared one at once.
+    port, port2 = free_udp_port(), free_udp_port()
+    first_source = next(tuple(ax.records(b[3:], ax.CAT048)[0][1][1]) for b in blocks if b[0] == 48)
     blog = open(os.path.join(w, "bridge.log"), "w")
-    cmd = [a.bridge, "--config", cfg, "--listen", "127.0.0.1:%d" % port,
+    cmd = [a.bridge, "--config", cfg, "--listen", "127.0.0.1:%d" % port, "--listen", "127.0.0.1:%d" % port2,
            "--send-corrected", "127.0.0.1:%d" % corrected.port, "--send-status", "127.0.0.1:%d" % status.port,
            "--source", "7/9", "--wait-for-daemon", "15", "--stats-period", "0"]
     log("$ " + " ".join(cmd) + " &")
@@ -152,11 +155,15 @@ def part_bridge(a, env, cfg, rec, w):
     spots = sorted(rng.sample(range(5, len(blocks) - 5), len(MALFORMED)))
     dup_at = len(blocks) // 2
     t0 = time.time()
+    on_first = 0
     for k, b in enumerate(blocks):
-        tx.sendto(b, ("127.0.0.1", port))
+        mine = b[0] == 48 and tuple(ax.records(b[3:], ax.CAT048)[0][1][1]) == first_source
+        to = ("127.0.0.1", port if mine else port2)
+        on_first += mine
+        tx.sendto(b, to)
         sent += 1
         if k == dup_at:  # the A/B copy of the same block
-            tx.sendto(b, ("127.0.0.1", port))
+            tx.sendto(b, to)
             sent += 1
             duplicate_records = len(ax.records(b[3:], ax.CAT048)) if b[0] == 48 else -1
         if k in spots:
@@ -164,8 +171,10 @@ def part_bridge(a, env, cfg, rec, w):
             sent += 1
             malformed += 1
         time.sleep(0.0015)
-    log("sent %d datagrams (%d data blocks, %d malformed, 1 duplicate) in %.2f s"
-        % (sent, len(blocks), malformed, time.time() - t0))
+    log("sent %d datagrams (%d data blocks, %d of them to the second port; %d malformed, 1 duplicate) in %.2f s"
+        % (sent, len(blocks), len(blocks) - on_first, malformed, time.time() - t0))
+    if on_first == 0 or on_first == len(blocks):
+        fail("test set-up: both ports should carry data")
     if duplicate_records < 0:
         fail("test set-up: the duplicated block is not CAT048")
 

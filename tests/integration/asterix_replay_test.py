@@ -89,6 +89,14 @@ def main():
          "--asterix-out", w("simx_ast_out.ast"), "--asterix-source", "7/9", "--quiet"])
     a, b = json.load(open(w("simx_csv.json"))), json.load(open(w("simx_ast.json")))
     worst2 = compare(a, b, "sim --asterix")
+    # The same run as a pcap and a pcapng capture (UDP datagrams): the same estimates.
+    for ext in ("pcap", "pcapng"):
+        run([o.sim, "--scenario", o.scenario, "--out", w("sim_" + ext), "--asterix", w("run." + ext)])
+        run([o.replay, "--config", cfg, "--asterix", w("run." + ext), "--summary", w(ext + ".json"), "--quiet"])
+        c = json.load(open(w(ext + ".json")))
+        if c["radars"] != b["radars"] or c["counts"] != b["counts"]:
+            fail("ssrbias-sim --asterix run.%s replays differently from the raw recording" % ext)
+    print("sim --asterix run.pcap / run.pcapng: the raw recording's estimates exactly")
     if b["counts"]["plots"] != a["counts"]["plots"]:
         fail("plots: csv %d, recording %d" % (a["counts"]["plots"], b["counts"]["plots"]))
     print("quantisation: range 1/256 NM = %.2f m, azimuth 360/2^16 = %.5f deg, time 1/128 s, velocity 0.25 m/s"
