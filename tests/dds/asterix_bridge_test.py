@@ -249,6 +249,52 @@ def part_bridge(a, env, cfg, rec, w):
                 fail("%s block %d %s: daemon %r, offline %r" % (g["radar"], g["block"], k, g[k], v))
         log("daemon estimate of %s at block %d = offline (max rel diff %.2g)" % (g["radar"], g["block"], worst))
     d.stop()
+    garbage(a, env, cfg, blocks, w)
+
+
+def garbage(a, env, cfg, blocks, w):
+    """A bridge fed 4,000 random and bit-flipped datagrams keeps running,
+    counts every datagram and stops cleanly (no daemon: nothing to disturb)."""
+    port = free_udp_port()
+    logpath = os.path.join(w, "bridge_garbage.log")
+    blog = open(logpath, "w")
+    cmd = [a.bridge, "--config", cfg, "--listen", "127.0.0.1:%d" % port, "--stats-period", "0", "--log-level", "error"]
+    log("$ " + " ".join(cmd) + " &")
+    bridge = subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=blog, text=True)
+    dl.PROCS.append(bridge)
+    time.sleep(1.0)
+    rng = random.Random(48)
+    tx = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    n = 0
+    for i in range(4000):
+        if i % 2:
+            b = bytearray(rng.choice(blocks))
+            for _ in range(rng.randint(1, 8)):
+                b[rng.randrange(len(b))] ^= 1 << rng.randrange(8)
+            if rng.random() < 0.3:
+                b = b[:rng.randrange(len(b))]
+        else:
+            b = bytes([rng.choice([48, 62, 34, 21, 63, rng.randrange(256)])]) + rng.randbytes(rng.randrange(1, 600))
+        tx.sendto(bytes(b), ("127.0.0.1", port))
+        n += 1
+        if i % 50 == 0:
+            time.sleep(0.005)
+    time.sleep(1.0)
+    if bridge.poll() is not None:
+        fail("the bridge died on garbage (exit %d):\n%s" % (bridge.returncode, open(logpath).read()))
+    bridge.send_signal(signal.SIGTERM)
+    out, _ = bridge.communicate(timeout=20)
+    blog.close()
+    if bridge.returncode != 0:
+        fail("bridge exit %d after garbage" % bridge.returncode)
+    s = bridge_line(out)
+    if s["datagrams"] != n:
+        fail("bridge counted %d of %d garbage datagrams" % (s["datagrams"], n))
+    if s["malformed"] == 0 or s["malformed"] > n:
+        fail("bridge counted %d malformed of %d garbage datagrams" % (s["malformed"], n))
+    log("garbage: %d datagrams, %d malformed (%d decode errors), %d records, %d plots published; "
+        "the bridge ran on and stopped cleanly" % (n, s["malformed"], s["decode_errors"], s["records"],
+                                                   s["plots_published"]))
 
 
 def main():
