@@ -185,21 +185,21 @@ class Bridge {
     Participant& p = *participant_;
     for (const RadarSite& site : radars_) {
       plot_writers_.push_back(
-          p.CreateWriter(p.Topic<msg::PlotPubSubType>(PlotsTopic(o_.config.dds, site.id)), kInputWriterProfile));
+          p.CreateWriter(p.Topic<msg::PlotPubSubType>(PlotsTopic(o_.config.dds, site.id)), kFrontendWriterProfile));
     }
-    track_writer_ = p.CreateWriter(p.Topic<msg::TrackStatePubSubType>(o_.config.dds.tracks_topic), kInputWriterProfile);
+    track_writer_ = p.CreateWriter(p.Topic<msg::TrackStatePubSubType>(o_.config.dds.tracks_topic), kFrontendWriterProfile);
     const fdds::StatusMask data = fdds::StatusMask::data_available();
     if (out_corrected) {
       auto on = [this](const msg::CorrectedPlot& c) { Enqueue(Item{c}); };
       listeners_.push_back(std::make_unique<TakeListener<msg::CorrectedPlot, decltype(on)>>(on));
-      readers_.push_back(p.CreateReader(p.Topic<msg::CorrectedPlotPubSubType>(o_.config.dds.corrected_topic),
+      readers_.push_back(p.CreateOutputReader(p.Topic<msg::CorrectedPlotPubSubType>(o_.config.dds.corrected_topic),
                                         kCorrectedReaderProfile, listeners_.back().get(), data));
     }
     if (out_status) {
       for (std::size_t r = 0; r < radars_.size(); ++r) {
         auto on = [this, r](const msg::BiasEstimate& b) { Enqueue(Item{Estimate{static_cast<int>(r), b}}); };
         listeners_.push_back(std::make_unique<TakeListener<msg::BiasEstimate, decltype(on)>>(on));
-        readers_.push_back(p.CreateReader(p.Topic<msg::BiasEstimatePubSubType>(BiasTopic(o_.config.dds, radars_[r].id)),
+        readers_.push_back(p.CreateOutputReader(p.Topic<msg::BiasEstimatePubSubType>(BiasTopic(o_.config.dds, radars_[r].id)),
                                           kBiasRecorderProfile, listeners_.back().get(), data));
       }
     }
@@ -286,6 +286,8 @@ class Bridge {
       ++in_.publish_failures;
       return;
     }
+    pm_.stream(0);  // live: ToMsg carries the feed's plot counter as seq, which would make it a replayed stream
+    pm_.seq(0);
     memory_.Put(KeyOf(r, pm_.time_s(), pm_.range_m(), pm_.azimuth_deg()), record_.bytes);
     Write(plot_writers_[static_cast<std::size_t>(r)], &pm_, &in_.plots_published);
   }
@@ -306,6 +308,8 @@ class Bridge {
       ++in_.publish_failures;
       return;
     }
+    tm_.stream(0);
+    tm_.seq(0);
     Write(track_writer_, &tm_, &in_.tracks_published);
   }
 

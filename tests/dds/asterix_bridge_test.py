@@ -319,7 +319,9 @@ def main():
         rec = os.path.join(data, "run.ast")
         run([a.sim, "--scenario", a.scenario, "--out", data, "--asterix", rec], env)
         cfg = os.path.join(w, "config.yaml")
-        write_config(os.path.join(data, "config.yaml"), cfg, a.domain, a.profiles)
+        # The bridge carries live traffic: a live daemon (dds.mode live); the replay needs replay mode.
+        write_config(os.path.join(data, "config.yaml"), cfg, a.domain, a.profiles,
+                     mode="live" if a.part == "bridge" else "replay")
         run([a.replay, "--config", cfg, "--asterix", rec, "--summary", os.path.join(w, "offline_summary.json"),
              "--estimates", os.path.join(w, "offline_estimates.csv"),
              "--corrected", os.path.join(w, "offline_corrected.csv"),
