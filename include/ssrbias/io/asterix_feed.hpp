@@ -30,6 +30,7 @@
 #include <array>
 #include <cstdint>
 #include <map>
+#include <unordered_map>
 #include <string>
 #include <vector>
 
@@ -86,6 +87,9 @@ class AsterixFeed {
 
   /// `reader` and `aircraft` must outlive the feed.
   AsterixFeed(asterix::Reader* reader, const NetworkOptions& network, AircraftRegistry* aircraft);
+  /// A feed without a reader, for records decoded elsewhere (a live UDP
+  /// stream): hand each record to Take(). `name` prefixes issue messages.
+  AsterixFeed(std::string name, const NetworkOptions& network, AircraftRegistry* aircraft);
 
   /// Skips (unconfigured sources, once each) are reported here as LineIssue
   /// with line 0 and the byte offset in the message.
@@ -93,9 +97,16 @@ class AsterixFeed {
   /// Hand CAT048 records that give no plot over as Kind::kForward (counted as
   /// skipped all the same) instead of dropping them.
   void SetForwardUnusable(bool on) { forward_unusable_ = on; }
+  /// false: leave the numeric text columns (time, range, azimuth, flight
+  /// level) empty — formatting them costs ~0.2 µs a plot, and only the
+  /// corrected CSV and the DDS replay read them. Identity columns are always set.
+  void SetNumberText(bool on) { number_text_ = on; }
 
   /// Next plot, track or ADS-B report; kEnd at the end of the recording.
   [[nodiscard]] Kind Next();
+  /// One record decoded elsewhere (time already unwrapped: Record::time_s):
+  /// what it gives, kEnd when nothing (counted as Next() counts it).
+  [[nodiscard]] Kind Take(const asterix::Record& record);
   [[nodiscard]] const AsterixPlot& plot() const { return plot_; }
   [[nodiscard]] const AsterixTrack& track() const { return track_; }
   /// The decoded record of the last item (the CAT021 report for kAdsb, the
@@ -112,12 +123,16 @@ class AsterixFeed {
   bool MakeTrack();
   AircraftIndex Identity(int kind, std::uint32_t value);
   Kind Skip(AsterixSkip reason);
+  Kind Classify();
 
   asterix::Reader* reader_;
+  std::string name_;
   AircraftRegistry* aircraft_;
   std::vector<std::string> radar_ids_;
   std::vector<RadarIndex> radar_of_source_;  // SAC·256 + SIC → radar, -1
-  std::array<std::map<std::uint32_t, AircraftIndex>, 3> identities_;  // track, mode_s, mode_3a
+  // Value → interned aircraft, per kind (track, mode_s, mode_3a): looked up for
+  // every plot, so hashed (a std::map here was 10 % of a whole --asterix replay).
+  std::array<std::unordered_map<std::uint32_t, AircraftIndex>, 3> identities_;
   asterix::Record record_;
   AsterixPlot plot_;
   AsterixTrack track_;
@@ -125,6 +140,7 @@ class AsterixFeed {
   AsterixFeedStats stats_;
   IssueCallback on_issue_;
   bool forward_unusable_ = false;
+  bool number_text_ = true;
   AsterixSkip forward_reason_ = AsterixSkip::kCount;
 };
 
