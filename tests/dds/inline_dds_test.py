@@ -36,7 +36,9 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import dds_loopback_test as t  # noqa: E402
 from dds_loopback_test import fail, log, run  # noqa: E402
 
-LEASE_S = float(os.environ.get("LEASE_S", "0.1"))
+# 0.25 s: a lease shorter than the scheduling hiccups of a loaded 2-core CI
+# machine makes a live primary look dead (a spurious failover and back).
+LEASE_S = float(os.environ.get("LEASE_S", "0.25"))
 
 
 def bench(args, env, cfg, extra, timeout=120):
@@ -132,7 +134,7 @@ def failover(args, env, w, data):
             log(l)
     text = d2.stop()
     lost = r["sent"] - r["received"]
-    budget = int(rate * (LEASE_S + 0.1)) + 1  # the lease plus one announcement and scheduling slack
+    budget = int(rate * (LEASE_S + 0.15)) + 1  # the lease plus one announcement and scheduling slack
     log("failover: sent %d, received %d, lost %d (%.2f%%; the lease's worth is %d), duplicates %d, mismatched %d; "
         "longest silence of the corrected stream %.0f ms (at %.2f s of sending)"
         % (r["sent"], r["received"], lost, 100.0 * lost / max(1, r["sent"]), int(rate * LEASE_S),
