@@ -15,12 +15,24 @@ option(SSRBIAS_BUILD_BENCHMARKS "Build the benchmarks" ON)
 # AddressSanitizer + UndefinedBehaviorSanitizer over the whole build (tests
 # included); an error stops the test that hit it. Use a Debug or RelWithDebInfo
 # build type. Suppressions for findings inside Fast DDS only: tests/sanitizers/.
+# float-cast-overflow (a NaN or huge double converted to an integer) is UB that
+# GCC's -fsanitize=undefined leaves out and clang's includes: named here so the
+# GCC build catches what NaN/inf inputs would do to a time or index cast.
 option(SSRBIAS_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 if(SSRBIAS_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_compile_options(-fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined,float-cast-overflow)
+endif()
+# libFuzzer harnesses (tests/fuzz, clang only). The whole build is compiled
+# with coverage instrumentation and ASan/UBSan, so the harnesses see into every
+# library they call; configure a build tree of its own for it (build-fuzz).
+option(SSRBIAS_FUZZ "Build the libFuzzer harnesses (clang only)" OFF)
+if(SSRBIAS_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
-option(SSRBIAS_FUZZ "Build the libFuzzer harness of the ASTERIX decoder (clang only)" OFF)
 
 # GeographicLib on Debian ships only a Find module.
 list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)

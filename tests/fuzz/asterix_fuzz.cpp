@@ -1,7 +1,5 @@
-// libFuzzer harness of the ASTERIX decoder (README "ASTERIX"):
-//   CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DSSRBIAS_FUZZ=ON -DSSRBIAS_BUILD_DDS=OFF
-//   cmake --build build-fuzz --target asterix_fuzz
-//   mkdir -p /tmp/corpus && build-fuzz/tests/fuzz/asterix_fuzz /tmp/corpus tests/fuzz/corpus/asterix -max_total_time=600
+// libFuzzer harness of the ASTERIX decoder (README "ASTERIX"; the commands
+// of every harness are in tests/fuzz/CMakeLists.txt and README "Reliability").
 //
 // Every input goes (1) through the block decoder as one frame and (2) through
 // the Reader (framing detection, pcap/pcapng/final parsing, duplicates,

@@ -1,0 +1,1 @@
+{system: {projection: flat}, radars: [{id: A, position: {x_m: 0, y_m: 0}, sigma_range_m: 30}], estimation: {estimator: ekf, scheme: 3, block_period_s: 10}, transponder: {enabled: false}, ops: {metrics_listen: ""}, logging: {level: debug}}
