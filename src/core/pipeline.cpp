@@ -33,6 +33,24 @@ std::int64_t Counters::plots_rejected() const {
 }
 
 namespace {
+// What a resumed estimate may be (a checkpoint is read from disk, where a
+// torn write or an editor may have left anything). Beyond these a radar's
+// correction R = (R_m − ΔR)/(1 + K) − b of a finite plot is no longer finite
+// (K = −1 divides by zero) or no longer a correction: |ΔR| and |b| at most
+// the largest configurable coverage (limits::kMaxRangeM, 1000 km), |K| ≤ 0.5,
+// |Δθ| ≤ 2π, and a delay σ whose square (the filter's variance) is finite. Inside them the
+// correction of any plot the intake accepts is finite (fuzz:
+// tests/fuzz/corpus/checkpoint/regression_range_gain_minus_one.txt).
+bool PlausibleEstimate(const RadarBias& b) {
+  const double max_m = limits::kMaxRangeM.hi;
+  return std::abs(b.range_bias_m) <= max_m && std::abs(b.range_gain) <= 0.5 &&
+         std::abs(b.azimuth_bias_rad) <= 2.0 * kPi;
+}
+bool PlausibleDelay(double bias_m, double sigma_m) {
+  const double max_m = limits::kMaxRangeM.hi;
+  return std::abs(bias_m) <= max_m && sigma_m > 0.0 && std::isfinite(sigma_m * sigma_m);
+}
+
 const PipelineOptions& Validated(const PipelineOptions& o) {
   std::string error;
   if (!o.Validate(&error)) throw std::invalid_argument(error);
@@ -296,6 +314,9 @@ struct Pipeline::Impl {
       const RadarEstimate& e = cr.estimate;
       if (!e.bias.vec().allFinite() || !InvertSpd3(e.covariance, &info[r]))
         return fail("radar " + cr.id + ": estimate or covariance not finite / not positive definite");
+      if (!PlausibleEstimate(e.bias))
+        return fail("radar " + cr.id + ": estimate outside |range bias| <= 1e6 m, |range gain| <= 0.5, "
+                    "|azimuth bias| <= 2 pi");
       have[r] = 1;
       found[r] = &cr.estimate;  // the last entry of a radar wins
     }
@@ -306,6 +327,8 @@ struct Pipeline::Impl {
     for (const auto& t : cp.transponders) {
       if (!std::isfinite(t.estimate.bias_m) || !(t.estimate.sigma_m > 0.0) || !std::isfinite(t.estimate.sigma_m))
         return fail("transponder " + t.aircraft + ": bias or sigma not finite / not positive");
+      if (!PlausibleDelay(t.estimate.bias_m, t.estimate.sigma_m))
+        return fail("transponder " + t.aircraft + ": |bias| above 1e6 m or sigma squared not finite");
       const AircraftIndex a = registry.Intern(t.aircraft);
       if (a < 0) continue;
       EnsureAircraft(a);

@@ -334,6 +334,30 @@ TEST(Pipeline, ResumeIsRefusedAfterDataOrWithABadCovariance) {
   }
 }
 
+// A checkpoint whose estimate would make the correction of a finite plot
+// infinite (K = −1 divides by zero) or meaningless is refused, not resumed
+// (found by tests/fuzz/checkpoint_fuzz.cpp).
+TEST(Pipeline, ResumeRefusesAnEstimateNoCorrectionCanUse) {
+  test::TestScenario sc = test::PaperLike(true, 52);
+  const auto refused = [&](const RadarBias& b, double delay_m, double delay_sigma_m) {
+    PipelineCheckpoint cp;
+    cp.radars.push_back({"R1", RadarEstimate{}});
+    cp.radars[0].estimate.status = EstimateStatus::kValid;
+    cp.radars[0].estimate.covariance = Mat3::Identity();
+    cp.radars[0].estimate.bias = b;
+    cp.transponders.push_back({"mode_s:3C4A21", TransponderEstimate{delay_m, delay_sigma_m, 1, 1}});
+    Pipeline p(sc.options);
+    std::string error;
+    return !p.Resume(cp, &error) && !error.empty();
+  };
+  EXPECT_FALSE(refused({100.0, 3e-4, 0.001}, 50.0, 5.0));
+  EXPECT_TRUE(refused({-400.0, -1.0, -0.0003}, 0.0, 1.0));  // the fuzzer's input
+  EXPECT_TRUE(refused({1e300, 0.0, 0.0}, 0.0, 1.0));
+  EXPECT_TRUE(refused({0.0, 0.0, 1e10}, 0.0, 1.0));
+  EXPECT_TRUE(refused({0.0, 0.0, 0.0}, 1.7e308, 1.0));
+  EXPECT_TRUE(refused({0.0, 0.0, 0.0}, 0.0, 1e200));  // σ² = inf
+}
+
 }  // namespace
 }  // namespace ssrbias
 
