@@ -144,6 +144,17 @@ void NetworkBlock::Complete() {
   complete_ = true;
 }
 
+bool NetworkBlock::AllFinite() const {
+  if (!Lrr.allFinite() || !er.allFinite()) return false;
+  for (int s : touched) {
+    const Slot& sl = slots[s];
+    if (!std::isfinite(sl.lbb) || !std::isfinite(sl.eb)) return false;
+    for (int k = 0; k < sl.lrb.n; ++k)
+      if (!sl.lrb.v[k].allFinite()) return false;
+  }
+  return true;
+}
+
 void NetworkBlock::AddBlock(const NetworkBlock& o) {
   Complete();
   assert(o.complete_);

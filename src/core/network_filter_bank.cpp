@@ -346,7 +346,13 @@ void NetworkFilterBank::BootstrapNetwork(Eigen::VectorXd* lin) {
     scratch_.Complete();
     Eigen::VectorXd next;
     Eigen::MatrixXd next_cov;
-    if (!SolveNetworkBlock(scratch_, sp, diffuse_diag_, &next, &next_cov)) {
+    // An iterate that diverged (an ill-posed first block) can linearise a
+    // group to a singular noise: its information is then infinite or NaN in
+    // the delay slots, which the radar solve skips. Stop at the last good
+    // iterate, as when the solve fails (fuzz: tests/fuzz/corpus/pipeline/
+    // regression_bootstrap_diverges.bin).
+    if (!x.allFinite() || !scratch_.AllFinite() ||
+        !SolveNetworkBlock(scratch_, sp, diffuse_diag_, &next, &next_cov)) {
       x -= step;
       break;
     }

@@ -13,6 +13,8 @@ Mat2 Inverse2(const Mat2& A) {
   W << A(1, 1), -A(0, 1), -A(1, 0), A(0, 0);
   return W / (A(0, 0) * A(1, 1) - A(0, 1) * A(1, 0));
 }
+// False for NaN/inf too.
+bool PositiveDefinite2(const Mat2& A) { return A(0, 0) > 0.0 && A(0, 0) * A(1, 1) - A(0, 1) * A(1, 0) > 0.0; }
 }  // namespace
 
 void PlotGroup::Add(RadarIndex radar, const Linearised& L, const Vec2& shift, double q, const Mat3& P,
@@ -44,6 +46,7 @@ void PlotGroup::Add(RadarIndex radar, const Linearised& L, const Vec2& shift, do
 double PlotGroup::Gate(const GroupPrediction& p, const Mat23& J, const Mat3& P, const Vec3& d,
                        double delay_var) const {
   // ν = z − J d + U Σ W_k J_k d_k;  S = R + J P Jᵀ + U M U + h hᵀ σ_b².
+  if (!PositiveDefinite2(U_)) return std::numeric_limits<double>::infinity();  // a degenerate member (Flush)
   const Vec2 nu = p.z - J * d + U_ * Wjd_;
   Mat2 S = p.R + J * P * J.transpose() + U_ * M_ * U_ + p.h * p.h.transpose() * delay_var;
   const double det = S(0, 0) * S(1, 1) - S(0, 1) * S(1, 0);
@@ -63,6 +66,13 @@ GroupPrediction PlotGroup::Predict(const Linearised& L, const Vec2& shift, doubl
 void PlotGroup::Flush(int counted, int slot, NetworkBlock* block) const {
   const int n = m_;
   if (n < 2 || counted >= n) return;
+  // A member linearised where its noise is singular (a Jacobian that
+  // degenerates far from the data, e.g. at a diverged bootstrap iterate)
+  // has no information to give: the group says nothing rather than inf/NaN
+  // (fuzz: tests/fuzz/corpus/pipeline/regression_bootstrap_diverges.bin).
+  for (int k = 0; k < n; ++k)
+    if (!PositiveDefinite2(W_[k])) return;
+  if (!PositiveDefinite2(U_)) return;
   const int c = counted < 1 ? 0 : counted;  // F(0) = F(1) = 0: one plot alone says nothing
   // Members' terms: Σ_{c≤k<n} A_kᵀ W_k A_k and A_kᵀ W_k y_k (only member k's blocks).
   // Fusion terms: − Bᵀ U B over all n members, + the same over the first c.

@@ -22,6 +22,7 @@
 #include "ssrbias/geo/wgs84_projection.hpp"
 
 #include <array>
+#include <cfenv>
 #include <cmath>
 #include <cstring>
 #include <memory>
@@ -227,6 +228,7 @@ class Harness {
     s.time_s = Value(how, t_ + in_.I8() * 0.1);
     s.vx_mps = Value(how >> 2, traffic_.v[k].x() + in_.I8() * 0.1);
     s.vy_mps = Value(how >> 4, traffic_.v[k].y() + in_.I8() * 0.1);
+    if (trace_) std::fprintf(stderr, "track t=%.17g aircraft=%d v=(%.17g, %.17g)\n", s.time_s, s.aircraft, s.vx_mps, s.vy_mps);
     (void)pipeline_.OnTrack(s);  // a refusal is counted; nothing to check but survival
   }
 
@@ -253,11 +255,25 @@ class Harness {
     have_last_ = true;
     const TimeS horizon = pipeline_.TrackHorizon(p);
     Require(!std::isnan(horizon), "the track horizon is a time");
+    if (trace_)
+      std::fprintf(stderr, "plot %llu t=%.17g radar=%d range=%.17g az=%.17g fl=%.17g aircraft=%d\n",
+                   static_cast<unsigned long long>(p.seq), p.time_s, p.radar, p.range_m, p.azimuth_rad,
+                   p.flight_level, p.aircraft);
     CorrectedPlot c;
     c.plot.seq = ~std::uint64_t{0};
     c.status = PlotStatus::kCount;
     (void)pipeline_.Process(p, &c);
     ++processed_;
+    if (trace_) {
+      for (RadarIndex r = 0; r < kRadars; ++r) {
+        const RadarEstimate& e = pipeline_.radar_estimate(r);
+        std::fprintf(stderr, "  radar %d: %s %.6g %.6g %.6g\n", r, ToString(e.status), e.bias.range_bias_m,
+                     e.bias.range_gain, e.bias.azimuth_bias_rad);
+      }
+      for (int k = 0; k <= kAircraft; ++k)
+        std::fprintf(stderr, "  delay %d: %.6g sigma %.6g\n", k, pipeline_.transponder(ids_[k]).bias_m,
+                     pipeline_.transponder(ids_[k]).sigma_m);
+    }
     Require(c.status < PlotStatus::kCount, "the plot leaves with a status");
     Require(std::memcmp(&c.plot.time_s, &p.time_s, sizeof p.time_s) == 0 && c.plot.seq == p.seq &&
                 c.plot.radar == p.radar && c.plot.aircraft == p.aircraft &&
@@ -268,8 +284,12 @@ class Harness {
                            std::isfinite(p.azimuth_rad);
     if (placeable || IsCorrected(c.status)) {
       if (!(std::isfinite(c.x_m) && std::isfinite(c.y_m)))
-        std::fprintf(stderr, "plot t=%g radar=%d range=%g az=%g fl=%g -> status %s x=%g y=%g\n", p.time_s,
-                     p.radar, p.range_m, p.azimuth_rad, p.flight_level, ToString(c.status), c.x_m, c.y_m);
+        std::fprintf(stderr,
+                     "plot %llu t=%.17g radar=%d range=%.17g az=%.17g fl=%.17g aircraft=%d -> status %s "
+                     "range=%.17g az=%.17g b=%.17g height=%s x=%g y=%g\n",
+                     static_cast<unsigned long long>(p.seq), p.time_s, p.radar, p.range_m, p.azimuth_rad,
+                     p.flight_level, p.aircraft, ToString(c.status), c.range_corrected_m, c.azimuth_corrected_rad,
+                     c.transponder_bias_m, ToString(c.height_source), c.x_m, c.y_m);
       Require(std::isfinite(c.x_m) && std::isfinite(c.y_m), "a finite plot leaves with a finite position");
     }
     if (IsCorrected(c.status))
@@ -282,6 +302,10 @@ class Harness {
   void TakeReports() {
     for (const BlockReport& b : pipeline_.TakeReports()) {
       Require(b.radars.size() == kRadars, "a report per radar");
+      if (trace_)
+        for (const RadarEstimate& e : b.radars)
+          std::fprintf(stderr, "block %lld: %s %.17g %.17g %.17g\n", static_cast<long long>(b.block),
+                       ToString(e.status), e.bias.range_bias_m, e.bias.range_gain, e.bias.azimuth_bias_rad);
       for (const RadarEstimate& e : b.radars)
         Require(e.bias.vec().allFinite() && e.covariance.allFinite(), "published estimates are finite");
     }
@@ -296,6 +320,7 @@ class Harness {
   std::uint64_t processed_ = 0;
   Plot last_;
   bool have_last_ = false;
+  const bool trace_ = std::getenv("SSRBIAS_FUZZ_TRACE") != nullptr;  // every record on stderr
 };
 
 }  // namespace
@@ -306,6 +331,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::uint8_t b = in.U8();
   Setup setup;
   if (!MakeSetup(a, b, &setup)) return 0;
+  // Debugging a finding: SSRBIAS_FUZZ_FPE=1 traps the first NaN or division by zero.
+  if (std::getenv("SSRBIAS_FUZZ_FPE") != nullptr) feenableexcept(FE_INVALID | FE_DIVBYZERO);
   Harness h(setup, &in);
   h.Run();
   return 0;

@@ -116,6 +116,9 @@ class NetworkBlock {
   /// SolveNetworkBlock, NetworkFilter::Update).
   void Complete();
   [[nodiscard]] bool complete() const { return complete_; }
+  /// Every sum finite (radars' and touched slots'): a linearisation point far
+  /// from the data can make a group's noise singular (PlotGroup's W infinite).
+  [[nodiscard]] bool AllFinite() const;
 
   [[nodiscard]] int radars() const { return n_; }
   [[nodiscard]] int samples() const { return samples_; }
