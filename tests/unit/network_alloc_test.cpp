@@ -8,22 +8,11 @@
 
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size ? size : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+// The shared replacement: every form of operator new and delete. A partial
+// one (only new(size_t) and two deletes, as this file had) lets the nothrow
+// new of std::stable_sort's buffer come from the runtime and go back through
+// our free(): AddressSanitizer's alloc-dealloc-mismatch.
+#include "../common/counting_new.hpp"
 
 namespace ssrbias {
 namespace {
