@@ -158,7 +158,7 @@ struct Tracker {
   std::vector<std::size_t> got;
   std::vector<std::int64_t> latency_ns;  // (receive - send) for plots sent after warm-up
   std::vector<std::int64_t> latency_send_ns;
-  std::int64_t received = 0, mismatched = 0, foreign = 0, duplicates = 0;
+  std::int64_t received = 0, mismatched = 0, foreign = 0, duplicates = 0, warmup_duplicates = 0;
   bool match_by_time = false;
   std::vector<std::vector<char>> delivered;  // match_by_time: per radar, per sent plot
   int only_radar = -1;
@@ -223,6 +223,13 @@ class CorrectedListener final : public fdds::DataReaderListener {
         const auto k = static_cast<std::size_t>(it - sent.begin());
         if (del.size() < sent.size()) del.resize(sent.capacity(), 0);
         if (del[k]) {
+          // Exclusive ownership settles on the first samples: the weaker
+          // writer's first one may get in before the stronger's. Duplicates
+          // of warm-up plots are counted apart.
+          if (it->ns < t_->warmup_end_ns) {
+            ++t_->warmup_duplicates;
+            return;
+          }
           ++t_->duplicates;
           std::fprintf(stderr, "duplicate: radar %d plot %zu of %zu sent, delivered %lld\n", r, k, sent.size(),
                        static_cast<long long>(t_->received));
@@ -429,7 +436,8 @@ int Run(const Args& args) {
                               static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec) / 1e6;
   std::printf(
       "{\"rate_target\": %.0f, \"duration_s\": %.3f, \"aircraft\": %d, \"radars\": %zu, \"sequenced\": %s, "
-      "\"sent\": %llu, \"received\": %lld, \"lost\": %lld, \"mismatched\": %lld, \"duplicates\": %lld, \"foreign\": %lld, "
+      "\"sent\": %llu, \"received\": %lld, \"lost\": %lld, \"mismatched\": %lld, \"duplicates\": %lld, "
+      "\"warmup_duplicates\": %lld, \"foreign\": %lld, "
       "\"batch\": %d, \"batch_delay_ms\": %.3f, \"batches_sent\": %llu, "
       "\"send_rate\": %.1f, \"throughput\": %.1f, \"write_retries\": %llu, \"latency_samples\": %zu, "
       "\"latency_us\": {\"p50\": %.1f, \"p90\": %.1f, \"p99\": %.1f, \"p999\": %.1f, \"max\": %.1f}, "
@@ -439,7 +447,7 @@ int Run(const Args& args) {
       static_cast<unsigned long long>(sent), static_cast<long long>(tracker.received),
       static_cast<long long>(static_cast<std::int64_t>(sent) - tracker.received),
       static_cast<long long>(tracker.mismatched), static_cast<long long>(tracker.duplicates),
-      static_cast<long long>(tracker.foreign),
+      static_cast<long long>(tracker.warmup_duplicates), static_cast<long long>(tracker.foreign),
       args.batch, args.batch_delay_ms, static_cast<unsigned long long>(batches_sent),
       static_cast<double>(sent) / send_s, static_cast<double>(tracker.received) / total_s,
       static_cast<unsigned long long>(write_retries), lat.size(), Percentile(lat, 0.50), Percentile(lat, 0.90),

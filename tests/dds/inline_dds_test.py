@@ -116,7 +116,7 @@ def failover(args, env, w, data):
     # has a strength > 0) and matches plots by (radar, time), counting
     # duplicates and losses.
     proc = subprocess.Popen([args.bench, "--config", primary, "--rate", str(rate), "--duration", str(duration),
-                             "--warmup", "0", "--drain", "3", "--match-by-time", "--corrected-writers", "2"], env=env,
+                             "--warmup", "1", "--drain", "3", "--match-by-time", "--corrected-writers", "2"], env=env,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     t.PROCS.append(proc)
     kill_at = 2.0 + random.Random(args.domain).uniform(3.0, 6.0)  # after discovery (~1.5 s) and warm-up
@@ -135,10 +135,11 @@ def failover(args, env, w, data):
     text = d2.stop()
     lost = r["sent"] - r["received"]
     budget = int(rate * (LEASE_S + 0.15)) + 1  # the lease plus one announcement and scheduling slack
-    log("failover: sent %d, received %d, lost %d (%.2f%%; the lease's worth is %d), duplicates %d, mismatched %d; "
-        "longest silence of the corrected stream %.0f ms (at %.2f s of sending)"
+    log("failover: sent %d, received %d, lost %d (%.2f%%; the lease's worth is %d), duplicates %d after the first "
+        "second (%d in it, while ownership settles), mismatched %d; longest silence of the corrected stream %.0f ms "
+        "(at %.2f s of sending)"
         % (r["sent"], r["received"], lost, 100.0 * lost / max(1, r["sent"]), int(rate * LEASE_S),
-           r["duplicates"], r["mismatched"], r["max_gap_ms"], r["max_gap_at_s"]))
+           r["duplicates"], r["warmup_duplicates"], r["mismatched"], r["max_gap_ms"], r["max_gap_at_s"]))
     if r["duplicates"] != 0:
         fail("the tracker received %d duplicate plot(s) across the failover" % r["duplicates"])
     if r["mismatched"] != 0:
