@@ -16,6 +16,17 @@ function(ssrbias_sanitizer_environment)
   if(tests)
     set_property(TEST ${tests} APPEND PROPERTY ENVIRONMENT ${SSRBIAS_SANITIZER_ENV})
   endif()
+  # Inside Fast DDS 2.9: deleting a participant deletes its
+  # StatisticsReaderImpl through a pointer of another size (libfastrtps
+  # allocates and frees it; new-delete-type-mismatch). ASan cannot suppress
+  # that report by location, only by this option, so it is set for the tests
+  # that run DDS participants (labels dds, install) and nowhere else.
+  foreach(test IN LISTS tests)
+    get_property(labels TEST ${test} PROPERTY LABELS)
+    if("dds" IN_LIST labels OR "install" IN_LIST labels)
+      set_property(TEST ${test} APPEND PROPERTY ENVIRONMENT "ASAN_OPTIONS=new_delete_type_mismatch=0")
+    endif()
+  endforeach()
 endfunction()
 add_subdirectory(unit)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/io/CMakeLists.txt)

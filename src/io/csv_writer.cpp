@@ -26,6 +26,7 @@ char* PutDouble(char* p, double v) {
 }
 
 char* PutText(char* p, std::string_view s) {
+  if (s.empty()) return p;  // an empty view may have a null data(): memcpy's arguments must not be null
   std::memcpy(p, s.data(), s.size());
   return p + s.size();
 }
