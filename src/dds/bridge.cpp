@@ -3,6 +3,7 @@
 // the outputs only enqueue, and a sender thread turns the queue into CAT048 /
 // CAT063 datagrams (Fast DDS examples: the listener enqueues, the work runs
 // on its own thread).
+#include "ssrbias/dds/take_listener.hpp"
 #include "ssrbias/dds/bridge.hpp"
 
 #include "ssrbias/dds/entities.hpp"
@@ -84,22 +85,6 @@ class RecordMemory {
   std::deque<PlotKey> order_;
 };
 
-/// Takes every sample of a reader and hands it to `on` (which only enqueues).
-template <class Msg, class On>
-class TakeListener final : public fdds::DataReaderListener {
- public:
-  explicit TakeListener(On on) : on_(std::move(on)) {}
-  void on_data_available(fdds::DataReader* reader) override {
-    fdds::SampleInfo info;
-    while (reader->take_next_sample(&sample_, &info) == ReturnCode::RETCODE_OK) {
-      if (info.valid_data) on_(sample_);
-    }
-  }
-
- private:
-  On on_;
-  Msg sample_;
-};
 
 class Bridge {
  public:

@@ -2,6 +2,7 @@
 // is a ReplaySession run step by step: (1) files, (2) DDS entities, (3) wait
 // for ssrbiasd, (4) publish with pacing, (5) end of stream, (6) the daemon's
 // answer and outputs, (7) the files.
+#include "ssrbias/dds/take_listener.hpp"
 #include "ssrbias/dds/replay.hpp"
 
 #include "ssrbias/dds/entities.hpp"
@@ -156,27 +157,7 @@ class Recording {
   std::uint64_t processed_ = 0;
 };
 
-/// Takes every sample of a reader and hands it to `on`.
-template <class Msg, class On>
-class TakeListener final : public fdds::DataReaderListener {
- public:
-  explicit TakeListener(On on) : on_(std::move(on)) {}
-  void on_data_available(fdds::DataReader* reader) override {
-    fdds::SampleInfo info;
-    while (reader->take_next_sample(&sample_, &info) == ReturnCode::RETCODE_OK) {
-      if (info.valid_data) on_(sample_);
-    }
-  }
 
- private:
-  On on_;
-  Msg sample_;
-};
-
-template <class Msg, class On>
-std::unique_ptr<fdds::DataReaderListener> MakeListener(On on) {
-  return std::make_unique<TakeListener<Msg, On>>(std::move(on));
-}
 
 std::uint32_t RandomStreamId() {
   std::random_device rd;
