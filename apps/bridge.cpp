@@ -61,7 +61,7 @@ std::string Line(const ssrbias::dds::BridgeStats& s) {
   char buf[1024];
   std::snprintf(buf, sizeof buf,
                 "asterix-bridge: datagrams %llu bytes %llu malformed %llu truncated %llu decode_errors %llu "
-                "records %llu duplicates %llu plots_published %llu tracks_published %llu not_published %llu "
+                "records %llu duplicates %llu plots_published %llu tracks_published %llu not_published %llu forwarded %llu "
                 "publish_failures %llu corrected_in %llu corrected_sent %llu corrected_without_input %llu "
                 "estimates_in %llu status_sent %llu datagrams_sent %llu send_failures %llu unencodable %llu",
                 static_cast<unsigned long long>(s.datagrams), static_cast<unsigned long long>(s.bytes),
@@ -71,6 +71,7 @@ std::string Line(const ssrbias::dds::BridgeStats& s) {
                 static_cast<unsigned long long>(s.duplicates), static_cast<unsigned long long>(s.plots_published),
                 static_cast<unsigned long long>(s.tracks_published),
                 static_cast<unsigned long long>(s.records_not_published),
+                static_cast<unsigned long long>(s.records_forwarded),
                 static_cast<unsigned long long>(s.publish_failures), static_cast<unsigned long long>(s.corrected_in),
                 static_cast<unsigned long long>(s.corrected_sent),
                 static_cast<unsigned long long>(s.corrected_without_input),

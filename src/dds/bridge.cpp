@@ -98,6 +98,7 @@ class Bridge {
       if (issues_logged_ == 20) spdlog::warn("further decode messages suppressed; the counters count them all");
     });
     feed_.SetIssueCallback([](const io::LineIssue& issue) { spdlog::warn("{}", issue.message); });
+    feed_.SetForwardUnusable(true);  // CAT048 records that are no plot still reach the tracker
   }
 
   BridgeStats Run(const std::function<void(const BridgeStats&)>& on_stats) {
@@ -235,6 +236,9 @@ class Bridge {
         case io::AsterixFeed::Kind::kTrack:
           PublishTrack();
           break;
+        case io::AsterixFeed::Kind::kForward:  // no plot (AsterixSkip): unchanged to the tracker
+          ForwardUnchanged();
+          break;
         default:
           ++in_.records_not_published;
           break;
@@ -257,8 +261,8 @@ class Bridge {
 
   void PublishPlot() {
     const io::AsterixPlot& ap = feed_.plot();
-    if (!ap.use_for_estimation) {  // SIM/TST: the offline run keeps them out of the pipeline too
-      ++in_.records_not_published;
+    if (!ap.use_for_estimation) {  // SIM/TST: kept out of the pipeline as offline, still to the tracker
+      ForwardUnchanged();
       return;
     }
     const auto& text = ap.record.text;
@@ -275,6 +279,17 @@ class Bridge {
     pm_.seq(0);
     memory_.Put(KeyOf(r, pm_.time_s(), pm_.range_m(), pm_.azimuth_deg()), record_.bytes);
     Write(plot_writers_[static_cast<std::size_t>(r)], &pm_, &in_.plots_published);
+  }
+
+  /// A CAT048 record the daemon has no use for (SIM/TST, or no plot) goes to
+  /// the tracker unchanged, as the offline replay's --asterix-out copies it
+  /// (DESIGN "in-line guarantee"): through the sender queue, so it leaves in
+  /// order with the corrected records already queued.
+  void ForwardUnchanged() {
+    ++in_.records_not_published;
+    if (!corrected_out_ || o_.corrected_to.port == 0) return;
+    ++in_.records_forwarded;
+    Enqueue(Item{Unchanged{std::vector<std::uint8_t>(record_.bytes.begin(), record_.bytes.end())}});
   }
 
   void PublishTrack() {
@@ -303,7 +318,10 @@ class Bridge {
     int radar = -1;
     msg::BiasEstimate sample;
   };
-  using Item = std::variant<msg::CorrectedPlot, Estimate>;
+  struct Unchanged {
+    std::vector<std::uint8_t> record;  // rare (SIM/TST, no plot): a copy is fine
+  };
+  using Item = std::variant<msg::CorrectedPlot, Estimate, Unchanged>;
 
   void Enqueue(Item item) {
     {
@@ -326,6 +344,9 @@ class Bridge {
       for (Item& item : batch) {
         if (auto* c = std::get_if<msg::CorrectedPlot>(&item)) {
           SendCorrected(*c, &bytes);
+        } else if (auto* u = std::get_if<Unchanged>(&item)) {
+          std::lock_guard<std::mutex> lock(out_mutex_);
+          corrected_out_->CopyRecord(u->record);
         } else {
           const Estimate& e = std::get<Estimate>(item);
           std::int64_t block = 0;

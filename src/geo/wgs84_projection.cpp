@@ -50,6 +50,11 @@ Vec3 Ecef(double lat_deg, double lon_deg, double h) {
 
 constexpr double kHalfPi = 0.5 * kPi;
 
+// Longest slant range solved as given. No SSR reaches this far (CAT048's
+// range field ends at 512 NM, 948 km), and beyond it a garbled value (up to
+// DBL_MAX) would overflow ρ² and leave the plot without a position.
+constexpr double kMaxSlantRangeM = 2.0e6;
+
 }  // namespace
 
 bool Wgs84Options::Validate(std::string* error) const {
@@ -124,6 +129,8 @@ SlantSolution Wgs84Projection::SolveEllipsoidal(RadarIndex radar, double rho, do
   //   (R+h)² = (R+h_r)² + ρ² + 2ρ(R+h_r) sin ε.
   const double Ra = 1.0 / (ct * ct / S.M + st * st / S.N);
   double eps = 0.0;
+  const bool garbled = rho > kMaxSlantRangeM;  // solved at the limit, along the measured azimuth
+  if (garbled) rho = kMaxSlantRangeM;
   bool reachable = rho > 1e-3;
   if (reachable) {
     const double sin_eps = ((h - S.alt_m) * (2.0 * Ra + h + S.alt_m) - rho * rho) / (2.0 * rho * (Ra + S.alt_m));
@@ -158,7 +165,7 @@ SlantSolution Wgs84Projection::SolveEllipsoidal(RadarIndex radar, double rho, do
     eps = std::clamp(eps - f / fp, -kHalfPi, kHalfPi);
     ++out.iterations;
   }
-  out.reachable = reachable;
+  out.reachable = reachable && !garbled;
   out.elevation_rad = eps;
   out.lat_deg = lat;
   out.lon_deg = lon;

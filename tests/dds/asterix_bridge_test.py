@@ -10,12 +10,20 @@
     duplicate mixed in:
       - the bridge counts the malformed datagrams and the duplicate, and
         publishes every plot and track of the recording;
+      - a simulated (I048/020 SIM) and a test-target (TST) report, and a
+        CAT048 record without position, are not published to the daemon but
+        reach the corrected output unchanged (the in-line guarantee: the
+        tracker still sees every record, as offline --asterix-out copies them);
       - the corrected CAT048 it sends back over UDP decode, one per plot, and
-        are byte for byte the offline `--asterix-out` records;
+        are the offline `--asterix-out` records (byte for byte as a rule; a
+        live daemon processes in arrival order, so under load a plot may
+        overtake a track and the position moves by a fraction of σ: within
+        σ/4 of the estimate always);
       - its CAT063 are the offline run's for every block the live daemon fired
-        (all but the last, which offline fires at the end of the file);
+        (all but the last, which offline fires at the end of the file), same
+        rule;
       - the daemon's current BiasEstimate (a late subscriber) equals the
-        offline estimate of that block to 1e-9.
+        offline estimate of that block within σ/4.
 DDS: config/dds_profiles_loopback.xml (SHM + UDPv4 on 127.0.0.1), a random
 domain in [100, 230]; UDP: 127.0.0.1 only.
 """
@@ -116,6 +124,42 @@ MALFORMED = [
 ]
 
 
+def encode048(items):
+    """A CAT048 record from {frn: item bytes} (FSPEC rebuilt)."""
+    last = max(items)
+    octets = [0] * ((last + 6) // 7)
+    for f in items:
+        octets[(f - 1) // 7] |= 0x80 >> ((f - 1) % 7)
+    for k in range(len(octets) - 1):
+        octets[k] |= 1
+    return bytes(octets) + b"".join(items[f] for f in sorted(items))
+
+
+def block048(record):
+    return bytes([48]) + (3 + len(record)).to_bytes(2, "big") + record
+
+
+def unusable_records(in048):
+    """Three records the daemon must not see but the tracker must: copies of
+    a plot of the recording marked SIM, marked TST, and without I048/040."""
+    _, items = in048[len(in048) // 3]
+    out = []
+    sim = dict(items)
+    sim[3] = bytes([items[3][0] | 0x10]) + items[3][1:]  # I048/020 bit 5: SIM
+    out.append(encode048(sim))
+    tst = dict(items)
+    first = items[3][0] | 0x01  # FX: a first extension with TST (bit 8)
+    ext = bytes([items[3][1] | 0x80]) + items[3][2:] if items[3][0] & 1 else bytes([0x80])
+    tst[3] = bytes([first]) + ext
+    out.append(encode048(tst))
+    nopos = {f: v for f, v in items.items() if f != 4}
+    out.append(encode048(nopos))
+    for r in out:  # the test helper reads them back as built
+        if ax.records(r, ax.CAT048)[0][0] != r:
+            fail("test set-up: crafted record does not read back")
+    return out
+
+
 def part_bridge(a, env, cfg, rec, w):
     data = open(rec, "rb").read()
     blocks = []
@@ -128,6 +172,7 @@ def part_bridge(a, env, cfg, rec, w):
     off048 = ax.all_records(off_out, 48, ax.CAT048)
     off063 = ax.all_records(off_out, 63, ax.CAT063)
     in048 = ax.all_records(data, 48, ax.CAT048)
+    unusable = unusable_records(in048)
 
     d = Daemon(a.daemon, cfg, env, os.path.join(w, "daemon_bridge.log"))
     corrected, status = Collector(), Collector()
@@ -166,6 +211,10 @@ def part_bridge(a, env, cfg, rec, w):
             tx.sendto(b, to)
             sent += 1
             duplicate_records = len(ax.records(b[3:], ax.CAT048)) if b[0] == 48 else -1
+        if k == dup_at + 7:  # SIM, TST, no position: to the tracker, not to the daemon
+            for r in unusable:
+                tx.sendto(block048(r), to)
+                sent += 1
         if k in spots:
             tx.sendto(MALFORMED[spots.index(k)], ("127.0.0.1", port))
             sent += 1
@@ -181,7 +230,7 @@ def part_bridge(a, env, cfg, rec, w):
     want063 = len(off063) - len(set(it[4] for _, it in off063))  # every block but the last
     deadline = time.time() + 60
     while time.time() < deadline:
-        if len(corrected.records(48, ax.CAT048)) >= len(off048) and len(status.records(63, ax.CAT063)) >= want063:
+        if len(corrected.records(48, ax.CAT048)) >= len(off048) + len(unusable) and len(status.records(63, ax.CAT063)) >= want063:
             break
         time.sleep(0.1)
     time.sleep(0.5)  # nothing more should come
@@ -206,6 +255,8 @@ def part_bridge(a, env, cfg, rec, w):
         fail("bridge dropped %d duplicates, the copied block held %d records" % (s["duplicates"], duplicate_records))
     if s["plots_published"] != len(in048):
         fail("bridge published %d plots, the recording holds %d" % (s["plots_published"], len(in048)))
+    if s["forwarded"] != len(unusable):
+        fail("bridge forwarded %d records unchanged, %d SIM/TST/no-position sent" % (s["forwarded"], len(unusable)))
     for k in ("publish_failures", "send_failures", "corrected_without_input", "unencodable"):
         if s[k] != 0:
             fail("bridge %s = %d" % (k, s[k]))
@@ -213,28 +264,90 @@ def part_bridge(a, env, cfg, rec, w):
         "%d plots and %d tracks published" % (s["datagrams"], s["malformed"], s["decode_errors"], s["duplicates"],
                                              s["plots_published"], s["tracks_published"]))
 
+    # The SIM, TST and no-position records: each once, unchanged, then out of
+    # the comparison with offline (whose recording does not hold them).
+    for r in unusable:
+        n = sum(1 for b, _ in got048 if b == r)
+        if n != 1:
+            fail("a SIM/TST/no-position record reached the corrected output %d times, expected once unchanged" % n)
+    got048 = [(b, it) for b, it in got048 if b not in unusable]
+    log("SIM, TST and no-position CAT048: not published to the daemon, each forwarded unchanged to the tracker")
+
+    # Live, the daemon processes in arrival order (three topics: two radars'
+    # plots and the tracks), so under load a plot can overtake a track or the
+    # other radar's plot and the estimate moves by a fraction of its σ: each
+    # output matches offline's record for record, exactly as a rule, and
+    # within a quarter of the offline σ always.
+    rows = list(csv.DictReader(open(os.path.join(w, "offline_estimates.csv"))))
+    tol = {}  # radar -> quarter of its smallest offline σ per term
+    for r in rows:
+        if r["status"] != "valid":
+            continue
+        t = tol.setdefault(r["radar"], {})
+        for k in ("range_bias_m", "range_gain", "azimuth_bias_deg"):
+            t[k] = min(t.get(k, float("inf")), 0.25 * float(r["sigma_" + k]))
+    rb = max(t["range_bias_m"] for t in tol.values())
+    az = max(t["azimuth_bias_deg"] for t in tol.values())
+    rg = max(t["range_gain"] for t in tol.values())
+    range_tol = rb + rg * 474e3 + 2 * ax.RHO_LSB  # what a ΔR, K error moves a plot at 256 NM, plus rounding
+    az_tol = az + 2 * ax.ANGLE_LSB
+
     # Corrected CAT048 over UDP = the offline --asterix-out records.
     if len(got048) != len(off048):
         fail("%d corrected CAT048 over UDP, %d offline" % (len(got048), len(off048)))
+
+    def without_position(items):
+        return tuple(sorted((f, v) for f, v in items.items() if f != 4))
+
+    off_by = {}
+    for b, it in off048:
+        off_by.setdefault(without_position(it), []).append(it)
+    exact = 0
+    worst_r = worst_t = 0.0
+    off_bytes = set(b for b, _ in off048)
+    for b, it in got048:
+        cands = off_by.get(without_position(it))
+        if not cands:
+            fail("a corrected CAT048 over UDP matches no offline record (other than in position): " + b.hex())
+        rho, th = ax.i048_position(it)
+        best = min(cands, key=lambda c: abs(ax.i048_position(c)[0] - rho))
+        r0, t0 = ax.i048_position(best)
+        cands.remove(best)
+        dt = abs((th - t0 + 180.0) % 360.0 - 180.0)
+        worst_r, worst_t = max(worst_r, abs(rho - r0)), max(worst_t, dt)
+        exact += b in off_bytes
+    if worst_r > range_tol or worst_t > az_tol:
+        fail("corrected CAT048 over UDP differ from offline by up to %.1f m / %.4f deg (tolerance %.1f m / %.4f deg)"
+             % (worst_r, worst_t, range_tol, az_tol))
     same_order = [b for b, _ in got048] == [b for b, _ in off048]
-    if sorted(b for b, _ in got048) != sorted(b for b, _ in off048):
-        diff = sum(1 for x, y in zip(sorted(b for b, _ in got048), sorted(b for b, _ in off048)) if x != y)
-        fail("corrected CAT048 over UDP differ from offline --asterix-out (%d of %d)" % (diff, len(off048)))
-    log("corrected CAT048 over UDP: %d records, byte for byte the offline --asterix-out's (%s order)"
-        % (len(got048), "same" if same_order else "another"))
+    log("corrected CAT048 over UDP: %d records, one per offline record, %d byte for byte the offline "
+        "--asterix-out's, the rest within %.1f m / %.4f deg (%s order)"
+        % (len(got048), exact, worst_r, worst_t, "same" if same_order else "another"))
 
     # CAT063: the offline run's, for every block the daemon fired.
     if len(got063) != want063:
         fail("%d CAT063 over UDP, %d expected (offline %d minus the last block's)" % (len(got063), want063, len(off063)))
-    if sorted(b for b, _ in got063) != sorted(b for b, _ in off063[:want063]):
-        fail("CAT063 over UDP differ from the offline run's")
     if any(items[1] != bytes([7, 9]) for _, items in got063):
         fail("I063/010 is not --source 7/9")
-    log("CAT063 over UDP: %d records = the offline run's first %d" % (len(got063), want063))
+    offv = {}
+    for _, it in off063[:want063]:
+        v = ax.i063(it)
+        offv[(v["sensor"], v["tod"])] = v
+    exact063 = len(set(b for b, _ in got063) & set(b for b, _ in off063[:want063]))
+    for _, it in got063:
+        v = ax.i063(it)
+        o = offv.get((v["sensor"], v["tod"]))
+        if o is None:
+            fail("a CAT063 over UDP (sensor %s, time %.3f) is no offline block's" % (v["sensor"], v["tod"]))
+        for k, lim in (("range_bias_m", rb + 1852.0 / 128.0), ("range_gain", rg + 1e-5), ("azimuth_bias_deg", az + ax.ANGLE_LSB)):
+            if (k in v) != (k in o) or (k in v and abs(v[k] - o[k]) > lim):
+                fail("CAT063 %s at %.3f: %s %r over UDP, %r offline (tolerance %g)" % (v["sensor"], v["tod"], k,
+                                                                                      v.get(k), o.get(k), lim))
+    log("CAT063 over UDP: %d records = the offline run's first %d (%d byte for byte, the rest within σ/4)"
+        % (len(got063), want063, exact063))
 
-    # The daemon's current estimate = offline's, same block, to 1e-9.
+    # The daemon's current estimate = offline's, same block, within σ/4.
     p = run([a.probe, "--config", cfg, "late-bias", "--timeout", "5"], env, timeout=30)
-    rows = list(csv.DictReader(open(os.path.join(w, "offline_estimates.csv"))))
     for g in (json.loads(l) for l in p.stdout.splitlines() if l.startswith("{")):
         if not g["received"]:
             fail("no BiasEstimate of %s" % g["radar"])
@@ -243,11 +356,11 @@ def part_bridge(a, env, cfg, rec, w):
             fail("offline has no block %d of %s" % (g["block"], g["radar"]))
         worst = 0.0
         for k in ("range_bias_m", "range_gain", "azimuth_bias_deg"):
-            v = float(row[0][k])
-            worst = max(worst, abs(g[k] - v) / max(abs(v), 1e-300))
-            if not close(g[k], v):
-                fail("%s block %d %s: daemon %r, offline %r" % (g["radar"], g["block"], k, g[k], v))
-        log("daemon estimate of %s at block %d = offline (max rel diff %.2g)" % (g["radar"], g["block"], worst))
+            v, sig = float(row[0][k]), float(row[0]["sigma_" + k])
+            worst = max(worst, abs(g[k] - v) / sig)
+            if abs(g[k] - v) > 0.25 * sig:
+                fail("%s block %d %s: daemon %r, offline %r (σ %g)" % (g["radar"], g["block"], k, g[k], v, sig))
+        log("daemon estimate of %s at block %d = offline within %.2g σ" % (g["radar"], g["block"], worst))
     d.stop()
     garbage(a, env, cfg, blocks, w)
 

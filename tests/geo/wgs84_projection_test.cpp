@@ -13,6 +13,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <random>
 
 namespace ssrbias::geo {
@@ -213,6 +214,28 @@ TEST(Wgs84Projection, UnreachableHeightIsFlaggedAndFinite) {
   EXPECT_TRUE(s.dp_dazimuth.allFinite());
   const SlantSolution z = proj.Solve(0, 0.0, 1.0, 0.0);
   EXPECT_TRUE(z.p.allFinite() && z.dp_drange.allFinite() && z.dp_dazimuth.allFinite());
+}
+
+// A garbled slant range (up to DBL_MAX: ρ² overflows) is placed at 2,000 km
+// along its azimuth, flagged, finite: the in-line guarantee's "a plot with
+// finite inputs leaves with a finite position" (fuzz finding, pipeline_fuzz).
+TEST(Wgs84Projection, GarbledSlantRangeIsPlacedAtTheLimitFlaggedAndFinite) {
+  const Wgs84Projection proj(Sites(), Ellipsoidal());
+  for (const double rho : {2.5e6, 1e12, 1e200, std::numeric_limits<double>::max()}) {
+    for (const double theta : {0.3, 8.8, -2.0}) {
+      const SlantSolution s = proj.Solve(0, rho, theta, 10000.0);
+      EXPECT_FALSE(s.reachable) << rho;
+      ASSERT_TRUE(s.p.allFinite() && s.dp_drange.allFinite() && s.dp_dazimuth.allFinite()) << rho << " " << theta;
+      // The same point as a plot measured at the limit (before the clamp).
+      const SlantSolution limit = proj.Solve(0, 2.0e6, theta, 10000.0);
+      EXPECT_NEAR((s.p - limit.p).norm(), 0.0, 1e-6) << rho << " " << theta;
+      // Along the measured azimuth, from the site at the origin.
+      const double bearing = std::atan2(s.p.x(), s.p.y());
+      EXPECT_NEAR(std::remainder(bearing - theta, 2 * kPi), 0.0, 0.05) << rho << " " << theta;
+      EXPECT_GT(s.p.norm(), 1.5e6);
+    }
+  }
+  EXPECT_TRUE(proj.Solve(0, 400e3, 1.0, 10000.0).reachable);  // inside the limit: unchanged
 }
 
 TEST(Wgs84Projection, PressureAltitudeInputAndDefaultHeightFallback) {

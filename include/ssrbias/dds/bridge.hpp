@@ -59,6 +59,7 @@ struct BridgeStats {
   std::uint64_t plots_published = 0;
   std::uint64_t tracks_published = 0;
   std::uint64_t records_not_published = 0;  ///< no plot/track (AsterixSkip), other categories, SIM/TST
+  std::uint64_t records_forwarded = 0;      ///< of those, CAT048 sent to the corrected output unchanged
   std::uint64_t publish_failures = 0;
   std::uint64_t corrected_in = 0;
   std::uint64_t corrected_sent = 0;         ///< CAT048 records sent

@@ -39,6 +39,9 @@
 // height at that slant range, e.g. a gross Mode C error) the elevation is
 // clamped to ±90° and the plot placed straight above/below the radar;
 // `reachable` is false in Solve() and the Jacobians are those at fixed ε.
+// A slant range beyond 2,000 km (a garbled value; no SSR sees that far) is
+// solved at 2,000 km along its azimuth, also with `reachable` false, so that a
+// plot with finite inputs always leaves with a finite position.
 //
 // The aircraft height h: see HeightInput and mode_c_height.hpp.
 #pragma once
