@@ -4,6 +4,7 @@ add_library(ssrbias_sim
   scenario.cpp
   trajectory.cpp
   simulate.cpp
+  adsb_sim.cpp
 )
 target_include_directories(ssrbias_sim PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(ssrbias_sim PUBLIC ssrbias_core)

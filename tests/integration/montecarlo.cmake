@@ -1,6 +1,7 @@
 # Monte Carlo tests of the estimator on the shipped scenarios (fixed seeds).
 if(TARGET ssrbias_sim_yaml)
-  add_executable(montecarlo_tests ${PROJECT_SOURCE_DIR}/tests/montecarlo/paper_montecarlo_test.cpp)
+  add_executable(montecarlo_tests ${PROJECT_SOURCE_DIR}/tests/montecarlo/paper_montecarlo_test.cpp
+                                  ${PROJECT_SOURCE_DIR}/tests/montecarlo/adsb_reference_test.cpp)
   target_link_libraries(montecarlo_tests PRIVATE ssrbias_sim_yaml ssrbias_core GTest::gtest_main)
   target_compile_definitions(montecarlo_tests PRIVATE SSRBIAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(montecarlo_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS montecarlo)

@@ -1,0 +1,146 @@
+// ADS-B as an absolute reference for the radar biases (issue 13, first part).
+//
+// An ADS-B report is an aircraft's own GNSS position with a stated quality
+// (NACp: the 95 % horizontal accuracy bound, DO-260B §2.2.3.2.7.2.7). Matched
+// to a radar plot by the Mode S address and interpolated to the plot's time,
+// it gives the plot's true range R_a and azimuth θ_a (the projection's
+// Measure, at the plot's own Mode C height), and the measurement model of
+// DESIGN is linear in the radar's biases and the aircraft's delay b:
+//
+//   R_m − R_a = ΔR + K·R_a + b + n_R + ε_R        var σ_R² + σ_a²
+//   θ_m − θ_a = Δθ + n_θ + ε_θ                    var σ_θ² + σ_a²/R_a²
+//
+// (ε the ADS-B error projected, σ_a its per-axis σ from NACp.) The delay b
+// is shared by every radar that sees the aircraft and is eliminated as a
+// nuisance with the transponder prior N(0, σ_b²) (DESIGN "What the paper
+// leaves open"): for each aircraft, the radars' range normal equations are
+// coupled through b and its Schur complement is subtracted exactly. What ADS-B
+// cannot fix: the fleet-mean delay is confounded with ΔR (only the prior
+// separates them; σ_ΔR says so) — fixed transponders of known delay remove it.
+//
+// AdsbReference accumulates these equations over a whole run and solves them
+// per radar (range: ΔR, K jointly across radars; azimuth: Δθ per radar). It
+// is an independent estimate, computed beside the radar-pair filter, not
+// inside it: a radar seen by no other radar gets an estimate, and the pair
+// estimate can be checked against it (z = difference over the combined σ).
+//
+// Bad avionics (a wrong position source, spoofing, a quality it does not
+// have): an aircraft whose residuals after the fit are inconsistent with its
+// stated quality (χ² per degree of freedom beyond a threshold), or whose
+// delay comes out beyond any transponder's (|b̂| > 5 σ_b), is excluded and the
+// fit repeated, so that it cannot pull any radar.
+#pragma once
+
+#include "ssrbias/core/projection.hpp"
+#include "ssrbias/core/types.hpp"
+
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+namespace ssrbias {
+
+/// One ADS-B position report, system plane.
+struct AdsbReport {
+  TimeS time_s = 0.0;          ///< time of applicability, the plots' clock
+  std::uint32_t address = 0;   ///< 24-bit Mode S address
+  Vec2 p = Vec2::Zero();       ///< position, system plane (m)
+  int nacp = -1;               ///< 0..11, -1 = not given
+  int nic = -1;                ///< 0..11, -1 = not given
+};
+
+/// Per-axis σ (m) of a position of the given NACp: EPU/2.448 (the 95 % radius
+/// of a circular Gaussian is 2.448 σ). NaN for NACp 0, unknown, or out of
+/// range (no stated accuracy: not a reference).
+double NacpSigmaM(int nacp);
+
+struct AdsbOptions {
+  int min_nacp = 7;          ///< EPU < 185 m (0.1 NM); lower NACp is left out (counted)
+  int min_nic = 0;           ///< NIC below it: left out (counted); 0 = not checked
+  int assumed_nacp = -1;     ///< for reports without NACp (-1: they are left out)
+  double max_gap_s = 3.0;    ///< bracketing reports farther apart: no interpolation
+  double transponder_sigma_m = 30.0;  ///< σ_b of the delay prior (the pipeline's)
+  double bad_chi2_per_dof = 4.0;      ///< bad avionics: residual χ²/dof above this
+  int bad_min_plots = 10;             ///< ... judged only with this many plots
+  double bad_delay_sigmas = 5.0;      ///< ... or |b̂| above this many σ_b
+};
+
+/// Recent ADS-B reports per address, for interpolation to a plot's time.
+class AdsbTracks {
+ public:
+  explicit AdsbTracks(const AdsbOptions& options) : options_(options) {}
+
+  enum class Add { kAccepted, kPoorQuality, kNoQuality, kOutOfOrder, kNotFinite };
+  /// Reports must come in time order per address (a late one is refused).
+  Add Push(const AdsbReport& r);
+  /// Position at t and its per-axis variance: linear between the two reports
+  /// bracketing t, if at most max_gap_s apart. False when there are none.
+  bool At(std::uint32_t address, TimeS t, Vec2* p, double* var) const;
+
+ private:
+  static constexpr int kKeep = 16;  ///< reports kept per address (a ring)
+  struct Ring {
+    AdsbReport r[kKeep];
+    double var[kKeep];
+    int n = 0, head = 0;  ///< head: next slot
+  };
+  AdsbOptions options_;
+  std::unordered_map<std::uint32_t, Ring> rings_;
+};
+
+/// Per-radar result of the ADS-B reference.
+struct AdsbRadarEstimate {
+  bool observable = false;      ///< enough independent information (range and azimuth)
+  RadarBias bias;               ///< ΔR, K, Δθ
+  Mat3 covariance = Mat3::Zero();
+  std::int64_t plots = 0;       ///< matched plots used
+  std::int64_t aircraft = 0;    ///< distinct aircraft among them
+};
+
+struct AdsbStats {
+  std::int64_t plots_matched = 0;      ///< plots with an ADS-B position at their time
+  std::int64_t plots_unmatched = 0;    ///< with an address, but no report bracketing their time
+  std::int64_t aircraft_excluded = 0;  ///< bad avionics
+  std::int64_t plots_excluded = 0;     ///< plots of excluded aircraft
+};
+
+class AdsbReference {
+ public:
+  /// sigma_range_m/azimuth_rad: each radar's measurement noise (config).
+  AdsbReference(const PlaneProjection& projection, std::vector<double> sigma_range_m,
+                std::vector<double> sigma_azimuth_rad, const AdsbOptions& options);
+
+  /// A radar plot with its Mode S address (0: none, ignored) and the height
+  /// the pipeline places it at (FL × 30.48 m, NaN when none).
+  void OnPlot(const Plot& plot, std::uint32_t address, double height_m, const AdsbTracks& tracks);
+
+  /// Solve with everything so far (bad-avionics exclusion included).
+  void Solve();
+  [[nodiscard]] const std::vector<AdsbRadarEstimate>& estimates() const { return estimates_; }
+  [[nodiscard]] const AdsbStats& stats() const { return stats_; }
+  /// Addresses excluded as bad avionics by the last Solve, ascending.
+  [[nodiscard]] std::vector<std::uint32_t> excluded() const;
+
+ private:
+  /// Sufficient statistics of one (aircraft, radar): range Σw·[1 R R² y Ry y²],
+  /// azimuth Σw·[1 y y²].
+  struct Sums {
+    double w = 0, wr = 0, wrr = 0, wy = 0, wry = 0, wyy = 0;
+    double aw = 0, awy = 0, awyy = 0;
+    std::int64_t n = 0;
+  };
+  struct Aircraft {
+    std::unordered_map<RadarIndex, Sums> by_radar;
+    bool excluded = false;
+  };
+  void SolveOnce();
+
+  const PlaneProjection& projection_;
+  std::vector<double> sigma_range_m_, sigma_azimuth_rad_;
+  AdsbOptions options_;
+  std::unordered_map<std::uint32_t, Aircraft> aircraft_;
+  std::vector<AdsbRadarEstimate> estimates_;
+  AdsbStats stats_;
+};
+
+}  // namespace ssrbias

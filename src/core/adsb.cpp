@@ -1,0 +1,242 @@
+// ADS-B reference: see the header for the model and the nuisance elimination.
+#include "ssrbias/core/adsb.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <cmath>
+
+namespace ssrbias {
+
+double NacpSigmaM(int nacp) {
+  // EPU (95 % horizontal), DO-260B Table 2-70: NACp 1..11.
+  static constexpr double kEpuM[12] = {kNaN, 18520.0, 7408.0, 3704.0, 1852.0, 926.0,
+                                       555.6, 185.2, 92.6, 30.0, 10.0, 3.0};
+  if (nacp < 1 || nacp > 11) return kNaN;
+  return kEpuM[nacp] / 2.448;
+}
+
+// ---------------------------------------------------------------- AdsbTracks
+
+AdsbTracks::Add AdsbTracks::Push(const AdsbReport& r) {
+  if (!std::isfinite(r.time_s) || !r.p.allFinite()) return Add::kNotFinite;
+  const int nacp = r.nacp >= 0 ? r.nacp : options_.assumed_nacp;
+  const double sigma = NacpSigmaM(nacp);
+  if (!std::isfinite(sigma)) return Add::kNoQuality;
+  if (nacp < options_.min_nacp || (options_.min_nic > 0 && r.nic >= 0 && r.nic < options_.min_nic))
+    return Add::kPoorQuality;
+  Ring& ring = rings_[r.address];
+  if (ring.n > 0) {
+    const AdsbReport& last = ring.r[(ring.head + kKeep - 1) % kKeep];
+    if (!(r.time_s > last.time_s)) return Add::kOutOfOrder;
+  }
+  ring.r[ring.head] = r;
+  ring.var[ring.head] = sigma * sigma;
+  ring.head = (ring.head + 1) % kKeep;
+  ring.n = std::min(ring.n + 1, kKeep);
+  return Add::kAccepted;
+}
+
+bool AdsbTracks::At(std::uint32_t address, TimeS t, Vec2* p, double* var) const {
+  const auto it = rings_.find(address);
+  if (it == rings_.end() || !std::isfinite(t)) return false;
+  const Ring& ring = it->second;
+  // Newest first: the pair (earlier, later) with earlier.time ≤ t ≤ later.time.
+  for (int k = 1; k < ring.n; ++k) {
+    const int i1 = (ring.head + kKeep - k) % kKeep;
+    const int i0 = (ring.head + kKeep - k - 1) % kKeep;
+    const AdsbReport& a = ring.r[i0];
+    const AdsbReport& b = ring.r[i1];
+    if (t > b.time_s) return false;  // newer than every report (no extrapolation)
+    if (t < a.time_s) continue;
+    if (b.time_s - a.time_s > options_.max_gap_s) return false;
+    const double u = (t - a.time_s) / (b.time_s - a.time_s);
+    *p = (1.0 - u) * a.p + u * b.p;
+    // ADS-B errors are slow (they are a position source's, correlated over
+    // seconds): the larger σ², not the average of independent errors.
+    *var = std::max(ring.var[i0], ring.var[i1]);
+    return true;
+  }
+  return false;
+}
+
+// ------------------------------------------------------------- AdsbReference
+
+AdsbReference::AdsbReference(const PlaneProjection& projection, std::vector<double> sigma_range_m,
+                             std::vector<double> sigma_azimuth_rad, const AdsbOptions& options)
+    : projection_(projection), sigma_range_m_(std::move(sigma_range_m)),
+      sigma_azimuth_rad_(std::move(sigma_azimuth_rad)), options_(options),
+      estimates_(sigma_range_m_.size()) {}
+
+void AdsbReference::OnPlot(const Plot& plot, std::uint32_t address, double height_m, const AdsbTracks& tracks) {
+  if (address == 0 || plot.radar < 0 || plot.radar >= static_cast<RadarIndex>(sigma_range_m_.size())) return;
+  if (!std::isfinite(plot.range_m) || !std::isfinite(plot.azimuth_rad)) return;
+  Vec2 p;
+  double var_a = 0.0;
+  if (!tracks.At(address, plot.time_s, &p, &var_a)) {
+    ++stats_.plots_unmatched;
+    return;
+  }
+  double ra = 0.0, ta = 0.0;
+  projection_.Measure(plot.radar, p, height_m, &ra, &ta);
+  if (!std::isfinite(ra) || !std::isfinite(ta) || ra < 1.0) return;
+  const double sr = sigma_range_m_[static_cast<std::size_t>(plot.radar)];
+  const double st = sigma_azimuth_rad_[static_cast<std::size_t>(plot.radar)];
+  const double y = plot.range_m - ra;
+  const double yt = std::remainder(plot.azimuth_rad - ta, 2.0 * kPi);
+  const double w = 1.0 / (sr * sr + var_a);
+  const double aw = 1.0 / (st * st + var_a / (ra * ra));
+  Sums& s = aircraft_[address].by_radar[plot.radar];
+  s.w += w;
+  s.wr += w * ra;
+  s.wrr += w * ra * ra;
+  s.wy += w * y;
+  s.wry += w * ra * y;
+  s.wyy += w * y * y;
+  s.aw += aw;
+  s.awy += aw * yt;
+  s.awyy += aw * yt * yt;
+  ++s.n;
+  ++stats_.plots_matched;
+}
+
+void AdsbReference::SolveOnce() {
+  const int n = static_cast<int>(sigma_range_m_.size());
+  const double prior = 1.0 / (options_.transponder_sigma_m * options_.transponder_sigma_m);
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2 * n, 2 * n);
+  Eigen::VectorXd c = Eigen::VectorXd::Zero(2 * n);
+  std::vector<double> aw(n, 0.0), awy(n, 0.0);
+  std::vector<std::int64_t> plots(n, 0), aircraft(n, 0);
+  Eigen::VectorXd g(2 * n);
+  for (const auto& [address, ac] : aircraft_) {
+    if (ac.excluded) continue;
+    double ca = prior, da = 0.0;
+    g.setZero();
+    for (const auto& [r, s] : ac.by_radar) {
+      A(2 * r, 2 * r) += s.w;
+      A(2 * r, 2 * r + 1) += s.wr;
+      A(2 * r + 1, 2 * r) += s.wr;
+      A(2 * r + 1, 2 * r + 1) += s.wrr;
+      c(2 * r) += s.wy;
+      c(2 * r + 1) += s.wry;
+      g(2 * r) = s.w;
+      g(2 * r + 1) = s.wr;
+      ca += s.w;
+      da += s.wy;
+      aw[r] += s.aw;
+      awy[r] += s.awy;
+      plots[r] += s.n;
+      ++aircraft[r];
+    }
+    // Eliminate the aircraft's delay b (shared by its radars), prior N(0, σ_b²).
+    A.noalias() -= (g / ca) * g.transpose();
+    c -= g * (da / ca);
+  }
+  // Solve on the radars that have range information at all.
+  std::vector<int> seen;
+  for (int r = 0; r < n; ++r)
+    if (A(2 * r, 2 * r) > 0.0) seen.push_back(r);
+  const int m = static_cast<int>(seen.size());
+  Eigen::MatrixXd As(2 * m, 2 * m);
+  Eigen::VectorXd cs(2 * m);
+  // Solve for K′ = K·10⁵ (metres at 100 km) so the conditioning check is fair.
+  constexpr double kScale = 1e5;
+  for (int i = 0; i < 2 * m; ++i) {
+    const int gi = 2 * seen[i / 2] + i % 2;
+    const double si = i % 2 ? 1.0 / kScale : 1.0;
+    cs(i) = c(gi) * si;
+    for (int j = 0; j < 2 * m; ++j) {
+      const int gj = 2 * seen[j / 2] + j % 2;
+      As(i, j) = A(gi, gj) * si * (j % 2 ? 1.0 / kScale : 1.0);
+    }
+  }
+  Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(2 * m, 2 * m);
+  Eigen::VectorXd u = Eigen::VectorXd::Zero(2 * m);
+  std::vector<bool> range_ok(n, false);
+  if (m > 0) {
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(As);
+    const Eigen::VectorXd ev = eig.eigenvalues();
+    const double top = ev.maxCoeff();
+    if (top > 0.0 && ev.minCoeff() > 1e-12 * top) {
+      cov = eig.eigenvectors() * ev.cwiseInverse().asDiagonal() * eig.eigenvectors().transpose();
+      u = cov * cs;
+      for (int r : seen) range_ok[r] = true;
+    }
+  }
+  for (int r = 0; r < n; ++r) {
+    AdsbRadarEstimate& e = estimates_[r];
+    e = AdsbRadarEstimate{};
+    e.plots = plots[r];
+    e.aircraft = aircraft[r];
+  }
+  for (int i = 0; i < m; ++i) {
+    const int r = seen[i];
+    if (!range_ok[r] || !(aw[r] > 0.0)) continue;
+    AdsbRadarEstimate& e = estimates_[r];
+    e.observable = true;
+    e.bias.range_bias_m = u(2 * i);
+    e.bias.range_gain = u(2 * i + 1) / kScale;
+    e.bias.azimuth_bias_rad = awy[r] / aw[r];
+    e.covariance(0, 0) = cov(2 * i, 2 * i);
+    e.covariance(0, 1) = e.covariance(1, 0) = cov(2 * i, 2 * i + 1) / kScale;
+    e.covariance(1, 1) = cov(2 * i + 1, 2 * i + 1) / (kScale * kScale);
+    e.covariance(2, 2) = 1.0 / aw[r];
+  }
+}
+
+void AdsbReference::Solve() {
+  for (auto& [address, ac] : aircraft_) ac.excluded = false;
+  stats_.aircraft_excluded = stats_.plots_excluded = 0;
+  const double sb = options_.transponder_sigma_m;
+  const double prior = 1.0 / (sb * sb);
+  for (int iteration = 0; iteration < 64; ++iteration) {
+    SolveOnce();
+    // The worst aircraft, if beyond what its stated quality allows.
+    double worst = 0.0;
+    Aircraft* worst_ac = nullptr;
+    for (auto& [address, ac] : aircraft_) {
+      if (ac.excluded) continue;
+      double ca = prior, da = 0.0;
+      std::int64_t nplots = 0;
+      for (const auto& [r, s] : ac.by_radar) {
+        const AdsbRadarEstimate& e = estimates_[r];
+        ca += s.w;
+        da += s.wy - (e.observable ? e.bias.range_bias_m * s.w + e.bias.range_gain * s.wr : 0.0);
+        nplots += s.n;
+      }
+      if (nplots < options_.bad_min_plots) continue;
+      const double b = da / ca;
+      double chi2 = 0.0;
+      for (const auto& [r, s] : ac.by_radar) {
+        const AdsbRadarEstimate& e = estimates_[r];
+        const double a = (e.observable ? e.bias.range_bias_m : 0.0) + b;
+        const double k = e.observable ? e.bias.range_gain : 0.0;
+        const double th = e.observable ? e.bias.azimuth_bias_rad : s.awy / s.aw;
+        chi2 += s.wyy - 2 * a * s.wy - 2 * k * s.wry + a * a * s.w + 2 * a * k * s.wr + k * k * s.wrr;
+        chi2 += s.awyy - 2 * th * s.awy + th * th * s.aw;
+      }
+      const double dof = static_cast<double>(2 * nplots - 1);
+      const double score = std::max(chi2 / dof / options_.bad_chi2_per_dof, std::abs(b) / (options_.bad_delay_sigmas * sb));
+      if (score > 1.0 && score > worst) {
+        worst = score;
+        worst_ac = &ac;
+      }
+    }
+    if (worst_ac == nullptr) return;
+    worst_ac->excluded = true;
+    ++stats_.aircraft_excluded;
+    for (const auto& [r, s] : worst_ac->by_radar) stats_.plots_excluded += s.n;
+  }
+  SolveOnce();
+}
+
+std::vector<std::uint32_t> AdsbReference::excluded() const {
+  std::vector<std::uint32_t> out;
+  for (const auto& [address, ac] : aircraft_)
+    if (ac.excluded) out.push_back(address);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace ssrbias
