@@ -51,6 +51,10 @@ void DefineOptions(ssrbias::apps::CommandLine* cli, ReplayArgs* args) {
   CLI::Option* tracks =
       app.add_option("--tracks", args->tracks, "tracker velocities: time_s,track_id,vx_mps,vy_mps (optional)")
           ->type_name("T.csv")->check(NonEmpty());
+  app.add_option("--adsb", args->adsb,
+                 "ADS-B reports: time_s,mode_s,x_m,y_m (flat) or lat_deg,lon_deg (wgs84)[,nacp,nic]: an absolute "
+                 "reference estimated beside the radar pairs (summary \"adsb\")")
+      ->type_name("A.csv")->check(NonEmpty())->needs(plots);
   CLI::Option* asterix =
       app.add_option("--asterix", args->asterix,
                      "an ASTERIX recording instead of --plots/--tracks: CAT048 plots, CAT062 tracks "
@@ -181,6 +185,16 @@ int Run(const ReplayArgs& args) {
   ssrbias::io::OfflineFiles files;
   files.plots = args.plots;
   files.tracks = args.tracks;
+  files.adsb = args.adsb;
+#ifdef SSRBIAS_HAVE_GEO
+  if (config.system.projection == ssrbias::io::Projection::kWgs84) {
+    const ssrbias::geo::ObliqueStereographic plane(config.system.origin_lat_deg, config.system.origin_lon_deg);
+    hooks.geodetic_to_plane = [plane](double lat, double lon, ssrbias::Vec2* p) {
+      *p = plane.Forward(lat, lon);
+      return p->allFinite();
+    };
+  }
+#endif
   files.summary = args.summary;
   files.estimates = args.estimates;
   files.corrected = args.corrected;
@@ -248,7 +262,7 @@ int main(int argc, char** argv) {
   ReplayArgs args;
   ssrbias::apps::CommandLine cli(
       kProgram,
-      "--config C.yaml (--plots P.csv [--tracks T.csv] | --asterix FILE)\n"
+      "--config C.yaml (--plots P.csv [--tracks T.csv] [--adsb A.csv] | --asterix FILE)\n"
       "                      [--summary S.json] [--estimates E.csv] [--corrected X.csv]\n"
       "                      [--asterix-out FILE [--asterix-source SAC/SIC]]\n"
       "                      [--dds [--speed F]] [--log-level L] [--quiet] [--help] [--version]",

@@ -15,6 +15,7 @@ struct ReplayArgs {
   std::string plots;      ///< --plots (required unless --asterix)
   std::string asterix;    ///< --asterix: a recording instead of --plots/--tracks
   std::string tracks;     ///< --tracks ("" = none)
+  std::string adsb;       ///< --adsb: ADS-B reports, an absolute reference ("" = none)
   std::string summary;    ///< --summary ("" = not written)
   std::string estimates;  ///< --estimates
   std::string corrected;  ///< --corrected

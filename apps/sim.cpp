@@ -2,6 +2,7 @@
 // (DESIGN "Command lines"). Exit 0 on success, 2 on bad usage or input, 1 on
 // an I/O failure. The command line is the programs' shared one (apps/cli.hpp).
 #include "ssrbias/sim/scenario_yaml.hpp"
+#include "ssrbias/sim/adsb_sim.hpp"
 #ifdef SSRBIAS_HAVE_GEO
 #include "ssrbias/sim/wgs84_scenario_yaml.hpp"
 #endif
@@ -74,6 +75,17 @@ int main(int argc, char** argv) {
                  "also write the run as an ASTERIX recording (CAT048 plots, CAT062 tracks); radars without "
                  "sac/sic get SAC 25, SIC 1, 2, ... in config.yaml")
       ->type_name("FILE")->check(ssrbias::apps::NonEmpty());
+  std::string adsb_out;
+  int adsb_nacp = 9;
+  double adsb_period = 1.0;
+  app.add_option("--adsb", adsb_out,
+                 "also write simulated ADS-B reports (every aircraft with a Mode S address, its true position "
+                 "with the noise of --adsb-nacp, every --adsb-period s) as an ADS-B CSV for ssrbias-replay --adsb")
+      ->type_name("A.csv")->check(ssrbias::apps::NonEmpty());
+  app.add_option("--adsb-nacp", adsb_nacp, "stated (and simulated) NACp of those reports (default 9: σ 12 m)")
+      ->type_name("N")->check(CLI::Range(1, 11));
+  app.add_option("--adsb-period", adsb_period, "seconds between an aircraft's reports (default 1)")
+      ->type_name("S")->check(CLI::Range(0.05, 60.0));
   if (const int rc = cli.Parse(argc, argv); rc >= 0) return rc;
   if (seed_opt->count() > 0) args.seed = seed_arg;
   if (plots_opt->count() > 0) args.plots_only = plots_only;
@@ -87,6 +99,7 @@ int main(int argc, char** argv) {
   if (ssrbias::sim::IsWgs84ScenarioFile(args.scenario)) {
     if (args.plots_only) return usage_error("--plots-only is not supported for wgs84 scenarios");
     if (!args.asterix.empty()) return usage_error("--asterix is not supported for wgs84 scenarios yet");
+    if (!adsb_out.empty()) return usage_error("--adsb is not supported for wgs84 scenarios yet");
     return ssrbias::sim::RunWgs84Simulator(args.scenario, args.out, args.seed, std::cout, std::cerr);
   }
 #endif
@@ -161,6 +174,21 @@ int main(int argc, char** argv) {
       ssrbias::sim::WritePlotsCsv(out, (dir / "plots.csv").string());
       ssrbias::sim::WriteTracksCsv(out, (dir / "tracks.csv").string());
       ssrbias::sim::WriteTextFile((dir / "truth.json").string(), ssrbias::sim::TruthJson(out));
+    }
+    if (!adsb_out.empty()) {
+      ssrbias::sim::AdsbSimOptions ao;
+      ao.nacp = adsb_nacp;
+      ao.period_s = adsb_period;
+      ao.seed = seed;
+      const auto reports = ssrbias::sim::SimulateAdsb(sc, out, ao);
+      std::string text = "time_s,mode_s,x_m,y_m,nacp\n";
+      char line[160];
+      for (const ssrbias::AdsbReport& r : reports) {
+        std::snprintf(line, sizeof line, "%.3f,%06X,%.2f,%.2f,%d\n", r.time_s, r.address, r.p.x(), r.p.y(), r.nacp);
+        text += line;
+      }
+      ssrbias::sim::WriteTextFile(adsb_out, text);
+      std::printf("ssrbias-sim: %zu ADS-B reports -> %s\n", reports.size(), adsb_out.c_str());
     }
     if (!args.asterix.empty()) {
       if (args.plots_only) out.plots.resize(std::min<std::size_t>(out.plots.size(), n_plots));

@@ -4,6 +4,7 @@ add_library(ssrbias_io
   text.cpp
   config.cpp
   csv_reader.cpp
+  adsb_csv.cpp
   csv_writer.cpp
   summary.cpp
   offline.cpp

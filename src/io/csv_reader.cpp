@@ -188,10 +188,7 @@ void CsvHeader::Require(std::string_view name, const std::string& file) const {
   throw IoError(file + ":" + std::to_string(line_) + ": missing required column \"" + std::string(name) + "\"");
 }
 
-namespace {
-
-// Reads the first data line as the header. Throws IoError.
-CsvHeader ReadHeader(CsvLineSource* source, std::string_view what) {
+CsvHeader ReadCsvHeader(CsvLineSource* source, std::string_view what) {
   std::string_view line;
   for (;;) {
     switch (source->Next(&line)) {
@@ -207,6 +204,10 @@ CsvHeader ReadHeader(CsvLineSource* source, std::string_view what) {
     }
   }
 }
+
+namespace {
+
+CsvHeader ReadHeader(CsvLineSource* source, std::string_view what) { return ReadCsvHeader(source, what); }
 
 std::string LinePrefix(const std::string& file, std::uint64_t line) {
   std::string s = file;

@@ -118,6 +118,54 @@ std::string SummaryToJson(const Summary& s) {
   }
   j += s.transponders.empty() ? "},\n" : "\n  },\n";
 
+  if (s.has_adsb) {
+    // The ADS-B reference: an independent absolute estimate beside the pairs'
+    // (core/adsb.hpp); ΔR carries the fleet-mean delay, as every SSR range does.
+    j += "  \"adsb\": {\"radars\": {";
+    for (std::size_t i = 0; i < s.adsb.size() && i < s.radars.size(); ++i) {
+      const AdsbRadarEstimate& e = s.adsb[i];
+      j += i ? ",\n    " : "\n    ";
+      Key(&j, s.radars[i].id);
+      j += "{\"observable\": ";
+      j += e.observable ? "true" : "false";
+      j += ", \"plots\": ";
+      AppendInt(&j, e.plots);
+      j += ", \"aircraft\": ";
+      AppendInt(&j, e.aircraft);
+      if (e.observable) {
+        j += ",\n     \"range_bias_m\": ";
+        Number(&j, e.bias.range_bias_m);
+        j += ", \"range_gain\": ";
+        Number(&j, e.bias.range_gain);
+        j += ", \"azimuth_bias_deg\": ";
+        Number(&j, e.bias.azimuth_bias_rad * kRadToDeg);
+        j += ",\n     \"sigma_range_bias_m\": ";
+        Number(&j, std::sqrt(e.covariance(0, 0)));
+        j += ", \"sigma_range_gain\": ";
+        Number(&j, std::sqrt(e.covariance(1, 1)));
+        j += ", \"sigma_azimuth_bias_deg\": ";
+        Number(&j, std::sqrt(e.covariance(2, 2)) * kRadToDeg);
+      }
+      j += "}";
+    }
+    j += s.adsb.empty() ? "},\n" : "\n  },\n";
+    j += "   \"counts\": {\"reports\": ";
+    AppendInt(&j, s.adsb_reports + static_cast<std::int64_t>(s.adsb_file.total_skipped()) + s.adsb_reports_refused);
+    j += ", \"reports_used\": ";
+    AppendInt(&j, s.adsb_reports);
+    j += ", \"reports_refused\": ";
+    AppendInt(&j, s.adsb_reports_refused + static_cast<std::int64_t>(s.adsb_file.total_skipped()));
+    j += ", \"plots_matched\": ";
+    AppendInt(&j, s.adsb_stats.plots_matched);
+    j += ", \"plots_unmatched\": ";
+    AppendInt(&j, s.adsb_stats.plots_unmatched);
+    j += ", \"aircraft_excluded\": ";
+    AppendInt(&j, s.adsb_stats.aircraft_excluded);
+    j += ", \"plots_excluded\": ";
+    AppendInt(&j, s.adsb_stats.plots_excluded);
+    j += "}},\n";
+  }
+
   // Reasons from the reader and from the core share names (not_finite, ...):
   // merge them so each reason has one count.
   std::map<std::string, std::int64_t> reasons;

@@ -2,6 +2,7 @@
 add_executable(io_tests
   config_test.cpp
   csv_reader_test.cpp
+  adsb_csv_test.cpp
   writer_test.cpp
   offline_test.cpp
   checkpoint_test.cpp

@@ -190,6 +190,37 @@ def main():
                 path = os.path.join(figs, name)
                 check(os.path.isfile(path) and os.path.getsize(path) > 5000, "figure without truth " + name)
 
+    if a.replay:
+        # --adsb (issue 13): the simulated ADS-B file, and the replay's ADS-B
+        # reference in the summary — every radar observable, within 3.5σ of the
+        # truth; a bad line and a file without quality are counted, not fatal.
+        adsb = os.path.join(out, "adsb.csv")
+        simd = os.path.join(out, "with_adsb")
+        run([a.sim, "--scenario", a.scenario, "--out", simd, "--adsb", adsb], 0)
+        lines = open(adsb).read().splitlines()
+        check(lines[0] == "time_s,mode_s,x_m,y_m,nacp", "ADS-B CSV header")
+        check(len(lines) > 1000, "ADS-B reports written (%d)" % (len(lines) - 1))
+        with open(adsb, "a") as f:
+            f.write("not,a,valid,line,9\n")
+        summ = os.path.join(out, "summary_adsb.json")
+        run([a.replay, "--config", os.path.join(simd, "config.yaml"), "--plots", os.path.join(simd, "plots.csv"),
+             "--tracks", os.path.join(simd, "tracks.csv"), "--adsb", adsb, "--summary", summ, "--quiet"], 0)
+        s = json.load(open(summ))
+        truth = json.load(open(os.path.join(simd, "truth.json")))
+        ad = s.get("adsb", {})
+        check(ad.get("counts", {}).get("reports_refused") == 1, "the bad ADS-B line counted: %s" % ad.get("counts"))
+        check(ad.get("counts", {}).get("plots_matched", 0) > 0.9 * s["counts"]["plots"], "plots matched to ADS-B")
+        for rid, t in truth["radars"].items():
+            e = ad.get("radars", {}).get(rid, {})
+            check(e.get("observable") is True, "ADS-B reference of %s observable" % rid)
+            for k in ("range_bias_m", "range_gain", "azimuth_bias_deg"):
+                if k in e:
+                    z = (e[k] - t[k]) / e["sigma_" + k]
+                    check(abs(z) < 3.5, "ADS-B %s %s within 3.5 sigma of truth (z %.2f)" % (rid, k, z))
+        plain = json.load(open(os.path.join(out, "summary.json")))
+        check("adsb" not in plain, "without --adsb the summary has no adsb section")
+        run([a.replay, "--config", os.path.join(simd, "config.yaml"), "--adsb", adsb], 2)  # --adsb needs --plots
+
     print("%d failure(s)" % len(failures))
     return 1 if failures else 0
 

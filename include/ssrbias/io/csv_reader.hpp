@@ -148,6 +148,10 @@ class CsvHeader {
   std::uint64_t line_ = 0;
 };
 
+/// Reads the first data line of `source` as the header. Throws IoError (no
+/// header: "<file>: no header row (empty <what> file)").
+CsvHeader ReadCsvHeader(CsvLineSource* source, std::string_view what);
+
 /// The columns of the plot file that the reader knows.
 enum class PlotColumn : int {
   kTime = 0, kRadar, kRange, kAzimuth, kTrackId, kModeS, kMode3A, kFlightLevel, kCount

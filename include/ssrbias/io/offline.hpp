@@ -37,6 +37,9 @@ struct OfflineFiles {
   std::string asterix_out;
   /// I063/010 of that output: the data source ssrbias reports under.
   asterix::DataSource asterix_system{};
+  /// ADS-B reports (adsb_csv.hpp; CSV path only): an absolute reference
+  /// estimated beside the pipeline (core/adsb.hpp), in the summary's "adsb".
+  std::string adsb;
 };
 
 struct OfflineProgress {
@@ -51,6 +54,9 @@ struct OfflineHooks {
   IssueCallback on_issue;
   /// Called every 65536 plot lines and once at the end.
   std::function<void(const OfflineProgress&)> on_progress;
+  /// wgs84 ADS-B positions (lat_deg, lon_deg) → system plane (the geo layer's
+  /// plane; io does not link it). Empty: only x_m, y_m ADS-B files are read.
+  std::function<bool(double, double, Vec2*)> geodetic_to_plane;
 };
 
 struct OfflineResult {

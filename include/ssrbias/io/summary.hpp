@@ -4,6 +4,7 @@
 // Interface units (m, degrees); σ = sqrt of the covariance diagonal.
 #pragma once
 
+#include "ssrbias/core/adsb.hpp"
 #include "ssrbias/core/pipeline.hpp"
 #include "ssrbias/core/types.hpp"
 #include "ssrbias/io/csv_reader.hpp"
@@ -27,6 +28,13 @@ struct Summary {
   Counters counters;                      ///< the pipeline's
   ReadStats plot_file;                    ///< lines the plot reader skipped (none when not read from a file)
   ReadStats track_file;
+  /// ADS-B reference (--adsb): per radar in config order; written only when has_adsb.
+  bool has_adsb = false;
+  std::vector<AdsbRadarEstimate> adsb;
+  AdsbStats adsb_stats;
+  std::int64_t adsb_reports = 0;           ///< reports accepted
+  std::int64_t adsb_reports_refused = 0;   ///< poor/no quality, out of order (the reader's skipped lines apart)
+  ReadStats adsb_file;
 };
 
 /// Final state of a pipeline; transponders = every aircraft with updates > 0.

@@ -1,0 +1,49 @@
+// Reader of the ADS-B CSV (DESIGN "Files", `--adsb`): `time_s,mode_s` and the
+// position — `x_m,y_m` (system plane) or `lat_deg,lon_deg` (wgs84 mode,
+// converted by the caller's geodetic→plane function) — required; `nacp`,
+// `nic` optional (other optional columns of DESIGN are accepted and not used
+// yet). A bad line is skipped, counted by reason (ReadStats, as the plot
+// reader) and reported "file:line: what"; only an unusable file is fatal.
+#pragma once
+
+#include "ssrbias/core/adsb.hpp"
+#include "ssrbias/io/csv_reader.hpp"
+
+#include <functional>
+
+namespace ssrbias::io {
+
+/// lat, lon (degrees) → system plane; false when the point cannot be placed.
+using GeodeticToPlane = std::function<bool(double lat_deg, double lon_deg, Vec2* p)>;
+
+struct AdsbRecord {
+  AdsbReport report;
+  std::uint64_t line = 0;
+};
+
+class AdsbCsvReader {
+ public:
+  /// Throws IoError when the file is unusable (no header, time_s or mode_s
+  /// missing, neither x_m,y_m nor lat_deg,lon_deg; lat/lon without a
+  /// to_plane function).
+  AdsbCsvReader(CsvLineSource source, GeodeticToPlane to_plane = {});
+  void SetIssueCallback(IssueCallback callback) { on_issue_ = std::move(callback); }
+  [[nodiscard]] bool Next(AdsbRecord* out);
+  [[nodiscard]] const ReadStats& stats() const { return stats_; }
+  [[nodiscard]] const std::string& name() const { return source_.name(); }
+  [[nodiscard]] const std::string& read_error() const { return source_.error(); }
+
+ private:
+  bool ParseLine(std::string_view line, AdsbRecord* out);
+  void Skip(LineError reason, const std::string& what);
+
+  CsvLineSource source_;
+  GeodeticToPlane to_plane_;
+  int time_ = -1, mode_s_ = -1, x_ = -1, y_ = -1, lat_ = -1, lon_ = -1, nacp_ = -1, nic_ = -1;
+  std::size_t field_count_ = 0;
+  std::vector<std::string_view> fields_;
+  ReadStats stats_;
+  IssueCallback on_issue_;
+};
+
+}  // namespace ssrbias::io
