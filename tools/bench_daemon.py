@@ -87,7 +87,9 @@ def status_kb(pid, key):
     return 0
 
 
-def one_run(args, env, config, rate, duration, warmup, window=4096):
+def one_run(args, env, config, rate, duration, warmup, window=4096, client_config=None):
+    """client_config: the bench client's own config (another DDS Security
+    identity, tools/bench_security.py); default the daemon's."""
     shm_clean(args.domain)
     log = open(os.path.join(args.work, "daemon.log"), "w")
     rt = ["chrt", "-f", str(args.rt)] if args.rt else []
@@ -97,7 +99,7 @@ def one_run(args, env, config, rate, duration, warmup, window=4096):
         if daemon.poll() is not None:
             raise RuntimeError("ssrbiasd exited %d" % daemon.returncode)
         ticks0, t0 = cpu_ticks(daemon.pid), time.time()
-        cmd = rt + [args.bench, "--config", config, "--rate", str(rate), "--duration", str(duration),
+        cmd = rt + [args.bench, "--config", client_config or config, "--rate", str(rate), "--duration", str(duration),
                "--warmup", str(warmup), "--aircraft", str(args.aircraft), "--window", str(window)]
         p = subprocess.run(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                            timeout=duration + 90)

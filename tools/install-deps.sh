@@ -12,6 +12,7 @@ $SUDO apt-get install -y -q --no-install-recommends \
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools default-jre-headless \
   libgtest-dev libgmock-dev libbenchmark-dev libspdlog-dev libyaml-cpp-dev \
   libcpp-httplib-dev libsystemd-dev libcli11-dev \
+  libssl-dev openssl \
   python3 python3-matplotlib python3-numpy \
   tshark \
   clang libclang-rt-14-dev

@@ -1,7 +1,12 @@
 // Fast DDS entities from XML profiles, every creation checked.
 #include "ssrbias/dds/entities.hpp"
 
+#include "ssrbias/ops/security.hpp"
+
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/rtps/attributes/PropertyPolicy.h>
+#include <spdlog/spdlog.h>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 
@@ -21,8 +26,82 @@ ParticipantOptions ParticipantOptionsFrom(const io::ServiceConfig& config, std::
   o.name = std::move(name);
   o.ownership_strength = config.dds.ownership_strength;
   o.liveliness_lease_s = config.dds.liveliness_lease_s;
+  if (config.dds.security.enabled) o.security = io::ResolveSecurityFiles(config);
   return o;
 }
+
+namespace {
+std::atomic<std::int64_t> g_authenticated{0};
+std::atomic<std::int64_t> g_rejected{0};
+std::atomic<std::int64_t> g_denied{0};
+}  // namespace
+
+SecurityCounts SecurityCountsNow() {
+  SecurityCounts c;
+  c.participants_authenticated = g_authenticated.load(std::memory_order_relaxed);
+  c.participants_rejected = g_rejected.load(std::memory_order_relaxed);
+  c.denied = g_denied.load(std::memory_order_relaxed);
+  return c;
+}
+
+void CountSecurityDenial() { g_denied.fetch_add(1, std::memory_order_relaxed); }
+void CountRejectedParticipant() { g_rejected.fetch_add(1, std::memory_order_relaxed); }
+
+// Authentication outcomes of remote participants (Fast DDS calls it from its
+// discovery thread). A rejected one is logged: its GUID prefix is all a
+// failed handshake tells (no certificate subject was validated).
+class Participant::SecurityListener final : public fdds::DomainParticipantListener {
+ public:
+  void onParticipantAuthentication(fdds::DomainParticipant*,
+                                   eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
+    using Info = eprosima::fastrtps::rtps::ParticipantAuthenticationInfo;
+    if (info.status == Info::AUTHORIZED_PARTICIPANT) {
+      g_authenticated.fetch_add(1, std::memory_order_relaxed);
+      spdlog::debug("dds.security: participant {} authenticated", Guid(info.guid));
+    } else {
+      g_rejected.fetch_add(1, std::memory_order_relaxed);
+      spdlog::warn("dds.security: participant {} rejected (authentication or permissions failed)",
+                   Guid(info.guid));
+    }
+  }
+
+ private:
+  static std::string Guid(const eprosima::fastrtps::rtps::GUID_t& g) {
+    std::string s;
+    char b[4];
+    for (const auto o : g.guidPrefix.value) {
+      std::snprintf(b, sizeof b, "%02x", static_cast<unsigned>(o));
+      s += b;
+    }
+    return s;
+  }
+};
+
+namespace {
+std::string FileUri(const std::string& path) {
+  std::error_code ec;
+  const std::filesystem::path abs = std::filesystem::absolute(path, ec);
+  return "file://" + (ec ? path : abs.lexically_normal().string());
+}
+
+// DDS Security 1.1 through Fast DDS's PropertyPolicy (Fast DDS docs,
+// "Security"): the builtin plugins, each file as a file:// URI.
+void ApplySecurity(const io::DdsSecurityConfig& s, fdds::DomainParticipantQos* qos) {
+  auto& props = qos->properties().properties();
+  const auto set = [&props](const char* name, std::string value) {
+    props.emplace_back(name, std::move(value));
+  };
+  set("dds.sec.auth.plugin", "builtin.PKI-DH");
+  set("dds.sec.auth.builtin.PKI-DH.identity_ca", FileUri(s.identity_ca));
+  set("dds.sec.auth.builtin.PKI-DH.identity_certificate", FileUri(s.certificate));
+  set("dds.sec.auth.builtin.PKI-DH.private_key", FileUri(s.private_key));
+  set("dds.sec.access.plugin", "builtin.Access-Permissions");
+  set("dds.sec.access.builtin.Access-Permissions.permissions_ca", FileUri(s.permissions_ca));
+  set("dds.sec.access.builtin.Access-Permissions.governance", FileUri(s.governance));
+  set("dds.sec.access.builtin.Access-Permissions.permissions", FileUri(s.permissions));
+  set("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+}  // namespace
 
 namespace {
 eprosima::fastrtps::Duration_t Seconds(double s) {
@@ -32,7 +111,9 @@ eprosima::fastrtps::Duration_t Seconds(double s) {
 }  // namespace
 
 Participant::Participant(const ParticipantOptions& options)
-    : ownership_strength_(options.ownership_strength), liveliness_lease_s_(options.liveliness_lease_s) {
+    : ownership_strength_(options.ownership_strength),
+      liveliness_lease_s_(options.liveliness_lease_s),
+      secured_(options.security.enabled) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   if (options.profiles_file.empty()) {
     throw DdsError("dds.profiles_file is empty: a QoS profile file is required");
@@ -68,10 +149,27 @@ Participant::Participant(const ParticipantOptions& options)
   if (options.domain_id < 0 || options.domain_id > 232) {
     throw DdsError("dds.domain_id " + std::to_string(options.domain_id) + ": must be in [0, 232]");
   }
-  participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(options.domain_id), qos);
+  if (options.security.enabled) {
+    // Checked here, before Fast DDS sees them: a bad file is one line naming
+    // it and the reason, not "cannot create the DDS participant".
+    try {
+      ops::CheckSecurityFiles(options.security);
+    } catch (const ops::SecurityError& e) {
+      throw DdsError(e.what());
+    }
+    ApplySecurity(options.security, &qos);
+    security_listener_ = std::make_unique<SecurityListener>();
+  }
+  participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(options.domain_id), qos,
+                                             security_listener_.get(), fdds::StatusMask::none());
   if (participant_ == nullptr) {
     throw DdsError("cannot create the DDS participant (domain " + std::to_string(options.domain_id) +
-                   ", profile \"" + options.participant_profile + "\" of " + file.string() + ")");
+                   ", profile \"" + options.participant_profile + "\" of " + file.string() +
+                   (options.security.enabled ? ", dds.security on: see the Fast DDS error above" : "") + ")");
+  }
+  if (options.security.enabled) {
+    spdlog::info("dds.security: participant \"{}\" as {} (DDS Security: PKI-DH, Access-Permissions, AES-GCM-GMAC)",
+                 options.name, ops::CertificateSubject(options.security.certificate));
   }
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
@@ -147,8 +245,8 @@ fdds::DataWriter* Participant::MakeWriter(fdds::Topic* topic, const std::string&
   }
   fdds::DataWriter* writer = publisher_->create_datawriter(topic, qos, listener, mask);
   if (writer == nullptr) {
-    throw DdsError("cannot create the DDS writer of \"" + topic->get_name() + "\" (profile \"" +
-                   profile + "\")");
+    throw DdsError("cannot create the DDS writer of \"" + topic->get_name() + "\" (profile \"" + profile +
+                   (secured_ ? "\"; dds.security on: are its permissions allowed to publish it?)" : "\")"));
   }
   return writer;
 }
@@ -171,8 +269,8 @@ fdds::DataReader* Participant::MakeReader(fdds::Topic* topic, const std::string&
   }
   fdds::DataReader* reader = subscriber_->create_datareader(topic, qos, listener, mask);
   if (reader == nullptr) {
-    throw DdsError("cannot create the DDS reader of \"" + topic->get_name() + "\" (profile \"" +
-                   profile + "\")");
+    throw DdsError("cannot create the DDS reader of \"" + topic->get_name() + "\" (profile \"" + profile +
+                   (secured_ ? "\"; dds.security on: are its permissions allowed to subscribe it?)" : "\")"));
   }
   return reader;
 }

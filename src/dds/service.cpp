@@ -902,6 +902,9 @@ void Service::Impl::PublishStatus(bool end_of_stream) {
   s.replay_mode(replay_mode);
   s.plots_shed(n.plots_shed);
   s.replay_refused(replay_refused.load());
+  const SecurityCounts sec = SecurityCountsNow();
+  s.participants_rejected(sec.participants_rejected);
+  s.security_denied(sec.denied);
   s.rejected().assign(n.rejected.begin(), n.rejected.end());
   if (end_of_stream) {
     const auto& radars = cfg.pipeline.network.radars;
@@ -936,6 +939,10 @@ void Service::Impl::PublishMetrics(Clock::time_point now, std::size_t batch) {
   c.late_samples = late.load(std::memory_order_relaxed);
   c.checkpoint_failures = checkpoint_failures.load(std::memory_order_relaxed);
   c.estimates_out = estimates_out.load(std::memory_order_relaxed);
+  const SecurityCounts sec = SecurityCountsNow();
+  c.participants_authenticated = sec.participants_authenticated;
+  c.participants_rejected = sec.participants_rejected;
+  c.security_denied = sec.denied;
   metrics.SetServiceCounters(c);
 }
 
@@ -954,6 +961,11 @@ void Service::Impl::StatusLine(Clock::time_point now) {
       std::chrono::duration<double, std::milli>(period_write_max).count());
   period_process_max = Clock::duration::zero();
   period_write_max = Clock::duration::zero();
+  if (cfg.dds.security.enabled) {
+    const SecurityCounts sec = SecurityCountsNow();
+    line += fmt::format(" | security: participants authenticated {} rejected {}, denied {}",
+                        sec.participants_authenticated, sec.participants_rejected, sec.denied);
+  }
   const auto& radars = cfg.pipeline.network.radars;
   for (std::size_t r = 0; r < radars.size(); ++r) {
     const RadarEstimate& e = pipeline.radar_estimate(static_cast<RadarIndex>(r));
@@ -1023,6 +1035,9 @@ ServiceStats Service::stats() const {
   s.late_samples = m.late.load();
   s.streams_finished = m.streams_finished.load();
   s.replay_refused = m.replay_refused.load();
+  const SecurityCounts sec = SecurityCountsNow();
+  s.participants_rejected = sec.participants_rejected;
+  s.security_denied = sec.denied;
   return s;
 }
 

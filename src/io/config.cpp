@@ -643,6 +643,21 @@ const Table<TransponderOptions>& TransponderTable() {
 
 // -- dds, state, logging --
 
+// dds.security: a mapping of six file paths, all required when the block is
+// present (a half-configured security is refused, never silently off).
+const Table<DdsSecurityConfig>& SecurityTable() {
+  using S = DdsSecurityConfig;
+  static const Table<S> t = {
+      StringKey("identity_ca", &S::identity_ca, true),
+      StringKey("certificate", &S::certificate, true),
+      StringKey("private_key", &S::private_key, true),
+      StringKey("permissions_ca", &S::permissions_ca, true),
+      StringKey("governance", &S::governance, true),
+      StringKey("permissions", &S::permissions, true),
+  };
+  return t;
+}
+
 const Table<DdsConfig>& DdsTable() {
   using D = DdsConfig;
   static const Table<D> t = {
@@ -674,6 +689,20 @@ const Table<DdsConfig>& DdsTable() {
        [](const D& d, const Context&) { return Quoted(d.bias_topic_prefix); }},
       StringKey("status_topic", &D::status_topic, true),
       StringKey("control_topic", &D::control_topic, true),
+      {"security",
+       [](const Parser& p, const YAML::Node& v, const std::string& k, const Context& ctx, D* d) {
+         if (!v.IsMap()) p.Fail(k, v, "must be a mapping of identity_ca, certificate, private_key, "
+                                      "permissions_ca, governance, permissions");
+         d->security = DdsSecurityConfig{};
+         const std::set<std::string> seen = p.Map(v, k, Bind(p, SecurityTable(), ctx, &d->security));
+         for (const Key<DdsSecurityConfig>& key : SecurityTable()) {
+           if (seen.count(key.name) == 0) p.FailKey(k + "." + key.name, "required when dds.security is given");
+         }
+         d->security.enabled = true;
+       },
+       [](const D& d, const Context& ctx) {
+         return d.security.enabled ? Inline(SecurityTable(), d.security, ctx) : std::string();
+       }},
   };
   return t;
 }
@@ -882,6 +911,15 @@ std::string DefaultDdsProfilesFile() {
   if (!installed.empty() && std::filesystem::exists(installed, ec)) return installed;
   if (!source.empty() && std::filesystem::exists(source, ec)) return source;
   return installed;  // neither exists: name the one a deployment should have
+}
+
+DdsSecurityConfig ResolveSecurityFiles(const ServiceConfig& config) {
+  DdsSecurityConfig s = config.dds.security;
+  for (std::string* f : {&s.identity_ca, &s.certificate, &s.private_key, &s.permissions_ca, &s.governance,
+                         &s.permissions}) {
+    *f = ResolveConfigPath(config, *f);
+  }
+  return s;
 }
 
 std::string ResolveDdsProfilesFile(const ServiceConfig& config) {

@@ -273,6 +273,9 @@ void Metrics::SetServiceCounters(const ServiceCounters& c) {
   late_.Set(c.late_samples);
   checkpoint_failures_.Set(c.checkpoint_failures);
   estimates_out_.Set(c.estimates_out);
+  participants_authenticated_.Set(c.participants_authenticated);
+  participants_rejected_.Set(c.participants_rejected);
+  security_denied_.Set(c.security_denied);
 }
 
 void Metrics::OnBlock(const BlockReport& report, Clock::time_point now) {
@@ -433,6 +436,16 @@ std::string Metrics::RenderPrometheus(Clock::time_point now) const {
   counter("ssrbias_sequence_gaps_total", "Replayed samples skipped after the reorder timeout.", gaps_.Get());
   counter("ssrbias_late_samples_total", "Replayed samples older than the reorder window.", late_.Get());
   counter("ssrbias_checkpoint_failures_total", "Checkpoints that could not be written.", checkpoint_failures_.Get());
+  counter("ssrbias_dds_participants_authenticated_total",
+          "dds.security: remote participants that passed authentication (0 without security).",
+          participants_authenticated_.Get());
+  counter("ssrbias_dds_participants_rejected_total",
+          "dds.security: remote participants that failed authentication (bad, expired or foreign credentials).",
+          participants_rejected_.Get());
+  counter("ssrbias_dds_security_denied_total",
+          "dds.security: refusals logged by the security plugins (an endpoint its permissions do not allow, a "
+          "failed handshake, a message that does not verify).",
+          security_denied_.Get());
 
   // Latency histograms.
   w.Family("ssrbias_stage_latency_seconds", "histogram",

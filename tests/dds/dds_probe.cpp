@@ -19,6 +19,23 @@
 //                            its reader matched; the test stops it with
 //                            SIGSTOP (a stuck tracker) to show the daemon's
 //                            writer is not blocked by it. Prints the count.
+// DDS Security (issue 16; tests/dds/security_test.py), credentials from the
+// config's dds.security (absent: none):
+//   publish-plots --radar R [--count N]  a live front-end: N plots on
+//                            ssr/plots/R once matched. Prints whether the
+//                            writer was created (a secured participant whose
+//                            permissions do not allow the topic is refused
+//                            there) and matched. Exit 0 when it wrote them.
+//   forge-control --stream HEX           StreamControl END_OF_STREAM of stream
+//                            HEX, last_seq 0, written every 100 ms for
+//                            --timeout S whether matched or not.
+//   rogue-outputs --radar R              a forger of the service's outputs: a
+//                            CorrectedPlot (input.radar "ROGUE") and a
+//                            BiasEstimate of R (range_bias_m 12345) every
+//                            100 ms for --timeout S.
+//   tracker-sink [--timeout S]           a tracker: reads corrected plots and
+//                            every radar's estimates for S s; prints "ready",
+//                            then the counts, the rogue ones apart.
 #include "ssrbias/dds/entities.hpp"
 #include "ssrbias/dds/mapping.hpp"
 #include "ssrbias/dds/service.hpp"
@@ -251,6 +268,153 @@ int BadInput(const io::ServiceConfig& cfg, double timeout_s) {
   return ok ? 0 : 1;
 }
 
+constexpr double kRogueBias = 12345.0;
+
+// Creates an endpoint, or reports the refusal (DdsError) as JSON-able text.
+template <class Make>
+auto TryCreate(Make make, std::string* error) -> decltype(make()) {
+  try {
+    return make();
+  } catch (const DdsError& e) {
+    *error = e.what();
+    return nullptr;
+  }
+}
+
+std::string JsonText(const std::string& s) {
+  std::string out = "\"";
+  for (const char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (static_cast<unsigned char>(c) >= 0x20) out += c;
+  }
+  return out + "\"";
+}
+
+int PublishPlots(const io::ServiceConfig& cfg, const std::string& radar, int count, double timeout_s) {
+  Participant p(ParticipantOptionsFrom(cfg, "ssrbias-dds-probe-frontend"));
+  std::string error;
+  auto* w = TryCreate([&] { return p.CreateWriter(p.Topic<msg::PlotPubSubType>(PlotsTopic(cfg.dds, radar)),
+                                                  kInputWriterProfile); }, &error);
+  if (w == nullptr) {
+    std::printf("{\"created\": false, \"error\": %s}\n", JsonText(error).c_str());
+    return 3;
+  }
+  const bool matched = WaitForReaders(w, 1, std::chrono::milliseconds{static_cast<int>(timeout_s * 1000)});
+  int written = 0;
+  if (matched) {
+    msg::Plot plot;
+    for (int i = 0; i < count; ++i) {
+      plot = msg::Plot();
+      plot.time_s(8.0e6 + i);
+      plot.radar(radar);
+      plot.range_m(150000.0);
+      plot.azimuth_deg(45.0);
+      plot.track_id("9001");
+      plot.flight_level(std::numeric_limits<double>::quiet_NaN());
+      if (WriteReliable(w, &plot, nullptr, std::chrono::seconds{5}).ok) ++written;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds{500});  // delivery before the participant goes
+  }
+  std::printf("{\"created\": true, \"matched\": %s, \"written\": %d}\n", matched ? "true" : "false", written);
+  std::fflush(stdout);
+  p.DeleteEndpoints();
+  return written == count ? 0 : 1;
+}
+
+int ForgeControl(const io::ServiceConfig& cfg, std::uint32_t stream, double timeout_s) {
+  Participant p(ParticipantOptionsFrom(cfg, "ssrbias-dds-probe-forger"));
+  std::string error;
+  auto* w = TryCreate([&] { return p.CreateWriter(p.Topic<msg::StreamControlPubSubType>(cfg.dds.control_topic),
+                                                  kControlWriterProfile); }, &error);
+  if (w == nullptr) {
+    std::printf("{\"created\": false, \"error\": %s}\n", JsonText(error).c_str());
+    return 3;
+  }
+  int written = 0;
+  fdds::PublicationMatchedStatus st;
+  int matched = 0;
+  const auto end = Clock::now() + std::chrono::duration<double>(timeout_s);
+  msg::StreamControl c;
+  c.kind(msg::CONTROL_END_OF_STREAM);
+  c.stream(stream);
+  c.last_seq(0);
+  while (Clock::now() < end) {
+    if (w->write(&c)) ++written;
+    if (w->get_publication_matched_status(st) == ReturnCode::RETCODE_OK) matched = std::max(matched, st.current_count);
+    std::this_thread::sleep_for(std::chrono::milliseconds{100});
+  }
+  std::printf("{\"created\": true, \"matched\": %d, \"written\": %d}\n", matched, written);
+  std::fflush(stdout);
+  p.DeleteEndpoints();
+  return 0;
+}
+
+int RogueOutputs(const io::ServiceConfig& cfg, const std::string& radar, double timeout_s) {
+  Participant p(ParticipantOptionsFrom(cfg, "ssrbias-dds-probe-rogue"));
+  std::string corrected_error, bias_error;
+  auto* wc = TryCreate([&] {
+    return p.CreateWriter(p.Topic<msg::CorrectedPlotPubSubType>(cfg.dds.corrected_topic), kCorrectedWriterProfile);
+  }, &corrected_error);
+  auto* wb = TryCreate([&] {
+    return p.CreateWriter(p.Topic<msg::BiasEstimatePubSubType>(BiasTopic(cfg.dds, radar)), kBiasWriterProfile);
+  }, &bias_error);
+  int matched_c = 0, matched_b = 0, written = 0;
+  msg::CorrectedPlot c;
+  c.input().radar("ROGUE");
+  c.input().time_s(1.0);
+  c.range_corrected_m(1.0);
+  msg::BiasEstimate b;
+  b.radar(radar);
+  b.range_bias_m(kRogueBias);
+  b.valid(true);
+  b.status(msg::ESTIMATE_VALID);
+  const auto end = Clock::now() + std::chrono::duration<double>(timeout_s);
+  fdds::PublicationMatchedStatus st;
+  while (Clock::now() < end) {
+    if (wc != nullptr && wc->write(&c)) ++written;
+    if (wb != nullptr && wb->write(&b)) ++written;
+    if (wc != nullptr && wc->get_publication_matched_status(st) == ReturnCode::RETCODE_OK)
+      matched_c = std::max(matched_c, st.current_count);
+    if (wb != nullptr && wb->get_publication_matched_status(st) == ReturnCode::RETCODE_OK)
+      matched_b = std::max(matched_b, st.current_count);
+    std::this_thread::sleep_for(std::chrono::milliseconds{100});
+  }
+  std::printf("{\"corrected_created\": %s, \"bias_created\": %s, \"corrected_matched\": %d, \"bias_matched\": %d, "
+              "\"written\": %d, \"corrected_error\": %s, \"bias_error\": %s}\n",
+              wc ? "true" : "false", wb ? "true" : "false", matched_c, matched_b, written,
+              JsonText(corrected_error).c_str(), JsonText(bias_error).c_str());
+  std::fflush(stdout);
+  p.DeleteEndpoints();
+  return 0;
+}
+
+int TrackerSink(const io::ServiceConfig& cfg, double timeout_s) {
+  std::atomic<long long> corrected{0}, rogue_corrected{0}, bias{0}, rogue_bias{0};
+  std::vector<std::unique_ptr<fdds::DataReaderListener>> listeners;
+  Participant p(ParticipantOptionsFrom(cfg, "ssrbias-dds-probe-tracker"));
+  listeners.push_back(Listen<msg::CorrectedPlot>([&](const msg::CorrectedPlot& c) {
+    corrected.fetch_add(1);
+    if (c.input().radar() == "ROGUE") rogue_corrected.fetch_add(1);
+  }));
+  p.CreateOutputReader(p.Topic<msg::CorrectedPlotPubSubType>(cfg.dds.corrected_topic), kCorrectedReaderProfile,
+                       listeners.back().get(), fdds::StatusMask::data_available());
+  for (const auto& r : cfg.pipeline.network.radars) {
+    listeners.push_back(Listen<msg::BiasEstimate>([&](const msg::BiasEstimate& e) {
+      bias.fetch_add(1);
+      if (e.range_bias_m() == kRogueBias) rogue_bias.fetch_add(1);
+    }));
+    p.CreateOutputReader(p.Topic<msg::BiasEstimatePubSubType>(BiasTopic(cfg.dds, r.id)), kBiasRecorderProfile,
+                         listeners.back().get(), fdds::StatusMask::data_available());
+  }
+  std::printf("ready\n");
+  std::fflush(stdout);
+  std::this_thread::sleep_for(std::chrono::duration<double>(timeout_s));
+  p.DeleteEndpoints();
+  std::printf("{\"corrected\": %lld, \"rogue_corrected\": %lld, \"bias\": %lld, \"rogue_bias\": %lld}\n",
+              corrected.load(), rogue_corrected.load(), bias.load(), rogue_bias.load());
+  return 0;
+}
+
 }  // namespace
 
 int Sink(const io::ServiceConfig& cfg, double timeout_s) {
@@ -272,16 +436,24 @@ int Sink(const io::ServiceConfig& cfg, double timeout_s) {
 }
 
 int main(int argc, char** argv) {
-  std::string config_path, command;
+  std::string config_path, command, radar;
   double timeout_s = 5.0;
+  int count = 20;
+  std::uint32_t stream = 0xdeadbeef;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--config" && i + 1 < argc) {
       config_path = argv[++i];
     } else if (a == "--timeout" && i + 1 < argc) {
       timeout_s = std::atof(argv[++i]);
+    } else if (a == "--radar" && i + 1 < argc) {
+      radar = argv[++i];
+    } else if (a == "--count" && i + 1 < argc) {
+      count = std::atoi(argv[++i]);
+    } else if (a == "--stream" && i + 1 < argc) {
+      stream = static_cast<std::uint32_t>(std::strtoul(argv[++i], nullptr, 16));
     } else if (a == "--help") {
-      std::puts("usage: ssrbias-dds-probe --config C.yaml (late-bias|bad-input|sink) [--timeout S]");
+      std::puts("usage: ssrbias-dds-probe --config C.yaml (late-bias|bad-input|sink|publish-plots|forge-control|rogue-outputs|tracker-sink) [--timeout S] [--radar R] [--count N] [--stream HEX]");
       return 0;
     } else if (command.empty() && a[0] != '-') {
       command = a;
@@ -291,7 +463,7 @@ int main(int argc, char** argv) {
     }
   }
   if (config_path.empty() || command.empty()) {
-    std::fprintf(stderr, "usage: ssrbias-dds-probe --config C.yaml (late-bias|bad-input|sink) [--timeout S]\n");
+    std::fprintf(stderr, "usage: ssrbias-dds-probe --config C.yaml (late-bias|bad-input|sink|publish-plots|forge-control|rogue-outputs|tracker-sink) [--timeout S] [--radar R] [--count N] [--stream HEX]\n");
     return 2;
   }
   try {
@@ -301,6 +473,10 @@ int main(int argc, char** argv) {
     if (command == "late-bias") return LateBias(cfg, timeout_s);
     if (command == "bad-input") return BadInput(cfg, timeout_s);
     if (command == "sink") return Sink(cfg, timeout_s);
+    if (command == "publish-plots") return PublishPlots(cfg, radar, count, timeout_s);
+    if (command == "forge-control") return ForgeControl(cfg, stream, timeout_s);
+    if (command == "rogue-outputs") return RogueOutputs(cfg, radar, timeout_s);
+    if (command == "tracker-sink") return TrackerSink(cfg, timeout_s);
     std::fprintf(stderr, "ssrbias-dds-probe: unknown command %s\n", command.c_str());
     return 2;
   } catch (const std::exception& e) {

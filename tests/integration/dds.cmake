@@ -59,6 +59,25 @@ if(TARGET ssrbiasd AND TARGET ssrbias-replay AND SSRBIAS_PYTHON)
     RUN_SERIAL TRUE TIMEOUT 60 LABELS "dds;integration")
 endif()
 
+# DDS Security (issue 16): a test PKI (tools/make-test-pki.sh, openssl);
+# credentials refused at start with one line; the secured replay equals the
+# offline run; no plot in without credentials, a front-end only on its own
+# radar, rogue outputs and forged control not received (and received without
+# security: the checks can fail). Loopback only.
+find_program(SSRBIAS_OPENSSL openssl)
+if(TARGET ssrbiasd AND TARGET ssrbias-replay AND SSRBIAS_PYTHON AND SSRBIAS_OPENSSL)
+  add_test(NAME dds.security
+    COMMAND ${SSRBIAS_PYTHON} ${SSRBIAS_DDS_TEST_DIR}/security_test.py
+      --daemon $<TARGET_FILE:ssrbiasd>
+      --replay $<TARGET_FILE:ssrbias-replay>
+      --probe $<TARGET_FILE:ssrbias-dds-probe>
+      --profiles ${PROJECT_SOURCE_DIR}/config/dds_profiles_loopback.xml
+      --domain 0
+      --work ${CMAKE_CURRENT_BINARY_DIR}/dds_security)
+  set_tests_properties(dds.security PROPERTIES
+    RUN_SERIAL TRUE TIMEOUT 300 LABELS "dds;integration")
+endif()
+
 # The metrics endpoint of a running daemon (issue 14): counters against a
 # replay's known counts, estimates against the offline run, /health 200 while
 # fed and 503 once the inputs stop, a taken port refused. HTTP and DDS on

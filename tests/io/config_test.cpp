@@ -308,6 +308,11 @@ TEST(Config, SameConfigNamesEveryKeyOfTheTable) {
       {"dds.input_queue_capacity", [](auto& c) { c.dds.input_queue_capacity = 64; }},
       {"dds.shed_backlog_s", [](auto& c) { c.dds.shed_backlog_s = 1.0; }},
       {"dds.plots_topic_prefix", [](auto& c) { c.dds.plots_topic_prefix.clear(); }},
+      {"dds.security", [](auto& c) {
+         c.dds.security.enabled = true;
+         c.dds.security.identity_ca = c.dds.security.certificate = c.dds.security.private_key = "f";
+         c.dds.security.permissions_ca = c.dds.security.governance = c.dds.security.permissions = "f";
+       }},
       {"state.checkpoint", [](auto& c) { c.state.checkpoint = std::string("/tmp/s"); }},
       {"logging.level", [](auto& c) { c.logging.level = std::string("warn"); }},
       {"logging.status_period_s", [](auto& c) { c.logging.status_period_s = 1; }},
@@ -337,6 +342,29 @@ TEST(Config, WrittenKeysAreTheParsedOnes) {
   }
   std::string diff;
   EXPECT_TRUE(SameConfig(c, ParseConfig(text), &diff)) << diff << "\n" << text;
+}
+
+TEST(Config, SecurityBlockParsesResolvesAndRoundTrips) {
+  const ServiceConfig none = ParseConfig(kMinimal);
+  EXPECT_FALSE(none.dds.security.enabled);  // absent: no DDS Security
+  const ServiceConfig c = ParseConfig(
+      std::string(kMinimal) +
+          "dds:\n  security:\n    identity_ca: pki/ca.pem\n    certificate: pki/ssrbiasd.pem\n"
+          "    private_key: /abs/ssrbiasd.key\n    permissions_ca: pki/ca.pem\n    governance: pki/governance.p7s\n"
+          "    permissions: pki/ssrbiasd.permissions.p7s\n",
+      "/etc/ssrbias/ssrbiasd.yaml");
+  ASSERT_TRUE(c.dds.security.enabled);
+  EXPECT_EQ(c.dds.security.certificate, "pki/ssrbiasd.pem");
+  const DdsSecurityConfig r = ResolveSecurityFiles(c);
+  EXPECT_EQ(r.identity_ca, "/etc/ssrbias/pki/ca.pem");
+  EXPECT_EQ(r.certificate, "/etc/ssrbias/pki/ssrbiasd.pem");
+  EXPECT_EQ(r.private_key, "/abs/ssrbiasd.key");  // absolute: as written
+  EXPECT_EQ(r.permissions, "/etc/ssrbias/pki/ssrbiasd.permissions.p7s");
+  std::string diff;
+  const ServiceConfig back = ParseConfig(ConfigToYaml(c), "/etc/ssrbias/ssrbiasd.yaml");
+  EXPECT_TRUE(SameConfig(c, back, &diff)) << diff << "\n" << ConfigToYaml(c);
+  EXPECT_TRUE(back.dds.security.enabled);
+  EXPECT_EQ(back.dds.security.governance, "pki/governance.p7s");
 }
 
 TEST(Config, EmptySectionsMeanDefaults) {
@@ -512,6 +540,17 @@ const Rejection kRejections[] = {
     {"queue_too_small", WithSection("dds: {input_queue_capacity: 4}\n"), "dds.input_queue_capacity = 4: must be in 16..16777216"},
     {"shed_zero", WithSection("dds: {shed_backlog_s: 0}\n"), "dds.shed_backlog_s = 0: must be in [0.001, 3600]"},
     {"empty_profiles_file", WithSection("dds: {profiles_file: \"\"}\n"), "dds.profiles_file = \"\": must not be empty"},
+    // dds.security (issue 16): all six files or none.
+    {"security_not_map", WithSection("dds: {security: pki}\n"),
+     "dds.security = pki: must be a mapping of identity_ca, certificate, private_key, permissions_ca, governance, permissions"},
+    {"security_empty", WithSection("dds: {security: }\n"),
+     "dds.security = (empty): must be a mapping of identity_ca, certificate, private_key, permissions_ca, governance, permissions"},
+    {"security_missing_permissions", WithSection("dds:\n  security: {identity_ca: ca.pem, certificate: c.pem, private_key: c.key, permissions_ca: ca.pem, governance: g.p7s}\n"),
+     "dds.security.permissions: required when dds.security is given"},
+    {"security_unknown_key", WithSection("dds:\n  security: {identity_ca: ca.pem, certificate: c.pem, private_key: c.key, permissions_ca: ca.pem, governance: g.p7s, permission: p.p7s}\n"),
+     "dds.security.permission: unknown key (did you mean dds.security.permissions?)"},
+    {"security_empty_path", WithSection("dds:\n  security: {identity_ca: ca.pem, certificate: c.pem, private_key: c.key, permissions_ca: ca.pem, governance: g.p7s, permissions: \"\"}\n"), "dds.security.permissions = \"\": must not be empty"},
+    {"security_path_list", WithSection("dds:\n  security: {identity_ca: ca.pem, certificate: c.pem, private_key: c.key, permissions_ca: ca.pem, governance: g.p7s, permissions: [a]}\n"), "dds.security.permissions = (a list): must be a string"},
     {"profiles_file_null", WithSection("dds: {profiles_file: }\n"), "dds.profiles_file = (empty): must be a string"},
     {"tracks_topic_list", WithSection("dds: {tracks_topic: [a]}\n"), "dds.tracks_topic = (a list): must be a string"},
     {"checkpoint_map", WithSection("state: {checkpoint: {a: 1}}\n"), "state.checkpoint = (a mapping): must be a string"},

@@ -45,7 +45,27 @@ struct ParticipantOptions {
   /// EXCLUSIVE (ownership kinds must match for a reader to match a writer).
   int ownership_strength = 0;
   double liveliness_lease_s = 0.5;
+  /// dds.security, paths resolved (issue 16). enabled: the files are checked
+  /// (ops::CheckSecurityFiles) and the participant is created with the
+  /// builtin PKI-DH, Access-Permissions and AES-GCM-GMAC plugins.
+  io::DdsSecurityConfig security;
 };
+
+/// Process-wide DDS Security counters (every secured participant of the
+/// process): remote participants authenticated and rejected (Fast DDS's
+/// onParticipantAuthentication), and refusals the security plugins logged
+/// (a remote reader or writer that its permissions do not allow, a failed
+/// handshake, a message that does not decrypt or verify: category SECURITY
+/// of Fast DDS's log, counted by RouteFastDdsLogToSpdlog's consumer).
+struct SecurityCounts {
+  std::int64_t participants_authenticated = 0;
+  std::int64_t participants_rejected = 0;
+  std::int64_t denied = 0;
+};
+SecurityCounts SecurityCountsNow();
+/// The log consumer's hooks (log_bridge.cpp).
+void CountSecurityDenial();
+void CountRejectedParticipant();
 
 /// The participant options of a service config (profiles file resolved
 /// against the config's directory).
@@ -99,9 +119,13 @@ class Participant {
   fdds::DataReader* MakeReader(fdds::Topic* topic, const std::string& profile, fdds::DataReaderListener* listener,
                                const fdds::StatusMask& mask, bool output);
 
+  class SecurityListener;
+
   int ownership_strength_ = 0;
   double liveliness_lease_s_ = 0.5;
+  bool secured_ = false;
 
+  std::unique_ptr<SecurityListener> security_listener_;  ///< outlives participant_ (declared first)
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;

@@ -55,6 +55,8 @@ struct ServiceStats {
   std::int64_t late_samples = 0;     ///< replayed samples older than the reorder window
   std::int64_t streams_finished = 0; ///< END_OF_STREAM handled
   std::int64_t replay_refused = 0;   ///< live mode: replayed samples refused (replay isolation)
+  std::int64_t participants_rejected = 0;  ///< dds.security: remote participants that failed authentication
+  std::int64_t security_denied = 0;        ///< dds.security: refusals logged by the security plugins
 };
 
 class Service {

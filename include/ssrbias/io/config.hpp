@@ -31,6 +31,22 @@ struct SystemConfig {
 /// tracker, or replayed streams (ssrbias-replay --dds) for a test or a study.
 enum class DaemonMode { kLive, kReplay };
 
+/// dds.security (DESIGN "Configuration", issue 16): DDS Security 1.1 with
+/// Fast DDS's builtin PKI-DH, Access-Permissions and AES-GCM-GMAC plugins for
+/// every participant the program creates. Absent (`enabled` false): no
+/// security, as on a closed LAN. Present: all six files are required; paths
+/// as written (relative ones are resolved against the config file's
+/// directory by ResolveSecurityFiles).
+struct DdsSecurityConfig {
+  bool enabled = false;
+  std::string identity_ca;     ///< CA that signs every participant's certificate (PEM)
+  std::string certificate;     ///< this participant's certificate (PEM)
+  std::string private_key;     ///< its private key (PEM, unencrypted)
+  std::string permissions_ca;  ///< CA that signs the governance and permissions (PEM)
+  std::string governance;      ///< domain governance, S/MIME signed by permissions_ca
+  std::string permissions;     ///< this participant's permissions, S/MIME signed by permissions_ca
+};
+
 struct DdsConfig {
   int domain_id = 0;
   /// live: replayed streams are refused (they would mix test plots into the
@@ -61,6 +77,7 @@ struct DdsConfig {
   std::string bias_topic_prefix = "ssr/bias/";
   std::string status_topic = "ssrbias/status";    ///< ServiceStatus, daemon -> anyone
   std::string control_topic = "ssrbias/control";  ///< StreamControl, replay -> daemon
+  DdsSecurityConfig security;
 };
 
 struct StateConfig {
@@ -123,6 +140,9 @@ std::string ResolveConfigPath(const ServiceConfig& config, const std::string& fi
 /// when that file does not exist — a program run from the build tree before
 /// `cmake --install` — the source tree's `config/dds_profiles.xml`.
 std::string DefaultDdsProfilesFile();
+
+/// dds.security with every path resolved against the config file's directory.
+DdsSecurityConfig ResolveSecurityFiles(const ServiceConfig& config);
 
 /// dds.profiles_file as the DDS layer opens it: DefaultDdsProfilesFile() when
 /// absent, else resolved against the config file's directory.

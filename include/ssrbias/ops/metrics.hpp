@@ -116,6 +116,9 @@ class Metrics {
   struct ServiceCounters {
     std::int64_t invalid_samples = 0, write_retries = 0, write_failures = 0, sequence_gaps = 0,
                  late_samples = 0, checkpoint_failures = 0, estimates_out = 0;
+    /// dds.security (issue 16): remote participants authenticated / rejected,
+    /// refusals logged by the security plugins.
+    std::int64_t participants_authenticated = 0, participants_rejected = 0, security_denied = 0;
   };
   void SetServiceCounters(const ServiceCounters& c);
   /// After every block: the estimates, each pair's observability figures.
@@ -154,6 +157,7 @@ class Metrics {
       pairs_no_velocity_, pipeline_blocks_, blocks_unobservable_, fixed_transponder_plots_;
   Counter queue_batch_, queue_high_water_, queue_dropped_;
   Counter invalid_, write_retries_, write_failures_, gaps_, late_, checkpoint_failures_, estimates_out_;
+  Counter participants_authenticated_, participants_rejected_, security_denied_;
   // Steady-clock nanoseconds (0 = never).
   std::atomic<std::int64_t> last_received_ns_{0}, first_received_ns_{0}, last_block_ns_{0}, last_loop_ns_{0};
   std::int64_t start_unix_s_ = 0;
