@@ -49,6 +49,16 @@ dds:
   bias_topic_prefix: ssr/bias/
   status_topic: ssrbias/status      # ServiceStatus: counters, end-of-stream summary
   control_topic: ssrbias/control    # StreamControl: a replay's end of stream
+  # DDS Security (README "DDS Security"): authentication, access control and
+  # encryption for every participant. Absent: none (a closed LAN). Paths
+  # relative to this file; tools/make-test-pki.sh writes a test set.
+  # security:
+  #   identity_ca: pki/ca.pem
+  #   certificate: pki/ssrbiasd.pem
+  #   private_key: pki/ssrbiasd.key
+  #   permissions_ca: pki/ca.pem
+  #   governance: pki/governance.p7s
+  #   permissions: pki/ssrbiasd.permissions.p7s
 state:
   # Installed configuration (cmake --install): the checkpoint is on, in the
   # systemd unit's StateDirectory; here (a development run) it is off.

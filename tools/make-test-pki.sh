@@ -22,8 +22,9 @@
 #                     and of tracker/tracks; reads the outputs (for CAT063/048)
 #
 # Options (environment):
-#   SSRBIAS_PKI_PROTECTION=encrypt|sign  topic data and metadata ENCRYPT (default,
-#                     AES-GCM) or SIGN only (GMAC: integrity and origin, no secrecy)
+#   SSRBIAS_PKI_PROTECTION=encrypt|sign  topic data and submessages ENCRYPT (default,
+#                     AES-GCM), or submessages SIGN (GMAC over header and data:
+#                     integrity and origin, no secrecy) with no second payload MAC
 #   SSRBIAS_PKI_DAYS=N                   certificate validity from now (default 3650)
 #   SSRBIAS_PKI_EXPIRED=ROLE[,ROLE]      these roles get a certificate that expired
 #                     (valid 2020-01-01..2021-01-01), for the refusal tests
@@ -41,9 +42,14 @@ for r in "${RADARS[@]}"; do
   [[ "$r" =~ ^[A-Za-z0-9_.-]{1,64}$ ]] || { echo "$0: radar id \"$r\": must be 1 to 64 characters of A-Z a-z 0-9 _ - ." >&2; exit 2; }
 done
 PROTECTION=${SSRBIAS_PKI_PROTECTION:-encrypt}
+# sign: every submessage (header and serialized data) carries a GMAC, so
+# data are authenticated without a second, payload-level MAC. (data_protection
+# SIGN as well fails in Debian's Fast DDS 2.9: every payload is refused at the
+# reader, "EVP_DecryptFinal function returns an error", measured with
+# tools/bench_security.py.)
 case "$PROTECTION" in
-  encrypt) KIND=ENCRYPT ;;
-  sign) KIND=SIGN ;;
+  encrypt) KIND=ENCRYPT DATA_KIND=ENCRYPT ;;
+  sign) KIND=SIGN DATA_KIND=NONE ;;
   *) echo "$0: SSRBIAS_PKI_PROTECTION=$PROTECTION: must be encrypt or sign" >&2; exit 2 ;;
 esac
 DAYS=${SSRBIAS_PKI_DAYS:-3650}
@@ -102,7 +108,7 @@ cat >governance.xml <<EOF
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- ssrbias governance (tools/make-test-pki.sh, protection: $PROTECTION). Only authenticated
      participants join; discovery and liveliness are protected; every topic's readers and
-     writers are checked against the permissions; topic data and submessages: $KIND. -->
+     writers are checked against the permissions; submessages $KIND, topic data $DATA_KIND. -->
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
      xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_domain_governance.xsd">
   <domain_access_rules>
@@ -123,7 +129,7 @@ cat >governance.xml <<EOF
           <enable_read_access_control>true</enable_read_access_control>
           <enable_write_access_control>true</enable_write_access_control>
           <metadata_protection_kind>$KIND</metadata_protection_kind>
-          <data_protection_kind>$KIND</data_protection_kind>
+          <data_protection_kind>$DATA_KIND</data_protection_kind>
         </topic_rule>
       </topic_access_rules>
     </domain_rule>
