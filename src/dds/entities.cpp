@@ -1,14 +1,18 @@
 // Fast DDS entities from XML profiles, every creation checked.
 #include "ssrbias/dds/entities.hpp"
 
+#include "ssrbias/dds/log_rate_limiter.hpp"
 #include "ssrbias/ops/security.hpp"
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
-#include <fastdds/rtps/attributes/PropertyPolicy.h>
-#include <spdlog/spdlog.h>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/rtps/attributes/PropertyPolicy.h>
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+#include <mutex>
 
 #include <filesystem>
 #include <system_error>
@@ -48,8 +52,9 @@ void CountSecurityDenial() { g_denied.fetch_add(1, std::memory_order_relaxed); }
 void CountRejectedParticipant() { g_rejected.fetch_add(1, std::memory_order_relaxed); }
 
 // Authentication outcomes of remote participants (Fast DDS calls it from its
-// discovery thread). A rejected one is logged: its GUID prefix is all a
-// failed handshake tells (no certificate subject was validated).
+// discovery thread). A rejected one is logged, rate-limited (a flood of rogue
+// participants must not flood the journal): its GUID prefix is all a failed
+// handshake tells (no certificate subject was validated).
 class Participant::SecurityListener final : public fdds::DomainParticipantListener {
  public:
   void onParticipantAuthentication(fdds::DomainParticipant*,
@@ -60,12 +65,23 @@ class Participant::SecurityListener final : public fdds::DomainParticipantListen
       spdlog::debug("dds.security: participant {} authenticated", Guid(info.guid));
     } else {
       g_rejected.fetch_add(1, std::memory_order_relaxed);
-      spdlog::warn("dds.security: participant {} rejected (authentication or permissions failed)",
-                   Guid(info.guid));
+      std::int64_t suppressed = 0;
+      bool allow = false;
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        allow = limiter_.Allow("dds.security", "participant rejected", LogRateLimiter::Clock::now(), &suppressed);
+      }
+      if (allow) {
+        spdlog::warn("dds.security: participant {} rejected (authentication or permissions failed) "
+                     "({} similar suppressed)", Guid(info.guid), suppressed);
+      }
     }
   }
 
  private:
+  std::mutex mutex_;
+  LogRateLimiter limiter_{10.0, 20};
+
   static std::string Guid(const eprosima::fastrtps::rtps::GUID_t& g) {
     std::string s;
     char b[4];
