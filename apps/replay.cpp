@@ -83,6 +83,14 @@ void DefineOptions(ssrbias::apps::CommandLine* cli, ReplayArgs* args) {
   asterix_out->excludes(dds);
   app.add_option("--speed", args->speed, "with --dds: F x real time, 0 = as fast as possible (default 1)")
       ->type_name("F")->check(ssrbias::apps::NonNegativeNumber("0 = as fast as possible"))->needs(dds);
+  app.add_option("--batch", args->batch,
+                 "with --dds: plots per PlotBatch sample on ssr/plot_batches/<radar>, the corrected plots recorded "
+                 "from tracker/corrected_plot_batches; 0 = one sample per plot on ssr/plots/<radar> (default 256)")
+      ->type_name("N")->check(CLI::Range(0, 256))->needs(dds);
+  app.add_option("--batch-span", args->batch_span_s,
+                 "with --dds: a radar's batch is written once the data time is S past its first plot "
+                 "(default 0.5; at --speed F that is S/F of wall time, at most 1 s)")
+      ->type_name("S")->check(ssrbias::apps::NonNegativeNumber())->needs(dds);
   app.add_option("--log-level", args->log_level, "trace|debug|info|warn|error|critical|off (default: the config's)")
       ->type_name("L")->check(ssrbias::apps::LogLevel());
   app.add_flag("--quiet", args->quiet, "errors only, no progress bar")->disable_flag_override();
@@ -251,7 +259,7 @@ int main(int argc, char** argv) {
       "--config C.yaml (--plots P.csv [--tracks T.csv] | --asterix FILE)\n"
       "                      [--summary S.json] [--estimates E.csv] [--corrected X.csv]\n"
       "                      [--asterix-out FILE [--asterix-source SAC/SIC]]\n"
-      "                      [--dds [--speed F]] [--log-level L] [--quiet] [--help] [--version]",
+      "                      [--dds [--speed F] [--batch N] [--batch-span S]] [--log-level L] [--quiet] [--help] [--version]",
       "Runs the SSR bias-estimation pipeline offline over a plot file, in data time,\n"
       "deterministically, and writes the final estimates and the corrected plots;\n"
       "with --dds publishes the file onto DDS for ssrbiasd and records its outputs.",

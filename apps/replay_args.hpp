@@ -2,7 +2,7 @@
 //   ssrbias-replay --config C.yaml --plots P.csv [--tracks T.csv]
 //                  [--summary S.json] [--estimates E.csv] [--corrected X.csv]
 //                  [--asterix-out FILE [--asterix-source SAC/SIC]]
-//                  [--dds [--speed F]] [--log-level L] [--quiet] [--help] [--version]
+//                  [--dds [--speed F] [--batch N] [--batch-span S]] [--log-level L] [--quiet] [--help] [--version]
 // parsed with CLI11 (apps/replay.cpp, apps/cli.hpp).
 #pragma once
 
@@ -24,6 +24,8 @@ struct ReplayArgs {
   bool quiet = false;     ///< --quiet: errors only, no progress bar
   bool dds = false;       ///< --dds: publish the file onto DDS instead of running offline
   double speed = 1.0;     ///< --speed: F× real time with --dds (0 = as fast as possible)
+  int batch = 256;        ///< --batch: plots per PlotBatch with --dds (0 = one Plot sample each)
+  double batch_span_s = 0.5;  ///< --batch-span: data-time span of a batch with --dds
 };
 
 /// The --dds mode, implemented in apps/replay_dds.cpp when the build has DDS

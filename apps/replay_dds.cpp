@@ -53,6 +53,8 @@ int RunReplayDds(const ReplayArgs& args) {
   options.estimates = args.estimates;
   options.corrected = args.corrected;
   options.speed = args.speed;
+  options.batch = args.batch;
+  options.batch_span_s = args.batch_span_s;
   std::uint64_t issues = 0;
   options.on_issue = [&issues](const io::LineIssue& issue) {
     if (++issues <= 100) spdlog::warn("{}", issue.message);
@@ -81,16 +83,18 @@ int RunReplayDds(const ReplayArgs& args) {
   }
   // One machine-readable line (tests and the benchmark read it).
   std::printf(
-      "dds-replay: stream %08x plots_published %llu tracks_published %llu plots_not_published %llu corrected_expected %lld "
+      "dds-replay: stream %08x plots_published %llu tracks_published %llu plots_not_published %llu batches_published %llu "
+      "corrected_expected %lld "
       "corrected_received %lld corrected_duplicates %lld blocks %lld estimates_missing %lld "
-      "daemon_gaps %lld daemon_dropped %lld publish_s %.3f wall_s %.3f complete %d\n",
+      "daemon_gaps %lld daemon_dropped %lld publish_s %.3f loop_s %.3f wall_s %.3f complete %d\n",
       r.stream, static_cast<unsigned long long>(r.plots_published),
       static_cast<unsigned long long>(r.tracks_published), static_cast<unsigned long long>(r.plots_not_published),
+      static_cast<unsigned long long>(r.batches_published),
       static_cast<long long>(r.corrected_expected),
       static_cast<long long>(r.corrected_received), static_cast<long long>(r.corrected_duplicates),
       static_cast<long long>(r.blocks_expected), static_cast<long long>(r.estimates_missing),
       static_cast<long long>(r.daemon_gaps), static_cast<long long>(r.daemon_dropped), r.publish_seconds,
-      r.wall_seconds, r.complete ? 1 : 0);
+      r.loop_seconds, r.wall_seconds, r.complete ? 1 : 0);
   std::fflush(stdout);
   if (!r.complete) {
     PrintError("the daemon's outputs are incomplete: " + std::to_string(r.corrected_received) + "/" +

@@ -21,6 +21,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <cmath>
 #include <chrono>
 #include <condition_variable>
 #include <map>
@@ -41,8 +42,9 @@ std::chrono::milliseconds Ms(double seconds) {
   return std::chrono::milliseconds{static_cast<std::int64_t>(seconds * 1000.0)};
 }
 
-/// What the recorder's listeners collect. One mutex: the rates are modest
-/// (one corrected plot per plot) and the publisher only reads the processed seq.
+/// What the recorder's listeners collect. One mutex, taken once per sample
+/// (a corrected batch is stored under one lock); the publisher only reads the
+/// processed seq.
 class Recording {
  public:
   struct Corrected {
@@ -62,25 +64,14 @@ class Recording {
   Recording(std::uint32_t stream, std::size_t radars) : stream_(stream), radars_(radars) {}
 
   void OnCorrected(const msg::CorrectedPlot& c) {
-    if (c.input().stream() != stream_) return;  // another replay's, or a live plot
-    const std::uint64_t seq = c.input().seq();
     std::lock_guard<std::mutex> lock(mutex_);
-    if (seq >= corrected_.size()) corrected_.resize(std::max<std::size_t>(seq + 1, corrected_.size() * 2));
-    Corrected& slot = corrected_[seq];
-    if (slot.has) {
-      ++duplicates_;
-      return;
-    }
-    slot.has = true;
-    slot.range_corrected_m = c.range_corrected_m();
-    slot.azimuth_corrected_rad = c.azimuth_corrected_deg() * kDegToRad;
-    slot.transponder_bias_m = c.transponder_bias_m();
-    slot.x_m = c.x_m();
-    slot.y_m = c.y_m();
-    slot.height_source = c.height_source() <= static_cast<std::uint8_t>(HeightSource::kDefault)
-                             ? static_cast<HeightSource>(c.height_source())
-                             : HeightSource::kDefault;
-    ++received_;
+    Store(c);
+    cv_.notify_all();
+  }
+
+  void OnCorrectedBatch(const msg::CorrectedPlotBatch& b) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const msg::CorrectedPlot& c : b.plots()) Store(c);
     cv_.notify_all();
   }
 
@@ -143,6 +134,28 @@ class Recording {
   }
 
  private:
+  // Under mutex_.
+  void Store(const msg::CorrectedPlot& c) {
+    if (c.input().stream() != stream_) return;  // another replay's, or a live plot
+    const std::uint64_t seq = c.input().seq();
+    if (seq >= corrected_.size()) corrected_.resize(std::max<std::size_t>(seq + 1, corrected_.size() * 2));
+    Corrected& slot = corrected_[seq];
+    if (slot.has) {
+      ++duplicates_;
+      return;
+    }
+    slot.has = true;
+    slot.range_corrected_m = c.range_corrected_m();
+    slot.azimuth_corrected_rad = c.azimuth_corrected_deg() * kDegToRad;
+    slot.transponder_bias_m = c.transponder_bias_m();
+    slot.x_m = c.x_m();
+    slot.y_m = c.y_m();
+    slot.height_source = c.height_source() <= static_cast<std::uint8_t>(HeightSource::kDefault)
+                             ? static_cast<HeightSource>(c.height_source())
+                             : HeightSource::kDefault;
+    ++received_;
+  }
+
   std::uint32_t stream_;
   std::size_t radars_;
   std::mutex mutex_;
@@ -200,6 +213,7 @@ class ReplaySession {
   }
 
   ReplayDdsResult Run() {
+    CheckBatching();
     OpenFiles();
     CreateEntities();
     WaitForDaemon();
@@ -217,6 +231,7 @@ class ReplaySession {
       return rec_->received() >= fin.stream_plots_out() &&
              rec_->CompleteBlocks(blocks_before_, fin.blocks()) >= fin.blocks() - blocks_before_;
     });
+    result_.loop_seconds = std::chrono::duration<double>(Clock::now() - publish_started_).count();
     std::lock_guard<std::mutex> lock(rec_->mutex());  // listeners may still run (stragglers)
     CountOutputs(fin, all);
     WriteEstimates(fin);
@@ -231,6 +246,24 @@ class ReplaySession {
   ReplayDdsResult Finished() {
     result_.wall_seconds = std::chrono::duration<double>(Clock::now() - started_).count();
     return result_;
+  }
+
+  // A batch held longer than the daemon waits for a missing seq (its
+  // reorder timeout, 2 s) would be skipped as lost: at --speed F a batch
+  // waits up to batch_span_s / F of wall time.
+  void CheckBatching() const {
+    if (options_.batch < 0 || options_.batch > 256) {
+      throw io::ConfigError("--batch " + std::to_string(options_.batch) + ": must be 0..256 (0 = single plots)");
+    }
+    if (!(options_.batch_span_s >= 0.0) || !std::isfinite(options_.batch_span_s)) {
+      throw io::ConfigError("--batch-span " + io::FormatDouble(options_.batch_span_s) + ": must be finite and >= 0");
+    }
+    if (batching() && options_.speed > 0 && options_.batch_span_s / options_.speed > 1.0) {
+      throw io::ConfigError("--batch-span " + io::FormatDouble(options_.batch_span_s) + " at --speed " +
+                            io::FormatDouble(options_.speed) + ": a batch would wait " +
+                            io::FormatDouble(options_.batch_span_s / options_.speed) +
+                            " s of wall time, more than 1 s (the daemon gives a missing sample up after 2 s)");
+    }
   }
 
   // ---- (1) inputs and outputs first, as offline: a bad path fails before any DDS
@@ -288,7 +321,13 @@ class ReplaySession {
     const fdds::StatusMask data = fdds::StatusMask::data_available();
     for (const RadarSite& site : radars_) {
       plot_writers_.push_back(
-          p.CreateWriter(p.Topic<msg::PlotPubSubType>(PlotsTopic(cfg_.dds, site.id)), kInputWriterProfile));
+          batching()
+              ? p.CreateWriter(p.Topic<msg::PlotBatchPubSubType>(PlotBatchesTopic(cfg_.dds, site.id)), kBatchWriterProfile)
+              : p.CreateWriter(p.Topic<msg::PlotPubSubType>(PlotsTopic(cfg_.dds, site.id)), kInputWriterProfile));
+    }
+    if (batching()) {
+      pending_.resize(radars_.size());
+      for (Pending& b : pending_) b.msg.plots().reserve(static_cast<std::size_t>(options_.batch));
     }
     track_writer_ =
         (tracks_ || feed_) ? p.CreateWriter(p.Topic<msg::TrackStatePubSubType>(cfg_.dds.tracks_topic), kInputWriterProfile)
@@ -301,11 +340,22 @@ class ReplaySession {
                                       listeners_.back().get(), data));
     reader_topics_.emplace_back(cfg_.dds.status_topic);
     if (!recording_) return;
-    listeners_.push_back(
-        MakeListener<msg::CorrectedPlot>([&rec](const msg::CorrectedPlot& c) { rec.OnCorrected(c); }));
-    readers_.push_back(p.CreateOutputReader(p.Topic<msg::CorrectedPlotPubSubType>(cfg_.dds.corrected_topic),
-                                      kCorrectedReaderProfile, listeners_.back().get(), data));
-    reader_topics_.push_back(cfg_.dds.corrected_topic);
+    if (batching()) {
+      // The daemon then writes the corrected plots as batches only (unless a
+      // single-plot reader, a tracker, is matched too).
+      listeners_.push_back(MakeListener<msg::CorrectedPlotBatch>(
+          [&rec](const msg::CorrectedPlotBatch& b) { rec.OnCorrectedBatch(b); }));
+      readers_.push_back(
+          p.CreateOutputReader(p.Topic<msg::CorrectedPlotBatchPubSubType>(cfg_.dds.corrected_batches_topic),
+                               kCorrectedBatchReaderProfile, listeners_.back().get(), data));
+      reader_topics_.push_back(cfg_.dds.corrected_batches_topic);
+    } else {
+      listeners_.push_back(
+          MakeListener<msg::CorrectedPlot>([&rec](const msg::CorrectedPlot& c) { rec.OnCorrected(c); }));
+      readers_.push_back(p.CreateOutputReader(p.Topic<msg::CorrectedPlotPubSubType>(cfg_.dds.corrected_topic),
+                                        kCorrectedReaderProfile, listeners_.back().get(), data));
+      reader_topics_.push_back(cfg_.dds.corrected_topic);
+    }
     for (std::size_t r = 0; r < radars_.size(); ++r) {
       listeners_.push_back(
           MakeListener<msg::BiasEstimate>([&rec, r](const msg::BiasEstimate& b) { rec.OnBias(r, b); }));
@@ -325,7 +375,9 @@ class ReplaySession {
   void WaitForDaemon() {
     const auto match_timeout = Ms(options_.match_timeout_s);
     for (std::size_t r = 0; r < radars_.size(); ++r) {
-      if (!WaitForReaders(plot_writers_[r], 1, match_timeout, stop_)) throw NoDaemon(PlotsTopic(cfg_.dds, radars_[r].id));
+      if (!WaitForReaders(plot_writers_[r], 1, match_timeout, stop_)) {
+        throw NoDaemon(batching() ? PlotBatchesTopic(cfg_.dds, radars_[r].id) : PlotsTopic(cfg_.dds, radars_[r].id));
+      }
     }
     if (track_writer_ != nullptr && !WaitForReaders(track_writer_, 1, match_timeout, stop_)) {
       throw NoDaemon(cfg_.dds.tracks_topic);
@@ -402,6 +454,9 @@ class ReplaySession {
       }
     }
     if (seq_ > options_.window) {
+      // The daemon waits for the lowest seq not yet received: write the
+      // pending batches before waiting for it.
+      if (batching() && !WithinWindow()) FlushBatches();
       const bool ok = rec_->WaitFor(Ms(options_.finish_timeout_s), stop_,
                                     [&] { return seq_ - rec_->processed() <= options_.window; });
       if (!ok && !stopped()) {
@@ -409,6 +464,48 @@ class ReplaySession {
                             io::FormatDouble(options_.finish_timeout_s) + " s at seq " + std::to_string(seq_) + ")");
       }
     }
+  }
+
+  [[nodiscard]] bool batching() const { return options_.batch > 0; }
+
+  [[nodiscard]] bool WithinWindow() {
+    std::lock_guard<std::mutex> lock(rec_->mutex());
+    return seq_ - rec_->processed() <= options_.window;
+  }
+
+  // A radar's batch in the making: written when full, when the data time has
+  // moved batch_span_s past its first plot, before a flow-control wait and at
+  // the end.
+  struct Pending {
+    msg::PlotBatch msg;
+    TimeS first_s = 0.0;
+  };
+
+  void FlushBatch(std::size_t r) {
+    Pending& b = pending_[r];
+    if (b.msg.plots().empty()) return;
+    Write(plot_writers_[r], &b.msg);
+    ++result_.batches_published;
+    b.msg.plots().clear();
+  }
+
+  void FlushBatches() {
+    for (std::size_t r = 0; r < pending_.size(); ++r) FlushBatch(r);
+  }
+
+  // Before a sample of data time t: the batches whose span t exceeds.
+  // (NaN times never close a batch by time; size and the end still do.)
+  void FlushBatchesBefore(TimeS t) {
+    for (std::size_t r = 0; r < pending_.size(); ++r) {
+      if (!pending_[r].msg.plots().empty() && t - pending_[r].first_s > options_.batch_span_s) FlushBatch(r);
+    }
+  }
+
+  void AddToBatch(std::size_t r, const msg::Plot& m) {
+    Pending& b = pending_[r];
+    if (b.msg.plots().empty()) b.first_s = m.time_s();
+    b.msg.plots().push_back(m);
+    if (b.msg.plots().size() >= static_cast<std::size_t>(options_.batch)) FlushBatch(r);
   }
 
   void Write(fdds::DataWriter* w, void* sample) {
@@ -443,6 +540,7 @@ class ReplaySession {
     } else {
       id.track_id = name.rfind("track:", 0) == 0 ? name.substr(6) : name;
     }
+    if (batching()) FlushBatchesBefore(track.track.time_s);
     Pace(track.track.time_s);
     Announce();
     if (ToMsg(track.track, id, &tm_) == EdgeError::kNone) {
@@ -466,6 +564,7 @@ class ReplaySession {
     if (io::ParseDouble(text[static_cast<int>(io::PlotColumn::kAzimuth)], &azimuth_deg) != io::NumberParse::kOk) {
       azimuth_deg = kNaN;
     }
+    if (batching()) FlushBatchesBefore(record.plot.time_s);
     Pace(record.plot.time_s);
     Announce();
     const RadarIndex r = record.plot.radar;
@@ -476,7 +575,11 @@ class ReplaySession {
     }
     pm_.stream(result_.stream);
     pm_.seq(++seq_);
-    Write(plot_writers_[static_cast<std::size_t>(r)], &pm_);
+    if (batching()) {
+      AddToBatch(static_cast<std::size_t>(r), pm_);
+    } else {
+      Write(plot_writers_[static_cast<std::size_t>(r)], &pm_);
+    }
     plot_seq_.push_back(seq_);
     ++result_.plots_published;
   }
@@ -525,6 +628,7 @@ class ReplaySession {
 
   // ---- (5) everything acknowledged by the daemon's readers, then the end marker
   void EndStream() {
+    if (batching()) FlushBatches();
     const eprosima::fastrtps::Duration_t ack_timeout(static_cast<std::int32_t>(options_.finish_timeout_s), 0);
     for (auto* w : plot_writers_) w->wait_for_acknowledgments(ack_timeout);
     if (track_writer_ != nullptr) track_writer_->wait_for_acknowledgments(ack_timeout);
@@ -534,7 +638,8 @@ class ReplaySession {
     end.stream(result_.stream);
     end.last_seq(seq_);
     Write(control_writer_, &end);
-    spdlog::info("published {} plots and {} tracks in {:.3f} s; end of stream sent", result_.plots_published,
+    spdlog::info("published {} plots ({}) and {} tracks in {:.3f} s; end of stream sent", result_.plots_published,
+                 batching() ? fmt::format("in {} batches", result_.batches_published) : std::string("one sample each"),
                  result_.tracks_published, result_.publish_seconds);
   }
 
@@ -707,6 +812,7 @@ class ReplaySession {
   std::uint64_t seq_ = 0;
   std::vector<std::uint64_t> plot_seq_;  // seq of the i-th plot record (corrected file, second pass)
   msg::Plot pm_;
+  std::vector<Pending> pending_;  // per radar, when batching
   msg::TrackState tm_;
   msg::StreamControl intern_;
   std::size_t announced_ = 0;

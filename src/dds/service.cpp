@@ -264,6 +264,7 @@ struct Service::Impl {
   std::uint64_t end_last_seq = 0;
   Clock::time_point progress_at{};             // last time reorder.next() moved
   std::uint64_t progress_seq = 0;
+  std::uint64_t status_seq = 0;                // reorder.next() at the last ServiceStatus
   std::int64_t stream_plots_out = 0;
   std::int64_t stream_gaps = 0;
   Clock::time_point last_sequenced_at{};
@@ -467,6 +468,7 @@ void Service::Impl::Worker() {
   const auto period = std::chrono::duration_cast<Clock::duration>(
       std::chrono::duration<double>(std::max(0.1, opt.status_period_s)));
   constexpr auto kProgressPeriod = std::chrono::milliseconds{50};
+  const std::uint64_t kProgressSeqs = std::max<std::uint64_t>(1, opt.reorder_capacity / 8);
   last_status_at = Clock::now();
   auto next_status = last_status_at + period;
   auto next_progress = last_status_at + kProgressPeriod;
@@ -499,9 +501,12 @@ void Service::Impl::Worker() {
       PublishStatus(false);
       next_status = now + period;
       next_progress = now + kProgressPeriod;
-    } else if (now >= next_progress) {
-      // A replay in progress paces itself on the processed seq.
-      if (stream != 0 && !Finished(stream) && !stream_idle) PublishStatus(false);
+    } else if (const bool replaying = stream != 0 && !Finished(stream) && !stream_idle;
+               now >= next_progress || (replaying && reorder.next() >= status_seq + kProgressSeqs)) {
+      // A replay in progress paces itself on the processed seq: every 50 ms,
+      // and every kProgressSeqs seqs processed (at 500,000 plots/s the 50 ms
+      // alone would hold a replay to its window per 50 ms).
+      if (replaying) PublishStatus(false);
       next_progress = now + kProgressPeriod;
     }
     if (!open) break;
@@ -613,6 +618,7 @@ void Service::Impl::StartStream(std::uint32_t s) {
   stream_gaps = 0;
   progress_at = Clock::now();
   progress_seq = 1;
+  status_seq = 1;
   spdlog::info("replayed stream {:08x} started", s);
 }
 
@@ -884,6 +890,7 @@ void Service::Impl::PublishStatus(bool end_of_stream) {
   s.stream(stream);
   s.end_of_stream(end_of_stream);
   s.last_seq(end_of_stream ? end_last_seq : reorder.next() - 1);
+  status_seq = reorder.next();
   s.stream_plots_out(stream_plots_out);
   s.stream_gaps(stream_gaps);
   s.plots_in(n.plots_in);

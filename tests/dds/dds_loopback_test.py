@@ -9,7 +9,8 @@ stops every process this test started and runs `fastdds shm clean`.
 
 What it shows:
   1. the DDS run's estimates equal the offline run's on the same file to 1e-9
-     (and the summary and corrected files too);
+     (and the summary and corrected files too), with single plots (--batch 0)
+     and with batches (the default, and small span-closed batches paced);
   2. every plot comes out corrected exactly once;
   3. a subscriber started after the first block receives the current
      BiasEstimate at once;
@@ -17,7 +18,8 @@ What it shows:
   5. SIGTERM stops the daemon cleanly (exit 0); a paced replay (--speed) gives
      the same estimates as the full-speed one; with --scenario-wgs84 the
      equality holds for system.projection wgs84 too;
-  6. (--startup-errors-only) a bad profile / config is refused with one line, exit 2.
+  6. (--startup-errors-only) a bad profile / config is refused with one line,
+     exit 2; so are the replay's bad --batch / --batch-span values.
 """
 import argparse
 import csv
@@ -325,6 +327,25 @@ def startup_errors(args, env):
     p = run([args.daemon, "--config", os.path.join(work, "missing.yaml")], env, check=False)
     if p.returncode != 2:
         fail("missing config: exit %d" % p.returncode)
+    # The replay's batch options are refused before any DDS entity exists.
+    cfg = os.path.join(work, "good.yaml")
+    with open(cfg, "w") as f:
+        f.write(open(base).read() + "dds:\n  domain_id: %d\n  profiles_file: %s\n" % (args.domain, args.profiles))
+    plots = os.path.join(work, "plots.csv")
+    with open(plots, "w") as f:
+        f.write("time_s,radar,range_m,azimuth_deg\n1.0,R1,100000,10\n")
+    for extra, needle in ((["--batch", "257"], "--batch"), (["--batch", "-1"], "--batch"),
+                          (["--batch-span", "-0.5"], "--batch-span"),
+                          (["--batch-span", "nan"], "--batch-span"),
+                          (["--batch-span", "3", "--speed", "2"], "more than 1 s")):
+        p = run([args.replay, "--config", cfg, "--plots", plots, "--dds"] + extra, env, timeout=30, check=False)
+        lines = [l for l in p.stderr.splitlines() if l.strip()]
+        if p.returncode != 2 or not lines or needle not in lines[-1]:
+            fail("replay %s: expected exit 2 naming %s, got exit %d: %r" % (" ".join(extra), needle, p.returncode, lines))
+        log("replay %s refused: %s" % (" ".join(extra), lines[-1]))
+    p = run([args.replay, "--config", cfg, "--plots", plots, "--batch", "8"], env, timeout=30, check=False)
+    if p.returncode != 2:
+        fail("--batch without --dds: exit %d" % p.returncode)
 
 
 def main():
@@ -374,10 +395,35 @@ def main():
         # 1. offline reference
         run([args.replay] + inputs + outputs("offline"), env)
 
-        # 2. the same file over DDS, full speed, into a fresh daemon
-        d = Daemon(args.daemon, cfg, env, os.path.join(w, "daemon1.log"))
-        p = run([args.replay] + inputs + outputs("dds") + ["--dds", "--speed", "0"], env, timeout=120)
+        # 2. the same file over DDS, full speed, single plots (--batch 0:
+        #    ssr/plots/<radar> in, tracker/corrected_plots out), into a fresh daemon
+        d = Daemon(args.daemon, cfg, env, os.path.join(w, "daemon0.log"))
+        p = run([args.replay] + inputs + outputs("single") + ["--dds", "--speed", "0", "--batch", "0"], env,
+                timeout=120)
         rl = replay_line(p.stdout)
+        if int(rl["batches_published"]) != 0:
+            fail("--batch 0 published %s batches" % rl["batches_published"])
+        compare_csv("estimates (single plots)", os.path.join(w, "offline_estimates.csv"),
+                    os.path.join(w, "single_estimates.csv"), key_columns={"block", "radar", "status"})
+        c_off, c_dds = compare_csv("corrected (single plots)", os.path.join(w, "offline_corrected.csv"),
+                                   os.path.join(w, "single_corrected.csv"))
+        compare_json("summary (single plots)", json.load(open(os.path.join(w, "offline_summary.json"))),
+                     json.load(open(os.path.join(w, "single_summary.json"))))
+        check_exactly_once(c_off, c_dds, rl)
+        d.stop()
+
+        #    and batched (the default, --batch 256: ssr/plot_batches/<radar>
+        #    in, tracker/corrected_plot_batches out), into a fresh daemon; a
+        #    10 s data-time span, since this file is sparse (2.5 plots/s per
+        #    radar): about 25 plots per batch
+        d = Daemon(args.daemon, cfg, env, os.path.join(w, "daemon1.log"))
+        p = run([args.replay] + inputs + outputs("dds") + ["--dds", "--speed", "0", "--batch-span", "10"], env,
+                timeout=120)
+        rl = replay_line(p.stdout)
+        nb, npub = int(rl["batches_published"]), int(rl["plots_published"])
+        if not 0 < nb < npub / 4:
+            fail("batched replay: %d batches for %d plots" % (nb, npub))
+        log("batched: %d plots in %d batches" % (npub, nb))
         est_off, _ = compare_csv("estimates", os.path.join(w, "offline_estimates.csv"),
                                  os.path.join(w, "dds_estimates.csv"), key_columns={"block", "radar", "status"})
         if len(est_off) < 3:
@@ -404,8 +450,18 @@ def main():
         # 6. paced replay into a fresh daemon: the same estimates
         d = Daemon(args.daemon, cfg, env, os.path.join(w, "daemon2.log"))
         t0 = time.time()
+        #    (small batches closed by their data-time span: 0.5 s of data,
+        #    1.7 ms at 300x)
         p = run([args.replay] + inputs + ["--estimates", os.path.join(w, "paced_estimates.csv"),
-                                          "--dds", "--speed", "300"], env, timeout=120)
+                                          "--corrected", os.path.join(w, "paced_corrected.csv"),
+                                          "--dds", "--speed", "300", "--batch", "64", "--batch-span", "0.5"],
+                env, timeout=120)
+        rl = replay_line(p.stdout)
+        if not int(rl["plots_published"]) / 64 < int(rl["batches_published"]) < int(rl["plots_published"]):
+            fail("paced batches: %s batches for %s plots, expected more than full ones (closed by span)"
+                 % (rl["batches_published"], rl["plots_published"]))
+        compare_csv("corrected (paced, batched)", os.path.join(w, "offline_corrected.csv"),
+                    os.path.join(w, "paced_corrected.csv"))
         log("paced replay (600 s of data at 300x) took %.2f s" % (time.time() - t0))
         compare_csv("estimates (paced)", os.path.join(w, "offline_estimates.csv"),
                     os.path.join(w, "paced_estimates.csv"), key_columns={"block", "radar", "status"})

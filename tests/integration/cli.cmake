@@ -48,6 +48,17 @@ cli_expect(ssrbias-replay flag_with_value 2 "--config=c.yaml|--plots=p.csv|--qui
            "-DEXPECT_STDERR=quiet was given a disallowed flag override" -DONE_LINE=ON)
 cli_expect(ssrbias-replay negative_speed 2 "--config=c.yaml|--plots=p.csv|--dds|--speed=-1"
            "-DEXPECT_STDERR=--speed: -1: must be a number >= 0" -DONE_LINE=ON)
+# Batches (issue 12).
+cli_expect(ssrbias-replay batch_too_large 2 "--config=c.yaml|--plots=p.csv|--dds|--batch=257"
+           "-DEXPECT_STDERR=--batch.*257.*256" -DONE_LINE=ON)
+cli_expect(ssrbias-replay batch_negative 2 "--config=c.yaml|--plots=p.csv|--dds|--batch=-1"
+           "-DEXPECT_STDERR=--batch.*-1" -DONE_LINE=ON)
+cli_expect(ssrbias-replay batch_without_dds 2 "--config=c.yaml|--plots=p.csv|--batch=8"
+           "-DEXPECT_STDERR=--batch requires --dds" -DONE_LINE=ON)
+cli_expect(ssrbias-replay negative_batch_span 2 "--config=c.yaml|--plots=p.csv|--dds|--batch-span=-1"
+           "-DEXPECT_STDERR=--batch-span: -1: must be a number >= 0" -DONE_LINE=ON)
+cli_expect(ssrbias-asterix-bridge batch_too_large 2 "--config=c.yaml|--listen=127.0.0.1:8600|--batch=300"
+           "-DEXPECT_STDERR=--batch.*300.*256" -DONE_LINE=ON)
 # ASTERIX options (issue 11).
 cli_expect(ssrbias-replay asterix_out_with_dds 2 "--config=c.yaml|--plots=p.csv|--dds|--asterix-out=o.ast"
            "-DEXPECT_STDERR=excludes" -DONE_LINE=ON)

@@ -17,8 +17,22 @@
 // Equality needs a daemon that starts with this stream (a long-running one
 // carries its state over, which is the point of an online estimator).
 //
+// Batches (issue 12): with batch > 0 (the default) the plots go out as
+// PlotBatch samples on ssr/plot_batches/<radar> — one batch per radar, each
+// plot still numbered in the one merged sequence — and the corrected plots
+// are recorded from tracker/corrected_plot_batches. A radar's batch is
+// written when it holds `batch` plots, when the data time of the next sample
+// is more than `batch_span_s` past its first plot (at --speed F a batch waits
+// at most batch_span_s / F of wall time), before the replay waits for the
+// daemon (flow control) and at the end. Tracks and the interning controls
+// stay single samples. The daemon re-sequences the per-radar batches by seq,
+// so the computation, and the files, are those of the single-plot replay.
+// batch = 0 publishes one Plot per sample on ssr/plots/<radar> and records
+// tracker/corrected_plots, as before (and as a simple client does).
+//
 // Flow control: the replay keeps at most `window` samples ahead of the seq
-// the daemon reports as processed (ServiceStatus every 50 ms), so even at
+// the daemon reports as processed (ServiceStatus every 50 ms, and every 2048
+// seqs it processes: reorder_capacity / 8), so even at
 // speed 0 the daemon's input queue never overflows.
 //
 // No Fast DDS header here: apps/replay_dds.cpp needs none.
@@ -49,6 +63,12 @@ struct ReplayDdsOptions {
   std::string corrected;
   /// F× real time in data time; 0 = as fast as the daemon takes it.
   double speed = 1.0;
+  /// Plots per PlotBatch (1..256); 0 = one Plot sample per plot (the
+  /// single-plot topics in and out).
+  int batch = 256;
+  /// Data-time span of a batch: it is written once the next sample is more
+  /// than this past its first plot (seconds of data time, >= 0).
+  double batch_span_s = 0.5;
   /// Samples in flight beyond the daemon's processed seq.
   std::uint64_t window = 8192;
   double match_timeout_s = 15.0;   ///< waiting for ssrbiasd's endpoints
@@ -61,7 +81,8 @@ struct ReplayDdsResult {
   std::uint32_t stream = 0;
   std::uint64_t plots_published = 0;
   std::uint64_t tracks_published = 0;
-  std::uint64_t plots_not_published = 0;    ///< --asterix: SIM/TST reports (offline keeps them out too)
+  std::uint64_t plots_not_published = 0;
+  std::uint64_t batches_published = 0;      ///< PlotBatch samples (batch > 0)    ///< --asterix: SIM/TST reports (offline keeps them out too)
   bool recorded = false;                    ///< outputs were recorded
   bool complete = false;                    ///< every expected output arrived
   std::int64_t corrected_received = 0;      ///< distinct seqs
@@ -75,6 +96,9 @@ struct ReplayDdsResult {
   io::ReadStats plot_file;
   io::ReadStats track_file;
   double publish_seconds = 0.0;
+  /// First sample published → every output recorded (the whole loop; with
+  /// outputs recorded, else 0).
+  double loop_seconds = 0.0;
   double wall_seconds = 0.0;
 };
 
