@@ -89,7 +89,7 @@ void DefineOptions(ssrbias::apps::CommandLine* cli, ReplayArgs* args) {
       ->type_name("N")->check(CLI::Range(0, 256))->needs(dds);
   app.add_option("--batch-span", args->batch_span_s,
                  "with --dds: a radar's batch is written once the data time is S past its first plot "
-                 "(default 0.5; at --speed F that is S/F of wall time, at most 1 s)")
+                 "(default 0.5 with --speed F > 0, where a batch waits S/F of wall time, at most 1 s; none at --speed 0)")
       ->type_name("S")->check(ssrbias::apps::NonNegativeNumber())->needs(dds);
   app.add_option("--log-level", args->log_level, "trace|debug|info|warn|error|critical|off (default: the config's)")
       ->type_name("L")->check(ssrbias::apps::LogLevel());

@@ -25,7 +25,7 @@ struct ReplayArgs {
   bool dds = false;       ///< --dds: publish the file onto DDS instead of running offline
   double speed = 1.0;     ///< --speed: F× real time with --dds (0 = as fast as possible)
   int batch = 256;        ///< --batch: plots per PlotBatch with --dds (0 = one Plot sample each)
-  double batch_span_s = 0.5;  ///< --batch-span: data-time span of a batch with --dds
+  double batch_span_s = -1.0;  ///< --batch-span: data-time span of a batch with --dds (< 0: the default)
 };
 
 /// The --dds mode, implemented in apps/replay_dds.cpp when the build has DDS

@@ -24,6 +24,7 @@
 #include <cmath>
 #include <chrono>
 #include <condition_variable>
+#include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -255,13 +256,13 @@ class ReplaySession {
     if (options_.batch < 0 || options_.batch > 256) {
       throw io::ConfigError("--batch " + std::to_string(options_.batch) + ": must be 0..256 (0 = single plots)");
     }
-    if (!(options_.batch_span_s >= 0.0) || !std::isfinite(options_.batch_span_s)) {
+    if (std::isnan(options_.batch_span_s) || std::isinf(options_.batch_span_s)) {
       throw io::ConfigError("--batch-span " + io::FormatDouble(options_.batch_span_s) + ": must be finite and >= 0");
     }
-    if (batching() && options_.speed > 0 && options_.batch_span_s / options_.speed > 1.0) {
-      throw io::ConfigError("--batch-span " + io::FormatDouble(options_.batch_span_s) + " at --speed " +
+    if (batching() && options_.speed > 0 && span_s_ / options_.speed > 1.0) {
+      throw io::ConfigError("--batch-span " + io::FormatDouble(span_s_) + " at --speed " +
                             io::FormatDouble(options_.speed) + ": a batch would wait " +
-                            io::FormatDouble(options_.batch_span_s / options_.speed) +
+                            io::FormatDouble(span_s_ / options_.speed) +
                             " s of wall time, more than 1 s (the daemon gives a missing sample up after 2 s)");
     }
   }
@@ -497,7 +498,7 @@ class ReplaySession {
   // (NaN times never close a batch by time; size and the end still do.)
   void FlushBatchesBefore(TimeS t) {
     for (std::size_t r = 0; r < pending_.size(); ++r) {
-      if (!pending_[r].msg.plots().empty() && t - pending_[r].first_s > options_.batch_span_s) FlushBatch(r);
+      if (!pending_[r].msg.plots().empty() && t - pending_[r].first_s > span_s_) FlushBatch(r);
     }
   }
 
@@ -813,6 +814,10 @@ class ReplaySession {
   std::vector<std::uint64_t> plot_seq_;  // seq of the i-th plot record (corrected file, second pass)
   msg::Plot pm_;
   std::vector<Pending> pending_;  // per radar, when batching
+  // The batches' data-time span (options_.batch_span_s, or its default).
+  const double span_s_ = options_.batch_span_s >= 0.0 ? options_.batch_span_s
+                         : options_.speed > 0       ? 0.5
+                                                    : std::numeric_limits<double>::infinity();
   msg::TrackState tm_;
   msg::StreamControl intern_;
   std::size_t announced_ = 0;

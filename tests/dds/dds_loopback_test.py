@@ -413,12 +413,11 @@ def main():
         d.stop()
 
         #    and batched (the default, --batch 256: ssr/plot_batches/<radar>
-        #    in, tracker/corrected_plot_batches out), into a fresh daemon; a
-        #    10 s data-time span, since this file is sparse (2.5 plots/s per
-        #    radar): about 25 plots per batch
+        #    in, tracker/corrected_plot_batches out; at --speed 0 no data-time
+        #    span: batches close when full, at a flow-control wait, at the end),
+        #    into a fresh daemon
         d = Daemon(args.daemon, cfg, env, os.path.join(w, "daemon1.log"))
-        p = run([args.replay] + inputs + outputs("dds") + ["--dds", "--speed", "0", "--batch-span", "10"], env,
-                timeout=120)
+        p = run([args.replay] + inputs + outputs("dds") + ["--dds", "--speed", "0"], env, timeout=120)
         rl = replay_line(p.stdout)
         nb, npub = int(rl["batches_published"]), int(rl["plots_published"])
         if not 0 < nb < npub / 4:

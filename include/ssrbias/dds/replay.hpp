@@ -22,8 +22,9 @@
 // plot still numbered in the one merged sequence — and the corrected plots
 // are recorded from tracker/corrected_plot_batches. A radar's batch is
 // written when it holds `batch` plots, when the data time of the next sample
-// is more than `batch_span_s` past its first plot (at --speed F a batch waits
-// at most batch_span_s / F of wall time), before the replay waits for the
+// is more than `batch_span_s` past its first plot (default 0.5 s when paced,
+// none at speed 0; at --speed F a batch waits at most batch_span_s / F of
+// wall time), before the replay waits for the
 // daemon (flow control) and at the end. Tracks and the interning controls
 // stay single samples. The daemon re-sequences the per-radar batches by seq,
 // so the computation, and the files, are those of the single-plot replay.
@@ -67,8 +68,11 @@ struct ReplayDdsOptions {
   /// single-plot topics in and out).
   int batch = 256;
   /// Data-time span of a batch: it is written once the next sample is more
-  /// than this past its first plot (seconds of data time, >= 0).
-  double batch_span_s = 0.5;
+  /// than this past its first plot (seconds of data time, >= 0). Negative =
+  /// the default: 0.5 s (a scan sector) when paced (speed > 0); none at
+  /// speed 0, where no real time is emulated and the batches close when
+  /// full, at a flow-control wait and at the end.
+  double batch_span_s = -1.0;
   /// Samples in flight beyond the daemon's processed seq.
   std::uint64_t window = 8192;
   double match_timeout_s = 15.0;   ///< waiting for ssrbiasd's endpoints
