@@ -44,6 +44,7 @@ struct Args {
   double duplicate_window_s = 1.0;
   double wait_for_daemon_s = 0.0;
   double stats_period_s = 10.0;
+  int batch = 256;
   std::string log_level;
 };
 
@@ -61,7 +62,7 @@ std::string Line(const ssrbias::dds::BridgeStats& s) {
   char buf[1024];
   std::snprintf(buf, sizeof buf,
                 "asterix-bridge: datagrams %llu bytes %llu malformed %llu truncated %llu decode_errors %llu "
-                "records %llu duplicates %llu plots_published %llu tracks_published %llu not_published %llu forwarded %llu "
+                "records %llu duplicates %llu plots_published %llu batches_published %llu tracks_published %llu not_published %llu forwarded %llu "
                 "publish_failures %llu corrected_in %llu corrected_sent %llu corrected_without_input %llu "
                 "estimates_in %llu status_sent %llu datagrams_sent %llu send_failures %llu unencodable %llu",
                 static_cast<unsigned long long>(s.datagrams), static_cast<unsigned long long>(s.bytes),
@@ -69,6 +70,7 @@ std::string Line(const ssrbias::dds::BridgeStats& s) {
                 static_cast<unsigned long long>(s.datagrams_truncated),
                 static_cast<unsigned long long>(s.decode_errors), static_cast<unsigned long long>(s.records),
                 static_cast<unsigned long long>(s.duplicates), static_cast<unsigned long long>(s.plots_published),
+                static_cast<unsigned long long>(s.batches_published),
                 static_cast<unsigned long long>(s.tracks_published),
                 static_cast<unsigned long long>(s.records_not_published),
                 static_cast<unsigned long long>(s.records_forwarded),
@@ -112,6 +114,7 @@ int Run(const Args& args) {
   o.duplicate_window_s = args.duplicate_window_s;
   o.wait_for_daemon_s = args.wait_for_daemon_s;
   o.stats_period_s = args.stats_period_s;
+  o.batch = args.batch;
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   ssrbias::dds::BridgeStats s;
@@ -142,11 +145,12 @@ int main(int argc, char** argv) {
       kProgram,
       "--config C.yaml --listen ADDR:PORT [--listen ADDR:PORT ...] [--interface IP]\n"
       "                      [--send-corrected ADDR:PORT] [--send-status ADDR:PORT] [--source SAC/SIC]\n"
-      "                      [--ttl N] [--duplicate-window S] [--wait-for-daemon S] [--stats-period S]\n"
+      "                      [--ttl N] [--duplicate-window S] [--wait-for-daemon S] [--stats-period S] [--batch N]\n"
       "                      [--log-level L] [--help] [--version]",
       "Receives ASTERIX over UDP (CAT048 plots, CAT062 tracks; unicast or multicast groups,\n"
       "per-radar or shared ports), maps SAC/SIC to the config's radars and publishes the\n"
-      "plots onto ssr/plots/<radar> and the tracks onto tracker/tracks for ssrbiasd;\n"
+      "plots onto ssr/plot_batches/<radar> (one PlotBatch per data block and radar; --batch 0:\n"
+      "one sample per plot on ssr/plots/<radar>) and the tracks onto tracker/tracks for ssrbiasd;\n"
       "optionally sends ssrbiasd's corrected plots back out as CAT048 (the input record with\n"
       "I048/040 corrected) and its estimates as CAT063.",
       "Malformed datagrams are counted and skipped. Runs until SIGINT/SIGTERM; then prints\n"
@@ -182,6 +186,10 @@ int main(int argc, char** argv) {
       ->type_name("S")->check(ssrbias::apps::NonNegativeNumber("do not wait"));
   app.add_option("--stats-period", args.stats_period_s, "log the counters every S seconds (0 = only at the end; default 10)")
       ->type_name("S")->check(ssrbias::apps::NonNegativeNumber("only at the end"));
+  app.add_option("--batch", args.batch,
+                 "at most N plots per PlotBatch (a data block with more is split); 0 = one sample per plot on "
+                 "ssr/plots/<radar>, corrected plots read from tracker/corrected_plots (default 256)")
+      ->type_name("N")->check(CLI::Range(0, 256));
   app.add_option("--log-level", args.log_level, "trace|debug|info|warn|error|critical|off (default: the config's)")
       ->type_name("L")->check(ssrbias::apps::LogLevel());
   if (const int rc = cli.Parse(argc, argv); rc >= 0) return rc;

@@ -171,11 +171,24 @@ class Bridge {
     Participant& p = *participant_;
     for (const RadarSite& site : radars_) {
       plot_writers_.push_back(
-          p.CreateWriter(p.Topic<msg::PlotPubSubType>(PlotsTopic(o_.config.dds, site.id)), kFrontendWriterProfile));
+          batching() ? p.CreateWriter(p.Topic<msg::PlotBatchPubSubType>(PlotBatchesTopic(o_.config.dds, site.id)),
+                                      kFrontendBatchWriterProfile)
+                     : p.CreateWriter(p.Topic<msg::PlotPubSubType>(PlotsTopic(o_.config.dds, site.id)),
+                                      kFrontendWriterProfile));
+    }
+    if (batching()) {
+      pending_.resize(radars_.size());
+      for (msg::PlotBatch& b : pending_) b.plots().reserve(static_cast<std::size_t>(o_.batch));
     }
     track_writer_ = p.CreateWriter(p.Topic<msg::TrackStatePubSubType>(o_.config.dds.tracks_topic), kFrontendWriterProfile);
     const fdds::StatusMask data = fdds::StatusMask::data_available();
-    if (out_corrected) {
+    if (out_corrected && batching()) {
+      auto on = [this](const msg::CorrectedPlotBatch& b) { EnqueueBatch(b); };
+      listeners_.push_back(std::make_unique<TakeListener<msg::CorrectedPlotBatch, decltype(on)>>(on));
+      readers_.push_back(
+          p.CreateOutputReader(p.Topic<msg::CorrectedPlotBatchPubSubType>(o_.config.dds.corrected_batches_topic),
+                               kCorrectedBatchReaderProfile, listeners_.back().get(), data));
+    } else if (out_corrected) {
       auto on = [this](const msg::CorrectedPlot& c) { Enqueue(Item{c}); };
       listeners_.push_back(std::make_unique<TakeListener<msg::CorrectedPlot, decltype(on)>>(on));
       readers_.push_back(p.CreateOutputReader(p.Topic<msg::CorrectedPlotPubSubType>(o_.config.dds.corrected_topic),
@@ -221,6 +234,11 @@ class Bridge {
     offset_ += datagram.size();
     const double now_s = Seconds(Clock::now());
     while (decoder_.Next(&record_)) {
+      // A new data block: the previous block's plots go out, one batch per radar.
+      if (const std::uint64_t b = decoder_.stats().blocks; b != block_) {
+        FlushBatches();
+        block_ = b;
+      }
       ++in_.records;
       if (o_.duplicate_window_s > 0 &&
           duplicates_.Seen(record_.bytes, static_cast<int>(record_.category), now_s)) {
@@ -244,6 +262,7 @@ class Bridge {
           break;
       }
     }
+    FlushBatches();
     const std::uint64_t errors = decoder_.stats().total_errors();
     if (errors > errors_before) {
       ++in_.datagrams_malformed;
@@ -278,7 +297,32 @@ class Bridge {
     pm_.stream(0);  // live: ToMsg carries the feed's plot counter as seq, which would make it a replayed stream
     pm_.seq(0);
     memory_.Put(KeyOf(r, pm_.time_s(), pm_.range_m(), pm_.azimuth_deg()), record_.bytes);
-    Write(plot_writers_[static_cast<std::size_t>(r)], &pm_, &in_.plots_published);
+    if (!batching()) {
+      Write(plot_writers_[static_cast<std::size_t>(r)], &pm_, &in_.plots_published);
+      return;
+    }
+    msg::PlotBatch& b = pending_[static_cast<std::size_t>(r)];
+    b.plots().push_back(pm_);
+    if (b.plots().size() >= static_cast<std::size_t>(o_.batch)) FlushBatch(static_cast<std::size_t>(r));
+  }
+
+  [[nodiscard]] bool batching() const { return o_.batch > 0; }
+
+  void FlushBatch(std::size_t r) {
+    msg::PlotBatch& b = pending_[r];
+    const std::uint64_t n = b.plots().size();
+    if (n == 0) return;
+    if (WriteReliable(plot_writers_[r], &b, stop_, std::chrono::milliseconds{500}).ok) {
+      ++in_.batches_published;
+      in_.plots_published += n;
+    } else {
+      in_.publish_failures += n;
+    }
+    b.plots().clear();
+  }
+
+  void FlushBatches() {
+    for (std::size_t r = 0; r < pending_.size(); ++r) FlushBatch(r);
   }
 
   /// A CAT048 record the daemon has no use for (SIM/TST, or no plot) goes to
@@ -327,6 +371,14 @@ class Bridge {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       queue_.push_back(std::move(item));
+    }
+    cv_.notify_one();
+  }
+
+  void EnqueueBatch(const msg::CorrectedPlotBatch& b) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      for (const msg::CorrectedPlot& c : b.plots()) queue_.emplace_back(c);
     }
     cv_.notify_one();
   }
@@ -427,6 +479,8 @@ class Bridge {
   std::uint64_t offset_ = 0;
   std::uint64_t issues_logged_ = 0;
   msg::Plot pm_;
+  std::vector<msg::PlotBatch> pending_;  // per radar: the current data block's plots (batch > 0)
+  std::uint64_t block_ = 0;              // decoder_.stats().blocks of the pending plots
   msg::TrackState tm_;
   BridgeStats in_;
   RecordMemory memory_;
@@ -456,6 +510,9 @@ class Bridge {
 BridgeStats RunBridge(const BridgeOptions& options, const std::atomic<bool>* stop,
                       const std::function<void(const BridgeStats&)>& on_stats) {
   if (options.listen.empty()) throw io::ConfigError("the bridge needs at least one udp endpoint to listen on");
+  if (options.batch < 0 || options.batch > 256) {
+    throw io::ConfigError("batch " + std::to_string(options.batch) + ": must be 0..256 (0 = single plots)");
+  }
   try {
     Bridge bridge(options, stop);
     return bridge.Run(on_stats);

@@ -9,7 +9,9 @@
     ssrbias-asterix-bridge into ssrbiasd, with malformed datagrams and an A/B
     duplicate mixed in:
       - the bridge counts the malformed datagrams and the duplicate, and
-        publishes every plot and track of the recording;
+        publishes every plot and track of the recording: one PlotBatch per
+        data block and radar (the default), or one Plot sample each with
+        --batch 0;
       - a simulated (I048/020 SIM) and a test-target (TST) report, and a
         CAT048 record without position, are not published to the daemon but
         reach the corrected output unchanged (the in-line guarantee: the
@@ -183,7 +185,7 @@ def part_bridge(a, env, cfg, rec, w):
     blog = open(os.path.join(w, "bridge.log"), "w")
     cmd = [a.bridge, "--config", cfg, "--listen", "127.0.0.1:%d" % port, "--listen", "127.0.0.1:%d" % port2,
            "--send-corrected", "127.0.0.1:%d" % corrected.port, "--send-status", "127.0.0.1:%d" % status.port,
-           "--source", "7/9", "--wait-for-daemon", "15", "--stats-period", "0"]
+           "--source", "7/9", "--wait-for-daemon", "15", "--stats-period", "0", "--batch", str(a.batch)]
     log("$ " + " ".join(cmd) + " &")
     bridge = subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=blog, text=True)
     dl.PROCS.append(bridge)
@@ -257,6 +259,21 @@ def part_bridge(a, env, cfg, rec, w):
         fail("bridge published %d plots, the recording holds %d" % (s["plots_published"], len(in048)))
     if s["forwarded"] != len(unusable):
         fail("bridge forwarded %d records unchanged, %d SIM/TST/no-position sent" % (s["forwarded"], len(unusable)))
+    # One batch per CAT048 data block and radar (the duplicated block is
+    # dropped record by record: no batch), none with --batch 0.
+    want_batches = 0
+    if a.batch > 0:
+        for b in blocks:
+            if b[0] == 48:
+                per_radar = {}
+                for _, items in ax.records(b[3:], ax.CAT048):
+                    per_radar[tuple(items[1])] = per_radar.get(tuple(items[1]), 0) + 1
+                want_batches += sum((n + a.batch - 1) // a.batch for n in per_radar.values())
+    if s["batches_published"] != want_batches:
+        fail("bridge published %d batches, expected %d (one per CAT048 block and radar, at most %d plots each)"
+             % (s["batches_published"], want_batches, a.batch))
+    log("bridge: %d plots in %d PlotBatch samples (--batch %d)" % (s["plots_published"], s["batches_published"],
+                                                                     a.batch))
     for k in ("publish_failures", "send_failures", "corrected_without_input", "unencodable"):
         if s[k] != 0:
             fail("bridge %s = %d" % (k, s[k]))
@@ -417,6 +434,7 @@ def main():
     ap.add_argument("--bridge")
     ap.add_argument("--part", choices=("replay", "bridge"), required=True)
     ap.add_argument("--domain", type=int, default=0)
+    ap.add_argument("--batch", type=int, default=256, help="the bridge's --batch (0 = single plots)")
     a = ap.parse_args()
     a.profiles = os.path.realpath(a.profiles)
     if a.domain == 0:

@@ -22,4 +22,11 @@ if(TARGET ssrbias-asterix-bridge)
             --bridge $<TARGET_FILE:ssrbias-asterix-bridge>
             --part bridge --work ${CMAKE_CURRENT_BINARY_DIR}/asterix_dds_bridge)
   set_tests_properties(dds.asterix_bridge_loopback PROPERTIES RUN_SERIAL TRUE TIMEOUT 180 LABELS "dds;integration")
+  # The same with the single-plot topics (--batch 0; the default publishes
+  # one PlotBatch per data block and radar).
+  add_test(NAME dds.asterix_bridge_single_loopback
+    COMMAND ${SSRBIAS_PYTHON} ${PROJECT_SOURCE_DIR}/tests/dds/asterix_bridge_test.py ${_asterix_dds_args}
+            --bridge $<TARGET_FILE:ssrbias-asterix-bridge> --batch 0
+            --part bridge --work ${CMAKE_CURRENT_BINARY_DIR}/asterix_dds_bridge_single)
+  set_tests_properties(dds.asterix_bridge_single_loopback PROPERTIES RUN_SERIAL TRUE TIMEOUT 180 LABELS "dds;integration")
 endif()

@@ -5,11 +5,14 @@
 //       port, unicast or a multicast group; io/udp.hpp) → data blocks decoded
 //       by the io decoder (asterix.hpp) → A/B duplicates dropped, time of day
 //       unwrapped (asterix_reader.hpp) → io::AsterixFeed::Take: CAT048 plots
-//       of configured SAC/SIC → `ssr/plots/<radar>`, CAT062 tracks →
+//       of configured SAC/SIC → one PlotBatch per data block and radar on
+//       `ssr/plot_batches/<radar>` (batch > 0, the default; or one Plot per
+//       plot on `ssr/plots/<radar>`), CAT062 tracks →
 //       `tracker/tracks`, as live samples (stream 0: the daemon processes
 //       them in arrival order). The azimuth travels as the decoded degrees, so
 //       the daemon's deg → rad gives the offline --asterix run's bits.
-//  out (optional): `tracker/corrected_plots` → CAT048, the input record with
+//  out (optional): `tracker/corrected_plot_batches` (batch > 0; else
+//       `tracker/corrected_plots`) → CAT048, the input record with
 //       I048/040 replaced (the bridge keeps the last `remember_records`
 //       input records, keyed by radar, time, range and azimuth); a corrected
 //       plot whose input is no longer remembered is encoded fully. Each
@@ -46,6 +49,11 @@ struct BridgeOptions {
   std::size_t remember_records = 65536;    ///< input records kept for the corrected output
   double wait_for_daemon_s = 0.0;          ///< at start: wait this long for ssrbiasd's endpoints (0 = don't)
   double stats_period_s = 10.0;            ///< a counters line in the log (0 = never)
+  /// Plots per PlotBatch (1..256): the plots of one data block and radar go
+  /// out as one sample (a block with more is split). 0 = one Plot sample per
+  /// plot on ssr/plots/<radar> and the corrected plots read from
+  /// tracker/corrected_plots.
+  int batch = 256;
 };
 
 struct BridgeStats {
@@ -57,6 +65,7 @@ struct BridgeStats {
   std::uint64_t records = 0;
   std::uint64_t duplicates = 0;
   std::uint64_t plots_published = 0;
+  std::uint64_t batches_published = 0;     ///< PlotBatch samples (batch > 0)
   std::uint64_t tracks_published = 0;
   std::uint64_t records_not_published = 0;  ///< no plot/track (AsterixSkip), other categories, SIM/TST
   std::uint64_t records_forwarded = 0;      ///< of those, CAT048 sent to the corrected output unchanged
