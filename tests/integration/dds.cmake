@@ -125,3 +125,10 @@ if(TARGET ssrbiasd AND TARGET ssrbias-replay AND TARGET ssrbias-sim AND SSRBIAS_
   set_tests_properties(dds.checkpoint_kill_loop PROPERTIES
     RUN_SERIAL TRUE TIMEOUT 180 LABELS "dds;integration")
 endif()
+
+# The daemon's batch path (CDR → queue → pipeline → corrected batch → CDR)
+# allocates nothing per plot; replaces operator new: its own executable.
+add_executable(ssrbias_dds_alloc_tests ${SSRBIAS_DDS_TEST_DIR}/batch_alloc_test.cpp)
+target_link_libraries(ssrbias_dds_alloc_tests PRIVATE ssrbias_dds GTest::gtest_main Threads::Threads)
+target_compile_options(ssrbias_dds_alloc_tests PRIVATE ${SSRBIAS_WARNINGS})
+gtest_discover_tests(ssrbias_dds_alloc_tests TEST_PREFIX "dds." DISCOVERY_TIMEOUT 30)
