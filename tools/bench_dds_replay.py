@@ -24,12 +24,14 @@ Usage:
 import argparse
 import os
 import random
+import resource
 import signal
 import statistics
 import subprocess
 import sys
 import time
 
+CLK_TCK = os.sysconf("SC_CLK_TCK")
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, HERE)
@@ -65,7 +67,11 @@ def offline(args, cfg, plots, out):
     subprocess.run([args.replay, "--config", cfg, "--plots", plots, "--summary", out + "_summary.json",
                     "--estimates", out + "_estimates.csv", "--corrected", out + "_corrected.csv", "--quiet"],
                    check=True)
-    return time.time() - t0
+    wall = time.time() - t0
+    ru = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = ru.ru_utime + ru.ru_stime - over_dds.children_cpu
+    over_dds.children_cpu = ru.ru_utime + ru.ru_stime
+    return wall, cpu
 
 
 def over_dds(args, env, cfg, plots, out, batch, domain):
@@ -76,14 +82,22 @@ def over_dds(args, env, cfg, plots, out, batch, domain):
         time.sleep(0.5)
         if daemon.poll() is not None:
             raise RuntimeError("ssrbiasd exited %d" % daemon.returncode)
-        p = subprocess.run([args.replay, "--config", cfg, "--plots", plots, "--summary", out + "_summary.json",
-                            "--estimates", out + "_estimates.csv", "--corrected", out + "_corrected.csv",
-                            "--dds", "--speed", "0", "--batch", str(batch), "--log-level", "warn"] +
-                           (["--batch-span", str(args.batch_span)] if args.batch_span is not None else []),
-                           env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=600)
-        r = replay_line(p.stdout)
+        ticks0 = cpu_ticks(daemon.pid)
+        p = subprocess.Popen([args.replay, "--config", cfg, "--plots", plots, "--summary", out + "_summary.json",
+                              "--estimates", out + "_estimates.csv", "--corrected", out + "_corrected.csv",
+                              "--dds", "--speed", "0", "--batch", str(batch), "--log-level", "warn"] +
+                             (["--batch-span", str(args.batch_span)] if args.batch_span is not None else []),
+                             env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        stdout, stderr = p.communicate(timeout=600)
+        ru = resource.getrusage(resource.RUSAGE_CHILDREN)
+        r = replay_line(stdout)
         if p.returncode != 0 or r["complete"] != "1":
-            raise RuntimeError("incomplete DDS replay (exit %d): %s\n%s" % (p.returncode, r, p.stderr[-2000:]))
+            raise RuntimeError("incomplete DDS replay (exit %d): %s\n%s" % (p.returncode, r, stderr[-2000:]))
+        # CPU of the whole replay process (its discovery and the corrected
+        # file's second pass included) and of the daemon over the replay.
+        r["replay_cpu_s"] = ru.ru_utime + ru.ru_stime - over_dds.children_cpu
+        over_dds.children_cpu = ru.ru_utime + ru.ru_stime
+        r["daemon_cpu_s"] = (cpu_ticks(daemon.pid) - ticks0) / CLK_TCK
         for k in ("daemon_gaps", "daemon_dropped", "corrected_duplicates", "estimates_missing"):
             if int(r[k]) != 0:
                 raise RuntimeError("%s = %s" % (k, r[k]))
@@ -99,6 +113,15 @@ def over_dds(args, env, cfg, plots, out, batch, domain):
             daemon.wait()
         log.close()
         shm_clean(domain)
+
+
+over_dds.children_cpu = 0.0
+
+
+def cpu_ticks(pid):
+    with open("/proc/%d/stat" % pid) as f:
+        fields = f.read().rsplit(")", 1)[1].split()
+    return int(fields[11]) + int(fields[12])  # utime + stime
 
 
 def same_file(a, b, tol=1e-9):
@@ -147,9 +170,11 @@ def main():
     w = lambda tag: os.path.join(args.work, tag)
 
     modes = [("batched", args.batch)] + ([("single", 0)] if args.single else [])
-    off, res = [], {m: [] for m, _ in modes}
+    off, off_cpu, res = [], [], {m: [] for m, _ in modes}
     for i in range(args.runs):  # alternately, so that other load hits every mode alike
-        off.append(offline(args, cfg, plots, w("offline")))
+        wall, cpu = offline(args, cfg, plots, w("offline"))
+        off.append(wall)
+        off_cpu.append(cpu)
         for m, b in modes:
             r = over_dds(args, env, cfg, plots, w(m), b, domain)
             if not same_file(w("offline") + "_estimates.csv", w(m) + "_estimates.csv"):
@@ -158,23 +183,27 @@ def main():
                 raise RuntimeError("%s: the DDS corrected file differs from the offline run's" % m)
             res[m].append(r)
             print("run %d %s: %s plots in %s batches, loop %s s, publish %s s, wall %s s, complete, 0 lost; "
-                  "offline %.3f s" % (i + 1, m, r["plots_published"], r["batches_published"], r["loop_s"],
-                                      r["publish_s"], r["wall_s"], off[-1]), flush=True)
+                  "CPU s: replay %.2f, daemon %.2f; offline %.3f s (CPU %.2f s)"
+                  % (i + 1, m, r["plots_published"], r["batches_published"], r["loop_s"], r["publish_s"], r["wall_s"],
+                     r["replay_cpu_s"], r["daemon_cpu_s"], off[-1], off_cpu[-1]), flush=True)
     n = args.plots
     print("\n%d plots of throughput_4radar (4 radars, 600 aircraft), medians of %d runs, load average %.1f:"
           % (n, args.runs, os.getloadavg()[0]))
-    print("| replay | median plots/s | median s | runs (plots/s) |\n|---|---:|---:|---|")
+    print("| replay | median plots/s | median s | runs (plots/s) | median CPU s (process; + daemon) |\n"
+          "|---|---:|---:|---|---:|")
     mo = statistics.median(off)
-    print("| offline (`ssrbias-replay --plots`, wall) | %.0f | %.3f | %s |"
-          % (n / mo, mo, ", ".join("%.0f" % (n / t) for t in off)))
+    print("| offline (`ssrbias-replay --plots`, wall) | %.0f | %.3f | %s | %.2f |"
+          % (n / mo, mo, ", ".join("%.0f" % (n / t) for t in off), statistics.median(off_cpu)))
     for m, b in modes:
         loops = [float(r["loop_s"]) for r in res[m]]
         walls = [float(r["wall_s"]) for r in res[m]]
         ml = statistics.median(loops)
         span = " --batch-span %g" % args.batch_span if args.batch_span is not None and b > 0 else ""
-        print("| `--dds --speed 0 --batch %d%s`, first sample out → last output recorded | %.0f | %.3f | %s |"
-              % (b, span, n / ml, ml, ", ".join("%.0f" % (n / t) for t in loops)))
-        print("| same, the whole process (discovery included) | %.0f | %.3f | |"
+        print("| `--dds --speed 0 --batch %d%s`, first sample out → last output recorded | %.0f | %.3f | %s | "
+              "%.2f + %.2f |" % (b, span, n / ml, ml, ", ".join("%.0f" % (n / t) for t in loops),
+                                statistics.median([r["replay_cpu_s"] for r in res[m]]),
+                                statistics.median([r["daemon_cpu_s"] for r in res[m]])))
+        print("| same, the whole process (discovery included) | %.0f | %.3f | | |"
               % (n / statistics.median(walls), statistics.median(walls)))
     for m, _ in modes:
         print("DDS/offline (%s): %.2f" % (m, mo / statistics.median([float(r["loop_s"]) for r in res[m]])))

@@ -6,13 +6,30 @@
 //                  combination, the transponder restarts), median and max,
 //                  after the first block; first_block_ms the cold start
 //   heap_MB        heap held by the pipeline after the run (glibc mallinfo2)
+//   plot_cpu_ns, block_cpu_ms_median, first_block_cpu_ms: the same in
+//                  thread CPU time (read every 64 plots; a segment holding a
+//                  block's plot gives the block its CPU beyond the segment's
+//                  other plots at the clean segments' mean), what a loaded
+//                  machine does not inflate
+//   peak_rss_MB    the process's peak RSS so far (getrusage; the simulated
+//                  input included)
+//   realtime_cpu   the per-plot path's CPU share at the scenario's real plot
+//                  rate (plots / simulated time), one core
+// A national network (issue 12) at the service's limit of 64 radars
+// (NetworkOptions::Validate: the radar sets of the pair builder, the network
+// filter's slots and the checkpoint are 64-bit masks): 8 × 8 radars, 150 km
+// apart, 250 km coverage, each at its own scan period 4–4.75 s, 10,000
+// aircraft, 180 s of data (three 60 s blocks): BM_National*.
 // Run: build/tests/bench/network_bench --benchmark_counters_tabular=true
+//      build/tests/bench/network_bench --benchmark_filter=National --benchmark_counters_tabular=true
 #include "ssrbias/core/pipeline.hpp"
 #include "ssrbias/sim/simulate.hpp"
 
 #include <benchmark/benchmark.h>
 
 #include <malloc.h>
+#include <sys/resource.h>
+#include <time.h>
 
 #include <algorithm>
 #include <chrono>
@@ -23,6 +40,12 @@
 
 namespace ssrbias {
 namespace {
+
+double ThreadCpuNs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e9 + static_cast<double>(ts.tv_nsec);
+}
 
 // Radars on a grid, `spacing` apart, each with `range` of coverage;
 // `aircraft` random manoeuvring aircraft over the grid, delays N(0, 30 m).
@@ -62,20 +85,21 @@ sim::Scenario Grid(int cols, int rows, int aircraft, double duration_s) {
   return sc;
 }
 
-const sim::SimOutput& Scenario(int cols, int rows, int aircraft) {
-  static std::map<std::tuple<int, int, int>, std::unique_ptr<sim::SimOutput>> cache;
-  auto& slot = cache[{cols, rows, aircraft}];
-  if (!slot) slot = std::make_unique<sim::SimOutput>(sim::Simulate(Grid(cols, rows, aircraft, 300.0), 7));
+const sim::SimOutput& Scenario(int cols, int rows, int aircraft, double duration_s) {
+  static std::map<std::tuple<int, int, int, double>, std::unique_ptr<sim::SimOutput>> cache;
+  auto& slot = cache[{cols, rows, aircraft, duration_s}];
+  if (!slot) slot = std::make_unique<sim::SimOutput>(sim::Simulate(Grid(cols, rows, aircraft, duration_s), 7));
   return *slot;
 }
 
-void Run(benchmark::State& state, int cols, int rows, int aircraft, int scheme, Coupling coupling) {
-  const sim::SimOutput& out = Scenario(cols, rows, aircraft);
+void Run(benchmark::State& state, int cols, int rows, int aircraft, int scheme, Coupling coupling,
+         double duration_s = 300.0) {
+  const sim::SimOutput& out = Scenario(cols, rows, aircraft, duration_s);
   PipelineOptions o = out.options;
   o.estimation.scheme = scheme;
   o.estimation.coupling = coupling;
-  std::vector<double> plot_ns, block_ms;
-  double heap = 0.0, first_block_ms = 0.0;
+  std::vector<double> plot_ns, block_ms, block_cpu_ms;
+  double heap = 0.0, first_block_ms = 0.0, plot_cpu_ns = 0.0, first_block_cpu_ms = 0.0;
   int pairs = 0;
   for (auto _ : state) {  // the figures of the fastest iteration (shared machines)
     std::vector<double> blocks;
@@ -86,6 +110,15 @@ void Run(benchmark::State& state, int cols, int rows, int aircraft, int scheme, 
     CorrectedPlot c;
     double plot_total = 0.0;
     std::int64_t plot_count = 0;
+    // CPU segments of 64 plots: (cpu ns, plots, blocks fired in it).
+    struct Segment {
+      double cpu_ns = 0.0;
+      int plots = 0;
+      int blocks = 0;
+    };
+    std::vector<Segment> segments;
+    Segment seg;
+    double cpu0 = ThreadCpuNs();
     for (const auto& pl : out.plots) {
       while (ti < out.tracks.size() && out.tracks[ti].time_s <= pl.time_s) p->OnTrack(out.tracks[ti++]);
       const std::int64_t before = p->blocks_fired();
@@ -96,9 +129,17 @@ void Run(benchmark::State& state, int cols, int rows, int aircraft, int scheme, 
       if (p->blocks_fired() != before) {
         blocks.push_back(ns * 1e-6);
         for (const BlockReport& b : p->TakeReports()) pairs = static_cast<int>(b.pair_reports.size());
+        ++seg.blocks;
       } else {
         plot_total += ns;
         ++plot_count;
+      }
+      if (++seg.plots == 64) {
+        const double cpu1 = ThreadCpuNs();
+        seg.cpu_ns = cpu1 - cpu0;
+        cpu0 = cpu1;
+        segments.push_back(seg);
+        seg = Segment{};
       }
     }
     p->Finish();
@@ -108,9 +149,24 @@ void Run(benchmark::State& state, int cols, int rows, int aircraft, int scheme, 
     }
     heap = static_cast<double>(mallinfo2().uordblks - heap0);
     const double per_plot = plot_total / static_cast<double>(plot_count);
+    double clean_cpu = 0.0, clean_plots = 0.0;
+    for (const Segment& g : segments) {
+      if (g.blocks == 0) {
+        clean_cpu += g.cpu_ns;
+        clean_plots += g.plots;
+      }
+    }
+    const double cpu_per_plot = clean_plots > 0 ? clean_cpu / clean_plots : 0.0;
+    std::vector<double> block_cpu;
+    for (const Segment& g : segments) {
+      if (g.blocks > 0) block_cpu.push_back((g.cpu_ns - (g.plots - g.blocks) * cpu_per_plot) * 1e-6 / g.blocks);
+    }
     if (plot_ns.empty() || per_plot < plot_ns.back()) {
       plot_ns.assign(1, per_plot);
       block_ms = blocks;
+      plot_cpu_ns = cpu_per_plot;
+      first_block_cpu_ms = block_cpu.empty() ? 0.0 : block_cpu.front();
+      block_cpu_ms.assign(block_cpu.begin() + (block_cpu.empty() ? 0 : 1), block_cpu.end());
     }
   }
   // Radars that see the aircraft of a plot (true range within coverage): the
@@ -135,6 +191,16 @@ void Run(benchmark::State& state, int cols, int rows, int aircraft, int scheme, 
   state.counters["block_ms_median"] = block_ms.empty() ? 0.0 : block_ms[block_ms.size() / 2];
   state.counters["block_ms_max"] = block_ms.empty() ? 0.0 : block_ms.back();  // steady state
   state.counters["heap_MB"] = heap / 1e6;
+  std::sort(block_cpu_ms.begin(), block_cpu_ms.end());
+  state.counters["plot_cpu_ns"] = plot_cpu_ns;
+  state.counters["block_cpu_ms_median"] = block_cpu_ms.empty() ? 0.0 : block_cpu_ms[block_cpu_ms.size() / 2];
+  state.counters["first_block_cpu_ms"] = first_block_cpu_ms;
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  state.counters["peak_rss_MB"] = static_cast<double>(ru.ru_maxrss) / 1024.0;
+  const double rate = static_cast<double>(out.plots.size()) / duration_s;
+  state.counters["plots_per_s"] = rate;
+  state.counters["realtime_cpu"] = rate * plot_cpu_ns * 1e-9;
 }
 
 // Paper geometry: 2 radars, 200 aircraft (the reference for plot_ns).
@@ -150,6 +216,10 @@ void BM_ThirtyRadarsScheme2(benchmark::State& s) { Run(s, 6, 5, 2000, 2, Couplin
 // Memory scaling: half the aircraft, half the radars.
 void BM_ThirtyRadarsNetwork1000(benchmark::State& s) { Run(s, 6, 5, 1000, 4, Coupling::kNetwork); }
 void BM_FifteenRadarsNetwork2000(benchmark::State& s) { Run(s, 5, 3, 2000, 4, Coupling::kNetwork); }
+// A national network in one process: 64 radars (8 × 8), 10,000 aircraft,
+// 180 s (three blocks), the joint network filter and the per-pair bank.
+void BM_NationalNetwork(benchmark::State& s) { Run(s, 8, 8, 10000, 4, Coupling::kNetwork, 180.0); }
+void BM_NationalPairFilters(benchmark::State& s) { Run(s, 8, 8, 10000, 4, Coupling::kPair, 180.0); }
 
 BENCHMARK(BM_TwoRadars)->Iterations(3)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TwoRadarsPairFilter)->Iterations(3)->Unit(benchmark::kMillisecond);
@@ -159,6 +229,8 @@ BENCHMARK(BM_ThirtyRadarsPairFilters)->Iterations(3)->Unit(benchmark::kMilliseco
 BENCHMARK(BM_ThirtyRadarsScheme2)->Iterations(3)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ThirtyRadarsNetwork1000)->Iterations(3)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FifteenRadarsNetwork2000)->Iterations(3)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_NationalNetwork)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_NationalPairFilters)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace ssrbias
