@@ -25,7 +25,9 @@
   and acknowledgments come every few ms (piggybacked heartbeats).
   Data sharing is OFF (Fast DDS turns it on by itself for bounded types, and
   its pools are sized by the history, which defeats KEEP_ALL back-pressure
-  across processes). Heartbeats every 50 ms instead of 3 s on the low-rate
+  across processes; measured on the batch topics: no throughput gain, samples
+  lost at 20,000 plots/s — README "Zero copy, measured").
+  Heartbeats every 50 ms instead of 3 s on the low-rate
   topics (bias, control, status): a lost sample is repaired within ~50 ms, not
   seconds. On the plot/track/corrected streams every 10 ms: a KEEP_ALL writer
   frees a sample only when it is acknowledged, readers acknowledge on

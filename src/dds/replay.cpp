@@ -494,11 +494,13 @@ class ReplaySession {
     for (std::size_t r = 0; r < pending_.size(); ++r) FlushBatch(r);
   }
 
-  // Before a sample of data time t: the batches whose span t exceeds.
-  // (NaN times never close a batch by time; size and the end still do.)
+  // Before a sample of data time t: the batches t is not within the span
+  // of, either way — a wild stamp (a line an hour ahead, or behind) that
+  // opened a batch must not hold it, and with it the daemon's sequence, while
+  // the ordinary times go on; a NaN time closes the pending batches too.
   void FlushBatchesBefore(TimeS t) {
     for (std::size_t r = 0; r < pending_.size(); ++r) {
-      if (!pending_[r].msg.plots().empty() && t - pending_[r].first_s > span_s_) FlushBatch(r);
+      if (!pending_[r].msg.plots().empty() && !(std::abs(t - pending_[r].first_s) <= span_s_)) FlushBatch(r);
     }
   }
 
