@@ -111,6 +111,8 @@ def over_dds(args, env, cfg, plots, out, batch, domain):
         except subprocess.TimeoutExpired:
             daemon.kill()
             daemon.wait()
+        ru = resource.getrusage(resource.RUSAGE_CHILDREN)  # the daemon, reaped: not the next run's
+        over_dds.children_cpu = ru.ru_utime + ru.ru_stime
         log.close()
         shm_clean(domain)
 
