@@ -21,8 +21,8 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
-#include <cmath>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <limits>
 #include <map>
@@ -257,7 +257,7 @@ class ReplaySession {
       throw io::ConfigError("--batch " + std::to_string(options_.batch) + ": must be 0..256 (0 = single plots)");
     }
     if (std::isnan(options_.batch_span_s) || std::isinf(options_.batch_span_s)) {
-      throw io::ConfigError("--batch-span " + io::FormatDouble(options_.batch_span_s) + ": must be finite and >= 0");
+      throw io::ConfigError("--batch-span " + io::FormatDouble(options_.batch_span_s) + ": must be finite (>= 0; negative = the default)");
     }
     if (batching() && options_.speed > 0 && span_s_ / options_.speed > 1.0) {
       throw io::ConfigError("--batch-span " + io::FormatDouble(span_s_) + " at --speed " +
