@@ -109,8 +109,8 @@ bool Scenario::Validate(std::string* error) const {
     }
   }
 
-  if (aircraft.empty() && random_aircraft.count == 0)
-    return Fail(error, "aircraft", "[]", "no aircraft and random_aircraft.count = 0");
+  if (aircraft.empty() && random_aircraft.count == 0 && terminal_area.count() == 0)
+    return Fail(error, "aircraft", "[]", "no aircraft, random_aircraft.count = 0 and no terminal_area traffic");
   if (!columns.track_id && !columns.mode_s && !columns.mode_3a)
     return Fail(error, "columns", "{track_id: false, mode_s: false, mode_3a: false}",
                 "at least one identity column is needed for pairing");
@@ -137,6 +137,7 @@ bool Scenario::Validate(std::string* error) const {
     if (!Finite(a.start_s)) return Fail(error, p + "start_s", a.start_s, "must be finite");
     if (!std::isnan(a.end_s) && !(a.end_s > a.start_s))
       return Fail(error, p + "end_s", a.end_s, "must be > start_s");
+    double speed = a.speed_mps;
     for (std::size_t k = 0; k < a.legs.size(); ++k) {
       const Leg& l = a.legs[k];
       const std::string q = p + "legs[" + std::to_string(k) + "].";
@@ -145,6 +146,14 @@ bool Scenario::Validate(std::string* error) const {
       if (!(std::abs(l.turn_rate_rad_s) <= 10.0 * kDegToRad))
         return Fail(error, q + "turn_rate_deg_s", l.turn_rate_rad_s * kRadToDeg,
                     "must be within ±10");
+      if (!(std::abs(l.acceleration_mps2) <= 10.0))
+        return Fail(error, q + "acceleration_mps2", l.acceleration_mps2, "must be within ±10");
+      if (!(std::abs(l.climb_rate_mps) <= 100.0))
+        return Fail(error, q + "climb_rate_mps", l.climb_rate_mps, "must be within ±100");
+      speed += l.acceleration_mps2 * l.duration_s;
+      if (!(speed > 0.0 && speed <= 1000.0))
+        return Fail(error, q + "acceleration_mps2", l.acceleration_mps2,
+                    "leaves the speed outside (0, 1000] m/s at the end of the leg");
     }
   }
 
@@ -200,6 +209,32 @@ bool Scenario::Validate(std::string* error) const {
                   "must be in [turn_rate_deg_s[0], 10]");
     if (ra.first_track_id < 0)
       return Fail(error, "random_aircraft.first_track_id", ra.first_track_id, "must be >= 0");
+  }
+
+  const TerminalArea& ta = terminal_area;
+  for (const auto& [key, n] : {std::pair{"departures", ta.departures}, std::pair{"arrivals", ta.arrivals},
+                               std::pair{"holding", ta.holding}})
+    if (n < 0 || n > 10000) return Fail(error, std::string("terminal_area.") + key, n, "must be in [0, 10000]");
+  if (ta.count() > 0) {
+    if (!Finite(ta.runway_m.x()) || !Finite(ta.runway_m.y()))
+      return Fail(error, "terminal_area.runway", ta.runway_m.x(), "must be finite");
+    if (!Finite(ta.runway_heading_rad))
+      return Fail(error, "terminal_area.runway.heading_deg", ta.runway_heading_rad, "must be finite");
+    if (!Finite(ta.hold_fix_m.x()) || !Finite(ta.hold_fix_m.y()))
+      return Fail(error, "terminal_area.hold_fix", ta.hold_fix_m.x(), "must be finite");
+    if (!(ta.interval_s > 0.0 && ta.interval_s <= 86400.0))
+      return Fail(error, "terminal_area.interval_s", ta.interval_s, "must be in (0, 86400]");
+    if (!(ta.accel_min_mps2 > 0.0))
+      return Fail(error, "terminal_area.acceleration_mps2[0]", ta.accel_min_mps2, "must be > 0");
+    if (!(ta.accel_max_mps2 >= ta.accel_min_mps2 && ta.accel_max_mps2 <= 5.0))
+      return Fail(error, "terminal_area.acceleration_mps2[1]", ta.accel_max_mps2,
+                  "must be in [acceleration_mps2[0], 5]");
+    if (!(ta.turn_rate_rad_s >= 0.5 * kDegToRad && ta.turn_rate_rad_s <= 10.0 * kDegToRad))
+      return Fail(error, "terminal_area.turn_rate_deg_s", ta.turn_rate_rad_s * kRadToDeg, "must be in [0.5, 10]");
+    if (!(ta.arrival_radius_m >= 25000.0 && ta.arrival_radius_m <= 500000.0))
+      return Fail(error, "terminal_area.arrival_radius_m", ta.arrival_radius_m, "must be in [25000, 500000]");
+    if (ta.first_track_id < 0)
+      return Fail(error, "terminal_area.first_track_id", ta.first_track_id, "must be >= 0");
   }
 
   std::set<std::string> ft_ids;

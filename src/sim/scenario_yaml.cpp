@@ -216,17 +216,29 @@ void ParseAircraft(Map& m, std::size_t i, AircraftSpec* a) {
   a->start_s = m.Num("start_s", 0.0);
   a->end_s = m.Num("end_s", kNaN);
   const auto legs = m.Seq("legs");
+  double speed = a->speed_mps;  // at the start of each leg
   for (std::size_t k = 0; k < legs.size(); ++k) {
     Map l(legs[k], Index(m.Key("legs"), k), &m.source());
     Leg leg;
     const double rate_deg = l.Num("turn_rate_deg_s", 0.0);
     leg.turn_rate_rad_s = rate_deg * kDegToRad;
+    leg.acceleration_mps2 = l.Num("acceleration_mps2", 0.0);
+    leg.climb_rate_mps = l.Num("climb_rate_mps", 0.0);
     const bool has_d = l.Has("duration_s");
     const bool has_turn = l.Has("turn_deg");
-    if (has_d == has_turn)
-      Throw(m.source(), l.Key("duration_s"), has_d ? "(with turn_deg)" : "<missing>",
-            "give exactly one of duration_s or turn_deg");
-    if (has_d) {
+    const bool has_to = l.Has("to_speed_mps");
+    if (int(has_d) + int(has_turn) + int(has_to) != 1)
+      Throw(m.source(), l.Key("duration_s"), has_d ? "(with turn_deg or to_speed_mps)" : "<missing>",
+            "give exactly one of duration_s, turn_deg or to_speed_mps");
+    if (has_to) {
+      // Accelerate (or decelerate) from the speed the legs so far leave.
+      const double to = l.NumReq("to_speed_mps");
+      const double d = (to - speed) / leg.acceleration_mps2;
+      if (!(leg.acceleration_mps2 != 0.0) || !(d > 0.0))
+        Throw(m.source(), l.Key("to_speed_mps"), std::to_string(to),
+              "needs a non-zero acceleration_mps2 that reaches it from " + std::to_string(speed) + " m/s");
+      leg.duration_s = d;
+    } else if (has_d) {
       leg.duration_s = l.NumReq("duration_s");
     } else {
       const double turn_deg = l.NumReq("turn_deg");
@@ -236,6 +248,7 @@ void ParseAircraft(Map& m, std::size_t i, AircraftSpec* a) {
       leg.duration_s = turn_deg / rate_deg;
     }
     l.Done();
+    speed += leg.acceleration_mps2 * leg.duration_s;
     a->legs.push_back(leg);
   }
   m.Done();
@@ -259,6 +272,26 @@ void ParseRandom(Map& m, RandomAircraft* ra) {
   ra->turn_rate_min_rad_s = lo * kDegToRad;
   ra->turn_rate_max_rad_s = hi * kDegToRad;
   ra->first_track_id = static_cast<int>(m.Int("first_track_id", ra->first_track_id, 0, 999999999));
+  m.Done();
+}
+
+void ParseTerminal(Map& m, TerminalArea* ta) {
+  ta->departures = static_cast<int>(m.Int("departures", 0, 0, 10000));
+  ta->arrivals = static_cast<int>(m.Int("arrivals", 0, 0, 10000));
+  ta->holding = static_cast<int>(m.Int("holding", 0, 0, 10000));
+  if (m.Has("seed")) ta->seed = m.U64("seed", 0);
+  Map rwy = m.Sub("runway");
+  ta->runway_m = Vec2(rwy.Num("x_m", 0.0), rwy.Num("y_m", 0.0));
+  ta->runway_heading_rad = rwy.Num("heading_deg", 0.0) * kDegToRad;
+  rwy.Done();
+  Map fix = m.Sub("hold_fix");
+  ta->hold_fix_m = Vec2(fix.Num("x_m", ta->hold_fix_m.x()), fix.Num("y_m", ta->hold_fix_m.y()));
+  fix.Done();
+  ta->interval_s = m.Num("interval_s", ta->interval_s);
+  m.Range("acceleration_mps2", &ta->accel_min_mps2, &ta->accel_max_mps2);
+  ta->turn_rate_rad_s = m.Num("turn_rate_deg_s", ta->turn_rate_rad_s * kRadToDeg) * kDegToRad;
+  ta->arrival_radius_m = m.Num("arrival_radius_m", ta->arrival_radius_m);
+  ta->first_track_id = static_cast<int>(m.Int("first_track_id", ta->first_track_id, 0, 999999999));
   m.Done();
 }
 
@@ -383,6 +416,8 @@ ScenarioFile ParseScenarioFile(const std::string& yaml_text, const std::string& 
     }
     Map random = top.Sub("random_aircraft");
     ParseRandom(random, &sc.random_aircraft);
+    Map terminal = top.Sub("terminal_area");
+    ParseTerminal(terminal, &sc.terminal_area);
     Map service = top.Sub("service");
     top.Done();
     // Scenario rules first: the service's loader would name radar errors

@@ -6,3 +6,11 @@ if(TARGET ssrbias_sim_yaml)
   target_compile_definitions(montecarlo_tests PRIVATE SSRBIAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(montecarlo_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS montecarlo)
 endif()
+
+# Terminal-area traffic (issue 15): own kinematics vs the tracker's velocities.
+if(TARGET ssrbias_sim_yaml)
+  add_executable(terminal_montecarlo_tests ${PROJECT_SOURCE_DIR}/tests/montecarlo/terminal_montecarlo_test.cpp)
+  target_link_libraries(terminal_montecarlo_tests PRIVATE ssrbias_sim_yaml ssrbias_core GTest::gtest_main)
+  target_compile_definitions(terminal_montecarlo_tests PRIVATE SSRBIAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(terminal_montecarlo_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS montecarlo)
+endif()

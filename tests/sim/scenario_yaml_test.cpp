@@ -143,6 +143,15 @@ const std::string k15 = kPlane + "radars: [{id: A, sac: 1, position: {x_m: 0, y_
 const std::string k16 = kRadar + kPlane + "duration_s: [1, 2\n";
 const std::string k18 = kRadar + kPlane + "service: {estimation: {gate_chi3: 1}}\n";
 const std::string k19 = kRadar + kPlane + "service: {radars: {a: 1}}\n";
+const std::string k20 = kRadar + "aircraft: [{start: {x_m: 5e4, y_m: 0}, heading_deg: 0, speed_mps: 200, legs: [{to_speed_mps: 100, acceleration_mps2: 1}]}]\n";
+const std::string k21 = kRadar + "aircraft: [{start: {x_m: 5e4, y_m: 0}, heading_deg: 0, speed_mps: 200, legs: [{duration_s: 100, acceleration_mps2: -3}]}]\n";
+const std::string k22 = kRadar + "aircraft: [{start: {x_m: 5e4, y_m: 0}, heading_deg: 0, speed_mps: 200, legs: [{duration_s: 10, climb_rate_mps: 200}]}]\n";
+const std::string k23 = kRadar + kPlane + "terminal_area: {departures: 2, acceleration_mps2: [2, 1]}\n";
+const std::string k24 = kRadar + kPlane + "terminal_area: {arrivals: 2, turn_rate_deg_s: 0}\n";
+const std::string k25 = kRadar + kPlane + "terminal_area: {holding: 1, runway: {x_m: 0, y_m: 0, hdg: 3}}\n";
+const std::string k26 = kRadar + kPlane + "terminal_area: {departures: -1}\n";
+const std::string k27 = kRadar + kPlane + "terminal_area: {arrivals: 1, arrival_radius_m: 1000}\n";
+const std::string k28 = kRadar + kPlane + "terminal_area: {departures: 1, interval_s: 0}\n";
 const std::string k17 = kPlane + "radars: [{id: A, position: {x_m: 0, y_m: 0}, bias: {range_gain: 0.5}}]\n";
 
 INSTANTIATE_TEST_SUITE_P(
@@ -155,7 +164,7 @@ INSTANTIATE_TEST_SUITE_P(
                       BadCase{k6.c_str(), "service.estimation.estimator = kalman: must be one of lse|mse|ekf"},
                       BadCase{k7.c_str(), "service.estimation.scheme = 5"},
                       BadCase{k8.c_str(), "radars[1].id = A: duplicate radar id"},
-                      BadCase{k9.c_str(), "give exactly one of duration_s or turn_deg"},
+                      BadCase{k9.c_str(), "give exactly one of duration_s, turn_deg or to_speed_mps"},
                       BadCase{k10.c_str(), "random_aircraft.speed_mps[1] = 200: must be in [speed_mps[0], 1000]"},
                       BadCase{k11.c_str(), "radars_extra = '1': unknown key"},
                       BadCase{k12.c_str(), "seed = '-3': must be a non-negative integer"},
@@ -165,7 +174,16 @@ INSTANTIATE_TEST_SUITE_P(
                       BadCase{k16.c_str(), "YAML syntax"},
                       BadCase{k17.c_str(), "radars[0].bias.range_gain = 0.5: must be within ±0.01"},
                       BadCase{k18.c_str(), "service.estimation.gate_chi3: unknown key"},
-                      BadCase{k19.c_str(), "service.radars = {...}: unknown key"}),
+                      BadCase{k19.c_str(), "service.radars = {...}: unknown key"},
+                      BadCase{k20.c_str(), "aircraft[0].legs[0].to_speed_mps = 100.000000: needs a non-zero acceleration_mps2 that reaches it"},
+                      BadCase{k21.c_str(), "aircraft[0].legs[0].acceleration_mps2 = -3: leaves the speed outside (0, 1000]"},
+                      BadCase{k22.c_str(), "aircraft[0].legs[0].climb_rate_mps = 200: must be within ±100"},
+                      BadCase{k23.c_str(), "terminal_area.acceleration_mps2[1] = 1: must be in [acceleration_mps2[0], 5]"},
+                      BadCase{k24.c_str(), "terminal_area.turn_rate_deg_s = 0: must be in [0.5, 10]"},
+                      BadCase{k25.c_str(), "terminal_area.runway.hdg = '3': unknown key"},
+                      BadCase{k26.c_str(), "terminal_area.departures = '-1': must be in [0, 10000]"},
+                      BadCase{k27.c_str(), "terminal_area.arrival_radius_m = 1000: must be in [25000, 500000]"},
+                      BadCase{k28.c_str(), "terminal_area.interval_s = 0: must be in (0, 86400]"}),
     [](const ::testing::TestParamInfo<BadCase>& p) { return "case" + std::to_string(p.index); });
 
 TEST(ScenarioYaml, MissingFileIsAScenarioError) {

@@ -407,6 +407,107 @@ TEST(Trajectory, FullTurnReturnsToStartAndLegsJoin) {
   for (double t : {10.0, 50.0, 90.0}) EXPECT_NEAR((tr.At(t).p - c).norm(), 150 / (3 * kDegToRad), 1e-6);
 }
 
+// Accelerating legs (straight and turning) against a fine numerical
+// integration of ẋ = V(t)·sin h(t), ẏ = V(t)·cos h(t); the speed and the
+// climb follow; the legs join.
+TEST(Trajectory, AcceleratingTurnsMatchNumericalIntegration) {
+  AircraftSpec a;
+  a.start_m = Vec2(-3000, 500);
+  a.heading_rad = 80 * kDegToRad;
+  a.speed_mps = 80;
+  a.flight_level = 5;
+  a.legs = {{40, 0.0, 1.5, 10.0}, {45, 3 * kDegToRad, 0.8, 10.0}, {30, -3 * kDegToRad, -0.5, -5.0},
+            {1e-3, 1e-5, 2.0, 0.0}};
+  const Trajectory tr(a);
+  Vec2 p = a.start_m;
+  double v = a.speed_mps, h = a.heading_rad, t = 0.0;
+  const double dt = 1e-3;
+  for (const Leg& l : a.legs) {
+    const auto n = static_cast<int>(std::llround(l.duration_s / dt));
+    const double step = l.duration_s / std::max(n, 1);
+    for (int k = 0; k < std::max(n, 1); ++k) {
+      // midpoint rule
+      const double vm = v + 0.5 * l.acceleration_mps2 * step, hm = h + 0.5 * l.turn_rate_rad_s * step;
+      p += vm * step * Vec2(std::sin(hm), std::cos(hm));
+      v += l.acceleration_mps2 * step;
+      h += l.turn_rate_rad_s * step;
+      t += step;
+    }
+    const KinematicState s = tr.At(t);
+    EXPECT_LT((s.p - p).norm(), 1e-3) << "t = " << t;
+    EXPECT_NEAR(s.speed_mps, v, 1e-9);
+    EXPECT_NEAR(s.v.norm(), v, 1e-9);
+  }
+  // Climb: 40 s + 45 s at 10 m/s = 850 m = 27.89 FL, then −5 m/s for 30 s
+  // (150 m): in 0.25 FL steps.
+  EXPECT_NEAR(tr.At(85).flight_level, 5 + 850 / 30.48, 0.25);
+  EXPECT_NEAR(tr.At(115).flight_level, 5 + 700 / 30.48, 0.375);
+  for (double tt : {20.0, 85.0, 100.0, 115.0})
+    EXPECT_EQ(4 * tr.At(tt).flight_level, std::round(4 * tr.At(tt).flight_level)) << tt;
+  EXPECT_DOUBLE_EQ(tr.At(500).flight_level, tr.At(116).flight_level);  // level after the last leg
+  for (double tb : {40.0, 85.0, 115.0})
+    EXPECT_LT((tr.At(tb - 1e-7).p - tr.At(tb + 1e-7).p).norm(), 1e-3);
+}
+
+// Terminal-area traffic: departures accelerate within the configured range
+// and turn at standard rate, arrivals end at the threshold at 70 m/s,
+// holding aircraft stay near the fix; the plots' Mode C follows the climb.
+TEST(Simulate, TerminalAreaTrafficIsWhatItSays) {
+  Scenario sc;
+  sc.radars.push_back(MakeRadar("R1", -20000, 0, 4.0, {}));
+  sc.terminal_area.departures = 4;
+  sc.terminal_area.arrivals = 4;
+  sc.terminal_area.holding = 2;
+  sc.terminal_area.runway_heading_rad = 80 * kDegToRad;
+  sc.terminal_area.seed = 3;
+  sc.duration_s = 900;
+  sc.generate_tracks = false;
+  std::string error;
+  ASSERT_TRUE(sc.Validate(&error)) << error;
+  const SimOutput out = Simulate(sc, 1);
+  ASSERT_EQ(out.aircraft.size(), 10u);
+  const TerminalArea& ta = sc.terminal_area;
+  for (std::size_t i = 0; i < out.aircraft.size(); ++i) {
+    const AircraftSpec& s = out.aircraft[i].spec;
+    const Trajectory tr(s);
+    bool accel = false, turn = false;
+    for (const Leg& l : s.legs) {
+      if (i < 4 && l.turn_rate_rad_s == 0.0 && l.acceleration_mps2 >= 1.0) {
+        EXPECT_LE(l.acceleration_mps2, 2.0);
+        accel = true;
+      }
+      if (l.turn_rate_rad_s != 0.0) {
+        EXPECT_NEAR(std::abs(l.turn_rate_rad_s), 3 * kDegToRad, 1e-12);
+        turn = true;
+      }
+    }
+    EXPECT_TRUE(turn) << i;
+    if (i < 4) {
+      EXPECT_TRUE(accel) << i;
+      EXPECT_EQ(tr.At(s.start_s).speed_mps, 80.0);
+      EXPECT_GT(tr.At(s.start_s + 300).flight_level, 50.0);  // climbing
+    } else if (i < 8) {
+      ASSERT_TRUE(std::isfinite(s.end_s));
+      const KinematicState end = tr.At(s.end_s);
+      // At the threshold along the runway (the turn onto the final leaves
+      // it on a parallel final within a few km).
+      const Vec2 u(std::sin(ta.runway_heading_rad), std::cos(ta.runway_heading_rad));
+      EXPECT_LT(std::abs((end.p - ta.runway_m).dot(u)), 1.0) << i;
+      EXPECT_LT((end.p - ta.runway_m).norm(), 6000.0) << i;
+      EXPECT_NEAR(end.speed_mps, 70.0, 1e-6);
+      EXPECT_NEAR(end.heading_rad, ta.runway_heading_rad, 1e-6);
+    } else {
+      for (double t = 0; t < sc.duration_s; t += 30) EXPECT_LT((tr.At(t).p - ta.hold_fix_m).norm(), 12000.0);
+    }
+  }
+  // Plots carry the climbing Mode C.
+  double fl_min = 1e9, fl_max = -1e9;
+  for (const Plot& p : out.plots)
+    if (p.aircraft == 0) fl_min = std::min(fl_min, p.flight_level), fl_max = std::max(fl_max, p.flight_level);
+  EXPECT_LT(fl_min, 20.0);
+  EXPECT_GT(fl_max, 100.0);
+}
+
 TEST(Trajectory, LeavesRangeAtIsWhenItLeavesForGood) {
   AircraftSpec a;
   a.start_m = Vec2(0, -100000);

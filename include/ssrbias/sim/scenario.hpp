@@ -65,11 +65,15 @@ struct SimFixedTransponder {
   double sigma_delay_m = 1.0;
 };
 
-/// A trajectory segment: constant speed, constant turn rate (0 = straight).
-/// A coordinated turn of rate ω > 0 turns right (heading increases).
+/// A trajectory segment: constant turn rate (0 = straight), constant
+/// along-track acceleration (0 = constant speed) and constant climb rate
+/// (0 = level; the Mode C of the plots follows). A coordinated turn of rate
+/// ω > 0 turns right (heading increases).
 struct Leg {
   double duration_s = 0.0;
   double turn_rate_rad_s = 0.0;
+  double acceleration_mps2 = 0.0;
+  double climb_rate_mps = 0.0;  ///< vertical speed (m/s, > 0 climbs)
 };
 
 /// One aircraft. Its identity columns are the plot CSV's (DESIGN "Files");
@@ -115,6 +119,38 @@ struct RandomAircraft {
   int first_track_id = 5001;
 };
 
+/// Terminal-area traffic around one runway (added after the random
+/// aircraft; scenario_yaml.hpp `terminal_area`): what straight lines hide
+/// from the service's own kinematics (issue 15).
+///  - departures: from the runway threshold at 80 m/s, accelerating
+///    (acceleration drawn in [accel_min, accel_max]) and climbing, then a
+///    standard-rate turn (accelerating on) to a random departure heading,
+///    accelerating again to the climb speed, until they leave;
+///  - arrivals: from `arrival_radius_m` on a random bearing towards the
+///    final approach fix, descending and decelerating, a standard-rate turn
+///    onto the final approach, decelerating to 70 m/s on a 3° descent, gone
+///    at the threshold;
+///  - holding: racetracks at the hold fix (1 min legs, 180° standard-rate
+///    turns), level or descending, for the whole run.
+/// One departure and one arrival every `interval_s` (plus jitter).
+struct TerminalArea {
+  int departures = 0;
+  int arrivals = 0;
+  int holding = 0;
+  Vec2 runway_m = Vec2::Zero();  ///< threshold of the runway in use
+  double runway_heading_rad = 0.0;
+  Vec2 hold_fix_m = Vec2(0.0, 30000.0);
+  double interval_s = 90.0;
+  double accel_min_mps2 = 1.0;
+  double accel_max_mps2 = 2.0;
+  double turn_rate_rad_s = 3.0 * kDegToRad;  ///< standard rate
+  double arrival_radius_m = 60000.0;
+  /// Fixed layout seed; unset = from the run's seed.
+  std::optional<std::uint64_t> seed;
+  int first_track_id = 7001;
+  [[nodiscard]] int count() const { return departures + arrivals + holding; }
+};
+
 /// Which identity/Mode C columns the plots carry (all aircraft).
 struct Columns {
   bool track_id = true;
@@ -127,6 +163,7 @@ struct Scenario {
   std::vector<SimRadar> radars;
   std::vector<AircraftSpec> aircraft;
   RandomAircraft random_aircraft;
+  TerminalArea terminal_area;
   /// Site monitors; simulated as stationary aircraft after the random ones.
   std::vector<SimFixedTransponder> fixed_transponders;
   Columns columns;

@@ -1,6 +1,7 @@
-// Piecewise trajectory of one aircraft: straight legs and coordinated turns at
-// constant speed, evaluated in closed form (no integration error), so the
-// truth at any plot time is exact.
+// Piecewise trajectory of one aircraft: straight legs and coordinated turns,
+// each with a constant along-track acceleration (take-off, approach speed
+// changes) and a constant climb rate, evaluated in closed form (no
+// integration error), so the truth at any plot time is exact.
 #pragma once
 
 #include "ssrbias/core/types.hpp"
@@ -15,6 +16,10 @@ struct KinematicState {
   Vec2 p = Vec2::Zero();  ///< position, system plane (m)
   Vec2 v = Vec2::Zero();  ///< velocity east/north (m/s)
   double heading_rad = 0.0;
+  double speed_mps = 0.0;
+  /// Mode C at that time (spec.flight_level + climb; NaN if none). While
+  /// climbing, rounded to the 25 ft (0.25 FL) resolution of Mode C.
+  double flight_level = kNaN;
 };
 
 class Trajectory {
@@ -41,13 +46,16 @@ class Trajectory {
     Vec2 p0;
     double h0;
     double omega;  ///< turn rate, rad/s (0 = straight)
+    double v0;     ///< speed at t0
+    double accel;  ///< along-track acceleration, m/s²
+    double fl0;    ///< flight level at t0 (NaN: no Mode C)
+    double climb_fl_s;  ///< FL per second
   };
   std::vector<Segment> segments_;  ///< sorted by t0; the last is open-ended
-  double speed_ = 0.0;
   double start_s_ = 0.0;
   double end_s_ = kNaN;
 
-  [[nodiscard]] static KinematicState Propagate(const Segment& s, double speed, double dt);
+  [[nodiscard]] static KinematicState Propagate(const Segment& s, double dt);
 };
 
 }  // namespace ssrbias::sim
