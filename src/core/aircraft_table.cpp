@@ -15,6 +15,12 @@ constexpr double kTrackMaxAgeS = 30.0;   // older track velocities are not used
 constexpr double kHeightMaxAgeS = 60.0;  // an older Mode C is not used for a plot without one
 constexpr double kMaxSpeedMps = 1500.0;  // a track velocity above this is refused
 constexpr double kOwnAccel = 1.0;        // m/s², manoeuvre noise of the own CV model
+constexpr double kTrackFreshS = 5.0;     // imm: the track's velocity alone up to this age
+constexpr double kOnsetMax = 0.5;        // imm: onset-mode probability above which no pair
+constexpr double kManoeuvreMin = 0.5;    // imm: manoeuvre probability (modes 1+2) above which…
+constexpr double kManoeuvreGapS = 2.5;   // …a pair's gap is at most this
+constexpr int kMinUpdates = 3;           // own estimate used from the 3rd plot
+constexpr int kKinematicsFormat = 1;     // aircraft_kinematics section format
 }  // namespace
 
 void AircraftTable::Ensure(AircraftIndex a) {
@@ -77,6 +83,20 @@ bool AircraftTable::OnTrack(const TrackState& t) {
   return true;
 }
 
+bool AircraftTable::OwnVelocity(const Aircraft& ac, TimeS t_mid, Vec2* v, double* var) const {
+  if (ctx_.options.estimation.own_kinematics == OwnKinematics::kCv) {
+    if (!(ac.kf_init && ac.kf_n >= kMinUpdates)) return false;
+    *v = ac.kf_v;
+    *var = 0.5 * (ac.kf_P[0](1, 1) + ac.kf_P[1](1, 1));
+    return true;
+  }
+  if (ac.imm.updates() < kMinUpdates) return false;
+  Mat2 cov;
+  ac.imm.MeanVelocity(t_mid, v, &cov);
+  *var = 0.5 * cov.trace();
+  return true;
+}
+
 bool AircraftTable::Velocity(AircraftIndex a, TimeS t_mid, Vec2* v, double* var) const {
   const Aircraft& ac = state_[a];
   if (TrackRecent(ac, t_mid)) {
@@ -88,24 +108,63 @@ bool AircraftTable::Velocity(AircraftIndex a, TimeS t_mid, Vec2* v, double* var)
       *v += ac.track_a * tau;
       *var += ac.track_a_var * tau * tau;
     }
+    // imm: an ageing track hands over to the own estimate linearly (weight
+    // w of the track, 1 at kTrackFreshS, 0 at kTrackMaxAgeS): no jump when
+    // the tracks stop. Variance of the blend: the mixture's.
+    const double age = std::abs(tau);
+    Vec2 vo;
+    double var_o = 0.0;
+    if (ctx_.options.estimation.own_kinematics == OwnKinematics::kImm && age > kTrackFreshS &&
+        OwnVelocity(ac, t_mid, &vo, &var_o)) {
+      const double w = (kTrackMaxAgeS - age) / (kTrackMaxAgeS - kTrackFreshS);
+      const Vec2 d = *v - vo;
+      *var = w * *var + (1.0 - w) * var_o + w * (1.0 - w) * 0.5 * d.squaredNorm();
+      *v = w * *v + (1.0 - w) * vo;
+    }
     return true;
   }
-  if (ac.kf_init && ac.kf_n >= 3) {
-    *v = ac.kf_v;
-    *var = 0.5 * (ac.kf_P[0](1, 1) + ac.kf_P[1](1, 1));
-    return true;
-  }
-  return false;
+  return OwnVelocity(ac, t_mid, v, var);
+}
+
+bool AircraftTable::Predict(AircraftIndex a, TimeS t, Vec2* pos, Mat2* cov) const {
+  if (a < 0 || static_cast<std::size_t>(a) >= state_.size()) return false;
+  const Aircraft& ac = state_[a];
+  if (ctx_.options.estimation.own_kinematics != OwnKinematics::kImm || ac.imm.updates() < kMinUpdates) return false;
+  ac.imm.Predict(t, pos, cov);
+  return true;
+}
+
+AircraftTable::Verdict AircraftTable::Judge(AircraftIndex a, TimeS t1, TimeS t2) const {
+  const Aircraft& ac = state_[a];
+  const EstimationOptions& e = ctx_.options.estimation;
+  if (e.own_kinematics != OwnKinematics::kImm || !e.manoeuvre_exclusion) return Verdict::kTrusted;
+  const TimeS t_mid = 0.5 * (t1 + t2);
+  if (TrackRecent(ac, t_mid) && std::abs(t_mid - ac.track_t) <= kTrackFreshS) return Verdict::kTrusted;
+  if (ac.imm.updates() < kMinUpdates) return Verdict::kTrusted;  // Velocity() refuses it anyway
+  const double onset = ac.imm.mode_probability(2);
+  if (onset > kOnsetMax) return Verdict::kManoeuvreOnset;
+  if (onset + ac.imm.mode_probability(1) > kManoeuvreMin && std::abs(t2 - t1) > kManoeuvreGapS)
+    return Verdict::kManoeuvreGap;
+  return Verdict::kTrusted;
 }
 
 void AircraftTable::UpdateOwnVelocity(AircraftIndex a, const Plot& plot, const RadarBias& bias) {
   Aircraft& ac = state_[a];
-  if (TrackRecent(ac, plot.time_s)) return;
+  const bool imm = ctx_.options.estimation.own_kinematics == OwnKinematics::kImm;
+  if (!imm && TrackRecent(ac, plot.time_s)) return;
   const RadarSite& site = ctx_.site(plot.radar);
   // Corrected position of this plot (radar biases only).
   double rc, ac_az;
   CorrectMeasurement(plot.range_m, plot.azimuth_rad, bias, 0.0, &rc, &ac_az);
   const Projected P = ctx_.projection->Project(plot.radar, rc, ac_az, FlightLevelToMetres(plot.flight_level));
+  if (imm) {
+    // Full covariance: σ_R along the line of sight, σ_θ·R across.
+    const double sr = site.sigma_range_m, sa = site.sigma_azimuth_rad;
+    const Mat2 R = sr * sr * P.dp_drange * P.dp_drange.transpose() +
+                   sa * sa * P.dp_dazimuth * P.dp_dazimuth.transpose();
+    if (P.p.allFinite() && R.allFinite()) ac.imm.Update(plot.time_s, P.p, R);
+    return;
+  }
   const double var_pos =
       0.5 * (site.sigma_range_m * site.sigma_range_m + rc * rc * site.sigma_azimuth_rad * site.sigma_azimuth_rad);
   if (!ac.kf_init) {
@@ -165,6 +224,34 @@ void AircraftTable::Save(StateOut* out) const {
     out->PutMatrix(ac.kf_P[0]);
     out->PutMatrix(ac.kf_P[1]);
     out->PutInt(ac.kf_n);
+  }
+}
+
+void AircraftTable::SaveKinematics(StateOut* out) const {
+  out->PutInt(kKinematicsFormat);
+  out->PutInt(static_cast<std::int64_t>(state_.size()));
+  for (const Aircraft& ac : state_) ac.imm.Save(out);
+}
+
+bool AircraftTable::LoadKinematics(StateIn* in) {
+  if (in->GetInt(1, kKinematicsFormat) != kKinematicsFormat) return false;
+  const auto n = static_cast<std::size_t>(in->GetInt(0, 1 << 26));
+  if (!in->ok() || n != state_.size()) return false;
+  for (Aircraft& ac : state_)
+    if (!ac.imm.Load(in)) return false;
+  return true;
+}
+
+void AircraftTable::SeedKinematicsFromCv() {
+  for (Aircraft& ac : state_) {
+    ac.imm = ManoeuvreImm{};
+    if (!ac.kf_init) continue;
+    Mat2 var_p = Mat2::Zero(), var_v = Mat2::Zero();
+    for (int ax = 0; ax < 2; ++ax) {
+      var_p(ax, ax) = ac.kf_P[ax](0, 0);
+      var_v(ax, ax) = ac.kf_P[ax](1, 1);
+    }
+    ac.imm.Seed(ac.kf_t, ac.kf_p, ac.kf_v, var_p, var_v, ac.kf_n);
   }
 }
 

@@ -79,6 +79,10 @@ void NetworkFilterBank::AddPlot(AircraftIndex aircraft, const StoredPlot& cur) {
     env_.counters.pairs_no_velocity++;
     join = false;
   }
+  if (join && env_.aircraft.Judge(aircraft, G.m[0].plot.t, cur.t) != AircraftTable::Verdict::kTrusted) {
+    env_.counters.pairs_manoeuvre++;  // a biased extrapolation is kept out, not down-weighted
+    join = false;
+  }
   const double dt = G.n > 0 ? G.m[0].plot.t - cur.t : 0.0;  // to the group's first time
   const Vec2 shift = v * dt;
   const double q = env_.ctx.ExtrapolationVariance(var_v, dt);

@@ -27,6 +27,14 @@ const char* ToString(PairSelection p) {
   return "?";
 }
 
+const char* ToString(OwnKinematics k) {
+  switch (k) {
+    case OwnKinematics::kImm: return "imm";
+    case OwnKinematics::kCv: return "cv";
+  }
+  return "?";
+}
+
 const char* ToString(Coupling c) {
   switch (c) {
     case Coupling::kAuto: return "auto";

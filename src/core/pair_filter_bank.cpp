@@ -41,6 +41,10 @@ void PairFilterBank::AddPlot(AircraftIndex aircraft, const StoredPlot& plot) {
       env_.counters.pairs_no_velocity++;
       continue;
     }
+    if (env_.aircraft.Judge(aircraft, q.t, cur.t) != AircraftTable::Verdict::kTrusted) {
+      env_.counters.pairs_manoeuvre++;  // a biased extrapolation is kept out, not down-weighted
+      continue;
+    }
     const bool cur_is_i = cur.radar == pr.i;
     const StoredPlot& pi_plot = cur_is_i ? cur : q;
     const StoredPlot& pj_plot = cur_is_i ? q : cur;

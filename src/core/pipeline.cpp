@@ -303,6 +303,7 @@ struct Pipeline::Impl {
   static constexpr const char* kSectionPipeline = "pipeline";
   static constexpr const char* kSectionPublication = "publication";
   static constexpr const char* kSectionAircraft = "aircraft_table";
+  static constexpr const char* kSectionKinematics = "aircraft_kinematics";  // optional (issue 15)
   static constexpr const char* kSectionTransponders = "transponders";
   static constexpr const char* kSectionFixed = "fixed_transponders";
   [[nodiscard]] const char* BankSection() const {
@@ -357,6 +358,10 @@ struct Pipeline::Impl {
     {
       StateOut o = section(kSectionAircraft);
       aircraft.Save(&o);
+    }
+    {
+      StateOut o = section(kSectionKinematics);
+      aircraft.SaveKinematics(&o);
     }
     {
       StateOut o = section(kSectionTransponders);
@@ -422,6 +427,9 @@ struct Pipeline::Impl {
              }) &&
         load(kSectionPublication, [&](StateIn* in) { return publication.Load(in); }) &&
         load(kSectionAircraft, [&](StateIn* in) { return aircraft.Load(in); }) &&
+        (find(kSectionKinematics) == nullptr
+             ? (aircraft.SeedKinematicsFromCv(), true)  // an older checkpoint: from its cv state
+             : load(kSectionKinematics, [&](StateIn* in) { return aircraft.LoadKinematics(in); })) &&
         load(kSectionTransponders, [&](StateIn* in) { return transponders.Load(in, pairs.size()); }) &&
         load(BankSection(), [&](StateIn* in) { return bank->Load(in); }) &&
         load(kSectionFixed, [&](StateIn* in) { return fixed.Load(in); });

@@ -9,7 +9,8 @@
 // service's own kinematics) and with the tracker's velocities. tol is 0.3
 // plus the sampling error of a mean of n z's, 2.5/√n (0.3 alone is ~1σ of
 // the mean of 11 runs); the full count (SSRBIAS_TERMINAL_RUNS=100,
-// tools/terminal_montecarlo.sh) gives the README's figures.
+// tools/terminal_montecarlo.sh) is held to ±0.3 and 1.2 exactly and gives
+// the README's figures.
 #include "ssrbias/core/pipeline.hpp"
 #include "ssrbias/sim/scenario_yaml.hpp"
 #include "ssrbias/sim/simulate.hpp"
@@ -18,6 +19,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -45,13 +47,16 @@ struct TermStats {
   [[nodiscard]] double mean_sigma(int i) const { return sigma[i] / runs; }
 };
 
+// `drop` (optional) removes track states (a feed with outages).
 TermStats RunTerminal(const sim::Scenario& base, bool tracks, int runs, std::uint64_t seed0,
-              const std::function<void(PipelineOptions*)>& tweak = {}) {
+                      const std::function<void(PipelineOptions*)>& tweak = {},
+                      const std::function<bool(const TrackState&)>& drop = {}) {
   sim::Scenario sc = base;
   sc.generate_tracks = tracks;
   TermStats st;
   for (int run = 0; run < runs; ++run) {
-    const sim::SimOutput out = sim::Simulate(sc, seed0 + run);
+    sim::SimOutput out = sim::Simulate(sc, seed0 + run);
+    if (drop) std::erase_if(out.tracks, drop);
     PipelineOptions o = out.options;
     if (tweak) tweak(&o);
     Pipeline p(o);
@@ -72,6 +77,7 @@ TermStats RunTerminal(const sim::Scenario& base, bool tracks, int runs, std::uin
     st.counters.pairs += c.pairs;
     st.counters.pairs_gated += c.pairs_gated;
     st.counters.pairs_no_velocity += c.pairs_no_velocity;
+    st.counters.pairs_manoeuvre += c.pairs_manoeuvre;
     st.counters.plots_in += c.plots_in;
   }
   st.runs = runs;
@@ -79,20 +85,24 @@ TermStats RunTerminal(const sim::Scenario& base, bool tracks, int runs, std::uin
 }
 
 void Print(const char* what, const TermStats& st) {
-  std::printf("%s (%d runs): pairs %.0f/run, gated %.0f/run, no velocity %.0f/run\n", what, st.runs,
-              double(st.counters.pairs) / st.runs, double(st.counters.pairs_gated) / st.runs,
-              double(st.counters.pairs_no_velocity) / st.runs);
+  std::printf("%s (%d runs): pairs %.0f/run, gated %.0f/run, no velocity %.0f/run, manoeuvre %.0f/run\n", what,
+              st.runs, double(st.counters.pairs) / st.runs, double(st.counters.pairs_gated) / st.runs,
+              double(st.counters.pairs_no_velocity) / st.runs, double(st.counters.pairs_manoeuvre) / st.runs);
   for (int i = 0; i < 9; ++i)
     std::printf("  T%d %-7s mean z %+6.2f  RMS z %5.2f  mean sigma %.4g\n", i / 3 + 1, kTerm[i % 3], st.mean(i),
                 st.rms(i), st.mean_sigma(i));
 }
 
+// At the full count (≥ 100 runs: σ of a mean z ≈ 0.1) the bounds
+// as they are; with fewer runs (SSRBIAS_TERMINAL_RUNS) widened by the
+// sampling error, 3/√n − 0.3 on the mean and 1/√n on the RMS.
 void ExpectUnbiased(const TermStats& st) {
-  const double tol = 0.3 + 2.5 / std::sqrt(static_cast<double>(st.runs));
+  const double n = st.runs;
+  const double tol = std::max(0.3, 3.0 / std::sqrt(n));
+  const double rms = n >= 100 ? 1.2 : 1.2 + 1.0 / std::sqrt(n);
   for (int i = 0; i < 9; ++i) {
     EXPECT_LE(std::abs(st.mean(i)), tol) << "T" << i / 3 + 1 << " " << kTerm[i % 3];
-    EXPECT_LE(st.rms(i), 1.2 + 1.0 / std::sqrt(static_cast<double>(st.runs)))
-        << "T" << i / 3 + 1 << " " << kTerm[i % 3];
+    EXPECT_LE(st.rms(i), rms) << "T" << i / 3 + 1 << " " << kTerm[i % 3];
   }
 }
 
@@ -100,16 +110,65 @@ sim::Scenario Terminal() {
   return sim::LoadScenario(SSRBIAS_SOURCE_DIR "/config/scenarios/terminal_3radar.yaml");
 }
 
+constexpr int kRuns = 40;  // ctest; tools/terminal_montecarlo.sh runs 100 (the README's figures)
+
 TEST(TerminalMonteCarlo, NoTrackFeedIsUnbiased) {
-  const TermStats st = RunTerminal(Terminal(), /*tracks=*/false, Runs(12), 15000);
-  Print("no track feed", st);
+  const TermStats st = RunTerminal(Terminal(), /*tracks=*/false, Runs(kRuns), 15000);
+  Print("no track feed, own kinematics imm", st);
   ExpectUnbiased(st);
+  EXPECT_GT(st.counters.pairs_manoeuvre, 0);
 }
 
 TEST(TerminalMonteCarlo, TrackerVelocitiesAreUnbiased) {
-  const TermStats st = RunTerminal(Terminal(), /*tracks=*/true, Runs(12), 15000);
+  const TermStats st = RunTerminal(Terminal(), /*tracks=*/true, Runs(kRuns), 15000);
   Print("tracker velocities", st);
   ExpectUnbiased(st);
+}
+
+// Tracks that stop for 2 min in every 5 (a feed dropping out): the own
+// estimate takes over and hands back.
+TEST(TerminalMonteCarlo, TrackFeedDroppingOutIsUnbiased) {
+  const TermStats st = RunTerminal(Terminal(), /*tracks=*/true, Runs(kRuns), 15000, {},
+                                   [](const TrackState& t) { return std::fmod(t.time_s, 300.0) >= 180.0; });
+  Print("tracker velocities, 2 min outage every 5 min", st);
+  ExpectUnbiased(st);
+}
+
+// The failure, kept as a measurement: the constant-velocity own
+// filter of earlier versions is biased on this traffic (the test that the
+// scenario can tell a biased kinematic model from an unbiased one).
+TEST(TerminalMonteCarlo, ConstantVelocityOwnFilterIsBiased) {
+  const TermStats st = RunTerminal(Terminal(), /*tracks=*/false, Runs(kRuns), 15000,
+                                   [](PipelineOptions* o) { o->estimation.own_kinematics = OwnKinematics::kCv; });
+  Print("no track feed, own kinematics cv (earlier versions)", st);
+  double worst = 0.0, worst_rms = 0.0;
+  for (int i = 0; i < 9; ++i) worst = std::max(worst, std::abs(st.mean(i))), worst_rms = std::max(worst_rms, st.rms(i));
+  EXPECT_GT(worst, 1.0);
+  EXPECT_GT(worst_rms, 1.5);
+}
+
+// What the manoeuvre exclusions cost and buy: the same runs with every pair
+// in (the imm's variance only). The σ ratio is the information lost.
+TEST(TerminalMonteCarlo, ManoeuvreExclusionsCostLittleInformation) {
+  const int runs = Runs(kRuns);
+  const TermStats with = RunTerminal(Terminal(), false, runs, 15000);
+  const TermStats without = RunTerminal(Terminal(), false, runs, 15000,
+                                        [](PipelineOptions* o) { o->estimation.manoeuvre_exclusion = false; });
+  Print("no track feed, imm without manoeuvre exclusions", without);
+  std::printf("pairs excluded for manoeuvre: %.1f%% of pairs\n",
+              100.0 * double(with.counters.pairs_manoeuvre) / double(with.counters.pairs + with.counters.pairs_manoeuvre));
+  double worst_ratio = 0.0;
+  for (int i = 0; i < 9; ++i) {
+    const double ratio = with.mean_sigma(i) / without.mean_sigma(i);
+    std::printf("  T%d %-7s sigma with/without exclusions %.3f\n", i / 3 + 1, kTerm[i % 3], ratio);
+    worst_ratio = std::max(worst_ratio, ratio);
+  }
+  // Measured: 0.98–1.00. Leaving a manoeuvring member out closes the
+  // network group, so the next plots start a new group with short
+  // extrapolations instead of joining one across a long gap: the exclusions
+  // lose ~5% of the pairs and no information.
+  EXPECT_LT(worst_ratio, 1.10);
+  EXPECT_EQ(without.counters.pairs_manoeuvre, 0);
 }
 
 }  // namespace

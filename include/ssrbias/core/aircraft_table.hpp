@@ -6,10 +6,19 @@
 // Velocity, in order of preference:
 //  - the tracker's (TrackState), if recent, advanced by the acceleration seen
 //    between its last two states (turns);
-//  - else the service's own constant-velocity Kalman filter per axis on the
-//    radar-corrected plots.
+//  - else the service's own kinematics on the radar-corrected plots of every
+//    radar: estimation.own_kinematics = imm (default), an interacting
+//    multiple model for manoeuvring targets (manoeuvre_imm.hpp), or cv, the
+//    constant-velocity Kalman filter per axis of earlier versions.
+// With imm the own model runs on every plot, tracks or not, so that when the
+// tracks stop it is current: from kTrackFreshS to kTrackMaxAgeS after the
+// last track state the velocity passes linearly from the track's to the own
+// one (no jump). Judge() says when the own model's extrapolation is not to be
+// trusted (a manoeuvre starting or stopping): the pair builder then forms no
+// pair and counts it (Counters::pairs_manoeuvre).
 #pragma once
 
+#include "ssrbias/core/manoeuvre_imm.hpp"
 #include "ssrbias/core/pipeline_context.hpp"
 #include "ssrbias/core/types.hpp"
 
@@ -48,8 +57,23 @@ class AircraftTable {
   /// t_mid, with its variance per axis. False when there is none yet.
   bool Velocity(AircraftIndex a, TimeS t_mid, Vec2* v, double* var) const;
 
+  /// Predicted position of the aircraft at t with its covariance, from the
+  /// own kinematics (imm; for a per-plot innovation check). False when there
+  /// is no such estimate (cv, or fewer than 3 plots so far).
+  bool Predict(AircraftIndex a, TimeS t, Vec2* pos, Mat2* cov) const;
+
+  /// Whether the extrapolation of the aircraft from t1 to t2 (a pair's, a
+  /// group member's) can be trusted.
+  enum class Verdict {
+    kTrusted,
+    kManoeuvreOnset,  ///< the onset mode dominates: the acceleration is changing
+    kManoeuvreGap,    ///< manoeuvring and the gap exceeds kManoeuvreGapS
+  };
+  /// Only the own model (imm) is judged; the tracker's velocity is trusted.
+  [[nodiscard]] Verdict Judge(AircraftIndex a, TimeS t1, TimeS t2) const;
+
   /// The service's own velocity filter, with the plot corrected by the radar's
-  /// current biases (skipped while the tracker's velocity is recent).
+  /// current biases (cv: skipped while the tracker's velocity is recent).
   void UpdateOwnVelocity(AircraftIndex a, const Plot& plot, const RadarBias& bias);
 
   /// Aircraft not seen for aircraft_timeout_s before `now`, in index order;
@@ -69,6 +93,13 @@ class AircraftTable {
   /// memory and activity, as they are.
   void Save(StateOut* out) const;
   bool Load(StateIn* in);
+  /// The imm states, in their own checkpoint section (aircraft_kinematics,
+  /// after aircraft_table): a checkpoint without it (an older version) seeds
+  /// the imm from the cv filter's state (SeedKinematicsFromCv); an older
+  /// version ignores the section.
+  void SaveKinematics(StateOut* out) const;
+  bool LoadKinematics(StateIn* in);
+  void SeedKinematicsFromCv();
 
  private:
   struct Aircraft {
@@ -90,7 +121,10 @@ class AircraftTable {
     Vec2 kf_p = Vec2::Zero(), kf_v = Vec2::Zero();
     std::array<Mat2, 2> kf_P{Mat2::Zero(), Mat2::Zero()};  // per axis [pos, vel]
     int kf_n = 0;
+    // own kinematics, imm
+    ManoeuvreImm imm;
   };
+  [[nodiscard]] bool OwnVelocity(const Aircraft& ac, TimeS t_mid, Vec2* v, double* var) const;
   [[nodiscard]] bool TrackRecent(const Aircraft& ac, TimeS t) const;
 
   const PipelineContext& ctx_;

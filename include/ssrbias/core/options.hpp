@@ -26,6 +26,8 @@ enum class PairSelection { kAll, kDisjoint, kAdjacent };
 ///    pair, then the per-radar combination;
 ///  - auto: network when it applies (estimator mse, pairs all), else pair.
 enum class Coupling { kAuto, kNetwork, kPair };
+/// The service's own aircraft kinematics (used without a recent tracker velocity).
+enum class OwnKinematics { kImm, kCv };
 /// How fixed-transponder (site monitor) plots are used (paper end of §4):
 /// centralised = extra measurements in the network information; distributed =
 /// a separate per-radar estimator whose result is combined with the traffic's.
@@ -35,6 +37,7 @@ const char* ToString(Estimator e);
 const char* ToString(Combination c);
 const char* ToString(PairSelection p);
 const char* ToString(Coupling c);
+const char* ToString(OwnKinematics k);
 const char* ToString(FixedTransponderMode m);
 
 /// The sensible values of a numeric option: [lo, hi], or (lo, hi] with
@@ -124,6 +127,17 @@ struct EstimationOptions {
   /// pair builder already uses the acceleration seen in the track feed):
   /// adds (σ_a·Δt²/2)² to R_j.
   double manoeuvre_sigma_mps2 = 0.5;
+  /// The own kinematics without a tracker feed (aircraft_table.hpp): imm =
+  /// interacting multiple model (constant velocity, steady manoeuvre,
+  /// manoeuvre onset) on all radars' corrected plots, pairs of manoeuvring
+  /// aircraft left out (Counters::pairs_manoeuvre); cv = the constant-
+  /// velocity filter of earlier versions (lags accelerating and turning
+  /// aircraft: biased on terminal traffic, issue 15).
+  OwnKinematics own_kinematics = OwnKinematics::kImm;
+  /// imm: leave out the pairs whose extrapolation the own model does not
+  /// trust (AircraftTable::Judge); false = every pair in, with the imm's
+  /// variance (for measuring what the exclusions cost).
+  bool manoeuvre_exclusion = true;
 
   /// Estimate each aircraft's transponder delay jointly as a nuisance parameter
   /// (DESIGN "what the paper leaves open"): one aircraft's delay cannot then

@@ -76,6 +76,9 @@ struct Counters {
   std::int64_t pairs = 0;            ///< pairs accumulated
   std::int64_t pairs_gated = 0;      ///< pairs refused by the χ² gate
   std::int64_t pairs_no_velocity = 0;  ///< pairs not formed: no velocity to extrapolate with yet
+  /// pairs (network: group members) not formed: the aircraft manoeuvres and
+  /// the own kinematics' extrapolation is not trustworthy (AircraftTable::Judge)
+  std::int64_t pairs_manoeuvre = 0;
   std::int64_t blocks = 0;
   std::int64_t blocks_unobservable = 0;  ///< pair-blocks (network: radar-blocks) refused by the observability guard
   std::int64_t fixed_transponder_plots = 0;  ///< plots recognised as fixed transponders
