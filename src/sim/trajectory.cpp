@@ -90,8 +90,7 @@ double Trajectory::LeavesRangeAt(const Vec2& site, double range_m) const {
   if (d2 >= r2) return s.t0;  // the last leg's line misses the circle
   const double s_exit = s_ca + std::sqrt(r2 - d2);
   if (s_exit < 0.0) return s.t0;  // already outside and flying away
-  if (!(s.v0 > 0.0)) return s.t0;
-  return s.t0 + s_exit / s.v0;
+  return s.t0 + s_exit / s.v0;  // a stationary site monitor inside: +inf (in range for ever)
 }
 
 KinematicState Trajectory::At(double t) const {
