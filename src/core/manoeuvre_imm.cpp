@@ -14,19 +14,15 @@
 namespace ssrbias {
 
 namespace {
-constexpr double kSigmaAccelCv = 0.3;   // m/s², white acceleration of the CV mode
 constexpr double kSigmaJerk[3] = {0.1, 0.5, 4.0};  // m/s³, white jerk of the CA modes
-constexpr double kSigmaAccelOff = 0.05;  // m/s²: what the CV mode leaves in a
-constexpr bool kCvMode = false;       // mode 0 a true CV (a ≡ 0) or a low-jerk CA
 constexpr double kSojournS = 20.0;       // mean time in a mode
 constexpr double kInitVelSigma = 300.0;  // m/s, before two plots
 constexpr double kInitAccSigma = 2.0;    // m/s²
 }  // namespace
 
-// Per axis, state [p, v, a]:
-//   CV:  F = [1 dt 0; 0 1 0; 0 0 0], Q = σ²·[dt⁴/4 dt³/2 0; dt³/2 dt² 0; 0 0 0] + σ_off² on a
-//   CA:  F = [1 dt dt²/2; 0 1 dt; 0 0 1], Q = q·[dt⁵/20 dt⁴/8 dt³/6; dt⁴/8 dt³/3 dt²/2; dt³/6 dt²/2 dt]
-// (white-noise acceleration / Wiener-process acceleration, BLK §6.2–6.3);
+// Per axis, state [p, v, a], every mode:
+//   F = [1 dt dt²/2; 0 1 dt; 0 0 1], Q = q·[dt⁵/20 dt⁴/8 dt³/6; dt⁴/8 dt³/3 dt²/2; dt³/6 dt²/2 dt]
+// (Wiener-process acceleration, BLK §6.3), q = the mode's jerk σ²;
 // laid out as x = [p(2); v(2); a(2)]. Backwards (dt < 0) the mean runs back,
 // the noise is that of |dt| (conservative).
 void ManoeuvreImm::Transition(int mode, double dt, Mat6d* F, Mat6d* Q) {
@@ -35,16 +31,6 @@ void ManoeuvreImm::Transition(int mode, double dt, Mat6d* F, Mat6d* Q) {
   F->setIdentity();
   Q->setZero();
   F->block<2, 2>(0, 2) = dt * I;
-  if (mode == 0 && kCvMode) {
-    F->block<2, 2>(4, 4).setZero();
-    const double q = kSigmaAccelCv * kSigmaAccelCv;
-    Q->block<2, 2>(0, 0) = q * d * d * d * d / 4 * I;
-    Q->block<2, 2>(0, 2) = q * d * d * d / 2 * I;
-    Q->block<2, 2>(2, 0) = q * d * d * d / 2 * I;
-    Q->block<2, 2>(2, 2) = q * d * d * I;
-    Q->block<2, 2>(4, 4) = kSigmaAccelOff * kSigmaAccelOff * I;
-    return;
-  }
   F->block<2, 2>(0, 4) = 0.5 * dt * dt * I;
   F->block<2, 2>(2, 4) = dt * I;
   const double q = kSigmaJerk[mode] * kSigmaJerk[mode];

@@ -2,15 +2,22 @@
 // extrapolation when there is no (recent) tracker velocity (issue 15): an
 // interacting multiple model (IMM, Blom & Bar-Shalom) on the radar-corrected
 // plots of every radar that sees the aircraft. State x = [p; v; a] (2-D
-// position, velocity, acceleration in the system plane), three modes:
+// position, velocity, acceleration in the system plane), three
+// constant-acceleration modes (white jerk, Wiener-process acceleration):
 //
-//   0 constant velocity   — a ≡ 0, white acceleration noise σ 0.3 m/s²;
-//   1 steady manoeuvre    — constant acceleration with white jerk σ 0.5 m/s³:
-//                           take-off and approach speed changes (1–2 m/s²
-//                           along track), standard-rate turns (the centripetal
-//                           acceleration ω·V turns at ω: jerk ω²·V ≈ 0.4 m/s³);
-//   2 manoeuvre onset     — the same with jerk σ 4 m/s³ (a turn or an
-//                           acceleration starting or stopping).
+//   0 steady              — jerk σ 0.1 m/s³: straight and level (a ≈ 0), or
+//                           a steady along-track acceleration (take-off 1–2
+//                           m/s², approach deceleration) held without lag;
+//   1 manoeuvre           — jerk σ 0.5 m/s³: standard-rate turns (the
+//                           centripetal acceleration ω·V turns at ω: jerk
+//                           ω²·V ≈ 0.4 m/s³);
+//   2 manoeuvre onset     — jerk σ 4 m/s³ (a turn or an acceleration
+//                           starting or stopping).
+//
+// (A true constant-velocity mode, a ≡ 0, was tried: mixed with the others at
+// every plot it pulls the acceleration estimate to zero and the extrapolation
+// lags a steady 1.5 m/s² acceleration by a·τ — 6 m/s over a 4 s pair,
+// noiseless — which is the bias this model is for.)
 //
 // A constant-velocity filter lags accelerating and turning aircraft; that lag
 // is an extrapolation error correlated with the geometry, i.e. a bias of the

@@ -128,7 +128,7 @@ struct EstimationOptions {
   /// adds (σ_a·Δt²/2)² to R_j.
   double manoeuvre_sigma_mps2 = 0.5;
   /// The own kinematics without a tracker feed (aircraft_table.hpp): imm =
-  /// interacting multiple model (constant velocity, steady manoeuvre,
+  /// interacting multiple model (constant-acceleration modes: steady, manoeuvre,
   /// manoeuvre onset) on all radars' corrected plots, pairs of manoeuvring
   /// aircraft left out (Counters::pairs_manoeuvre); cv = the constant-
   /// velocity filter of earlier versions (lags accelerating and turning
