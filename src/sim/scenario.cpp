@@ -100,6 +100,17 @@ bool Scenario::Validate(std::string* error) const {
                   "must be within ±5");
     if (r.antenna_phase && !(*r.antenna_phase >= 0.0 && *r.antenna_phase < 1.0))
       return Fail(error, p + "antenna_phase", *r.antenna_phase, "must be in [0, 1)");
+    for (std::size_t k = 0; k < r.bias_steps.size(); ++k) {
+      const SimRadar::BiasStep& st = r.bias_steps[k];
+      const std::string q = p + "bias_steps[" + std::to_string(k) + "]";
+      if (!Finite(st.time_s)) return Fail(error, q + ".time_s", st.time_s, "must be finite");
+      if (!(std::abs(st.delta.range_bias_m) <= 10000.0))
+        return Fail(error, q + ".range_bias_m", st.delta.range_bias_m, "must be within ±10000");
+      if (!(std::abs(st.delta.range_gain) < 0.01))
+        return Fail(error, q + ".range_gain", st.delta.range_gain, "must be within ±0.01");
+      if (!(std::abs(st.delta.azimuth_bias_rad) <= 5.0 * kDegToRad))
+        return Fail(error, q + ".azimuth_bias_deg", st.delta.azimuth_bias_rad * kRadToDeg, "must be within ±5");
+    }
     for (std::size_t k = 0; k < r.outages.size(); ++k) {
       const Interval& o = r.outages[k];
       const std::string q = p + "outages[" + std::to_string(k) + "]";
@@ -200,6 +211,30 @@ bool Scenario::Validate(std::string* error) const {
                   "must be in [turn_rate_deg_s[0], 10]");
     if (ra.first_track_id < 0)
       return Fail(error, "random_aircraft.first_track_id", ra.first_track_id, "must be >= 0");
+  }
+
+  {
+    const FaultOptions& f = faults;
+    auto rate = [&](const char* key, double v) {
+      return (v >= 0.0 && v <= 0.5) || Fail(error, std::string("faults.") + key, v, "must be in [0, 0.5]");
+    };
+    if (!rate("reflection_rate", f.reflection_rate) || !rate("misassociation_rate", f.misassociation_rate) ||
+        !rate("range_garble_rate", f.range_garble_rate) || !rate("split_rate", f.split_rate))
+      return false;
+    if (!(f.reflection_azimuth_min_deg >= 0.0 && f.reflection_azimuth_min_deg <= f.reflection_azimuth_max_deg &&
+          f.reflection_azimuth_max_deg <= 180.0))
+      return Fail(error, "faults.reflection_azimuth_deg", f.reflection_azimuth_max_deg,
+                  "must be [min, max] with 0 <= min <= max <= 180");
+    if (!(f.reflection_range_m >= 0.0 && f.reflection_range_m <= 1e5))
+      return Fail(error, "faults.reflection_range_m", f.reflection_range_m, "must be in [0, 100000]");
+    if (!(f.range_garble_min_m >= 0.0 && f.range_garble_min_m <= f.range_garble_max_m && f.range_garble_max_m <= 1e5))
+      return Fail(error, "faults.range_garble_m", f.range_garble_max_m,
+                  "must be [min, max] with 0 <= min <= max <= 100000");
+    if (!(f.split_range_min_m >= 0.0 && f.split_range_min_m <= f.split_range_max_m && f.split_range_max_m <= 1e5))
+      return Fail(error, "faults.split_range_m", f.split_range_max_m,
+                  "must be [min, max] with 0 <= min <= max <= 100000");
+    if (!(f.split_azimuth_max_deg >= 0.0 && f.split_azimuth_max_deg <= 10.0))
+      return Fail(error, "faults.split_azimuth_max_deg", f.split_azimuth_max_deg, "must be in [0, 10]");
   }
 
   std::set<std::string> ft_ids;

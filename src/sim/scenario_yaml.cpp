@@ -184,6 +184,17 @@ void ParseRadar(Map& m, SimRadar* r) {
     r->bias_rate.azimuth_bias_rad = rate.Num("azimuth_bias_deg_per_s", 0.0) * kDegToRad;
     rate.Done();
   }
+  const auto steps = m.Seq("bias_steps");
+  for (std::size_t k = 0; k < steps.size(); ++k) {
+    Map o(steps[k], Index(m.Key("bias_steps"), k), &m.source());
+    SimRadar::BiasStep st;
+    st.time_s = o.NumReq("time_s");
+    st.delta.range_bias_m = o.Num("range_bias_m", 0.0);
+    st.delta.range_gain = o.Num("range_gain", 0.0);
+    st.delta.azimuth_bias_rad = o.Num("azimuth_bias_deg", 0.0) * kDegToRad;
+    o.Done();
+    r->bias_steps.push_back(st);
+  }
   const auto outages = m.Seq("outages");
   for (std::size_t k = 0; k < outages.size(); ++k) {
     Map o(outages[k], Index(m.Key("outages"), k), &m.source());
@@ -383,6 +394,20 @@ ScenarioFile ParseScenarioFile(const std::string& yaml_text, const std::string& 
     }
     Map random = top.Sub("random_aircraft");
     ParseRandom(random, &sc.random_aircraft);
+    if (top.Has("faults")) {
+      Map f = top.Sub("faults");
+      FaultOptions& fo = sc.faults;
+      fo.reflection_rate = f.Num("reflection_rate", fo.reflection_rate);
+      f.Range("reflection_azimuth_deg", &fo.reflection_azimuth_min_deg, &fo.reflection_azimuth_max_deg);
+      fo.reflection_range_m = f.Num("reflection_range_m", fo.reflection_range_m);
+      fo.misassociation_rate = f.Num("misassociation_rate", fo.misassociation_rate);
+      fo.range_garble_rate = f.Num("range_garble_rate", fo.range_garble_rate);
+      f.Range("range_garble_m", &fo.range_garble_min_m, &fo.range_garble_max_m);
+      fo.split_rate = f.Num("split_rate", fo.split_rate);
+      f.Range("split_range_m", &fo.split_range_min_m, &fo.split_range_max_m);
+      fo.split_azimuth_max_deg = f.Num("split_azimuth_max_deg", fo.split_azimuth_max_deg);
+      f.Done();
+    }
     Map service = top.Sub("service");
     top.Done();
     // Scenario rules first: the service's loader would name radar errors

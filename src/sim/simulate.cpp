@@ -22,6 +22,9 @@ namespace {
 constexpr double kTwoPi = 2.0 * kPi;
 
 
+// lo + (hi − lo)·u for a u already drawn.
+double Uniform1(double u, double lo, double hi) { return lo + (hi - lo) * u; }
+
 // (−π, π]
 double WrapPi(double a) {
   a = WrapTwoPi(a);
@@ -85,6 +88,60 @@ std::vector<Leg> RandomLegs(const RandomAircraft& ra, const AircraftSpec& spec, 
     }
   }
   return legs;
+}
+
+// The fault injection of one plot (FaultOptions): always the same draws per
+// plot, whatever happens, so that a rate changes which plots are faulty and
+// nothing else. Modifies *plot (mis-association, garbled range) or appends
+// an extra plot (reflection, split).
+void InjectFaults(const FaultOptions& f, const RadarSite& site, double scan_period_s, AircraftIndex n_traffic,
+                  std::mt19937_64* g, Plot* plot, PlotTruth* truth, std::vector<Plot>* raw,
+                  std::vector<PlotTruth>* raw_truth, std::array<std::int64_t, 5>* count) {
+  double u[12];
+  for (double& x : u) x = U01(*g);
+  auto sign = [](double x) { return x < 0.5 ? -1.0 : 1.0; };
+  const bool traffic = plot->aircraft < n_traffic;
+  auto extra = [&](double dt, double dr, double daz, PlotFault kind) {
+    Plot p = *plot;
+    p.time_s += dt;
+    p.range_m += dr;
+    p.azimuth_rad = WrapTwoPi(p.azimuth_rad + daz);
+    if (!(p.range_m > 0.0) || p.range_m > site.max_range_m) return;
+    PlotTruth t = *truth;
+    t.fault = kind;
+    raw->push_back(p);
+    raw_truth->push_back(t);
+    ++(*count)[static_cast<int>(kind)];
+  };
+  if (traffic && u[0] < f.reflection_rate) {
+    const double daz = sign(u[1]) * Uniform1(u[2], f.reflection_azimuth_min_deg, f.reflection_azimuth_max_deg) * kDegToRad;
+    // The antenna (clockwise) meets the false azimuth daz/2π of a turn later.
+    extra(daz / kTwoPi * scan_period_s, Uniform1(u[3], -f.reflection_range_m, f.reflection_range_m), daz,
+          PlotFault::kReflection);
+  }
+  if (traffic && u[4] < f.split_rate) {
+    extra(0.05 * u[5], sign(u[6]) * Uniform1(u[7], f.split_range_min_m, f.split_range_max_m),
+          sign(u[8]) * f.split_azimuth_max_deg * kDegToRad * u[9], PlotFault::kSplit);
+  }
+  if (traffic && u[10] < f.range_garble_rate) {
+    const double r = u[11] < 0.5 ? -1.0 : 1.0;
+    const double mag = Uniform1(2.0 * std::abs(u[11] - 0.5), f.range_garble_min_m, f.range_garble_max_m);
+    const double rm = plot->range_m + r * mag;
+    if (rm > 0.0 && rm <= site.max_range_m) {
+      plot->range_m = rm;
+      truth->fault = PlotFault::kRangeGarble;
+      ++(*count)[static_cast<int>(PlotFault::kRangeGarble)];
+    }
+  }
+  // Drawn apart: the other identity is a second draw only when needed.
+  const double um = U01(*g), uw = U01(*g);
+  if (traffic && n_traffic > 1 && um < f.misassociation_rate && truth->fault == PlotFault::kNone) {
+    auto other = static_cast<AircraftIndex>(uw * (n_traffic - 1));
+    if (other >= plot->aircraft) ++other;
+    plot->aircraft = std::min<AircraftIndex>(other, n_traffic - 1);
+    truth->fault = PlotFault::kMisassociation;
+    ++(*count)[static_cast<int>(PlotFault::kMisassociation)];
+  }
 }
 
 }  // namespace
@@ -195,6 +252,7 @@ SimOutput Simulate(const Scenario& sc, std::uint64_t seed) {
     out.options.network.radars.push_back(r.site);
     out.radar_biases.push_back(r.bias);
     out.radar_bias_rates.push_back(r.bias_rate);
+    out.radar_bias_steps.push_back(r.bias_steps);
   }
   const std::size_t first_ft = out.aircraft.size() - sc.fixed_transponders.size();
   for (std::size_t f = 0; f < sc.fixed_transponders.size(); ++f) {
@@ -226,6 +284,10 @@ SimOutput Simulate(const Scenario& sc, std::uint64_t seed) {
   raw.reserve(static_cast<std::size_t>(expected * n_aircraft * 0.6) + 16);
   raw_truth.reserve(raw.capacity());
 
+  const FaultOptions& faults = sc.faults;
+  // Mis-associations take the identity of another traffic aircraft (never a
+  // fixed transponder's: the service knows those).
+  const auto n_traffic = static_cast<AircraftIndex>(out.aircraft.size() - sc.fixed_transponders.size());
   for (RadarIndex ri = 0; ri < n_radars; ++ri) {
     const SimRadar& radar = sc.radars[ri];
     const RadarSite& site = radar.site;
@@ -248,6 +310,8 @@ SimOutput Simulate(const Scenario& sc, std::uint64_t seed) {
       if (!(hi > lo)) continue;
       std::mt19937_64 g = Stream(seed, kStreamPlots, static_cast<std::uint64_t>(ri),
                                  static_cast<std::uint64_t>(ai));
+      std::mt19937_64 gf = Stream(seed, kStreamFaults, static_cast<std::uint64_t>(ri),
+                                  static_cast<std::uint64_t>(ai));
       std::normal_distribution<double> normal(0.0, 1.0);
       const auto k_lo = static_cast<std::int64_t>(std::floor(lo / P + phi));
       const auto k_hi = static_cast<std::int64_t>(std::ceil(hi / P + phi));
@@ -294,7 +358,10 @@ SimOutput Simulate(const Scenario& sc, std::uint64_t seed) {
         // Paper eqs (1)–(2).
         const double n_r = sigma_r * z_r;
         const double n_t = sigma_t * z_t;
-        const RadarBias bt = RadarBias::FromVec(b.vec() + radar.bias_rate.vec() * t);  // drift (ramp tests)
+        Vec3 bv = b.vec() + radar.bias_rate.vec() * t;  // drift (ramp tests)
+        for (const SimRadar::BiasStep& s : radar.bias_steps)
+          if (t >= s.time_s) bv += s.delta.vec();  // steps (jump tests)
+        const RadarBias bt = RadarBias::FromVec(bv);
         const double Rm = (1.0 + bt.range_gain) * R + bt.range_bias_m + spec.transponder_bias_m + n_r;
         const double theta_m = WrapTwoPi(theta + bt.azimuth_bias_rad + n_t);
         if (!(Rm > 0.0) || Rm > site.max_range_m) continue;  // instrumented range
@@ -306,8 +373,10 @@ SimOutput Simulate(const Scenario& sc, std::uint64_t seed) {
         plot.azimuth_rad = theta_m;
         plot.aircraft = ai;
         plot.flight_level = spec.flight_level;
+        PlotTruth truth{st.p, st.v, R, theta, n_r, n_t};
+        if (faults.any()) InjectFaults(faults, site, P, n_traffic, &gf, &plot, &truth, &raw, &raw_truth, &out.faults);
         raw.push_back(plot);
-        raw_truth.push_back(PlotTruth{st.p, st.v, R, theta, n_r, n_t});
+        raw_truth.push_back(truth);
       }
     }
   }
@@ -387,7 +456,11 @@ SimOutput Simulate(const Scenario& sc, std::uint64_t seed) {
 
 RadarBias TrueRadarBias(const SimOutput& out, const Scenario& scenario, RadarIndex r, TimeS t) {
   const Vec3 rate = r < static_cast<RadarIndex>(out.radar_bias_rates.size()) ? out.radar_bias_rates[r].vec() : Vec3::Zero();
-  return RadarBias::FromVec(out.radar_biases[r].vec() + rate * (t - scenario.start_time_s));
+  Vec3 b = out.radar_biases[r].vec() + rate * (t - scenario.start_time_s);
+  if (r < static_cast<RadarIndex>(out.radar_bias_steps.size()))
+    for (const SimRadar::BiasStep& s : out.radar_bias_steps[r])
+      if (t - scenario.start_time_s >= s.time_s) b += s.delta.vec();
+  return RadarBias::FromVec(b);
 }
 
 }  // namespace ssrbias::sim

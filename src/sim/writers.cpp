@@ -288,7 +288,11 @@ std::string TruthJson(const SimOutput& out) {
   std::string j = "{\n  \"radars\": {";
   const auto& radars = out.options.network.radars;
   for (std::size_t r = 0; r < radars.size(); ++r) {
-    const RadarBias& b = out.radar_biases[r];
+    // With bias steps: the biases after the last step (what the estimator
+    // must end at); the steps are listed below.
+    RadarBias b = out.radar_biases[r];
+    if (r < out.radar_bias_steps.size())
+      for (const SimRadar::BiasStep& s : out.radar_bias_steps[r]) b = RadarBias::FromVec(b.vec() + s.delta.vec());
     j += r == 0 ? "\n" : ",\n";
     j += "    " + JsonString(radars[r].id) + ": {\"range_bias_m\": " + Shortest(b.range_bias_m) +
          ", \"range_gain\": " + Shortest(b.range_gain) +
@@ -302,7 +306,26 @@ std::string TruthJson(const SimOutput& out) {
          ": {\"bias_m\": " + Shortest(out.transponder_bias_m[a]) +
          ", \"sigma_m\": 0, \"plots\": " + std::to_string(out.aircraft[a].plots) + "}";
   }
-  j += "\n  },\n  \"counts\": {\"plots\": " + std::to_string(out.plots.size()) +
+  j += "\n  },\n  \"bias_steps\": [";
+  bool first_step = true;
+  for (std::size_t r = 0; r < out.radar_bias_steps.size(); ++r) {
+    for (const SimRadar::BiasStep& s : out.radar_bias_steps[r]) {
+      j += first_step ? "\n" : ",\n";
+      first_step = false;
+      const RadarBias& b0 = out.radar_biases[r];
+      j += "    {\"radar\": " + JsonString(radars[r].id) + ", \"time_s\": " + Shortest(s.time_s) +
+           ", \"range_bias_m\": " + Shortest(s.delta.range_bias_m) + ", \"range_gain\": " +
+           Shortest(s.delta.range_gain) + ", \"azimuth_bias_deg\": " + Digits15(s.delta.azimuth_bias_rad * kRadToDeg) +
+           ", \"before\": {\"range_bias_m\": " + Shortest(b0.range_bias_m) + ", \"range_gain\": " +
+           Shortest(b0.range_gain) + ", \"azimuth_bias_deg\": " + Digits15(b0.azimuth_bias_rad * kRadToDeg) + "}}";
+    }
+  }
+  j += first_step ? "]" : "\n  ]";
+  j += ",\n  \"faults\": {\"reflections\": " + std::to_string(out.faults[1]) +
+       ", \"misassociations\": " + std::to_string(out.faults[2]) +
+       ", \"range_garbles\": " + std::to_string(out.faults[3]) + ", \"splits\": " + std::to_string(out.faults[4]) +
+       "}";
+  j += ",\n  \"counts\": {\"plots\": " + std::to_string(out.plots.size()) +
        ", \"tracks\": " + std::to_string(out.tracks.size()) +
        ", \"aircraft\": " + std::to_string(out.aircraft.size()) + "},\n";
   j += "  \"seed\": " + std::to_string(out.seed) + "\n}\n";

@@ -18,6 +18,7 @@ enum StreamTag : std::uint64_t {
   kStreamPlots = 3,   ///< detection and noise of a radar–aircraft (a = radar, b = aircraft)
   kStreamTracks = 4,  ///< track-feed noise of an aircraft (a = aircraft)
   kStreamVertical = 11,  ///< vertical profile of a random aircraft, wgs84 (a = aircraft)
+  kStreamFaults = 12,    ///< fault injection of a radar–aircraft (a = radar, b = aircraft)
 };
 
 constexpr std::uint64_t SplitMix64(std::uint64_t x) {

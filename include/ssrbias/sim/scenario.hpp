@@ -48,6 +48,13 @@ struct SimRadar {
   /// Drift of the true biases per second: at scenario time t the radar's
   /// biases are bias + bias_rate·t (bias-ramp tests; default: constant).
   RadarBias bias_rate{0.0, 0.0, 0.0};
+  /// Steps of the true biases (maintenance, a changed range offset): from
+  /// time_s on, the radar's biases are bias + the sum of the steps so far.
+  struct BiasStep {
+    double time_s = 0.0;  ///< scenario-relative
+    RadarBias delta{0.0, 0.0, 0.0};
+  };
+  std::vector<BiasStep> bias_steps;
 };
 
 /// A fixed transponder (site monitor) at a surveyed position: a stationary
@@ -115,6 +122,37 @@ struct RandomAircraft {
   int first_track_id = 5001;
 };
 
+/// Faulty plots, as real plot streams have them (robustness tests). Each rate
+/// is the probability per generated plot; 0 (default) = none, and the clean
+/// plots are then exactly those of a run without the section (the faults
+/// draw from their own random stream, kStreamFaults).
+struct FaultOptions {
+  /// Reflection (multipath false target): an extra plot with the aircraft's
+  /// identity at azimuth ± U(azimuth_deg) and range + U(−range_m, range_m);
+  /// it is time-stamped when the antenna points at its (false) azimuth.
+  double reflection_rate = 0.0;
+  double reflection_azimuth_min_deg = 5.0;
+  double reflection_azimuth_max_deg = 40.0;
+  double reflection_range_m = 3000.0;
+  /// Mis-association: the plot carries another aircraft's identity (a
+  /// duplicate Mode 3/A code, a tracker identity swap).
+  double misassociation_rate = 0.0;
+  /// Garbled range: range ± U(range_garble_min_m, range_garble_max_m).
+  double range_garble_rate = 0.0;
+  double range_garble_min_m = 2000.0;
+  double range_garble_max_m = 8000.0;
+  /// Split plot: a second plot of the aircraft in the same scan, 0–50 ms
+  /// later, range ± U(split_range_min_m, split_range_max_m), azimuth ±
+  /// U(0, split_azimuth_max_deg).
+  double split_rate = 0.0;
+  double split_range_min_m = 200.0;
+  double split_range_max_m = 1000.0;
+  double split_azimuth_max_deg = 0.3;
+  [[nodiscard]] bool any() const {
+    return reflection_rate > 0.0 || misassociation_rate > 0.0 || range_garble_rate > 0.0 || split_rate > 0.0;
+  }
+};
+
 /// Which identity/Mode C columns the plots carry (all aircraft).
 struct Columns {
   bool track_id = true;
@@ -130,6 +168,7 @@ struct Scenario {
   /// Site monitors; simulated as stationary aircraft after the random ones.
   std::vector<SimFixedTransponder> fixed_transponders;
   Columns columns;
+  FaultOptions faults;
 
   TimeS start_time_s = 0.0;  ///< data time of scenario time 0 (e.g. time of day)
   double duration_s = 600.0;

@@ -20,6 +20,7 @@
 #include "ssrbias/core/types.hpp"
 #include "ssrbias/sim/scenario.hpp"
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -35,6 +36,9 @@ struct SimAircraft {
   std::int64_t plots = 0;  ///< plots generated
 };
 
+/// What the fault injection did to a plot (FaultOptions).
+enum class PlotFault : std::uint8_t { kNone = 0, kReflection, kMisassociation, kRangeGarble, kSplit };
+
 /// Truth of one plot (parallel to SimOutput::plots).
 struct PlotTruth {
   Vec2 p = Vec2::Zero();   ///< true position at the plot time
@@ -43,6 +47,7 @@ struct PlotTruth {
   double azimuth_rad = 0.0;  ///< true azimuth θ
   double noise_range_m = 0.0;    ///< n_R drawn
   double noise_azimuth_rad = 0.0;  ///< n_θ drawn
+  PlotFault fault = PlotFault::kNone;
 };
 
 struct SimOutput {
@@ -68,6 +73,9 @@ struct SimOutput {
   // Truth.
   std::vector<RadarBias> radar_biases;     ///< by RadarIndex, at scenario time 0
   std::vector<RadarBias> radar_bias_rates;  ///< by RadarIndex, per second (SimRadar::bias_rate)
+  std::vector<std::vector<SimRadar::BiasStep>> radar_bias_steps;  ///< by RadarIndex (SimRadar::bias_steps)
+  /// Faulty plots generated, by PlotFault (index 0 unused).
+  std::array<std::int64_t, 5> faults{};
   std::vector<double> transponder_bias_m;  ///< by AircraftIndex
   std::uint64_t seed = 0;
 };
@@ -84,7 +92,8 @@ std::vector<SimAircraft> ResolveAircraft(const Scenario& scenario, std::uint64_t
 /// Runs the scenario. Throws std::invalid_argument if !scenario.Validate().
 SimOutput Simulate(const Scenario& scenario, std::uint64_t seed);
 
-/// True biases of radar r at data time t (radar_biases + rates·(t − start)).
+/// True biases of radar r at data time t (radar_biases + rates·(t − start)
+/// + the steps at or before t).
 RadarBias TrueRadarBias(const SimOutput& out, const Scenario& scenario, RadarIndex r, TimeS t);
 
 }  // namespace ssrbias::sim
