@@ -22,6 +22,7 @@ add_library(ssrbias_core
   cramer_rao.cpp
   network_filter.cpp
   plot_group.cpp
+  plot_screen.cpp
   radar_filter.cpp
   fixed_transponder.cpp
   network_cramer_rao.cpp

@@ -100,7 +100,6 @@ bool AircraftTable::Velocity(AircraftIndex a, TimeS t_mid, Vec2* v, double* var)
 
 void AircraftTable::UpdateOwnVelocity(AircraftIndex a, const Plot& plot, const RadarBias& bias) {
   Aircraft& ac = state_[a];
-  if (TrackRecent(ac, plot.time_s)) return;
   const RadarSite& site = ctx_.site(plot.radar);
   // Corrected position of this plot (radar biases only).
   double rc, ac_az;
@@ -143,6 +142,27 @@ void AircraftTable::UpdateOwnVelocity(AircraftIndex a, const Plot& plot, const R
     Pm = 0.5 * (Pn + Pn.transpose());
   }
   ac.kf_n++;
+}
+
+bool AircraftTable::PredictPosition(AircraftIndex a, TimeS t, Vec2* p, Mat2* P) const {
+  if (a < 0 || static_cast<std::size_t>(a) >= state_.size()) return false;
+  const Aircraft& ac = state_[a];
+  if (!ac.kf_init || ac.kf_n < 2) return false;
+  const double dt = t - ac.kf_t;
+  if (!(std::abs(dt) <= kTrackMaxAgeS)) return false;
+  Vec2 v;
+  double var_v = 0.0;
+  if (!Velocity(a, ac.kf_t + 0.5 * dt, &v, &var_v)) {
+    v = ac.kf_v;
+    var_v = 0.5 * (ac.kf_P[0](1, 1) + ac.kf_P[1](1, 1));
+  }
+  *p = ac.kf_p + v * dt;
+  const double am = 0.5 * kOwnAccel * dt * dt;
+  P->setZero();
+  (*P)(0, 0) = ac.kf_P[0](0, 0);
+  (*P)(1, 1) = ac.kf_P[1](0, 0);
+  P->diagonal().array() += var_v * dt * dt + am * am;
+  return true;
 }
 
 void AircraftTable::Save(StateOut* out) const {

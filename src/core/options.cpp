@@ -113,6 +113,13 @@ bool EstimationOptions::Validate(std::string* error) const {
   if (!(late_tolerance_s >= 0.0 && late_tolerance_s <= clock_window_s))
     return Fail(error, p + "late_tolerance_s", late_tolerance_s, "must be in [0, clock_window_s]");
   if (!InRange(error, p + "fixed_transponder_range_gain_sigma", fixed_transponder_range_gain_sigma, limits::kFixedRangeGainSigma)) return false;
+  if (!InRange(error, p + "plot_check_chi2", plot_check_chi2, limits::kPlotCheckChi2)) return false;
+  if (!InRange(error, p + "plot_check_floor_m", plot_check_floor_m, limits::kPlotCheckFloorM)) return false;
+  if (!InRange(error, p + "huber_k", huber_k, limits::kHuberK)) return false;
+  if (!InRange(error, p + "jump_threshold", jump_threshold, limits::kJumpThreshold)) return false;
+  if (!InRange(error, p + "jump_inflation", jump_inflation, limits::kJumpInflation)) return false;
+  if (consistency_blocks < 1 || consistency_blocks > 1000)
+    return Fail(error, p + "consistency_blocks", consistency_blocks, "must be in [1, 1000]");
   if (coupling == Coupling::kNetwork) {
     if (scheme != 4) return Fail(error, p + "coupling", "network", "applies to scheme 4 only");
     if (estimator != Estimator::kMse)

@@ -14,6 +14,7 @@
 #include "ssrbias/core/pair_filter_bank.hpp"
 #include "ssrbias/core/pipeline_context.hpp"
 #include "ssrbias/core/plot_intake.hpp"
+#include "ssrbias/core/plot_screen.hpp"
 #include "ssrbias/core/publication.hpp"
 #include "ssrbias/core/radar_pairs.hpp"
 #include "ssrbias/core/state_stream.hpp"
@@ -132,6 +133,11 @@ struct Pipeline::Impl {
     }
     aircraft.Seen(plot.aircraft, plot.time_s);
     transponders.filter().CountPlot(plot.aircraft);
+    switch (screen.Judge(plot.aircraft, plot, Vec2(o->x_m, o->y_m))) {
+      case PlotScreen::Verdict::kUse: break;
+      case PlotScreen::Verdict::kKinematicOutlier: counters.plots_kinematic_outlier++; return Reject::kNone;
+      case PlotScreen::Verdict::kSameScan: counters.plots_same_scan++; return Reject::kNone;
+    }
     bank->AddPlot(plot.aircraft, cur);
     aircraft.UpdateOwnVelocity(plot.aircraft, plot, publication.table().bias[plot.radar]);
     return Reject::kNone;
@@ -237,6 +243,7 @@ struct Pipeline::Impl {
     transponders.Ensure(n);
     bank->EnsureAircraft(n);
     fixed.Ensure(n);
+    screen.Ensure(n);
   }
 
   bool OnTrack(const TrackState& t) {
@@ -304,6 +311,7 @@ struct Pipeline::Impl {
   static constexpr const char* kSectionPublication = "publication";
   static constexpr const char* kSectionAircraft = "aircraft_table";
   static constexpr const char* kSectionTransponders = "transponders";
+  static constexpr const char* kSectionScreen = "plot_screen";
   static constexpr const char* kSectionFixed = "fixed_transponders";
   [[nodiscard]] const char* BankSection() const {
     return options.estimation.UsesNetworkFilter() ? "bank.network" : "bank.pair";
@@ -357,6 +365,10 @@ struct Pipeline::Impl {
     {
       StateOut o = section(kSectionAircraft);
       aircraft.Save(&o);
+    }
+    {
+      StateOut o = section(kSectionScreen);
+      screen.Save(&o);
     }
     {
       StateOut o = section(kSectionTransponders);
@@ -422,6 +434,8 @@ struct Pipeline::Impl {
              }) &&
         load(kSectionPublication, [&](StateIn* in) { return publication.Load(in); }) &&
         load(kSectionAircraft, [&](StateIn* in) { return aircraft.Load(in); }) &&
+        // Absent from checkpoints written before the screen: it starts empty.
+        (find(kSectionScreen) == nullptr || load(kSectionScreen, [&](StateIn* in) { return screen.Load(in); })) &&
         load(kSectionTransponders, [&](StateIn* in) { return transponders.Load(in, pairs.size()); }) &&
         load(BankSection(), [&](StateIn* in) { return bank->Load(in); }) &&
         load(kSectionFixed, [&](StateIn* in) { return fixed.Load(in); });
@@ -478,6 +492,7 @@ struct Pipeline::Impl {
   Counters counters;
   PlotIntake intake;
   AircraftTable aircraft;
+  PlotScreen screen{ctx, aircraft};
   TransponderDelays transponders;
   Publication publication;
   Corrector corrector;

@@ -627,6 +627,16 @@ const Table<EstimationOptions>& EstimationTable() {
           {{"centralised", FixedTransponderMode::kCentralised}, {"distributed", FixedTransponderMode::kDistributed}}),
       RealKey("fixed_transponder_range_gain_sigma", &E::fixed_transponder_range_gain_sigma,
               limits::kFixedRangeGainSigma),
+      RealKey("plot_check_chi2", &E::plot_check_chi2, limits::kPlotCheckChi2),
+      RealKey("plot_check_floor_m", &E::plot_check_floor_m, limits::kPlotCheckFloorM),
+      BoolKey("one_plot_per_scan", &E::one_plot_per_scan),
+      ChoiceKey<E, E::RobustLoss>("robust_loss", &E::robust_loss,
+                                  {{"none", E::RobustLoss::kNone}, {"huber", E::RobustLoss::kHuber}}),
+      RealKey("huber_k", &E::huber_k, limits::kHuberK),
+      BoolKey("jump_detection", &E::jump_detection),
+      RealKey("jump_threshold", &E::jump_threshold, limits::kJumpThreshold),
+      RealKey("jump_inflation", &E::jump_inflation, limits::kJumpInflation),
+      IntKey("consistency_blocks", &E::consistency_blocks, 1, 1000),
   };
   return t;
 }

@@ -86,6 +86,11 @@ Figures Measure(const sim::Scenario& sc, int runs, std::uint64_t seed0,
     const Counters& c = p.counters();
     f.counters.pairs += c.pairs;
     f.counters.pairs_gated += c.pairs_gated;
+    f.counters.plots_in += c.plots_in;
+    f.counters.plots_kinematic_outlier += c.plots_kinematic_outlier;
+    f.counters.plots_same_scan += c.plots_same_scan;
+    f.counters.pairs_downweighted += c.pairs_downweighted;
+    f.counters.bias_jumps += c.bias_jumps;
     for (int r = 0; r < n; ++r) {
       const RadarEstimate& e = p.radar_estimate(r);
       EXPECT_EQ(e.status, EstimateStatus::kValid) << "run " << run << " radar " << r;
@@ -106,26 +111,39 @@ Figures Measure(const sim::Scenario& sc, int runs, std::uint64_t seed0,
 void Print(const char* what, const Figures& f) {
   std::printf("%s (%d runs): NEES %.2f, worst RMS(error/sigma) %.2f, worst share beyond 3 sigma %.3f\n", what,
               f.runs, f.nees, f.worst_rms_z(), f.worst_share3());
+  const Counters& c = f.counters;
+  std::printf("  per run: plots %.0f, kinematic outliers %.1f, same scan %.1f, pairs %.0f, gated %.1f, "
+              "downweighted %.1f, jumps %.2f\n",
+              c.plots_in / double(f.runs), c.plots_kinematic_outlier / double(f.runs),
+              c.plots_same_scan / double(f.runs), c.pairs / double(f.runs), c.pairs_gated / double(f.runs),
+              c.pairs_downweighted / double(f.runs), c.bias_jumps / double(f.runs));
   for (std::size_t i = 0; i < f.z2.size(); ++i)
     std::printf("  R%zu %-6s RMS(error/sigma) %.2f  beyond 3 sigma %.3f  RMSE %.4g\n", i / 3 + 1, kTerm[i % 3],
                 f.rms_z(i), f.share3(i), f.rmse(i));
 }
 
-void Before(PipelineOptions* o) { (void)o; }
+// The estimator as it was before issue 10: every robust defence off.
+void Off(PipelineOptions* o) {
+  EstimationOptions& e = o->estimation;
+  e.plot_check_chi2 = 0.0;
+  e.one_plot_per_scan = false;
+  e.robust_loss = EstimationOptions::RobustLoss::kNone;
+  e.jump_detection = false;
+}
+void On(PipelineOptions* o) { (void)o; }
 
-TEST(RobustMonteCarlo, MeasureTwoRadars) {
-  const sim::Scenario sc = Load("faults_2radar.yaml");
+void Compare(const char* name, const char* file, std::uint64_t seed0) {
+  const sim::Scenario sc = Load(file);
   const int runs = Runs();
-  Print("2 radars, faulty", Measure(sc, runs, 10000, Before));
-  Print("2 radars, clean", Measure(Clean(sc), runs, 10000, Before));
+  const std::string n(name);
+  Print((n + ", faulty, robust off").c_str(), Measure(sc, runs, seed0, Off));
+  Print((n + ", faulty, robust on").c_str(), Measure(sc, runs, seed0, On));
+  Print((n + ", clean, robust off").c_str(), Measure(Clean(sc), runs, seed0, Off));
+  Print((n + ", clean, robust on").c_str(), Measure(Clean(sc), runs, seed0, On));
 }
 
-TEST(RobustMonteCarlo, MeasureFourRadars) {
-  const sim::Scenario sc = Load("faults_4radar.yaml");
-  const int runs = Runs();
-  Print("4 radars, faulty", Measure(sc, runs, 20000, Before));
-  Print("4 radars, clean", Measure(Clean(sc), runs, 20000, Before));
-}
+TEST(RobustMonteCarlo, MeasureTwoRadars) { Compare("2 radars", "faults_2radar.yaml", 10000); }
+TEST(RobustMonteCarlo, MeasureFourRadars) { Compare("4 radars", "faults_4radar.yaml", 20000); }
 
 }  // namespace
 }  // namespace ssrbias

@@ -48,9 +48,22 @@ class AircraftTable {
   /// t_mid, with its variance per axis. False when there is none yet.
   bool Velocity(AircraftIndex a, TimeS t_mid, Vec2* v, double* var) const;
 
-  /// The service's own velocity filter, with the plot corrected by the radar's
-  /// current biases (skipped while the tracker's velocity is recent).
+  /// The service's own kinematic filter, with the plot corrected by the
+  /// radar's current biases (its velocity is used while the tracker's is not
+  /// recent; its position by PredictPosition).
   void UpdateOwnVelocity(AircraftIndex a, const Plot& plot, const RadarBias& bias);
+
+  /// The aircraft's predicted position at t and its covariance, from its own
+  /// kinematic filter (with the tracker's velocity when recent): what a plot
+  /// is checked against before it is paired (PlotScreen). False when there
+  /// is no state yet or it is older than 30 s.
+  bool PredictPosition(AircraftIndex a, TimeS t, Vec2* p, Mat2* P) const;
+  /// Forget the kinematic position (the screen refused several plots in a
+  /// row: the state, not the plots, is wrong); the next plot starts it again.
+  void ForgetPosition(AircraftIndex a) {
+    state_[a].kf_init = false;
+    state_[a].kf_n = 0;
+  }
 
   /// Aircraft not seen for aircraft_timeout_s before `now`, in index order;
   /// their kinematic state is forgotten.

@@ -85,6 +85,13 @@ inline constexpr Range kClockWindowS{10.0, 86400.0};     ///< clock_window_s
 /// late_tolerance_s: [0, 86400] on its own; Validate() also bounds it by clock_window_s.
 inline constexpr Range kLateToleranceS{0.0, 86400.0};
 inline constexpr Range kFixedRangeGainSigma{1e-9, 0.1};
+// Robustness (issue 10).
+inline constexpr Range kPlotCheckChi2{0.0, 1e6};          ///< 0 = no per-plot check
+inline constexpr Range kPlotCheckFloorM{0.0, 100000.0};
+inline constexpr Range kHuberK{0.5, 100.0};               ///< in σ of the innovation
+inline constexpr Range kJumpThreshold{1.0, 1e6};
+inline constexpr Range kJumpInflation{1.0, 1e6};
+inline constexpr Range kConsistencyBlocks{1.0, 1000.0};
 // Transponder options.
 inline constexpr Range kTransponderSigmaM{1e-3, 10000.0};
 inline constexpr Range kApplyBelowSigmaM{0.0, 1e9, true};  ///< 1e9 (the default) = always apply
@@ -178,6 +185,38 @@ struct EstimationOptions {
   /// the transponder with an honest σ. 1e-4 ≈ 47 m at 474 km, the order of
   /// the tropospheric range-gain errors.
   double fixed_transponder_range_gain_sigma = 1e-4;
+
+  // ---- Robustness to faulty plots (issue 10; README "Robustness").
+  /// Per-plot check against the aircraft's own kinematic state (before any
+  /// pairing): χ² (2 dof) of the plot's corrected position against the
+  /// predicted position with covariance P_pred + R_plot + floor²·I; a plot
+  /// beyond it (a reflection, a garbled range, another aircraft's identity)
+  /// is corrected and forwarded but kept out of estimation (counted:
+  /// plots_kinematic_outlier). 0 = no check. 40 ≈ 6.3σ.
+  double plot_check_chi2 = 40.0;
+  /// σ (m, per axis) added to the check for what the kinematic state does
+  /// not model: the radars' uncorrected biases before the first estimate,
+  /// turn onsets.
+  double plot_check_floor_m = 300.0;
+  /// At most one plot per aircraft per radar per scan (half a scan period)
+  /// enters estimation; the others (split plots) are corrected and forwarded
+  /// (counted: plots_same_scan).
+  bool one_plot_per_scan = true;
+  /// Robust loss of the plot-group innovations in the block solve: huber
+  /// (weight min(1, k/√χ²) of each new member's innovation against the
+  /// group and the current estimate, full covariance; the cold-start block
+  /// iterated as IRLS) or none (least squares).
+  enum class RobustLoss { kNone, kHuber };
+  RobustLoss robust_loss = RobustLoss::kHuber;
+  double huber_k = 3.0;
+  /// Bias-jump detection per radar (CUSUM of the block's normalised
+  /// innovation statistic); on detection the radar's covariance is inflated
+  /// by jump_inflation so the filter re-converges in a few blocks.
+  bool jump_detection = true;
+  double jump_threshold = 30.0;
+  double jump_inflation = 1e4;
+  /// The per-radar consistency figure averages this many recent blocks.
+  int consistency_blocks = 10;
 
   /// true when scheme 4 runs the joint network filter (Coupling).
   [[nodiscard]] bool UsesNetworkFilter() const;

@@ -82,6 +82,11 @@ struct Counters {
   std::int64_t mode_c_implausible = 0;  ///< plots whose Mode C was not used (FL range, unreachable slant range)
   std::int64_t clock_jumps = 0;         ///< network epochs changed (NetworkClock)
   std::int64_t plots_shed = 0;          ///< corrected and kept out of estimation under overload (Pipeline::Shed)
+  // Robustness (issue 10; plot_screen.hpp): corrected and forwarded, kept out of estimation.
+  std::int64_t plots_kinematic_outlier = 0;  ///< far from its own aircraft's predicted position
+  std::int64_t plots_same_scan = 0;          ///< a second plot of the aircraft from the radar in one scan
+  std::int64_t pairs_downweighted = 0;       ///< group innovations the robust loss gave a weight < 1
+  std::int64_t bias_jumps = 0;               ///< bias jumps detected (all radars)
   [[nodiscard]] std::int64_t plots_rejected() const;
 };
 
