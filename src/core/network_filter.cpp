@@ -305,6 +305,17 @@ void NetworkFilter::Predict(const Vec3& q_per_s, double dt) {
   Refresh();
 }
 
+void NetworkFilter::Inflate(RadarIndex r, const Vec3& add) {
+  if (!(add.minCoeff() >= 0.0) || add.isZero(0.0)) return;
+  Eigen::MatrixXd Ppred = P_;
+  Ppred.diagonal().segment<3>(3 * r) += add;
+  Eigen::MatrixXd Spred;
+  if (!InvertSpdScaled(Ppred, &Spred)) return;
+  Lrr_ += Spred - S_;  // as Predict: the delays keep their conditional on the radars
+  Symmetrise(Lrr_);
+  Refresh();
+}
+
 void NetworkFilter::Update(const NetworkBlock& block, const Eigen::VectorXd& lin) {
   assert(block.complete());
   // (1) innovation of the block at the filter's state: η_k − Λ_k (x − x_lin);

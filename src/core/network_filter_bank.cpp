@@ -3,6 +3,7 @@
 // and every aircraft's delay as a nuisance parameter (DESIGN).
 #include "ssrbias/core/network_filter_bank.hpp"
 
+#include "ssrbias/core/arrow_solver.hpp"
 #include "ssrbias/core/fixed_transponder.hpp"
 #include "ssrbias/core/pipeline.hpp"
 #include "ssrbias/core/state_stream.hpp"
@@ -11,6 +12,17 @@
 #include <cmath>
 
 namespace ssrbias {
+
+double NetworkFilterBank::RobustWeight(double chi2) const {
+  if (e_.robust_loss != EstimationOptions::RobustLoss::kHuber) return 1.0;
+  const double k = e_.huber_k;
+  return chi2 > k * k ? k / std::sqrt(chi2) : 1.0;
+}
+
+Linearised NetworkFilterBank::Weighted(Linearised L, double w) {
+  if (w < 1.0) L.Rn /= w;
+  return L;
+}
 
 NetworkFilterBank::NetworkFilterBank(const BankEnvironment& env)
     : env_(env), e_(env.ctx.options.estimation), pair_block_pairs_(env.pairs.size(), 0) {
@@ -89,10 +101,20 @@ void NetworkFilterBank::AddPlot(AircraftIndex aircraft, const StoredPlot& cur) {
     Vec3 d;
     GateTerms(r, &P, &d);
     const double delay_var = slot >= 0 ? SlotVariance(ac, slot) : env_.ctx.PriorDelayVariance();
-    if (G.fused.Gate(pred, L.J, P, d, delay_var) <= e_.gate_chi2) {
-      if (env_.ctx.options.transponder.enabled) TransponderUpdateFromGroup(aircraft, G, r, L, pred, b_lin);
-      G.fused.Add(r, L, shift, q, P, d);
-      G.m[G.n++] = GroupMember{cur, shift, q};
+    const double chi2 = G.fused.Gate(pred, L.J, P, d, delay_var);
+    if (chi2 <= e_.gate_chi2) {
+      // Robust loss (Huber by reweighting): an innovation beyond k σ (in the
+      // χ² metric, full covariance) enters with weight k/√χ², its noise
+      // inflated by 1/w, so that what passes the gate has bounded influence;
+      // the information (and so the σ) is the weighted one.
+      const double w = RobustWeight(chi2);
+      if (w < 1.0) env_.counters.pairs_downweighted++;
+      const Linearised Lw = Weighted(L, w);
+      GroupPrediction pw = pred;
+      pw.R /= w;
+      if (env_.ctx.options.transponder.enabled) TransponderUpdateFromGroup(aircraft, G, r, Lw, pw, b_lin);
+      G.fused.Add(r, Lw, shift, q / w, P, d);
+      G.m[G.n++] = GroupMember{cur, shift, q, w};
       if (slot >= 0) ac.slot_radars |= 1ull << r;
       env_.counters.pairs++;  // one innovation = one measurement pair's worth
       env_.tally.pairs++;
@@ -147,7 +169,9 @@ void NetworkFilterBank::Relinearise(Group& G) const {
     Mat3 P;
     Vec3 d;
     GateTerms(p.radar, &P, &d);
-    G.fused.Add(p.radar, env_.ctx.LinearisePlot(p, env_.table.bias[p.radar], b_lin), G.m[k].shift, G.m[k].q, P, d);
+    const double w = G.m[k].w;
+    G.fused.Add(p.radar, Weighted(env_.ctx.LinearisePlot(p, env_.table.bias[p.radar], b_lin), w), G.m[k].shift,
+                G.m[k].q / w, P, d);
   }
   G.epoch = lin_epoch_;
 }
@@ -158,7 +182,8 @@ void NetworkFilterBank::ReplayBoot(const BootGroup& bg, const Eigen::VectorXd& x
   PlotGroup g;
   for (const GroupMember& m : bg.members) {
     const RadarIndex r = m.plot.radar;
-    g.Add(r, env_.ctx.LinearisePlot(m.plot, RadarBias::FromVec(x.segment<3>(3 * r)), 0.0), m.shift, m.q);
+    g.Add(r, Weighted(env_.ctx.LinearisePlot(m.plot, RadarBias::FromVec(x.segment<3>(3 * r)), 0.0), m.w), m.shift,
+          m.q / m.w);
   }
   g.Flush(bg.counted, bg.slot, block);
 }
@@ -291,6 +316,8 @@ void NetworkFilterBank::Fire(double dt, BlockReport* report, std::vector<char>* 
       env_.counters.blocks_unobservable++;
     }
   }
+  std::vector<RadarIndex> jumped;
+  if (block_.samples() > 0 && net_->initialised()) CheckConsistency(lin, *updated, report, &jumped);
   if (block_.samples() > 0) {
     net_->Update(block_, lin);
     report->pair_filters_updated = 1;
@@ -319,6 +346,14 @@ void NetworkFilterBank::Fire(double dt, BlockReport* report, std::vector<char>* 
   ft_block_.Clear();
   if (net_->initialised()) std::vector<BootGroup>().swap(boot_);
   else boot_.clear();
+  // A radar whose biases jumped: the delays learnt with its old biases are
+  // marginalised out (their information stays in the radars, exactly) and
+  // their aircraft get fresh slots; then the radar's covariance is inflated
+  // — with no delay coupled to it any more, exactly a random-walk step of its
+  // biases — so that the next blocks take its new biases.
+  for (RadarIndex r : jumped)
+    for (auto& ac : aircraft_)
+      if (ac.net_slot >= 0 && net_->slot_couples(ac.net_slot, r)) ac.reslot = true;
   // Aircraft whose delay slot's coupling filled up get a fresh slot.
   for (auto& ac : aircraft_) {
     if (!ac.reslot || ac.net_slot < 0) continue;
@@ -327,6 +362,54 @@ void NetworkFilterBank::Fire(double dt, BlockReport* report, std::vector<char>* 
     ac.reslot = false;
     ac.slot_radars = 0;
     ac.group.n = 0;  // flushed above; the next plot starts a group on the new slot
+  }
+  for (RadarIndex r : jumped) net_->Inflate(r, (e_.jump_inflation - 1.0) * net_->RadarCovariance(r).diagonal());
+  if (!jumped.empty()) ++lin_epoch_;  // the gate's cached delay variances
+}
+
+// The block alone (its own solve, diffuse radar priors) against the filter's
+// prediction, radar by radar: ν = x̂_block − x̂, S = P_block + P (each radar's
+// marginal; block and prediction are independent). χ²(3)/3 is the radar's
+// normalised innovation statistic (NIS) of the block, ≈ 1 when the model
+// fits. A step in the radar's biases makes ν the step (the block sees the
+// new biases, the prediction the old ones): a one-sided CUSUM on
+// χ² − (3 + 3) over the blocks raises the alarm past jump_threshold. On
+// alarm the radar's covariance is inflated (jump_inflation × its diagonal)
+// so the filter takes the new biases from the
+// block and the next ones instead of drifting towards them (done in Fire,
+// after this block's update: see there).
+void NetworkFilterBank::CheckConsistency(const Eigen::VectorXd& lin, const std::vector<char>& updated,
+                                         BlockReport* report, std::vector<RadarIndex>* jumped) {
+  const int n = env_.ctx.n_radars;
+  if (health_.size() != static_cast<std::size_t>(n)) health_.assign(n, Health{});
+  Eigen::VectorXd delta;
+  Eigen::MatrixXd cov;
+  if (!SolveNetworkBlock(block_, net_->slot_prior_info(), diffuse_diag_, &delta, &cov)) return;
+  const auto window = static_cast<std::size_t>(e_.consistency_blocks);
+  for (int r = 0; r < n; ++r) {
+    if (!updated[r] || !env_.table.estimated[r]) continue;
+    const Vec3 nu = lin.segment<3>(3 * r) + delta.segment<3>(3 * r) - net_->RadarMean(r);
+    const Mat3 S = net_->RadarCovariance(r) + cov.block<3, 3>(3 * r, 3 * r);
+    Mat3 Si;
+    if (!InvertSpd3(S, &Si)) continue;
+    const double chi2 = nu.dot(Si * nu);
+    if (!std::isfinite(chi2)) continue;
+    Health& h = health_[r];
+    h.recent.push_back(chi2 / 3.0);
+    if (h.recent.size() > window) h.recent.erase(h.recent.begin(), h.recent.end() - static_cast<std::ptrdiff_t>(window));
+    double mean = 0.0;
+    for (double v : h.recent) mean += v / static_cast<double>(h.recent.size());
+    RadarReport& rr = report->radar_reports[r];
+    rr.nis = chi2 / 3.0;
+    rr.consistency = mean;
+    if (!e_.jump_detection) continue;
+    h.cusum = std::max(0.0, h.cusum + chi2 - 6.0);
+    if (h.cusum > e_.jump_threshold) {
+      rr.jump = true;
+      env_.counters.bias_jumps++;
+      h.cusum = 0.0;
+      jumped->push_back(r);
+    }
   }
 }
 
@@ -423,7 +506,14 @@ void NetworkFilterBank::Save(StateOut* out) const {
       PutPlot(out, G.m[k].plot);
       out->PutMatrix(G.m[k].shift);
       out->Put(G.m[k].q);
+      out->Put(G.m[k].w);
     }
+  }
+  out->PutInt(static_cast<std::int64_t>(health_.size()));
+  for (const Health& h : health_) {
+    out->Put(h.cusum);
+    out->PutInt(static_cast<std::int64_t>(h.recent.size()));
+    for (double v : h.recent) out->Put(v);
   }
 }
 
@@ -448,9 +538,21 @@ bool NetworkFilterBank::Load(StateIn* in) {
       GetPlot(in, n, &G.m[k].plot);
       in->GetFinite(G.m[k].shift);
       G.m[k].q = in->Get();
+      G.m[k].w = in->Get();
+      if (!(G.m[k].w > 0.0 && G.m[k].w <= 1.0)) return false;
     }
     if (!in->ok() || !slot_ok(ac.net_slot) || !slot_ok(G.slot)) return false;
     ac.slot_var_epoch = 0;
+  }
+  const auto n_health = static_cast<std::size_t>(in->GetInt(0, n));
+  if (!in->ok()) return false;
+  health_.assign(n_health, Health{});
+  for (Health& h : health_) {
+    h.cusum = in->Get();
+    const auto m = static_cast<std::size_t>(in->GetInt(0, 1000));
+    if (!in->ok() || !(h.cusum >= 0.0)) return false;
+    h.recent.resize(m);
+    for (double& v : h.recent) v = in->Get();
   }
   // The open groups linearised at the restored corrections and delays, as
   // their first use after the block would (the publication is loaded first).

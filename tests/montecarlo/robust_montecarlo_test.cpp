@@ -147,3 +147,85 @@ TEST(RobustMonteCarlo, MeasureFourRadars) { Compare("4 radars", "faults_4radar.y
 
 }  // namespace
 }  // namespace ssrbias
+
+namespace ssrbias {
+namespace {
+
+// Bias jump: R1's ΔR steps by +60 m at 1200 s (block 20 closes at 1200 s;
+// the block closing at 1260 s is the first with the new bias). Per run: the
+// first block after the step whose report flags R1's jump (detection delay
+// in blocks), the first block from which every radar's three terms stay
+// within 3σ of the post-step truth (re-convergence), and any other alarm
+// (false alarm).
+struct StepFigures {
+  int runs = 0, detected = 0, within2 = 0, reconverged4 = 0, false_alarms = 0;
+  double delay_sum = 0.0, reconv_sum = 0.0;
+  double nis_sum = 0.0;
+  int nis_n = 0;
+};
+
+StepFigures MeasureStep(const sim::Scenario& sc, int runs, std::uint64_t seed0,
+                        const std::function<void(PipelineOptions*)>& tweak) {
+  StepFigures f;
+  const double t_step = sc.start_time_s + sc.radars[0].bias_steps.at(0).time_s;
+  for (int run = 0; run < runs; ++run) {
+    const sim::SimOutput out = sim::Simulate(sc, seed0 + run);
+    PipelineOptions o = out.options;
+    tweak(&o);
+    Pipeline p(o);
+    const double T = o.estimation.block_period_s;
+    int detect_block = -1, reconv_block = -1;
+    test::Feed(out.aircraft_ids, out.plots, out.tracks, &p, [&](const BlockReport& b) {
+      const int after = static_cast<int>(std::lround((b.time_s - t_step) / T));  // 1 = first block with the new bias
+      for (std::size_t r = 0; r < b.radar_reports.size(); ++r) {
+        const RadarReport& rr = b.radar_reports[r];
+        if (std::isfinite(rr.nis) && after <= 0) {
+          f.nis_sum += rr.nis;
+          f.nis_n++;
+        }
+        if (!rr.jump) continue;
+        if (r == 0 && after >= 1 && detect_block < 0) detect_block = after;
+        else f.false_alarms++;
+      }
+      if (after < 1) return;
+      bool ok = true;
+      for (std::size_t r = 0; r < b.radars.size(); ++r) {
+        const RadarEstimate& e = b.radars[r];
+        const Vec3 err = e.bias.vec() - sim::TrueRadarBias(out, sc, static_cast<RadarIndex>(r), b.time_s - 0.5 * T).vec();
+        for (int k = 0; k < 3; ++k) ok = ok && std::abs(err[k]) <= 3.0 * std::sqrt(e.covariance(k, k));
+      }
+      if (!ok) reconv_block = -1;
+      else if (reconv_block < 0) reconv_block = after;
+    });
+    f.runs++;
+    if (detect_block > 0) {
+      f.detected++;
+      f.delay_sum += detect_block;
+      if (detect_block <= 2) f.within2++;
+    }
+    if (reconv_block > 0) {
+      f.reconv_sum += reconv_block;
+      if (reconv_block <= 4) f.reconverged4++;
+    }
+  }
+  return f;
+}
+
+void PrintStep(const char* what, const StepFigures& f) {
+  std::printf("%s (%d runs): detected %d (within 2 blocks %d, mean delay %.2f blocks), re-converged within 4 "
+              "blocks %d (mean %.2f), false alarms %d; mean NIS before the step %.2f\n",
+              what, f.runs, f.detected, f.within2, f.detected ? f.delay_sum / f.detected : 0.0, f.reconverged4,
+              f.runs ? f.reconv_sum / f.runs : 0.0, f.false_alarms, f.nis_n ? f.nis_sum / f.nis_n : 0.0);
+}
+
+TEST(RobustMonteCarlo, MeasureBiasStep) {
+  const sim::Scenario sc = Load("bias_step_4radar.yaml");
+  const int runs = Runs();
+  PrintStep("step +60 m, jump detection on", MeasureStep(sc, runs, 30000, On));
+  PrintStep("step +60 m, jump detection off", MeasureStep(sc, runs, 30000, [](PipelineOptions* o) {
+              o->estimation.jump_detection = false;
+            }));
+}
+
+}  // namespace
+}  // namespace ssrbias

@@ -170,6 +170,10 @@ class NetworkFilter {
 
   /// Random-walk process noise: adds q_per_s·dt to every radar's marginal covariance.
   void Predict(const Vec3& q_per_s, double dt);
+  /// Adds `add` (≥ 0) to the diagonal of radar r's marginal covariance (a
+  /// detected bias jump: the radar's estimate loosens so that the next
+  /// blocks move it; as Predict).
+  void Inflate(RadarIndex r, const Vec3& add);
   /// Update with a block's information, linearised at radar biases lin (3N)
   /// and at the slots' current delays.
   void Update(const NetworkBlock& block, const Eigen::VectorXd& lin);

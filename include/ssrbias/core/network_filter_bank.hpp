@@ -50,6 +50,7 @@ class NetworkFilterBank final : public BlockBank {
     StoredPlot plot;
     Vec2 shift = Vec2::Zero();  ///< v·(t₀ − t)
     double q = 0.0;             ///< extrapolation variance to t₀ (per axis)
+    double w = 1.0;             ///< robust-loss weight of its innovation (noise × 1/w)
   };
   /// The aircraft's open plot group.
   struct Group {
@@ -76,6 +77,10 @@ class NetworkFilterBank final : public BlockBank {
     std::vector<GroupMember> members;
   };
 
+  /// Weight of an innovation with this χ² under the robust loss (1: none).
+  [[nodiscard]] double RobustWeight(double chi2) const;
+  /// L with its noise inflated by 1/w.
+  static Linearised Weighted(Linearised L, double w);
   void FlushGroup(Group& G);
   double SlotVariance(Aircraft& ac, int slot) const;
   void Relinearise(Group& G) const;
@@ -88,6 +93,15 @@ class NetworkFilterBank final : public BlockBank {
   int NetSlotOf(Aircraft& ac);
   void EnsureBlockSlots();
   void BootstrapNetwork(Eigen::VectorXd* lin);
+
+  /// Bias-jump detection and the consistency figure (issue 10).
+  void CheckConsistency(const Eigen::VectorXd& lin, const std::vector<char>& updated, BlockReport* report,
+                        std::vector<RadarIndex>* jumped);
+  struct Health {
+    double cusum = 0.0;
+    std::vector<double> recent;  ///< last consistency_blocks NIS values, oldest first
+  };
+  std::vector<Health> health_;
 
   BankEnvironment env_;
   const EstimationOptions& e_;

@@ -54,6 +54,14 @@ struct RadarReport {
   /// ΔR and K were not separable (a single fixed transponder, no traffic):
   /// the estimate is published with K constrained to 0 ± fixed_transponder_range_gain_sigma.
   bool range_gain_constrained = false;
+  /// Consistency (issue 10): this block's normalised innovation statistic,
+  /// χ²/3 of the block-alone estimate of the radar against the filter's
+  /// prediction with both covariances (≈ 1 when the model fits; NaN when the
+  /// block did not test it), its mean over the last consistency_blocks
+  /// blocks, and whether a bias jump was detected (CUSUM) at this block.
+  double nis = kNaN;
+  double consistency = kNaN;
+  bool jump = false;
 };
 
 /// What a block did, for each radar, published once per block.
