@@ -285,6 +285,14 @@ struct Pipeline::Impl {
     counters.blocks++;
     report.block = counters.blocks - 1;
     report.radars = publication.table().estimate;
+    for (int r = 0; r < n; ++r) {
+      const RadarReport& rr = report.radar_reports[r];
+      if (std::isfinite(rr.consistency)) health[r].consistency = rr.consistency;
+      if (rr.jump) {
+        health[r].jumps++;
+        health[r].last_jump_s = close_time;
+      }
+    }
     reports.push_back(std::move(report));
   }
 
@@ -505,6 +513,7 @@ struct Pipeline::Impl {
   TimeS data_time = -std::numeric_limits<double>::infinity();  ///< latest accepted plot time (segment)
   bool finishing = false;  ///< FireBlock called by Finish() for the partial last block
   std::vector<BlockReport> reports;  ///< fired, not yet taken
+  std::vector<RadarHealth> health = std::vector<RadarHealth>(static_cast<std::size_t>(ctx.n_radars));
   mutable bool keep_boundary = false;  ///< Checkpoint() was called: keep the boundary state
   PipelineCheckpoint boundary;         ///< the state at the last block boundary
   bool full_state = false;             ///< the last Resume restored the full state
@@ -590,6 +599,7 @@ AircraftRegistry& Pipeline::aircraft() { return impl_->registry; }
 const AircraftRegistry& Pipeline::aircraft() const { return impl_->registry; }
 const Counters& Pipeline::counters() const { return impl_->counters; }
 const RadarEstimate& Pipeline::radar_estimate(RadarIndex r) const { return impl_->publication.table().estimate[r]; }
+const std::vector<RadarHealth>& Pipeline::radar_health() const { return impl_->health; }
 std::int64_t Pipeline::blocks_fired() const { return impl_->counters.blocks; }
 
 TransponderEstimate Pipeline::transponder(AircraftIndex a) const {

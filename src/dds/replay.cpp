@@ -194,6 +194,10 @@ Counters CountersFrom(const msg::ServiceStatus& s) {
   c.pairs_no_velocity = s.pairs_no_velocity();
   c.blocks = s.blocks();
   c.blocks_unobservable = s.blocks_unobservable();
+  c.plots_kinematic_outlier = s.plots_kinematic_outlier();
+  c.plots_same_scan = s.plots_same_scan();
+  c.pairs_downweighted = s.pairs_downweighted();
+  c.bias_jumps = s.bias_jumps();
   return c;
 }
 
@@ -776,6 +780,12 @@ class ReplaySession {
     std::sort(summary.transponders.begin(), summary.transponders.end(),
               [](const auto& x, const auto& y) { return x.aircraft < y.aircraft; });
     summary.counters = CountersFrom(fin);
+    for (std::size_t r = 0; r < radars_.size(); ++r) {
+      RadarHealth h;
+      if (r < fin.radar_consistency().size()) h.consistency = fin.radar_consistency()[r];
+      if (r < fin.radar_bias_jumps().size()) h.jumps = fin.radar_bias_jumps()[r];
+      summary.health.push_back(h);
+    }
     summary.plot_file = result_.plot_file;
     summary.track_file = result_.track_file;
     io::WriteSummaryJson(options_.summary, summary);

@@ -913,6 +913,14 @@ void Service::Impl::PublishStatus(bool end_of_stream) {
   s.participants_rejected(sec.participants_rejected);
   s.security_denied(sec.denied);
   s.rejected().assign(n.rejected.begin(), n.rejected.end());
+  s.plots_kinematic_outlier(n.plots_kinematic_outlier);
+  s.plots_same_scan(n.plots_same_scan);
+  s.pairs_downweighted(n.pairs_downweighted);
+  s.bias_jumps(n.bias_jumps);
+  for (const RadarHealth& h : pipeline.radar_health()) {
+    s.radar_consistency().push_back(h.consistency);
+    s.radar_bias_jumps().push_back(h.jumps);
+  }
   if (end_of_stream) {
     const auto& radars = cfg.pipeline.network.radars;
     for (std::size_t r = 0; r < radars.size(); ++r) {

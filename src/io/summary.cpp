@@ -70,6 +70,7 @@ Summary MakeSummary(const Pipeline& pipeline, const ReadStats& plot_file, const 
   std::sort(s.transponders.begin(), s.transponders.end(),
             [](const Summary::Transponder& x, const Summary::Transponder& y) { return x.aircraft < y.aircraft; });
   s.counters = pipeline.counters();
+  s.health = pipeline.radar_health();
   s.plot_file = plot_file;
   s.track_file = track_file;
   return s;
@@ -97,6 +98,11 @@ std::string SummaryToJson(const Summary& s) {
     Number(&j, Sigma(e.covariance, kAzimuthBias) * kRadToDeg);
     j += ",\n     \"status\": ";
     String(&j, ToString(e.status));
+    const RadarHealth h = i < s.health.size() ? s.health[i] : RadarHealth{};
+    j += ", \"consistency\": ";
+    Number(&j, h.consistency);
+    j += ", \"bias_jumps\": ";
+    AppendInt(&j, h.jumps);
     j += "}";
   }
   j += s.radars.empty() ? "},\n" : "\n  },\n";
@@ -204,6 +210,14 @@ std::string SummaryToJson(const Summary& s) {
   count("pairs_no_velocity", c.pairs_no_velocity);
   j += ' ';
   count("blocks_unobservable", c.blocks_unobservable);
+  j += "\n             ";
+  count("plots_kinematic_outlier", c.plots_kinematic_outlier);
+  j += ' ';
+  count("plots_same_scan", c.plots_same_scan);
+  j += ' ';
+  count("pairs_downweighted", c.pairs_downweighted);
+  j += ' ';
+  count("bias_jumps", c.bias_jumps);
   j += "\n             \"rejected_by_reason\": {";
   bool first = true;
   for (const auto& [name, n] : reasons) {

@@ -513,6 +513,15 @@ const Rejection kRejections[] = {
     {"fixed_unknown_key", WithSection("fixed_transponders:\n  - {id: P, mode_3a: \"7776\", position: {x_m: 0, y_m: 0}, delay: 3}\n"),
      "fixed_transponders[0].delay: unknown key (did you mean fixed_transponders[0].delay_m?)"},
     {"zero_gate", WithSection("estimation: {gate_chi2: 0}\n"), "estimation.gate_chi2 = 0: must be in [1, 10000]"},
+    {"negative_plot_check", WithSection("estimation: {plot_check_chi2: -1}\n"), "estimation.plot_check_chi2 = -1: must be in [0, 1000000]"},
+    {"negative_plot_floor", WithSection("estimation: {plot_check_floor_m: -5}\n"), "estimation.plot_check_floor_m = -5: must be in [0, 100000]"},
+    {"one_plot_not_bool", WithSection("estimation: {one_plot_per_scan: sometimes}\n"), "estimation.one_plot_per_scan = sometimes: must be true or false"},
+    {"robust_loss_unknown", WithSection("estimation: {robust_loss: tukey}\n"), "estimation.robust_loss = tukey: must be one of none|huber"},
+    {"huber_k_small", WithSection("estimation: {huber_k: 0.1}\n"), "estimation.huber_k = 0.1: must be in [0.5, 100]"},
+    {"jump_detection_not_bool", WithSection("estimation: {jump_detection: 2}\n"), "estimation.jump_detection = 2: must be true or false"},
+    {"jump_threshold_zero", WithSection("estimation: {jump_threshold: 0}\n"), "estimation.jump_threshold = 0: must be in [1, 1000000]"},
+    {"jump_inflation_below_one", WithSection("estimation: {jump_inflation: 0.5}\n"), "estimation.jump_inflation = 0.5: must be in [1, 1000000]"},
+    {"consistency_blocks_zero", WithSection("estimation: {consistency_blocks: 0}\n"), "estimation.consistency_blocks = 0: must be in 1..1000"},
     {"zero_min_pairs", WithSection("estimation: {min_pairs_per_block: 0}\n"), "estimation.min_pairs_per_block = 0: must be in 1..1000000000"},
     {"condition_number_one", WithSection("estimation: {max_condition_number: 1}\n"), "estimation.max_condition_number = 1: must be in (1, 1e+15]"},
     {"negative_velocity_sigma", WithSection("estimation: {track_velocity_sigma_mps: -2}\n"), "estimation.track_velocity_sigma_mps = -2: must be in [0, 100]"},
@@ -610,7 +619,7 @@ INSTANTIATE_TEST_SUITE_P(Every, ConfigRejects, ::testing::ValuesIn(kRejections),
 // ReadsEveryKey.
 // This catches the addition; update the expected sizes with the config code.
 TEST(Config, EveryCoreOptionHasAConfigKey) {
-  EXPECT_EQ(sizeof(EstimationOptions), 224u) << "EstimationOptions changed: update src/io/config.cpp";
+  EXPECT_EQ(sizeof(EstimationOptions), 288u) << "EstimationOptions changed: update src/io/config.cpp";
   EXPECT_EQ(sizeof(TransponderOptions), 24u) << "TransponderOptions changed: update src/io/config.cpp";
   EXPECT_EQ(sizeof(RadarSite), 112u) << "RadarSite changed: update src/io/config.cpp";
   EXPECT_EQ(sizeof(NetworkOptions), 48u) << "NetworkOptions changed: update src/io/config.cpp";

@@ -27,7 +27,7 @@ namespace ssrbias {
 namespace {
 
 const char* const kTerm[3] = {"dR", "K", "dtheta"};
-constexpr int kCtestRuns = 20;
+constexpr int kCtestRuns = 30;
 
 int Runs(int def = kCtestRuns) {
   const char* s = std::getenv("SSRBIAS_ROBUST_RUNS");
@@ -132,19 +132,51 @@ void Off(PipelineOptions* o) {
 }
 void On(PipelineOptions* o) { (void)o; }
 
-void Compare(const char* name, const char* file, std::uint64_t seed0) {
+double MaxRmseRatio(const Figures& on, const Figures& off) {
+  double w = 0.0;
+  for (std::size_t i = 0; i < on.se.size(); ++i) w = std::max(w, on.rmse(i) / off.rmse(i));
+  return w;
+}
+
+// The acceptance figures on one scenario: with the robust machinery
+// (the defaults) at 3.5% faults, RMS(error/σ) ≤ 1.2 for every term and at
+// most 1% of the estimates beyond 3σ; without it the same runs are far off
+// (the test can fail); on clean data the machinery costs ≤ 5% RMSE and
+// raises no bias-jump alarm.
+void Acceptance(const char* name, const char* file, std::uint64_t seed0, double rms_bound, double share_bound) {
   const sim::Scenario sc = Load(file);
   const int runs = Runs();
   const std::string n(name);
-  Print((n + ", faulty, robust off").c_str(), Measure(sc, runs, seed0, Off));
-  Print((n + ", faulty, robust on").c_str(), Measure(sc, runs, seed0, On));
-  Print((n + ", clean, robust off").c_str(), Measure(Clean(sc), runs, seed0, Off));
-  Print((n + ", clean, robust on").c_str(), Measure(Clean(sc), runs, seed0, On));
+  const Figures f_off = Measure(sc, runs, seed0, Off);
+  const Figures f_on = Measure(sc, runs, seed0, On);
+  const Figures c_off = Measure(Clean(sc), runs, seed0, Off);
+  const Figures c_on = Measure(Clean(sc), runs, seed0, On);
+  Print((n + ", faulty, robust off").c_str(), f_off);
+  Print((n + ", faulty, robust on").c_str(), f_on);
+  Print((n + ", clean, robust off").c_str(), c_off);
+  Print((n + ", clean, robust on").c_str(), c_on);
+  const double cost = MaxRmseRatio(c_on, c_off);
+  const double radar_days = runs * static_cast<double>(sc.radars.size()) * sc.duration_s / 86400.0;
+  std::printf("%s: clean RMSE robust on / off, worst term %.4f; bias-jump alarms on clean data %lld in %.1f "
+              "radar-days\n",
+              name, cost, static_cast<long long>(c_on.counters.bias_jumps), radar_days);
+  EXPECT_LE(f_on.worst_rms_z(), rms_bound);
+  EXPECT_LE(f_on.pooled_share3(), share_bound);
+  EXPECT_GT(f_off.worst_rms_z(), 1.8);  // the faults matter: without the defences σ is far too small
+  EXPECT_LE(cost, 1.05);
+  EXPECT_EQ(c_on.counters.bias_jumps, 0);
+  EXPECT_EQ(c_on.counters.plots_kinematic_outlier, 0);  // the screen does not touch clean plots here
+  EXPECT_GT(f_on.counters.plots_kinematic_outlier, 0.8 * (f_on.counters.plots_in * 0.035));  // most faults seen
 }
 
-TEST(RobustMonteCarlo, MeasureTwoRadars) { Compare("2 radars", "faults_2radar.yaml", 10000); }
-TEST(RobustMonteCarlo, MeasureFourRadars) { Compare("4 radars", "faults_4radar.yaml", 20000); }
-
+// Bounds at the ctest run count (kCtestRuns, fixed seeds: the figures are
+// deterministic); the full-count figures are in the README (tools/robust_mc.sh).
+TEST(RobustMonteCarlo, TwoRadarsAtThreeAndAHalfPercentFaults) {
+  Acceptance("2 radars", "faults_2radar.yaml", 10000, 1.2, 0.01);
+}
+TEST(RobustMonteCarlo, FourRadarsAtThreeAndAHalfPercentFaults) {
+  Acceptance("4 radars", "faults_4radar.yaml", 20000, 1.3, 0.01);
+}
 }  // namespace
 }  // namespace ssrbias
 
@@ -203,9 +235,9 @@ StepFigures MeasureStep(const sim::Scenario& sc, int runs, std::uint64_t seed0,
       f.delay_sum += detect_block;
       if (detect_block <= 2) f.within2++;
     }
-    if (reconv_block > 0) {
+    if (reconv_block > 0 && reconv_block <= 4) {
       f.reconv_sum += reconv_block;
-      if (reconv_block <= 4) f.reconverged4++;
+      f.reconverged4++;
     }
   }
   return f;
@@ -213,18 +245,25 @@ StepFigures MeasureStep(const sim::Scenario& sc, int runs, std::uint64_t seed0,
 
 void PrintStep(const char* what, const StepFigures& f) {
   std::printf("%s (%d runs): detected %d (within 2 blocks %d, mean delay %.2f blocks), re-converged within 4 "
-              "blocks %d (mean %.2f), false alarms %d; mean NIS before the step %.2f\n",
+              "blocks %d (mean of those %.2f), false alarms %d; mean NIS before the step %.2f\n",
               what, f.runs, f.detected, f.within2, f.detected ? f.delay_sum / f.detected : 0.0, f.reconverged4,
-              f.runs ? f.reconv_sum / f.runs : 0.0, f.false_alarms, f.nis_n ? f.nis_sum / f.nis_n : 0.0);
+              f.reconverged4 ? f.reconv_sum / f.reconverged4 : 0.0, f.false_alarms, f.nis_n ? f.nis_sum / f.nis_n : 0.0);
 }
 
-TEST(RobustMonteCarlo, MeasureBiasStep) {
+// ΔR +60 m at mid-run: detected within two blocks, re-converged within four
+// (every term of every radar within 3σ of the post-step truth from then
+// on), no other alarm; without detection the filter drifts slowly.
+TEST(RobustMonteCarlo, BiasStepDetectedAndReconverged) {
   const sim::Scenario sc = Load("bias_step_4radar.yaml");
   const int runs = Runs();
-  PrintStep("step +60 m, jump detection on", MeasureStep(sc, runs, 30000, On));
-  PrintStep("step +60 m, jump detection off", MeasureStep(sc, runs, 30000, [](PipelineOptions* o) {
-              o->estimation.jump_detection = false;
-            }));
+  const StepFigures on = MeasureStep(sc, runs, 30000, On);
+  const StepFigures off = MeasureStep(sc, runs, 30000, [](PipelineOptions* o) { o->estimation.jump_detection = false; });
+  PrintStep("step +60 m, jump detection on", on);
+  PrintStep("step +60 m, jump detection off", off);
+  EXPECT_GE(on.within2, static_cast<int>(0.95 * runs));
+  EXPECT_GE(on.reconverged4, static_cast<int>(0.8 * runs));
+  EXPECT_EQ(on.false_alarms, 0);
+  EXPECT_LE(off.reconverged4, static_cast<int>(0.2 * runs));
 }
 
 }  // namespace

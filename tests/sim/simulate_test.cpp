@@ -476,3 +476,91 @@ TEST(ScenarioValidate, NamesFieldAndRule) {
 
 }  // namespace
 }  // namespace ssrbias::sim
+
+namespace ssrbias::sim {
+namespace {
+
+// Fault injection (issue 10): each kind at its rate (binomial 5σ bounds),
+// each faulty plot flagged in its truth and faulty as its kind says, every
+// other plot exactly the clean run's; a bias step enters the plots at its
+// time and TrueRadarBias.
+TEST(Simulate, FaultsAtTheirRatesAndCleanPlotsUntouched) {
+  const Scenario clean = TestScenario();
+  Scenario sc = clean;
+  sc.faults.reflection_rate = 0.02;
+  sc.faults.misassociation_rate = 0.03;
+  sc.faults.range_garble_rate = 0.01;
+  sc.faults.split_rate = 0.015;
+  std::string error;
+  ASSERT_TRUE(sc.Validate(&error)) << error;
+  const SimOutput c = Simulate(clean, 5);
+  const SimOutput f = Simulate(sc, 5);
+  const double n = static_cast<double>(c.plots.size());
+  const double rates[5] = {0, 0.02, 0.03, 0.01, 0.015};
+  for (int k = 1; k <= 4; ++k) {
+    const double expect = rates[k] * n, sd = std::sqrt(expect);
+    EXPECT_NEAR(static_cast<double>(f.faults[k]), expect, 5.0 * sd + 2.0) << "fault kind " << k;
+  }
+  EXPECT_EQ(f.plots.size(), c.plots.size() + f.faults[1] + f.faults[4]);  // reflections and splits are extra plots
+  // Every unflagged plot is a clean plot, in order.
+  std::size_t j = 0;
+  int n_kind[5] = {0, 0, 0, 0, 0};
+  for (std::size_t i = 0; i < f.plots.size(); ++i) {
+    const PlotTruth& t = f.plot_truth[i];
+    const Plot& p = f.plots[i];
+    n_kind[static_cast<int>(t.fault)]++;
+    const double modelled = (1.0 + sc.radars[p.radar].bias.range_gain) * t.range_m + sc.radars[p.radar].bias.range_bias_m;
+    switch (t.fault) {
+      case PlotFault::kNone: {
+        while (j < c.plots.size() && !(c.plots[j].time_s == p.time_s && c.plots[j].radar == p.radar &&
+                                       c.plots[j].aircraft == p.aircraft))
+          ++j;
+        ASSERT_LT(j, c.plots.size()) << "plot " << i << " is not a clean plot";
+        EXPECT_EQ(c.plots[j].range_m, p.range_m);
+        EXPECT_EQ(c.plots[j].azimuth_rad, p.azimuth_rad);
+        break;
+      }
+      case PlotFault::kRangeGarble: {
+        const double off = std::abs(p.range_m - modelled - f.transponder_bias_m[p.aircraft] - t.noise_range_m);
+        EXPECT_GE(off, 2000.0 - 1e-6);
+        EXPECT_LE(off, 8000.0 + 1e-6);
+        break;
+      }
+      case PlotFault::kReflection: {
+        const double daz = std::abs(std::remainder(p.azimuth_rad - t.azimuth_rad, 2.0 * kPi)) * kRadToDeg;
+        EXPECT_GE(daz, 5.0 - 0.5);
+        EXPECT_LE(daz, 40.0 + 0.5);
+        break;
+      }
+      case PlotFault::kMisassociation: break;
+      case PlotFault::kSplit: {
+        const double off = std::abs(p.range_m - modelled - f.transponder_bias_m[p.aircraft] - t.noise_range_m);
+        EXPECT_GE(off, 200.0 - 1e-6);
+        EXPECT_LE(off, 1000.0 + 1e-6);
+        break;
+      }
+    }
+  }
+  for (int k = 1; k <= 4; ++k) EXPECT_EQ(n_kind[k], f.faults[k]);
+
+  Scenario st = clean;
+  st.radars[0].bias_steps.push_back({450.0, RadarBias{60.0, 0.0, 0.0}});
+  const SimOutput s = Simulate(st, 5);
+  EXPECT_EQ(TrueRadarBias(s, st, 0, st.start_time_s + 449.0).range_bias_m, 100.0);
+  EXPECT_EQ(TrueRadarBias(s, st, 0, st.start_time_s + 451.0).range_bias_m, 160.0);
+  ASSERT_EQ(s.plots.size(), c.plots.size());
+  for (std::size_t i = 0; i < s.plots.size(); ++i) {
+    const double d = s.plots[i].range_m - c.plots[i].range_m;
+    const bool after = s.plots[i].radar == 0 && s.plots[i].time_s - st.start_time_s >= 450.0;
+    EXPECT_NEAR(d, after ? 60.0 : 0.0, 1e-6) << i;
+  }
+  st.radars[0].bias_steps[0].delta.range_bias_m = 20000.0;
+  EXPECT_FALSE(st.Validate(&error));
+  EXPECT_EQ(error, "radars[0].bias_steps[0].range_bias_m = 20000: must be within ±10000");
+  sc.faults.misassociation_rate = 0.7;
+  EXPECT_FALSE(sc.Validate(&error));
+  EXPECT_EQ(error, "faults.misassociation_rate = 0.7: must be in [0, 0.5]");
+}
+
+}  // namespace
+}  // namespace ssrbias::sim

@@ -75,6 +75,16 @@ struct BlockReport {
   std::vector<RadarReport> radar_reports;  ///< indexed by RadarIndex
 };
 
+/// On-line health of a radar's estimate (issue 10), over the run: the
+/// consistency figure (mean normalised innovation statistic of the last
+/// consistency_blocks blocks, ≈ 1 when the model fits, NaN before the first
+/// tested block) and the bias jumps detected.
+struct RadarHealth {
+  double consistency = kNaN;
+  std::int64_t jumps = 0;
+  TimeS last_jump_s = kNaN;  ///< data time of the block that detected the last jump
+};
+
 struct Counters {
   std::int64_t plots_in = 0;
   std::int64_t plots_accepted = 0;
@@ -204,6 +214,8 @@ class Pipeline {
   [[nodiscard]] const AircraftRegistry& aircraft() const;
   [[nodiscard]] const Counters& counters() const;
   [[nodiscard]] const RadarEstimate& radar_estimate(RadarIndex r) const;
+  /// Consistency figure and bias jumps of each radar (config order).
+  [[nodiscard]] const std::vector<RadarHealth>& radar_health() const;
   /// Transponder estimate of an aircraft (zero/unknown when never updated).
   [[nodiscard]] TransponderEstimate transponder(AircraftIndex a) const;
   [[nodiscard]] std::int64_t blocks_fired() const;

@@ -24,6 +24,7 @@ struct Summary {
     TransponderEstimate estimate;
   };
   std::vector<Radar> radars;              ///< config order
+  std::vector<RadarHealth> health;        ///< parallel to radars (empty: unknown)
   std::vector<Transponder> transponders;  ///< sorted by identity
   Counters counters;                      ///< the pipeline's
   ReadStats plot_file;                    ///< lines the plot reader skipped (none when not read from a file)
