@@ -151,7 +151,6 @@ AircraftTable::Verdict AircraftTable::Judge(AircraftIndex a, TimeS t1, TimeS t2)
 void AircraftTable::UpdateOwnVelocity(AircraftIndex a, const Plot& plot, const RadarBias& bias) {
   Aircraft& ac = state_[a];
   const bool imm = ctx_.options.estimation.own_kinematics == OwnKinematics::kImm;
-  if (!imm && TrackRecent(ac, plot.time_s)) return;
   const RadarSite& site = ctx_.site(plot.radar);
   // Corrected position of this plot (radar biases only).
   double rc, ac_az;
@@ -202,6 +201,31 @@ void AircraftTable::UpdateOwnVelocity(AircraftIndex a, const Plot& plot, const R
     Pm = 0.5 * (Pn + Pn.transpose());
   }
   ac.kf_n++;
+}
+
+bool AircraftTable::PredictPosition(AircraftIndex a, TimeS t, Vec2* p, Mat2* P) const {
+  if (a < 0 || static_cast<std::size_t>(a) >= state_.size()) return false;
+  const Aircraft& ac = state_[a];
+  if (ctx_.options.estimation.own_kinematics == OwnKinematics::kImm) {
+    if (!(std::abs(t - ac.imm.time()) <= kTrackMaxAgeS)) return false;
+    return Predict(a, t, p, P);
+  }
+  if (!ac.kf_init || ac.kf_n < 2) return false;
+  const double dt = t - ac.kf_t;
+  if (!(std::abs(dt) <= kTrackMaxAgeS)) return false;
+  Vec2 v;
+  double var_v = 0.0;
+  if (!Velocity(a, ac.kf_t + 0.5 * dt, &v, &var_v)) {
+    v = ac.kf_v;
+    var_v = 0.5 * (ac.kf_P[0](1, 1) + ac.kf_P[1](1, 1));
+  }
+  *p = ac.kf_p + v * dt;
+  const double am = 0.5 * kOwnAccel * dt * dt;
+  P->setZero();
+  (*P)(0, 0) = ac.kf_P[0](0, 0);
+  (*P)(1, 1) = ac.kf_P[1](0, 0);
+  P->diagonal().array() += var_v * dt * dt + am * am;
+  return true;
 }
 
 void AircraftTable::Save(StateOut* out) const {

@@ -14,6 +14,7 @@
 #include "ssrbias/core/pair_filter_bank.hpp"
 #include "ssrbias/core/pipeline_context.hpp"
 #include "ssrbias/core/plot_intake.hpp"
+#include "ssrbias/core/plot_screen.hpp"
 #include "ssrbias/core/publication.hpp"
 #include "ssrbias/core/radar_pairs.hpp"
 #include "ssrbias/core/state_stream.hpp"
@@ -132,6 +133,11 @@ struct Pipeline::Impl {
     }
     aircraft.Seen(plot.aircraft, plot.time_s);
     transponders.filter().CountPlot(plot.aircraft);
+    switch (screen.Judge(plot.aircraft, plot, Vec2(o->x_m, o->y_m))) {
+      case PlotScreen::Verdict::kUse: break;
+      case PlotScreen::Verdict::kKinematicOutlier: counters.plots_kinematic_outlier++; return Reject::kNone;
+      case PlotScreen::Verdict::kSameScan: counters.plots_same_scan++; return Reject::kNone;
+    }
     bank->AddPlot(plot.aircraft, cur);
     aircraft.UpdateOwnVelocity(plot.aircraft, plot, publication.table().bias[plot.radar]);
     return Reject::kNone;
@@ -237,6 +243,7 @@ struct Pipeline::Impl {
     transponders.Ensure(n);
     bank->EnsureAircraft(n);
     fixed.Ensure(n);
+    screen.Ensure(n);
   }
 
   bool OnTrack(const TrackState& t) {
@@ -278,6 +285,14 @@ struct Pipeline::Impl {
     counters.blocks++;
     report.block = counters.blocks - 1;
     report.radars = publication.table().estimate;
+    for (int r = 0; r < n; ++r) {
+      const RadarReport& rr = report.radar_reports[r];
+      if (std::isfinite(rr.consistency)) health[r].consistency = rr.consistency;
+      if (rr.jump) {
+        health[r].jumps++;
+        health[r].last_jump_s = close_time;
+      }
+    }
     reports.push_back(std::move(report));
   }
 
@@ -305,6 +320,7 @@ struct Pipeline::Impl {
   static constexpr const char* kSectionAircraft = "aircraft_table";
   static constexpr const char* kSectionKinematics = "aircraft_kinematics";  // optional (issue 15)
   static constexpr const char* kSectionTransponders = "transponders";
+  static constexpr const char* kSectionScreen = "plot_screen";
   static constexpr const char* kSectionFixed = "fixed_transponders";
   [[nodiscard]] const char* BankSection() const {
     return options.estimation.UsesNetworkFilter() ? "bank.network" : "bank.pair";
@@ -362,6 +378,10 @@ struct Pipeline::Impl {
     {
       StateOut o = section(kSectionKinematics);
       aircraft.SaveKinematics(&o);
+    }
+    {
+      StateOut o = section(kSectionScreen);
+      screen.Save(&o);
     }
     {
       StateOut o = section(kSectionTransponders);
@@ -430,6 +450,8 @@ struct Pipeline::Impl {
         (find(kSectionKinematics) == nullptr
              ? (aircraft.SeedKinematicsFromCv(), true)  // an older checkpoint: from its cv state
              : load(kSectionKinematics, [&](StateIn* in) { return aircraft.LoadKinematics(in); })) &&
+        // Absent from checkpoints written before the screen: it starts empty.
+        (find(kSectionScreen) == nullptr || load(kSectionScreen, [&](StateIn* in) { return screen.Load(in); })) &&
         load(kSectionTransponders, [&](StateIn* in) { return transponders.Load(in, pairs.size()); }) &&
         load(BankSection(), [&](StateIn* in) { return bank->Load(in); }) &&
         load(kSectionFixed, [&](StateIn* in) { return fixed.Load(in); });
@@ -486,6 +508,7 @@ struct Pipeline::Impl {
   Counters counters;
   PlotIntake intake;
   AircraftTable aircraft;
+  PlotScreen screen{ctx, aircraft};
   TransponderDelays transponders;
   Publication publication;
   Corrector corrector;
@@ -498,6 +521,7 @@ struct Pipeline::Impl {
   TimeS data_time = -std::numeric_limits<double>::infinity();  ///< latest accepted plot time (segment)
   bool finishing = false;  ///< FireBlock called by Finish() for the partial last block
   std::vector<BlockReport> reports;  ///< fired, not yet taken
+  std::vector<RadarHealth> health = std::vector<RadarHealth>(static_cast<std::size_t>(ctx.n_radars));
   mutable bool keep_boundary = false;  ///< Checkpoint() was called: keep the boundary state
   PipelineCheckpoint boundary;         ///< the state at the last block boundary
   bool full_state = false;             ///< the last Resume restored the full state
@@ -583,6 +607,7 @@ AircraftRegistry& Pipeline::aircraft() { return impl_->registry; }
 const AircraftRegistry& Pipeline::aircraft() const { return impl_->registry; }
 const Counters& Pipeline::counters() const { return impl_->counters; }
 const RadarEstimate& Pipeline::radar_estimate(RadarIndex r) const { return impl_->publication.table().estimate[r]; }
+const std::vector<RadarHealth>& Pipeline::radar_health() const { return impl_->health; }
 std::int64_t Pipeline::blocks_fired() const { return impl_->counters.blocks; }
 
 TransponderEstimate Pipeline::transponder(AircraftIndex a) const {

@@ -72,9 +72,24 @@ class AircraftTable {
   /// Only the own model (imm) is judged; the tracker's velocity is trusted.
   [[nodiscard]] Verdict Judge(AircraftIndex a, TimeS t1, TimeS t2) const;
 
-  /// The service's own velocity filter, with the plot corrected by the radar's
-  /// current biases (cv: skipped while the tracker's velocity is recent).
+  /// The service's own kinematics (imm or cv), with the plot corrected by the
+  /// radar's current biases; it runs on every plot, tracks or not (its
+  /// velocity is used while the tracker's is not recent, its position by
+  /// PredictPosition for the plot screen).
   void UpdateOwnVelocity(AircraftIndex a, const Plot& plot, const RadarBias& bias);
+
+  /// The aircraft's predicted position at t and its covariance: what a plot
+  /// is checked against before it is paired (PlotScreen). imm: Predict();
+  /// cv: the cv filter's position advanced with Velocity(). False when there
+  /// is no state yet or it is older than 30 s.
+  bool PredictPosition(AircraftIndex a, TimeS t, Vec2* p, Mat2* P) const;
+  /// Forget the kinematic position (the screen refused several plots in a
+  /// row: the state, not the plots, is wrong); the next plot starts it again.
+  void ForgetPosition(AircraftIndex a) {
+    state_[a].kf_init = false;
+    state_[a].kf_n = 0;
+    state_[a].imm = ManoeuvreImm{};
+  }
 
   /// Aircraft not seen for aircraft_timeout_s before `now`, in index order;
   /// their kinematic state is forgotten.

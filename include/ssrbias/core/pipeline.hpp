@@ -54,6 +54,14 @@ struct RadarReport {
   /// ΔR and K were not separable (a single fixed transponder, no traffic):
   /// the estimate is published with K constrained to 0 ± fixed_transponder_range_gain_sigma.
   bool range_gain_constrained = false;
+  /// Consistency (issue 10): this block's normalised innovation statistic,
+  /// χ²/3 of the block-alone estimate of the radar against the filter's
+  /// prediction with both covariances (≈ 1 when the model fits; NaN when the
+  /// block did not test it), its mean over the last consistency_blocks
+  /// blocks, and whether a bias jump was detected (CUSUM) at this block.
+  double nis = kNaN;
+  double consistency = kNaN;
+  bool jump = false;
 };
 
 /// What a block did, for each radar, published once per block.
@@ -65,6 +73,16 @@ struct BlockReport {
   int pair_filters_updated = 0;
   std::vector<PairReport> pair_reports;  ///< one per radar pair
   std::vector<RadarReport> radar_reports;  ///< indexed by RadarIndex
+};
+
+/// On-line health of a radar's estimate (issue 10), over the run: the
+/// consistency figure (mean normalised innovation statistic of the last
+/// consistency_blocks blocks, ≈ 1 when the model fits, NaN before the first
+/// tested block) and the bias jumps detected.
+struct RadarHealth {
+  double consistency = kNaN;
+  std::int64_t jumps = 0;
+  TimeS last_jump_s = kNaN;  ///< data time of the block that detected the last jump
 };
 
 struct Counters {
@@ -85,6 +103,11 @@ struct Counters {
   std::int64_t mode_c_implausible = 0;  ///< plots whose Mode C was not used (FL range, unreachable slant range)
   std::int64_t clock_jumps = 0;         ///< network epochs changed (NetworkClock)
   std::int64_t plots_shed = 0;          ///< corrected and kept out of estimation under overload (Pipeline::Shed)
+  // Robustness (issue 10; plot_screen.hpp): corrected and forwarded, kept out of estimation.
+  std::int64_t plots_kinematic_outlier = 0;  ///< far from its own aircraft's predicted position
+  std::int64_t plots_same_scan = 0;          ///< a second plot of the aircraft from the radar in one scan
+  std::int64_t pairs_downweighted = 0;       ///< group innovations the robust loss gave a weight < 1
+  std::int64_t bias_jumps = 0;               ///< bias jumps detected (all radars)
   [[nodiscard]] std::int64_t plots_rejected() const;
 };
 
@@ -194,6 +217,8 @@ class Pipeline {
   [[nodiscard]] const AircraftRegistry& aircraft() const;
   [[nodiscard]] const Counters& counters() const;
   [[nodiscard]] const RadarEstimate& radar_estimate(RadarIndex r) const;
+  /// Consistency figure and bias jumps of each radar (config order).
+  [[nodiscard]] const std::vector<RadarHealth>& radar_health() const;
   /// Transponder estimate of an aircraft (zero/unknown when never updated).
   [[nodiscard]] TransponderEstimate transponder(AircraftIndex a) const;
   [[nodiscard]] std::int64_t blocks_fired() const;
