@@ -132,7 +132,9 @@ TEST_F(Table, OwnVelocityConvergesOnAStraightLine) {
   for (double t = 0.0; t < 400.0; t += 2.0, ++n) {
     const RadarIndex r = n % 2;
     table.UpdateOwnVelocity(0, PlotAt(r, t, p0 + v * t), RadarBias{});
-    if (n == 1) EXPECT_FALSE(table.Velocity(0, t, &est, &var));  // needs three plots
+    if (n == 1) {
+      EXPECT_FALSE(table.Velocity(0, t, &est, &var));  // needs three plots
+    }
   }
   ASSERT_TRUE(table.Velocity(0, 400.0, &est, &var));
   EXPECT_LT((est - v).norm(), 0.5);
