@@ -95,14 +95,9 @@ bool AdsbCsvReader::ParseLine(std::string_view line, AdsbRecord* out) {
   out->line = source_.line_number();
   if (!number(time_, "time_s", &r.time_s)) return false;
   const std::string_view ms = fields_[mode_s_];
-  if (!IsHexDigits(ms, 6)) {
+  if (!ParseModeSAddress(ms, &r.address)) {
     Skip(LineError::kBadModeS, "mode_s " + QuoteForMessage(ms) + " is not 6 hex digits");
     return false;
-  }
-  r.address = 0;
-  for (const char c : ms) {
-    const int d = c <= '9' ? c - '0' : (c | 0x20) - 'a' + 10;
-    r.address = r.address * 16 + static_cast<std::uint32_t>(d);
   }
   if (x_ >= 0) {
     if (!number(x_, "x_m", &r.p.x()) || !number(y_, "y_m", &r.p.y())) return false;

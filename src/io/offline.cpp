@@ -188,10 +188,8 @@ OfflineResult RunOffline(const ServiceConfig& config, const OfflineFiles& files,
       }
       adsb_pending = adsb->Next(&adsb_next);
     }
-    const std::string_view ms = record.text[static_cast<int>(PlotColumn::kModeS)];
-    if (!IsHexDigits(ms, 6)) return;
     std::uint32_t address = 0;
-    for (const char c : ms) address = address * 16 + static_cast<std::uint32_t>(c <= '9' ? c - '0' : (c | 0x20) - 'a' + 10);
+    if (!ParseModeSAddress(record.text[static_cast<int>(PlotColumn::kModeS)], &address)) return;
     adsb_ref->OnPlot(p, address, p.flight_level * 30.48, *adsb_tracks);
   };
 

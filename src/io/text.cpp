@@ -91,6 +91,14 @@ bool IsHexDigits(std::string_view text, std::size_t digits) {
   return true;
 }
 
+bool ParseModeSAddress(std::string_view text, std::uint32_t* address) {
+  if (!IsHexDigits(text, 6)) return false;
+  std::uint32_t v = 0;
+  for (const char c : text) v = v * 16 + static_cast<std::uint32_t>(c <= '9' ? c - '0' : (c | 0x20) - 'a' + 10);
+  *address = v;
+  return true;
+}
+
 bool IsOctalDigits(std::string_view text, std::size_t digits) {
   if (text.size() != digits) return false;
   for (const char c : text) {

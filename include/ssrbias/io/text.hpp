@@ -21,6 +21,9 @@ enum class NumberParse { kOk, kNotANumber, kNotFinite };
 
 /// Exactly `digits` hexadecimal digits (Mode S address: 6).
 [[nodiscard]] bool IsHexDigits(std::string_view text, std::size_t digits);
+/// A 24-bit Mode S address from exactly 6 hex digits; false (and *address
+/// untouched) otherwise.
+[[nodiscard]] bool ParseModeSAddress(std::string_view text, std::uint32_t* address);
 /// Exactly `digits` octal digits (Mode 3/A code: 4).
 [[nodiscard]] bool IsOctalDigits(std::string_view text, std::size_t digits);
 
