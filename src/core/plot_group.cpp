@@ -43,6 +43,24 @@ void PlotGroup::Add(RadarIndex radar, const Linearised& L, const Vec2& shift, do
   Wjd_.noalias() += WJ * d;
 }
 
+void PlotGroup::AddReference(const Vec2& y, double var) {
+  Linearised L;
+  L.g = y;
+  L.J.setZero();
+  L.jb.setZero();
+  L.Rn = Mat2::Identity() * var;
+  L.range_corrected_m = L.azimuth_corrected_rad = 0.0;
+  Add(kReferenceMember, L, Vec2::Zero(), 0.0);
+}
+
+GroupPrediction PlotGroup::PredictReference(const Vec2& y, double var) const {
+  GroupPrediction p;
+  p.z = y - U_ * Wy_;
+  p.h = -U_ * Wjb_;
+  p.R = Mat2::Identity() * var + U_;
+  return p;
+}
+
 double PlotGroup::Gate(const GroupPrediction& p, const Mat23& J, const Mat3& P, const Vec3& d,
                        double delay_var) const {
   // ν = z − J d + U Σ W_k J_k d_k;  S = R + J P Jᵀ + U M U + h hᵀ σ_b².
@@ -104,9 +122,11 @@ void PlotGroup::Flush(int counted, int slot, NetworkBlock* block) const {
   const Eigen::Index ld = L.outerStride();
   double* base = L.data();
   for (int k = 0; k < n; ++k) {
+    if (radar_[k] == kReferenceMember) continue;  // A_k = 0: no blocks of its own
     const int a = 3 * radar_[k];
     const bool in_c = k < c;
     for (int l = 0; l < n; ++l) {
+      if (radar_[l] == kReferenceMember) continue;
       const int b = 3 * radar_[l];
       if (a > b) continue;  // upper block triangle (NetworkBlock::Complete)
       Eigen::Map<Mat3, 0, Eigen::OuterStride<>> blk(base + a + b * ld, Eigen::OuterStride<>(ld));
@@ -144,7 +164,8 @@ void PlotGroup::Flush(int counted, int slot, NetworkBlock* block) const {
   }
   // Innovations in this flush (members max(c, 1)..n−1): each touches every member so far.
   const int first = c < 1 ? 1 : c;
-  for (int k = 0; k < n; ++k) block->AddCount(radar_[k], n - std::max(first, k));
+  for (int k = 0; k < n; ++k)
+    if (radar_[k] != kReferenceMember) block->AddCount(radar_[k], n - std::max(first, k));
   block->AddSamples(n - first);
 }
 

@@ -18,6 +18,14 @@
 // given members 0..c−1 (the chain rule: the innovations of those members
 // against the fusion of the earlier ones) — so a group can straddle blocks,
 // and every plot's information is counted once. O(1) per plot, O(n²) per flush.
+//
+// A reference member (AddReference: an ADS-B position at t₀) is a member with
+// no biases and no delay, A_k = 0, its own noise: it takes part in the fusion
+// (x is then no longer free, and the radars' information becomes absolute)
+// and contributes nothing of its own to the bias blocks. It is counted like a
+// plot (chain rule): added after members already flushed, it adds exactly its
+// information given theirs. A group of one plot and a reference says what a
+// radar with no partner learns from ADS-B.
 #pragma once
 
 #include "ssrbias/core/measurement_model.hpp"
@@ -44,6 +52,12 @@ class PlotGroup {
   /// the radar's bias covariance P and the filter's offset d = x̂ − lin.
   void Add(RadarIndex radar, const Linearised& L, const Vec2& shift, double q, const Mat3& P = Mat3::Zero(),
            const Vec3& d = Vec3::Zero());
+  /// A reference position y at t₀ with per-axis variance var (ADS-B):
+  /// a member without biases (kReferenceMember as its radar).
+  void AddReference(const Vec2& y, double var);
+  /// The reference against the fusion of the members (for its gate: Gate
+  /// with J = 0, P = 0, d = 0).
+  [[nodiscard]] GroupPrediction PredictReference(const Vec2& y, double var) const;
   /// A plot of a radar not in the group against the fusion of the members.
   [[nodiscard]] GroupPrediction Predict(const Linearised& L, const Vec2& shift, double q) const;
   /// χ² statistic of that prediction against the filter: the new radar's
@@ -57,6 +71,9 @@ class PlotGroup {
   void Flush(int counted, int slot, NetworkBlock* block) const;
 
   [[nodiscard]] int size() const { return m_; }
+  /// Radar index of a reference member.
+  static constexpr RadarIndex kReferenceMember = -1;
+  [[nodiscard]] bool HasReference() const { return Has(kReferenceMember); }
   [[nodiscard]] RadarIndex radar(int k) const { return radar_[k]; }
   [[nodiscard]] bool Has(RadarIndex r) const {
     for (int k = 0; k < m_; ++k)
