@@ -1,6 +1,8 @@
 // DDS ↔ core conversions (see mapping.hpp).
 #include "ssrbias/dds/mapping.hpp"
 
+#include "ssrbias/io/text.hpp"
+
 namespace ssrbias::dds {
 namespace {
 
@@ -83,6 +85,8 @@ EdgeError FromMsg(const msg::Plot& in, RadarIndex topic_radar, const NetworkOpti
   out->flight_level = in.flight_level();
   out->seq = in.seq();
   out->aircraft = Intern(aircraft, View(in.track_id()), View(in.mode_s()), View(in.mode_3a()));
+  std::uint32_t address = 0;
+  out->mode_s = io::ParseModeSAddress(View(in.mode_s()), &address) ? address : 0;  // ADS-B matching
   return EdgeError::kNone;
 }
 

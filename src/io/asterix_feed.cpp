@@ -146,6 +146,7 @@ AsterixFeed::Kind AsterixFeed::MakePlot() {
   const bool mode_3a_usable = r.mode_3a && r.mode_3a->usable();
   if (r.mode_3a && !mode_3a_usable) ++stats_.mode_3a_not_used;
   if (!r.aircraft_address) ++stats_.without_address;
+  p.mode_s = r.aircraft_address ? static_cast<std::uint32_t>(*r.aircraft_address) & 0xFFFFFFu : 0u;
   if (r.aircraft_address) {
     p.aircraft = Identity(1, *r.aircraft_address);
   } else if (mode_3a_usable) {

@@ -378,6 +378,8 @@ bool PlotCsvReader::ParseLine(std::string_view line, PlotRecord* out) {
     skip(LineError::kBadMode3A, "mode_3a " + QuoteForMessage(mode_3a) + " is not 4 octal digits");
     return out->forward_only;
   }
+  p.mode_s = 0;
+  if (!mode_s.empty()) (void)ParseModeSAddress(mode_s, &p.mode_s);  // 6 hex digits: checked above
   p.flight_level = kNaN;
   const std::string_view fl = t[static_cast<int>(PlotColumn::kFlightLevel)];
   if (!fl.empty() && !NumberField(fl, "flight_level", &p.flight_level, skip)) return out->forward_only;

@@ -85,6 +85,7 @@ struct Plot {
   AircraftIndex aircraft = kNoAircraft;  ///< identity (track_id > mode_s > mode_3a)
   double flight_level = kNaN;  ///< Mode C, flight levels (NaN when absent)
   std::uint64_t seq = 0;       ///< position in the input stream (for output order)
+  std::uint32_t mode_s = 0;    ///< 24-bit Mode S address (0: none); matches ADS-B reports
 };
 
 /// Tracker state of one aircraft: velocity in the system plane.
