@@ -28,6 +28,7 @@ add_library(ssrbias_core
   fixed_transponder.cpp
   network_cramer_rao.cpp
   adsb.cpp
+  adsb_stage.cpp
 )
 target_include_directories(ssrbias_core PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(ssrbias_core PUBLIC Eigen3::Eigen)

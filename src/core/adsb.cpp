@@ -185,8 +185,19 @@ void AdsbReference::SolveOnce() {
   }
 }
 
+AdsbReference::Verdict AdsbReference::Judge(std::uint32_t address) const {
+  const auto it = aircraft_.find(address);
+  if (it == aircraft_.end() || !it->second.judged) return Verdict::kNotJudged;
+  return it->second.excluded ? Verdict::kExcluded : Verdict::kGood;
+}
+
 void AdsbReference::Solve() {
-  for (auto& [address, ac] : aircraft_) ac.excluded = false;
+  for (auto& [address, ac] : aircraft_) {
+    ac.excluded = false;
+    std::int64_t nplots = 0;
+    for (const auto& [r, s] : ac.by_radar) nplots += s.n;
+    ac.judged = nplots >= options_.bad_min_plots;
+  }
   stats_.aircraft_excluded = stats_.plots_excluded = 0;
   const double sb = options_.transponder_sigma_m;
   const double prior = 1.0 / (sb * sb);

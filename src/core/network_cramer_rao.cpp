@@ -9,7 +9,9 @@
 #include "ssrbias/core/projection.hpp"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
+#include <unordered_map>
 
 namespace ssrbias {
 
@@ -35,7 +37,8 @@ struct AircraftInfo {
 CramerRaoResult NetworkCramerRaoBound(const PipelineOptions& options, const std::vector<RadarBias>& truth,
                                       const std::vector<Plot>& plots, const std::vector<TrackState>& tracks,
                                       const std::vector<std::string>* aircraft_ids,
-                                      const PlaneProjection* projection) {
+                                      const PlaneProjection* projection, const std::vector<AdsbReport>* adsb,
+                                      const std::vector<std::uint32_t>* adsb_excluded) {
   const auto& rs = options.network.radars;
   const auto& e = options.estimation;
   const auto& fts = options.network.fixed_transponders;
@@ -55,14 +58,53 @@ CramerRaoResult NetworkCramerRaoBound(const PipelineOptions& options, const std:
   };
   auto height_of = [](const Plot& p) { return FlightLevelToMetres(p.flight_level); };
 
+  // ADS-B reports per address, in time order (those of acceptable quality).
+  std::unordered_map<std::uint32_t, std::vector<const AdsbReport*>> reports;
+  if (adsb != nullptr) {
+    for (const AdsbReport& r : *adsb) {
+      const int nacp = r.nacp >= 0 ? r.nacp : options.adsb.assumed_nacp;
+      if (!std::isfinite(NacpSigmaM(nacp)) || nacp < options.adsb.min_nacp) continue;
+      if (adsb_excluded != nullptr &&
+          std::find(adsb_excluded->begin(), adsb_excluded->end(), r.address) != adsb_excluded->end())
+        continue;
+      reports[r.address].push_back(&r);
+    }
+    for (auto& [address, v] : reports)
+      std::stable_sort(v.begin(), v.end(), [](const AdsbReport* a, const AdsbReport* b) { return a->time_s < b->time_s; });
+  }
+  // The interpolated report at t (false: none bracketing it closely enough).
+  auto adsb_at = [&](std::uint32_t address, double t, Vec2* p, double* var) {
+    const auto it = reports.find(address);
+    if (address == 0 || it == reports.end()) return false;
+    const auto& v = it->second;
+    const auto hi = std::lower_bound(v.begin(), v.end(), t, [](const AdsbReport* r, double x) { return r->time_s < x; });
+    if (hi == v.end() || hi == v.begin()) return false;  // no report after t, or none before it
+    const AdsbReport& b = **hi;
+    const AdsbReport& a = **(hi - 1);
+    if (b.time_s - a.time_s > options.adsb.max_gap_s) return false;
+    const double u = (t - a.time_s) / (b.time_s - a.time_s);
+    *p = (1.0 - u) * a.p + u * b.p;
+    auto sig = [&](const AdsbReport& r) { return NacpSigmaM(r.nacp >= 0 ? r.nacp : options.adsb.assumed_nacp); };
+    *var = std::pow(std::max(sig(a), sig(b)), 2);
+    return true;
+  };
+
   // Closed-form information of one group (header), scattered into the sums.
   auto close_group = [&](AircraftInfo& a) {
     const int m = static_cast<int>(a.group.size());
-    if (m >= 2) {
+    Vec2 ya;
+    double va = 0.0;
+    const bool ref = m >= 1 && adsb_at(a.group.front().p.mode_s, a.group.front().p.time_s, &ya, &va);
+    const int rows = m + (ref ? 1 : 0);
+    if (rows >= 2) {
       const int cols = 3 * m + 1;  // the members' radars, then the delay
-      Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2 * m, cols);
-      Eigen::MatrixXd C = Eigen::MatrixXd::Zero(2 * m, 2 * m);
-      Eigen::MatrixXd E(2 * m, 2);
+      Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2 * rows, cols);
+      Eigen::MatrixXd C = Eigen::MatrixXd::Zero(2 * rows, 2 * rows);
+      Eigen::MatrixXd E(2 * rows, 2);
+      if (ref) {  // the reference: A = 0, its own noise
+        C.block<2, 2>(2 * m, 2 * m) = va * Mat2::Identity();
+        E.block<2, 2>(2 * m, 0) = Mat2::Identity();
+      }
       for (int k = 0; k < m; ++k) {
         const Linearised L = linearise(a.group[k].p, height_of(a.group[k].p));
         A.block<2, 3>(2 * k, 3 * k) = L.J;
@@ -83,7 +125,7 @@ CramerRaoResult NetworkCramerRaoBound(const PipelineOptions& options, const std:
         if (e.transponder_nuisance) a.lrb.segment<3>(3 * rk) += F.block<3, 1>(3 * k, 3 * m);
       }
       if (e.transponder_nuisance) a.lbb += F(3 * m, 3 * m);
-      out.pairs += m - 1;
+      out.pairs += rows - 1;
     }
     a.group.clear();
   };

@@ -3,6 +3,7 @@
 // and every aircraft's delay as a nuisance parameter (DESIGN).
 #include "ssrbias/core/network_filter_bank.hpp"
 
+#include "ssrbias/core/adsb_stage.hpp"
 #include "ssrbias/core/arrow_solver.hpp"
 #include "ssrbias/core/fixed_transponder.hpp"
 #include "ssrbias/core/pipeline.hpp"
@@ -77,7 +78,7 @@ void NetworkFilterBank::AddPlot(AircraftIndex aircraft, const StoredPlot& cur) {
     // kMaxSlotRadars radars over its life): its plots wait for a fresh
     // slot, given at the next block.
     ac.reslot = true;
-    FlushGroup(G);
+    FlushGroup(aircraft, G);
     G.n = 0;
     return;
   }
@@ -85,7 +86,7 @@ void NetworkFilterBank::AddPlot(AircraftIndex aircraft, const StoredPlot& cur) {
   const Linearised L = env_.ctx.LinearisePlot(cur, env_.table.bias[r], b_lin);
   Vec2 v = Vec2::Zero();
   double var_v = 0.0;
-  bool join = G.n > 0 && G.n < kMaxGroupRadars && !G.fused.Has(r) && G.slot == slot &&
+  bool join = G.n > 0 && G.size() < kMaxGroupRadars && !G.fused.Has(r) && G.slot == slot &&
               std::abs(cur.t - G.m[0].plot.t) <= PairMaxGapS(e_, env_.ctx.site(G.m[0].plot.radar), env_.ctx.site(r));
   if (join && !env_.aircraft.Velocity(aircraft, 0.5 * (cur.t + G.m[0].plot.t), &v, &var_v)) {
     env_.counters.pairs_no_velocity++;
@@ -129,10 +130,11 @@ void NetworkFilterBank::AddPlot(AircraftIndex aircraft, const StoredPlot& cur) {
     }
     env_.counters.pairs_gated++;
   }
-  FlushGroup(G);
+  FlushGroup(aircraft, G);
   G.n = 1;
   G.counted = 0;
   G.slot = slot;
+  G.ref_at = kNoReference;
   G.m[0] = GroupMember{cur, Vec2::Zero(), 0.0};
   G.fused.Clear();
   Mat3 P;
@@ -144,13 +146,48 @@ void NetworkFilterBank::AddPlot(AircraftIndex aircraft, const StoredPlot& cur) {
 }
 
 // The group's information not yet in a block goes into the current one.
-void NetworkFilterBank::FlushGroup(Group& G) {
-  if (G.n < 2 || G.counted >= G.n) return;
+void NetworkFilterBank::FlushGroup(AircraftIndex a, Group& G) {
+  if (G.n == 0) return;
+  TryReference(a, G);
+  if (G.size() < 2 || G.counted >= G.size()) return;
   if (G.epoch != lin_epoch_) Relinearise(G);
   G.fused.Flush(G.counted, G.slot, &block_);
   if (!net_->initialised() && e_.bootstrap_iterations > 0)
-    boot_.push_back(BootGroup{G.slot, G.counted, std::vector<GroupMember>(G.m.begin(), G.m.begin() + G.n)});
-  G.counted = G.n;
+    boot_.push_back(BootGroup{G.slot, G.counted, std::vector<GroupMember>(G.m.begin(), G.m.begin() + G.n), G.ref_at,
+                              G.ref_y, G.ref_var});
+  G.counted = G.size();
+}
+
+// ADS-B (adsb_stage.hpp): the aircraft's position at the group's first time,
+// once per group, tried when the group flushes (the report after that time
+// has usually arrived by then; at a block's end it may not have: the next
+// flush tries again). Gated against the group's radar fusion with the
+// radars' covariance and the delay's, and weighted by the robust loss, as a
+// plot joining the group is.
+void NetworkFilterBank::TryReference(AircraftIndex a, Group& G) {
+  if (env_.adsb == nullptr || G.ref_at != kNoReference || G.size() >= kMaxGroupRadars) return;
+  Vec2 y;
+  double var = 0.0;
+  switch (env_.adsb->ReferenceAt(a, G.m[0].plot.t, &y, &var)) {
+    case AdsbStage::Match::kNone: return;  // no report bracketing the time (yet)
+    case AdsbStage::Match::kRefused: G.ref_at = kReferenceRefused; return;
+    case AdsbStage::Match::kUse: break;
+  }
+  if (G.epoch != lin_epoch_) Relinearise(G);
+  const GroupPrediction pred = G.fused.PredictReference(y, var);
+  const double delay_var = G.slot >= 0 ? SlotVariance(aircraft_[a], G.slot) : env_.ctx.PriorDelayVariance();
+  const double chi2 = G.fused.Gate(pred, Mat23::Zero(), Mat3::Zero(), Vec3::Zero(), delay_var);
+  if (!(chi2 <= e_.gate_chi2)) {
+    G.ref_at = kReferenceRefused;
+    env_.adsb->CountMember(true);
+    return;
+  }
+  var /= RobustWeight(chi2);
+  G.ref_at = G.size();
+  G.ref_y = y;
+  G.ref_var = var;
+  G.fused.AddReference(y, var);
+  env_.adsb->CountMember(false);
 }
 
 // The delay's marginal variance changes only when the network filter does
@@ -169,6 +206,7 @@ void NetworkFilterBank::Relinearise(Group& G) const {
   const double b_lin = G.slot >= 0 ? net_->slot_bias(G.slot) : 0.0;
   G.fused.Clear();
   for (int k = 0; k < G.n; ++k) {
+    if (k == G.ref_at) G.fused.AddReference(G.ref_y, G.ref_var);
     const StoredPlot& p = G.m[k].plot;
     Mat3 P;
     Vec3 d;
@@ -177,6 +215,7 @@ void NetworkFilterBank::Relinearise(Group& G) const {
     G.fused.Add(p.radar, Weighted(env_.ctx.LinearisePlot(p, env_.table.bias[p.radar], b_lin), w), G.m[k].shift,
                 G.m[k].q / w, P, d);
   }
+  if (G.ref_at == G.n) G.fused.AddReference(G.ref_y, G.ref_var);
   G.epoch = lin_epoch_;
 }
 
@@ -184,11 +223,15 @@ void NetworkFilterBank::Relinearise(Group& G) const {
 // is not initialised yet), into *block.
 void NetworkFilterBank::ReplayBoot(const BootGroup& bg, const Eigen::VectorXd& x, NetworkBlock* block) const {
   PlotGroup g;
-  for (const GroupMember& m : bg.members) {
+  const int n = static_cast<int>(bg.members.size());
+  for (int k = 0; k < n; ++k) {
+    if (k == bg.ref_at) g.AddReference(bg.ref_y, bg.ref_var);
+    const GroupMember& m = bg.members[static_cast<std::size_t>(k)];
     const RadarIndex r = m.plot.radar;
     g.Add(r, Weighted(env_.ctx.LinearisePlot(m.plot, RadarBias::FromVec(x.segment<3>(3 * r)), 0.0), m.w), m.shift,
           m.q / m.w);
   }
+  if (bg.ref_at == n) g.AddReference(bg.ref_y, bg.ref_var);
   g.Flush(bg.counted, bg.slot, block);
 }
 
@@ -277,7 +320,8 @@ void NetworkFilterBank::Fire(double dt, BlockReport* report, std::vector<char>* 
                              std::vector<Candidate>* cand) {
   const int n = env_.ctx.n_radars;
   net_->Predict(env_.ctx.q_per_s.head<3>(), dt);
-  for (auto& ac : aircraft_) FlushGroup(ac.group);  // open groups: their information so far
+  for (std::size_t a = 0; a < aircraft_.size(); ++a)  // open groups: their information so far
+    FlushGroup(static_cast<AircraftIndex>(a), aircraft_[a].group);
   block_.Complete();
   ft_block_.Complete();
   Eigen::VectorXd lin = LinNetwork();
@@ -519,6 +563,19 @@ void NetworkFilterBank::Save(StateOut* out) const {
     out->PutInt(static_cast<std::int64_t>(h.recent.size()));
     for (double v : h.recent) out->Put(v);
   }
+  // The open groups' ADS-B reference members (issue 13): optional at the
+  // end, so that a checkpoint written before them still loads.
+  std::int64_t refs = 0;
+  for (const Aircraft& ac : aircraft_) refs += ac.group.ref_at != kNoReference;
+  out->PutInt(refs);
+  for (std::size_t a = 0; a < aircraft_.size(); ++a) {
+    const Group& G = aircraft_[a].group;
+    if (G.ref_at == kNoReference) continue;
+    out->PutInt(static_cast<std::int64_t>(a));
+    out->PutInt(G.ref_at);
+    out->PutMatrix(G.ref_y);
+    out->Put(G.ref_var);
+  }
 }
 
 bool NetworkFilterBank::Load(StateIn* in) {
@@ -536,7 +593,7 @@ bool NetworkFilterBank::Load(StateIn* in) {
     ac.reslot = in->GetBool();
     Group& G = ac.group;
     G.n = static_cast<int>(in->GetInt(0, kMaxGroupRadars));
-    G.counted = static_cast<int>(in->GetInt(0, G.n));
+    G.counted = static_cast<int>(in->GetInt(0, G.n + 1));  // ≤ size(): checked with the references
     G.slot = static_cast<int>(in->GetInt(-1, cap - 1));
     for (int k = 0; k < G.n; ++k) {
       GetPlot(in, n, &G.m[k].plot);
@@ -558,6 +615,19 @@ bool NetworkFilterBank::Load(StateIn* in) {
     h.recent.resize(m);
     for (double& v : h.recent) v = in->Get();
   }
+  if (!in->done()) {
+    const auto refs = in->GetInt(0, static_cast<std::int64_t>(aircraft_.size()));
+    for (std::int64_t k = 0; k < refs && in->ok(); ++k) {
+      Group& G = aircraft_[static_cast<std::size_t>(in->GetInt(0, static_cast<std::int64_t>(aircraft_.size()) - 1))].group;
+      G.ref_at = static_cast<int>(in->GetInt(kReferenceRefused, G.n));
+      in->GetFinite(G.ref_y);
+      G.ref_var = in->Get();
+      if (G.ref_at >= 0 && !(G.ref_var > 0.0 && std::isfinite(G.ref_var))) return false;
+    }
+  }
+  if (!in->ok()) return false;
+  for (const Aircraft& ac : aircraft_)
+    if (ac.group.counted > ac.group.size() || ac.group.size() > kMaxGroupRadars) return false;
   // The open groups linearised at the restored corrections and delays, as
   // their first use after the block would (the publication is loaded first).
   for (Aircraft& ac : aircraft_)

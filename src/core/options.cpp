@@ -189,6 +189,15 @@ bool NetworkOptions::Validate(std::string* error) const {
 
 bool PipelineOptions::Validate(std::string* error) const {
   if (!(network.Validate(error) && estimation.Validate(error) && transponder.Validate(error))) return false;
+  if (adsb.min_nacp < 1 || adsb.min_nacp > 11) return Fail(error, "adsb.min_nacp", adsb.min_nacp, "must be in [1, 11]");
+  if (adsb.min_nic < 0 || adsb.min_nic > 11) return Fail(error, "adsb.min_nic", adsb.min_nic, "must be in [0, 11]");
+  if (adsb.assumed_nacp < -1 || adsb.assumed_nacp > 11)
+    return Fail(error, "adsb.assumed_nacp", adsb.assumed_nacp, "must be in [-1, 11]");
+  if (adsb.bad_min_plots < 2) return Fail(error, "adsb.bad_min_plots", adsb.bad_min_plots, "must be at least 2");
+  if (!(InRange(error, "adsb.max_gap_s", adsb.max_gap_s, limits::kAdsbMaxGapS) &&
+        InRange(error, "adsb.bad_chi2_per_dof", adsb.bad_chi2_per_dof, limits::kAdsbBadChi2PerDof) &&
+        InRange(error, "adsb.bad_delay_sigmas", adsb.bad_delay_sigmas, limits::kAdsbBadDelaySigmas)))
+    return false;
   if (!network.fixed_transponders.empty() &&
       estimation.fixed_transponder_mode == FixedTransponderMode::kCentralised && !estimation.UsesNetworkFilter())
     return Fail(error, "estimation.fixed_transponder_mode", "centralised",

@@ -3,6 +3,7 @@
 // Reference: the paper (types.hpp) §3–§7; the stages cite their equations.
 #include "ssrbias/core/pipeline.hpp"
 
+#include "ssrbias/core/adsb_stage.hpp"
 #include "ssrbias/core/aircraft_table.hpp"
 #include "ssrbias/core/arrow_solver.hpp"
 #include "ssrbias/core/block_bank.hpp"
@@ -73,7 +74,8 @@ struct Pipeline::Impl {
         publication(ctx),
         corrector(ctx, publication.table()),
         tally(ctx.n_radars),
-        env{ctx, pairs, publication.table(), aircraft, transponders, counters, tally},
+        adsb(options, *ctx.projection),
+        env{ctx, pairs, publication.table(), aircraft, transponders, counters, tally, &adsb},
         bank(MakeBank(env)),
         fixed(env, registry, bank.get()),
         clock(ctx),
@@ -138,6 +140,7 @@ struct Pipeline::Impl {
       case PlotScreen::Verdict::kKinematicOutlier: counters.plots_kinematic_outlier++; return Reject::kNone;
       case PlotScreen::Verdict::kSameScan: counters.plots_same_scan++; return Reject::kNone;
     }
+    if (plot.mode_s != 0) adsb.OnPlot(plot, height);
     bank->AddPlot(plot.aircraft, cur);
     aircraft.UpdateOwnVelocity(plot.aircraft, plot, publication.table().bias[plot.radar]);
     return Reject::kNone;
@@ -273,6 +276,7 @@ struct Pipeline::Impl {
     report.radar_reports.resize(n);
     std::vector<char> updated(n, 0);
     std::vector<Candidate> cand(n), ft_cand(n);
+    adsb.Judge();  // which aircraft's ADS-B the block's groups may take
     bank->Fire(dt, &report, &updated, &cand);
     fixed.Fire(dt, &updated, &ft_cand);
     publication.Publish(cand, ft_cand, updated, tally, [&](int r) { return fixed.plots(r); }, finishing,
@@ -513,6 +517,7 @@ struct Pipeline::Impl {
   Publication publication;
   Corrector corrector;
   BlockTally tally;
+  AdsbStage adsb;
   BankEnvironment env;
   std::unique_ptr<BlockBank> bank;
   FixedTransponderStage fixed;
@@ -536,6 +541,9 @@ Pipeline::~Pipeline() = default;
 
 Reject Pipeline::Process(const Plot& plot, CorrectedPlot* out) { return impl_->Process(plot, out); }
 Reject Pipeline::Shed(const Plot& plot, CorrectedPlot* out) { return impl_->Shed(plot, out); }
+AdsbTracks::Add Pipeline::OnAdsb(const AdsbReport& report) { return impl_->adsb.OnReport(report); }
+const AdsbStage& Pipeline::adsb() const { return impl_->adsb; }
+void Pipeline::JudgeAdsb() { impl_->adsb.Judge(); }
 bool Pipeline::OnTrack(const TrackState& track) { return impl_->OnTrack(track); }
 TimeS Pipeline::TrackHorizon(const Plot& plot) const {
   const NetworkClock& c = impl_->clock;

@@ -644,6 +644,22 @@ const Table<EstimationOptions>& EstimationTable() {
   return t;
 }
 
+// adsb: ADS-B as a reference (core/adsb.hpp, adsb_stage.hpp).
+const Table<AdsbOptions>& AdsbTable() {
+  using A = AdsbOptions;
+  static const Table<A> t = {
+      IntKey("min_nacp", &A::min_nacp, 1, 11),
+      IntKey("min_nic", &A::min_nic, 0, 11),
+      IntKey("assumed_nacp", &A::assumed_nacp, -1, 11),
+      RealKey("max_gap_s", &A::max_gap_s, limits::kAdsbMaxGapS),
+      RealKey("bad_chi2_per_dof", &A::bad_chi2_per_dof, limits::kAdsbBadChi2PerDof),
+      IntKey("bad_min_plots", &A::bad_min_plots, 2, 1000000),
+      RealKey("bad_delay_sigmas", &A::bad_delay_sigmas, limits::kAdsbBadDelaySigmas),
+      BoolKey("in_filter", &A::in_filter),
+  };
+  return t;
+}
+
 const Table<TransponderOptions>& TransponderTable() {
   using T = TransponderOptions;
   static const Table<T> t = {
@@ -867,7 +883,7 @@ ServiceConfig ParseConfig(const std::string& yaml_text, const std::string& path)
     const auto keep = [&](const YAML::Node& v, const std::string& k) { sections[k] = v; };
     p.Map(root, "",
           {{"system", keep}, {"radars", keep}, {"fixed_transponders", keep}, {"estimation", keep},
-           {"transponder", keep}, {"dds", keep}, {"state", keep}, {"ops", keep}, {"logging", keep}});
+           {"transponder", keep}, {"adsb", keep}, {"dds", keep}, {"state", keep}, {"ops", keep}, {"logging", keep}});
     const auto section = [&](const char* name) {
       const auto it = sections.find(name);
       return it == sections.end() ? YAML::Node(YAML::NodeType::Null) : it->second;
@@ -881,6 +897,7 @@ ServiceConfig ParseConfig(const std::string& yaml_text, const std::string& path)
                            &config.fixed_transponder_geodetic);
     p.Map(section("estimation"), "estimation", Bind(p, EstimationTable(), ctx, &config.pipeline.estimation));
     p.Map(section("transponder"), "transponder", Bind(p, TransponderTable(), ctx, &config.pipeline.transponder));
+    p.Map(section("adsb"), "adsb", Bind(p, AdsbTable(), ctx, &config.pipeline.adsb));
     p.Map(section("dds"), "dds", Bind(p, DdsTable(), ctx, &config.dds));
     p.Map(section("state"), "state", Bind(p, StateTable(), ctx, &config.state));
     p.Map(section("ops"), "ops", Bind(p, OpsTable(), ctx, &config.ops));

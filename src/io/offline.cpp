@@ -132,11 +132,6 @@ OfflineResult RunOffline(const ServiceConfig& config, const OfflineFiles& files,
     throw ConfigError(config.path + ": system.projection = wgs84: this program was built without the geo layer "
                       "(no WGS-84 projection)");
   }
-  // The ADS-B reference measures with the pipeline's projection.
-  const std::shared_ptr<const PlaneProjection> adsb_projection =
-      files.adsb.empty() ? nullptr
-                         : (projection ? projection
-                                       : std::make_shared<const FlatProjection>(config.pipeline.network.radars));
   std::unique_ptr<Pipeline> pipeline;
   try {
     pipeline = projection ? std::make_unique<Pipeline>(config.pipeline, std::move(projection))
@@ -156,41 +151,21 @@ OfflineResult RunOffline(const ServiceConfig& config, const OfflineFiles& files,
     if (tracks) tracks->SetIssueCallback(hooks.on_issue);
   }
   // ADS-B: read ahead of the plots by max_gap_s so that a plot's bracketing
-  // reports are in the store when it is matched.
+  // reports are in the pipeline's store when its group is formed.
   std::optional<AdsbCsvReader> adsb;
-  std::optional<AdsbTracks> adsb_tracks;
-  std::optional<AdsbReference> adsb_ref;
   AdsbRecord adsb_next;
   bool adsb_pending = false;
-  std::int64_t adsb_used = 0, adsb_refused = 0;
-  AdsbOptions adsb_options;
-  adsb_options.transponder_sigma_m = config.pipeline.estimation.transponder_prior_sigma_m;
   if (!files.adsb.empty()) {
     adsb.emplace(CsvLineSource::OpenFile(files.adsb), hooks.geodetic_to_plane);
     if (hooks.on_issue) adsb->SetIssueCallback(hooks.on_issue);
-    adsb_tracks.emplace(adsb_options);
-    std::vector<double> sr, st;
-    for (const RadarSite& r : radars) {
-      sr.push_back(r.sigma_range_m);
-      st.push_back(r.sigma_azimuth_rad);
-    }
-    adsb_ref.emplace(*adsb_projection, sr, st, adsb_options);
     adsb_pending = adsb->Next(&adsb_next);
   }
-  auto adsb_plot = [&](const PlotRecord& record) {
-    if (!adsb) return;
-    const Plot& p = record.plot;
-    while (adsb_pending && adsb_next.report.time_s <= p.time_s + adsb_options.max_gap_s) {
-      if (adsb_tracks->Push(adsb_next.report) == AdsbTracks::Add::kAccepted) {
-        ++adsb_used;
-      } else {
-        ++adsb_refused;
-      }
+  const double adsb_ahead_s = config.pipeline.adsb.max_gap_s;
+  auto adsb_until = [&](TimeS t) {
+    while (adsb_pending && adsb_next.report.time_s <= t + adsb_ahead_s) {
+      (void)pipeline->OnAdsb(adsb_next.report);
       adsb_pending = adsb->Next(&adsb_next);
     }
-    std::uint32_t address = 0;
-    if (!ParseModeSAddress(record.text[static_cast<int>(PlotColumn::kModeS)], &address)) return;
-    adsb_ref->OnPlot(p, address, p.flight_level * 30.48, *adsb_tracks);
   };
 
   std::optional<EstimatesCsvWriter> estimates;
@@ -261,8 +236,8 @@ OfflineResult RunOffline(const ServiceConfig& config, const OfflineFiles& files,
       }
       continue;
     }
+    if (adsb && std::isfinite(record.plot.time_s)) adsb_until(record.plot.time_s);
     const Reject r = pipeline->Process(record.plot, (corrected || asterix_out) ? &out : nullptr);
-    if (r == Reject::kNone) adsb_plot(record);
     write_blocks();
     if (corrected) corrected->Write(record.text, out);  // every plot, with its status
     if (asterix_out) asterix_out->stream().CorrectedFromCsv(record.text, out);
@@ -297,18 +272,9 @@ OfflineResult RunOffline(const ServiceConfig& config, const OfflineFiles& files,
   result.summary = MakeSummary(*pipeline, plots.stats(), tracks ? tracks->stats() : ReadStats{});
   if (adsb) {
     if (!adsb->read_error().empty()) throw IoError(adsb->read_error());
-    while (adsb_pending) {  // the rest of the file, counted
-      ++(adsb_tracks->Push(adsb_next.report) == AdsbTracks::Add::kAccepted ? adsb_used : adsb_refused);
-      adsb_pending = adsb->Next(&adsb_next);
-    }
-    adsb_ref->Solve();
-    Summary& s = result.summary;
-    s.has_adsb = true;
-    s.adsb = adsb_ref->estimates();
-    s.adsb_stats = adsb_ref->stats();
-    s.adsb_reports = adsb_used;
-    s.adsb_reports_refused = adsb_refused;
-    s.adsb_file = adsb->stats();
+    adsb_until(std::numeric_limits<double>::infinity());  // the rest of the file, counted
+    pipeline->JudgeAdsb();
+    AddAdsbSummary(*pipeline, adsb->stats(), &result.summary);
   }
   if (!files.summary.empty()) WriteSummaryJson(files.summary, result.summary);
   if (hooks.on_progress) hooks.on_progress({plots.bytes_consumed(), plots.size_bytes(), plots.stats().data_lines});

@@ -56,6 +56,18 @@ double Sigma(const Mat3& P, int i) { return std::sqrt(std::max(P(i, i), 0.0)); }
 
 }  // namespace
 
+void AddAdsbSummary(const Pipeline& pipeline, const ReadStats& adsb_file, Summary* s) {
+  const AdsbStage& a = pipeline.adsb();
+  s->has_adsb = true;
+  s->adsb = a.reference().estimates();
+  s->adsb_stats = a.reference().stats();
+  s->adsb_reports = a.counters().reports;
+  s->adsb_reports_refused = a.counters().reports_refused;
+  s->adsb_file = adsb_file;
+  s->adsb_filter = a.counters();
+  s->adsb_in_filter = a.enabled_in_filter();
+}
+
 Summary MakeSummary(const Pipeline& pipeline, const ReadStats& plot_file, const ReadStats& track_file) {
   Summary s;
   const auto& radars = pipeline.options().network.radars;
@@ -169,6 +181,18 @@ std::string SummaryToJson(const Summary& s) {
     AppendInt(&j, s.adsb_stats.aircraft_excluded);
     j += ", \"plots_excluded\": ";
     AppendInt(&j, s.adsb_stats.plots_excluded);
+    j += "},\n";
+    // In the joint filter: reference members of plot groups (adsb_stage.hpp).
+    j += "   \"in_filter\": {\"enabled\": ";
+    j += s.adsb_in_filter ? "true" : "false";
+    j += ", \"members\": ";
+    AppendInt(&j, s.adsb_filter.members);
+    j += ", \"members_gated\": ";
+    AppendInt(&j, s.adsb_filter.members_gated);
+    j += ", \"probation\": ";
+    AppendInt(&j, s.adsb_filter.probation);
+    j += ", \"excluded\": ";
+    AppendInt(&j, s.adsb_filter.excluded);
     j += "}},\n";
   }
 

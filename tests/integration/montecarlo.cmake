@@ -14,3 +14,11 @@ if(TARGET ssrbias_sim_yaml)
   target_compile_definitions(terminal_montecarlo_tests PRIVATE SSRBIAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(terminal_montecarlo_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS montecarlo)
 endif()
+
+# ADS-B inside the joint filter (issue 13), against its Cramér–Rao bound.
+if(TARGET ssrbias_sim_yaml)
+  add_executable(adsb_filter_tests ${PROJECT_SOURCE_DIR}/tests/montecarlo/adsb_filter_test.cpp)
+  target_link_libraries(adsb_filter_tests PRIVATE ssrbias_sim_yaml ssrbias_core GTest::gtest_main)
+  target_compile_definitions(adsb_filter_tests PRIVATE SSRBIAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(adsb_filter_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS montecarlo)
+endif()

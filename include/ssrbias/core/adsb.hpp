@@ -31,6 +31,7 @@
 // fit repeated, so that it cannot pull any radar.
 #pragma once
 
+#include "ssrbias/core/options.hpp"
 #include "ssrbias/core/projection.hpp"
 #include "ssrbias/core/types.hpp"
 
@@ -54,16 +55,6 @@ struct AdsbReport {
 /// range (no stated accuracy: not a reference).
 double NacpSigmaM(int nacp);
 
-struct AdsbOptions {
-  int min_nacp = 7;          ///< EPU < 185 m (0.1 NM); lower NACp is left out (counted)
-  int min_nic = 0;           ///< NIC below it: left out (counted); 0 = not checked
-  int assumed_nacp = -1;     ///< for reports without NACp (-1: they are left out)
-  double max_gap_s = 3.0;    ///< bracketing reports farther apart: no interpolation
-  double transponder_sigma_m = 30.0;  ///< σ_b of the delay prior (the pipeline's)
-  double bad_chi2_per_dof = 4.0;      ///< bad avionics: residual χ²/dof above this
-  int bad_min_plots = 10;             ///< ... judged only with this many plots
-  double bad_delay_sigmas = 5.0;      ///< ... or |b̂| above this many σ_b
-};
 
 /// Recent ADS-B reports per address, for interpolation to a plot's time.
 class AdsbTracks {
@@ -120,6 +111,11 @@ class AdsbReference {
   [[nodiscard]] const AdsbStats& stats() const { return stats_; }
   /// Addresses excluded as bad avionics by the last Solve, ascending.
   [[nodiscard]] std::vector<std::uint32_t> excluded() const;
+  /// What the last Solve said of an address's avionics: not judged yet
+  /// (fewer than bad_min_plots matched plots at that Solve, or none since),
+  /// good, or excluded.
+  enum class Verdict { kNotJudged, kGood, kExcluded };
+  [[nodiscard]] Verdict Judge(std::uint32_t address) const;
 
  private:
   /// Sufficient statistics of one (aircraft, radar): range Σw·[1 R R² y Ry y²],
@@ -132,6 +128,7 @@ class AdsbReference {
   struct Aircraft {
     std::unordered_map<RadarIndex, Sums> by_radar;
     bool excluded = false;
+    bool judged = false;  ///< had bad_min_plots plots at the last Solve
   };
   void SolveOnce();
 

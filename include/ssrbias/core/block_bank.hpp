@@ -21,6 +21,8 @@
 
 namespace ssrbias {
 
+class AdsbStage;
+
 struct Counters;
 struct BlockReport;
 class StateOut;
@@ -58,6 +60,7 @@ struct BankEnvironment {
   TransponderDelays& transponders;
   Counters& counters;
   BlockTally& tally;
+  AdsbStage* adsb = nullptr;  ///< ADS-B reference positions (network filter), nullptr: none
 };
 
 class BlockBank {

@@ -52,15 +52,23 @@ class NetworkFilterBank final : public BlockBank {
     double q = 0.0;             ///< extrapolation variance to t₀ (per axis)
     double w = 1.0;             ///< robust-loss weight of its innovation (noise × 1/w)
   };
-  /// The aircraft's open plot group.
+  /// The aircraft's open plot group: its plots and, once the ADS-B stage
+  /// gives one, its ADS-B position at the first plot's time (a reference
+  /// member, plot_group.hpp), at position ref_at of `fused`.
   struct Group {
-    int n = 0;
-    int counted = 0;  ///< members whose information is already in a block
+    int n = 0;        ///< plots
+    int counted = 0;  ///< members (plots and reference) whose information is already in a block
     int slot = -1;    ///< delay slot of the group's information
+    int ref_at = kNoReference;
+    Vec2 ref_y = Vec2::Zero();  ///< the reference position and its per-axis variance
+    double ref_var = 0.0;
     std::array<GroupMember, kMaxGroupRadars> m{};
     PlotGroup fused;          ///< the members, linearised at epoch
     std::uint64_t epoch = 0;  ///< linearisation epoch of `fused`
+    [[nodiscard]] int size() const { return n + (ref_at >= 0 ? 1 : 0); }
   };
+  static constexpr int kNoReference = -1;       ///< not tried yet
+  static constexpr int kReferenceRefused = -2;  ///< tried: gated out, or the address not usable
   struct Aircraft {
     Group group;
     int net_slot = -1;
@@ -75,13 +83,19 @@ class NetworkFilterBank final : public BlockBank {
     int slot = -1;
     int counted = 0;
     std::vector<GroupMember> members;
+    int ref_at = kNoReference;
+    Vec2 ref_y = Vec2::Zero();
+    double ref_var = 0.0;
   };
 
   /// Weight of an innovation with this χ² under the robust loss (1: none).
   [[nodiscard]] double RobustWeight(double chi2) const;
   /// L with its noise inflated by 1/w.
   static Linearised Weighted(Linearised L, double w);
-  void FlushGroup(Group& G);
+  void FlushGroup(AircraftIndex a, Group& G);
+  /// The group's ADS-B reference member, if the ADS-B stage has one for it.
+  void TryReference(AircraftIndex a, Group& G);
+
   double SlotVariance(Aircraft& ac, int slot) const;
   void Relinearise(Group& G) const;
   void ReplayBoot(const BootGroup& bg, const Eigen::VectorXd& x, NetworkBlock* block) const;

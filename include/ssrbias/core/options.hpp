@@ -68,6 +68,9 @@ inline constexpr Range kFixedDelayM{-10000.0, 10000.0};
 inline constexpr Range kFixedSigmaDelayM{1e-3, 10000.0};
 inline constexpr Range kFixedSigmaPositionM{0.0, 10000.0};
 // Estimation options.
+inline constexpr Range kAdsbMaxGapS{0.1, 60.0};          ///< ADS-B reports come every 0.5–1 s
+inline constexpr Range kAdsbBadChi2PerDof{1.0, 1e6};     ///< χ²/dof that flags bad avionics
+inline constexpr Range kAdsbBadDelaySigmas{1.0, 1e6};
 inline constexpr Range kBlockPeriodS{1.0, 86400.0};      ///< at least a scan's worth, at most a day
 inline constexpr Range kPairMaxGapS{0.0, 600.0};         ///< 0 = the larger scan period
 inline constexpr Range kGateChi2{1.0, 1e4};              ///< χ²(2): 1 ≈ 39%, 1e4 = no gate at all
@@ -275,10 +278,26 @@ struct NetworkOptions {
   [[nodiscard]] RadarIndex Find(const std::string& id) const;
 };
 
+/// ADS-B as an absolute reference (adsb.hpp; config section `adsb:`).
+struct AdsbOptions {
+  int min_nacp = 7;          ///< EPU < 185 m (0.1 NM); lower NACp is left out (counted)
+  int min_nic = 0;           ///< NIC below it: left out (counted); 0 = not checked
+  int assumed_nacp = -1;     ///< for reports without NACp (-1: they are left out)
+  double max_gap_s = 3.0;    ///< bracketing reports farther apart: no interpolation
+  double transponder_sigma_m = 30.0;  ///< σ_b of the delay prior (the pipeline's)
+  double bad_chi2_per_dof = 4.0;      ///< bad avionics: residual χ²/dof above this
+  int bad_min_plots = 10;             ///< ... judged only with this many plots
+  double bad_delay_sigmas = 5.0;      ///< ... or |b̂| above this many σ_b
+  /// ADS-B positions join the joint network filter's plot groups (coupling
+  /// network): false keeps ADS-B a reference beside the filter only.
+  bool in_filter = true;
+};
+
 struct PipelineOptions {
   NetworkOptions network;
   EstimationOptions estimation;
   TransponderOptions transponder;
+  AdsbOptions adsb;
   [[nodiscard]] bool Validate(std::string* error) const;
 };
 

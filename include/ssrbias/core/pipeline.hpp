@@ -20,6 +20,7 @@
 // per-plot path; the constructor throws std::invalid_argument on invalid options.
 #pragma once
 
+#include "ssrbias/core/adsb.hpp"
 #include "ssrbias/core/aircraft_registry.hpp"
 #include "ssrbias/core/options.hpp"
 #include "ssrbias/core/projection.hpp"
@@ -31,6 +32,8 @@
 #include <vector>
 
 namespace ssrbias {
+
+class AdsbStage;
 
 /// What a block did for one radar pair (diagnostics: why a pair did or did
 /// not move the estimate).
@@ -175,6 +178,17 @@ class Pipeline {
   [[nodiscard]] TimeS TrackHorizon(const Plot& plot) const;
 
   /// Latest tracker velocity of an aircraft. Returns false (counted) when not finite.
+  /// An ADS-B report (adsb.hpp), in data-time order with the plots (a
+  /// report may come up to adsb.max_gap_s ahead of the plots it serves).
+  /// Matched by Mode S address (Plot::mode_s); with coupling network it
+  /// joins the joint filter once the aircraft's avionics are judged good
+  /// (adsb_stage.hpp).
+  AdsbTracks::Add OnAdsb(const AdsbReport& report);
+  /// The ADS-B stage: counters, and the reference beside the filter.
+  [[nodiscard]] const AdsbStage& adsb() const;
+  /// The ADS-B judge run now (at the end of a run, for the summary).
+  void JudgeAdsb();
+
   bool OnTrack(const TrackState& track);
 
   /// End of data: fires the block in progress if it holds any data.

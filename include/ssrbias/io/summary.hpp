@@ -5,6 +5,7 @@
 #pragma once
 
 #include "ssrbias/core/adsb.hpp"
+#include "ssrbias/core/adsb_stage.hpp"
 #include "ssrbias/core/pipeline.hpp"
 #include "ssrbias/core/types.hpp"
 #include "ssrbias/io/csv_reader.hpp"
@@ -36,10 +37,16 @@ struct Summary {
   std::int64_t adsb_reports = 0;           ///< reports accepted
   std::int64_t adsb_reports_refused = 0;   ///< poor/no quality, out of order (the reader's skipped lines apart)
   ReadStats adsb_file;
+  AdsbCounters adsb_filter;  ///< ADS-B in the joint filter (adsb_stage.hpp)
+  bool adsb_in_filter = false;
 };
 
 /// Final state of a pipeline; transponders = every aircraft with updates > 0.
 Summary MakeSummary(const Pipeline& pipeline, const ReadStats& plot_file = {}, const ReadStats& track_file = {});
+
+/// The pipeline's ADS-B (its reference beside the filter, its counters in
+/// the filter) into s; adsb_file: what the report reader skipped.
+void AddAdsbSummary(const Pipeline& pipeline, const ReadStats& adsb_file, Summary* s);
 
 /// The JSON text. counts: plots (every plot data line / plot offered), pairs,
 /// blocks, rejected (reader + pipeline), accepted, tracks, tracks_rejected,

@@ -1,0 +1,64 @@
+// ADS-B inside the pipeline: see the header.
+#include "ssrbias/core/adsb_stage.hpp"
+
+namespace ssrbias {
+
+namespace {
+std::vector<double> SigmaRange(const PipelineOptions& o) {
+  std::vector<double> v;
+  for (const RadarSite& r : o.network.radars) v.push_back(r.sigma_range_m);
+  return v;
+}
+std::vector<double> SigmaAzimuth(const PipelineOptions& o) {
+  std::vector<double> v;
+  for (const RadarSite& r : o.network.radars) v.push_back(r.sigma_azimuth_rad);
+  return v;
+}
+AdsbOptions WithPrior(const PipelineOptions& o) {
+  AdsbOptions a = o.adsb;
+  a.transponder_sigma_m = o.estimation.transponder_prior_sigma_m;
+  return a;
+}
+}  // namespace
+
+AdsbStage::AdsbStage(const PipelineOptions& options, const PlaneProjection& projection)
+    : options_(WithPrior(options)),
+      in_filter_(options.adsb.in_filter && options.estimation.UsesNetworkFilter()),
+      tracks_(options_),
+      reference_(projection, SigmaRange(options), SigmaAzimuth(options), options_) {}
+
+AdsbTracks::Add AdsbStage::OnReport(const AdsbReport& r) {
+  const AdsbTracks::Add a = tracks_.Push(r);
+  ++(a == AdsbTracks::Add::kAccepted ? counters_.reports : counters_.reports_refused);
+  return a;
+}
+
+void AdsbStage::OnPlot(const Plot& plot, double height_m) {
+  if (plot.aircraft < 0 || plot.mode_s == 0) return;
+  const auto a = static_cast<std::size_t>(plot.aircraft);
+  if (a >= address_of_.size()) address_of_.resize(a + 1, 0);
+  address_of_[a] = plot.mode_s;
+  reference_.OnPlot(plot, plot.mode_s, height_m, tracks_);
+  judged_since_data_ = false;
+}
+
+AdsbStage::Match AdsbStage::ReferenceAt(AircraftIndex a, TimeS t, Vec2* p, double* var) {
+  if (!in_filter_ || a < 0 || static_cast<std::size_t>(a) >= address_of_.size()) return Match::kNone;
+  const std::uint32_t address = address_of_[static_cast<std::size_t>(a)];
+  if (address == 0 || !tracks_.At(address, t, p, var)) return Match::kNone;
+  switch (reference_.Judge(address)) {
+    case AdsbReference::Verdict::kGood: return Match::kUse;
+    case AdsbReference::Verdict::kNotJudged: ++counters_.probation; return Match::kRefused;
+    case AdsbReference::Verdict::kExcluded: ++counters_.excluded; return Match::kRefused;
+  }
+  return Match::kNone;
+}
+
+void AdsbStage::Judge() {
+  if (judged_since_data_) return;
+  reference_.Solve();
+  counters_.aircraft_excluded = reference_.stats().aircraft_excluded;
+  judged_since_data_ = true;
+}
+
+}  // namespace ssrbias

@@ -1,0 +1,256 @@
+// ADS-B inside the joint network filter (issue 13; adsb_stage.hpp,
+// plot_group.hpp reference members), against the Cramér–Rao bound of the
+// same model computed independently (network_cramer_rao.hpp with ADS-B):
+//  - mixed equipage (60 % of aircraft) and quality (NACp 7–10): RMSE within
+//    1.25× the bound and NEES in its 95 % band, per radar and term;
+//  - the gain from ADS-B: the same runs without it (σ per term, printed for
+//    the README);
+//  - a radar with no partner is estimated from ADS-B alone (and is not
+//    without it);
+//  - one aircraft with bad ADS-B (1 km off, NACp 9) is judged bad and
+//    cannot pull any radar; without the judge it does.
+#include "ssrbias/core/adsb_stage.hpp"
+#include "ssrbias/core/network_cramer_rao.hpp"
+#include "ssrbias/core/pipeline.hpp"
+#include "ssrbias/sim/adsb_sim.hpp"
+#include "ssrbias/sim/scenario_yaml.hpp"
+#include "ssrbias/sim/simulate.hpp"
+
+#include "../common/monte_carlo.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <random>
+
+namespace ssrbias {
+namespace {
+
+const char* const kTerm[3] = {"range_bias", "range_gain", "azimuth_bias"};
+
+sim::Scenario Paper() { return sim::LoadScenario(SSRBIAS_SOURCE_DIR "/config/scenarios/paper_2radar.yaml"); }
+
+// The run's plots with their Mode S address (as the readers set it), and
+// only those of `only_radar` when ≥ 0.
+std::vector<Plot> PlotsOf(const sim::SimOutput& out, int only_radar = -1) {
+  std::vector<Plot> v;
+  for (Plot p : out.plots) {
+    if (only_radar >= 0 && p.radar != only_radar) continue;
+    if (p.aircraft >= 0) p.mode_s = sim::ParseModeS(out.aircraft[static_cast<std::size_t>(p.aircraft)].spec.mode_s);
+    v.push_back(p);
+  }
+  return v;
+}
+
+// As the offline replay does: reports up to max_gap_s ahead of each plot.
+void Feed(const sim::SimOutput& out, const std::vector<Plot>& plots, const std::vector<AdsbReport>& reports,
+          Pipeline* p) {
+  for (const auto& id : out.aircraft_ids) p->aircraft().Intern(id);
+  const double ahead = p->options().adsb.max_gap_s;
+  std::size_t ti = 0, k = 0;
+  CorrectedPlot c;
+  for (const Plot& pl : plots) {
+    while (ti < out.tracks.size() && out.tracks[ti].time_s <= pl.time_s) p->OnTrack(out.tracks[ti++]);
+    for (; k < reports.size() && reports[k].time_s <= pl.time_s + ahead; ++k) (void)p->OnAdsb(reports[k]);
+    (void)p->Process(pl, &c);
+    (void)p->TakeReports();
+  }
+  for (; k < reports.size(); ++k) (void)p->OnAdsb(reports[k]);
+  p->Finish();
+  p->JudgeAdsb();
+}
+
+sim::SimOutput Simulated(const sim::Scenario& base, std::uint64_t seed) {
+  sim::Scenario sc = base;
+  std::mt19937_64 rng(seed * 7 + 1);
+  std::normal_distribution<double> fleet(0.0, sc.estimation.transponder_prior_sigma_m);
+  for (auto& a : sc.aircraft) a.transponder_bias_m = fleet(rng);  // from the filter's delay prior
+  return sim::Simulate(sc, seed);
+}
+
+// Mixed equipage and quality.
+sim::AdsbSimOptions Mixed(const sim::Scenario& sc, std::uint64_t seed) {
+  sim::AdsbSimOptions ao;
+  ao.seed = seed;
+  ao.equipage = 0.6;
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<int> q(7, 10);
+  for (const auto& a : sc.aircraft) {
+    const std::uint32_t address = sim::ParseModeS(a.mode_s);
+    if (address != 0) ao.nacp_of[address] = q(rng);
+  }
+  return ao;
+}
+
+struct Stats {
+  std::vector<double> se, crlb, sigma2;
+  double nees = 0.0;
+  int nees_n = 0, valid = 0;
+  std::int64_t members = 0, probation = 0;
+};
+
+// Every aircraft equipped (NACp 9) when `full`, else mixed equipage and quality.
+void AtTheBound(bool full) {
+  const sim::Scenario base = Paper();
+  constexpr int kRuns = 100;
+  const int n = static_cast<int>(base.radars.size());
+  Stats with, without;
+  for (Stats* s : {&with, &without}) {
+    s->se.assign(3 * n, 0.0);
+    s->crlb.assign(3 * n, 0.0);
+    s->sigma2.assign(3 * n, 0.0);
+  }
+  for (int run = 0; run < kRuns; ++run) {
+    const sim::SimOutput out = Simulated(base, 8100 + run);
+    const std::vector<Plot> plots = PlotsOf(out);
+    sim::AdsbSimOptions ao = Mixed(base, 8300 + run);
+    if (full) {
+      ao.equipage = 1.0;
+      ao.nacp_of.clear();
+    }
+    const std::vector<AdsbReport> reports = sim::SimulateAdsb(base, out, ao);
+    for (Stats* s : {&with, &without}) {
+      const bool use = s == &with;
+      Pipeline p(out.options);
+      Feed(out, plots, use ? reports : std::vector<AdsbReport>{}, &p);
+      const CramerRaoResult crb = NetworkCramerRaoBound(out.options, out.radar_biases, plots, out.tracks,
+                                                        &out.aircraft_ids, nullptr, use ? &reports : nullptr);
+      ASSERT_TRUE(crb.ok());
+      if (use) {
+        EXPECT_EQ(p.adsb().reference().stats().aircraft_excluded, 0) << run;  // no false alarm
+        s->members += p.adsb().counters().members;
+        s->probation += p.adsb().counters().probation;
+      }
+      for (int r = 0; r < n; ++r) {
+        const RadarEstimate& e = p.radar_estimate(r);
+        if (e.status != EstimateStatus::kValid) continue;
+        s->valid++;
+        const Vec3 err = e.bias.vec() - out.radar_biases[r].vec();
+        s->nees += err.dot(e.covariance.ldlt().solve(err));
+        s->nees_n++;
+        for (int k = 0; k < 3; ++k) {
+          s->se[3 * r + k] += err[k] * err[k];
+          s->crlb[3 * r + k] += crb.covariance(3 * r + k, 3 * r + k);
+          s->sigma2[3 * r + k] += e.covariance(k, k);
+        }
+      }
+    }
+  }
+  ASSERT_EQ(with.valid, kRuns * n);
+  ASSERT_EQ(without.valid, kRuns * n);
+  std::printf("ADS-B in the joint filter, paper scenario, %d runs, %s: %lld members, %lld on probation\n", kRuns,
+              full ? "all equipped, NACp 9" : "60% equipped, NACp 7-10", static_cast<long long>(with.members),
+              static_cast<long long>(with.probation));
+  std::printf("term             sigma without  sigma with  gain   RMSE with  CRLB with  ratio\n");
+  for (int i = 0; i < 3 * n; ++i) {
+    const double u = i % 3 == 2 ? kRadToDeg : 1.0;  // azimuth printed in degrees
+    const double s0 = std::sqrt(without.sigma2[i] / kRuns), s1 = std::sqrt(with.sigma2[i] / kRuns);
+    const double rmse = std::sqrt(with.se[i] / kRuns), bound = std::sqrt(with.crlb[i] / kRuns);
+    std::printf("R%d %-12s  %12.5g  %10.5g  %5.2f  %10.5g  %9.5g  %.3f\n", i / 3 + 1, kTerm[i % 3], s0 * u, s1 * u,
+                s0 / s1, rmse * u, bound * u, rmse / bound);
+    EXPECT_LE(rmse, 1.25 * bound) << "R" << i / 3 + 1 << " " << kTerm[i % 3];
+    EXPECT_LT(s1, s0) << "ADS-B adds information: R" << i / 3 + 1 << " " << kTerm[i % 3];
+    // The filter's σ is its model's: at most the bound's, a little above (probation).
+    EXPECT_GT(s1, 0.9 * bound) << i;
+  }
+  for (const Stats* s : {&with, &without}) {
+    const auto [lo, hi] = test::NeesBand(s->nees_n, 3);
+    std::printf("%s ADS-B: NEES %.3f, 95%% band [%.3f, %.3f]\n", s == &with ? "with" : "without",
+                s->nees / s->nees_n, lo, hi);
+    EXPECT_GT(s->nees / s->nees_n, lo);
+    EXPECT_LT(s->nees / s->nees_n, hi);
+  }
+  EXPECT_GT(with.members, 100 * kRuns);
+}
+
+TEST(AdsbFilterMonteCarlo, MixedEquipageAndQualityAtTheBound) { AtTheBound(false); }
+TEST(AdsbFilterMonteCarlo, FullEquipageAtTheBound) { AtTheBound(true); }
+
+TEST(AdsbFilter, ARadarWithNoPartnerIsEstimatedFromAdsbAlone) {
+  const sim::Scenario base = Paper();
+  int in3 = 0, total = 0;
+  double nees = 0.0;
+  constexpr int kRuns = 10;
+  for (int run = 0; run < kRuns; ++run) {
+    const sim::SimOutput out = Simulated(base, 8500 + run);
+    const std::vector<Plot> plots = PlotsOf(out, /*only_radar=*/1);
+    sim::AdsbSimOptions ao;
+    ao.seed = 8600 + run;
+    const std::vector<AdsbReport> reports = sim::SimulateAdsb(base, out, ao);
+    Pipeline alone(out.options);
+    Feed(out, plots, {}, &alone);
+    EXPECT_NE(alone.radar_estimate(1).status, EstimateStatus::kValid);  // no partner, no ADS-B: nothing
+    Pipeline p(out.options);
+    Feed(out, plots, reports, &p);
+    const RadarEstimate& e = p.radar_estimate(1);
+    ASSERT_EQ(e.status, EstimateStatus::kValid) << run;
+    EXPECT_NE(p.radar_estimate(0).status, EstimateStatus::kValid);
+    const Vec3 err = e.bias.vec() - out.radar_biases[1].vec();
+    nees += err.dot(e.covariance.ldlt().solve(err));
+    for (int k = 0; k < 3; ++k) {
+      in3 += std::abs(err[k]) < 3.0 * std::sqrt(e.covariance(k, k));
+      ++total;
+    }
+    if (run == 0)
+      std::printf("R2 alone with ADS-B: sigma dR %.2f m, K %.3g, dTheta %.5f deg\n", std::sqrt(e.covariance(0, 0)),
+                  std::sqrt(e.covariance(1, 1)), std::sqrt(e.covariance(2, 2)) * kRadToDeg);
+    EXPECT_LT(std::sqrt(e.covariance(2, 2)) * kRadToDeg, 0.005);
+  }
+  const auto [lo, hi] = test::NeesBand(kRuns, 3);
+  std::printf("R2 alone: NEES %.2f band [%.2f, %.2f], %d of %d terms within 3 sigma\n", nees / kRuns, lo, hi, in3,
+              total);
+  EXPECT_GE(in3, total - 1);
+  EXPECT_GT(nees / kRuns, lo);
+  EXPECT_LT(nees / kRuns, hi);
+}
+
+TEST(AdsbFilter, BadAvionicsAreJudgedOutAndCannotPullAnyRadar) {
+  const sim::Scenario base = Paper();
+  int pulled = 0, judged = 0;
+  constexpr int kRuns = 5;
+  for (int run = 0; run < kRuns; ++run) {
+    const sim::SimOutput out = Simulated(base, 8700 + run);
+    const std::vector<Plot> plots = PlotsOf(out);
+    sim::AdsbSimOptions ao;
+    ao.seed = 8800 + run;
+    const std::uint32_t bad = sim::ParseModeS(base.aircraft[3].mode_s);
+    ASSERT_NE(bad, 0u);
+    ao.offset_m[bad] = Vec2(700.0, -700.0);  // a wrong position source, stated NACp 9
+    const std::vector<AdsbReport> reports = sim::SimulateAdsb(base, out, ao);
+    Pipeline p(out.options);
+    Feed(out, plots, reports, &p);
+    const std::vector<std::uint32_t> ex = p.adsb().reference().excluded();
+    judged += ex.size() == 1 && ex[0] == bad;
+    PipelineOptions blind_o = out.options;  // the same data without the judge
+    blind_o.adsb.bad_chi2_per_dof = 1e6;
+    blind_o.adsb.bad_delay_sigmas = 1e6;
+    Pipeline blind(blind_o);
+    Feed(out, plots, reports, &blind);
+    for (int r = 0; r < 2; ++r) {
+      const RadarEstimate& e = p.radar_estimate(r);
+      const RadarEstimate& b = blind.radar_estimate(r);
+      ASSERT_EQ(e.status, EstimateStatus::kValid);
+      const Vec3 err = e.bias.vec() - out.radar_biases[r].vec();
+      const Vec3 errb = b.bias.vec() - out.radar_biases[r].vec();
+      double worst_blind = 0.0;
+      for (int k = 0; k < 3; ++k) {
+        EXPECT_LT(std::abs(err[k]), 3.5 * std::sqrt(e.covariance(k, k))) << run << " R" << r + 1 << " " << kTerm[k];
+        worst_blind = std::max(worst_blind, std::abs(errb[k]) / std::sqrt(b.covariance(k, k)));
+      }
+      pulled += worst_blind > 4.0;
+    }
+    if (run == 0)
+      std::printf("bad avionics: %lld matches refused as excluded, %lld gated; blind filter took %lld members\n",
+                  static_cast<long long>(p.adsb().counters().excluded),
+                  static_cast<long long>(p.adsb().counters().members_gated),
+                  static_cast<long long>(blind.adsb().counters().members));
+  }
+  EXPECT_EQ(judged, kRuns);
+  EXPECT_GE(pulled, 1);  // without the judge the bad aircraft does reach the estimate
+}
+
+}  // namespace
+}  // namespace ssrbias
