@@ -1,6 +1,8 @@
 // ADS-B reference: see the header for the model and the nuisance elimination.
 #include "ssrbias/core/adsb.hpp"
 
+#include "ssrbias/core/state_stream.hpp"
+
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
@@ -59,6 +61,58 @@ bool AdsbTracks::At(std::uint32_t address, TimeS t, Vec2* p, double* var) const 
     return true;
   }
   return false;
+}
+
+namespace {
+template <class Map>
+std::vector<std::uint32_t> SortedKeys(const Map& m) {
+  std::vector<std::uint32_t> k;
+  k.reserve(m.size());
+  for (const auto& [key, v] : m) k.push_back(key);
+  std::sort(k.begin(), k.end());
+  return k;
+}
+constexpr std::int64_t kMaxAddresses = 1 << 24;
+}  // namespace
+
+void AdsbTracks::Save(StateOut* out) const {
+  out->PutInt(static_cast<std::int64_t>(rings_.size()));
+  for (const std::uint32_t address : SortedKeys(rings_)) {
+    const Ring& ring = rings_.at(address);
+    out->PutInt(address);
+    out->PutInt(ring.n);
+    for (int k = ring.n; k >= 1; --k) {  // oldest first
+      const int i = (ring.head + kKeep - k) % kKeep;
+      const AdsbReport& r = ring.r[i];
+      out->Put(r.time_s);
+      out->PutMatrix(r.p);
+      out->PutInt(r.nacp);
+      out->PutInt(r.nic);
+      out->Put(ring.var[i]);
+    }
+  }
+}
+
+bool AdsbTracks::Load(StateIn* in) {
+  rings_.clear();
+  const std::int64_t n = in->GetInt(0, kMaxAddresses);
+  for (std::int64_t a = 0; a < n && in->ok(); ++a) {
+    const auto address = static_cast<std::uint32_t>(in->GetInt(0, 0xFFFFFF));
+    Ring& ring = rings_[address];
+    ring.n = static_cast<int>(in->GetInt(0, kKeep));
+    for (int k = 0; k < ring.n; ++k) {
+      AdsbReport& r = ring.r[k];
+      r.address = address;
+      r.time_s = in->Get();
+      in->GetFinite(r.p);
+      r.nacp = static_cast<int>(in->GetInt(-1, 11));
+      r.nic = static_cast<int>(in->GetInt(-1, 11));
+      ring.var[k] = in->Get();
+      if (!std::isfinite(r.time_s) || !(ring.var[k] > 0.0) || (k > 0 && !(r.time_s > ring.r[k - 1].time_s))) in->Fail();
+    }
+    ring.head = ring.n % kKeep;
+  }
+  return in->ok();
 }
 
 // ------------------------------------------------------------- AdsbReference
@@ -240,6 +294,72 @@ void AdsbReference::Solve() {
     for (const auto& [r, s] : worst_ac->by_radar) stats_.plots_excluded += s.n;
   }
   SolveOnce();
+}
+
+void AdsbReference::Save(StateOut* out) const {
+  out->PutInt(stats_.plots_matched);
+  out->PutInt(stats_.plots_unmatched);
+  out->PutInt(stats_.aircraft_excluded);
+  out->PutInt(stats_.plots_excluded);
+  out->PutInt(static_cast<std::int64_t>(aircraft_.size()));
+  for (const std::uint32_t address : SortedKeys(aircraft_)) {
+    const Aircraft& ac = aircraft_.at(address);
+    out->PutInt(address);
+    out->PutInt(ac.excluded ? 1 : 0);
+    out->PutInt(ac.judged ? 1 : 0);
+    std::vector<RadarIndex> radars;
+    for (const auto& [r, sums] : ac.by_radar) radars.push_back(r);
+    std::sort(radars.begin(), radars.end());
+    out->PutInt(static_cast<std::int64_t>(radars.size()));
+    for (const RadarIndex r : radars) {
+      const Sums& m = ac.by_radar.at(r);
+      out->PutInt(r);
+      for (double v : {m.w, m.wr, m.wrr, m.wy, m.wry, m.wyy, m.aw, m.awy, m.awyy}) out->Put(v);
+      out->PutInt(m.n);
+    }
+  }
+  for (const AdsbRadarEstimate& e : estimates_) {
+    out->PutInt(e.observable ? 1 : 0);
+    out->PutMatrix(e.bias.vec());
+    out->PutMatrix(e.covariance);
+    out->PutInt(e.plots);
+    out->PutInt(e.aircraft);
+  }
+}
+
+bool AdsbReference::Load(StateIn* in) {
+  const auto n_radars = static_cast<RadarIndex>(sigma_range_m_.size());
+  constexpr std::int64_t kMaxCount = std::int64_t{1} << 52;
+  stats_.plots_matched = in->GetInt(0, kMaxCount);
+  stats_.plots_unmatched = in->GetInt(0, kMaxCount);
+  stats_.aircraft_excluded = in->GetInt(0, kMaxAddresses);
+  stats_.plots_excluded = in->GetInt(0, kMaxCount);
+  aircraft_.clear();
+  const std::int64_t n = in->GetInt(0, kMaxAddresses);
+  for (std::int64_t a = 0; a < n && in->ok(); ++a) {
+    Aircraft& ac = aircraft_[static_cast<std::uint32_t>(in->GetInt(0, 0xFFFFFF))];
+    ac.excluded = in->GetBool();
+    ac.judged = in->GetBool();
+    const std::int64_t m = in->GetInt(0, n_radars);
+    for (std::int64_t k = 0; k < m && in->ok(); ++k) {
+      Sums& s = ac.by_radar[static_cast<RadarIndex>(in->GetInt(0, n_radars - 1))];
+      for (double* v : {&s.w, &s.wr, &s.wrr, &s.wy, &s.wry, &s.wyy, &s.aw, &s.awy, &s.awyy}) {
+        *v = in->Get();
+        if (!std::isfinite(*v)) in->Fail();
+      }
+      s.n = in->GetInt(0, kMaxCount);
+    }
+  }
+  for (AdsbRadarEstimate& e : estimates_) {
+    e.observable = in->GetBool();
+    Vec3 b;
+    in->GetFinite(b);
+    e.bias = RadarBias::FromVec(b);
+    in->GetFinite(e.covariance);
+    e.plots = in->GetInt(0, kMaxCount);
+    e.aircraft = in->GetInt(0, kMaxAddresses);
+  }
+  return in->ok();
 }
 
 std::vector<std::uint32_t> AdsbReference::excluded() const {

@@ -1,6 +1,8 @@
 // ADS-B inside the pipeline: see the header.
 #include "ssrbias/core/adsb_stage.hpp"
 
+#include "ssrbias/core/state_stream.hpp"
+
 namespace ssrbias {
 
 namespace {
@@ -59,6 +61,30 @@ void AdsbStage::Judge() {
   reference_.Solve();
   counters_.aircraft_excluded = reference_.stats().aircraft_excluded;
   judged_since_data_ = true;
+}
+
+void AdsbStage::Save(StateOut* out) const {
+  const AdsbCounters& c = counters_;
+  for (std::int64_t v : {c.reports, c.reports_refused, c.members, c.members_gated, c.probation, c.excluded,
+                         c.aircraft_excluded})
+    out->PutInt(v);
+  out->PutInt(judged_since_data_ ? 1 : 0);
+  out->PutInt(static_cast<std::int64_t>(address_of_.size()));
+  for (std::uint32_t a : address_of_) out->PutInt(a);
+  tracks_.Save(out);
+  reference_.Save(out);
+}
+
+bool AdsbStage::Load(StateIn* in) {
+  constexpr std::int64_t kMaxCount = std::int64_t{1} << 52;
+  AdsbCounters& c = counters_;
+  for (std::int64_t* v : {&c.reports, &c.reports_refused, &c.members, &c.members_gated, &c.probation, &c.excluded,
+                          &c.aircraft_excluded})
+    *v = in->GetInt(0, kMaxCount);
+  judged_since_data_ = in->GetBool();
+  address_of_.resize(static_cast<std::size_t>(in->GetInt(0, 1 << 26)));
+  for (std::uint32_t& a : address_of_) a = static_cast<std::uint32_t>(in->GetInt(0, 0xFFFFFF));
+  return in->ok() && tracks_.Load(in) && reference_.Load(in);
 }
 
 }  // namespace ssrbias

@@ -326,6 +326,7 @@ struct Pipeline::Impl {
   static constexpr const char* kSectionTransponders = "transponders";
   static constexpr const char* kSectionScreen = "plot_screen";
   static constexpr const char* kSectionFixed = "fixed_transponders";
+  static constexpr const char* kSectionAdsb = "adsb";  // optional (issue 13)
   [[nodiscard]] const char* BankSection() const {
     return options.estimation.UsesNetworkFilter() ? "bank.network" : "bank.pair";
   }
@@ -399,6 +400,10 @@ struct Pipeline::Impl {
       StateOut o = section(kSectionFixed);
       fixed.Save(&o);
     }
+    if (adsb.any()) {
+      StateOut o = section(kSectionAdsb);
+      adsb.Save(&o);
+    }
     return cp;
   }
 
@@ -458,7 +463,9 @@ struct Pipeline::Impl {
         (find(kSectionScreen) == nullptr || load(kSectionScreen, [&](StateIn* in) { return screen.Load(in); })) &&
         load(kSectionTransponders, [&](StateIn* in) { return transponders.Load(in, pairs.size()); }) &&
         load(BankSection(), [&](StateIn* in) { return bank->Load(in); }) &&
-        load(kSectionFixed, [&](StateIn* in) { return fixed.Load(in); });
+        load(kSectionFixed, [&](StateIn* in) { return fixed.Load(in); }) &&
+        // Absent when the run had no ADS-B, and before issue 13: the stage starts empty.
+        (find(kSectionAdsb) == nullptr || load(kSectionAdsb, [&](StateIn* in) { return adsb.Load(in); }));
     if (!ok) return false;
     if (registry.size() > 0) EnsureAircraft(static_cast<AircraftIndex>(registry.size() - 1));
     counters.blocks = cp.blocks;

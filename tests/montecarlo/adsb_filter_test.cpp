@@ -252,5 +252,76 @@ TEST(AdsbFilter, BadAvionicsAreJudgedOutAndCannotPullAnyRadar) {
   EXPECT_GE(pulled, 1);  // without the judge the bad aircraft does reach the estimate
 }
 
+// A restart at a block boundary: the checkpoint carries the ADS-B stage
+// (store, judge, counters) with the filter, and the resumed run continues
+// exactly as the uninterrupted one.
+TEST(AdsbFilter, ACheckpointCarriesTheAdsbStageAndTheRunContinuesExactly) {
+  const sim::Scenario base = Paper();
+  const sim::SimOutput out = Simulated(base, 8900);
+  const std::vector<Plot> plots = PlotsOf(out);
+  sim::AdsbSimOptions ao;
+  ao.seed = 8901;
+  const std::vector<AdsbReport> reports = sim::SimulateAdsb(base, out, ao);
+  Pipeline u(out.options);
+  Feed(out, plots, reports, &u);
+  ASSERT_GT(u.adsb().counters().members, 1000);
+
+  const double ahead = out.options.adsb.max_gap_s;
+  CorrectedPlot c;
+  auto step = [&](Pipeline* p, std::size_t i, std::size_t* ti, std::size_t* k) {
+    const Plot& pl = plots[i];
+    while (*ti < out.tracks.size() && out.tracks[*ti].time_s <= pl.time_s) p->OnTrack(out.tracks[(*ti)++]);
+    for (; *k < reports.size() && reports[*k].time_s <= pl.time_s + ahead; ++*k) (void)p->OnAdsb(reports[*k]);
+    (void)p->Process(pl, &c);
+  };
+  PipelineCheckpoint cp;
+  std::size_t closing = 0, ti_c = 0, k_c = 0;
+  {
+    Pipeline p(out.options);
+    for (const auto& id : out.aircraft_ids) p.aircraft().Intern(id);
+    (void)p.Checkpoint();  // as the daemon: boundary states kept from the start
+    std::size_t ti = 0, k = 0;
+    for (std::size_t i = 0; i < plots.size(); ++i) {
+      const std::size_t ti0 = ti, k0 = k;
+      step(&p, i, &ti, &k);
+      if (p.blocks_fired() == 4) {
+        closing = i;
+        ti_c = ti0;
+        k_c = k0;
+        break;
+      }
+    }
+    ASSERT_GT(closing, 0u);
+    cp = p.Checkpoint();
+    ASSERT_EQ(cp.blocks, 4);
+  }
+  bool has_section = false;
+  for (const auto& sec : cp.state) has_section = has_section || sec.name == "adsb";
+  EXPECT_TRUE(has_section);
+  Pipeline q(out.options);
+  for (const auto& id : out.aircraft_ids) q.aircraft().Intern(id);
+  std::string error;
+  ASSERT_TRUE(q.Resume(cp, &error)) << error;
+  EXPECT_TRUE(q.resumed_full_state()) << q.resume_note();
+  // Reports up to the closing plot's look-ahead were in the store at the
+  // boundary: the resumed run feeds on from there.
+  std::size_t ti = ti_c, k = k_c;
+  for (std::size_t i = closing; i < plots.size(); ++i) step(&q, i, &ti, &k);
+  for (; k < reports.size(); ++k) (void)q.OnAdsb(reports[k]);
+  q.Finish();
+  q.JudgeAdsb();
+  for (int r = 0; r < 2; ++r) {
+    const RadarEstimate& a = u.radar_estimate(r);
+    const RadarEstimate& b = q.radar_estimate(r);
+    for (int t = 0; t < 3; ++t) {
+      EXPECT_NEAR(a.bias.vec()[t], b.bias.vec()[t], 1e-12 * (std::abs(a.bias.vec()[t]) + 1e-300)) << r << t;
+      EXPECT_NEAR(a.covariance(t, t), b.covariance(t, t), 1e-12 * a.covariance(t, t)) << r << t;
+    }
+  }
+  EXPECT_EQ(u.adsb().counters().members, q.adsb().counters().members);
+  EXPECT_EQ(u.adsb().counters().probation, q.adsb().counters().probation);
+  EXPECT_EQ(u.adsb().reference().stats().plots_matched, q.adsb().reference().stats().plots_matched);
+}
+
 }  // namespace
 }  // namespace ssrbias

@@ -41,6 +41,9 @@
 
 namespace ssrbias {
 
+class StateOut;
+class StateIn;
+
 /// One ADS-B position report, system plane.
 struct AdsbReport {
   TimeS time_s = 0.0;          ///< time of applicability, the plots' clock
@@ -67,6 +70,9 @@ class AdsbTracks {
   /// Position at t and its per-axis variance: linear between the two reports
   /// bracketing t, if at most max_gap_s apart. False when there are none.
   bool At(std::uint32_t address, TimeS t, Vec2* p, double* var) const;
+  /// Checkpoint (state_stream.hpp): the kept reports, by address.
+  void Save(StateOut* out) const;
+  bool Load(StateIn* in);
 
  private:
   static constexpr int kKeep = 16;  ///< reports kept per address (a ring)
@@ -116,6 +122,9 @@ class AdsbReference {
   /// good, or excluded.
   enum class Verdict { kNotJudged, kGood, kExcluded };
   [[nodiscard]] Verdict Judge(std::uint32_t address) const;
+  /// Checkpoint: the sums, verdicts and last solve.
+  void Save(StateOut* out) const;
+  bool Load(StateIn* in);
 
  private:
   /// Sufficient statistics of one (aircraft, radar): range Σw·[1 R R² y Ry y²],

@@ -53,6 +53,10 @@ class AdsbStage {
   /// At every block and at the end: the judge.
   void Judge();
 
+  /// Checkpoint: store, judge and counters (a resumed service judges on).
+  void Save(StateOut* out) const;
+  bool Load(StateIn* in);
+
   [[nodiscard]] bool enabled_in_filter() const { return in_filter_; }
   [[nodiscard]] bool any() const { return counters_.reports + counters_.reports_refused > 0; }
   [[nodiscard]] const AdsbReference& reference() const { return reference_; }
