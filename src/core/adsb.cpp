@@ -141,7 +141,10 @@ void AdsbReference::OnPlot(const Plot& plot, std::uint32_t address, double heigh
   const double yt = std::remainder(plot.azimuth_rad - ta, 2.0 * kPi);
   const double w = 1.0 / (sr * sr + var_a);
   const double aw = 1.0 / (st * st + var_a / (ra * ra));
-  Sums& s = aircraft_[address].by_radar[plot.radar];
+  Aircraft& ac = aircraft_[address];
+  ac.last = std::max(ac.last, plot.time_s);
+  latest_ = std::max(latest_, plot.time_s);
+  Sums& s = ac.by_radar[plot.radar];
   s.w += w;
   s.wr += w * ra;
   s.wrr += w * ra * ra;
@@ -246,6 +249,7 @@ AdsbReference::Verdict AdsbReference::Judge(std::uint32_t address) const {
 }
 
 void AdsbReference::Solve() {
+  std::erase_if(aircraft_, [&](const auto& kv) { return kv.second.last < latest_ - options_.judge_window_s; });
   for (auto& [address, ac] : aircraft_) {
     ac.excluded = false;
     std::int64_t nplots = 0;
@@ -301,12 +305,14 @@ void AdsbReference::Save(StateOut* out) const {
   out->PutInt(stats_.plots_unmatched);
   out->PutInt(stats_.aircraft_excluded);
   out->PutInt(stats_.plots_excluded);
+  out->Put(latest_);
   out->PutInt(static_cast<std::int64_t>(aircraft_.size()));
   for (const std::uint32_t address : SortedKeys(aircraft_)) {
     const Aircraft& ac = aircraft_.at(address);
     out->PutInt(address);
     out->PutInt(ac.excluded ? 1 : 0);
     out->PutInt(ac.judged ? 1 : 0);
+    out->Put(ac.last);
     std::vector<RadarIndex> radars;
     for (const auto& [r, sums] : ac.by_radar) radars.push_back(r);
     std::sort(radars.begin(), radars.end());
@@ -334,12 +340,16 @@ bool AdsbReference::Load(StateIn* in) {
   stats_.plots_unmatched = in->GetInt(0, kMaxCount);
   stats_.aircraft_excluded = in->GetInt(0, kMaxAddresses);
   stats_.plots_excluded = in->GetInt(0, kMaxCount);
+  latest_ = in->Get();
+  if (std::isnan(latest_)) in->Fail();
   aircraft_.clear();
   const std::int64_t n = in->GetInt(0, kMaxAddresses);
   for (std::int64_t a = 0; a < n && in->ok(); ++a) {
     Aircraft& ac = aircraft_[static_cast<std::uint32_t>(in->GetInt(0, 0xFFFFFF))];
     ac.excluded = in->GetBool();
     ac.judged = in->GetBool();
+    ac.last = in->Get();
+    if (std::isnan(ac.last)) in->Fail();
     const std::int64_t m = in->GetInt(0, n_radars);
     for (std::int64_t k = 0; k < m && in->ok(); ++k) {
       Sums& s = ac.by_radar[static_cast<RadarIndex>(in->GetInt(0, n_radars - 1))];

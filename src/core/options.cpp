@@ -196,7 +196,8 @@ bool PipelineOptions::Validate(std::string* error) const {
   if (adsb.bad_min_plots < 2) return Fail(error, "adsb.bad_min_plots", adsb.bad_min_plots, "must be at least 2");
   if (!(InRange(error, "adsb.max_gap_s", adsb.max_gap_s, limits::kAdsbMaxGapS) &&
         InRange(error, "adsb.bad_chi2_per_dof", adsb.bad_chi2_per_dof, limits::kAdsbBadChi2PerDof) &&
-        InRange(error, "adsb.bad_delay_sigmas", adsb.bad_delay_sigmas, limits::kAdsbBadDelaySigmas)))
+        InRange(error, "adsb.bad_delay_sigmas", adsb.bad_delay_sigmas, limits::kAdsbBadDelaySigmas) &&
+        InRange(error, "adsb.judge_window_s", adsb.judge_window_s, limits::kAdsbJudgeWindowS)))
     return false;
   if (!network.fixed_transponders.empty() &&
       estimation.fixed_transponder_mode == FixedTransponderMode::kCentralised && !estimation.UsesNetworkFilter())

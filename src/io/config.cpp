@@ -656,6 +656,7 @@ const Table<AdsbOptions>& AdsbTable() {
       IntKey("bad_min_plots", &A::bad_min_plots, 2, 1000000),
       RealKey("bad_delay_sigmas", &A::bad_delay_sigmas, limits::kAdsbBadDelaySigmas),
       BoolKey("in_filter", &A::in_filter),
+      RealKey("judge_window_s", &A::judge_window_s, limits::kAdsbJudgeWindowS),
   };
   return t;
 }

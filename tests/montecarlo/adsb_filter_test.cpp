@@ -12,6 +12,7 @@
 #include "ssrbias/core/adsb_stage.hpp"
 #include "ssrbias/core/network_cramer_rao.hpp"
 #include "ssrbias/core/pipeline.hpp"
+#include "ssrbias/core/units.hpp"
 #include "ssrbias/sim/adsb_sim.hpp"
 #include "ssrbias/sim/scenario_yaml.hpp"
 #include "ssrbias/sim/simulate.hpp"
@@ -321,6 +322,47 @@ TEST(AdsbFilter, ACheckpointCarriesTheAdsbStageAndTheRunContinuesExactly) {
   EXPECT_EQ(u.adsb().counters().members, q.adsb().counters().members);
   EXPECT_EQ(u.adsb().counters().probation, q.adsb().counters().probation);
   EXPECT_EQ(u.adsb().reference().stats().plots_matched, q.adsb().reference().stats().plots_matched);
+}
+
+// The judge forgets an aircraft it has not seen for judge_window_s (bounded
+// memory in a service that runs for months), and judges it again when it
+// returns.
+TEST(AdsbFilter, TheJudgeForgetsAircraftGoneLongerThanItsWindow) {
+  const sim::Scenario base = Paper();
+  const sim::SimOutput out = Simulated(base, 8950);
+  const std::vector<Plot> plots = PlotsOf(out);
+  sim::AdsbSimOptions ao;
+  ao.seed = 8951;
+  const std::vector<AdsbReport> reports = sim::SimulateAdsb(base, out, ao);
+  const std::uint32_t early = plots.front().mode_s;
+  ASSERT_NE(early, 0u);
+  const double t0 = plots.front().time_s, t_end = plots.back().time_s;
+  ASSERT_GT(t_end - t0, 400.0);
+  for (const double window : {21600.0, 120.0}) {
+    AdsbOptions o = out.options.adsb;
+    o.judge_window_s = window;
+    const FlatProjection proj(out.options.network.radars);
+    std::vector<double> sr, st;
+    for (const RadarSite& r : out.options.network.radars) {
+      sr.push_back(r.sigma_range_m);
+      st.push_back(r.sigma_azimuth_rad);
+    }
+    AdsbTracks tracks(o);
+    AdsbReference ref(proj, sr, st, o);
+    std::size_t k = 0;
+    for (const Plot& p : plots) {
+      for (; k < reports.size() && reports[k].time_s <= p.time_s + o.max_gap_s; ++k) (void)tracks.Push(reports[k]);
+      if (p.mode_s == early && p.time_s > t0 + 90.0) continue;  // the early aircraft leaves after 90 s
+      ref.OnPlot(p, p.mode_s, FlightLevelToMetres(p.flight_level), tracks);
+    }
+    ref.Solve();
+    if (window > 1e4) {
+      EXPECT_EQ(ref.Judge(early), AdsbReference::Verdict::kGood);
+    } else {
+      EXPECT_EQ(ref.Judge(early), AdsbReference::Verdict::kNotJudged);  // forgotten
+      EXPECT_TRUE(ref.estimates()[0].observable);                      // the others still judge the radars
+    }
+  }
 }
 
 }  // namespace

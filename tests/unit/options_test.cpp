@@ -106,6 +106,8 @@ INSTANTIATE_TEST_SUITE_P(
         Rejection{"adsb_min_nic", [](auto& o) { o.adsb.min_nic = -1; }, "adsb.min_nic = -1: must be in [0, 11]"},
         Rejection{"adsb_assumed_nacp", [](auto& o) { o.adsb.assumed_nacp = 12; },
                   "adsb.assumed_nacp = 12: must be in [-1, 11]"},
+        Rejection{"adsb_window", [](auto& o) { o.adsb.judge_window_s = 1; },
+                  "adsb.judge_window_s = 1: must be in [60, 100000000]"},
         Rejection{"adsb_min_plots", [](auto& o) { o.adsb.bad_min_plots = 0; }, "adsb.bad_min_plots = 0: must be at least 2"},
         Rejection{"adsb_gap", [](auto& o) { o.adsb.max_gap_s = kNaN; }, "adsb.max_gap_s = nan: must be in [0.1, 60]"},
         Rejection{"adsb_chi2", [](auto& o) { o.adsb.bad_chi2_per_dof = 0.5; },

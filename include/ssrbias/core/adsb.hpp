@@ -138,6 +138,7 @@ class AdsbReference {
     std::unordered_map<RadarIndex, Sums> by_radar;
     bool excluded = false;
     bool judged = false;  ///< had bad_min_plots plots at the last Solve
+    TimeS last = -1e300;  ///< latest plot matched (judge_window_s)
   };
   void SolveOnce();
 
@@ -147,6 +148,7 @@ class AdsbReference {
   std::unordered_map<std::uint32_t, Aircraft> aircraft_;
   std::vector<AdsbRadarEstimate> estimates_;
   AdsbStats stats_;
+  TimeS latest_ = -1e300;  ///< latest plot matched
 };
 
 }  // namespace ssrbias

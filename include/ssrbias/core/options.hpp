@@ -71,6 +71,7 @@ inline constexpr Range kFixedSigmaPositionM{0.0, 10000.0};
 inline constexpr Range kAdsbMaxGapS{0.1, 60.0};          ///< ADS-B reports come every 0.5–1 s
 inline constexpr Range kAdsbBadChi2PerDof{1.0, 1e6};     ///< χ²/dof that flags bad avionics
 inline constexpr Range kAdsbBadDelaySigmas{1.0, 1e6};
+inline constexpr Range kAdsbJudgeWindowS{60.0, 1e8};
 inline constexpr Range kBlockPeriodS{1.0, 86400.0};      ///< at least a scan's worth, at most a day
 inline constexpr Range kPairMaxGapS{0.0, 600.0};         ///< 0 = the larger scan period
 inline constexpr Range kGateChi2{1.0, 1e4};              ///< χ²(2): 1 ≈ 39%, 1e4 = no gate at all
@@ -291,6 +292,10 @@ struct AdsbOptions {
   /// ADS-B positions join the joint network filter's plot groups (coupling
   /// network): false keeps ADS-B a reference beside the filter only.
   bool in_filter = true;
+  /// The judge forgets an aircraft not seen for this long (its sums, its
+  /// verdict): bounded memory in a service that runs for months; a
+  /// returning aircraft is judged again.
+  double judge_window_s = 21600.0;
 };
 
 struct PipelineOptions {
