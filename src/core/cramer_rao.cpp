@@ -3,6 +3,7 @@
 
 #include "ssrbias/core/measurement_model.hpp"
 #include "ssrbias/core/radar_pairs.hpp"
+#include "ssrbias/core/radar_set.hpp"
 #include "ssrbias/core/units.hpp"
 #include "ssrbias/core/projection.hpp"
 
@@ -26,7 +27,7 @@ CramerRaoResult CramerRaoBound(const PipelineOptions& options, const std::vector
 
   struct Last {
     Plot p;
-    std::uint64_t used = 0;
+    RadarSet used;
   };
   struct Ac {
     std::map<RadarIndex, Last> last;
@@ -50,14 +51,14 @@ CramerRaoResult CramerRaoBound(const PipelineOptions& options, const std::vector
     if (static_cast<std::size_t>(p.aircraft) >= ac.size()) ac.resize(p.aircraft + 1);
     Ac& a = ac[p.aircraft];
     if (a.lrb.size() == 0) a.lrb = Eigen::VectorXd::Zero(3 * n);
-    Last cur{p, 0};
+    Last cur{p, {}};
     const bool have_v = std::abs(p.time_s - a.tv) <= 30.0;
     for (auto& [radar, q] : a.last) {
       if (radar == p.radar || !have_v) continue;
       const double gap = PairMaxGapS(e, rs[radar], rs[p.radar]);
-      if (std::abs(p.time_s - q.p.time_s) > gap || (q.used & (1ull << p.radar))) continue;
-      q.used |= 1ull << p.radar;
-      cur.used |= 1ull << radar;
+      if (std::abs(p.time_s - q.p.time_s) > gap || q.used.Has(p.radar)) continue;
+      q.used.Add(p.radar);
+      cur.used.Add(radar);
       const Plot& pi = radar < p.radar ? q.p : p;
       const Plot& pj = radar < p.radar ? p : q.p;
       const RadarIndex i = pi.radar, j = pj.radar;

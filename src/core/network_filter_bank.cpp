@@ -57,7 +57,7 @@ int NetworkFilterBank::AddFixedTransponderSlot(double info, double delay_m) {
 int NetworkFilterBank::NetSlotOf(Aircraft& ac) {
   if (ac.net_slot >= 0) return ac.net_slot;
   ac.net_slot = net_->AddSlot(env_.ctx.slot_prior_info, 0.0);
-  ac.slot_radars = 0;
+  ac.slot_radars.Clear();
   ac.slot_var_epoch = 0;
   EnsureBlockSlots();
   return ac.net_slot;
@@ -73,7 +73,7 @@ void NetworkFilterBank::AddPlot(AircraftIndex aircraft, const StoredPlot& cur) {
   Group& G = ac.group;
   const RadarIndex r = cur.radar;
   const int slot = e_.transponder_nuisance ? NetSlotOf(ac) : -1;
-  if (slot >= 0 && (ac.reslot || std::popcount(ac.slot_radars | (1ull << r)) > kMaxSlotRadars)) {
+  if (slot >= 0 && (ac.reslot || ac.slot_radars.CountWith(r) > kMaxSlotRadars)) {
     // The delay slot's coupling is full (an aircraft seen by more than
     // kMaxSlotRadars radars over its life): its plots wait for a fresh
     // slot, given at the next block.
@@ -120,7 +120,7 @@ void NetworkFilterBank::AddPlot(AircraftIndex aircraft, const StoredPlot& cur) {
       if (env_.ctx.options.transponder.enabled) TransponderUpdateFromGroup(aircraft, G, r, Lw, pw, b_lin);
       G.fused.Add(r, Lw, shift, q / w, P, d);
       G.m[G.n++] = GroupMember{cur, shift, q, w};
-      if (slot >= 0) ac.slot_radars |= 1ull << r;
+      if (slot >= 0) ac.slot_radars.Add(r);
       env_.counters.pairs++;  // one innovation = one measurement pair's worth
       env_.tally.pairs++;
       for (int k = 0; k < G.n; ++k) env_.tally.radar_samples[G.m[k].plot.radar]++;
@@ -142,7 +142,7 @@ void NetworkFilterBank::AddPlot(AircraftIndex aircraft, const StoredPlot& cur) {
   GateTerms(r, &P, &d);
   G.fused.Add(r, L, Vec2::Zero(), 0.0, P, d);
   G.epoch = lin_epoch_;
-  if (slot >= 0) ac.slot_radars |= 1ull << r;
+  if (slot >= 0) ac.slot_radars.Add(r);
 }
 
 // The group's information not yet in a block goes into the current one.
@@ -408,7 +408,7 @@ void NetworkFilterBank::Fire(double dt, BlockReport* report, std::vector<char>* 
     net_->RemoveSlot(ac.net_slot);
     ac.net_slot = -1;
     ac.reslot = false;
-    ac.slot_radars = 0;
+    ac.slot_radars.Clear();
     ac.group.n = 0;  // flushed above; the next plot starts a group on the new slot
   }
   for (RadarIndex r : jumped) net_->Inflate(r, (e_.jump_inflation - 1.0) * net_->RadarCovariance(r).diagonal());
@@ -544,7 +544,7 @@ void NetworkFilterBank::Save(StateOut* out) const {
   out->PutInt(static_cast<std::int64_t>(aircraft_.size()));
   for (const Aircraft& ac : aircraft_) {
     out->PutInt(ac.net_slot);
-    out->PutMask(ac.slot_radars);
+    out->PutRadarSet(ac.slot_radars);
     out->PutInt(ac.reslot ? 1 : 0);
     const Group& G = ac.group;
     out->PutInt(G.n);
@@ -589,7 +589,7 @@ bool NetworkFilterBank::Load(StateIn* in) {
   aircraft_.assign(n_aircraft, Aircraft{});
   for (Aircraft& ac : aircraft_) {
     ac.net_slot = static_cast<int>(in->GetInt(-1, cap - 1));
-    ac.slot_radars = in->GetMask();
+    ac.slot_radars = in->GetRadarSet();
     ac.reslot = in->GetBool();
     Group& G = ac.group;
     G.n = static_cast<int>(in->GetInt(0, kMaxGroupRadars));

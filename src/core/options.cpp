@@ -2,6 +2,8 @@
 // configuration key), the value and the rule (ceres-solver style).
 #include "ssrbias/core/options.hpp"
 
+#include "ssrbias/core/radar_set.hpp"
+
 #include <charconv>
 #include <cmath>
 #include <set>
@@ -153,7 +155,8 @@ RadarIndex NetworkOptions::Find(const std::string& id) const {
 
 bool NetworkOptions::Validate(std::string* error) const {
   if (radars.empty()) return Fail(error, "radars", "[]", "at least one radar is required");
-  if (radars.size() > 64) return Fail(error, "radars", radars.size(), "at most 64 radars per service");
+  if (radars.size() > static_cast<std::size_t>(kMaxRadars))
+    return Fail(error, "radars", radars.size(), ("at most " + std::to_string(kMaxRadars) + " radars per service").c_str());
   std::set<std::string> ids;
   for (std::size_t i = 0; i < radars.size(); ++i) {
     const RadarSite& r = radars[i];

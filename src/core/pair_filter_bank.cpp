@@ -34,7 +34,7 @@ void PairFilterBank::AddPlot(AircraftIndex aircraft, const StoredPlot& plot) {
     if (pi < 0) continue;
     Pair& pr = *pairs_[pi];
     if (std::abs(cur.t - q.t) > pr.max_gap_s) continue;
-    if (q.used & (1ull << cur.radar)) continue;  // one use per radar pair (eq. 32)
+    if (q.used.Has(cur.radar)) continue;  // one use per radar pair (eq. 32)
     Vec2 v = Vec2::Zero();
     double var_v = 0.0;
     if (!env_.aircraft.Velocity(aircraft, 0.5 * (cur.t + q.t), &v, &var_v)) {
@@ -57,8 +57,8 @@ void PairFilterBank::AddPlot(AircraftIndex aircraft, const StoredPlot& plot) {
       env_.counters.pairs_gated++;
       continue;
     }
-    q.used |= 1ull << cur.radar;
-    cur.used |= 1ull << q.radar;
+    q.used.Add(cur.radar);
+    cur.used.Add(q.radar);
     if (!e_.transponder_nuisance) s.slot = -1;
     Accumulate(pr, s);
     if (!Initialised(pr) && e_.bootstrap_iterations > 0) pr.bootstrap.push_back({pi_plot, pj_plot, v, var_v, s.slot});

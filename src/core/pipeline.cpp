@@ -363,7 +363,7 @@ struct Pipeline::Impl {
     }
     auto section = [&](const char* name) -> StateOut {
       cp.state.push_back({name, {}});
-      return StateOut(&cp.state.back().values);
+      return StateOut(&cp.state.back().values, ctx.n_radars);
     };
     {
       StateOut o = section(kSectionPipeline);
@@ -438,7 +438,7 @@ struct Pipeline::Impl {
     auto load = [&](const char* name, auto&& loader) {
       const std::vector<double>* v = find(name);
       if (v == nullptr) return fail(std::string("no ") + name + " section");
-      StateIn in(*v);
+      StateIn in(*v, n);
       if (!loader(&in) || !in.done()) return fail(std::string(name) + " section does not fit this configuration");
       return true;
     };

@@ -112,7 +112,7 @@ bool ParseDouble(const std::string& token, double* v) {
 std::string CheckpointToText(const PipelineCheckpoint& cp) {
   std::ostringstream os;
   os.precision(17);
-  os << "ssrbias-checkpoint 3\n";
+  os << "ssrbias-checkpoint 4\n";
   std::string dt;
   PutDouble(&dt, cp.data_time);  // -inf before the first plot
   os << "blocks " << cp.blocks << " data_time " << dt << "\n";
@@ -171,7 +171,7 @@ std::optional<PipelineCheckpoint> ParseCheckpoint(const std::string& text, const
     ls >> kind;
     if (!header) {
       if (kind != "ssrbias-checkpoint" || !(ls >> version)) return fail("not an ssrbias checkpoint");
-      if (version < 1 || version > 3) return fail("version " + std::to_string(version) + " not supported (1, 2, 3)");
+      if (version < 1 || version > 4) return fail("version " + std::to_string(version) + " not supported (1, 2, 3, 4)");
       header = true;
       continue;
     }
@@ -252,8 +252,9 @@ std::optional<PipelineCheckpoint> ParseCheckpoint(const std::string& text, const
   }
   if (!header) return fail("empty file");
   // Version 1 files (before the end line) are read as they are, once; versions
-  // 1 and 2 carry no full state and are resumed conservatively (Resume). The
-  // next save writes version 3.
+  // 1 and 2 carry no full state and are resumed conservatively (Resume).
+  // Version 3 is version 4 of a network of at most 64 radars (radar sets of
+  // one 64-bit word). The next save writes version 4.
   if (version >= 2 && !ended) return fail("incomplete: no end line (cut short?)");
   return cp;
 }

@@ -80,9 +80,9 @@ def parse_checkpoint(path):
     body_end = data.rstrip(b"\n").rfind(b"\n") + 1
     end = data[body_end:].decode().split()
     if not end or end[0] != "end" or len(end) != 6:
-        fail("%s: no version 3 end line (partial): %r" % (path, data[body_end:][:80]))
+        fail("%s: no version 4 end line (partial): %r" % (path, data[body_end:][:80]))
     lines = data[:body_end].decode().splitlines()
-    if lines[0] != "ssrbias-checkpoint 3":
+    if lines[0] != "ssrbias-checkpoint 4":
         fail("%s: header %r" % (path, lines[0]))
     kinds = {"radar": 0, "transponder": 0, "aircraft": 0, "state": 0}
     radars, transponders, blocks = {}, {}, None

@@ -54,4 +54,5 @@ gtest_discover_tests(asterix_alloc_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS 
 add_executable(checkpoint_resume_tests checkpoint_resume_test.cpp)
 target_link_libraries(checkpoint_resume_tests PRIVATE ssrbias_io GTest::gtest_main)
 target_compile_options(checkpoint_resume_tests PRIVATE ${SSRBIAS_WARNINGS})
+target_compile_definitions(checkpoint_resume_tests PRIVATE SSRBIAS_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(checkpoint_resume_tests TEST_PREFIX "checkpoint." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS io)

@@ -7,7 +7,10 @@
 //  - mid-block (the partial block's plots lost): every term within 1σ of the
 //    uninterrupted run and no σ smaller (σ_restart ≥ σ_uninterrupted·(1 − 1e-9));
 //  - an old-version file (estimates only): resumed conservatively, no σ
-//    smaller than the uninterrupted run's.
+//    smaller than the uninterrupted run's;
+//  - version 3 files written before the radar sets were widened (issue 12;
+//    tests/io/data) resume as exactly as the current format;
+//  - a network of 100 radars (radar sets wider than 64 bits) restarts exactly.
 #include "ssrbias/core/pipeline.hpp"
 #include "ssrbias/io/checkpoint.hpp"
 
@@ -18,7 +21,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <random>
+#include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace ssrbias {
@@ -331,6 +338,108 @@ TEST(RestartChecks, StateOfAnotherConfigurationFallsBackToTheEstimates) {
   const std::size_t eol = text.find('\n', at);
   text.erase(eol - 30, 30);
   EXPECT_FALSE(io::ParseCheckpoint(text, "cut", &error));
+}
+
+// Version 3 files, written by the code before issue 12 (radar sets of one
+// 64-bit mask; tests/io/data/gen_v3.cpp.txt made them, from this file's
+// scheme-4 delay cases, seed 61, at the boundary after block 4): read,
+// resumed with the full state, continued exactly as the uninterrupted run,
+// and saved again as version 4 with the same state lines.
+TEST(RestartChecks, Version3FilesResumeExactly) {
+  const std::pair<const char*, Coupling> files[] = {{"checkpoint_v3_network.txt", Coupling::kNetwork},
+                                                    {"checkpoint_v3_pair.txt", Coupling::kPair}};
+  for (const auto& [file, coupling] : files) {
+    SCOPED_TRACE(file);
+    std::ifstream f(std::string(SSRBIAS_TEST_DATA) + "/" + file);
+    ASSERT_TRUE(f) << file;
+    std::stringstream ss;
+    ss << f.rdbuf();
+    const std::string text = ss.str();
+    ASSERT_EQ(text.rfind("ssrbias-checkpoint 3\n", 0), 0u);
+    std::string error;
+    const auto cp = io::ParseCheckpoint(text, file, &error);
+    ASSERT_TRUE(cp) << error;
+    ASSERT_EQ(cp->blocks, 4);
+    const Case c{"v3", 4, coupling, true, 0, FixedTransponderMode::kCentralised};
+    const test::TestScenario sc = ScenarioFor(c, 61);
+    const Final u = Uninterrupted(sc);
+    // Where the file's boundary was: the plot that fired block 4.
+    std::size_t ti = 0, closing = 0;
+    std::vector<BlockReport> blocks;
+    {
+      Pipeline p(sc.options);
+      Name(sc, &p);
+      Feed(sc, &p, 0, sc.plots.size(), &ti, &blocks, [&](std::size_t) { return p.blocks_fired() == 4; }, &closing);
+    }
+    std::size_t tj = 0;
+    while (tj < sc.tracks.size() && sc.tracks[tj].time_s <= sc.plots[closing].time_s) ++tj;
+    Pipeline q(sc.options);
+    Name(sc, &q);
+    ASSERT_TRUE(q.Resume(*cp, &error)) << error;
+    ASSERT_TRUE(q.resumed_full_state()) << q.resume_note();
+    // Saved again: version 4, the same records (a network of 4 radars keeps
+    // the one-word radar sets).
+    const std::string again = io::CheckpointToText(q.Checkpoint());
+    EXPECT_EQ(again.rfind("ssrbias-checkpoint 4\n", 0), 0u);
+    const auto body = [](const std::string& t) {
+      return t.substr(t.find('\n') + 1, t.rfind("\nend ") - t.find('\n'));
+    };
+    EXPECT_EQ(body(again), body(text));
+    Feed(sc, &q, closing, sc.plots.size(), &tj, &blocks, [](std::size_t) { return false; });
+    const Final r = Finish(sc, &q, std::move(blocks));
+    ASSERT_EQ(r.blocks.size(), u.blocks.size());
+    EXPECT_LE(MaxDifference(u, r), 1e-12);
+  }
+}
+
+// 100 radars (10 × 10, 100 km apart, 150 km coverage): radar sets of two
+// words, radars beyond 64 in the pair marks and the delay slots' couplings.
+// A restart at a block boundary continues exactly, with either bank.
+TEST(RestartChecks, HundredRadarNetworkRestartsExactly) {
+  for (Coupling coupling : {Coupling::kNetwork, Coupling::kPair}) {
+    test::TestScenario sc;
+    RadarSite s;
+    s.sigma_range_m = 30.0;
+    s.sigma_azimuth_rad = 0.05 * kDegToRad;
+    s.max_range_m = 150000.0;
+    for (int k = 0; k < 100; ++k) {
+      s.id = std::string(1, 'R') += std::to_string(k + 1);
+      s.x_m = (k % 10 - 4.5) * 100000.0;
+      s.y_m = (k / 10 - 4.5) * 100000.0;
+      s.scan_period_s = 4.0 + 0.5 * (k % 3);
+      sc.options.network.radars.push_back(s);
+      sc.truth.push_back(RadarBias{(k % 7 - 3) * 15.0, (k % 5 - 2) * 1e-4, (k % 9 - 4) * 0.01 * kDegToRad});
+    }
+    std::mt19937_64 rng(101);
+    std::uniform_real_distribution<double> ux(-500000.0, 500000.0), uh(0, 2 * kPi), us(120.0, 250.0);
+    std::normal_distribution<double> nb(0.0, 1.0);
+    for (int a = 0; a < 150; ++a) {
+      const double h = uh(rng), v = us(rng);
+      sc.aircraft.push_back({Vec2(ux(rng), ux(rng)), Vec2(v * std::sin(h), v * std::cos(h)), 20.0 * nb(rng)});
+    }
+    sc.duration_s = 240.0;
+    PipelineOptions& o = sc.options;
+    o.estimation.scheme = 4;
+    o.estimation.coupling = coupling;
+    o.estimation.block_period_s = 60.0;
+    o.estimation.transponder_nuisance = true;
+    o.transponder.enabled = true;
+    test::Generate(&sc, true, 101);
+    std::string error;
+    ASSERT_TRUE(o.Validate(&error)) << error;
+    const Final u = Uninterrupted(sc);
+    ASSERT_GE(u.blocks.size(), 4u);
+    const Final r = Restarted(sc, 2, 0.0);
+    ASSERT_EQ(r.blocks.size(), u.blocks.size());
+    const double d = MaxDifference(u, r);
+    EXPECT_LE(d, 1e-12) << (coupling == Coupling::kNetwork ? "network" : "pair");
+    // Estimates of the radars beyond 64 came from pairs among them.
+    int valid_high = 0;
+    for (int k = 64; k < 100; ++k) valid_high += u.radars[k].status == EstimateStatus::kValid ? 1 : 0;
+    EXPECT_GE(valid_high, 30);
+    std::printf("[ 100 radars, %s ] restart after block 2: max relative difference %.3g, %d of radars 65-100 valid\n",
+                coupling == Coupling::kNetwork ? "network" : "pair", d, valid_high);
+  }
 }
 
 }  // namespace

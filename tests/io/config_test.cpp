@@ -642,11 +642,12 @@ TEST(Config, EveryCoreOptionHasAConfigKey) {
 // Rules the core owns (PipelineOptions::Validate) come back as a ConfigError too.
 TEST(Config, CoreValidationBecomesConfigError) {
   std::string yaml = "radars:\n";
-  for (int i = 0; i < 65; ++i) {
+  for (int i = 0; i < 129; ++i) {
     yaml += "  - {id: R" + std::to_string(i) + ", position: {x_m: " + std::to_string(1000 * i) + ", y_m: 0}}\n";
   }
   const std::string e = Error(yaml);
   EXPECT_EQ(e.rfind("config.yaml: radars", 0), 0u) << e;
+  EXPECT_NE(e.find("at most 128 radars per service"), std::string::npos) << e;
   EXPECT_EQ(e.find('\n'), std::string::npos) << e;
 }
 

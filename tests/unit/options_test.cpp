@@ -41,6 +41,12 @@ INSTANTIATE_TEST_SUITE_P(
         Rejection{"no_radars", [](auto& o) { o.network.radars.clear(); }, "radars = []: at least one radar is required"},
         Rejection{"duplicate_id", [](auto& o) { o.network.radars.push_back(o.network.radars[0]); },
                   "radars[1].id = R1: duplicate radar id"},
+        Rejection{"too_many_radars",
+                  [](auto& o) {
+                    o.network.radars.resize(129, o.network.radars[0]);
+                    for (std::size_t i = 0; i < o.network.radars.size(); ++i) o.network.radars[i].id = std::string(1, 'R') += std::to_string(i);
+                  },
+                  "radars = 129: at most 128 radars per service"},
         Rejection{"empty_id", [](auto& o) { o.network.radars[0].id = ""; }, "radars[0].id = \"\": must not be empty"},
         Rejection{"sigma_range", [](auto& o) { o.network.radars[0].sigma_range_m = 0; },
                   "radars[0].sigma_range_m = 0: must be in [0.1, 10000]"},

@@ -72,7 +72,7 @@ class NetworkFilterBank final : public BlockBank {
   struct Aircraft {
     Group group;
     int net_slot = -1;
-    std::uint64_t slot_radars = 0;  ///< radars coupled with net_slot (filter + block)
+    RadarSet slot_radars;           ///< radars coupled with net_slot (filter + block)
     bool reslot = false;            ///< coupling full: fresh slot at the next block
     double slot_var = 0.0;          ///< cached net->slot_variance(net_slot)
     std::uint64_t slot_var_epoch = 0;

@@ -6,6 +6,7 @@
 #include "ssrbias/core/measurement_model.hpp"
 #include "ssrbias/core/options.hpp"
 #include "ssrbias/core/projection.hpp"
+#include "ssrbias/core/radar_set.hpp"
 #include "ssrbias/core/types.hpp"
 
 namespace ssrbias {
@@ -16,7 +17,7 @@ struct StoredPlot {
   RadarIndex radar = -1;
   TimeS t = 0.0;
   double range_m = 0.0, azimuth_rad = 0.0, height_m = kNaN;
-  std::uint64_t used = 0;  ///< bit k: already paired with radar k (pair builder)
+  RadarSet used;  ///< radar k in it: already paired with radar k (pair builder)
 };
 
 struct PipelineContext {

@@ -3,8 +3,8 @@
 // pipeline.hpp). Written after every block with a temporary name of its own
 // (path.tmp.<pid>.<n>), fsync of the file, rename, fsync of the directory:
 // a crash at any moment leaves the old or the new file, never a torn one.
-// Read at start. A line-oriented text format, version 3:
-//   ssrbias-checkpoint 3
+// Read at start. A line-oriented text format, version 4:
+//   ssrbias-checkpoint 4
 //   blocks <n> data_time <t>
 //   radar <id> <status> <ΔR m> <K> <Δθ rad> <9 covariance values, row-major>
 //   transponder <aircraft id> <bias m> <sigma m> <plots> <updates>
@@ -20,6 +20,11 @@
 // kinematics, the open plot groups / last plots, the clocks. Numbers are
 // printed with 17 significant digits (nan, inf spelled so): a round trip is
 // exact. A file whose counts or checksum do not match is refused.
+// Version 4 (issue 12) widened the radar sets in the state lines (a kept
+// plot's pair marks, a delay slot's radars: state_stream.hpp) to two 32-bit
+// halves per 64 radars of the network, for networks of more than 64 radars;
+// a network of at most 64 has one word, exactly as version 3 wrote it, so a
+// version 3 file is read as it is.
 // Versions 1 (no end line) and 2 (end <radars> <transponders> <sum>) are
 // still read: they have no state lines, and Pipeline::Resume resumes them
 // conservatively (σ never smaller than the uninterrupted run's).
