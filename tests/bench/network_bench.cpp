@@ -15,11 +15,10 @@
 //                  input included)
 //   realtime_cpu   the per-plot path's CPU share at the scenario's real plot
 //                  rate (plots / simulated time), one core
-// A national network (issue 12) at the service's limit of 64 radars
-// (NetworkOptions::Validate: the radar sets of the pair builder, the network
-// filter's slots and the checkpoint are 64-bit masks): 8 × 8 radars, 150 km
-// apart, 250 km coverage, each at its own scan period 4–4.75 s, 10,000
-// aircraft, 180 s of data (three 60 s blocks): BM_National*.
+// A national network (issue 12): 8 × 8 radars (the limit before the radar
+// sets were widened) and 10 × 10 (100 radars; the limit is now kMaxRadars,
+// 128), 150 km apart, 250 km coverage, each at its own scan period
+// 4–4.75 s, 10,000 aircraft, 180 s of data (three 60 s blocks): BM_National*.
 // Run: build/tests/bench/network_bench --benchmark_counters_tabular=true
 //      build/tests/bench/network_bench --benchmark_filter=National --benchmark_counters_tabular=true
 #include "ssrbias/core/pipeline.hpp"
@@ -220,6 +219,9 @@ void BM_FifteenRadarsNetwork2000(benchmark::State& s) { Run(s, 5, 3, 2000, 4, Co
 // 180 s (three blocks), the joint network filter and the per-pair bank.
 void BM_NationalNetwork(benchmark::State& s) { Run(s, 8, 8, 10000, 4, Coupling::kNetwork, 180.0); }
 void BM_NationalPairFilters(benchmark::State& s) { Run(s, 8, 8, 10000, 4, Coupling::kPair, 180.0); }
+// 100 radars (10 × 10), 10,000 aircraft over the larger grid.
+void BM_National100Network(benchmark::State& s) { Run(s, 10, 10, 10000, 4, Coupling::kNetwork, 180.0); }
+void BM_National100PairFilters(benchmark::State& s) { Run(s, 10, 10, 10000, 4, Coupling::kPair, 180.0); }
 
 BENCHMARK(BM_TwoRadars)->Iterations(3)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TwoRadarsPairFilter)->Iterations(3)->Unit(benchmark::kMillisecond);
@@ -231,6 +233,8 @@ BENCHMARK(BM_ThirtyRadarsNetwork1000)->Iterations(3)->Unit(benchmark::kMilliseco
 BENCHMARK(BM_FifteenRadarsNetwork2000)->Iterations(3)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_NationalNetwork)->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_NationalPairFilters)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_National100Network)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_National100PairFilters)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace ssrbias
