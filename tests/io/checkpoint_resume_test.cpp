@@ -394,7 +394,11 @@ TEST(RestartChecks, Version3FilesResumeExactly) {
 
 // 100 radars (10 × 10, 100 km apart, 150 km coverage): radar sets of two
 // words, radars beyond 64 in the pair marks and the delay slots' couplings.
-// A restart at a block boundary continues exactly, with either bank.
+// A restart at a block boundary continues exactly, with either bank. (The
+// pair bank's marks are what a lost word changes: with radar sets cut to
+// 64 bits on writing, the pair case differs by 1.94 relative; the network
+// bank's slot sets matter only when an aircraft's coupling reaches
+// kMaxSlotRadars, which this short run does not.)
 TEST(RestartChecks, HundredRadarNetworkRestartsExactly) {
   for (Coupling coupling : {Coupling::kNetwork, Coupling::kPair}) {
     test::TestScenario sc;
