@@ -344,7 +344,7 @@ TEST(RestartChecks, StateOfAnotherConfigurationFallsBackToTheEstimates) {
 // 64-bit mask; tests/io/data/gen_v3.cpp.txt made them, from this file's
 // scheme-4 delay cases, seed 61, at the boundary after block 4): read,
 // resumed with the full state, continued exactly as the uninterrupted run,
-// and saved again as version 4 with the same state lines.
+// and saved again as version 4.
 TEST(RestartChecks, Version3FilesResumeExactly) {
   const std::pair<const char*, Coupling> files[] = {{"checkpoint_v3_network.txt", Coupling::kNetwork},
                                                     {"checkpoint_v3_pair.txt", Coupling::kPair}};
@@ -377,14 +377,13 @@ TEST(RestartChecks, Version3FilesResumeExactly) {
     Name(sc, &q);
     ASSERT_TRUE(q.Resume(*cp, &error)) << error;
     ASSERT_TRUE(q.resumed_full_state()) << q.resume_note();
-    // Saved again: version 4, the same records (a network of 4 radars keeps
-    // the one-word radar sets).
+    // Saved again: version 4, read back exactly. (Not the same lines as the
+    // file: stages added since, e.g. the ADS-B stage, save more.)
     const std::string again = io::CheckpointToText(q.Checkpoint());
     EXPECT_EQ(again.rfind("ssrbias-checkpoint 4\n", 0), 0u);
-    const auto body = [](const std::string& t) {
-      return t.substr(t.find('\n') + 1, t.rfind("\nend ") - t.find('\n'));
-    };
-    EXPECT_EQ(body(again), body(text));
+    const auto back = io::ParseCheckpoint(again, "again", &error);
+    ASSERT_TRUE(back) << error;
+    EXPECT_EQ(io::CheckpointToText(*back), again);
     Feed(sc, &q, closing, sc.plots.size(), &tj, &blocks, [](std::size_t) { return false; });
     const Final r = Finish(sc, &q, std::move(blocks));
     ASSERT_EQ(r.blocks.size(), u.blocks.size());
