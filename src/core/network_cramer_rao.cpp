@@ -44,7 +44,10 @@ CramerRaoResult NetworkCramerRaoBound(const PipelineOptions& options, const std:
   const auto& fts = options.network.fixed_transponders;
   const bool centralised = e.fixed_transponder_mode == FixedTransponderMode::kCentralised;
   const int n = static_cast<int>(rs.size());
-  const int N3 = 3 * n;
+  // With time biases the parameters are [3N biases; N time biases] (the
+  // estimator's order, network_filter.hpp); N3 is then the whole dimension.
+  const bool tb = e.time_bias;
+  const int N3 = (tb ? 4 : 3) * n;
   const FlatProjection flat(rs);
   const PlaneProjection& proj = projection != nullptr ? *projection : flat;
   CramerRaoResult out;
@@ -97,7 +100,10 @@ CramerRaoResult NetworkCramerRaoBound(const PipelineOptions& options, const std:
     const bool ref = m >= 1 && adsb_at(a.group.front().p.mode_s, a.group.front().p.time_s, &ya, &va);
     const int rows = m + (ref ? 1 : 0);
     if (rows >= 2) {
-      const int cols = 3 * m + 1;  // the members' radars, then the delay
+      // The members' radars, (time_bias: their time biases,) then the delay;
+      // the ADS-B reference (GNSS time) has no time column.
+      const int tcol = 3 * m, dcol = tb ? 4 * m : 3 * m;
+      const int cols = dcol + 1;
       Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2 * rows, cols);
       Eigen::MatrixXd C = Eigen::MatrixXd::Zero(2 * rows, 2 * rows);
       Eigen::MatrixXd E(2 * rows, 2);
@@ -108,7 +114,10 @@ CramerRaoResult NetworkCramerRaoBound(const PipelineOptions& options, const std:
       for (int k = 0; k < m; ++k) {
         const Linearised L = linearise(a.group[k].p, height_of(a.group[k].p));
         A.block<2, 3>(2 * k, 3 * k) = L.J;
-        A.block<2, 1>(2 * k, 3 * m) = L.jb;
+        A.block<2, 1>(2 * k, dcol) = L.jb;
+        // Time-stamp bias: the plot shows the aircraft where it was Δt
+        // before its stamp, −v·Δt (v: the track's velocity).
+        if (tb) A.block<2, 1>(2 * k, tcol + k) = -a.v;
         C.block<2, 2>(2 * k, 2 * k) = L.Rn + a.group[k].q * Mat2::Identity();
         E.block<2, 2>(2 * k, 0) = Mat2::Identity();
       }
@@ -122,9 +131,19 @@ CramerRaoResult NetworkCramerRaoBound(const PipelineOptions& options, const std:
         const int rk = a.group[k].p.radar;
         for (int l = 0; l < m; ++l)
           out.information.block<3, 3>(3 * rk, 3 * a.group[l].p.radar) += F.block<3, 3>(3 * k, 3 * l);
-        if (e.transponder_nuisance) a.lrb.segment<3>(3 * rk) += F.block<3, 1>(3 * k, 3 * m);
+        if (e.transponder_nuisance) a.lrb.segment<3>(3 * rk) += F.block<3, 1>(3 * k, dcol);
+        if (tb) {
+          const int tk = 3 * n + rk;
+          for (int l = 0; l < m; ++l) {
+            const int rl = a.group[l].p.radar;
+            out.information.block<1, 3>(tk, 3 * rl) += F.block<1, 3>(tcol + k, 3 * l);
+            out.information.block<3, 1>(3 * rl, tk) += F.block<3, 1>(3 * l, tcol + k);
+            out.information(tk, 3 * n + rl) += F(tcol + k, tcol + l);
+          }
+          if (e.transponder_nuisance) a.lrb[tk] += F(tcol + k, dcol);
+        }
       }
-      if (e.transponder_nuisance) a.lbb += F(3 * m, 3 * m);
+      if (e.transponder_nuisance) a.lbb += F(dcol, dcol);
       out.pairs += rows - 1;
     }
     a.group.clear();
@@ -191,6 +210,9 @@ CramerRaoResult NetworkCramerRaoBound(const PipelineOptions& options, const std:
     const double d = ft_lbb[f] + 1.0 / (fts[f].sigma_delay_m * fts[f].sigma_delay_m);
     out.information.noalias() -= ft_lrb[f] * ft_lrb[f].transpose() / d;
   }
+  // The time biases' prior N(0, σ_t²): the only information on their
+  // network-common part (no radar pair observes it).
+  if (tb) out.information.diagonal().tail(n).array() += 1.0 / (e.time_bias_prior_sigma_s * e.time_bias_prior_sigma_s);
   out.information = 0.5 * (out.information + out.information.transpose()).eval();
   Eigen::MatrixXd cov;
   if (InvertSpdScaled(out.information, &cov)) out.covariance = cov;

@@ -18,28 +18,45 @@ int SparseCoupling::Insert(RadarIndex r) {
   if (n == kMaxSlotRadars) return -1;
   radar[n] = r;
   v[n].setZero();
+  t[n] = 0.0;
   return n++;
 }
 
-double SparseCoupling::Dot(const Eigen::VectorXd& x) const {
+double SparseCoupling::Dot(const Eigen::VectorXd& x, int toff) const {
   double s = 0.0;
   for (int k = 0; k < n; ++k) s += v[k].dot(x.segment<3>(3 * radar[k]));
+  if (toff > 0)
+    for (int k = 0; k < n; ++k) s += t[k] * x[toff + radar[k]];
   return s;
 }
 
 namespace {
 
-// S −= a aᵀ / d for a sparse a.
-void SubtractOuter(const SparseCoupling& a, double d, Eigen::MatrixXd* S) {
+// S −= a aᵀ / d for a sparse a (with its time column at toff > 0).
+void SubtractOuter(const SparseCoupling& a, double d, Eigen::MatrixXd* S, int toff = 0) {
   for (int k = 0; k < a.n; ++k) {
     const Vec3 ak = a.v[k] / d;
     for (int l = 0; l < a.n; ++l) S->block<3, 3>(3 * a.radar[k], 3 * a.radar[l]).noalias() -= ak * a.v[l].transpose();
   }
+  if (toff <= 0) return;
+  for (int k = 0; k < a.n; ++k) {
+    const double tk = a.t[k] / d;
+    const int rk = toff + a.radar[k];
+    for (int l = 0; l < a.n; ++l) {
+      const int rl = a.radar[l];
+      const Eigen::RowVector3d c = tk * a.v[l].transpose();
+      S->block<1, 3>(rk, 3 * rl) -= c;
+      S->block<3, 1>(3 * rl, rk) -= c.transpose();
+      (*S)(rk, toff + rl) -= tk * a.t[l];
+    }
+  }
 }
 
 // y −= a · c for a sparse a.
-void SubtractScaled(const SparseCoupling& a, double c, Eigen::VectorXd* y) {
+void SubtractScaled(const SparseCoupling& a, double c, Eigen::VectorXd* y, int toff = 0) {
   for (int k = 0; k < a.n; ++k) y->segment<3>(3 * a.radar[k]).noalias() -= a.v[k] * c;
+  if (toff > 0)
+    for (int k = 0; k < a.n; ++k) (*y)[toff + a.radar[k]] -= a.t[k] * c;
 }
 
 bool Inverse2(const Mat2& R, Mat2* W) {
@@ -70,10 +87,11 @@ bool InvertSpdScaled(const Eigen::MatrixXd& S, Eigen::MatrixXd* inverse) {
 
 // ------------------------------------------------------------------ block
 
-NetworkBlock::NetworkBlock(int n_radars)
-    : Lrr(Eigen::MatrixXd::Zero(3 * n_radars, 3 * n_radars)),
-      er(Eigen::VectorXd::Zero(3 * n_radars)),
+NetworkBlock::NetworkBlock(int n_radars, bool time_bias)
+    : Lrr(Eigen::MatrixXd::Zero((time_bias ? 4 : 3) * n_radars, (time_bias ? 4 : 3) * n_radars)),
+      er(Eigen::VectorXd::Zero((time_bias ? 4 : 3) * n_radars)),
       n_(n_radars),
+      toff_(time_bias ? 3 * n_radars : 0),
       count_(n_radars, 0) {}
 
 void NetworkBlock::EnsureSlots(std::size_t n) {
@@ -142,6 +160,11 @@ void NetworkBlock::Complete() {
     Lrr.block<3, 3>(3 * a, 3 * a) = (0.5 * (Lrr.block<3, 3>(3 * a, 3 * a) + Lrr.block<3, 3>(3 * a, 3 * a).transpose())).eval();
     for (int b = a + 1; b < n_; ++b) Lrr.block<3, 3>(3 * b, 3 * a) = Lrr.block<3, 3>(3 * a, 3 * b).transpose();
   }
+  if (toff_ > 0) {  // time rows were filled in full: mirror them into the columns
+    Lrr.topRightCorner(toff_, n_) = Lrr.bottomLeftCorner(n_, toff_).transpose();
+    const Eigen::MatrixXd tt = Lrr.bottomRightCorner(n_, n_);
+    Lrr.bottomRightCorner(n_, n_) = 0.5 * (tt + tt.transpose());
+  }
   complete_ = true;
 }
 
@@ -168,7 +191,10 @@ void NetworkBlock::AddBlock(const NetworkBlock& o) {
     Touch(s);
     for (int k = 0; k < os.lrb.n; ++k) {
       const int idx = sl.lrb.Insert(os.lrb.radar[k]);
-      if (idx >= 0) sl.lrb.v[idx] += os.lrb.v[k];
+      if (idx >= 0) {
+        sl.lrb.v[idx] += os.lrb.v[k];
+        sl.lrb.t[idx] += os.lrb.t[k];
+      }
     }
     sl.lbb += os.lbb;
     sl.eb += os.eb;
@@ -180,7 +206,7 @@ void NetworkBlock::AddBlock(const NetworkBlock& o) {
 void NetworkBlock::Shift(const Eigen::VectorXd& d) {
   assert(complete_);
   er.noalias() -= Lrr * d;
-  for (int s : touched) slots[s].eb -= slots[s].lrb.Dot(d);
+  for (int s : touched) slots[s].eb -= slots[s].lrb.Dot(d, toff_);
 }
 
 bool SolveNetworkBlock(const NetworkBlock& b, const std::vector<double>& slot_prior_info,
@@ -193,8 +219,8 @@ bool SolveNetworkBlock(const NetworkBlock& b, const std::vector<double>& slot_pr
     const NetworkBlock::Slot& sl = b.slots[s];
     const double d = sl.lbb + (static_cast<std::size_t>(s) < slot_prior_info.size() ? slot_prior_info[s] : 0.0);
     if (!(d > 0.0)) continue;
-    SubtractOuter(sl.lrb, d, &S);
-    SubtractScaled(sl.lrb, sl.eb / d, &y);
+    SubtractOuter(sl.lrb, d, &S, b.time_offset());
+    SubtractScaled(sl.lrb, sl.eb / d, &y, b.time_offset());
   }
   Symmetrise(S);
   if (reduced != nullptr) *reduced = S;
@@ -206,12 +232,15 @@ bool SolveNetworkBlock(const NetworkBlock& b, const std::vector<double>& slot_pr
 
 // ----------------------------------------------------------------- filter
 
-NetworkFilter::NetworkFilter(int n_radars, const Vec3& prior_info)
+NetworkFilter::NetworkFilter(int n_radars, const Vec3& prior_info, double time_prior_info)
     : n_(n_radars),
+      toff_(time_prior_info > 0.0 ? 3 * n_radars : 0),
       prior_info_(prior_info),
-      x_(Eigen::VectorXd::Zero(3 * n_radars)),
-      Lrr_(Eigen::MatrixXd::Zero(3 * n_radars, 3 * n_radars)) {
+      time_prior_info_(time_prior_info > 0.0 ? time_prior_info : 0.0),
+      x_(Eigen::VectorXd::Zero(toff_ > 0 ? 4 * n_radars : 3 * n_radars)),
+      Lrr_(Eigen::MatrixXd::Zero(x_.size(), x_.size())) {
   for (int r = 0; r < n_; ++r) Lrr_.diagonal().segment<3>(3 * r) = prior_info_;
+  if (toff_ > 0) Lrr_.diagonal().tail(n_).setConstant(time_prior_info_);
   Refresh();
 }
 
@@ -240,7 +269,7 @@ void NetworkFilter::RemoveSlot(int slot) {
   if (!sl.used) return;
   // Exact marginalisation of the delay: its Schur complement moves into Λ_rr
   // (S and P are unchanged, up to rounding).
-  SubtractOuter(sl.lrb, sl.lbb, &Lrr_);
+  SubtractOuter(sl.lrb, sl.lbb, &Lrr_, toff_);
   Symmetrise(Lrr_);
   sl = Slot{};
   slot_prior_[slot] = 0.0;
@@ -254,6 +283,17 @@ double NetworkFilter::slot_variance(int slot) const {
     for (int l = 0; l < sl.lrb.n; ++l)
       v += sl.lrb.v[k].dot(P_.block<3, 3>(3 * sl.lrb.radar[k], 3 * sl.lrb.radar[l]) * sl.lrb.v[l]) /
            (sl.lbb * sl.lbb);
+  if (toff_ > 0) {  // the time-bias parts of the coupling
+    for (int k = 0; k < sl.lrb.n; ++k) {
+      const int tk = toff_ + sl.lrb.radar[k];
+      for (int l = 0; l < sl.lrb.n; ++l) {
+        const int rl = sl.lrb.radar[l];
+        v += (2.0 * sl.lrb.t[k] * P_.block<1, 3>(tk, 3 * rl).dot(sl.lrb.v[l]) +
+              sl.lrb.t[k] * P_(tk, toff_ + rl) * sl.lrb.t[l]) /
+             (sl.lbb * sl.lbb);
+      }
+    }
+  }
   return v;
 }
 
@@ -277,13 +317,13 @@ Mat3 NetworkFilter::RadarDataInformation(RadarIndex r) const {
 void NetworkFilter::Refresh() {
   S_ = Lrr_;
   for (const Slot& sl : slots_)
-    if (sl.used) SubtractOuter(sl.lrb, sl.lbb, &S_);
+    if (sl.used) SubtractOuter(sl.lrb, sl.lbb, &S_, toff_);
   Symmetrise(S_);
   Eigen::MatrixXd P;
   if (InvertSpdScaled(S_, &P)) {
     P_ = std::move(P);
   } else if (P_.size() == 0) {  // cannot happen with a proper prior
-    P_ = Eigen::MatrixXd::Identity(3 * n_, 3 * n_);
+    P_ = Eigen::MatrixXd::Identity(x_.size(), x_.size());
   }
 }
 
@@ -329,10 +369,13 @@ void NetworkFilter::Update(const NetworkBlock& block, const Eigen::VectorXd& lin
   for (int s : block.touched) {
     const NetworkBlock::Slot& bs = block.slots[s];
     Slot& sl = slots_[s];
-    nu_b_[s] = bs.eb - bs.lrb.Dot(d);
+    nu_b_[s] = bs.eb - bs.lrb.Dot(d, toff_);
     for (int k = 0; k < bs.lrb.n; ++k) {
       const int idx = sl.lrb.Insert(bs.lrb.radar[k]);
-      if (idx >= 0) sl.lrb.v[idx] += bs.lrb.v[k];  // the pipeline keeps room (kMaxSlotRadars)
+      if (idx >= 0) {  // the pipeline keeps room (kMaxSlotRadars)
+        sl.lrb.v[idx] += bs.lrb.v[k];
+        sl.lrb.t[idx] += bs.lrb.t[k];
+      }
     }
     sl.lbb += bs.lbb;
   }
@@ -341,14 +384,14 @@ void NetworkFilter::Update(const NetworkBlock& block, const Eigen::VectorXd& lin
   Eigen::VectorXd y = nu_r;
   for (int s : block.touched) {
     const Slot& sl = slots_[s];
-    SubtractScaled(sl.lrb, nu_b_[s] / sl.lbb, &y);
+    SubtractScaled(sl.lrb, nu_b_[s] / sl.lbb, &y, toff_);
   }
   const Eigen::VectorXd dr = P_ * y;
   x_ += dr;
   for (std::size_t s = 0; s < slots_.size(); ++s) {
     Slot& sl = slots_[s];
     if (!sl.used) continue;
-    sl.b += (nu_b_[s] - sl.lrb.Dot(dr)) / sl.lbb;
+    sl.b += (nu_b_[s] - sl.lrb.Dot(dr, toff_)) / sl.lbb;
     nu_b_[s] = 0.0;
   }
   ++updates_;
@@ -363,8 +406,11 @@ void NetworkFilter::Resume(const Eigen::VectorXd& x, const Eigen::MatrixXd& info
 
 // ------------------------------------------------------------- checkpoint
 
+// With time biases the radar count is written negated (a filter without them
+// refuses the state, and a state of an older version, positive, does not fit
+// a filter with them), and each slot coupling carries its time column.
 void NetworkFilter::Save(StateOut* out) const {
-  out->PutInt(n_);
+  out->PutInt(toff_ > 0 ? -n_ : n_);
   out->PutInt(updates_);
   out->PutMatrix(x_);
   out->PutMatrix(Lrr_);
@@ -382,6 +428,7 @@ void NetworkFilter::Save(StateOut* out) const {
     for (int k = 0; k < sl.lrb.n; ++k) {
       out->PutInt(sl.lrb.radar[k]);
       out->PutMatrix(sl.lrb.v[k]);
+      if (toff_ > 0) out->Put(sl.lrb.t[k]);
     }
   }
   out->PutInt(static_cast<std::int64_t>(free_.size()));
@@ -389,9 +436,9 @@ void NetworkFilter::Save(StateOut* out) const {
 }
 
 bool NetworkFilter::Load(StateIn* in) {
-  if (in->GetInt(0, 1 << 20) != n_) return false;
+  if (in->GetInt(-(1 << 20), 1 << 20) != (toff_ > 0 ? -n_ : n_)) return false;
   const int updates = static_cast<int>(in->GetInt(0, 1ll << 31));
-  const int m = 3 * n_;
+  const auto m = x_.size();
   Eigen::VectorXd x(m);
   Eigen::MatrixXd L(m, m), S(m, m), P(m, m);
   in->GetFinite(x);
@@ -414,6 +461,10 @@ bool NetworkFilter::Load(StateIn* in) {
     for (int k = 0; k < sl.lrb.n; ++k) {
       sl.lrb.radar[k] = static_cast<RadarIndex>(in->GetInt(0, n_ - 1));
       in->GetFinite(sl.lrb.v[k]);
+      if (toff_ > 0) {
+        sl.lrb.t[k] = in->Get();
+        if (!std::isfinite(sl.lrb.t[k])) in->Fail();
+      }
     }
   }
   const auto n_free = static_cast<std::size_t>(in->GetInt(0, static_cast<std::int64_t>(n_slots)));

@@ -14,6 +14,27 @@
 
 namespace ssrbias {
 
+namespace {
+// The time biases of the joint filter as each radar's candidate: the marginal
+// (its σ holds the prior's network-common part, which no pair observes) and
+// the σ of the radar's Δt relative to the network mean (the observable part).
+void SetTimeCandidates(const NetworkFilter& net, std::vector<Candidate>* cand) {
+  const int n = net.radars();
+  const Eigen::MatrixXd Ptt = net.P().bottomRightCorner(n, n);
+  const Eigen::MatrixXd C = Eigen::MatrixXd::Identity(n, n) - Eigen::MatrixXd::Constant(n, n, 1.0 / n);
+  const Eigen::MatrixXd Prel = C * Ptt * C.transpose();
+  const double common = Ptt.sum() / (static_cast<double>(n) * n);
+  for (int r = 0; r < n; ++r) {
+    Candidate& c = (*cand)[r];
+    c.has_time = true;
+    c.time_bias_s = net.TimeMean(r);
+    c.time_var = Ptt(r, r);
+    c.time_rel_var = Prel(r, r);
+    c.time_common_var = common;
+  }
+}
+}  // namespace
+
 double NetworkFilterBank::RobustWeight(double chi2) const {
   if (e_.robust_loss != EstimationOptions::RobustLoss::kHuber) return 1.0;
   const double k = e_.huber_k;
@@ -28,12 +49,17 @@ Linearised NetworkFilterBank::Weighted(Linearised L, double w) {
 NetworkFilterBank::NetworkFilterBank(const BankEnvironment& env)
     : env_(env), e_(env.ctx.options.estimation), pair_block_pairs_(env.pairs.size(), 0) {
   const int n = env_.ctx.n_radars;
-  net_ = std::make_unique<NetworkFilter>(n, env_.ctx.radar_prior_info);
-  block_ = NetworkBlock(n);
-  ft_block_ = NetworkBlock(n);
-  scratch_ = NetworkBlock(n);
-  diffuse_diag_ = Eigen::VectorXd(3 * n);
+  const bool tb = e_.time_bias;
+  const double time_info = tb ? 1.0 / (e_.time_bias_prior_sigma_s * e_.time_bias_prior_sigma_s) : 0.0;
+  net_ = std::make_unique<NetworkFilter>(n, env_.ctx.radar_prior_info, time_info);
+  block_ = NetworkBlock(n, tb);
+  ft_block_ = NetworkBlock(n, tb);
+  scratch_ = NetworkBlock(n, tb);
+  diffuse_diag_ = Eigen::VectorXd((tb ? 4 : 3) * n);
   for (int r = 0; r < n; ++r) diffuse_diag_.segment<3>(3 * r) = env_.ctx.radar_prior_info;
+  // The time biases keep their configured prior even in a block alone: it is
+  // what fixes the network-common Δt, which no radar pair observes.
+  if (tb) diffuse_diag_.tail(n).setConstant(time_info);
   EnsureBlockSlots();
 }
 
@@ -101,12 +127,28 @@ void NetworkFilterBank::AddPlot(AircraftIndex aircraft, const StoredPlot& cur) {
   const double q = env_.ctx.ExtrapolationVariance(var_v, dt);
   if (join) {
     if (G.epoch != lin_epoch_) Relinearise(G);
-    const GroupPrediction pred = G.fused.Predict(L, shift, q);
+    Vec2 tshift = Vec2::Zero();  // time_bias: from the corrected times
+    if (e_.time_bias) {
+      if (G.n == 1 && G.m[0].v.isZero(0.0)) {  // the first member takes the first join's velocity
+        G.m[0].v = v;
+        G.fused.SetTimeColumn(0, -v);  // member 0 is the fused group's first (a reference comes after it)
+        if (G.ref_at >= 0) Relinearise(G);  // the reference moves with member 0's velocity (RefShift)
+      }
+      tshift = v * (net_->TimeMean(r) - net_->TimeMean(G.m[0].plot.radar));
+    }
+    const GroupPrediction pred = G.fused.Predict(L, shift + tshift, q);
     Mat3 P;
     Vec3 d;
     GateTerms(r, &P, &d);
     const double delay_var = slot >= 0 ? SlotVariance(ac, slot) : env_.ctx.PriorDelayVariance();
-    const double chi2 = G.fused.Gate(pred, L.J, P, d, delay_var);
+    double chi2;
+    if (e_.time_bias) {  // the time biases' uncertainty along the track (new radar's and the first member's)
+      GroupPrediction pg = pred;
+      pg.R.noalias() += v * v.transpose() * (net_->TimeVariance(r) + net_->TimeVariance(G.m[0].plot.radar));
+      chi2 = G.fused.Gate(pg, L.J, P, d, delay_var);
+    } else {
+      chi2 = G.fused.Gate(pred, L.J, P, d, delay_var);
+    }
     if (chi2 <= e_.gate_chi2) {
       // Robust loss (Huber by reweighting): an innovation beyond k σ (in the
       // χ² metric, full covariance) enters with weight k/√χ², its noise
@@ -118,8 +160,9 @@ void NetworkFilterBank::AddPlot(AircraftIndex aircraft, const StoredPlot& cur) {
       GroupPrediction pw = pred;
       pw.R /= w;
       if (env_.ctx.options.transponder.enabled) TransponderUpdateFromGroup(aircraft, G, r, Lw, pw, b_lin);
-      G.fused.Add(r, Lw, shift, q / w, P, d);
-      G.m[G.n++] = GroupMember{cur, shift, q, w};
+      G.fused.Add(r, Lw, shift + tshift, q / w, P, d);
+      if (e_.time_bias) G.fused.SetTimeColumn(G.fused.size() - 1, -v);
+      G.m[G.n++] = GroupMember{cur, shift, q, w, e_.time_bias ? v : Vec2::Zero()};
       if (slot >= 0) ac.slot_radars |= 1ull << r;
       env_.counters.pairs++;  // one innovation = one measurement pair's worth
       env_.tally.pairs++;
@@ -174,7 +217,7 @@ void NetworkFilterBank::TryReference(AircraftIndex a, Group& G) {
     case AdsbStage::Match::kUse: break;
   }
   if (G.epoch != lin_epoch_) Relinearise(G);
-  const GroupPrediction pred = G.fused.PredictReference(y, var);
+  const GroupPrediction pred = G.fused.PredictReference(y + RefShift(G), var);
   const double delay_var = G.slot >= 0 ? SlotVariance(aircraft_[a], G.slot) : env_.ctx.PriorDelayVariance();
   const double chi2 = G.fused.Gate(pred, Mat23::Zero(), Mat3::Zero(), Vec3::Zero(), delay_var);
   if (!(chi2 <= e_.gate_chi2)) {
@@ -186,7 +229,7 @@ void NetworkFilterBank::TryReference(AircraftIndex a, Group& G) {
   G.ref_at = G.size();
   G.ref_y = y;
   G.ref_var = var;
-  G.fused.AddReference(y, var);
+  G.fused.AddReference(y + RefShift(G), var);
   env_.adsb->CountMember(false);
 }
 
@@ -205,18 +248,38 @@ double NetworkFilterBank::SlotVariance(Aircraft& ac, int slot) const {
 void NetworkFilterBank::Relinearise(Group& G) const {
   const double b_lin = G.slot >= 0 ? net_->slot_bias(G.slot) : 0.0;
   G.fused.Clear();
+  const Vec2 ref_y = G.ref_y + RefShift(G);
   for (int k = 0; k < G.n; ++k) {
-    if (k == G.ref_at) G.fused.AddReference(G.ref_y, G.ref_var);
+    if (k == G.ref_at) G.fused.AddReference(ref_y, G.ref_var);
     const StoredPlot& p = G.m[k].plot;
     Mat3 P;
     Vec3 d;
     GateTerms(p.radar, &P, &d);
     const double w = G.m[k].w;
-    G.fused.Add(p.radar, Weighted(env_.ctx.LinearisePlot(p, env_.table.bias[p.radar], b_lin), w), G.m[k].shift,
+    const Vec2 ts = e_.time_bias ? TimeShift(G, k) : Vec2::Zero();
+    G.fused.Add(p.radar, Weighted(env_.ctx.LinearisePlot(p, env_.table.bias[p.radar], b_lin), w), G.m[k].shift + ts,
                 G.m[k].q / w, P, d);
+    if (e_.time_bias) G.fused.SetTimeColumn(G.fused.size() - 1, -G.m[k].v);
   }
-  if (G.ref_at == G.n) G.fused.AddReference(G.ref_y, G.ref_var);
+  if (G.ref_at == G.n) G.fused.AddReference(ref_y, G.ref_var);
   G.epoch = lin_epoch_;
+}
+
+// time_bias: the group's time is member 0's corrected time t₀ − Δt̂₀; the
+// ADS-B reference (GNSS time: no time bias of its own, a zero time column)
+// is taken at the stamp t₀ and extrapolated back by Δt̂₀ with member 0's
+// velocity. Against it, member 0's −v·δΔt₀ is seen whole: with ADS-B the
+// network-common time bias is observable.
+Vec2 NetworkFilterBank::RefShift(const Group& G) const {
+  if (!e_.time_bias || G.n == 0) return Vec2::Zero();
+  return -G.m[0].v * net_->TimeMean(G.m[0].plot.radar);
+}
+
+Vec2 NetworkFilterBank::TimeShift(const Group& G, int k, const Eigen::VectorXd* x) const {
+  const RadarIndex r = G.m[k].plot.radar, r0 = G.m[0].plot.radar;
+  if (x == nullptr) return G.m[k].v * (net_->TimeMean(r) - net_->TimeMean(r0));
+  const int toff = 3 * env_.ctx.n_radars;
+  return G.m[k].v * ((*x)[toff + r] - (*x)[toff + r0]);
 }
 
 // A recorded group's information at biases x (3N) and delay 0 (the network
@@ -224,14 +287,21 @@ void NetworkFilterBank::Relinearise(Group& G) const {
 void NetworkFilterBank::ReplayBoot(const BootGroup& bg, const Eigen::VectorXd& x, NetworkBlock* block) const {
   PlotGroup g;
   const int n = static_cast<int>(bg.members.size());
+  const int toff = 3 * env_.ctx.n_radars;
+  // time_bias: the reference (ADS-B at member 0's stamp) moved to member 0's
+  // corrected time, as the plots are.
+  const Vec2 ref_y = e_.time_bias && n > 0 ? Vec2(bg.ref_y - bg.members[0].v * x[toff + bg.members[0].plot.radar]) : bg.ref_y;
   for (int k = 0; k < n; ++k) {
-    if (k == bg.ref_at) g.AddReference(bg.ref_y, bg.ref_var);
+    if (k == bg.ref_at) g.AddReference(ref_y, bg.ref_var);
     const GroupMember& m = bg.members[static_cast<std::size_t>(k)];
     const RadarIndex r = m.plot.radar;
-    g.Add(r, Weighted(env_.ctx.LinearisePlot(m.plot, RadarBias::FromVec(x.segment<3>(3 * r)), 0.0), m.w), m.shift,
-          m.q / m.w);
+    Vec2 ts = Vec2::Zero();
+    if (e_.time_bias) ts = m.v * (x[toff + r] - x[toff + bg.members[0].plot.radar]);
+    g.Add(r, Weighted(env_.ctx.LinearisePlot(m.plot, RadarBias::FromVec(x.segment<3>(3 * r)), 0.0), m.w),
+          m.shift + ts, m.q / m.w);
+    if (e_.time_bias) g.SetTimeColumn(g.size() - 1, -m.v);
   }
-  if (bg.ref_at == n) g.AddReference(bg.ref_y, bg.ref_var);
+  if (bg.ref_at == n) g.AddReference(ref_y, bg.ref_var);
   g.Flush(bg.counted, bg.slot, block);
 }
 
@@ -295,8 +365,10 @@ Mat6 NetworkFilterBank::PairCovariance(int pair) const {
 }
 
 Eigen::VectorXd NetworkFilterBank::LinNetwork() const {
-  Eigen::VectorXd lin(3 * env_.ctx.n_radars);
+  Eigen::VectorXd lin(net_->x().size());
   for (int r = 0; r < env_.ctx.n_radars; ++r) lin.segment<3>(3 * r) = env_.table.bias[r].vec();
+  // Time biases: linearised at the filter's own estimate (no correction table).
+  if (net_->time_bias()) lin.tail(env_.ctx.n_radars) = net_->x().tail(env_.ctx.n_radars);
   return lin;
 }
 
@@ -389,6 +461,7 @@ void NetworkFilterBank::Fire(double dt, BlockReport* report, std::vector<char>* 
   if (net_->initialised()) {
     for (int r = 0; r < n; ++r)
       (*cand)[r] = {true, net_->RadarMean(r), net_->RadarCovariance(r), net_->RadarDataInformation(r)};
+    if (net_->time_bias()) SetTimeCandidates(*net_, cand);
   }
   block_.Clear();
   ft_block_.Clear();
@@ -523,12 +596,14 @@ void NetworkFilterBank::Retire(AircraftIndex a) {
 
 void NetworkFilterBank::Resume(const std::vector<char>& have, const std::vector<Mat3>& info) {
   const int n = env_.ctx.n_radars;
-  Eigen::VectorXd x = Eigen::VectorXd::Zero(3 * n);
-  Eigen::MatrixXd L = Eigen::MatrixXd::Zero(3 * n, 3 * n);
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(net_->x().size());
+  Eigen::MatrixXd L = Eigen::MatrixXd::Zero(x.size(), x.size());
   for (int r = 0; r < n; ++r) {
     x.segment<3>(3 * r) = env_.table.bias[r].vec();
     L.block<3, 3>(3 * r, 3 * r) = have[r] ? info[r] : Mat3(env_.ctx.radar_prior_info.asDiagonal());
   }
+  // Time biases (no per-radar published state to resume from): their prior.
+  if (net_->time_bias()) L.diagonal().tail(n).setConstant(diffuse_diag_[3 * n]);
   net_->Resume(x, L);
 }
 
@@ -555,6 +630,7 @@ void NetworkFilterBank::Save(StateOut* out) const {
       out->PutMatrix(G.m[k].shift);
       out->Put(G.m[k].q);
       out->Put(G.m[k].w);
+      if (e_.time_bias) out->PutMatrix(G.m[k].v);
     }
   }
   out->PutInt(static_cast<std::int64_t>(health_.size()));
@@ -600,6 +676,7 @@ bool NetworkFilterBank::Load(StateIn* in) {
       in->GetFinite(G.m[k].shift);
       G.m[k].q = in->Get();
       G.m[k].w = in->Get();
+      if (e_.time_bias) in->GetFinite(G.m[k].v);
       if (!(G.m[k].w > 0.0 && G.m[k].w <= 1.0)) return false;
     }
     if (!in->ok() || !slot_ok(ac.net_slot) || !slot_ok(G.slot)) return false;

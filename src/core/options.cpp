@@ -128,6 +128,10 @@ bool EstimationOptions::Validate(std::string* error) const {
   if (!InRange(error, p + "jump_inflation", jump_inflation, limits::kJumpInflation)) return false;
   if (consistency_blocks < 1 || consistency_blocks > 1000)
     return Fail(error, p + "consistency_blocks", consistency_blocks, "must be in [1, 1000]");
+  if (!InRange(error, p + "time_bias_prior_sigma_s", time_bias_prior_sigma_s, limits::kTimeBiasPriorSigmaS)) return false;
+  if (time_bias && !UsesNetworkFilter())
+    return Fail(error, p + "time_bias", "true",
+                "needs the network filter (scheme 4, coupling network or auto with estimator mse and pairs all)");
   if (coupling == Coupling::kNetwork) {
     if (scheme != 4) return Fail(error, p + "coupling", "network", "applies to scheme 4 only");
     if (estimator != Estimator::kMse)

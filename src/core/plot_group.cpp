@@ -28,6 +28,7 @@ void PlotGroup::Add(RadarIndex radar, const Linearised& L, const Vec2& shift, do
   }
   const int k = m_++;
   radar_[k] = radar;
+  jt_[k].setZero();
   J_[k] = L.J;
   jb_[k] = L.jb;
   y_[k] = L.g + shift;
@@ -79,6 +80,54 @@ GroupPrediction PlotGroup::Predict(const Linearised& L, const Vec2& shift, doubl
   p.R = L.Rn + U_;
   p.R.diagonal().array() += q;
   return p;
+}
+
+// The time-bias rows of Flush (see header): with A_k = [J_k  j_t,k] the same
+// F(n) − F(c), e(n) − e(c) as the 3-term code, restricted to the rows of the
+// members' time biases (the block mirrors them into the columns).
+void PlotGroup::FlushTime(int c, const Mat2& Uc, const Vec2& Wy_c, const Vec2& Wjb_c, NetworkBlock::Slot* sl,
+                          NetworkBlock* block) const {
+  const int n = m_;
+  const int toff = block->time_offset();
+  Eigen::MatrixXd& L = block->Lrr;
+  Eigen::VectorXd& er = block->er;
+  for (int k = 0; k < n; ++k) {
+    // A reference member (ADS-B: GNSS time, no time bias) has A_k = 0, its
+    // time column too (Add zeroes it): no row of its own; it enters the
+    // others' rows through the fusion U, which is what makes the network-
+    // common Δt observable with ADS-B.
+    if (radar_[k] == kReferenceMember) continue;
+    const bool in_c = k < c;
+    const Eigen::RowVector2d wt = (W_[k] * jt_[k]).transpose();  // (W_k j_t,k)ᵀ
+    const Eigen::RowVector2d tn = wt * U_;
+    const Eigen::RowVector2d tc = in_c ? Eigen::RowVector2d(wt * Uc) : Eigen::RowVector2d::Zero();
+    const int row = toff + radar_[k];
+    for (int l = 0; l < n; ++l) {
+      if (radar_[l] == kReferenceMember) continue;
+      const bool both_c = in_c && l < c;
+      const Eigen::RowVector2d t = both_c ? Eigen::RowVector2d(tc - tn) : Eigen::RowVector2d(-tn);
+      const Mat2 WlJ = W_[l];
+      Eigen::RowVector3d fr = t * (WlJ * J_[l]);
+      double ft = t.dot(W_[l] * jt_[l]);
+      if (l == k && !in_c) {
+        fr += jt_[k].transpose() * W_[k] * J_[k];
+        ft += jt_[k].dot(W_[k] * jt_[k]);
+      }
+      L.block<1, 3>(row, 3 * radar_[l]) += fr;
+      L(row, toff + radar_[l]) += ft;
+    }
+    double ek = -tn.dot(Wy_);
+    if (in_c) ek += tc.dot(Wy_c);
+    else ek += wt.dot(y_[k]);
+    er[row] += ek;
+    if (sl != nullptr) {
+      double lk = -tn.dot(Wjb_);
+      if (in_c) lk += tc.dot(Wjb_c);
+      else lk += wt.dot(jb_[k]);
+      const int idx = sl->lrb.Insert(radar_[k]);
+      if (idx >= 0) sl->lrb.t[idx] += lk;
+    }
+  }
 }
 
 void PlotGroup::Flush(int counted, int slot, NetworkBlock* block) const {
@@ -162,6 +211,7 @@ void PlotGroup::Flush(int counted, int slot, NetworkBlock* block) const {
     sl->lbb += lbb;
     sl->eb += eb;
   }
+  if (has_time_ && block->time_offset() > 0) FlushTime(c, Uc, Wy_c, Wjb_c, sl, block);
   // Innovations in this flush (members max(c, 1)..n−1): each touches every member so far.
   const int first = c < 1 ? 1 : c;
   for (int k = 0; k < n; ++k)

@@ -15,6 +15,15 @@ void Publication::PublishRadar(RadarIndex r, Candidate c, const Candidate& ftc, 
   RadarReport& rr = (*reports)[r];
   rr.samples = tally.radar_samples[r];
   rr.fixed_transponder_plots = tally.radar_ft_plots[r];
+  // Time-stamp bias (network filter, time_bias on): always the joint
+  // filter's, published with the radar's biases.
+  if (c.has_time && c.have) {
+    est.has_time_bias = true;
+    est.time_bias_s = c.time_bias_s;
+    est.time_bias_var = c.time_var;
+    est.relative_time_bias_var = c.time_rel_var;
+    est.common_time_bias_var = c.time_common_var;
+  }
   // The traffic (or network) estimate, fused with the distributed
   // fixed-transponder estimate.
   if (ftc.have) {

@@ -3,6 +3,9 @@
 
 #include "ssrbias/io/text.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace ssrbias::dds {
 namespace {
 
@@ -199,6 +202,11 @@ void ToMsg(const RadarEstimate& estimate, std::string_view radar_id, std::int64_
   out->valid(estimate.observable());
   out->pairs_in_block(estimate.pairs_in_block);
   out->blocks_without_data(estimate.blocks_without_data);
+  out->time_bias_estimated(estimate.has_time_bias);
+  out->time_bias_s(estimate.has_time_bias ? estimate.time_bias_s : 0.0);
+  out->sigma_time_bias_s(estimate.has_time_bias ? std::sqrt(std::max(estimate.time_bias_var, 0.0)) : 0.0);
+  out->sigma_relative_time_bias_s(
+      estimate.has_time_bias ? std::sqrt(std::max(estimate.relative_time_bias_var, 0.0)) : 0.0);
 }
 
 RadarEstimate FromMsg(const msg::BiasEstimate& in, std::int64_t* block, TimeS* time_s) {
@@ -210,6 +218,12 @@ RadarEstimate FromMsg(const msg::BiasEstimate& in, std::int64_t* block, TimeS* t
   e.status = FromMsg(in.status());
   e.pairs_in_block = in.pairs_in_block();
   e.blocks_without_data = in.blocks_without_data();
+  if (in.time_bias_estimated()) {
+    e.has_time_bias = true;
+    e.time_bias_s = in.time_bias_s();
+    e.time_bias_var = in.sigma_time_bias_s() * in.sigma_time_bias_s();
+    e.relative_time_bias_var = in.sigma_relative_time_bias_s() * in.sigma_relative_time_bias_s();
+  }
   if (block != nullptr) *block = in.block();
   if (time_s != nullptr) *time_s = in.time_s();
   return e;

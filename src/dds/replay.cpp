@@ -286,7 +286,7 @@ class ReplaySession {
     if (!options_.estimates.empty()) {
       std::vector<std::string> ids;
       for (const RadarSite& r : radars_) ids.push_back(r.id);
-      estimates_.emplace(options_.estimates, std::move(ids));
+      estimates_.emplace(options_.estimates, std::move(ids), cfg_.pipeline.estimation.time_bias);
     }
     std::array<bool, io::kPlotColumnCount> present{};
     for (int c = 0; c < io::kPlotColumnCount; ++c) present[c] = plots_->has_column(static_cast<io::PlotColumn>(c));
@@ -298,7 +298,7 @@ class ReplaySession {
     if (!options_.estimates.empty()) {
       std::vector<std::string> ids;
       for (const RadarSite& r : radars_) ids.push_back(r.id);
-      estimates_.emplace(options_.estimates, std::move(ids));
+      estimates_.emplace(options_.estimates, std::move(ids), cfg_.pipeline.estimation.time_bias);
     }
     if (!options_.corrected.empty()) corrected_.emplace(options_.corrected, present);
     if (!options_.summary.empty()) io::WriteFileAtomically(options_.summary, "{}\n");

@@ -173,7 +173,10 @@ void OutputStream::CorrectedFromCsv(const std::array<std::string_view, kPlotColu
 void OutputStream::SensorStatus(RadarIndex radar, const RadarEstimate& estimate, double time_s) {
   if (radar < 0 || static_cast<std::size_t>(radar) >= radars_.size()) return;
   Cat063Status status;
-  if (!SensorStatusOf(radars_[static_cast<std::size_t>(radar)], estimate, time_s, system_, kNaN, &status, &error_))
+  // I063/070 with estimation.time_bias (the estimate's Δt: t_m = t + Δt, CAT063's sign).
+  const double time_bias_s = estimate.has_time_bias ? estimate.time_bias_s : kNaN;
+  if (!SensorStatusOf(radars_[static_cast<std::size_t>(radar)], estimate, time_s, system_, time_bias_s, &status,
+                      &error_))
     return;
   scratch_.clear();
   if (!EncodeCat063(status, &scratch_, &error_)) {

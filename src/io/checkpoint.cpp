@@ -112,7 +112,7 @@ bool ParseDouble(const std::string& token, double* v) {
 std::string CheckpointToText(const PipelineCheckpoint& cp) {
   std::ostringstream os;
   os.precision(17);
-  os << "ssrbias-checkpoint 3\n";
+  os << "ssrbias-checkpoint 4\n";
   std::string dt;
   PutDouble(&dt, cp.data_time);  // -inf before the first plot
   os << "blocks " << cp.blocks << " data_time " << dt << "\n";
@@ -122,6 +122,9 @@ std::string CheckpointToText(const PipelineCheckpoint& cp) {
        << e.bias.range_gain << ' ' << e.bias.azimuth_bias_rad;
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j) os << ' ' << e.covariance(i, j);
+    if (e.has_time_bias)  // version 4 (estimation.time_bias)
+      os << " time_bias " << e.time_bias_s << ' ' << e.time_bias_var << ' ' << e.relative_time_bias_var << ' '
+         << e.common_time_bias_var;
     os << '\n';
   }
   for (const auto& t : cp.transponders) {
@@ -171,7 +174,7 @@ std::optional<PipelineCheckpoint> ParseCheckpoint(const std::string& text, const
     ls >> kind;
     if (!header) {
       if (kind != "ssrbias-checkpoint" || !(ls >> version)) return fail("not an ssrbias checkpoint");
-      if (version < 1 || version > 3) return fail("version " + std::to_string(version) + " not supported (1, 2, 3)");
+      if (version < 1 || version > 4) return fail("version " + std::to_string(version) + " not supported (1, 2, 3, 4)");
       header = true;
       continue;
     }
@@ -209,6 +212,17 @@ std::optional<PipelineCheckpoint> ParseCheckpoint(const std::string& text, const
       for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j)
           if (!(ls >> e.covariance(i, j))) return fail("malformed radar covariance");
+      std::string tb;
+      if (ls >> tb) {  // optional (version 4): the time-stamp bias
+        if (version < 4) return fail("malformed radar line: " + QuoteForMessage(tb) + " after the covariance");
+        if (tb != "time_bias" || !(ls >> e.time_bias_s >> e.time_bias_var >> e.relative_time_bias_var >>
+                                   e.common_time_bias_var))
+          return fail("malformed radar time bias");
+        if (!std::isfinite(e.time_bias_s) || !(e.time_bias_var >= 0.0) || !(e.relative_time_bias_var >= 0.0) ||
+            !(e.common_time_bias_var >= 0.0) || !std::isfinite(e.time_bias_var))
+          return fail("radar time bias: not finite / negative variance");
+        e.has_time_bias = true;
+      }
       bool ok = false;
       e.status = StatusFrom(status, &ok);
       if (!ok) return fail("unknown status " + QuoteForMessage(status));

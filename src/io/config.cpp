@@ -611,6 +611,8 @@ const Table<EstimationOptions>& EstimationTable() {
       BoolKey("manoeuvre_exclusion", &E::manoeuvre_exclusion),
       BoolKey("transponder_nuisance", &E::transponder_nuisance),
       RealKey("transponder_prior_sigma_m", &E::transponder_prior_sigma_m, limits::kTransponderPriorSigmaM),
+      BoolKey("time_bias", &E::time_bias),
+      RealKey("time_bias_prior_sigma_s", &E::time_bias_prior_sigma_s, limits::kTimeBiasPriorSigmaS),
       RealKey("prior_sigma_range_bias_m", &E::prior_sigma_range_bias_m, limits::kPriorSigmaRangeBiasM),
       RealKey("prior_sigma_range_gain", &E::prior_sigma_range_gain, limits::kPriorSigmaRangeGain),
       RealKey("prior_sigma_azimuth_deg", &E::prior_sigma_azimuth_deg, limits::kPriorSigmaAzimuthDeg),

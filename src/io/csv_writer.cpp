@@ -73,9 +73,10 @@ void OutputFile::Close() {
 
 // ---------------------------------------------------------------- estimates
 
-EstimatesCsvWriter::EstimatesCsvWriter(const std::string& path, std::vector<std::string> radar_ids)
-    : file_(path), radar_ids_(std::move(radar_ids)) {
+EstimatesCsvWriter::EstimatesCsvWriter(const std::string& path, std::vector<std::string> radar_ids, bool time_bias)
+    : file_(path), radar_ids_(std::move(radar_ids)), time_bias_(time_bias) {
   file_.Append(kEstimatesHeader);
+  if (time_bias_) file_.Append(kEstimatesTimeBiasColumns);
   file_.Append("\n");
   file_.Flush();
 }
@@ -113,6 +114,14 @@ void EstimatesCsvWriter::Write(const BlockReport& report) {
     AppendDouble(&b, P(kRangeBias, kAzimuthBias) * kRadToDeg);
     b += ',';
     AppendDouble(&b, P(kRangeGain, kAzimuthBias) * kRadToDeg);
+    if (time_bias_) {
+      b += ',';
+      AppendDouble(&b, e.time_bias_s);
+      b += ',';
+      AppendDouble(&b, std::sqrt(std::max(e.time_bias_var, 0.0)));
+      b += ',';
+      AppendDouble(&b, std::sqrt(std::max(e.relative_time_bias_var, 0.0)));
+    }
     b += '\n';
   }
   file_.Append(b);

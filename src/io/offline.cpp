@@ -58,7 +58,7 @@ OfflineResult RunOfflineAsterix(const ServiceConfig& config, const OfflineFiles&
   if (!files.estimates.empty()) {
     std::vector<std::string> ids;
     for (const RadarSite& r : config.pipeline.network.radars) ids.push_back(r.id);
-    estimates.emplace(files.estimates, std::move(ids));
+    estimates.emplace(files.estimates, std::move(ids), config.pipeline.estimation.time_bias);
   }
   std::optional<CorrectedCsvWriter> corrected;
   if (!files.corrected.empty()) {
@@ -172,7 +172,7 @@ OfflineResult RunOffline(const ServiceConfig& config, const OfflineFiles& files,
   if (!files.estimates.empty()) {
     std::vector<std::string> ids;
     for (const RadarSite& r : radars) ids.push_back(r.id);
-    estimates.emplace(files.estimates, std::move(ids));
+    estimates.emplace(files.estimates, std::move(ids), config.pipeline.estimation.time_bias);
   }
   std::optional<CorrectedCsvWriter> corrected;
   if (!files.corrected.empty()) {

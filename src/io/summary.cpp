@@ -108,6 +108,18 @@ std::string SummaryToJson(const Summary& s) {
     Number(&j, Sigma(e.covariance, kRangeGain));
     j += ", \"sigma_azimuth_bias_deg\": ";
     Number(&j, Sigma(e.covariance, kAzimuthBias) * kRadToDeg);
+    if (e.has_time_bias) {  // estimation.time_bias (DESIGN "Time-stamp bias")
+      j += ",\n     \"time_bias_s\": ";
+      Number(&j, e.time_bias_s);
+      j += ", \"sigma_time_bias_s\": ";
+      Number(&j, std::sqrt(std::max(e.time_bias_var, 0.0)));
+      // Only Δt − (network mean) is observable from radar pairs; the mean is the prior's.
+      j += ", \"sigma_relative_time_bias_s\": ";
+      Number(&j, std::sqrt(std::max(e.relative_time_bias_var, 0.0)));
+      j += ", \"sigma_common_time_bias_s\": ";
+      Number(&j, std::sqrt(std::max(e.common_time_bias_var, 0.0)));
+      j += ", \"common_time_bias_observable\": false";
+    }
     j += ",\n     \"status\": ";
     String(&j, ToString(e.status));
     const RadarHealth h = i < s.health.size() ? s.health[i] : RadarHealth{};

@@ -91,6 +91,8 @@ bool Scenario::Validate(std::string* error) const {
       return Fail(error, p + "min_range_m", r.min_range_m, "must be in [0, max_range_m)");
     if (!(r.detection_probability > 0.0) || !(r.detection_probability <= 1.0))
       return Fail(error, p + "detection_probability", r.detection_probability, "must be in (0, 1]");
+    if (!(std::abs(r.time_bias_s) <= 10.0))
+      return Fail(error, p + "time_bias_s", r.time_bias_s, "must be within ±10 s");
     if (!(std::abs(r.bias.range_bias_m) <= 10000.0))
       return Fail(error, p + "bias.range_bias_m", r.bias.range_bias_m, "must be within ±10000");
     if (!(std::abs(r.bias.range_gain) < 0.01))

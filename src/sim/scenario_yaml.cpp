@@ -176,6 +176,7 @@ void ParseRadar(Map& m, SimRadar* r) {
   }
   r->detection_probability = m.Num("detection_probability", r->detection_probability);
   r->min_range_m = m.Num("min_range_m", r->min_range_m);
+  r->time_bias_s = m.Num("time_bias_s", r->time_bias_s);
   if (m.Has("antenna_phase")) r->antenna_phase = m.Num("antenna_phase", 0.0);
   if (m.Has("bias_rate")) {
     Map rate = m.Sub("bias_rate");

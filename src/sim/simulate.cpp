@@ -395,6 +395,7 @@ SimOutput Simulate(const Scenario& sc, std::uint64_t seed) {
     out.options.network.radars.push_back(r.site);
     out.radar_biases.push_back(r.bias);
     out.radar_bias_rates.push_back(r.bias_rate);
+    out.radar_time_biases_s.push_back(r.time_bias_s);
     out.radar_bias_steps.push_back(r.bias_steps);
   }
   const std::size_t first_ft = out.aircraft.size() - sc.fixed_transponders.size();
@@ -510,7 +511,7 @@ SimOutput Simulate(const Scenario& sc, std::uint64_t seed) {
         if (!(Rm > 0.0) || Rm > site.max_range_m) continue;  // instrumented range
 
         Plot plot;
-        plot.time_s = sc.start_time_s + t;
+        plot.time_s = sc.start_time_s + t + radar.time_bias_s;  // stamped t + Δt
         plot.radar = ri;
         plot.range_m = Rm;
         plot.azimuth_rad = theta_m;

@@ -297,7 +297,10 @@ std::string TruthJson(const SimOutput& out) {
     j += "    " + JsonString(radars[r].id) + ": {\"range_bias_m\": " + Shortest(b.range_bias_m) +
          ", \"range_gain\": " + Shortest(b.range_gain) +
          ", \"azimuth_bias_deg\": " + Digits15(b.azimuth_bias_rad * kRadToDeg) +
-         ", \"sigma_range_bias_m\": 0, \"sigma_range_gain\": 0, \"sigma_azimuth_bias_deg\": 0}";
+         ", \"sigma_range_bias_m\": 0, \"sigma_range_gain\": 0, \"sigma_azimuth_bias_deg\": 0";
+    if (r < out.radar_time_biases_s.size() && out.radar_time_biases_s[r] != 0.0)  // only when simulated
+      j += ", \"time_bias_s\": " + Shortest(out.radar_time_biases_s[r]) + ", \"sigma_time_bias_s\": 0";
+    j += "}";
   }
   j += "\n  },\n  \"transponders\": {";
   for (std::size_t a = 0; a < out.aircraft.size(); ++a) {

@@ -82,7 +82,7 @@ def parse_checkpoint(path):
     if not end or end[0] != "end" or len(end) != 6:
         fail("%s: no version 3 end line (partial): %r" % (path, data[body_end:][:80]))
     lines = data[:body_end].decode().splitlines()
-    if lines[0] != "ssrbias-checkpoint 3":
+    if lines[0] != "ssrbias-checkpoint 4":
         fail("%s: header %r" % (path, lines[0]))
     kinds = {"radar": 0, "transponder": 0, "aircraft": 0, "state": 0}
     radars, transponders, blocks = {}, {}, None

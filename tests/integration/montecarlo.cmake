@@ -22,3 +22,11 @@ if(TARGET ssrbias_sim_yaml)
   target_compile_definitions(adsb_filter_tests PRIVATE SSRBIAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(adsb_filter_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS montecarlo)
 endif()
+
+# Time-stamp bias (issue 13): the 4-term model at its bound, the 3-term model's bias.
+if(TARGET ssrbias_sim_yaml)
+  add_executable(time_bias_montecarlo_tests ${PROJECT_SOURCE_DIR}/tests/montecarlo/time_bias_montecarlo_test.cpp)
+  target_link_libraries(time_bias_montecarlo_tests PRIVATE ssrbias_sim_yaml ssrbias_core GTest::gtest_main)
+  target_compile_definitions(time_bias_montecarlo_tests PRIVATE SSRBIAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(time_bias_montecarlo_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS montecarlo)
+endif()

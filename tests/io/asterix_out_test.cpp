@@ -115,6 +115,8 @@ TEST(AsterixOut, StreamPacksBlocksAndWritesCat063PerRadarPerBlock) {
   report.radars.resize(3);
   report.radars[0].bias = RadarBias{100.0, 3e-4, 0.04 * kDegToRad};
   report.radars[1].bias = RadarBias{-50.0, -2e-4, -0.03 * kDegToRad};
+  report.radars[1].has_time_bias = true;  // estimation.time_bias: I063/070
+  report.radars[1].time_bias_s = -0.0254;
   s.Block(report);
   s.Flush();
   // Blocks never exceed the limit; CAT048 and CAT063 never share one.
@@ -138,6 +140,8 @@ TEST(AsterixOut, StreamPacksBlocksAndWritesCat063PerRadarPerBlock) {
   EXPECT_FALSE(r1.time_bias_s.has_value());  // Δt is not estimated
   EXPECT_NEAR(*d.records[11].cat063.range_bias_m, -50.0, kMetresPerNm / 256.0);
   EXPECT_NEAR(*d.records[11].cat063.range_gain, -2e-4, 0.5e-5);
+  ASSERT_TRUE(d.records[11].cat063.time_bias_s.has_value());
+  EXPECT_NEAR(*d.records[11].cat063.time_bias_s, -0.0254, 0.5e-3);  // LSB 1 ms
 }
 
 TEST(AsterixOut, ForwardedAsMeasuredLeavesTheInputUnchanged) {

@@ -148,8 +148,60 @@ TEST(Checkpoint, CompletenessCheckRefusesWhatIsMissing) {
   estimates_only.state.clear();
   const std::string text1 = CheckpointToText(estimates_only);
   std::string v1 = text1.substr(0, text1.rfind("end "));
-  v1.replace(v1.find("checkpoint 3"), 12, "checkpoint 1");
+  v1.replace(v1.find("checkpoint 4"), 12, "checkpoint 1");
   EXPECT_TRUE(ParseCheckpoint(v1, "state", &error)) << error;
+}
+
+// Version 4: a radar's time-stamp bias (estimation.time_bias) round-trips
+// exactly; a radar without one has none after the trip; a version 3 file
+// (no time-bias fields) is still read.
+TEST(Checkpoint, TimeBiasRoundTripAndVersion3StillRead) {
+  PipelineCheckpoint cp = Sample();
+  RadarEstimate& e = cp.radars[0].estimate;
+  e.has_time_bias = true;
+  e.time_bias_s = 0.0401234567890123;
+  e.time_bias_var = 2.5e-3;
+  e.relative_time_bias_var = 1.25e-6;
+  e.common_time_bias_var = 2.4e-3;
+  std::string error;
+  const std::string text = CheckpointToText(cp);
+  EXPECT_EQ(text.rfind("ssrbias-checkpoint 4\n", 0), 0u);
+  const auto back = ParseCheckpoint(text, "x", &error);
+  ASSERT_TRUE(back) << error;
+  const RadarEstimate& b = back->radars[0].estimate;
+  EXPECT_TRUE(b.has_time_bias);
+  EXPECT_EQ(b.time_bias_s, e.time_bias_s);
+  EXPECT_EQ(b.time_bias_var, e.time_bias_var);
+  EXPECT_EQ(b.relative_time_bias_var, e.relative_time_bias_var);
+  EXPECT_EQ(b.common_time_bias_var, e.common_time_bias_var);
+  EXPECT_FALSE(back->radars[1].estimate.has_time_bias);
+  // A version 3 file (what the previous release wrote): no time-bias
+  // fields, header 3, its end line's checksum over that body.
+  auto reseal = [](const std::string& t, const char* header) {
+    std::string body = t.substr(0, t.rfind("end "));
+    body.replace(0, body.find('\n'), header);
+    std::string end = t.substr(t.rfind("end "));
+    std::uint64_t h = 1469598103934665603ull;
+    for (unsigned char c : body) {
+      h ^= c;
+      h *= 1099511628211ull;
+    }
+    char hex[17];
+    std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+    end.replace(end.rfind(' ') + 1, 16, hex);
+    return body + end;
+  };
+  const std::string v3 = reseal(CheckpointToText(Sample()), "ssrbias-checkpoint 3");
+  const auto back3 = ParseCheckpoint(v3, "x", &error);
+  ASSERT_TRUE(back3) << error;
+  EXPECT_FALSE(back3->radars[0].estimate.has_time_bias);
+  EXPECT_EQ(back3->radars[0].estimate.bias.vec(), Sample().radars[0].estimate.bias.vec());
+  // A time_bias field in a version 3 file is not known there.
+  EXPECT_FALSE(ParseCheckpoint(reseal(text, "ssrbias-checkpoint 3"), "x", &error));
+  // A malformed time-bias field is refused with its reason.
+  std::string garbled = text;
+  garbled.replace(garbled.find(" time_bias "), 11, " time_bias x");
+  EXPECT_FALSE(ParseCheckpoint(garbled, "x", &error));
 }
 
 struct Bad {

@@ -28,6 +28,7 @@ add_executable(core_tests
   publication_test.cpp
   radar_filter_test.cpp
   radar_pairs_test.cpp
+  time_bias_test.cpp
   transponder_delays_test.cpp
   transponder_filter_test.cpp
   types_test.cpp

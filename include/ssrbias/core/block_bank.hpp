@@ -49,6 +49,11 @@ struct Candidate {
   Vec3 x = Vec3::Zero();
   Mat3 P = Mat3::Zero();
   Mat3 info = Mat3::Zero();  ///< data information (for the observability guard)
+  /// Time-stamp bias (estimation.time_bias): Δt (s), its marginal variance,
+  /// the variance of Δt − mean over the radars (observable from pairs) and
+  /// of that network mean (prior only, without an absolute time reference).
+  bool has_time = false;
+  double time_bias_s = 0.0, time_var = 0.0, time_rel_var = 0.0, time_common_var = 0.0;
 };
 
 /// What a bank reads and writes besides its own state.

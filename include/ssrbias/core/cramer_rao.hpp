@@ -20,7 +20,7 @@
 namespace ssrbias {
 
 struct CramerRaoResult {
-  Eigen::MatrixXd information;  ///< 3N×3N, delays marginalised
+  Eigen::MatrixXd information;  ///< 3N×3N (network bound with time_bias: 4N, time biases at 3N + r), delays marginalised
   Eigen::MatrixXd covariance;   ///< its inverse (the bound); empty if singular
   int pairs = 0;
   [[nodiscard]] bool ok() const { return covariance.size() > 0; }

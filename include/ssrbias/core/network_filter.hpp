@@ -30,6 +30,12 @@
 //
 // Memory: Λ_rr is 3N×3N (O(radar pairs)); each delay slot keeps a sparse
 // coupling with at most kMaxSlotRadars radars (O(aircraft)).
+//
+// Time-stamp bias (estimation.time_bias, DESIGN "Time-stamp bias"): the
+// radar state is then [3N biases; N time biases Δt_r] — the time block
+// appended after the 3N (index 3N + r), so that every 3-term index is the
+// same as without it and the off path is the unchanged 3N code. A delay
+// slot's coupling carries one more number per radar (SparseCoupling::t).
 // Information-form filter, as PairFilter:
 //   prediction  Λ_rr ← Λ_rr − S + (S⁻¹ + Q·dt)⁻¹      (random-walk drift;
 //               the delays keep their conditional on r: exact for Q = 0)
@@ -59,6 +65,7 @@ struct SparseCoupling {
   int n = 0;
   std::array<RadarIndex, kMaxSlotRadars> radar{};
   std::array<Vec3, kMaxSlotRadars> v{};
+  std::array<double, kMaxSlotRadars> t{};  ///< time-bias column (time_bias on; else 0)
   [[nodiscard]] int Find(RadarIndex r) const {
     for (int k = 0; k < n; ++k)
       if (radar[k] == r) return k;
@@ -67,8 +74,8 @@ struct SparseCoupling {
   /// Index of r's block, added (zero) if absent; -1 when full.
   int Insert(RadarIndex r);
   void Clear() { n = 0; }
-  /// Σ over blocks of v_kᵀ x_{radar_k}.
-  [[nodiscard]] double Dot(const Eigen::VectorXd& x) const;
+  /// Σ over blocks of v_kᵀ x_{radar_k} (+ t_k x_{toff + radar_k} when toff > 0).
+  [[nodiscard]] double Dot(const Eigen::VectorXd& x, int toff = 0) const;
 };
 
 /// One linearised measurement over a few radars (an innovation of a plot
@@ -93,7 +100,8 @@ class NetworkBlock {
     double lbb = 0.0;    ///< Σ hᵀ W h
     double eb = 0.0;     ///< Σ hᵀ W z
   };
-  explicit NetworkBlock(int n_radars = 0);
+  /// time_bias: N time-bias columns after the 3N (index 3N + r).
+  explicit NetworkBlock(int n_radars = 0, bool time_bias = false);
   void EnsureSlots(std::size_t n);
   void Clear();
   /// Adds one sample with W = R⁻¹. Returns false if it could not be added
@@ -123,11 +131,16 @@ class NetworkBlock {
   [[nodiscard]] bool AllFinite() const;
 
   [[nodiscard]] int radars() const { return n_; }
+  /// Index of radar 0's time bias (3N), 0 without time biases.
+  [[nodiscard]] int time_offset() const { return toff_; }
   [[nodiscard]] int samples() const { return samples_; }
   /// Samples that touched radar r in this block.
   [[nodiscard]] int count(RadarIndex r) const { return count_[r]; }
-  Eigen::MatrixXd Lrr;  ///< 3N×3N
-  Eigen::VectorXd er;   ///< 3N
+  /// 3N×3N (+N time rows/columns). Add() and PlotGroup::Flush fill the upper
+  /// block triangle of the 3N part and the time rows in full; Complete()
+  /// mirrors both.
+  Eigen::MatrixXd Lrr;
+  Eigen::VectorXd er;   ///< 3N (+N)
   std::vector<Slot> slots;
   std::vector<int> touched;  ///< slots with data, in first-touch order
   std::vector<char> is_touched;
@@ -135,6 +148,7 @@ class NetworkBlock {
  private:
   void Touch(int slot);
   int n_;
+  int toff_ = 0;
   int samples_ = 0;
   std::vector<int> count_;
   bool complete_ = true;
@@ -152,7 +166,9 @@ class NetworkFilter {
  public:
 
   /// prior_info: diagonal prior information of each radar's three biases.
-  NetworkFilter(int n_radars, const Vec3& prior_info);
+  /// time_prior_info > 0: each radar also has a time-stamp bias Δt with the
+  /// prior N(0, 1/time_prior_info) (state index 3N + r).
+  NetworkFilter(int n_radars, const Vec3& prior_info, double time_prior_info = 0.0);
 
   [[nodiscard]] int radars() const { return n_; }
   /// A delay slot with prior N(prior_mean, 1/prior_info). Returns its index.
@@ -182,6 +198,11 @@ class NetworkFilter {
   /// Marginal covariance of the 3N biases (delays marginalised).
   [[nodiscard]] const Eigen::MatrixXd& P() const { return P_; }
   [[nodiscard]] Vec3 RadarMean(RadarIndex r) const { return x_.segment<3>(3 * r); }
+  /// Time-stamp biases (time_prior_info > 0): index 3N + r of x() and P().
+  [[nodiscard]] bool time_bias() const { return toff_ > 0; }
+  [[nodiscard]] int time_offset() const { return toff_; }
+  [[nodiscard]] double TimeMean(RadarIndex r) const { return toff_ > 0 ? x_[toff_ + r] : 0.0; }
+  [[nodiscard]] double TimeVariance(RadarIndex r) const { return toff_ > 0 ? P_(toff_ + r, toff_ + r) : 0.0; }
   [[nodiscard]] Mat3 RadarCovariance(RadarIndex r) const { return P_.block<3, 3>(3 * r, 3 * r); }
   /// Marginal covariance of two radars' biases, [r_i; r_j].
   [[nodiscard]] Mat6 PairCovariance(RadarIndex i, RadarIndex j) const;
@@ -193,8 +214,8 @@ class NetworkFilter {
   /// Information about the radar biases carried by the data (posterior
   /// information of radar r minus its prior): for the observability guard.
   [[nodiscard]] Mat3 RadarDataInformation(RadarIndex r) const;
-  /// Warm restart (checkpoint): the biases x (3N) with information `info`
-  /// (3N×3N) become the prior of the radar biases (before any data).
+  /// Warm restart (checkpoint): the biases x (3N, +N time biases) with
+  /// information `info` become the prior of the radar biases (before any data).
   void Resume(const Eigen::VectorXd& x, const Eigen::MatrixXd& info);
   /// Checkpoint (state_stream.hpp): the whole joint state as it stands
   /// between blocks — x, Λ_rr with every cross-radar block, S and P as they
@@ -214,7 +235,9 @@ class NetworkFilter {
   void Refresh();  ///< S and P from the information
 
   int n_;
+  int toff_ = 0;  ///< 3N with time biases, else 0
   Vec3 prior_info_;
+  double time_prior_info_ = 0.0;
   Eigen::VectorXd x_;
   Eigen::MatrixXd Lrr_, S_, P_;
   std::vector<Slot> slots_;

@@ -51,6 +51,7 @@ class NetworkFilterBank final : public BlockBank {
     Vec2 shift = Vec2::Zero();  ///< v·(t₀ − t)
     double q = 0.0;             ///< extrapolation variance to t₀ (per axis)
     double w = 1.0;             ///< robust-loss weight of its innovation (noise × 1/w)
+    Vec2 v = Vec2::Zero();      ///< time_bias: the velocity it is extrapolated with (member 0: the first join's)
   };
   /// The aircraft's open plot group: its plots and, once the ADS-B stage
   /// gives one, its ADS-B position at the first plot's time (a reference
@@ -96,6 +97,11 @@ class NetworkFilterBank final : public BlockBank {
   /// The group's ADS-B reference member, if the ADS-B stage has one for it.
   void TryReference(AircraftIndex a, Group& G);
 
+  /// time_bias: member k's extrapolation from its corrected time,
+  /// v_k·(Δt̂_k − Δt̂_0), at the filter's time biases (x: at these instead).
+  [[nodiscard]] Vec2 TimeShift(const Group& G, int k, const Eigen::VectorXd* x = nullptr) const;
+  /// time_bias: the ADS-B reference moved from member 0's stamp to its corrected time.
+  [[nodiscard]] Vec2 RefShift(const Group& G) const;
   double SlotVariance(Aircraft& ac, int slot) const;
   void Relinearise(Group& G) const;
   void ReplayBoot(const BootGroup& bg, const Eigen::VectorXd& x, NetworkBlock* block) const;

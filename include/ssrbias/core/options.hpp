@@ -102,6 +102,8 @@ inline constexpr Range kConsistencyBlocks{1.0, 1000.0};
 // Transponder options.
 inline constexpr Range kTransponderSigmaM{1e-3, 10000.0};
 inline constexpr Range kApplyBelowSigmaM{0.0, 1e9, true};  ///< 1e9 (the default) = always apply
+/// Prior σ of a radar's time-stamp bias (s): 1 ms .. 10 s.
+inline constexpr Range kTimeBiasPriorSigmaS{1e-3, 10.0};
 }  // namespace limits
 
 struct EstimationOptions {
@@ -156,6 +158,15 @@ struct EstimationOptions {
   bool transponder_nuisance = true;
   /// Prior σ of a transponder delay (m), zero mean.
   double transponder_prior_sigma_m = 30.0;
+
+  /// Time-stamp bias (DESIGN "Time-stamp bias"): a fourth term per radar,
+  /// t_m = t + Δt, in the joint network filter only. Radar pairs observe the
+  /// differences of the Δt (aircraft flying in different directions); the
+  /// network-common Δt is not observable from pairs (every plot moves by
+  /// −v·Δt along its track and the group differences cancel it): it stays
+  /// at its prior N(0, time_bias_prior_sigma_s²) and is reported as such.
+  bool time_bias = false;
+  double time_bias_prior_sigma_s = 0.1;
 
   /// Prior σ of the radar biases (weak; makes the first blocks well-posed and
   /// sizes the χ² gate before anything is estimated).

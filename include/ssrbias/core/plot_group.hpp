@@ -26,6 +26,13 @@
 // plot (chain rule): added after members already flushed, it adds exactly its
 // information given theirs. A group of one plot and a reference says what a
 // radar with no partner learns from ADS-B.
+// Time-stamp bias (estimation.time_bias): member k's plot, stamped t_k + Δt_k,
+// shows the aircraft where it was at t_k − Δt_k ≈ p(t_k) − v·Δt_k; with the
+// member extrapolated from its corrected time t_k − Δt̂_k (the caller's
+// shift), y_k ≈ x − v·δΔt_k: A_k gains the column j_t = −v (v the velocity the
+// member is extrapolated with; SetTimeColumn). The block then needs time
+// columns (NetworkBlock::time_offset() > 0); without them (or with every
+// j_t zero, the default) Flush is the 3-term code alone.
 #pragma once
 
 #include "ssrbias/core/measurement_model.hpp"
@@ -46,7 +53,10 @@ struct GroupPrediction {
 
 class PlotGroup {
  public:
-  void Clear() { m_ = 0; }
+  void Clear() {
+    m_ = 0;
+    has_time_ = false;
+  }
   /// Adds a member: L linearised at the current estimate, shift = v·(t₀ − t),
   /// q the extrapolation variance to t₀ (per axis). For the gate (Gate):
   /// the radar's bias covariance P and the filter's offset d = x̂ − lin.
@@ -74,23 +84,33 @@ class PlotGroup {
   /// Radar index of a reference member.
   static constexpr RadarIndex kReferenceMember = -1;
   [[nodiscard]] bool HasReference() const { return Has(kReferenceMember); }
+  [[nodiscard]] const Vec2& time_column(int k) const { return jt_[k]; }
   [[nodiscard]] RadarIndex radar(int k) const { return radar_[k]; }
   [[nodiscard]] bool Has(RadarIndex r) const {
     for (int k = 0; k < m_; ++k)
       if (radar_[k] == r) return true;
     return false;
   }
+  /// Member k's time-bias column j_t = −v (time_bias on; zero otherwise).
+  void SetTimeColumn(int k, const Vec2& jt) {
+    jt_[k] = jt;
+    has_time_ = true;
+  }
   /// ∂x̂/∂δr_k of the fusion of all members (2×3).
   [[nodiscard]] Mat23 Sensitivity(int k) const { return U_ * (W_[k] * J_[k]); }
   [[nodiscard]] const Mat23& J(int k) const { return J_[k]; }
 
  private:
+  void FlushTime(int c, const Mat2& Uc, const Vec2& Wy_c, const Vec2& Wjb_c, NetworkBlock::Slot* sl,
+                 NetworkBlock* block) const;
   int m_ = 0;
   std::array<RadarIndex, kMaxGroupRadars> radar_{};
   std::array<Mat23, kMaxGroupRadars> J_{};
   std::array<Vec2, kMaxGroupRadars> jb_{};
   std::array<Vec2, kMaxGroupRadars> y_{};
   std::array<Mat2, kMaxGroupRadars> W_{};
+  std::array<Vec2, kMaxGroupRadars> jt_{};
+  bool has_time_ = false;
   Mat2 Wsum_ = Mat2::Zero();  ///< Σ W_k
   Mat2 U_ = Mat2::Zero();     ///< (Σ W_k)⁻¹: covariance of the fused position
   Vec2 Wy_ = Vec2::Zero();    ///< Σ W_k y_k

@@ -172,6 +172,16 @@ struct RadarEstimate {
   EstimateStatus status = EstimateStatus::kNoEstimate;
   int pairs_in_block = 0;          ///< measurement pairs this radar had in the block
   int blocks_without_data = 0;
+  /// Time-stamp bias Δt (estimation.time_bias; DESIGN: t_m = t + Δt), s.
+  /// time_bias_var is its marginal variance; without an absolute time
+  /// reference only Δt − (network mean) is observable: its variance is
+  /// relative_time_bias_var, and the network mean's (the prior's) is
+  /// common_time_bias_var.
+  bool has_time_bias = false;
+  double time_bias_s = 0.0;
+  double time_bias_var = 0.0;
+  double relative_time_bias_var = 0.0;
+  double common_time_bias_var = 0.0;
   [[nodiscard]] bool observable() const {
     return status != EstimateStatus::kNoEstimate;
   }

@@ -3,10 +3,11 @@
 // pipeline.hpp). Written after every block with a temporary name of its own
 // (path.tmp.<pid>.<n>), fsync of the file, rename, fsync of the directory:
 // a crash at any moment leaves the old or the new file, never a torn one.
-// Read at start. A line-oriented text format, version 3:
-//   ssrbias-checkpoint 3
+// Read at start. A line-oriented text format, version 4:
+//   ssrbias-checkpoint 4
 //   blocks <n> data_time <t>
 //   radar <id> <status> <ΔR m> <K> <Δθ rad> <9 covariance values, row-major>
+//         [time_bias <Δt s> <var> <relative var> <common var>]   (estimation.time_bias)
 //   transponder <aircraft id> <bias m> <sigma m> <plots> <updates>
 //   aircraft <index> <id>                  (registry numbering, 0, 1, … in order)
 //   state <section> <count> <count numbers>   (one per stage, state_stream.hpp)
@@ -20,8 +21,8 @@
 // kinematics, the open plot groups / last plots, the clocks. Numbers are
 // printed with 17 significant digits (nan, inf spelled so): a round trip is
 // exact. A file whose counts or checksum do not match is refused.
-// Versions 1 (no end line) and 2 (end <radars> <transponders> <sum>) are
-// still read: they have no state lines, and Pipeline::Resume resumes them
+// Version 3 is version 4 without the time_bias fields. Versions 1 (no end
+// line) and 2 (end <radars> <transponders> <sum>) are still read: they have no state lines, and Pipeline::Resume resumes them
 // conservatively (σ never smaller than the uninterrupted run's).
 // Identities are percent-escaped (space, '%', control characters).
 #pragma once

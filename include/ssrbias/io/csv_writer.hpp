@@ -60,12 +60,15 @@ inline constexpr const char* kEstimatesHeader =
     "block,time_s,radar,range_bias_m,range_gain,azimuth_bias_deg,"
     "sigma_range_bias_m,sigma_range_gain,sigma_azimuth_bias_deg,status,pairs,"
     "cov_range_bias_gain,cov_range_bias_azimuth,cov_gain_azimuth";
+/// Appended with estimation.time_bias (DESIGN "Time-stamp bias").
+inline constexpr const char* kEstimatesTimeBiasColumns = ",time_bias_s,sigma_time_bias_s,sigma_relative_time_bias_s";
 
 /// One row per radar per block.
 class EstimatesCsvWriter {
  public:
-  /// radar_ids: by RadarIndex. Throws IoError.
-  EstimatesCsvWriter(const std::string& path, std::vector<std::string> radar_ids);
+  /// radar_ids: by RadarIndex. time_bias: the time-bias columns too
+  /// (kEstimatesTimeBiasColumns). Throws IoError.
+  EstimatesCsvWriter(const std::string& path, std::vector<std::string> radar_ids, bool time_bias = false);
   /// Appends the rows of one block and flushes them (a block is rare and the
   /// file is then usable while a long run goes on).
   void Write(const BlockReport& report);
@@ -74,6 +77,7 @@ class EstimatesCsvWriter {
  private:
   OutputFile file_;
   std::vector<std::string> radar_ids_;
+  bool time_bias_ = false;
 };
 
 /// The corrected plots: the input's known plot columns (those present in the

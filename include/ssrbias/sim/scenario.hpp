@@ -48,6 +48,9 @@ struct SimRadar {
   /// Drift of the true biases per second: at scenario time t the radar's
   /// biases are bias + bias_rate·t (bias-ramp tests; default: constant).
   RadarBias bias_rate{0.0, 0.0, 0.0};
+  /// True time-stamp bias Δt (s; DESIGN "Time-stamp bias"): a plot detected
+  /// at t is stamped t + Δt (scenario key radars[].time_bias_s).
+  double time_bias_s = 0.0;
   /// Steps of the true biases (maintenance, a changed range offset): from
   /// time_s on, the radar's biases are bias + the sum of the steps so far.
   struct BiasStep {

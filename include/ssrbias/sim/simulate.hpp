@@ -73,6 +73,7 @@ struct SimOutput {
   // Truth.
   std::vector<RadarBias> radar_biases;     ///< by RadarIndex, at scenario time 0
   std::vector<RadarBias> radar_bias_rates;  ///< by RadarIndex, per second (SimRadar::bias_rate)
+  std::vector<double> radar_time_biases_s;  ///< by RadarIndex (SimRadar::time_bias_s)
   std::vector<std::vector<SimRadar::BiasStep>> radar_bias_steps;  ///< by RadarIndex (SimRadar::bias_steps)
   /// Faulty plots generated, by PlotFault (index 0 unused).
   std::array<std::int64_t, 5> faults{};

@@ -1,0 +1,145 @@
+// Monte Carlo of the time-stamp bias (estimation.time_bias; DESIGN
+// "Time-stamp bias") on config/scenarios/time_bias_4radar.yaml: four radars
+// with Δt = +40, −25, 0, +10 ms, fixed seeds, new traffic every run.
+//  - time_bias on: the twelve radar terms and the four relative time biases
+//    (Δt_r − network mean: what radar pairs observe) within 1.25× the network
+//    Cramér–Rao bound of the 4-term model (network_cramer_rao.hpp, computed
+//    independently of the estimator), NEES in the 95% band;
+//  - time_bias off (today's 3-term model) on the same data: the mean error of
+//    each term in units of its bound — the bias the time stamps leave in the
+//    other terms — and, on, that bias gone.
+// Printed figures are the README's ("Time-stamp bias").
+#include "ssrbias/core/network_cramer_rao.hpp"
+#include "ssrbias/core/pipeline.hpp"
+#include "ssrbias/sim/scenario_yaml.hpp"
+#include "ssrbias/sim/simulate.hpp"
+
+#include "../common/monte_carlo.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <cstdio>
+
+namespace ssrbias {
+namespace {
+
+const char* const kTerm[4] = {"range_bias", "range_gain", "azimuth_bias", "rel_time_bias"};
+
+using test::NeesBand;
+
+struct Stats {
+  int runs = 0;
+  std::vector<double> se, crlb, err;  ///< 4N: 3 terms per radar, then the relative time biases
+  double nees = 0.0, nees_t = 0.0;
+  int nees_n = 0, nees_t_n = 0;
+};
+
+// One configuration (time_bias on or off) over the same simulated runs.
+Stats RunMonteCarlo(const sim::Scenario& base, int runs, std::uint64_t seed0, bool time_bias) {
+  const int n = static_cast<int>(base.radars.size());
+  Stats st;
+  st.runs = runs;
+  st.se.assign(4 * n, 0.0);
+  st.crlb.assign(4 * n, 0.0);
+  st.err.assign(4 * n, 0.0);
+  for (int run = 0; run < runs; ++run) {
+    const sim::SimOutput out = sim::Simulate(base, seed0 + run);
+    PipelineOptions o = out.options;
+    EXPECT_TRUE(o.estimation.time_bias);  // the scenario's service config
+    o.estimation.time_bias = time_bias;
+    Pipeline p(o);
+    test::Feed(out.aircraft_ids, out.plots, out.tracks, &p);
+    const CramerRaoResult crb = NetworkCramerRaoBound(o, out.radar_biases, out.plots, out.tracks, &out.aircraft_ids);
+    EXPECT_TRUE(crb.ok());
+    for (int r = 0; r < n; ++r) {
+      const RadarEstimate& e = p.radar_estimate(r);
+      EXPECT_EQ(e.status, EstimateStatus::kValid);
+      const Vec3 err = e.bias.vec() - out.radar_biases[r].vec();
+      st.nees += err.dot(e.covariance.ldlt().solve(err));
+      st.nees_n++;
+      for (int k = 0; k < 3; ++k) {
+        st.se[3 * r + k] += err[k] * err[k];
+        st.err[3 * r + k] += err[k];
+        st.crlb[3 * r + k] += crb.covariance(3 * r + k, 3 * r + k);
+      }
+    }
+    if (!time_bias) continue;
+    // Relative time biases: Δt_r − mean over the radars, estimate and truth;
+    // their bound is C·P_tt·Cᵀ, C = I − 11ᵀ/N.
+    double mean_est = 0.0, mean_true = 0.0;
+    for (int r = 0; r < n; ++r) {
+      mean_est += p.radar_estimate(r).time_bias_s / n;
+      mean_true += out.radar_time_biases_s[r] / n;
+    }
+    const Eigen::MatrixXd Ptt = crb.covariance.bottomRightCorner(n, n);
+    const Eigen::MatrixXd C = Eigen::MatrixXd::Identity(n, n) - Eigen::MatrixXd::Constant(n, n, 1.0 / n);
+    const Eigen::MatrixXd Prel = C * Ptt * C.transpose();
+    for (int r = 0; r < n; ++r) {
+      const RadarEstimate& e = p.radar_estimate(r);
+      const double err = (e.time_bias_s - mean_est) - (out.radar_time_biases_s[r] - mean_true);
+      st.se[3 * n + r] += err * err;
+      st.err[3 * n + r] += err;
+      st.crlb[3 * n + r] += Prel(r, r);
+      st.nees_t += err * err / e.relative_time_bias_var;
+      st.nees_t_n++;
+    }
+  }
+  return st;
+}
+
+const char* Name(int i, int n) { return i < 3 * n ? kTerm[i % 3] : kTerm[3]; }
+int RadarOf(int i, int n) { return i < 3 * n ? i / 3 + 1 : i - 3 * n + 1; }
+
+TEST(TimeBiasMonteCarlo, FourRadarsAtTheBoundAndTheThreeTermModelBiased) {
+  const sim::Scenario base =
+      sim::LoadScenario(std::string(SSRBIAS_SOURCE_DIR "/config/scenarios/") + "time_bias_4radar.yaml");
+  const int n = static_cast<int>(base.radars.size());
+  const int runs = std::getenv("SSRBIAS_TB_RUNS") ? std::atoi(std::getenv("SSRBIAS_TB_RUNS")) : 40;
+  const Stats on = RunMonteCarlo(base, runs, 5000, true);
+  const Stats off = RunMonteCarlo(base, runs, 5000, false);
+  std::printf("time_bias on, %d runs (RMSE / CRLB; mean error in units of the bound, on | off)\n", runs);
+  double worst_off = 0.0, worst_on = 0.0;
+  for (int i = 0; i < 4 * n; ++i) {
+    const double rmse = std::sqrt(on.se[i] / runs), bound = std::sqrt(on.crlb[i] / runs);
+    const double mean_on = on.err[i] / runs / bound;
+    double mean_off = 0.0;
+    if (i < 3 * n) {
+      const double bound_off = std::sqrt(off.crlb[i] / runs);
+      mean_off = off.err[i] / runs / bound_off;
+      worst_off = std::max(worst_off, std::abs(mean_off));
+      worst_on = std::max(worst_on, std::abs(mean_on));
+      std::printf("R%d %-13s RMSE %.4g  CRLB %.4g  ratio %.3f   bias %+.2f sigma | off %+.2f sigma (RMSE/CRLB off %.2f)\n",
+                  RadarOf(i, n), Name(i, n), rmse, bound, rmse / bound, mean_on, mean_off,
+                  std::sqrt(off.se[i] / runs) / bound_off);
+    } else {
+      std::printf("R%d %-13s RMSE %.4g s  CRLB %.4g s  ratio %.3f   bias %+.2f sigma\n", RadarOf(i, n), Name(i, n),
+                  rmse, bound, rmse / bound, mean_on);
+    }
+    EXPECT_LE(rmse, 1.25 * bound) << "R" << RadarOf(i, n) << " " << Name(i, n);
+    // On: no bias left — the mean error within 3 standard errors of 0
+    // (standard error of the mean ≈ bound/√runs).
+    EXPECT_LT(std::abs(mean_on), 3.0 / std::sqrt(static_cast<double>(runs))) << "R" << RadarOf(i, n) << " " << Name(i, n);
+  }
+  const double nees = on.nees / on.nees_n;
+  const auto [lo, hi] = NeesBand(on.nees_n, 3);
+  const double nees_t = on.nees_t / on.nees_t_n;
+  // Each radar's relative time bias, normalised by its own σ: 1 in
+  // expectation. The n of one run sum to zero (n − 1 independent among n):
+  // the band is that of runs·(n − 1) independent one-dof values.
+  const auto [tlo, thi] = NeesBand(runs * (n - 1), 1);
+  std::printf("radar NEES %.3f  95%% band [%.3f, %.3f]; relative time-bias NEES %.3f  band [%.3f, %.3f]\n", nees,
+              lo, hi, nees_t, tlo, thi);
+  EXPECT_GT(nees, lo);
+  EXPECT_LT(nees, hi);
+  EXPECT_GT(nees_t, tlo);
+  EXPECT_LT(nees_t, thi);
+  std::printf("worst |mean error| in units of the bound: off %.2f, on %.2f\n", worst_off, worst_on);
+  // Off, the 3-term model is biased by the time stamps: some term's mean
+  // error is many standard errors (bound/√runs) from 0.
+  EXPECT_GT(worst_off, 5.0 / std::sqrt(static_cast<double>(runs)));
+}
+
+}  // namespace
+}  // namespace ssrbias
