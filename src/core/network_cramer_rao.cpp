@@ -210,9 +210,11 @@ CramerRaoResult NetworkCramerRaoBound(const PipelineOptions& options, const std:
     const double d = ft_lbb[f] + 1.0 / (fts[f].sigma_delay_m * fts[f].sigma_delay_m);
     out.information.noalias() -= ft_lrb[f] * ft_lrb[f].transpose() / d;
   }
-  // The time biases' prior N(0, σ_t²): the only information on their
-  // network-common part (no radar pair observes it).
-  if (tb) out.information.diagonal().tail(n).array() += 1.0 / (e.time_bias_prior_sigma_s * e.time_bias_prior_sigma_s);
+  // The prior N(0, σ_t²) of the network-common time bias (the mean of the
+  // N): the only information on it (no radar pair observes it).
+  if (tb)
+    out.information.bottomRightCorner(n, n).array() +=
+        1.0 / (e.time_bias_prior_sigma_s * e.time_bias_prior_sigma_s) / (static_cast<double>(n) * n);
   out.information = 0.5 * (out.information + out.information.transpose()).eval();
   Eigen::MatrixXd cov;
   if (InvertSpdScaled(out.information, &cov)) out.covariance = cov;

@@ -232,16 +232,25 @@ bool SolveNetworkBlock(const NetworkBlock& b, const std::vector<double>& slot_pr
 
 // ----------------------------------------------------------------- filter
 
-NetworkFilter::NetworkFilter(int n_radars, const Vec3& prior_info, double time_prior_info)
+NetworkFilter::NetworkFilter(int n_radars, const Vec3& prior_info, double time_prior_info, double time_common_info)
     : n_(n_radars),
       toff_(time_prior_info > 0.0 ? 3 * n_radars : 0),
       prior_info_(prior_info),
       time_prior_info_(time_prior_info > 0.0 ? time_prior_info : 0.0),
+      time_common_info_(time_prior_info > 0.0 && time_common_info > 0.0 ? time_common_info : 0.0),
       x_(Eigen::VectorXd::Zero(toff_ > 0 ? 4 * n_radars : 3 * n_radars)),
       Lrr_(Eigen::MatrixXd::Zero(x_.size(), x_.size())) {
   for (int r = 0; r < n_; ++r) Lrr_.diagonal().segment<3>(3 * r) = prior_info_;
-  if (toff_ > 0) Lrr_.diagonal().tail(n_).setConstant(time_prior_info_);
+  if (toff_ > 0) Lrr_.bottomRightCorner(n_, n_) = TimePriorInformation();
   Refresh();
+}
+
+Eigen::MatrixXd NetworkFilter::TimePriorInformation() const {
+  if (toff_ == 0) return {};
+  const double nn = static_cast<double>(n_) * n_;
+  Eigen::MatrixXd L = Eigen::MatrixXd::Constant(n_, n_, time_common_info_ / nn);
+  L.diagonal().array() += time_prior_info_;
+  return L;
 }
 
 int NetworkFilter::AddSlot(double prior_info, double prior_mean) {

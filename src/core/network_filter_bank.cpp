@@ -50,15 +50,20 @@ NetworkFilterBank::NetworkFilterBank(const BankEnvironment& env)
     : env_(env), e_(env.ctx.options.estimation), pair_block_pairs_(env.pairs.size(), 0) {
   const int n = env_.ctx.n_radars;
   const bool tb = e_.time_bias;
-  const double time_info = tb ? 1.0 / (e_.time_bias_prior_sigma_s * e_.time_bias_prior_sigma_s) : 0.0;
-  net_ = std::make_unique<NetworkFilter>(n, env_.ctx.radar_prior_info, time_info);
+  // Time biases: the configured σ is the prior of the network-common Δt (the
+  // only thing that fixes it); each Δt is otherwise diffuse (σ × 1000, as the
+  // other terms), so that the relative time biases come from the data alone.
+  const double sc = e_.time_bias_prior_sigma_s;
+  const double time_info = tb ? 1.0 / (1e6 * sc * sc) : 0.0;
+  net_ = std::make_unique<NetworkFilter>(n, env_.ctx.radar_prior_info, time_info, tb ? 1.0 / (sc * sc) : 0.0);
+  if (tb) time_gate_var_.assign(n, sc * sc);
   block_ = NetworkBlock(n, tb);
   ft_block_ = NetworkBlock(n, tb);
   scratch_ = NetworkBlock(n, tb);
   diffuse_diag_ = Eigen::VectorXd((tb ? 4 : 3) * n);
   for (int r = 0; r < n; ++r) diffuse_diag_.segment<3>(3 * r) = env_.ctx.radar_prior_info;
-  // The time biases keep their configured prior even in a block alone: it is
-  // what fixes the network-common Δt, which no radar pair observes.
+  // A block alone: the time biases diffuse too (the common Δt, unobserved,
+  // then stays at the linearisation point).
   if (tb) diffuse_diag_.tail(n).setConstant(time_info);
   EnsureBlockSlots();
 }
@@ -144,7 +149,7 @@ void NetworkFilterBank::AddPlot(AircraftIndex aircraft, const StoredPlot& cur) {
     double chi2;
     if (e_.time_bias) {  // the time biases' uncertainty along the track (new radar's and the first member's)
       GroupPrediction pg = pred;
-      pg.R.noalias() += v * v.transpose() * (net_->TimeVariance(r) + net_->TimeVariance(G.m[0].plot.radar));
+      pg.R.noalias() += v * v.transpose() * (time_gate_var_[r] + time_gate_var_[G.m[0].plot.radar]);
       chi2 = G.fused.Gate(pg, L.J, P, d, delay_var);
     } else {
       chi2 = G.fused.Gate(pred, L.J, P, d, delay_var);
@@ -461,7 +466,10 @@ void NetworkFilterBank::Fire(double dt, BlockReport* report, std::vector<char>* 
   if (net_->initialised()) {
     for (int r = 0; r < n; ++r)
       (*cand)[r] = {true, net_->RadarMean(r), net_->RadarCovariance(r), net_->RadarDataInformation(r)};
-    if (net_->time_bias()) SetTimeCandidates(*net_, cand);
+    if (net_->time_bias()) {
+      SetTimeCandidates(*net_, cand);
+      for (int r = 0; r < n; ++r) time_gate_var_[r] = (*cand)[r].time_rel_var;  // the common part cancels in a group
+    }
   }
   block_.Clear();
   ft_block_.Clear();
@@ -602,8 +610,13 @@ void NetworkFilterBank::Resume(const std::vector<char>& have, const std::vector<
     x.segment<3>(3 * r) = env_.table.bias[r].vec();
     L.block<3, 3>(3 * r, 3 * r) = have[r] ? info[r] : Mat3(env_.ctx.radar_prior_info.asDiagonal());
   }
-  // Time biases (no per-radar published state to resume from): their prior.
-  if (net_->time_bias()) L.diagonal().tail(n).setConstant(diffuse_diag_[3 * n]);
+  // Time biases: from the published estimates (checkpoint radar lines) with
+  // their prior's information only (conservative: the data re-inform them).
+  if (net_->time_bias()) {
+    L.bottomRightCorner(n, n) = net_->TimePriorInformation();
+    for (int r = 0; r < n; ++r)
+      if (env_.table.estimate[r].has_time_bias) x[3 * n + r] = env_.table.estimate[r].time_bias_s;
+  }
   net_->Resume(x, L);
 }
 

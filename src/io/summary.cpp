@@ -118,6 +118,10 @@ std::string SummaryToJson(const Summary& s) {
       Number(&j, std::sqrt(std::max(e.relative_time_bias_var, 0.0)));
       j += ", \"sigma_common_time_bias_s\": ";
       Number(&j, std::sqrt(std::max(e.common_time_bias_var, 0.0)));
+      // Observed at all: the data pinned Δt − mean below the common prior's σ
+      // (a radar whose aircraft all fly one way, or with no partner, does not).
+      j += ", \"relative_time_bias_observable\": ";
+      j += e.relative_time_bias_var < e.common_time_bias_var ? "true" : "false";
       j += ", \"common_time_bias_observable\": false";
     }
     j += ",\n     \"status\": ";

@@ -93,11 +93,12 @@ const sim::SimOutput& Scenario(int cols, int rows, int aircraft, double duration
 }
 
 void Run(benchmark::State& state, int cols, int rows, int aircraft, int scheme, Coupling coupling,
-         double duration_s = 300.0) {
+         double duration_s = 300.0, bool time_bias = false) {
   const sim::SimOutput& out = Scenario(cols, rows, aircraft, duration_s);
   PipelineOptions o = out.options;
   o.estimation.scheme = scheme;
   o.estimation.coupling = coupling;
+  o.estimation.time_bias = time_bias;
   std::vector<double> plot_ns, block_ms, block_cpu_ms;
   double heap = 0.0, first_block_ms = 0.0, plot_cpu_ns = 0.0, first_block_cpu_ms = 0.0;
   int pairs = 0;
@@ -211,6 +212,8 @@ void BM_TwoRadarsPairFilter(benchmark::State& s) { Run(s, 2, 1, 200, 4, Coupling
 void BM_TwoRadars2000(benchmark::State& s) { Run(s, 2, 1, 2000, 4, Coupling::kAuto); }
 // 30 radars (6 × 5, 150 km apart, 250 km coverage), 2,000 aircraft.
 void BM_ThirtyRadarsNetwork(benchmark::State& s) { Run(s, 6, 5, 2000, 4, Coupling::kNetwork); }
+// The same with the time-stamp bias estimated (estimation.time_bias: 4N terms).
+void BM_ThirtyRadarsNetworkTimeBias(benchmark::State& s) { Run(s, 6, 5, 2000, 4, Coupling::kNetwork, 300.0, true); }
 void BM_ThirtyRadarsPairFilters(benchmark::State& s) { Run(s, 6, 5, 2000, 4, Coupling::kPair); }
 void BM_ThirtyRadarsScheme2(benchmark::State& s) { Run(s, 6, 5, 2000, 2, Coupling::kAuto); }
 // Memory scaling: half the aircraft, half the radars.
@@ -225,6 +228,7 @@ BENCHMARK(BM_TwoRadars)->Iterations(3)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TwoRadarsPairFilter)->Iterations(3)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TwoRadars2000)->Iterations(3)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ThirtyRadarsNetwork)->Iterations(3)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ThirtyRadarsNetworkTimeBias)->Iterations(3)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ThirtyRadarsPairFilters)->Iterations(3)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ThirtyRadarsScheme2)->Iterations(3)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ThirtyRadarsNetwork1000)->Iterations(3)->Unit(benchmark::kMillisecond);

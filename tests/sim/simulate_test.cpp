@@ -9,6 +9,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <tuple>
+
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -573,6 +576,37 @@ TEST(ScenarioValidate, NamesFieldAndRule) {
   sc.estimation.block_period_s = -1;
   EXPECT_FALSE(sc.Validate(&e));
   EXPECT_NE(e.find("block_period_s"), std::string::npos) << e;
+  sc = TestScenario();
+  sc.radars[0].time_bias_s = 11.0;
+  EXPECT_FALSE(sc.Validate(&e));
+  EXPECT_NE(e.find("radars[0].time_bias_s = 11: must be within ±10 s"), std::string::npos) << e;
+}
+
+// radars[].time_bias_s: the radar's plots are those of the unbiased run,
+// stamped t + Δt (same measurements, same order per radar); the truth has it.
+TEST(Simulate, TimeBiasStampsPlotsLater) {
+  const Scenario sc = TestScenario();
+  Scenario biased = sc;
+  biased.radars[1].time_bias_s = 0.040;
+  const SimOutput a = Simulate(sc, 5), b = Simulate(biased, 5);
+  ASSERT_EQ(a.plots.size(), b.plots.size());
+  ASSERT_EQ(b.radar_time_biases_s.size(), sc.radars.size());
+  EXPECT_EQ(b.radar_time_biases_s[1], 0.040);
+  std::vector<const Plot*> pa, pb;
+  for (const Plot& p : a.plots) pa.push_back(&p);
+  for (const Plot& p : b.plots) pb.push_back(&p);
+  auto key = [](const Plot* p) { return std::make_tuple(p->radar, p->aircraft, p->range_m); };
+  std::sort(pa.begin(), pa.end(), [&](auto x, auto y) { return key(x) < key(y); });
+  std::sort(pb.begin(), pb.end(), [&](auto x, auto y) { return key(x) < key(y); });
+  int shifted = 0;
+  for (std::size_t i = 0; i < pa.size(); ++i) {
+    ASSERT_EQ(pa[i]->range_m, pb[i]->range_m);
+    ASSERT_EQ(pa[i]->azimuth_rad, pb[i]->azimuth_rad);
+    const double expect = pa[i]->radar == 1 ? 0.040 : 0.0;
+    ASSERT_NEAR(pb[i]->time_s - pa[i]->time_s, expect, 1e-9);
+    shifted += pa[i]->radar == 1 ? 1 : 0;
+  }
+  EXPECT_GT(shifted, 0);
 }
 
 }  // namespace

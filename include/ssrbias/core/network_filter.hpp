@@ -166,9 +166,14 @@ class NetworkFilter {
  public:
 
   /// prior_info: diagonal prior information of each radar's three biases.
-  /// time_prior_info > 0: each radar also has a time-stamp bias Δt with the
-  /// prior N(0, 1/time_prior_info) (state index 3N + r).
-  NetworkFilter(int n_radars, const Vec3& prior_info, double time_prior_info = 0.0);
+  /// time_prior_info > 0: each radar also has a time-stamp bias Δt (state
+  /// index 3N + r) with the diagonal prior information time_prior_info
+  /// (diffuse), and the network-common Δt (the mean over the radars, which
+  /// radar pairs do not observe) the prior information time_common_info:
+  /// Λ_tt = time_prior_info·I + time_common_info·11ᵀ/N².
+  NetworkFilter(int n_radars, const Vec3& prior_info, double time_prior_info = 0.0, double time_common_info = 0.0);
+  /// The prior information of the time biases (N×N; empty without them).
+  [[nodiscard]] Eigen::MatrixXd TimePriorInformation() const;
 
   [[nodiscard]] int radars() const { return n_; }
   /// A delay slot with prior N(prior_mean, 1/prior_info). Returns its index.
@@ -238,6 +243,7 @@ class NetworkFilter {
   int toff_ = 0;  ///< 3N with time biases, else 0
   Vec3 prior_info_;
   double time_prior_info_ = 0.0;
+  double time_common_info_ = 0.0;
   Eigen::VectorXd x_;
   Eigen::MatrixXd Lrr_, S_, P_;
   std::vector<Slot> slots_;

@@ -132,6 +132,9 @@ class NetworkFilterBank final : public BlockBank {
   std::uint64_t lin_epoch_ = 1;
   std::vector<Aircraft> aircraft_;
   std::vector<int> pair_block_pairs_;  ///< group innovations of each radar pair in the block (reports)
+  /// time_bias: each radar's Δt variance for the gate (the configured prior
+  /// before the first block, then that of Δt minus the network mean).
+  std::vector<double> time_gate_var_;
 };
 
 }  // namespace ssrbias

@@ -164,7 +164,8 @@ struct EstimationOptions {
   /// differences of the Δt (aircraft flying in different directions); the
   /// network-common Δt is not observable from pairs (every plot moves by
   /// −v·Δt along its track and the group differences cancel it): it stays
-  /// at its prior N(0, time_bias_prior_sigma_s²) and is reported as such.
+  /// at its prior N(0, time_bias_prior_sigma_s²) — the σ of the network mean
+  /// of the Δt; each Δt is otherwise diffuse — and is reported as such.
   bool time_bias = false;
   double time_bias_prior_sigma_s = 0.1;
 
