@@ -70,6 +70,7 @@ void AddAdsbSummary(const Pipeline& pipeline, const ReadStats& adsb_file, Summar
 
 Summary MakeSummary(const Pipeline& pipeline, const ReadStats& plot_file, const ReadStats& track_file) {
   Summary s;
+  s.time_bias_prior_sigma_s = pipeline.options().estimation.time_bias_prior_sigma_s;
   const auto& radars = pipeline.options().network.radars;
   for (std::size_t r = 0; r < radars.size(); ++r) {
     s.radars.push_back({radars[r].id, pipeline.radar_estimate(static_cast<RadarIndex>(r))});
@@ -118,11 +119,14 @@ std::string SummaryToJson(const Summary& s) {
       Number(&j, std::sqrt(std::max(e.relative_time_bias_var, 0.0)));
       j += ", \"sigma_common_time_bias_s\": ";
       Number(&j, std::sqrt(std::max(e.common_time_bias_var, 0.0)));
-      // Observed at all: the data pinned Δt − mean below the common prior's σ
-      // (a radar whose aircraft all fly one way, or with no partner, does not).
+      // Observed at all: the data brought the σ below half the common prior's
+      // (relative: not for a radar whose aircraft all fly one way, or with no
+      // partner; common: only with an absolute time reference, ADS-B).
+      const double half2 = 0.25 * s.time_bias_prior_sigma_s * s.time_bias_prior_sigma_s;
       j += ", \"relative_time_bias_observable\": ";
-      j += e.relative_time_bias_var < e.common_time_bias_var ? "true" : "false";
-      j += ", \"common_time_bias_observable\": false";
+      j += e.relative_time_bias_var < half2 ? "true" : "false";
+      j += ", \"common_time_bias_observable\": ";
+      j += e.common_time_bias_var < half2 ? "true" : "false";
     }
     j += ",\n     \"status\": ";
     String(&j, ToString(e.status));

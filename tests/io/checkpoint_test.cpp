@@ -224,7 +224,7 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(
         Bad{"empty", "", "empty file"},
         Bad{"not_ours", "hello 1\n", "not an ssrbias checkpoint"},
-        Bad{"version", "ssrbias-checkpoint 4\n", "version 4 not supported"},
+        Bad{"version", "ssrbias-checkpoint 5\n", "version 5 not supported"},
         Bad{"blocks", "ssrbias-checkpoint 1\nblocks -1 data_time 0\n", "malformed blocks line"},
         Bad{"radar_short", "ssrbias-checkpoint 1\nradar R1 valid 1 2\n", "malformed radar line"},
         Bad{"radar_cov", "ssrbias-checkpoint 1\nradar R1 valid 1 2 3 1 0 0 0 1 0 0 0\n", "malformed radar covariance"},

@@ -11,6 +11,7 @@
 // Printed figures are the README's ("Time-stamp bias").
 #include "ssrbias/core/network_cramer_rao.hpp"
 #include "ssrbias/core/pipeline.hpp"
+#include "ssrbias/sim/adsb_sim.hpp"
 #include "ssrbias/sim/scenario_yaml.hpp"
 #include "ssrbias/sim/simulate.hpp"
 
@@ -139,6 +140,74 @@ TEST(TimeBiasMonteCarlo, FourRadarsAtTheBoundAndTheThreeTermModelBiased) {
   // Off, the 3-term model is biased by the time stamps: some term's mean
   // error is many standard errors (bound/√runs) from 0.
   EXPECT_GT(worst_off, 5.0 / std::sqrt(static_cast<double>(runs)));
+}
+
+// With ADS-B (GNSS time: its reference members have no time column) the
+// network-common time bias becomes observable: every radar's absolute Δt,
+// not only the differences, is estimated — within 1.25× its bound (the
+// network bound with the ADS-B references), NEES of the absolute Δt in band,
+// and σ far below the common prior's.
+TEST(TimeBiasMonteCarlo, AdsbMakesTheAbsoluteTimeBiasObservable) {
+  const sim::Scenario base =
+      sim::LoadScenario(std::string(SSRBIAS_SOURCE_DIR "/config/scenarios/") + "time_bias_4radar.yaml");
+  const int n = static_cast<int>(base.radars.size());
+  const int runs = 12;
+  std::vector<double> se(n, 0.0), crlb(n, 0.0), sig2(n, 0.0);
+  double nees = 0.0;
+  int nees_n = 0;
+  for (int run = 0; run < runs; ++run) {
+    const sim::SimOutput out = sim::Simulate(base, 6000 + run);
+    std::vector<Plot> plots;
+    for (Plot p : out.plots) {
+      if (p.aircraft >= 0) p.mode_s = sim::ParseModeS(out.aircraft[static_cast<std::size_t>(p.aircraft)].spec.mode_s);
+      plots.push_back(p);
+    }
+    sim::AdsbSimOptions ao;
+    ao.seed = 6100 + run;
+    const std::vector<AdsbReport> reports = sim::SimulateAdsb(base, out, ao);
+    ASSERT_FALSE(reports.empty());
+    Pipeline p(out.options);
+    for (const auto& id : out.aircraft_ids) p.aircraft().Intern(id);
+    const double ahead = p.options().adsb.max_gap_s;
+    std::size_t ti = 0, k = 0;
+    CorrectedPlot c;
+    for (const Plot& pl : plots) {
+      while (ti < out.tracks.size() && out.tracks[ti].time_s <= pl.time_s) p.OnTrack(out.tracks[ti++]);
+      for (; k < reports.size() && reports[k].time_s <= pl.time_s + ahead; ++k) (void)p.OnAdsb(reports[k]);
+      (void)p.Process(pl, &c);
+      (void)p.TakeReports();
+    }
+    for (; k < reports.size(); ++k) (void)p.OnAdsb(reports[k]);
+    p.Finish();
+    const CramerRaoResult crb = NetworkCramerRaoBound(out.options, out.radar_biases, plots, out.tracks,
+                                                      &out.aircraft_ids, nullptr, &reports);
+    ASSERT_TRUE(crb.ok());
+    EXPECT_GT(p.adsb().counters().members, 100) << run;
+    for (int r = 0; r < n; ++r) {
+      const RadarEstimate& e = p.radar_estimate(r);
+      ASSERT_TRUE(e.has_time_bias);
+      const double err = e.time_bias_s - out.radar_time_biases_s[r];
+      se[r] += err * err;
+      crlb[r] += crb.covariance(3 * n + r, 3 * n + r);
+      sig2[r] += e.time_bias_var;
+      nees += err * err / e.time_bias_var;
+      nees_n++;
+    }
+  }
+  const double prior = base.estimation.time_bias_prior_sigma_s;
+  std::printf("with ADS-B (all equipped, NACp 9), %d runs: absolute time biases
+", runs);
+  for (int r = 0; r < n; ++r) {
+    const double rmse = std::sqrt(se[r] / runs), bound = std::sqrt(crlb[r] / runs), sigma = std::sqrt(sig2[r] / runs);
+    std::printf("R%d time_bias  RMSE %.4g s  CRLB %.4g s  ratio %.3f  sigma %.4g s (prior %.3g s)\n", r + 1, rmse,
+                bound, rmse / bound, sigma, prior);
+    EXPECT_LE(rmse, 1.25 * bound) << "R" << r + 1;
+    EXPECT_LT(sigma, 0.2 * prior) << "R" << r + 1;  // observed, not the prior's
+  }
+  const auto [lo, hi] = NeesBand(runs * (n - 1), 1);  // the four of a run share the ADS-B anchor: conservative
+  std::printf("absolute time-bias NEES %.3f  band [%.3f, %.3f]\n", nees / nees_n, lo, hi);
+  EXPECT_GT(nees / nees_n, lo);
+  EXPECT_LT(nees / nees_n, hi);
 }
 
 }  // namespace

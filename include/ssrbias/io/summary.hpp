@@ -39,6 +39,9 @@ struct Summary {
   ReadStats adsb_file;
   AdsbCounters adsb_filter;  ///< ADS-B in the joint filter (adsb_stage.hpp)
   bool adsb_in_filter = false;
+  /// estimation.time_bias_prior_sigma_s: a time-bias σ below half of it was
+  /// observed (relative: from radar pairs; common: only with ADS-B).
+  double time_bias_prior_sigma_s = 0.1;
 };
 
 /// Final state of a pipeline; transponders = every aircraft with updates > 0.
