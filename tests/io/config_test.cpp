@@ -102,6 +102,8 @@ estimation:
   manoeuvre_sigma_mps2: 0.25
   transponder_nuisance: false
   transponder_prior_sigma_m: 25
+  time_bias: false
+  time_bias_prior_sigma_s: 0.02
   prior_sigma_range_bias_m: 500
   prior_sigma_range_gain: 1e-3
   prior_sigma_azimuth_deg: 0.5
@@ -166,6 +168,8 @@ logging:
   EXPECT_EQ(e.manoeuvre_sigma_mps2, 0.25);
   EXPECT_FALSE(e.transponder_nuisance);
   EXPECT_EQ(e.transponder_prior_sigma_m, 25);
+  EXPECT_FALSE(e.time_bias);  // true needs coupling network; this file has pair (rejection tests)
+  EXPECT_EQ(e.time_bias_prior_sigma_s, 0.02);
   EXPECT_EQ(e.prior_sigma_range_bias_m, 500);
   EXPECT_EQ(e.prior_sigma_range_gain, 1e-3);
   EXPECT_EQ(e.prior_sigma_azimuth_deg, 0.5);
@@ -640,7 +644,7 @@ INSTANTIATE_TEST_SUITE_P(Every, ConfigRejects, ::testing::ValuesIn(kRejections),
 // ReadsEveryKey.
 // This catches the addition; update the expected sizes with the config code.
 TEST(Config, EveryCoreOptionHasAConfigKey) {
-  EXPECT_EQ(sizeof(EstimationOptions), 288u) << "EstimationOptions changed: update src/io/config.cpp";
+  EXPECT_EQ(sizeof(EstimationOptions), 304u) << "EstimationOptions changed: update src/io/config.cpp";
   EXPECT_EQ(sizeof(TransponderOptions), 24u) << "TransponderOptions changed: update src/io/config.cpp";
   EXPECT_EQ(sizeof(RadarSite), 112u) << "RadarSite changed: update src/io/config.cpp";
   EXPECT_EQ(sizeof(NetworkOptions), 48u) << "NetworkOptions changed: update src/io/config.cpp";

@@ -9,6 +9,7 @@
 //    each term in units of its bound — the bias the time stamps leave in the
 //    other terms — and, on, that bias gone.
 // Printed figures are the README's ("Time-stamp bias").
+#include "ssrbias/core/adsb_stage.hpp"
 #include "ssrbias/core/network_cramer_rao.hpp"
 #include "ssrbias/core/pipeline.hpp"
 #include "ssrbias/sim/adsb_sim.hpp"
@@ -151,7 +152,7 @@ TEST(TimeBiasMonteCarlo, AdsbMakesTheAbsoluteTimeBiasObservable) {
   const sim::Scenario base =
       sim::LoadScenario(std::string(SSRBIAS_SOURCE_DIR "/config/scenarios/") + "time_bias_4radar.yaml");
   const int n = static_cast<int>(base.radars.size());
-  const int runs = 12;
+  const int runs = 60;
   std::vector<double> se(n, 0.0), crlb(n, 0.0), sig2(n, 0.0);
   double nees = 0.0;
   int nees_n = 0;
@@ -195,8 +196,7 @@ TEST(TimeBiasMonteCarlo, AdsbMakesTheAbsoluteTimeBiasObservable) {
     }
   }
   const double prior = base.estimation.time_bias_prior_sigma_s;
-  std::printf("with ADS-B (all equipped, NACp 9), %d runs: absolute time biases
-", runs);
+  std::printf("with ADS-B (all equipped, NACp 9), %d runs: absolute time biases\n", runs);
   for (int r = 0; r < n; ++r) {
     const double rmse = std::sqrt(se[r] / runs), bound = std::sqrt(crlb[r] / runs), sigma = std::sqrt(sig2[r] / runs);
     std::printf("R%d time_bias  RMSE %.4g s  CRLB %.4g s  ratio %.3f  sigma %.4g s (prior %.3g s)\n", r + 1, rmse,
