@@ -102,6 +102,8 @@ estimation:
   manoeuvre_sigma_mps2: 0.25
   transponder_nuisance: false
   transponder_prior_sigma_m: 25
+  time_bias: false
+  time_bias_prior_sigma_s: 0.02
   prior_sigma_range_bias_m: 500
   prior_sigma_range_gain: 1e-3
   prior_sigma_azimuth_deg: 0.5
@@ -166,6 +168,8 @@ logging:
   EXPECT_EQ(e.manoeuvre_sigma_mps2, 0.25);
   EXPECT_FALSE(e.transponder_nuisance);
   EXPECT_EQ(e.transponder_prior_sigma_m, 25);
+  EXPECT_FALSE(e.time_bias);  // true needs coupling network; this file has pair (rejection tests)
+  EXPECT_EQ(e.time_bias_prior_sigma_s, 0.02);
   EXPECT_EQ(e.prior_sigma_range_bias_m, 500);
   EXPECT_EQ(e.prior_sigma_range_gain, 1e-3);
   EXPECT_EQ(e.prior_sigma_azimuth_deg, 0.5);
@@ -296,6 +300,8 @@ TEST(Config, SameConfigNamesEveryKeyOfTheTable) {
       {"estimation.own_kinematics", [](auto& c) { c.pipeline.estimation.own_kinematics = OwnKinematics::kCv; }},
       {"estimation.manoeuvre_exclusion", [](auto& c) { c.pipeline.estimation.manoeuvre_exclusion = false; }},
       {"estimation.transponder_nuisance", [](auto& c) { c.pipeline.estimation.transponder_nuisance = false; }},
+      {"estimation.time_bias", [](auto& c) { c.pipeline.estimation.time_bias = true; }},
+      {"estimation.time_bias_prior_sigma_s", [](auto& c) { c.pipeline.estimation.time_bias_prior_sigma_s = 0.02; }},
       {"estimation.bootstrap_iterations", [](auto& c) { c.pipeline.estimation.bootstrap_iterations = 1; }},
       {"estimation.clock_window_s", [](auto& c) { c.pipeline.estimation.clock_window_s = 60; }},
       {"estimation.late_tolerance_s", [](auto& c) { c.pipeline.estimation.late_tolerance_s = 2; }},
@@ -540,6 +546,11 @@ const Rejection kRejections[] = {
     {"condition_number_one", WithSection("estimation: {max_condition_number: 1}\n"), "estimation.max_condition_number = 1: must be in (1, 1e+15]"},
     {"negative_velocity_sigma", WithSection("estimation: {track_velocity_sigma_mps: -2}\n"), "estimation.track_velocity_sigma_mps = -2: must be in [0, 100]"},
     {"nuisance_not_bool", WithSection("estimation: {transponder_nuisance: maybe}\n"), "estimation.transponder_nuisance = maybe: must be true or false"},
+    {"time_bias_not_bool", WithSection("estimation: {time_bias: 2}\n"), "estimation.time_bias = 2: must be true or false"},
+    {"time_bias_prior_zero", WithSection("estimation: {time_bias_prior_sigma_s: 0}\n"), "estimation.time_bias_prior_sigma_s = 0: must be in [0.001, 10]"},
+    {"time_bias_prior_large", WithSection("estimation: {time_bias_prior_sigma_s: 11}\n"), "estimation.time_bias_prior_sigma_s = 11: must be in [0.001, 10]"},
+    {"time_bias_pair_coupling", WithSection("estimation: {time_bias: true, coupling: pair}\n"), "estimation.time_bias = true: needs the network filter (scheme 4, coupling network or auto with estimator mse and pairs all)"},
+    {"time_bias_scheme3", WithSection("estimation: {time_bias: true, scheme: 3}\n"), "estimation.time_bias = true: needs the network filter (scheme 4, coupling network or auto with estimator mse and pairs all)"},
     {"zero_transponder_prior", WithSection("estimation: {transponder_prior_sigma_m: 0}\n"), "estimation.transponder_prior_sigma_m = 0: must be in [0.001, 10000]"},
     {"zero_prior_range_bias", WithSection("estimation: {prior_sigma_range_bias_m: 0}\n"), "estimation.prior_sigma_range_bias_m = 0: must be in [0.001, 100000]"},
     {"zero_prior_gain", WithSection("estimation: {prior_sigma_range_gain: 0}\n"), "estimation.prior_sigma_range_gain = 0: must be in [1e-09, 0.1]"},
@@ -633,7 +644,7 @@ INSTANTIATE_TEST_SUITE_P(Every, ConfigRejects, ::testing::ValuesIn(kRejections),
 // ReadsEveryKey.
 // This catches the addition; update the expected sizes with the config code.
 TEST(Config, EveryCoreOptionHasAConfigKey) {
-  EXPECT_EQ(sizeof(EstimationOptions), 288u) << "EstimationOptions changed: update src/io/config.cpp";
+  EXPECT_EQ(sizeof(EstimationOptions), 304u) << "EstimationOptions changed: update src/io/config.cpp";
   EXPECT_EQ(sizeof(TransponderOptions), 24u) << "TransponderOptions changed: update src/io/config.cpp";
   EXPECT_EQ(sizeof(RadarSite), 112u) << "RadarSite changed: update src/io/config.cpp";
   EXPECT_EQ(sizeof(NetworkOptions), 48u) << "NetworkOptions changed: update src/io/config.cpp";

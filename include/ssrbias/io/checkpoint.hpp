@@ -7,6 +7,7 @@
 //   ssrbias-checkpoint 4
 //   blocks <n> data_time <t>
 //   radar <id> <status> <ΔR m> <K> <Δθ rad> <9 covariance values, row-major>
+//         [time_bias <Δt s> <var> <relative var> <common var>]   (estimation.time_bias)
 //   transponder <aircraft id> <bias m> <sigma m> <plots> <updates>
 //   aircraft <index> <id>                  (registry numbering, 0, 1, … in order)
 //   state <section> <count> <count numbers>   (one per stage, state_stream.hpp)
@@ -20,13 +21,13 @@
 // kinematics, the open plot groups / last plots, the clocks. Numbers are
 // printed with 17 significant digits (nan, inf spelled so): a round trip is
 // exact. A file whose counts or checksum do not match is refused.
-// Version 4 (issue 12) widened the radar sets in the state lines (a kept
-// plot's pair marks, a delay slot's radars: state_stream.hpp) to two 32-bit
-// halves per 64 radars of the network, for networks of more than 64 radars;
-// a network of at most 64 has one word, exactly as version 3 wrote it, so a
-// version 3 file is read as it is.
-// Versions 1 (no end line) and 2 (end <radars> <transponders> <sum>) are
-// still read: they have no state lines, and Pipeline::Resume resumes them
+// Version 4 widened the radar sets in the state lines (issue 12: a kept
+// plot's pair marks, a delay slot's radars, state_stream.hpp) to two 32-bit
+// halves per 64 radars of the network — a network of at most 64 has one
+// word, exactly as version 3 wrote it — and gave a radar line an optional
+// time_bias field (estimation.time_bias, issue 13). A version 3 file is read
+// as it is. Versions 1 (no end line) and 2 (end <radars> <transponders>
+// <sum>) are still read: they have no state lines, and Pipeline::Resume resumes them
 // conservatively (σ never smaller than the uninterrupted run's).
 // Identities are percent-escaped (space, '%', control characters).
 #pragma once
