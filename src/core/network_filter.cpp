@@ -96,6 +96,16 @@ void NetworkBlock::Clear() {
   std::fill(count_.begin(), count_.end(), 0);
 }
 
+void NetworkBlock::MoveSlot(int from, int to) {
+  if (!is_touched[from] || from == to) return;
+  assert(!is_touched[to]);
+  slots[to] = slots[from];
+  slots[from] = Slot{};
+  is_touched[from] = 0;
+  is_touched[to] = 1;
+  std::replace(touched.begin(), touched.end(), from, to);
+}
+
 void NetworkBlock::Touch(int slot) {
   if (!is_touched[slot]) {
     is_touched[slot] = 1;

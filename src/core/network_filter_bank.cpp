@@ -9,6 +9,7 @@
 #include "ssrbias/core/pipeline.hpp"
 #include "ssrbias/core/state_stream.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 
@@ -105,7 +106,7 @@ void NetworkFilterBank::AddPlot(AircraftIndex aircraft, const StoredPlot& cur) {
     Mat3 P;
     Vec3 d;
     GateTerms(r, &P, &d);
-    const double delay_var = slot >= 0 ? SlotVariance(ac, slot) : env_.ctx.PriorDelayVariance();
+    const double delay_var = slot >= 0 ? GateDelayVariance(ac, slot) : env_.ctx.PriorDelayVariance();
     const double chi2 = G.fused.Gate(pred, L.J, P, d, delay_var);
     if (chi2 <= e_.gate_chi2) {
       // Robust loss (Huber by reweighting): an innovation beyond k σ (in the
@@ -200,6 +201,11 @@ double NetworkFilterBank::SlotVariance(Aircraft& ac, int slot) const {
   return ac.slot_var;
 }
 
+double NetworkFilterBank::GateDelayVariance(Aircraft& ac, int slot) const {
+  const double v = SlotVariance(ac, slot);
+  return net_->slot_prior_info()[slot] < env_.ctx.slot_prior_info ? std::min(v, env_.ctx.PriorDelayVariance()) : v;
+}
+
 // The group's members linearised again at the current corrections and delay
 // (a block changed them since).
 void NetworkFilterBank::Relinearise(Group& G) const {
@@ -220,19 +226,47 @@ void NetworkFilterBank::Relinearise(Group& G) const {
 }
 
 // A recorded group's information at biases x (3N) and delay 0 (the network
-// is not initialised yet), into *block.
-void NetworkFilterBank::ReplayBoot(const BootGroup& bg, const Eigen::VectorXd& x, NetworkBlock* block) const {
+// is not initialised yet), into *block. With a robust loss the members are
+// weighted again at x (IRLS): each member's innovation against the fusion of
+// the members before it, noise and delay prior only (x is the block's own
+// solution), Huber weight inside the gate and out beyond it — the
+// redescending end, which the first block needs: its groups joined against
+// the wide prior (nothing estimated yet) and before the plot screen had a
+// kinematic state, so a garbled range of a few km could join one. Returns
+// the members left out.
+int NetworkFilterBank::ReplayBoot(const BootGroup& bg, const Eigen::VectorXd& x, NetworkBlock* block) const {
   PlotGroup g;
   const int n = static_cast<int>(bg.members.size());
+  const bool robust = e_.robust_loss != EstimationOptions::RobustLoss::kNone;
+  const double delay_var = env_.ctx.PriorDelayVariance();
+  // entry: position in the recorded group (members and the ADS-B reference),
+  // the unit of bg.counted; counted: the entries kept among the first bg.counted.
+  int entry = 0, counted = 0, out = 0;
+  const auto reference = [&] {
+    g.AddReference(bg.ref_y, bg.ref_var);
+    if (entry++ < bg.counted) ++counted;
+  };
   for (int k = 0; k < n; ++k) {
-    if (k == bg.ref_at) g.AddReference(bg.ref_y, bg.ref_var);
+    if (k == bg.ref_at) reference();
     const GroupMember& m = bg.members[static_cast<std::size_t>(k)];
     const RadarIndex r = m.plot.radar;
-    g.Add(r, Weighted(env_.ctx.LinearisePlot(m.plot, RadarBias::FromVec(x.segment<3>(3 * r)), 0.0), m.w), m.shift,
-          m.q / m.w);
+    const Linearised L = env_.ctx.LinearisePlot(m.plot, RadarBias::FromVec(x.segment<3>(3 * r)), 0.0);
+    double w = m.w;
+    if (robust && g.size() > 0) {
+      const double chi2 = g.Gate(g.Predict(L, m.shift, m.q), L.J, Mat3::Zero(), Vec3::Zero(), delay_var);
+      if (!(chi2 <= e_.gate_chi2)) {
+        ++out;
+        ++entry;
+        continue;
+      }
+      w = RobustWeight(chi2);
+    }
+    g.Add(r, Weighted(L, w), m.shift, m.q / w);
+    if (entry++ < bg.counted) ++counted;
   }
-  if (bg.ref_at == n) g.AddReference(bg.ref_y, bg.ref_var);
-  g.Flush(bg.counted, bg.slot, block);
+  if (bg.ref_at == n) reference();
+  g.Flush(counted, bg.slot, block);
+  return out;
 }
 
 // χ² gate of a network sample against the network's prediction: each radar's
@@ -364,8 +398,9 @@ void NetworkFilterBank::Fire(double dt, BlockReport* report, std::vector<char>* 
       env_.counters.blocks_unobservable++;
     }
   }
-  std::vector<RadarIndex> jumped;
+  std::vector<Jump> jumped;
   if (block_.samples() > 0 && net_->initialised()) CheckConsistency(lin, *updated, report, &jumped);
+  if (e_.jump_sized && !jumped.empty()) TakeJumps(jumped);
   if (block_.samples() > 0) {
     net_->Update(block_, lin);
     report->pair_filters_updated = 1;
@@ -399,9 +434,10 @@ void NetworkFilterBank::Fire(double dt, BlockReport* report, std::vector<char>* 
   // their aircraft get fresh slots; then the radar's covariance is inflated
   // — with no delay coupled to it any more, exactly a random-walk step of its
   // biases — so that the next blocks take its new biases.
-  for (RadarIndex r : jumped)
-    for (auto& ac : aircraft_)
-      if (ac.net_slot >= 0 && net_->slot_couples(ac.net_slot, r)) ac.reslot = true;
+  if (!e_.jump_sized)
+    for (const Jump& j : jumped)
+      for (auto& ac : aircraft_)
+        if (ac.net_slot >= 0 && net_->slot_couples(ac.net_slot, j.radar)) ac.reslot = true;
   // Aircraft whose delay slot's coupling filled up get a fresh slot.
   for (auto& ac : aircraft_) {
     if (!ac.reslot || ac.net_slot < 0) continue;
@@ -411,8 +447,105 @@ void NetworkFilterBank::Fire(double dt, BlockReport* report, std::vector<char>* 
     ac.slot_radars = 0;
     ac.group.n = 0;  // flushed above; the next plot starts a group on the new slot
   }
-  for (RadarIndex r : jumped) net_->Inflate(r, (e_.jump_inflation - 1.0) * net_->RadarCovariance(r).diagonal());
+  if (!e_.jump_sized)
+    for (const Jump& j : jumped)
+      net_->Inflate(j.radar, (e_.jump_inflation - 1.0) * net_->RadarCovariance(j.radar).diagonal());
   if (!jumped.empty()) ++lin_epoch_;  // the gate's cached delay variances
+}
+
+// The jump as the alarm block sees it: ν with covariance S. The terms that
+// jumped are taken greedily, each time the one whose freeing best explains ν
+// (leaves the smallest χ² of ν on the terms not taken — a ΔR step, whose
+// block estimate is correlated with K's, is explained by ΔR, not K), until
+// what is left is consistent with no jump (at most the 3σ quantile of its
+// dof: 9 for one term, 11.8 for two); the first always is — unless several
+// terms explain ν alone (then all of them are taken). Each taken term
+// is loosened by ν_k² + S_kk (a conservative estimate of the step's square:
+// E[ν²] = step² + S); the others keep their information.
+NetworkFilterBank::Jump NetworkFilterBank::SizeJump(RadarIndex r, const Vec3& nu, const Mat3& S) {
+  // χ² of ν on the terms whose bit is clear in `taken`.
+  auto rest = [&](unsigned taken) {
+    int idx[3], m = 0;
+    for (int k = 0; k < 3; ++k)
+      if (!(taken & (1u << k))) idx[m++] = k;
+    if (m == 0) return 0.0;
+    if (m == 1) return nu[idx[0]] * nu[idx[0]] / S(idx[0], idx[0]);
+    if (m == 2) {
+      const double a = S(idx[0], idx[0]), b = S(idx[0], idx[1]), c = S(idx[1], idx[1]);
+      const double x = nu[idx[0]], y = nu[idx[1]];
+      return (c * x * x - 2.0 * b * x * y + a * y * y) / (a * c - b * b);
+    }
+    Mat3 Si;
+    return InvertSpd3(S, &Si) ? nu.dot(Si * nu) : 0.0;
+  };
+  Jump j;
+  j.radar = r;
+  unsigned taken = 0;
+  // Ambiguous (more than one term alone explains ν, e.g. a ΔR step seen as
+  // a K step by a block whose two estimates are strongly correlated): all
+  // of them are loosened — losing some information, not taking a wrong term.
+  for (int k = 0; k < 3; ++k)
+    if (rest(1u << k) <= 11.83) taken |= 1u << k;
+  if (std::popcount(taken) >= 2) {
+    for (int k = 0; k < 3; ++k)
+      if (taken & (1u << k)) j.add[k] = nu[k] * nu[k] + S(k, k);
+    return j;
+  }
+  taken = 0;
+  for (int m = 3; m > 0; --m) {
+    int best = -1;
+    double best_rest = 0.0;
+    for (int k = 0; k < 3; ++k) {
+      if (taken & (1u << k)) continue;
+      const double c = rest(taken | (1u << k));
+      if (best < 0 || c < best_rest) {
+        best = k;
+        best_rest = c;
+      }
+    }
+    taken |= 1u << best;
+    j.add[best] = nu[best] * nu[best] + S(best, best);
+    if (!(best_rest > (m - 1 == 1 ? 9.0 : 11.83))) break;  // m − 1 terms left (none: 0)
+  }
+  return j;
+}
+
+// The delays of the aircraft seen by a radar that jumped were learnt with its
+// old biases: kept, the covariance inflation (which keeps each delay's
+// conditional on the radars) would drag them along with the radar's new
+// biases. They are marginalised out (exact: their information stays in the
+// radars) and the aircraft continue on fresh slots — with a negligible
+// prior, since the delay's prior is already in what was marginalised (a
+// second one would be information nobody measured: the common range offset
+// of the network is mostly fixed by the delay priors). The block's sums on
+// the old slot move to the fresh one (linearised at the same delay). Then
+// the radar's covariance is inflated: with no delay coupled to it, exactly a
+// random-walk step of its biases; and the block's update that follows takes
+// the new biases at once.
+void NetworkFilterBank::TakeJumps(const std::vector<Jump>& jumps) {
+  constexpr double kFreshDelayInfo = 1e-10;  // 1/(100 km)²: no prior, numerically safe
+  for (auto& ac : aircraft_) {
+    const int s = ac.net_slot;
+    if (s < 0) continue;
+    const bool in_block = static_cast<std::size_t>(s) < block_.is_touched.size() && block_.is_touched[s];
+    bool coupled = false;
+    for (const Jump& j : jumps)
+      coupled = coupled || net_->slot_couples(s, j.radar) || (in_block && block_.slots[s].lrb.Find(j.radar) >= 0);
+    if (!coupled) continue;
+    const int fresh = net_->AddSlot(kFreshDelayInfo, net_->slot_bias(s));
+    EnsureBlockSlots();
+    block_.MoveSlot(s, fresh);
+    net_->RemoveSlot(s);
+    ac.net_slot = fresh;
+    ac.slot_radars = 0;
+    if (in_block) {
+      const SparseCoupling& c = block_.slots[fresh].lrb;
+      for (int k = 0; k < c.n; ++k) ac.slot_radars |= 1ull << c.radar[k];
+    }
+    ac.slot_var_epoch = 0;
+    ac.group.n = 0;  // flushed; the next plot starts a group on the fresh slot
+  }
+  for (const Jump& j : jumps) net_->Inflate(j.radar, j.add);
 }
 
 // The block alone (its own solve, diffuse radar priors) against the filter's
@@ -427,12 +560,17 @@ void NetworkFilterBank::Fire(double dt, BlockReport* report, std::vector<char>* 
 // block and the next ones instead of drifting towards them (done in Fire,
 // after this block's update: see there).
 void NetworkFilterBank::CheckConsistency(const Eigen::VectorXd& lin, const std::vector<char>& updated,
-                                         BlockReport* report, std::vector<RadarIndex>* jumped) {
+                                         BlockReport* report, std::vector<Jump>* jumped) {
   const int n = env_.ctx.n_radars;
   if (health_.size() != static_cast<std::size_t>(n)) health_.assign(n, Health{});
   Eigen::VectorXd delta;
   Eigen::MatrixXd cov;
-  if (!SolveNetworkBlock(block_, net_->slot_prior_info(), diffuse_diag_, &delta, &cov)) return;
+  // The block alone with every delay's physical prior (a fresh slot after a
+  // jump has none in the filter, TakeJumps; the block alone needs it).
+  std::vector<double> sp = net_->slot_prior_info();
+  for (double& v : sp)
+    if (v > 0.0) v = std::max(v, env_.ctx.slot_prior_info);
+  if (!SolveNetworkBlock(block_, sp, diffuse_diag_, &delta, &cov)) return;
   const auto window = static_cast<std::size_t>(e_.consistency_blocks);
   for (int r = 0; r < n; ++r) {
     if (!updated[r] || !env_.table.estimated[r]) continue;
@@ -456,7 +594,7 @@ void NetworkFilterBank::CheckConsistency(const Eigen::VectorXd& lin, const std::
       rr.jump = true;
       env_.counters.bias_jumps++;
       h.cusum = 0.0;
-      jumped->push_back(r);
+      jumped->push_back(SizeJump(r, nu, S));
     }
   }
 }
@@ -470,11 +608,13 @@ void NetworkFilterBank::BootstrapNetwork(Eigen::VectorXd* lin) {
   if (!SolveNetworkBlock(block_, sp, diffuse_diag_, &delta, &cov)) return;
   Eigen::VectorXd x = *lin;
   bool replayed = false;
+  int regated = 0;
   for (int it = 0; it < e_.bootstrap_iterations; ++it) {
     const Eigen::VectorXd step = delta;
     x += step;
     scratch_.Clear();
-    for (const BootGroup& bg : boot_) ReplayBoot(bg, x, &scratch_);
+    int out = 0;
+    for (const BootGroup& bg : boot_) out += ReplayBoot(bg, x, &scratch_);
     scratch_.Complete();
     Eigen::VectorXd next;
     Eigen::MatrixXd next_cov;
@@ -489,6 +629,7 @@ void NetworkFilterBank::BootstrapNetwork(Eigen::VectorXd* lin) {
       break;
     }
     replayed = true;
+    regated = out;
     delta = next;
     cov = next_cov;
     bool small = true;
@@ -497,6 +638,7 @@ void NetworkFilterBank::BootstrapNetwork(Eigen::VectorXd* lin) {
     if (small) break;
   }
   if (!replayed) return;
+  env_.counters.pairs_gated += regated;  // the first block's members left out by its own solution
   std::swap(block_, scratch_);
   *lin = x;
 }

@@ -17,6 +17,7 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -34,6 +35,13 @@ int Runs(int def = kCtestRuns) {
   if (s == nullptr) return def;
   const int n = std::atoi(s);
   return n > 0 ? n : def;
+}
+
+// Another fault draw (and traffic): SSRBIAS_ROBUST_SEED_OFFSET is added to
+// every test's first seed (default 0: the seeds the bounds were set on).
+std::uint64_t SeedOffset() {
+  const char* s = std::getenv("SSRBIAS_ROBUST_SEED_OFFSET");
+  return s != nullptr ? std::strtoull(s, nullptr, 10) : 0;
 }
 
 sim::Scenario Load(const char* name) {
@@ -147,6 +155,9 @@ void Acceptance(const char* name, const char* file, std::uint64_t seed0, double 
   const sim::Scenario sc = Load(file);
   const int runs = Runs();
   const std::string n(name);
+  seed0 += SeedOffset();
+  std::printf("%s: seeds %llu..%llu\n", name, static_cast<unsigned long long>(seed0),
+              static_cast<unsigned long long>(seed0 + runs - 1));
   const Figures f_off = Measure(sc, runs, seed0, Off);
   const Figures f_on = Measure(sc, runs, seed0, On);
   const Figures c_off = Measure(Clean(sc), runs, seed0, Off);
@@ -186,27 +197,45 @@ namespace {
 // Bias jump: R1's ΔR steps by +60 m at 1200 s (block 20 closes at 1200 s;
 // the block closing at 1260 s is the first with the new bias). Per run: the
 // first block after the step whose report flags R1's jump (detection delay
-// in blocks), the first block from which every radar's three terms stay
-// within 3σ of the post-step truth (re-convergence), and any other alarm
-// (false alarm).
+// in blocks), re-convergence, and any other alarm (false alarm).
+//
+// Re-converged at block k (k = 1: the first block with the new bias): from
+// block k to the end of the run, each of R1's three terms is within 3σ of
+// its post-step truth AND its σ is at most kReconvSigmaFactor × its σ just
+// before the step — the filter has taken the new bias from the new data,
+// not merely reported a σ wide enough to cover it. The factor: four blocks
+// of data after twenty before give σ ≥ √(20/4) ≈ 2.2× the pre-step σ for
+// the term that stepped (its information can only come from after the
+// step), so 3 leaves room for the first block lost to the detection. The
+// other radars are judged by the share of their terms beyond 3σ after the
+// step against before it (they must not be dragged along).
+// `strict`: the earlier definition — every term of every radar within 3σ,
+// no σ condition (kept for comparison).
+constexpr double kReconvSigmaFactor = 3.0;
+
 struct StepFigures {
-  int runs = 0, detected = 0, within2 = 0, reconverged4 = 0, false_alarms = 0;
+  int runs = 0, detected = 0, within2 = 0, reconverged4 = 0, strict4 = 0, false_alarms = 0;
   double delay_sum = 0.0, reconv_sum = 0.0;
   double nis_sum = 0.0;
   int nis_n = 0;
+  std::int64_t others_after = 0, others_after_out = 0, others_before = 0, others_before_out = 0;
+  double sigma_ratio_sum[3] = {0.0, 0.0, 0.0};  ///< R1's σ / pre-step σ at block 4 after the step, per term
+  int sigma_ratio_n = 0;
 };
 
 StepFigures MeasureStep(const sim::Scenario& sc, int runs, std::uint64_t seed0,
                         const std::function<void(PipelineOptions*)>& tweak) {
   StepFigures f;
   const double t_step = sc.start_time_s + sc.radars[0].bias_steps.at(0).time_s;
+  const bool verbose = std::getenv("SSRBIAS_ROBUST_PER_RUN") != nullptr;
   for (int run = 0; run < runs; ++run) {
     const sim::SimOutput out = sim::Simulate(sc, seed0 + run);
     PipelineOptions o = out.options;
     tweak(&o);
     Pipeline p(o);
     const double T = o.estimation.block_period_s;
-    int detect_block = -1, reconv_block = -1;
+    int detect_block = -1, reconv_block = -1, strict_block = -1;
+    Vec3 sigma_pre = Vec3::Constant(kNaN);
     test::Feed(out.aircraft_ids, out.plots, out.tracks, &p, [&](const BlockReport& b) {
       const int after = static_cast<int>(std::lround((b.time_s - t_step) / T));  // 1 = first block with the new bias
       for (std::size_t r = 0; r < b.radar_reports.size(); ++r) {
@@ -218,18 +247,46 @@ StepFigures MeasureStep(const sim::Scenario& sc, int runs, std::uint64_t seed0,
         if (!rr.jump) continue;
         if (r == 0 && after >= 1 && detect_block < 0) detect_block = after;
         else f.false_alarms++;
+        if (verbose) std::printf("    run %d block %+d: alarm on R%zu, NIS %.1f\n", run, after, r + 1, rr.nis);
       }
-      if (after < 1) return;
-      bool ok = true;
+      bool strict = true, jumped_ok = true;
       for (std::size_t r = 0; r < b.radars.size(); ++r) {
         const RadarEstimate& e = b.radars[r];
-        const Vec3 err = e.bias.vec() - sim::TrueRadarBias(out, sc, static_cast<RadarIndex>(r), b.time_s - 0.5 * T).vec();
-        for (int k = 0; k < 3; ++k) ok = ok && std::abs(err[k]) <= 3.0 * std::sqrt(e.covariance(k, k));
+        const Vec3 err =
+            e.bias.vec() - sim::TrueRadarBias(out, sc, static_cast<RadarIndex>(r), b.time_s - 0.5 * T).vec();
+        const Vec3 sigma = e.covariance.diagonal().cwiseSqrt();
+        for (int k = 0; k < 3; ++k) {
+          const bool in3 = std::abs(err[k]) <= 3.0 * sigma[k];
+          strict = strict && in3;
+          if (r == 0) {
+            if (after == 0) sigma_pre[k] = sigma[k];
+            if (after >= 1) {
+              const bool ok = in3 && sigma[k] <= kReconvSigmaFactor * sigma_pre[k];
+              if (!ok && verbose && (after <= 6 || detect_block > 0))
+                std::printf("    run %d block %+d: R1 %s error/sigma %.2f, sigma/pre-step %.2f\n", run, after,
+                            kTerm[k], err[k] / sigma[k], sigma[k] / sigma_pre[k]);
+              jumped_ok = jumped_ok && ok;
+            }
+            if (after == 4) f.sigma_ratio_sum[k] += sigma[k] / sigma_pre[k];
+          } else if (after >= 1) {
+            f.others_after++;
+            f.others_after_out += in3 ? 0 : 1;
+          } else if (b.block >= 5) {
+            f.others_before++;
+            f.others_before_out += in3 ? 0 : 1;
+          }
+        }
       }
-      if (!ok) reconv_block = -1;
+      if (after == 4) f.sigma_ratio_n++;
+      if (after < 1) return;
+      if (!jumped_ok) reconv_block = -1;
       else if (reconv_block < 0) reconv_block = after;
+      if (!strict) strict_block = -1;
+      else if (strict_block < 0) strict_block = after;
     });
     f.runs++;
+    if (verbose) std::printf("  run %d: detected at %d, re-converged at %d (strict %d)\n", run, detect_block,
+                             reconv_block, strict_block);
     if (detect_block > 0) {
       f.detected++;
       f.delay_sum += detect_block;
@@ -239,15 +296,24 @@ StepFigures MeasureStep(const sim::Scenario& sc, int runs, std::uint64_t seed0,
       f.reconv_sum += reconv_block;
       f.reconverged4++;
     }
+    if (strict_block > 0 && strict_block <= 4) f.strict4++;
   }
   return f;
 }
 
 void PrintStep(const char* what, const StepFigures& f) {
   std::printf("%s (%d runs): detected %d (within 2 blocks %d, mean delay %.2f blocks), re-converged within 4 "
-              "blocks %d (mean of those %.2f), false alarms %d; mean NIS before the step %.2f\n",
+              "blocks %d (mean of those %.2f; strict, every radar within 3 sigma: %d), false alarms %d; mean NIS "
+              "before the step %.2f\n",
               what, f.runs, f.detected, f.within2, f.detected ? f.delay_sum / f.detected : 0.0, f.reconverged4,
-              f.reconverged4 ? f.reconv_sum / f.reconverged4 : 0.0, f.false_alarms, f.nis_n ? f.nis_sum / f.nis_n : 0.0);
+              f.reconverged4 ? f.reconv_sum / f.reconverged4 : 0.0, f.strict4, f.false_alarms,
+              f.nis_n ? f.nis_sum / f.nis_n : 0.0);
+  const int m = std::max(1, f.sigma_ratio_n);
+  std::printf("  R1 sigma / pre-step sigma 4 blocks after the step: dR %.2f, K %.2f, dtheta %.2f; other radars' "
+              "terms beyond 3 sigma: after the step %.2f%%, before %.2f%%\n",
+              f.sigma_ratio_sum[0] / m, f.sigma_ratio_sum[1] / m, f.sigma_ratio_sum[2] / m,
+              100.0 * f.others_after_out / std::max<std::int64_t>(1, f.others_after),
+              100.0 * f.others_before_out / std::max<std::int64_t>(1, f.others_before));
 }
 
 // ΔR +60 m at mid-run: detected within two blocks, re-converged within four
@@ -256,14 +322,117 @@ void PrintStep(const char* what, const StepFigures& f) {
 TEST(RobustMonteCarlo, BiasStepDetectedAndReconverged) {
   const sim::Scenario sc = Load("bias_step_4radar.yaml");
   const int runs = Runs();
-  const StepFigures on = MeasureStep(sc, runs, 30000, On);
-  const StepFigures off = MeasureStep(sc, runs, 30000, [](PipelineOptions* o) { o->estimation.jump_detection = false; });
+  const std::uint64_t seed0 = 30000 + SeedOffset();
+  const StepFigures on = MeasureStep(sc, runs, seed0, On);
+  const StepFigures off = MeasureStep(sc, runs, seed0, [](PipelineOptions* o) { o->estimation.jump_detection = false; });
   PrintStep("step +60 m, jump detection on", on);
   PrintStep("step +60 m, jump detection off", off);
   EXPECT_GE(on.within2, static_cast<int>(0.95 * runs));
   EXPECT_GE(on.reconverged4, static_cast<int>(0.8 * runs));
   EXPECT_EQ(on.false_alarms, 0);
+  // The other radars are not dragged along: their terms beyond 3σ after the
+  // step no more often than a calibrated filter's.
+  EXPECT_LE(on.others_after_out, 0.01 * on.others_after);
   EXPECT_LE(off.reconverged4, static_cast<int>(0.2 * runs));
+}
+
+}  // namespace
+}  // namespace ssrbias
+
+namespace ssrbias {
+namespace {
+
+// Diagnostics (not run by ctest: --gtest_also_run_disabled_tests): which
+// faulty plots pass the plot screen and what the group gate and the robust
+// loss do with them, per fault kind; and an oracle run without the faulty
+// plots. SSRBIAS_ROBUST_SEED0 sets the first seed (default 20000).
+struct Leak {
+  std::array<std::int64_t, 5> made{}, passed{}, joined{}, gated{}, downweighted{};
+};
+
+Figures MeasureDiag(const sim::Scenario& sc, int runs, std::uint64_t seed0, bool oracle, Leak* leak) {
+  const int n = static_cast<int>(sc.radars.size());
+  Figures f;
+  f.z2.assign(3 * n, 0.0);
+  f.beyond3.assign(3 * n, 0.0);
+  f.se.assign(3 * n, 0.0);
+  for (int run = 0; run < runs; ++run) {
+    const sim::SimOutput out = sim::Simulate(sc, seed0 + run);
+    Pipeline p(out.options);
+    for (const auto& id : out.aircraft_ids) p.aircraft().Intern(id);
+    std::size_t ti = 0;
+    CorrectedPlot c;
+    for (std::size_t i = 0; i < out.plots.size(); ++i) {
+      const Plot& pl = out.plots[i];
+      const auto kind = static_cast<int>(out.plot_truth[i].fault);
+      if (oracle && kind != 0) continue;
+      while (ti < out.tracks.size() && out.tracks[ti].time_s <= pl.time_s) p.OnTrack(out.tracks[ti++]);
+      const Counters before = p.counters();
+      (void)p.Process(pl, &c);
+      if (p.has_reports()) (void)p.TakeReports();
+      const Counters& a = p.counters();
+      leak->made[kind]++;
+      const bool refused = a.plots_kinematic_outlier > before.plots_kinematic_outlier ||
+                           a.plots_same_scan > before.plots_same_scan;
+      if (!refused) leak->passed[kind]++;
+      if (a.pairs > before.pairs) leak->joined[kind]++;
+      if (a.pairs > before.pairs && kind != 0 && std::getenv("SSRBIAS_ROBUST_PER_RUN") != nullptr)
+        std::printf("    run %d: fault kind %d joined at t %.0f (block %lld) radar %d\n", run, kind,
+                    pl.time_s - sc.start_time_s, static_cast<long long>(a.blocks), pl.radar);
+      if (a.pairs_gated > before.pairs_gated) leak->gated[kind]++;
+      if (a.pairs_downweighted > before.pairs_downweighted) leak->downweighted[kind]++;
+    }
+    p.Finish();
+    (void)p.TakeReports();
+    for (int r = 0; r < n; ++r) {
+      const RadarEstimate& e = p.radar_estimate(r);
+      const Vec3 err = e.bias.vec() - sim::TrueRadarBias(out, sc, r, sc.start_time_s + sc.duration_s).vec();
+      f.nees += err.dot(e.covariance.ldlt().solve(err)) / (runs * n);
+      for (int k = 0; k < 3; ++k) {
+        const double z = err[k] / std::sqrt(e.covariance(k, k));
+        f.z2[3 * r + k] += z * z;
+        f.beyond3[3 * r + k] += std::abs(z) > 3.0 ? 1.0 : 0.0;
+        f.se[3 * r + k] += err[k] * err[k];
+        if (r == 0 && k == 0 && std::getenv("SSRBIAS_ROBUST_PER_RUN") != nullptr)
+          std::printf("  run %d: R1 dR error/sigma %.2f\n", run, z);
+      }
+    }
+  }
+  f.runs = runs;
+  return f;
+}
+
+void PrintLeak(const Leak& l) {
+  const char* kind[5] = {"none", "reflection", "misassociation", "range garble", "split"};
+  for (int k = 0; k < 5; ++k)
+    std::printf("  %-15s plots %9lld  passed screen %9lld  joined a group %9lld  gated %7lld  downweighted %7lld\n",
+                kind[k], static_cast<long long>(l.made[k]), static_cast<long long>(l.passed[k]),
+                static_cast<long long>(l.joined[k]), static_cast<long long>(l.gated[k]),
+                static_cast<long long>(l.downweighted[k]));
+}
+
+std::uint64_t Seed0(std::uint64_t def) {
+  const char* s = std::getenv("SSRBIAS_ROBUST_SEED0");
+  return s != nullptr ? std::strtoull(s, nullptr, 10) : def;
+}
+
+TEST(RobustMonteCarlo, DISABLED_Diagnostics) {
+  const char* file = std::getenv("SSRBIAS_ROBUST_SCENARIO");
+  sim::Scenario sc = Load(file != nullptr ? file : "faults_4radar.yaml");
+  if (const char* kinds = std::getenv("SSRBIAS_ROBUST_KINDS")) {  // e.g. "rmg": the fault kinds kept
+    const std::string k(kinds);
+    if (k.find('r') == std::string::npos) sc.faults.reflection_rate = 0.0;
+    if (k.find('m') == std::string::npos) sc.faults.misassociation_rate = 0.0;
+    if (k.find('g') == std::string::npos) sc.faults.range_garble_rate = 0.0;
+  }
+  const int runs = Runs();
+  const std::uint64_t seed0 = Seed0(20000);
+  Leak l_on, l_or;
+  const Figures on = MeasureDiag(sc, runs, seed0, false, &l_on);
+  Print("faulty, robust on", on);
+  PrintLeak(l_on);
+  const Figures orc = std::getenv("SSRBIAS_ROBUST_NO_ORACLE") != nullptr ? Figures{} : MeasureDiag(sc, runs, seed0, true, &l_or);
+  if (std::getenv("SSRBIAS_ROBUST_NO_ORACLE") == nullptr) Print("faulty plots removed (oracle)", orc);
 }
 
 }  // namespace

@@ -111,6 +111,9 @@ class NetworkBlock {
     samples_ += n;
     complete_ = false;
   }
+  /// The block's sums of slot `from` become slot `to`'s (a delay given a
+  /// fresh slot mid-block; `to` untouched in this block).
+  void MoveSlot(int from, int to);
   /// Moves the linearisation point by d (3N; delays unchanged): η −= Λ d.
   void Shift(const Eigen::VectorXd& d);
   /// Add() fills the upper block triangle of Lrr only (half the per-plot

@@ -98,7 +98,7 @@ class NetworkFilterBank final : public BlockBank {
 
   double SlotVariance(Aircraft& ac, int slot) const;
   void Relinearise(Group& G) const;
-  void ReplayBoot(const BootGroup& bg, const Eigen::VectorXd& x, NetworkBlock* block) const;
+  int ReplayBoot(const BootGroup& bg, const Eigen::VectorXd& x, NetworkBlock* block) const;
   [[nodiscard]] bool GateNetwork(const NetSample& s, double delay_var) const;
   void GateTerms(RadarIndex r, Mat3* P, Vec3* d) const;
   void TransponderUpdateFromGroup(AircraftIndex a, const Group& G, RadarIndex r, const Linearised& L,
@@ -109,8 +109,22 @@ class NetworkFilterBank final : public BlockBank {
   void BootstrapNetwork(Eigen::VectorXd* lin);
 
   /// Bias-jump detection and the consistency figure (issue 10).
+  /// A detected jump: the radar and what its covariance's diagonal gets.
+  struct Jump {
+    RadarIndex radar = -1;
+    Vec3 add = Vec3::Zero();
+  };
   void CheckConsistency(const Eigen::VectorXd& lin, const std::vector<char>& updated, BlockReport* report,
-                        std::vector<RadarIndex>* jumped);
+                        std::vector<Jump>* jumped);
+  /// jump_sized: before the alarm block's update, the aircraft coupled with
+  /// a jumped radar get fresh delay slots (the old ones marginalised out,
+  /// exactly; the block's sums move with them) without a second prior, and
+  /// the radars' covariances are inflated by the sized amounts.
+  void TakeJumps(const std::vector<Jump>& jumps);
+  static Jump SizeJump(RadarIndex r, const Vec3& nu, const Mat3& S);
+  /// Delay variance for the gate and the robust weight: a fresh slot without
+  /// prior (TakeJumps) is bounded by the prior σ of any delay.
+  [[nodiscard]] double GateDelayVariance(Aircraft& ac, int slot) const;
   struct Health {
     double cusum = 0.0;
     std::vector<double> recent;  ///< last consistency_blocks NIS values, oldest first

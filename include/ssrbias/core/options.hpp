@@ -232,6 +232,13 @@ struct EstimationOptions {
   bool jump_detection = true;
   double jump_threshold = 30.0;
   double jump_inflation = 1e4;
+  /// On alarm, size the inflation from the jump the alarm block estimated:
+  /// only the terms whose jump is significant (beyond 3σ of the jump
+  /// estimate) are inflated, by the estimate² plus its variance, and before
+  /// the alarm block's update, so that block already takes the new bias;
+  /// the other terms keep their information. false: every term by
+  /// jump_inflation after the update (earlier versions).
+  bool jump_sized = true;
   /// The per-radar consistency figure averages this many recent blocks.
   int consistency_blocks = 10;
 
