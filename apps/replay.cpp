@@ -195,6 +195,13 @@ int Run(const ReplayArgs& args) {
   files.tracks = args.tracks;
   files.adsb = args.adsb;
 #ifdef SSRBIAS_HAVE_GEO
+  {
+    const ssrbias::EstimationOptions& e = config.pipeline.estimation;
+    if (!e.UsesNetworkFilter() && (e.robust_loss != ssrbias::EstimationOptions::RobustLoss::kNone || e.jump_detection))
+      log->info("estimation: the robust loss and the bias-jump detection run in the network coupling only; this "
+                "configuration (scheme {}, pair filters) has the plot screen alone (README \"Robustness\")",
+                e.scheme);
+  }
   if (config.system.projection == ssrbias::io::Projection::kWgs84) {
     const ssrbias::geo::ObliqueStereographic plane(config.system.origin_lat_deg, config.system.origin_lon_deg);
     hooks.geodetic_to_plane = [plane](double lat, double lon, ssrbias::Vec2* p) {
@@ -260,6 +267,12 @@ int Run(const ReplayArgs& args) {
     log->info("radar {}: {} range_bias_m {:.2f} range_gain {:.3e} azimuth_bias_deg {:.4f}", r.id,
               ssrbias::ToString(e.status), e.bias.range_bias_m, e.bias.range_gain,
               e.bias.azimuth_bias_rad * ssrbias::kRadToDeg);
+  }
+  for (std::size_t i = 0; i < s.radars.size() && i < s.health.size(); ++i) {
+    const ssrbias::RadarHealth& h = s.health[i];
+    if (h.jumps > 0)
+      log->warn("radar {}: {} bias jump(s) detected, the last at t={:.1f} s (the estimate re-converged from the new "
+                "data; summary radars.{}.bias_jumps)", s.radars[i].id, h.jumps, h.last_jump_s, s.radars[i].id);
   }
   return kExitOk;
 }

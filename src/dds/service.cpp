@@ -91,6 +91,7 @@ enum LogKey : int {
   kLogWriteFail,
   kLogShed,
   kLogRefused,
+  kLogBiasJump,
   kLogDroppedLane = 40,               // + lane (radar), modulo the limiter's table
 };
 
@@ -855,6 +856,18 @@ void Service::Impl::PublishBlock(const BlockReport& report) {
   last_block_time = report.time_s;
   metrics.OnBlock(report, Clock::now());
   const auto& radars = cfg.pipeline.network.radars;
+  // A detected bias jump (issue 10): one line per event, rate-limited.
+  for (std::size_t r = 0; r < radars.size() && r < report.radar_reports.size() && r < report.radars.size(); ++r) {
+    if (!report.radar_reports[r].jump) continue;
+    std::int64_t suppressed = 0;
+    if (limiter.Allow(kLogBiasJump, &suppressed)) {
+      const RadarEstimate& e = report.radars[r];
+      spdlog::warn("radar {}: bias jump detected at block {} (t={:.1f} s, block NIS {:.1f}); estimate taken again from "
+                   "the new data: range_bias_m {:.2f} range_gain {:.3e} azimuth_bias_deg {:.4f} ({} similar suppressed)",
+                   radars[r].id, report.block, report.time_s, report.radar_reports[r].nis, e.bias.range_bias_m,
+                   e.bias.range_gain, e.bias.azimuth_bias_rad * kRadToDeg, suppressed);
+    }
+  }
   for (std::size_t r = 0; r < radars.size() && r < report.radars.size(); ++r) {
     ToMsg(report.radars[r], radars[r].id, report.block, report.time_s, &bias_msg);
     if (Write(bias_writers[r], &bias_msg, "ssr/bias")) {
@@ -1004,6 +1017,13 @@ int Service::run() {
   const auto& radars = m.cfg.pipeline.network.radars;
   std::string names;
   for (const auto& r : radars) names += (names.empty() ? "" : ", ") + r.id;
+  {
+    const EstimationOptions& e = m.cfg.pipeline.estimation;
+    if (!e.UsesNetworkFilter() && (e.robust_loss != EstimationOptions::RobustLoss::kNone || e.jump_detection))
+      spdlog::info("estimation: the robust loss and the bias-jump detection run in the network coupling only; this "
+                   "configuration (scheme {}, pair filters) has the plot screen alone (README \"Robustness\")",
+                   e.scheme);
+  }
   spdlog::info("ssrbiasd running: domain {}, profile \"{}\", radars [{}], block {} s of data time, mode {}{}",
                m.cfg.dds.domain_id, m.cfg.dds.participant_profile, names,
                m.cfg.pipeline.estimation.block_period_s, m.replay_mode ? "replay" : "live",

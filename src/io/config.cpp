@@ -639,6 +639,7 @@ const Table<EstimationOptions>& EstimationTable() {
       BoolKey("jump_detection", &E::jump_detection),
       RealKey("jump_threshold", &E::jump_threshold, limits::kJumpThreshold),
       RealKey("jump_inflation", &E::jump_inflation, limits::kJumpInflation),
+      BoolKey("jump_sized", &E::jump_sized),
       IntKey("consistency_blocks", &E::consistency_blocks, 1, 1000),
   };
   return t;

@@ -115,6 +115,8 @@ std::string SummaryToJson(const Summary& s) {
     Number(&j, h.consistency);
     j += ", \"bias_jumps\": ";
     AppendInt(&j, h.jumps);
+    j += ", \"last_bias_jump_s\": ";
+    Number(&j, h.last_jump_s);
     j += "}";
   }
   j += s.radars.empty() ? "},\n" : "\n  },\n";
@@ -242,6 +244,8 @@ std::string SummaryToJson(const Summary& s) {
   count("pairs_downweighted", c.pairs_downweighted);
   j += ' ';
   count("bias_jumps", c.bias_jumps);
+  j += ' ';
+  count("pairs_manoeuvre", c.pairs_manoeuvre);
   j += "\n             \"rejected_by_reason\": {";
   bool first = true;
   for (const auto& [name, n] : reasons) {

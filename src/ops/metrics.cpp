@@ -258,6 +258,11 @@ void Metrics::LoopIteration(Clock::time_point now, const Counters& n, std::size_
   pipeline_blocks_.Set(n.blocks);
   blocks_unobservable_.Set(n.blocks_unobservable);
   fixed_transponder_plots_.Set(n.fixed_transponder_plots);
+  plots_kinematic_outlier_.Set(n.plots_kinematic_outlier);
+  plots_same_scan_.Set(n.plots_same_scan);
+  pairs_downweighted_.Set(n.pairs_downweighted);
+  bias_jumps_.Set(n.bias_jumps);
+  pairs_manoeuvre_.Set(n.pairs_manoeuvre);
   const auto batch = static_cast<std::int64_t>(queue_batch);
   queue_batch_.Set(batch);
   if (batch > queue_high_water_.Get()) queue_high_water_.Set(batch);
@@ -424,6 +429,18 @@ std::string Metrics::RenderPrometheus(Clock::time_point now) const {
           blocks_unobservable_.Get());
   counter("ssrbias_fixed_transponder_plots_total", "Plots recognised as fixed transponders.",
           fixed_transponder_plots_.Get());
+  counter("ssrbias_plots_kinematic_outlier_total",
+          "Plots kept out of estimation: far from their own aircraft's predicted position (still forwarded).",
+          plots_kinematic_outlier_.Get());
+  counter("ssrbias_plots_same_scan_total",
+          "Plots kept out of estimation: a second plot of the aircraft from the radar in one scan (still forwarded).",
+          plots_same_scan_.Get());
+  counter("ssrbias_pairs_downweighted_total", "Group innovations the robust loss gave a weight below 1.",
+          pairs_downweighted_.Get());
+  counter("ssrbias_pairs_manoeuvre_total",
+          "Pairs (network: group members) not formed: the aircraft manoeuvres (own kinematics not trusted).",
+          pairs_manoeuvre_.Get());
+  counter("ssrbias_bias_jumps_total", "Radar bias jumps detected (all radars).", bias_jumps_.Get());
   counter("ssrbias_estimates_published_total", "BiasEstimate samples published.", estimates_out_.Get());
   gauge("ssrbias_input_queue_depth", "Samples waiting for the processing thread when it last woke.",
         static_cast<double>(queue_batch_.Get()));

@@ -525,6 +525,7 @@ const Rejection kRejections[] = {
     {"jump_detection_not_bool", WithSection("estimation: {jump_detection: 2}\n"), "estimation.jump_detection = 2: must be true or false"},
     {"jump_threshold_zero", WithSection("estimation: {jump_threshold: 0}\n"), "estimation.jump_threshold = 0: must be in [1, 1000000]"},
     {"jump_inflation_below_one", WithSection("estimation: {jump_inflation: 0.5}\n"), "estimation.jump_inflation = 0.5: must be in [1, 1000000]"},
+    {"jump_sized_not_bool", WithSection("estimation: {jump_sized: 3}\n"), "estimation.jump_sized = 3: must be true or false"},
     {"consistency_blocks_zero", WithSection("estimation: {consistency_blocks: 0}\n"), "estimation.consistency_blocks = 0: must be in 1..1000"},
     {"adsb_min_nacp_zero", WithSection("adsb: {min_nacp: 0}\n"), "adsb.min_nacp = 0: must be in 1..11"},
     {"adsb_min_nic_high", WithSection("adsb: {min_nic: 12}\n"), "adsb.min_nic = 12: must be in 0..11"},
