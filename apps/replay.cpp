@@ -195,7 +195,9 @@ int Run(const ReplayArgs& args) {
   files.tracks = args.tracks;
   files.adsb = args.adsb;
 #ifdef SSRBIAS_HAVE_GEO
-  if (config.system.projection == ssrbias::io::Projection::kWgs84) {
+  // flat mode places geodetic ADS-B (CAT021) only when the file gives the
+  // plane's geodetic origin.
+  if (config.system.projection == ssrbias::io::Projection::kWgs84 || config.system.origin_given) {
     const ssrbias::geo::ObliqueStereographic plane(config.system.origin_lat_deg, config.system.origin_lon_deg);
     hooks.geodetic_to_plane = [plane](double lat, double lon, ssrbias::Vec2* p) {
       *p = plane.Forward(lat, lon);
@@ -245,6 +247,26 @@ int Run(const ReplayArgs& args) {
       }
     }
     log->warn("rejected plots by reason: {}", by_reason);
+  }
+  if (!args.asterix.empty()) {
+    // The decode counters: records per category, malformed input, and what
+    // the CAT021 records gave.
+    const auto& d = result.asterix_decode;
+    const auto& f = result.asterix_feed;
+    log->info("{}: {} data blocks, {} records (CAT048 {}, CAT062 {}, CAT021 {}, CAT034 {}, CAT063 {}), {} malformed",
+              args.asterix, d.blocks, d.records, d.records_by_category[48], d.records_by_category[62],
+              d.records_by_category[21], d.records_by_category[34], d.records_by_category[63], d.total_errors());
+    if (f.cat021 > 0) {
+      std::string skipped;
+      for (int k = static_cast<int>(ssrbias::io::AsterixSkip::kAdsbNoPosition);
+           k < static_cast<int>(ssrbias::io::AsterixSkip::kCount); ++k) {
+        if (const auto n = f.skipped[k]) {
+          skipped += std::string(skipped.empty() ? ", skipped: " : ", ") +
+                     ssrbias::io::ToString(static_cast<ssrbias::io::AsterixSkip>(k)) + " " + std::to_string(n);
+        }
+      }
+      log->info("{}: CAT021: {} ADS-B reports{}", args.asterix, f.adsb, skipped);
+    }
   }
   if (!args.asterix_out.empty()) {
     const auto& o = result.asterix_out;

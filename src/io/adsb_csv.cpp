@@ -3,6 +3,7 @@
 #include "ssrbias/io/text.hpp"
 
 #include <cmath>
+#include <limits>
 
 namespace ssrbias::io {
 
@@ -24,7 +25,7 @@ AdsbCsvReader::AdsbCsvReader(CsvLineSource source, GeodeticToPlane to_plane)
   if (!plane && !geodetic)
     throw IoError(source_.name() + ": the ADS-B file needs a position: columns x_m,y_m or lat_deg,lon_deg");
   if (!plane && !to_plane_)
-    throw IoError(source_.name() + ": lat_deg,lon_deg positions need system.projection: wgs84 (flat mode reads x_m,y_m)");
+    throw IoError(source_.name() + ": lat_deg,lon_deg positions need system.projection: wgs84, or flat with system.origin (flat mode reads x_m,y_m)");
   if (plane) lat_ = lon_ = -1;  // the plane position wins when both are given
   field_count_ = header.size();
   fields_.resize(field_count_);
@@ -93,6 +94,7 @@ bool AdsbCsvReader::ParseLine(std::string_view line, AdsbRecord* out) {
   };
   AdsbReport& r = out->report;
   out->line = source_.line_number();
+  out->lat_deg = out->lon_deg = std::numeric_limits<double>::quiet_NaN();
   if (!number(time_, "time_s", &r.time_s)) return false;
   const std::string_view ms = fields_[mode_s_];
   if (!ParseModeSAddress(ms, &r.address)) {
@@ -108,6 +110,8 @@ bool AdsbCsvReader::ParseLine(std::string_view line, AdsbRecord* out) {
       Skip(LineError::kMalformed, "lat_deg/lon_deg " + FormatDouble(lat) + "/" + FormatDouble(lon) + " cannot be placed");
       return false;
     }
+    out->lat_deg = lat;
+    out->lon_deg = lon;
   }
   return level(nacp_, "nacp", &r.nacp) && level(nic_, "nic", &r.nic);
 }

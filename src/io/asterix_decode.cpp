@@ -300,6 +300,24 @@ void Item062(int frn, const std::uint8_t* q, std::size_t /*len*/, Cat062Track* r
 void Item021(int frn, const std::uint8_t* q, std::size_t len, Cat021Report* r) {
   switch (frn) {
     case 1: r->source = DataSource{q[0], q[1]}; break;                          // I021/010
+    case 2: {                                                                   // I021/040
+      Cat021Descriptor d;
+      d.atp = static_cast<std::uint8_t>(q[0] >> 5);
+      d.arc = static_cast<std::uint8_t>((q[0] >> 3) & 3U);
+      d.rc = (q[0] & 0x04U) != 0;
+      d.rab = (q[0] & 0x02U) != 0;
+      if (len >= 2) {
+        d.has_second_octet = true;
+        d.dcr = (q[1] & 0x80U) != 0;
+        d.gbs = (q[1] & 0x40U) != 0;
+        d.sim = (q[1] & 0x20U) != 0;
+        d.tst = (q[1] & 0x10U) != 0;
+        d.saa = (q[1] & 0x08U) != 0;
+        d.cl = static_cast<std::uint8_t>((q[1] >> 1) & 3U);
+      }
+      r->descriptor = d;
+      break;
+    }
     case 5: r->time_of_applicability_position_s = U24(q) * kTodLsb; break;     // I021/071
     case 6:                                                                     // I021/130
       if (!r->high_resolution_position) {
@@ -334,6 +352,10 @@ void Item021(int frn, const std::uint8_t* q, std::size_t len, Cat021Report* r) {
       r->quality = k;
       break;
     }
+    case 18:                                                                    // I021/210
+      r->mops = Cat021Mops{(q[0] & 0x40U) != 0, static_cast<std::uint8_t>((q[0] >> 3) & 7U),
+                           static_cast<std::uint8_t>(q[0] & 7U)};
+      break;
     case 19: r->mode_3a = Mode3A{static_cast<std::uint16_t>(U16(q) & 0x0FFFU), false, false, false}; break;  // I021/070
     case 21: r->flight_level = Signed(U16(q), 16) * 0.25; break;                // I021/145
     case 24:                                                                    // I021/155

@@ -280,6 +280,134 @@ bool EncodeCat062(const Cat062Track& t, std::vector<std::uint8_t>* out, std::str
   return true;
 }
 
+bool EncodeCat021(const Cat021Report& r, std::vector<std::uint8_t>* out, std::string* error) {
+  RecordBuilder b;
+  if (r.source) {  // I021/010
+    b.Item(1);
+    b.Byte(r.source->sac);
+    b.Byte(r.source->sic);
+  }
+  if (r.descriptor) {  // I021/040
+    const Cat021Descriptor& d = *r.descriptor;
+    if (d.atp > 7 || d.arc > 3 || d.cl > 3) return Fail(error, "I021/040: ATP > 7, ARC > 3 or CL > 3");
+    b.Item(2);
+    b.Byte((std::uint32_t{d.atp} << 5) | (std::uint32_t{d.arc} << 3) | (d.rc ? 0x04U : 0U) | (d.rab ? 0x02U : 0U) |
+           (d.has_second_octet ? 1U : 0U));
+    if (d.has_second_octet) {
+      b.Byte((d.dcr ? 0x80U : 0U) | (d.gbs ? 0x40U : 0U) | (d.sim ? 0x20U : 0U) | (d.tst ? 0x10U : 0U) |
+             (d.saa ? 0x08U : 0U) | (std::uint32_t{d.cl} << 1));
+    }
+  }
+  if (r.time_of_applicability_position_s) {  // I021/071
+    std::uint32_t raw = 0;
+    if (!TimeOfDay(*r.time_of_applicability_position_s, &raw)) {
+      return Fail(error, "I021/071: time of day outside [0, 86400) s");
+    }
+    b.Item(5);
+    b.U24(raw);
+  }
+  if (r.lat_deg || r.lon_deg) {  // I021/131 (180/2^30 °) or /130 (180/2^23 °)
+    if (!r.lat_deg || !r.lon_deg) return Fail(error, "I021/130: latitude and longitude go together");
+    if (!(std::abs(*r.lat_deg) <= 90.0) || !(*r.lon_deg >= -180.0 && *r.lon_deg < 180.0)) {
+      return Fail(error, "I021/130: latitude outside [-90, 90] or longitude outside [-180, 180)");
+    }
+    const int bits = r.high_resolution_position ? 32 : 24;
+    const double lsb = r.high_resolution_position ? 180.0 / 1073741824.0 : 180.0 / 8388608.0;  // 2^30, 2^23
+    const std::int64_t lo = -(std::int64_t{1} << (bits - 1)), hi = (std::int64_t{1} << (bits - 1)) - 1;
+    std::int64_t lat = 0, lon = 0;
+    // A longitude just below 180° that rounds to +180° is written as −180°.
+    const double lon_deg = std::nearbyint(*r.lon_deg / lsb) > static_cast<double>(hi) ? *r.lon_deg - 360.0 : *r.lon_deg;
+    if (!Quantise(*r.lat_deg, lsb, lo, hi, &lat) || !Quantise(lon_deg, lsb, lo, hi, &lon)) {
+      return Fail(error, "I021/130: position does not fit");
+    }
+    const auto la = static_cast<std::uint32_t>(lat), ln = static_cast<std::uint32_t>(lon);
+    if (r.high_resolution_position) {
+      b.Item(7);
+      b.U16(la >> 16); b.U16(la);
+      b.U16(ln >> 16); b.U16(ln);
+    } else {
+      b.Item(6);
+      b.U24(la & 0xFFFFFFU);
+      b.U24(ln & 0xFFFFFFU);
+    }
+  }
+  if (r.target_address) {  // I021/080
+    if (*r.target_address > 0xFFFFFFU) return Fail(error, "I021/080: address beyond 24 bits");
+    b.Item(11);
+    b.U24(*r.target_address);
+  }
+  if (r.time_of_reception_position_s) {  // I021/073
+    std::uint32_t raw = 0;
+    if (!TimeOfDay(*r.time_of_reception_position_s, &raw)) {
+      return Fail(error, "I021/073: time of day outside [0, 86400) s");
+    }
+    b.Item(12);
+    b.U24(raw);
+  }
+  if (r.geometric_height_m) {  // I021/140, 6.25 ft
+    std::int64_t h = 0;
+    if (!Quantise(*r.geometric_height_m, 6.25 * kMetresPerFoot, -32768, 32767, &h)) {
+      return Fail(error, "I021/140: geometric height outside ±204800 ft");
+    }
+    b.Item(16);
+    b.U16(static_cast<std::uint32_t>(h) & 0xFFFFU);
+  }
+  if (r.quality) {  // I021/090
+    const Cat021Quality& k = *r.quality;
+    if (k.nucr_nacv > 7 || k.nucp_nic > 15 || k.nic_baro > 1 || k.sil > 3 || k.nacp > 15 || k.sil_supplement > 1 ||
+        k.sda > 3 || k.gva > 3 || (k.has_third_octet && !k.has_second_octet)) {
+      return Fail(error, "I021/090: a quality indicator beyond its bits (or a third octet without the second)");
+    }
+    b.Item(17);
+    b.Byte((std::uint32_t{k.nucr_nacv} << 5) | (std::uint32_t{k.nucp_nic} << 1) | (k.has_second_octet ? 1U : 0U));
+    if (k.has_second_octet) {
+      b.Byte((std::uint32_t{k.nic_baro} << 7) | (std::uint32_t{k.sil} << 5) | (std::uint32_t{k.nacp} << 1) |
+             (k.has_third_octet ? 1U : 0U));
+    }
+    if (k.has_third_octet) {
+      b.Byte((std::uint32_t{k.sil_supplement} << 5) | (std::uint32_t{k.sda} << 3) | (std::uint32_t{k.gva} << 1));
+    }
+  }
+  if (r.mops) {  // I021/210
+    if (r.mops->vn > 7 || r.mops->ltt > 7) return Fail(error, "I021/210: VN or LTT > 7");
+    b.Item(18);
+    b.Byte((r.mops->vns ? 0x40U : 0U) | (std::uint32_t{r.mops->vn} << 3) | r.mops->ltt);
+  }
+  if (r.mode_3a) {  // I021/070 (no validity bits in CAT021)
+    if (r.mode_3a->code > 07777) return Fail(error, "I021/070: Mode 3/A code beyond 7777 octal");
+    b.Item(19);
+    b.U16(r.mode_3a->code);
+  }
+  if (r.flight_level) {  // I021/145
+    std::int64_t fl = 0;
+    if (!Quantise(*r.flight_level, 0.25, -32768, 32767, &fl)) return Fail(error, "I021/145: flight level out of range");
+    b.Item(21);
+    b.U16(static_cast<std::uint32_t>(fl) & 0xFFFFU);
+  }
+  if (r.barometric_vertical_rate_mps) {  // I021/155, 6.25 ft/min, 15-bit signed
+    std::int64_t v = 0;
+    if (!Quantise(*r.barometric_vertical_rate_mps, 6.25 * kMetresPerFoot / 60.0, -16384, 16383, &v)) {
+      return Fail(error, "I021/155: vertical rate outside ±102400 ft/min");
+    }
+    b.Item(24);
+    b.U16(static_cast<std::uint32_t>(v) & 0x7FFFU);
+  }
+  if (r.ground_speed_mps || r.track_angle_deg) {  // I021/160
+    if (!r.ground_speed_mps || !r.track_angle_deg) return Fail(error, "I021/160: speed and track angle go together");
+    std::int64_t gs = 0;
+    std::uint32_t ta = 0;
+    if (!Quantise(*r.ground_speed_mps, kSpeedLsb, 0, 32767, &gs)) {
+      return Fail(error, "I021/160: ground speed outside [0, 2) NM/s");
+    }
+    if (!Angle16(*r.track_angle_deg, &ta)) return Fail(error, "I021/160: track angle not finite");
+    b.Item(26);
+    b.U16((r.ground_speed_range_exceeded ? 0x8000U : 0U) | static_cast<std::uint32_t>(gs));
+    b.U16(ta);
+  }
+  b.AppendTo(out);
+  return true;
+}
+
 bool EncodeCat063(const Cat063Status& s, std::vector<std::uint8_t>* out, std::string* error) {
   RecordBuilder b;
   if (s.source) {  // I063/010

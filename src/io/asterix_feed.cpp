@@ -16,9 +16,111 @@ const char* ToString(AsterixSkip s) {
     case AsterixSkip::kPrimaryOnly: return "asterix_primary_only";
     case AsterixSkip::kNoVelocity: return "asterix_no_velocity";
     case AsterixSkip::kNoTrackIdentity: return "asterix_no_track_identity";
+    case AsterixSkip::kAdsbNoPosition: return "asterix_adsb_no_position";
+    case AsterixSkip::kAdsbNoAddress: return "asterix_adsb_no_address";
+    case AsterixSkip::kAdsbSimulated: return "asterix_adsb_simulated_or_test";
+    case AsterixSkip::kAdsbNotPlaced: return "asterix_adsb_not_placed";
     case AsterixSkip::kCount: break;
   }
   return "unknown";
+}
+
+namespace {
+
+// DO-260 (MOPS version 0) NUCp → the NACp whose 95 % accuracy bound is equal
+// to or wider than the NUCp's (μ), and the NIC whose containment radius is
+// equal to or wider than its HPL (asterix_feed.hpp).
+constexpr int kNucpToNacp[16] = {-1, 1, 1, 4, 5, 6, 7, 8, 10, 11, -1, -1, -1, -1, -1, -1};
+constexpr int kNucpToNic[16] = {-1, 1, 1, 4, 5, 6, 7, 8, 10, 11, -1, -1, -1, -1, -1, -1};
+
+}  // namespace
+
+int Cat021Nacp(const asterix::Cat021Report& r) {
+  if (!r.quality) return -1;
+  const asterix::Cat021Quality& q = *r.quality;
+  if (r.mops && r.mops->vn == 0) return kNucpToNacp[q.nucp_nic & 0x0FU];
+  if (!q.has_second_octet) return -1;  // version ≥ 1 without NACp, or no version: ambiguous
+  return q.nacp <= 11 ? q.nacp : -1;
+}
+
+int Cat021Nic(const asterix::Cat021Report& r) {
+  if (!r.quality) return -1;
+  const asterix::Cat021Quality& q = *r.quality;
+  if (r.mops && r.mops->vn == 0) return kNucpToNic[q.nucp_nic & 0x0FU];
+  if (!r.mops && !q.has_second_octet) return -1;
+  return q.nucp_nic <= 11 ? q.nucp_nic : -1;
+}
+
+bool Cat021ToAdsb(const asterix::Record& record, const GeodeticToPlane& to_plane, AdsbRecord* out, AsterixSkip* why) {
+  const asterix::Cat021Report& r = record.cat021;
+  if (r.simulated_or_test()) {
+    *why = AsterixSkip::kAdsbSimulated;
+    return false;
+  }
+  if (!r.target_address || (r.descriptor && r.descriptor->atp != 0)) {
+    *why = AsterixSkip::kAdsbNoAddress;
+    return false;
+  }
+  if (!r.lat_deg || !r.lon_deg) {
+    *why = AsterixSkip::kAdsbNoPosition;
+    return false;
+  }
+  if (!r.position_time_s() || !std::isfinite(record.time_s)) {
+    *why = AsterixSkip::kNoTime;
+    return false;
+  }
+  const double lat = *r.lat_deg, lon = *r.lon_deg;
+  if (!(std::abs(lat) <= 90.0 && std::abs(lon) <= 180.0)) {
+    *why = AsterixSkip::kAdsbNotPlaced;
+    return false;
+  }
+  AdsbReport& a = out->report;
+  a.time_s = record.time_s;
+  a.address = *r.target_address;
+  a.nacp = Cat021Nacp(r);
+  a.nic = Cat021Nic(r);
+  a.p = Vec2::Constant(kNaN);
+  if (to_plane && (!to_plane(lat, lon, &a.p) || !a.p.allFinite())) {
+    *why = AsterixSkip::kAdsbNotPlaced;
+    return false;
+  }
+  out->line = 0;
+  out->lat_deg = lat;
+  out->lon_deg = lon;
+  out->geo_alt_m = r.geometric_height_m ? *r.geometric_height_m : kNaN;
+  out->east_mps = out->north_mps = kNaN;
+  if (r.ground_speed_mps && r.track_angle_deg && !r.ground_speed_range_exceeded) {
+    const double ta = *r.track_angle_deg * kDegToRad;
+    out->east_mps = *r.ground_speed_mps * std::sin(ta);
+    out->north_mps = *r.ground_speed_mps * std::cos(ta);
+  }
+  return true;
+}
+
+bool AsterixFeed::MakeAdsb() {
+  ++stats_.cat021;
+  AsterixSkip why = AsterixSkip::kCount;
+  if (!to_plane_ && !adsb_geodetic_only_) {
+    Skip(AsterixSkip::kAdsbNotPlaced);
+    if (!adsb_not_placed_reported_ && on_issue_) {
+      adsb_not_placed_reported_ = true;
+      LineIssue issue;
+      issue.file = name_;
+      issue.reason = ToString(AsterixSkip::kAdsbNotPlaced);
+      issue.message = name_ + ": byte " + std::to_string(record_.offset) +
+                      ": CAT021 positions are geodetic and cannot be placed on the system plane" +
+                      (adsb_not_placed_reason_.empty() ? std::string() : " (" + adsb_not_placed_reason_ + ")") +
+                      "; CAT021 reports are skipped (reported once)";
+      on_issue_(issue);
+    }
+    return false;
+  }
+  if (!Cat021ToAdsb(record_, to_plane_, &adsb_, &why)) {
+    Skip(why);
+    return false;
+  }
+  ++stats_.adsb;
+  return true;
 }
 
 AsterixFeed::AsterixFeed(asterix::Reader* reader, const NetworkOptions& network, AircraftRegistry* aircraft)
@@ -88,8 +190,8 @@ AsterixFeed::Kind AsterixFeed::Classify() {
       if (MakeTrack()) return Kind::kTrack;
       break;
     case asterix::Category::kCat021:
-      ++stats_.adsb;
-      return Kind::kAdsb;
+      if (MakeAdsb()) return Kind::kAdsb;
+      break;
     case asterix::Category::kCat034:
       ++stats_.service_messages;
       break;

@@ -395,6 +395,7 @@ const Table<SystemConfig>& SystemTable() {
       {"origin",
        [](const Parser& p, const YAML::Node& v, const std::string& k, const Context& ctx, SystemConfig* s) {
          p.Map(v, k, Bind(p, OriginTable(), ctx, s));
+         s->origin_given = true;
        },
        [](const SystemConfig& s, const Context& ctx) { return Inline(OriginTable(), s, ctx); }},
       RealKey("default_height_m", &SystemConfig::default_height_m, Range{-1000.0, 100000.0}),

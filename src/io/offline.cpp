@@ -9,6 +9,7 @@
 #include "ssrbias/io/time_merge.hpp"
 
 #include <chrono>
+#include <deque>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -45,15 +46,89 @@ std::string DescribeReject(Reject reason, const PlotRecord& record, const std::s
 
 namespace {
 
+// --asterix with CAT021: the ADS-B reference beside the pipeline, as --adsb
+// runs it. The recording interleaves reports and plots in arrival order, so a
+// plot is matched once the stream has passed its time by max_gap_s plus a
+// margin for the ground station's latency: its bracketing reports are in.
+class AsterixAdsb {
+ public:
+  static constexpr double kLatencyMarginS = 2.0;
+  AsterixAdsb(const ServiceConfig& config, const PlaneProjection& projection) {
+    options_.transponder_sigma_m = config.pipeline.estimation.transponder_prior_sigma_m;
+    tracks_.emplace(options_);
+    std::vector<double> sr, st;
+    for (const RadarSite& r : config.pipeline.network.radars) {
+      sr.push_back(r.sigma_range_m);
+      st.push_back(r.sigma_azimuth_rad);
+    }
+    ref_.emplace(projection, sr, st, options_);
+  }
+  void OnReport(const AdsbReport& r) {
+    ++(tracks_->Push(r) == AdsbTracks::Add::kAccepted ? used_ : refused_);
+    Advance(r.time_s);
+  }
+  void OnPlot(const PlotRecord& record) {
+    std::uint32_t address = 0;
+    if (ParseModeSAddress(record.text[static_cast<int>(PlotColumn::kModeS)], &address)) {
+      pending_.push_back({record.plot, address});
+    }
+    Advance(record.plot.time_s);
+  }
+  void Finish(const AsterixFeedStats& feed, Summary* s) {
+    for (const Pending& p : pending_) Match(p);
+    pending_.clear();
+    ref_->Solve();
+    s->has_adsb = true;
+    s->adsb = ref_->estimates();
+    s->adsb_stats = ref_->stats();
+    s->adsb_reports = used_;
+    // CAT021 records that gave no report (AsterixSkip) count as refused.
+    s->adsb_reports_refused = refused_ + static_cast<std::int64_t>(feed.cat021 - feed.adsb);
+  }
+
+ private:
+  struct Pending {
+    Plot plot;
+    std::uint32_t address;
+  };
+  void Advance(double now_s) {
+    if (!(now_s > now_s_)) return;
+    now_s_ = now_s;
+    while (!pending_.empty() && pending_.front().plot.time_s + options_.max_gap_s + kLatencyMarginS < now_s_) {
+      Match(pending_.front());
+      pending_.pop_front();
+    }
+  }
+  void Match(const Pending& p) { ref_->OnPlot(p.plot, p.address, p.plot.flight_level * 30.48, *tracks_); }
+
+  AdsbOptions options_;
+  std::optional<AdsbTracks> tracks_;
+  std::optional<AdsbReference> ref_;
+  std::deque<Pending> pending_;
+  double now_s_ = -std::numeric_limits<double>::infinity();
+  std::int64_t used_ = 0, refused_ = 0;
+};
+
 // --asterix: the recording's CAT048 plots and CAT062 tracks in recording order
 // (a recorder writes them as they arrived), through the same pipeline and
 // writers as the CSV run. The corrected CSV carries the decoded values with
 // the radar's config id; simulated/test reports leave as measured.
 OfflineResult RunOfflineAsterix(const ServiceConfig& config, const OfflineFiles& files, const OfflineHooks& hooks,
-                                Pipeline* pipeline, std::chrono::steady_clock::time_point started) {
+                                Pipeline* pipeline, const PlaneProjection* adsb_projection,
+                                std::chrono::steady_clock::time_point started) {
   asterix::Reader reader(files.asterix);
   AsterixFeed feed(&reader, config.pipeline.network, &pipeline->aircraft());
   if (hooks.on_issue) feed.SetIssueCallback(hooks.on_issue);
+  // CAT021 in the recording: ADS-B reports, as --adsb gives them (AdsbCsvReader).
+  if (hooks.geodetic_to_plane) {
+    feed.SetGeodeticToPlane(hooks.geodetic_to_plane);
+  } else {
+    feed.SetAdsbUnplacedReason(config.system.projection == Projection::kFlat
+                                   ? "system.projection flat without system.origin: give the geodetic point of the "
+                                     "plane's x = y = 0, or use wgs84"
+                                   : "this build has no geo layer");
+  }
+  AsterixAdsb adsb(config, *adsb_projection);
   std::optional<EstimatesCsvWriter> estimates;
   if (!files.estimates.empty()) {
     std::vector<std::string> ids;
@@ -92,7 +167,11 @@ OfflineResult RunOfflineAsterix(const ServiceConfig& config, const OfflineFiles&
       if (asterix_out) asterix_out->stream().CopyRecord(feed.record().bytes);
       continue;
     }
-    if (kind != AsterixFeed::Kind::kPlot) continue;  // ADS-B (not an input yet)
+    if (kind == AsterixFeed::Kind::kAdsb) {
+      adsb.OnReport(feed.adsb().report);
+      continue;
+    }
+    if (kind != AsterixFeed::Kind::kPlot) continue;
     const AsterixPlot& ap = feed.plot();
     plot_stats.data_lines++;
     if (!ap.use_for_estimation) {
@@ -101,7 +180,8 @@ OfflineResult RunOfflineAsterix(const ServiceConfig& config, const OfflineFiles&
       continue;
     }
     plot_stats.records++;
-    (void)pipeline->Process(ap.record.plot, (corrected || asterix_out) ? &out : nullptr);
+    const Reject rejected = pipeline->Process(ap.record.plot, (corrected || asterix_out) ? &out : nullptr);
+    if (rejected == Reject::kNone) adsb.OnPlot(ap.record);
     write_blocks();
     if (corrected) corrected->Write(ap.record.text, out);
     if (asterix_out) asterix_out->stream().CorrectedFromRecord(feed.record().bytes, out);
@@ -116,6 +196,9 @@ OfflineResult RunOfflineAsterix(const ServiceConfig& config, const OfflineFiles&
     result.asterix_out = asterix_out->stream().stats();
   }
   result.summary = MakeSummary(*pipeline, plot_stats, ReadStats{});
+  result.asterix_decode = reader.decode_stats();
+  result.asterix_feed = feed.stats();
+  if (feed.stats().cat021 > 0) adsb.Finish(feed.stats(), &result.summary);
   if (!files.summary.empty()) WriteSummaryJson(files.summary, result.summary);
   result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return result;
@@ -140,7 +223,9 @@ OfflineResult RunOffline(const ServiceConfig& config, const OfflineFiles& files,
     throw ConfigError(config.path + ": " + e.what());
   }
   const std::vector<RadarSite>& radars = config.pipeline.network.radars;
-  if (!files.asterix.empty()) return RunOfflineAsterix(config, files, hooks, pipeline.get(), started);
+  if (!files.asterix.empty()) {
+    return RunOfflineAsterix(config, files, hooks, pipeline.get(), adsb_projection.get(), started);
+  }
 
   // Inputs first (a missing column is the likelier mistake), then outputs.
   PlotCsvReader plots(CsvLineSource::OpenFile(files.plots), config.pipeline.network, &pipeline->aircraft());

@@ -98,7 +98,7 @@ TEST(AdsbCsv, UnusableFilesAreRefusedWithOneLine) {
   EXPECT_EQ(error("time_s,mode_s,x_m\n"),
             "a.csv: the ADS-B file needs a position: columns x_m,y_m or lat_deg,lon_deg");
   EXPECT_EQ(error("time_s,mode_s,lat_deg,lon_deg\n"),
-            "a.csv: lat_deg,lon_deg positions need system.projection: wgs84 (flat mode reads x_m,y_m)");
+            "a.csv: lat_deg,lon_deg positions need system.projection: wgs84, or flat with system.origin (flat mode reads x_m,y_m)");
   EXPECT_EQ(error("time_s,mode_s,lat_deg,lon_deg\n", [](double, double, Vec2*) { return true; }), "accepted");
 }
 

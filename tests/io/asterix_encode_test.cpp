@@ -1,4 +1,4 @@
-// Encode → decode round trips of every CAT048 and CAT063 field, bytes →
+// Encode → decode round trips of every CAT048, CAT021 and CAT063 field, bytes →
 // decode → encode identity, every refusal of the encoders, and CAT063's sign
 // conventions against DESIGN's measurement model.
 #include "asterix_test_util.hpp"
@@ -290,6 +290,159 @@ TEST(AsterixEncode, Cat063RefusesWhatDoesNotFit) {
   refuse([](Cat063Status* s) { s->time_bias_s = 33.0; }, "I063/070");
   refuse([](Cat063Status* s) { s->time_of_day_s = std::nan(""); }, "I063/030");
   refuse([](Cat063Status* s) { s->config = Cat063Config{}; s->config->con = 4; }, "I063/060");
+}
+
+// ------------------------------------------------------------------ CAT021
+
+void Expect021Equal(const Cat021Report& a, const Cat021Report& b) {
+  EXPECT_EQ(a.source, b.source);
+  EXPECT_EQ(a.descriptor, b.descriptor);
+  EXPECT_EQ(a.time_of_applicability_position_s, b.time_of_applicability_position_s);
+  EXPECT_EQ(a.lat_deg, b.lat_deg);
+  EXPECT_EQ(a.lon_deg, b.lon_deg);
+  if (a.lat_deg) EXPECT_EQ(a.high_resolution_position, b.high_resolution_position);
+  EXPECT_EQ(a.target_address, b.target_address);
+  EXPECT_EQ(a.time_of_reception_position_s, b.time_of_reception_position_s);
+  EXPECT_EQ(a.geometric_height_m.has_value(), b.geometric_height_m.has_value());
+  if (a.geometric_height_m) EXPECT_NEAR(*a.geometric_height_m, *b.geometric_height_m, 1e-9);
+  ASSERT_EQ(a.quality.has_value(), b.quality.has_value());
+  if (a.quality) {
+    const Cat021Quality& x = *a.quality;
+    const Cat021Quality& y = *b.quality;
+    EXPECT_EQ(x.nucr_nacv, y.nucr_nacv);
+    EXPECT_EQ(x.nucp_nic, y.nucp_nic);
+    EXPECT_EQ(x.has_second_octet, y.has_second_octet);
+    EXPECT_EQ(x.nic_baro, y.nic_baro);
+    EXPECT_EQ(x.sil, y.sil);
+    EXPECT_EQ(x.nacp, y.nacp);
+    EXPECT_EQ(x.has_third_octet, y.has_third_octet);
+    EXPECT_EQ(x.sil_supplement, y.sil_supplement);
+    EXPECT_EQ(x.sda, y.sda);
+    EXPECT_EQ(x.gva, y.gva);
+  }
+  EXPECT_EQ(a.mops, b.mops);
+  EXPECT_EQ(a.mode_3a, b.mode_3a);
+  EXPECT_EQ(a.flight_level, b.flight_level);
+  EXPECT_EQ(a.barometric_vertical_rate_mps.has_value(), b.barometric_vertical_rate_mps.has_value());
+  if (a.barometric_vertical_rate_mps) {
+    EXPECT_NEAR(*a.barometric_vertical_rate_mps, *b.barometric_vertical_rate_mps, 1e-9);
+  }
+  EXPECT_EQ(a.ground_speed_mps.has_value(), b.ground_speed_mps.has_value());
+  if (a.ground_speed_mps) {
+    EXPECT_NEAR(*a.ground_speed_mps, *b.ground_speed_mps, 1e-9);
+    EXPECT_EQ(a.ground_speed_range_exceeded, b.ground_speed_range_exceeded);
+  }
+  EXPECT_EQ(a.track_angle_deg, b.track_angle_deg);
+}
+
+TEST(AsterixEncode, Cat021EveryFieldRoundTrips) {
+  // Values on their LSB grid: encode → decode is exact, and bytes → decode →
+  // encode gives the same bytes.
+  std::mt19937 rng(2121);
+  for (int i = 0; i < 500; ++i) {
+    SCOPED_TRACE("report " + std::to_string(i));
+    const Cat021Report r = testing::RandomQuantised021(&rng, i < 50 ? 1.0 : 0.75);
+    Bytes rec;
+    std::string error;
+    ASSERT_TRUE(EncodeCat021(r, &rec, &error)) << error;
+    if (rec.size() == 1) continue;  // nothing present: an empty FSPEC is no record
+    Bytes block;
+    ASSERT_TRUE(AppendDataBlock(21, rec, &block));
+    const auto d = DecodeFrame(block);
+    ASSERT_TRUE(d.issues.empty()) << d.issues.front().message;
+    ASSERT_EQ(d.records.size(), 1U);
+    Expect021Equal(d.records[0].cat021, r);
+    Bytes again;
+    ASSERT_TRUE(EncodeCat021(d.records[0].cat021, &again, &error)) << error;
+    EXPECT_EQ(again, rec);
+  }
+}
+
+TEST(AsterixEncode, Cat021RoundsToTheNearestLsb) {
+  Cat021Report r;
+  r.time_of_applicability_position_s = 43200.0 + 0.3 / 128.0;   // 0.3 LSB above
+  r.lat_deg = 40.4 + 0.4 * 180.0 / 1073741824.0;                   // 131: 180/2^30 °
+  r.lon_deg = -3.7 - 0.45 * 180.0 / 1073741824.0;
+  r.high_resolution_position = true;
+  r.target_address = 0x3C4A5B;
+  r.geometric_height_m = 10000.0;  // 6.25 ft = 1.905 m LSB
+  r.ground_speed_mps = 231.0;
+  r.track_angle_deg = 359.999;     // rounds to 360° = 0
+  Bytes rec;
+  std::string error;
+  ASSERT_TRUE(EncodeCat021(r, &rec, &error)) << error;
+  Bytes block;
+  ASSERT_TRUE(AppendDataBlock(21, rec, &block));
+  const auto d = DecodeFrame(block);
+  ASSERT_EQ(d.records.size(), 1U);
+  const Cat021Report& b = d.records[0].cat021;
+  EXPECT_DOUBLE_EQ(*b.time_of_applicability_position_s, 43200.0);
+  EXPECT_NEAR(*b.lat_deg, *r.lat_deg, 0.5 * 180.0 / 1073741824.0);
+  EXPECT_NEAR(*b.lon_deg, *r.lon_deg, 0.5 * 180.0 / 1073741824.0);
+  EXPECT_TRUE(b.high_resolution_position);
+  EXPECT_NEAR(*b.geometric_height_m, 10000.0, 0.5 * 1.905);
+  EXPECT_NEAR(*b.ground_speed_mps, 231.0, 0.5 * kSpeed);
+  EXPECT_DOUBLE_EQ(*b.track_angle_deg, 0.0);
+  // Low resolution (I021/130) of the same position: within half its LSB.
+  r.high_resolution_position = false;
+  rec.clear();
+  ASSERT_TRUE(EncodeCat021(r, &rec, &error)) << error;
+  block.clear();
+  ASSERT_TRUE(AppendDataBlock(21, rec, &block));
+  const auto d2 = DecodeFrame(block);
+  ASSERT_EQ(d2.records.size(), 1U);
+  EXPECT_FALSE(d2.records[0].cat021.high_resolution_position);
+  EXPECT_NEAR(*d2.records[0].cat021.lat_deg, *r.lat_deg, 0.5 * 180.0 / 8388608.0 + 1e-12);
+  EXPECT_NEAR(*d2.records[0].cat021.lon_deg, *r.lon_deg, 0.5 * 180.0 / 8388608.0 + 1e-12);
+  // A longitude that rounds to +180° is written as −180° (the item's range is [−180, 180)).
+  r.lon_deg = 180.0 - 0.2 * 180.0 / 8388608.0;
+  rec.clear();
+  ASSERT_TRUE(EncodeCat021(r, &rec, &error)) << error;
+  block.clear();
+  ASSERT_TRUE(AppendDataBlock(21, rec, &block));
+  EXPECT_DOUBLE_EQ(*DecodeFrame(block).records[0].cat021.lon_deg, -180.0);
+}
+
+TEST(AsterixEncode, Cat021RefusesWhatDoesNotFit) {
+  struct Case {
+    const char* item;
+    Cat021Report r;
+  };
+  std::vector<Case> cases;
+  auto add = [&cases](const char* item, auto set) {
+    Cat021Report r;
+    set(&r);
+    cases.push_back({item, r});
+  };
+  add("I021/071", [](Cat021Report* r) { r->time_of_applicability_position_s = 86400.0; });
+  add("I021/071", [](Cat021Report* r) { r->time_of_applicability_position_s = std::nan(""); });
+  add("I021/073", [](Cat021Report* r) { r->time_of_reception_position_s = -0.5; });
+  add("I021/040", [](Cat021Report* r) { r->descriptor = Cat021Descriptor{}; r->descriptor->atp = 8; });
+  add("I021/130", [](Cat021Report* r) { r->lat_deg = 40.0; });
+  add("I021/130", [](Cat021Report* r) { r->lat_deg = 90.5; r->lon_deg = 0.0; });
+  add("I021/130", [](Cat021Report* r) { r->lat_deg = 0.0; r->lon_deg = 180.0; });
+  add("I021/130", [](Cat021Report* r) { r->lat_deg = std::nan(""); r->lon_deg = 0.0; });
+  add("I021/080", [](Cat021Report* r) { r->target_address = 0x1000000; });
+  add("I021/140", [](Cat021Report* r) { r->geometric_height_m = 70000.0; });
+  add("I021/090", [](Cat021Report* r) { r->quality = Cat021Quality{}; r->quality->nacp = 16; });
+  add("I021/090", [](Cat021Report* r) {
+    r->quality = Cat021Quality{};
+    r->quality->has_third_octet = true;  // without the second
+  });
+  add("I021/210", [](Cat021Report* r) { r->mops = Cat021Mops{false, 8, 2}; });
+  add("I021/070", [](Cat021Report* r) { r->mode_3a = Mode3A{010000, false, false, false}; });
+  add("I021/145", [](Cat021Report* r) { r->flight_level = 9000.0; });
+  add("I021/155", [](Cat021Report* r) { r->barometric_vertical_rate_mps = 600.0; });
+  add("I021/160", [](Cat021Report* r) { r->ground_speed_mps = 2.0 * 1852.0; r->track_angle_deg = 0.0; });
+  add("I021/160", [](Cat021Report* r) { r->ground_speed_mps = 200.0; });
+  add("I021/160", [](Cat021Report* r) { r->ground_speed_mps = 200.0; r->track_angle_deg = INFINITY; });
+  for (const auto& c : cases) {
+    Bytes out{0xEE};
+    std::string error;
+    EXPECT_FALSE(EncodeCat021(c.r, &out, &error)) << c.item;
+    EXPECT_NE(error.find(c.item), std::string::npos) << error;
+    EXPECT_EQ(out, Bytes{0xEE}) << "nothing appended on refusal";
+  }
 }
 
 TEST(AsterixEncode, DataBlockRefusesMoreThan65535Bytes) {

@@ -98,8 +98,10 @@ Recording MakeRecording() {
   asterix::AppendPcapUdp(t += 0.1, tracks, &out.pcap);
   const Bytes sector = asterix::testing::Block(34, {0xE0, 0x19, 0x0B, 0x02, 0x00, 0x33, 0x00});
   asterix::AppendPcapUdp(t += 0.1, sector, &out.pcap);
-  const Bytes adsb = asterix::testing::Block(21, {0x8C, 0x00, 0x01, 0x00, 0x33, 0x00, 0x20, 0x00, 0x00, 0xFF,
-                                                  0x00, 0x00});  // 010 071 130
+  const Bytes adsb = asterix::testing::Block(21, {0x8D, 0x10, 0x00, 0x01, 0x00, 0x33, 0x00, 0x20, 0x00, 0x00, 0xFF,
+                                                  0x00, 0x00, 0x40, 0x00, 0x01,  // 010 071 130 080
+                                                  0x8C, 0x00, 0x01, 0x00, 0x33, 0x00, 0x20, 0x00, 0x00, 0xFF,
+                                                  0x00, 0x00});  // 010 071 130, no address
   asterix::AppendPcapUdp(t += 0.1, adsb, &out.pcap);
   return out;
 }
@@ -109,6 +111,7 @@ TEST(AsterixFeed, PlotsTracksAndEverySkipCounted) {
   asterix::Reader reader(rec.pcap, "rec.pcap");
   AircraftRegistry aircraft;
   AsterixFeed feed(&reader, Network(), &aircraft);
+  feed.SetAdsbGeodeticOnly(true);
   std::vector<LineIssue> issues;
   feed.SetIssueCallback([&issues](const LineIssue& i) { issues.push_back(i); });
   std::vector<AsterixPlot> plots;
@@ -121,6 +124,11 @@ TEST(AsterixFeed, PlotsTracksAndEverySkipCounted) {
       ++adsb;
       EXPECT_DOUBLE_EQ(feed.record().time_s, 102.0);
       EXPECT_DOUBLE_EQ(*feed.record().cat021.lat_deg, 45.0);
+      EXPECT_DOUBLE_EQ(feed.adsb().report.time_s, 102.0);
+      EXPECT_EQ(feed.adsb().report.address, 0x400001U);
+      EXPECT_DOUBLE_EQ(feed.adsb().lat_deg, 45.0);
+      EXPECT_TRUE(std::isnan(feed.adsb().report.p.x()));  // geodetic only
+      EXPECT_EQ(feed.adsb().report.nacp, -1);              // no I021/090
     }
   }
   const AsterixFeedStats& s = feed.stats();
@@ -138,6 +146,9 @@ TEST(AsterixFeed, PlotsTracksAndEverySkipCounted) {
   EXPECT_EQ(s.field_monitor, 1U);
   EXPECT_EQ(s.service_messages, 1U);
   EXPECT_EQ(adsb, 1);
+  EXPECT_EQ(s.adsb, 1U);
+  EXPECT_EQ(s.cat021, 2U);
+  EXPECT_EQ(s.count(AsterixSkip::kAdsbNoAddress), 1U);
   ASSERT_EQ(issues.size(), 1U);  // one per unconfigured source
   EXPECT_NE(issues[0].message.find("rec.pcap: byte "), std::string::npos);
   EXPECT_NE(issues[0].message.find("SAC 25 SIC 99"), std::string::npos);
@@ -236,6 +247,145 @@ TEST(AsterixFeed, UnusableRecordsCanBeForwardedForTheInLineOutput) {
                                              AsterixSkip::kNoPosition, AsterixSkip::kPrimaryOnly};
   EXPECT_EQ(forwarded, expected);
   EXPECT_EQ(feed.stats().count(AsterixSkip::kUnconfiguredSource), 2U);  // still counted
+}
+
+// ------------------------------------------------------------------ CAT021
+
+asterix::Record Adsb021(std::uint32_t address, double tod, double lat, double lon) {
+  asterix::Record rec;
+  rec.category = asterix::Category::kCat021;
+  asterix::Cat021Report& r = rec.cat021;
+  r.source = DataSource{25, 50};
+  r.target_address = address;
+  r.time_of_applicability_position_s = tod;
+  r.lat_deg = lat;
+  r.lon_deg = lon;
+  r.high_resolution_position = true;
+  r.mops = asterix::Cat021Mops{false, 2, 2};
+  r.quality = asterix::Cat021Quality{};
+  r.quality->nucp_nic = 8;
+  r.quality->has_second_octet = true;
+  r.quality->nacp = 9;
+  r.geometric_height_m = 10668.0;
+  r.ground_speed_mps = 200.0;
+  r.track_angle_deg = 90.0;
+  rec.time_s = tod;
+  return rec;
+}
+
+TEST(AsterixFeed, Cat021QualityFollowsTheMopsVersion) {
+  asterix::Cat021Report r;
+  EXPECT_EQ(Cat021Nacp(r), -1);  // no I021/090
+  EXPECT_EQ(Cat021Nic(r), -1);
+  r.quality = asterix::Cat021Quality{};
+  r.quality->nucp_nic = 7;
+  // Primary subfield only and no version: NUCp or NIC? Neither is taken.
+  EXPECT_EQ(Cat021Nacp(r), -1);
+  EXPECT_EQ(Cat021Nic(r), -1);
+  // Version 2: NIC in the primary subfield, NACp in the first extension.
+  r.mops = asterix::Cat021Mops{false, 2, 2};
+  EXPECT_EQ(Cat021Nic(r), 7);
+  EXPECT_EQ(Cat021Nacp(r), -1);  // no extension: no NACp
+  r.quality->has_second_octet = true;
+  r.quality->nacp = 10;
+  EXPECT_EQ(Cat021Nacp(r), 10);
+  r.quality->nacp = 12;  // reserved values: none
+  EXPECT_EQ(Cat021Nacp(r), -1);
+  r.quality->nacp = 10;
+  // No version, but the extension: version ≥ 1 semantics.
+  r.mops.reset();
+  EXPECT_EQ(Cat021Nacp(r), 10);
+  EXPECT_EQ(Cat021Nic(r), 7);
+  // Version 0 (DO-260): the primary subfield is NUCp, mapped to the category
+  // of equal-or-wider bound (NUCp 7: μ < 0.05 NM → NACp 8, HPL < 0.1 NM → NIC 8).
+  r.mops = asterix::Cat021Mops{false, 0, 2};
+  const int nacp_of_nucp[10] = {-1, 1, 1, 4, 5, 6, 7, 8, 10, 11};
+  for (int nucp = 0; nucp <= 9; ++nucp) {
+    r.quality->nucp_nic = static_cast<std::uint8_t>(nucp);
+    EXPECT_EQ(Cat021Nacp(r), nacp_of_nucp[nucp]) << nucp;
+    EXPECT_EQ(Cat021Nic(r), nacp_of_nucp[nucp]) << nucp;  // the NIC table coincides
+    // Never tighter than the NUCp's own 95 % bound: the NACp's σ ≥ μ/2.448.
+    const double mu_m[10] = {NAN, 18520, 9260, 1852, 926, 463, 185.2, 92.6, 10, 3};
+    if (nucp > 0) EXPECT_GE(NacpSigmaM(nacp_of_nucp[nucp]) * 2.448, mu_m[nucp] * (1 - 1e-3)) << nucp;
+  }
+  r.quality->nucp_nic = 12;  // not a NUCp
+  EXPECT_EQ(Cat021Nacp(r), -1);
+}
+
+TEST(AsterixFeed, Cat021ToAdsbPlacesTheReportAndSaysWhyNot) {
+  const GeodeticToPlane plane = [](double lat, double lon, Vec2* p) {
+    *p = Vec2(lon * 1000.0, lat * 1000.0);  // a stand-in projection
+    return std::abs(lat) < 80.0;
+  };
+  AdsbRecord out;
+  AsterixSkip why = AsterixSkip::kCount;
+  asterix::Record rec = Adsb021(0x3C4A5B, 1000.25, 40.5, -3.25);
+  ASSERT_TRUE(Cat021ToAdsb(rec, plane, &out, &why));
+  EXPECT_EQ(out.report.address, 0x3C4A5BU);
+  EXPECT_DOUBLE_EQ(out.report.time_s, 1000.25);
+  EXPECT_DOUBLE_EQ(out.report.p.x(), -3250.0);
+  EXPECT_DOUBLE_EQ(out.report.p.y(), 40500.0);
+  EXPECT_EQ(out.report.nacp, 9);
+  EXPECT_EQ(out.report.nic, 8);
+  EXPECT_DOUBLE_EQ(out.lat_deg, 40.5);
+  EXPECT_DOUBLE_EQ(out.geo_alt_m, 10668.0);
+  EXPECT_NEAR(out.east_mps, 200.0, 1e-12);  // track 90°: due east
+  EXPECT_NEAR(out.north_mps, 0.0, 1e-12);
+  // The time of applicability is preferred; the time of reception stands in.
+  rec.cat021.time_of_applicability_position_s.reset();
+  rec.cat021.time_of_reception_position_s = 1000.5;
+  EXPECT_EQ(*rec.time_of_day_s(), 1000.5);
+  ASSERT_TRUE(Cat021ToAdsb(rec, plane, &out, &why));
+  // Each refusal, with its reason.
+  auto refused = [&](asterix::Record r) {
+    why = AsterixSkip::kCount;
+    EXPECT_FALSE(Cat021ToAdsb(r, plane, &out, &why));
+    return why;
+  };
+  asterix::Record r = Adsb021(0x3C4A5B, 10.0, 40.5, -3.25);
+  r.cat021.target_address.reset();
+  EXPECT_EQ(refused(r), AsterixSkip::kAdsbNoAddress);
+  r = Adsb021(0x3C4A5B, 10.0, 40.5, -3.25);
+  r.cat021.descriptor = asterix::Cat021Descriptor{};
+  r.cat021.descriptor->atp = 3;  // anonymous address: not the aircraft's Mode S address
+  EXPECT_EQ(refused(r), AsterixSkip::kAdsbNoAddress);
+  r.cat021.descriptor->atp = 0;
+  r.cat021.descriptor->has_second_octet = true;
+  r.cat021.descriptor->sim = true;
+  EXPECT_EQ(refused(r), AsterixSkip::kAdsbSimulated);
+  r = Adsb021(0x3C4A5B, 10.0, 40.5, -3.25);
+  r.cat021.lon_deg.reset();
+  EXPECT_EQ(refused(r), AsterixSkip::kAdsbNoPosition);
+  r = Adsb021(0x3C4A5B, 10.0, 40.5, -3.25);
+  r.cat021.time_of_applicability_position_s.reset();
+  EXPECT_EQ(refused(r), AsterixSkip::kNoTime);
+  r = Adsb021(0x3C4A5B, 10.0, 40.5, -3.25);
+  r.time_s = NAN;  // not unwrapped
+  EXPECT_EQ(refused(r), AsterixSkip::kNoTime);
+  r = Adsb021(0x3C4A5B, 10.0, 85.0, -3.25);  // the projection refuses it
+  EXPECT_EQ(refused(r), AsterixSkip::kAdsbNotPlaced);
+  r = Adsb021(0x3C4A5B, 10.0, 91.0, -3.25);
+  EXPECT_EQ(refused(r), AsterixSkip::kAdsbNotPlaced);
+}
+
+TEST(AsterixFeed, Cat021WithoutAPlaneIsSkippedAndSaysWhyOnce) {
+  AircraftRegistry aircraft;
+  AsterixFeed feed("live", Network(), &aircraft);
+  feed.SetAdsbUnplacedReason("system.projection flat without system.origin");
+  std::vector<LineIssue> issues;
+  feed.SetIssueCallback([&issues](const LineIssue& i) { issues.push_back(i); });
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(feed.Take(Adsb021(0x3C4A5B, 10.0 + i, 40.5, -3.25)), AsterixFeed::Kind::kEnd);
+  EXPECT_EQ(feed.stats().count(AsterixSkip::kAdsbNotPlaced), 3U);
+  EXPECT_EQ(feed.stats().cat021, 3U);
+  ASSERT_EQ(issues.size(), 1U);
+  EXPECT_NE(issues[0].message.find("system.origin"), std::string::npos) << issues[0].message;
+  feed.SetGeodeticToPlane([](double lat, double lon, Vec2* p) {
+    *p = Vec2(lon, lat);
+    return true;
+  });
+  EXPECT_EQ(feed.Take(Adsb021(0x3C4A5B, 20.0, 40.5, -3.25)), AsterixFeed::Kind::kAdsb);
+  EXPECT_DOUBLE_EQ(feed.adsb().report.p.y(), 40.5);
+  EXPECT_EQ(feed.stats().adsb, 1U);
 }
 
 }  // namespace

@@ -101,4 +101,85 @@ inline Bytes Encode048(const Cat048Report& r) {
   return out;
 }
 
+/// A CAT021 report with every item the encoder writes, each present with
+/// probability `p_present`, values on their LSB grid (random raw values).
+template <class Rng>
+Cat021Report RandomQuantised021(Rng* rng, double p_present = 0.75) {
+  auto u = [rng](std::uint32_t n) { return static_cast<std::uint32_t>((*rng)() % n); };
+  auto present = [&u, p_present] { return u(1000) < static_cast<std::uint32_t>(p_present * 1000.0); };
+  auto sx = [](std::uint32_t v, int bits) {
+    const std::uint32_t sign = 1U << (bits - 1);
+    const std::uint32_t mask = bits == 32 ? 0xFFFFFFFFU : (1U << bits) - 1U;
+    return static_cast<std::int32_t>(((v & mask) ^ sign) - sign);
+  };
+  Cat021Report r;
+  if (present()) r.source = DataSource{static_cast<std::uint8_t>(u(256)), static_cast<std::uint8_t>(u(256))};
+  if (present()) {
+    Cat021Descriptor d;
+    d.atp = static_cast<std::uint8_t>(u(8));
+    d.arc = static_cast<std::uint8_t>(u(4));
+    d.rc = u(2);
+    d.rab = u(2);
+    d.has_second_octet = u(2);
+    if (d.has_second_octet) {
+      d.dcr = u(2);
+      d.gbs = u(2);
+      d.sim = u(2);
+      d.tst = u(2);
+      d.saa = u(2);
+      d.cl = static_cast<std::uint8_t>(u(4));
+    }
+    r.descriptor = d;
+  }
+  if (present()) r.time_of_applicability_position_s = u(86400 * 128) / 128.0;
+  if (present()) {
+    r.high_resolution_position = u(2);
+    if (r.high_resolution_position) {
+      r.lat_deg = sx(u(1U << 30), 30) * (180.0 / 1073741824.0);  // |lat| < 90°
+      r.lon_deg = sx(static_cast<std::uint32_t>((*rng)()) & 0x7FFFFFFFU, 31) * (180.0 / 1073741824.0);
+    } else {
+      r.lat_deg = sx(u(1U << 23), 23) * (180.0 / 8388608.0);
+      r.lon_deg = sx(u(1U << 24), 24) * (180.0 / 8388608.0);
+    }
+  }
+  if (present()) r.target_address = u(1U << 24);
+  if (present()) r.time_of_reception_position_s = u(86400 * 128) / 128.0;
+  if (present()) r.geometric_height_m = sx(u(65536), 16) * 6.25 * 0.3048;
+  if (present()) {
+    Cat021Quality k;
+    k.nucr_nacv = static_cast<std::uint8_t>(u(8));
+    k.nucp_nic = static_cast<std::uint8_t>(u(16));
+    k.has_second_octet = u(4) != 0;
+    if (k.has_second_octet) {
+      k.nic_baro = static_cast<std::uint8_t>(u(2));
+      k.sil = static_cast<std::uint8_t>(u(4));
+      k.nacp = static_cast<std::uint8_t>(u(16));
+      k.has_third_octet = u(2);
+      if (k.has_third_octet) {
+        k.sil_supplement = static_cast<std::uint8_t>(u(2));
+        k.sda = static_cast<std::uint8_t>(u(4));
+        k.gva = static_cast<std::uint8_t>(u(4));
+      }
+    }
+    r.quality = k;
+  }
+  if (present()) r.mops = Cat021Mops{u(2) == 1, static_cast<std::uint8_t>(u(8)), static_cast<std::uint8_t>(u(8))};
+  if (present()) r.mode_3a = Mode3A{static_cast<std::uint16_t>(u(4096)), false, false, false};
+  if (present()) r.flight_level = sx(u(65536), 16) * 0.25;
+  if (present()) r.barometric_vertical_rate_mps = sx(u(32768), 15) * 6.25 * 0.3048 / 60.0;
+  if (present()) {
+    r.ground_speed_range_exceeded = u(2);
+    r.ground_speed_mps = u(32768) * (1852.0 / 16384.0);
+    r.track_angle_deg = u(65536) * (360.0 / 65536.0);
+  }
+  return r;
+}
+
+inline Bytes Encode021(const Cat021Report& r) {
+  Bytes out;
+  std::string error;
+  if (!EncodeCat021(r, &out, &error)) return {};
+  return out;
+}
+
 }  // namespace ssrbias::io::asterix::testing

@@ -1,5 +1,5 @@
 // Independent check against Wireshark's ASTERIX dissector: a pcap written by
-// our CAT048 and CAT063 encoders, and one of CAT062/021/034 records of random
+// our CAT048, CAT021 and CAT063 encoders, and one of CAT062/021/034 records of random
 // raw field values, are decoded by `tshark -T fields` and every field compared
 // with our decoder's. Skipped where tshark is absent (SSRBIAS_TSHARK empty).
 #include "asterix_test_util.hpp"
@@ -201,6 +201,82 @@ TEST_F(AsterixTshark, Cat063FieldsAgreeWithWireshark) {
     EXPECT_NEAR(Num(t[6]), *s.range_gain, 1e-12);
     EXPECT_NEAR(Num(t[7]) * 1852.0, *s.range_bias_m, 1e-6);  // NM
     EXPECT_NEAR(Num(t[8]), *s.azimuth_bias_deg, 1e-9);
+  }
+}
+
+TEST_F(AsterixTshark, Cat021EncoderAgreesWithWireshark) {
+  // Our CAT021 encoder (what ssrbias-sim writes) read by Wireshark: every item.
+  std::mt19937 rng(2127);
+  Bytes pcap;
+  AppendPcapHeader(&pcap);
+  std::vector<Cat021Report> reports;
+  const int n = 200;
+  for (int i = 0; i < n; ++i) {
+    Cat021Report r = testing::RandomQuantised021(&rng, 1.0);
+    r.descriptor->has_second_octet = true;
+    r.quality->has_second_octet = true;
+    r.quality->has_third_octet = true;
+    Bytes rec;
+    std::string error;
+    ASSERT_TRUE(EncodeCat021(r, &rec, &error)) << error;
+    Bytes block;
+    ASSERT_TRUE(AppendDataBlock(21, rec, &block));
+    AppendPcapUdp(4000.0 + i, block, &pcap);
+    reports.push_back(r);
+  }
+  const std::string path = Write("cat021.pcap", pcap);
+  const std::vector<std::string> f = {
+      "asterix.021_010_SAC", "asterix.021_010_SIC", "asterix.021_040_ATP", "asterix.021_040_ARC",
+      "asterix.021_040_RC", "asterix.021_040_RAB", "asterix.021_040_DCR", "asterix.021_040_GBS",
+      "asterix.021_040_SIM", "asterix.021_040_TST", "asterix.021_040_SAA", "asterix.021_040_CL",
+      "asterix.021_071_VALUE", "asterix.021_131_LAT", "asterix.021_131_LON", "asterix.021_130_LAT",
+      "asterix.021_130_LON", "asterix.021_080_VALUE", "asterix.021_073_VALUE", "asterix.021_140_VALUE",
+      "asterix.021_090_NUCRNACV", "asterix.021_090_NUCPNIC", "asterix.021_090_NICBARO", "asterix.021_090_SIL",
+      "asterix.021_090_NACP", "asterix.021_090_SILS", "asterix.021_090_SDA", "asterix.021_090_GVA",
+      "asterix.021_210_VNS", "asterix.021_210_VN", "asterix.021_210_LTT", "asterix.021_070_MODE3A",
+      "asterix.021_145_VALUE", "asterix.021_155_BVR", "asterix.021_160_RE", "asterix.021_160_GS",
+      "asterix.021_160_TA"};
+  const auto rows = RunTshark(path, f);
+  ASSERT_EQ(rows.size(), static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    SCOPED_TRACE("record " + std::to_string(i));
+    const auto& t = rows[static_cast<std::size_t>(i)];
+    const Cat021Report& r = reports[static_cast<std::size_t>(i)];
+    EXPECT_EQ(Int(t[0]), r.source->sac);
+    EXPECT_EQ(Int(t[1]), r.source->sic);
+    EXPECT_EQ(Int(t[2]), r.descriptor->atp);
+    EXPECT_EQ(Int(t[3]), r.descriptor->arc);
+    EXPECT_EQ(Int(t[4]), r.descriptor->rc ? 1 : 0);
+    EXPECT_EQ(Int(t[5]), r.descriptor->rab ? 1 : 0);
+    EXPECT_EQ(Int(t[6]), r.descriptor->dcr ? 1 : 0);
+    EXPECT_EQ(Int(t[7]), r.descriptor->gbs ? 1 : 0);
+    EXPECT_EQ(Int(t[8]), r.descriptor->sim ? 1 : 0);
+    EXPECT_EQ(Int(t[9]), r.descriptor->tst ? 1 : 0);
+    EXPECT_EQ(Int(t[10]), r.descriptor->saa ? 1 : 0);
+    EXPECT_EQ(Int(t[11]), r.descriptor->cl);
+    EXPECT_NEAR(Num(t[12]), *r.time_of_applicability_position_s, 1e-9);
+    EXPECT_NEAR(Num(r.high_resolution_position ? t[13] : t[15]), *r.lat_deg, 1e-9);
+    EXPECT_NEAR(Num(r.high_resolution_position ? t[14] : t[16]), *r.lon_deg, 1e-9);
+    EXPECT_EQ(Int(t[17]), static_cast<long>(*r.target_address));
+    EXPECT_NEAR(Num(t[18]), *r.time_of_reception_position_s, 1e-9);
+    EXPECT_NEAR(Num(t[19]) * 0.3048, *r.geometric_height_m, 1e-9);
+    EXPECT_EQ(Int(t[20]), r.quality->nucr_nacv);
+    EXPECT_EQ(Int(t[21]), r.quality->nucp_nic);
+    EXPECT_EQ(Int(t[22]), r.quality->nic_baro);
+    EXPECT_EQ(Int(t[23]), r.quality->sil);
+    EXPECT_EQ(Int(t[24]), r.quality->nacp);
+    EXPECT_EQ(Int(t[25]), r.quality->sil_supplement);
+    EXPECT_EQ(Int(t[26]), r.quality->sda);
+    EXPECT_EQ(Int(t[27]), r.quality->gva);
+    EXPECT_EQ(Int(t[28]), r.mops->vns ? 1 : 0);
+    EXPECT_EQ(Int(t[29]), r.mops->vn);
+    EXPECT_EQ(Int(t[30]), r.mops->ltt);
+    EXPECT_EQ(Int(t[31]), r.mode_3a->code);
+    EXPECT_NEAR(Num(t[32]), *r.flight_level, 1e-9);
+    EXPECT_NEAR(Num(t[33]) * 0.3048 / 60.0, *r.barometric_vertical_rate_mps, 1e-9);
+    EXPECT_EQ(Int(t[34]), r.ground_speed_range_exceeded ? 1 : 0);
+    EXPECT_NEAR(Num(t[35]) * 1852.0, *r.ground_speed_mps, 1e-6);
+    EXPECT_NEAR(Num(t[36]), *r.track_angle_deg, 1e-9);
   }
 }
 

@@ -10,6 +10,7 @@
 #include "ssrbias/io/csv_reader.hpp"
 
 #include <functional>
+#include <limits>
 
 namespace ssrbias::io {
 
@@ -19,6 +20,16 @@ using GeodeticToPlane = std::function<bool(double lat_deg, double lon_deg, Vec2*
 struct AdsbRecord {
   AdsbReport report;
   std::uint64_t line = 0;
+  /// The geodetic position when the source gave one (lat_deg,lon_deg files,
+  /// CAT021, the DDS topic), NaN otherwise: what a DDS publisher sends.
+  double lat_deg = std::numeric_limits<double>::quiet_NaN();
+  double lon_deg = std::numeric_limits<double>::quiet_NaN();
+  /// Optional extras (CAT021 I021/140, I021/160; the DDS topic), NaN when not
+  /// given: geometric height above the WGS-84 ellipsoid and the ground
+  /// velocity east/north (true north). Not used by the estimator yet.
+  double geo_alt_m = std::numeric_limits<double>::quiet_NaN();
+  double east_mps = std::numeric_limits<double>::quiet_NaN();
+  double north_mps = std::numeric_limits<double>::quiet_NaN();
 };
 
 class AdsbCsvReader {

@@ -158,8 +158,35 @@ struct Cat021Quality {
   std::uint8_t sil_supplement = 0, sda = 0, gva = 0;
 };
 
+/// I021/040 target report descriptor (first two octets; further extents are
+/// stepped over).
+struct Cat021Descriptor {
+  std::uint8_t atp = 0;   ///< address type: 0 ICAO 24-bit, 1 duplicate, 2 surface vehicle, 3 anonymous
+  std::uint8_t arc = 0;   ///< altitude reporting capability
+  bool rc = false;        ///< range check passed, CPR validation pending
+  bool rab = false;       ///< report from a field monitor (fixed transponder)
+  bool has_second_octet = false;
+  bool dcr = false;       ///< differential correction
+  bool gbs = false;       ///< ground bit set
+  bool sim = false;       ///< simulated target report
+  bool tst = false;       ///< test target
+  bool saa = false;       ///< selected altitude not available
+  std::uint8_t cl = 0;    ///< confidence level: 0 valid, 1 suspect, 2 no information
+  friend bool operator==(const Cat021Descriptor&, const Cat021Descriptor&) = default;
+};
+
+/// I021/210 MOPS version.
+struct Cat021Mops {
+  bool vns = false;       ///< version not supported by the ground station
+  std::uint8_t vn = 0;    ///< 0 DO-260 (NUCp), 1 DO-260A, 2 DO-260B, 3 DO-260C
+  std::uint8_t ltt = 0;   ///< link technology: 0 other, 1 UAT, 2 1090 ES, 3 VDL 4
+  friend bool operator==(const Cat021Mops&, const Cat021Mops&) = default;
+};
+
 struct Cat021Report {
   std::optional<DataSource> source;             ///< I021/010
+  std::optional<Cat021Descriptor> descriptor;   ///< I021/040
+  std::optional<Cat021Mops> mops;               ///< I021/210
   std::optional<double> time_of_applicability_position_s;  ///< I021/071
   std::optional<double> time_of_reception_position_s;      ///< I021/073
   std::optional<double> lat_deg;                ///< I021/131 (LSB 180/2^30 °) or /130 (180/2^23 °)
@@ -174,6 +201,10 @@ struct Cat021Report {
   std::optional<double> barometric_vertical_rate_mps;  ///< I021/155, LSB 6.25 ft/min
   std::optional<Mode3A> mode_3a;                ///< I021/070
   std::optional<double> flight_level;           ///< I021/145, LSB 1/4 FL
+  /// Simulated or test report (I021/040 SIM/TST): not a reference.
+  [[nodiscard]] bool simulated_or_test() const {
+    return descriptor && (descriptor->sim || descriptor->tst);
+  }
   /// Time of the position: applicability (I021/071), else reception (I021/073).
   [[nodiscard]] std::optional<double> position_time_s() const {
     return time_of_applicability_position_s ? time_of_applicability_position_s

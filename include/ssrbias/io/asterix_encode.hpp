@@ -1,5 +1,6 @@
 // ASTERIX encoders: CAT048 target reports (every field the decoder reads, so
-// encode → decode round trips exist for each) and CAT063 sensor status (the
+// encode → decode round trips exist for each), CAT021 ADS-B reports (the
+// same), CAT062 system tracks and CAT063 sensor status (the
 // bias estimates per radar), data blocks, and the framings the reader accepts
 // (pcap / pcapng of UDP datagrams, the "final" recording format).
 //
@@ -27,6 +28,12 @@ namespace ssrbias::io::asterix {
 /// /100, /185, /060, /380 (subfield ADR only), /040, /080 (one octet: a
 /// confirmed track) and /136, each when present (I062/080 always).
 [[nodiscard]] bool EncodeCat062(const Cat062Track& track, std::vector<std::uint8_t>* out, std::string* error);
+
+/// Appends one CAT021 (edition 2.7) ADS-B target report: I021/010, /040,
+/// /071, /131 (high_resolution_position) or /130, /080, /073, /140, /090 (one,
+/// two or three octets as the quality's has_*_octet say), /210, /070, /145,
+/// /155, /160, each when present. Latitude and longitude go together.
+[[nodiscard]] bool EncodeCat021(const Cat021Report& report, std::vector<std::uint8_t>* out, std::string* error);
 
 /// Appends one CAT063 record. I063/080 needs both range gain and range bias.
 [[nodiscard]] bool EncodeCat063(const Cat063Status& status, std::vector<std::uint8_t>* out,

@@ -17,13 +17,22 @@
 //    north); identity the I062/380 address, else a valid I062/060 Mode 3/A,
 //    else the I062/040 track number, so that a track serves the radar plots
 //    of its aircraft through the address they share.
-//  - CAT021 ADS-B reports are handed over decoded (DESIGN `--adsb`).
+//  - CAT021 ADS-B reports → AdsbRecord (DESIGN `--adsb`; Cat021ToAdsb below):
+//    the target address I021/080 (I021/040 ATP must be 0, a 24-bit ICAO
+//    address), the position I021/131 else /130 (WGS-84, placed on the system
+//    plane by the caller's geodetic→plane function), the time of
+//    applicability for position I021/071, else the time of message reception
+//    for position I021/073 (both unwrapped with the plots' clock), the
+//    quality I021/090 read per the MOPS version I021/210 (Cat021Nacp,
+//    Cat021Nic), the geometric height I021/140 and the ground vector
+//    I021/160. SIM/TST reports (I021/040) are skipped, counted.
 // The text of each plot column holds the decoded value (the corrected CSV
 // writes it), valid until the next call.
 #pragma once
 
 #include "ssrbias/core/aircraft_registry.hpp"
 #include "ssrbias/core/options.hpp"
+#include "ssrbias/io/adsb_csv.hpp"
 #include "ssrbias/io/asterix_reader.hpp"
 #include "ssrbias/io/csv_reader.hpp"
 
@@ -45,6 +54,10 @@ enum class AsterixSkip : int {
   kPrimaryOnly,         ///< I048/020 TYP 0 or 1
   kNoVelocity,          ///< CAT062 without I062/185
   kNoTrackIdentity,     ///< CAT062 with no address, valid Mode 3/A or track number
+  kAdsbNoPosition,      ///< CAT021 without I021/130 or /131
+  kAdsbNoAddress,       ///< CAT021 without I021/080, or not a 24-bit ICAO address (I021/040 ATP)
+  kAdsbSimulated,       ///< CAT021 SIM or TST report
+  kAdsbNotPlaced,       ///< CAT021 position out of range, or no geodetic→plane function (flat without origin)
   kCount
 };
 const char* ToString(AsterixSkip s);
@@ -53,7 +66,8 @@ struct AsterixFeedStats {
   std::array<std::uint64_t, static_cast<int>(AsterixSkip::kCount)> skipped{};
   std::uint64_t plots = 0;
   std::uint64_t tracks = 0;
-  std::uint64_t adsb = 0;
+  std::uint64_t adsb = 0;               ///< ADS-B reports handed over (CAT021 records made into AdsbRecord)
+  std::uint64_t cat021 = 0;             ///< CAT021 records seen (handed over or skipped)
   std::uint64_t service_messages = 0;   ///< CAT034
   std::uint64_t sensor_status = 0;      ///< CAT063 (not an input of the estimator)
   std::uint64_t without_address = 0;    ///< plots without I048/220
@@ -77,6 +91,30 @@ struct AsterixTrack {
   TrackRecord record;
   std::uint64_t offset = 0;
 };
+
+/// NACp of a CAT021 report (-1: none stated). MOPS version 1 or 2 (I021/210
+/// VN ≥ 1), or no I021/210 but the second octet of I021/090 present: NACp is
+/// that octet's. Version 0 (DO-260), whose I021/090 primary subfield is NUCp:
+/// the NACp of equal-or-wider 95 % horizontal accuracy bound than the NUCp's
+/// (DO-260 NUCp table: 9 → 3 m → NACp 11; 8 → 10 m → 10; 7 → 0.05 NM → 8;
+/// 6 → 0.1 NM → 7; 5 → 0.25 NM → 6; 4 → 0.5 NM → 5; 3 → 1 NM → 4;
+/// 2 → 5 NM → 1; 1 → 10 NM → 1; 0 → none). No I021/210 and only the primary
+/// subfield: ambiguous (NUCp or NIC), -1.
+[[nodiscard]] int Cat021Nacp(const asterix::Cat021Report& r);
+/// NIC (-1: none): the I021/090 primary subfield for version ≥ 1 (or no
+/// I021/210 with the second octet present); version 0: the NIC whose
+/// containment radius bounds the NUCp's HPL (9 → 11, 8 → 10, 7 → 8, 6 → 7,
+/// 5 → 6, 4 → 5, 3 → 4, 2 → 1, 1 → 1, 0 → none). The position integrity
+/// category (PIC, fourth octet of I021/090) is not read.
+[[nodiscard]] int Cat021Nic(const asterix::Cat021Report& r);
+
+/// Time of day of a CAT021 record → its position's time, the address, the
+/// quality and the extras into *out (time from record.time_s, the unwrapped
+/// clock). `to_plane` places lat/lon on the system plane; empty: report.p is
+/// left NaN (a geodetic-only consumer, the DDS bridge). false with *why set
+/// when the record is no usable report.
+[[nodiscard]] bool Cat021ToAdsb(const asterix::Record& record, const GeodeticToPlane& to_plane, AdsbRecord* out,
+                                AsterixSkip* why);
 
 class AsterixFeed {
  public:
@@ -102,6 +140,15 @@ class AsterixFeed {
   /// corrected CSV and the DDS replay read them. Identity columns are always set.
   void SetNumberText(bool on) { number_text_ = on; }
 
+  /// CAT021 positions → system plane. Without one (and without
+  /// SetAdsbGeodeticOnly), CAT021 reports are skipped as kAdsbNotPlaced and
+  /// reported once: `why_not` says why there is no plane (e.g. flat mode
+  /// without system.origin).
+  void SetGeodeticToPlane(GeodeticToPlane to_plane) { to_plane_ = std::move(to_plane); }
+  void SetAdsbUnplacedReason(std::string why_not) { adsb_not_placed_reason_ = std::move(why_not); }
+  /// Hand CAT021 reports over with their geodetic position only (report.p NaN).
+  void SetAdsbGeodeticOnly(bool on) { adsb_geodetic_only_ = on; }
+
   /// Next plot, track or ADS-B report; kEnd at the end of the recording.
   [[nodiscard]] Kind Next();
   /// One record decoded elsewhere (time already unwrapped: Record::time_s):
@@ -109,6 +156,8 @@ class AsterixFeed {
   [[nodiscard]] Kind Take(const asterix::Record& record);
   [[nodiscard]] const AsterixPlot& plot() const { return plot_; }
   [[nodiscard]] const AsterixTrack& track() const { return track_; }
+  /// The ADS-B report of the last kAdsb (line = 0; offset in adsb_offset()).
+  [[nodiscard]] const AdsbRecord& adsb() const { return adsb_; }
   /// The decoded record of the last item (the CAT021 report for kAdsb, the
   /// CAT048 record for kForward), time unwrapped.
   [[nodiscard]] const asterix::Record& record() const { return record_; }
@@ -121,6 +170,7 @@ class AsterixFeed {
   /// kPlot, kForward, or kEnd meaning "nothing to hand over".
   Kind MakePlot();
   bool MakeTrack();
+  bool MakeAdsb();
   AircraftIndex Identity(int kind, std::uint32_t value);
   Kind Skip(AsterixSkip reason);
   Kind Classify();
@@ -136,6 +186,11 @@ class AsterixFeed {
   asterix::Record record_;
   AsterixPlot plot_;
   AsterixTrack track_;
+  AdsbRecord adsb_;
+  GeodeticToPlane to_plane_;
+  std::string adsb_not_placed_reason_;
+  bool adsb_geodetic_only_ = false;
+  bool adsb_not_placed_reported_ = false;
   std::array<char, 128> text_{};
   AsterixFeedStats stats_;
   IssueCallback on_issue_;

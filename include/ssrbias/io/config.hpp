@@ -22,6 +22,10 @@ struct SystemConfig {
   Projection projection = Projection::kFlat;
   double origin_lat_deg = 40.0;  ///< wgs84: system-plane tangent point
   double origin_lon_deg = -3.5;
+  /// system.origin was written in the file. flat: the geodetic point of the
+  /// plane's x = y = 0, so that geodetic inputs (CAT021, the DDS ADS-B topic)
+  /// can be placed (oblique stereographic tangent there, as wgs84's plane).
+  bool origin_given = false;
   /// wgs84: height used for a plot without Mode C (m above the ellipsoid) when
   /// no track height is known.
   double default_height_m = 6000.0;

@@ -10,6 +10,7 @@
 
 #include "ssrbias/core/pipeline.hpp"
 #include "ssrbias/core/projection.hpp"
+#include "ssrbias/io/asterix_feed.hpp"
 #include "ssrbias/io/asterix_out.hpp"
 #include "ssrbias/io/config.hpp"
 #include "ssrbias/io/csv_reader.hpp"
@@ -39,6 +40,8 @@ struct OfflineFiles {
   asterix::DataSource asterix_system{};
   /// ADS-B reports (adsb_csv.hpp; CSV path only): an absolute reference
   /// estimated beside the pipeline (core/adsb.hpp), in the summary's "adsb".
+  /// With `asterix`, the recording's CAT021 records are the ADS-B reports
+  /// (asterix_feed.hpp), placed by OfflineHooks::geodetic_to_plane.
   std::string adsb;
 };
 
@@ -63,6 +66,8 @@ struct OfflineResult {
   Summary summary;
   double wall_seconds = 0.0;  ///< reading, processing and writing
   asterix::OutputStats asterix_out;  ///< what went to files.asterix_out
+  asterix::DecodeStats asterix_decode;  ///< --asterix: records per category, malformed input
+  AsterixFeedStats asterix_feed;        ///< --asterix: plots, tracks, ADS-B reports, skips by reason
 };
 
 /// Runs the whole file through a fresh Pipeline. All output files are opened
