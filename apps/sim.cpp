@@ -4,6 +4,7 @@
 #include "ssrbias/sim/scenario_yaml.hpp"
 #include "ssrbias/sim/adsb_sim.hpp"
 #ifdef SSRBIAS_HAVE_GEO
+#include "ssrbias/geo/oblique_stereographic.hpp"
 #include "ssrbias/sim/wgs84_scenario_yaml.hpp"
 #endif
 #include "ssrbias/sim/simulate.hpp"
@@ -21,7 +22,9 @@
 #include <filesystem>
 #include <iostream>
 #include <optional>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -52,7 +55,8 @@ int main(int argc, char** argv) {
       "  DIR/tracks.csv    time_s,track_id,mode_s,mode_3a,vx_mps,vy_mps,x_m,y_m\n"
       "  DIR/truth.json    true radar biases and transponder delays (summary JSON shape)\n"
       "  --asterix FILE    the same plots (and tracks) as an ASTERIX recording: CAT048, CAT062\n"
-      "                    (FILE.pcap / FILE.pcapng: UDP datagrams in a capture; else raw data blocks)",
+      "                    (FILE.pcap / FILE.pcapng: UDP datagrams in a capture; else raw data blocks);\n"
+      "                    with --adsb, the ADS-B reports too, as CAT021 (WGS-84 through system.origin)",
       "Scenario format: include/ssrbias/sim/scenario_yaml.hpp; examples in config/scenarios/.\n"
       "Exit status: 0 success, 2 bad usage or input, 1 I/O failure.");
   CLI::App& app = cli.app();
@@ -175,12 +179,14 @@ int main(int argc, char** argv) {
       ssrbias::sim::WriteTracksCsv(out, (dir / "tracks.csv").string());
       ssrbias::sim::WriteTextFile((dir / "truth.json").string(), ssrbias::sim::TruthJson(out));
     }
+    std::vector<ssrbias::AdsbReport> adsb_reports;
     if (!adsb_out.empty()) {
       ssrbias::sim::AdsbSimOptions ao;
       ao.nacp = adsb_nacp;
       ao.period_s = adsb_period;
       ao.seed = seed;
-      const auto reports = ssrbias::sim::SimulateAdsb(sc, out, ao);
+      adsb_reports = ssrbias::sim::SimulateAdsb(sc, out, ao);
+      const auto& reports = adsb_reports;
       std::string text = "time_s,mode_s,x_m,y_m,nacp\n";
       char line[160];
       for (const ssrbias::AdsbReport& r : reports) {
@@ -192,8 +198,26 @@ int main(int argc, char** argv) {
     }
     if (!args.asterix.empty()) {
       if (args.plots_only) out.plots.resize(std::min<std::size_t>(out.plots.size(), n_plots));
-      const auto [n48, n62] = ssrbias::sim::WriteAsterixRecording(out, args.asterix);
-      std::printf("ssrbias-sim: %zu CAT048 plots, %zu CAT062 tracks -> %s\n", n48, n62, args.asterix.c_str());
+      // With --adsb: its reports as CAT021, placed on WGS-84 by the inverse of
+      // the plane the service places them with (the oblique stereographic
+      // plane tangent at system.origin; config.yaml always writes the origin).
+      ssrbias::sim::AsterixAdsb adsb;
+      if (!adsb_out.empty()) {
+#ifdef SSRBIAS_HAVE_GEO
+        const ssrbias::geo::ObliqueStereographic plane(file.service.system.origin_lat_deg,
+                                                       file.service.system.origin_lon_deg);
+        adsb.reports = &adsb_reports;
+        adsb.plane_to_geodetic = [plane](const ssrbias::Vec2& p, double* lat, double* lon) {
+          plane.Reverse(p, lat, lon);
+          return std::isfinite(*lat) && std::isfinite(*lon);
+        };
+#else
+        throw std::runtime_error("--asterix with --adsb needs the geo layer (CAT021 positions are WGS-84)");
+#endif
+      }
+      const auto [n48, n62] = ssrbias::sim::WriteAsterixRecording(out, args.asterix, 25, 100, &adsb);
+      std::printf("ssrbias-sim: %zu CAT048 plots, %zu CAT062 tracks, %zu CAT021 ADS-B reports -> %s\n", n48, n62,
+                  adsb.written, args.asterix.c_str());
     }
   } catch (const std::exception& e) {
     std::cerr << "ssrbias-sim: " << e.what() << "\n";

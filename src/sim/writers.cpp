@@ -180,7 +180,7 @@ void WriteTracksCsv(const SimOutput& out, const std::string& path) {
 }
 
 std::pair<std::size_t, std::size_t> WriteAsterixRecording(const SimOutput& out, const std::string& path,
-                                                          int sdps_sac, int sdps_sic) {
+                                                          int sdps_sac, int sdps_sic, AsterixAdsb* adsb) {
   namespace ax = io::asterix;
   const auto& radars = out.options.network.radars;
   for (const RadarSite& r : radars) {
@@ -251,8 +251,48 @@ std::pair<std::size_t, std::size_t> WriteAsterixRecording(const SimOutput& out, 
     records.insert(records.end(), rec.begin(), rec.end());
     ++n62;
   };
+  // CAT021: one data block per second (radar key -3), like the tracks.
+  std::size_t ai = 0;
+  const std::vector<AdsbReport>* adsb_reports = adsb != nullptr ? adsb->reports : nullptr;
+  if (adsb_reports != nullptr && (adsb->sac < 0 || adsb->sac > 255 || adsb->sic < 0 || adsb->sic > 255 ||
+                                  !adsb->plane_to_geodetic)) {
+    throw std::runtime_error(path + ": ADS-B as CAT021 needs a ground station sac/sic and a plane → geodetic function");
+  }
+  auto write_adsb = [&](std::size_t i) {
+    const AdsbReport& a = (*adsb_reports)[i];
+    ax::Cat021Report r;
+    r.source = ax::DataSource{static_cast<std::uint8_t>(adsb->sac), static_cast<std::uint8_t>(adsb->sic)};
+    r.descriptor = ax::Cat021Descriptor{};  // ATP 0: 24-bit ICAO address
+    r.time_of_applicability_position_s = tod(a.time_s);
+    r.time_of_reception_position_s = tod(a.time_s);
+    double lat = 0.0, lon = 0.0;
+    if (!adsb->plane_to_geodetic(a.p, &lat, &lon)) {
+      throw std::runtime_error(path + ": ADS-B report at " + Shortest(a.time_s) + " s: position cannot be placed");
+    }
+    r.lat_deg = lat;
+    r.lon_deg = lon;
+    r.high_resolution_position = true;
+    r.target_address = a.address;
+    if (a.nacp >= 0 || a.nic >= 0) {
+      ax::Cat021Quality k;
+      k.nucp_nic = static_cast<std::uint8_t>(a.nic >= 0 ? a.nic : 0);
+      k.has_second_octet = true;
+      k.nacp = static_cast<std::uint8_t>(a.nacp >= 0 ? a.nacp : 0);
+      r.quality = k;
+    }
+    r.mops = ax::Cat021Mops{false, 2, 2};
+    rec.clear();
+    if (!ax::EncodeCat021(r, &rec, &error)) {
+      throw std::runtime_error(path + ": ADS-B report at " + Shortest(a.time_s) + " s: " + error);
+    }
+    start(21, -3, a.time_s, rec.size());
+    records.insert(records.end(), rec.begin(), rec.end());
+    ++adsb->written;
+  };
+  const std::size_t n_adsb = adsb_reports != nullptr ? adsb_reports->size() : 0;
   for (const Plot& p : out.plots) {
     for (; ti < out.tracks.size() && out.tracks[ti].time_s <= p.time_s; ++ti) write_track(ti);
+    for (; ai < n_adsb && (*adsb_reports)[ai].time_s <= p.time_s; ++ai) write_adsb(ai);
     const AircraftSpec& a = out.aircraft[static_cast<std::size_t>(p.aircraft)].spec;
     const RadarSite& site = radars[static_cast<std::size_t>(p.radar)];
     ax::Cat048Report r;
@@ -277,6 +317,7 @@ std::pair<std::size_t, std::size_t> WriteAsterixRecording(const SimOutput& out, 
     ++n48;
   }
   for (; ti < out.tracks.size(); ++ti) write_track(ti);
+  for (; ai < n_adsb; ++ai) write_adsb(ai);
   flush();
   Out f(path);
   f.Put(std::string_view(reinterpret_cast<const char*>(file.data()), file.size()));

@@ -6,10 +6,15 @@
 // unwrapping). Beyond "no crash, no leak, no UB" (ASan/UBSan) it checks
 // properties: a record's span lies inside the input, and every decoded CAT048
 // record re-encodes (unless its time of day is beyond 24 h, which the encoder
-// refuses) and decodes back to the same fields.
+// refuses) and decodes back to the same fields; so does every CAT021 record,
+// which also becomes an ADS-B report or a counted reason (Cat021ToAdsb).
 #include "ssrbias/io/asterix.hpp"
 #include "ssrbias/io/asterix_encode.hpp"
+#include "ssrbias/io/asterix_feed.hpp"
 #include "ssrbias/io/asterix_reader.hpp"
+
+#include <cmath>
+#include <limits>
 
 #include <cstddef>
 #include <cstdint>
@@ -51,6 +56,50 @@ void RoundTrip048(const Cat048Report& r) {
   if (r.descriptor) Check(*b.descriptor == *r.descriptor);
 }
 
+// CAT021: re-encodes (unless a time of day is beyond 24 h or the position is
+// outside WGS-84's range, which the encoder refuses) to the same fields, and
+// becomes an ADS-B report or a counted reason, never anything else.
+void RoundTrip021(const Record& rec) {
+  const Cat021Report& r = rec.cat021;
+  std::vector<std::uint8_t> bytes;
+  std::string error;
+  if (!EncodeCat021(r, &bytes, &error)) {
+    const auto beyond = [](const std::optional<double>& t) { return t && *t >= kSecondsPerDay; };
+    Check(beyond(r.time_of_applicability_position_s) || beyond(r.time_of_reception_position_s) ||
+          (r.lat_deg && !(std::abs(*r.lat_deg) <= 90.0)) || (r.lon_deg && !(*r.lon_deg >= -180.0 && *r.lon_deg < 180.0)));
+  } else if (!(bytes.size() == 1 && bytes[0] == 0)) {
+    std::vector<std::uint8_t> block;
+    Check(AppendDataBlock(21, bytes, &block));
+    BlockDecoder decoder("roundtrip");
+    decoder.Reset(block, 0);
+    Record back;
+    Check(decoder.Next(&back));
+    const Cat021Report& b = back.cat021;
+    Check(b.source == r.source && b.descriptor == r.descriptor && b.mops == r.mops);
+    Check(b.time_of_applicability_position_s == r.time_of_applicability_position_s);
+    Check(b.time_of_reception_position_s == r.time_of_reception_position_s);
+    Check(b.lat_deg == r.lat_deg && b.lon_deg == r.lon_deg && b.target_address == r.target_address);
+    Check(b.mode_3a == r.mode_3a && b.flight_level == r.flight_level && b.track_angle_deg == r.track_angle_deg);
+    Check(b.quality.has_value() == r.quality.has_value());
+    if (r.quality) Check(b.quality->nacp == r.quality->nacp && b.quality->nucp_nic == r.quality->nucp_nic);
+  }
+  ssrbias::io::AdsbRecord out;
+  ssrbias::io::AsterixSkip why = ssrbias::io::AsterixSkip::kCount;
+  Record timed = rec;
+  timed.time_s = r.position_time_s() ? *r.position_time_s() : std::numeric_limits<double>::quiet_NaN();
+  const ssrbias::io::GeodeticToPlane plane = [](double lat, double lon, ssrbias::Vec2* p) {
+    *p = ssrbias::Vec2(lon, lat);
+    return true;
+  };
+  if (ssrbias::io::Cat021ToAdsb(timed, plane, &out, &why)) {
+    Check(out.report.address <= 0xFFFFFFU && out.report.nacp >= -1 && out.report.nacp <= 11);
+    Check(out.report.nic >= -1 && out.report.nic <= 11 && out.report.p.allFinite());
+    Check(std::abs(out.lat_deg) <= 90.0 && std::isfinite(out.report.time_s));
+  } else {
+    Check(why != ssrbias::io::AsterixSkip::kCount);
+  }
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -65,6 +114,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       Check(r.bytes.data() >= data && r.bytes.data() + r.bytes.size() <= data + size);
       Check(++records <= size);
       if (r.category == Category::kCat048) RoundTrip048(r.cat048);
+      if (r.category == Category::kCat021) RoundTrip021(r);
     }
   }
   {

@@ -131,3 +131,17 @@ if(TARGET ssrbias-sim AND SSRBIAS_PYTHON)
                    --work ${CMAKE_CURRENT_BINARY_DIR}/asterix_replay)
   set_tests_properties(replay.asterix_equals_csv PROPERTIES LABELS replay TIMEOUT 120)
 endif()
+
+# CAT021 (issue 13): ssrbias-sim --adsb --asterix writes the ADS-B reports as
+# CAT021; replayed, they give the --adsb CSV replay's ADS-B section; flat
+# without system.origin and damaged CAT021 blocks are counted, never fatal
+# (tests/integration/asterix_adsb_test.py). CAT021 positions are WGS-84: the
+# simulator needs the geo layer to write them.
+if(TARGET ssrbias-sim AND TARGET ssrbias_geo AND SSRBIAS_PYTHON)
+  add_test(NAME replay.asterix_cat021_equals_adsb_csv
+           COMMAND ${SSRBIAS_PYTHON} ${CMAKE_CURRENT_LIST_DIR}/asterix_adsb_test.py
+                   --sim $<TARGET_FILE:ssrbias-sim> --replay $<TARGET_FILE:ssrbias-replay>
+                   --scenario ${PROJECT_SOURCE_DIR}/config/scenarios/paper_2radar.yaml
+                   --work ${CMAKE_CURRENT_BINARY_DIR}/asterix_adsb)
+  set_tests_properties(replay.asterix_cat021_equals_adsb_csv PROPERTIES LABELS replay TIMEOUT 120)
+endif()

@@ -44,6 +44,8 @@ std::string WithSection(const std::string& section) { return std::string(kMinima
 TEST(Config, MinimalFileGetsEveryDefault) {
   const ServiceConfig c = ParseConfig(kMinimal, "config.yaml");
   EXPECT_EQ(c.path, "config.yaml");
+  // No system.origin: a flat plane with no geodetic anchor (CAT021 cannot be placed).
+  EXPECT_FALSE(c.system.origin_given);
   ASSERT_EQ(c.pipeline.network.radars.size(), 2u);
   const RadarSite defaults;
   const RadarSite& r = c.pipeline.network.radars[1];
@@ -142,6 +144,7 @@ logging:
   const ServiceConfig c = ParseConfig(yaml, "config.yaml");
   EXPECT_EQ(c.system.origin_lat_deg, 41.5);
   EXPECT_EQ(c.system.origin_lon_deg, 2.1);
+  EXPECT_TRUE(c.system.origin_given);
   EXPECT_EQ(c.system.default_height_m, 7000);
   const RadarSite& r = c.pipeline.network.radars[0];
   EXPECT_EQ(r.id, "LEBA");

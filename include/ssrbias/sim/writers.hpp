@@ -3,11 +3,13 @@
 // doubles), so a million plots take well under a second.
 #pragma once
 
+#include "ssrbias/core/adsb.hpp"
 #include "ssrbias/io/config.hpp"
 #include "ssrbias/sim/scenario.hpp"
 #include "ssrbias/sim/simulate.hpp"
 
 #include <cstddef>
+#include <functional>
 #include <limits>
 #include <string>
 #include <utility>
@@ -38,9 +40,25 @@ void WriteTracksCsv(const SimOutput& out, const std::string& path);
 /// Framing by the file name: ".pcap" pcap, ".pcapng" pcapng (UDP datagrams to
 /// port 8600, captured at the block's data time), otherwise raw data blocks.
 /// Every radar needs sac/sic. Throws std::runtime_error (I/O, a value that
-/// does not fit its item). Returns {CAT048 records, CAT062 records}.
+/// does not fit its item). Returns {CAT048 records, CAT062 records}. With
+/// `adsb`, its reports go in as CAT021 (below).
+/// ADS-B reports to write into the recording as CAT021 (edition 2.7): I021/010
+/// the ground station `sac`/`sic`, /040 (24-bit ICAO address), /071 and /073
+/// (the report's time; 1/128 s), /131 (WGS-84 of the plane position through
+/// `plane_to_geodetic`), /080, /090 (MOPS version 2: NIC in the primary
+/// subfield, 0 when not given; NACp in the first extension), /210 (version 2,
+/// 1090 ES), in time order with the plots.
+struct AsterixAdsb {
+  const std::vector<AdsbReport>* reports = nullptr;
+  /// System plane → latitude, longitude (degrees); false: not writable.
+  std::function<bool(const Vec2& p, double* lat_deg, double* lon_deg)> plane_to_geodetic;
+  int sac = 25;
+  int sic = 50;
+  std::size_t written = 0;  ///< out: CAT021 records written
+};
 std::pair<std::size_t, std::size_t> WriteAsterixRecording(const SimOutput& out, const std::string& path,
-                                                          int sdps_sac = 25, int sdps_sic = 100);
+                                                          int sdps_sac = 25, int sdps_sic = 100,
+                                                          AsterixAdsb* adsb = nullptr);
 /// truth.json, the shape of the summary JSON with σ = 0.
 std::string TruthJson(const SimOutput& out);
 void WriteTextFile(const std::string& path, const std::string& text);
