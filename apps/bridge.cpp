@@ -62,7 +62,8 @@ std::string Line(const ssrbias::dds::BridgeStats& s) {
   char buf[1024];
   std::snprintf(buf, sizeof buf,
                 "asterix-bridge: datagrams %llu bytes %llu malformed %llu truncated %llu decode_errors %llu "
-                "records %llu duplicates %llu plots_published %llu batches_published %llu tracks_published %llu not_published %llu forwarded %llu "
+                "records %llu duplicates %llu plots_published %llu batches_published %llu tracks_published %llu adsb_published %llu not_published %llu "
+                "forwarded %llu "
                 "publish_failures %llu corrected_in %llu corrected_sent %llu corrected_without_input %llu "
                 "estimates_in %llu status_sent %llu datagrams_sent %llu send_failures %llu unencodable %llu",
                 static_cast<unsigned long long>(s.datagrams), static_cast<unsigned long long>(s.bytes),
@@ -72,6 +73,7 @@ std::string Line(const ssrbias::dds::BridgeStats& s) {
                 static_cast<unsigned long long>(s.duplicates), static_cast<unsigned long long>(s.plots_published),
                 static_cast<unsigned long long>(s.batches_published),
                 static_cast<unsigned long long>(s.tracks_published),
+                static_cast<unsigned long long>(s.adsb_published),
                 static_cast<unsigned long long>(s.records_not_published),
                 static_cast<unsigned long long>(s.records_forwarded),
                 static_cast<unsigned long long>(s.publish_failures), static_cast<unsigned long long>(s.corrected_in),

@@ -92,6 +92,7 @@ int Run(const DaemonArgs& args) {
   ssrbias::dds::ServiceOptions options;
   options.config = config;
   options.projection = projection;
+  options.geodetic_to_plane = ssrbias::apps::MakeGeodeticToPlane(config);
   options.status_period_s = config.logging.status_period_s;
   // Operations (issue 14): the watchdog is pinged from the processing loop;
   // the notifier exists before run() starts that loop.

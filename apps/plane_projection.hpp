@@ -5,10 +5,14 @@
 
 #include "ssrbias/core/projection.hpp"
 #include "ssrbias/io/config.hpp"
+#include "ssrbias/io/adsb_csv.hpp"
 #ifdef SSRBIAS_HAVE_GEO
+#include "ssrbias/geo/oblique_stereographic.hpp"
 #include "ssrbias/geo/wgs84_projection.hpp"
 #endif
 
+#include <cmath>
+#include <functional>
 #include <memory>
 #include <stdexcept>
 #include <vector>
@@ -36,6 +40,42 @@ inline std::shared_ptr<const PlaneProjection> MakePlaneProjection(io::ServiceCon
 #else
   throw io::ConfigError(config->path + ": system.projection = wgs84: this build has no geo layer");
 #endif
+}
+
+/// Geodetic (ADS-B: CAT021, lat_deg/lon_deg files, the DDS topic) → system
+/// plane: the oblique stereographic plane tangent at system.origin, for
+/// wgs84 and for flat when the file gives system.origin (the plane's
+/// geodetic anchor). Empty for flat without an origin, or without the geo layer.
+inline io::GeodeticToPlane MakeGeodeticToPlane(const io::ServiceConfig& config) {
+#ifdef SSRBIAS_HAVE_GEO
+  if (config.system.projection == io::Projection::kWgs84 || config.system.origin_given) {
+    const geo::ObliqueStereographic plane(config.system.origin_lat_deg, config.system.origin_lon_deg);
+    return [plane](double lat, double lon, Vec2* p) {
+      *p = plane.Forward(lat, lon);
+      return p->allFinite();
+    };
+  }
+#else
+  (void)config;
+#endif
+  return {};
+}
+
+/// The inverse: system plane → geodetic (a plane-only ADS-B file published on
+/// the geodetic DDS topic). Empty when MakeGeodeticToPlane is.
+inline std::function<bool(const Vec2&, double*, double*)> MakePlaneToGeodetic(const io::ServiceConfig& config) {
+#ifdef SSRBIAS_HAVE_GEO
+  if (config.system.projection == io::Projection::kWgs84 || config.system.origin_given) {
+    const geo::ObliqueStereographic plane(config.system.origin_lat_deg, config.system.origin_lon_deg);
+    return [plane](const Vec2& p, double* lat, double* lon) {
+      plane.Reverse(p, lat, lon);
+      return std::isfinite(*lat) && std::isfinite(*lon);
+    };
+  }
+#else
+  (void)config;
+#endif
+  return {};
 }
 
 }  // namespace ssrbias::apps

@@ -194,17 +194,8 @@ int Run(const ReplayArgs& args) {
   files.plots = args.plots;
   files.tracks = args.tracks;
   files.adsb = args.adsb;
-#ifdef SSRBIAS_HAVE_GEO
-  // flat mode places geodetic ADS-B (CAT021) only when the file gives the
-  // plane's geodetic origin.
-  if (config.system.projection == ssrbias::io::Projection::kWgs84 || config.system.origin_given) {
-    const ssrbias::geo::ObliqueStereographic plane(config.system.origin_lat_deg, config.system.origin_lon_deg);
-    hooks.geodetic_to_plane = [plane](double lat, double lon, ssrbias::Vec2* p) {
-      *p = plane.Forward(lat, lon);
-      return p->allFinite();
-    };
-  }
-#endif
+  // wgs84, or flat with system.origin: geodetic ADS-B (lat_deg/lon_deg, CAT021) is placed.
+  hooks.geodetic_to_plane = ssrbias::apps::MakeGeodeticToPlane(config);
   files.summary = args.summary;
   files.estimates = args.estimates;
   files.corrected = args.corrected;

@@ -3,6 +3,7 @@
 // --corrected, records ssrbiasd's outputs into the same files as the offline
 // mode. The work is in the dds layer (ssrbias/dds/replay.hpp).
 #include "cli.hpp"
+#include "plane_projection.hpp"
 #include "replay_args.hpp"
 
 #include "ssrbias/dds/entities.hpp"
@@ -49,6 +50,9 @@ int RunReplayDds(const ReplayArgs& args) {
   options.plots = args.plots;
   options.tracks = args.tracks;
   options.asterix = args.asterix;
+  options.adsb = args.adsb;
+  options.geodetic_to_plane = MakeGeodeticToPlane(config);
+  options.plane_to_geodetic = MakePlaneToGeodetic(config);
   options.summary = args.summary;
   options.estimates = args.estimates;
   options.corrected = args.corrected;
@@ -83,12 +87,14 @@ int RunReplayDds(const ReplayArgs& args) {
   }
   // One machine-readable line (tests and the benchmark read it).
   std::printf(
-      "dds-replay: stream %08x plots_published %llu tracks_published %llu plots_not_published %llu batches_published %llu "
+      "dds-replay: stream %08x plots_published %llu tracks_published %llu adsb_published %llu plots_not_published %llu "
+      "batches_published %llu "
       "corrected_expected %lld "
       "corrected_received %lld corrected_duplicates %lld blocks %lld estimates_missing %lld "
       "daemon_gaps %lld daemon_dropped %lld publish_s %.3f loop_s %.3f wall_s %.3f complete %d\n",
       r.stream, static_cast<unsigned long long>(r.plots_published),
-      static_cast<unsigned long long>(r.tracks_published), static_cast<unsigned long long>(r.plots_not_published),
+      static_cast<unsigned long long>(r.tracks_published), static_cast<unsigned long long>(r.adsb_published),
+      static_cast<unsigned long long>(r.plots_not_published),
       static_cast<unsigned long long>(r.batches_published),
       static_cast<long long>(r.corrected_expected),
       static_cast<long long>(r.corrected_received), static_cast<long long>(r.corrected_duplicates),

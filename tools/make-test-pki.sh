@@ -18,8 +18,10 @@
 #   replay            ssrbias-replay --dds and the benchmark client: publishes
 #                     every radar's plots and batches, tracks and the only
 #                     control topic; reads the outputs
-#   bridge            ssrbias-asterix-bridge: a front-end of every RADAR given
-#                     and of tracker/tracks; reads the outputs (for CAT063/048)
+#   bridge            ssrbias-asterix-bridge: a front-end of every RADAR given,
+#                     of tracker/tracks and of ssr/adsb (CAT021); reads the
+#                     outputs (for CAT063/048)
+#   adsb-station      an ADS-B ground station: publishes ssr/adsb only; reads the status
 #
 # Options (environment):
 #   SSRBIAS_PKI_PROTECTION=encrypt|sign  topic data and submessages ENCRYPT (default,
@@ -30,7 +32,7 @@
 #                     (valid 2020-01-01..2021-01-01), for the refusal tests
 #   SSRBIAS_PKI_DOMAINS=MIN-MAX          DDS domain ids of the grants (default 0-232)
 # The topic names are the config's defaults (ssr/plots/, ssr/plot_batches/,
-# ssr/bias/, tracker/..., ssrbias/status, ssrbias/control): a site that renames
+# ssr/bias/, ssr/adsb, tracker/..., ssrbias/status, ssrbias/control): a site that renames
 # topics edits the .xml and signs it again (README "DDS Security").
 set -euo pipefail
 
@@ -214,15 +216,17 @@ done
 OUTPUTS="tracker/corrected_plots tracker/corrected_plot_batches ssrbias/status$ALL_BIAS"
 
 identity ssrbiasd
-permissions ssrbiasd "$OUTPUTS" "$ALL_PLOTS $ALL_BATCHES tracker/tracks ssrbias/control"
+permissions ssrbiasd "$OUTPUTS" "$ALL_PLOTS $ALL_BATCHES tracker/tracks ssr/adsb ssrbias/control"
 identity tracker
 permissions tracker "tracker/tracks" "$OUTPUTS"
 identity replay
-permissions replay "$ALL_PLOTS $ALL_BATCHES tracker/tracks ssrbias/control" "$OUTPUTS"
+permissions replay "$ALL_PLOTS $ALL_BATCHES tracker/tracks ssr/adsb ssrbias/control" "$OUTPUTS"
 identity bridge
-permissions bridge "$ALL_PLOTS $ALL_BATCHES tracker/tracks" "$OUTPUTS"
+permissions bridge "$ALL_PLOTS $ALL_BATCHES tracker/tracks ssr/adsb" "$OUTPUTS"
+identity adsb-station
+permissions adsb-station "ssr/adsb" "ssrbias/status"
 for r in "${RADARS[@]}"; do
   identity "frontend-$r"
   permissions "frontend-$r" "ssr/plots/$r ssr/plot_batches/$r" "ssr/bias/$r ssrbias/status"
 done
-echo "test PKI in $DIR: CA, governance ($PROTECTION), roles ssrbiasd tracker replay bridge$(printf ' frontend-%s' "${RADARS[@]}")"
+echo "test PKI in $DIR: CA, governance ($PROTECTION), roles ssrbiasd tracker replay bridge adsb-station$(printf ' frontend-%s' "${RADARS[@]}")"

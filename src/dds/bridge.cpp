@@ -99,6 +99,7 @@ class Bridge {
     });
     feed_.SetIssueCallback([](const io::LineIssue& issue) { spdlog::warn("{}", issue.message); });
     feed_.SetForwardUnusable(true);  // CAT048 records that are no plot still reach the tracker
+    feed_.SetAdsbGeodeticOnly(true);  // CAT021 → ssr/adsb, geodetic: the daemon places it
   }
 
   BridgeStats Run(const std::function<void(const BridgeStats&)>& on_stats) {
@@ -181,6 +182,13 @@ class Bridge {
       for (msg::PlotBatch& b : pending_) b.plots().reserve(static_cast<std::size_t>(o_.batch));
     }
     track_writer_ = p.CreateWriter(p.Topic<msg::TrackStatePubSubType>(o_.config.dds.tracks_topic), kFrontendWriterProfile);
+    try {
+      adsb_writer_ = p.CreateWriter(p.Topic<msg::AdsbReportPubSubType>(o_.config.dds.adsb_topic), kFrontendWriterProfile);
+    } catch (const DdsError& e) {
+      // Permissions that predate the ADS-B topic: CAT021 is then not published (counted).
+      if (!o_.config.dds.security.enabled) throw;
+      spdlog::warn("{}: CAT021 not published ({})", o_.config.dds.adsb_topic, e.what());
+    }
     const fdds::StatusMask data = fdds::StatusMask::data_available();
     if (out_corrected && batching()) {
       auto on = [this](const msg::CorrectedPlotBatch& b) { EnqueueBatch(b); };
@@ -253,6 +261,9 @@ class Bridge {
           break;
         case io::AsterixFeed::Kind::kTrack:
           PublishTrack();
+          break;
+        case io::AsterixFeed::Kind::kAdsb:  // CAT021
+          PublishAdsb();
           break;
         case io::AsterixFeed::Kind::kForward:  // no plot (AsterixSkip): unchanged to the tracker
           ForwardUnchanged();
@@ -355,6 +366,14 @@ class Bridge {
     tm_.stream(0);
     tm_.seq(0);
     Write(track_writer_, &tm_, &in_.tracks_published);
+  }
+
+  void PublishAdsb() {
+    if (adsb_writer_ == nullptr || ToMsg(feed_.adsb(), &am_) != AdsbEdgeError::kNone) {
+      ++in_.publish_failures;
+      return;
+    }
+    Write(adsb_writer_, &am_, &in_.adsb_published);
   }
 
   // ---- out: the daemon's corrected plots and estimates
@@ -502,6 +521,8 @@ class Bridge {
   std::unique_ptr<Participant> participant_;
   std::vector<fdds::DataWriter*> plot_writers_;
   fdds::DataWriter* track_writer_ = nullptr;
+  fdds::DataWriter* adsb_writer_ = nullptr;
+  msg::AdsbReport am_;
   std::vector<fdds::DataReader*> readers_;
 };
 

@@ -3,6 +3,9 @@
 
 #include "ssrbias/io/text.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace ssrbias::dds {
 namespace {
 
@@ -113,6 +116,71 @@ void FromMsg(const msg::TrackState& in, AircraftRegistry* aircraft, TrackState* 
   out->vx_mps = in.vx_mps();
   out->vy_mps = in.vy_mps();
   out->aircraft = Intern(aircraft, View(in.track_id()), View(in.mode_s()), View(in.mode_3a()));
+}
+
+// ---- AdsbReport ---------------------------------------------------------------
+
+const char* ToString(AdsbEdgeError e) {
+  switch (e) {
+    case AdsbEdgeError::kNone: return "none";
+    case AdsbEdgeError::kNotFinite: return "adsb_not_finite";
+    case AdsbEdgeError::kLatLonRange: return "adsb_lat_lon_out_of_range";
+    case AdsbEdgeError::kAddress: return "adsb_bad_address";
+    case AdsbEdgeError::kQualityRange: return "adsb_quality_out_of_range";
+    case AdsbEdgeError::kExtraNotFinite: return "adsb_extra_not_finite";
+    case AdsbEdgeError::kNotPlaced: return "adsb_not_placed";
+    case AdsbEdgeError::kCount: break;
+  }
+  return "?";
+}
+
+namespace {
+bool NanOrFinite(double v) { return std::isnan(v) || std::isfinite(v); }
+}  // namespace
+
+AdsbEdgeError ToMsg(const io::AdsbRecord& r, msg::AdsbReport* out) {
+  out->stream(0);
+  out->seq(0);
+  out->time_s(r.report.time_s);
+  out->address(r.report.address);
+  out->lat_deg(r.lat_deg);
+  out->lon_deg(r.lon_deg);
+  out->geo_alt_m(r.geo_alt_m);
+  out->east_mps(r.east_mps);
+  out->north_mps(r.north_mps);
+  out->nacp(static_cast<std::int16_t>(std::clamp(r.report.nacp, -32768, 32767)));
+  out->nic(static_cast<std::int16_t>(std::clamp(r.report.nic, -32768, 32767)));
+  if (!(std::abs(r.lat_deg) <= 90.0 && std::abs(r.lon_deg) <= 180.0)) return AdsbEdgeError::kLatLonRange;
+  return AdsbEdgeError::kNone;
+}
+
+AdsbEdgeError FromMsg(const msg::AdsbReport& in, const io::GeodeticToPlane& to_plane, AdsbReport* out,
+                      io::AdsbRecord* extras) {
+  const double lat = in.lat_deg(), lon = in.lon_deg();
+  if (!std::isfinite(in.time_s()) || !std::isfinite(lat) || !std::isfinite(lon)) return AdsbEdgeError::kNotFinite;
+  if (!(std::abs(lat) <= 90.0 && std::abs(lon) <= 180.0)) return AdsbEdgeError::kLatLonRange;
+  if (in.address() == 0 || in.address() > 0xFFFFFFU) return AdsbEdgeError::kAddress;
+  if (in.nacp() < -1 || in.nacp() > 11 || in.nic() < -1 || in.nic() > 11) return AdsbEdgeError::kQualityRange;
+  if (!NanOrFinite(in.geo_alt_m()) || !NanOrFinite(in.east_mps()) || !NanOrFinite(in.north_mps())) {
+    return AdsbEdgeError::kExtraNotFinite;
+  }
+  Vec2 p;
+  if (!to_plane || !to_plane(lat, lon, &p) || !p.allFinite()) return AdsbEdgeError::kNotPlaced;
+  out->time_s = in.time_s();
+  out->address = in.address();
+  out->p = p;
+  out->nacp = in.nacp();
+  out->nic = in.nic();
+  if (extras != nullptr) {
+    extras->report = *out;
+    extras->line = 0;
+    extras->lat_deg = lat;
+    extras->lon_deg = lon;
+    extras->geo_alt_m = in.geo_alt_m();
+    extras->east_mps = in.east_mps();
+    extras->north_mps = in.north_mps();
+  }
+  return AdsbEdgeError::kNone;
 }
 
 // ---- CorrectedPlot -----------------------------------------------------------

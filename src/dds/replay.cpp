@@ -279,6 +279,11 @@ class ReplaySession {
     }
     plots_.emplace(io::CsvLineSource::OpenFile(options_.plots), cfg_.pipeline.network, &aircraft_);
     if (!options_.tracks.empty()) tracks_.emplace(io::CsvLineSource::OpenFile(options_.tracks), &aircraft_);
+    if (!options_.adsb.empty()) {
+      adsb_.emplace(io::CsvLineSource::OpenFile(options_.adsb), options_.geodetic_to_plane);
+      if (options_.on_issue) adsb_->SetIssueCallback(options_.on_issue);
+      adsb_pending_ = adsb_->Next(&adsb_next_);
+    }
     if (options_.on_issue) {
       plots_->SetIssueCallback(options_.on_issue);
       if (tracks_) tracks_->SetIssueCallback(options_.on_issue);
@@ -308,6 +313,7 @@ class ReplaySession {
   void OpenAsterix() {
     asterix_reader_.emplace(options_.asterix);
     feed_.emplace(&*asterix_reader_, cfg_.pipeline.network, &aircraft_);
+    feed_->SetAdsbGeodeticOnly(true);  // CAT021 goes on the wire geodetic: the daemon places it
     if (options_.on_issue) feed_->SetIssueCallback(options_.on_issue);
     std::array<bool, io::kPlotColumnCount> present{};
     present.fill(true);
@@ -338,6 +344,9 @@ class ReplaySession {
         (tracks_ || feed_) ? p.CreateWriter(p.Topic<msg::TrackStatePubSubType>(cfg_.dds.tracks_topic), kInputWriterProfile)
                 : nullptr;
     control_writer_ = p.CreateWriter(p.Topic<msg::StreamControlPubSubType>(cfg_.dds.control_topic), kControlWriterProfile);
+    if (adsb_ || feed_) {
+      adsb_writer_ = p.CreateWriter(p.Topic<msg::AdsbReportPubSubType>(cfg_.dds.adsb_topic), kInputWriterProfile);
+    }
 
     Recording& rec = *rec_;
     listeners_.push_back(MakeListener<msg::ServiceStatus>([&rec](const msg::ServiceStatus& s) { rec.OnStatus(s); }));
@@ -386,6 +395,9 @@ class ReplaySession {
     }
     if (track_writer_ != nullptr && !WaitForReaders(track_writer_, 1, match_timeout, stop_)) {
       throw NoDaemon(cfg_.dds.tracks_topic);
+    }
+    if (adsb_writer_ != nullptr && !WaitForReaders(adsb_writer_, 1, match_timeout, stop_)) {
+      throw NoDaemon(cfg_.dds.adsb_topic);
     }
     if (!WaitForReaders(control_writer_, 1, match_timeout, stop_)) throw NoDaemon(cfg_.dds.control_topic);
     for (std::size_t i = 0; i < readers_.size(); ++i) {
@@ -561,6 +573,42 @@ class ReplaySession {
     }
   }
 
+  // An ADS-B report, geodetic on the wire (a plane-only CSV report is put back
+  // on WGS-84 through the plane's inverse), in the one sequence.
+  void PublishAdsb(const io::AdsbRecord& in) {
+    io::AdsbRecord r = in;
+    if (!(std::isfinite(r.lat_deg) && std::isfinite(r.lon_deg))) {
+      if (!options_.plane_to_geodetic || !options_.plane_to_geodetic(r.report.p, &r.lat_deg, &r.lon_deg)) {
+        if (result_.adsb_not_published++ == 0) {
+          spdlog::error("{}: ADS-B reports in x_m,y_m cannot be published: the topic carries WGS-84, and "
+                        "system.projection flat without system.origin has no geodetic anchor (reports skipped)",
+                        options_.adsb);
+        }
+        return;
+      }
+    }
+    if (batching()) FlushBatchesBefore(r.report.time_s);
+    Pace(r.report.time_s);
+    Announce();
+    if (ToMsg(r, &am_) != AdsbEdgeError::kNone) {
+      ++result_.adsb_not_published;
+      return;
+    }
+    am_.stream(result_.stream);
+    am_.seq(++seq_);
+    Write(adsb_writer_, &am_);
+    ++result_.adsb_published;
+  }
+
+  // The offline run's read-ahead (io/offline.cpp): reports up to a plot's
+  // time + max_gap_s go in before it.
+  void PublishAdsbUpTo(double t) {
+    while (adsb_pending_ && adsb_next_.report.time_s <= t) {
+      PublishAdsb(adsb_next_);
+      adsb_pending_ = adsb_->Next(&adsb_next_);
+    }
+  }
+
   void PublishPlot(const io::PlotRecord& record) {
     const auto& text = record.text;
     Identity id{std::string(text[static_cast<int>(io::PlotColumn::kTrackId)]),
@@ -606,8 +654,13 @@ class ReplaySession {
       if (kind == io::TimeMerge::Kind::kTrack) {
         PublishTrack(merge.track());
       } else {
+        if (adsb_) PublishAdsbUpTo(merge.plot().plot.time_s + AdsbOptions{}.max_gap_s);
         PublishPlot(merge.plot());
       }
+    }
+    if (adsb_) {
+      PublishAdsbUpTo(std::numeric_limits<double>::infinity());
+      if (!adsb_->read_error().empty()) throw io::IoError(adsb_->read_error());
     }
     if (!plots_->read_error().empty()) throw io::IoError(plots_->read_error());
     if (tracks_ && !tracks_->read_error().empty()) throw io::IoError(tracks_->read_error());
@@ -620,6 +673,8 @@ class ReplaySession {
     for (io::AsterixFeed::Kind kind; !stopped() && (kind = feed_->Next()) != io::AsterixFeed::Kind::kEnd;) {
       if (kind == io::AsterixFeed::Kind::kTrack) {
         PublishTrack(feed_->track().record);
+      } else if (kind == io::AsterixFeed::Kind::kAdsb) {
+        PublishAdsb(feed_->adsb());
       } else if (kind == io::AsterixFeed::Kind::kPlot) {
         ++result_.plot_file.data_lines;
         if (!feed_->plot().use_for_estimation) {  // SIM/TST: offline keeps it out of the pipeline
@@ -639,6 +694,7 @@ class ReplaySession {
     const eprosima::fastrtps::Duration_t ack_timeout(static_cast<std::int32_t>(options_.finish_timeout_s), 0);
     for (auto* w : plot_writers_) w->wait_for_acknowledgments(ack_timeout);
     if (track_writer_ != nullptr) track_writer_->wait_for_acknowledgments(ack_timeout);
+    if (adsb_writer_ != nullptr) adsb_writer_->wait_for_acknowledgments(ack_timeout);
     result_.publish_seconds = std::chrono::duration<double>(Clock::now() - publish_started_).count();
     msg::StreamControl end;
     end.kind(msg::CONTROL_END_OF_STREAM);
@@ -805,6 +861,9 @@ class ReplaySession {
   std::optional<io::TrackCsvReader> tracks_;
   std::optional<io::asterix::Reader> asterix_reader_;  // --asterix instead of plots_/tracks_
   std::optional<io::AsterixFeed> feed_;
+  std::optional<io::AdsbCsvReader> adsb_;
+  io::AdsbRecord adsb_next_;
+  bool adsb_pending_ = false;
   std::optional<io::EstimatesCsvWriter> estimates_;
   std::optional<io::CorrectedCsvWriter> corrected_;
 
@@ -816,6 +875,7 @@ class ReplaySession {
   std::vector<fdds::DataWriter*> plot_writers_;
   fdds::DataWriter* track_writer_ = nullptr;
   fdds::DataWriter* control_writer_ = nullptr;
+  fdds::DataWriter* adsb_writer_ = nullptr;
   std::vector<fdds::DataReader*> readers_;  // each must match the daemon's writer
   std::vector<std::string> reader_topics_;
   std::int64_t blocks_before_ = 0;
@@ -831,6 +891,7 @@ class ReplaySession {
                          : options_.speed > 0       ? 0.5
                                                     : std::numeric_limits<double>::infinity();
   msg::TrackState tm_;
+  msg::AdsbReport am_;
   msg::StreamControl intern_;
   std::size_t announced_ = 0;
   bool paced_ = false;

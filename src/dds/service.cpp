@@ -46,7 +46,7 @@ using Clock = std::chrono::steady_clock;
 using ReturnCode = eprosima::fastrtps::types::ReturnCode_t;
 
 struct InputEvent {
-  std::variant<msg::Plot, msg::TrackState, msg::StreamControl> sample;
+  std::variant<msg::Plot, msg::TrackState, msg::StreamControl, msg::AdsbReport> sample;
   RadarIndex radar = -1;  ///< radar of the topic a plot came on
   Clock::time_point received{};  ///< taken by the listener (metrics: queue and total latency)
 };
@@ -91,6 +91,7 @@ enum LogKey : int {
   kLogWriteFail,
   kLogShed,
   kLogRefused,
+  kLogAdsb = 32,                      // + AdsbEdgeError
   kLogDroppedLane = 40,               // + lane (radar), modulo the limiter's table
 };
 
@@ -215,6 +216,8 @@ struct Service::Impl {
     } else if constexpr (std::is_same_v<Msg, msg::TrackState>) {
       tracks_received.fetch_add(1, std::memory_order_relaxed);
       metrics.TrackReceived();
+    } else if constexpr (std::is_same_v<Msg, msg::AdsbReport>) {
+      adsb_received.fetch_add(1, std::memory_order_relaxed);
     }
     // Each radar's plots have their own lane; tracks and control share the last.
     const std::size_t lane = e.radar >= 0 ? static_cast<std::size_t>(e.radar) : queue.lanes() - 1;
@@ -233,6 +236,7 @@ struct Service::Impl {
   bool RefuseReplayed(std::uint32_t stream);
   void LogDrops();
   void ProcessTrack(const msg::TrackState& m);
+  void ProcessAdsb(const msg::AdsbReport& m);
   void HandleControl(const msg::StreamControl& c);
   void StartStream(std::uint32_t stream);
   void Pump(Clock::time_point now);
@@ -277,6 +281,8 @@ struct Service::Impl {
       streams_finished{0};
   std::atomic<bool> dropped_pending{false};
   std::atomic<std::int64_t> replay_refused{0};
+  std::atomic<std::int64_t> adsb_received{0}, adsb_invalid{0}, adsb_accepted{0};
+  std::array<std::atomic<std::int64_t>, static_cast<int>(AdsbEdgeError::kCount)> adsb_invalid_by_reason{};
   std::atomic<std::int64_t> batches_received{0}, batches_out{0};
 
   // Replay isolation (dds.mode) and overload shedding (processing thread).
@@ -310,6 +316,7 @@ struct Service::Impl {
   std::vector<std::unique_ptr<BatchListener>> batch_listeners;
   std::unique_ptr<InputListener<msg::TrackState>> track_listener;
   std::unique_ptr<InputListener<msg::StreamControl>> control_listener;
+  std::unique_ptr<InputListener<msg::AdsbReport>> adsb_listener;
   std::vector<std::unique_ptr<OutputListener>> output_listeners;
   std::unique_ptr<Participant> participant;
   fdds::DataWriter* corrected_writer = nullptr;
@@ -421,6 +428,17 @@ Service::Impl::Impl(ServiceOptions o)
   track_listener = std::make_unique<InputListener<msg::TrackState>>(this, -1, cfg.dds.tracks_topic);
   readers.push_back(p.CreateReader(p.Topic<msg::TrackStatePubSubType>(cfg.dds.tracks_topic),
                                    kInputReaderProfile, track_listener.get(), reader_mask));
+  adsb_listener = std::make_unique<InputListener<msg::AdsbReport>>(this, -1, cfg.dds.adsb_topic);
+  try {
+    readers.push_back(p.CreateReader(p.Topic<msg::AdsbReportPubSubType>(cfg.dds.adsb_topic), kInputReaderProfile,
+                                     adsb_listener.get(), reader_mask));
+  } catch (const DdsError& e) {
+    // A site's DDS Security permissions that predate the ADS-B topic (issue 13)
+    // must not stop the service: ADS-B input is off, and the log says why.
+    if (!cfg.dds.security.enabled) throw;
+    spdlog::warn("{}: ADS-B input off ({}); grant ssrbiasd subscribe on it to use ADS-B", cfg.dds.adsb_topic,
+                 e.what());
+  }
   control_listener = std::make_unique<InputListener<msg::StreamControl>>(this, -1, cfg.dds.control_topic);
   readers.push_back(p.CreateReader(p.Topic<msg::StreamControlPubSubType>(cfg.dds.control_topic),
                                    kControlReaderProfile, control_listener.get(), reader_mask));
@@ -529,6 +547,12 @@ void Service::Impl::Dispatch(const InputEvent& e) {
       ProcessTrack(*track);
     } else if (!RefuseReplayed(track->stream())) {
       Sequenced(e, track->stream(), track->seq());
+    }
+  } else if (const auto* adsb = std::get_if<msg::AdsbReport>(&e.sample)) {
+    if (adsb->seq() == 0) {
+      ProcessAdsb(*adsb);
+    } else if (!RefuseReplayed(adsb->stream())) {
+      Sequenced(e, adsb->stream(), adsb->seq());
     }
   } else {
     const auto& c = std::get<msg::StreamControl>(e.sample);
@@ -669,6 +693,8 @@ void Service::Impl::Process(const InputEvent& e) {
     ProcessPlot(*plot, e.radar, e.received, false);
   } else if (const auto* track = std::get_if<msg::TrackState>(&e.sample)) {
     ProcessTrack(*track);
+  } else if (const auto* adsb = std::get_if<msg::AdsbReport>(&e.sample)) {
+    ProcessAdsb(*adsb);
   } else if (const auto* c = std::get_if<msg::StreamControl>(&e.sample)) {
     // The offline readers' numbering of aircraft (idl: CONTROL_INTERN).
     if (c->kind() == msg::CONTROL_INTERN) pipeline.aircraft().Intern(c->identity().to_string());
@@ -813,6 +839,32 @@ void Service::Impl::HandleBlockReports() {
   }
 }
 
+// ADS-B (issue 13): checked and placed on the system plane at the edge; a bad
+// sample is counted by reason, logged (rate-limited) and never reaches the core.
+void Service::Impl::ProcessAdsb(const msg::AdsbReport& m) {
+  AdsbReport report;
+  const AdsbEdgeError e = FromMsg(m, opt.geodetic_to_plane, &report);
+  if (e != AdsbEdgeError::kNone) {
+    adsb_invalid.fetch_add(1, std::memory_order_relaxed);
+    adsb_invalid_by_reason[static_cast<std::size_t>(e)].fetch_add(1, std::memory_order_relaxed);
+    std::int64_t suppressed = 0;
+    if (limiter.Allow(kLogAdsb + static_cast<int>(e), &suppressed)) {
+      spdlog::warn("{}: ADS-B report refused ({}): address {:06X}, t={}, lat/lon {}/{}, nacp {}, nic {}{} "
+                   "({} similar suppressed)",
+                   cfg.dds.adsb_topic, ToString(e), m.address(), m.time_s(), m.lat_deg(), m.lon_deg(), m.nacp(),
+                   m.nic(),
+                   e == AdsbEdgeError::kNotPlaced && !opt.geodetic_to_plane
+                       ? ": no geodetic -> plane function (system.projection flat without system.origin)"
+                       : "",
+                   suppressed);
+    }
+    return;
+  }
+  adsb_accepted.fetch_add(1, std::memory_order_relaxed);
+  // The core's entry point (Pipeline::OnAdsb, issue 13) takes it from here.
+  (void)report;
+}
+
 void Service::Impl::ProcessTrack(const msg::TrackState& m) {
   TrackState track;
   FromMsg(m, &pipeline.aircraft(), &track);
@@ -909,6 +961,8 @@ void Service::Impl::PublishStatus(bool end_of_stream) {
   s.replay_mode(replay_mode);
   s.plots_shed(n.plots_shed);
   s.replay_refused(replay_refused.load());
+  s.adsb_in(adsb_received.load());
+  s.adsb_invalid(adsb_invalid.load());
   const SecurityCounts sec = SecurityCountsNow();
   s.participants_rejected(sec.participants_rejected);
   s.security_denied(sec.denied);
@@ -968,10 +1022,10 @@ void Service::Impl::StatusLine(Clock::time_point now) {
   last_status_at = now;
   last_status_plots = n.plots_in;
   std::string line = fmt::format(
-      "status: plots in {} out {} ({:.0f}/s) rejected {} pairs {} blocks {} tracks {} | dropped {} "
+      "status: plots in {} out {} ({:.0f}/s) rejected {} pairs {} blocks {} tracks {} adsb {} (refused {}) | dropped {} "
       "invalid {} gaps {} | max process {:.3f} ms write {:.3f} ms",
-      n.plots_in, plots_out.load(), rate, n.plots_rejected(), n.pairs, n.blocks, n.tracks_in,
-      queue.dropped(), invalid.load(), gaps.load(),
+      n.plots_in, plots_out.load(), rate, n.plots_rejected(), n.pairs, n.blocks, n.tracks_in, adsb_received.load(),
+      adsb_invalid.load(), queue.dropped(), invalid.load(), gaps.load(),
       std::chrono::duration<double, std::milli>(period_process_max).count(),
       std::chrono::duration<double, std::milli>(period_write_max).count());
   period_process_max = Clock::duration::zero();
@@ -1050,6 +1104,9 @@ ServiceStats Service::stats() const {
   s.late_samples = m.late.load();
   s.streams_finished = m.streams_finished.load();
   s.replay_refused = m.replay_refused.load();
+  s.adsb_received = m.adsb_received.load();
+  s.adsb_invalid = m.adsb_invalid.load();
+  s.adsb_accepted = m.adsb_accepted.load();
   const SecurityCounts sec = SecurityCountsNow();
   s.participants_rejected = sec.participants_rejected;
   s.security_denied = sec.denied;

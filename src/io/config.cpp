@@ -710,6 +710,7 @@ const Table<DdsConfig>& DdsTable() {
        },
        [](const D& d, const Context&) { return Quoted(d.plots_topic_prefix); }},
       StringKey("tracks_topic", &D::tracks_topic, true),
+      StringKey("adsb_topic", &D::adsb_topic, true),
       StringKey("corrected_topic", &D::corrected_topic, true),
       StringKey("plot_batches_topic_prefix", &D::plot_batches_topic_prefix, true),
       StringKey("corrected_batches_topic", &D::corrected_batches_topic, true),

@@ -37,6 +37,67 @@ Msg CdrRoundTrip(const Msg& in) {
   return out;
 }
 
+TEST(DdsMapping, AdsbReportRoundTripsAndEveryBadSampleIsRefused) {
+  const io::GeodeticToPlane plane = [](double lat, double lon, Vec2* p) {
+    *p = Vec2(lon * 1e5, lat * 1e5);  // a stand-in projection
+    return std::abs(lat) < 89.0;
+  };
+  io::AdsbRecord r;
+  r.report.time_s = 43210.125;
+  r.report.address = 0x3C4A5B;
+  r.report.nacp = 9;
+  r.report.nic = 8;
+  r.lat_deg = 40.41;
+  r.lon_deg = -3.71;
+  r.geo_alt_m = 10668.0;
+  r.east_mps = 120.5;
+  r.north_mps = kNaN;
+  msg::AdsbReport m;
+  ASSERT_EQ(ToMsg(r, &m), AdsbEdgeError::kNone);
+  m.seq(17);
+  const msg::AdsbReport wire = CdrRoundTrip<msg::AdsbReportPubSubType>(m);
+  EXPECT_EQ(wire.seq(), 17U);
+  AdsbReport back;
+  io::AdsbRecord extras;
+  ASSERT_EQ(FromMsg(wire, plane, &back, &extras), AdsbEdgeError::kNone);
+  EXPECT_EQ(back.time_s, r.report.time_s);
+  EXPECT_EQ(back.address, r.report.address);
+  EXPECT_EQ(back.nacp, 9);
+  EXPECT_EQ(back.nic, 8);
+  EXPECT_EQ(back.p, Vec2(-3.71 * 1e5, 40.41 * 1e5));
+  EXPECT_EQ(extras.lat_deg, 40.41);
+  EXPECT_EQ(extras.geo_alt_m, 10668.0);
+  EXPECT_EQ(extras.east_mps, 120.5);
+  EXPECT_TRUE(std::isnan(extras.north_mps));
+  // A record without a geodetic position cannot be sent.
+  io::AdsbRecord plane_only = r;
+  plane_only.lat_deg = kNaN;
+  EXPECT_EQ(ToMsg(plane_only, &m), AdsbEdgeError::kLatLonRange);
+  // Each refusal at the daemon's edge.
+  auto refused = [&](auto edit) {
+    msg::AdsbReport bad = wire;
+    edit(&bad);
+    AdsbReport out;
+    return FromMsg(bad, plane, &out);
+  };
+  EXPECT_EQ(refused([](msg::AdsbReport* b) { b->time_s(kNaN); }), AdsbEdgeError::kNotFinite);
+  EXPECT_EQ(refused([](msg::AdsbReport* b) { b->lat_deg(kNaN); }), AdsbEdgeError::kNotFinite);
+  EXPECT_EQ(refused([](msg::AdsbReport* b) { b->lon_deg(INFINITY); }), AdsbEdgeError::kNotFinite);
+  EXPECT_EQ(refused([](msg::AdsbReport* b) { b->lat_deg(90.5); }), AdsbEdgeError::kLatLonRange);
+  EXPECT_EQ(refused([](msg::AdsbReport* b) { b->lon_deg(-180.5); }), AdsbEdgeError::kLatLonRange);
+  EXPECT_EQ(refused([](msg::AdsbReport* b) { b->address(0x1000000); }), AdsbEdgeError::kAddress);
+  EXPECT_EQ(refused([](msg::AdsbReport* b) { b->address(0); }), AdsbEdgeError::kAddress);
+  EXPECT_EQ(refused([](msg::AdsbReport* b) { b->nacp(12); }), AdsbEdgeError::kQualityRange);
+  EXPECT_EQ(refused([](msg::AdsbReport* b) { b->nic(-2); }), AdsbEdgeError::kQualityRange);
+  EXPECT_EQ(refused([](msg::AdsbReport* b) { b->geo_alt_m(INFINITY); }), AdsbEdgeError::kExtraNotFinite);
+  EXPECT_EQ(refused([](msg::AdsbReport* b) { b->lat_deg(89.5); }), AdsbEdgeError::kNotPlaced);
+  AdsbReport out;
+  EXPECT_EQ(FromMsg(wire, io::GeodeticToPlane{}, &out), AdsbEdgeError::kNotPlaced);
+  for (int e = 0; e < static_cast<int>(AdsbEdgeError::kCount); ++e) {
+    EXPECT_STRNE(ToString(static_cast<AdsbEdgeError>(e)), "?");
+  }
+}
+
 TEST(DdsMapping, PlotRoundTripKeepsEveryField) {
   const NetworkOptions net = TwoRadars();
   AircraftRegistry reg;

@@ -48,6 +48,18 @@ if(TARGET ssrbiasd AND TARGET ssrbias-replay AND SSRBIAS_PYTHON)
   set_tests_properties(dds.loopback_daemon_replay PROPERTIES
     RUN_SERIAL TRUE TIMEOUT 300 LABELS "dds;integration")
 
+  # ADS-B over DDS (issue 13): ssr/adsb from ssrbias-replay --dds --adsb and
+  # --asterix (CAT021); flat without system.origin: every report refused, counted.
+  if(TARGET ssrbias-sim AND TARGET ssrbias_geo)
+    add_test(NAME dds.adsb_topic_loopback
+      COMMAND ${SSRBIAS_PYTHON} ${SSRBIAS_DDS_TEST_DIR}/adsb_dds_test.py
+        --daemon $<TARGET_FILE:ssrbiasd> --replay $<TARGET_FILE:ssrbias-replay> --sim $<TARGET_FILE:ssrbias-sim>
+        --scenario ${PROJECT_SOURCE_DIR}/config/scenarios/paper_2radar.yaml
+        --profiles ${PROJECT_SOURCE_DIR}/config/dds_profiles_loopback.xml
+        --work ${CMAKE_CURRENT_BINARY_DIR}/dds_adsb)
+    set_tests_properties(dds.adsb_topic_loopback PROPERTIES RUN_SERIAL TRUE TIMEOUT 180 LABELS "dds;integration")
+  endif()
+
   # A bad config or profile is refused at start-up: one line, exit 2.
   add_test(NAME dds.daemon_refuses_bad_profile
     COMMAND ${SSRBIAS_PYTHON} ${SSRBIAS_DDS_TEST_DIR}/dds_loopback_test.py

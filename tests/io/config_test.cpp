@@ -133,6 +133,7 @@ dds:
   shed_backlog_s: 0.5
   plots_topic_prefix: a/
   tracks_topic: b
+  adsb_topic: ads/b
   corrected_topic: c
   bias_topic_prefix: d/
 state:
@@ -210,6 +211,7 @@ logging:
   EXPECT_EQ(c.dds.shed_backlog_s, 0.5);
   EXPECT_EQ(c.dds.plots_topic_prefix, "a/");
   EXPECT_EQ(c.dds.tracks_topic, "b");
+  EXPECT_EQ(c.dds.adsb_topic, "ads/b");
   EXPECT_EQ(c.dds.corrected_topic, "c");
   EXPECT_EQ(c.dds.bias_topic_prefix, "d/");
   EXPECT_EQ(c.state.checkpoint, "/tmp/state");
@@ -579,6 +581,7 @@ const Rejection kRejections[] = {
     {"security_path_list", WithSection("dds:\n  security: {identity_ca: ca.pem, certificate: c.pem, private_key: c.key, permissions_ca: ca.pem, governance: g.p7s, permissions: [a]}\n"), "dds.security.permissions = (a list): must be a string"},
     {"profiles_file_null", WithSection("dds: {profiles_file: }\n"), "dds.profiles_file = (empty): must be a string"},
     {"tracks_topic_list", WithSection("dds: {tracks_topic: [a]}\n"), "dds.tracks_topic = (a list): must be a string"},
+    {"adsb_topic_empty", WithSection("dds: {adsb_topic: \"\"}\n"), "dds.adsb_topic = \"\": must not be empty"},
     {"checkpoint_map", WithSection("state: {checkpoint: {a: 1}}\n"), "state.checkpoint = (a mapping): must be a string"},
     {"bad_log_level", WithSection("logging: {level: verbose}\n"), "logging.level = verbose: must be one of trace|debug|info|warn|error|critical|off"},
     // Issue 9 §3: nonsense that used to be accepted (exit 0, no estimate or silent overflow).

@@ -8,7 +8,8 @@
 //       of configured SAC/SIC → one PlotBatch per data block and radar on
 //       `ssr/plot_batches/<radar>` (batch > 0, the default; or one Plot per
 //       plot on `ssr/plots/<radar>`), CAT062 tracks →
-//       `tracker/tracks`, as live samples (stream 0: the daemon processes
+//       `tracker/tracks`, CAT021 ADS-B reports → `ssr/adsb` (AdsbReport,
+//       geodetic: dds.adsb_topic), as live samples (stream 0: the daemon processes
 //       them in arrival order). The azimuth travels as the decoded degrees, so
 //       the daemon's deg → rad gives the offline --asterix run's bits.
 //  out (optional): `tracker/corrected_plot_batches` (batch > 0; else
@@ -67,6 +68,7 @@ struct BridgeStats {
   std::uint64_t plots_published = 0;
   std::uint64_t batches_published = 0;     ///< PlotBatch samples (batch > 0)
   std::uint64_t tracks_published = 0;
+  std::uint64_t adsb_published = 0;         ///< CAT021 → ssr/adsb
   std::uint64_t records_not_published = 0;  ///< no plot/track (AsterixSkip), other categories, SIM/TST
   std::uint64_t records_forwarded = 0;      ///< of those, CAT048 sent to the corrected output unchanged
   std::uint64_t publish_failures = 0;

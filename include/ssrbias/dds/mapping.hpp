@@ -13,6 +13,7 @@
 #include "ssrbias/core/options.hpp"
 #include "ssrbias/core/pipeline.hpp"
 #include "ssrbias/core/types.hpp"
+#include "ssrbias/io/adsb_csv.hpp"
 
 #include "ssrbias_msgs.h"
 
@@ -66,6 +67,31 @@ EdgeError ToMsg(const TrackState& track, const Identity& identity, msg::TrackSta
 /// Wire → core; interns the identity (an empty identity gives kNoAircraft,
 /// which the Pipeline counts as a rejected track).
 void FromMsg(const msg::TrackState& in, AircraftRegistry* aircraft, TrackState* out);
+
+// ---- AdsbReport ---------------------------------------------------------------
+
+/// Why an AdsbReport sample is refused at the edge (counted and logged by the
+/// daemon; never reaches the core).
+enum class AdsbEdgeError : int {
+  kNone = 0,
+  kNotFinite,       ///< time, latitude or longitude NaN/inf
+  kLatLonRange,     ///< |lat| > 90 or |lon| > 180
+  kAddress,         ///< address 0 or beyond 24 bits
+  kQualityRange,    ///< nacp or nic outside [-1, 11]
+  kExtraNotFinite,  ///< geo_alt_m / east_mps / north_mps infinite (NaN = absent is fine)
+  kNotPlaced,       ///< the daemon's geodetic → plane function refused the position (or there is none)
+  kCount
+};
+const char* ToString(AdsbEdgeError e);
+
+/// ADS-B record (io/adsb_csv.hpp: geodetic position in lat_deg/lon_deg) → wire.
+/// kLatLonRange when the record has no geodetic position (a plane-only report:
+/// the caller converts it first).
+AdsbEdgeError ToMsg(const io::AdsbRecord& record, msg::AdsbReport* out);
+/// Wire → core report, checked (AdsbEdgeError), placed on the system plane by
+/// `to_plane` (empty: kNotPlaced). *extras (optional) gets the record.
+AdsbEdgeError FromMsg(const msg::AdsbReport& in, const io::GeodeticToPlane& to_plane, AdsbReport* out,
+                      io::AdsbRecord* extras = nullptr);
 
 // ---- CorrectedPlot -----------------------------------------------------------
 

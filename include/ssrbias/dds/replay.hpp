@@ -39,11 +39,13 @@
 // No Fast DDS header here: apps/replay_dds.cpp needs none.
 #pragma once
 
+#include "ssrbias/io/adsb_csv.hpp"
 #include "ssrbias/io/config.hpp"
 #include "ssrbias/io/csv_reader.hpp"
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <stdexcept>
 #include <string>
 
@@ -59,6 +61,17 @@ struct ReplayDdsOptions {
   /// keeps out of the pipeline, are not published (the corrected file shows
   /// them as measured, as offline).
   std::string asterix;
+  /// ADS-B reports (io::AdsbCsvReader) published on dds.adsb_topic, geodetic,
+  /// numbered in the same sequence: before each plot, the reports up to its
+  /// time + AdsbOptions::max_gap_s (the offline run's read-ahead), the rest
+  /// after the last plot. With `asterix`, its CAT021 records are published
+  /// instead, in recording order.
+  std::string adsb;
+  /// lat_deg,lon_deg ADS-B files → plane (the reader checks them with it), and
+  /// x_m,y_m files → geodetic for the wire: the plane of system.origin
+  /// (apps/plane_projection.hpp). Empty: such files cannot be published.
+  io::GeodeticToPlane geodetic_to_plane;
+  std::function<bool(const Vec2& p, double* lat_deg, double* lon_deg)> plane_to_geodetic;
   std::string summary;    ///< outputs, "" = not written; any of them turns recording on
   std::string estimates;
   std::string corrected;
@@ -85,6 +98,8 @@ struct ReplayDdsResult {
   std::uint32_t stream = 0;
   std::uint64_t plots_published = 0;
   std::uint64_t tracks_published = 0;
+  std::uint64_t adsb_published = 0;
+  std::uint64_t adsb_not_published = 0;     ///< a plane-only report without plane_to_geodetic
   std::uint64_t plots_not_published = 0;
   std::uint64_t batches_published = 0;      ///< PlotBatch samples (batch > 0)    ///< --asterix: SIM/TST reports (offline keeps them out too)
   bool recorded = false;                    ///< outputs were recorded

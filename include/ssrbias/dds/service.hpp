@@ -2,7 +2,8 @@
 // the core Pipeline in the middle, Fast DDS out.
 //
 //   ssr/plots/<radar> ──┐  listeners only enqueue     one processing thread
-//   tracker/tracks ─────┼─▶ (bounded, drop-and-count) ─▶ owns the Pipeline ─┬─▶ tracker/corrected_plots
+//   tracker/tracks ─────┤
+//   ssr/adsb ───────────┼─▶ (bounded, drop-and-count) ─▶ owns the Pipeline ─┬─▶ tracker/corrected_plots
 //   ssrbias/control ────┘                                                  ├─▶ ssr/bias/<radar> (per block)
 //                                                                          └─▶ ssrbias/status
 //
@@ -13,6 +14,7 @@
 #pragma once
 
 #include "ssrbias/core/projection.hpp"
+#include "ssrbias/io/adsb_csv.hpp"
 #include "ssrbias/io/config.hpp"
 #include "ssrbias/ops/metrics.hpp"
 
@@ -29,6 +31,10 @@ struct ServiceOptions {
   /// system.projection wgs84: the plane projection the application made with
   /// the geo layer (as ssrbias-replay does); null = the core's flat one.
   std::shared_ptr<const PlaneProjection> projection;
+  /// Geodetic (ADS-B, dds.adsb_topic) → system plane: the geo layer's plane
+  /// (wgs84, or flat with system.origin). Empty: every ADS-B report is
+  /// refused as adsb_not_placed (counted, logged).
+  io::GeodeticToPlane geodetic_to_plane;
   /// Re-sequencing window of a replayed stream, in samples.
   std::size_t reorder_capacity = 16384;
   /// A missing seq of a replayed stream is given up after this long (wall clock).
@@ -55,6 +61,9 @@ struct ServiceStats {
   std::int64_t late_samples = 0;     ///< replayed samples older than the reorder window
   std::int64_t streams_finished = 0; ///< END_OF_STREAM handled
   std::int64_t replay_refused = 0;   ///< live mode: replayed samples refused (replay isolation)
+  std::int64_t adsb_received = 0;    ///< AdsbReport samples taken
+  std::int64_t adsb_invalid = 0;     ///< refused at the edge (AdsbEdgeError): never reach the core
+  std::int64_t adsb_accepted = 0;    ///< checked and placed, handed to the pipeline
   std::int64_t participants_rejected = 0;  ///< dds.security: remote participants that failed authentication
   std::int64_t security_denied = 0;        ///< dds.security: refusals logged by the security plugins
 };

@@ -75,6 +75,7 @@ struct DdsConfig {
   std::string participant_profile = "ssrbias_participant";
   std::string plots_topic_prefix = "ssr/plots/";
   std::string tracks_topic = "tracker/tracks";
+  std::string adsb_topic = "ssr/adsb";  ///< AdsbReport, ADS-B ground station (or a bridge) -> daemon
   std::string corrected_topic = "tracker/corrected_plots";
   std::string plot_batches_topic_prefix = "ssr/plot_batches/";        ///< PlotBatch, front-end -> daemon
   std::string corrected_batches_topic = "tracker/corrected_plot_batches";  ///< CorrectedPlotBatch

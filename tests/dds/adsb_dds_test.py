@@ -1,0 +1,136 @@
+#!/usr/bin/python3
+"""ADS-B over DDS (issue 13): the ssr/adsb topic, loopback only.
+
+The daemon and the replay use config/dds_profiles_loopback.xml on a random
+test domain; teardown stops every process started here and runs
+`fastdds shm clean` (helpers of dds_loopback_test.py).
+
+1. ssrbias-replay --dds --adsb A.csv publishes every ADS-B report of the
+   file (flat scenario: x_m,y_m put back on WGS-84 through system.origin),
+   and the daemon takes them all and refuses none (its status line: adsb N
+   (refused 0)); the run's estimates stay the offline run's (the ADS-B input
+   does not disturb the plots' sequence).
+2. ssrbias-replay --dds --asterix REC (CAT048 + CAT062 + CAT021, written by
+   ssrbias-sim --adsb --asterix): every CAT021 report is published too.
+3. A daemon whose config is flat without system.origin refuses every report
+   as adsb_not_placed: counted (refused N), one log line per period, the
+   plots are served as before.
+"""
+import argparse
+import json
+import os
+import random
+import re
+import shutil
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import dds_loopback_test as lt  # noqa: E402
+
+
+def daemon_adsb(text):
+    counts = re.findall(r"adsb (\d+) \(refused (\d+)\)", text)
+    if not counts:
+        lt.fail("no adsb counts in the daemon's status lines:\n" + text[-2000:])
+    return int(counts[-1][0]), int(counts[-1][1])
+
+
+def replay_field(stdout, key):
+    m = re.search(r"\b%s (\d+)" % key, stdout)
+    if not m:
+        lt.fail("no %s in the replay's line:\n%s" % (key, stdout))
+    return int(m.group(1))
+
+
+def wait_for_status(d, n, timeout=10.0):
+    deadline = time.time() + timeout
+    while time.time() < deadline:
+        got = re.findall(r"adsb (\d+) \(refused (\d+)\)", d.text())
+        if got and int(got[-1][0]) >= n:
+            return
+        time.sleep(0.2)
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    for a in ("--daemon", "--replay", "--sim", "--scenario", "--profiles", "--work"):
+        ap.add_argument(a, required=True)
+    ap.add_argument("--domain", type=int, default=0)
+    args = ap.parse_args()
+    args.profiles = os.path.realpath(args.profiles)
+    domain = args.domain or random.SystemRandom().randint(100, 230)
+    lt.log("DDS domain %d" % domain)
+    shutil.rmtree(args.work, ignore_errors=True)
+    os.makedirs(args.work)
+    w = lambda f: os.path.join(args.work, f)
+    env = dict(os.environ)
+    env["FASTRTPS_DEFAULT_PROFILES_FILE"] = args.profiles
+    try:
+        lt.run([args.sim, "--scenario", args.scenario, "--out", w("data"), "--adsb", w("data/adsb.csv"),
+                "--asterix", w("data/run.ast")], env)
+        n_adsb = sum(1 for _ in open(w("data/adsb.csv"))) - 1
+        cfg = w("config.yaml")
+        lt.write_config(w("data/config.yaml"), cfg, domain, args.profiles)
+        inputs = ["--config", cfg, "--plots", w("data/plots.csv"), "--tracks", w("data/tracks.csv")]
+        lt.run([args.replay] + inputs + ["--summary", w("offline.json")], env)
+
+        # 1. --dds --adsb
+        d = lt.Daemon(args.daemon, cfg, env, w("daemon1.log"))
+        p = lt.run([args.replay] + inputs + ["--adsb", w("data/adsb.csv"), "--dds", "--speed", "0",
+                                             "--summary", w("dds.json")], env)
+        if replay_field(p.stdout, "adsb_published") != n_adsb:
+            lt.fail("published %d of %d ADS-B reports" % (replay_field(p.stdout, "adsb_published"), n_adsb))
+        wait_for_status(d, n_adsb)
+        text = d.stop()
+        got, refused = daemon_adsb(text)
+        if (got, refused) != (n_adsb, 0):
+            lt.fail("daemon: adsb %d (refused %d), expected %d (refused 0)" % (got, refused, n_adsb))
+        off, dds = json.load(open(w("offline.json"))), json.load(open(w("dds.json")))
+        lt.compare_json("summary radars", off["radars"], dds["radars"])
+        lt.log("--dds --adsb: %d reports published, the daemon took %d, refused 0; estimates = offline" % (n_adsb, got))
+
+        # 2. --dds --asterix with CAT021
+        d = lt.Daemon(args.daemon, cfg, env, w("daemon2.log"))
+        p = lt.run([args.replay, "--config", cfg, "--asterix", w("data/run.ast"), "--dds", "--speed", "0",
+                    "--summary", w("dds_ast.json")], env)
+        if replay_field(p.stdout, "adsb_published") != n_adsb:
+            lt.fail("--asterix: published %d of %d CAT021 reports" % (replay_field(p.stdout, "adsb_published"), n_adsb))
+        wait_for_status(d, n_adsb)
+        got, refused = daemon_adsb(d.stop())
+        if (got, refused) != (n_adsb, 0):
+            lt.fail("daemon (CAT021): adsb %d (refused %d), expected %d (refused 0)" % (got, refused, n_adsb))
+        lt.log("--dds --asterix: %d CAT021 reports published and taken" % got)
+
+        # 3. flat without system.origin: every report refused, counted, logged
+        text = re.sub(r"(?m)^  origin: .*\n", "", open(cfg).read())
+        cfg_no = w("no_origin.yaml")
+        open(cfg_no, "w").write(text)
+        d = lt.Daemon(args.daemon, cfg_no, env, w("daemon3.log"))
+        p = lt.run([args.replay] + inputs + ["--adsb", w("data/adsb.csv"), "--dds", "--speed", "0",
+                                             "--summary", w("dds_no.json")], env)
+        wait_for_status(d, n_adsb)
+        text = d.stop()
+        got, refused = daemon_adsb(text)
+        if (got, refused) != (n_adsb, n_adsb):
+            lt.fail("flat without origin: adsb %d (refused %d), expected all %d refused" % (got, refused, n_adsb))
+        if "adsb_not_placed" not in text or "system.origin" not in text:
+            lt.fail("flat without origin: no log line naming adsb_not_placed and system.origin")
+        lines = text.count("ADS-B report refused")
+        if not 1 <= lines <= 5:
+            lt.fail("flat without origin: %d refusal lines (rate limit)" % lines)
+        lt.compare_json("summary radars (no origin)", off["radars"], json.load(open(w("dds_no.json")))["radars"])
+        lt.log("flat without system.origin: %d of %d refused, %d log line(s); plots served as before"
+               % (refused, n_adsb, lines))
+        lt.log("PASS")
+        return 0
+    finally:
+        for proc in lt.PROCS:
+            if proc.poll() is None:
+                proc.kill()
+                proc.wait()
+        lt.shm_clean(domain)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
