@@ -654,7 +654,10 @@ class ReplaySession {
       if (kind == io::TimeMerge::Kind::kTrack) {
         PublishTrack(merge.track());
       } else {
-        if (adsb_) PublishAdsbUpTo(merge.plot().plot.time_s + AdsbOptions{}.max_gap_s);
+        // As offline: reports up to the plot's time + adsb.max_gap_s go before it.
+        if (adsb_ && std::isfinite(merge.plot().plot.time_s)) {
+          PublishAdsbUpTo(merge.plot().plot.time_s + cfg_.pipeline.adsb.max_gap_s);
+        }
         PublishPlot(merge.plot());
       }
     }

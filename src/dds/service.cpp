@@ -861,8 +861,7 @@ void Service::Impl::ProcessAdsb(const msg::AdsbReport& m) {
     return;
   }
   adsb_accepted.fetch_add(1, std::memory_order_relaxed);
-  // The core's entry point (Pipeline::OnAdsb, issue 13) takes it from here.
-  (void)report;
+  (void)pipeline.OnAdsb(report);  // quality / order refusals counted by the core (AdsbCounters)
 }
 
 void Service::Impl::ProcessTrack(const msg::TrackState& m) {

@@ -8,11 +8,14 @@
 #include "ssrbias/io/text.hpp"
 #include "ssrbias/io/time_merge.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <deque>
 #include <limits>
 #include <memory>
 #include <optional>
+#include <span>
 #include <stdexcept>
 
 namespace ssrbias::io {
@@ -46,67 +49,62 @@ std::string DescribeReject(Reject reason, const PlotRecord& record, const std::s
 
 namespace {
 
-// --asterix with CAT021: the ADS-B reference beside the pipeline, as --adsb
-// runs it. The recording interleaves reports and plots in arrival order, so a
-// plot is matched once the stream has passed its time by max_gap_s plus a
-// margin for the ground station's latency: its bracketing reports are in.
-class AsterixAdsb {
+// --asterix with CAT021: the reports go to Pipeline::OnAdsb as they come, but
+// the recording interleaves them with the plots in arrival order, while the
+// pipeline wants a plot's bracketing reports in its store when the plot is
+// processed (the --adsb run reads its file max_gap_s ahead of the plots). So
+// from the first CAT021 report on, plots, tracks and forwarded records wait
+// in this FIFO until the stream has passed their time by adsb.max_gap_s, and
+// leave in their order: the processing order of plots and tracks is the
+// recording's, and each plot sees the reports up to its time + max_gap_s, as
+// with --adsb (exactly so in a time-ordered recording). Slots are reused: no
+// allocation per record in steady state.
+class AsterixDelay {
  public:
-  static constexpr double kLatencyMarginS = 2.0;
-  AsterixAdsb(const ServiceConfig& config, const PlaneProjection& projection) {
-    options_.transponder_sigma_m = config.pipeline.estimation.transponder_prior_sigma_m;
-    tracks_.emplace(options_);
-    std::vector<double> sr, st;
-    for (const RadarSite& r : config.pipeline.network.radars) {
-      sr.push_back(r.sigma_range_m);
-      st.push_back(r.sigma_azimuth_rad);
-    }
-    ref_.emplace(projection, sr, st, options_);
+  struct Held {
+    AsterixFeed::Kind kind = AsterixFeed::Kind::kEnd;
+    double time_s = 0.0;
+    TrackState track;
+    PlotRecord plot;  // text views point into `text`
+    bool use_for_estimation = true;
+    std::array<std::string, kPlotColumnCount> text;
+    std::vector<std::uint8_t> bytes;
+  };
+  explicit AsterixDelay(double lag_s) : lag_s_(lag_s) {}
+  [[nodiscard]] bool on() const { return on_; }
+  void TurnOn() { on_ = true; }
+  [[nodiscard]] bool empty() const { return size_ == 0; }
+  /// A slot at the back for the caller to fill.
+  Held* Push(double time_s) {
+    if (size_ == ring_.size()) Grow();
+    Held* h = &ring_[(head_ + size_) % ring_.size()];
+    ++size_;
+    h->time_s = time_s;
+    return h;
   }
-  void OnReport(const AdsbReport& r) {
-    ++(tracks_->Push(r) == AdsbTracks::Add::kAccepted ? used_ : refused_);
-    Advance(r.time_s);
+  /// The front item when the stream at `now_s` has passed it by the lag (any
+  /// item with `all`); nullptr otherwise. Valid until the next Push/Pop.
+  Held* Ready(double now_s, bool all) {
+    if (size_ == 0) return nullptr;
+    Held* h = &ring_[head_];
+    return all || h->time_s + lag_s_ < now_s ? h : nullptr;
   }
-  void OnPlot(const PlotRecord& record) {
-    std::uint32_t address = 0;
-    if (ParseModeSAddress(record.text[static_cast<int>(PlotColumn::kModeS)], &address)) {
-      pending_.push_back({record.plot, address});
-    }
-    Advance(record.plot.time_s);
-  }
-  void Finish(const AsterixFeedStats& feed, Summary* s) {
-    for (const Pending& p : pending_) Match(p);
-    pending_.clear();
-    ref_->Solve();
-    s->has_adsb = true;
-    s->adsb = ref_->estimates();
-    s->adsb_stats = ref_->stats();
-    s->adsb_reports = used_;
-    // CAT021 records that gave no report (AsterixSkip) count as refused.
-    s->adsb_reports_refused = refused_ + static_cast<std::int64_t>(feed.cat021 - feed.adsb);
+  void Pop() {
+    head_ = (head_ + 1) % ring_.size();
+    --size_;
   }
 
  private:
-  struct Pending {
-    Plot plot;
-    std::uint32_t address;
-  };
-  void Advance(double now_s) {
-    if (!(now_s > now_s_)) return;
-    now_s_ = now_s;
-    while (!pending_.empty() && pending_.front().plot.time_s + options_.max_gap_s + kLatencyMarginS < now_s_) {
-      Match(pending_.front());
-      pending_.pop_front();
-    }
+  void Grow() {
+    std::vector<Held> bigger(std::max<std::size_t>(64, 2 * ring_.size()));
+    for (std::size_t i = 0; i < size_; ++i) bigger[i] = std::move(ring_[(head_ + i) % ring_.size()]);
+    ring_ = std::move(bigger);
+    head_ = 0;
   }
-  void Match(const Pending& p) { ref_->OnPlot(p.plot, p.address, p.plot.flight_level * 30.48, *tracks_); }
-
-  AdsbOptions options_;
-  std::optional<AdsbTracks> tracks_;
-  std::optional<AdsbReference> ref_;
-  std::deque<Pending> pending_;
-  double now_s_ = -std::numeric_limits<double>::infinity();
-  std::int64_t used_ = 0, refused_ = 0;
+  double lag_s_;
+  bool on_ = false;
+  std::vector<Held> ring_;
+  std::size_t head_ = 0, size_ = 0;
 };
 
 // --asterix: the recording's CAT048 plots and CAT062 tracks in recording order
@@ -114,8 +112,7 @@ class AsterixAdsb {
 // writers as the CSV run. The corrected CSV carries the decoded values with
 // the radar's config id; simulated/test reports leave as measured.
 OfflineResult RunOfflineAsterix(const ServiceConfig& config, const OfflineFiles& files, const OfflineHooks& hooks,
-                                Pipeline* pipeline, const PlaneProjection* adsb_projection,
-                                std::chrono::steady_clock::time_point started) {
+                                Pipeline* pipeline, std::chrono::steady_clock::time_point started) {
   asterix::Reader reader(files.asterix);
   AsterixFeed feed(&reader, config.pipeline.network, &pipeline->aircraft());
   if (hooks.on_issue) feed.SetIssueCallback(hooks.on_issue);
@@ -128,7 +125,7 @@ OfflineResult RunOfflineAsterix(const ServiceConfig& config, const OfflineFiles&
                                      "plane's x = y = 0, or use wgs84"
                                    : "this build has no geo layer");
   }
-  AsterixAdsb adsb(config, *adsb_projection);
+  AsterixDelay delay(config.pipeline.adsb.max_gap_s);
   std::optional<EstimatesCsvWriter> estimates;
   if (!files.estimates.empty()) {
     std::vector<std::string> ids;
@@ -158,34 +155,69 @@ OfflineResult RunOfflineAsterix(const ServiceConfig& config, const OfflineFiles&
   };
   CorrectedPlot out;
   ReadStats plot_stats;
-  for (AsterixFeed::Kind kind; (kind = feed.Next()) != AsterixFeed::Kind::kEnd;) {
+  // One record (or one that waited in the delay line) through the pipeline.
+  auto handle = [&](AsterixFeed::Kind kind, const TrackState& track, const PlotRecord& plot, bool use,
+                    std::span<const std::uint8_t> bytes) {
     if (kind == AsterixFeed::Kind::kTrack) {
-      (void)pipeline->OnTrack(feed.track().record.track);  // refusals counted by the core
-      continue;
+      (void)pipeline->OnTrack(track);  // refusals counted by the core
+      return;
     }
     if (kind == AsterixFeed::Kind::kForward) {
-      if (asterix_out) asterix_out->stream().CopyRecord(feed.record().bytes);
-      continue;
+      if (asterix_out) asterix_out->stream().CopyRecord(bytes);
+      return;
     }
-    if (kind == AsterixFeed::Kind::kAdsb) {
-      adsb.OnReport(feed.adsb().report);
-      continue;
-    }
-    if (kind != AsterixFeed::Kind::kPlot) continue;
-    const AsterixPlot& ap = feed.plot();
     plot_stats.data_lines++;
-    if (!ap.use_for_estimation) {
-      if (corrected) corrected->WriteAsMeasured(ap.record.text, "simulated_or_test");
-      if (asterix_out) asterix_out->stream().CopyRecord(feed.record().bytes);
-      continue;
+    if (!use) {
+      if (corrected) corrected->WriteAsMeasured(plot.text, "simulated_or_test");
+      if (asterix_out) asterix_out->stream().CopyRecord(bytes);
+      return;
     }
     plot_stats.records++;
-    const Reject rejected = pipeline->Process(ap.record.plot, (corrected || asterix_out) ? &out : nullptr);
-    if (rejected == Reject::kNone) adsb.OnPlot(ap.record);
+    (void)pipeline->Process(plot.plot, (corrected || asterix_out) ? &out : nullptr);
     write_blocks();
-    if (corrected) corrected->Write(ap.record.text, out);
-    if (asterix_out) asterix_out->stream().CorrectedFromRecord(feed.record().bytes, out);
+    if (corrected) corrected->Write(plot.text, out);
+    if (asterix_out) asterix_out->stream().CorrectedFromRecord(bytes, out);
+  };
+  double now_s = -std::numeric_limits<double>::infinity();  // the stream's latest time
+  auto release = [&](bool all) {
+    while (AsterixDelay::Held* h = delay.Ready(now_s, all)) {
+      handle(h->kind, h->track, h->plot, h->use_for_estimation, h->bytes);
+      delay.Pop();
+    }
+  };
+  for (AsterixFeed::Kind kind; (kind = feed.Next()) != AsterixFeed::Kind::kEnd;) {
+    if (std::isfinite(feed.record().time_s)) now_s = std::max(now_s, feed.record().time_s);
+    release(false);
+    if (kind == AsterixFeed::Kind::kAdsb) {
+      delay.TurnOn();
+      (void)pipeline->OnAdsb(feed.adsb().report);  // refusals counted by the core
+      continue;
+    }
+    if (kind != AsterixFeed::Kind::kPlot && kind != AsterixFeed::Kind::kTrack && kind != AsterixFeed::Kind::kForward) {
+      continue;
+    }
+    const bool keep_bytes = asterix_out.has_value();
+    if (!delay.on()) {
+      handle(kind, feed.track().record.track, feed.plot().record, feed.plot().use_for_estimation,
+             keep_bytes ? feed.record().bytes : std::span<const std::uint8_t>());
+      continue;
+    }
+    const double t = std::isfinite(feed.record().time_s) ? feed.record().time_s : now_s;
+    AsterixDelay::Held* h = delay.Push(t);
+    h->kind = kind;
+    if (kind == AsterixFeed::Kind::kTrack) h->track = feed.track().record.track;
+    if (kind == AsterixFeed::Kind::kPlot) {
+      const AsterixPlot& ap = feed.plot();
+      h->plot = ap.record;
+      h->use_for_estimation = ap.use_for_estimation;
+      for (int c = 0; c < kPlotColumnCount; ++c) {
+        h->text[static_cast<std::size_t>(c)].assign(ap.record.text[static_cast<std::size_t>(c)]);
+        h->plot.text[static_cast<std::size_t>(c)] = h->text[static_cast<std::size_t>(c)];
+      }
+    }
+    if (keep_bytes) h->bytes.assign(feed.record().bytes.begin(), feed.record().bytes.end());
   }
+  release(true);
   pipeline->Finish();
   write_blocks();
   if (estimates) estimates->Close();
@@ -198,7 +230,12 @@ OfflineResult RunOfflineAsterix(const ServiceConfig& config, const OfflineFiles&
   result.summary = MakeSummary(*pipeline, plot_stats, ReadStats{});
   result.asterix_decode = reader.decode_stats();
   result.asterix_feed = feed.stats();
-  if (feed.stats().cat021 > 0) adsb.Finish(feed.stats(), &result.summary);
+  if (feed.stats().cat021 > 0) {
+    pipeline->JudgeAdsb();
+    AddAdsbSummary(*pipeline, ReadStats{}, &result.summary);
+    // CAT021 records that gave no report (AsterixSkip) count as refused.
+    result.summary.adsb_reports_refused += static_cast<std::int64_t>(feed.stats().cat021 - feed.stats().adsb);
+  }
   if (!files.summary.empty()) WriteSummaryJson(files.summary, result.summary);
   result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return result;
@@ -224,7 +261,7 @@ OfflineResult RunOffline(const ServiceConfig& config, const OfflineFiles& files,
   }
   const std::vector<RadarSite>& radars = config.pipeline.network.radars;
   if (!files.asterix.empty()) {
-    return RunOfflineAsterix(config, files, hooks, pipeline.get(), adsb_projection.get(), started);
+    return RunOfflineAsterix(config, files, hooks, pipeline.get(), started);
   }
 
   // Inputs first (a missing column is the likelier mistake), then outputs.

@@ -8,8 +8,9 @@ test domain; teardown stops every process started here and runs
 1. ssrbias-replay --dds --adsb A.csv publishes every ADS-B report of the
    file (flat scenario: x_m,y_m put back on WGS-84 through system.origin),
    and the daemon takes them all and refuses none (its status line: adsb N
-   (refused 0)); the run's estimates stay the offline run's (the ADS-B input
-   does not disturb the plots' sequence).
+   (refused 0)); the run's estimates equal the offline run's with the same
+   --adsb file to 1e-9 (the replay sequences the reports as the offline run
+   feeds Pipeline::OnAdsb: those up to a plot's time + adsb.max_gap_s before it).
 2. ssrbias-replay --dds --asterix REC (CAT048 + CAT062 + CAT021, written by
    ssrbias-sim --adsb --asterix): every CAT021 report is published too.
 3. A daemon whose config is flat without system.origin refuses every report
@@ -74,6 +75,7 @@ def main():
         lt.write_config(w("data/config.yaml"), cfg, domain, args.profiles)
         inputs = ["--config", cfg, "--plots", w("data/plots.csv"), "--tracks", w("data/tracks.csv")]
         lt.run([args.replay] + inputs + ["--summary", w("offline.json")], env)
+        lt.run([args.replay] + inputs + ["--adsb", w("data/adsb.csv"), "--summary", w("offline_adsb.json")], env)
 
         # 1. --dds --adsb
         d = lt.Daemon(args.daemon, cfg, env, w("daemon1.log"))
@@ -87,8 +89,12 @@ def main():
         if (got, refused) != (n_adsb, 0):
             lt.fail("daemon: adsb %d (refused %d), expected %d (refused 0)" % (got, refused, n_adsb))
         off, dds = json.load(open(w("offline.json"))), json.load(open(w("dds.json")))
-        lt.compare_json("summary radars", off["radars"], dds["radars"])
-        lt.log("--dds --adsb: %d reports published, the daemon took %d, refused 0; estimates = offline" % (n_adsb, got))
+        off_adsb = json.load(open(w("offline_adsb.json")))
+        lt.compare_json("summary radars (ADS-B)", off_adsb["radars"], dds["radars"])
+        lt.compare_json("transponders (ADS-B)", off_adsb["transponders"], dds["transponders"])
+        moved = max(abs(off_adsb["radars"][r]["range_bias_m"] - off["radars"][r]["range_bias_m"]) for r in off["radars"])
+        lt.log("--dds --adsb: %d reports published, the daemon took %d, refused 0; estimates = offline --adsb "
+               "(which differ from the run without ADS-B by up to %.2f m in range bias)" % (n_adsb, got, moved))
 
         # 2. --dds --asterix with CAT021
         d = lt.Daemon(args.daemon, cfg, env, w("daemon2.log"))
