@@ -194,7 +194,6 @@ int Run(const ReplayArgs& args) {
   files.plots = args.plots;
   files.tracks = args.tracks;
   files.adsb = args.adsb;
-#ifdef SSRBIAS_HAVE_GEO
   {
     const ssrbias::EstimationOptions& e = config.pipeline.estimation;
     if (!e.UsesNetworkFilter() && (e.robust_loss != ssrbias::EstimationOptions::RobustLoss::kNone || e.jump_detection))
@@ -202,14 +201,8 @@ int Run(const ReplayArgs& args) {
                 "configuration (scheme {}, pair filters) has the plot screen alone (README \"Robustness\")",
                 e.scheme);
   }
-  if (config.system.projection == ssrbias::io::Projection::kWgs84) {
-    const ssrbias::geo::ObliqueStereographic plane(config.system.origin_lat_deg, config.system.origin_lon_deg);
-    hooks.geodetic_to_plane = [plane](double lat, double lon, ssrbias::Vec2* p) {
-      *p = plane.Forward(lat, lon);
-      return p->allFinite();
-    };
-  }
-#endif
+  // wgs84, or flat with system.origin: geodetic ADS-B (lat_deg/lon_deg, CAT021) is placed.
+  hooks.geodetic_to_plane = ssrbias::apps::MakeGeodeticToPlane(config);
   files.summary = args.summary;
   files.estimates = args.estimates;
   files.corrected = args.corrected;
@@ -252,6 +245,26 @@ int Run(const ReplayArgs& args) {
       }
     }
     log->warn("rejected plots by reason: {}", by_reason);
+  }
+  if (!args.asterix.empty()) {
+    // The decode counters: records per category, malformed input, and what
+    // the CAT021 records gave.
+    const auto& d = result.asterix_decode;
+    const auto& f = result.asterix_feed;
+    log->info("{}: {} data blocks, {} records (CAT048 {}, CAT062 {}, CAT021 {}, CAT034 {}, CAT063 {}), {} malformed",
+              args.asterix, d.blocks, d.records, d.records_by_category[48], d.records_by_category[62],
+              d.records_by_category[21], d.records_by_category[34], d.records_by_category[63], d.total_errors());
+    if (f.cat021 > 0) {
+      std::string skipped;
+      for (int k = static_cast<int>(ssrbias::io::AsterixSkip::kAdsbNoPosition);
+           k < static_cast<int>(ssrbias::io::AsterixSkip::kCount); ++k) {
+        if (const auto n = f.skipped[k]) {
+          skipped += std::string(skipped.empty() ? ", skipped: " : ", ") +
+                     ssrbias::io::ToString(static_cast<ssrbias::io::AsterixSkip>(k)) + " " + std::to_string(n);
+        }
+      }
+      log->info("{}: CAT021: {} ADS-B reports{}", args.asterix, f.adsb, skipped);
+    }
   }
   if (!args.asterix_out.empty()) {
     const auto& o = result.asterix_out;

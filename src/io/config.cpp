@@ -395,6 +395,7 @@ const Table<SystemConfig>& SystemTable() {
       {"origin",
        [](const Parser& p, const YAML::Node& v, const std::string& k, const Context& ctx, SystemConfig* s) {
          p.Map(v, k, Bind(p, OriginTable(), ctx, s));
+         s->origin_given = true;
        },
        [](const SystemConfig& s, const Context& ctx) { return Inline(OriginTable(), s, ctx); }},
       RealKey("default_height_m", &SystemConfig::default_height_m, Range{-1000.0, 100000.0}),
@@ -712,6 +713,7 @@ const Table<DdsConfig>& DdsTable() {
        },
        [](const D& d, const Context&) { return Quoted(d.plots_topic_prefix); }},
       StringKey("tracks_topic", &D::tracks_topic, true),
+      StringKey("adsb_topic", &D::adsb_topic, true),
       StringKey("corrected_topic", &D::corrected_topic, true),
       StringKey("plot_batches_topic_prefix", &D::plot_batches_topic_prefix, true),
       StringKey("corrected_batches_topic", &D::corrected_batches_topic, true),

@@ -8,10 +8,14 @@
 #include "ssrbias/io/text.hpp"
 #include "ssrbias/io/time_merge.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <deque>
 #include <limits>
 #include <memory>
 #include <optional>
+#include <span>
 #include <stdexcept>
 
 namespace ssrbias::io {
@@ -45,6 +49,64 @@ std::string DescribeReject(Reject reason, const PlotRecord& record, const std::s
 
 namespace {
 
+// --asterix with CAT021: the reports go to Pipeline::OnAdsb as they come, but
+// the recording interleaves them with the plots in arrival order, while the
+// pipeline wants a plot's bracketing reports in its store when the plot is
+// processed (the --adsb run reads its file max_gap_s ahead of the plots). So
+// from the first CAT021 report on, plots, tracks and forwarded records wait
+// in this FIFO until the stream has passed their time by adsb.max_gap_s, and
+// leave in their order: the processing order of plots and tracks is the
+// recording's, and each plot sees the reports up to its time + max_gap_s, as
+// with --adsb (exactly so in a time-ordered recording). Slots are reused: no
+// allocation per record in steady state.
+class AsterixDelay {
+ public:
+  struct Held {
+    AsterixFeed::Kind kind = AsterixFeed::Kind::kEnd;
+    double time_s = 0.0;
+    TrackState track;
+    PlotRecord plot;  // text views point into `text`
+    bool use_for_estimation = true;
+    std::array<std::string, kPlotColumnCount> text;
+    std::vector<std::uint8_t> bytes;
+  };
+  explicit AsterixDelay(double lag_s) : lag_s_(lag_s) {}
+  [[nodiscard]] bool on() const { return on_; }
+  void TurnOn() { on_ = true; }
+  [[nodiscard]] bool empty() const { return size_ == 0; }
+  /// A slot at the back for the caller to fill.
+  Held* Push(double time_s) {
+    if (size_ == ring_.size()) Grow();
+    Held* h = &ring_[(head_ + size_) % ring_.size()];
+    ++size_;
+    h->time_s = time_s;
+    return h;
+  }
+  /// The front item when the stream at `now_s` has passed it by the lag (any
+  /// item with `all`); nullptr otherwise. Valid until the next Push/Pop.
+  Held* Ready(double now_s, bool all) {
+    if (size_ == 0) return nullptr;
+    Held* h = &ring_[head_];
+    return all || h->time_s + lag_s_ < now_s ? h : nullptr;
+  }
+  void Pop() {
+    head_ = (head_ + 1) % ring_.size();
+    --size_;
+  }
+
+ private:
+  void Grow() {
+    std::vector<Held> bigger(std::max<std::size_t>(64, 2 * ring_.size()));
+    for (std::size_t i = 0; i < size_; ++i) bigger[i] = std::move(ring_[(head_ + i) % ring_.size()]);
+    ring_ = std::move(bigger);
+    head_ = 0;
+  }
+  double lag_s_;
+  bool on_ = false;
+  std::vector<Held> ring_;
+  std::size_t head_ = 0, size_ = 0;
+};
+
 // --asterix: the recording's CAT048 plots and CAT062 tracks in recording order
 // (a recorder writes them as they arrived), through the same pipeline and
 // writers as the CSV run. The corrected CSV carries the decoded values with
@@ -54,6 +116,16 @@ OfflineResult RunOfflineAsterix(const ServiceConfig& config, const OfflineFiles&
   asterix::Reader reader(files.asterix);
   AsterixFeed feed(&reader, config.pipeline.network, &pipeline->aircraft());
   if (hooks.on_issue) feed.SetIssueCallback(hooks.on_issue);
+  // CAT021 in the recording: ADS-B reports, as --adsb gives them (AdsbCsvReader).
+  if (hooks.geodetic_to_plane) {
+    feed.SetGeodeticToPlane(hooks.geodetic_to_plane);
+  } else {
+    feed.SetAdsbUnplacedReason(config.system.projection == Projection::kFlat
+                                   ? "system.projection flat without system.origin: give the geodetic point of the "
+                                     "plane's x = y = 0, or use wgs84"
+                                   : "this build has no geo layer");
+  }
+  AsterixDelay delay(config.pipeline.adsb.max_gap_s);
   std::optional<EstimatesCsvWriter> estimates;
   if (!files.estimates.empty()) {
     std::vector<std::string> ids;
@@ -83,29 +155,69 @@ OfflineResult RunOfflineAsterix(const ServiceConfig& config, const OfflineFiles&
   };
   CorrectedPlot out;
   ReadStats plot_stats;
-  for (AsterixFeed::Kind kind; (kind = feed.Next()) != AsterixFeed::Kind::kEnd;) {
+  // One record (or one that waited in the delay line) through the pipeline.
+  auto handle = [&](AsterixFeed::Kind kind, const TrackState& track, const PlotRecord& plot, bool use,
+                    std::span<const std::uint8_t> bytes) {
     if (kind == AsterixFeed::Kind::kTrack) {
-      (void)pipeline->OnTrack(feed.track().record.track);  // refusals counted by the core
-      continue;
+      (void)pipeline->OnTrack(track);  // refusals counted by the core
+      return;
     }
     if (kind == AsterixFeed::Kind::kForward) {
-      if (asterix_out) asterix_out->stream().CopyRecord(feed.record().bytes);
-      continue;
+      if (asterix_out) asterix_out->stream().CopyRecord(bytes);
+      return;
     }
-    if (kind != AsterixFeed::Kind::kPlot) continue;  // ADS-B (not an input yet)
-    const AsterixPlot& ap = feed.plot();
     plot_stats.data_lines++;
-    if (!ap.use_for_estimation) {
-      if (corrected) corrected->WriteAsMeasured(ap.record.text, "simulated_or_test");
-      if (asterix_out) asterix_out->stream().CopyRecord(feed.record().bytes);
-      continue;
+    if (!use) {
+      if (corrected) corrected->WriteAsMeasured(plot.text, "simulated_or_test");
+      if (asterix_out) asterix_out->stream().CopyRecord(bytes);
+      return;
     }
     plot_stats.records++;
-    (void)pipeline->Process(ap.record.plot, (corrected || asterix_out) ? &out : nullptr);
+    (void)pipeline->Process(plot.plot, (corrected || asterix_out) ? &out : nullptr);
     write_blocks();
-    if (corrected) corrected->Write(ap.record.text, out);
-    if (asterix_out) asterix_out->stream().CorrectedFromRecord(feed.record().bytes, out);
+    if (corrected) corrected->Write(plot.text, out);
+    if (asterix_out) asterix_out->stream().CorrectedFromRecord(bytes, out);
+  };
+  double now_s = -std::numeric_limits<double>::infinity();  // the stream's latest time
+  auto release = [&](bool all) {
+    while (AsterixDelay::Held* h = delay.Ready(now_s, all)) {
+      handle(h->kind, h->track, h->plot, h->use_for_estimation, h->bytes);
+      delay.Pop();
+    }
+  };
+  for (AsterixFeed::Kind kind; (kind = feed.Next()) != AsterixFeed::Kind::kEnd;) {
+    if (std::isfinite(feed.record().time_s)) now_s = std::max(now_s, feed.record().time_s);
+    release(false);
+    if (kind == AsterixFeed::Kind::kAdsb) {
+      delay.TurnOn();
+      (void)pipeline->OnAdsb(feed.adsb().report);  // refusals counted by the core
+      continue;
+    }
+    if (kind != AsterixFeed::Kind::kPlot && kind != AsterixFeed::Kind::kTrack && kind != AsterixFeed::Kind::kForward) {
+      continue;
+    }
+    const bool keep_bytes = asterix_out.has_value();
+    if (!delay.on()) {
+      handle(kind, feed.track().record.track, feed.plot().record, feed.plot().use_for_estimation,
+             keep_bytes ? feed.record().bytes : std::span<const std::uint8_t>());
+      continue;
+    }
+    const double t = std::isfinite(feed.record().time_s) ? feed.record().time_s : now_s;
+    AsterixDelay::Held* h = delay.Push(t);
+    h->kind = kind;
+    if (kind == AsterixFeed::Kind::kTrack) h->track = feed.track().record.track;
+    if (kind == AsterixFeed::Kind::kPlot) {
+      const AsterixPlot& ap = feed.plot();
+      h->plot = ap.record;
+      h->use_for_estimation = ap.use_for_estimation;
+      for (int c = 0; c < kPlotColumnCount; ++c) {
+        h->text[static_cast<std::size_t>(c)].assign(ap.record.text[static_cast<std::size_t>(c)]);
+        h->plot.text[static_cast<std::size_t>(c)] = h->text[static_cast<std::size_t>(c)];
+      }
+    }
+    if (keep_bytes) h->bytes.assign(feed.record().bytes.begin(), feed.record().bytes.end());
   }
+  release(true);
   pipeline->Finish();
   write_blocks();
   if (estimates) estimates->Close();
@@ -116,6 +228,14 @@ OfflineResult RunOfflineAsterix(const ServiceConfig& config, const OfflineFiles&
     result.asterix_out = asterix_out->stream().stats();
   }
   result.summary = MakeSummary(*pipeline, plot_stats, ReadStats{});
+  result.asterix_decode = reader.decode_stats();
+  result.asterix_feed = feed.stats();
+  if (feed.stats().cat021 > 0) {
+    pipeline->JudgeAdsb();
+    AddAdsbSummary(*pipeline, ReadStats{}, &result.summary);
+    // CAT021 records that gave no report (AsterixSkip) count as refused.
+    result.summary.adsb_reports_refused += static_cast<std::int64_t>(feed.stats().cat021 - feed.stats().adsb);
+  }
   if (!files.summary.empty()) WriteSummaryJson(files.summary, result.summary);
   result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return result;
@@ -140,7 +260,9 @@ OfflineResult RunOffline(const ServiceConfig& config, const OfflineFiles& files,
     throw ConfigError(config.path + ": " + e.what());
   }
   const std::vector<RadarSite>& radars = config.pipeline.network.radars;
-  if (!files.asterix.empty()) return RunOfflineAsterix(config, files, hooks, pipeline.get(), started);
+  if (!files.asterix.empty()) {
+    return RunOfflineAsterix(config, files, hooks, pipeline.get(), started);
+  }
 
   // Inputs first (a missing column is the likelier mistake), then outputs.
   PlotCsvReader plots(CsvLineSource::OpenFile(files.plots), config.pipeline.network, &pipeline->aircraft());

@@ -44,6 +44,8 @@ std::string WithSection(const std::string& section) { return std::string(kMinima
 TEST(Config, MinimalFileGetsEveryDefault) {
   const ServiceConfig c = ParseConfig(kMinimal, "config.yaml");
   EXPECT_EQ(c.path, "config.yaml");
+  // No system.origin: a flat plane with no geodetic anchor (CAT021 cannot be placed).
+  EXPECT_FALSE(c.system.origin_given);
   ASSERT_EQ(c.pipeline.network.radars.size(), 2u);
   const RadarSite defaults;
   const RadarSite& r = c.pipeline.network.radars[1];
@@ -133,6 +135,7 @@ dds:
   shed_backlog_s: 0.5
   plots_topic_prefix: a/
   tracks_topic: b
+  adsb_topic: ads/b
   corrected_topic: c
   bias_topic_prefix: d/
 state:
@@ -144,6 +147,7 @@ logging:
   const ServiceConfig c = ParseConfig(yaml, "config.yaml");
   EXPECT_EQ(c.system.origin_lat_deg, 41.5);
   EXPECT_EQ(c.system.origin_lon_deg, 2.1);
+  EXPECT_TRUE(c.system.origin_given);
   EXPECT_EQ(c.system.default_height_m, 7000);
   const RadarSite& r = c.pipeline.network.radars[0];
   EXPECT_EQ(r.id, "LEBA");
@@ -211,6 +215,7 @@ logging:
   EXPECT_EQ(c.dds.shed_backlog_s, 0.5);
   EXPECT_EQ(c.dds.plots_topic_prefix, "a/");
   EXPECT_EQ(c.dds.tracks_topic, "b");
+  EXPECT_EQ(c.dds.adsb_topic, "ads/b");
   EXPECT_EQ(c.dds.corrected_topic, "c");
   EXPECT_EQ(c.dds.bias_topic_prefix, "d/");
   EXPECT_EQ(c.state.checkpoint, "/tmp/state");
@@ -588,6 +593,7 @@ const Rejection kRejections[] = {
     {"security_path_list", WithSection("dds:\n  security: {identity_ca: ca.pem, certificate: c.pem, private_key: c.key, permissions_ca: ca.pem, governance: g.p7s, permissions: [a]}\n"), "dds.security.permissions = (a list): must be a string"},
     {"profiles_file_null", WithSection("dds: {profiles_file: }\n"), "dds.profiles_file = (empty): must be a string"},
     {"tracks_topic_list", WithSection("dds: {tracks_topic: [a]}\n"), "dds.tracks_topic = (a list): must be a string"},
+    {"adsb_topic_empty", WithSection("dds: {adsb_topic: \"\"}\n"), "dds.adsb_topic = \"\": must not be empty"},
     {"checkpoint_map", WithSection("state: {checkpoint: {a: 1}}\n"), "state.checkpoint = (a mapping): must be a string"},
     {"bad_log_level", WithSection("logging: {level: verbose}\n"), "logging.level = verbose: must be one of trace|debug|info|warn|error|critical|off"},
     // Issue 9 §3: nonsense that used to be accepted (exit 0, no estimate or silent overflow).
