@@ -618,10 +618,10 @@ void NetworkFilterBank::TakeJumps(const std::vector<Jump>& jumps) {
     block_.MoveSlot(s, fresh);
     net_->RemoveSlot(s);
     ac.net_slot = fresh;
-    ac.slot_radars = 0;
+    ac.slot_radars.Clear();
     if (in_block) {
       const SparseCoupling& c = block_.slots[fresh].lrb;
-      for (int k = 0; k < c.n; ++k) ac.slot_radars |= 1ull << c.radar[k];
+      for (int k = 0; k < c.n; ++k) ac.slot_radars.Add(c.radar[k]);
     }
     ac.slot_var_epoch = 0;
     ac.group.n = 0;  // flushed; the next plot starts a group on the fresh slot
