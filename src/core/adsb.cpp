@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace ssrbias {
 
@@ -74,6 +75,12 @@ std::vector<std::uint32_t> SortedKeys(const Map& m) {
 }
 constexpr std::int64_t kMaxAddresses = 1 << 24;
 }  // namespace
+
+TimeS AdsbTracks::Newest(std::uint32_t address) const {
+  const auto it = rings_.find(address);
+  if (it == rings_.end() || it->second.n == 0) return -std::numeric_limits<double>::infinity();
+  return it->second.r[(it->second.head + kKeep - 1) % kKeep].time_s;
+}
 
 void AdsbTracks::Save(StateOut* out) const {
   out->PutInt(static_cast<std::int64_t>(rings_.size()));

@@ -3,6 +3,9 @@
 
 #include "ssrbias/core/state_stream.hpp"
 
+#include <cmath>
+#include <limits>
+
 namespace ssrbias {
 
 namespace {
@@ -40,9 +43,24 @@ void AdsbStage::OnPlot(const Plot& plot, double height_m) {
   const auto a = static_cast<std::size_t>(plot.aircraft);
   if (a >= address_of_.size()) address_of_.resize(a + 1, 0);
   address_of_[a] = plot.mode_s;
-  reference_.OnPlot(plot, plot.mode_s, height_m, tracks_);
+  Drain(plot.time_s - options_.max_gap_s);
+  if (tracks_.Newest(plot.mode_s) >= plot.time_s) {
+    reference_.OnPlot(plot, plot.mode_s, height_m, tracks_);
+  } else {
+    pending_.push_back({plot, height_m});
+  }
   judged_since_data_ = false;
 }
+
+void AdsbStage::Drain(TimeS upto) {
+  while (!pending_.empty() && !(pending_.front().plot.time_s > upto)) {
+    const Pending& p = pending_.front();
+    reference_.OnPlot(p.plot, p.plot.mode_s, p.height_m, tracks_);
+    pending_.pop_front();
+  }
+}
+
+void AdsbStage::DrainAll() { Drain(std::numeric_limits<double>::infinity()); }
 
 AdsbStage::Match AdsbStage::ReferenceAt(AircraftIndex a, TimeS t, Vec2* p, double* var) {
   if (!in_filter_ || a < 0 || static_cast<std::size_t>(a) >= address_of_.size()) return Match::kNone;
@@ -73,6 +91,17 @@ void AdsbStage::Save(StateOut* out) const {
   for (std::uint32_t a : address_of_) out->PutInt(a);
   tracks_.Save(out);
   reference_.Save(out);
+  out->PutInt(static_cast<std::int64_t>(pending_.size()));
+  for (const Pending& p : pending_) {
+    out->Put(p.plot.time_s);
+    out->PutInt(p.plot.radar);
+    out->Put(p.plot.range_m);
+    out->Put(p.plot.azimuth_rad);
+    out->PutInt(p.plot.aircraft);
+    out->Put(p.plot.flight_level);
+    out->PutInt(p.plot.mode_s);
+    out->Put(p.height_m);
+  }
 }
 
 bool AdsbStage::Load(StateIn* in) {
@@ -84,7 +113,23 @@ bool AdsbStage::Load(StateIn* in) {
   judged_since_data_ = in->GetBool();
   address_of_.resize(static_cast<std::size_t>(in->GetInt(0, 1 << 26)));
   for (std::uint32_t& a : address_of_) a = static_cast<std::uint32_t>(in->GetInt(0, 0xFFFFFF));
-  return in->ok() && tracks_.Load(in) && reference_.Load(in);
+  if (!(in->ok() && tracks_.Load(in) && reference_.Load(in))) return false;
+  pending_.clear();
+  const std::int64_t n = in->GetInt(0, 1 << 26);
+  for (std::int64_t k = 0; k < n && in->ok(); ++k) {
+    Pending p;
+    p.plot.time_s = in->Get();
+    p.plot.radar = static_cast<RadarIndex>(in->GetInt(0, 1 << 20));
+    p.plot.range_m = in->Get();
+    p.plot.azimuth_rad = in->Get();
+    p.plot.aircraft = static_cast<AircraftIndex>(in->GetInt(0, 1 << 26));
+    p.plot.flight_level = in->Get();
+    p.plot.mode_s = static_cast<std::uint32_t>(in->GetInt(1, 0xFFFFFF));
+    p.height_m = in->Get();
+    if (!std::isfinite(p.plot.time_s) || !std::isfinite(p.plot.range_m) || !std::isfinite(p.plot.azimuth_rad)) in->Fail();
+    pending_.push_back(p);
+  }
+  return in->ok();
 }
 
 }  // namespace ssrbias

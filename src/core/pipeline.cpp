@@ -550,7 +550,10 @@ Reject Pipeline::Process(const Plot& plot, CorrectedPlot* out) { return impl_->P
 Reject Pipeline::Shed(const Plot& plot, CorrectedPlot* out) { return impl_->Shed(plot, out); }
 AdsbTracks::Add Pipeline::OnAdsb(const AdsbReport& report) { return impl_->adsb.OnReport(report); }
 const AdsbStage& Pipeline::adsb() const { return impl_->adsb; }
-void Pipeline::JudgeAdsb() { impl_->adsb.Judge(); }
+void Pipeline::JudgeAdsb() {
+  impl_->adsb.DrainAll();
+  impl_->adsb.Judge();
+}
 bool Pipeline::OnTrack(const TrackState& track) { return impl_->OnTrack(track); }
 TimeS Pipeline::TrackHorizon(const Plot& plot) const {
   const NetworkClock& c = impl_->clock;

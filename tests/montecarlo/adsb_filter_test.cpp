@@ -47,10 +47,12 @@ std::vector<Plot> PlotsOf(const sim::SimOutput& out, int only_radar = -1) {
 }
 
 // As the offline replay does: reports up to max_gap_s ahead of each plot.
+// live = true: as a live feed delivers them, each report after the plots of
+// its time (the report that brackets a plot comes after it).
 void Feed(const sim::SimOutput& out, const std::vector<Plot>& plots, const std::vector<AdsbReport>& reports,
-          Pipeline* p) {
+          Pipeline* p, bool live = false) {
   for (const auto& id : out.aircraft_ids) p->aircraft().Intern(id);
-  const double ahead = p->options().adsb.max_gap_s;
+  const double ahead = live ? -1e-9 : p->options().adsb.max_gap_s;
   std::size_t ti = 0, k = 0;
   CorrectedPlot c;
   for (const Plot& pl : plots) {
@@ -361,6 +363,39 @@ TEST(AdsbFilter, TheJudgeForgetsAircraftGoneLongerThanItsWindow) {
     } else {
       EXPECT_EQ(ref.Judge(early), AdsbReference::Verdict::kNotJudged);  // forgotten
       EXPECT_TRUE(ref.estimates()[0].observable);                      // the others still judge the radars
+    }
+  }
+}
+
+// A live feed: every report arrives after the plots of its time. The judge's
+// matches wait for the report that brackets them (adsb_stage.hpp), and the
+// groups take theirs when they flush, so ADS-B still joins the filter.
+TEST(AdsbFilter, LiveOrderReportsStillJoinTheFilter) {
+  const sim::Scenario base = Paper();
+  const sim::SimOutput out = Simulated(base, 8970);
+  const std::vector<Plot> plots = PlotsOf(out);
+  sim::AdsbSimOptions ao;
+  ao.seed = 8971;
+  const std::vector<AdsbReport> reports = sim::SimulateAdsb(base, out, ao);
+  Pipeline ahead(out.options), live(out.options), none(out.options);
+  Feed(out, plots, reports, &ahead);
+  Feed(out, plots, reports, &live, /*live=*/true);
+  Feed(out, plots, {}, &none);
+  const AdsbCounters& a = ahead.adsb().counters();
+  const AdsbCounters& l = live.adsb().counters();
+  std::printf("ADS-B members: reports ahead %lld, live order %lld; judge's matches %lld / %lld\n",
+              static_cast<long long>(a.members), static_cast<long long>(l.members),
+              static_cast<long long>(ahead.adsb().reference().stats().plots_matched),
+              static_cast<long long>(live.adsb().reference().stats().plots_matched));
+  EXPECT_EQ(live.adsb().reference().stats().plots_matched, ahead.adsb().reference().stats().plots_matched);
+  EXPECT_GT(l.members, a.members * 8 / 10);
+  for (int r = 0; r < 2; ++r) {
+    const RadarEstimate& e = live.radar_estimate(r);
+    ASSERT_EQ(e.status, EstimateStatus::kValid);
+    const Vec3 err = e.bias.vec() - out.radar_biases[r].vec();
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_LT(std::abs(err[k]), 3.5 * std::sqrt(e.covariance(k, k))) << r << k;
+      EXPECT_LT(e.covariance(k, k), none.radar_estimate(r).covariance(k, k)) << r << k;  // ADS-B was used
     }
   }
 }

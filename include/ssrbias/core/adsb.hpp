@@ -70,6 +70,8 @@ class AdsbTracks {
   /// Position at t and its per-axis variance: linear between the two reports
   /// bracketing t, if at most max_gap_s apart. False when there are none.
   bool At(std::uint32_t address, TimeS t, Vec2* p, double* var) const;
+  /// Time of the address's newest report (-inf when none).
+  [[nodiscard]] TimeS Newest(std::uint32_t address) const;
   /// Checkpoint (state_stream.hpp): the kept reports, by address.
   void Save(StateOut* out) const;
   bool Load(StateIn* in);

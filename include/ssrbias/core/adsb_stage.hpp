@@ -20,6 +20,7 @@
 #include "ssrbias/core/types.hpp"
 
 #include <cstdint>
+#include <deque>
 #include <vector>
 
 namespace ssrbias {
@@ -50,8 +51,11 @@ class AdsbStage {
   enum class Match { kNone, kRefused, kUse };
   Match ReferenceAt(AircraftIndex a, TimeS t, Vec2* p, double* var);
   void CountMember(bool gated) { ++(gated ? counters_.members_gated : counters_.members); }
-  /// At every block and at the end: the judge.
+  /// At every block: the judge.
   void Judge();
+  /// At the end of data: the plots still waiting for a later report are
+  /// matched with what there is.
+  void DrainAll();
 
   /// Checkpoint: store, judge and counters (a resumed service judges on).
   void Save(StateOut* out) const;
@@ -68,6 +72,15 @@ class AdsbStage {
   AdsbTracks tracks_;
   AdsbReference reference_;
   std::vector<std::uint32_t> address_of_;  ///< per AircraftIndex (0: none seen)
+  /// Plots newer than their address's newest report (live: the report after
+  /// a plot arrives after it), matched for the judge once the stream is
+  /// adsb.max_gap_s past them. Offline the reports come ahead: never used.
+  struct Pending {
+    Plot plot;
+    double height_m;
+  };
+  std::deque<Pending> pending_;
+  void Drain(TimeS upto);
   bool judged_since_data_ = true;
   AdsbCounters counters_;
 };
