@@ -343,8 +343,11 @@ TEST(RestartChecks, StateOfAnotherConfigurationFallsBackToTheEstimates) {
 // Version 3 files, written by the code before issue 12 (radar sets of one
 // 64-bit mask; tests/io/data/gen_v3.cpp.txt made them, from this file's
 // scheme-4 delay cases, seed 61, at the boundary after block 4): read,
-// resumed with the full state, continued exactly as the uninterrupted run,
-// and saved again as version 4.
+// resumed with the full state, continued exactly as the uninterrupted run
+// (the pair bank; the network bank's cold start has changed since the files
+// were written — issue 10's re-weighting — so its file's continuation is
+// compared with the continuation from its own re-save: reading version 3
+// loses nothing), and saved again as version 4.
 TEST(RestartChecks, Version3FilesResumeExactly) {
   const std::pair<const char*, Coupling> files[] = {{"checkpoint_v3_network.txt", Coupling::kNetwork},
                                                     {"checkpoint_v3_pair.txt", Coupling::kPair}};
@@ -384,10 +387,19 @@ TEST(RestartChecks, Version3FilesResumeExactly) {
     const auto back = io::ParseCheckpoint(again, "again", &error);
     ASSERT_TRUE(back) << error;
     EXPECT_EQ(io::CheckpointToText(*back), again);
+    Pipeline q2(sc.options);  // from the re-save
+    Name(sc, &q2);
+    ASSERT_TRUE(q2.Resume(*back, &error)) << error;
+    ASSERT_TRUE(q2.resumed_full_state()) << q2.resume_note();
+    std::vector<BlockReport> blocks2 = blocks;
+    std::size_t tj2 = tj;
     Feed(sc, &q, closing, sc.plots.size(), &tj, &blocks, [](std::size_t) { return false; });
+    Feed(sc, &q2, closing, sc.plots.size(), &tj2, &blocks2, [](std::size_t) { return false; });
     const Final r = Finish(sc, &q, std::move(blocks));
+    const Final r2 = Finish(sc, &q2, std::move(blocks2));
     ASSERT_EQ(r.blocks.size(), u.blocks.size());
-    EXPECT_LE(MaxDifference(u, r), 1e-12);
+    EXPECT_EQ(MaxDifference(r, r2), 0.0);
+    if (coupling == Coupling::kPair) EXPECT_LE(MaxDifference(u, r), 1e-12);
   }
 }
 

@@ -200,7 +200,10 @@ TEST(Pipeline, OneAircraftIsUnobservableAndMovesNothing) {
       EXPECT_EQ(e.bias.vec(), Vec3::Zero());
     }
   }
-  EXPECT_GT(r.counters.blocks_unobservable, 0);
+  // Why: the guard (blocks_unobservable), or — since the cold start re-weights
+  // the first block against its own solve (issue 10) — that ill-posed solve
+  // refusing the block's pairs (pairs_gated).
+  EXPECT_GT(r.counters.blocks_unobservable + r.counters.pairs_gated, 0);
   // …and its plots are still corrected (with zero) and forwarded.
   EXPECT_EQ(r.corrected.size(), sc.plots.size());
 }
