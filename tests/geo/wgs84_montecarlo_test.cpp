@@ -36,18 +36,25 @@ namespace {
 using test::NeesBand;
 
 struct Stats {
-  std::vector<double> se, crlb, crlb_pair;  ///< crlb: network bound (the model estimated); crlb_pair: pairwise
-  double nees = 0.0;
-  int nees_n = 0, runs = 0;
+  explicit Stats(int n) : radars(n), crlb_pair(3 * n, 0.0) {}
+  test::RadarErrorStats radars;  ///< against the network bound (the model estimated)
+  std::vector<double> crlb_pair;  ///< the pairwise bound, per term
+  int runs = 0;
   std::size_t plots = 0;
+
+  void Add(const Pipeline& p, const sim::SimOutput& out, const CramerRaoResult& crb, const CramerRaoResult& crp) {
+    for (int r = 0; r < static_cast<int>(out.radar_biases.size()); ++r) {
+      radars.Add(r, p.radar_estimate(r), out.radar_biases[r], &crb.covariance);
+      for (int k = 0; k < 3; ++k) crlb_pair[3 * r + k] += crp.covariance(3 * r + k, 3 * r + k);
+    }
+    plots += out.plots.size();
+    runs++;
+  }
 };
 
 Stats RunMonteCarlo(const sim::Wgs84Scenario& base, int runs, bool keep_crossing_delay, std::uint64_t seed0) {
   const int nr = static_cast<int>(base.base.radars.size());
-  Stats st;
-  st.se.assign(3 * nr, 0.0);
-  st.crlb.assign(3 * nr, 0.0);
-  st.crlb_pair.assign(3 * nr, 0.0);
+  Stats st(nr);
   const auto projection = sim::ServiceProjection(base);
   for (int run = 0; run < runs; ++run) {
     sim::Wgs84Scenario scenario = base;
@@ -65,19 +72,7 @@ Stats RunMonteCarlo(const sim::Wgs84Scenario& base, int runs, bool keep_crossing
         CramerRaoBound(out.options, out.radar_biases, out.plots, out.tracks, projection.get());
     EXPECT_TRUE(crb.ok() && crp.ok());
     if (!crb.ok() || !crp.ok()) continue;
-    for (int r = 0; r < nr; ++r) {
-      const RadarEstimate& e = p.radar_estimate(r);
-      const Vec3 err = e.bias.vec() - out.radar_biases[r].vec();
-      st.nees += err.dot(e.covariance.ldlt().solve(err));
-      st.nees_n++;
-      for (int k = 0; k < 3; ++k) {
-        st.se[3 * r + k] += err[k] * err[k];
-        st.crlb[3 * r + k] += crb.covariance(3 * r + k, 3 * r + k);
-        st.crlb_pair[3 * r + k] += crp.covariance(3 * r + k, 3 * r + k);
-      }
-    }
-    st.plots += out.plots.size();
-    st.runs++;
+    st.Add(p, out, crb, crp);
   }
   return st;
 }
@@ -87,10 +82,7 @@ Stats RunMonteCarlo(const sim::Wgs84Scenario& base, int runs, bool keep_crossing
 // "the same accuracy as on the flat one" for the network.
 Stats RunFlatMonteCarlo(const sim::Wgs84Scenario& base, int runs, std::uint64_t seed0) {
   const int nr = static_cast<int>(base.base.radars.size());
-  Stats st;
-  st.se.assign(3 * nr, 0.0);
-  st.crlb.assign(3 * nr, 0.0);
-  st.crlb_pair.assign(3 * nr, 0.0);
+  Stats st(nr);
   for (int run = 0; run < runs; ++run) {
     sim::Scenario scenario = base.base;
     std::mt19937_64 rng(seed0 + 7 * run);
@@ -103,19 +95,7 @@ Stats RunFlatMonteCarlo(const sim::Wgs84Scenario& base, int runs, std::uint64_t 
         NetworkCramerRaoBound(out.options, out.radar_biases, out.plots, out.tracks, &out.aircraft_ids);
     const CramerRaoResult crp = CramerRaoBound(out.options, out.radar_biases, out.plots, out.tracks);
     if (!crb.ok() || !crp.ok()) continue;
-    for (int r = 0; r < nr; ++r) {
-      const RadarEstimate& e = p.radar_estimate(r);
-      const Vec3 err = e.bias.vec() - out.radar_biases[r].vec();
-      st.nees += err.dot(e.covariance.ldlt().solve(err));
-      st.nees_n++;
-      for (int k = 0; k < 3; ++k) {
-        st.se[3 * r + k] += err[k] * err[k];
-        st.crlb[3 * r + k] += crb.covariance(3 * r + k, 3 * r + k);
-        st.crlb_pair[3 * r + k] += crp.covariance(3 * r + k, 3 * r + k);
-      }
-    }
-    st.plots += out.plots.size();
-    st.runs++;
+    st.Add(p, out, crb, crp);
   }
   return st;
 }
@@ -125,15 +105,16 @@ void ExpectAtTheBound(const Stats& st, const std::vector<RadarSite>& radars, con
   const double unit[3] = {1.0, 1.0, kRadToDeg};
   std::printf("[ metrics ] %s: %d runs, %.0f plots/run\n", label, st.runs,
               static_cast<double>(st.plots) / std::max(st.runs, 1));
-  for (std::size_t i = 0; i < st.se.size(); ++i) {
-    const double rmse = std::sqrt(st.se[i] / st.runs), bound = std::sqrt(st.crlb[i] / st.runs);
+  const test::RadarErrorStats& e = st.radars;
+  for (std::size_t i = 0; i < e.se.size(); ++i) {
+    const double rmse = e.Rmse(i, st.runs), bound = e.Bound(i, st.runs);
     std::printf("[ metrics ]   %-4s %-17s RMSE %-10.4g CRLB %-10.4g ratio %.3f  (pairwise bound: ratio %.3f)\n",
                 radars[i / 3].id.c_str(), names[i % 3], rmse * unit[i % 3], bound * unit[i % 3], rmse / bound,
-                std::sqrt(st.se[i] / st.crlb_pair[i]));
+                std::sqrt(e.se[i] / st.crlb_pair[i]));
     EXPECT_LE(rmse, 1.25 * bound) << label << " " << radars[i / 3].id << " " << names[i % 3];
   }
-  const auto [lo, hi] = NeesBand(st.nees_n, 3);
-  const double nees = st.nees / st.nees_n;
+  const auto [lo, hi] = NeesBand(e.nees_n, 3);
+  const double nees = e.Nees();
   std::printf("[ metrics ]   radar-bias NEES %.3f, 95%% band [%.3f, %.3f]\n", nees, lo, hi);
   EXPECT_GT(nees, lo) << label;
   EXPECT_LT(nees, hi) << label;
@@ -152,10 +133,10 @@ TEST(Wgs84MonteCarlo, PaperTwoRadarsCentralSpainAtTheBound) {
   ExpectAtTheBound(st, Sites(base), "paper_2radar_wgs84");
   // The flat twin (same traffic, seeds and noise, flat world), for the README.
   const Stats f = RunFlatMonteCarlo(base, 150, 31000);
-  for (std::size_t i = 0; i < f.se.size(); ++i)
+  for (std::size_t i = 0; i < f.radars.se.size(); ++i)
     std::printf("[ metrics ]   flat twin %s term %zu: RMSE/CRLB %.3f\n", base.base.radars[i / 3].site.id.c_str(), i % 3,
-                std::sqrt(f.se[i] / f.crlb[i]));
-  std::printf("[ metrics ]   flat twin NEES %.3f\n", f.nees / f.nees_n);
+                std::sqrt(f.radars.se[i] / f.radars.crlb[i]));
+  std::printf("[ metrics ]   flat twin NEES %.3f\n", f.radars.Nees());
 }
 
 TEST(Wgs84MonteCarlo, PaperTwoRadarsCrossingDelayOf50m) {
@@ -165,8 +146,8 @@ TEST(Wgs84MonteCarlo, PaperTwoRadarsCrossingDelayOf50m) {
   // The paper's case: only the accuracy (the 50 m delay is 1.7σ of the prior,
   // so NEES is not expected to be χ²; the flat test does the same).
   const int runs = st.runs;
-  for (std::size_t i = 0; i < st.se.size(); ++i) {
-    const double rmse = std::sqrt(st.se[i] / runs), bound = std::sqrt(st.crlb[i] / runs);
+  for (std::size_t i = 0; i < st.radars.se.size(); ++i) {
+    const double rmse = st.radars.Rmse(i, runs), bound = st.radars.Bound(i, runs);
     std::printf("[ metrics ] paper case (b = 50 m) %s term %zu: RMSE/CRLB %.3f\n",
                 base.base.radars[i / 3].site.id.c_str(), i % 3, rmse / bound);
     EXPECT_LE(rmse, 1.25 * bound);
@@ -187,13 +168,13 @@ TEST(Wgs84MonteCarlo, RegionalFourRadarNetworkAtTheBoundAndAsFlat) {
   ASSERT_EQ(f.runs, runs);
   ExpectAtTheBound(w, Sites(base), "regional_4radar_wgs84");
   const char* names[3] = {"range_bias_m", "range_gain", "azimuth_bias_deg"};
-  for (std::size_t i = 0; i < w.se.size(); ++i) {
-    const double rw = std::sqrt(w.se[i] / w.crlb[i]), rf = std::sqrt(f.se[i] / f.crlb[i]);
+  for (std::size_t i = 0; i < w.radars.se.size(); ++i) {
+    const double rw = std::sqrt(w.radars.se[i] / w.radars.crlb[i]), rf = std::sqrt(f.radars.se[i] / f.radars.crlb[i]);
     std::printf("[ metrics ]   flat twin %-4s %-17s RMSE/CRLB %.3f (wgs84 %.3f)\n",
                 base.base.radars[i / 3].site.id.c_str(), names[i % 3], rf, rw);
     EXPECT_LE(rw, 1.2 * rf) << base.base.radars[i / 3].site.id << " " << names[i % 3];
   }
-  const double nw = w.nees / w.nees_n, nf = f.nees / f.nees_n;
+  const double nw = w.radars.Nees(), nf = f.radars.Nees();
   std::printf("[ metrics ]   flat twin NEES %.3f (wgs84 %.3f), %.0f plots/run (wgs84 %.0f)\n", nf, nw,
               static_cast<double>(f.plots) / runs, static_cast<double>(w.plots) / runs);
   EXPECT_NEAR(nw / nf, 1.0, 0.2);

@@ -24,12 +24,8 @@ if(TARGET ssrbias_geo)
     gtest_discover_tests(geo_sim_tests TEST_PREFIX "geo." DISCOVERY_TIMEOUT 60)
 
     # Monte Carlo on the wgs84 scenarios (fixed seeds; CI budget ~2 min).
-    add_executable(geo_montecarlo_tests ${PROJECT_SOURCE_DIR}/tests/geo/wgs84_montecarlo_test.cpp)
-    target_link_libraries(geo_montecarlo_tests PRIVATE ssrbias_sim_wgs84_yaml GTest::gtest_main)
-    target_compile_definitions(geo_montecarlo_tests PRIVATE SSRBIAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-    target_compile_options(geo_montecarlo_tests PRIVATE ${SSRBIAS_WARNINGS})
-    gtest_discover_tests(geo_montecarlo_tests TEST_PREFIX "geo." DISCOVERY_TIMEOUT 60
-                         PROPERTIES TIMEOUT 300 LABELS montecarlo)
+    ssrbias_montecarlo_tests(geo_montecarlo_tests SOURCES ${PROJECT_SOURCE_DIR}/tests/geo/wgs84_montecarlo_test.cpp
+                             LIBS ssrbias_sim_wgs84_yaml TIMEOUT 300 PREFIX "geo.")
 
     # The paper's flat simplification against wgs84 on the same data: prints the
     # README table and, with --check, fails unless it shows what the README says.

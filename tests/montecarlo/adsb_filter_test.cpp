@@ -18,6 +18,7 @@
 #include "ssrbias/sim/simulate.hpp"
 
 #include "../common/monte_carlo.hpp"
+#include "../common/sim_feed.hpp"
 
 #include <gtest/gtest.h>
 
@@ -30,41 +31,12 @@
 namespace ssrbias {
 namespace {
 
-const char* const kTerm[3] = {"range_bias", "range_gain", "azimuth_bias"};
+using test::kRadarTerm;
 
 sim::Scenario Paper() { return sim::LoadScenario(SSRBIAS_SOURCE_DIR "/config/scenarios/paper_2radar.yaml"); }
 
-// The run's plots with their Mode S address (as the readers set it), and
-// only those of `only_radar` when ≥ 0.
-std::vector<Plot> PlotsOf(const sim::SimOutput& out, int only_radar = -1) {
-  std::vector<Plot> v;
-  for (Plot p : out.plots) {
-    if (only_radar >= 0 && p.radar != only_radar) continue;
-    if (p.aircraft >= 0) p.mode_s = sim::ParseModeS(out.aircraft[static_cast<std::size_t>(p.aircraft)].spec.mode_s);
-    v.push_back(p);
-  }
-  return v;
-}
-
-// As the offline replay does: reports up to max_gap_s ahead of each plot.
-// live = true: as a live feed delivers them, each report after the plots of
-// its time (the report that brackets a plot comes after it).
-void Feed(const sim::SimOutput& out, const std::vector<Plot>& plots, const std::vector<AdsbReport>& reports,
-          Pipeline* p, bool live = false) {
-  for (const auto& id : out.aircraft_ids) p->aircraft().Intern(id);
-  const double ahead = live ? -1e-9 : p->options().adsb.max_gap_s;
-  std::size_t ti = 0, k = 0;
-  CorrectedPlot c;
-  for (const Plot& pl : plots) {
-    while (ti < out.tracks.size() && out.tracks[ti].time_s <= pl.time_s) p->OnTrack(out.tracks[ti++]);
-    for (; k < reports.size() && reports[k].time_s <= pl.time_s + ahead; ++k) (void)p->OnAdsb(reports[k]);
-    (void)p->Process(pl, &c);
-    (void)p->TakeReports();
-  }
-  for (; k < reports.size(); ++k) (void)p->OnAdsb(reports[k]);
-  p->Finish();
-  p->JudgeAdsb();
-}
+using test::FeedWithAdsb;
+using test::PlotsWithAddress;
 
 sim::SimOutput Simulated(const sim::Scenario& base, std::uint64_t seed) {
   sim::Scenario sc = base;
@@ -89,9 +61,9 @@ sim::AdsbSimOptions Mixed(const sim::Scenario& sc, std::uint64_t seed) {
 }
 
 struct Stats {
-  std::vector<double> se, crlb, sigma2;
-  double nees = 0.0;
-  int nees_n = 0, valid = 0;
+  explicit Stats(int n) : radars(n) {}
+  test::RadarErrorStats radars;
+  int valid = 0;
   std::int64_t members = 0, probation = 0;
 };
 
@@ -100,15 +72,10 @@ void AtTheBound(bool full) {
   const sim::Scenario base = Paper();
   constexpr int kRuns = 100;
   const int n = static_cast<int>(base.radars.size());
-  Stats with, without;
-  for (Stats* s : {&with, &without}) {
-    s->se.assign(3 * n, 0.0);
-    s->crlb.assign(3 * n, 0.0);
-    s->sigma2.assign(3 * n, 0.0);
-  }
+  Stats with(n), without(n);
   for (int run = 0; run < kRuns; ++run) {
     const sim::SimOutput out = Simulated(base, 8100 + run);
-    const std::vector<Plot> plots = PlotsOf(out);
+    const std::vector<Plot> plots = PlotsWithAddress(out);
     sim::AdsbSimOptions ao = Mixed(base, 8300 + run);
     if (full) {
       ao.equipage = 1.0;
@@ -118,7 +85,7 @@ void AtTheBound(bool full) {
     for (Stats* s : {&with, &without}) {
       const bool use = s == &with;
       Pipeline p(out.options);
-      Feed(out, plots, use ? reports : std::vector<AdsbReport>{}, &p);
+      FeedWithAdsb(out, plots, use ? reports : std::vector<AdsbReport>{}, &p);
       const CramerRaoResult crb = NetworkCramerRaoBound(out.options, out.radar_biases, plots, out.tracks,
                                                         &out.aircraft_ids, nullptr, use ? &reports : nullptr);
       ASSERT_TRUE(crb.ok());
@@ -131,14 +98,7 @@ void AtTheBound(bool full) {
         const RadarEstimate& e = p.radar_estimate(r);
         if (e.status != EstimateStatus::kValid) continue;
         s->valid++;
-        const Vec3 err = e.bias.vec() - out.radar_biases[r].vec();
-        s->nees += err.dot(e.covariance.ldlt().solve(err));
-        s->nees_n++;
-        for (int k = 0; k < 3; ++k) {
-          s->se[3 * r + k] += err[k] * err[k];
-          s->crlb[3 * r + k] += crb.covariance(3 * r + k, 3 * r + k);
-          s->sigma2[3 * r + k] += e.covariance(k, k);
-        }
+        s->radars.Add(r, e, out.radar_biases[r], &crb.covariance);
       }
     }
   }
@@ -150,22 +110,17 @@ void AtTheBound(bool full) {
   std::printf("term             sigma without  sigma with  gain   RMSE with  CRLB with  ratio\n");
   for (int i = 0; i < 3 * n; ++i) {
     const double u = i % 3 == 2 ? kRadToDeg : 1.0;  // azimuth printed in degrees
-    const double s0 = std::sqrt(without.sigma2[i] / kRuns), s1 = std::sqrt(with.sigma2[i] / kRuns);
-    const double rmse = std::sqrt(with.se[i] / kRuns), bound = std::sqrt(with.crlb[i] / kRuns);
-    std::printf("R%d %-12s  %12.5g  %10.5g  %5.2f  %10.5g  %9.5g  %.3f\n", i / 3 + 1, kTerm[i % 3], s0 * u, s1 * u,
+    const double s0 = without.radars.Sigma(i, kRuns), s1 = with.radars.Sigma(i, kRuns);
+    const double rmse = with.radars.Rmse(i, kRuns), bound = with.radars.Bound(i, kRuns);
+    std::printf("R%d %-12s  %12.5g  %10.5g  %5.2f  %10.5g  %9.5g  %.3f\n", i / 3 + 1, kRadarTerm[i % 3], s0 * u, s1 * u,
                 s0 / s1, rmse * u, bound * u, rmse / bound);
-    EXPECT_LE(rmse, 1.25 * bound) << "R" << i / 3 + 1 << " " << kTerm[i % 3];
-    EXPECT_LT(s1, s0) << "ADS-B adds information: R" << i / 3 + 1 << " " << kTerm[i % 3];
+    EXPECT_LE(rmse, 1.25 * bound) << "R" << i / 3 + 1 << " " << kRadarTerm[i % 3];
+    EXPECT_LT(s1, s0) << "ADS-B adds information: R" << i / 3 + 1 << " " << kRadarTerm[i % 3];
     // The filter's σ is its model's: at most the bound's, a little above (probation).
     EXPECT_GT(s1, 0.9 * bound) << i;
   }
-  for (const Stats* s : {&with, &without}) {
-    const auto [lo, hi] = test::NeesBand(s->nees_n, 3);
-    std::printf("%s ADS-B: NEES %.3f, 95%% band [%.3f, %.3f]\n", s == &with ? "with" : "without",
-                s->nees / s->nees_n, lo, hi);
-    EXPECT_GT(s->nees / s->nees_n, lo);
-    EXPECT_LT(s->nees / s->nees_n, hi);
-  }
+  with.radars.ExpectNeesInBand("with ADS-B: radar");
+  without.radars.ExpectNeesInBand("without ADS-B: radar");
   EXPECT_GT(with.members, 100 * kRuns);
 }
 
@@ -179,15 +134,15 @@ TEST(AdsbFilter, ARadarWithNoPartnerIsEstimatedFromAdsbAlone) {
   constexpr int kRuns = 10;
   for (int run = 0; run < kRuns; ++run) {
     const sim::SimOutput out = Simulated(base, 8500 + run);
-    const std::vector<Plot> plots = PlotsOf(out, /*only_radar=*/1);
+    const std::vector<Plot> plots = PlotsWithAddress(out, /*only_radar=*/1);
     sim::AdsbSimOptions ao;
     ao.seed = 8600 + run;
     const std::vector<AdsbReport> reports = sim::SimulateAdsb(base, out, ao);
     Pipeline alone(out.options);
-    Feed(out, plots, {}, &alone);
+    FeedWithAdsb(out, plots, {}, &alone);
     EXPECT_NE(alone.radar_estimate(1).status, EstimateStatus::kValid);  // no partner, no ADS-B: nothing
     Pipeline p(out.options);
-    Feed(out, plots, reports, &p);
+    FeedWithAdsb(out, plots, reports, &p);
     const RadarEstimate& e = p.radar_estimate(1);
     ASSERT_EQ(e.status, EstimateStatus::kValid) << run;
     EXPECT_NE(p.radar_estimate(0).status, EstimateStatus::kValid);
@@ -216,7 +171,7 @@ TEST(AdsbFilter, BadAvionicsAreJudgedOutAndCannotPullAnyRadar) {
   constexpr int kRuns = 5;
   for (int run = 0; run < kRuns; ++run) {
     const sim::SimOutput out = Simulated(base, 8700 + run);
-    const std::vector<Plot> plots = PlotsOf(out);
+    const std::vector<Plot> plots = PlotsWithAddress(out);
     sim::AdsbSimOptions ao;
     ao.seed = 8800 + run;
     const std::uint32_t bad = sim::ParseModeS(base.aircraft[3].mode_s);
@@ -224,14 +179,14 @@ TEST(AdsbFilter, BadAvionicsAreJudgedOutAndCannotPullAnyRadar) {
     ao.offset_m[bad] = Vec2(700.0, -700.0);  // a wrong position source, stated NACp 9
     const std::vector<AdsbReport> reports = sim::SimulateAdsb(base, out, ao);
     Pipeline p(out.options);
-    Feed(out, plots, reports, &p);
+    FeedWithAdsb(out, plots, reports, &p);
     const std::vector<std::uint32_t> ex = p.adsb().reference().excluded();
     judged += ex.size() == 1 && ex[0] == bad;
     PipelineOptions blind_o = out.options;  // the same data without the judge
     blind_o.adsb.bad_chi2_per_dof = 1e6;
     blind_o.adsb.bad_delay_sigmas = 1e6;
     Pipeline blind(blind_o);
-    Feed(out, plots, reports, &blind);
+    FeedWithAdsb(out, plots, reports, &blind);
     for (int r = 0; r < 2; ++r) {
       const RadarEstimate& e = p.radar_estimate(r);
       const RadarEstimate& b = blind.radar_estimate(r);
@@ -240,7 +195,7 @@ TEST(AdsbFilter, BadAvionicsAreJudgedOutAndCannotPullAnyRadar) {
       const Vec3 errb = b.bias.vec() - out.radar_biases[r].vec();
       double worst_blind = 0.0;
       for (int k = 0; k < 3; ++k) {
-        EXPECT_LT(std::abs(err[k]), 3.5 * std::sqrt(e.covariance(k, k))) << run << " R" << r + 1 << " " << kTerm[k];
+        EXPECT_LT(std::abs(err[k]), 3.5 * std::sqrt(e.covariance(k, k))) << run << " R" << r + 1 << " " << kRadarTerm[k];
         worst_blind = std::max(worst_blind, std::abs(errb[k]) / std::sqrt(b.covariance(k, k)));
       }
       pulled += worst_blind > 4.0;
@@ -261,12 +216,12 @@ TEST(AdsbFilter, BadAvionicsAreJudgedOutAndCannotPullAnyRadar) {
 TEST(AdsbFilter, ACheckpointCarriesTheAdsbStageAndTheRunContinuesExactly) {
   const sim::Scenario base = Paper();
   const sim::SimOutput out = Simulated(base, 8900);
-  const std::vector<Plot> plots = PlotsOf(out);
+  const std::vector<Plot> plots = PlotsWithAddress(out);
   sim::AdsbSimOptions ao;
   ao.seed = 8901;
   const std::vector<AdsbReport> reports = sim::SimulateAdsb(base, out, ao);
   Pipeline u(out.options);
-  Feed(out, plots, reports, &u);
+  FeedWithAdsb(out, plots, reports, &u);
   ASSERT_GT(u.adsb().counters().members, 1000);
 
   const double ahead = out.options.adsb.max_gap_s;
@@ -332,7 +287,7 @@ TEST(AdsbFilter, ACheckpointCarriesTheAdsbStageAndTheRunContinuesExactly) {
 TEST(AdsbFilter, TheJudgeForgetsAircraftGoneLongerThanItsWindow) {
   const sim::Scenario base = Paper();
   const sim::SimOutput out = Simulated(base, 8950);
-  const std::vector<Plot> plots = PlotsOf(out);
+  const std::vector<Plot> plots = PlotsWithAddress(out);
   sim::AdsbSimOptions ao;
   ao.seed = 8951;
   const std::vector<AdsbReport> reports = sim::SimulateAdsb(base, out, ao);
@@ -345,10 +300,7 @@ TEST(AdsbFilter, TheJudgeForgetsAircraftGoneLongerThanItsWindow) {
     o.judge_window_s = window;
     const FlatProjection proj(out.options.network.radars);
     std::vector<double> sr, st;
-    for (const RadarSite& r : out.options.network.radars) {
-      sr.push_back(r.sigma_range_m);
-      st.push_back(r.sigma_azimuth_rad);
-    }
+    test::RadarSigmas(out.options.network.radars, &sr, &st);
     AdsbTracks tracks(o);
     AdsbReference ref(proj, sr, st, o);
     std::size_t k = 0;
@@ -373,14 +325,14 @@ TEST(AdsbFilter, TheJudgeForgetsAircraftGoneLongerThanItsWindow) {
 TEST(AdsbFilter, LiveOrderReportsStillJoinTheFilter) {
   const sim::Scenario base = Paper();
   const sim::SimOutput out = Simulated(base, 8970);
-  const std::vector<Plot> plots = PlotsOf(out);
+  const std::vector<Plot> plots = PlotsWithAddress(out);
   sim::AdsbSimOptions ao;
   ao.seed = 8971;
   const std::vector<AdsbReport> reports = sim::SimulateAdsb(base, out, ao);
   Pipeline ahead(out.options), live(out.options), none(out.options);
-  Feed(out, plots, reports, &ahead);
-  Feed(out, plots, reports, &live, /*live=*/true);
-  Feed(out, plots, {}, &none);
+  FeedWithAdsb(out, plots, reports, &ahead);
+  FeedWithAdsb(out, plots, reports, &live, /*live=*/true);
+  FeedWithAdsb(out, plots, {}, &none);
   const AdsbCounters& a = ahead.adsb().counters();
   const AdsbCounters& l = live.adsb().counters();
   std::printf("ADS-B members: reports ahead %lld, live order %lld; judge's matches %lld / %lld\n",

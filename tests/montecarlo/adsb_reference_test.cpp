@@ -93,10 +93,7 @@ RefRun Reference(const sim::SimOutput& out, const std::vector<AdsbReport>& repor
               int only_radar = -1) {
   const FlatProjection proj(out.options.network.radars);
   std::vector<double> sr, st;
-  for (const RadarSite& r : out.options.network.radars) {
-    sr.push_back(r.sigma_range_m);
-    st.push_back(r.sigma_azimuth_rad);
-  }
+  test::RadarSigmas(out.options.network.radars, &sr, &st);
   AdsbTracks tracks(o);
   AdsbReference ref(proj, sr, st, o);
   std::size_t k = 0;

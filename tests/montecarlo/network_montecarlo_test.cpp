@@ -27,7 +27,6 @@
 namespace ssrbias {
 namespace {
 
-const char* const kTerm[3] = {"range_bias", "range_gain", "azimuth_bias"};
 
 using test::NeesBand;
 
@@ -43,18 +42,14 @@ void Replay(const sim::SimOutput& out, const PipelineOptions& o, Pipeline* p,
 }
 
 struct BoundStats {
-  std::vector<double> se, crlb;
-  double nees = 0.0;
-  int nees_n = 0;
-  double delay_nees = 0.0, delay_se = 0.0;  ///< aircraft transponder delays (§7 EKF)
-  int delay_n = 0;
+  explicit BoundStats(int n) : radars(n) {}
+  test::RadarErrorStats radars;
+  test::ScalarErrorStats delays;  ///< aircraft transponder delays (§7 EKF)
 };
 
 BoundStats AgainstTheBound(const sim::Scenario& base, int runs, std::uint64_t seed0) {
   const int n = static_cast<int>(base.radars.size());
-  BoundStats st;
-  st.se.assign(3 * n, 0.0);
-  st.crlb.assign(3 * n, 0.0);
+  BoundStats st(n);
   for (int run = 0; run < runs; ++run) {
     const sim::SimOutput out = sim::Simulate(base, seed0 + run);
     const PipelineOptions& o = out.options;
@@ -64,23 +59,13 @@ BoundStats AgainstTheBound(const sim::Scenario& base, int runs, std::uint64_t se
     const CramerRaoResult crb = NetworkCramerRaoBound(o, out.radar_biases, out.plots, out.tracks, &out.aircraft_ids);
     EXPECT_TRUE(crb.ok());
     for (int r = 0; r < n; ++r) {
-      const RadarEstimate& e = p.radar_estimate(r);
-      EXPECT_EQ(e.status, EstimateStatus::kValid);
-      const Vec3 err = e.bias.vec() - out.radar_biases[r].vec();
-      st.nees += err.dot(e.covariance.ldlt().solve(err));
-      st.nees_n++;
-      for (int k = 0; k < 3; ++k) {
-        st.se[3 * r + k] += err[k] * err[k];
-        st.crlb[3 * r + k] += crb.covariance(3 * r + k, 3 * r + k);
-      }
+      EXPECT_EQ(p.radar_estimate(r).status, EstimateStatus::kValid);
+      st.radars.Add(r, p.radar_estimate(r), out.radar_biases[r], &crb.covariance);
     }
     for (std::size_t a = 0; a < out.aircraft_ids.size(); ++a) {
       const TransponderEstimate t = p.transponder(static_cast<AircraftIndex>(a));
       if (t.updates == 0) continue;
-      const double err = t.bias_m - out.transponder_bias_m[a];
-      st.delay_nees += err * err / (t.sigma_m * t.sigma_m);
-      st.delay_se += err * err;
-      st.delay_n++;
+      st.delays.Add(t.bias_m, out.transponder_bias_m[a], t.sigma_m);
     }
   }
   return st;
@@ -90,21 +75,13 @@ TEST(NetworkMonteCarlo, FourRadarsSchemeFourAtTheNetworkBound) {
   const sim::Scenario base = Load("network_4radar.yaml");
   const int runs = 150;
   const BoundStats st = AgainstTheBound(base, runs, 1000);
-  for (std::size_t i = 0; i < st.se.size(); ++i) {
-    const double rmse = std::sqrt(st.se[i] / runs), bound = std::sqrt(st.crlb[i] / runs);
-    std::printf("R%zu %-12s RMSE %.4g  CRLB %.4g  ratio %.3f\n", i / 3 + 1, kTerm[i % 3], rmse, bound, rmse / bound);
-    EXPECT_LE(rmse, 1.25 * bound) << "R" << i / 3 + 1 << " " << kTerm[i % 3];
-  }
-  const double nees = st.nees / st.nees_n;
-  const auto [lo, hi] = NeesBand(st.nees_n, 3);
-  std::printf("radar NEES %.3f  95%% band [%.3f, %.3f]\n", nees, lo, hi);
-  EXPECT_GT(nees, lo);
-  EXPECT_LT(nees, hi);
-  const auto [dlo, dhi] = NeesBand(st.delay_n, 1);
-  std::printf("aircraft delays: RMSE %.2f m, NEES %.3f  band [%.3f, %.3f] over %d estimates\n",
-              std::sqrt(st.delay_se / st.delay_n), st.delay_nees / st.delay_n, dlo, dhi, st.delay_n);
-  EXPECT_GT(st.delay_nees / st.delay_n, dlo);
-  EXPECT_LT(st.delay_nees / st.delay_n, dhi);
+  st.radars.ExpectAtBound(runs, 1.25);
+  st.radars.ExpectNeesInBand();
+  const auto [dlo, dhi] = NeesBand(st.delays.n, 1);
+  std::printf("aircraft delays: RMSE %.2f m, NEES %.3f  band [%.3f, %.3f] over %d estimates\n", st.delays.Rmse(),
+              st.delays.Nees(), dlo, dhi, st.delays.n);
+  EXPECT_GT(st.delays.Nees(), dlo);
+  EXPECT_LT(st.delays.Nees(), dhi);
 }
 
 TEST(NetworkMonteCarlo, TwelveRadarsSchemeFourAtTheNetworkBound) {
@@ -112,13 +89,14 @@ TEST(NetworkMonteCarlo, TwelveRadarsSchemeFourAtTheNetworkBound) {
   const int runs = 30;
   const BoundStats st = AgainstTheBound(base, runs, 2000);
   double pooled = 0.0, worst = 0.0;
-  for (std::size_t i = 0; i < st.se.size(); ++i) {
-    const double ratio2 = st.se[i] / st.crlb[i];
-    pooled += ratio2 / static_cast<double>(st.se.size());
+  const test::RadarErrorStats& e = st.radars;
+  for (std::size_t i = 0; i < e.se.size(); ++i) {
+    const double ratio2 = e.se[i] / e.crlb[i];
+    pooled += ratio2 / static_cast<double>(e.se.size());
     worst = std::max(worst, std::sqrt(ratio2));
   }
-  const double nees = st.nees / st.nees_n;
-  const auto [lo, hi] = NeesBand(st.nees_n, 3);
+  const double nees = e.Nees();
+  const auto [lo, hi] = NeesBand(e.nees_n, 3);
   std::printf("36 terms: pooled RMSE/CRLB %.3f, worst %.3f; radar NEES %.3f  95%% band [%.3f, %.3f]\n",
               std::sqrt(pooled), worst, nees, lo, hi);
   EXPECT_LT(std::sqrt(pooled), 1.1);

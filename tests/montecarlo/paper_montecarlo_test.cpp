@@ -32,13 +32,9 @@ namespace {
 using test::NeesBand;
 
 struct Stats {
-  double se[6] = {0}, crlb[6] = {0};
-  double nees = 0.0;
-  int nees_n = 0;
-  double tp_se = 0.0, tp_nees = 0.0;
-  int tp_n = 0, tp_in3 = 0;
-  double fleet_nees = 0.0;
-  int fleet_n = 0;
+  test::RadarErrorStats radars{2};
+  test::ScalarErrorStats crossing;  ///< the crossing aircraft's delay
+  test::ScalarErrorStats fleet;     ///< every aircraft's delay
 };
 
 Stats RunMonteCarlo(const sim::Scenario& base, int runs, Estimator estimator, bool crossing_from_prior) {
@@ -57,28 +53,12 @@ Stats RunMonteCarlo(const sim::Scenario& base, int runs, Estimator estimator, bo
     test::Feed(out.aircraft_ids, out.plots, out.tracks, &p);
     const CramerRaoResult crb = CramerRaoBound(o, out.radar_biases, out.plots, out.tracks);
     EXPECT_TRUE(crb.ok());
-    for (int r = 0; r < 2; ++r) {
-      const RadarEstimate& e = p.radar_estimate(r);
-      const Vec3 err = e.bias.vec() - out.radar_biases[r].vec();
-      st.nees += err.dot(e.covariance.ldlt().solve(err));
-      st.nees_n++;
-      for (int k = 0; k < 3; ++k) {
-        st.se[3 * r + k] += err[k] * err[k];
-        st.crlb[3 * r + k] += crb.covariance(3 * r + k, 3 * r + k);
-      }
-    }
+    for (int r = 0; r < 2; ++r) st.radars.Add(r, p.radar_estimate(r), out.radar_biases[r], &crb.covariance);
     for (std::size_t a = 0; a < out.aircraft_ids.size(); ++a) {
       const TransponderEstimate t = p.transponder(static_cast<AircraftIndex>(a));
       if (t.updates == 0) continue;
-      const double err = t.bias_m - out.transponder_bias_m[a];
-      st.fleet_nees += err * err / (t.sigma_m * t.sigma_m);
-      st.fleet_n++;
-      if (out.aircraft_ids[a] == "track:1001") {
-        st.tp_se += err * err;
-        st.tp_nees += err * err / (t.sigma_m * t.sigma_m);
-        st.tp_n++;
-        if (std::abs(err) <= 3.0 * t.sigma_m) st.tp_in3++;
-      }
+      st.fleet.Add(t.bias_m, out.transponder_bias_m[a], t.sigma_m);
+      if (out.aircraft_ids[a] == "track:1001") st.crossing.Add(t.bias_m, out.transponder_bias_m[a], t.sigma_m);
     }
   }
   return st;
@@ -89,14 +69,10 @@ class PaperMonteCarlo : public ::testing::TestWithParam<Estimator> {};
 TEST_P(PaperMonteCarlo, ReportedSigmaIsHonest) {
   const sim::Scenario base = sim::LoadScenario(SSRBIAS_SOURCE_DIR "/config/scenarios/paper_2radar.yaml");
   const Stats st = RunMonteCarlo(base, 150, GetParam(), /*crossing_from_prior=*/true);
-  const double nees = st.nees / st.nees_n;
-  const auto [lo, hi] = NeesBand(st.nees_n, 3);
-  std::printf("radar NEES %.3f  95%% band [%.3f, %.3f]\n", nees, lo, hi);
-  EXPECT_GT(nees, lo);
-  EXPECT_LT(nees, hi);
-  const double fnees = st.fleet_nees / st.fleet_n;
-  const auto [flo, fhi] = NeesBand(st.fleet_n, 1);
-  std::printf("delay NEES %.3f  band [%.3f, %.3f] over %d estimates\n", fnees, flo, fhi, st.fleet_n);
+  st.radars.ExpectNeesInBand();
+  const double fnees = st.fleet.Nees();
+  const auto [flo, fhi] = NeesBand(st.fleet.n, 1);
+  std::printf("delay NEES %.3f  band [%.3f, %.3f] over %d estimates\n", fnees, flo, fhi, st.fleet.n);
   EXPECT_GT(fnees, flo);
   EXPECT_LT(fnees, fhi);
 }
@@ -105,24 +81,19 @@ TEST_P(PaperMonteCarlo, PaperCaseAtTheCramerRaoBound) {
   const sim::Scenario base = sim::LoadScenario(SSRBIAS_SOURCE_DIR "/config/scenarios/paper_2radar.yaml");
   const int runs = 150;
   const Stats st = RunMonteCarlo(base, runs, GetParam(), /*crossing_from_prior=*/false);
-  const char* names[3] = {"range_bias", "range_gain", "azimuth_bias"};
-  for (int i = 0; i < 6; ++i) {
-    const double rmse = std::sqrt(st.se[i] / runs), bound = std::sqrt(st.crlb[i] / runs);
-    std::printf("R%d %-12s RMSE %.4g  CRLB %.4g  ratio %.3f\n", i / 3 + 1, names[i % 3], rmse, bound, rmse / bound);
-    EXPECT_LE(rmse, 1.25 * bound) << "R" << i / 3 + 1 << " " << names[i % 3];
-  }
-  std::printf("radar NEES %.3f\n", st.nees / st.nees_n);
+  st.radars.ExpectAtBound(runs, 1.25);
+  std::printf("radar NEES %.3f\n", st.radars.Nees());
   // The crossing aircraft (50 m): judged by its own σ.
-  const double tp_rmse = std::sqrt(st.tp_se / st.tp_n);
+  const double tp_rmse = st.crossing.Rmse();
   std::printf("crossing aircraft delay RMSE %.2f m, NEES %.3f, within 3 sigma in %d/%d runs\n", tp_rmse,
-              st.tp_nees / st.tp_n, st.tp_in3, st.tp_n);
-  EXPECT_EQ(st.tp_n, runs);
-  EXPECT_GE(st.tp_in3, static_cast<int>(0.95 * runs));
+              st.crossing.Nees(), st.crossing.in3, st.crossing.n);
+  EXPECT_EQ(st.crossing.n, runs);
+  EXPECT_GE(st.crossing.in3, static_cast<int>(0.95 * runs));
   EXPECT_LT(tp_rmse, 20.0);
 }
 
 INSTANTIATE_TEST_SUITE_P(Estimators, PaperMonteCarlo, ::testing::Values(Estimator::kMse, Estimator::kEkf),
-                         [](const auto& info) { return std::string(ToString(info.param)); });
+                         [](const auto& param_info) { return std::string(ToString(param_info.param)); });
 
 }  // namespace
 }  // namespace ssrbias

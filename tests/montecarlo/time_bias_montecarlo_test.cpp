@@ -17,6 +17,7 @@
 #include "ssrbias/sim/simulate.hpp"
 
 #include "../common/monte_carlo.hpp"
+#include "../common/sim_feed.hpp"
 
 #include <gtest/gtest.h>
 
@@ -158,28 +159,13 @@ TEST(TimeBiasMonteCarlo, AdsbMakesTheAbsoluteTimeBiasObservable) {
   int nees_n = 0;
   for (int run = 0; run < runs; ++run) {
     const sim::SimOutput out = sim::Simulate(base, 6000 + run);
-    std::vector<Plot> plots;
-    for (Plot p : out.plots) {
-      if (p.aircraft >= 0) p.mode_s = sim::ParseModeS(out.aircraft[static_cast<std::size_t>(p.aircraft)].spec.mode_s);
-      plots.push_back(p);
-    }
+    const std::vector<Plot> plots = test::PlotsWithAddress(out);
     sim::AdsbSimOptions ao;
     ao.seed = 6100 + run;
     const std::vector<AdsbReport> reports = sim::SimulateAdsb(base, out, ao);
     ASSERT_FALSE(reports.empty());
     Pipeline p(out.options);
-    for (const auto& id : out.aircraft_ids) p.aircraft().Intern(id);
-    const double ahead = p.options().adsb.max_gap_s;
-    std::size_t ti = 0, k = 0;
-    CorrectedPlot c;
-    for (const Plot& pl : plots) {
-      while (ti < out.tracks.size() && out.tracks[ti].time_s <= pl.time_s) p.OnTrack(out.tracks[ti++]);
-      for (; k < reports.size() && reports[k].time_s <= pl.time_s + ahead; ++k) (void)p.OnAdsb(reports[k]);
-      (void)p.Process(pl, &c);
-      (void)p.TakeReports();
-    }
-    for (; k < reports.size(); ++k) (void)p.OnAdsb(reports[k]);
-    p.Finish();
+    test::FeedWithAdsb(out, plots, reports, &p);
     const CramerRaoResult crb = NetworkCramerRaoBound(out.options, out.radar_biases, plots, out.tracks,
                                                       &out.aircraft_ids, nullptr, &reports);
     ASSERT_TRUE(crb.ok());
