@@ -447,7 +447,9 @@ class Bridge {
     std::lock_guard<std::mutex> lock(out_mutex_);
     ++out_.corrected_in;
     if (radar >= 0 && memory_.Get(KeyOf(radar, in.time_s(), in.range_m(), in.azimuth_deg()), bytes)) {
-      corrected_out_->CorrectedFromRecord(*bytes, status, c.range_corrected_m(), c.azimuth_corrected_deg());
+      // I048/140: the corrected time (estimation.time_bias; a shift of 0 otherwise).
+      corrected_out_->CorrectedFromRecord(*bytes, status, c.range_corrected_m(), c.azimuth_corrected_deg(),
+                                          in.time_s() - c.time_corrected_s());
       return;
     }
     // Not from this bridge, or forgotten: the whole record from the sample.
@@ -461,6 +463,7 @@ class Bridge {
     cp.range_corrected_m = c.range_corrected_m();
     cp.azimuth_corrected_rad = c.azimuth_corrected_deg() * kDegToRad;
     cp.status = status;
+    cp.time_corrected_s = c.time_corrected_s();
     const std::string mode_s = in.mode_s().to_string(), mode_3a = in.mode_3a().to_string();
     std::array<std::string_view, io::kPlotColumnCount> text{};
     text[static_cast<int>(io::PlotColumn::kModeS)] = mode_s;

@@ -194,6 +194,7 @@ void ToMsg(const CorrectedPlot& corrected, const msg::Plot& input, msg::Correcte
   out->y_m(corrected.y_m);
   out->height_source(static_cast<std::uint8_t>(corrected.height_source));
   out->status(static_cast<std::uint8_t>(corrected.status));
+  out->time_corrected_s(corrected.time_corrected_s);
 }
 
 EdgeError FromMsg(const msg::CorrectedPlot& in, const NetworkOptions& network,
@@ -205,6 +206,7 @@ EdgeError FromMsg(const msg::CorrectedPlot& in, const NetworkOptions& network,
   out->transponder_bias_m = in.transponder_bias_m();
   out->x_m = in.x_m();
   out->y_m = in.y_m();
+  out->time_corrected_s = in.time_corrected_s();
   // An unknown code (a newer sender) reads as "default height".
   out->height_source = in.height_source() <= static_cast<std::uint8_t>(HeightSource::kDefault)
                            ? static_cast<HeightSource>(in.height_source())

@@ -55,6 +55,7 @@ class Recording {
     double transponder_bias_m = 0.0;
     double x_m = 0.0;
     double y_m = 0.0;
+    double time_corrected_s = 0.0;
     HeightSource height_source = HeightSource::kDefault;
   };
   struct Block {
@@ -151,6 +152,7 @@ class Recording {
     slot.transponder_bias_m = c.transponder_bias_m();
     slot.x_m = c.x_m();
     slot.y_m = c.y_m();
+    slot.time_corrected_s = c.time_corrected_s();
     slot.height_source = c.height_source() <= static_cast<std::uint8_t>(HeightSource::kDefault)
                              ? static_cast<HeightSource>(c.height_source())
                              : HeightSource::kDefault;
@@ -295,7 +297,7 @@ class ReplaySession {
     }
     std::array<bool, io::kPlotColumnCount> present{};
     for (int c = 0; c < io::kPlotColumnCount; ++c) present[c] = plots_->has_column(static_cast<io::PlotColumn>(c));
-    if (!options_.corrected.empty()) corrected_.emplace(options_.corrected, present);
+    if (!options_.corrected.empty()) corrected_.emplace(options_.corrected, present, cfg_.pipeline.estimation.time_bias);
     if (!options_.summary.empty()) io::WriteFileAtomically(options_.summary, "{}\n");
   }
 
@@ -305,7 +307,7 @@ class ReplaySession {
       for (const RadarSite& r : radars_) ids.push_back(r.id);
       estimates_.emplace(options_.estimates, std::move(ids), cfg_.pipeline.estimation.time_bias);
     }
-    if (!options_.corrected.empty()) corrected_.emplace(options_.corrected, present);
+    if (!options_.corrected.empty()) corrected_.emplace(options_.corrected, present, cfg_.pipeline.estimation.time_bias);
     if (!options_.summary.empty()) io::WriteFileAtomically(options_.summary, "{}\n");
   }
 
@@ -783,6 +785,7 @@ class ReplaySession {
       out.transponder_bias_m = slots[s].transponder_bias_m;
       out.x_m = slots[s].x_m;
       out.y_m = slots[s].y_m;
+      out.time_corrected_s = slots[s].time_corrected_s;
       out.height_source = slots[s].height_source;
       corrected_->Write(record.text, out);
     }
@@ -813,6 +816,7 @@ class ReplaySession {
       out.transponder_bias_m = slots[s].transponder_bias_m;
       out.x_m = slots[s].x_m;
       out.y_m = slots[s].y_m;
+      out.time_corrected_s = slots[s].time_corrected_s;
       out.height_source = slots[s].height_source;
       corrected_->Write(ap.record.text, out);
     }

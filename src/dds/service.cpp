@@ -761,6 +761,7 @@ void Service::Impl::ProcessPlot(const msg::Plot& m, RadarIndex topic_radar, Cloc
     corrected.range_corrected_m = m.range_m();
     corrected.azimuth_corrected_rad = m.azimuth_deg() * kDegToRad;
     corrected.x_m = corrected.y_m = kNaN;
+    corrected.time_corrected_s = m.time_s();
     Forward(m, topic_radar);
     return;
   }

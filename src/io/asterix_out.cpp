@@ -61,6 +61,29 @@ bool SpliceCat048Position(std::span<const std::uint8_t> record, double range_m, 
   return true;
 }
 
+bool ShiftCat048Time(std::span<std::uint8_t> record, double shift_s, std::string* error) {
+  // I048/140 is FRN 2 (3 octets), after I048/010 (FRN 1, 2 octets) when present.
+  std::size_t fspec = 0;
+  while (fspec < record.size() && (record[fspec] & 1U) != 0) ++fspec;
+  if (fspec >= record.size()) return Fail(error, "CAT048 record: FSPEC cut short");
+  ++fspec;
+  const std::uint8_t first = record[0];
+  if ((first & 0x40U) == 0) return Fail(error, "CAT048 record without I048/140");
+  const std::size_t at = fspec + ((first & 0x80U) ? 2 : 0);
+  if (at + 3 > record.size()) return Fail(error, "CAT048 record: I048/140 cut short");
+  if (!std::isfinite(shift_s)) return Fail(error, "I048/140: time shift not finite");
+  constexpr double kDay = kSecondsPerDay * 128.0;
+  const double count = static_cast<double>((std::uint32_t{record[at]} << 16) | (std::uint32_t{record[at + 1]} << 8) |
+                                           record[at + 2]);
+  double q = std::nearbyint(count - shift_s * 128.0);
+  q -= kDay * std::floor(q / kDay);
+  const auto c = static_cast<std::uint32_t>(q) & 0xFFFFFFU;
+  record[at] = static_cast<std::uint8_t>(c >> 16);
+  record[at + 1] = static_cast<std::uint8_t>(c >> 8);
+  record[at + 2] = static_cast<std::uint8_t>(c);
+  return true;
+}
+
 bool ReportOfCsvPlot(const Plot& plot, const std::array<std::string_view, kPlotColumnCount>& text,
                      const RadarSite& site, double range_m, double azimuth_deg, Cat048Report* out,
                      std::string* error) {
@@ -128,11 +151,11 @@ void OutputStream::CopyRecord(std::span<const std::uint8_t> input_record) {
 
 void OutputStream::CorrectedFromRecord(std::span<const std::uint8_t> input_record, const CorrectedPlot& corrected) {
   CorrectedFromRecord(input_record, corrected.status, corrected.range_corrected_m,
-                      corrected.azimuth_corrected_rad * kRadToDeg);
+                      corrected.azimuth_corrected_rad * kRadToDeg, corrected.plot.time_s - corrected.time_corrected_s);
 }
 
 void OutputStream::CorrectedFromRecord(std::span<const std::uint8_t> input_record, PlotStatus status,
-                                       double range_corrected_m, double azimuth_corrected_deg) {
+                                       double range_corrected_m, double azimuth_corrected_deg, double time_shift_s) {
   if (status >= PlotStatus::kNotFinite) {  // forwarded as measured: the input as it came
     Add(48, input_record);
     ++stats_.cat048;
@@ -144,6 +167,8 @@ void OutputStream::CorrectedFromRecord(std::span<const std::uint8_t> input_recor
     Add(48, input_record);  // still forwarded (as measured)
     return;
   }
+  // time_bias: the corrected time (a record without I048/140 keeps none).
+  if (time_shift_s != 0.0 && std::isfinite(time_shift_s)) (void)ShiftCat048Time(scratch_, time_shift_s, nullptr);
   ++stats_.cat048;
   Add(48, scratch_);
 }
@@ -161,8 +186,18 @@ void OutputStream::CorrectedFromCsv(const std::array<std::string_view, kPlotColu
   Cat048Report report;
   scratch_.clear();
   if (!ReportOfCsvPlot(corrected.plot, text, radars_[static_cast<std::size_t>(r)], range_m, azimuth_deg, &report,
-                       &error_) ||
-      !EncodeCat048(report, &scratch_, &error_)) {
+                       &error_)) {
+    ++stats_.unencodable;
+    return;
+  }
+  // time_bias: a corrected plot carries its corrected time (= time_s otherwise).
+  const double t = corrected.time_corrected_s;
+  if (corrected.status < PlotStatus::kNotFinite && t != corrected.plot.time_s && std::isfinite(t)) {
+    double tod = t - kSecondsPerDay * std::floor(t / kSecondsPerDay);
+    if (std::nearbyint(tod * 128.0) >= kSecondsPerDay * 128.0) tod = 0.0;  // rounds to midnight
+    report.time_of_day_s = tod;
+  }
+  if (!EncodeCat048(report, &scratch_, &error_)) {
     ++stats_.unencodable;
     return;
   }

@@ -130,15 +130,18 @@ void EstimatesCsvWriter::Write(const BlockReport& report) {
 
 // ---------------------------------------------------------------- corrected
 
-CorrectedCsvWriter::CorrectedCsvWriter(const std::string& path, const std::array<bool, kPlotColumnCount>& present)
-    : file_(path), present_(present) {
+CorrectedCsvWriter::CorrectedCsvWriter(const std::string& path, const std::array<bool, kPlotColumnCount>& present,
+                                       bool time_bias)
+    : file_(path), present_(present), time_bias_(time_bias) {
   std::string header;
   for (int c = 0; c < kPlotColumnCount; ++c) {
     if (!present_[c]) continue;
     header += ColumnName(static_cast<PlotColumn>(c));
     header += ',';
   }
-  header += "range_corrected_m,azimuth_corrected_deg,transponder_bias_m,x_m,y_m,height_source,status\n";
+  header += "range_corrected_m,azimuth_corrected_deg,transponder_bias_m,x_m,y_m,height_source,status";
+  header += time_bias_ ? kCorrectedTimeColumn : "";
+  header += '\n';
   file_.Append(header);
   file_.Flush();
 }
@@ -146,7 +149,7 @@ CorrectedCsvWriter::CorrectedCsvWriter(const std::string& path, const std::array
 void CorrectedCsvWriter::Write(const std::array<std::string_view, kPlotColumnCount>& text,
                                const CorrectedPlot& c) {
   // Input fields are at most a line (CsvLineSource::kMaxLineBytes) in total.
-  std::size_t n = 5 * 33 + 16 + 24;
+  std::size_t n = 6 * 33 + 16 + 24;
   for (int i = 0; i < kPlotColumnCount; ++i) n += present_[i] ? text[i].size() + 1 : 0;
   if (n > OutputFile::kMaxRowBytes) return;  // cannot happen with the reader's limit
   char* p = file_.Reserve(n);
@@ -175,13 +178,17 @@ void CorrectedCsvWriter::Write(const std::array<std::string_view, kPlotColumnCou
   p = PutText(p, ToString(c.height_source));
   *p++ = ',';
   p = PutText(p, ToString(c.status));
+  if (time_bias_) {
+    *p++ = ',';
+    p = PutDouble(p, c.time_corrected_s);
+  }
   *p++ = '\n';
   file_.Commit(p);
 }
 
 void CorrectedCsvWriter::WriteAsMeasured(const std::array<std::string_view, kPlotColumnCount>& text,
                                          std::string_view status) {
-  std::size_t n = 64 + status.size();
+  std::size_t n = 64 + status.size() + text[static_cast<int>(PlotColumn::kTime)].size();
   for (int i = 0; i < kPlotColumnCount; ++i) n += present_[i] ? 2 * text[i].size() + 1 : 0;
   if (n > OutputFile::kMaxRowBytes) return;  // cannot happen with the reader's limit
   char* p = file_.Reserve(n);
@@ -195,6 +202,10 @@ void CorrectedCsvWriter::WriteAsMeasured(const std::array<std::string_view, kPlo
   p = PutText(p, text[static_cast<int>(PlotColumn::kAzimuth)]);
   p = PutText(p, ",0,nan,nan,default,");
   p = PutText(p, status);
+  if (time_bias_) {  // as measured: the time as read
+    *p++ = ',';
+    p = PutText(p, text[static_cast<int>(PlotColumn::kTime)]);
+  }
   *p++ = '\n';
   file_.Commit(p);
 }

@@ -137,7 +137,7 @@ OfflineResult RunOfflineAsterix(const ServiceConfig& config, const OfflineFiles&
     std::array<bool, kPlotColumnCount> present{};
     present.fill(true);
     present[static_cast<int>(PlotColumn::kTrackId)] = false;  // CAT048 carries no system track number
-    corrected.emplace(files.corrected, present);
+    corrected.emplace(files.corrected, present, config.pipeline.estimation.time_bias);
   }
   if (!files.summary.empty()) CheckWritable(files.summary);
   feed.SetNumberText(corrected.has_value());  // only the corrected CSV reads them
@@ -300,7 +300,7 @@ OfflineResult RunOffline(const ServiceConfig& config, const OfflineFiles& files,
   if (!files.corrected.empty()) {
     std::array<bool, kPlotColumnCount> present{};
     for (int c = 0; c < kPlotColumnCount; ++c) present[c] = plots.has_column(static_cast<PlotColumn>(c));
-    corrected.emplace(files.corrected, present);
+    corrected.emplace(files.corrected, present, config.pipeline.estimation.time_bias);
   }
   if (!files.summary.empty()) {
     // Fail now, not after an hour of data, if the summary cannot be written.
@@ -354,6 +354,7 @@ OfflineResult RunOffline(const ServiceConfig& config, const OfflineFiles& files,
         CorrectedPlot as_measured;
         as_measured.plot = record.plot;
         as_measured.status = PlotStatus::kNotFinite;
+        as_measured.time_corrected_s = record.plot.time_s;
         asterix_out->stream().CorrectedFromCsv(record.text, as_measured);
       }
       continue;

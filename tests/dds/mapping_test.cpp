@@ -206,6 +206,7 @@ TEST(DdsMapping, CorrectedPlotRoundTrip) {
   c.x_m = -1234.5;
   c.y_m = 6789.25;
   c.height_source = HeightSource::kLastModeC;
+  c.time_corrected_s = 99.0 - 0.0371;  // estimation.time_bias: t = t_m − Δt
   msg::Plot input;
   ASSERT_EQ(ToMsg(c.plot, "R2", {"1001", "", ""}, &input), EdgeError::kNone);
   input.seq(42);
@@ -225,6 +226,21 @@ TEST(DdsMapping, CorrectedPlotRoundTrip) {
   EXPECT_EQ(d.x_m, c.x_m);
   EXPECT_EQ(d.y_m, c.y_m);
   EXPECT_EQ(d.height_source, HeightSource::kLastModeC);
+  EXPECT_EQ(wire.time_corrected_s(), c.time_corrected_s);
+  EXPECT_EQ(d.time_corrected_s, c.time_corrected_s);
+  EXPECT_EQ(d.plot.time_s, c.plot.time_s);
+  // In a batch (tracker/corrected_plot_batches) the same, plot by plot.
+  msg::CorrectedPlotBatch batch;
+  batch.plots().push_back(m);
+  ToMsg(c, input, &m);
+  m.time_corrected_s(c.plot.time_s);  // time_bias off: = time_s
+  batch.plots().push_back(m);
+  const msg::CorrectedPlotBatch bw = CdrRoundTrip<msg::CorrectedPlotBatchPubSubType>(batch);
+  ASSERT_EQ(bw.plots().size(), 2u);
+  ASSERT_EQ(FromMsg(bw.plots()[0], net, &reg, &d), EdgeError::kNone);
+  EXPECT_EQ(d.time_corrected_s, 99.0 - 0.0371);
+  ASSERT_EQ(FromMsg(bw.plots()[1], net, &reg, &d), EdgeError::kNone);
+  EXPECT_EQ(d.time_corrected_s, 99.0);
 }
 
 TEST(DdsMapping, BiasEstimateRoundTripWithCovarianceInDegrees) {

@@ -203,6 +203,118 @@ TEST(AsterixOut, CsvPlotIsEncodedFully) {
   EXPECT_FALSE(e.records[0].cat048.aircraft_address.has_value());
 }
 
+// estimation.time_bias: a corrected plot's I048/140 carries t = t_m − Δt
+// (CorrectedPlot::time_corrected_s) to the item's 1/128 s; with Δt = 0 (the
+// option off) the record is the position splice's, byte for byte; a plot
+// forwarded as measured keeps its measured time.
+TEST(AsterixOut, CorrectedTimeGoesIntoI048_140) {
+  Bytes got;
+  OutputStream s({Site("R1", 25, 1)}, DataSource{}, [&got](std::span<const std::uint8_t> b) {
+    got.assign(b.begin() + 3, b.end());
+  });
+  Bytes in;
+  std::string error;
+  ASSERT_TRUE(EncodeCat048(FullReport(), &in, &error));  // time of day 3600.5 s
+  CorrectedPlot c;
+  c.status = PlotStatus::kCorrected;
+  c.plot.time_s = 86400.0 + 3600.5;  // unwrapped: the second day
+  c.range_corrected_m = 149000.0;
+  c.azimuth_corrected_rad = 123.0 * kDegToRad;
+  c.time_corrected_s = c.plot.time_s;  // time_bias off
+  s.CorrectedFromRecord(in, c);
+  s.Flush();
+  Bytes splice;
+  ASSERT_TRUE(SpliceCat048Position(in, 149000.0, 123.0, &splice, &error));
+  EXPECT_EQ(got, splice);
+  // Δt = +40 ms: 3600.5 − 0.040 = 3600.46, to 1/128 s 3600.4609375 (exactly 5.12 LSB off: rounded to 5).
+  c.time_corrected_s = c.plot.time_s - 0.040;
+  s.CorrectedFromRecord(in, c);
+  s.Flush();
+  int changed = 0;
+  for (std::size_t i = 0; i < got.size(); ++i) changed += got[i] != splice[i];
+  EXPECT_GE(changed, 1);
+  EXPECT_LE(changed, 3);  // only I048/140's three octets
+  auto d = DecodeFrame(testing::Concat({Bytes{48, 0, static_cast<std::uint8_t>(got.size() + 3)}, got}));
+  ASSERT_EQ(d.records.size(), 1u);
+  EXPECT_DOUBLE_EQ(*d.records[0].cat048.time_of_day_s, 3600.5 - 5.0 / 128.0);
+  EXPECT_NEAR(*d.records[0].cat048.time_of_day_s, 3600.46, 0.5 / 128.0);
+  EXPECT_NEAR(*d.records[0].cat048.range_m, 149000.0, kRho / 2);
+  // Δt = −25 ms: later.
+  c.time_corrected_s = c.plot.time_s + 0.025;
+  s.CorrectedFromRecord(in, c);
+  s.Flush();
+  d = DecodeFrame(testing::Concat({Bytes{48, 0, static_cast<std::uint8_t>(got.size() + 3)}, got}));
+  EXPECT_DOUBLE_EQ(*d.records[0].cat048.time_of_day_s, 3600.5 + 3.0 / 128.0);
+  // Forwarded as measured: the input record, measured time.
+  c.status = PlotStatus::kNotFinite;
+  s.CorrectedFromRecord(in, c);
+  s.Flush();
+  EXPECT_EQ(got, in);
+  // Across midnight, both ways.
+  Cat048Report early = FullReport();
+  early.time_of_day_s = 0.0078125;  // 1 LSB after midnight
+  Bytes rec;
+  ASSERT_TRUE(EncodeCat048(early, &rec, &error));
+  Bytes moved = rec;
+  ASSERT_TRUE(ShiftCat048Time(moved, 0.040, &error)) << error;
+  d = DecodeFrame(testing::Concat({Bytes{48, 0, static_cast<std::uint8_t>(moved.size() + 3)}, moved}));
+  EXPECT_DOUBLE_EQ(*d.records[0].cat048.time_of_day_s, 86400.0 - 4.0 / 128.0);
+  ASSERT_TRUE(ShiftCat048Time(moved, -0.040, &error)) << error;
+  EXPECT_EQ(moved, rec);
+  // A record without I048/140 is refused (and left as it was).
+  Cat048Report untimed = FullReport();
+  untimed.time_of_day_s.reset();
+  rec.clear();
+  ASSERT_TRUE(EncodeCat048(untimed, &rec, &error));
+  moved = rec;
+  EXPECT_FALSE(ShiftCat048Time(moved, 0.040, &error));
+  EXPECT_NE(error.find("I048/140"), std::string::npos) << error;
+  EXPECT_EQ(moved, rec);
+}
+
+// From a CSV plot: I048/140 is the corrected time of day when it differs
+// from time_s (time_bias on), the measured one otherwise.
+TEST(AsterixOut, CsvPlotCarriesTheCorrectedTime) {
+  Bytes got;
+  OutputStream s({Site("R1", 25, 1)}, DataSource{}, [&got](std::span<const std::uint8_t> b) {
+    got.assign(b.begin(), b.end());
+  });
+  std::array<std::string_view, kPlotColumnCount> text{};
+  CorrectedPlot c;
+  c.plot.time_s = 86400.0 * 2 + 100.25;
+  c.plot.radar = 0;
+  c.range_corrected_m = 50000.0;
+  c.azimuth_corrected_rad = 10.0 * kDegToRad;
+  c.time_corrected_s = c.plot.time_s - 0.0390625;  // 5 LSB
+  s.CorrectedFromCsv(text, c);
+  s.Flush();
+  auto d = DecodeFrame(got);
+  ASSERT_EQ(d.records.size(), 1u);
+  EXPECT_DOUBLE_EQ(*d.records[0].cat048.time_of_day_s, 100.25 - 0.0390625);
+  c.time_corrected_s = c.plot.time_s;
+  s.CorrectedFromCsv(text, c);
+  s.Flush();
+  d = DecodeFrame(got);
+  EXPECT_DOUBLE_EQ(*d.records[0].cat048.time_of_day_s, 100.25);
+  // As measured: the measured time whatever time_corrected_s holds.
+  c.status = PlotStatus::kNegativeRange;
+  c.time_corrected_s = c.plot.time_s - 1.0;
+  s.CorrectedFromCsv(text, c);
+  s.Flush();
+  d = DecodeFrame(got);
+  EXPECT_DOUBLE_EQ(*d.records[0].cat048.time_of_day_s, 100.25);
+  // Just before midnight, moved across it: 0 s, not an unencodable 86400.
+  c.status = PlotStatus::kCorrected;
+  c.plot.time_s = 86400.0 - 0.001;
+  c.time_corrected_s = 86400.0 - 0.002;
+  s.CorrectedFromCsv(text, c);
+  s.Flush();
+  d = DecodeFrame(got);
+  ASSERT_EQ(d.records.size(), 1u);
+  EXPECT_DOUBLE_EQ(*d.records[0].cat048.time_of_day_s, 0.0);
+  EXPECT_EQ(s.stats().unencodable, 0u);
+}
+
 TEST(AsterixOut, ParseDataSource) {
   DataSource d;
   EXPECT_TRUE(ParseDataSource("25/200", &d));

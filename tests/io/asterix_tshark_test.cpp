@@ -4,6 +4,9 @@
 // with our decoder's. Skipped where tshark is absent (SSRBIAS_TSHARK empty).
 #include "asterix_test_util.hpp"
 
+#include "ssrbias/core/units.hpp"
+#include "ssrbias/io/asterix_out.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -155,6 +158,59 @@ TEST_F(AsterixTshark, Cat048FieldsAgreeWithWireshark) {
     EXPECT_EQ(*r.flight_level, *reports[i].flight_level);
   }
   EXPECT_GT(negative_levels, 0);
+}
+
+// The corrected time (estimation.time_bias) spliced into I048/140 of the
+// output stream's corrected records: Wireshark reads the shifted time of day,
+// midnight wraps included, and the rest of the record as it was.
+TEST_F(AsterixTshark, CorrectedTimeOfDayAgreesWithWireshark) {
+  std::mt19937 rng(1140);
+  RadarSite site;
+  site.id = "R1";
+  site.sac = 25;
+  site.sic = 1;
+  std::vector<Bytes> out;
+  OutputStream stream({site}, DataSource{}, [&out](std::span<const std::uint8_t> b) { out.emplace_back(b.begin(), b.end()); }, 64);
+  std::vector<double> expected;
+  const int n = 120;
+  for (int i = 0; i < n; ++i) {
+    Cat048Report r = testing::Plot048(0.0, 0x3C0000U + static_cast<std::uint32_t>(i), 100000.0 + i, 45.0);
+    const std::uint32_t count = i < 10 ? static_cast<std::uint32_t>(i) : i < 20 ? 86400U * 128U - 1U - static_cast<std::uint32_t>(i - 10)
+                                                                        : static_cast<std::uint32_t>(rng() % (86400U * 128U));
+    r.time_of_day_s = count / 128.0;
+    Bytes rec;
+    std::string error;
+    ASSERT_TRUE(EncodeCat048(r, &rec, &error)) << error;
+    const double dt = (static_cast<int>(rng() % 2001) - 1000) * 1e-4;  // ±100 ms
+    CorrectedPlot c;
+    c.status = PlotStatus::kCorrected;
+    c.plot.time_s = 86400.0 * 3 + *r.time_of_day_s;
+    c.time_corrected_s = c.plot.time_s - dt;
+    c.range_corrected_m = *r.range_m;
+    c.azimuth_corrected_rad = *r.azimuth_deg * kDegToRad;
+    stream.CorrectedFromRecord(rec, c);
+    stream.Flush();
+    double q = std::nearbyint(count - dt * 128.0);
+    q -= 86400.0 * 128.0 * std::floor(q / (86400.0 * 128.0));
+    expected.push_back(q / 128.0);
+  }
+  ASSERT_EQ(out.size(), static_cast<std::size_t>(n));
+  Bytes pcap;
+  AppendPcapHeader(&pcap);
+  for (int i = 0; i < n; ++i) AppendPcapUdp(3000.0 + i, out[static_cast<std::size_t>(i)], &pcap);
+  const std::string path = Write("cat048_time.pcap", pcap);
+  const auto rows = RunTshark(path, {"asterix.048_140_VALUE", "asterix.048_220_VALUE", "asterix.048_040_RHO"});
+  ASSERT_EQ(rows.size(), static_cast<std::size_t>(n));
+  const auto ours = testing::ReadBytes(pcap);
+  ASSERT_EQ(ours.records.size(), static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    SCOPED_TRACE("record " + std::to_string(i));
+    const auto& t = rows[static_cast<std::size_t>(i)];
+    EXPECT_NEAR(Num(t[0]), expected[static_cast<std::size_t>(i)], 1e-9);
+    EXPECT_NEAR(*ours.records[static_cast<std::size_t>(i)].cat048.time_of_day_s, expected[static_cast<std::size_t>(i)], 1e-12);
+    EXPECT_EQ(Int(t[1]), 0x3C0000 + i);
+    EXPECT_NEAR(Num(t[2]) * 1852.0, 100000.0 + i, 1852.0 / 512.0);
+  }
 }
 
 TEST_F(AsterixTshark, Cat063FieldsAgreeWithWireshark) {

@@ -57,6 +57,9 @@ class OfflineTest : public ::testing::Test {
     std::vector<LineIssue> issues;
   };
   static Run Replay(const std::string& plots, const std::string& tag, bool tracks = true) {
+    return Replay(Config(), plots, tag, tracks);
+  }
+  static Run Replay(const ServiceConfig& config, const std::string& plots, const std::string& tag, bool tracks = true) {
     Run run;
     OfflineFiles f;
     f.plots = Path(plots);
@@ -69,7 +72,7 @@ class OfflineTest : public ::testing::Test {
       LineIssue copy = i;
       run.issues.push_back(copy);
     };
-    run.result = RunOffline(Config(), f, hooks);
+    run.result = RunOffline(config, f, hooks);
     return run;
   }
 
@@ -176,6 +179,85 @@ TEST_F(OfflineTest, BadLinesAreCountedAndDoNotChangeTheEstimates) {
   const auto radars = [](const std::string& j) { return j.substr(0, j.find("\"counts\"")); };
   EXPECT_EQ(radars(json), radars(Slurp("clean2.json")));
   (void)clean;
+}
+
+std::vector<std::string> Fields(const std::string& line) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  for (std::size_t i = 0; i <= line.size(); ++i) {
+    if (i == line.size() || line[i] == ',') {
+      out.push_back(line.substr(start, i - start));
+      start = i + 1;
+    }
+  }
+  return out;
+}
+
+// The corrected CSV's time_corrected_s column: only with estimation.time_bias
+// (the 3-term model's file is unchanged), last, and per row the stamp minus
+// the Δt its radar's range and azimuth were corrected with — 0 before the
+// radar's first estimate, then one of the Δt the estimates CSV published for
+// that radar (the previous block's), constant between blocks; a line
+// forwarded as measured carries its time as read.
+TEST_F(OfflineTest, CorrectedTimeColumnOnlyWithTimeBias) {
+  (void)Replay("dirty.csv", "tb_off");
+  const std::vector<std::string> off = Lines(Slurp("tb_off_corrected.csv"));
+  ASSERT_FALSE(off.empty());
+  EXPECT_EQ(off[0].find("time_corrected_s"), std::string::npos) << off[0];
+  EXPECT_EQ(off[0].substr(off[0].size() - 7), ",status");
+
+  ServiceConfig cfg = Config();
+  cfg.pipeline.estimation.time_bias = true;
+  std::string error;
+  ASSERT_TRUE(cfg.pipeline.Validate(&error)) << error;
+  (void)Replay(cfg, "dirty.csv", "tb_on");
+  const std::vector<std::string> on = Lines(Slurp("tb_on_corrected.csv"));
+  ASSERT_EQ(on.size(), off.size());
+  EXPECT_EQ(on[0], off[0] + ",time_corrected_s");
+  // The Δt published per radar, in block order (estimates CSV: ...,time_bias_s,sigma_time_bias_s,sigma_relative...).
+  std::map<std::string, std::vector<double>> published;
+  const std::vector<std::string> est = Lines(Slurp("tb_on_estimates.csv"));
+  ASSERT_NE(est[0].find(",time_bias_s,"), std::string::npos);
+  for (std::size_t i = 1; i < est.size(); ++i) {
+    if (est[i].empty()) continue;
+    const auto f = Fields(est[i]);
+    published[f[2]].push_back(std::stod(f[f.size() - 3]));
+  }
+  ASSERT_EQ(published.size(), 2u);
+  const std::vector<std::string> header = Fields(on[0]);
+  int radar_col = -1;
+  for (int c = 0; c < static_cast<int>(header.size()); ++c) radar_col = header[c] == "radar" ? c : radar_col;
+  ASSERT_EQ(header[0], "time_s");
+  ASSERT_GE(radar_col, 0);
+  std::map<std::string, std::size_t> at;  // radar → index into published of the Δt in use (SIZE_MAX: none yet)
+  std::int64_t corrected = 0, shifted = 0, forwarded = 0;
+  for (std::size_t i = 1; i < on.size(); ++i) {
+    if (on[i].empty()) continue;
+    const auto f = Fields(on[i]);
+    const std::string& status = f[f.size() - 2];
+    const std::string& radar = f[static_cast<std::size_t>(radar_col)];
+    if (status != "corrected" && status != "mode_c_implausible" && status != "time_backwards" &&
+        status != "clock_outlier" && status != "duplicate") {
+      // As measured: the time as read (the text, or its value when the plot parsed).
+      if (f.back() != f[0]) EXPECT_EQ(std::stod(f.back()), std::stod(f[0])) << on[i];
+      ++forwarded;
+      continue;
+    }
+    const double dt = std::stod(f[0]) - std::stod(f.back());
+    ++corrected;
+    if (dt == 0.0 && !at.count(radar)) continue;  // before the radar's first Δt
+    const auto& list = published[radar];
+    std::size_t k = at.count(radar) ? at[radar] : 0;
+    while (k < list.size() && std::abs(list[k] - dt) > 1e-9) ++k;  // blocks only move forward
+    ASSERT_LT(k, list.size()) << "row " << i << ": Δt " << dt << " was never published for " << radar;
+    at[radar] = k;
+    shifted += dt != 0.0;
+  }
+  std::printf("time_corrected_s: %lld corrected rows (%lld shifted), %lld forwarded as measured\n",
+              static_cast<long long>(corrected), static_cast<long long>(shifted), static_cast<long long>(forwarded));
+  EXPECT_GT(shifted, corrected / 2);
+  EXPECT_GT(forwarded, 0);
+  EXPECT_EQ(at.size(), 2u);
 }
 
 TEST_F(OfflineTest, ColumnOrderUnknownColumnsAndCrlfDoNotChangeTheEstimates) {

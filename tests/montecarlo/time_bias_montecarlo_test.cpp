@@ -7,7 +7,10 @@
 //    independently of the estimator), NEES in the 95% band;
 //  - time_bias off (today's 3-term model) on the same data: the mean error of
 //    each term in units of its bound — the bias the time stamps leave in the
-//    other terms — and, on, that bias gone.
+//    other terms — and, on, that bias gone;
+//  - corrected plots carry the corrected time t_m − Δt̂: with ADS-B within 3σ
+//    of the true detection time after convergence; the stamp itself with
+//    time_bias off.
 // Printed figures are the README's ("Time-stamp bias").
 #include "ssrbias/core/adsb_stage.hpp"
 #include "ssrbias/core/network_cramer_rao.hpp"
@@ -208,6 +211,82 @@ TEST(TimeBiasMonteCarlo, AdsbMakesTheAbsoluteTimeBiasObservable) {
   std::printf("absolute time-bias NEES %.3f  band [%.3f, %.3f]\n", nees / nees_n, lo, hi);
   EXPECT_GT(nees / nees_n, lo);
   EXPECT_LT(nees / nees_n, hi);
+}
+
+// Corrected plots carry the corrected time t = t_m − Δt̂ (issue 13). With
+// ADS-B the absolute Δt is observed, so after convergence (the second half of
+// the data) every corrected plot's time_corrected_s is within 3σ of its true
+// detection time t_m − Δt (σ the published marginal σ of Δt̂, a few ms: far
+// below the ±40 ms the stamps are off, so a sign error or a stale table
+// fails), it is computed from the table that corrected its range and
+// azimuth, and it is nearer the truth than the stamp. With time_bias off on
+// the same data it is the stamp, exactly.
+TEST(TimeBiasMonteCarlo, CorrectedPlotsCarryTheCorrectedTime) {
+  const sim::Scenario base =
+      sim::LoadScenario(std::string(SSRBIAS_SOURCE_DIR "/config/scenarios/") + "time_bias_4radar.yaml");
+  const int runs = 4;
+  std::int64_t checked = 0, within_2sigma = 0, off_checked = 0;
+  double worst = 0.0, worst_sigma = 0.0, stamp_err2 = 0.0, corrected_err2 = 0.0;
+  for (int run = 0; run < runs; ++run) {
+    const sim::SimOutput out = sim::Simulate(base, 6400 + run);
+    std::vector<Plot> plots;
+    for (Plot p : out.plots) {
+      if (p.aircraft >= 0) p.mode_s = sim::ParseModeS(out.aircraft[static_cast<std::size_t>(p.aircraft)].spec.mode_s);
+      plots.push_back(p);
+    }
+    sim::AdsbSimOptions ao;
+    ao.seed = 6500 + run;
+    const std::vector<AdsbReport> reports = sim::SimulateAdsb(base, out, ao);
+    for (const bool on : {true, false}) {
+      PipelineOptions o = out.options;
+      o.estimation.time_bias = on;
+      Pipeline p(o);
+      for (const auto& id : out.aircraft_ids) p.aircraft().Intern(id);
+      const double ahead = p.options().adsb.max_gap_s;
+      const double t_half = plots.front().time_s + 0.5 * (plots.back().time_s - plots.front().time_s);
+      std::size_t ti = 0, k = 0;
+      CorrectedPlot c;
+      for (const Plot& pl : plots) {
+        while (ti < out.tracks.size() && out.tracks[ti].time_s <= pl.time_s) p.OnTrack(out.tracks[ti++]);
+        for (; k < reports.size() && reports[k].time_s <= pl.time_s + ahead; ++k) (void)p.OnAdsb(reports[k]);
+        c.time_corrected_s = kNaN;
+        (void)p.Process(pl, &c);
+        (void)p.TakeReports();
+        if (!on) {
+          ASSERT_EQ(c.time_corrected_s, pl.time_s);  // bit for bit
+          ++off_checked;
+          continue;
+        }
+        const RadarEstimate& e = p.radar_estimate(pl.radar);  // the table that corrected this plot
+        if (!IsCorrected(c.status)) {
+          ASSERT_EQ(c.time_corrected_s, pl.time_s);  // forwarded as measured
+          continue;
+        }
+        ASSERT_EQ(c.time_corrected_s, pl.time_s - (e.has_time_bias ? e.time_bias_s : 0.0));
+        if (pl.time_s < t_half) continue;
+        ASSERT_TRUE(e.has_time_bias);
+        const double truth = pl.time_s - out.radar_time_biases_s[static_cast<std::size_t>(pl.radar)];
+        const double sigma = std::sqrt(e.time_bias_var);
+        const double err = c.time_corrected_s - truth;
+        EXPECT_LE(std::abs(err), 3.0 * sigma) << "run " << run << " radar " << pl.radar << " t " << pl.time_s;
+        EXPECT_LT(sigma, 0.010);  // observed (ADS-B), not the 100 ms prior
+        worst = std::max(worst, std::abs(err) / sigma);
+        worst_sigma = std::max(worst_sigma, sigma);
+        within_2sigma += std::abs(err) <= 2.0 * sigma;
+        corrected_err2 += err * err;
+        stamp_err2 += (pl.time_s - truth) * (pl.time_s - truth);
+        ++checked;
+      }
+      p.Finish();
+    }
+  }
+  const double rms_corrected = std::sqrt(corrected_err2 / checked), rms_stamp = std::sqrt(stamp_err2 / checked);
+  std::printf("corrected time, %d runs, %lld plots after convergence: RMS error %.4g s (stamps %.4g s), worst |error|/sigma "
+              "%.3f, largest sigma %.4g s, within 2 sigma %.1f %%; time_bias off: %lld plots, time_corrected_s == time_s\n",
+              runs, static_cast<long long>(checked), rms_corrected, rms_stamp, worst, worst_sigma,
+              100.0 * within_2sigma / checked, static_cast<long long>(off_checked));
+  ASSERT_GT(checked, 10000);
+  EXPECT_LT(rms_corrected, 0.25 * rms_stamp);
 }
 
 }  // namespace

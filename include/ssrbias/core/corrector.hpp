@@ -27,7 +27,16 @@ class Corrector {
     out->x_m = P.p.x();
     out->y_m = P.p.y();
     out->transponder_bias_m = transponder_bias_m;
+    out->time_corrected_s = plot.time_s - TimeBias(plot.radar);
     return P.reachable;
+  }
+
+  /// The Δt a plot of radar r is corrected with (DESIGN: t = t_m − Δt), from
+  /// the same table as its range and azimuth: 0 with estimation.time_bias off
+  /// or before the radar's first Δt.
+  [[nodiscard]] double TimeBias(RadarIndex r) const {
+    const RadarEstimate& e = table_.estimate[r];
+    return ctx_.options.estimation.time_bias && e.has_time_bias ? e.time_bias_s : 0.0;
   }
 
   /// Forwarded as measured: no correction; the position is the measured
@@ -39,6 +48,7 @@ class Corrector {
     out->range_corrected_m = plot.range_m;
     out->azimuth_corrected_rad = plot.azimuth_rad;
     out->transponder_bias_m = 0.0;
+    out->time_corrected_s = plot.time_s;
     out->x_m = out->y_m = kNaN;
     const bool placeable = plot.radar >= 0 && plot.radar < ctx_.n_radars && std::isfinite(plot.range_m) &&
                            std::isfinite(plot.azimuth_rad) && plot.range_m >= 0.0;

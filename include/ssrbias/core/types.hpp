@@ -136,6 +136,12 @@ struct CorrectedPlot {
   double transponder_bias_m = 0.0;    ///< b applied (0 when unknown)
   double x_m = 0.0;                   ///< corrected position, system plane
   double y_m = 0.0;
+  /// The corrected detection time t = t_m − Δt (DESIGN "Time-stamp bias"),
+  /// Δt the radar's published time bias (estimation.time_bias); = plot.time_s
+  /// when time_bias is off, the radar has no Δt yet, or the plot is
+  /// forwarded as measured. NaN until set (the correction path always sets
+  /// it; an output given NaN uses the measured time).
+  double time_corrected_s = kNaN;
   HeightSource height_source = HeightSource::kDefault;
   PlotStatus status = PlotStatus::kCorrected;
 };

@@ -9,10 +9,13 @@
 //  - from a CSV plot: a full CAT048 record (I048/010 of the radar's sac/sic,
 //    /140, /020 TYP 5 Mode S roll-call when the plot has a Mode S address
 //    else TYP 2 SSR, /040 corrected, /070, /090, /220).
+//  - with estimation.time_bias, a corrected plot's I048/140 carries its
+//    corrected time t = t_m − Δt (CorrectedPlot::time_corrected_s, to the
+//    item's 1/128 s); without it (Δt = 0) the measured time, byte-identical;
 //  - a plot that cannot be corrected (forwarded as measured, PlotStatus) keeps
-//    its measured I048/040: DESIGN's in-line guarantee holds on this output too.
-// CAT063: asterix_output.hpp (SensorStatusOf); I063/070 only when the
-// service estimates the time-stamping bias (it does not yet: omitted).
+//    its measured I048/040 and /140: DESIGN's in-line guarantee holds on this output too.
+// CAT063: asterix_output.hpp (SensorStatusOf); I063/070 when the service
+// estimates the time-stamping bias (estimation.time_bias).
 //
 // Packing: consecutive records of one category share a data block of at most
 // `max_block_bytes` (1400 by default: one block fits one Ethernet datagram,
@@ -44,6 +47,12 @@ namespace ssrbias::io::asterix {
 [[nodiscard]] bool SpliceCat048Position(std::span<const std::uint8_t> record, double range_m, double azimuth_deg,
                                         std::vector<std::uint8_t>* out, std::string* error);
 
+/// Moves the I048/140 time of day of the CAT048 record `record` (FSPEC first,
+/// modified in place) earlier by `shift_s` (the time-stamp bias Δt:
+/// t = t_m − Δt), rounded to its LSB of 1/128 s and wrapped at midnight.
+/// false with *error set when the record has no I048/140 or is cut short.
+[[nodiscard]] bool ShiftCat048Time(std::span<std::uint8_t> record, double shift_s, std::string* error);
+
 /// The CAT048 report of a plot read from CSV (see above), position `range_m`
 /// / `azimuth_deg`. false when the radar has no sac/sic.
 [[nodiscard]] bool ReportOfCsvPlot(const Plot& plot, const std::array<std::string_view, kPlotColumnCount>& text,
@@ -73,9 +82,11 @@ class OutputStream {
   /// A corrected plot from an ASTERIX input record (its bytes, FSPEC first).
   /// A splice failure writes the input record unchanged and counts it.
   void CorrectedFromRecord(std::span<const std::uint8_t> input_record, const CorrectedPlot& corrected);
-  /// The same from the corrected values as they travel (degrees: DDS CorrectedPlot).
+  /// The same from the corrected values as they travel (degrees: DDS
+  /// CorrectedPlot). time_shift_s: time_s − time_corrected_s (Δt; 0 leaves
+  /// I048/140 as it came).
   void CorrectedFromRecord(std::span<const std::uint8_t> input_record, PlotStatus status, double range_corrected_m,
-                           double azimuth_corrected_deg);
+                           double azimuth_corrected_deg, double time_shift_s = 0.0);
   /// An input CAT048 record that gave no plot (forwarded unchanged).
   void CopyRecord(std::span<const std::uint8_t> input_record);
   /// A corrected plot read from CSV: encoded fully.

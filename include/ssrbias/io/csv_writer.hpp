@@ -60,6 +60,8 @@ inline constexpr const char* kEstimatesHeader =
     "block,time_s,radar,range_bias_m,range_gain,azimuth_bias_deg,"
     "sigma_range_bias_m,sigma_range_gain,sigma_azimuth_bias_deg,status,pairs,"
     "cov_range_bias_gain,cov_range_bias_azimuth,cov_gain_azimuth";
+/// Appended to the corrected plots with estimation.time_bias.
+inline constexpr const char* kCorrectedTimeColumn = ",time_corrected_s";
 /// Appended with estimation.time_bias (DESIGN "Time-stamp bias").
 inline constexpr const char* kEstimatesTimeBiasColumns = ",time_bias_s,sigma_time_bias_s,sigma_relative_time_bias_s";
 
@@ -83,11 +85,15 @@ class EstimatesCsvWriter {
 /// The corrected plots: the input's known plot columns (those present in the
 /// input, in canonical order) as read, then
 /// range_corrected_m,azimuth_corrected_deg,transponder_bias_m,x_m,y_m,height_source
-/// (mode_c | last_mode_c | default: where the height that placed the plot came from).
+/// (mode_c | last_mode_c | default: where the height that placed the plot came from),status,
+/// and with estimation.time_bias a last column time_corrected_s (t = t_m − Δt;
+/// absent otherwise, so the file is the 3-term model's byte for byte).
 class CorrectedCsvWriter {
  public:
-  /// present[c]: column c is written. Throws IoError.
-  CorrectedCsvWriter(const std::string& path, const std::array<bool, kPlotColumnCount>& present);
+  /// present[c]: column c is written. time_bias: the time_corrected_s column
+  /// too. Throws IoError.
+  CorrectedCsvWriter(const std::string& path, const std::array<bool, kPlotColumnCount>& present,
+                     bool time_bias = false);
   /// `text` holds the input text of each column (PlotRecord::text).
   void Write(const std::array<std::string_view, kPlotColumnCount>& text, const CorrectedPlot& corrected);
   /// A line whose values cannot be corrected (PlotRecord::forward_only): the
@@ -98,6 +104,7 @@ class CorrectedCsvWriter {
  private:
   OutputFile file_;
   std::array<bool, kPlotColumnCount> present_{};
+  bool time_bias_ = false;
 };
 
 }  // namespace ssrbias::io
