@@ -90,6 +90,11 @@ int main(int argc, char** argv) {
       ->type_name("N")->check(CLI::Range(1, 11));
   app.add_option("--adsb-period", adsb_period, "seconds between an aircraft's reports (default 1)")
       ->type_name("S")->check(CLI::Range(0.05, 60.0));
+  double adsb_tau = 0.0;
+  app.add_option("--adsb-error-tau", adsb_tau,
+                 "correlation time of the ADS-B position error, s (first-order Gauss-Markov, same sigma; "
+                 "default 0: white, the filter's model)")
+      ->type_name("S")->check(CLI::Range(0.0, 86400.0));
   if (const int rc = cli.Parse(argc, argv); rc >= 0) return rc;
   if (seed_opt->count() > 0) args.seed = seed_arg;
   if (plots_opt->count() > 0) args.plots_only = plots_only;
@@ -184,6 +189,7 @@ int main(int argc, char** argv) {
       ssrbias::sim::AdsbSimOptions ao;
       ao.nacp = adsb_nacp;
       ao.period_s = adsb_period;
+      ao.error_tau_s = adsb_tau;
       ao.seed = seed;
       adsb_reports = ssrbias::sim::SimulateAdsb(sc, out, ao);
       const auto& reports = adsb_reports;

@@ -42,13 +42,24 @@ std::vector<AdsbReport> SimulateAdsb(const Scenario& sc, const SimOutput& run, c
     std::normal_distribution<double> n01(0.0, 1.0);
     const Trajectory path(spec);
     const double t_end = std::isfinite(spec.end_s) ? std::min(spec.end_s, sc.duration_s) : sc.duration_s;
+    // First-order Gauss–Markov error (error_tau_s > 0): the first report's
+    // from the stationary law, then ρ = exp(−period/τ) from report to report.
+    const double rho = o.error_tau_s > 0.0 ? std::exp(-o.period_s / o.error_tau_s) : 0.0;
+    const double innovation = std::sqrt(1.0 - rho * rho);
+    Vec2 e = Vec2::Zero();
+    bool first = true;
     // A random phase: reports are not aligned with the radars' scans.
     for (double t = std::max(0.0, spec.start_s) + o.period_s * U01(g); t < t_end; t += o.period_s) {
       AdsbReport r;
       r.time_s = sc.start_time_s + t;
       r.address = address;
       r.p = path.At(t).p + offset;
-      if (std::isfinite(sigma)) r.p += sigma * Vec2(n01(g), n01(g));
+      if (std::isfinite(sigma)) {
+        const Vec2 w(n01(g), n01(g));
+        e = first || rho == 0.0 ? w : Vec2(rho * e + innovation * w);
+        first = false;
+        r.p += sigma * e;
+      }
       r.nacp = nacp;
       out.push_back(r);
     }

@@ -8,7 +8,9 @@
 //  - a radar with no partner is estimated from ADS-B alone (and is not
 //    without it);
 //  - one aircraft with bad ADS-B (1 km off, NACp 9) is judged bad and
-//    cannot pull any radar; without the judge it does.
+//    cannot pull any radar; without the judge it does;
+//  - ADS-B errors correlated over minutes (the simulator's Gauss–Markov
+//    error; the filter takes them as white): the NEES they produce.
 #include "ssrbias/core/adsb_stage.hpp"
 #include "ssrbias/core/network_cramer_rao.hpp"
 #include "ssrbias/core/pipeline.hpp"
@@ -170,6 +172,65 @@ void AtTheBound(bool full) {
 }
 
 TEST(AdsbFilterMonteCarlo, MixedEquipageAndQualityAtTheBound) { AtTheBound(false); }
+
+// The filter takes ADS-B errors as white from report to report; real GNSS
+// errors are correlated over minutes (NACp is a 95 % bound on a slowly
+// wandering error). The simulator's first-order Gauss–Markov error
+// (AdsbSimOptions::error_tau_s, same stationary σ) measures what that does:
+// NEES and RMSE/σ of the final estimates, all equipped, NACp 9, reports every
+// second, for τ = 0 (white: the model), 10 s, 60 s and 300 s. Printed for the
+// README ("ADS-B errors are taken as white").
+TEST(AdsbFilterMonteCarlo, CorrelatedAdsbErrorAndTheNees) {
+  const sim::Scenario base = Paper();
+  constexpr int kRuns = 40;
+  const int n = static_cast<int>(base.radars.size());
+  const double taus[] = {0.0, 10.0, 60.0, 300.0};
+  std::vector<double> nees_of;
+  std::printf("correlated ADS-B error, paper scenario, %d runs, all equipped, NACp 9:\n", kRuns);
+  std::printf("tau_s   NEES (3 dof)   RMSE/sigma ΔR R1 R2   K R1 R2   Δθ R1 R2\n");
+  for (const double tau : taus) {
+    double nees = 0.0;
+    int nees_n = 0;
+    std::vector<double> se(3 * n, 0.0), s2(3 * n, 0.0);
+    for (int run = 0; run < kRuns; ++run) {
+      const sim::SimOutput out = Simulated(base, 8700 + run);
+      const std::vector<Plot> plots = PlotsOf(out);
+      sim::AdsbSimOptions ao;
+      ao.seed = 8800 + run;
+      ao.error_tau_s = tau;
+      const std::vector<AdsbReport> reports = sim::SimulateAdsb(base, out, ao);
+      Pipeline p(out.options);
+      Feed(out, plots, reports, &p);
+      for (int r = 0; r < n; ++r) {
+        const RadarEstimate& e = p.radar_estimate(r);
+        ASSERT_EQ(e.status, EstimateStatus::kValid) << "tau " << tau << " run " << run;
+        const Vec3 err = e.bias.vec() - out.radar_biases[r].vec();
+        nees += err.dot(e.covariance.ldlt().solve(err));
+        nees_n++;
+        for (int k = 0; k < 3; ++k) {
+          se[3 * r + k] += err[k] * err[k];
+          s2[3 * r + k] += e.covariance(k, k);
+        }
+      }
+    }
+    nees_of.push_back(nees / nees_n);
+    std::printf("%5.0f   %12.3f  ", tau, nees / nees_n);
+    for (int k = 0; k < 3; ++k) {
+      for (int r = 0; r < n; ++r) std::printf(" %6.3f", std::sqrt(se[3 * r + k] / s2[3 * r + k]));
+      std::printf("  ");
+    }
+    std::printf("\n");
+  }
+  const auto [lo, hi] = test::NeesBand(kRuns * n, 3);
+  std::printf("95%% NEES band [%.3f, %.3f]\n", lo, hi);
+  // White errors: the model, NEES in its band.
+  EXPECT_GT(nees_of[0], lo);
+  EXPECT_LT(nees_of[0], hi);
+  // Correlated over minutes: the filter counts one wandering error as many
+  // independent ones, and is overconfident.
+  EXPECT_GT(nees_of[3], hi);
+  EXPECT_GT(nees_of[3], nees_of[0]);
+}
 TEST(AdsbFilterMonteCarlo, FullEquipageAtTheBound) { AtTheBound(true); }
 
 TEST(AdsbFilter, ARadarWithNoPartnerIsEstimatedFromAdsbAlone) {

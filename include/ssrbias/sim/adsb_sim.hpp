@@ -23,6 +23,12 @@ struct AdsbSimOptions {
   std::map<std::uint32_t, Vec2> offset_m;
   /// Per address: another NACp than `nacp` (mixed equipage quality).
   std::map<std::uint32_t, int> nacp_of;
+  /// Correlation time of the position error (s). 0: white, independent from
+  /// report to report (the filter's model). > 0: per aircraft and axis a
+  /// first-order Gauss–Markov process with the same stationary σ,
+  /// e_k = ρ·e_{k−1} + √(1−ρ²)·σ·w_k, ρ = exp(−Δt/τ) — as GNSS errors are,
+  /// correlated over minutes. The same random draws either way.
+  double error_tau_s = 0.0;
   std::uint64_t seed = 1;
 };
 
