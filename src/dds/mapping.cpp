@@ -183,6 +183,28 @@ AdsbEdgeError FromMsg(const msg::AdsbReport& in, const io::GeodeticToPlane& to_p
   return AdsbEdgeError::kNone;
 }
 
+// ---- AdsbRadarStatus ---------------------------------------------------------
+
+void ToMsg(const AdsbRadarEstimate& e, msg::AdsbRadarStatus* out) {
+  out->observable(e.observable);
+  out->plots(e.plots);
+  out->aircraft(e.aircraft);
+  out->range_bias_m(e.bias.range_bias_m);
+  out->range_gain(e.bias.range_gain);
+  out->azimuth_bias_deg(e.bias.azimuth_bias_rad * kRadToDeg);
+  CovarianceToWire(e.covariance, &out->covariance());
+}
+
+AdsbRadarEstimate FromMsg(const msg::AdsbRadarStatus& in) {
+  AdsbRadarEstimate e;
+  e.observable = in.observable();
+  e.plots = in.plots();
+  e.aircraft = in.aircraft();
+  e.bias = RadarBias{in.range_bias_m(), in.range_gain(), in.azimuth_bias_deg() * kDegToRad};
+  e.covariance = CovarianceFromWire(in.covariance());
+  return e;
+}
+
 // ---- CorrectedPlot -----------------------------------------------------------
 
 void ToMsg(const CorrectedPlot& corrected, const msg::Plot& input, msg::CorrectedPlot* out) {

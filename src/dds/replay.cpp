@@ -8,6 +8,7 @@
 #include "ssrbias/dds/entities.hpp"
 #include "ssrbias/dds/mapping.hpp"
 #include "ssrbias/dds/topics.hpp"
+#include "ssrbias/io/asterix_delay.hpp"
 #include "ssrbias/io/asterix_feed.hpp"
 #include "ssrbias/io/asterix_reader.hpp"
 #include "ssrbias/io/csv_writer.hpp"
@@ -673,24 +674,69 @@ class ReplaySession {
     if (tracks_) result_.track_file = tracks_->stats();
   }
 
-  // Recording order, as io::RunOffline's --asterix run processes it.
+  // In the order io::RunOffline's --asterix run processes the recording:
+  // recording order, except that from the first CAT021 report on, plots and
+  // tracks wait in the same delay line (io::AsterixDelay) until the recording
+  // has passed their time by adsb.max_gap_s, so that each plot reaches the
+  // daemon after the reports up to its time + max_gap_s — the order the
+  // offline run feeds Pipeline::OnAdsb, and the --adsb replay's.
   void PublishAsterix() {
-    for (io::AsterixFeed::Kind kind; !stopped() && (kind = feed_->Next()) != io::AsterixFeed::Kind::kEnd;) {
-      if (kind == io::AsterixFeed::Kind::kTrack) {
-        PublishTrack(feed_->track().record);
-      } else if (kind == io::AsterixFeed::Kind::kAdsb) {
-        PublishAdsb(feed_->adsb());
-      } else if (kind == io::AsterixFeed::Kind::kPlot) {
-        ++result_.plot_file.data_lines;
-        if (!feed_->plot().use_for_estimation) {  // SIM/TST: offline keeps it out of the pipeline
-          plot_seq_.push_back(0);
-          ++result_.plots_not_published;
-          continue;
+    io::AsterixDelay delay(cfg_.pipeline.adsb.max_gap_s);
+    double now_s = -std::numeric_limits<double>::infinity();  // the recording's latest time
+    auto release = [&](bool all) {
+      while (io::AsterixDelay::Held* h = delay.Ready(now_s, all)) {
+        if (h->kind == io::AsterixFeed::Kind::kTrack) {
+          PublishTrack(io::TrackRecord{h->track, h->track_line});
+        } else {
+          PublishAsterixPlot(h->plot, h->use_for_estimation);
         }
-        ++result_.plot_file.records;
-        PublishPlot(feed_->plot().record);
+        delay.Pop();
+      }
+    };
+    for (io::AsterixFeed::Kind kind; !stopped() && (kind = feed_->Next()) != io::AsterixFeed::Kind::kEnd;) {
+      if (std::isfinite(feed_->record().time_s)) now_s = std::max(now_s, feed_->record().time_s);
+      release(false);
+      if (kind == io::AsterixFeed::Kind::kAdsb) {
+        delay.TurnOn();
+        PublishAdsb(feed_->adsb());
+        continue;
+      }
+      if (kind != io::AsterixFeed::Kind::kTrack && kind != io::AsterixFeed::Kind::kPlot) continue;
+      if (!delay.on()) {
+        if (kind == io::AsterixFeed::Kind::kTrack) {
+          PublishTrack(feed_->track().record);
+        } else {
+          PublishAsterixPlot(feed_->plot().record, feed_->plot().use_for_estimation);
+        }
+        continue;
+      }
+      io::AsterixDelay::Held* h = delay.Push(std::isfinite(feed_->record().time_s) ? feed_->record().time_s : now_s);
+      h->kind = kind;
+      if (kind == io::AsterixFeed::Kind::kTrack) {
+        h->track = feed_->track().record.track;
+        h->track_line = feed_->track().record.line;
+      } else {
+        const io::AsterixPlot& ap = feed_->plot();
+        h->plot = ap.record;
+        h->use_for_estimation = ap.use_for_estimation;
+        for (std::size_t c = 0; c < h->text.size(); ++c) {
+          h->text[c].assign(ap.record.text[c]);
+          h->plot.text[c] = h->text[c];
+        }
       }
     }
+    if (!stopped()) release(true);
+  }
+
+  void PublishAsterixPlot(const io::PlotRecord& record, bool use_for_estimation) {
+    ++result_.plot_file.data_lines;
+    if (!use_for_estimation) {  // SIM/TST: offline keeps it out of the pipeline
+      plot_seq_.push_back(0);
+      ++result_.plots_not_published;
+      return;
+    }
+    ++result_.plot_file.records;
+    PublishPlot(record);
   }
 
   // ---- (5) everything acknowledged by the daemon's readers, then the end marker
@@ -851,7 +897,36 @@ class ReplaySession {
     }
     summary.plot_file = result_.plot_file;
     summary.track_file = result_.track_file;
+    AddAdsb(fin, &summary);
     io::WriteSummaryJson(options_.summary, summary);
+  }
+
+  // The "adsb" block, as the offline run writes it (io::AddAdsbSummary) when
+  // it had ADS-B (--adsb, or CAT021 in the recording): the daemon's ADS-B
+  // section of its final status, and what this side refused before the wire.
+  void AddAdsb(const msg::ServiceStatus& fin, io::Summary* summary) const {
+    const std::uint64_t cat021 = feed_ ? feed_->stats().cat021 : 0;
+    if (!adsb_ && cat021 == 0) return;
+    summary->has_adsb = true;
+    for (const msg::AdsbRadarStatus& a : fin.adsb_radars()) summary->adsb.push_back(FromMsg(a));
+    summary->adsb_stats.plots_matched = fin.adsb_plots_matched();
+    summary->adsb_stats.plots_unmatched = fin.adsb_plots_unmatched();
+    summary->adsb_stats.aircraft_excluded = fin.adsb_aircraft_excluded();
+    summary->adsb_stats.plots_excluded = fin.adsb_plots_excluded();
+    summary->adsb_reports = fin.adsb_reports();
+    // Refused: by the core, at the daemon's edge, here (not publishable), and
+    // CAT021 records that gave no report (AsterixSkip), as offline counts them.
+    summary->adsb_reports_refused = fin.adsb_reports_refused() + fin.adsb_invalid() + static_cast<std::int64_t>(result_.adsb_not_published) +
+                                    (feed_ ? static_cast<std::int64_t>(cat021 - feed_->stats().adsb) : 0);
+    if (adsb_) summary->adsb_file = adsb_->stats();
+    summary->adsb_filter.reports = fin.adsb_reports();
+    summary->adsb_filter.reports_refused = fin.adsb_reports_refused();
+    summary->adsb_filter.members = fin.adsb_members();
+    summary->adsb_filter.members_gated = fin.adsb_members_gated();
+    summary->adsb_filter.probation = fin.adsb_probation();
+    summary->adsb_filter.excluded = fin.adsb_excluded();
+    summary->adsb_filter.aircraft_excluded = fin.adsb_aircraft_excluded();
+    summary->adsb_in_filter = fin.adsb_in_filter();
   }
 
   const ReplayDdsOptions& options_;

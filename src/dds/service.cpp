@@ -13,6 +13,7 @@
 #include <cstdio>
 #include "ssrbias/dds/service.hpp"
 
+#include "ssrbias/core/adsb_stage.hpp"
 #include "ssrbias/core/pipeline.hpp"
 #include "ssrbias/dds/entities.hpp"
 #include "ssrbias/dds/input_queue.hpp"
@@ -894,6 +895,11 @@ void Service::Impl::FinishStream() {
   end_pending = false;
   pipeline.Finish();
   HandleBlockReports();
+  // As the offline run at its end (io/offline.cpp): the plots still waiting for
+  // their ADS-B bracket drained, the judge and the reference solved once more,
+  // so the final status's ADS-B section is the offline summary's. Only when
+  // the stream brought ADS-B: without it nothing changes.
+  if (adsb_accepted.load(std::memory_order_relaxed) > 0) pipeline.JudgeAdsb();
   finished_streams.push_back(stream);
   if (finished_streams.size() > 16) finished_streams.pop_front();
   streams_finished.fetch_add(1, std::memory_order_relaxed);
@@ -976,6 +982,19 @@ void Service::Impl::PublishStatus(bool end_of_stream) {
   s.replay_refused(replay_refused.load());
   s.adsb_in(adsb_received.load());
   s.adsb_invalid(adsb_invalid.load());
+  // The ADS-B estimation counters: the offline summary's "adsb" block.
+  const AdsbStage& adsb = pipeline.adsb();
+  s.adsb_reports(adsb.counters().reports);
+  s.adsb_reports_refused(adsb.counters().reports_refused);
+  s.adsb_plots_matched(adsb.reference().stats().plots_matched);
+  s.adsb_plots_unmatched(adsb.reference().stats().plots_unmatched);
+  s.adsb_aircraft_excluded(adsb.reference().stats().aircraft_excluded);
+  s.adsb_plots_excluded(adsb.reference().stats().plots_excluded);
+  s.adsb_in_filter(adsb.enabled_in_filter());
+  s.adsb_members(adsb.counters().members);
+  s.adsb_members_gated(adsb.counters().members_gated);
+  s.adsb_probation(adsb.counters().probation);
+  s.adsb_excluded(adsb.counters().excluded);
   const SecurityCounts sec = SecurityCountsNow();
   s.participants_rejected(sec.participants_rejected);
   s.security_denied(sec.denied);
@@ -1006,6 +1025,11 @@ void Service::Impl::PublishStatus(bool end_of_stream) {
       entry.plots(t.plots);
       entry.updates(t.updates);
       s.transponders().push_back(entry);
+    }
+    for (const AdsbRadarEstimate& a : adsb.reference().estimates()) {
+      msg::AdsbRadarStatus m;
+      ToMsg(a, &m);
+      s.adsb_radars().push_back(m);
     }
   }
   Write(status_writer, &s, cfg.dds.status_topic.c_str());

@@ -11,8 +11,14 @@ test domain; teardown stops every process started here and runs
    (refused 0)); the run's estimates equal the offline run's with the same
    --adsb file to 1e-9 (the replay sequences the reports as the offline run
    feeds Pipeline::OnAdsb: those up to a plot's time + adsb.max_gap_s before it).
+   The summary's "adsb" block (the judge's matches, the filter's members,
+   probation and exclusion counts, the ADS-B reference estimates) is the
+   offline one too: the daemon's ServiceStatus carries it.
 2. ssrbias-replay --dds --asterix REC (CAT048 + CAT062 + CAT021, written by
-   ssrbias-sim --adsb --asterix): every CAT021 report is published too.
+   ssrbias-sim --adsb --asterix): every CAT021 report is published too, in
+   the offline --asterix run's order (plots and tracks behind the reports by
+   adsb.max_gap_s, io/asterix_delay.hpp): estimates, transponders and the
+   "adsb" block equal the offline --asterix run's.
 3. A daemon whose config is flat without system.origin refuses every report
    as adsb_not_placed: counted (refused N), one log line per period, the
    plots are served as before.
@@ -92,6 +98,13 @@ def main():
         off_adsb = json.load(open(w("offline_adsb.json")))
         lt.compare_json("summary radars (ADS-B)", off_adsb["radars"], dds["radars"])
         lt.compare_json("transponders (ADS-B)", off_adsb["transponders"], dds["transponders"])
+        if "adsb" not in dds:
+            lt.fail("--dds --adsb: the summary has no adsb block")
+        lt.compare_json("adsb block (--adsb)", off_adsb["adsb"], dds["adsb"])
+        f = off_adsb["adsb"]
+        lt.log("--dds --adsb: adsb block = offline: %d plots matched, %d filter members, %d probation, %d excluded"
+               % (f["counts"]["plots_matched"], f["in_filter"]["members"], f["in_filter"]["probation"],
+                  f["in_filter"]["excluded"]))
         moved = max(abs(off_adsb["radars"][r]["range_bias_m"] - off["radars"][r]["range_bias_m"]) for r in off["radars"])
         lt.log("--dds --adsb: %d reports published, the daemon took %d, refused 0; estimates = offline --adsb "
                "(which differ from the run without ADS-B by up to %.2f m in range bias)" % (n_adsb, got, moved))
@@ -106,7 +119,16 @@ def main():
         got, refused = daemon_adsb(d.stop())
         if (got, refused) != (n_adsb, 0):
             lt.fail("daemon (CAT021): adsb %d (refused %d), expected %d (refused 0)" % (got, refused, n_adsb))
-        lt.log("--dds --asterix: %d CAT021 reports published and taken" % got)
+        lt.run([args.replay, "--config", cfg, "--asterix", w("data/run.ast"), "--summary", w("offline_ast.json")], env)
+        off_ast, dds_ast = json.load(open(w("offline_ast.json"))), json.load(open(w("dds_ast.json")))
+        if "adsb" not in off_ast or "adsb" not in dds_ast:
+            lt.fail("--asterix: an adsb block is missing (offline %s, DDS %s)" % ("adsb" in off_ast, "adsb" in dds_ast))
+        lt.compare_json("summary radars (CAT021)", off_ast["radars"], dds_ast["radars"])
+        lt.compare_json("transponders (CAT021)", off_ast["transponders"], dds_ast["transponders"])
+        lt.compare_json("adsb block (CAT021)", off_ast["adsb"], dds_ast["adsb"])
+        f = off_ast["adsb"]
+        lt.log("--dds --asterix: %d CAT021 reports published and taken; estimates and adsb block = offline --asterix "
+               "(%d plots matched, %d filter members)" % (got, f["counts"]["plots_matched"], f["in_filter"]["members"]))
 
         # 3. flat without system.origin: every report refused, counted, logged
         text = re.sub(r"(?m)^  origin: .*\n", "", open(cfg).read())

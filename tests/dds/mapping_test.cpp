@@ -328,5 +328,64 @@ TEST(DdsMapping, ServiceStatusSequencesRoundTrip) {
   EXPECT_EQ(w.radars()[0].radar(), std::string("R1"));
 }
 
+// The ADS-B section (issue 13): counters and, per radar, the ADS-B reference
+// estimate (covariance in BiasEstimate's wire units, Δθ in degrees) come back
+// as sent; what replay --dds --summary writes as the "adsb" block.
+TEST(DdsMapping, ServiceStatusAdsbSectionRoundTrip) {
+  AdsbRadarEstimate a;
+  a.observable = true;
+  a.plots = 1358;
+  a.aircraft = 17;
+  a.bias = {12.25, -3.5e-5, 0.021 * kDegToRad};
+  Mat3 l;
+  l << 9.0, 0.0, 0.0, 2e-5, 3e-5, 0.0, 1e-5, 4e-7, 5e-6;
+  a.covariance = l * l.transpose();
+  msg::ServiceStatus s;
+  s.adsb_reports(5000);
+  s.adsb_reports_refused(3);
+  s.adsb_plots_matched(2990);
+  s.adsb_plots_unmatched(12);
+  s.adsb_aircraft_excluded(1);
+  s.adsb_plots_excluded(88);
+  s.adsb_in_filter(true);
+  s.adsb_members(1358);
+  s.adsb_members_gated(4);
+  s.adsb_probation(150);
+  s.adsb_excluded(40);
+  msg::AdsbRadarStatus m;
+  ToMsg(a, &m);
+  EXPECT_NEAR(m.azimuth_bias_deg(), 0.021, 1e-15);
+  EXPECT_NEAR(std::sqrt(m.covariance()[8]), std::sqrt(a.covariance(2, 2)) * kRadToDeg, 1e-15);
+  s.adsb_radars().push_back(m);
+  s.adsb_radars().push_back(msg::AdsbRadarStatus{});  // a radar ADS-B does not observe
+  const msg::ServiceStatus w = CdrRoundTrip<msg::ServiceStatusPubSubType>(s);
+  EXPECT_EQ(w.adsb_reports(), 5000);
+  EXPECT_EQ(w.adsb_reports_refused(), 3);
+  EXPECT_EQ(w.adsb_plots_matched(), 2990);
+  EXPECT_EQ(w.adsb_plots_unmatched(), 12);
+  EXPECT_EQ(w.adsb_aircraft_excluded(), 1);
+  EXPECT_EQ(w.adsb_plots_excluded(), 88);
+  EXPECT_TRUE(w.adsb_in_filter());
+  EXPECT_EQ(w.adsb_members(), 1358);
+  EXPECT_EQ(w.adsb_members_gated(), 4);
+  EXPECT_EQ(w.adsb_probation(), 150);
+  EXPECT_EQ(w.adsb_excluded(), 40);
+  ASSERT_EQ(w.adsb_radars().size(), 2u);
+  const AdsbRadarEstimate b = FromMsg(w.adsb_radars()[0]);
+  EXPECT_TRUE(b.observable);
+  EXPECT_EQ(b.plots, 1358);
+  EXPECT_EQ(b.aircraft, 17);
+  EXPECT_EQ(b.bias.range_bias_m, a.bias.range_bias_m);
+  EXPECT_EQ(b.bias.range_gain, a.bias.range_gain);
+  EXPECT_NEAR(b.bias.azimuth_bias_rad, a.bias.azimuth_bias_rad, 1e-18);
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) EXPECT_NEAR(b.covariance(i, j), a.covariance(i, j), 1e-14 * std::abs(a.covariance(i, j)));
+  }
+  const AdsbRadarEstimate none = FromMsg(w.adsb_radars()[1]);
+  EXPECT_FALSE(none.observable);
+  EXPECT_EQ(none.plots, 0);
+  EXPECT_TRUE(none.covariance.isZero());
+}
+
 }  // namespace
 }  // namespace ssrbias::dds

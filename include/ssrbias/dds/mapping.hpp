@@ -9,6 +9,7 @@
 // the offline replay when the replay sends the degrees it read.
 #pragma once
 
+#include "ssrbias/core/adsb.hpp"
 #include "ssrbias/core/aircraft_registry.hpp"
 #include "ssrbias/core/options.hpp"
 #include "ssrbias/core/pipeline.hpp"
@@ -92,6 +93,11 @@ AdsbEdgeError ToMsg(const io::AdsbRecord& record, msg::AdsbReport* out);
 /// `to_plane` (empty: kNotPlaced). *extras (optional) gets the record.
 AdsbEdgeError FromMsg(const msg::AdsbReport& in, const io::GeodeticToPlane& to_plane, AdsbReport* out,
                       io::AdsbRecord* extras = nullptr);
+
+// ---- AdsbRadarStatus (ServiceStatus.adsb_radars) ----------------------------
+
+void ToMsg(const AdsbRadarEstimate& e, msg::AdsbRadarStatus* out);
+[[nodiscard]] AdsbRadarEstimate FromMsg(const msg::AdsbRadarStatus& in);
 
 // ---- CorrectedPlot -----------------------------------------------------------
 
