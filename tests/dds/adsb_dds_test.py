@@ -22,6 +22,9 @@ test domain; teardown stops every process started here and runs
 3. A daemon whose config is flat without system.origin refuses every report
    as adsb_not_placed: counted (refused N), one log line per period, the
    plots are served as before.
+4. estimation.time_bias (time_bias_4radar, beside --scenario): the DDS
+   CorrectedPlot's time_corrected_s reaches the replay's corrected CSV equal
+   to the offline one, row by row, and differs from time_s (t_m - dt).
 """
 import argparse
 import json
@@ -150,6 +153,32 @@ def main():
         lt.compare_json("summary radars (no origin)", off["radars"], json.load(open(w("dds_no.json")))["radars"])
         lt.log("flat without system.origin: %d of %d refused, %d log line(s); plots served as before"
                % (refused, n_adsb, lines))
+
+        # 4. the corrected time over DDS
+        tb_scen = os.path.join(os.path.dirname(args.scenario), "time_bias_4radar.yaml")
+        lt.run([args.sim, "--scenario", tb_scen, "--out", w("tb")], env)
+        cfg_tb = w("tb_config.yaml")
+        lt.write_config(w("tb/config.yaml"), cfg_tb, domain, args.profiles)
+        tb_in = ["--config", cfg_tb, "--plots", w("tb/plots.csv"), "--tracks", w("tb/tracks.csv")]
+        lt.run([args.replay] + tb_in + ["--corrected", w("tb_off.csv")], env)
+        d = lt.Daemon(args.daemon, cfg_tb, env, w("daemon4.log"))
+        lt.run([args.replay] + tb_in + ["--dds", "--speed", "0", "--corrected", w("tb_dds.csv")], env)
+        d.stop()
+        a, b = open(w("tb_off.csv")).read().splitlines(), open(w("tb_dds.csv")).read().splitlines()
+        if not a[0].endswith(",status,time_corrected_s") or a[0] != b[0]:
+            lt.fail("time_bias: corrected headers %r / %r" % (a[0][-40:], b[0][-40:]))
+        if len(a) != len(b):
+            lt.fail("time_bias: %d corrected rows offline, %d over DDS" % (len(a), len(b)))
+        shifted = 0
+        for i, (x, y) in enumerate(zip(a[1:], b[1:])):
+            tx, ty = x.split(",")[-1], y.split(",")[-1]
+            if float(tx) != float(ty):
+                lt.fail("time_bias: row %d time_corrected_s %s offline, %s over DDS" % (i + 1, tx, ty))
+            shifted += float(tx) != float(x.split(",")[0])
+        if shifted < (len(a) - 1) // 2:
+            lt.fail("time_bias: only %d of %d rows carry a corrected time" % (shifted, len(a) - 1))
+        lt.log("time_bias over DDS: %d corrected rows, time_corrected_s = offline in every one, %d shifted by the "
+               "radar's dt" % (len(a) - 1, shifted))
         lt.log("PASS")
         return 0
     finally:

@@ -3,6 +3,7 @@
 // record that is not a plot counted by reason.
 #include "asterix_test_util.hpp"
 
+#include "ssrbias/io/asterix_delay.hpp"
 #include "ssrbias/io/asterix_feed.hpp"
 
 #include <gtest/gtest.h>
@@ -386,6 +387,44 @@ TEST(AsterixFeed, Cat021WithoutAPlaneIsSkippedAndSaysWhyOnce) {
   EXPECT_EQ(feed.Take(Adsb021(0x3C4A5B, 20.0, 40.5, -3.25)), AsterixFeed::Kind::kAdsb);
   EXPECT_DOUBLE_EQ(feed.adsb().report.p.y(), 40.5);
   EXPECT_EQ(feed.stats().adsb, 1U);
+}
+
+// The delay line of a recording with CAT021 (offline --asterix, and the DDS
+// replay's publishing order): FIFO, each item held until the stream is the lag
+// past it, and a held plot's text views still read its own text after the
+// ring grows (a moved short string keeps its characters in the new slot: the
+// views must follow; a sanitizer build sees a stale view as use-after-free).
+TEST(AsterixDelay, HoldsForTheLagInOrderAndTheTextSurvivesGrowth) {
+  AsterixDelay delay(3.0);
+  EXPECT_FALSE(delay.on());
+  delay.TurnOn();
+  const int n = 500;  // several growths (64, 128, 256, 512) with items held
+  for (int i = 0; i < n; ++i) {
+    AsterixDelay::Held* h = delay.Push(0.01 * i);
+    h->kind = AsterixFeed::Kind::kPlot;
+    h->plot.line = static_cast<std::uint64_t>(i);
+    for (std::size_t c = 0; c < h->text.size(); ++c) {
+      h->text[c] = std::to_string(i) + "/" + std::to_string(c);  // short: inside the string object
+      h->plot.text[c] = h->text[c];
+    }
+  }
+  EXPECT_EQ(delay.Ready(3.0, false), nullptr);  // the first (t = 0) is not 3 s behind yet
+  int popped = 0;
+  for (AsterixDelay::Held* h; (h = delay.Ready(3.0 + 0.01 * 250 + 1e-9, false)) != nullptr; delay.Pop()) {
+    ASSERT_EQ(h->plot.line, static_cast<std::uint64_t>(popped));
+    for (std::size_t c = 0; c < h->text.size(); ++c) {
+      ASSERT_EQ(std::string(h->plot.text[c]), std::to_string(popped) + "/" + std::to_string(c));
+    }
+    ++popped;
+  }
+  EXPECT_EQ(popped, 251);  // t <= 2.50 are 3 s behind 5.50
+  for (AsterixDelay::Held* h; (h = delay.Ready(0.0, true)) != nullptr; delay.Pop()) {
+    ASSERT_EQ(h->plot.line, static_cast<std::uint64_t>(popped));
+    ASSERT_EQ(std::string(h->plot.text[0]), std::to_string(popped) + "/0");
+    ++popped;
+  }
+  EXPECT_EQ(popped, n);
+  EXPECT_TRUE(delay.empty());
 }
 
 }  // namespace
