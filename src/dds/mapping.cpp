@@ -183,6 +183,28 @@ AdsbEdgeError FromMsg(const msg::AdsbReport& in, const io::GeodeticToPlane& to_p
   return AdsbEdgeError::kNone;
 }
 
+// ---- AdsbRadarStatus ---------------------------------------------------------
+
+void ToMsg(const AdsbRadarEstimate& e, msg::AdsbRadarStatus* out) {
+  out->observable(e.observable);
+  out->plots(e.plots);
+  out->aircraft(e.aircraft);
+  out->range_bias_m(e.bias.range_bias_m);
+  out->range_gain(e.bias.range_gain);
+  out->azimuth_bias_deg(e.bias.azimuth_bias_rad * kRadToDeg);
+  CovarianceToWire(e.covariance, &out->covariance());
+}
+
+AdsbRadarEstimate FromMsg(const msg::AdsbRadarStatus& in) {
+  AdsbRadarEstimate e;
+  e.observable = in.observable();
+  e.plots = in.plots();
+  e.aircraft = in.aircraft();
+  e.bias = RadarBias{in.range_bias_m(), in.range_gain(), in.azimuth_bias_deg() * kDegToRad};
+  e.covariance = CovarianceFromWire(in.covariance());
+  return e;
+}
+
 // ---- CorrectedPlot -----------------------------------------------------------
 
 void ToMsg(const CorrectedPlot& corrected, const msg::Plot& input, msg::CorrectedPlot* out) {
@@ -194,6 +216,7 @@ void ToMsg(const CorrectedPlot& corrected, const msg::Plot& input, msg::Correcte
   out->y_m(corrected.y_m);
   out->height_source(static_cast<std::uint8_t>(corrected.height_source));
   out->status(static_cast<std::uint8_t>(corrected.status));
+  out->time_corrected_s(corrected.time_corrected_s);
 }
 
 EdgeError FromMsg(const msg::CorrectedPlot& in, const NetworkOptions& network,
@@ -205,6 +228,7 @@ EdgeError FromMsg(const msg::CorrectedPlot& in, const NetworkOptions& network,
   out->transponder_bias_m = in.transponder_bias_m();
   out->x_m = in.x_m();
   out->y_m = in.y_m();
+  out->time_corrected_s = in.time_corrected_s();
   // An unknown code (a newer sender) reads as "default height".
   out->height_source = in.height_source() <= static_cast<std::uint8_t>(HeightSource::kDefault)
                            ? static_cast<HeightSource>(in.height_source())

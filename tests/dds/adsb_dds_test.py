@@ -11,11 +11,20 @@ test domain; teardown stops every process started here and runs
    (refused 0)); the run's estimates equal the offline run's with the same
    --adsb file to 1e-9 (the replay sequences the reports as the offline run
    feeds Pipeline::OnAdsb: those up to a plot's time + adsb.max_gap_s before it).
+   The summary's "adsb" block (the judge's matches, the filter's members,
+   probation and exclusion counts, the ADS-B reference estimates) is the
+   offline one too: the daemon's ServiceStatus carries it.
 2. ssrbias-replay --dds --asterix REC (CAT048 + CAT062 + CAT021, written by
-   ssrbias-sim --adsb --asterix): every CAT021 report is published too.
+   ssrbias-sim --adsb --asterix): every CAT021 report is published too, in
+   the offline --asterix run's order (plots and tracks behind the reports by
+   adsb.max_gap_s, io/asterix_delay.hpp): estimates, transponders and the
+   "adsb" block equal the offline --asterix run's.
 3. A daemon whose config is flat without system.origin refuses every report
    as adsb_not_placed: counted (refused N), one log line per period, the
    plots are served as before.
+4. estimation.time_bias (time_bias_4radar, beside --scenario): the DDS
+   CorrectedPlot's time_corrected_s reaches the replay's corrected CSV equal
+   to the offline one, row by row, and differs from time_s (t_m - dt).
 """
 import argparse
 import json
@@ -92,6 +101,13 @@ def main():
         off_adsb = json.load(open(w("offline_adsb.json")))
         lt.compare_json("summary radars (ADS-B)", off_adsb["radars"], dds["radars"])
         lt.compare_json("transponders (ADS-B)", off_adsb["transponders"], dds["transponders"])
+        if "adsb" not in dds:
+            lt.fail("--dds --adsb: the summary has no adsb block")
+        lt.compare_json("adsb block (--adsb)", off_adsb["adsb"], dds["adsb"])
+        f = off_adsb["adsb"]
+        lt.log("--dds --adsb: adsb block = offline: %d plots matched, %d filter members, %d probation, %d excluded"
+               % (f["counts"]["plots_matched"], f["in_filter"]["members"], f["in_filter"]["probation"],
+                  f["in_filter"]["excluded"]))
         moved = max(abs(off_adsb["radars"][r]["range_bias_m"] - off["radars"][r]["range_bias_m"]) for r in off["radars"])
         lt.log("--dds --adsb: %d reports published, the daemon took %d, refused 0; estimates = offline --adsb "
                "(which differ from the run without ADS-B by up to %.2f m in range bias)" % (n_adsb, got, moved))
@@ -106,7 +122,16 @@ def main():
         got, refused = daemon_adsb(d.stop())
         if (got, refused) != (n_adsb, 0):
             lt.fail("daemon (CAT021): adsb %d (refused %d), expected %d (refused 0)" % (got, refused, n_adsb))
-        lt.log("--dds --asterix: %d CAT021 reports published and taken" % got)
+        lt.run([args.replay, "--config", cfg, "--asterix", w("data/run.ast"), "--summary", w("offline_ast.json")], env)
+        off_ast, dds_ast = json.load(open(w("offline_ast.json"))), json.load(open(w("dds_ast.json")))
+        if "adsb" not in off_ast or "adsb" not in dds_ast:
+            lt.fail("--asterix: an adsb block is missing (offline %s, DDS %s)" % ("adsb" in off_ast, "adsb" in dds_ast))
+        lt.compare_json("summary radars (CAT021)", off_ast["radars"], dds_ast["radars"])
+        lt.compare_json("transponders (CAT021)", off_ast["transponders"], dds_ast["transponders"])
+        lt.compare_json("adsb block (CAT021)", off_ast["adsb"], dds_ast["adsb"])
+        f = off_ast["adsb"]
+        lt.log("--dds --asterix: %d CAT021 reports published and taken; estimates and adsb block = offline --asterix "
+               "(%d plots matched, %d filter members)" % (got, f["counts"]["plots_matched"], f["in_filter"]["members"]))
 
         # 3. flat without system.origin: every report refused, counted, logged
         text = re.sub(r"(?m)^  origin: .*\n", "", open(cfg).read())
@@ -128,6 +153,32 @@ def main():
         lt.compare_json("summary radars (no origin)", off["radars"], json.load(open(w("dds_no.json")))["radars"])
         lt.log("flat without system.origin: %d of %d refused, %d log line(s); plots served as before"
                % (refused, n_adsb, lines))
+
+        # 4. the corrected time over DDS
+        tb_scen = os.path.join(os.path.dirname(args.scenario), "time_bias_4radar.yaml")
+        lt.run([args.sim, "--scenario", tb_scen, "--out", w("tb")], env)
+        cfg_tb = w("tb_config.yaml")
+        lt.write_config(w("tb/config.yaml"), cfg_tb, domain, args.profiles)
+        tb_in = ["--config", cfg_tb, "--plots", w("tb/plots.csv"), "--tracks", w("tb/tracks.csv")]
+        lt.run([args.replay] + tb_in + ["--corrected", w("tb_off.csv")], env)
+        d = lt.Daemon(args.daemon, cfg_tb, env, w("daemon4.log"))
+        lt.run([args.replay] + tb_in + ["--dds", "--speed", "0", "--corrected", w("tb_dds.csv")], env)
+        d.stop()
+        a, b = open(w("tb_off.csv")).read().splitlines(), open(w("tb_dds.csv")).read().splitlines()
+        if not a[0].endswith(",status,time_corrected_s") or a[0] != b[0]:
+            lt.fail("time_bias: corrected headers %r / %r" % (a[0][-40:], b[0][-40:]))
+        if len(a) != len(b):
+            lt.fail("time_bias: %d corrected rows offline, %d over DDS" % (len(a), len(b)))
+        shifted = 0
+        for i, (x, y) in enumerate(zip(a[1:], b[1:])):
+            tx, ty = x.split(",")[-1], y.split(",")[-1]
+            if float(tx) != float(ty):
+                lt.fail("time_bias: row %d time_corrected_s %s offline, %s over DDS" % (i + 1, tx, ty))
+            shifted += float(tx) != float(x.split(",")[0])
+        if shifted < (len(a) - 1) // 2:
+            lt.fail("time_bias: only %d of %d rows carry a corrected time" % (shifted, len(a) - 1))
+        lt.log("time_bias over DDS: %d corrected rows, time_corrected_s = offline in every one, %d shifted by the "
+               "radar's dt" % (len(a) - 1, shifted))
         lt.log("PASS")
         return 0
     finally:
