@@ -23,6 +23,7 @@ add_library(ssrbias_core
   cramer_rao.cpp
   network_filter.cpp
   plot_group.cpp
+  identity_check.cpp
   plot_screen.cpp
   radar_filter.cpp
   fixed_transponder.cpp

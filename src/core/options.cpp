@@ -125,6 +125,7 @@ bool EstimationOptions::Validate(std::string* error) const {
   if (!InRange(error, p + "fixed_transponder_range_gain_sigma", fixed_transponder_range_gain_sigma, limits::kFixedRangeGainSigma)) return false;
   if (!InRange(error, p + "plot_check_chi2", plot_check_chi2, limits::kPlotCheckChi2)) return false;
   if (!InRange(error, p + "plot_check_floor_m", plot_check_floor_m, limits::kPlotCheckFloorM)) return false;
+  if (!InRange(error, p + "identity_window_s", identity_window_s, limits::kIdentityWindowS)) return false;
   if (!InRange(error, p + "huber_k", huber_k, limits::kHuberK)) return false;
   if (!InRange(error, p + "jump_threshold", jump_threshold, limits::kJumpThreshold)) return false;
   if (!InRange(error, p + "jump_inflation", jump_inflation, limits::kJumpInflation)) return false;

@@ -10,6 +10,7 @@
 #include "ssrbias/core/block_clock.hpp"
 #include "ssrbias/core/corrector.hpp"
 #include "ssrbias/core/fixed_transponder_stage.hpp"
+#include "ssrbias/core/identity_check.hpp"
 #include "ssrbias/core/network_clock.hpp"
 #include "ssrbias/core/network_filter_bank.hpp"
 #include "ssrbias/core/pair_filter_bank.hpp"
@@ -133,6 +134,7 @@ struct Pipeline::Impl {
       fixed.AddPlot(ft, cur);
       return Reject::kNone;
     }
+    if (IdentityConflict(plot, o)) return Reject::kNone;
     aircraft.Seen(plot.aircraft, plot.time_s);
     transponders.filter().CountPlot(plot.aircraft);
     switch (screen.Judge(plot.aircraft, plot, Vec2(o->x_m, o->y_m))) {
@@ -157,6 +159,21 @@ struct Pipeline::Impl {
     counters.plots_shed++;
     CorrectOnly(plot, PlotStatus::kShed, o);
     return Reject::kNone;
+  }
+
+  // The identity check (identity_check.hpp): a conflicting plot leaves
+  // corrected, with status identity_conflict, and goes no further.
+  bool IdentityConflict(const Plot& plot, CorrectedPlot* o) {
+    if (!options.estimation.identity_check) return false;
+    switch (identity.Judge(plot, Vec2(o->x_m, o->y_m))) {
+      case IdentityCheck::Verdict::kConsistent: return false;
+      case IdentityCheck::Verdict::kSwap: counters.identity_swap++; break;
+      case IdentityCheck::Verdict::kAddressTwoTracks: counters.identity_address_two_tracks++; break;
+      case IdentityCheck::Verdict::kAmbiguousCode: counters.identity_ambiguous_code++; break;
+    }
+    counters.plots_identity_conflict++;
+    o->status = PlotStatus::kIdentityConflict;
+    return true;
   }
 
   Reject Count(Reject r) {
@@ -247,6 +264,7 @@ struct Pipeline::Impl {
     bank->EnsureAircraft(n);
     fixed.Ensure(n);
     screen.Ensure(n);
+    identity.Ensure(n);
   }
 
   bool OnTrack(const TrackState& t) {
@@ -520,6 +538,7 @@ struct Pipeline::Impl {
   PlotIntake intake;
   AircraftTable aircraft;
   PlotScreen screen{ctx, aircraft};
+  IdentityCheck identity{options.estimation.identity_window_s};
   TransponderDelays transponders;
   Publication publication;
   Corrector corrector;

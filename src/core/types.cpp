@@ -31,6 +31,7 @@ const char* ToString(PlotStatus s) {
     case PlotStatus::kNegativeRange: return "negative_range";
     case PlotStatus::kAzimuthOutOfRange: return "azimuth_out_of_range";
     case PlotStatus::kBeyondMaxRange: return "beyond_max_range";
+    case PlotStatus::kIdentityConflict: return "identity_conflict";
     case PlotStatus::kCount: break;
   }
   return "unknown";

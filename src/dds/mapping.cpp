@@ -90,6 +90,12 @@ EdgeError FromMsg(const msg::Plot& in, RadarIndex topic_radar, const NetworkOpti
   out->aircraft = Intern(aircraft, View(in.track_id()), View(in.mode_s()), View(in.mode_3a()));
   std::uint32_t address = 0;
   out->mode_s = io::ParseModeSAddress(View(in.mode_s()), &address) ? address : 0;  // ADS-B matching
+  std::uint16_t code = kNoMode3A;
+  out->mode_3a = io::ParseMode3ACode(View(in.mode_3a()), &code) ? code : kNoMode3A;  // identity check
+  out->identity_kind = !in.track_id().empty()  ? IdentityKind::kTrack
+                       : !in.mode_s().empty()  ? IdentityKind::kModeS
+                       : !in.mode_3a().empty() ? IdentityKind::kMode3A
+                                               : IdentityKind::kNone;
   return EdgeError::kNone;
 }
 

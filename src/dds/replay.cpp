@@ -196,6 +196,7 @@ Counters CountersFrom(const msg::ServiceStatus& s) {
   c.blocks_unobservable = s.blocks_unobservable();
   c.plots_kinematic_outlier = s.plots_kinematic_outlier();
   c.plots_same_scan = s.plots_same_scan();
+  c.plots_identity_conflict = s.plots_identity_conflict();
   c.pairs_downweighted = s.pairs_downweighted();
   c.bias_jumps = s.bias_jumps();
   return c;

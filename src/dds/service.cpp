@@ -981,6 +981,7 @@ void Service::Impl::PublishStatus(bool end_of_stream) {
   s.rejected().assign(n.rejected.begin(), n.rejected.end());
   s.plots_kinematic_outlier(n.plots_kinematic_outlier);
   s.plots_same_scan(n.plots_same_scan);
+  s.plots_identity_conflict(n.plots_identity_conflict);
   s.pairs_downweighted(n.pairs_downweighted);
   s.bias_jumps(n.bias_jumps);
   for (const RadarHealth& h : pipeline.radar_health()) {

@@ -87,7 +87,7 @@ bool ReportOfCsvPlot(const Plot& plot, const std::array<std::string_view, kPlotC
 }
 
 void OutputPosition(const CorrectedPlot& c, double* range_m, double* azimuth_deg) {
-  if (c.status >= PlotStatus::kNotFinite) {
+  if (!IsCorrected(c.status)) {
     *range_m = c.plot.range_m;
     *azimuth_deg = c.plot.azimuth_rad * kRadToDeg;
   } else {
@@ -133,7 +133,7 @@ void OutputStream::CorrectedFromRecord(std::span<const std::uint8_t> input_recor
 
 void OutputStream::CorrectedFromRecord(std::span<const std::uint8_t> input_record, PlotStatus status,
                                        double range_corrected_m, double azimuth_corrected_deg) {
-  if (status >= PlotStatus::kNotFinite) {  // forwarded as measured: the input as it came
+  if (!IsCorrected(status)) {  // forwarded as measured: the input as it came
     Add(48, input_record);
     ++stats_.cat048;
     return;

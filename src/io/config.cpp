@@ -636,6 +636,8 @@ const Table<EstimationOptions>& EstimationTable() {
       RealKey("plot_check_chi2", &E::plot_check_chi2, limits::kPlotCheckChi2),
       RealKey("plot_check_floor_m", &E::plot_check_floor_m, limits::kPlotCheckFloorM),
       BoolKey("one_plot_per_scan", &E::one_plot_per_scan),
+      BoolKey("identity_check", &E::identity_check),
+      RealKey("identity_window_s", &E::identity_window_s, limits::kIdentityWindowS),
       ChoiceKey<E, E::RobustLoss>("robust_loss", &E::robust_loss,
                                   {{"none", E::RobustLoss::kNone}, {"huber", E::RobustLoss::kHuber}}),
       RealKey("huber_k", &E::huber_k, limits::kHuberK),

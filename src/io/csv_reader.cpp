@@ -380,6 +380,8 @@ bool PlotCsvReader::ParseLine(std::string_view line, PlotRecord* out) {
   }
   p.mode_s = 0;
   if (!mode_s.empty()) (void)ParseModeSAddress(mode_s, &p.mode_s);  // 6 hex digits: checked above
+  p.mode_3a = kNoMode3A;
+  if (!mode_3a.empty()) (void)ParseMode3ACode(mode_3a, &p.mode_3a);  // 4 octal digits: checked above
   p.flight_level = kNaN;
   const std::string_view fl = t[static_cast<int>(PlotColumn::kFlightLevel)];
   if (!fl.empty() && !NumberField(fl, "flight_level", &p.flight_level, skip)) return out->forward_only;
@@ -388,12 +390,16 @@ bool PlotCsvReader::ParseLine(std::string_view line, PlotRecord* out) {
   const std::string_view track_id = t[static_cast<int>(PlotColumn::kTrackId)];
   if (!track_id.empty()) {
     p.aircraft = Identity(0, track_id);
+    p.identity_kind = IdentityKind::kTrack;
   } else if (!mode_s.empty()) {
     p.aircraft = Identity(1, mode_s);
+    p.identity_kind = IdentityKind::kModeS;
   } else if (!mode_3a.empty()) {
     p.aircraft = Identity(2, mode_3a);
+    p.identity_kind = IdentityKind::kMode3A;
   } else {
     p.aircraft = kNoAircraft;
+    p.identity_kind = IdentityKind::kNone;
   }
   return true;
 }

@@ -261,6 +261,14 @@ std::string SummaryToJson(const Summary& s) {
   j += ' ';
   count("plots_same_scan", c.plots_same_scan);
   j += ' ';
+  count("plots_identity_conflict", c.plots_identity_conflict);
+  j += ' ';
+  count("identity_swap", c.identity_swap);
+  j += ' ';
+  count("identity_address_two_tracks", c.identity_address_two_tracks);
+  j += ' ';
+  count("identity_ambiguous_code", c.identity_ambiguous_code);
+  j += ' ';
   count("pairs_downweighted", c.pairs_downweighted);
   j += ' ';
   count("bias_jumps", c.bias_jumps);

@@ -99,6 +99,14 @@ bool ParseModeSAddress(std::string_view text, std::uint32_t* address) {
   return true;
 }
 
+bool ParseMode3ACode(std::string_view text, std::uint16_t* code) {
+  if (!IsOctalDigits(text, 4)) return false;
+  std::uint16_t v = 0;
+  for (const char c : text) v = static_cast<std::uint16_t>(v * 8 + (c - '0'));
+  *code = v;
+  return true;
+}
+
 bool IsOctalDigits(std::string_view text, std::size_t digits) {
   if (text.size() != digits) return false;
   for (const char c : text) {

@@ -260,6 +260,7 @@ void Metrics::LoopIteration(Clock::time_point now, const Counters& n, std::size_
   fixed_transponder_plots_.Set(n.fixed_transponder_plots);
   plots_kinematic_outlier_.Set(n.plots_kinematic_outlier);
   plots_same_scan_.Set(n.plots_same_scan);
+  plots_identity_conflict_.Set(n.plots_identity_conflict);
   pairs_downweighted_.Set(n.pairs_downweighted);
   bias_jumps_.Set(n.bias_jumps);
   pairs_manoeuvre_.Set(n.pairs_manoeuvre);
@@ -435,6 +436,10 @@ std::string Metrics::RenderPrometheus(Clock::time_point now) const {
   counter("ssrbias_plots_same_scan_total",
           "Plots kept out of estimation: a second plot of the aircraft from the radar in one scan (still forwarded).",
           plots_same_scan_.Get());
+  counter("ssrbias_plots_identity_conflict_total",
+          "Plots kept out of estimation: their identity contradicts their aircraft's (tracker swap, address under two "
+          "tracks, ambiguous Mode 3/A code; still forwarded).",
+          plots_identity_conflict_.Get());
   counter("ssrbias_pairs_downweighted_total", "Group innovations the robust loss gave a weight below 1.",
           pairs_downweighted_.Get());
   counter("ssrbias_pairs_manoeuvre_total",

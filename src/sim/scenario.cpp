@@ -210,6 +210,8 @@ bool Scenario::Validate(std::string* error) const {
     if (!(ra.flight_level_max >= ra.flight_level_min && ra.flight_level_max <= 1500.0))
       return Fail(error, "random_aircraft.flight_level[1]", ra.flight_level_max,
                   "must be in [flight_level[0], 1500]");
+    if (!(ra.mode_ac_fraction >= 0.0 && ra.mode_ac_fraction <= 1.0))
+      return Fail(error, "random_aircraft.mode_ac_fraction", ra.mode_ac_fraction, "must be in [0, 1]");
     if (!(ra.transponder_sigma_m >= 0.0 && ra.transponder_sigma_m <= 1000.0))
       return Fail(error, "random_aircraft.transponder_sigma_m", ra.transponder_sigma_m,
                   "must be in [0, 1000]");
@@ -255,7 +257,8 @@ bool Scenario::Validate(std::string* error) const {
       return (v >= 0.0 && v <= 0.5) || Fail(error, std::string("faults.") + key, v, "must be in [0, 0.5]");
     };
     if (!rate("reflection_rate", f.reflection_rate) || !rate("misassociation_rate", f.misassociation_rate) ||
-        !rate("range_garble_rate", f.range_garble_rate) || !rate("split_rate", f.split_rate))
+        !rate("range_garble_rate", f.range_garble_rate) || !rate("split_rate", f.split_rate) ||
+        !rate("identity_swap_rate", f.identity_swap_rate) || !rate("duplicate_squawk_rate", f.duplicate_squawk_rate))
       return false;
     if (!(f.reflection_azimuth_min_deg >= 0.0 && f.reflection_azimuth_min_deg <= f.reflection_azimuth_max_deg &&
           f.reflection_azimuth_max_deg <= 180.0))

@@ -279,6 +279,7 @@ void ParseRandom(Map& m, RandomAircraft* ra) {
   m.Range("flight_level", &ra->flight_level_min, &ra->flight_level_max);
   ra->transponder_sigma_m = m.Num("transponder_sigma_m", ra->transponder_sigma_m);
   ra->manoeuvres = m.Bool("manoeuvres", ra->manoeuvres);
+  ra->mode_ac_fraction = m.Num("mode_ac_fraction", ra->mode_ac_fraction);
   double lo = ra->turn_rate_min_rad_s * kRadToDeg, hi = ra->turn_rate_max_rad_s * kRadToDeg;
   m.Range("turn_rate_deg_s", &lo, &hi);
   ra->turn_rate_min_rad_s = lo * kDegToRad;
@@ -442,6 +443,8 @@ ScenarioFile ParseScenarioFile(const std::string& yaml_text, const std::string& 
       fo.split_rate = f.Num("split_rate", fo.split_rate);
       f.Range("split_range_m", &fo.split_range_min_m, &fo.split_range_max_m);
       fo.split_azimuth_max_deg = f.Num("split_azimuth_max_deg", fo.split_azimuth_max_deg);
+      fo.identity_swap_rate = f.Num("identity_swap_rate", fo.identity_swap_rate);
+      fo.duplicate_squawk_rate = f.Num("duplicate_squawk_rate", fo.duplicate_squawk_rate);
       f.Done();
     }
     Map service = top.Sub("service");

@@ -3,6 +3,7 @@
 #include "ssrbias/sim/simulate.hpp"
 
 #include "ssrbias/core/measurement_model.hpp"
+#include "ssrbias/sim/adsb_sim.hpp"
 #include "ssrbias/sim/random_streams.hpp"
 #include "ssrbias/sim/trajectory.hpp"
 
@@ -235,9 +236,24 @@ void Holding(const TerminalArea& ta, int i, double duration_s, std::mt19937_64& 
 // plot, whatever happens, so that a rate changes which plots are faulty and
 // nothing else. Modifies *plot (mis-association, garbled range) or appends
 // an extra plot (reflection, split).
+// The identity columns of each aircraft's plots, as a plot carries them.
+struct PlotColumns {
+  std::vector<std::uint32_t> mode_s;
+  std::vector<std::uint16_t> mode_3a;
+  std::vector<IdentityKind> kind;
+  void Set(AircraftIndex a, Plot* p) const {
+    const auto i = static_cast<std::size_t>(a);
+    p->aircraft = a;
+    p->mode_s = mode_s[i];
+    p->mode_3a = mode_3a[i];
+    p->identity_kind = kind[i];
+  }
+};
+
 void InjectFaults(const FaultOptions& f, const RadarSite& site, double scan_period_s, AircraftIndex n_traffic,
-                  std::mt19937_64* g, Plot* plot, PlotTruth* truth, std::vector<Plot>* raw,
-                  std::vector<PlotTruth>* raw_truth, std::array<std::int64_t, 5>* count) {
+                  const PlotColumns& columns, std::mt19937_64* g, Plot* plot, PlotTruth* truth,
+                  std::vector<Plot>* raw, std::vector<PlotTruth>* raw_truth,
+                  std::array<std::int64_t, kPlotFaultKinds>* count) {
   double u[12];
   for (double& x : u) x = U01(*g);
   auto sign = [](double x) { return x < 0.5 ? -1.0 : 1.0; };
@@ -279,7 +295,7 @@ void InjectFaults(const FaultOptions& f, const RadarSite& site, double scan_peri
   if (traffic && n_traffic > 1 && um < f.misassociation_rate && truth->fault == PlotFault::kNone) {
     auto other = static_cast<AircraftIndex>(uw * (n_traffic - 1));
     if (other >= plot->aircraft) ++other;
-    plot->aircraft = std::min<AircraftIndex>(other, n_traffic - 1);
+    columns.Set(std::min<AircraftIndex>(other, n_traffic - 1), plot);  // all its columns
     truth->fault = PlotFault::kMisassociation;
     ++(*count)[static_cast<int>(PlotFault::kMisassociation)];
   }
@@ -320,6 +336,10 @@ std::vector<SimAircraft> ResolveAircraft(const Scenario& sc, std::uint64_t seed)
     SimAircraft a;
     AircraftSpec& s = a.spec;
     DrawIdentity(g, &next_track, &used, &s);
+    if (ra.mode_ac_fraction > 0.0) {
+      std::mt19937_64 gi = Stream(ra.seed.value_or(seed), kStreamIdentity, 0, static_cast<std::uint64_t>(i));
+      a.mode_ac_only = U01(gi) < ra.mode_ac_fraction;
+    }
     s.start_m = Vec2(Uniform(g, ra.x_min_m, ra.x_max_m), Uniform(g, ra.y_min_m, ra.y_max_m));
     s.heading_rad = Uniform(g, 0.0, kTwoPi);
     s.speed_mps = Uniform(g, ra.speed_min_mps, ra.speed_max_mps);
@@ -367,6 +387,10 @@ std::vector<SimAircraft> ResolveAircraft(const Scenario& sc, std::uint64_t seed)
     if (!sc.columns.track_id) a.spec.track_id.clear();
     if (!sc.columns.mode_s) a.spec.mode_s.clear();
     if (!sc.columns.mode_3a) a.spec.mode_3a.clear();
+    if (a.mode_ac_only) {  // a Mode A/C transponder, plots not associated with a track
+      a.spec.mode_s.clear();
+      a.spec.track_id.clear();
+    }
     if (!sc.columns.flight_level) a.spec.flight_level = kNaN;
     a.identity = FormatIdentity(a.spec.track_id, a.spec.mode_s, a.spec.mode_3a);
     if (a.identity.empty())
@@ -432,6 +456,40 @@ SimOutput Simulate(const Scenario& sc, std::uint64_t seed) {
   // Mis-associations take the identity of another traffic aircraft (never a
   // fixed transponder's: the service knows those).
   const auto n_traffic = static_cast<AircraftIndex>(out.aircraft.size() - sc.fixed_transponders.size());
+  // The identity columns of each aircraft, and the identity faults that are
+  // the aircraft's own (a duplicate squawk lasts the whole run).
+  PlotColumns columns;
+  std::vector<AircraftIndex> track_aircraft;  // traffic identified by a track number
+  for (AircraftIndex ai = 0; ai < n_aircraft; ++ai) {
+    const AircraftSpec& s = out.aircraft[static_cast<std::size_t>(ai)].spec;
+    std::uint16_t code = kNoMode3A;
+    if (s.mode_3a.size() == 4) code = static_cast<std::uint16_t>(std::stoul(s.mode_3a, nullptr, 8));
+    columns.mode_s.push_back(ParseModeS(s.mode_s));
+    columns.mode_3a.push_back(code);
+    columns.kind.push_back(!s.track_id.empty() ? IdentityKind::kTrack
+                           : !s.mode_s.empty() ? IdentityKind::kModeS
+                                               : IdentityKind::kMode3A);
+    if (ai < n_traffic && columns.kind.back() == IdentityKind::kTrack) track_aircraft.push_back(ai);
+  }
+  std::vector<AircraftIndex> squawks_as(out.aircraft.size(), kNoAircraft);  // duplicate squawk: whose code
+  if (faults.duplicate_squawk_rate > 0.0) {
+    std::vector<AircraftIndex> candidates;
+    for (AircraftIndex ai = 0; ai < n_traffic; ++ai) {
+      std::mt19937_64 gq = Stream(seed, kStreamIdentity, 0, static_cast<std::uint64_t>(ai));
+      const double u = U01(gq), w = U01(gq);
+      if (!(u < faults.duplicate_squawk_rate) || columns.mode_3a[ai] == kNoMode3A) continue;
+      // A Mode A/C-only aircraft takes another Mode A/C-only one's code (then
+      // its plots carry that identity); an aircraft with an address any code.
+      const bool code_only = columns.kind[ai] == IdentityKind::kMode3A;
+      candidates.clear();
+      for (AircraftIndex b = 0; b < n_traffic; ++b) {
+        if (b != ai && columns.mode_3a[b] != kNoMode3A && (!code_only || columns.kind[b] == IdentityKind::kMode3A))
+          candidates.push_back(b);
+      }
+      if (candidates.empty()) continue;
+      squawks_as[ai] = candidates[std::min(candidates.size() - 1, static_cast<std::size_t>(w * candidates.size()))];
+    }
+  }
   for (RadarIndex ri = 0; ri < n_radars; ++ri) {
     const SimRadar& radar = sc.radars[ri];
     const RadarSite& site = radar.site;
@@ -455,6 +513,8 @@ SimOutput Simulate(const Scenario& sc, std::uint64_t seed) {
       std::mt19937_64 g = Stream(seed, kStreamPlots, static_cast<std::uint64_t>(ri),
                                  static_cast<std::uint64_t>(ai));
       std::mt19937_64 gf = Stream(seed, kStreamFaults, static_cast<std::uint64_t>(ri),
+                                  static_cast<std::uint64_t>(ai));
+      std::mt19937_64 gs = Stream(seed, kStreamIdentity, static_cast<std::uint64_t>(ri) + 1,
                                   static_cast<std::uint64_t>(ai));
       std::normal_distribution<double> normal(0.0, 1.0);
       const auto k_lo = static_cast<std::int64_t>(std::floor(lo / P + phi));
@@ -515,10 +575,32 @@ SimOutput Simulate(const Scenario& sc, std::uint64_t seed) {
         plot.radar = ri;
         plot.range_m = Rm;
         plot.azimuth_rad = theta_m;
-        plot.aircraft = ai;
+        columns.Set(ai, &plot);
         plot.flight_level = st.flight_level;  // spec's, or as it climbs
         PlotTruth truth{st.p, st.v, R, theta, n_r, n_t};
-        if (faults.any()) InjectFaults(faults, site, P, n_traffic, &gf, &plot, &truth, &raw, &raw_truth, &out.faults);
+        const AircraftIndex squawk = squawks_as[static_cast<std::size_t>(ai)];
+        if (squawk != kNoAircraft) {  // its transponder replies with that code
+          plot.mode_3a = columns.mode_3a[static_cast<std::size_t>(squawk)];
+          if (plot.identity_kind == IdentityKind::kMode3A) plot.aircraft = squawk;
+        }
+        if (faults.any()) {
+          InjectFaults(faults, site, P, n_traffic, columns, &gf, &plot, &truth, &raw, &raw_truth, &out.faults);
+          if (truth.fault == PlotFault::kNone && plot.aircraft != ai) {
+            truth.fault = PlotFault::kDuplicateSquawk;
+            ++out.faults[static_cast<int>(PlotFault::kDuplicateSquawk)];
+          }
+          // A tracker swap: another aircraft's track number on this plot.
+          const double us = faults.identity_swap_rate > 0.0 ? U01(gs) : 1.0;
+          const double uw = faults.identity_swap_rate > 0.0 ? U01(gs) : 0.0;
+          if (us < faults.identity_swap_rate && truth.fault == PlotFault::kNone &&
+              plot.identity_kind == IdentityKind::kTrack && track_aircraft.size() > 1) {
+            auto k = std::min(track_aircraft.size() - 1, static_cast<std::size_t>(uw * (track_aircraft.size() - 1)));
+            if (track_aircraft[k] >= ai) ++k;  // track_aircraft is sorted and holds ai
+            plot.aircraft = track_aircraft[std::min(k, track_aircraft.size() - 1)];
+            truth.fault = PlotFault::kIdentitySwap;
+            ++out.faults[static_cast<int>(PlotFault::kIdentitySwap)];
+          }
+        }
         raw.push_back(plot);
         raw_truth.push_back(truth);
       }

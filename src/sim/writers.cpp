@@ -2,6 +2,7 @@
 #include "ssrbias/sim/writers.hpp"
 
 #include "ssrbias/io/asterix_encode.hpp"
+#include "ssrbias/sim/adsb_sim.hpp"
 
 #include <charconv>
 #include <cmath>
@@ -129,6 +130,41 @@ std::string ServiceConfigYaml(const Scenario& sc, const io::ServiceConfig* base,
   return text + io::ConfigToYaml(c);
 }
 
+namespace {
+// A plot's identity columns are its aircraft's unless an identity fault
+// changed them (Simulate fills Plot::mode_s / mode_3a; a plot built without
+// them, identity_kind kNone, has its aircraft's).
+struct OwnColumns {
+  std::vector<std::uint32_t> mode_s;
+  std::vector<std::uint16_t> mode_3a;
+  explicit OwnColumns(const SimOutput& out) {
+    for (const SimAircraft& a : out.aircraft) {
+      mode_s.push_back(ParseModeS(a.spec.mode_s));
+      mode_3a.push_back(a.spec.mode_3a.size() == 4 ? static_cast<std::uint16_t>(std::stoul(a.spec.mode_3a, nullptr, 8))
+                                                   : kNoMode3A);
+    }
+  }
+  bool operator()(const Plot& p) const {
+    if (p.identity_kind == IdentityKind::kNone) return true;
+    const auto a = static_cast<std::size_t>(p.aircraft);
+    return p.mode_s == mode_s[a] && p.mode_3a == mode_3a[a];
+  }
+};
+
+// ",track,mode_s,mode_3a,fl\n" of a plot whose address or code is not its
+// identity's aircraft's: the track number (if its identity is one) and the
+// plot's own address and code.
+std::string FaultTail(const SimOutput& out, const Plot& p) {
+  const AircraftSpec& a = out.aircraft[static_cast<std::size_t>(p.aircraft)].spec;
+  char ms[8] = "", m3[8] = "";
+  if (p.mode_s != 0) std::snprintf(ms, sizeof ms, "%06X", static_cast<unsigned>(p.mode_s));
+  if (p.mode_3a != kNoMode3A) std::snprintf(m3, sizeof m3, "%04o", static_cast<unsigned>(p.mode_3a));
+  std::string s = "," + (p.identity_kind == IdentityKind::kTrack ? a.track_id : std::string()) + "," + ms + "," + m3 + ",";
+  if (!std::isnan(a.flight_level)) s += Shortest(a.flight_level);
+  return s + "\n";
+}
+}  // namespace
+
 void WritePlotsCsv(const SimOutput& out, const std::string& path, std::size_t max_plots) {
   Out f(path);
   f.Put("time_s,radar,range_m,azimuth_deg,track_id,mode_s,mode_3a,flight_level\n");
@@ -141,6 +177,7 @@ void WritePlotsCsv(const SimOutput& out, const std::string& path, std::size_t ma
     if (!std::isnan(a.spec.flight_level)) s += Shortest(a.spec.flight_level);
     tails.push_back(s + "\n");
   }
+  const OwnColumns own(out);
   const std::size_t n = std::min(max_plots, out.plots.size());
   for (std::size_t i = 0; i < n; ++i) {
     const Plot& p = out.plots[i];
@@ -151,7 +188,7 @@ void WritePlotsCsv(const SimOutput& out, const std::string& path, std::size_t ma
     f.Num(p.range_m);
     f.Put(',');
     f.Num(AzimuthDeg(p.azimuth_rad));
-    f.Put(tails[p.aircraft]);
+    f.Put(own(p) ? tails[p.aircraft] : FaultTail(out, p));
   }
   f.Close();
 }
@@ -290,6 +327,7 @@ std::pair<std::size_t, std::size_t> WriteAsterixRecording(const SimOutput& out, 
     ++adsb->written;
   };
   const std::size_t n_adsb = adsb_reports != nullptr ? adsb_reports->size() : 0;
+  const OwnColumns own_columns(out);
   for (const Plot& p : out.plots) {
     for (; ti < out.tracks.size() && out.tracks[ti].time_s <= p.time_s; ++ti) write_track(ti);
     for (; ai < n_adsb && (*adsb_reports)[ai].time_s <= p.time_s; ++ai) write_adsb(ai);
@@ -300,13 +338,16 @@ std::pair<std::size_t, std::size_t> WriteAsterixRecording(const SimOutput& out, 
     r.time_of_day_s = tod(p.time_s);
     ax::Cat048Descriptor d;
     std::uint32_t v = 0;
-    const bool has_address = parse(a.mode_s, 16, &v);
+    const bool own = own_columns(p);  // else the plot's own address and code (an identity fault)
+    const bool has_address = own ? parse(a.mode_s, 16, &v) : (v = p.mode_s) != 0;
     if (has_address) r.aircraft_address = v;
     d.typ = has_address ? 5 : 2;
     r.descriptor = d;
     r.range_m = p.range_m;
     r.azimuth_deg = AzimuthDeg(p.azimuth_rad);
-    if (parse(a.mode_3a, 8, &v) && v <= 07777) r.mode_3a = ax::Mode3A{static_cast<std::uint16_t>(v)};
+    if (own ? parse(a.mode_3a, 8, &v) && v <= 07777 : p.mode_3a != kNoMode3A) {
+      r.mode_3a = ax::Mode3A{static_cast<std::uint16_t>(own ? v : p.mode_3a)};
+    }
     if (!std::isnan(p.flight_level)) r.flight_level = p.flight_level;
     rec.clear();
     if (!ax::EncodeCat048(r, &rec, &error)) {
@@ -368,6 +409,8 @@ std::string TruthJson(const SimOutput& out) {
   j += ",\n  \"faults\": {\"reflections\": " + std::to_string(out.faults[1]) +
        ", \"misassociations\": " + std::to_string(out.faults[2]) +
        ", \"range_garbles\": " + std::to_string(out.faults[3]) + ", \"splits\": " + std::to_string(out.faults[4]) +
+       ", \"identity_swaps\": " + std::to_string(out.faults[5]) +
+       ", \"duplicate_squawks\": " + std::to_string(out.faults[6]) +
        "}";
   j += ",\n  \"counts\": {\"plots\": " + std::to_string(out.plots.size()) +
        ", \"tracks\": " + std::to_string(out.tracks.size()) +

@@ -71,6 +71,29 @@ void BM_PipelinePlotsOwnVelocity(benchmark::State& state) {
 }
 BENCHMARK(BM_PipelinePlotsOwnVelocity)->Unit(benchmark::kMillisecond);
 
+// The identity check's cost (identity_check.hpp): the plots carry a track
+// number, a Mode S address and a Mode 3/A code, as a tracker's CSV does;
+// identity_check 0 (off) / 1 (on), the same plots (the addresses also send
+// both through the ADS-B stage).
+void BM_PipelinePlotsIdentity(benchmark::State& state) {
+  auto sc = Busy(200, 1800.0);
+  for (Plot& p : sc.plots) {
+    p.identity_kind = IdentityKind::kTrack;
+    p.mode_s = 0x400000u + static_cast<std::uint32_t>(p.aircraft);
+    p.mode_3a = static_cast<std::uint16_t>(01000 + p.aircraft);
+  }
+  PipelineOptions o = sc.options;
+  o.estimation.identity_check = state.range(0) != 0;
+  CorrectedPlot out;
+  for (auto _ : state) {
+    Pipeline p(o);
+    Feed(p, sc, &out);
+    p.Finish();
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(sc.plots.size()));
+}
+BENCHMARK(BM_PipelinePlotsIdentity)->Arg(0)->Arg(1)->ArgName("identity_check")->Unit(benchmark::kMillisecond);
+
 // One MSE block solve of a pair with `n` aircraft slots (eq. 34 + Schur).
 void BM_MseBlockSolve(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));

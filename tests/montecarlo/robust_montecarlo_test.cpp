@@ -29,6 +29,7 @@ namespace {
 
 const char* const kTerm[3] = {"dR", "K", "dtheta"};
 constexpr int kCtestRuns = 30;
+constexpr int kCtestIdentityRuns = 15;  ///< the identity tests' ctest count (4 passes per run)
 
 int Runs(int def = kCtestRuns) {
   const char* s = std::getenv("SSRBIAS_ROBUST_RUNS");
@@ -58,6 +59,7 @@ struct Figures {
   int runs = 0;
   double nees = 0.0;
   Counters counters;
+  std::array<std::int64_t, sim::kPlotFaultKinds> faults{};  ///< faulty plots made, by sim::PlotFault
   [[nodiscard]] double rms_z(std::size_t i) const { return std::sqrt(z2[i] / runs); }
   [[nodiscard]] double share3(std::size_t i) const { return beyond3[i] / runs; }
   [[nodiscard]] double rmse(std::size_t i) const { return std::sqrt(se[i] / runs); }
@@ -99,6 +101,11 @@ Figures Measure(const sim::Scenario& sc, int runs, std::uint64_t seed0,
     f.counters.plots_same_scan += c.plots_same_scan;
     f.counters.pairs_downweighted += c.pairs_downweighted;
     f.counters.bias_jumps += c.bias_jumps;
+    f.counters.plots_identity_conflict += c.plots_identity_conflict;
+    f.counters.identity_swap += c.identity_swap;
+    f.counters.identity_address_two_tracks += c.identity_address_two_tracks;
+    f.counters.identity_ambiguous_code += c.identity_ambiguous_code;
+    for (std::size_t k = 1; k < out.faults.size(); ++k) f.faults[k] += out.faults[k];
     for (int r = 0; r < n; ++r) {
       const RadarEstimate& e = p.radar_estimate(r);
       EXPECT_EQ(e.status, EstimateStatus::kValid) << "run " << run << " radar " << r;
@@ -125,6 +132,12 @@ void Print(const char* what, const Figures& f) {
               c.plots_in / double(f.runs), c.plots_kinematic_outlier / double(f.runs),
               c.plots_same_scan / double(f.runs), c.pairs / double(f.runs), c.pairs_gated / double(f.runs),
               c.pairs_downweighted / double(f.runs), c.bias_jumps / double(f.runs));
+  std::printf("  per run: identity conflicts %.1f (swap %.1f, address under two tracks %.1f, ambiguous code %.1f); "
+              "made: identity swaps %.1f, duplicate-squawk plots %.1f\n",
+              c.plots_identity_conflict / double(f.runs), c.identity_swap / double(f.runs),
+              c.identity_address_two_tracks / double(f.runs), c.identity_ambiguous_code / double(f.runs),
+              f.faults[static_cast<int>(sim::PlotFault::kIdentitySwap)] / double(f.runs),
+              f.faults[static_cast<int>(sim::PlotFault::kDuplicateSquawk)] / double(f.runs));
   for (std::size_t i = 0; i < f.z2.size(); ++i)
     std::printf("  R%zu %-6s RMS(error/sigma) %.2f  beyond 3 sigma %.3f  RMSE %.4g\n", i / 3 + 1, kTerm[i % 3],
                 f.rms_z(i), f.share3(i), f.rmse(i));
@@ -187,6 +200,51 @@ TEST(RobustMonteCarlo, TwoRadarsAtThreeAndAHalfPercentFaults) {
 }
 TEST(RobustMonteCarlo, FourRadarsAtThreeAndAHalfPercentFaults) {
   Acceptance("4 radars", "faults_4radar.yaml", 20000, 1.3, 0.01);
+}
+
+// The identity check (identity_check.hpp) on faults_identity_*.yaml: 3.5%
+// faulty plots including tracker swaps and duplicate squawks among Mode
+// A/C-only aircraft. With every defence on: the bounds. With the
+// identity check alone off: what it adds. On the clean data (same traffic,
+// Mode A/C-only aircraft included): it refuses no plot (false rejections 0)
+// and the estimates are those without it.
+void IdentityAcceptance(const char* name, const char* file, std::uint64_t seed0, double rms_bound,
+                        double share_bound) {
+  const sim::Scenario sc = Load(file);
+  const int runs = Runs(kCtestIdentityRuns);
+  const std::string n(name);
+  seed0 += SeedOffset();
+  std::printf("%s: seeds %llu..%llu\n", name, static_cast<unsigned long long>(seed0),
+              static_cast<unsigned long long>(seed0 + runs - 1));
+  const auto no_identity = [](PipelineOptions* o) { o->estimation.identity_check = false; };
+  const Figures f_on = Measure(sc, runs, seed0, On);
+  const Figures f_noid = Measure(sc, runs, seed0, no_identity);
+  const Figures c_on = Measure(Clean(sc), runs, seed0, On);
+  const Figures c_noid = Measure(Clean(sc), runs, seed0, no_identity);
+  Print((n + ", identity faults, every defence on").c_str(), f_on);
+  Print((n + ", identity faults, identity check off").c_str(), f_noid);
+  Print((n + ", clean, every defence on").c_str(), c_on);
+  std::printf("%s: clean false identity rejections %lld of %lld plots; clean RMSE with / without the check, "
+              "worst term %.6f\n",
+              name, static_cast<long long>(c_on.counters.plots_identity_conflict),
+              static_cast<long long>(c_on.counters.plots_in), MaxRmseRatio(c_on, c_noid));
+  EXPECT_LE(f_on.worst_rms_z(), rms_bound);
+  EXPECT_LE(f_on.pooled_share3(), share_bound);
+  EXPECT_EQ(c_on.counters.plots_identity_conflict, 0);
+  EXPECT_EQ(MaxRmseRatio(c_on, c_noid), 1.0);  // refusing nothing, it changes nothing
+  // It catches the swaps: at least 90% of the swapped plots (a swap in the
+  // first plots of a track, before its address is established, passes).
+  const auto swaps = f_on.faults[static_cast<int>(sim::PlotFault::kIdentitySwap)];
+  EXPECT_GE(f_on.counters.identity_swap + f_on.counters.identity_address_two_tracks, 0.9 * swaps);
+  EXPECT_GT(f_on.counters.identity_ambiguous_code, 0);
+  EXPECT_EQ(f_noid.counters.plots_identity_conflict, 0);
+}
+
+TEST(RobustMonteCarlo, TwoRadarsWithIdentityFaults) {
+  IdentityAcceptance("2 radars, identity", "faults_identity_2radar.yaml", 40000, 1.2, 0.01);
+}
+TEST(RobustMonteCarlo, FourRadarsWithIdentityFaults) {
+  IdentityAcceptance("4 radars, identity", "faults_identity_4radar.yaml", 50000, 1.2, 0.01);
 }
 }  // namespace
 }  // namespace ssrbias
@@ -347,7 +405,7 @@ namespace {
 // loss do with them, per fault kind; and an oracle run without the faulty
 // plots. SSRBIAS_ROBUST_SEED0 sets the first seed (default 20000).
 struct Leak {
-  std::array<std::int64_t, 5> made{}, passed{}, joined{}, gated{}, downweighted{};
+  std::array<std::int64_t, sim::kPlotFaultKinds> made{}, passed{}, joined{}, gated{}, downweighted{};
 };
 
 Figures MeasureDiag(const sim::Scenario& sc, int runs, std::uint64_t seed0, bool oracle, Leak* leak) {
@@ -373,7 +431,8 @@ Figures MeasureDiag(const sim::Scenario& sc, int runs, std::uint64_t seed0, bool
       const Counters& a = p.counters();
       leak->made[kind]++;
       const bool refused = a.plots_kinematic_outlier > before.plots_kinematic_outlier ||
-                           a.plots_same_scan > before.plots_same_scan;
+                           a.plots_same_scan > before.plots_same_scan ||
+                           a.plots_identity_conflict > before.plots_identity_conflict;
       if (!refused) leak->passed[kind]++;
       if (a.pairs > before.pairs) leak->joined[kind]++;
       if (a.pairs > before.pairs && kind != 0 && std::getenv("SSRBIAS_ROBUST_PER_RUN") != nullptr)
@@ -403,8 +462,9 @@ Figures MeasureDiag(const sim::Scenario& sc, int runs, std::uint64_t seed0, bool
 }
 
 void PrintLeak(const Leak& l) {
-  const char* kind[5] = {"none", "reflection", "misassociation", "range garble", "split"};
-  for (int k = 0; k < 5; ++k)
+  const char* kind[sim::kPlotFaultKinds] = {"none",  "reflection",    "misassociation",  "range garble",
+                                            "split", "identity swap", "duplicate squawk"};
+  for (int k = 0; k < sim::kPlotFaultKinds; ++k)
     std::printf("  %-15s plots %9lld  passed screen %9lld  joined a group %9lld  gated %7lld  downweighted %7lld\n",
                 kind[k], static_cast<long long>(l.made[k]), static_cast<long long>(l.passed[k]),
                 static_cast<long long>(l.joined[k]), static_cast<long long>(l.gated[k]),

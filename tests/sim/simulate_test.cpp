@@ -3,6 +3,7 @@
 // antenna timing, the track feed, identities.
 #include "ssrbias/core/aircraft_registry.hpp"
 #include "ssrbias/core/projection.hpp"
+#include "ssrbias/sim/adsb_sim.hpp"
 #include "ssrbias/sim/scenario.hpp"
 #include "ssrbias/sim/simulate.hpp"
 #include "ssrbias/sim/trajectory.hpp"
@@ -667,7 +668,9 @@ TEST(Simulate, FaultsAtTheirRatesAndCleanPlotsUntouched) {
         EXPECT_LE(daz, 40.0 + 0.5);
         break;
       }
-      case PlotFault::kMisassociation: break;
+      case PlotFault::kMisassociation:
+      case PlotFault::kIdentitySwap:
+      case PlotFault::kDuplicateSquawk: break;
       case PlotFault::kSplit: {
         const double off = std::abs(p.range_m - modelled - f.transponder_bias_m[p.aircraft] - t.noise_range_m);
         EXPECT_GE(off, 200.0 - 1e-6);
@@ -695,6 +698,85 @@ TEST(Simulate, FaultsAtTheirRatesAndCleanPlotsUntouched) {
   sc.faults.misassociation_rate = 0.7;
   EXPECT_FALSE(sc.Validate(&error));
   EXPECT_EQ(error, "faults.misassociation_rate = 0.7: must be in [0, 0.5]");
+}
+
+// Identity faults (issue 10): a swapped plot keeps its own Mode S address
+// and code under another aircraft's track number, at its rate; a Mode
+// A/C-only aircraft (no address, no track number) that squawks another's
+// code carries that one's identity; with the rates 0 every other plot is
+// the run's without them; each key is validated.
+TEST(Simulate, IdentityFaults) {
+  Scenario clean = TestScenario();
+  clean.random_aircraft.mode_ac_fraction = 0.4;
+  const SimOutput c = Simulate(clean, 9);
+  int mode_ac = 0;
+  for (const SimAircraft& a : c.aircraft) {
+    if (!a.mode_ac_only) continue;
+    ++mode_ac;
+    EXPECT_TRUE(a.spec.mode_s.empty() && a.spec.track_id.empty()) << a.identity;
+    EXPECT_EQ(a.identity.rfind("mode_3a:", 0), 0u) << a.identity;
+  }
+  EXPECT_GT(mode_ac, 5);
+  EXPECT_LT(mode_ac, 22);
+  // Every plot carries its aircraft's columns and says which is its identity.
+  for (const Plot& p : c.plots) {
+    const AircraftSpec& s = c.aircraft[static_cast<std::size_t>(p.aircraft)].spec;
+    EXPECT_EQ(p.mode_s, ParseModeS(s.mode_s));
+    EXPECT_EQ(p.mode_3a, std::stoul(s.mode_3a, nullptr, 8));
+    EXPECT_EQ(p.identity_kind, s.track_id.empty() ? IdentityKind::kMode3A : IdentityKind::kTrack);
+  }
+  Scenario sc = clean;
+  sc.faults.identity_swap_rate = 0.03;
+  sc.faults.duplicate_squawk_rate = 0.3;
+  const SimOutput f = Simulate(sc, 9);
+  ASSERT_EQ(f.plots.size(), c.plots.size());  // identity faults add no plot
+  std::int64_t track_plots = 0;
+  for (const Plot& p : c.plots) track_plots += p.identity_kind == IdentityKind::kTrack ? 1 : 0;
+  const double expect = 0.03 * static_cast<double>(track_plots);
+  const auto swaps = f.faults[static_cast<int>(PlotFault::kIdentitySwap)];
+  EXPECT_NEAR(static_cast<double>(swaps), expect, 5.0 * std::sqrt(expect));
+  std::int64_t n_swap = 0, n_dup = 0, n_code = 0;
+  for (std::size_t i = 0; i < f.plots.size(); ++i) {
+    const Plot& p = f.plots[i];
+    const Plot& q = c.plots[i];  // the same plot without identity faults (same order: same times, radars)
+    ASSERT_EQ(p.time_s, q.time_s);
+    ASSERT_EQ(p.range_m, q.range_m);
+    EXPECT_EQ(p.mode_s, q.mode_s);  // the plot's own transponder
+    switch (f.plot_truth[i].fault) {
+      case PlotFault::kIdentitySwap:
+        ++n_swap;
+        EXPECT_NE(p.aircraft, q.aircraft);
+        EXPECT_EQ(p.identity_kind, IdentityKind::kTrack);
+        EXPECT_FALSE(c.aircraft[static_cast<std::size_t>(p.aircraft)].spec.track_id.empty());
+        break;
+      case PlotFault::kDuplicateSquawk:
+        ++n_dup;
+        EXPECT_EQ(p.identity_kind, IdentityKind::kMode3A);
+        EXPECT_EQ(p.mode_3a, std::stoul(c.aircraft[static_cast<std::size_t>(p.aircraft)].spec.mode_3a, nullptr, 8));
+        EXPECT_NE(p.aircraft, q.aircraft);
+        break;
+      default:
+        EXPECT_EQ(p.aircraft, q.aircraft);
+        n_code += p.mode_3a != q.mode_3a ? 1 : 0;  // an addressed aircraft squawking another code
+        break;
+    }
+  }
+  EXPECT_EQ(n_swap, swaps);
+  EXPECT_EQ(n_dup, f.faults[static_cast<int>(PlotFault::kDuplicateSquawk)]);
+  EXPECT_GT(n_dup + n_code, 0);
+
+  std::string error;
+  sc.faults.identity_swap_rate = 0.6;
+  EXPECT_FALSE(sc.Validate(&error));
+  EXPECT_EQ(error, "faults.identity_swap_rate = 0.6: must be in [0, 0.5]");
+  sc.faults.identity_swap_rate = 0.0;
+  sc.faults.duplicate_squawk_rate = -0.1;
+  EXPECT_FALSE(sc.Validate(&error));
+  EXPECT_EQ(error, "faults.duplicate_squawk_rate = -0.1: must be in [0, 0.5]");
+  sc.faults.duplicate_squawk_rate = 0.0;
+  sc.random_aircraft.mode_ac_fraction = 1.5;
+  EXPECT_FALSE(sc.Validate(&error));
+  EXPECT_EQ(error, "random_aircraft.mode_ac_fraction = 1.5: must be in [0, 1]");
 }
 
 }  // namespace

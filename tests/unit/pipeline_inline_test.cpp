@@ -355,5 +355,52 @@ TEST(InLine, ImpossibleModeCFallsBack) {
   EXPECT_EQ(p.counters().mode_c_implausible, 4);
 }
 
+// The identity check (identity_check.hpp) in the pipeline: plots carrying
+// another aircraft's track number with their own Mode S address (a tracker
+// swap) leave corrected with status identity_conflict, and the estimates are
+// bit-equal to the same file without them; on the clean file the check
+// refuses nothing and changes nothing.
+TEST(InLine, TrackerSwapIsKeptOutOfEstimation) {
+  const test::TestScenario sc = test::PaperLike(true, 7);
+  std::vector<Plot> clean = sc.plots;
+  for (Plot& p : clean) {
+    p.identity_kind = IdentityKind::kTrack;
+    p.mode_s = 0x400000u + static_cast<std::uint32_t>(p.aircraft);
+    p.mode_3a = static_cast<std::uint16_t>(01000 + p.aircraft);
+  }
+  std::vector<Plot> dirty = clean;
+  std::vector<std::size_t> swapped;
+  for (std::size_t i = clean.size() / 4; i < clean.size(); i += 97) {
+    dirty[i].aircraft = (dirty[i].aircraft + 1) % static_cast<AircraftIndex>(sc.aircraft.size());
+    swapped.push_back(i);
+  }
+  const Outcome d = Feed(dirty, sc.tracks, sc.options);
+  const Outcome without = Feed(Without(clean, swapped), sc.tracks, sc.options);
+  for (std::size_t i : swapped) {
+    EXPECT_EQ(d.out[i].status, PlotStatus::kIdentityConflict) << i;
+    EXPECT_TRUE(IsCorrected(d.out[i].status));
+  }
+  EXPECT_EQ(d.counters.plots_identity_conflict, static_cast<std::int64_t>(swapped.size()));
+  EXPECT_EQ(d.counters.identity_swap, static_cast<std::int64_t>(swapped.size()));
+  ExpectSameEstimates(d, without);
+
+  const Outcome on = Feed(clean, sc.tracks, sc.options);
+  PipelineOptions off_options = sc.options;
+  off_options.estimation.identity_check = false;
+  const Outcome off = Feed(clean, sc.tracks, off_options);
+  EXPECT_EQ(on.counters.plots_identity_conflict, 0);
+  for (const CorrectedPlot& c : on.out) EXPECT_NE(c.status, PlotStatus::kIdentityConflict);
+  ExpectSameEstimates(on, off);
+  // With the check off they reach the plot screen as plots of the other
+  // aircraft (here kilometres away: kinematic outliers) with status corrected.
+  PipelineOptions unchecked = sc.options;
+  unchecked.estimation.identity_check = false;
+  const Outcome u = Feed(dirty, sc.tracks, unchecked);
+  EXPECT_EQ(u.counters.plots_identity_conflict, 0);
+  for (std::size_t i : swapped) EXPECT_EQ(u.out[i].status, PlotStatus::kCorrected) << i;
+  EXPECT_GE(u.counters.plots_kinematic_outlier - d.counters.plots_kinematic_outlier,
+            static_cast<std::int64_t>(0.9 * static_cast<double>(swapped.size())));
+}
+
 }  // namespace
 }  // namespace ssrbias

@@ -95,6 +95,7 @@ inline constexpr Range kFixedRangeGainSigma{1e-9, 0.1};
 // Robustness (issue 10).
 inline constexpr Range kPlotCheckChi2{0.0, 1e6};          ///< 0 = no per-plot check
 inline constexpr Range kPlotCheckFloorM{0.0, 100000.0};
+inline constexpr Range kIdentityWindowS{1.0, 86400.0};    ///< identity_window_s
 inline constexpr Range kHuberK{0.5, 100.0};               ///< in σ of the innovation
 inline constexpr Range kJumpThreshold{1.0, 1e6};
 inline constexpr Range kJumpInflation{1.0, 1e6};
@@ -232,6 +233,17 @@ struct EstimationOptions {
   /// enters estimation; the others (split plots) are corrected and forwarded
   /// (counted: plots_same_scan).
   bool one_plot_per_scan = true;
+  /// Identity consistency between Mode S address, Mode 3/A code and track
+  /// number (identity_check.hpp): a plot whose identity contradicts what
+  /// its aircraft's consistent plots established (a tracker swap, an
+  /// address under two live tracks, an ambiguous Mode 3/A code) is
+  /// corrected and forwarded with status identity_conflict, kept out of
+  /// estimation (counted: plots_identity_conflict).
+  bool identity_check = true;
+  /// What the identity check learnt is forgotten when not confirmed for
+  /// this long (s): a live binding, a duplicate squawk, lasts as long as
+  /// plots confirm it, plus this.
+  double identity_window_s = 60.0;
   /// Robust loss of the plot-group innovations in the block solve: huber
   /// (weight min(1, k/√χ²) of each new member's innovation against the
   /// group and the current estimate, full covariance; the cold-start block

@@ -109,6 +109,11 @@ struct Counters {
   // Robustness (issue 10; plot_screen.hpp): corrected and forwarded, kept out of estimation.
   std::int64_t plots_kinematic_outlier = 0;  ///< far from its own aircraft's predicted position
   std::int64_t plots_same_scan = 0;          ///< a second plot of the aircraft from the radar in one scan
+  /// Identity check (identity_check.hpp): status identity_conflict, and by rule.
+  std::int64_t plots_identity_conflict = 0;
+  std::int64_t identity_swap = 0;                ///< the track's established address differs
+  std::int64_t identity_address_two_tracks = 0;  ///< the address is established under another live track
+  std::int64_t identity_ambiguous_code = 0;      ///< Mode 3/A-only identity whose code two aircraft carry
   std::int64_t pairs_downweighted = 0;       ///< group innovations the robust loss gave a weight < 1
   std::int64_t bias_jumps = 0;               ///< bias jumps detected (all radars)
   [[nodiscard]] std::int64_t plots_rejected() const;

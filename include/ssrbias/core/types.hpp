@@ -76,6 +76,13 @@ struct RadarSite {
   double scan_period_s = 4.0;
 };
 
+/// Which of the plot's identity columns gave Plot::aircraft (DESIGN
+/// precedence track_id > mode_s > mode_3a): the identity check
+/// (identity_check.hpp) knows what a plot's identity claims.
+enum class IdentityKind : std::uint8_t { kNone = 0, kTrack, kModeS, kMode3A };
+/// Plot::mode_3a when the plot carries no (usable) Mode 3/A code.
+constexpr std::uint16_t kNoMode3A = 0xFFFF;
+
 /// One SSR plot as it enters the core. Units: metres, radians, seconds.
 struct Plot {
   TimeS time_s = 0.0;
@@ -86,6 +93,8 @@ struct Plot {
   double flight_level = kNaN;  ///< Mode C, flight levels (NaN when absent)
   std::uint64_t seq = 0;       ///< position in the input stream (for output order)
   std::uint32_t mode_s = 0;    ///< 24-bit Mode S address (0: none); matches ADS-B reports
+  std::uint16_t mode_3a = kNoMode3A;  ///< Mode 3/A code, 12 bits (kNoMode3A: none)
+  IdentityKind identity_kind = IdentityKind::kNone;  ///< the column `aircraft` came from (kNone: not said)
 };
 
 /// Tracker state of one aircraft: velocity in the system plane.
@@ -122,11 +131,16 @@ enum class PlotStatus : std::uint8_t {
   kNegativeRange,
   kAzimuthOutOfRange,
   kBeyondMaxRange,
+  // Corrected with the current corrections, kept out of estimation (after the
+  // others so that the wire numbers of the older statuses stay):
+  kIdentityConflict,  ///< its identity contradicts its aircraft's (identity_check.hpp)
   kCount
 };
 const char* ToString(PlotStatus s);
 /// The plot's position was corrected (false: forwarded as measured).
-[[nodiscard]] constexpr bool IsCorrected(PlotStatus s) { return s < PlotStatus::kNotFinite; }
+[[nodiscard]] constexpr bool IsCorrected(PlotStatus s) {
+  return s < PlotStatus::kNotFinite || s == PlotStatus::kIdentityConflict;
+}
 
 /// A plot after radar and transponder correction.
 struct CorrectedPlot {

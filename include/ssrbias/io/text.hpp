@@ -26,6 +26,9 @@ enum class NumberParse { kOk, kNotANumber, kNotFinite };
 [[nodiscard]] bool ParseModeSAddress(std::string_view text, std::uint32_t* address);
 /// Exactly `digits` octal digits (Mode 3/A code: 4).
 [[nodiscard]] bool IsOctalDigits(std::string_view text, std::size_t digits);
+/// A 12-bit Mode 3/A code from exactly 4 octal digits; false (and *code
+/// untouched) otherwise.
+[[nodiscard]] bool ParseMode3ACode(std::string_view text, std::uint16_t* code);
 
 /// Removes leading and trailing spaces, tabs and carriage returns.
 [[nodiscard]] std::string_view Trim(std::string_view text);

@@ -157,6 +157,7 @@ class Metrics {
       pairs_no_velocity_, pipeline_blocks_, blocks_unobservable_, fixed_transponder_plots_;
   // Robustness (issue 10) and manoeuvre exclusions (issue 15).
   Counter plots_kinematic_outlier_, plots_same_scan_, pairs_downweighted_, bias_jumps_, pairs_manoeuvre_;
+  Counter plots_identity_conflict_;  // identity check (issue 10)
   Counter queue_batch_, queue_high_water_, queue_dropped_;
   Counter invalid_, write_retries_, write_failures_, gaps_, late_, checkpoint_failures_, estimates_out_;
   Counter participants_authenticated_, participants_rejected_, security_denied_;

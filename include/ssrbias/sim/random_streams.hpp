@@ -25,6 +25,10 @@ enum StreamTag : std::uint64_t {
   /// radar 0 / aircraft 0 in a scenario with both faults and a terminal area
   /// without its own layout seed.
   kStreamFaults = 12,
+  /// Identity faults and Mode A/C-only equipage (a = radar + 1 and b =
+  /// aircraft for a plot's swap draw; a = 0, b = aircraft for the
+  /// aircraft's own draws).
+  kStreamIdentity = 13,
 };
 
 constexpr std::uint64_t SplitMix64(std::uint64_t x) {

@@ -127,6 +127,12 @@ struct RandomAircraft {
   std::optional<std::uint64_t> seed;
   /// Track numbers of random aircraft start here (after explicit ones).
   int first_track_id = 5001;
+  /// Share of the random aircraft with a Mode A/C transponder only: no Mode
+  /// S address, and no track number on their plots (as a radar-only feed
+  /// delivers them), so their identity is the Mode 3/A code. Drawn per
+  /// aircraft from its own stream (kStreamIdentity): 0 leaves every other
+  /// draw as it was.
+  double mode_ac_fraction = 0.0;
 };
 
 /// Terminal-area traffic around one runway (added after the random
@@ -187,8 +193,18 @@ struct FaultOptions {
   double split_range_min_m = 200.0;
   double split_range_max_m = 1000.0;
   double split_azimuth_max_deg = 0.3;
+  /// Tracker identity swap (identity faults, drawn from their own stream
+  /// kStreamIdentity): the plot keeps its own Mode S address and Mode 3/A
+  /// code but carries another aircraft's track number (plots whose
+  /// identity is a track number, of an aircraft whose partner has one).
+  double identity_swap_rate = 0.0;
+  /// Duplicate squawk: each traffic aircraft with this probability squawks
+  /// another one's Mode 3/A code for the whole run (a Mode A/C-only one
+  /// another Mode A/C-only one's, whose identity its plots then carry).
+  double duplicate_squawk_rate = 0.0;
   [[nodiscard]] bool any() const {
-    return reflection_rate > 0.0 || misassociation_rate > 0.0 || range_garble_rate > 0.0 || split_rate > 0.0;
+    return reflection_rate > 0.0 || misassociation_rate > 0.0 || range_garble_rate > 0.0 || split_rate > 0.0 ||
+           identity_swap_rate > 0.0 || duplicate_squawk_rate > 0.0;
   }
 };
 

@@ -34,10 +34,17 @@ struct SimAircraft {
   AircraftSpec spec;       ///< resolved: random traffic with its drawn legs
   std::string identity;    ///< AircraftIdentity(track_id, mode_s, mode_3a) of its plot columns
   std::int64_t plots = 0;  ///< plots generated
+  /// random_aircraft.mode_ac_fraction drew it: no Mode S address, no track number.
+  bool mode_ac_only = false;
 };
 
 /// What the fault injection did to a plot (FaultOptions).
-enum class PlotFault : std::uint8_t { kNone = 0, kReflection, kMisassociation, kRangeGarble, kSplit };
+enum class PlotFault : std::uint8_t {
+  kNone = 0, kReflection, kMisassociation, kRangeGarble, kSplit,
+  kIdentitySwap,     ///< another aircraft's track number, its own address and code
+  kDuplicateSquawk,  ///< a Mode A/C-only aircraft's plot under the identity of the one whose code it squawks
+};
+constexpr int kPlotFaultKinds = 7;
 
 /// Truth of one plot (parallel to SimOutput::plots).
 struct PlotTruth {
@@ -57,7 +64,9 @@ struct SimOutput {
   PipelineOptions options;
 
   /// Plots sorted by (time, radar, aircraft); radians; `aircraft` indexes
-  /// aircraft_ids; `seq` = position in this vector.
+  /// aircraft_ids; `seq` = position in this vector. Each carries the Mode S
+  /// address and Mode 3/A code of its columns and which column is its
+  /// identity (as the CSV reader fills them).
   std::vector<Plot> plots;
   std::vector<PlotTruth> plot_truth;  ///< parallel to plots
 
@@ -76,7 +85,7 @@ struct SimOutput {
   std::vector<double> radar_time_biases_s;  ///< by RadarIndex (SimRadar::time_bias_s)
   std::vector<std::vector<SimRadar::BiasStep>> radar_bias_steps;  ///< by RadarIndex (SimRadar::bias_steps)
   /// Faulty plots generated, by PlotFault (index 0 unused).
-  std::array<std::int64_t, 5> faults{};
+  std::array<std::int64_t, kPlotFaultKinds> faults{};
   std::vector<double> transponder_bias_m;  ///< by AircraftIndex
   std::uint64_t seed = 0;
 };
