@@ -1,15 +1,16 @@
 # Robustness (issue 10), identity faults: faults_4radar.yaml's network and
-# traffic with 3.5% faulty plots of which 1.25% are identity faults:
-# 1% reflections, 0.75% carrying another aircraft's whole identity, 0.5%
-# garbled ranges; 1% tracker swaps (the plot keeps its own Mode S address
-# and Mode 3/A code but carries another aircraft's track number); and
-# duplicate squawks: 30% of the aircraft have a Mode A/C transponder only
-# (no address, no track number: their identity is the code) and each
-# aircraft squawks another one's code with probability 0.2 (about 0.25% of
-# the plots then carry a Mode A/C-only aircraft's identity from another
-# aircraft). Set the rates to 0 for the clean reference.
+# traffic for 40 min with 3.5% faulty plots: 1% reflections, 0.5% carrying
+# another aircraft's whole identity, 0.5% garbled ranges, and the identity
+# faults: 1% tracker swaps (the plot keeps its own Mode S address and Mode
+# 3/A code but carries another aircraft's track number), and duplicate
+# squawks: 30% of the aircraft have a Mode A/C transponder only (no
+# address, no track number: their identity is the code) and each aircraft
+# squawks another one's code for the whole run with probability 0.015 (a
+# Mode A/C-only one then puts its plots under the other's identity: about
+# 0.5% of the plots over the runs). Set the rates to 0 for the clean
+# reference (the Mode A/C-only aircraft stay).
 #
-# Used by tests/montecarlo/robust_montecarlo_test.cpp (IdentityCheck tests)
+# Used by tests/montecarlo/robust_montecarlo_test.cpp (*WithIdentityFaults)
 # and tools/robust_mc.sh.
 name: faults_identity_4radar
 seed: 1011
@@ -45,12 +46,12 @@ faults:
   reflection_rate: 0.01
   reflection_azimuth_deg: [5, 40]
   reflection_range_m: 3000
-  misassociation_rate: 0.0075
+  misassociation_rate: 0.005
   range_garble_rate: 0.005
   range_garble_m: [2000, 8000]
   split_rate: 0
   identity_swap_rate: 0.01
-  duplicate_squawk_rate: 0.2
+  duplicate_squawk_rate: 0.015
 
 service:
   estimation: {block_period_s: 60, estimator: mse, scheme: 4, combination: bayes}

@@ -92,9 +92,9 @@ EdgeError FromMsg(const msg::Plot& in, RadarIndex topic_radar, const NetworkOpti
   out->mode_s = io::ParseModeSAddress(View(in.mode_s()), &address) ? address : 0;  // ADS-B matching
   std::uint16_t code = kNoMode3A;
   out->mode_3a = io::ParseMode3ACode(View(in.mode_3a()), &code) ? code : kNoMode3A;  // identity check
-  out->identity_kind = !in.track_id().empty()  ? IdentityKind::kTrack
-                       : !in.mode_s().empty()  ? IdentityKind::kModeS
-                       : !in.mode_3a().empty() ? IdentityKind::kMode3A
+  out->identity_kind = !View(in.track_id()).empty() ? IdentityKind::kTrack
+                       : !View(in.mode_s()).empty()   ? IdentityKind::kModeS
+                       : !View(in.mode_3a()).empty()  ? IdentityKind::kMode3A
                                                : IdentityKind::kNone;
   return EdgeError::kNone;
 }

@@ -92,6 +92,10 @@ std::vector<Leg> RandomLegs(const RandomAircraft& ra, const AircraftSpec& spec, 
 }
 
 
+// kStreamIdentity's `a` of the equipage draw (a Mode A/C-only aircraft):
+// apart from the duplicate squawk's (0) and the swaps' (radar + 1).
+constexpr std::uint64_t kModeAcStream = 1ULL << 32;
+
 struct UsedIdentities {
   std::set<std::string> track, mode_s, mode_3a;
 };
@@ -337,7 +341,7 @@ std::vector<SimAircraft> ResolveAircraft(const Scenario& sc, std::uint64_t seed)
     AircraftSpec& s = a.spec;
     DrawIdentity(g, &next_track, &used, &s);
     if (ra.mode_ac_fraction > 0.0) {
-      std::mt19937_64 gi = Stream(ra.seed.value_or(seed), kStreamIdentity, 0, static_cast<std::uint64_t>(i));
+      std::mt19937_64 gi = Stream(ra.seed.value_or(seed), kStreamIdentity, kModeAcStream, static_cast<std::uint64_t>(i));
       a.mode_ac_only = U01(gi) < ra.mode_ac_fraction;
     }
     s.start_m = Vec2(Uniform(g, ra.x_min_m, ra.x_max_m), Uniform(g, ra.y_min_m, ra.y_max_m));

@@ -653,7 +653,7 @@ INSTANTIATE_TEST_SUITE_P(Every, ConfigRejects, ::testing::ValuesIn(kRejections),
 // ReadsEveryKey.
 // This catches the addition; update the expected sizes with the config code.
 TEST(Config, EveryCoreOptionHasAConfigKey) {
-  EXPECT_EQ(sizeof(EstimationOptions), 304u) << "EstimationOptions changed: update src/io/config.cpp";
+  EXPECT_EQ(sizeof(EstimationOptions), 320u) << "EstimationOptions changed: update src/io/config.cpp";
   EXPECT_EQ(sizeof(TransponderOptions), 24u) << "TransponderOptions changed: update src/io/config.cpp";
   EXPECT_EQ(sizeof(RadarSite), 112u) << "RadarSite changed: update src/io/config.cpp";
   EXPECT_EQ(sizeof(NetworkOptions), 48u) << "NetworkOptions changed: update src/io/config.cpp";

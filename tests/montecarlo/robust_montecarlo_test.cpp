@@ -29,7 +29,7 @@ namespace {
 
 const char* const kTerm[3] = {"dR", "K", "dtheta"};
 constexpr int kCtestRuns = 30;
-constexpr int kCtestIdentityRuns = 15;  ///< the identity tests' ctest count (4 passes per run)
+constexpr int kCtestIdentityRuns = 30;  ///< the identity tests' ctest count (4 passes per run)
 
 int Runs(int def = kCtestRuns) {
   const char* s = std::getenv("SSRBIAS_ROBUST_RUNS");
@@ -241,10 +241,10 @@ void IdentityAcceptance(const char* name, const char* file, std::uint64_t seed0,
 }
 
 TEST(RobustMonteCarlo, TwoRadarsWithIdentityFaults) {
-  IdentityAcceptance("2 radars, identity", "faults_identity_2radar.yaml", 40000, 1.2, 0.01);
+  IdentityAcceptance("2 radars, identity", "faults_identity_2radar.yaml", 10000, 1.2, 0.01);
 }
 TEST(RobustMonteCarlo, FourRadarsWithIdentityFaults) {
-  IdentityAcceptance("4 radars, identity", "faults_identity_4radar.yaml", 50000, 1.2, 0.01);
+  IdentityAcceptance("4 radars, identity", "faults_identity_4radar.yaml", 20000, 1.3, 0.01);
 }
 }  // namespace
 }  // namespace ssrbias

@@ -27,7 +27,7 @@ enum StreamTag : std::uint64_t {
   kStreamFaults = 12,
   /// Identity faults and Mode A/C-only equipage (a = radar + 1 and b =
   /// aircraft for a plot's swap draw; a = 0, b = aircraft for the
-  /// aircraft's own draws).
+  /// duplicate squawk; a = 2³², b = random aircraft for its equipage).
   kStreamIdentity = 13,
 };
 
