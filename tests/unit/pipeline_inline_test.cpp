@@ -402,5 +402,52 @@ TEST(InLine, TrackerSwapIsKeptOutOfEstimation) {
             static_cast<std::int64_t>(0.9 * static_cast<double>(swapped.size())));
 }
 
+// Where only the identity check sees it: two aircraft flying 600 m apart
+// (a tracker swaps their track numbers where tracks cross or run close).
+// The swapped plots land inside the kinematic gate of the other aircraft,
+// so without the check they enter estimation as its plots; with it they
+// are refused and the estimates are bit-equal to the file without them.
+TEST(InLine, SwapBetweenCloseAircraftOnlyTheIdentityCheckSees) {
+  test::TestScenario sc = test::PaperLike(true, 7);
+  const std::size_t n = sc.aircraft.size();
+  test::TestAircraft twin = sc.aircraft[0];
+  twin.p0 += Vec2(600.0, 0.0);
+  twin.delay_m = sc.aircraft[0].delay_m + 40.0;
+  sc.aircraft.push_back(twin);
+  test::Generate(&sc, true, 11);
+  std::vector<Plot> clean = sc.plots;
+  for (Plot& p : clean) {
+    p.identity_kind = IdentityKind::kTrack;
+    p.mode_s = 0x400000u + static_cast<std::uint32_t>(p.aircraft);
+  }
+  std::vector<Plot> dirty = clean;
+  std::vector<std::size_t> swapped;
+  int k = 0;
+  for (std::size_t i = 0; i < clean.size(); ++i) {
+    if (clean[i].aircraft != static_cast<AircraftIndex>(n) || clean[i].time_s < 120.0 || ++k % 5 != 0) continue;
+    dirty[i].aircraft = 0;  // the twin's plot under aircraft 0's track number, its own address
+    swapped.push_back(i);
+  }
+  ASSERT_GT(swapped.size(), 20u);
+  const Outcome on = Feed(dirty, sc.tracks, sc.options);
+  const Outcome without = Feed(Without(clean, swapped), sc.tracks, sc.options);
+  EXPECT_EQ(on.counters.identity_swap, static_cast<std::int64_t>(swapped.size()));
+  ExpectSameEstimates(on, without);
+  PipelineOptions off = sc.options;
+  off.estimation.identity_check = false;
+  const Outcome u = Feed(dirty, sc.tracks, off);
+  std::int64_t used = 0;
+  for (std::size_t i : swapped) used += u.out[i].status == PlotStatus::kCorrected ? 1 : 0;
+  // The kinematic screen passes most of them (it refuses a few, and those as
+  // the other aircraft's outliers); the rest enter estimation.
+  EXPECT_LE(u.counters.plots_kinematic_outlier, static_cast<std::int64_t>(swapped.size() / 4));
+  EXPECT_GE(used, static_cast<std::int64_t>(3 * swapped.size() / 4));
+  std::printf("%zu swapped plots between aircraft 600 m apart: the identity check refuses %lld; without it the "
+              "kinematic screen refuses %lld\n",
+              swapped.size(), static_cast<long long>(on.counters.identity_swap),
+              static_cast<long long>(u.counters.plots_kinematic_outlier));
+  EXPECT_NE(u.final[0].bias.vec(), without.final[0].bias.vec());
+}
+
 }  // namespace
 }  // namespace ssrbias
