@@ -37,31 +37,64 @@ TEST_P(SteadyState, PerPlotPathAllocatesNothing) {
   test::Generate(&sc, true, 9);
   PipelineOptions o = sc.options;
   const int variant = GetParam();
+  // 3, 4: the identity check judging every plot (track number with Mode S
+  // address and Mode 3/A code; Mode 3/A code alone).
+  for (Plot& pl : sc.plots) {
+    if (variant == 3) {
+      pl.identity_kind = IdentityKind::kTrack;
+      pl.mode_s = 0x400000u + static_cast<std::uint32_t>(pl.aircraft);
+      pl.mode_3a = static_cast<std::uint16_t>(01000 + pl.aircraft);
+    } else if (variant == 4) {
+      pl.identity_kind = IdentityKind::kMode3A;
+      pl.mode_3a = static_cast<std::uint16_t>(01000 + pl.aircraft);
+    }
+  }
   o.estimation.scheme = variant == 2 ? 2 : 4;
   o.estimation.coupling = variant == 1 ? Coupling::kPair : Coupling::kAuto;
-  Pipeline p(o);
-  std::size_t ti = 0;
-  CorrectedPlot c;
+  // Allocations on the per-plot path in steady state, block path excluded.
+  const auto count = [&sc](const PipelineOptions& options, long* steady_plots) {
+    Pipeline p(options);
+    std::size_t ti = 0;
+    CorrectedPlot c;
+    long plots = 0;
+    g_allocations = 0;
+    for (const auto& pl : sc.plots) {
+      while (ti < sc.tracks.size() && sc.tracks[ti].time_s <= pl.time_s) p.OnTrack(sc.tracks[ti++]);
+      const bool steady = pl.time_s > 150.0;  // every aircraft seen, first blocks done
+      const std::int64_t before = p.blocks_fired();
+      g_counting = steady;
+      const long a0 = g_allocations.load();
+      (void)p.Process(pl, &c);
+      g_counting = false;
+      if (p.blocks_fired() != before) g_allocations = a0;  // this plot ran the block path
+      if (steady) ++plots;
+    }
+    p.Finish();
+    EXPECT_EQ(p.radar_estimate(0).status, EstimateStatus::kValid);
+    *steady_plots = plots;
+    return g_allocations.load();
+  };
   long plots = 0;
-  for (const auto& pl : sc.plots) {
-    while (ti < sc.tracks.size() && sc.tracks[ti].time_s <= pl.time_s) p.OnTrack(sc.tracks[ti++]);
-    const bool steady = pl.time_s > 150.0;  // every aircraft seen, first blocks done
-    const std::int64_t before = p.blocks_fired();
-    g_counting = steady;
-    const long a0 = g_allocations.load();
-    (void)p.Process(pl, &c);
-    g_counting = false;
-    if (p.blocks_fired() != before) g_allocations = a0;  // this plot ran the block path
-    if (steady) ++plots;
-  }
-  p.Finish();
+  const long allocations = count(o, &plots);
   EXPECT_GT(plots, 5000);
-  EXPECT_EQ(g_allocations.load(), 0) << "variant " << variant;
-  EXPECT_EQ(p.radar_estimate(0).status, EstimateStatus::kValid);
+  if (variant == 3) {
+    // Plots with a Mode S address also go through the ADS-B stage, whose
+    // queue of plots waiting for reports allocates (issue 12's hot path):
+    // the identity check must add nothing to it.
+    PipelineOptions off = o;
+    off.estimation.identity_check = false;
+    EXPECT_EQ(allocations, count(off, &plots)) << "the identity check allocates";
+  } else {
+    EXPECT_EQ(allocations, 0) << "variant " << variant;
+  }
 }
 
-INSTANTIATE_TEST_SUITE_P(Couplings, SteadyState, ::testing::Values(0, 1, 2),
-                         [](const auto& i) { return i.param == 0 ? "network" : (i.param == 1 ? "pair" : "scheme2"); });
+std::string VariantName(const ::testing::TestParamInfo<int>& i) {
+  static const char* const kNames[] = {"network", "pair", "scheme2", "network_identity_track",
+                                       "network_identity_mode_3a"};
+  return kNames[i.param];
+}
+INSTANTIATE_TEST_SUITE_P(Couplings, SteadyState, ::testing::Values(0, 1, 2, 3, 4), VariantName);
 
 }  // namespace
 }  // namespace ssrbias
