@@ -148,10 +148,25 @@ TEST(DdsMapping, PlotIdentityPrecedenceMatchesTheCore) {
   Plot q;
   ASSERT_EQ(FromMsg(m, 1, net, &reg, &q), EdgeError::kNone);
   EXPECT_EQ(reg.Name(q.aircraft), AircraftIdentity("", "3c4a21", "2101"));
+  // The identity check's columns: the address, the code and which one is the identity.
+  EXPECT_EQ(q.mode_s, 0x3C4A21u);
+  EXPECT_EQ(q.mode_3a, 02101);
+  EXPECT_EQ(q.identity_kind, IdentityKind::kModeS);
+  m.track_id("5001");
+  ASSERT_EQ(FromMsg(m, 1, net, &reg, &q), EdgeError::kNone);
+  EXPECT_EQ(q.identity_kind, IdentityKind::kTrack);
+  EXPECT_EQ(q.mode_s, 0x3C4A21u);
+  m.track_id("");
   m.mode_s("");
+  ASSERT_EQ(FromMsg(m, 1, net, &reg, &q), EdgeError::kNone);
+  EXPECT_EQ(q.identity_kind, IdentityKind::kMode3A);
+  m.mode_3a("9999");  // not octal: no code (the identity string is still interned as given)
+  ASSERT_EQ(FromMsg(m, 1, net, &reg, &q), EdgeError::kNone);
+  EXPECT_EQ(q.mode_3a, kNoMode3A);
   m.mode_3a("");
   ASSERT_EQ(FromMsg(m, 1, net, &reg, &q), EdgeError::kNone);
   EXPECT_EQ(q.aircraft, kNoAircraft);
+  EXPECT_EQ(q.identity_kind, IdentityKind::kNone);
 }
 
 TEST(DdsMapping, PlotEdgeErrors) {

@@ -160,6 +160,15 @@ TEST(AsterixFeed, PlotsTracksAndEverySkipCounted) {
   EXPECT_EQ(aircraft.Name(plots[1].record.plot.aircraft), "mode_s:400002");
   EXPECT_EQ(aircraft.Name(plots[2].record.plot.aircraft), "mode_3a:1234");
   EXPECT_EQ(plots[3].record.plot.aircraft, kNoAircraft);  // Mode 3/A not validated: no identity
+  // The identity check's columns: I048/220 and a usable I048/070 beside the identity.
+  EXPECT_EQ(plots[0].record.plot.identity_kind, IdentityKind::kModeS);
+  EXPECT_EQ(plots[0].record.plot.mode_s, 0x400001u);
+  EXPECT_EQ(plots[0].record.plot.mode_3a, 01234);
+  EXPECT_EQ(plots[1].record.plot.mode_3a, kNoMode3A);  // garbled: not used
+  EXPECT_EQ(plots[2].record.plot.identity_kind, IdentityKind::kMode3A);
+  EXPECT_EQ(plots[2].record.plot.mode_s, 0u);
+  EXPECT_EQ(plots[2].record.plot.mode_3a, 01234);
+  EXPECT_EQ(plots[3].record.plot.identity_kind, IdentityKind::kNone);
   EXPECT_FALSE(plots[4].use_for_estimation);              // SIM
   EXPECT_TRUE(plots[5].field_monitor);
   EXPECT_TRUE(std::isnan(plots[5].record.plot.flight_level));  // garbled FL not used

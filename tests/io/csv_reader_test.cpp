@@ -173,6 +173,16 @@ TEST(PlotCsv, IdentityPrecedenceTrackThenModeSThenMode3A) {
   EXPECT_EQ(a.records[4].plot.aircraft, kNoAircraft);
   EXPECT_EQ(a.records[5].plot.aircraft, a.records[0].plot.aircraft);
   EXPECT_EQ(registry.size(), 3u);
+  // The identity check's columns beside the identity (core Plot).
+  const IdentityKind kinds[6] = {IdentityKind::kTrack, IdentityKind::kModeS, IdentityKind::kModeS,
+                                 IdentityKind::kMode3A, IdentityKind::kNone, IdentityKind::kTrack};
+  const std::uint32_t addresses[6] = {0x4CA2F1, 0x4CA2F1, 0x4CA2F1, 0, 0, 0};
+  const std::uint16_t codes[6] = {07421, 07421, kNoMode3A, 07421, kNoMode3A, kNoMode3A};
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_EQ(a.records[i].plot.identity_kind, kinds[i]) << i;
+    EXPECT_EQ(a.records[i].plot.mode_s, addresses[i]) << i;
+    EXPECT_EQ(a.records[i].plot.mode_3a, codes[i]) << i;
+  }
 }
 
 // ---- every kind of bad line --------------------------------------------------
