@@ -110,7 +110,7 @@ bool ReportOfCsvPlot(const Plot& plot, const std::array<std::string_view, kPlotC
 }
 
 void OutputPosition(const CorrectedPlot& c, double* range_m, double* azimuth_deg) {
-  if (c.status >= PlotStatus::kNotFinite) {
+  if (!IsCorrected(c.status)) {
     *range_m = c.plot.range_m;
     *azimuth_deg = c.plot.azimuth_rad * kRadToDeg;
   } else {
@@ -156,7 +156,7 @@ void OutputStream::CorrectedFromRecord(std::span<const std::uint8_t> input_recor
 
 void OutputStream::CorrectedFromRecord(std::span<const std::uint8_t> input_record, PlotStatus status,
                                        double range_corrected_m, double azimuth_corrected_deg, double time_shift_s) {
-  if (status >= PlotStatus::kNotFinite) {  // forwarded as measured: the input as it came
+  if (!IsCorrected(status)) {  // forwarded as measured: the input as it came
     Add(48, input_record);
     ++stats_.cat048;
     return;
@@ -192,7 +192,7 @@ void OutputStream::CorrectedFromCsv(const std::array<std::string_view, kPlotColu
   }
   // time_bias: a corrected plot carries its corrected time (= time_s otherwise).
   const double t = corrected.time_corrected_s;
-  if (corrected.status < PlotStatus::kNotFinite && t != corrected.plot.time_s && std::isfinite(t)) {
+  if (IsCorrected(corrected.status) && t != corrected.plot.time_s && std::isfinite(t)) {
     double tod = t - kSecondsPerDay * std::floor(t / kSecondsPerDay);
     if (std::nearbyint(tod * 128.0) >= kSecondsPerDay * 128.0) tod = 0.0;  // rounds to midnight
     report.time_of_day_s = tod;

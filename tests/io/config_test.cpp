@@ -531,6 +531,8 @@ const Rejection kRejections[] = {
     {"negative_plot_check", WithSection("estimation: {plot_check_chi2: -1}\n"), "estimation.plot_check_chi2 = -1: must be in [0, 1000000]"},
     {"negative_plot_floor", WithSection("estimation: {plot_check_floor_m: -5}\n"), "estimation.plot_check_floor_m = -5: must be in [0, 100000]"},
     {"one_plot_not_bool", WithSection("estimation: {one_plot_per_scan: sometimes}\n"), "estimation.one_plot_per_scan = sometimes: must be true or false"},
+    {"identity_check_not_bool", WithSection("estimation: {identity_check: maybe}\n"), "estimation.identity_check = maybe: must be true or false"},
+    {"identity_window_short", WithSection("estimation: {identity_window_s: 0.5}\n"), "estimation.identity_window_s = 0.5: must be in [1, 86400]"},
     {"robust_loss_unknown", WithSection("estimation: {robust_loss: tukey}\n"), "estimation.robust_loss = tukey: must be one of none|huber"},
     {"huber_k_small", WithSection("estimation: {huber_k: 0.1}\n"), "estimation.huber_k = 0.1: must be in [0.5, 100]"},
     {"jump_detection_not_bool", WithSection("estimation: {jump_detection: 2}\n"), "estimation.jump_detection = 2: must be true or false"},
@@ -651,7 +653,7 @@ INSTANTIATE_TEST_SUITE_P(Every, ConfigRejects, ::testing::ValuesIn(kRejections),
 // ReadsEveryKey.
 // This catches the addition; update the expected sizes with the config code.
 TEST(Config, EveryCoreOptionHasAConfigKey) {
-  EXPECT_EQ(sizeof(EstimationOptions), 304u) << "EstimationOptions changed: update src/io/config.cpp";
+  EXPECT_EQ(sizeof(EstimationOptions), 320u) << "EstimationOptions changed: update src/io/config.cpp";
   EXPECT_EQ(sizeof(TransponderOptions), 24u) << "TransponderOptions changed: update src/io/config.cpp";
   EXPECT_EQ(sizeof(RadarSite), 112u) << "RadarSite changed: update src/io/config.cpp";
   EXPECT_EQ(sizeof(NetworkOptions), 48u) << "NetworkOptions changed: update src/io/config.cpp";

@@ -60,7 +60,7 @@ namespace ssrbias::io::asterix {
                                    std::string* error);
 
 /// The position a corrected plot goes out with: corrected, or as measured
-/// when no correction could be computed (PlotStatus kNotFinite and after).
+/// when no correction could be computed (!IsCorrected(status): kNotFinite through kBeyondMaxRange).
 void OutputPosition(const CorrectedPlot& corrected, double* range_m, double* azimuth_deg);
 
 struct OutputStats {
