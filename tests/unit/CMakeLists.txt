@@ -11,6 +11,7 @@ add_executable(core_tests
   estimators_test.cpp
   fixed_transponder_test.cpp
   fixed_transponder_stage_test.cpp
+  manoeuvre_imm_test.cpp
   measurement_model_test.cpp
   network_clock_test.cpp
   network_cramer_rao_test.cpp

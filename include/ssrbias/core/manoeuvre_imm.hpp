@@ -73,7 +73,6 @@ class ManoeuvreImm {
   bool Load(StateIn* in);
 
  private:
-  static void Transition(int mode, double dt, Mat6d* F, Mat6d* Q);
   void Combined(Vec6d* x, Mat6d* P) const;
 
   int n_ = 0;
