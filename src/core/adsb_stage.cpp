@@ -28,12 +28,13 @@ AdsbOptions WithPrior(const PipelineOptions& o) {
 
 AdsbStage::AdsbStage(const PipelineOptions& options, const PlaneProjection& projection)
     : options_(WithPrior(options)),
-      in_filter_(options.adsb.in_filter && options.estimation.UsesNetworkFilter()),
+      enabled_(options.adsb.enabled),
+      in_filter_(options.adsb.enabled && options.adsb.in_filter && options.estimation.UsesNetworkFilter()),
       tracks_(options_),
       reference_(projection, SigmaRange(options), SigmaAzimuth(options), options_) {}
 
 AdsbTracks::Add AdsbStage::OnReport(const AdsbReport& r) {
-  const AdsbTracks::Add a = tracks_.Push(r);
+  const AdsbTracks::Add a = enabled_ ? tracks_.Push(r) : AdsbTracks::Add::kOff;
   ++(a == AdsbTracks::Add::kAccepted ? counters_.reports : counters_.reports_refused);
   return a;
 }

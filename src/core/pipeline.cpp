@@ -140,7 +140,7 @@ struct Pipeline::Impl {
       case PlotScreen::Verdict::kKinematicOutlier: counters.plots_kinematic_outlier++; return Reject::kNone;
       case PlotScreen::Verdict::kSameScan: counters.plots_same_scan++; return Reject::kNone;
     }
-    if (plot.mode_s != 0) adsb.OnPlot(plot, height);
+    if (adsb_on && plot.mode_s != 0) adsb.OnPlot(plot, height);
     bank->AddPlot(plot.aircraft, cur);
     aircraft.UpdateOwnVelocity(plot.aircraft, plot, publication.table().bias[plot.radar]);
     return Reject::kNone;
@@ -525,6 +525,7 @@ struct Pipeline::Impl {
   Corrector corrector;
   BlockTally tally;
   AdsbStage adsb;
+  const bool adsb_on = options.adsb.enabled;  ///< the run's switch (AdsbOptions::enabled), never the data
   BankEnvironment env;
   std::unique_ptr<BlockBank> bank;
   FixedTransponderStage fixed;

@@ -430,15 +430,19 @@ Service::Impl::Impl(ServiceOptions o)
   readers.push_back(p.CreateReader(p.Topic<msg::TrackStatePubSubType>(cfg.dds.tracks_topic),
                                    kInputReaderProfile, track_listener.get(), reader_mask));
   adsb_listener = std::make_unique<InputListener<msg::AdsbReport>>(this, -1, cfg.dds.adsb_topic);
-  try {
-    readers.push_back(p.CreateReader(p.Topic<msg::AdsbReportPubSubType>(cfg.dds.adsb_topic), kInputReaderProfile,
-                                     adsb_listener.get(), reader_mask));
-  } catch (const DdsError& e) {
-    // A site's DDS Security permissions that predate the ADS-B topic (issue 13)
-    // must not stop the service: ADS-B input is off, and the log says why.
-    if (!cfg.dds.security.enabled) throw;
-    spdlog::warn("{}: ADS-B input off ({}); grant ssrbiasd subscribe on it to use ADS-B", cfg.dds.adsb_topic,
-                 e.what());
+  // adsb.enabled false (a site without an ADS-B feed): no subscription, and
+  // the pipeline's ADS-B stage is off (issue 12).
+  if (cfg.pipeline.adsb.enabled) {
+    try {
+      readers.push_back(p.CreateReader(p.Topic<msg::AdsbReportPubSubType>(cfg.dds.adsb_topic), kInputReaderProfile,
+                                       adsb_listener.get(), reader_mask));
+    } catch (const DdsError& e) {
+      // A site's DDS Security permissions that predate the ADS-B topic (issue 13)
+      // must not stop the service: ADS-B input is off, and the log says why.
+      if (!cfg.dds.security.enabled) throw;
+      spdlog::warn("{}: ADS-B input off ({}); grant ssrbiasd subscribe on it to use ADS-B", cfg.dds.adsb_topic,
+                   e.what());
+    }
   }
   control_listener = std::make_unique<InputListener<msg::StreamControl>>(this, -1, cfg.dds.control_topic);
   readers.push_back(p.CreateReader(p.Topic<msg::StreamControlPubSubType>(cfg.dds.control_topic),

@@ -652,6 +652,7 @@ const Table<EstimationOptions>& EstimationTable() {
 const Table<AdsbOptions>& AdsbTable() {
   using A = AdsbOptions;
   static const Table<A> t = {
+      BoolKey("enabled", &A::enabled),
       IntKey("min_nacp", &A::min_nacp, 1, 11),
       IntKey("min_nic", &A::min_nic, 0, 11),
       IntKey("assumed_nacp", &A::assumed_nacp, -1, 11),

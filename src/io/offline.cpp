@@ -252,10 +252,19 @@ OfflineResult RunOffline(const ServiceConfig& config, const OfflineFiles& files,
     throw ConfigError(config.path + ": system.projection = wgs84: this program was built without the geo layer "
                       "(no WGS-84 projection)");
   }
+  if (!config.pipeline.adsb.enabled && !files.adsb.empty()) {
+    throw ConfigError(config.path + ": adsb.enabled = false: the ADS-B file " + files.adsb +
+                      " would not be used (set adsb.enabled: true, or leave the file out)");
+  }
+  // The ADS-B stage runs only when the run has an ADS-B source (issue 12: a
+  // run switch, never inferred from the data): a plots-only replay spends
+  // nothing per plot on it, with the same results.
+  PipelineOptions options = config.pipeline;
+  options.adsb.enabled = config.pipeline.adsb.enabled && (!files.adsb.empty() || !files.asterix.empty());
   std::unique_ptr<Pipeline> pipeline;
   try {
-    pipeline = projection ? std::make_unique<Pipeline>(config.pipeline, std::move(projection))
-                          : std::make_unique<Pipeline>(config.pipeline);
+    pipeline = projection ? std::make_unique<Pipeline>(options, std::move(projection))
+                          : std::make_unique<Pipeline>(options);
   } catch (const std::invalid_argument& e) {
     throw ConfigError(config.path + ": " + e.what());
   }

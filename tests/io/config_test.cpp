@@ -545,6 +545,7 @@ const Rejection kRejections[] = {
     {"adsb_bad_chi2_low", WithSection("adsb: {bad_chi2_per_dof: 0.5}\n"), "adsb.bad_chi2_per_dof = 0.5: must be in [1, 1000000]"},
     {"adsb_bad_min_plots_one", WithSection("adsb: {bad_min_plots: 1}\n"), "adsb.bad_min_plots = 1: must be in 2..1000000"},
     {"adsb_bad_delay_low", WithSection("adsb: {bad_delay_sigmas: 0}\n"), "adsb.bad_delay_sigmas = 0: must be in [1, 1000000]"},
+    {"adsb_enabled_not_bool", WithSection("adsb: {enabled: perhaps}\n"), "adsb.enabled = perhaps: must be true or false"},
     {"adsb_in_filter_not_bool", WithSection("adsb: {in_filter: perhaps}\n"), "adsb.in_filter = perhaps: must be true or false"},
     {"adsb_window_short", WithSection("adsb: {judge_window_s: 10}\n"), "adsb.judge_window_s = 10: must be in [60, 100000000]"},
     {"adsb_unknown_key", WithSection("adsb: {min_nacq: 7}\n"), "adsb.min_nacq: unknown key (did you mean adsb.min_nacp?)"},

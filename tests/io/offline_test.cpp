@@ -265,6 +265,40 @@ TEST_F(OfflineTest, Wgs84NeedsAProjectionFromTheCaller) {
   EXPECT_GT(r.summary.plot_file.count(LineError::kUnknownRadar), 0u);
 }
 
+// The ADS-B stage is a run switch (issue 12): on only for an ADS-B source.
+// An ADS-B file with adsb.enabled false is refused, naming the key; an ADS-B
+// file without a report turns the stage on for plots that carry Mode S
+// addresses, and the run equals the plots-only one (stage off) byte for byte.
+TEST_F(OfflineTest, AdsbStageRunsOnlyForAnAdsbSourceWithTheSameResults) {
+  Write("adsb_empty.csv", "time_s,mode_s,x_m,y_m,nacp\n");
+  ServiceConfig off = Config();
+  off.pipeline.adsb.enabled = false;
+  OfflineFiles f;
+  f.plots = Path("plots.csv");
+  f.tracks = Path("tracks.csv");
+  f.adsb = Path("adsb_empty.csv");
+  try {
+    RunOffline(off, f);
+    ADD_FAILURE() << "an ADS-B file with adsb.enabled false must be refused";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("adsb.enabled = false"), std::string::npos) << e.what();
+  }
+  auto run = [&](const std::string& adsb, const std::string& tag) {
+    OfflineFiles g = f;
+    g.adsb = adsb;
+    g.estimates = Path(tag + "_estimates.csv");
+    g.corrected = Path(tag + "_corrected.csv");
+    return RunOffline(Config(), g);
+  };
+  const OfflineResult with = run(Path("adsb_empty.csv"), "adsb_on");
+  const OfflineResult without = run("", "adsb_off");
+  EXPECT_GT(with.summary.counters.plots_accepted, 1000);
+  EXPECT_EQ(with.summary.counters.pairs, without.summary.counters.pairs);
+  EXPECT_EQ(Slurp("adsb_on_estimates.csv"), Slurp("adsb_off_estimates.csv"));
+  EXPECT_EQ(Slurp("adsb_on_corrected.csv"), Slurp("adsb_off_corrected.csv"));
+  EXPECT_FALSE(Slurp("adsb_on_estimates.csv").empty());
+}
+
 TEST_F(OfflineTest, TracksAreDeliveredBeforePlotsAtTheSameTime) {
   // One aircraft seen by both radars; its track at exactly the first plot's
   // time must arrive first. Observable through the counters: the track count

@@ -1,6 +1,7 @@
 // The whole per-plot pipeline on the paper-like two-radar geometry.
 #include "ssrbias/core/pipeline.hpp"
 
+#include "ssrbias/core/adsb_stage.hpp"
 #include "ssrbias/core/measurement_model.hpp"
 #include "test_network.hpp"
 #include "test_scenario.hpp"
@@ -471,6 +472,127 @@ INSTANTIATE_TEST_SUITE_P(
                       Variant{"s4_adjacent", 4, Coupling::kAuto, PairSelection::kAdjacent, Combination::kBayes},
                       Variant{"s2_adjacent", 2, Coupling::kAuto, PairSelection::kAdjacent, Combination::kMean}),
     [](const auto& i) { return std::string(i.param.name); });
+
+}  // namespace
+}  // namespace ssrbias
+
+namespace ssrbias {
+namespace {
+
+// ---- The ADS-B stage switch (issue 12; AdsbOptions::enabled) -------------
+// Plots carry Mode S addresses; the run feeds `reports` by time, up to 1 s
+// ahead of the plots (as the offline replay reads them ahead).
+struct AdsbRun {
+  RunResult r;
+  AdsbCounters adsb;
+};
+AdsbRun RunWithAdsb(const std::vector<Plot>& plots, const std::vector<AdsbReport>& reports, const PipelineOptions& o,
+                    int* refused_off = nullptr) {
+  Pipeline p(o);
+  AdsbRun out;
+  std::size_t k = 0;
+  for (const Plot& pl : plots) {
+    for (; k < reports.size() && reports[k].time_s <= pl.time_s + 1.0; ++k)
+      if (p.OnAdsb(reports[k]) == AdsbTracks::Add::kOff && refused_off) ++*refused_off;
+    CorrectedPlot c;
+    if (p.Process(pl, &c) == Reject::kNone) out.r.corrected.push_back(c);
+    for (auto& b : p.TakeReports()) out.r.blocks.push_back(std::move(b));
+  }
+  p.Finish();
+  for (auto& b : p.TakeReports()) out.r.blocks.push_back(std::move(b));
+  p.JudgeAdsb();
+  out.r.counters = p.counters();
+  out.adsb = p.adsb().counters();
+  return out;
+}
+
+// Bit for bit: every corrected plot, every block's estimates and covariances.
+void ExpectSameRun(const RunResult& a, const RunResult& b) {
+  ASSERT_EQ(a.corrected.size(), b.corrected.size());
+  for (std::size_t i = 0; i < a.corrected.size(); ++i) {
+    ASSERT_EQ(a.corrected[i].x_m, b.corrected[i].x_m) << i;
+    ASSERT_EQ(a.corrected[i].y_m, b.corrected[i].y_m) << i;
+    ASSERT_EQ(a.corrected[i].range_corrected_m, b.corrected[i].range_corrected_m) << i;
+    ASSERT_EQ(a.corrected[i].status, b.corrected[i].status) << i;
+  }
+  ASSERT_EQ(a.blocks.size(), b.blocks.size());
+  for (std::size_t k = 0; k < a.blocks.size(); ++k)
+    for (std::size_t r = 0; r < a.blocks[k].radars.size(); ++r) {
+      const RadarEstimate &x = a.blocks[k].radars[r], &y = b.blocks[k].radars[r];
+      ASSERT_EQ(x.status, y.status) << "block " << k << " radar " << r;
+      for (int i = 0; i < 3; ++i) {
+        ASSERT_EQ(x.bias.vec()[i], y.bias.vec()[i]) << "block " << k << " radar " << r;
+        for (int j = 0; j < 3; ++j) ASSERT_EQ(x.covariance(i, j), y.covariance(i, j)) << "block " << k;
+      }
+    }
+  EXPECT_EQ(a.counters.plots_accepted, b.counters.plots_accepted);
+  EXPECT_EQ(a.counters.pairs, b.counters.pairs);
+  EXPECT_EQ(a.counters.pairs_manoeuvre, b.counters.pairs_manoeuvre);
+  EXPECT_EQ(a.counters.plots_kinematic_outlier, b.counters.plots_kinematic_outlier);
+}
+
+struct AdsbSwitchData {
+  test::TestScenario sc;
+  std::vector<Plot> plots;  ///< with Mode S addresses
+  std::vector<AdsbReport> reports;
+  PipelineOptions options;  ///< scheme 4, coupling network, own kinematics (no tracks)
+};
+AdsbSwitchData MakeAdsbSwitchData() {
+  AdsbSwitchData d;
+  d.sc = FourRadar(true, 7);
+  d.plots = d.sc.plots;
+  for (Plot& p : d.plots) p.mode_s = 0x400000u + static_cast<std::uint32_t>(p.aircraft);
+  for (double t = 0.0; t < d.sc.duration_s; t += 1.0)
+    for (std::size_t a = 0; a < d.sc.aircraft.size(); ++a) {
+      AdsbReport r;
+      r.time_s = t;
+      r.address = 0x400000u + static_cast<std::uint32_t>(a);
+      r.p = d.sc.aircraft[a].p0 + d.sc.aircraft[a].v * t;
+      r.nacp = 10;
+      d.reports.push_back(r);
+    }
+  d.options = d.sc.options;
+  d.options.estimation.scheme = 4;
+  d.options.estimation.coupling = Coupling::kNetwork;
+  return d;
+}
+
+// On with no report is the same run as off: the stage holds every plot's
+// address and queues it for a report that never comes, and none of that may
+// change a result.
+TEST(AdsbStageSwitch, OnWithoutReportsEqualsOff) {
+  const AdsbSwitchData d = MakeAdsbSwitchData();
+  PipelineOptions on = d.options, off = d.options;
+  on.adsb.enabled = true;
+  off.adsb.enabled = false;
+  const AdsbRun a = RunWithAdsb(d.plots, {}, on), b = RunWithAdsb(d.plots, {}, off);
+  ASSERT_GE(a.r.blocks.size(), 4u);
+  ASSERT_GT(a.r.counters.pairs, 1000);
+  ExpectSameRun(a.r, b.r);
+  EXPECT_EQ(a.adsb.reports + a.adsb.reports_refused + a.adsb.members, 0);
+}
+
+// Off, reports are refused (AdsbTracks::Add::kOff, counted) and the run is
+// the one without them; on, the same reports join the filter and change the
+// estimates — so the switch is what keeps them out.
+TEST(AdsbStageSwitch, OffRefusesReportsAndOnUsesThem) {
+  const AdsbSwitchData d = MakeAdsbSwitchData();
+  PipelineOptions on = d.options, off = d.options;
+  off.adsb.enabled = false;
+  int refused_off = 0;
+  const AdsbRun none = RunWithAdsb(d.plots, {}, off);
+  const AdsbRun offr = RunWithAdsb(d.plots, d.reports, off, &refused_off);
+  EXPECT_EQ(refused_off, static_cast<int>(d.reports.size()));
+  EXPECT_EQ(offr.adsb.reports, 0);
+  EXPECT_EQ(offr.adsb.reports_refused, static_cast<std::int64_t>(d.reports.size()));
+  EXPECT_EQ(offr.adsb.members + offr.adsb.probation, 0);
+  ExpectSameRun(none.r, offr.r);
+  const AdsbRun onr = RunWithAdsb(d.plots, d.reports, on);
+  EXPECT_EQ(onr.adsb.reports, static_cast<std::int64_t>(d.reports.size()));
+  EXPECT_GT(onr.adsb.members, 100);
+  ASSERT_EQ(onr.r.blocks.size(), none.r.blocks.size());
+  EXPECT_NE(onr.r.blocks.back().radars[0].bias.range_bias_m, none.r.blocks.back().radars[0].bias.range_bias_m);
+}
 
 }  // namespace
 }  // namespace ssrbias

@@ -64,7 +64,8 @@ class AdsbTracks {
  public:
   explicit AdsbTracks(const AdsbOptions& options) : options_(options) {}
 
-  enum class Add { kAccepted, kPoorQuality, kNoQuality, kOutOfOrder, kNotFinite };
+  /// kOff: the ADS-B stage is off (AdsbOptions::enabled false).
+  enum class Add { kAccepted, kPoorQuality, kNoQuality, kOutOfOrder, kNotFinite, kOff };
   /// Reports must come in time order per address (a late one is refused).
   Add Push(const AdsbReport& r);
   /// Position at t and its per-axis variance: linear between the two reports

@@ -61,6 +61,8 @@ class AdsbStage {
   void Save(StateOut* out) const;
   bool Load(StateIn* in);
 
+  /// The stage runs (AdsbOptions::enabled): the pipeline gives it its plots.
+  [[nodiscard]] bool enabled() const { return enabled_; }
   [[nodiscard]] bool enabled_in_filter() const { return in_filter_; }
   [[nodiscard]] bool any() const { return counters_.reports + counters_.reports_refused > 0; }
   [[nodiscard]] const AdsbReference& reference() const { return reference_; }
@@ -68,6 +70,7 @@ class AdsbStage {
 
  private:
   AdsbOptions options_;
+  bool enabled_;
   bool in_filter_;
   AdsbTracks tracks_;
   AdsbReference reference_;

@@ -300,6 +300,15 @@ struct NetworkOptions {
 
 /// ADS-B as an absolute reference (adsb.hpp; config section `adsb:`).
 struct AdsbOptions {
+  /// The ADS-B stage runs (issue 12): plots' Mode S addresses are stored and
+  /// matched, reports go into the store. Off, a plot never reaches the stage
+  /// (no address store, lookup or queue per plot) and every report is
+  /// refused (AdsbTracks::Add::kOff, counted). A run switch, never inferred
+  /// from the data: the offline replay turns it on only for an ADS-B source
+  /// (`--adsb`, or `--asterix` for its CAT021), the daemon whenever it is on
+  /// (it then subscribes to dds.adsb_topic). With no reports the results
+  /// are the same either way (tests: AdsbStageSwitch).
+  bool enabled = true;
   int min_nacp = 7;          ///< EPU < 185 m (0.1 NM); lower NACp is left out (counted)
   int min_nic = 0;           ///< NIC below it: left out (counted); 0 = not checked
   int assumed_nacp = -1;     ///< for reports without NACp (-1: they are left out)
