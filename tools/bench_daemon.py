@@ -25,17 +25,12 @@ Usage:
 import argparse
 import json
 import os
-import signal
 import subprocess
 import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from dds_shm import shm_clean  # noqa: E402
-
-HERE = os.path.dirname(os.path.abspath(__file__))
-ROOT = os.path.dirname(HERE)
-CLK_TCK = os.sysconf("SC_CLK_TCK")
+from bench_common import CLK_TCK, ROOT, Daemon, cpu_ticks, status_kib  # noqa: E402,F401 (ROOT: bench_security)
 PAGE = os.sysconf("SC_PAGE_SIZE")
 
 CONFIG = """# ssrbias benchmark: the paper's two radars, DDS on loopback only.
@@ -73,38 +68,19 @@ logging:
 """
 
 
-def cpu_ticks(pid):
-    with open("/proc/%d/stat" % pid) as f:
-        fields = f.read().rsplit(")", 1)[1].split()
-    return int(fields[11]) + int(fields[12])  # utime + stime
-
-
-def status_kb(pid, key):
-    with open("/proc/%d/status" % pid) as f:
-        for line in f:
-            if line.startswith(key + ":"):
-                return int(line.split()[1])
-    return 0
-
-
 def one_run(args, env, config, rate, duration, warmup, window=4096, client_config=None):
     """client_config: the bench client's own config (another DDS Security
     identity, tools/bench_security.py); default the daemon's."""
-    shm_clean(args.domain)
-    log = open(os.path.join(args.work, "daemon.log"), "w")
     rt = ["chrt", "-f", str(args.rt)] if args.rt else []
-    daemon = subprocess.Popen(rt + [args.daemon, "--config", config], env=env, stdout=log, stderr=subprocess.STDOUT)
-    try:
-        time.sleep(1.0)
-        if daemon.poll() is not None:
-            raise RuntimeError("ssrbiasd exited %d" % daemon.returncode)
+    with Daemon(rt + [args.daemon, "--config", config], env, os.path.join(args.work, "daemon.log"), args.domain,
+                settle_s=1.0, stop_timeout_s=15) as daemon:
         ticks0, t0 = cpu_ticks(daemon.pid), time.time()
         cmd = rt + [args.bench, "--config", client_config or config, "--rate", str(rate), "--duration", str(duration),
                "--warmup", str(warmup), "--aircraft", str(args.aircraft), "--window", str(window)]
         p = subprocess.run(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                            timeout=duration + 90)
         ticks1, t1 = cpu_ticks(daemon.pid), time.time()
-        hwm_kb, rss_kb = status_kb(daemon.pid, "VmHWM"), status_kb(daemon.pid, "VmRSS")
+        hwm_kb, rss_kb = status_kib(daemon.pid, "VmHWM"), status_kib(daemon.pid, "VmRSS")
         lines = [l for l in p.stdout.splitlines() if l.startswith("{")]
         if not lines:
             raise RuntimeError("bench client failed (%d): %s" % (p.returncode, p.stderr.strip()[-500:]))
@@ -120,15 +96,6 @@ def one_run(args, env, config, rate, duration, warmup, window=4096, client_confi
                           and r["daemon"]["rejected"] == 0 and r["daemon"]["invalid"] == 0)
         r["load_avg"] = os.getloadavg()[0]
         return r
-    finally:
-        daemon.send_signal(signal.SIGTERM)
-        try:
-            daemon.wait(timeout=15)
-        except subprocess.TimeoutExpired:
-            daemon.kill()
-            daemon.wait()
-        log.close()
-        shm_clean(args.domain)
 
 
 def fmt_latency(r):

@@ -17,49 +17,29 @@ Every DDS run must be complete with zero loss (complete 1, 0 gaps, 0 drops,
 All DDS traffic on this host: config/dds_profiles_loopback.xml on a
 benchmark-only domain; /dev/shm cleaned after every run.
 
+The file has no ADS-B feed: the offline replay runs without the ADS-B stage
+(it runs only for --adsb or --asterix), and the daemon is configured alike
+(adsb.enabled false, no ADS-B subscription); --adsb-stage on measures the
+daemon with the stage on (the results are the same).
+
 Usage:
   /usr/bin/python3 tools/bench_dds_replay.py --build build [--runs 5] [--plots 200000] [--single]
+      [--adsb-stage off|on]
 --single adds the single-plot replay (--batch 0) beside the batched one.
+Prints each run, then the medians with the load average and the CPU seconds
+of the replay process and of the daemon (the load-independent figure).
 """
 import argparse
 import os
-import random
 import resource
-import signal
 import statistics
 import subprocess
 import sys
 import time
 
-CLK_TCK = os.sysconf("SC_CLK_TCK")
-HERE = os.path.dirname(os.path.abspath(__file__))
-ROOT = os.path.dirname(HERE)
-sys.path.insert(0, HERE)
-from dds_shm import shm_clean  # noqa: E402
-
-
-def replay_line(stdout):
-    for line in stdout.splitlines():
-        if line.startswith("dds-replay:"):
-            f = line.split()[1:]
-            return {f[i]: f[i + 1] for i in range(0, len(f) - 1, 2)}
-    raise RuntimeError("no dds-replay line in:\n" + stdout)
-
-
-def write_config(base, path, domain, profiles):
-    keep = []
-    skip = False
-    for line in open(base):
-        top = line[:1] not in (" ", "\t", "#", "\n", "")
-        if top:
-            skip = line.split(":")[0] in ("dds", "logging", "ops", "state")
-        if not skip:
-            keep.append(line)
-    text = "".join(keep) + ("\ndds:\n  domain_id: %d\n  profiles_file: %s\n  mode: replay\n"
-                            "logging:\n  level: warn\n  status_period_s: 10\nops:\n  metrics_listen: \"\"\n"
-                            % (domain, profiles))
-    with open(path, "w") as f:
-        f.write(text)
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from bench_common import (ROOT, Daemon, add_build_args, check_lossless, loopback_env, random_domain,  # noqa: E402
+                          replay_line, same_file, write_config)
 
 
 def offline(args, cfg, plots, out):
@@ -75,84 +55,46 @@ def offline(args, cfg, plots, out):
 
 
 def over_dds(args, env, cfg, plots, out, batch, domain):
-    shm_clean(domain)
-    log = open(out + "_daemon.log", "w")
-    daemon = subprocess.Popen([args.daemon, "--config", cfg], env=env, stdout=log, stderr=subprocess.STDOUT)
     try:
-        time.sleep(0.5)
-        if daemon.poll() is not None:
-            raise RuntimeError("ssrbiasd exited %d" % daemon.returncode)
-        ticks0 = cpu_ticks(daemon.pid)
-        p = subprocess.Popen([args.replay, "--config", cfg, "--plots", plots, "--summary", out + "_summary.json",
-                              "--estimates", out + "_estimates.csv", "--corrected", out + "_corrected.csv",
-                              "--dds", "--speed", "0", "--batch", str(batch), "--log-level", "warn"] +
-                             (["--batch-span", str(args.batch_span)] if args.batch_span is not None else []),
-                             env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        stdout, stderr = p.communicate(timeout=600)
-        ru = resource.getrusage(resource.RUSAGE_CHILDREN)
-        r = replay_line(stdout)
-        if p.returncode != 0 or r["complete"] != "1":
-            raise RuntimeError("incomplete DDS replay (exit %d): %s\n%s" % (p.returncode, r, stderr[-2000:]))
-        # CPU of the whole replay process (its discovery and the corrected
-        # file's second pass included) and of the daemon over the replay.
-        r["replay_cpu_s"] = ru.ru_utime + ru.ru_stime - over_dds.children_cpu
-        over_dds.children_cpu = ru.ru_utime + ru.ru_stime
-        r["daemon_cpu_s"] = (cpu_ticks(daemon.pid) - ticks0) / CLK_TCK
-        for k in ("daemon_gaps", "daemon_dropped", "corrected_duplicates", "estimates_missing"):
-            if int(r[k]) != 0:
-                raise RuntimeError("%s = %s" % (k, r[k]))
-        if r["corrected_received"] != r["plots_published"]:
-            raise RuntimeError("%s corrected of %s plots" % (r["corrected_received"], r["plots_published"]))
-        return r
+        with Daemon([args.daemon, "--config", cfg], env, out + "_daemon.log", domain) as daemon:
+            p = subprocess.Popen([args.replay, "--config", cfg, "--plots", plots, "--summary", out + "_summary.json",
+                                  "--estimates", out + "_estimates.csv", "--corrected", out + "_corrected.csv",
+                                  "--dds", "--speed", "0", "--batch", str(batch), "--log-level", "warn"] +
+                                 (["--batch-span", str(args.batch_span)] if args.batch_span is not None else []),
+                                 env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+            stdout, stderr = p.communicate(timeout=600)
+            ru = resource.getrusage(resource.RUSAGE_CHILDREN)
+            r = replay_line(stdout)
+            if p.returncode != 0 or r["complete"] != "1":
+                raise RuntimeError("incomplete DDS replay (exit %d): %s\n%s" % (p.returncode, r, stderr[-2000:]))
+            # CPU of the whole replay process (its discovery and the corrected
+            # file's second pass included) and of the daemon over the replay.
+            r["replay_cpu_s"] = ru.ru_utime + ru.ru_stime - over_dds.children_cpu
+            over_dds.children_cpu = ru.ru_utime + ru.ru_stime
+            r["daemon_cpu_s"] = daemon.cpu_s()
+            check_lossless(r)
+            if r["corrected_received"] != r["plots_published"]:
+                raise RuntimeError("%s corrected of %s plots" % (r["corrected_received"], r["plots_published"]))
+            return r
     finally:
-        daemon.send_signal(signal.SIGTERM)
-        try:
-            daemon.wait(timeout=20)
-        except subprocess.TimeoutExpired:
-            daemon.kill()
-            daemon.wait()
         ru = resource.getrusage(resource.RUSAGE_CHILDREN)  # the daemon, reaped: not the next run's
         over_dds.children_cpu = ru.ru_utime + ru.ru_stime
-        log.close()
-        shm_clean(domain)
 
 
 over_dds.children_cpu = 0.0
 
 
-def cpu_ticks(pid):
-    with open("/proc/%d/stat" % pid) as f:
-        fields = f.read().rsplit(")", 1)[1].split()
-    return int(fields[11]) + int(fields[12])  # utime + stime
-
-
-def same_file(a, b, tol=1e-9):
-    """The same rows; numbers equal to tol (relative, or absolute near 0)."""
-    with open(a) as x, open(b) as y:
-        for la, lb in zip(x, y):
-            if la == lb:
-                continue
-            for fa, fb in zip(la.rstrip("\n").split(","), lb.rstrip("\n").split(",")):
-                if fa == fb:
-                    continue
-                try:
-                    va, vb = float(fa), float(fb)
-                except ValueError:
-                    return False
-                if not abs(va - vb) <= tol * max(1.0, abs(va), abs(vb)):
-                    return False
-        return x.read() == "" and y.read() == ""
-
-
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--build", default="build")
-    ap.add_argument("--work", default="out/bench_dds_replay")
+    add_build_args(ap, "out/bench_dds_replay")
     ap.add_argument("--plots", type=int, default=200000)
     ap.add_argument("--runs", type=int, default=5)
     ap.add_argument("--batch", type=int, default=256)
     ap.add_argument("--batch-span", type=float, default=None, help="the replay's --batch-span (default: its default)")
     ap.add_argument("--single", action="store_true", help="also the single-plot replay (--batch 0)")
+    ap.add_argument("--adsb-stage", choices=("off", "on"), default="off",
+                    help="the daemon's adsb.enabled (default off: the file has no ADS-B feed, and the offline "
+                         "replay turns the stage off for it; on measures the stage's cost)")
     args = ap.parse_args()
     args.replay = os.path.join(args.build, "apps", "ssrbias-replay")
     args.daemon = os.path.join(args.build, "apps", "ssrbiasd")
@@ -163,12 +105,12 @@ def main():
     if not os.path.exists(plots):
         subprocess.run([sim, "--scenario", os.path.join(ROOT, "config", "scenarios", "throughput_4radar.yaml"),
                         "--out", data, "--plots-only", str(args.plots)], check=True, stdout=subprocess.DEVNULL)
-    domain = random.SystemRandom().randint(100, 230)
-    profiles = os.path.join(ROOT, "config", "dds_profiles_loopback.xml")
+    domain = random_domain()
+    env = loopback_env()
     cfg = os.path.join(args.work, "config.yaml")
-    write_config(os.path.join(data, "config.yaml"), cfg, domain, profiles)
-    env = dict(os.environ)
-    env["FASTRTPS_DEFAULT_PROFILES_FILE"] = profiles
+    write_config(os.path.join(data, "config.yaml"), cfg, domain, env["FASTRTPS_DEFAULT_PROFILES_FILE"],
+                 adsb_enabled=args.adsb_stage == "on")
+    load0 = os.getloadavg()
     w = lambda tag: os.path.join(args.work, tag)
 
     modes = [("batched", args.batch)] + ([("single", 0)] if args.single else [])
@@ -189,8 +131,9 @@ def main():
                   % (i + 1, m, r["plots_published"], r["batches_published"], r["loop_s"], r["publish_s"], r["wall_s"],
                      r["replay_cpu_s"], r["daemon_cpu_s"], off[-1], off_cpu[-1]), flush=True)
     n = args.plots
-    print("\n%d plots of throughput_4radar (4 radars, 600 aircraft), medians of %d runs, load average %.1f:"
-          % (n, args.runs, os.getloadavg()[0]))
+    print("\n%d plots of throughput_4radar (4 radars, 600 aircraft, plots only), medians of %d runs, daemon "
+          "adsb.enabled %s; load average at the start %.1f %.1f %.1f, at the end %.1f %.1f %.1f:"
+          % (n, args.runs, "true" if args.adsb_stage == "on" else "false", *load0, *os.getloadavg()))
     print("| replay | median plots/s | median s | runs (plots/s) | median CPU s (process; + daemon) |\n"
           "|---|---:|---:|---|---:|")
     mo = statistics.median(off)

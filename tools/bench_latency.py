@@ -35,21 +35,14 @@ the service.
 import argparse
 import json
 import os
-import random
-import signal
 import statistics
 import subprocess
 import sys
-import time
 import urllib.request
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-ROOT = os.path.dirname(HERE)
-sys.path.insert(0, HERE)
-from bench_daemon import CONFIG, cpu_ticks  # noqa: E402
-from dds_shm import shm_clean  # noqa: E402
-
-CLK_TCK = os.sysconf("SC_CLK_TCK")
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from bench_common import LOOPBACK_PROFILES, Daemon, add_build_args, loopback_env, random_domain  # noqa: E402
+from bench_daemon import CONFIG  # noqa: E402
 
 
 def free_port():
@@ -79,10 +72,8 @@ def histogram_p(text, stage, q):
 
 
 def one_run(args, env, setting, domain):
-    shm_clean(domain)
     port = free_port()
-    profiles = os.path.join(ROOT, "config", "dds_profiles_loopback.xml")
-    cfg_text = CONFIG % (domain, profiles, port)
+    cfg_text = CONFIG % (domain, LOOPBACK_PROFILES, port)
     if setting != "compressed":
         # Data time per wall second at this rate: rate * scan / (radars * aircraft).
         compression = args.rate * 4.0 / (2 * args.aircraft)
@@ -91,13 +82,8 @@ def one_run(args, env, setting, domain):
     with open(cfg, "w") as f:
         f.write(cfg_text)
     rt = ["chrt", "-f", str(args.rt)] if args.rt else (["nice", "-n", str(args.nice)] if args.nice else [])
-    log = open(os.path.join(args.work, "daemon_%s.log" % setting), "w")
-    daemon = subprocess.Popen(rt + [args.daemon, "--config", cfg], env=env, stdout=log, stderr=subprocess.STDOUT)
-    try:
-        time.sleep(1.0)
-        if daemon.poll() is not None:
-            raise RuntimeError("ssrbiasd exited %d" % daemon.returncode)
-        ticks0 = cpu_ticks(daemon.pid)
+    with Daemon(rt + [args.daemon, "--config", cfg], env, os.path.join(args.work, "daemon_%s.log" % setting), domain,
+                settle_s=1.0, stop_timeout_s=15) as daemon:
         batch = 0 if setting == "single" else args.batch
         cmd = rt + [args.bench, "--config", cfg, "--rate", str(args.rate), "--duration", str(args.duration),
                     "--warmup", "1", "--aircraft", str(args.aircraft), "--batch", str(batch),
@@ -108,7 +94,7 @@ def one_run(args, env, setting, domain):
         if not lines:
             raise RuntimeError("bench client failed (%d): %s" % (p.returncode, p.stderr.strip()[-500:]))
         r = json.loads(lines[-1])
-        r["daemon_cpu_s"] = (cpu_ticks(daemon.pid) - ticks0) / CLK_TCK
+        r["daemon_cpu_s"] = daemon.cpu_s()
         metrics = urllib.request.urlopen("http://127.0.0.1:%d/metrics" % port, timeout=5).read().decode()
         for stage in ("queue", "process", "write", "total"):
             r["svc_p99_" + stage], _ = histogram_p(metrics, stage, 0.99)
@@ -117,15 +103,6 @@ def one_run(args, env, setting, domain):
         r["load"] = os.getloadavg()[0]
         r["cmd"] = " ".join(cmd[len(rt):])
         return r
-    finally:
-        daemon.send_signal(signal.SIGTERM)
-        try:
-            daemon.wait(timeout=15)
-        except subprocess.TimeoutExpired:
-            daemon.kill()
-            daemon.wait()
-        log.close()
-        shm_clean(domain)
 
 
 def ms(s):
@@ -134,8 +111,7 @@ def ms(s):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--build", default="build")
-    ap.add_argument("--work", default="out/bench_latency")
+    add_build_args(ap, "out/bench_latency")
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--rate", type=float, default=20000)
     ap.add_argument("--batch", type=int, default=64)
@@ -149,9 +125,8 @@ def main():
     args.daemon = os.path.join(args.build, "apps", "ssrbiasd")
     args.bench = os.path.join(args.build, "tests", "integration", "ssrbias-dds-bench")
     os.makedirs(args.work, exist_ok=True)
-    env = dict(os.environ)
-    env["FASTRTPS_DEFAULT_PROFILES_FILE"] = os.path.join(ROOT, "config", "dds_profiles_loopback.xml")
-    domain = random.SystemRandom().randint(100, 230)
+    env = loopback_env()
+    domain = random_domain()
     settings = args.settings.split(",")
     res = {s: [] for s in settings}
     loads = []

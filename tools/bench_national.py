@@ -24,18 +24,13 @@ Usage:
 """
 import argparse
 import os
-import random
-import resource
-import signal
 import subprocess
 import sys
 import time
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-ROOT = os.path.dirname(HERE)
-sys.path.insert(0, HERE)
-from bench_dds_replay import cpu_ticks, replay_line, same_file, write_config  # noqa: E402
-from dds_shm import shm_clean  # noqa: E402
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from bench_common import (Daemon, add_build_args, check_lossless, loopback_env, random_domain,  # noqa: E402
+                          replay_line, same_file, status_kib, write_config)
 
 SPACING_M = 150000.0
 
@@ -82,23 +77,9 @@ def timed(cmd, **kw):
     return time.time() - t0, ru.ru_utime + ru.ru_stime, ru.ru_maxrss / 1024.0
 
 
-def vm_hwm_mib(pid):
-    with open("/proc/%d/status" % pid) as f:
-        for line in f:
-            if line.startswith("VmHWM:"):
-                return int(line.split()[1]) / 1024.0
-    return float("nan")
-
-
 def over_dds(args, env, cfg, data, out, domain):
-    shm_clean(domain)
-    log = open(out + "_daemon.log", "w")
-    daemon = subprocess.Popen([args.daemon, "--config", cfg], env=env, stdout=log, stderr=subprocess.STDOUT)
-    try:
-        time.sleep(1.0)
-        if daemon.poll() is not None:
-            raise RuntimeError("ssrbiasd exited %d" % daemon.returncode)
-        ticks0 = cpu_ticks(daemon.pid)
+    with Daemon([args.daemon, "--config", cfg], env, out + "_daemon.log", domain, settle_s=1.0,
+                stop_timeout_s=30) as daemon:
         p = subprocess.Popen([args.replay, "--config", cfg, "--plots", os.path.join(data, "plots.csv"),
                               "--tracks", os.path.join(data, "tracks.csv"), "--summary", out + "_summary.json",
                               "--estimates", out + "_estimates.csv", "--corrected", out + "_corrected.csv",
@@ -108,27 +89,15 @@ def over_dds(args, env, cfg, data, out, domain):
         r = replay_line(stdout)
         if p.returncode != 0 or r["complete"] != "1":
             raise RuntimeError("incomplete DDS replay (exit %d): %s\n%s" % (p.returncode, r, stderr[-2000:]))
-        r["daemon_cpu_s"] = (cpu_ticks(daemon.pid) - ticks0) / os.sysconf("SC_CLK_TCK")
-        r["daemon_rss_mib"] = vm_hwm_mib(daemon.pid)
-        for k in ("daemon_gaps", "daemon_dropped", "corrected_duplicates", "estimates_missing"):
-            if int(r[k]) != 0:
-                raise RuntimeError("%s = %s" % (k, r[k]))
+        r["daemon_cpu_s"] = daemon.cpu_s()
+        r["daemon_rss_mib"] = status_kib(daemon.pid, "VmHWM") / 1024.0
+        check_lossless(r)
         return r
-    finally:
-        daemon.send_signal(signal.SIGTERM)
-        try:
-            daemon.wait(timeout=30)
-        except subprocess.TimeoutExpired:
-            daemon.kill()
-            daemon.wait()
-        log.close()
-        shm_clean(domain)
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--build", default="build")
-    ap.add_argument("--work", default="out/bench_national")
+    add_build_args(ap, "out/bench_national")
     ap.add_argument("--cols", type=int, default=10)
     ap.add_argument("--rows", type=int, default=10)
     ap.add_argument("--aircraft", type=int, default=10000)
@@ -156,12 +125,10 @@ def main():
     rate = plots / args.duration
     print("%d radars, %d aircraft, %g s: %d plots (%.0f plots/s at the real rates), %d tracks"
           % (radars, args.aircraft, args.duration, plots, rate, tracks))
-    domain = random.SystemRandom().randint(100, 230)
-    profiles = os.path.join(ROOT, "config", "dds_profiles_loopback.xml")
+    domain = random_domain()
+    env = loopback_env()
     cfg = os.path.join(args.work, "config.yaml")
-    write_config(os.path.join(data, "config.yaml"), cfg, domain, profiles)
-    env = dict(os.environ)
-    env["FASTRTPS_DEFAULT_PROFILES_FILE"] = profiles
+    write_config(os.path.join(data, "config.yaml"), cfg, domain, env["FASTRTPS_DEFAULT_PROFILES_FILE"])
     w = lambda t: os.path.join(args.work, t)
     for i in range(args.runs):
         wall, cpu, rss = timed([args.replay, "--config", cfg, "--plots", os.path.join(data, "plots.csv"),

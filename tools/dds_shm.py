@@ -1,5 +1,6 @@
 """Fast DDS shared-memory clean-up for the project's DDS tests and benchmarks
-(imported by tests/dds/dds_loopback_test.py and tools/bench_daemon.py)."""
+(imported by tests/dds/dds_loopback_test.py and tools/bench_common.py, which
+the benchmark scripts share)."""
 import os
 import subprocess
 
