@@ -35,6 +35,8 @@ estimation:
   combination: bayes            # mean | bayes
 transponder:
   enabled: true                 # per-aircraft transponder delay EKF (paper §7)
+adsb:
+  enabled: true                 # subscribe to dds.adsb_topic; false at a site without ADS-B (no per-plot ADS-B work)
 dds:
   domain_id: 0
   # Single host (front-ends, tracker and ssrbiasd on this machine, or no
