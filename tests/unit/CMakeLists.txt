@@ -12,6 +12,7 @@ add_executable(core_tests
   fixed_transponder_test.cpp
   fixed_transponder_stage_test.cpp
   identity_check_test.cpp
+  manoeuvre_imm_test.cpp
   measurement_model_test.cpp
   network_clock_test.cpp
   network_cramer_rao_test.cpp
