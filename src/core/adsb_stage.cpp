@@ -55,9 +55,9 @@ void AdsbStage::OnPlot(const Plot& plot, double height_m) {
 
 void AdsbStage::Drain(TimeS upto) {
   while (!pending_.empty() && !(pending_.front().plot.time_s > upto)) {
-    const Pending& p = pending_.front();
-    reference_.OnPlot(p.plot, p.plot.mode_s, p.height_m, tracks_);
+    const Pending p = pending_.front();
     pending_.pop_front();
+    reference_.OnPlot(p.plot, p.plot.mode_s, p.height_m, tracks_);
   }
 }
 
@@ -93,7 +93,8 @@ void AdsbStage::Save(StateOut* out) const {
   tracks_.Save(out);
   reference_.Save(out);
   out->PutInt(static_cast<std::int64_t>(pending_.size()));
-  for (const Pending& p : pending_) {
+  for (std::size_t i = 0; i < pending_.size(); ++i) {
+    const Pending& p = pending_[i];
     out->Put(p.plot.time_s);
     out->PutInt(p.plot.radar);
     out->Put(p.plot.range_m);

@@ -144,34 +144,26 @@ TEST(AdsbFilterMonteCarlo, CorrelatedAdsbErrorAndTheNees) {
   std::printf("correlated ADS-B error, paper scenario, %d runs, all equipped, NACp 9:\n", kRuns);
   std::printf("tau_s   NEES (3 dof)   RMSE/sigma ΔR R1 R2   K R1 R2   Δθ R1 R2\n");
   for (const double tau : taus) {
-    double nees = 0.0;
-    int nees_n = 0;
-    std::vector<double> se(3 * n, 0.0), s2(3 * n, 0.0);
+    test::RadarErrorStats st(n);
     for (int run = 0; run < kRuns; ++run) {
       const sim::SimOutput out = Simulated(base, 8700 + run);
-      const std::vector<Plot> plots = PlotsOf(out);
+      const std::vector<Plot> plots = PlotsWithAddress(out);
       sim::AdsbSimOptions ao;
       ao.seed = 8800 + run;
       ao.error_tau_s = tau;
       const std::vector<AdsbReport> reports = sim::SimulateAdsb(base, out, ao);
       Pipeline p(out.options);
-      Feed(out, plots, reports, &p);
+      FeedWithAdsb(out, plots, reports, &p);
       for (int r = 0; r < n; ++r) {
         const RadarEstimate& e = p.radar_estimate(r);
         ASSERT_EQ(e.status, EstimateStatus::kValid) << "tau " << tau << " run " << run;
-        const Vec3 err = e.bias.vec() - out.radar_biases[r].vec();
-        nees += err.dot(e.covariance.ldlt().solve(err));
-        nees_n++;
-        for (int k = 0; k < 3; ++k) {
-          se[3 * r + k] += err[k] * err[k];
-          s2[3 * r + k] += e.covariance(k, k);
-        }
+        st.Add(r, e, out.radar_biases[r]);
       }
     }
-    nees_of.push_back(nees / nees_n);
-    std::printf("%5.0f   %12.3f  ", tau, nees / nees_n);
+    nees_of.push_back(st.Nees());
+    std::printf("%5.0f   %12.3f  ", tau, st.Nees());
     for (int k = 0; k < 3; ++k) {
-      for (int r = 0; r < n; ++r) std::printf(" %6.3f", std::sqrt(se[3 * r + k] / s2[3 * r + k]));
+      for (int r = 0; r < n; ++r) std::printf(" %6.3f", std::sqrt(st.se[3 * r + k] / st.sigma2[3 * r + k]));
       std::printf("  ");
     }
     std::printf("\n");

@@ -11,6 +11,7 @@ add_executable(core_tests
   estimators_test.cpp
   fixed_transponder_test.cpp
   fixed_transponder_stage_test.cpp
+  fifo_ring_test.cpp
   identity_check_test.cpp
   manoeuvre_imm_test.cpp
   measurement_model_test.cpp

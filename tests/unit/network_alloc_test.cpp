@@ -77,16 +77,11 @@ TEST_P(SteadyState, PerPlotPathAllocatesNothing) {
   long plots = 0;
   const long allocations = count(o, &plots);
   EXPECT_GT(plots, 5000);
-  if (variant == 3) {
-    // Plots with a Mode S address also go through the ADS-B stage, whose
-    // queue of plots waiting for reports allocates (issue 12's hot path):
-    // the identity check must add nothing to it.
-    PipelineOptions off = o;
-    off.estimation.identity_check = false;
-    EXPECT_EQ(allocations, count(off, &plots)) << "the identity check allocates";
-  } else {
-    EXPECT_EQ(allocations, 0) << "variant " << variant;
-  }
+  // Variant 3's plots carry a Mode S address, so they also go through the
+  // ADS-B stage (adsb.enabled, no reports: every plot waits in its queue for
+  // a report, max_gap_s): its ring does not allocate either.
+  EXPECT_TRUE(o.adsb.enabled);
+  EXPECT_EQ(allocations, 0) << "variant " << variant;
 }
 
 std::string VariantName(const ::testing::TestParamInfo<int>& i) {

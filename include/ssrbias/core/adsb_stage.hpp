@@ -15,12 +15,12 @@
 #pragma once
 
 #include "ssrbias/core/adsb.hpp"
+#include "ssrbias/core/fifo_ring.hpp"
 #include "ssrbias/core/options.hpp"
 #include "ssrbias/core/projection.hpp"
 #include "ssrbias/core/types.hpp"
 
 #include <cstdint>
-#include <deque>
 #include <vector>
 
 namespace ssrbias {
@@ -82,7 +82,7 @@ class AdsbStage {
     Plot plot;
     double height_m;
   };
-  std::deque<Pending> pending_;
+  FifoRing<Pending> pending_;  ///< no allocation per plot once grown
   void Drain(TimeS upto);
   bool judged_since_data_ = true;
   AdsbCounters counters_;
