@@ -36,11 +36,7 @@ void SetTimeCandidates(const NetworkFilter& net, std::vector<Candidate>* cand) {
 }
 }  // namespace
 
-double NetworkFilterBank::RobustWeight(double chi2) const {
-  if (e_.robust_loss != EstimationOptions::RobustLoss::kHuber) return 1.0;
-  const double k = e_.huber_k;
-  return chi2 > k * k ? k / std::sqrt(chi2) : 1.0;
-}
+double NetworkFilterBank::RobustWeight(double chi2) const { return env_.ctx.RobustWeight(chi2); }
 
 Linearised NetworkFilterBank::Weighted(Linearised L, double w) {
   if (w < 1.0) L.Rn /= w;

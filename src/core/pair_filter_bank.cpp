@@ -17,6 +17,8 @@ PairFilterBank::PairFilterBank(const BankEnvironment& env) : env_(env), e_(env.c
   for (const RadarPair& spec : env_.pairs.all())
     pairs_.push_back(std::make_unique<Pair>(spec, env_.ctx.prior_info, env_.ctx.slot_prior_info, mode));
   radar_filter_.assign(env_.ctx.n_radars, RadarFilter(env_.ctx.radar_prior_info));
+  robust_ = e_.scheme == 4 && e_.estimator != Estimator::kLse &&
+            e_.robust_loss == EstimationOptions::RobustLoss::kHuber;
 }
 
 void PairFilterBank::EnsureAircraft(std::size_t n) {
@@ -53,15 +55,25 @@ void PairFilterBank::AddPlot(AircraftIndex aircraft, const StoredPlot& plot) {
     const bool nuisance = e_.transponder_nuisance && slot >= 0;
     const double b_lin = nuisance ? pr.filter.slot_bias(slot) : 0.0;
     BuildSample(env_.table.bias[pr.i], env_.table.bias[pr.j], b_lin, pi_plot, pj_plot, v, var_v, slot, &s);
-    if (!Gate(pr, s, slot)) {
+    const double chi2 = GateChi2(pr, s, slot);
+    if (!(chi2 <= e_.gate_chi2)) {
       env_.counters.pairs_gated++;
       continue;
+    }
+    // Robust loss (Huber by reweighting, as the network bank): a pair whose
+    // innovation against the current estimate is beyond k σ (χ² metric, full
+    // covariance) enters with weight k/√χ², its noise inflated by 1/w; the
+    // block information, and so the σ, is the weighted one.
+    const double w = PairWeight(chi2);
+    if (w < 1.0) {
+      s.R /= w;
+      env_.counters.pairs_downweighted++;
     }
     q.used.Add(cur.radar);
     cur.used.Add(q.radar);
     if (!e_.transponder_nuisance) s.slot = -1;
     Accumulate(pr, s);
-    if (!Initialised(pr) && e_.bootstrap_iterations > 0) pr.bootstrap.push_back({pi_plot, pj_plot, v, var_v, s.slot});
+    if (!Initialised(pr) && e_.bootstrap_iterations > 0) pr.bootstrap.push_back({pi_plot, pj_plot, v, var_v, s.slot, w});
     env_.counters.pairs++;
     pr.block_pairs++;
     env_.tally.pairs++;
@@ -118,7 +130,7 @@ void PairFilterBank::BuildSample(const RadarBias& bi, const RadarBias& bj, doubl
   s->slot = slot;
 }
 
-bool PairFilterBank::Gate(const Pair& pr, const PairSample& s, int slot) const {
+double PairFilterBank::GateChi2(const Pair& pr, const PairSample& s, int slot) const {
   // Predicted covariance of the difference: noise + current bias
   // uncertainty (+ the delay's); innovation relative to the pair filter.
   const bool scheme4 = e_.scheme == 4;
@@ -132,7 +144,7 @@ bool PairFilterBank::Gate(const Pair& pr, const PairSample& s, int slot) const {
   } else {
     S.noalias() += s.h * s.h.transpose() * env_.ctx.PriorDelayVariance();
   }
-  return env_.ctx.WithinGate(nu, S);
+  return PipelineContext::Chi2(nu, S);
 }
 
 Vec6 PairFilterBank::LinR(const Pair& pr) const {
@@ -190,10 +202,16 @@ BlockEstimate PairFilterBank::SolveBlock(Pair& pr) {
 // Gauss–Newton iterations over its own measurement pairs (kept for that one
 // block only), relinearised at each iterate; later blocks are differential
 // (paper, end of §4.3) and linearised near the truth already.
+// With the robust loss the iterations are IRLS: each measurement pair is
+// re-weighted at every iterate against the block's own solution (noise and
+// delay prior only; its pairs joined against the wide prior, nothing
+// estimated yet), Huber inside the gate and left out beyond it, as the
+// network bank's cold start.
 // Returns the block estimate at the final linearisation point *lin, with
 // pr.acc / pr.ekf refilled there.
 BlockEstimate PairFilterBank::Bootstrap(Pair& pr, BlockEstimate est, Vec6* lin) {
   Vec6 x = *lin;
+  const double delay_var = env_.ctx.PriorDelayVariance();
   for (int it = 0; it < e_.bootstrap_iterations; ++it) {
     const Vec6 step = est.delta;
     x += step;
@@ -204,6 +222,15 @@ BlockEstimate PairFilterBank::Bootstrap(Pair& pr, BlockEstimate est, Vec6* lin) 
       PairSample s;
       BuildSample(bi, bj, 0.0, r.a, r.b, r.v, r.var_v, r.slot, &s);
       s.slot = r.slot;
+      double w = r.w;
+      if (robust_) {
+        Mat2 S = s.R;
+        S.noalias() += s.h * s.h.transpose() * delay_var;
+        const double chi2 = PipelineContext::Chi2(s.z, S);
+        if (!(chi2 <= e_.gate_chi2)) continue;
+        w = PairWeight(chi2);
+      }
+      if (w < 1.0) s.R /= w;
       Accumulate(pr, s);
     }
     const BlockEstimate next = SolveBlock(pr);

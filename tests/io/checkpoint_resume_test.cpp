@@ -344,10 +344,11 @@ TEST(RestartChecks, StateOfAnotherConfigurationFallsBackToTheEstimates) {
 // 64-bit mask; tests/io/data/gen_v3.cpp.txt made them, from this file's
 // scheme-4 delay cases, seed 61, at the boundary after block 4): read,
 // resumed with the full state, continued exactly as the uninterrupted run
-// (the pair bank; the network bank's cold start has changed since the files
-// were written — issue 10's re-weighting — so its file's continuation is
-// compared with the continuation from its own re-save: reading version 3
-// loses nothing), and saved again as version 4.
+// (the pair bank, with robust_loss none as when the file was written — the
+// pair filters' Huber loss came later; the network bank's cold start has
+// changed since the files were written — issue 10's re-weighting — so its
+// file's continuation is compared with the continuation from its own
+// re-save: reading version 3 loses nothing), and saved again as version 4.
 TEST(RestartChecks, Version3FilesResumeExactly) {
   const std::pair<const char*, Coupling> files[] = {{"checkpoint_v3_network.txt", Coupling::kNetwork},
                                                     {"checkpoint_v3_pair.txt", Coupling::kPair}};
@@ -364,7 +365,8 @@ TEST(RestartChecks, Version3FilesResumeExactly) {
     ASSERT_TRUE(cp) << error;
     ASSERT_EQ(cp->blocks, 4);
     const Case c{"v3", 4, coupling, true, 0, FixedTransponderMode::kCentralised};
-    const test::TestScenario sc = ScenarioFor(c, 61);
+    test::TestScenario sc = ScenarioFor(c, 61);
+    if (coupling == Coupling::kPair) sc.options.estimation.robust_loss = EstimationOptions::RobustLoss::kNone;
     const Final u = Uninterrupted(sc);
     // Where the file's boundary was: the plot that fired block 4.
     std::size_t ti = 0, closing = 0;

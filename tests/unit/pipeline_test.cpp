@@ -412,9 +412,12 @@ TEST(NetworkCoupling, EqualsThePairFilterWithTwoRadars) {
   PipelineOptions net = sc.options, pair = sc.options;
   net.estimation.coupling = Coupling::kNetwork;
   pair.estimation.coupling = Coupling::kPair;
-  // The identity is that of the least-squares filters: the network's robust
-  // loss and jump detection (issue 10) have no pair-filter counterpart.
+  // The identity is that of the least-squares filters: the robust loss
+  // (issue 10) weighs each innovation against a different prediction in the
+  // two (the network's gate terms are its radars' marginals), and the jump
+  // detection has no pair-filter counterpart.
   net.estimation.robust_loss = EstimationOptions::RobustLoss::kNone;
+  pair.estimation.robust_loss = EstimationOptions::RobustLoss::kNone;
   net.estimation.jump_detection = false;
   const RunResult a = RunPipeline(sc, net), b = RunPipeline(sc, pair);
   ASSERT_EQ(a.blocks.size(), b.blocks.size());

@@ -58,6 +58,7 @@ class PairFilterBank final : public BlockBank {
     Vec2 v;
     double var_v;
     int slot;
+    double w = 1.0;  ///< robust weight it was accumulated with
   };
   struct Pair {
     Pair(const RadarPair& spec, const Mat6& prior, double slot_prior, BlockAccumulator::Mode m)
@@ -92,7 +93,12 @@ class PairFilterBank final : public BlockBank {
   int SlotOf(Aircraft& ac, AircraftIndex a, int pair);
   void BuildSample(const RadarBias& bi, const RadarBias& bj, double b_lin, const StoredPlot& a,
                    const StoredPlot& b, const Vec2& v, double var_v, int slot, PairSample* s) const;
-  [[nodiscard]] bool Gate(const Pair& pr, const PairSample& s, int slot) const;
+  /// χ² of the pair's innovation against the current estimate, full
+  /// covariance (the gate keeps it when ≤ gate_chi2).
+  [[nodiscard]] double GateChi2(const Pair& pr, const PairSample& s, int slot) const;
+  /// Huber weight of a pair with this χ² (1 when the robust loss does not
+  /// apply: schemes 1–3 and LSE, see robust_).
+  [[nodiscard]] double PairWeight(double chi2) const { return robust_ ? env_.ctx.RobustWeight(chi2) : 1.0; }
   [[nodiscard]] Vec6 LinR(const Pair& pr) const;
   [[nodiscard]] bool Initialised(const Pair& pr) const;
   void Accumulate(Pair& pr, const PairSample& s);
@@ -102,6 +108,9 @@ class PairFilterBank final : public BlockBank {
 
   BankEnvironment env_;
   const EstimationOptions& e_;
+  /// The robust loss applies to the coupled pair filters (scheme 4) with a
+  /// weighted block estimator (MSE, EKF): robust_loss huber.
+  bool robust_ = false;
   std::vector<std::unique_ptr<Pair>> pairs_;
   std::vector<RadarFilter> radar_filter_;  ///< schemes 1–2, per radar
   std::vector<Aircraft> aircraft_;

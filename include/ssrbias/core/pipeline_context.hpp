@@ -9,6 +9,9 @@
 #include "ssrbias/core/radar_set.hpp"
 #include "ssrbias/core/types.hpp"
 
+#include <cmath>
+#include <limits>
+
 namespace ssrbias {
 
 /// A plot as the estimation path keeps it (radar units: m, rad; height from
@@ -53,12 +56,22 @@ struct PipelineContext {
     const double am = options.estimation.manoeuvre_sigma_mps2 * 0.5 * dt * dt;
     return var_v * dt * dt + am * am;
   }
-  /// χ² gate on a 2-D innovation ν with covariance S.
-  [[nodiscard]] bool WithinGate(const Vec2& nu, const Mat2& S) const {
+  /// χ² of a 2-D innovation ν with covariance S (+inf when S is not positive definite).
+  [[nodiscard]] static double Chi2(const Vec2& nu, const Mat2& S) {
     const double det = S(0, 0) * S(1, 1) - S(0, 1) * S(1, 0);
-    if (!(det > 0.0 && S(0, 0) > 0.0)) return false;  // S positive definite
-    const double d2 = (S(1, 1) * nu.x() * nu.x() - 2.0 * S(0, 1) * nu.x() * nu.y() + S(0, 0) * nu.y() * nu.y()) / det;
-    return d2 <= options.estimation.gate_chi2;
+    if (!(det > 0.0 && S(0, 0) > 0.0)) return std::numeric_limits<double>::infinity();  // S positive definite
+    return (S(1, 1) * nu.x() * nu.x() - 2.0 * S(0, 1) * nu.x() * nu.y() + S(0, 0) * nu.y() * nu.y()) / det;
+  }
+  /// χ² gate on a 2-D innovation ν with covariance S.
+  [[nodiscard]] bool WithinGate(const Vec2& nu, const Mat2& S) const { return Chi2(nu, S) <= options.estimation.gate_chi2; }
+  /// Weight of an innovation with this χ² (full covariance) under the robust
+  /// loss: Huber, k/√χ² beyond k σ; 1 without a robust loss. The network and
+  /// the pair banks inflate the innovation's noise by 1/w, so the information
+  /// (and the σ reported) is the weighted one.
+  [[nodiscard]] double RobustWeight(double chi2) const {
+    if (options.estimation.robust_loss != EstimationOptions::RobustLoss::kHuber) return 1.0;
+    const double k = options.estimation.huber_k;
+    return chi2 > k * k ? k / std::sqrt(chi2) : 1.0;
   }
   /// Observed at all: the posterior σ of every term below the configured
   /// (weak) prior σ. A radar's marginal can be well-conditioned and still
