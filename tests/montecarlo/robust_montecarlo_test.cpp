@@ -202,6 +202,75 @@ TEST(RobustMonteCarlo, FourRadarsAtThreeAndAHalfPercentFaults) {
   Acceptance("4 radars", "faults_4radar.yaml", 20000, 1.3, 0.01);
 }
 
+// The pair couplings (scheme 4, coupling pair: one coupled filter per radar
+// pair, then the per-radar combination) on the same fault runs, with the
+// Huber loss of their block solve (robust_loss huber, the default: each pair
+// weighted against the current estimate, the cold start as IRLS) and without
+// it (robust_loss none): with the plot screen on (the default) and off (the
+// loss alone). With it, the bound; without it the σ is too small
+// (the test can fail both ways); on clean data the loss costs ≤ 5% RMSE.
+void PairAcceptance(const char* name, const char* file, std::uint64_t seed0, Estimator est, double rms_bound) {
+  const sim::Scenario sc = Load(file);
+  const int runs = Runs();
+  const std::string n(name);
+  seed0 += SeedOffset();
+  std::printf("%s: seeds %llu..%llu\n", name, static_cast<unsigned long long>(seed0),
+              static_cast<unsigned long long>(seed0 + runs - 1));
+  const auto on = [est](PipelineOptions* o) {
+    o->estimation.coupling = Coupling::kPair;
+    o->estimation.estimator = est;
+  };
+  const auto off = [&on](PipelineOptions* o) {
+    on(o);
+    o->estimation.robust_loss = EstimationOptions::RobustLoss::kNone;
+  };
+  const Figures f_off = Measure(sc, runs, seed0, off);
+  const Figures f_on = Measure(sc, runs, seed0, on);
+  // The loss alone: the plot screen (kinematic check, one plot per scan) off.
+  const auto bare_on = [&on](PipelineOptions* o) {
+    on(o);
+    o->estimation.plot_check_chi2 = 0.0;
+    o->estimation.one_plot_per_scan = false;
+  };
+  const auto bare_off = [&off](PipelineOptions* o) {
+    off(o);
+    o->estimation.plot_check_chi2 = 0.0;
+    o->estimation.one_plot_per_scan = false;
+  };
+  const Figures b_off = Measure(sc, runs, seed0, bare_off);
+  const Figures b_on = Measure(sc, runs, seed0, bare_on);
+  Print((n + ", faulty, no plot screen, Huber off").c_str(), b_off);
+  Print((n + ", faulty, no plot screen, Huber on").c_str(), b_on);
+  const Figures c_off = Measure(Clean(sc), runs, seed0, off);
+  const Figures c_on = Measure(Clean(sc), runs, seed0, on);
+  Print((n + ", faulty, Huber off").c_str(), f_off);
+  Print((n + ", faulty, Huber on").c_str(), f_on);
+  Print((n + ", clean, Huber off").c_str(), c_off);
+  Print((n + ", clean, Huber on").c_str(), c_on);
+  const double cost = MaxRmseRatio(c_on, c_off);
+  std::printf("%s: worst RMS(error/sigma) faulty Huber off %.3f, on %.3f; clean RMSE Huber on / off, worst term "
+              "%.4f\n",
+              name, f_off.worst_rms_z(), f_on.worst_rms_z(), cost);
+  std::printf("%s, no plot screen: worst RMS(error/sigma) faulty Huber off %.3f, on %.3f\n", name,
+              b_off.worst_rms_z(), b_on.worst_rms_z());
+  EXPECT_LE(f_on.worst_rms_z(), rms_bound);
+  EXPECT_GT(f_off.worst_rms_z(), f_on.worst_rms_z() + 0.05);  // what passes the screen and the gate still matters
+  EXPECT_LE(f_on.pooled_share3(), 0.01);
+  EXPECT_LE(b_on.worst_rms_z(), rms_bound);  // the loss alone bounds the faults' influence
+  EXPECT_GT(b_off.worst_rms_z(), 1.8);
+  EXPECT_LE(b_on.pooled_share3(), 0.01);
+  EXPECT_LE(cost, 1.05);
+  EXPECT_GT(f_on.counters.pairs_downweighted, 0);
+  EXPECT_EQ(f_off.counters.pairs_downweighted, 0);
+}
+
+TEST(RobustMonteCarlo, PairCouplingHuberTwoRadars) {
+  PairAcceptance("2 radars, pair coupling, mse", "faults_2radar.yaml", 10000, Estimator::kMse, 1.2);
+}
+TEST(RobustMonteCarlo, PairCouplingHuberTwoRadarsEkf) {
+  PairAcceptance("2 radars, pair coupling, ekf", "faults_2radar.yaml", 10000, Estimator::kEkf, 1.2);
+}
+
 // The identity check (identity_check.hpp) on faults_identity_*.yaml: 3.5%
 // faulty plots including tracker swaps and duplicate squawks among Mode
 // A/C-only aircraft. With every defence on: the bounds. With the
