@@ -196,10 +196,7 @@ int Run(const ReplayArgs& args) {
   files.adsb = args.adsb;
   {
     const ssrbias::EstimationOptions& e = config.pipeline.estimation;
-    if (!e.UsesNetworkFilter() && (e.robust_loss != ssrbias::EstimationOptions::RobustLoss::kNone || e.jump_detection))
-      log->info("estimation: the robust loss and the bias-jump detection run in the network coupling only; this "
-                "configuration (scheme {}, pair filters) has the plot screen alone (README \"Robustness\")",
-                e.scheme);
+    if (const std::string note = e.PairRobustnessNote(); !note.empty()) log->info("{}", note);
   }
   // wgs84, or flat with system.origin: geodetic ADS-B (lat_deg/lon_deg, CAT021) is placed.
   hooks.geodetic_to_plane = ssrbias::apps::MakeGeodeticToPlane(config);

@@ -66,6 +66,20 @@ std::string Range::Rule() const {
   return std::string("must be in ") + (lo_open ? "(" : "[") + Shortest(lo) + ", " + Shortest(hi) + "]";
 }
 
+std::string EstimationOptions::PairRobustnessNote() const {
+  if (UsesNetworkFilter() || (robust_loss == RobustLoss::kNone && !jump_detection)) return {};
+  const std::string jump = jump_detection ? "; the bias-jump detection and the consistency figure run in the network "
+                                            "coupling only (README \"Robustness\")"
+                                          : " (README \"Robustness\")";
+  if (scheme == 4 && estimator != Estimator::kLse && robust_loss == RobustLoss::kHuber)
+    return "estimation: the pair couplings (scheme 4, pair filters, estimator " + std::string(ToString(estimator)) +
+           ") have the plot screen, the chi2 gate of each pair against the current estimate and the Huber loss "
+           "(huber_k " + (std::ostringstream() << huber_k).str() + ", cold start as IRLS)" + jump;
+  return "estimation: the robust loss runs in the network coupling and the scheme-4 pair couplings with estimator "
+         "mse or ekf; this configuration (scheme " + std::to_string(scheme) + ", estimator " + ToString(estimator) +
+         ", pair filters) has the plot screen and the chi2 gate alone" + jump;
+}
+
 bool EstimationOptions::UsesNetworkFilter() const {
   if (scheme != 4) return false;
   switch (coupling) {

@@ -1102,10 +1102,7 @@ int Service::run() {
   for (const auto& r : radars) names += (names.empty() ? "" : ", ") + r.id;
   {
     const EstimationOptions& e = m.cfg.pipeline.estimation;
-    if (!e.UsesNetworkFilter() && (e.robust_loss != EstimationOptions::RobustLoss::kNone || e.jump_detection))
-      spdlog::info("estimation: the robust loss and the bias-jump detection run in the network coupling only; this "
-                   "configuration (scheme {}, pair filters) has the plot screen alone (README \"Robustness\")",
-                   e.scheme);
+    if (const std::string note = e.PairRobustnessNote(); !note.empty()) spdlog::info("{}", note);
   }
   spdlog::info("ssrbiasd running: domain {}, profile \"{}\", radars [{}], block {} s of data time, mode {}{}",
                m.cfg.dds.domain_id, m.cfg.dds.participant_profile, names,

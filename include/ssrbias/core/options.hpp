@@ -269,6 +269,12 @@ struct EstimationOptions {
 
   /// true when scheme 4 runs the joint network filter (Coupling).
   [[nodiscard]] bool UsesNetworkFilter() const;
+  /// One line for the start-up log on what the pair filters' configuration
+  /// has of the robust machinery (empty with the network filter, or when no
+  /// robust option is on): the pair couplings of scheme 4 (MSE, EKF) have the
+  /// χ² gate and the Huber loss, not the bias-jump detection; schemes 1–3
+  /// and LSE the plot screen and the gate.
+  [[nodiscard]] std::string PairRobustnessNote() const;
   [[nodiscard]] bool Validate(std::string* error) const;
 };
 
