@@ -25,27 +25,35 @@ bool ParseDigits(std::string_view s, int base, std::uint32_t* out) {
   return r.ec == std::errc() && r.ptr == s.data() + s.size();
 }
 
+// Offset in a CAT048 record of item FRN 1–4 (I048/010 2 octets, /140 3,
+// /020 FX-extended, /040 4): all four sit in the first FSPEC octet, so the
+// offset needs nothing of the record beyond the items before it. False (and
+// *error) when the FSPEC or the item is cut short or the item is absent.
+bool FirstOctetItem(std::span<const std::uint8_t> record, int frn, std::size_t size, const char* name,
+                    std::size_t* at, std::string* error) {
+  std::size_t fspec = 0;
+  while (fspec < record.size() && (record[fspec] & 1U) != 0) ++fspec;
+  if (fspec >= record.size()) return Fail(error, "CAT048 record: FSPEC cut short");
+  const std::uint8_t first = record[0];
+  if ((first & (0x80U >> (frn - 1))) == 0) return Fail(error, std::string("CAT048 record without ") + name);
+  std::size_t a = fspec + 1;
+  if (frn > 1 && (first & 0x80U)) a += 2;
+  if (frn > 2 && (first & 0x40U)) a += 3;
+  if (frn > 3 && (first & 0x20U)) {
+    while (a < record.size() && (record[a] & 1U) != 0) ++a;
+    ++a;
+  }
+  if (a + size > record.size()) return Fail(error, std::string("CAT048 record: ") + name + " cut short");
+  *at = a;
+  return true;
+}
+
 }  // namespace
 
 bool SpliceCat048Position(std::span<const std::uint8_t> record, double range_m, double azimuth_deg,
                           std::vector<std::uint8_t>* out, std::string* error) {
-  // FSPEC: I048/010 (FRN 1, 2 octets), /140 (FRN 2, 3), /020 (FRN 3, FX
-  // extended), /040 (FRN 4, 4) — all four in the first FSPEC octet, so the
-  // offset of I048/040 needs nothing of the record beyond I048/020.
-  std::size_t fspec = 0;
-  while (fspec < record.size() && (record[fspec] & 1U) != 0) ++fspec;
-  if (fspec >= record.size()) return Fail(error, "CAT048 record: FSPEC cut short");
-  ++fspec;
-  const std::uint8_t first = record[0];
-  if ((first & 0x10U) == 0) return Fail(error, "CAT048 record without I048/040");
-  std::size_t at = fspec;
-  if (first & 0x80U) at += 2;
-  if (first & 0x40U) at += 3;
-  if (first & 0x20U) {
-    while (at < record.size() && (record[at] & 1U) != 0) ++at;
-    ++at;
-  }
-  if (at + 4 > record.size()) return Fail(error, "CAT048 record: I048/040 cut short");
+  std::size_t at = 0;  // I048/040: FRN 4, 4 octets
+  if (!FirstOctetItem(record, 4, 4, "I048/040", &at, error)) return false;
   if (!std::isfinite(range_m) || !std::isfinite(azimuth_deg)) return Fail(error, "I048/040: position not finite");
   const double rho = std::nearbyint(range_m / kRhoLsb);
   if (rho < 0.0 || rho > 65535.0) return Fail(error, "I048/040: corrected range outside [0, 256) NM");
@@ -62,15 +70,8 @@ bool SpliceCat048Position(std::span<const std::uint8_t> record, double range_m, 
 }
 
 bool ShiftCat048Time(std::span<std::uint8_t> record, double shift_s, std::string* error) {
-  // I048/140 is FRN 2 (3 octets), after I048/010 (FRN 1, 2 octets) when present.
-  std::size_t fspec = 0;
-  while (fspec < record.size() && (record[fspec] & 1U) != 0) ++fspec;
-  if (fspec >= record.size()) return Fail(error, "CAT048 record: FSPEC cut short");
-  ++fspec;
-  const std::uint8_t first = record[0];
-  if ((first & 0x40U) == 0) return Fail(error, "CAT048 record without I048/140");
-  const std::size_t at = fspec + ((first & 0x80U) ? 2 : 0);
-  if (at + 3 > record.size()) return Fail(error, "CAT048 record: I048/140 cut short");
+  std::size_t at = 0;  // I048/140: FRN 2, 3 octets
+  if (!FirstOctetItem(record, 2, 3, "I048/140", &at, error)) return false;
   if (!std::isfinite(shift_s)) return Fail(error, "I048/140: time shift not finite");
   constexpr double kDay = kSecondsPerDay * 128.0;
   const double count = static_cast<double>((std::uint32_t{record[at]} << 16) | (std::uint32_t{record[at + 1]} << 8) |
