@@ -23,12 +23,10 @@ install(FILES config/ssrbiasd.yaml config/dds_profiles.xml config/dds_profiles_l
         DESTINATION ${CMAKE_INSTALL_DATADIR}/ssrbias/config)
 install(FILES idl/ssrbias_msgs.idl DESTINATION ${CMAKE_INSTALL_DATADIR}/ssrbias/idl)
 install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
-if(EXISTS ${PROJECT_SOURCE_DIR}/docs/operations.md)
-  install(FILES docs/operations.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
-endif()
-if(EXISTS ${PROJECT_SOURCE_DIR}/docs/reference)
-  install(DIRECTORY docs/reference/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/reference)
-endif()
+# The whole docs/ tree beside the README, so the README's and the pages'
+# relative links (design, method, reference, results, figures) resolve in the
+# installed copy too.
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 # Site files and the unit: at install time, from the install-time prefix.
 set(_daemon OFF)
