@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Benchmark of ssrbiasd over DDS on loopback (issue 5); figures for the README.
+"""Benchmark of ssrbiasd over DDS on loopback; figures for docs/results/service.md.
 
 Measures, each run against a freshly started daemon:
   * plot-in -> corrected-out latency p50/p99 at fixed rates (default 2,000 and

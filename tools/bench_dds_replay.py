@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The whole DDS loop beside the offline replay of the same file (issue 12).
+"""The whole DDS loop beside the offline replay of the same file.
 
 A 200,000-plot file of config/scenarios/throughput_4radar.yaml (4 radars, 600
 manoeuvring aircraft, plots only: `ssrbias-sim --plots-only`), replayed

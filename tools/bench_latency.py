@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Plot-in -> corrected-out latency of ssrbiasd with batches, and where it goes (issue 12).
+"""Plot-in -> corrected-out latency of ssrbiasd with batches, and where it goes.
 
 Rounds of `ssrbias-dds-bench --rate R --batch B --batch-delay-ms D` (a
 batch's latency counted from its first plot, the batch delay included)

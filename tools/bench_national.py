@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""A national network in one process (issue 12): N radars on a grid, 10,000 aircraft.
+"""A national network in one process: N radars on a grid, 10,000 aircraft.
 
 Generates the simulator scenario (no hand-written 100-radar YAML): COLS x ROWS
 radars 150 km apart with 250 km coverage, each at its own scan period

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Cost of DDS Security through ssrbiasd (issue 16): throughput and latency
+"""Cost of DDS Security through ssrbiasd (docs/results/security.md): throughput and latency
 with security off, signed (governance SIGN: GMAC on data, submessages,
 discovery and liveliness) and encrypted (ENCRYPT: AES-GCM), in one run.
 

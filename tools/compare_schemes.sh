@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The README's scheme comparison (paper §6): the four schemes on the 4- and
+# The scheme comparison of docs/results/network.md (paper §6): the four schemes on the 4- and
 # 12-radar scenarios, Monte Carlo with fixed seeds — RMSE / CRLB per bias term
 # (CRLB: the network's joint 3N-parameter bound), mean NEES, block-solve time.
 #

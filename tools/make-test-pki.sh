@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # make-test-pki.sh DIR RADAR...  — a test PKI for ssrbias over DDS Security
-# (DESIGN "DDS", issue 16). openssl only. For tests and trials: a site uses
-# its own CA (README "DDS Security").
+# (docs/design.md "DDS"). openssl only. For tests and trials: a site uses
+# its own CA (docs/reference/dds.md "Security").
 #
 # Writes under DIR:
 #   ca.pem, ca.key                      the test CA (ECDSA P-256), identity and permissions CA at once
@@ -33,7 +33,7 @@
 #   SSRBIAS_PKI_DOMAINS=MIN-MAX          DDS domain ids of the grants (default 0-232)
 # The topic names are the config's defaults (ssr/plots/, ssr/plot_batches/,
 # ssr/bias/, ssr/adsb, tracker/..., ssrbias/status, ssrbias/control): a site that renames
-# topics edits the .xml and signs it again (README "DDS Security").
+# topics edits the .xml and signs it again (docs/reference/dds.md "Security").
 set -euo pipefail
 
 usage() { echo "usage: $0 DIR RADAR..." >&2; exit 2; }

@@ -1,10 +1,10 @@
 #!/bin/sh
-# Robustness figures of the README ("Robustness on faulty plot streams"):
+# Robustness figures of docs/results/robustness.md:
 # the Monte Carlo of tests/montecarlo/robust_montecarlo_test.cpp at the full
 # run count (ctest runs fewer). Usage:
 #   tools/robust_mc.sh [build dir] [runs] [seed offset]
 # The seed offset (default 0) is added to every test's first seed: another
-# draw of the traffic and the faults (the README quotes 0 and 100000).
+# draw of the traffic and the faults (docs/results/robustness.md quotes 0 and 100000).
 set -eu
 build=${1:-build}
 runs=${2:-200}

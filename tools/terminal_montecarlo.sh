@@ -1,6 +1,6 @@
 #!/bin/sh
-# Terminal-area Monte Carlo at the full count (issue 15; the README's
-# figures): config/scenarios/terminal_3radar.yaml, 100 noise seeds per case,
+# Terminal-area Monte Carlo at the full count (the figures of
+# docs/results/terminal.md): config/scenarios/terminal_3radar.yaml, 100 noise seeds per case,
 # every term's mean error/σ within ±0.3 and RMS error/σ ≤ 1.2.
 #   tools/terminal_montecarlo.sh [build-dir] [runs]
 set -eu

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""README figure of the time-stamp bias (issue 13) from the Monte Carlo's output.
+"""Figure of the time-stamp bias (docs/results/time-bias.md) from the Monte Carlo's output.
 
   build/tests/integration/time_bias_montecarlo_tests | tee time_bias_mc.txt
   /usr/bin/python3 tools/time_bias_figure.py time_bias_mc.txt docs/figures/time_bias.png
