@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!--
-  ssrbias DDS QoS, multi-host profile (DESIGN "DDS"): radar front-ends, the
+  ssrbias DDS QoS, multi-host profile (docs/design.md "DDS"): radar front-ends, the
   tracker and ssrbiasd on a site LAN.
 
   Fast DDS builtin transports: shared memory between processes on one host,
@@ -8,7 +8,7 @@
   network without multicast use dds_profiles_loopback.xml (single host) or
   add initialPeersList locators here.
 
-  QoS as DESIGN: every endpoint RELIABLE; plots, tracks and corrected plots
+  QoS as docs/design.md: every endpoint RELIABLE; plots, tracks and corrected plots
   KEEP_LAST (a slow reader never stalls a radar or the daemon: beyond the
   depth the oldest unacknowledged sample is replaced); ssr/bias/<radar>
   TRANSIENT_LOCAL KEEP_LAST 1 per radar (keyed), so a front-end that starts

@@ -17,7 +17,7 @@
   the plot, track and corrected-plot streams are KEEP_ALL, so a writer whose
   readers fall behind blocks (write() returns false after max_blocking_time and
   the caller retries) instead of overwriting unacknowledged samples, which
-  KEEP_LAST would do. DESIGN names keep-last for those streams: that is
+  KEEP_LAST would do. docs/design.md names keep-last for those streams: that is
   dds_profiles.xml. max_samples (unacknowledged samples a writer may hold) is
   1000, not more: Fast DDS 2.9 walks the history linearly for every
   acknowledged sample, so a deeper KEEP_ALL history costs CPU quadratically
@@ -26,7 +26,7 @@
   Data sharing is OFF (Fast DDS turns it on by itself for bounded types, and
   its pools are sized by the history, which defeats KEEP_ALL back-pressure
   across processes; measured on the batch topics: no throughput gain, samples
-  lost at 20,000 plots/s — README "Zero copy, measured").
+  lost at 20,000 plots/s — docs/results/service.md "Zero copy, measured").
   Heartbeats every 50 ms instead of 3 s on the low-rate
   topics (bias, control, status): a lost sample is repaired within ~50 ms, not
   seconds. On the plot/track/corrected streams every 10 ms: a KEEP_ALL writer
@@ -165,7 +165,7 @@
       Live (dds.mode: live): KEEP_LAST, so a consumer that stops (a stuck or
       SIGSTOPped tracker) can never block the writer: its oldest
       unacknowledged samples are overwritten instead, it alone loses them, and
-      every other reader and the service carry on (issue 9). 5000 samples are
+      every other reader and the service carry on. 5000 samples are
       100 ms at 50,000 plots/s: a reader that falls behind longer than that
       loses what it did not take.
     -->
@@ -241,7 +241,7 @@
 
     <!--
       ssr/bias/<radar>: once per block, keyed by radar, TRANSIENT_LOCAL
-      KEEP_LAST 1 (DESIGN), so a front-end that starts later receives the
+      KEEP_LAST 1 (docs/design.md), so a front-end that starts later receives the
       current estimate at once and nothing older. While a replayed stream is
       in progress ssrbiasd waits for every reader's acknowledgment before it
       writes the next block, so the replay's recorder sees every block even

@@ -1,4 +1,4 @@
-# ssrbiasd example configuration (DESIGN "Configuration"): the paper's
+# ssrbiasd example configuration (docs/design.md "Configuration"): the paper's
 # network, two SSRs 200 km apart on a flat system plane, 4 s scans.
 #
 #   ssrbiasd --config config/ssrbiasd.yaml
@@ -51,7 +51,7 @@ dds:
   bias_topic_prefix: ssr/bias/
   status_topic: ssrbias/status      # ServiceStatus: counters, end-of-stream summary
   control_topic: ssrbias/control    # StreamControl: a replay's end of stream
-  # DDS Security (README "DDS Security"): authentication, access control and
+  # DDS Security (docs/reference/dds.md "Security"): authentication, access control and
   # encryption for every participant. Absent: none (a closed LAN). Paths
   # relative to this file; tools/make-test-pki.sh writes a test set.
   # security:

@@ -1,4 +1,4 @@
-# Install rules of ssrbias (issue 14), GNUInstallDirs throughout. Included
+# Install rules of ssrbias, GNUInstallDirs throughout. Included
 # from the top-level CMakeLists.txt after the applications.
 #
 #   <prefix>/bin/                      ssrbiasd, ssrbias-replay, ssrbias-sim
@@ -8,7 +8,8 @@
 #   <datadir>/ssrbias/config/          pristine copies of those three files
 #   <datadir>/ssrbias/scenarios/       simulator scenarios
 #   <datadir>/ssrbias/idl/             ssrbias_msgs.idl (the DDS types)
-#   <docdir>/                          README.md, operations.md, reference/
+#   <docdir>/                          README.md and the docs/ tree (design, method, operations,
+#                                      reference/, results/, figures/)
 #   <prefix>/lib/systemd/system/       ssrbiasd.service, with the paths of the prefix given at
 #                                      *install* time (cmake --install build --prefix P)
 #

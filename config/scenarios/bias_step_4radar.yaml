@@ -1,8 +1,8 @@
-# A bias jump (issue 10): the four-radar network of network_4radar.yaml for
+# A bias jump: the four-radar network of network_4radar.yaml for
 # 40 min, clean plots, and R1's range offset stepping by +60 m at 1200 s
 # (maintenance). truth.json gives the biases after the step and the step.
 # The estimator must detect it within two blocks and re-converge within
-# four (tests/montecarlo/robust_montecarlo_test.cpp, README "Robustness").
+# four (tests/montecarlo/robust_montecarlo_test.cpp, docs/results/robustness.md).
 name: bias_step_4radar
 seed: 1012
 duration_s: 2400

@@ -1,4 +1,4 @@
-# Robustness (issue 10): the paper's two radars (§8 geometry and biases) for
+# Robustness on faulty plot streams: the paper's two radars (§8 geometry and biases) for
 # 40 min, twenty random aircraft with delays N(0, 30 m) (the fleet the
 # estimator assumes), and 3.5% faulty plots as real streams have them:
 # 1% reflections keeping the identity (azimuth ±5–40°, range ±3 km), 2%

@@ -1,4 +1,4 @@
-# Robustness (issue 10): the four-radar network of network_4radar.yaml for
+# Robustness on faulty plot streams: the four-radar network of network_4radar.yaml for
 # 40 min with 3.5% faulty plots (as faults_2radar.yaml: 1% reflections,
 # 2% mis-associations, 0.5% garbled ranges). Set the rates to 0 for the
 # clean reference.

@@ -1,4 +1,4 @@
-# Robustness (issue 10), identity faults: faults_4radar.yaml's network and
+# Robustness, identity faults: faults_4radar.yaml's network and
 # traffic for 40 min with 3.5% faulty plots: 1% reflections, 0.5% carrying
 # another aircraft's whole identity, 0.5% garbled ranges, and the identity
 # faults: 1% tracker swaps (the plot keeps its own Mode S address and Mode

@@ -6,7 +6,7 @@
 # the paper's order, different for every radar; 120 aircraft over the whole
 # area, drawn from the run seed, delays N(0, 30 m).
 #
-# Used by tools/compare_schemes.sh (README table) and the Monte Carlo tests.
+# Used by tools/compare_schemes.sh (docs/results/network.md) and the Monte Carlo tests.
 #
 #   ssrbias-sim --scenario config/scenarios/network_12radar.yaml --out run12/
 name: network_12radar

@@ -8,7 +8,7 @@
 # estimator assumes (estimation.transponder_prior_sigma_m).
 #
 # Used by tests/montecarlo/network_montecarlo_test.cpp (scheme 4 at the
-# network Cramér–Rao bound, NEES) and tools/compare_schemes.sh (README table).
+# network Cramér–Rao bound, NEES) and tools/compare_schemes.sh (docs/results/network.md).
 #
 #   ssrbias-sim --scenario config/scenarios/network_4radar.yaml --out run4/
 #   ssrbias-replay --config run4/config.yaml --plots run4/plots.csv --tracks run4/tracks.csv --summary run4/summary.json

@@ -23,7 +23,7 @@ radars:
   # Noise: the paper gives none. σ_R = 30 m, σ_θ = 0.05° are those of a
   # conventional monopulse en-route SSR (the paper's era; the Eurocontrol
   # radar surveillance standard allows up to 70 m / 0.08°) and the values of
-  # the DESIGN's reference measurements (ΔR ≈ 11 m RMS with delays as
+  # the reference measurements of docs/design.md (ΔR ≈ 11 m RMS with delays as
   # nuisance parameters), so the Monte Carlo results are comparable with them.
   # A modern Mode S radar is better (≈ 15 m, 0.03–0.04°): set those here to
   # study it; the bias estimates' σ then shrink roughly in proportion.

@@ -1,4 +1,4 @@
-# Terminal-area traffic without a track feed (issue 15): three terminal SSRs
+# Terminal-area traffic without a track feed: three terminal SSRs
 # around one airport, 20 min of departures accelerating 1–2 m/s² from the
 # runway and turning at standard rate (3°/s) while climbing, arrivals
 # decelerating, descending and turning onto the final approach, and aircraft
@@ -8,11 +8,11 @@
 #
 #   ssrbias-sim --scenario config/scenarios/terminal_3radar.yaml --out run/
 #   ssrbias-replay --config run/config.yaml --plots run/plots.csv --summary run/summary.json
-#   tools/terminal_montecarlo.sh build     # the Monte Carlo figures of the README
+#   tools/terminal_montecarlo.sh build     # the Monte Carlo figures of docs/results/terminal.md
 #
 # The traffic layout is fixed (terminal_area.seed): every run seed flies the
 # same trajectories with new noise, so an error that does not average out
-# over seeds is a bias of the method (as in the issue's measurement).
+# over seeds is a bias of the method (as the constant-velocity filter showed).
 # Format: include/ssrbias/sim/scenario_yaml.hpp. Units: m, s, degrees, m/s.
 name: terminal_3radar
 seed: 1501

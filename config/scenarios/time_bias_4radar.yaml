@@ -1,5 +1,5 @@
 # The four-radar network of network_4radar.yaml with time-stamp biases
-# (DESIGN "Time-stamp bias": a plot detected at t is stamped t + Δt):
+# (docs/design.md, time-stamp bias: a plot detected at t is stamped t + Δt):
 # R1 +40 ms, R2 −25 ms, R3 0, R4 +10 ms — a front-end clock off by tens of
 # milliseconds moves a 250 m/s aircraft by up to 10 m along its track.
 # The service estimates them (estimation.time_bias: true); radar pairs see
@@ -7,8 +7,7 @@
 # its prior.
 #
 # Used by tests/montecarlo/time_bias_montecarlo_test.cpp (the bound, NEES,
-# and what the 3-term model makes of such data) and the README section
-# "Time-stamp bias".
+# and what the 3-term model makes of such data) and docs/results/time-bias.md.
 #
 #   ssrbias-sim --scenario config/scenarios/time_bias_4radar.yaml --out runtb/
 #   ssrbias-replay --config runtb/config.yaml --plots runtb/plots.csv --tracks runtb/tracks.csv --summary runtb/summary.json
