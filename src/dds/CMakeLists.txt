@@ -34,6 +34,11 @@ add_library(ssrbias_dds
   entities.cpp
   mapping.cpp
   service.cpp
+  service_process.cpp
+  corrected_output.cpp
+  status_publisher.cpp
+  overload_shedder.cpp
+  warm_start.cpp
   replay.cpp
   bridge.cpp
   log_bridge.cpp)

@@ -72,7 +72,7 @@ class SpdlogConsumer final : public flog::LogConsumer {
 
  private:
   std::mutex mutex_;
-  LogRateLimiter limiter_{10.0, 20};  // the service's own period (service.cpp RateLimiter)
+  LogRateLimiter limiter_{10.0, 20};  // the service's own period (service_impl.hpp)
 };
 
 }  // namespace
