@@ -1,0 +1,110 @@
+// ServiceStatus fill (status_publisher.hpp), without a participant: every
+// counter comes from the pipeline or the service side it belongs to, and the
+// end-of-stream estimates are the pipeline's.
+#include "ssrbias/dds/status_publisher.hpp"
+
+#include "ssrbias/dds/mapping.hpp"
+
+#include "../unit/test_scenario.hpp"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <string>
+
+namespace ssrbias::dds {
+namespace {
+
+class StatusFillTest : public ::testing::Test {
+ protected:
+  StatusFillTest() {
+    cfg_.pipeline = sc_.options;
+    for (std::size_t a = 0; a < sc_.aircraft.size(); ++a) pipeline_.aircraft().Intern(std::to_string(a));
+    std::size_t ti = 0;
+    for (const auto& pl : sc_.plots) {
+      while (ti < sc_.tracks.size() && sc_.tracks[ti].time_s <= pl.time_s) pipeline_.OnTrack(sc_.tracks[ti++]);
+      (void)pipeline_.Process(pl, nullptr);
+    }
+    Plot bad = sc_.plots.front();
+    bad.range_m = -1.0;  // one rejection, so the reasons are not all zero
+    (void)pipeline_.Process(bad, nullptr);
+    side_.stream = 0xabcd;
+    side_.last_seq = 11;
+    side_.stream_plots_out = 12;
+    side_.stream_gaps = 13;
+    side_.plots_out = 14;
+    side_.dropped_queue_full = 15;
+    side_.invalid_samples = 16;
+    side_.sequence_gaps = 17;
+    side_.replay_refused = 18;
+    side_.adsb_in = 19;
+    side_.adsb_invalid = 20;
+    side_.replay_mode = true;
+    side_.last_block_time = 123.5;
+  }
+
+  test::TestScenario sc_ = test::PaperLike(true, 51, 50.0);
+  io::ServiceConfig cfg_;
+  Pipeline pipeline_{sc_.options};
+  ServiceSide side_;
+};
+
+TEST_F(StatusFillTest, CountersComeFromThePipelineAndTheServiceSide) {
+  msg::ServiceStatus s;
+  StatusPublisher::FillCounters(side_, pipeline_, &s);
+  const Counters& n = pipeline_.counters();
+  ASSERT_GT(n.blocks, 0);
+  ASSERT_GT(n.plots_rejected(), 0);
+  EXPECT_EQ(s.stream(), 0xabcdu);
+  EXPECT_EQ(s.last_seq(), 11u);
+  EXPECT_EQ(s.stream_plots_out(), 12);
+  EXPECT_EQ(s.stream_gaps(), 13);
+  EXPECT_EQ(s.plots_out(), 14);
+  EXPECT_EQ(s.dropped_queue_full(), 15);
+  EXPECT_EQ(s.invalid_samples(), 16);
+  EXPECT_EQ(s.replay_refused(), 18);
+  EXPECT_EQ(s.adsb_in(), 19);
+  EXPECT_EQ(s.adsb_invalid(), 20);
+  EXPECT_TRUE(s.replay_mode());
+  EXPECT_EQ(s.plots_in(), n.plots_in);
+  EXPECT_EQ(s.plots_accepted(), n.plots_accepted);
+  EXPECT_EQ(s.plots_rejected(), n.plots_rejected());
+  EXPECT_EQ(s.tracks_in(), n.tracks_in);
+  EXPECT_EQ(s.pairs(), n.pairs);
+  EXPECT_EQ(s.pairs_gated(), n.pairs_gated);
+  EXPECT_EQ(s.blocks(), n.blocks);
+  EXPECT_EQ(s.plots_shed(), n.plots_shed);
+  EXPECT_EQ(std::vector<std::int64_t>(s.rejected().begin(), s.rejected().end()),
+            std::vector<std::int64_t>(n.rejected.begin(), n.rejected.end()));
+  EXPECT_EQ(s.radar_consistency().size(), 2u);
+  EXPECT_FALSE(s.end_of_stream());
+  EXPECT_TRUE(s.radars().empty());  // the estimates only at the end of a stream
+}
+
+TEST_F(StatusFillTest, TheFinalStatusCarriesThePipelinesEstimates) {
+  std::atomic<bool> stopping{false};
+  LogRateLimiter limiter;
+  CheckedWriter writer(&stopping, &limiter);
+  StatusPublisher publisher(cfg_, &writer);
+  msg::ServiceStatus s;
+  publisher.FillEstimates(side_, pipeline_, &s);
+  ASSERT_EQ(s.radars().size(), 2u);
+  for (RadarIndex r = 0; r < 2; ++r) {
+    std::int64_t block = -1;
+    const RadarEstimate back = FromMsg(s.radars()[static_cast<std::size_t>(r)], &block);
+    EXPECT_EQ(back.bias.vec(), pipeline_.radar_estimate(r).bias.vec());
+    EXPECT_EQ(block, pipeline_.blocks_fired() - 1);
+    EXPECT_EQ(s.radars()[static_cast<std::size_t>(r)].time_s(), 123.5);
+    EXPECT_EQ(s.radars()[static_cast<std::size_t>(r)].radar(), sc_.options.network.radars[static_cast<std::size_t>(r)].id);
+  }
+  ASSERT_EQ(s.transponders().size(), pipeline_.aircraft().size());
+  for (std::size_t a = 0; a < s.transponders().size(); ++a) {
+    const TransponderEstimate t = pipeline_.transponder(static_cast<AircraftIndex>(a));
+    EXPECT_EQ(s.transponders()[a].aircraft(), std::to_string(a));
+    EXPECT_EQ(s.transponders()[a].bias_m(), t.bias_m);
+    EXPECT_EQ(s.transponders()[a].plots(), t.plots);
+  }
+}
+
+}  // namespace
+}  // namespace ssrbias::dds
