@@ -109,7 +109,9 @@ void Service::Impl::LogDrops() {
     const std::string topic =
         lane < radars.size() ? PlotsTopic(cfg.dds, radars[lane].id) : std::string("tracks and control");
     std::int64_t suppressed = 0;
-    if (!limiter.Allow("input queue full", topic, Clock::now(), &suppressed)) continue;
+    // The topic as the category: the limiter reads digits in a message as one
+    // number, and radar ids often differ only in them.
+    if (!limiter.Allow(topic, "input queue full", Clock::now(), &suppressed)) continue;
     lane_dropped_logged[lane] = dropped;
     spdlog::warn("input queue of {} full ({} samples): {} sample(s) dropped so far ({} similar suppressed)", topic,
                  queue.capacity(), dropped, suppressed);
