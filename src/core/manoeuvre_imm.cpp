@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace ssrbias {
 
@@ -26,8 +27,8 @@ constexpr double kInitAccSigma = 2.0;    // m/s²
 // laid out as x = [p(2); v(2); a(2)]. Backwards (dt < 0) the mean runs back,
 // the noise is that of |dt| (conservative).
 //
-// Per plot (issue 12) F is never built and F·P·Fᵀ never multiplied as 6×6
-// matrices (432 multiply-adds a mode, three modes, at every update and every
+// Per plot F is never built and F·P·Fᵀ never multiplied as 6×6 matrices
+// (432 multiply-adds a mode, three modes, at every update and every
 // prediction): each entry is the sum Eigen's products formed for
 // `F * P * F.transpose() + Q`, in the order they summed it, with the terms
 // that are products with F's exact zeros left out and its ones not
@@ -38,9 +39,29 @@ constexpr double kInitAccSigma = 2.0;    // m/s²
 // T(r,5)·dt²/2). tests/unit/manoeuvre_imm_test.cpp keeps the generic
 // products and checks the two agree bit for bit. A prediction needs only
 // its 2×2 block.
+//
+// F acts alike on the two axes, and the state interleaves them (x, y of each
+// of p, v, a), so in Eigen's column-major storage every such sum is formed
+// for two adjacent rows at once: the arithmetic below works on row pairs
+// (Lanes: two doubles, one SSE2/NEON register), each lane the very
+// operations, in the very order, of the scalar sum — the same bits, half the
+// instructions. The mixing and the covariance update are done the same way.
 namespace {
 using Vec6d = ManoeuvreImm::Vec6d;
 using Mat6d = ManoeuvreImm::Mat6d;
+
+// Two doubles, lane-wise IEEE arithmetic (GCC/Clang vector extension).
+using Lanes = double __attribute__((vector_size(16)));
+inline Lanes LoadLanes(const double* p) {
+  Lanes v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+inline void StoreLanes(double* p, Lanes v) { std::memcpy(p, &v, sizeof v); }
+inline Lanes Splat(double a) { return Lanes{a, a}; }
+// Rows 2k, 2k+1 of column c of a 6×6 (column-major) matrix.
+inline const double* At(const Mat6d& M, int k, int c) { return M.data() + 6 * c + 2 * k; }
+inline double* At(Mat6d& M, int k, int c) { return M.data() + 6 * c + 2 * k; }
 
 // The mode's noise entries: Q's six distinct values (each on a 2×2 identity).
 struct Noise {
@@ -53,21 +74,12 @@ Noise NoiseOf(int mode, double dt) {
   return {q * d5 / 20, q * d4 / 8, q * d3 / 6, q * d3 / 3, q * d2 / 2, q * d};
 }
 
-bool ExactlySymmetric(const Mat6d& P) {
-  for (int c = 0; c < 6; ++c)
-    for (int r = c + 1; r < 6; ++r)
-      if (!(P(r, c) == P(c, r))) return false;
-  return true;
-}
-
-// T = F·P, row r of the result (the rows F mixes), column c.
-inline double FRow(const Mat6d& P, int r, int c, double dt, double h) {
-  switch (r) {
-    case 0: return (P(0, c) + dt * P(2, c)) + h * P(4, c);
-    case 1: return (P(1, c) + dt * P(3, c)) + h * P(5, c);
-    case 2: return P(2, c) + dt * P(4, c);
-    case 3: return P(3, c) + dt * P(5, c);
-    default: return P(r, c);
+// T = F·P: block row k (rows 2k, 2k+1) of column c.
+inline Lanes FRows(const Mat6d& P, int k, int c, Lanes dt, Lanes h) {
+  switch (k) {
+    case 0: return (LoadLanes(At(P, 0, c)) + dt * LoadLanes(At(P, 1, c))) + h * LoadLanes(At(P, 2, c));
+    case 1: return LoadLanes(At(P, 1, c)) + dt * LoadLanes(At(P, 2, c));
+    default: return LoadLanes(At(P, 2, c));
   }
 }
 
@@ -86,18 +98,18 @@ inline Vec6d PredictMean(const Vec6d& x, double dt) {
 
 // F·P·Fᵀ + Q, whole.
 inline void PredictCovariance(const Mat6d& P, double dt, const Noise& q, Mat6d* out) {
-  const double h = 0.5 * dt * dt;
-  Mat6d T;
+  const Lanes vdt = Splat(dt), vh = Splat(0.5 * dt * dt);
+  Lanes T[6][3];  // T[c][k]: rows 2k, 2k+1 of column c of F·P
   for (int c = 0; c < 6; ++c)
-    for (int r = 0; r < 6; ++r) T(r, c) = FRow(P, r, c, dt, h);
+    for (int k = 0; k < 3; ++k) T[c][k] = FRows(P, k, c, vdt, vh);
   Mat6d& A = *out;
-  for (int r = 0; r < 6; ++r) {
-    A(r, 0) = (T(r, 0) + T(r, 2) * dt) + T(r, 4) * h;
-    A(r, 1) = T(r, 1) + (T(r, 3) * dt + T(r, 5) * h);  // (sic: Eigen's order for this column, see above)
-    A(r, 2) = T(r, 2) + T(r, 4) * dt;
-    A(r, 3) = T(r, 3) + T(r, 5) * dt;
-    A(r, 4) = T(r, 4);
-    A(r, 5) = T(r, 5);
+  for (int k = 0; k < 3; ++k) {
+    StoreLanes(At(A, k, 0), (T[0][k] + T[2][k] * vdt) + T[4][k] * vh);
+    StoreLanes(At(A, k, 1), T[1][k] + (T[3][k] * vdt + T[5][k] * vh));  // (sic: Eigen's order for this column, see above)
+    StoreLanes(At(A, k, 2), T[2][k] + T[4][k] * vdt);
+    StoreLanes(At(A, k, 3), T[3][k] + T[5][k] * vdt);
+    StoreLanes(At(A, k, 4), T[4][k]);
+    StoreLanes(At(A, k, 5), T[5][k]);
   }
   for (int k = 0; k < 2; ++k) {
     A(k, k) += q.pp;
@@ -114,22 +126,22 @@ inline void PredictCovariance(const Mat6d& P, double dt, const Noise& q, Mat6d* 
 
 // The 2×2 block of F·P·Fᵀ + Q at (b, b): b = 0 position, b = 2 velocity.
 inline Mat2 PredictBlock(const Mat6d& P, double dt, int b, double q_diag) {
-  const double h = 0.5 * dt * dt;
-  double T[2][6];
-  for (int r = 0; r < 2; ++r)
-    for (int c = 0; c < 6; ++c) T[r][c] = FRow(P, b + r, c, dt, h);
-  Mat2 A;
-  for (int r = 0; r < 2; ++r) {
-    if (b == 0) {
-      A(r, 0) = (T[r][0] + T[r][2] * dt) + T[r][4] * h;
-      A(r, 1) = T[r][1] + (T[r][3] * dt + T[r][5] * h);
-    } else {
-      A(r, 0) = T[r][2] + T[r][4] * dt;
-      A(r, 1) = T[r][3] + T[r][5] * dt;
-    }
+  const Lanes vdt = Splat(dt), vh = Splat(0.5 * dt * dt);
+  const int k = b / 2;
+  Lanes c0, c1;  // the block's two columns
+  if (b == 0) {
+    Lanes T[6];
+    for (int c = 0; c < 6; ++c) T[c] = FRows(P, k, c, vdt, vh);
+    c0 = (T[0] + T[2] * vdt) + T[4] * vh;
+    c1 = T[1] + (T[3] * vdt + T[5] * vh);
+  } else {
+    Lanes T[6];
+    for (int c = 2; c < 6; ++c) T[c] = FRows(P, k, c, vdt, vh);
+    c0 = T[2] + T[4] * vdt;
+    c1 = T[3] + T[5] * vdt;
   }
-  A(0, 0) += q_diag;
-  A(1, 1) += q_diag;
+  Mat2 A;
+  A << c0[0] + q_diag, c1[0], c0[1], c1[1] + q_diag;
   return A;
 }
 }  // namespace
@@ -168,26 +180,25 @@ void ManoeuvreImm::Update(TimeS t, const Vec2& z, const Mat2& R) {
   }
   std::array<Vec6d, kModes> x0;
   std::array<Mat6d, kModes> P0;
-  const bool symmetric = ExactlySymmetric(P_[0]) && ExactlySymmetric(P_[1]) && ExactlySymmetric(P_[2]);
   for (int j = 0; j < kModes; ++j) {
     x0[j].setZero();
     for (int i = 0; i < kModes; ++i) x0[j] += w[j][i] * x_[i];
     // P0_j = Σ_i μ_i|j (P_i + d dᵀ), entry by entry as the matrix
-    // expression sums it. When every P_i is exactly symmetric (each update
-    // leaves ½(P + Pᵀ); a seed's R may differ from its transpose in the last
-    // bit) the lower triangle, mirrored.
+    // expression sums it, two rows at a time. (Every entry is formed: with
+    // P_i exactly symmetric, as each update leaves it, the upper triangle
+    // comes out equal to the lower's mirror, products commuting; a seed's R
+    // may differ from its transpose in the last bit.)
     Mat6d& M = P0[j];
     M.setZero();
     for (int i = 0; i < kModes; ++i) {
       const Vec6d d = x_[i] - x0[j];
-      const double wi = w[j][i];
+      const Lanes wi = Splat(w[j][i]);
       const Mat6d& Pi = P_[i];
-      for (int col = 0; col < 6; ++col)
-        for (int r = symmetric ? col : 0; r < 6; ++r) M(r, col) += wi * (Pi(r, col) + d(r) * d(col));
-    }
-    if (symmetric) {
-      for (int col = 0; col < 6; ++col)
-        for (int r = col + 1; r < 6; ++r) M(col, r) = M(r, col);
+      const Lanes dr[3] = {LoadLanes(d.data()), LoadLanes(d.data() + 2), LoadLanes(d.data() + 4)};
+      for (int col = 0; col < 6; ++col) {
+        const Lanes dc = Splat(d(col));
+        for (int k = 0; k < 3; ++k) StoreLanes(At(M, k, col), LoadLanes(At(M, k, col)) + wi * (LoadLanes(At(Pi, k, col)) + dr[k] * dc));
+      }
     }
   }
   // (2) mode-matched filters, likelihoods Λ_j = N(ν_j; 0, S_j).
@@ -202,10 +213,20 @@ void ManoeuvreImm::Update(TimeS t, const Vec2& z, const Mat2& R) {
     const Mat2 Si = S.inverse();
     const Eigen::Matrix<double, 6, 2> K = P.block<6, 2>(0, 0) * Si;
     x += K * nu;
-    P -= K * P.block<2, 6>(0, 0);
-    P = 0.5 * (P + P.transpose()).eval();
+    // P − K·P(0:2, :) as Eigen's lazy product sums it (K(:,0)·P(0,c) +
+    // K(:,1)·P(1,c)), two rows at a time; then ½(P + Pᵀ), its lower
+    // triangle mirrored (the sum commutes).
+    Mat6d& U = P;
+    const Lanes K0[3] = {LoadLanes(K.data()), LoadLanes(K.data() + 2), LoadLanes(K.data() + 4)};
+    const Lanes K1[3] = {LoadLanes(K.data() + 6), LoadLanes(K.data() + 8), LoadLanes(K.data() + 10)};
+    for (int col = 0; col < 6; ++col) {
+      const Lanes b0 = Splat(P(0, col)), b1 = Splat(P(1, col));  // read before rows 0, 1 of this column change
+      for (int k = 0; k < 3; ++k) StoreLanes(At(U, k, col), LoadLanes(At(U, k, col)) - (K0[k] * b0 + K1[k] * b1));
+    }
+    Mat6d& Pj = P_[j];
+    for (int col = 0; col < 6; ++col)
+      for (int r = col; r < 6; ++r) Pj(r, col) = Pj(col, r) = 0.5 * (U(r, col) + U(col, r));
     x_[j] = x;
-    P_[j] = P;
     const double d2 = nu.dot(Si * nu);
     const double det = S.determinant();
     lik[j] = det > 0.0 ? std::exp(-0.5 * std::min(d2, 700.0)) / (2.0 * kPi * std::sqrt(det)) : 0.0;
