@@ -102,25 +102,19 @@ inline void PredictCovariance(const Mat6d& P, double dt, const Noise& q, Mat6d* 
   Lanes T[6][3];  // T[c][k]: rows 2k, 2k+1 of column c of F·P
   for (int c = 0; c < 6; ++c)
     for (int k = 0; k < 3; ++k) T[c][k] = FRows(P, k, c, vdt, vh);
+  // Q's entry of block (k, c/2) on lane c % 2 of column c (the other lane
+  // gets + 0, exact).
+  const double qb[3][3] = {{q.pp, q.pv, q.pa}, {q.pv, q.vv, q.va}, {q.pa, q.va, q.aa}};
   Mat6d& A = *out;
   for (int k = 0; k < 3; ++k) {
-    StoreLanes(At(A, k, 0), (T[0][k] + T[2][k] * vdt) + T[4][k] * vh);
-    StoreLanes(At(A, k, 1), T[1][k] + (T[3][k] * vdt + T[5][k] * vh));  // (sic: Eigen's order for this column, see above)
-    StoreLanes(At(A, k, 2), T[2][k] + T[4][k] * vdt);
-    StoreLanes(At(A, k, 3), T[3][k] + T[5][k] * vdt);
-    StoreLanes(At(A, k, 4), T[4][k]);
-    StoreLanes(At(A, k, 5), T[5][k]);
-  }
-  for (int k = 0; k < 2; ++k) {
-    A(k, k) += q.pp;
-    A(k, 2 + k) += q.pv;
-    A(2 + k, k) += q.pv;
-    A(k, 4 + k) += q.pa;
-    A(4 + k, k) += q.pa;
-    A(2 + k, 2 + k) += q.vv;
-    A(2 + k, 4 + k) += q.va;
-    A(4 + k, 2 + k) += q.va;
-    A(4 + k, 4 + k) += q.aa;
+    const Lanes q0 = {qb[k][0], 0.0}, q1 = {0.0, qb[k][0]}, q2 = {qb[k][1], 0.0}, q3 = {0.0, qb[k][1]},
+                q4 = {qb[k][2], 0.0}, q5 = {0.0, qb[k][2]};
+    StoreLanes(At(A, k, 0), ((T[0][k] + T[2][k] * vdt) + T[4][k] * vh) + q0);
+    StoreLanes(At(A, k, 1), (T[1][k] + (T[3][k] * vdt + T[5][k] * vh)) + q1);  // (sic: Eigen's order, see above)
+    StoreLanes(At(A, k, 2), (T[2][k] + T[4][k] * vdt) + q2);
+    StoreLanes(At(A, k, 3), (T[3][k] + T[5][k] * vdt) + q3);
+    StoreLanes(At(A, k, 4), T[4][k] + q4);
+    StoreLanes(At(A, k, 5), T[5][k] + q5);
   }
 }
 
@@ -179,25 +173,33 @@ void ManoeuvreImm::Update(TimeS t, const Vec2& z, const Mat2& R) {
     for (int i = 0; i < kModes; ++i) w[j][i] = c[j] > 0.0 ? (i == j ? stay : move) * mu_[i] / c[j] : 0.0;
   }
   std::array<Vec6d, kModes> x0;
-  std::array<Mat6d, kModes> P0;
   for (int j = 0; j < kModes; ++j) {
     x0[j].setZero();
     for (int i = 0; i < kModes; ++i) x0[j] += w[j][i] * x_[i];
-    // P0_j = Σ_i μ_i|j (P_i + d dᵀ), entry by entry as the matrix
-    // expression sums it, two rows at a time. (Every entry is formed: with
-    // P_i exactly symmetric, as each update leaves it, the upper triangle
-    // comes out equal to the lower's mirror, products commuting; a seed's R
-    // may differ from its transpose in the last bit.)
-    Mat6d& M = P0[j];
-    M.setZero();
+  }
+  // P0_j = Σ_i μ_i|j (P_i + d dᵀ), d = x_i − x0_j, entry by entry as the
+  // matrix expression sums it (from 0, i = 0, 1, 2), two rows at a time,
+  // each P_i's rows loaded once for the three j. (Every entry is formed:
+  // with P_i exactly symmetric, as each update leaves it, the upper triangle
+  // comes out equal to the lower's mirror, products commuting; a seed's R
+  // may differ from its transpose in the last bit.)
+  std::array<Mat6d, kModes> P0;
+  std::array<std::array<Vec6d, kModes>, kModes> d;  // d[j][i]
+  Lanes wl[kModes][kModes];
+  for (int j = 0; j < kModes; ++j)
     for (int i = 0; i < kModes; ++i) {
-      const Vec6d d = x_[i] - x0[j];
-      const Lanes wi = Splat(w[j][i]);
-      const Mat6d& Pi = P_[i];
-      const Lanes dr[3] = {LoadLanes(d.data()), LoadLanes(d.data() + 2), LoadLanes(d.data() + 4)};
-      for (int col = 0; col < 6; ++col) {
-        const Lanes dc = Splat(d(col));
-        for (int k = 0; k < 3; ++k) StoreLanes(At(M, k, col), LoadLanes(At(M, k, col)) + wi * (LoadLanes(At(Pi, k, col)) + dr[k] * dc));
+      d[j][i] = x_[i] - x0[j];
+      wl[j][i] = Splat(w[j][i]);
+    }
+  for (int col = 0; col < 6; ++col) {
+    for (int k = 0; k < 3; ++k) {
+      const Lanes Pk[kModes] = {LoadLanes(At(P_[0], k, col)), LoadLanes(At(P_[1], k, col)),
+                                LoadLanes(At(P_[2], k, col))};
+      for (int j = 0; j < kModes; ++j) {
+        Lanes acc = Splat(0.0);
+        for (int i = 0; i < kModes; ++i)
+          acc = acc + wl[j][i] * (Pk[i] + LoadLanes(d[j][i].data() + 2 * k) * Splat(d[j][i](col)));
+        StoreLanes(At(P0[j], k, col), acc);
       }
     }
   }
@@ -214,8 +216,8 @@ void ManoeuvreImm::Update(TimeS t, const Vec2& z, const Mat2& R) {
     const Eigen::Matrix<double, 6, 2> K = P.block<6, 2>(0, 0) * Si;
     x += K * nu;
     // P − K·P(0:2, :) as Eigen's lazy product sums it (K(:,0)·P(0,c) +
-    // K(:,1)·P(1,c)), two rows at a time; then ½(P + Pᵀ), its lower
-    // triangle mirrored (the sum commutes).
+    // K(:,1)·P(1,c)), two rows at a time; then ½(P + Pᵀ), row pairs plus
+    // the matching pairs of the transpose (exactly symmetric: the sum commutes).
     Mat6d& U = P;
     const Lanes K0[3] = {LoadLanes(K.data()), LoadLanes(K.data() + 2), LoadLanes(K.data() + 4)};
     const Lanes K1[3] = {LoadLanes(K.data() + 6), LoadLanes(K.data() + 8), LoadLanes(K.data() + 10)};
@@ -223,9 +225,10 @@ void ManoeuvreImm::Update(TimeS t, const Vec2& z, const Mat2& R) {
       const Lanes b0 = Splat(P(0, col)), b1 = Splat(P(1, col));  // read before rows 0, 1 of this column change
       for (int k = 0; k < 3; ++k) StoreLanes(At(U, k, col), LoadLanes(At(U, k, col)) - (K0[k] * b0 + K1[k] * b1));
     }
-    Mat6d& Pj = P_[j];
+    const Lanes half = Splat(0.5);
     for (int col = 0; col < 6; ++col)
-      for (int r = col; r < 6; ++r) Pj(r, col) = Pj(col, r) = 0.5 * (U(r, col) + U(col, r));
+      for (int k = 0; k < 3; ++k)
+        StoreLanes(At(P_[j], k, col), half * (LoadLanes(At(U, k, col)) + Lanes{U(col, 2 * k), U(col, 2 * k + 1)}));
     x_[j] = x;
     const double d2 = nu.dot(Si * nu);
     const double det = S.determinant();
