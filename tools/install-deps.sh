@@ -15,4 +15,5 @@ $SUDO apt-get install -y -q --no-install-recommends \
   libssl-dev openssl \
   python3 python3-matplotlib python3-numpy \
   tshark \
+  valgrind \
   clang libclang-rt-14-dev

@@ -33,3 +33,25 @@ if(TARGET ssrbias_io)
   target_link_libraries(replay_bench PRIVATE ssrbias_io ssrbias_core benchmark::benchmark)
   target_compile_options(replay_bench PRIVATE ${SSRBIAS_WARNINGS})
 endif()
+
+# The per-plot paths the instruction budget counts (tools/perf_budget.py):
+# the core pipeline with and without tracks and, with the DDS layer, the
+# daemon's batch path without a participant.
+if(TARGET ssrbias_io)
+  add_executable(perf_probe perf_probe.cpp)
+  target_link_libraries(perf_probe PRIVATE ssrbias_io ssrbias_core)
+  target_compile_options(perf_probe PRIVATE ${SSRBIAS_WARNINGS})
+  if(TARGET ssrbias_dds)
+    target_link_libraries(perf_probe PRIVATE ssrbias_dds)
+    target_compile_definitions(perf_probe PRIVATE SSRBIAS_PERF_PROBE_DDS)
+  endif()
+endif()
+
+# The instruction budget (tools/perf_budget.py, tools/perf_budget.txt): the
+# per-plot paths' instructions per plot, counted by callgrind on small files,
+# fail when more than 10% over budget. Deterministic counts, no timing.
+if(TARGET perf_probe AND TARGET ssrbias-replay AND TARGET ssrbias-sim)
+  add_test(NAME perf.instruction_budget
+           COMMAND ${SSRBIAS_PYTHON} ${PROJECT_SOURCE_DIR}/tools/perf_budget.py --build ${CMAKE_BINARY_DIR})
+  set_tests_properties(perf.instruction_budget PROPERTIES TIMEOUT 900 LABELS perf)
+endif()
