@@ -6,8 +6,8 @@
 //                                    DIR/tracks.csv's states in time order,
 //                                    as the offline replay merges them);
 //   perf_probe batch DIR             the daemon's batch path without a DDS
-//                                    participant: a PlotBatch sample per 256
-//                                    plots of a radar CDR-decoded (the
+//                                    participant: a radar's PlotBatch samples
+//                                    (256 plots or 0.5 s) CDR-decoded (the
 //                                    listener's take), FromMsg, Process, ToMsg
 //                                    into the pending CorrectedPlotBatch, CDR
 //                                    of each full batch (as ssrbiasd's loop and
@@ -87,7 +87,11 @@ struct Batch {  // SerializedPayload_t owns raw memory: not copied, so held by p
   eprosima::fastrtps::rtps::SerializedPayload_t payload;
 };
 
-// The front-end's batches: per radar, 256 plots (or what is left), CDR.
+// The front-end's batches, CDR: per radar, 256 plots, or fewer once the data
+// time is kBatchSpanS past the batch's first plot (ssrbias-replay --dds's
+// default span at --speed F > 0), so each radar's plots come in bursts, as
+// a live daemon sees them.
+constexpr double kBatchSpanS = 0.5;
 std::vector<std::unique_ptr<Batch>> WireBatches(const Input& in, const io::ServiceConfig& config) {
   const auto& radars = config.pipeline.network.radars;
   msg::PlotBatchPubSubType type;
@@ -99,9 +103,13 @@ std::vector<std::unique_ptr<Batch>> WireBatches(const Input& in, const io::Servi
     if (!type.serialize(&pending[r], &out.back()->payload)) throw std::runtime_error("PlotBatch serialize");
     pending[r].plots().clear();
   };
+  std::vector<double> first(radars.size(), 0.0);
   msg::Plot m;
   for (std::size_t i = 0; i < in.plots.size(); ++i) {
     const Plot& p = in.plots[i];
+    for (std::size_t r = 0; r < radars.size(); ++r)
+      if (!pending[r].plots().empty() && p.time_s - first[r] > kBatchSpanS) flush(r);
+    if (pending[p.radar].plots().empty()) first[p.radar] = p.time_s;
     if (dds::ToMsg(p, radars[p.radar].id, in.identity[i], &m) != dds::EdgeError::kNone)
       throw std::runtime_error("plot to wire");
     pending[p.radar].plots().push_back(m);
