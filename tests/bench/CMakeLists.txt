@@ -49,8 +49,12 @@ endif()
 
 # The instruction budget (tools/perf_budget.py, tools/perf_budget.txt): the
 # per-plot paths' instructions per plot, counted by callgrind on small files,
-# fail when more than 10% over budget. Deterministic counts, no timing.
-if(TARGET perf_probe AND TARGET ssrbias-replay AND TARGET ssrbias-sim)
+# fail when more than 10% over budget. Deterministic counts, no timing. The
+# budget is that of the Release build with GCC (the default build): a Debug,
+# sanitizer or fuzzing build, or another compiler, counts other instructions
+# and does not register it.
+if(TARGET perf_probe AND TARGET ssrbias-replay AND TARGET ssrbias-sim AND CMAKE_BUILD_TYPE STREQUAL "Release"
+   AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT SSRBIAS_SANITIZE AND NOT SSRBIAS_FUZZ)
   add_test(NAME perf.instruction_budget
            COMMAND ${SSRBIAS_PYTHON} ${PROJECT_SOURCE_DIR}/tools/perf_budget.py --build ${CMAKE_BINARY_DIR})
   set_tests_properties(perf.instruction_budget PROPERTIES TIMEOUT 900 LABELS perf)
