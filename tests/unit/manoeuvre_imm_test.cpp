@@ -3,7 +3,9 @@
 // verbatim as the reference, and the two must agree bit for bit — state,
 // mode probabilities, NIS, Predict and MeanVelocity — over long random
 // sequences of plots (irregular intervals, manoeuvres, full 2×2 noise,
-// predictions backwards and forwards). The structure only leaves out the
+// predictions backwards and forwards), and from seeds whose covariances are
+// or are not exactly symmetric. The implementation forms its sums two rows at
+// a time (two-lane vectors), each lane the scalar sum in the same order. The structure only leaves out the
 // terms of F·P·Fᵀ that are products with F's exact zeros and ones, so each
 // remaining sum has Eigen's order (k = 0…5 of the lazy product).
 #include "ssrbias/core/manoeuvre_imm.hpp"
@@ -194,6 +196,31 @@ void ExpectSame(const M& a, const M& b, const char* what, int step) {
         << " (difference " << a.data()[k] - b.data()[k] << ")";
 }
 
+// The two filters' whole state (as checkpointed) bit for bit.
+void ExpectSameState(const ManoeuvreImm& fast, const ReferenceImm& ref, int step) {
+  std::vector<double> a, b;
+  StateOut oa(&a), ob(&b);
+  fast.Save(&oa);
+  ref.Save(&ob);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i)
+    ASSERT_TRUE(SameBits(a[i], b[i])) << "state value " << i << " at step " << step << ": " << a[i] << " vs " << b[i];
+}
+
+// Predict and MeanVelocity at t, bit for bit.
+void ExpectSamePredictions(const ManoeuvreImm& fast, const ReferenceImm& ref, double t, int step) {
+  Vec2 pf, pr, vf, vr;
+  Mat2 cf, cr, wf, wr;
+  fast.Predict(t, &pf, &cf);
+  ref.Predict(t, &pr, &cr);
+  ExpectSame(pf, pr, "Predict position", step);
+  ExpectSame(cf, cr, "Predict covariance", step);
+  fast.MeanVelocity(t, &vf, &wf);
+  ref.MeanVelocity(t, &vr, &wr);
+  ExpectSame(vf, vr, "MeanVelocity", step);
+  ExpectSame(wf, wr, "MeanVelocity covariance", step);
+}
+
 // One aircraft seen by radars at (0,0) and (120 km, −40 km): straight legs,
 // turns at 1.5–3°/s and accelerations, irregular plot times (two radars'
 // scans interleaved, some missing), full 2×2 noise along and across the line
@@ -227,25 +254,9 @@ void RunSequence(std::uint64_t seed, int plots) {
     const double tz = u01(rng) < 0.03 ? t - 2.0 : t;
     fast.Update(tz, z, R);
     ref.Update(tz, z, R);
-    std::vector<double> a, b;
-    StateOut oa(&a), ob(&b);
-    fast.Save(&oa);
-    ref.Save(&ob);
-    ASSERT_EQ(a.size(), b.size());
-    for (std::size_t i = 0; i < a.size(); ++i)
-      ASSERT_TRUE(SameBits(a[i], b[i])) << "state value " << i << " at step " << k << ": " << a[i] << " vs " << b[i];
-    for (const double ahead : {-7.5, -0.3, 0.0, 0.4, 2.2, 6.0, 31.0}) {
-      Vec2 pf, pr, vf, vr;
-      Mat2 cf, cr, wf, wr;
-      fast.Predict(t + ahead, &pf, &cf);
-      ref.Predict(t + ahead, &pr, &cr);
-      ExpectSame(pf, pr, "Predict position", k);
-      ExpectSame(cf, cr, "Predict covariance", k);
-      fast.MeanVelocity(t + ahead, &vf, &wf);
-      ref.MeanVelocity(t + ahead, &vr, &wr);
-      ExpectSame(vf, vr, "MeanVelocity", k);
-      ExpectSame(wf, wr, "MeanVelocity covariance", k);
-    }
+    ExpectSameState(fast, ref, k);
+    for (const double ahead : {-7.5, -0.3, 0.0, 0.4, 2.2, 6.0, 31.0}) ExpectSamePredictions(fast, ref, t + ahead, k);
+    if (::testing::Test::HasFatalFailure()) return;  // the first difference says it
   }
 }
 
@@ -274,6 +285,30 @@ TEST(ManoeuvreImm, StructuredArithmeticFromSeedIsBitIdentical) {
     ref.Predict(100.0 + 4.0 * k + 1.7, &pr, &cr);
     ExpectSame(pf, pr, "Predict position", k);
     ExpectSame(cf, cr, "Predict covariance", k);
+  }
+}
+
+// A seed whose covariances are not exactly symmetric (a plot noise R formed
+// from a rotation may differ from its transpose in the last bit): the mixing
+// forms every entry of every mode's P0, as the reference's matrix
+// expression does, and the first update leaves P exactly symmetric.
+TEST(ManoeuvreImm, StructuredArithmeticFromAsymmetricSeedIsBitIdentical) {
+  ManoeuvreImm fast;
+  ReferenceImm ref;
+  Mat2 var_p, var_v;
+  var_p << 2500.0, 300.0, std::nextafter(300.0, 1e9), 1600.0;
+  var_v << 40.0, -3.0, std::nextafter(-3.0, -1e9), 55.0;
+  fast.Seed(100.0, Vec2(1000.0, -2000.0), Vec2(150.0, 80.0), var_p, var_v, 5);
+  ref.Seed(100.0, Vec2(1000.0, -2000.0), Vec2(150.0, 80.0), var_p, var_v, 5);
+  Mat2 R;
+  R << 900.0, 120.0, std::nextafter(120.0, 1e9), 4000.0;
+  for (int k = 1; k <= 30; ++k) {
+    const Vec2 z(1000.0 + 150.0 * 3.0 * k + 25.0 * std::cos(k), -2000.0 + 80.0 * 3.0 * k + 15.0 * std::sin(k));
+    fast.Update(100.0 + 3.0 * k, z, R);
+    ref.Update(100.0 + 3.0 * k, z, R);
+    ExpectSameState(fast, ref, k);
+    ExpectSamePredictions(fast, ref, 100.0 + 3.0 * k + 2.1, k);
+    if (::testing::Test::HasFatalFailure()) return;
   }
 }
 
