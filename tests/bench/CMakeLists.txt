@@ -33,3 +33,29 @@ if(TARGET ssrbias_io)
   target_link_libraries(replay_bench PRIVATE ssrbias_io ssrbias_core benchmark::benchmark)
   target_compile_options(replay_bench PRIVATE ${SSRBIAS_WARNINGS})
 endif()
+
+# The per-plot paths the instruction budget counts (tools/perf_budget.py):
+# the core pipeline with and without tracks and, with the DDS layer, the
+# daemon's batch path without a participant.
+if(TARGET ssrbias_io)
+  add_executable(perf_probe perf_probe.cpp)
+  target_link_libraries(perf_probe PRIVATE ssrbias_io ssrbias_core)
+  target_compile_options(perf_probe PRIVATE ${SSRBIAS_WARNINGS})
+  if(TARGET ssrbias_dds)
+    target_link_libraries(perf_probe PRIVATE ssrbias_dds)
+    target_compile_definitions(perf_probe PRIVATE SSRBIAS_PERF_PROBE_DDS)
+  endif()
+endif()
+
+# The instruction budget (tools/perf_budget.py, tools/perf_budget.txt): the
+# per-plot paths' instructions per plot, counted by callgrind on small files,
+# fail when more than 10% over budget. Deterministic counts, no timing. The
+# budget is that of the Release build with GCC (the default build): a Debug,
+# sanitizer or fuzzing build, or another compiler, counts other instructions
+# and does not register it.
+if(TARGET perf_probe AND TARGET ssrbias-replay AND TARGET ssrbias-sim AND CMAKE_BUILD_TYPE STREQUAL "Release"
+   AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT SSRBIAS_SANITIZE AND NOT SSRBIAS_FUZZ)
+  add_test(NAME perf.instruction_budget
+           COMMAND ${SSRBIAS_PYTHON} ${PROJECT_SOURCE_DIR}/tools/perf_budget.py --build ${CMAKE_BINARY_DIR})
+  set_tests_properties(perf.instruction_budget PROPERTIES TIMEOUT 900 LABELS perf)
+endif()
