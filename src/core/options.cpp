@@ -2,8 +2,11 @@
 // configuration key), the value and the rule (ceres-solver style).
 #include "ssrbias/core/options.hpp"
 
+#include "ssrbias/core/option_fields.hpp"
+
 #include "ssrbias/core/radar_set.hpp"
 
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <set>
@@ -107,45 +110,31 @@ bool InRange(std::string* err, const std::string& key, double v, const Range& ra
   return range.Contains(v) ? true : Fail(err, key, v, range.Rule().c_str());
 }
 
+// Every row of a field list (option_fields.hpp) against its range.
+template <class S, class T, std::size_t N>
+bool AllInRange(std::string* err, const std::string& prefix, const S& s, const std::array<fields::Field<S, T>, N>& rows) {
+  for (const fields::Field<S, T>& f : rows) {
+    const T v = s.*(f.member);
+    if (!f.range.Contains(static_cast<double>(v))) return Fail(err, prefix + f.key, v, f.range.Rule().c_str());
+  }
+  return true;
+}
+
+// An ASTERIX sac/sic: -1 (not configured) or in its range.
+bool SourceInRange(std::string* err, const std::string& prefix, const RadarSite& r, const fields::Integer<RadarSite>& f) {
+  const int v = r.*(f.member);
+  return v == -1 || f.range.Contains(v) ? true : Fail(err, prefix + f.key, v, f.range.Rule().c_str());
+}
+
 }  // namespace
 
 bool EstimationOptions::Validate(std::string* error) const {
   const std::string p = "estimation.";
-  if (!InRange(error, p + "block_period_s", block_period_s, limits::kBlockPeriodS)) return false;
-  if (scheme < 1 || scheme > 4) return Fail(error, p + "scheme", scheme, "must be 1, 2, 3 or 4 (paper §6)");
-  if (!InRange(error, p + "pair_max_gap_s", pair_max_gap_s, limits::kPairMaxGapS)) return false;
-  if (!InRange(error, p + "gate_chi2", gate_chi2, limits::kGateChi2)) return false;
-  if (min_pairs_per_block < 1) return Fail(error, p + "min_pairs_per_block", min_pairs_per_block, "must be >= 1");
-  if (!InRange(error, p + "max_condition_number", max_condition_number, limits::kMaxConditionNumber)) return false;
-  if (!InRange(error, p + "track_velocity_sigma_mps", track_velocity_sigma_mps, limits::kTrackVelocitySigmaMps)) return false;
-  if (!InRange(error, p + "manoeuvre_sigma_mps2", manoeuvre_sigma_mps2, limits::kManoeuvreSigmaMps2)) return false;
-  if (!InRange(error, p + "transponder_prior_sigma_m", transponder_prior_sigma_m, limits::kTransponderPriorSigmaM)) return false;
-  if (!InRange(error, p + "prior_sigma_range_bias_m", prior_sigma_range_bias_m, limits::kPriorSigmaRangeBiasM)) return false;
-  if (!InRange(error, p + "prior_sigma_range_gain", prior_sigma_range_gain, limits::kPriorSigmaRangeGain)) return false;
-  if (!InRange(error, p + "prior_sigma_azimuth_deg", prior_sigma_azimuth_deg, limits::kPriorSigmaAzimuthDeg)) return false;
-  if (!InRange(error, p + "process_noise_range_bias_m", process_noise_range_bias_m, limits::kNoiseRangeBiasM)) return false;
-  if (!InRange(error, p + "process_noise_range_gain", process_noise_range_gain, limits::kNoiseRangeGain)) return false;
-  if (!InRange(error, p + "process_noise_azimuth_deg", process_noise_azimuth_deg, limits::kNoiseAzimuthDeg)) return false;
-  if (!InRange(error, p + "ekf_plant_noise_range_bias_m", ekf_plant_noise_range_bias_m, limits::kNoiseRangeBiasM)) return false;
-  if (!InRange(error, p + "ekf_plant_noise_range_gain", ekf_plant_noise_range_gain, limits::kNoiseRangeGain)) return false;
-  if (!InRange(error, p + "ekf_plant_noise_azimuth_deg", ekf_plant_noise_azimuth_deg, limits::kNoiseAzimuthDeg)) return false;
-  if (!InRange(error, p + "aircraft_timeout_s", aircraft_timeout_s, limits::kAircraftTimeoutS)) return false;
-  if (bootstrap_iterations < 0 || bootstrap_iterations > 50)
-    return Fail(error, p + "bootstrap_iterations", bootstrap_iterations, "must be 0..50");
-  if (stale_after_blocks < 1) return Fail(error, p + "stale_after_blocks", stale_after_blocks, "must be >= 1");
-  if (!InRange(error, p + "clock_window_s", clock_window_s, limits::kClockWindowS)) return false;
-  if (!(late_tolerance_s >= 0.0 && late_tolerance_s <= clock_window_s))
+  if (!AllInRange(error, p, *this, fields::estimation::kReals) ||
+      !AllInRange(error, p, *this, fields::estimation::kIntegers))
+    return false;
+  if (late_tolerance_s > clock_window_s)
     return Fail(error, p + "late_tolerance_s", late_tolerance_s, "must be in [0, clock_window_s]");
-  if (!InRange(error, p + "fixed_transponder_range_gain_sigma", fixed_transponder_range_gain_sigma, limits::kFixedRangeGainSigma)) return false;
-  if (!InRange(error, p + "plot_check_chi2", plot_check_chi2, limits::kPlotCheckChi2)) return false;
-  if (!InRange(error, p + "plot_check_floor_m", plot_check_floor_m, limits::kPlotCheckFloorM)) return false;
-  if (!InRange(error, p + "identity_window_s", identity_window_s, limits::kIdentityWindowS)) return false;
-  if (!InRange(error, p + "huber_k", huber_k, limits::kHuberK)) return false;
-  if (!InRange(error, p + "jump_threshold", jump_threshold, limits::kJumpThreshold)) return false;
-  if (!InRange(error, p + "jump_inflation", jump_inflation, limits::kJumpInflation)) return false;
-  if (consistency_blocks < 1 || consistency_blocks > 1000)
-    return Fail(error, p + "consistency_blocks", consistency_blocks, "must be in [1, 1000]");
-  if (!InRange(error, p + "time_bias_prior_sigma_s", time_bias_prior_sigma_s, limits::kTimeBiasPriorSigmaS)) return false;
   if (time_bias && !UsesNetworkFilter())
     return Fail(error, p + "time_bias", "true",
                 "needs the network filter (scheme 4, coupling network or auto with estimator mse and pairs all)");
@@ -161,9 +150,12 @@ bool EstimationOptions::Validate(std::string* error) const {
 }
 
 bool TransponderOptions::Validate(std::string* error) const {
-  if (!InRange(error, "transponder.prior_sigma_m", prior_sigma_m, limits::kTransponderSigmaM)) return false;
-  if (!InRange(error, "transponder.apply_below_sigma_m", apply_below_sigma_m, limits::kApplyBelowSigmaM)) return false;
-  return true;
+  return AllInRange(error, "transponder.", *this, fields::transponder::kReals);
+}
+
+bool AdsbOptions::Validate(std::string* error) const {
+  return AllInRange(error, "adsb.", *this, fields::adsb::kReals) &&
+         AllInRange(error, "adsb.", *this, fields::adsb::kIntegers);
 }
 
 RadarIndex NetworkOptions::Find(const std::string& id) const {
@@ -182,14 +174,10 @@ bool NetworkOptions::Validate(std::string* error) const {
     const std::string k = "radars[" + std::to_string(i) + "].";
     if (r.id.empty()) return Fail(error, k + "id", "\"\"", "must not be empty");
     if (!ids.insert(r.id).second) return Fail(error, k + "id", r.id, "duplicate radar id");
-    if (!InRange(error, k + "position.x_m", r.x_m, limits::kPlaneCoordinateM)) return false;
-    if (!InRange(error, k + "position.y_m", r.y_m, limits::kPlaneCoordinateM)) return false;
-    if (!InRange(error, k + "sigma_range_m", r.sigma_range_m, limits::kSigmaRangeM)) return false;
+    if (!AllInRange(error, k + "position.", r, fields::radar::kPosition) || !AllInRange(error, k, r, fields::radar::kReals))
+      return false;
     if (!InRange(error, k + "sigma_azimuth_deg", r.sigma_azimuth_rad * kRadToDeg, limits::kSigmaAzimuthDeg)) return false;
-    if (!InRange(error, k + "max_range_m", r.max_range_m, limits::kMaxRangeM)) return false;
-    if (!InRange(error, k + "scan_period_s", r.scan_period_s, limits::kScanPeriodS)) return false;
-    if (r.sac < -1 || r.sac > 255) return Fail(error, k + "sac", r.sac, "must be 0..255");
-    if (r.sic < -1 || r.sic > 255) return Fail(error, k + "sic", r.sic, "must be 0..255");
+    if (!SourceInRange(error, k, r, fields::radar::kSac) || !SourceInRange(error, k, r, fields::radar::kSic)) return false;
   }
   std::set<std::string> ft_ids, ft_identities;
   for (std::size_t i = 0; i < fixed_transponders.size(); ++i) {
@@ -200,26 +188,14 @@ bool NetworkOptions::Validate(std::string* error) const {
     if (f.identity.empty()) return Fail(error, k + "identity", "\"\"", "must not be empty (mode_s, mode_3a or track_id)");
     if (!ft_identities.insert(f.identity).second)
       return Fail(error, k + "identity", f.identity, "duplicate fixed transponder identity");
-    if (!InRange(error, k + "position.x_m", f.x_m, limits::kPlaneCoordinateM)) return false;
-    if (!InRange(error, k + "position.y_m", f.y_m, limits::kPlaneCoordinateM)) return false;
-    if (!InRange(error, k + "delay_m", f.delay_m, limits::kFixedDelayM)) return false;
-    if (!InRange(error, k + "sigma_delay_m", f.sigma_delay_m, limits::kFixedSigmaDelayM)) return false;
-    if (!InRange(error, k + "sigma_position_m", f.sigma_position_m, limits::kFixedSigmaPositionM)) return false;
+    if (!AllInRange(error, k + "position.", f, fields::fixed::kPosition) || !AllInRange(error, k, f, fields::fixed::kReals))
+      return false;
   }
   return true;
 }
 
 bool PipelineOptions::Validate(std::string* error) const {
-  if (!(network.Validate(error) && estimation.Validate(error) && transponder.Validate(error))) return false;
-  if (adsb.min_nacp < 1 || adsb.min_nacp > 11) return Fail(error, "adsb.min_nacp", adsb.min_nacp, "must be in [1, 11]");
-  if (adsb.min_nic < 0 || adsb.min_nic > 11) return Fail(error, "adsb.min_nic", adsb.min_nic, "must be in [0, 11]");
-  if (adsb.assumed_nacp < -1 || adsb.assumed_nacp > 11)
-    return Fail(error, "adsb.assumed_nacp", adsb.assumed_nacp, "must be in [-1, 11]");
-  if (adsb.bad_min_plots < 2) return Fail(error, "adsb.bad_min_plots", adsb.bad_min_plots, "must be at least 2");
-  if (!(InRange(error, "adsb.max_gap_s", adsb.max_gap_s, limits::kAdsbMaxGapS) &&
-        InRange(error, "adsb.bad_chi2_per_dof", adsb.bad_chi2_per_dof, limits::kAdsbBadChi2PerDof) &&
-        InRange(error, "adsb.bad_delay_sigmas", adsb.bad_delay_sigmas, limits::kAdsbBadDelaySigmas) &&
-        InRange(error, "adsb.judge_window_s", adsb.judge_window_s, limits::kAdsbJudgeWindowS)))
+  if (!(network.Validate(error) && estimation.Validate(error) && transponder.Validate(error) && adsb.Validate(error)))
     return false;
   if (!network.fixed_transponders.empty() &&
       estimation.fixed_transponder_mode == FixedTransponderMode::kCentralised && !estimation.UsesNetworkFilter())

@@ -3,6 +3,10 @@
 add_library(ssrbias_io
   text.cpp
   config.cpp
+  config_parser.cpp
+  config_sites.cpp
+  config_sections.cpp
+  config_reference.cpp
   csv_reader.cpp
   adsb_csv.cpp
   csv_writer.cpp
@@ -30,3 +34,15 @@ set_target_properties(ssrbias_io PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_compile_definitions(ssrbias_io PRIVATE
   SSRBIAS_INSTALLED_DDS_PROFILES="${CMAKE_INSTALL_FULL_SYSCONFDIR}/ssrbias/dds_profiles.xml"
   SSRBIAS_SOURCE_DDS_PROFILES="${PROJECT_SOURCE_DIR}/config/dds_profiles.xml")
+
+# The key, default and rule columns of the configuration reference, written
+# from the parser's key tables (the meaning column is the doc's own):
+#   cmake --build build --target config-reference
+# The test ConfigReference.DocMatchesTheKeyTables fails while the doc is out of date.
+add_executable(ssrbias-config-reference config_reference_main.cpp)
+target_link_libraries(ssrbias-config-reference PRIVATE ssrbias_io)
+target_compile_options(ssrbias-config-reference PRIVATE ${SSRBIAS_WARNINGS})
+add_custom_target(config-reference
+  COMMAND ssrbias-config-reference ${PROJECT_SOURCE_DIR}/docs/reference/configuration.md
+  COMMENT "Writing the key tables of docs/reference/configuration.md"
+  VERBATIM)

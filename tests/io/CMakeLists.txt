@@ -1,6 +1,7 @@
 # Unit tests of the io layer (config, CSV, summary, offline runner).
 add_executable(io_tests
   config_test.cpp
+  config_keys_test.cpp
   csv_reader_test.cpp
   adsb_csv_test.cpp
   writer_test.cpp
@@ -9,7 +10,9 @@ add_executable(io_tests
   text_test.cpp
   time_merge_test.cpp
 )
-target_link_libraries(io_tests PRIVATE ssrbias_io GTest::gtest_main)
+target_link_libraries(io_tests PRIVATE ssrbias_io yaml-cpp GTest::gtest_main)
+# config_keys_test reads the configuration reference it checks.
+target_compile_definitions(io_tests PRIVATE SSRBIAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(io_tests PRIVATE ${SSRBIAS_WARNINGS})
 gtest_discover_tests(io_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS io)
 

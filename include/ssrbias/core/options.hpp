@@ -41,8 +41,11 @@ const char* ToString(OwnKinematics k);
 const char* ToString(FixedTransponderMode m);
 
 /// The sensible values of a numeric option: [lo, hi], or (lo, hi] with
-/// lo_open. Each limit below is the one home of its rule: Validate() checks
-/// it and the config loader (io) refuses a value outside it with Rule().
+/// lo_open; an integer option has whole bounds and the same wording. Each
+/// limit below is the one home of its rule: the option's row in
+/// core/option_fields.hpp pairs it with its configuration key, Validate()
+/// checks it there and the config loader (io) takes the key, the rule and
+/// the reference text from the same row.
 /// Bounds are physical (an SSR scans in seconds, sees at most a few hundred
 /// km) and keep every product the filters form finite: a σ² or a q²·T with T
 /// up to a day cannot overflow or vanish.
@@ -57,12 +60,18 @@ struct Range {
 };
 
 namespace limits {
+// Geodetic positions (system.origin, wgs84 radar and fixed-transponder sites).
+inline constexpr Range kLatitudeDeg{-90.0, 90.0};
+inline constexpr Range kLongitudeDeg{-180.0, 180.0};
+inline constexpr Range kSiteHeightM{-1000.0, 10000.0};      ///< antenna height above the ellipsoid
+inline constexpr Range kDefaultHeightM{-1000.0, 100000.0};  ///< height of a plot without Mode C
 // Radar sites (RadarSite, radars[] in the config).
 inline constexpr Range kPlaneCoordinateM{-1e7, 1e7};     ///< x_m, y_m: within 10,000 km of the origin
 inline constexpr Range kSigmaRangeM{0.1, 10000.0};       ///< SSR range noise is 10–100 m
 inline constexpr Range kSigmaAzimuthDeg{1e-5, 10.0};     ///< SSR azimuth noise is 0.02–0.2°
 inline constexpr Range kMaxRangeM{1000.0, 1e6};          ///< 256 NM = 474 km for an en-route SSR
 inline constexpr Range kScanPeriodS{0.5, 60.0};          ///< 4–12 s for an SSR
+inline constexpr Range kAsterixSacSic{0.0, 255.0};       ///< integer; -1 in RadarSite = not configured
 // Fixed transponders (site monitors).
 inline constexpr Range kFixedDelayM{-10000.0, 10000.0};
 inline constexpr Range kFixedSigmaDelayM{1e-3, 10000.0};
@@ -72,7 +81,15 @@ inline constexpr Range kAdsbMaxGapS{0.1, 60.0};          ///< ADS-B reports come
 inline constexpr Range kAdsbBadChi2PerDof{1.0, 1e6};     ///< χ²/dof that flags bad avionics
 inline constexpr Range kAdsbBadDelaySigmas{1.0, 1e6};
 inline constexpr Range kAdsbJudgeWindowS{60.0, 1e8};
+inline constexpr Range kAdsbMinNacp{1.0, 11.0};          ///< integer
+inline constexpr Range kAdsbMinNic{0.0, 11.0};           ///< integer; 0 = not checked
+inline constexpr Range kAdsbAssumedNacp{-1.0, 11.0};     ///< integer; -1 = reports without NACp left out
+inline constexpr Range kAdsbBadMinPlots{2.0, 1e6};       ///< integer
 inline constexpr Range kBlockPeriodS{1.0, 86400.0};      ///< at least a scan's worth, at most a day
+inline constexpr Range kScheme{1.0, 4.0};                ///< integer: paper §6 schemes 1..4
+inline constexpr Range kMinPairsPerBlock{1.0, 1e9};      ///< integer
+inline constexpr Range kBootstrapIterations{0.0, 50.0};  ///< integer
+inline constexpr Range kStaleAfterBlocks{1.0, 1e9};      ///< integer
 inline constexpr Range kPairMaxGapS{0.0, 600.0};         ///< 0 = the larger scan period
 inline constexpr Range kGateChi2{1.0, 1e4};              ///< χ²(2): 1 ≈ 39%, 1e4 = no gate at all
 inline constexpr Range kMaxConditionNumber{1.0, 1e15, true};  ///< above 1e15 double precision has no digit left
@@ -92,14 +109,14 @@ inline constexpr Range kClockWindowS{10.0, 86400.0};     ///< clock_window_s
 /// late_tolerance_s: [0, 86400] on its own; Validate() also bounds it by clock_window_s.
 inline constexpr Range kLateToleranceS{0.0, 86400.0};
 inline constexpr Range kFixedRangeGainSigma{1e-9, 0.1};
-// Robustness (issue 10).
+// Robustness to faulty plots (the plot screen, the Huber loss, the jump detection).
 inline constexpr Range kPlotCheckChi2{0.0, 1e6};          ///< 0 = no per-plot check
 inline constexpr Range kPlotCheckFloorM{0.0, 100000.0};
 inline constexpr Range kIdentityWindowS{1.0, 86400.0};    ///< identity_window_s
 inline constexpr Range kHuberK{0.5, 100.0};               ///< in σ of the innovation
 inline constexpr Range kJumpThreshold{1.0, 1e6};
 inline constexpr Range kJumpInflation{1.0, 1e6};
-inline constexpr Range kConsistencyBlocks{1.0, 1000.0};
+inline constexpr Range kConsistencyBlocks{1.0, 1000.0};   ///< integer
 // Transponder options.
 inline constexpr Range kTransponderSigmaM{1e-3, 10000.0};
 inline constexpr Range kApplyBelowSigmaM{0.0, 1e9, true};  ///< 1e9 (the default) = always apply
@@ -342,6 +359,8 @@ struct AdsbOptions {
   /// verdict): bounded memory in a service that runs for months; a
   /// returning aircraft is judged again.
   double judge_window_s = 21600.0;
+
+  [[nodiscard]] bool Validate(std::string* error) const;
 };
 
 struct PipelineOptions {
