@@ -45,7 +45,11 @@ std::string RuleCell(const ConfigKeyInfo& k) {
 
 std::string DefaultCell(const ConfigKeyInfo& k) {
   if (k.required) return "required";
-  return k.default_value.empty() ? "—" : "`" + EscapePipes(k.default_value) + "`";
+  if (k.default_value.empty()) return "—";
+  std::string cell = "`";
+  cell += EscapePipes(k.default_value);
+  cell += '`';
+  return cell;
 }
 
 // The cells of a table row "| a | b \| c | d |" (escaped pipes kept).
