@@ -163,7 +163,7 @@ const Table<DdsConfig>& DdsTable() {
          return d.security.enabled ? Inline(SecurityTable(), d.security, ctx) : std::string();
        },
        KeyInfo{"mapping", "all six files, or the key absent (no security)", "", {"5", "{identity_ca: a.pem}"}, {}},
-       [](const std::string& prefix, std::vector<ConfigKeyInfo>* out) { Describe(SecurityTable(), prefix, "", out); }},
+       [](const std::string& prefix, std::vector<ConfigKeyInfo>* out) { ListKeys(SecurityTable(), prefix, "", out); }},
   };
   return t;
 }

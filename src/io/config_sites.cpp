@@ -68,7 +68,7 @@ const Table<SystemConfig>& SystemTable() {
          s->origin_given = true;
        },
        [](const SystemConfig& s, const Context& ctx) { return Inline(OriginTable(), s, ctx); }, MappingInfo(),
-       [](const std::string& prefix, std::vector<ConfigKeyInfo>* out) { Describe(OriginTable(), prefix, "", out); }},
+       [](const std::string& prefix, std::vector<ConfigKeyInfo>* out) { ListKeys(OriginTable(), prefix, "", out); }},
       RealKey("default_height_m", &SystemConfig::default_height_m, limits::kDefaultHeightM),
   };
   return t;
@@ -124,7 +124,7 @@ template <class S>
 void DescribePosition(const Table<S>& table, const std::string& prefix, Projection projection, bool fixed_transponder,
                       std::vector<ConfigKeyInfo>* out) {
   const std::size_t first = out->size();
-  Describe(table, prefix, projection == Projection::kFlat ? "flat" : "wgs84", out);
+  ListKeys(table, prefix, projection == Projection::kFlat ? "flat" : "wgs84", out);
   const std::vector<std::string> required = RequiredPositionKeys(projection, fixed_transponder);
   for (std::size_t i = first; i < out->size(); ++i) {
     const std::string leaf = (*out)[i].path.substr(prefix.size());
@@ -185,9 +185,18 @@ KeyInfo IdentityInfo(const std::string& which) {
   for (const char* other : {"track_id", "mode_s", "mode_3a"}) {
     if (which != other) info.exclusive.emplace_back(other);
   }
-  if (which == "track_id") info.rule = "non-empty string", info.example = "\"T42\"";
-  if (which == "mode_s") info.rule = "6 hex digits", info.example = "\"ABC123\"", info.bad.emplace_back("\"3C0F0\"");
-  if (which == "mode_3a") info.rule = "4 octal digits", info.example = "\"1234\"", info.bad.emplace_back("\"7778\"");
+  if (which == "track_id") {
+    info.rule = "non-empty string";
+    info.example = "\"T42\"";
+  } else if (which == "mode_s") {
+    info.rule = "6 hex digits";
+    info.example = "\"ABC123\"";
+    info.bad.emplace_back("\"3C0F0\"");
+  } else {
+    info.rule = "4 octal digits";
+    info.example = "\"1234\"";
+    info.bad.emplace_back("\"7778\"");
+  }
   info.rule += "; one of track_id, mode_s, mode_3a, the identity unique";
   return info;
 }
@@ -407,7 +416,7 @@ Section RadarsSection() {
             const auto at = [](const std::vector<RadarSite>& v) { return [&v](std::size_t i) -> const RadarSite& { return v[i]; }; };
             CompareList("radars", RadarTable(), ra.size(), rb.size(), at(ra), at(rb), ctx, diff);
           },
-          [](std::vector<ConfigKeyInfo>* out) { Describe(RadarTable(), "radars[].", "", out); },
+          [](std::vector<ConfigKeyInfo>* out) { ListKeys(RadarTable(), "radars[].", "", out); },
           "required (a list of at least one radar)"};
 }
 
@@ -426,7 +435,7 @@ Section FixedTranspondersSection() {
             CompareList("fixed_transponders", FixedTable(), a.pipeline.network.fixed_transponders.size(),
                         b.pipeline.network.fixed_transponders.size(), at(a), at(b), ctx, diff);
           },
-          [](std::vector<ConfigKeyInfo>* out) { Describe(FixedTable(), "fixed_transponders[].", "", out); },
+          [](std::vector<ConfigKeyInfo>* out) { ListKeys(FixedTable(), "fixed_transponders[].", "", out); },
           ""};
 }
 

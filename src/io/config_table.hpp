@@ -273,7 +273,7 @@ void Compare(const Table<S>& table, const S& a, const S& b, const Context& ctx, 
 
 /// The rows as ConfigKeys lists them, under `prefix` ("estimation.").
 template <class S>
-void Describe(const Table<S>& table, const std::string& prefix, const std::string& projection,
+void ListKeys(const Table<S>& table, const std::string& prefix, const std::string& projection,
               std::vector<ConfigKeyInfo>* out) {
   const S defaults{};
   const Context ctx{projection == "wgs84" ? Projection::kWgs84 : Projection::kFlat};
@@ -321,7 +321,7 @@ Section MappingSection(const std::string& name, const Table<S>& (*table)(), Get 
           [name, table, get](const ServiceConfig& a, const ServiceConfig& b, const Context& ctx, std::string* diff) {
             Compare(table(), get(a), get(b), ctx, name + ".", diff);
           },
-          [name, table](std::vector<ConfigKeyInfo>* out) { Describe(table(), name + ".", "", out); },
+          [name, table](std::vector<ConfigKeyInfo>* out) { ListKeys(table(), name + ".", "", out); },
           ""};
 }
 
