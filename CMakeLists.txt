@@ -47,6 +47,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(GeographicLib REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(spdlog REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Threads REQUIRED)
 
 set(SSRBIAS_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)

@@ -11,7 +11,7 @@ $SUDO apt-get install -y -q --no-install-recommends \
   libeigen3-dev libgeographiclib-dev \
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools default-jre-headless \
   libgtest-dev libgmock-dev libbenchmark-dev libspdlog-dev libyaml-cpp-dev \
-  libcpp-httplib-dev libsystemd-dev libcli11-dev \
+  libcpp-httplib-dev libsystemd-dev libcli11-dev nlohmann-json3-dev \
   libssl-dev openssl \
   python3 python3-matplotlib python3-numpy \
   tshark \

@@ -33,6 +33,7 @@ set_target_properties(ssrbias_dds_msgs PROPERTIES POSITION_INDEPENDENT_CODE ON)
 add_library(ssrbias_dds
   entities.cpp
   mapping.cpp
+  status_counters.cpp
   service.cpp
   replay.cpp
   bridge.cpp

@@ -7,6 +7,7 @@
 
 #include "ssrbias/dds/entities.hpp"
 #include "ssrbias/dds/mapping.hpp"
+#include "ssrbias/dds/status_counters.hpp"
 #include "ssrbias/dds/topics.hpp"
 #include "ssrbias/io/asterix_delay.hpp"
 #include "ssrbias/io/asterix_feed.hpp"
@@ -181,28 +182,6 @@ std::uint32_t RandomStreamId() {
   std::uint32_t id = 0;
   while (id == 0) id = static_cast<std::uint32_t>(rd());
   return id;
-}
-
-Counters CountersFrom(const msg::ServiceStatus& s) {
-  Counters c;
-  c.plots_in = s.plots_in();
-  c.plots_accepted = s.plots_accepted();
-  for (std::size_t i = 0; i < c.rejected.size() && i < s.rejected().size(); ++i) {
-    c.rejected[i] = s.rejected()[i];
-  }
-  c.tracks_in = s.tracks_in();
-  c.tracks_rejected = s.tracks_rejected();
-  c.pairs = s.pairs();
-  c.pairs_gated = s.pairs_gated();
-  c.pairs_no_velocity = s.pairs_no_velocity();
-  c.blocks = s.blocks();
-  c.blocks_unobservable = s.blocks_unobservable();
-  c.plots_kinematic_outlier = s.plots_kinematic_outlier();
-  c.plots_same_scan = s.plots_same_scan();
-  c.plots_identity_conflict = s.plots_identity_conflict();
-  c.pairs_downweighted = s.pairs_downweighted();
-  c.bias_jumps = s.bias_jumps();
-  return c;
 }
 
 /// One replay, in the steps of RunReplayOverDds: open the files, create the
@@ -889,7 +868,7 @@ class ReplaySession {
     }
     std::sort(summary.transponders.begin(), summary.transponders.end(),
               [](const auto& x, const auto& y) { return x.aircraft < y.aircraft; });
-    summary.counters = CountersFrom(fin);
+    summary.counters = CountersFromStatus(fin);
     for (std::size_t r = 0; r < radars_.size(); ++r) {
       RadarHealth h;
       if (r < fin.radar_consistency().size()) h.consistency = fin.radar_consistency()[r];

@@ -19,6 +19,7 @@
 #include "ssrbias/dds/input_queue.hpp"
 #include "ssrbias/dds/mapping.hpp"
 #include "ssrbias/dds/reorder_buffer.hpp"
+#include "ssrbias/dds/status_counters.hpp"
 #include "ssrbias/dds/topics.hpp"
 #include "ssrbias/ops/metrics.hpp"
 
@@ -165,8 +166,7 @@ struct Service::Impl {
         if (!info.valid_data) continue;
         const auto& plots = sample_.plots();
         const auto received = Clock::now();
-        impl_->plots_received.fetch_add(static_cast<std::int64_t>(plots.size()), std::memory_order_relaxed);
-        impl_->batches_received.fetch_add(1, std::memory_order_relaxed);
+        impl_->edge.Add(SC::batches_received);
         for (std::size_t i = 0; i < plots.size(); ++i) impl_->metrics.PlotReceived(radar_);
         const std::size_t pushed = impl_->queue.PushEach(plots.size(), static_cast<std::size_t>(radar_),
                                                          [&](std::size_t i) {
@@ -213,13 +213,11 @@ struct Service::Impl {
   template <class Msg>
   void Enqueue(const InputEvent& e) {
     if constexpr (std::is_same_v<Msg, msg::Plot>) {
-      plots_received.fetch_add(1, std::memory_order_relaxed);
       metrics.PlotReceived(e.radar);
     } else if constexpr (std::is_same_v<Msg, msg::TrackState>) {
-      tracks_received.fetch_add(1, std::memory_order_relaxed);
       metrics.TrackReceived();
     } else if constexpr (std::is_same_v<Msg, msg::AdsbReport>) {
-      adsb_received.fetch_add(1, std::memory_order_relaxed);
+      edge.Add(SC::adsb_in);
     }
     // Each radar's plots have their own lane; tracks and control share the last.
     const std::size_t lane = e.radar >= 0 ? static_cast<std::size_t>(e.radar) : queue.lanes() - 1;
@@ -248,13 +246,13 @@ struct Service::Impl {
   void PublishBlock(const BlockReport& report);
   void PublishStatus(bool end_of_stream);
   void PublishMetrics(Clock::time_point now, std::size_t batch);
+  void CopyExternalCounters();
   void StatusLine(Clock::time_point now);
   bool Write(fdds::DataWriter* writer, void* sample, const char* what);
 
   ServiceOptions opt;
   const io::ServiceConfig& cfg;
   Pipeline pipeline;
-  std::atomic<std::int64_t> checkpoint_failures{0};
   std::atomic<bool> stopping{false};
   std::mutex stop_mutex;
   std::condition_variable stop_cv;
@@ -277,15 +275,9 @@ struct Service::Impl {
   bool stream_idle = false;
   static constexpr auto kStreamIdleTimeout = std::chrono::seconds{30};
 
-  // Counters (atomics: read by stats() from other threads).
-  std::atomic<std::int64_t> plots_received{0}, tracks_received{0}, invalid{0}, plots_out{0},
-      estimates_out{0}, write_retries{0}, write_failures{0}, gaps{0}, late{0},
-      streams_finished{0};
+  // Counters: the service's are the table in metrics (ops/service_counters.hpp), `edge` below.
   std::atomic<bool> dropped_pending{false};
-  std::atomic<std::int64_t> replay_refused{0};
-  std::atomic<std::int64_t> adsb_received{0}, adsb_invalid{0}, adsb_accepted{0};
   std::array<std::atomic<std::int64_t>, static_cast<int>(AdsbEdgeError::kCount)> adsb_invalid_by_reason{};
-  std::atomic<std::int64_t> batches_received{0}, batches_out{0};
 
   // Replay isolation (dds.mode) and overload shedding (processing thread).
   const bool replay_mode;
@@ -296,6 +288,8 @@ struct Service::Impl {
   std::uint32_t refused_stream = 0;
   std::vector<std::uint64_t> lane_dropped_logged;
   ops::Metrics metrics;  // /metrics, /health, systemd STATUS= (ops layer)
+  ops::ServiceCounters& edge = metrics.service_counters();  // the service's counters, bumped in place
+  using SC = ops::ServiceCounter;
 
   TimeS last_block_time = kNaN;
 
@@ -463,7 +457,7 @@ bool Service::Impl::Write(fdds::DataWriter* writer, void* sample, const char* wh
   // loss); a reader that stays stuck for 10 s is a fault: drop and say so.
   const WriteResult w = WriteReliable(writer, sample, &stopping, std::chrono::seconds{10});
   if (w.retries > 0) {
-    write_retries.fetch_add(w.retries, std::memory_order_relaxed);
+    edge.Add(SC::write_retries, w.retries);
     std::int64_t suppressed = 0;
     if (limiter.Allow(kLogWriteRetry, &suppressed)) {
       spdlog::warn("{}: readers behind, write retried {} time(s) ({} similar suppressed)", what,
@@ -471,7 +465,7 @@ bool Service::Impl::Write(fdds::DataWriter* writer, void* sample, const char* wh
     }
   }
   if (!w.ok) {
-    write_failures.fetch_add(1, std::memory_order_relaxed);
+    edge.Add(SC::write_failures);
     if (!stopping.load()) {
       std::int64_t suppressed = 0;
       if (limiter.Allow(kLogWriteFail, &suppressed)) {
@@ -573,7 +567,7 @@ void Service::Impl::Dispatch(const InputEvent& e) {
 
 bool Service::Impl::RefuseReplayed(std::uint32_t s) {
   if (replay_mode) return false;
-  replay_refused.fetch_add(1, std::memory_order_relaxed);
+  edge.Add(SC::replay_refused);
   std::int64_t suppressed = 0;
   if (s != refused_stream || limiter.Allow(kLogRefused, &suppressed)) {
     refused_stream = s;
@@ -581,7 +575,7 @@ bool Service::Impl::RefuseReplayed(std::uint32_t s) {
         "replayed stream {:08x} refused: this ssrbiasd serves live traffic (dds.mode: live), and a replay would mix "
         "its plots into the live estimates, checkpoint and tracker feed; replay onto a daemon started with "
         "--mode replay, or on another dds.domain_id ({} refused sample(s) so far)",
-        s, replay_refused.load(std::memory_order_relaxed));
+        s, edge.Get(SC::replay_refused));
   }
   return true;
 }
@@ -634,7 +628,7 @@ void Service::Impl::StartStream(std::uint32_t s) {
     // the old one (gaps skipped) and forget it.
     while (!reorder.empty()) {
       const auto skipped = reorder.SkipGap();
-      gaps.fetch_add(static_cast<std::int64_t>(skipped), std::memory_order_relaxed);
+      edge.Add(SC::sequence_gaps, static_cast<std::int64_t>(skipped));
       Drain();
     }
     spdlog::warn("replayed stream {:08x} abandoned unfinished: stream {:08x} started", stream, s);
@@ -657,7 +651,7 @@ void Service::Impl::Sequenced(const InputEvent& e, std::uint32_t s, std::uint64_
   stream_idle = false;
   if (s != stream) {
     if (Finished(s)) {  // straggler of a finished stream
-      late.fetch_add(1, std::memory_order_relaxed);
+      edge.Add(SC::late_samples);
       return;
     }
     StartStream(s);
@@ -673,13 +667,13 @@ void Service::Impl::Sequenced(const InputEvent& e, std::uint32_t s, std::uint64_
       skipped = reorder.SkipGap();
       Drain();
     }
-    gaps.fetch_add(static_cast<std::int64_t>(skipped), std::memory_order_relaxed);
+    edge.Add(SC::sequence_gaps, static_cast<std::int64_t>(skipped));
     stream_gaps += static_cast<std::int64_t>(skipped);
     r = reorder.Put(seq, e);
   }
   if (r == ReorderBuffer<InputEvent>::Insert::kLate ||
       r == ReorderBuffer<InputEvent>::Insert::kDuplicate) {
-    late.fetch_add(1, std::memory_order_relaxed);
+    edge.Add(SC::late_samples);
     std::int64_t suppressed = 0;
     if (limiter.Allow(kLogLate, &suppressed)) {
       spdlog::warn("stream {:08x}: seq {} arrived after its turn (expected {}), dropped ({} similar suppressed)",
@@ -730,7 +724,7 @@ void Service::Impl::Pump(Clock::time_point now) {
       skipped = end_last_seq + 1 - reorder.next();
       reorder.Reset(end_last_seq + 1);
     }
-    gaps.fetch_add(static_cast<std::int64_t>(skipped), std::memory_order_relaxed);
+    edge.Add(SC::sequence_gaps, static_cast<std::int64_t>(skipped));
     stream_gaps += static_cast<std::int64_t>(skipped);
     std::int64_t suppressed = 0;
     if (limiter.Allow(kLogGap, &suppressed)) {
@@ -750,7 +744,7 @@ void Service::Impl::ProcessPlot(const msg::Plot& m, RadarIndex topic_radar, Cloc
   metrics.PlotIn(topic_radar);
   const EdgeError err = FromMsg(m, topic_radar, cfg.pipeline.network, &pipeline.aircraft(), &plot);
   if (err != EdgeError::kNone) {
-    invalid.fetch_add(1, std::memory_order_relaxed);
+    edge.Add(SC::invalid_samples);
     metrics.PlotRejected(topic_radar, MetricsReason(err));
     std::int64_t suppressed = 0;
     if (limiter.Allow(kLogEdge + static_cast<int>(err), &suppressed)) {
@@ -816,7 +810,6 @@ void Service::Impl::Forward(const msg::Plot& m, RadarIndex radar) {
     if (batch_msg.plots().size() >= 256) FlushBatch();
   }
   if (out) {
-    plots_out.fetch_add(1, std::memory_order_relaxed);
     if (m.stream() != 0 && m.stream() == stream) ++stream_plots_out;
     metrics.PlotOut(radar);
   }
@@ -825,7 +818,7 @@ void Service::Impl::Forward(const msg::Plot& m, RadarIndex radar) {
 void Service::Impl::FlushBatch() {
   if (batch_msg.plots().empty()) return;
   if (Write(corrected_batch_writer, &batch_msg, "tracker/corrected_plot_batches")) {
-    batches_out.fetch_add(1, std::memory_order_relaxed);
+    edge.Add(SC::batches_out);
   }
   batch_msg.plots().clear();
 }
@@ -840,7 +833,7 @@ void Service::Impl::HandleBlockReports() {
   if (!cfg.state.checkpoint.empty()) {
     std::string error;
     if (!io::SaveCheckpoint(cfg.state.checkpoint, pipeline.Checkpoint(), &error)) {
-      checkpoint_failures.fetch_add(1, std::memory_order_relaxed);
+      edge.Add(SC::checkpoint_failures);
       spdlog::error("{}", error);
     }
   }
@@ -852,7 +845,7 @@ void Service::Impl::ProcessAdsb(const msg::AdsbReport& m) {
   AdsbReport report;
   const AdsbEdgeError e = FromMsg(m, opt.geodetic_to_plane, &report);
   if (e != AdsbEdgeError::kNone) {
-    adsb_invalid.fetch_add(1, std::memory_order_relaxed);
+    edge.Add(SC::adsb_invalid);
     adsb_invalid_by_reason[static_cast<std::size_t>(e)].fetch_add(1, std::memory_order_relaxed);
     std::int64_t suppressed = 0;
     if (limiter.Allow(kLogAdsb + static_cast<int>(e), &suppressed)) {
@@ -867,7 +860,7 @@ void Service::Impl::ProcessAdsb(const msg::AdsbReport& m) {
     }
     return;
   }
-  adsb_accepted.fetch_add(1, std::memory_order_relaxed);
+  edge.Add(SC::adsb_accepted);
   (void)pipeline.OnAdsb(report);  // quality / order refusals counted by the core (AdsbCounters)
 }
 
@@ -903,10 +896,10 @@ void Service::Impl::FinishStream() {
   // their ADS-B bracket drained, the judge and the reference solved once more,
   // so the final status's ADS-B section is the offline summary's. Only when
   // the stream brought ADS-B: without it nothing changes.
-  if (adsb_accepted.load(std::memory_order_relaxed) > 0) pipeline.JudgeAdsb();
+  if (edge.Get(SC::adsb_accepted) > 0) pipeline.JudgeAdsb();
   finished_streams.push_back(stream);
   if (finished_streams.size() > 16) finished_streams.pop_front();
-  streams_finished.fetch_add(1, std::memory_order_relaxed);
+  edge.Add(SC::streams_finished);
   PublishStatus(true);
   const Counters& n = pipeline.counters();
   spdlog::info("replayed stream {:08x} finished: {} plots out, {} gaps; totals: plots {} rejected {} pairs {} blocks {}",
@@ -933,7 +926,7 @@ void Service::Impl::PublishBlock(const BlockReport& report) {
   for (std::size_t r = 0; r < radars.size() && r < report.radars.size(); ++r) {
     ToMsg(report.radars[r], radars[r].id, report.block, report.time_s, &bias_msg);
     if (Write(bias_writers[r], &bias_msg, "ssr/bias")) {
-      estimates_out.fetch_add(1, std::memory_order_relaxed);
+      edge.Add(SC::estimates_published);
     }
   }
   // ssr/bias/<radar> is KEEP_LAST 1 (DESIGN): the next block replaces this
@@ -968,24 +961,9 @@ void Service::Impl::PublishStatus(bool end_of_stream) {
   status_seq = reorder.next();
   s.stream_plots_out(stream_plots_out);
   s.stream_gaps(stream_gaps);
-  s.plots_in(n.plots_in);
-  s.plots_accepted(n.plots_accepted);
-  s.plots_rejected(n.plots_rejected());
-  s.tracks_in(n.tracks_in);
-  s.tracks_rejected(n.tracks_rejected);
-  s.pairs(n.pairs);
-  s.pairs_gated(n.pairs_gated);
-  s.pairs_no_velocity(n.pairs_no_velocity);
-  s.blocks(n.blocks);
-  s.blocks_unobservable(n.blocks_unobservable);
-  s.plots_out(plots_out.load());
-  s.dropped_queue_full(static_cast<std::int64_t>(queue.dropped()));
-  s.invalid_samples(invalid.load());
+  CopyExternalCounters();
+  FillStatusCounters(n, metrics, &s);
   s.replay_mode(replay_mode);
-  s.plots_shed(n.plots_shed);
-  s.replay_refused(replay_refused.load());
-  s.adsb_in(adsb_received.load());
-  s.adsb_invalid(adsb_invalid.load());
   // The ADS-B estimation counters: the offline summary's "adsb" block.
   const AdsbStage& adsb = pipeline.adsb();
   s.adsb_reports(adsb.counters().reports);
@@ -999,15 +977,6 @@ void Service::Impl::PublishStatus(bool end_of_stream) {
   s.adsb_members_gated(adsb.counters().members_gated);
   s.adsb_probation(adsb.counters().probation);
   s.adsb_excluded(adsb.counters().excluded);
-  const SecurityCounts sec = SecurityCountsNow();
-  s.participants_rejected(sec.participants_rejected);
-  s.security_denied(sec.denied);
-  s.rejected().assign(n.rejected.begin(), n.rejected.end());
-  s.plots_kinematic_outlier(n.plots_kinematic_outlier);
-  s.plots_same_scan(n.plots_same_scan);
-  s.plots_identity_conflict(n.plots_identity_conflict);
-  s.pairs_downweighted(n.pairs_downweighted);
-  s.bias_jumps(n.bias_jumps);
   for (const RadarHealth& h : pipeline.radar_health()) {
     s.radar_consistency().push_back(h.consistency);
     s.radar_bias_jumps().push_back(h.jumps);
@@ -1042,19 +1011,17 @@ void Service::Impl::PublishStatus(bool end_of_stream) {
 
 void Service::Impl::PublishMetrics(Clock::time_point now, std::size_t batch) {
   metrics.LoopIteration(now, pipeline.counters(), batch, static_cast<std::int64_t>(queue.dropped()));
-  ops::Metrics::ServiceCounters c;
-  c.invalid_samples = invalid.load(std::memory_order_relaxed);
-  c.write_retries = write_retries.load(std::memory_order_relaxed);
-  c.write_failures = write_failures.load(std::memory_order_relaxed);
-  c.sequence_gaps = gaps.load(std::memory_order_relaxed);
-  c.late_samples = late.load(std::memory_order_relaxed);
-  c.checkpoint_failures = checkpoint_failures.load(std::memory_order_relaxed);
-  c.estimates_out = estimates_out.load(std::memory_order_relaxed);
+  CopyExternalCounters();
+}
+
+// Counts kept elsewhere (the input queue's drops, the security plugins'),
+// copied into the service's counter table.
+void Service::Impl::CopyExternalCounters() {
+  edge.Set(SC::dropped_queue_full, static_cast<std::int64_t>(queue.dropped()));
   const SecurityCounts sec = SecurityCountsNow();
-  c.participants_authenticated = sec.participants_authenticated;
-  c.participants_rejected = sec.participants_rejected;
-  c.security_denied = sec.denied;
-  metrics.SetServiceCounters(c);
+  edge.Set(SC::participants_authenticated, sec.participants_authenticated);
+  edge.Set(SC::participants_rejected, sec.participants_rejected);
+  edge.Set(SC::security_denied, sec.denied);
 }
 
 void Service::Impl::StatusLine(Clock::time_point now) {
@@ -1063,12 +1030,10 @@ void Service::Impl::StatusLine(Clock::time_point now) {
   const double rate = dt > 0 ? static_cast<double>(n.plots_in - last_status_plots) / dt : 0.0;
   last_status_at = now;
   last_status_plots = n.plots_in;
+  CopyExternalCounters();
   std::string line = fmt::format(
-      "status: plots in {} out {} ({:.0f}/s) rejected {} pairs {} blocks {} tracks {} adsb {} (refused {}) | dropped {} "
-      "invalid {} gaps {} | max process {:.3f} ms write {:.3f} ms",
-      n.plots_in, plots_out.load(), rate, n.plots_rejected(), n.pairs, n.blocks, n.tracks_in, adsb_received.load(),
-      adsb_invalid.load(), queue.dropped(), invalid.load(), gaps.load(),
-      std::chrono::duration<double, std::milli>(period_process_max).count(),
+      "status: plots out {} ({:.0f}/s) | {} | max process {:.3f} ms write {:.3f} ms", metrics.plots_out_total(), rate,
+      ops::CountersLine(n, edge.Read()), std::chrono::duration<double, std::milli>(period_process_max).count(),
       std::chrono::duration<double, std::milli>(period_write_max).count());
   period_process_max = Clock::duration::zero();
   period_write_max = Clock::duration::zero();
@@ -1120,8 +1085,8 @@ int Service::run() {
   m.worker.join();
   const ServiceStats s = stats();
   spdlog::info("ssrbiasd stopped: plots received {} out {}, dropped {}, invalid {}, gaps {}",
-               s.plots_received, s.plots_out, s.dropped_queue_full, s.invalid_samples,
-               s.sequence_gaps);
+               s.plots_received, s.plots_out, s[ops::ServiceCounter::dropped_queue_full],
+               s[ops::ServiceCounter::invalid_samples], s[ops::ServiceCounter::sequence_gaps]);
   return 0;
 }
 
@@ -1136,26 +1101,12 @@ void Service::stop() {
 const ops::Metrics& Service::metrics() const { return impl_->metrics; }
 
 ServiceStats Service::stats() const {
-  const Impl& m = *impl_;
+  Impl& m = *impl_;
+  m.CopyExternalCounters();
   ServiceStats s;
-  s.plots_received = m.plots_received.load();
-  s.tracks_received = m.tracks_received.load();
-  s.dropped_queue_full = static_cast<std::int64_t>(m.queue.dropped());
-  s.invalid_samples = m.invalid.load();
-  s.plots_out = m.plots_out.load();
-  s.estimates_out = m.estimates_out.load();
-  s.write_retries = m.write_retries.load();
-  s.write_failures = m.write_failures.load();
-  s.sequence_gaps = m.gaps.load();
-  s.late_samples = m.late.load();
-  s.streams_finished = m.streams_finished.load();
-  s.replay_refused = m.replay_refused.load();
-  s.adsb_received = m.adsb_received.load();
-  s.adsb_invalid = m.adsb_invalid.load();
-  s.adsb_accepted = m.adsb_accepted.load();
-  const SecurityCounts sec = SecurityCountsNow();
-  s.participants_rejected = sec.participants_rejected;
-  s.security_denied = sec.denied;
+  s.plots_received = m.metrics.plots_received_total();
+  s.plots_out = m.metrics.plots_out_total();
+  s.counters = m.edge.Read();
   return s;
 }
 

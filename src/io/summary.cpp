@@ -2,6 +2,7 @@
 
 #include "ssrbias/io/text.hpp"
 
+#include <nlohmann/json.hpp>
 #include <unistd.h>
 
 #include <algorithm>
@@ -14,45 +15,106 @@
 namespace ssrbias::io {
 namespace {
 
-// JSON has no NaN/inf: write null so the file stays parseable.
-void Number(std::string* out, double v) {
-  if (!std::isfinite(v)) {
-    out->append("null");
-    return;
-  }
-  AppendDouble(out, v);
-}
+// Keys in the order written (readers do not depend on it; people do).
+using Json = nlohmann::ordered_json;
 
-void String(std::string* out, std::string_view s) {
-  static constexpr char kHex[] = "0123456789abcdef";
-  out->push_back('"');
-  for (const char ch : s) {
-    const auto c = static_cast<unsigned char>(ch);
-    switch (c) {
-      case '"': out->append("\\\""); break;
-      case '\\': out->append("\\\\"); break;
-      case '\n': out->append("\\n"); break;
-      case '\r': out->append("\\r"); break;
-      case '\t': out->append("\\t"); break;
-      default:
-        if (c < 0x20) {
-          out->append("\\u00");
-          out->push_back(kHex[c >> 4]);
-          out->push_back(kHex[c & 0xf]);
-        } else {
-          out->push_back(ch);
-        }
-    }
-  }
-  out->push_back('"');
-}
-
-void Key(std::string* out, std::string_view key) {
-  String(out, key);
-  out->append(": ");
-}
+// JSON has no NaN/inf: null, so the file stays parseable.
+Json Number(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
 
 double Sigma(const Mat3& P, int i) { return std::sqrt(std::max(P(i, i), 0.0)); }
+
+Json RadarJson(const RadarEstimate& e, const RadarHealth& h, double time_bias_prior_sigma_s) {
+  Json j;
+  j["range_bias_m"] = Number(e.bias.range_bias_m);
+  j["range_gain"] = Number(e.bias.range_gain);
+  j["azimuth_bias_deg"] = Number(e.bias.azimuth_bias_rad * kRadToDeg);
+  j["sigma_range_bias_m"] = Number(Sigma(e.covariance, kRangeBias));
+  j["sigma_range_gain"] = Number(Sigma(e.covariance, kRangeGain));
+  j["sigma_azimuth_bias_deg"] = Number(Sigma(e.covariance, kAzimuthBias) * kRadToDeg);
+  if (e.has_time_bias) {  // estimation.time_bias (docs/design.md "Time-stamp bias")
+    j["time_bias_s"] = Number(e.time_bias_s);
+    j["sigma_time_bias_s"] = Number(std::sqrt(std::max(e.time_bias_var, 0.0)));
+    // Only Δt − (network mean) is observable from radar pairs; the mean is the prior's.
+    j["sigma_relative_time_bias_s"] = Number(std::sqrt(std::max(e.relative_time_bias_var, 0.0)));
+    j["sigma_common_time_bias_s"] = Number(std::sqrt(std::max(e.common_time_bias_var, 0.0)));
+    // Observed at all: the data brought the σ below half the common prior's
+    // (relative: not for a radar whose aircraft all fly one way, or with no
+    // partner; common: only with an absolute time reference, ADS-B).
+    const double half2 = 0.25 * time_bias_prior_sigma_s * time_bias_prior_sigma_s;
+    j["relative_time_bias_observable"] = e.relative_time_bias_var < half2;
+    j["common_time_bias_observable"] = e.common_time_bias_var < half2;
+  }
+  j["status"] = ToString(e.status);
+  j["consistency"] = Number(h.consistency);
+  j["bias_jumps"] = h.jumps;
+  j["last_bias_jump_s"] = Number(h.last_jump_s);
+  return j;
+}
+
+// The ADS-B reference: an independent absolute estimate beside the pairs'
+// (core/adsb.hpp); ΔR carries the fleet-mean delay, as every SSR range does.
+Json AdsbJson(const Summary& s) {
+  Json radars = Json::object();
+  for (std::size_t i = 0; i < s.adsb.size() && i < s.radars.size(); ++i) {
+    const AdsbRadarEstimate& e = s.adsb[i];
+    Json r;
+    r["observable"] = e.observable;
+    r["plots"] = e.plots;
+    r["aircraft"] = e.aircraft;
+    if (e.observable) {
+      r["range_bias_m"] = Number(e.bias.range_bias_m);
+      r["range_gain"] = Number(e.bias.range_gain);
+      r["azimuth_bias_deg"] = Number(e.bias.azimuth_bias_rad * kRadToDeg);
+      r["sigma_range_bias_m"] = Number(std::sqrt(e.covariance(0, 0)));
+      r["sigma_range_gain"] = Number(std::sqrt(e.covariance(1, 1)));
+      r["sigma_azimuth_bias_deg"] = Number(std::sqrt(e.covariance(2, 2)) * kRadToDeg);
+    }
+    radars[s.radars[i].id] = std::move(r);
+  }
+  const auto file_skipped = static_cast<std::int64_t>(s.adsb_file.total_skipped());
+  Json counts;
+  counts["reports"] = s.adsb_reports + file_skipped + s.adsb_reports_refused;
+  counts["reports_used"] = s.adsb_reports;
+  counts["reports_refused"] = s.adsb_reports_refused + file_skipped;
+  counts["plots_matched"] = s.adsb_stats.plots_matched;
+  counts["plots_unmatched"] = s.adsb_stats.plots_unmatched;
+  counts["aircraft_excluded"] = s.adsb_stats.aircraft_excluded;
+  counts["plots_excluded"] = s.adsb_stats.plots_excluded;
+  // In the joint filter: reference members of plot groups (adsb_stage.hpp).
+  Json in_filter;
+  in_filter["enabled"] = s.adsb_in_filter;
+  in_filter["members"] = s.adsb_filter.members;
+  in_filter["members_gated"] = s.adsb_filter.members_gated;
+  in_filter["probation"] = s.adsb_filter.probation;
+  in_filter["excluded"] = s.adsb_filter.excluded;
+  return Json{{"radars", std::move(radars)}, {"counts", std::move(counts)}, {"in_filter", std::move(in_filter)}};
+}
+
+// "counts": every entry of the counter table (core/counters.hpp) under its
+// summary key, then the refusals with the reader's skipped lines.
+Json CountsJson(const Summary& s) {
+  Counters c = s.counters;
+  const auto reader_skipped = static_cast<std::int64_t>(s.plot_file.total_skipped());
+  const auto track_skipped = static_cast<std::int64_t>(s.track_file.total_skipped());
+  c.plots_in += reader_skipped;  // every plot data line / plot offered
+  c.tracks_in += track_skipped;
+  c.tracks_rejected += track_skipped;
+  Json counts;
+  for (const CounterInfo& k : kCounterTable) counts[k.summary_key] = c.*k.member;
+  counts["rejected"] = c.plots_rejected() + reader_skipped;
+  // Reasons from the reader and from the core share names (not_finite, ...):
+  // merge them so each reason has one count.
+  std::map<std::string, std::int64_t> reasons;
+  for (int e = 0; e < static_cast<int>(LineError::kCount); ++e) {
+    if (static_cast<LineError>(e) == LineError::kMissingTrackId) continue;  // tracks only
+    reasons[ToString(static_cast<LineError>(e))] += static_cast<std::int64_t>(s.plot_file.skipped[e]);
+  }
+  for (int r = 1; r < static_cast<int>(Reject::kCount); ++r) {
+    reasons[ToString(static_cast<Reject>(r))] += c.rejected[r];
+  }
+  counts["rejected_by_reason"] = reasons;
+  return counts;
+}
 
 }  // namespace
 
@@ -90,200 +152,25 @@ Summary MakeSummary(const Pipeline& pipeline, const ReadStats& plot_file, const 
 }
 
 std::string SummaryToJson(const Summary& s) {
-  std::string j;
-  j.reserve(1024 + 128 * s.transponders.size());
-  j += "{\n  \"radars\": {";
+  Json radars = Json::object();
   for (std::size_t i = 0; i < s.radars.size(); ++i) {
-    const RadarEstimate& e = s.radars[i].estimate;
-    j += i ? ",\n    " : "\n    ";
-    Key(&j, s.radars[i].id);
-    j += "{\"range_bias_m\": ";
-    Number(&j, e.bias.range_bias_m);
-    j += ", \"range_gain\": ";
-    Number(&j, e.bias.range_gain);
-    j += ", \"azimuth_bias_deg\": ";
-    Number(&j, e.bias.azimuth_bias_rad * kRadToDeg);
-    j += ",\n     \"sigma_range_bias_m\": ";
-    Number(&j, Sigma(e.covariance, kRangeBias));
-    j += ", \"sigma_range_gain\": ";
-    Number(&j, Sigma(e.covariance, kRangeGain));
-    j += ", \"sigma_azimuth_bias_deg\": ";
-    Number(&j, Sigma(e.covariance, kAzimuthBias) * kRadToDeg);
-    if (e.has_time_bias) {  // estimation.time_bias (DESIGN "Time-stamp bias")
-      j += ",\n     \"time_bias_s\": ";
-      Number(&j, e.time_bias_s);
-      j += ", \"sigma_time_bias_s\": ";
-      Number(&j, std::sqrt(std::max(e.time_bias_var, 0.0)));
-      // Only Δt − (network mean) is observable from radar pairs; the mean is the prior's.
-      j += ", \"sigma_relative_time_bias_s\": ";
-      Number(&j, std::sqrt(std::max(e.relative_time_bias_var, 0.0)));
-      j += ", \"sigma_common_time_bias_s\": ";
-      Number(&j, std::sqrt(std::max(e.common_time_bias_var, 0.0)));
-      // Observed at all: the data brought the σ below half the common prior's
-      // (relative: not for a radar whose aircraft all fly one way, or with no
-      // partner; common: only with an absolute time reference, ADS-B).
-      const double half2 = 0.25 * s.time_bias_prior_sigma_s * s.time_bias_prior_sigma_s;
-      j += ", \"relative_time_bias_observable\": ";
-      j += e.relative_time_bias_var < half2 ? "true" : "false";
-      j += ", \"common_time_bias_observable\": ";
-      j += e.common_time_bias_var < half2 ? "true" : "false";
-    }
-    j += ",\n     \"status\": ";
-    String(&j, ToString(e.status));
     const RadarHealth h = i < s.health.size() ? s.health[i] : RadarHealth{};
-    j += ", \"consistency\": ";
-    Number(&j, h.consistency);
-    j += ", \"bias_jumps\": ";
-    AppendInt(&j, h.jumps);
-    j += ", \"last_bias_jump_s\": ";
-    Number(&j, h.last_jump_s);
-    j += "}";
+    radars[s.radars[i].id] = RadarJson(s.radars[i].estimate, h, s.time_bias_prior_sigma_s);
   }
-  j += s.radars.empty() ? "},\n" : "\n  },\n";
-
-  j += "  \"transponders\": {";
-  for (std::size_t i = 0; i < s.transponders.size(); ++i) {
-    const TransponderEstimate& t = s.transponders[i].estimate;
-    j += i ? ",\n    " : "\n    ";
-    Key(&j, s.transponders[i].aircraft);
-    j += "{\"bias_m\": ";
-    Number(&j, t.bias_m);
-    j += ", \"sigma_m\": ";
-    Number(&j, t.sigma_m);
-    j += ", \"plots\": ";
-    AppendInt(&j, t.plots);
-    j += ", \"updates\": ";
-    AppendInt(&j, t.updates);
-    j += "}";
+  Json transponders = Json::object();
+  for (const Summary::Transponder& t : s.transponders) {
+    transponders[t.aircraft] = Json{{"bias_m", Number(t.estimate.bias_m)},
+                                    {"sigma_m", Number(t.estimate.sigma_m)},
+                                    {"plots", t.estimate.plots},
+                                    {"updates", t.estimate.updates}};
   }
-  j += s.transponders.empty() ? "},\n" : "\n  },\n";
-
-  if (s.has_adsb) {
-    // The ADS-B reference: an independent absolute estimate beside the pairs'
-    // (core/adsb.hpp); ΔR carries the fleet-mean delay, as every SSR range does.
-    j += "  \"adsb\": {\"radars\": {";
-    for (std::size_t i = 0; i < s.adsb.size() && i < s.radars.size(); ++i) {
-      const AdsbRadarEstimate& e = s.adsb[i];
-      j += i ? ",\n    " : "\n    ";
-      Key(&j, s.radars[i].id);
-      j += "{\"observable\": ";
-      j += e.observable ? "true" : "false";
-      j += ", \"plots\": ";
-      AppendInt(&j, e.plots);
-      j += ", \"aircraft\": ";
-      AppendInt(&j, e.aircraft);
-      if (e.observable) {
-        j += ",\n     \"range_bias_m\": ";
-        Number(&j, e.bias.range_bias_m);
-        j += ", \"range_gain\": ";
-        Number(&j, e.bias.range_gain);
-        j += ", \"azimuth_bias_deg\": ";
-        Number(&j, e.bias.azimuth_bias_rad * kRadToDeg);
-        j += ",\n     \"sigma_range_bias_m\": ";
-        Number(&j, std::sqrt(e.covariance(0, 0)));
-        j += ", \"sigma_range_gain\": ";
-        Number(&j, std::sqrt(e.covariance(1, 1)));
-        j += ", \"sigma_azimuth_bias_deg\": ";
-        Number(&j, std::sqrt(e.covariance(2, 2)) * kRadToDeg);
-      }
-      j += "}";
-    }
-    j += s.adsb.empty() ? "},\n" : "\n  },\n";
-    j += "   \"counts\": {\"reports\": ";
-    AppendInt(&j, s.adsb_reports + static_cast<std::int64_t>(s.adsb_file.total_skipped()) + s.adsb_reports_refused);
-    j += ", \"reports_used\": ";
-    AppendInt(&j, s.adsb_reports);
-    j += ", \"reports_refused\": ";
-    AppendInt(&j, s.adsb_reports_refused + static_cast<std::int64_t>(s.adsb_file.total_skipped()));
-    j += ", \"plots_matched\": ";
-    AppendInt(&j, s.adsb_stats.plots_matched);
-    j += ", \"plots_unmatched\": ";
-    AppendInt(&j, s.adsb_stats.plots_unmatched);
-    j += ", \"aircraft_excluded\": ";
-    AppendInt(&j, s.adsb_stats.aircraft_excluded);
-    j += ", \"plots_excluded\": ";
-    AppendInt(&j, s.adsb_stats.plots_excluded);
-    j += "},\n";
-    // In the joint filter: reference members of plot groups (adsb_stage.hpp).
-    j += "   \"in_filter\": {\"enabled\": ";
-    j += s.adsb_in_filter ? "true" : "false";
-    j += ", \"members\": ";
-    AppendInt(&j, s.adsb_filter.members);
-    j += ", \"members_gated\": ";
-    AppendInt(&j, s.adsb_filter.members_gated);
-    j += ", \"probation\": ";
-    AppendInt(&j, s.adsb_filter.probation);
-    j += ", \"excluded\": ";
-    AppendInt(&j, s.adsb_filter.excluded);
-    j += "}},\n";
-  }
-
-  // Reasons from the reader and from the core share names (not_finite, ...):
-  // merge them so each reason has one count.
-  std::map<std::string, std::int64_t> reasons;
-  for (int e = 0; e < static_cast<int>(LineError::kCount); ++e) {
-    if (static_cast<LineError>(e) == LineError::kMissingTrackId) continue;  // tracks only
-    reasons[ToString(static_cast<LineError>(e))] += static_cast<std::int64_t>(s.plot_file.skipped[e]);
-  }
-  for (int r = 1; r < static_cast<int>(Reject::kCount); ++r) {
-    reasons[ToString(static_cast<Reject>(r))] += s.counters.rejected[r];
-  }
-  const Counters& c = s.counters;
-  const auto reader_skipped = static_cast<std::int64_t>(s.plot_file.total_skipped());
-  const auto track_skipped = static_cast<std::int64_t>(s.track_file.total_skipped());
-  const auto count = [&j](const char* key, std::int64_t v) {
-    Key(&j, key);
-    AppendInt(&j, v);
-    j += ",";
-  };
-  j += "  \"counts\": {";
-  count("plots", c.plots_in + reader_skipped);
-  j += ' ';
-  count("pairs", c.pairs);
-  j += ' ';
-  count("blocks", c.blocks);
-  j += ' ';
-  count("rejected", c.plots_rejected() + reader_skipped);
-  j += "\n             ";
-  count("accepted", c.plots_accepted);
-  j += ' ';
-  count("tracks", c.tracks_in + track_skipped);
-  j += ' ';
-  count("tracks_rejected", c.tracks_rejected + track_skipped);
-  j += ' ';
-  count("pairs_gated", c.pairs_gated);
-  j += ' ';
-  count("pairs_no_velocity", c.pairs_no_velocity);
-  j += ' ';
-  count("blocks_unobservable", c.blocks_unobservable);
-  j += "\n             ";
-  count("plots_kinematic_outlier", c.plots_kinematic_outlier);
-  j += ' ';
-  count("plots_same_scan", c.plots_same_scan);
-  j += ' ';
-  count("plots_identity_conflict", c.plots_identity_conflict);
-  j += ' ';
-  count("identity_swap", c.identity_swap);
-  j += ' ';
-  count("identity_address_two_tracks", c.identity_address_two_tracks);
-  j += ' ';
-  count("identity_ambiguous_code", c.identity_ambiguous_code);
-  j += ' ';
-  count("pairs_downweighted", c.pairs_downweighted);
-  j += ' ';
-  count("bias_jumps", c.bias_jumps);
-  j += ' ';
-  count("pairs_manoeuvre", c.pairs_manoeuvre);
-  j += "\n             \"rejected_by_reason\": {";
-  bool first = true;
-  for (const auto& [name, n] : reasons) {
-    if (!first) j += ", ";
-    first = false;
-    Key(&j, name);
-    AppendInt(&j, n);
-  }
-  j += "}}\n}\n";
-  return j;
+  Json j;
+  j["radars"] = std::move(radars);
+  j["transponders"] = std::move(transponders);
+  if (s.has_adsb) j["adsb"] = AdsbJson(s);
+  j["counts"] = CountsJson(s);
+  // Invalid UTF-8 in an identity is replaced, never thrown on.
+  return j.dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
 }
 
 void WriteFileAtomically(const std::string& path, const std::string& text) {

@@ -60,39 +60,6 @@ std::string Escape(const std::string& s) {
   return out;
 }
 
-class Writer {
- public:
-  void Family(const char* name, const char* type, const char* help) {
-    text_ += "# HELP ";
-    text_ += name;
-    text_ += ' ';
-    text_ += help;
-    text_ += "\n# TYPE ";
-    text_ += name;
-    text_ += ' ';
-    text_ += type;
-    text_ += '\n';
-  }
-  void Sample(const std::string& name, const std::string& labels, double v) {
-    text_ += name;
-    if (!labels.empty()) {
-      text_ += '{';
-      text_ += labels;
-      text_ += '}';
-    }
-    text_ += ' ';
-    text_ += Value(v);
-    text_ += '\n';
-  }
-  void Sample(const std::string& name, const std::string& labels, std::int64_t v) {
-    Sample(name, labels, static_cast<double>(v));
-  }
-  std::string& text() { return text_; }
-
- private:
-  std::string text_;
-};
-
 std::string Label(const char* key, const std::string& value) { return std::string(key) + "=\"" + Escape(value) + "\""; }
 
 constexpr const char* kStatusNames[] = {"no_estimate", "valid", "unobservable", "stale"};
@@ -216,6 +183,40 @@ struct Metrics::Estimates {
 
 // ---- Metrics ---------------------------------------------------------------------
 
+class Metrics::Writer {
+ public:
+  void Family(const char* name, const char* type, const char* help) {
+    text_ += "# HELP ";
+    text_ += name;
+    text_ += ' ';
+    text_ += help;
+    text_ += "\n# TYPE ";
+    text_ += name;
+    text_ += ' ';
+    text_ += type;
+    text_ += '\n';
+  }
+  void Sample(const std::string& name, const std::string& labels, double v) {
+    text_ += name;
+    if (!labels.empty()) {
+      text_ += '{';
+      text_ += labels;
+      text_ += '}';
+    }
+    text_ += ' ';
+    text_ += Value(v);
+    text_ += '\n';
+  }
+  void Sample(const std::string& name, const std::string& labels, std::int64_t v) {
+    Sample(name, labels, static_cast<double>(v));
+  }
+  std::string& text() { return text_; }
+
+ private:
+  std::string text_;
+};
+
+
 Metrics::Metrics(MetricsOptions options) : opt_(std::move(options)) {
   if (opt_.version.empty()) opt_.version = SSRBIAS_VERSION;
   for (std::size_t r = 0; r <= opt_.radars.size(); ++r) {  // + "unknown"
@@ -239,7 +240,7 @@ void Metrics::PlotReceived(RadarIndex radar) {
   }
 }
 
-void Metrics::TrackReceived() { tracks_received_.fetch_add(1, std::memory_order_relaxed); }
+void Metrics::TrackReceived() { service_.Add(ServiceCounter::tracks_received); }
 
 void Metrics::PlotRejected(RadarIndex radar, int reason) {
   Radar& r = PerRadar(radar);
@@ -248,40 +249,12 @@ void Metrics::PlotRejected(RadarIndex radar, int reason) {
 
 void Metrics::LoopIteration(Clock::time_point now, const Counters& n, std::size_t queue_batch,
                             std::int64_t queue_dropped) {
-  pipeline_plots_in_.Set(n.plots_in);
-  pipeline_plots_accepted_.Set(n.plots_accepted);
-  tracks_in_.Set(n.tracks_in);
-  tracks_rejected_.Set(n.tracks_rejected);
-  pairs_.Set(n.pairs);
-  pairs_gated_.Set(n.pairs_gated);
-  pairs_no_velocity_.Set(n.pairs_no_velocity);
-  pipeline_blocks_.Set(n.blocks);
-  blocks_unobservable_.Set(n.blocks_unobservable);
-  fixed_transponder_plots_.Set(n.fixed_transponder_plots);
-  plots_kinematic_outlier_.Set(n.plots_kinematic_outlier);
-  plots_same_scan_.Set(n.plots_same_scan);
-  plots_identity_conflict_.Set(n.plots_identity_conflict);
-  pairs_downweighted_.Set(n.pairs_downweighted);
-  bias_jumps_.Set(n.bias_jumps);
-  pairs_manoeuvre_.Set(n.pairs_manoeuvre);
+  for (std::size_t i = 0; i < kCounterCount; ++i) pipeline_[i].Set(n.*kCounterTable[i].member);
   const auto batch = static_cast<std::int64_t>(queue_batch);
   queue_batch_.Set(batch);
   if (batch > queue_high_water_.Get()) queue_high_water_.Set(batch);
-  queue_dropped_.Set(queue_dropped);
+  service_.Set(ServiceCounter::dropped_queue_full, queue_dropped);
   last_loop_ns_.store(Ns(now), std::memory_order_relaxed);
-}
-
-void Metrics::SetServiceCounters(const ServiceCounters& c) {
-  invalid_.Set(c.invalid_samples);
-  write_retries_.Set(c.write_retries);
-  write_failures_.Set(c.write_failures);
-  gaps_.Set(c.sequence_gaps);
-  late_.Set(c.late_samples);
-  checkpoint_failures_.Set(c.checkpoint_failures);
-  estimates_out_.Set(c.estimates_out);
-  participants_authenticated_.Set(c.participants_authenticated);
-  participants_rejected_.Set(c.participants_rejected);
-  security_denied_.Set(c.security_denied);
 }
 
 void Metrics::OnBlock(const BlockReport& report, Clock::time_point now) {
@@ -326,6 +299,12 @@ std::int64_t Metrics::plots_out_total() const {
   return n;
 }
 
+std::int64_t Metrics::plots_received_total() const {
+  std::int64_t n = 0;
+  for (const auto& r : radars_) n += r->received.load(std::memory_order_relaxed);
+  return n;
+}
+
 Health Metrics::health(Clock::time_point now) const {
   Health h;
   h.last_plot_age_s = AgeS(last_received_ns_.load(std::memory_order_relaxed), now);
@@ -365,25 +344,47 @@ std::string Metrics::RenderHealthJson(Clock::time_point now) const {
 
 std::string Metrics::StatusLine() const {
   const Estimates::Copy e = estimates_->Read();
-  std::string line = "plots in " + std::to_string(pipeline_plots_in_.Get()) + " out " +
-                     std::to_string(plots_out_total()) + ", blocks " + std::to_string(pipeline_blocks_.Get()) +
-                     ", dropped " + std::to_string(queue_dropped_.Get());
+  std::string line = "plots in " + std::to_string(pipeline_[CounterIndex(&Counters::plots_in)].Get()) + " out " +
+                     std::to_string(plots_out_total()) + ", blocks " + std::to_string(blocks()) + ", dropped " +
+                     std::to_string(service_.Get(ServiceCounter::dropped_queue_full));
   for (std::size_t r = 0; r < opt_.radars.size(); ++r) {
     line += ", " + opt_.radars[r] + " " + kStatusNames[std::clamp(e.radars[r].status, 0, 3)];
   }
   return line;
 }
 
+std::string CountersLine(const Counters& pipeline, const ServiceCounterValues& service) {
+  std::string line;
+  const auto add = [&](const char* name, std::int64_t v) {
+    if (v == 0) return;
+    if (!line.empty()) line += ' ';
+    line += name;
+    line += ' ';
+    line += std::to_string(v);
+  };
+  for (const CounterInfo& k : kCounterTable) add(k.name, pipeline.*k.member);
+  add("plots_rejected", pipeline.plots_rejected());
+  for (std::size_t i = 0; i < kServiceCounterCount; ++i) add(kServiceCounterTable[i].name, service[i]);
+  return line.empty() ? std::string("no counts yet") : line;
+}
+
 std::string Metrics::RenderPrometheus(Clock::time_point now) const {
   Writer w;
-  const std::size_t n = opt_.radars.size();
-  const auto radar_name = [&](std::size_t r) { return r < n ? opt_.radars[r] : std::string("unknown"); };
-
   w.Family("ssrbias_build_info", "gauge", "Version of the running ssrbiasd (value 1).");
   w.Sample("ssrbias_build_info", Label("version", opt_.version), std::int64_t{1});
   w.Family("ssrbias_start_time_seconds", "gauge", "Start of the daemon, Unix time.");
   w.Sample("ssrbias_start_time_seconds", "", start_unix_s_);
+  RenderPerRadar(w);
+  RenderCounters(w);
+  RenderLatencies(w);
+  RenderEstimates(w);
+  RenderHealth(w, now);
+  return std::move(w.text());
+}
 
+void Metrics::RenderPerRadar(Writer& w) const {
+  const std::size_t n = opt_.radars.size();
+  const auto radar_name = [&](std::size_t r) { return r < n ? opt_.radars[r] : std::string("unknown"); };
   // Per radar. The "unknown" slot only when it holds something.
   const auto per_radar = [&](const char* name, const char* help, auto get) {
     w.Family(name, "counter", help);
@@ -408,68 +409,29 @@ std::string Metrics::RenderPrometheus(Clock::time_point now) const {
       }
     }
   }
+}
 
+// The two counter tables (core/counters.hpp, ops/service_counters.hpp): one
+// family per entry, named and explained by the entry.
+void Metrics::RenderCounters(Writer& w) const {
   const auto counter = [&](const char* name, const char* help, std::int64_t v) {
     w.Family(name, "counter", help);
     w.Sample(name, "", v);
   };
-  const auto gauge = [&](const char* name, const char* help, double v) {
-    w.Family(name, "gauge", help);
-    w.Sample(name, "", v);
-  };
-  counter("ssrbias_tracks_received_total", "Track samples taken from the tracks topic.",
-          tracks_received_.load(std::memory_order_relaxed));
-  counter("ssrbias_tracks_in_total", "Tracks given to the pipeline.", tracks_in_.Get());
-  counter("ssrbias_tracks_rejected_total", "Tracks refused (non-finite velocity, no identity).", tracks_rejected_.Get());
-  counter("ssrbias_pairs_total", "Measurement pairs accumulated for estimation.", pairs_.Get());
-  counter("ssrbias_pairs_gated_total", "Pairs refused by the chi-square gate.", pairs_gated_.Get());
-  counter("ssrbias_pairs_no_velocity_total", "Pairs not formed: no velocity to extrapolate with yet.",
-          pairs_no_velocity_.Get());
-  counter("ssrbias_blocks_total", "Estimation blocks fired (every block_period_s of data time).", pipeline_blocks_.Get());
-  counter("ssrbias_blocks_unobservable_total", "Pair-blocks (network: radar-blocks) refused by the observability guard.",
-          blocks_unobservable_.Get());
-  counter("ssrbias_fixed_transponder_plots_total", "Plots recognised as fixed transponders.",
-          fixed_transponder_plots_.Get());
-  counter("ssrbias_plots_kinematic_outlier_total",
-          "Plots kept out of estimation: far from their own aircraft's predicted position (still forwarded).",
-          plots_kinematic_outlier_.Get());
-  counter("ssrbias_plots_same_scan_total",
-          "Plots kept out of estimation: a second plot of the aircraft from the radar in one scan (still forwarded).",
-          plots_same_scan_.Get());
-  counter("ssrbias_plots_identity_conflict_total",
-          "Plots kept out of estimation: their identity contradicts their aircraft's (tracker swap, address under two "
-          "tracks, ambiguous Mode 3/A code; still forwarded).",
-          plots_identity_conflict_.Get());
-  counter("ssrbias_pairs_downweighted_total", "Group innovations the robust loss gave a weight below 1.",
-          pairs_downweighted_.Get());
-  counter("ssrbias_pairs_manoeuvre_total",
-          "Pairs (network: group members) not formed: the aircraft manoeuvres (own kinematics not trusted).",
-          pairs_manoeuvre_.Get());
-  counter("ssrbias_bias_jumps_total", "Radar bias jumps detected (all radars).", bias_jumps_.Get());
-  counter("ssrbias_estimates_published_total", "BiasEstimate samples published.", estimates_out_.Get());
-  gauge("ssrbias_input_queue_depth", "Samples waiting for the processing thread when it last woke.",
-        static_cast<double>(queue_batch_.Get()));
-  gauge("ssrbias_input_queue_depth_max", "Largest input_queue_depth seen since start.",
-        static_cast<double>(queue_high_water_.Get()));
-  counter("ssrbias_input_dropped_total", "Samples dropped because the input queue was full.", queue_dropped_.Get());
-  counter("ssrbias_invalid_samples_total", "Samples refused at the DDS edge (all radars).", invalid_.Get());
-  counter("ssrbias_write_retries_total", "DataWriter::write retried because readers were behind.", write_retries_.Get());
-  counter("ssrbias_write_failures_total", "Samples given up after write() was refused for 10 s.", write_failures_.Get());
-  counter("ssrbias_sequence_gaps_total", "Replayed samples skipped after the reorder timeout.", gaps_.Get());
-  counter("ssrbias_late_samples_total", "Replayed samples older than the reorder window.", late_.Get());
-  counter("ssrbias_checkpoint_failures_total", "Checkpoints that could not be written.", checkpoint_failures_.Get());
-  counter("ssrbias_dds_participants_authenticated_total",
-          "dds.security: remote participants that passed authentication (0 without security).",
-          participants_authenticated_.Get());
-  counter("ssrbias_dds_participants_rejected_total",
-          "dds.security: remote participants that failed authentication (bad, expired or foreign credentials).",
-          participants_rejected_.Get());
-  counter("ssrbias_dds_security_denied_total",
-          "dds.security: refusals logged by the security plugins (an endpoint its permissions do not allow, a "
-          "failed handshake, a message that does not verify).",
-          security_denied_.Get());
+  for (std::size_t i = 0; i < kCounterCount; ++i) {
+    counter(kCounterTable[i].metric, kCounterTable[i].help, pipeline_[i].Get());
+  }
+  const ServiceCounterValues v = service_.Read();
+  for (std::size_t i = 0; i < kServiceCounterCount; ++i) {
+    counter(kServiceCounterTable[i].metric, kServiceCounterTable[i].help, v[i]);
+  }
+  w.Family("ssrbias_input_queue_depth", "gauge", "Samples waiting for the processing thread when it last woke.");
+  w.Sample("ssrbias_input_queue_depth", "", queue_batch_.Get());
+  w.Family("ssrbias_input_queue_depth_max", "gauge", "Largest input_queue_depth seen since start.");
+  w.Sample("ssrbias_input_queue_depth_max", "", queue_high_water_.Get());
+}
 
-  // Latency histograms.
+void Metrics::RenderLatencies(Writer& w) const {
   w.Family("ssrbias_stage_latency_seconds", "histogram",
            "Per-plot latency by stage: queue (listener to processing), process (pipeline, incl. a block solve), "
            "write (corrected-plot write), total (plot in to corrected plot out).");
@@ -488,7 +450,11 @@ std::string Metrics::RenderPrometheus(Clock::time_point now) const {
     w.Sample("ssrbias_stage_latency_seconds_count", stage, cumulative);
   }
 
-  // Estimates of the last block.
+}
+
+// Estimates of the last block.
+void Metrics::RenderEstimates(Writer& w) const {
+  const std::size_t n = opt_.radars.size();
   const Estimates::Copy e = estimates_->Read();
   w.Family("ssrbias_block", "gauge", "Index of the last block (0-based; -1 before the first).");
   w.Sample("ssrbias_block", "", e.block);
@@ -546,14 +512,19 @@ std::string Metrics::RenderPrometheus(Clock::time_point now) const {
   per_pair("ssrbias_pair_condition_number", "Condition number of the radar pair's scaled block information (observability guard: estimation.max_condition_number).",
            [](const Estimates::Copy::P& p) { return p.condition; });
 
-  // Health.
+}
+
+void Metrics::RenderHealth(Writer& w, Clock::time_point now) const {
+  const auto gauge = [&](const char* name, const char* help, double v) {
+    w.Family(name, "gauge", help);
+    w.Sample(name, "", v);
+  };
   const Health h = health(now);
   gauge("ssrbias_healthy", "1 when /health answers 200 (inputs live, estimates fresh, processing alive).", h.ok() ? 1.0 : 0.0);
   gauge("ssrbias_inputs_live", "1 when a plot was received within ops.health_input_timeout_s.", h.inputs_live ? 1.0 : 0.0);
   gauge("ssrbias_estimates_fresh", "1 when a block fired within the health block timeout.", h.estimates_fresh ? 1.0 : 0.0);
   gauge("ssrbias_last_plot_age_seconds", "Seconds since the last plot was received (-1: none yet).", h.last_plot_age_s);
   gauge("ssrbias_last_block_age_seconds", "Seconds since the last block fired (-1: none yet).", h.last_block_age_s);
-  return std::move(w.text());
 }
 
 }  // namespace ssrbias::ops

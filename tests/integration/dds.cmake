@@ -13,8 +13,9 @@ set(SSRBIAS_DDS_TEST_DIR ${PROJECT_SOURCE_DIR}/tests/dds)
 # Unit tests: mapping round trips (CDR included), queue, re-sequencer. No network.
 add_executable(ssrbias_dds_tests
   ${SSRBIAS_DDS_TEST_DIR}/mapping_test.cpp
-  ${SSRBIAS_DDS_TEST_DIR}/queue_test.cpp)
-target_link_libraries(ssrbias_dds_tests PRIVATE ssrbias_dds GTest::gtest_main Threads::Threads)
+  ${SSRBIAS_DDS_TEST_DIR}/queue_test.cpp
+  ${SSRBIAS_DDS_TEST_DIR}/counters_test.cpp)
+target_link_libraries(ssrbias_dds_tests PRIVATE ssrbias_dds GTest::gtest_main Threads::Threads nlohmann_json::nlohmann_json)
 target_compile_options(ssrbias_dds_tests PRIVATE ${SSRBIAS_WARNINGS})
 gtest_discover_tests(ssrbias_dds_tests TEST_PREFIX "dds." DISCOVERY_TIMEOUT 30)
 

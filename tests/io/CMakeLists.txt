@@ -9,7 +9,7 @@ add_executable(io_tests
   text_test.cpp
   time_merge_test.cpp
 )
-target_link_libraries(io_tests PRIVATE ssrbias_io GTest::gtest_main)
+target_link_libraries(io_tests PRIVATE ssrbias_io GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_options(io_tests PRIVATE ${SSRBIAS_WARNINGS})
 gtest_discover_tests(io_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS io)
 

@@ -5,6 +5,7 @@
 #include "ssrbias/io/text.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <unistd.h>
 
@@ -213,36 +214,50 @@ TEST(SummaryJson, DesignShapeWithNullsForNonFiniteValues) {
   s.plot_file.skipped[static_cast<int>(LineError::kNotFinite)] = 4;
   s.plot_file.skipped[static_cast<int>(LineError::kMalformed)] = 1;
   s.track_file.skipped[static_cast<int>(LineError::kMalformed)] = 1;
-  const std::string j = SummaryToJson(s);
-  EXPECT_NE(j.find("\"radars\": {"), std::string::npos) << j;
+  const std::string text = SummaryToJson(s);
+  EXPECT_EQ(text.find("nan"), std::string::npos) << text;
+  const auto j = nlohmann::json::parse(text);
+  // The design's shape, in this order.
+  std::vector<std::string> top;
+  const auto ordered = nlohmann::ordered_json::parse(text);
+  for (const auto& [key, value] : ordered.items()) top.push_back(key);
+  EXPECT_EQ(top, (std::vector<std::string>{"radars", "transponders", "counts"}));
   const RadarEstimate& e = s.radars[0].estimate;
-  EXPECT_NE(j.find("\"R1\": {\"range_bias_m\": " + FormatDouble(e.bias.range_bias_m) + ", \"range_gain\": 0.00031, " +
-                   "\"azimuth_bias_deg\": " + FormatDouble(e.bias.azimuth_bias_rad * kRadToDeg)),
-            std::string::npos)
-      << j;
-  EXPECT_NE(j.find("\"sigma_range_bias_m\": " + FormatDouble(std::sqrt(34.81)) + ","), std::string::npos) << j;
-  EXPECT_NE(j.find("\"status\": \"valid\""), std::string::npos) << j;
-  EXPECT_NE(j.find("\"R\\\"2\": {\"range_bias_m\": null"), std::string::npos) << j;  // escaped, NaN as null
-  EXPECT_NE(j.find("\"transponders\": {\n    \"track:T100\": {\"bias_m\": 48.7, \"sigma_m\": 4.2, \"plots\": 310"),
-            std::string::npos)
-      << j;
+  const auto& r1 = j.at("radars").at("R1");
+  EXPECT_EQ(r1.at("range_bias_m").get<double>(), e.bias.range_bias_m);  // every bit
+  EXPECT_EQ(r1.at("range_gain").get<double>(), 0.00031);
+  EXPECT_EQ(r1.at("azimuth_bias_deg").get<double>(), e.bias.azimuth_bias_rad * kRadToDeg);
+  EXPECT_EQ(r1.at("sigma_range_bias_m").get<double>(), std::sqrt(34.81));
+  EXPECT_EQ(r1.at("status"), "valid");
+  EXPECT_TRUE(j.at("radars").at("R\"2").at("range_bias_m").is_null());  // escaped key, NaN as null
+  const auto& t = j.at("transponders").at("track:T100");
+  EXPECT_EQ(t.at("bias_m").get<double>(), 48.7);
+  EXPECT_EQ(t.at("sigma_m").get<double>(), 4.2);
+  EXPECT_EQ(t.at("plots").get<std::int64_t>(), 310);
+  EXPECT_EQ(t.at("updates").get<std::int64_t>(), 155);
   // Reader skips and pipeline refusals add up; same-named reasons merge.
-  EXPECT_NE(j.find("\"plots\": 3005, \"pairs\": 1500, \"blocks\": 10, \"rejected\": 10"), std::string::npos) << j;
-  EXPECT_NE(j.find("\"not_finite\": 7"), std::string::npos) << j;
-  EXPECT_NE(j.find("\"time_backwards\": 2"), std::string::npos) << j;
-  EXPECT_NE(j.find("\"malformed\": 1"), std::string::npos) << j;
-  EXPECT_NE(j.find("\"tracks\": 41, \"tracks_rejected\": 1"), std::string::npos) << j;
-  EXPECT_EQ(j.find("nan"), std::string::npos) << j;
-  int depth = 0;
-  for (const char c : j) depth += (c == '{') - (c == '}');
-  EXPECT_EQ(depth, 0);
+  const auto& c = j.at("counts");
+  EXPECT_EQ(c.at("plots").get<std::int64_t>(), 3005);
+  EXPECT_EQ(c.at("pairs").get<std::int64_t>(), 1500);
+  EXPECT_EQ(c.at("blocks").get<std::int64_t>(), 10);
+  EXPECT_EQ(c.at("rejected").get<std::int64_t>(), 10);
+  EXPECT_EQ(c.at("rejected_by_reason").at("not_finite").get<std::int64_t>(), 7);
+  EXPECT_EQ(c.at("rejected_by_reason").at("time_backwards").get<std::int64_t>(), 2);
+  EXPECT_EQ(c.at("rejected_by_reason").at("malformed").get<std::int64_t>(), 1);
+  EXPECT_EQ(c.at("tracks").get<std::int64_t>(), 41);
+  EXPECT_EQ(c.at("tracks_rejected").get<std::int64_t>(), 1);
 }
 
 TEST(SummaryJson, EmptySummaryIsStillValidShape) {
-  const std::string j = SummaryToJson(Summary{});
-  EXPECT_NE(j.find("\"radars\": {},"), std::string::npos) << j;
-  EXPECT_NE(j.find("\"transponders\": {},"), std::string::npos) << j;
-  EXPECT_NE(j.find("\"counts\": {\"plots\": 0"), std::string::npos) << j;
+  const auto j = nlohmann::json::parse(SummaryToJson(Summary{}));
+  EXPECT_TRUE(j.at("radars").is_object());
+  EXPECT_TRUE(j.at("radars").empty());
+  EXPECT_TRUE(j.at("transponders").is_object());
+  EXPECT_TRUE(j.at("transponders").empty());
+  EXPECT_EQ(j.at("counts").at("plots").get<std::int64_t>(), 0);
+  EXPECT_FALSE(j.contains("adsb"));
+  // Every reason, zeros included, so the shape never changes.
+  EXPECT_EQ(j.at("counts").at("rejected_by_reason").at("unknown_radar").get<std::int64_t>(), 0);
 }
 
 TEST(SummaryJson, WrittenAtomically) {

@@ -22,6 +22,7 @@
 
 #include "ssrbias/core/adsb.hpp"
 #include "ssrbias/core/aircraft_registry.hpp"
+#include "ssrbias/core/counters.hpp"
 #include "ssrbias/core/options.hpp"
 #include "ssrbias/core/projection.hpp"
 #include "ssrbias/core/types.hpp"
@@ -88,36 +89,7 @@ struct RadarHealth {
   TimeS last_jump_s = kNaN;  ///< data time of the block that detected the last jump
 };
 
-struct Counters {
-  std::int64_t plots_in = 0;
-  std::int64_t plots_accepted = 0;
-  std::array<std::int64_t, static_cast<int>(Reject::kCount)> rejected{};
-  std::int64_t tracks_in = 0;
-  std::int64_t tracks_rejected = 0;
-  std::int64_t pairs = 0;            ///< pairs accumulated
-  std::int64_t pairs_gated = 0;      ///< pairs refused by the χ² gate
-  std::int64_t pairs_no_velocity = 0;  ///< pairs not formed: no velocity to extrapolate with yet
-  /// pairs (network: group members) not formed: the aircraft manoeuvres and
-  /// the own kinematics' extrapolation is not trustworthy (AircraftTable::Judge)
-  std::int64_t pairs_manoeuvre = 0;
-  std::int64_t blocks = 0;
-  std::int64_t blocks_unobservable = 0;  ///< pair-blocks (network: radar-blocks) refused by the observability guard
-  std::int64_t fixed_transponder_plots = 0;  ///< plots recognised as fixed transponders
-  std::int64_t mode_c_implausible = 0;  ///< plots whose Mode C was not used (FL range, unreachable slant range)
-  std::int64_t clock_jumps = 0;         ///< network epochs changed (NetworkClock)
-  std::int64_t plots_shed = 0;          ///< corrected and kept out of estimation under overload (Pipeline::Shed)
-  // Robustness (issue 10; plot_screen.hpp): corrected and forwarded, kept out of estimation.
-  std::int64_t plots_kinematic_outlier = 0;  ///< far from its own aircraft's predicted position
-  std::int64_t plots_same_scan = 0;          ///< a second plot of the aircraft from the radar in one scan
-  /// Identity check (identity_check.hpp): status identity_conflict, and by rule.
-  std::int64_t plots_identity_conflict = 0;
-  std::int64_t identity_swap = 0;                ///< the track's established address differs
-  std::int64_t identity_address_two_tracks = 0;  ///< the address is established under another live track
-  std::int64_t identity_ambiguous_code = 0;      ///< Mode 3/A-only identity whose code two aircraft carry
-  std::int64_t pairs_downweighted = 0;       ///< group innovations the robust loss gave a weight < 1
-  std::int64_t bias_jumps = 0;               ///< bias jumps detected (all radars)
-  [[nodiscard]] std::int64_t plots_rejected() const;
-};
+// struct Counters: core/counters.hpp (the counter table).
 
 /// What a restart must not lose (DESIGN `state.checkpoint`): the whole state
 /// the pipeline carries from one block to the next, taken at a block

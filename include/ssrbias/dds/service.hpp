@@ -49,23 +49,10 @@ struct ServiceOptions {
 
 /// Counters of the DDS edge and the processing thread (thread-safe snapshot).
 struct ServiceStats {
-  std::int64_t plots_received = 0;   ///< plot samples taken by the listeners
-  std::int64_t tracks_received = 0;
-  std::int64_t dropped_queue_full = 0;
-  std::int64_t invalid_samples = 0;  ///< refused at the edge (EdgeError)
-  std::int64_t plots_out = 0;        ///< corrected plots published
-  std::int64_t estimates_out = 0;    ///< BiasEstimate samples published
-  std::int64_t write_retries = 0;    ///< write() returned false and was retried
-  std::int64_t write_failures = 0;   ///< given up (only while stopping)
-  std::int64_t sequence_gaps = 0;    ///< replayed seqs skipped after the reorder timeout
-  std::int64_t late_samples = 0;     ///< replayed samples older than the reorder window
-  std::int64_t streams_finished = 0; ///< END_OF_STREAM handled
-  std::int64_t replay_refused = 0;   ///< live mode: replayed samples refused (replay isolation)
-  std::int64_t adsb_received = 0;    ///< AdsbReport samples taken
-  std::int64_t adsb_invalid = 0;     ///< refused at the edge (AdsbEdgeError): never reach the core
-  std::int64_t adsb_accepted = 0;    ///< checked and placed, handed to the pipeline
-  std::int64_t participants_rejected = 0;  ///< dds.security: remote participants that failed authentication
-  std::int64_t security_denied = 0;        ///< dds.security: refusals logged by the security plugins
+  std::int64_t plots_received = 0;  ///< plot samples taken by the listeners (all radars)
+  std::int64_t plots_out = 0;       ///< corrected plots published
+  ops::ServiceCounterValues counters{};  ///< the service's counter table (ops/service_counters.hpp)
+  [[nodiscard]] std::int64_t operator[](ops::ServiceCounter c) const { return counters[static_cast<std::size_t>(c)]; }
 };
 
 class Service {

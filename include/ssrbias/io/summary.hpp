@@ -1,5 +1,5 @@
-// The summary JSON (DESIGN "Files"): final radar and transponder estimates and
-// the run's counts, written by hand (no JSON library) in DESIGN's shape:
+// The summary JSON (docs/design.md "Files"): final radar and transponder
+// estimates and the run's counts, written with nlohmann::json in the design's shape:
 //   {"radars": {...}, "transponders": {...}, "counts": {...}}
 // Interface units (m, degrees); σ = sqrt of the covariance diagonal.
 #pragma once
@@ -51,10 +51,10 @@ Summary MakeSummary(const Pipeline& pipeline, const ReadStats& plot_file = {}, c
 /// the filter) into s; adsb_file: what the report reader skipped.
 void AddAdsbSummary(const Pipeline& pipeline, const ReadStats& adsb_file, Summary* s);
 
-/// The JSON text. counts: plots (every plot data line / plot offered), pairs,
-/// blocks, rejected (reader + pipeline), accepted, tracks, tracks_rejected,
-/// pairs_gated, pairs_no_velocity, blocks_unobservable, and rejected_by_reason (every reason,
-/// zeros included, so the shape never changes).
+/// The JSON text. counts: every entry of the counter table
+/// (core/counters.hpp) under its summary key — plots and tracks with the
+/// lines the readers skipped — then rejected (reader + pipeline) and
+/// rejected_by_reason (every reason, zeros included, so the shape never changes).
 std::string SummaryToJson(const Summary& summary);
 
 /// Writes the JSON atomically (temporary file + rename). Throws IoError.

@@ -1,4 +1,5 @@
-// Operational metrics of ssrbiasd (issue 14): counters, latency histograms,
+// Operational metrics of ssrbiasd: counters (the tables of core/counters.hpp
+// and ops/service_counters.hpp), latency histograms,
 // the published estimates and the health verdict, rendered in the Prometheus
 // text exposition format (names ssrbias_*) by the HTTP endpoint
 // (ops/http_server.hpp) and read for systemd's STATUS= line.
@@ -14,6 +15,7 @@
 
 #include "ssrbias/core/pipeline.hpp"
 #include "ssrbias/core/types.hpp"
+#include "ssrbias/ops/service_counters.hpp"
 
 #include <array>
 #include <atomic>
@@ -112,15 +114,10 @@ class Metrics {
   /// Once per processing-loop iteration: the pipeline's counters, the queue.
   void LoopIteration(Clock::time_point now, const Counters& pipeline, std::size_t queue_batch,
                      std::int64_t queue_dropped);
-  /// Service counters not in the pipeline's.
-  struct ServiceCounters {
-    std::int64_t invalid_samples = 0, write_retries = 0, write_failures = 0, sequence_gaps = 0,
-                 late_samples = 0, checkpoint_failures = 0, estimates_out = 0;
-    /// dds.security (issue 16): remote participants authenticated / rejected,
-    /// refusals logged by the security plugins.
-    std::int64_t participants_authenticated = 0, participants_rejected = 0, security_denied = 0;
-  };
-  void SetServiceCounters(const ServiceCounters& c);
+  /// The service's own counters (ops/service_counters.hpp), bumped in place
+  /// by the service from any thread: the one copy /metrics renders.
+  ServiceCounters& service_counters() { return service_; }
+  [[nodiscard]] const ServiceCounters& service_counters() const { return service_; }
   /// After every block: the estimates, each pair's observability figures.
   void OnBlock(const BlockReport& report, Clock::time_point now);
 
@@ -136,7 +133,8 @@ class Metrics {
 
   /// Read by the tests and StatusLine.
   [[nodiscard]] std::int64_t plots_out_total() const;
-  [[nodiscard]] std::int64_t blocks() const { return pipeline_blocks_.Get(); }
+  [[nodiscard]] std::int64_t plots_received_total() const;
+  [[nodiscard]] std::int64_t blocks() const { return pipeline_[CounterIndex(&Counters::blocks)].Get(); }
 
  private:
   struct Radar {
@@ -148,23 +146,27 @@ class Metrics {
     return r >= 0 && static_cast<std::size_t>(r) < radars_.size() ? *radars_[static_cast<std::size_t>(r)] : *radars_.back();
   }
   struct Estimates;  // seqlock-protected per-block snapshot
+  class Writer;      // exposition text
+  void RenderPerRadar(Writer& w) const;
+  void RenderCounters(Writer& w) const;
+  void RenderLatencies(Writer& w) const;
+  void RenderEstimates(Writer& w) const;
+  void RenderHealth(Writer& w, Clock::time_point now) const;
 
   MetricsOptions opt_;
   std::vector<std::unique_ptr<Radar>> radars_;  // + one "unknown" slot at the end
   std::array<LatencyHistogram, static_cast<std::size_t>(Stage::kCount)> stages_{};
-  std::atomic<std::int64_t> tracks_received_{0};
-  Counter pipeline_plots_in_, pipeline_plots_accepted_, tracks_in_, tracks_rejected_, pairs_, pairs_gated_,
-      pairs_no_velocity_, pipeline_blocks_, blocks_unobservable_, fixed_transponder_plots_;
-  // Robustness (issue 10) and manoeuvre exclusions (issue 15).
-  Counter plots_kinematic_outlier_, plots_same_scan_, pairs_downweighted_, bias_jumps_, pairs_manoeuvre_;
-  Counter plots_identity_conflict_;  // identity check (issue 10)
-  Counter queue_batch_, queue_high_water_, queue_dropped_;
-  Counter invalid_, write_retries_, write_failures_, gaps_, late_, checkpoint_failures_, estimates_out_;
-  Counter participants_authenticated_, participants_rejected_, security_denied_;
+  std::array<Counter, kCounterCount> pipeline_{};  // the pipeline's, in table order (core/counters.hpp)
+  ServiceCounters service_;
+  Counter queue_batch_, queue_high_water_;
   // Steady-clock nanoseconds (0 = never).
   std::atomic<std::int64_t> last_received_ns_{0}, first_received_ns_{0}, last_block_ns_{0}, last_loop_ns_{0};
   std::int64_t start_unix_s_ = 0;
   std::unique_ptr<Estimates> estimates_;
 };
+
+/// The counters of both tables as "name value" pairs, in table order, the
+/// zeros left out (the daemon's status line).
+[[nodiscard]] std::string CountersLine(const Counters& pipeline, const ServiceCounterValues& service);
 
 }  // namespace ssrbias::ops

@@ -1,0 +1,47 @@
+// The counters part of ServiceStatus from the counter tables (status_counters.hpp).
+#include "ssrbias/dds/status_counters.hpp"
+
+#include <algorithm>
+#include <cstddef>
+
+namespace ssrbias::dds {
+
+void FillCounters(const Counters& c, msg::ServiceStatus* s) {
+#define SSRBIAS_FILL(member, key, metric, unit, help) s->member(c.member);
+  SSRBIAS_PIPELINE_COUNTERS(SSRBIAS_FILL)
+#undef SSRBIAS_FILL
+  s->plots_rejected(c.plots_rejected());
+  s->rejected().assign(c.rejected.begin(), c.rejected.end());
+}
+
+Counters CountersFromStatus(const msg::ServiceStatus& s) {
+  Counters c;
+#define SSRBIAS_READ(member, key, metric, unit, help) c.member = s.member();
+  SSRBIAS_PIPELINE_COUNTERS(SSRBIAS_READ)
+#undef SSRBIAS_READ
+  const std::size_t n = std::min(c.rejected.size(), s.rejected().size());
+  std::copy_n(s.rejected().begin(), n, c.rejected.begin());
+  return c;
+}
+
+void FillServiceCounters(const ops::ServiceCounterValues& v, msg::ServiceStatus* s) {
+#define SSRBIAS_FILL(name, metric, unit, help) s->name(v[static_cast<std::size_t>(ops::ServiceCounter::name)]);
+  SSRBIAS_SERVICE_COUNTERS(SSRBIAS_FILL)
+#undef SSRBIAS_FILL
+}
+
+ops::ServiceCounterValues ServiceCountersFromStatus(const msg::ServiceStatus& s) {
+  ops::ServiceCounterValues v{};
+#define SSRBIAS_READ(name, metric, unit, help) v[static_cast<std::size_t>(ops::ServiceCounter::name)] = s.name();
+  SSRBIAS_SERVICE_COUNTERS(SSRBIAS_READ)
+#undef SSRBIAS_READ
+  return v;
+}
+
+void FillStatusCounters(const Counters& pipeline, const ops::Metrics& metrics, msg::ServiceStatus* s) {
+  FillCounters(pipeline, s);
+  FillServiceCounters(metrics.service_counters().Read(), s);
+  s->plots_out(metrics.plots_out_total());
+}
+
+}  // namespace ssrbias::dds
