@@ -1031,17 +1031,13 @@ void Service::Impl::StatusLine(Clock::time_point now) {
   last_status_at = now;
   last_status_plots = n.plots_in;
   CopyExternalCounters();
-  std::string line = fmt::format(
-      "status: plots out {} ({:.0f}/s) | {} | max process {:.3f} ms write {:.3f} ms", metrics.plots_out_total(), rate,
-      ops::CountersLine(n, edge.Read()), std::chrono::duration<double, std::milli>(period_process_max).count(),
-      std::chrono::duration<double, std::milli>(period_write_max).count());
+  // The counters of both tables, the zeros left out (dds.security's among them).
+  std::string line = fmt::format("status: plots in {} out {} ({:.0f}/s) | {} | max process {:.3f} ms write {:.3f} ms",
+                                 n.plots_in, metrics.plots_out_total(), rate, ops::CountersLine(n, edge.Read()),
+                                 std::chrono::duration<double, std::milli>(period_process_max).count(),
+                                 std::chrono::duration<double, std::milli>(period_write_max).count());
   period_process_max = Clock::duration::zero();
   period_write_max = Clock::duration::zero();
-  if (cfg.dds.security.enabled) {
-    const SecurityCounts sec = SecurityCountsNow();
-    line += fmt::format(" | security: participants authenticated {} rejected {}, denied {}",
-                        sec.participants_authenticated, sec.participants_rejected, sec.denied);
-  }
   const auto& radars = cfg.pipeline.network.radars;
   for (std::size_t r = 0; r < radars.size(); ++r) {
     const RadarEstimate& e = pipeline.radar_estimate(static_cast<RadarIndex>(r));

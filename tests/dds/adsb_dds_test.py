@@ -39,11 +39,20 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import dds_loopback_test as lt  # noqa: E402
 
 
+def status_counts(text):
+    """The counters of the daemon's last status line ("name value" pairs of
+    the counter tables, zeros left out), or None before the first line."""
+    lines = [l for l in text.splitlines() if "status: plots in" in l]
+    if not lines:
+        return None
+    return {k: int(v) for k, v in re.findall(r"\b([a-z_]+) (\d+)\b", lines[-1])}
+
+
 def daemon_adsb(text):
-    counts = re.findall(r"adsb (\d+) \(refused (\d+)\)", text)
-    if not counts:
-        lt.fail("no adsb counts in the daemon's status lines:\n" + text[-2000:])
-    return int(counts[-1][0]), int(counts[-1][1])
+    counts = status_counts(text)
+    if counts is None:
+        lt.fail("no status line in the daemon's log:\n" + text[-2000:])
+    return counts.get("adsb_in", 0), counts.get("adsb_invalid", 0)
 
 
 def replay_field(stdout, key):
@@ -56,8 +65,8 @@ def replay_field(stdout, key):
 def wait_for_status(d, n, timeout=10.0):
     deadline = time.time() + timeout
     while time.time() < deadline:
-        got = re.findall(r"adsb (\d+) \(refused (\d+)\)", d.text())
-        if got and int(got[-1][0]) >= n:
+        got = status_counts(d.text())
+        if got is not None and got.get("adsb_in", 0) >= n:
             return
         time.sleep(0.2)
 
