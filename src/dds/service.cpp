@@ -962,21 +962,8 @@ void Service::Impl::PublishStatus(bool end_of_stream) {
   s.stream_plots_out(stream_plots_out);
   s.stream_gaps(stream_gaps);
   CopyExternalCounters();
-  FillStatusCounters(n, metrics, &s);
+  FillStatusCounters(pipeline, metrics, &s);
   s.replay_mode(replay_mode);
-  // The ADS-B estimation counters: the offline summary's "adsb" block.
-  const AdsbStage& adsb = pipeline.adsb();
-  s.adsb_reports(adsb.counters().reports);
-  s.adsb_reports_refused(adsb.counters().reports_refused);
-  s.adsb_plots_matched(adsb.reference().stats().plots_matched);
-  s.adsb_plots_unmatched(adsb.reference().stats().plots_unmatched);
-  s.adsb_aircraft_excluded(adsb.reference().stats().aircraft_excluded);
-  s.adsb_plots_excluded(adsb.reference().stats().plots_excluded);
-  s.adsb_in_filter(adsb.enabled_in_filter());
-  s.adsb_members(adsb.counters().members);
-  s.adsb_members_gated(adsb.counters().members_gated);
-  s.adsb_probation(adsb.counters().probation);
-  s.adsb_excluded(adsb.counters().excluded);
   for (const RadarHealth& h : pipeline.radar_health()) {
     s.radar_consistency().push_back(h.consistency);
     s.radar_bias_jumps().push_back(h.jumps);
@@ -1000,7 +987,7 @@ void Service::Impl::PublishStatus(bool end_of_stream) {
       entry.updates(t.updates);
       s.transponders().push_back(entry);
     }
-    for (const AdsbRadarEstimate& a : adsb.reference().estimates()) {
+    for (const AdsbRadarEstimate& a : pipeline.adsb().reference().estimates()) {
       msg::AdsbRadarStatus m;
       ToMsg(a, &m);
       s.adsb_radars().push_back(m);

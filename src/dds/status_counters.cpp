@@ -38,8 +38,25 @@ ops::ServiceCounterValues ServiceCountersFromStatus(const msg::ServiceStatus& s)
   return v;
 }
 
-void FillStatusCounters(const Counters& pipeline, const ops::Metrics& metrics, msg::ServiceStatus* s) {
-  FillCounters(pipeline, s);
+void FillAdsbCounters(const AdsbStage& adsb, msg::ServiceStatus* s) {
+  const AdsbCounters& c = adsb.counters();
+  const AdsbStats& r = adsb.reference().stats();
+  s->adsb_reports(c.reports);
+  s->adsb_reports_refused(c.reports_refused);
+  s->adsb_plots_matched(r.plots_matched);
+  s->adsb_plots_unmatched(r.plots_unmatched);
+  s->adsb_aircraft_excluded(r.aircraft_excluded);
+  s->adsb_plots_excluded(r.plots_excluded);
+  s->adsb_in_filter(adsb.enabled_in_filter());
+  s->adsb_members(c.members);
+  s->adsb_members_gated(c.members_gated);
+  s->adsb_probation(c.probation);
+  s->adsb_excluded(c.excluded);
+}
+
+void FillStatusCounters(const Pipeline& pipeline, const ops::Metrics& metrics, msg::ServiceStatus* s) {
+  FillCounters(pipeline.counters(), s);
+  FillAdsbCounters(pipeline.adsb(), s);
   FillServiceCounters(metrics.service_counters().Read(), s);
   s->plots_out(metrics.plots_out_total());
 }

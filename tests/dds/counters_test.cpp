@@ -4,6 +4,7 @@
 // message and the status line are rendered and parsed back, and each entry
 // must be found under its own name with its own value.
 #include "ssrbias/core/counters.hpp"
+#include "ssrbias/core/pipeline.hpp"
 #include "ssrbias/dds/status_counters.hpp"
 #include "ssrbias/io/summary.hpp"
 #include "ssrbias/ops/metrics.hpp"
@@ -183,12 +184,32 @@ TEST(CounterTable, FillStatusCountersCarriesBothTablesAndPlotsOut) {
   for (std::size_t i = 0; i < v.size(); ++i) m.service_counters().Add(static_cast<ServiceCounter>(i), v[i]);
   for (int i = 0; i < 3; ++i) m.PlotOut(0);
   m.PlotOut(1);
+  // A pipeline that refused a plot of an unconfigured radar and took a track.
+  PipelineOptions o;
+  RadarSite r1;
+  r1.id = "R1";
+  RadarSite r2;
+  r2.id = "R2";
+  r2.x_m = 100000.0;
+  o.network.radars = {r1, r2};
+  Pipeline pipeline(o);
+  Plot bad;
+  bad.radar = 7;
+  bad.time_s = 1.0;
+  bad.range_m = 1000.0;
+  CorrectedPlot out;
+  EXPECT_EQ(pipeline.Process(bad, &out), Reject::kUnknownRadar);
   msg::ServiceStatus s;
-  dds::FillStatusCounters(Distinct(), m, &s);
+  dds::FillStatusCounters(pipeline, m, &s);
   EXPECT_EQ(s.plots_out(), 4);
   EXPECT_EQ(dds::ServiceCountersFromStatus(s), v);
   const Counters back = dds::CountersFromStatus(s);
-  for (std::size_t i = 0; i < kCounterCount; ++i) EXPECT_EQ(back.*kCounterTable[i].member, PipelineValue(i));
+  EXPECT_EQ(back.plots_in, 1);
+  EXPECT_EQ(s.plots_rejected(), 1);
+  for (const CounterInfo& k : kCounterTable) EXPECT_EQ(back.*k.member, pipeline.counters().*k.member) << k.name;
+  EXPECT_EQ(back.rejected, pipeline.counters().rejected);
+  EXPECT_EQ(s.adsb_reports(), 0);
+  EXPECT_EQ(s.adsb_in_filter(), pipeline.adsb().enabled_in_filter());
 }
 
 TEST(CounterTable, StatusLineNamesEveryNonZeroCounter) {

@@ -5,7 +5,9 @@
 // reads them back into the offline run's Summary.
 #pragma once
 
+#include "ssrbias/core/adsb_stage.hpp"
 #include "ssrbias/core/counters.hpp"
+#include "ssrbias/core/pipeline.hpp"
 #include "ssrbias/ops/metrics.hpp"
 #include "ssrbias/ops/service_counters.hpp"
 
@@ -23,9 +25,14 @@ void FillServiceCounters(const ops::ServiceCounterValues& v, msg::ServiceStatus*
 /// The reverse of FillServiceCounters.
 [[nodiscard]] ops::ServiceCounterValues ServiceCountersFromStatus(const msg::ServiceStatus& s);
 
+/// The ADS-B estimation counters (the stage's and its reference's): what the
+/// offline summary's "adsb" block carries.
+void FillAdsbCounters(const AdsbStage& adsb, msg::ServiceStatus* s);
+
 /// The whole counters part of a ServiceStatus: the pipeline's (FillCounters),
-/// the service's table as metrics holds it (FillServiceCounters) and the
-/// corrected plots published (metrics' per-radar sum).
-void FillStatusCounters(const Counters& pipeline, const ops::Metrics& metrics, msg::ServiceStatus* s);
+/// its ADS-B stage's (FillAdsbCounters), the service's table as metrics holds
+/// it (FillServiceCounters) and the corrected plots published (metrics'
+/// per-radar sum).
+void FillStatusCounters(const Pipeline& pipeline, const ops::Metrics& metrics, msg::ServiceStatus* s);
 
 }  // namespace ssrbias::dds

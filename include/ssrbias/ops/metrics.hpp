@@ -5,12 +5,14 @@
 // (ops/http_server.hpp) and read for systemd's STATUS= line.
 //
 // Threads. Everything is written by the processing thread except
-// PlotReceived/TrackReceived (DDS listener threads); everything is read by
-// the HTTP thread. The writers never wait for a reader: counters are relaxed
-// atomics (single writer: load + store, no locked read-modify-write on the
-// per-plot path), the per-block estimates are a seqlock the reader retries,
-// and the processing thread copies the pipeline's counters in once per loop
-// iteration. No lock is shared with the HTTP thread.
+// PlotReceived/TrackReceived and the service counters (DDS listener threads
+// too); everything is read by the HTTP thread. The writers never wait for a
+// reader: the per-radar counters are relaxed atomics (single writer: load +
+// store, no locked read-modify-write on the per-plot path), the service
+// counters relaxed fetch_adds (several writers, a few per sample at most),
+// the per-block estimates a seqlock the reader retries, and the processing
+// thread copies the pipeline's counters in once per loop iteration. No lock
+// is shared with the HTTP thread.
 #pragma once
 
 #include "ssrbias/core/pipeline.hpp"
