@@ -65,8 +65,11 @@ def replay_field(stdout, key):
 def wait_for_status(d, n, timeout=10.0):
     deadline = time.time() + timeout
     while time.time() < deadline:
+        # Taken by the listeners (adsb_in) and handled by the processing
+        # thread (refused at the edge or given to the pipeline).
         got = status_counts(d.text())
-        if got is not None and got.get("adsb_in", 0) >= n:
+        if got is not None and got.get("adsb_in", 0) >= n and \
+                got.get("adsb_invalid", 0) + got.get("adsb_accepted", 0) >= n:
             return
         time.sleep(0.2)
 

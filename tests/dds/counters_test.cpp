@@ -10,6 +10,8 @@
 #include "ssrbias/ops/metrics.hpp"
 #include "ssrbias/ops/service_counters.hpp"
 
+#include "two_radars.hpp"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -184,14 +186,9 @@ TEST(CounterTable, FillStatusCountersCarriesBothTablesAndPlotsOut) {
   for (std::size_t i = 0; i < v.size(); ++i) m.service_counters().Add(static_cast<ServiceCounter>(i), v[i]);
   for (int i = 0; i < 3; ++i) m.PlotOut(0);
   m.PlotOut(1);
-  // A pipeline that refused a plot of an unconfigured radar and took a track.
+  // A pipeline that refused a plot of an unconfigured radar.
   PipelineOptions o;
-  RadarSite r1;
-  r1.id = "R1";
-  RadarSite r2;
-  r2.id = "R2";
-  r2.x_m = 100000.0;
-  o.network.radars = {r1, r2};
+  o.network = test::TwoRadarNetwork();
   Pipeline pipeline(o);
   Plot bad;
   bad.radar = 7;

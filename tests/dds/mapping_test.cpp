@@ -6,6 +6,8 @@
 
 #include "ssrbias_msgsPubSubTypes.h"
 
+#include "two_radars.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -15,16 +17,7 @@
 namespace ssrbias::dds {
 namespace {
 
-NetworkOptions TwoRadars() {
-  NetworkOptions n;
-  RadarSite a;
-  a.id = "R1";
-  RadarSite b;
-  b.id = "R2";
-  b.x_m = 200000.0;
-  n.radars = {a, b};
-  return n;
-}
+NetworkOptions TwoRadars() { return test::TwoRadarNetwork(); }
 
 // Serialises with the generated type and reads it back.
 template <class PubSubType, class Msg>
