@@ -889,24 +889,17 @@ class ReplaySession {
     if (!adsb_ && cat021 == 0) return;
     summary->has_adsb = true;
     for (const msg::AdsbRadarStatus& a : fin.adsb_radars()) summary->adsb.push_back(FromMsg(a));
-    summary->adsb_stats.plots_matched = fin.adsb_plots_matched();
-    summary->adsb_stats.plots_unmatched = fin.adsb_plots_unmatched();
-    summary->adsb_stats.aircraft_excluded = fin.adsb_aircraft_excluded();
-    summary->adsb_stats.plots_excluded = fin.adsb_plots_excluded();
-    summary->adsb_reports = fin.adsb_reports();
+    const AdsbStatusCounters a = AdsbCountersFromStatus(fin);
+    summary->adsb_stats = a.stats;
+    summary->adsb_filter = a.filter;
+    summary->adsb_in_filter = a.in_filter;
+    summary->adsb_reports = a.filter.reports;
     // Refused: by the core, at the daemon's edge, here (not publishable), and
     // CAT021 records that gave no report (AsterixSkip), as offline counts them.
-    summary->adsb_reports_refused = fin.adsb_reports_refused() + fin.adsb_invalid() + static_cast<std::int64_t>(result_.adsb_not_published) +
+    summary->adsb_reports_refused = a.filter.reports_refused + fin.adsb_invalid() +
+                                    static_cast<std::int64_t>(result_.adsb_not_published) +
                                     (feed_ ? static_cast<std::int64_t>(cat021 - feed_->stats().adsb) : 0);
     if (adsb_) summary->adsb_file = adsb_->stats();
-    summary->adsb_filter.reports = fin.adsb_reports();
-    summary->adsb_filter.reports_refused = fin.adsb_reports_refused();
-    summary->adsb_filter.members = fin.adsb_members();
-    summary->adsb_filter.members_gated = fin.adsb_members_gated();
-    summary->adsb_filter.probation = fin.adsb_probation();
-    summary->adsb_filter.excluded = fin.adsb_excluded();
-    summary->adsb_filter.aircraft_excluded = fin.adsb_aircraft_excluded();
-    summary->adsb_in_filter = fin.adsb_in_filter();
   }
 
   const ReplayDdsOptions& options_;

@@ -954,7 +954,6 @@ void Service::Impl::PublishBlock(const BlockReport& report) {
 
 void Service::Impl::PublishStatus(bool end_of_stream) {
   msg::ServiceStatus s;
-  const Counters& n = pipeline.counters();
   s.stream(stream);
   s.end_of_stream(end_of_stream);
   s.last_seq(end_of_stream ? end_last_seq : reorder.next() - 1);

@@ -38,25 +38,44 @@ ops::ServiceCounterValues ServiceCountersFromStatus(const msg::ServiceStatus& s)
   return v;
 }
 
-void FillAdsbCounters(const AdsbStage& adsb, msg::ServiceStatus* s) {
-  const AdsbCounters& c = adsb.counters();
-  const AdsbStats& r = adsb.reference().stats();
-  s->adsb_reports(c.reports);
-  s->adsb_reports_refused(c.reports_refused);
-  s->adsb_plots_matched(r.plots_matched);
-  s->adsb_plots_unmatched(r.plots_unmatched);
-  s->adsb_aircraft_excluded(r.aircraft_excluded);
-  s->adsb_plots_excluded(r.plots_excluded);
-  s->adsb_in_filter(adsb.enabled_in_filter());
-  s->adsb_members(c.members);
-  s->adsb_members_gated(c.members_gated);
-  s->adsb_probation(c.probation);
-  s->adsb_excluded(c.excluded);
+AdsbStatusCounters AdsbStatusCountersOf(const AdsbStage& adsb) {
+  return {adsb.counters(), adsb.reference().stats(), adsb.enabled_in_filter()};
+}
+
+void FillAdsbCounters(const AdsbStatusCounters& a, msg::ServiceStatus* s) {
+  s->adsb_reports(a.filter.reports);
+  s->adsb_reports_refused(a.filter.reports_refused);
+  s->adsb_plots_matched(a.stats.plots_matched);
+  s->adsb_plots_unmatched(a.stats.plots_unmatched);
+  s->adsb_aircraft_excluded(a.stats.aircraft_excluded);
+  s->adsb_plots_excluded(a.stats.plots_excluded);
+  s->adsb_in_filter(a.in_filter);
+  s->adsb_members(a.filter.members);
+  s->adsb_members_gated(a.filter.members_gated);
+  s->adsb_probation(a.filter.probation);
+  s->adsb_excluded(a.filter.excluded);
+}
+
+AdsbStatusCounters AdsbCountersFromStatus(const msg::ServiceStatus& s) {
+  AdsbStatusCounters a;
+  a.filter.reports = s.adsb_reports();
+  a.filter.reports_refused = s.adsb_reports_refused();
+  a.filter.members = s.adsb_members();
+  a.filter.members_gated = s.adsb_members_gated();
+  a.filter.probation = s.adsb_probation();
+  a.filter.excluded = s.adsb_excluded();
+  a.filter.aircraft_excluded = s.adsb_aircraft_excluded();
+  a.stats.plots_matched = s.adsb_plots_matched();
+  a.stats.plots_unmatched = s.adsb_plots_unmatched();
+  a.stats.aircraft_excluded = s.adsb_aircraft_excluded();
+  a.stats.plots_excluded = s.adsb_plots_excluded();
+  a.in_filter = s.adsb_in_filter();
+  return a;
 }
 
 void FillStatusCounters(const Pipeline& pipeline, const ops::Metrics& metrics, msg::ServiceStatus* s) {
   FillCounters(pipeline.counters(), s);
-  FillAdsbCounters(pipeline.adsb(), s);
+  FillAdsbCounters(AdsbStatusCountersOf(pipeline.adsb()), s);
   FillServiceCounters(metrics.service_counters().Read(), s);
   s->plots_out(metrics.plots_out_total());
 }

@@ -209,6 +209,28 @@ TEST(CounterTable, FillStatusCountersCarriesBothTablesAndPlotsOut) {
   EXPECT_EQ(s.adsb_in_filter(), pipeline.adsb().enabled_in_filter());
 }
 
+TEST(CounterTable, AdsbCountersRoundTripThroughServiceStatus) {
+  dds::AdsbStatusCounters a;
+  a.filter = {11, 12, 13, 14, 15, 16, 17};
+  a.stats = {21, 22, 17, 24};  // aircraft_excluded: one figure, the judge's
+  a.in_filter = true;
+  msg::ServiceStatus s;
+  dds::FillAdsbCounters(a, &s);
+  const dds::AdsbStatusCounters b = dds::AdsbCountersFromStatus(s);
+  EXPECT_EQ(b.filter.reports, 11);
+  EXPECT_EQ(b.filter.reports_refused, 12);
+  EXPECT_EQ(b.filter.members, 13);
+  EXPECT_EQ(b.filter.members_gated, 14);
+  EXPECT_EQ(b.filter.probation, 15);
+  EXPECT_EQ(b.filter.excluded, 16);
+  EXPECT_EQ(b.filter.aircraft_excluded, 17);
+  EXPECT_EQ(b.stats.plots_matched, 21);
+  EXPECT_EQ(b.stats.plots_unmatched, 22);
+  EXPECT_EQ(b.stats.aircraft_excluded, 17);
+  EXPECT_EQ(b.stats.plots_excluded, 24);
+  EXPECT_TRUE(b.in_filter);
+}
+
 TEST(CounterTable, StatusLineNamesEveryNonZeroCounter) {
   const std::string line = ops::CountersLine(Distinct(), DistinctService());
   for (std::size_t i = 0; i < kCounterCount; ++i) {

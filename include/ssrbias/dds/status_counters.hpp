@@ -27,7 +27,15 @@ void FillServiceCounters(const ops::ServiceCounterValues& v, msg::ServiceStatus*
 
 /// The ADS-B estimation counters (the stage's and its reference's): what the
 /// offline summary's "adsb" block carries.
-void FillAdsbCounters(const AdsbStage& adsb, msg::ServiceStatus* s);
+struct AdsbStatusCounters {
+  AdsbCounters filter;  ///< the stage's (filter.aircraft_excluded = stats.aircraft_excluded)
+  AdsbStats stats;      ///< the reference's judge
+  bool in_filter = false;
+};
+[[nodiscard]] AdsbStatusCounters AdsbStatusCountersOf(const AdsbStage& adsb);
+void FillAdsbCounters(const AdsbStatusCounters& a, msg::ServiceStatus* s);
+/// The reverse of FillAdsbCounters.
+[[nodiscard]] AdsbStatusCounters AdsbCountersFromStatus(const msg::ServiceStatus& s);
 
 /// The whole counters part of a ServiceStatus: the pipeline's (FillCounters),
 /// its ADS-B stage's (FillAdsbCounters), the service's table as metrics holds
