@@ -1,4 +1,5 @@
-// The pipeline's counters, each declared once (docs/design.md "Operations"):
+// The pipeline's counters, each declared once (docs/design.md "DDS": the
+// counters are implemented once, on every path):
 // SSRBIAS_PIPELINE_COUNTERS is the one list. Every surface is generated from
 // it — the Counters struct below, the summary JSON's "counts"
 // (io/summary.cpp), the /metrics families (ops/metrics.cpp), the named
