@@ -7,6 +7,7 @@
 
 #include "ssrbias/dds/entities.hpp"
 #include "ssrbias/dds/mapping.hpp"
+#include "ssrbias/dds/status_counters.hpp"
 #include "ssrbias/dds/topics.hpp"
 #include "ssrbias/io/asterix_delay.hpp"
 #include "ssrbias/io/asterix_feed.hpp"
@@ -181,28 +182,6 @@ std::uint32_t RandomStreamId() {
   std::uint32_t id = 0;
   while (id == 0) id = static_cast<std::uint32_t>(rd());
   return id;
-}
-
-Counters CountersFrom(const msg::ServiceStatus& s) {
-  Counters c;
-  c.plots_in = s.plots_in();
-  c.plots_accepted = s.plots_accepted();
-  for (std::size_t i = 0; i < c.rejected.size() && i < s.rejected().size(); ++i) {
-    c.rejected[i] = s.rejected()[i];
-  }
-  c.tracks_in = s.tracks_in();
-  c.tracks_rejected = s.tracks_rejected();
-  c.pairs = s.pairs();
-  c.pairs_gated = s.pairs_gated();
-  c.pairs_no_velocity = s.pairs_no_velocity();
-  c.blocks = s.blocks();
-  c.blocks_unobservable = s.blocks_unobservable();
-  c.plots_kinematic_outlier = s.plots_kinematic_outlier();
-  c.plots_same_scan = s.plots_same_scan();
-  c.plots_identity_conflict = s.plots_identity_conflict();
-  c.pairs_downweighted = s.pairs_downweighted();
-  c.bias_jumps = s.bias_jumps();
-  return c;
 }
 
 /// One replay, in the steps of RunReplayOverDds: open the files, create the
@@ -889,7 +868,7 @@ class ReplaySession {
     }
     std::sort(summary.transponders.begin(), summary.transponders.end(),
               [](const auto& x, const auto& y) { return x.aircraft < y.aircraft; });
-    summary.counters = CountersFrom(fin);
+    summary.counters = CountersFromStatus(fin);
     for (std::size_t r = 0; r < radars_.size(); ++r) {
       RadarHealth h;
       if (r < fin.radar_consistency().size()) h.consistency = fin.radar_consistency()[r];
@@ -910,24 +889,17 @@ class ReplaySession {
     if (!adsb_ && cat021 == 0) return;
     summary->has_adsb = true;
     for (const msg::AdsbRadarStatus& a : fin.adsb_radars()) summary->adsb.push_back(FromMsg(a));
-    summary->adsb_stats.plots_matched = fin.adsb_plots_matched();
-    summary->adsb_stats.plots_unmatched = fin.adsb_plots_unmatched();
-    summary->adsb_stats.aircraft_excluded = fin.adsb_aircraft_excluded();
-    summary->adsb_stats.plots_excluded = fin.adsb_plots_excluded();
-    summary->adsb_reports = fin.adsb_reports();
+    const AdsbStatusCounters a = AdsbCountersFromStatus(fin);
+    summary->adsb_stats = a.stats;
+    summary->adsb_filter = a.filter;
+    summary->adsb_in_filter = a.in_filter;
+    summary->adsb_reports = a.filter.reports;
     // Refused: by the core, at the daemon's edge, here (not publishable), and
     // CAT021 records that gave no report (AsterixSkip), as offline counts them.
-    summary->adsb_reports_refused = fin.adsb_reports_refused() + fin.adsb_invalid() + static_cast<std::int64_t>(result_.adsb_not_published) +
+    summary->adsb_reports_refused = a.filter.reports_refused + fin.adsb_invalid() +
+                                    static_cast<std::int64_t>(result_.adsb_not_published) +
                                     (feed_ ? static_cast<std::int64_t>(cat021 - feed_->stats().adsb) : 0);
     if (adsb_) summary->adsb_file = adsb_->stats();
-    summary->adsb_filter.reports = fin.adsb_reports();
-    summary->adsb_filter.reports_refused = fin.adsb_reports_refused();
-    summary->adsb_filter.members = fin.adsb_members();
-    summary->adsb_filter.members_gated = fin.adsb_members_gated();
-    summary->adsb_filter.probation = fin.adsb_probation();
-    summary->adsb_filter.excluded = fin.adsb_excluded();
-    summary->adsb_filter.aircraft_excluded = fin.adsb_aircraft_excluded();
-    summary->adsb_in_filter = fin.adsb_in_filter();
   }
 
   const ReplayDdsOptions& options_;

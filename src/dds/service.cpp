@@ -164,7 +164,8 @@ void Service::Impl::Worker() {
     if (opt.loop_hook) opt.loop_hook(now, backlog);
     if (dropped_pending.exchange(false, std::memory_order_relaxed)) LogDrops();
     if (now >= next_status) {
-      status.LogLine(Side(false), pipeline, now);
+      CopyExternalCounters();
+      status.LogLine(pipeline, metrics, now);
       PublishStatus(false);
       next_status = now + period;
       next_progress = now + kProgressPeriod;
@@ -186,38 +187,37 @@ ServiceSide Service::Impl::Side(bool end_of_stream) const {
   s.last_seq = end_of_stream ? sequencer.end_last_seq() : sequencer.next_seq() - 1;
   s.stream_plots_out = stream_plots_out;
   s.stream_gaps = sequencer.stream_gaps();
-  s.plots_out = corrected_out.plots_out();
-  s.dropped_queue_full = static_cast<std::int64_t>(queue.dropped());
-  s.invalid_samples = invalid.load();
-  s.sequence_gaps = sequencer.gaps();
-  s.replay_refused = replay_refused.load();
-  s.adsb_in = adsb_received.load();
-  s.adsb_invalid = adsb_invalid.load();
   s.replay_mode = replay_mode;
   s.last_block_time = last_block_time;
   return s;
 }
 
 void Service::Impl::PublishStatus(bool end_of_stream) {
-  status.Publish(Side(end_of_stream), pipeline, end_of_stream);
+  CopyExternalCounters();
+  status.Publish(Side(end_of_stream), pipeline, metrics, end_of_stream);
   status_seq = sequencer.next_seq();
 }
 
 void Service::Impl::PublishMetrics(Clock::time_point now, std::size_t batch) {
   metrics.LoopIteration(now, pipeline.counters(), batch, static_cast<std::int64_t>(queue.dropped()));
-  ops::Metrics::ServiceCounters c;
-  c.invalid_samples = invalid.load(std::memory_order_relaxed);
-  c.write_retries = writer.retries();
-  c.write_failures = writer.failures();
-  c.sequence_gaps = sequencer.gaps();
-  c.late_samples = sequencer.late();
-  c.checkpoint_failures = warm_start.failures();
-  c.estimates_out = estimates_out.load(std::memory_order_relaxed);
+  CopyExternalCounters();
+}
+
+// Counts the parts keep (the sequencer's, the writer's, the warm start's, the
+// input queue's, the security plugins') copied into the service's counter table.
+void Service::Impl::CopyExternalCounters() {
+  edge.Set(SC::dropped_queue_full, static_cast<std::int64_t>(queue.dropped()));
+  edge.Set(SC::write_retries, writer.retries());
+  edge.Set(SC::write_failures, writer.failures());
+  edge.Set(SC::sequence_gaps, sequencer.gaps());
+  edge.Set(SC::late_samples, sequencer.late());
+  edge.Set(SC::streams_finished, sequencer.streams_finished());
+  edge.Set(SC::batches_out, corrected_out.batches_out());
+  edge.Set(SC::checkpoint_failures, warm_start.failures());
   const SecurityCounts sec = SecurityCountsNow();
-  c.participants_authenticated = sec.participants_authenticated;
-  c.participants_rejected = sec.participants_rejected;
-  c.security_denied = sec.denied;
-  metrics.SetServiceCounters(c);
+  edge.Set(SC::participants_authenticated, sec.participants_authenticated);
+  edge.Set(SC::participants_rejected, sec.participants_rejected);
+  edge.Set(SC::security_denied, sec.denied);
 }
 
 // ---- Service -----------------------------------------------------------------
@@ -249,7 +249,8 @@ int Service::run() {
   m.worker.join();
   const ServiceStats s = stats();
   spdlog::info("ssrbiasd stopped: plots received {} out {}, dropped {}, invalid {}, gaps {}", s.plots_received,
-               s.plots_out, s.dropped_queue_full, s.invalid_samples, s.sequence_gaps);
+               s.plots_out, s[ops::ServiceCounter::dropped_queue_full], s[ops::ServiceCounter::invalid_samples],
+               s[ops::ServiceCounter::sequence_gaps]);
   return 0;
 }
 
@@ -264,26 +265,12 @@ void Service::stop() {
 const ops::Metrics& Service::metrics() const { return impl_->metrics; }
 
 ServiceStats Service::stats() const {
-  const Impl& m = *impl_;
+  Impl& m = *impl_;
+  m.CopyExternalCounters();
   ServiceStats s;
-  s.plots_received = m.plots_received.load();
-  s.tracks_received = m.tracks_received.load();
-  s.dropped_queue_full = static_cast<std::int64_t>(m.queue.dropped());
-  s.invalid_samples = m.invalid.load();
-  s.plots_out = m.corrected_out.plots_out();
-  s.estimates_out = m.estimates_out.load();
-  s.write_retries = m.writer.retries();
-  s.write_failures = m.writer.failures();
-  s.sequence_gaps = m.sequencer.gaps();
-  s.late_samples = m.sequencer.late();
-  s.streams_finished = m.sequencer.streams_finished();
-  s.replay_refused = m.replay_refused.load();
-  s.adsb_received = m.adsb_received.load();
-  s.adsb_invalid = m.adsb_invalid.load();
-  s.adsb_accepted = m.adsb_accepted.load();
-  const SecurityCounts sec = SecurityCountsNow();
-  s.participants_rejected = sec.participants_rejected;
-  s.security_denied = sec.denied;
+  s.plots_received = m.metrics.plots_received_total();
+  s.plots_out = m.metrics.plots_out_total();
+  s.counters = m.edge.Read();
   return s;
 }
 

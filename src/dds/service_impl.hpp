@@ -71,6 +71,7 @@ struct Service::Impl final : StreamSequencer<InputEvent>::Sink {
   void Worker();
   void PublishStatus(bool end_of_stream);
   void PublishMetrics(Clock::time_point now, std::size_t batch);
+  void CopyExternalCounters();
   [[nodiscard]] ServiceSide Side(bool end_of_stream) const;
 
   // What each sample does (service_process.cpp).
@@ -107,9 +108,10 @@ struct Service::Impl final : StreamSequencer<InputEvent>::Sink {
   OverloadShedder shedder;
   ops::Metrics metrics;  // /metrics, /health, systemd STATUS= (ops layer)
 
-  // Counters of the edge (atomics: read by stats() from other threads).
-  std::atomic<std::int64_t> plots_received{0}, tracks_received{0}, invalid{0}, estimates_out{0}, replay_refused{0};
-  std::atomic<std::int64_t> adsb_received{0}, adsb_invalid{0}, adsb_accepted{0}, batches_received{0};
+  // The service's counters: the table metrics owns (ops/service_counters.hpp),
+  // bumped in place; the parts' own counts are copied in (CopyExternalCounters).
+  ops::ServiceCounters& edge = metrics.service_counters();
+  using SC = ops::ServiceCounter;
   std::array<std::atomic<std::int64_t>, static_cast<int>(AdsbEdgeError::kCount)> adsb_invalid_by_reason{};
   std::atomic<bool> dropped_pending{false};
 
@@ -173,13 +175,11 @@ void Service::Impl::Enqueue(RadarIndex radar, const Msg& m, InputEvent* e) {
   e->sample = m;
   e->received = Clock::now();
   if constexpr (std::is_same_v<Msg, msg::Plot>) {
-    plots_received.fetch_add(1, std::memory_order_relaxed);
     metrics.PlotReceived(radar);
   } else if constexpr (std::is_same_v<Msg, msg::TrackState>) {
-    tracks_received.fetch_add(1, std::memory_order_relaxed);
     metrics.TrackReceived();
   } else if constexpr (std::is_same_v<Msg, msg::AdsbReport>) {
-    adsb_received.fetch_add(1, std::memory_order_relaxed);
+    edge.Add(SC::adsb_in);
   }
   // Each radar's plots have their own lane; tracks and control share the last.
   const std::size_t lane = radar >= 0 ? static_cast<std::size_t>(radar) : queue.lanes() - 1;
@@ -190,8 +190,7 @@ void Service::Impl::Enqueue(RadarIndex radar, const Msg& m, InputEvent* e) {
 inline void Service::Impl::Enqueue(RadarIndex radar, const msg::PlotBatch& batch, InputEvent* e) {
   const auto& plots = batch.plots();
   const auto received = Clock::now();
-  plots_received.fetch_add(static_cast<std::int64_t>(plots.size()), std::memory_order_relaxed);
-  batches_received.fetch_add(1, std::memory_order_relaxed);
+  edge.Add(SC::batches_received);
   for (std::size_t i = 0; i < plots.size(); ++i) metrics.PlotReceived(radar);
   const std::size_t pushed = queue.PushEach(plots.size(), static_cast<std::size_t>(radar), [&](std::size_t i) {
     e->radar = radar;

@@ -79,7 +79,7 @@ void Service::Impl::OnStreamFinish(std::uint32_t stream) {
   // their ADS-B bracket drained, the judge and the reference solved once more,
   // so the final status's ADS-B section is the offline summary's. Only when
   // the stream brought ADS-B: without it nothing changes.
-  if (adsb_accepted.load(std::memory_order_relaxed) > 0) pipeline.JudgeAdsb();
+  if (edge.Get(SC::adsb_accepted) > 0) pipeline.JudgeAdsb();
   PublishStatus(true);
   const Counters& n = pipeline.counters();
   spdlog::info("replayed stream {:08x} finished: {} plots out, {} gaps; totals: plots {} rejected {} pairs {} blocks {}",
@@ -88,7 +88,7 @@ void Service::Impl::OnStreamFinish(std::uint32_t stream) {
 
 bool Service::Impl::RefuseReplayed(std::uint32_t s) {
   if (replay_mode) return false;
-  replay_refused.fetch_add(1, std::memory_order_relaxed);
+  edge.Add(SC::replay_refused);
   std::int64_t suppressed = 0;
   if (s != refused_stream || limiter.Allow("replay", "replayed stream refused", Clock::now(), &suppressed)) {
     refused_stream = s;
@@ -96,7 +96,7 @@ bool Service::Impl::RefuseReplayed(std::uint32_t s) {
         "replayed stream {:08x} refused: this ssrbiasd serves live traffic (dds.mode: live), and a replay would mix "
         "its plots into the live estimates, checkpoint and tracker feed; replay onto a daemon started with "
         "--mode replay, or on another dds.domain_id ({} refused sample(s) so far)",
-        s, replay_refused.load(std::memory_order_relaxed));
+        s, edge.Get(SC::replay_refused));
   }
   return true;
 }
@@ -121,7 +121,7 @@ void Service::Impl::LogDrops() {
 // A plot the edge refuses (EdgeError) is counted, logged and forwarded as
 // measured all the same: the tracker never loses a plot.
 void Service::Impl::RefuseAtEdge(const msg::Plot& m, RadarIndex topic_radar, EdgeError err) {
-  invalid.fetch_add(1, std::memory_order_relaxed);
+  edge.Add(SC::invalid_samples);
   metrics.PlotRejected(topic_radar, MetricsReason(err));
   std::int64_t suppressed = 0;
   if (limiter.Allow("plot refused at the edge", ToString(err), Clock::now(), &suppressed)) {
@@ -188,7 +188,7 @@ void Service::Impl::ProcessAdsb(const msg::AdsbReport& m) {
   AdsbReport report;
   const AdsbEdgeError e = FromMsg(m, opt.geodetic_to_plane, &report);
   if (e != AdsbEdgeError::kNone) {
-    adsb_invalid.fetch_add(1, std::memory_order_relaxed);
+    edge.Add(SC::adsb_invalid);
     adsb_invalid_by_reason[static_cast<std::size_t>(e)].fetch_add(1, std::memory_order_relaxed);
     std::int64_t suppressed = 0;
     if (limiter.Allow("ADS-B report refused", ToString(e), Clock::now(), &suppressed)) {
@@ -203,7 +203,7 @@ void Service::Impl::ProcessAdsb(const msg::AdsbReport& m) {
     }
     return;
   }
-  adsb_accepted.fetch_add(1, std::memory_order_relaxed);
+  edge.Add(SC::adsb_accepted);
   (void)pipeline.OnAdsb(report);  // quality / order refusals counted by the core (AdsbCounters)
 }
 
@@ -236,7 +236,7 @@ void Service::Impl::PublishBlock(const BlockReport& report) {
   const auto& radars = cfg.pipeline.network.radars;
   for (std::size_t r = 0; r < radars.size() && r < report.radars.size(); ++r) {
     ToMsg(report.radars[r], radars[r].id, report.block, report.time_s, &bias_msg);
-    if (writer.Write(bias_writers[r], &bias_msg, "ssr/bias")) estimates_out.fetch_add(1, std::memory_order_relaxed);
+    if (writer.Write(bias_writers[r], &bias_msg, "ssr/bias")) edge.Add(SC::estimates_published);
   }
   WaitForBlockAcknowledged(report);
   if (spdlog::should_log(spdlog::level::debug)) {

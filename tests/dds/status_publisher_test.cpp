@@ -1,5 +1,5 @@
 // ServiceStatus fill (status_publisher.hpp), without a participant: every
-// counter comes from the pipeline or the service side it belongs to, and the
+// counter comes from the pipeline or the service's counter table, and the
 // end-of-stream estimates are the pipeline's.
 #include "ssrbias/dds/status_publisher.hpp"
 
@@ -32,13 +32,13 @@ class StatusFillTest : public ::testing::Test {
     side_.last_seq = 11;
     side_.stream_plots_out = 12;
     side_.stream_gaps = 13;
-    side_.plots_out = 14;
-    side_.dropped_queue_full = 15;
-    side_.invalid_samples = 16;
-    side_.sequence_gaps = 17;
-    side_.replay_refused = 18;
-    side_.adsb_in = 19;
-    side_.adsb_invalid = 20;
+    metrics_.service_counters().Set(ops::ServiceCounter::dropped_queue_full, 15);
+    metrics_.service_counters().Set(ops::ServiceCounter::invalid_samples, 16);
+    metrics_.service_counters().Set(ops::ServiceCounter::sequence_gaps, 17);
+    metrics_.service_counters().Set(ops::ServiceCounter::replay_refused, 18);
+    metrics_.service_counters().Set(ops::ServiceCounter::adsb_in, 19);
+    metrics_.service_counters().Set(ops::ServiceCounter::adsb_invalid, 20);
+    for (int i = 0; i < 14; ++i) metrics_.PlotOut(1);
     side_.replay_mode = true;
     side_.last_block_time = 123.5;
   }
@@ -46,12 +46,20 @@ class StatusFillTest : public ::testing::Test {
   test::TestScenario sc_ = test::PaperLike(true, 51, 50.0);
   io::ServiceConfig cfg_;
   Pipeline pipeline_{sc_.options};
+  ops::Metrics metrics_{MetricsOptionsFor(sc_.options)};
   ServiceSide side_;
+
+  static ops::MetricsOptions MetricsOptionsFor(const PipelineOptions& o) {
+    ops::MetricsOptions m;
+    for (const RadarSite& r : o.network.radars) m.radars.push_back(r.id);
+    m.reject_reasons = {"not_finite"};
+    return m;
+  }
 };
 
-TEST_F(StatusFillTest, CountersComeFromThePipelineAndTheServiceSide) {
+TEST_F(StatusFillTest, CountersComeFromThePipelineAndTheServiceTable) {
   msg::ServiceStatus s;
-  StatusPublisher::FillCounters(side_, pipeline_, &s);
+  StatusPublisher::FillCounters(side_, pipeline_, metrics_, &s);
   const Counters& n = pipeline_.counters();
   ASSERT_GT(n.blocks, 0);
   ASSERT_GT(n.plots_rejected(), 0);
@@ -65,6 +73,7 @@ TEST_F(StatusFillTest, CountersComeFromThePipelineAndTheServiceSide) {
   EXPECT_EQ(s.replay_refused(), 18);
   EXPECT_EQ(s.adsb_in(), 19);
   EXPECT_EQ(s.adsb_invalid(), 20);
+  EXPECT_EQ(s.sequence_gaps(), 17);
   EXPECT_TRUE(s.replay_mode());
   EXPECT_EQ(s.plots_in(), n.plots_in);
   EXPECT_EQ(s.plots_accepted(), n.plots_accepted);

@@ -19,8 +19,9 @@ add_executable(ssrbias_dds_tests
   ${SSRBIAS_DDS_TEST_DIR}/stream_sequencer_test.cpp
   ${SSRBIAS_DDS_TEST_DIR}/overload_shedder_test.cpp
   ${SSRBIAS_DDS_TEST_DIR}/warm_start_test.cpp
-  ${SSRBIAS_DDS_TEST_DIR}/status_publisher_test.cpp)
-target_link_libraries(ssrbias_dds_tests PRIVATE ssrbias_dds GTest::gtest_main Threads::Threads)
+  ${SSRBIAS_DDS_TEST_DIR}/status_publisher_test.cpp
+  ${SSRBIAS_DDS_TEST_DIR}/counters_test.cpp)
+target_link_libraries(ssrbias_dds_tests PRIVATE ssrbias_dds GTest::gtest_main Threads::Threads nlohmann_json::nlohmann_json)
 target_compile_options(ssrbias_dds_tests PRIVATE ${SSRBIAS_WARNINGS})
 gtest_discover_tests(ssrbias_dds_tests TEST_PREFIX "dds." DISCOVERY_TIMEOUT 30)
 

@@ -10,7 +10,7 @@ add_executable(io_tests
   text_test.cpp
   time_merge_test.cpp
 )
-target_link_libraries(io_tests PRIVATE ssrbias_io yaml-cpp GTest::gtest_main)
+target_link_libraries(io_tests PRIVATE ssrbias_io yaml-cpp GTest::gtest_main nlohmann_json::nlohmann_json)
 # config_keys_test reads the configuration reference it checks.
 target_compile_definitions(io_tests PRIVATE SSRBIAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(io_tests PRIVATE ${SSRBIAS_WARNINGS})

@@ -6,6 +6,7 @@
 #include "ssrbias/dds/corrected_output.hpp"
 #include "ssrbias/dds/entities.hpp"
 #include "ssrbias/io/config.hpp"
+#include "ssrbias/ops/metrics.hpp"
 
 #include "ssrbias_msgs.h"
 
@@ -14,19 +15,13 @@
 
 namespace ssrbias::dds {
 
-/// The service's side of a status: the stream it is in and its edge counters.
+/// The service's side of a status: the stream it is in. Its counters are the
+/// service counter table that ops::Metrics holds (ops/service_counters.hpp).
 struct ServiceSide {
   std::uint32_t stream = 0;        ///< replayed stream (0: live)
   std::uint64_t last_seq = 0;      ///< last seq processed (announced last seq at the end)
   std::int64_t stream_plots_out = 0;
   std::int64_t stream_gaps = 0;
-  std::int64_t plots_out = 0;
-  std::int64_t dropped_queue_full = 0;
-  std::int64_t invalid_samples = 0;
-  std::int64_t sequence_gaps = 0;
-  std::int64_t replay_refused = 0;
-  std::int64_t adsb_in = 0;
-  std::int64_t adsb_invalid = 0;
   bool replay_mode = false;
   TimeS last_block_time = kNaN;    ///< data time of the last block published
 };
@@ -39,10 +34,12 @@ class StatusPublisher {
 
   /// Fills and writes a ServiceStatus; `end_of_stream`: the final one of a
   /// replayed stream, with the estimates of every radar and transponder.
-  void Publish(const ServiceSide& side, const Pipeline& pipeline, bool end_of_stream);
+  void Publish(const ServiceSide& side, const Pipeline& pipeline, const ops::Metrics& metrics, bool end_of_stream);
 
-  /// The counters of `side` and `pipeline` into `s` (every status).
-  static void FillCounters(const ServiceSide& side, const Pipeline& pipeline, msg::ServiceStatus* s);
+  /// The stream of `side`, every counter of both tables (dds/status_counters.hpp)
+  /// and the radars' health into `s` (every status).
+  static void FillCounters(const ServiceSide& side, const Pipeline& pipeline, const ops::Metrics& metrics,
+                           msg::ServiceStatus* s);
   /// The final estimates (end of stream): radars, transponders, ADS-B radars.
   void FillEstimates(const ServiceSide& side, const Pipeline& pipeline, msg::ServiceStatus* s) const;
 
@@ -50,7 +47,7 @@ class StatusPublisher {
   void ObserveProcess(std::chrono::steady_clock::duration d) { process_max_ = std::max(process_max_, d); }
   void ObserveWrite(std::chrono::steady_clock::duration d) { write_max_ = std::max(write_max_, d); }
   /// The status line (log): rates since the last one, counters, estimates.
-  void LogLine(const ServiceSide& side, const Pipeline& pipeline, std::chrono::steady_clock::time_point now);
+  void LogLine(const Pipeline& pipeline, const ops::Metrics& metrics, std::chrono::steady_clock::time_point now);
   void StartPeriod(std::chrono::steady_clock::time_point now) { last_line_at_ = now; }
 
  private:
