@@ -3,8 +3,20 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace ssrbias {
+
+TimeS NetworkClock::TrackHorizon(TimeS t) const {
+  constexpr TimeS kNever = -std::numeric_limits<double>::infinity();
+  if (!std::isfinite(t)) return started_ ? now_ : kNever;
+  // Before the first plot its time is the only one there is (a track at or
+  // before it goes in first).
+  if (WithinWindow(t)) return t;
+  // An outlier: no later than the network's time, no later than itself (a
+  // wrong clock start must not pull the feed in either).
+  return started_ ? std::min(now_, t) : kNever;
+}
 
 NetworkClock::Verdict NetworkClock::Judge(RadarIndex r, TimeS t) {
   if (!(std::abs(t) <= kMaxTimeS)) return Verdict::kOutlier;

@@ -575,16 +575,7 @@ void Pipeline::JudgeAdsb() {
   impl_->adsb.Judge();
 }
 bool Pipeline::OnTrack(const TrackState& track) { return impl_->OnTrack(track); }
-TimeS Pipeline::TrackHorizon(const Plot& plot) const {
-  const NetworkClock& c = impl_->clock;
-  if (!std::isfinite(plot.time_s)) return c.started() ? c.now() : -std::numeric_limits<double>::infinity();
-  // Before the first plot its time is the only one there is (a track at or
-  // before it goes in first, as the replay over DDS delivers it).
-  if (c.WithinWindow(plot.time_s)) return plot.time_s;
-  // An outlier: no later than the network's time, no later than itself (a
-  // wrong clock start must not pull the feed in either).
-  return c.started() ? std::min(c.now(), plot.time_s) : -std::numeric_limits<double>::infinity();
-}
+TimeS Pipeline::TrackHorizon(const Plot& plot) const { return impl_->clock.TrackHorizon(plot.time_s); }
 void Pipeline::Finish() { impl_->Finish(); }
 PipelineCheckpoint Pipeline::Checkpoint() const { return impl_->Checkpoint(); }
 bool Pipeline::Resume(const PipelineCheckpoint& checkpoint, std::string* error) {

@@ -8,6 +8,7 @@ add_library(ssrbias_io
   csv_writer.cpp
   summary.cpp
   offline.cpp
+  recording_source.cpp
   checkpoint.cpp
   time_merge.cpp
   asterix_decode.cpp

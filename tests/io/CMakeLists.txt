@@ -8,6 +8,7 @@ add_executable(io_tests
   checkpoint_test.cpp
   text_test.cpp
   time_merge_test.cpp
+  recording_source_test.cpp
 )
 target_link_libraries(io_tests PRIVATE ssrbias_io GTest::gtest_main)
 target_compile_options(io_tests PRIVATE ${SSRBIAS_WARNINGS})

@@ -56,6 +56,12 @@ class NetworkClock {
   [[nodiscard]] bool WithinWindow(TimeS t) const {
     return !started_ ? std::abs(t) <= kMaxTimeS : (t >= now_ - window_ && t <= now_ + window_);
   }
+  /// Merging a track feed with the plots by time: the tracks with time <= this
+  /// go in before a plot at t (Pipeline::TrackHorizon; io::TrackHorizonClock
+  /// asks the same of its own clock). t when it is on time; otherwise the
+  /// earlier of the network's time and t, so that a wild time stamp cannot
+  /// pull the whole track feed in early.
+  [[nodiscard]] TimeS TrackHorizon(TimeS t) const;
   /// The network's current data time (latest on-time plot).
   [[nodiscard]] TimeS now() const { return now_; }
   /// Epoch changes so far.

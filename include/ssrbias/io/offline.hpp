@@ -2,10 +2,12 @@
 // a track file): the body of `ssrbias-replay` without the command line, so
 // other front-ends (e.g. a DDS recorder) write the very same files.
 //
-// Plots and tracks are merged by data time (io::TimeMerge, time_merge.hpp):
-// a track whose time is <= a plot's time is delivered before that plot
-// (stable: equal times keep file order). Tracks later than the last plot are
-// not delivered.
+// The records come in the one processing order of io::RecordingSource
+// (recording_source.hpp), the order the DDS replay publishes, and leave
+// through its io::OutputSet: plots and tracks merged by data time up to the
+// network clock's horizon (a track whose time is <= a plot's is delivered
+// before it, tracks later than the last plot are not delivered), ADS-B read
+// ahead by adsb.max_gap_s, an ASTERIX recording through its delay line.
 #pragma once
 
 #include "ssrbias/core/pipeline.hpp"
@@ -14,6 +16,7 @@
 #include "ssrbias/io/asterix_out.hpp"
 #include "ssrbias/io/config.hpp"
 #include "ssrbias/io/csv_reader.hpp"
+#include "ssrbias/io/recording_source.hpp"
 #include "ssrbias/io/summary.hpp"
 
 #include <cstdint>
@@ -45,11 +48,7 @@ struct OfflineFiles {
   std::string adsb;
 };
 
-struct OfflineProgress {
-  std::uint64_t bytes_read = 0;
-  std::uint64_t bytes_total = 0;  ///< 0 when unknown
-  std::uint64_t plots = 0;        ///< plot lines read so far
-};
+using OfflineProgress = RecordingProgress;
 
 struct OfflineHooks {
   /// Every skipped line (reader) and every plot the pipeline refused, with a
