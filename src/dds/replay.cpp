@@ -8,13 +8,9 @@
 #include "ssrbias/dds/entities.hpp"
 #include "ssrbias/dds/mapping.hpp"
 #include "ssrbias/dds/topics.hpp"
-#include "ssrbias/io/asterix_delay.hpp"
-#include "ssrbias/io/asterix_feed.hpp"
-#include "ssrbias/io/asterix_reader.hpp"
-#include "ssrbias/io/csv_writer.hpp"
+#include "ssrbias/io/recording_source.hpp"
 #include "ssrbias/io/summary.hpp"
 #include "ssrbias/io/text.hpp"
-#include "ssrbias/io/time_merge.hpp"
 
 #include "ssrbias_msgsPubSubTypes.h"
 
@@ -51,13 +47,7 @@ class Recording {
  public:
   struct Corrected {
     bool has = false;
-    double range_corrected_m = 0.0;
-    double azimuth_corrected_rad = 0.0;
-    double transponder_bias_m = 0.0;
-    double x_m = 0.0;
-    double y_m = 0.0;
-    double time_corrected_s = 0.0;
-    HeightSource height_source = HeightSource::kDefault;
+    CorrectedPlot out;  ///< all but `plot`, which the second pass takes from the input
   };
   struct Block {
     TimeS time_s = kNaN;
@@ -148,15 +138,19 @@ class Recording {
       return;
     }
     slot.has = true;
-    slot.range_corrected_m = c.range_corrected_m();
-    slot.azimuth_corrected_rad = c.azimuth_corrected_deg() * kDegToRad;
-    slot.transponder_bias_m = c.transponder_bias_m();
-    slot.x_m = c.x_m();
-    slot.y_m = c.y_m();
-    slot.time_corrected_s = c.time_corrected_s();
-    slot.height_source = c.height_source() <= static_cast<std::uint8_t>(HeightSource::kDefault)
-                             ? static_cast<HeightSource>(c.height_source())
-                             : HeightSource::kDefault;
+    CorrectedPlot& o = slot.out;
+    o.range_corrected_m = c.range_corrected_m();
+    o.azimuth_corrected_rad = c.azimuth_corrected_deg() * kDegToRad;
+    o.transponder_bias_m = c.transponder_bias_m();
+    o.x_m = c.x_m();
+    o.y_m = c.y_m();
+    o.time_corrected_s = c.time_corrected_s();
+    o.height_source = c.height_source() <= static_cast<std::uint8_t>(HeightSource::kDefault)
+                          ? static_cast<HeightSource>(c.height_source())
+                          : HeightSource::kDefault;
+    // An unknown status code (a newer sender) reads as "forwarded as measured" (as dds::FromMsg).
+    o.status = c.status() < static_cast<std::uint8_t>(PlotStatus::kCount) ? static_cast<PlotStatus>(c.status())
+                                                                          : PlotStatus::kNotFinite;
     ++received_;
   }
 
@@ -245,6 +239,7 @@ class ReplaySession {
     CountOutputs(fin, all);
     WriteEstimates(fin);
     WriteCorrected();
+    outputs_->Close();
     WriteSummary(fin);
     return Finished();
   }
@@ -276,57 +271,27 @@ class ReplaySession {
   }
 
   // ---- (1) inputs and outputs first, as offline: a bad path fails before any DDS
+  [[nodiscard]] io::RecordingFiles Inputs() const {
+    return {options_.plots, options_.tracks, options_.adsb, options_.asterix};
+  }
+  [[nodiscard]] io::OutputFiles Outputs() const {
+    io::OutputFiles f;
+    f.summary = options_.summary;
+    f.estimates = options_.estimates;
+    f.corrected = options_.corrected;
+    return f;
+  }
+
   void OpenFiles() {
-    if (!options_.asterix.empty()) {
-      OpenAsterix();
-      return;
-    }
-    plots_.emplace(io::CsvLineSource::OpenFile(options_.plots), cfg_.pipeline.network, &aircraft_);
-    if (!options_.tracks.empty()) tracks_.emplace(io::CsvLineSource::OpenFile(options_.tracks), &aircraft_);
-    if (!options_.adsb.empty()) {
-      adsb_.emplace(io::CsvLineSource::OpenFile(options_.adsb), options_.geodetic_to_plane);
-      if (options_.on_issue) adsb_->SetIssueCallback(options_.on_issue);
-      adsb_pending_ = adsb_->Next(&adsb_next_);
-    }
-    if (options_.on_issue) {
-      plots_->SetIssueCallback(options_.on_issue);
-      if (tracks_) tracks_->SetIssueCallback(options_.on_issue);
-    }
-    if (!options_.estimates.empty()) {
-      std::vector<std::string> ids;
-      for (const RadarSite& r : radars_) ids.push_back(r.id);
-      estimates_.emplace(options_.estimates, std::move(ids), cfg_.pipeline.estimation.time_bias);
-    }
-    std::array<bool, io::kPlotColumnCount> present{};
-    for (int c = 0; c < io::kPlotColumnCount; ++c) present[c] = plots_->has_column(static_cast<io::PlotColumn>(c));
-    if (!options_.corrected.empty()) corrected_.emplace(options_.corrected, present, cfg_.pipeline.estimation.time_bias);
-    if (!options_.summary.empty()) io::WriteFileAtomically(options_.summary, "{}\n");
-  }
-
-  void OpenOutputs(const std::array<bool, io::kPlotColumnCount>& present) {
-    if (!options_.estimates.empty()) {
-      std::vector<std::string> ids;
-      for (const RadarSite& r : radars_) ids.push_back(r.id);
-      estimates_.emplace(options_.estimates, std::move(ids), cfg_.pipeline.estimation.time_bias);
-    }
-    if (!options_.corrected.empty()) corrected_.emplace(options_.corrected, present, cfg_.pipeline.estimation.time_bias);
-    if (!options_.summary.empty()) io::WriteFileAtomically(options_.summary, "{}\n");
-  }
-
-  // --asterix: the recording through io::AsterixFeed, as the offline run reads it.
-  void OpenAsterix() {
-    asterix_reader_.emplace(options_.asterix);
-    feed_.emplace(&*asterix_reader_, cfg_.pipeline.network, &aircraft_);
-    feed_->SetAdsbGeodeticOnly(true);  // CAT021 goes on the wire geodetic: the daemon places it
-    if (options_.on_issue) feed_->SetIssueCallback(options_.on_issue);
-    std::array<bool, io::kPlotColumnCount> present{};
-    present.fill(true);
-    present[static_cast<int>(io::PlotColumn::kTrackId)] = false;  // as offline: CAT048 has no system track number
-    OpenOutputs(present);
-  }
-
-  [[nodiscard]] const std::string& InputName() const {
-    return feed_ ? asterix_reader_->name() : plots_->name();
+    io::RecordingOptions o;
+    o.on_issue = options_.on_issue;
+    o.geodetic_to_plane = options_.geodetic_to_plane;  // CSV lat_deg,lon_deg files are checked with it
+    o.adsb_geodetic_only = true;  // CAT021 goes on the wire geodetic: the daemon places it
+    // The degrees as decoded (shortest round trip), as a CSV's as read: the
+    // daemon's deg * kDegToRad is then the feed's value.
+    o.number_text = true;
+    source_ = io::OpenRecording(cfg_, Inputs(), &aircraft_, o);
+    outputs_.emplace(cfg_, Outputs(), *source_);
   }
 
   // ---- (2) DDS entities
@@ -344,11 +309,11 @@ class ReplaySession {
       pending_.resize(radars_.size());
       for (Pending& b : pending_) b.msg.plots().reserve(static_cast<std::size_t>(options_.batch));
     }
-    track_writer_ =
-        (tracks_ || feed_) ? p.CreateWriter(p.Topic<msg::TrackStatePubSubType>(cfg_.dds.tracks_topic), kInputWriterProfile)
-                : nullptr;
+    track_writer_ = !options_.tracks.empty() || !options_.asterix.empty()
+                        ? p.CreateWriter(p.Topic<msg::TrackStatePubSubType>(cfg_.dds.tracks_topic), kInputWriterProfile)
+                        : nullptr;
     control_writer_ = p.CreateWriter(p.Topic<msg::StreamControlPubSubType>(cfg_.dds.control_topic), kControlWriterProfile);
-    if (adsb_ || feed_) {
+    if (!options_.adsb.empty() || !options_.asterix.empty()) {
       adsb_writer_ = p.CreateWriter(p.Topic<msg::AdsbReportPubSubType>(cfg_.dds.adsb_topic), kInputWriterProfile);
     }
 
@@ -416,6 +381,7 @@ class ReplaySession {
     {
       std::lock_guard<std::mutex> lock(rec_->mutex());
       blocks_before_ = rec_->latest()->blocks();
+      adsb_invalid_before_ = rec_->latest()->adsb_invalid();
       if (!rec_->latest()->replay_mode()) {
         // Replay isolation (issue 9): never mix a replay into live estimates,
         // the live checkpoint or the tracker's feed.
@@ -426,10 +392,12 @@ class ReplaySession {
       }
     }
     if (blocks_before_ > 0) {
-      spdlog::warn("ssrbiasd has already fired {} block(s): its state carries over, the outputs will not equal "
-                   "an offline run (start a fresh daemon for that)", blocks_before_);
+      // A replay-mode daemon starts every stream from its starting state:
+      // here a checkpoint it resumed (state.checkpoint) at start-up.
+      spdlog::warn("ssrbiasd starts each stream from the state it resumed at start-up ({} block(s)): the outputs "
+                   "will not equal an offline run (start it without state.checkpoint for that)", blocks_before_);
     }
-    spdlog::info("replaying {} as stream {:08x} at {}", feed_ ? options_.asterix : options_.plots, result_.stream,
+    spdlog::info("replaying {} as stream {:08x} at {}", source_->plot_name(), result_.stream,
                  options_.speed > 0 ? io::FormatDouble(options_.speed) + "x real time" : std::string("full speed"));
   }
 
@@ -572,8 +540,7 @@ class ReplaySession {
       Write(track_writer_, &tm_);
       ++result_.tracks_published;
     } else {
-      spdlog::warn("{}:{}: track_id longer than 16 characters: not published",
-                   feed_ ? asterix_reader_->name() : tracks_->name(), track.line);
+      spdlog::warn("{}:{}: track_id longer than 16 characters: not published", source_->track_name(), track.line);
     }
   }
 
@@ -604,15 +571,6 @@ class ReplaySession {
     ++result_.adsb_published;
   }
 
-  // The offline run's read-ahead (io/offline.cpp): reports up to a plot's
-  // time + max_gap_s go in before it.
-  void PublishAdsbUpTo(double t) {
-    while (adsb_pending_ && adsb_next_.report.time_s <= t) {
-      PublishAdsb(adsb_next_);
-      adsb_pending_ = adsb_->Next(&adsb_next_);
-    }
-  }
-
   void PublishPlot(const io::PlotRecord& record) {
     const auto& text = record.text;
     Identity id{std::string(text[static_cast<int>(io::PlotColumn::kTrackId)]),
@@ -628,7 +586,8 @@ class ReplaySession {
     Announce();
     const RadarIndex r = record.plot.radar;
     if (ToMsg(record.plot, radars_[static_cast<std::size_t>(r)].id, id, &pm_, azimuth_deg) != EdgeError::kNone) {
-      spdlog::warn("{}:{}: an identity is longer than its DDS bound: not published", InputName(), record.line);
+      spdlog::warn("{}:{}: an identity is longer than its DDS bound: not published", source_->plot_name(),
+                   record.line);
       plot_seq_.push_back(0);
       return;
     }
@@ -643,101 +602,30 @@ class ReplaySession {
     ++result_.plots_published;
   }
 
+  // What the source yields, in its order (the offline run's), numbered.
   void Publish() {
     publish_started_ = Clock::now();
     pm_.stream(result_.stream);
     tm_.stream(result_.stream);
     intern_.kind(msg::CONTROL_INTERN);
     intern_.stream(result_.stream);
-    if (feed_) {
-      PublishAsterix();
-      return;
-    }
-    io::TimeMerge merge(&*plots_, tracks_ ? &*tracks_ : nullptr);
-    for (io::TimeMerge::Kind kind; !stopped() && (kind = merge.Next()) != io::TimeMerge::Kind::kEnd;) {
-      if (kind == io::TimeMerge::Kind::kTrack) {
-        PublishTrack(merge.track());
-      } else {
-        // As offline: reports up to the plot's time + adsb.max_gap_s go before it.
-        if (adsb_ && std::isfinite(merge.plot().plot.time_s)) {
-          PublishAdsbUpTo(merge.plot().plot.time_s + cfg_.pipeline.adsb.max_gap_s);
-        }
-        PublishPlot(merge.plot());
+    for (io::RecordingSource::Kind kind;
+         !stopped() && (kind = source_->Next()) != io::RecordingSource::Kind::kEnd;) {
+      switch (kind) {
+        case io::RecordingSource::Kind::kPlot: PublishPlot(source_->plot()); break;
+        case io::RecordingSource::Kind::kTrack: PublishTrack(source_->track()); break;
+        case io::RecordingSource::Kind::kAdsb: PublishAdsb(source_->adsb()); break;
+        case io::RecordingSource::Kind::kAsMeasured:  // offline keeps it out of the pipeline: the second pass writes it
+          plot_seq_.push_back(0);
+          ++result_.plots_not_published;
+          break;
+        case io::RecordingSource::Kind::kForward:
+        case io::RecordingSource::Kind::kEnd: break;
       }
     }
-    if (adsb_) {
-      PublishAdsbUpTo(std::numeric_limits<double>::infinity());
-      if (!adsb_->read_error().empty()) throw io::IoError(adsb_->read_error());
-    }
-    if (!plots_->read_error().empty()) throw io::IoError(plots_->read_error());
-    if (tracks_ && !tracks_->read_error().empty()) throw io::IoError(tracks_->read_error());
-    result_.plot_file = plots_->stats();
-    if (tracks_) result_.track_file = tracks_->stats();
-  }
-
-  // In the order io::RunOffline's --asterix run processes the recording:
-  // recording order, except that from the first CAT021 report on, plots and
-  // tracks wait in the same delay line (io::AsterixDelay) until the recording
-  // has passed their time by adsb.max_gap_s, so that each plot reaches the
-  // daemon after the reports up to its time + max_gap_s — the order the
-  // offline run feeds Pipeline::OnAdsb, and the --adsb replay's.
-  void PublishAsterix() {
-    io::AsterixDelay delay(cfg_.pipeline.adsb.max_gap_s);
-    double now_s = -std::numeric_limits<double>::infinity();  // the recording's latest time
-    auto release = [&](bool all) {
-      while (io::AsterixDelay::Held* h = delay.Ready(now_s, all)) {
-        if (h->kind == io::AsterixFeed::Kind::kTrack) {
-          PublishTrack(io::TrackRecord{h->track, h->track_line});
-        } else {
-          PublishAsterixPlot(h->plot, h->use_for_estimation);
-        }
-        delay.Pop();
-      }
-    };
-    for (io::AsterixFeed::Kind kind; !stopped() && (kind = feed_->Next()) != io::AsterixFeed::Kind::kEnd;) {
-      if (std::isfinite(feed_->record().time_s)) now_s = std::max(now_s, feed_->record().time_s);
-      release(false);
-      if (kind == io::AsterixFeed::Kind::kAdsb) {
-        delay.TurnOn();
-        PublishAdsb(feed_->adsb());
-        continue;
-      }
-      if (kind != io::AsterixFeed::Kind::kTrack && kind != io::AsterixFeed::Kind::kPlot) continue;
-      if (!delay.on()) {
-        if (kind == io::AsterixFeed::Kind::kTrack) {
-          PublishTrack(feed_->track().record);
-        } else {
-          PublishAsterixPlot(feed_->plot().record, feed_->plot().use_for_estimation);
-        }
-        continue;
-      }
-      io::AsterixDelay::Held* h = delay.Push(std::isfinite(feed_->record().time_s) ? feed_->record().time_s : now_s);
-      h->kind = kind;
-      if (kind == io::AsterixFeed::Kind::kTrack) {
-        h->track = feed_->track().record.track;
-        h->track_line = feed_->track().record.line;
-      } else {
-        const io::AsterixPlot& ap = feed_->plot();
-        h->plot = ap.record;
-        h->use_for_estimation = ap.use_for_estimation;
-        for (std::size_t c = 0; c < h->text.size(); ++c) {
-          h->text[c].assign(ap.record.text[c]);
-          h->plot.text[c] = h->text[c];
-        }
-      }
-    }
-    if (!stopped()) release(true);
-  }
-
-  void PublishAsterixPlot(const io::PlotRecord& record, bool use_for_estimation) {
-    ++result_.plot_file.data_lines;
-    if (!use_for_estimation) {  // SIM/TST: offline keeps it out of the pipeline
-      plot_seq_.push_back(0);
-      ++result_.plots_not_published;
-      return;
-    }
-    ++result_.plot_file.records;
-    PublishPlot(record);
+    source_->CheckReadErrors();
+    result_.plot_file = source_->plot_stats();
+    result_.track_file = source_->track_stats();
   }
 
   // ---- (5) everything acknowledged by the daemon's readers, then the end marker
@@ -789,7 +677,7 @@ class ReplaySession {
 
   // ---- (7) the files, as offline (under rec_->mutex())
   void WriteEstimates(const msg::ServiceStatus& fin) {
-    if (!estimates_) return;
+    if (!outputs_->has_estimates()) return;
     for (auto it = rec_->blocks().lower_bound(blocks_before_); it != rec_->blocks().end() && it->first < fin.blocks();
          ++it) {
       BlockReport report;
@@ -803,71 +691,34 @@ class ReplaySession {
         }
         report.radars.push_back(*e);
       }
-      if (complete) estimates_->Write(report);
+      if (complete) outputs_->Block(report);
     }
-    estimates_->Close();
   }
 
+  // Second pass over the input, through the same source: the same plots in
+  // the same order, so the rows carry the text as read (or decoded) and the
+  // as-measured rows, exactly like the offline writer's.
   void WriteCorrected() {
-    if (!corrected_) return;
-    // Second pass over the plot file: the same records in the same order, so
-    // the rows carry the text as read, exactly like the offline writer's.
-    if (feed_) {
-      WriteCorrectedAsterix();
-      return;
-    }
+    if (!outputs_->has_corrected_csv()) return;
     AircraftRegistry again;
-    io::PlotCsvReader reader(io::CsvLineSource::OpenFile(options_.plots), cfg_.pipeline.network, &again);
+    io::RecordingOptions o;
+    o.plots_only = true;
+    io::NeedsOf(Outputs(), &o);
+    const std::unique_ptr<io::RecordingSource> pass = io::OpenRecording(cfg_, Inputs(), &again, o);
     const auto& slots = rec_->corrected();
     std::size_t i = 0;
-    io::PlotRecord record;
-    CorrectedPlot out;
-    while (reader.Next(&record)) {
+    for (io::RecordingSource::Kind kind; (kind = pass->Next()) != io::RecordingSource::Kind::kEnd;) {
       const std::uint64_t s = i < plot_seq_.size() ? plot_seq_[i] : 0;
       ++i;
-      if (s == 0 || s >= slots.size() || !slots[s].has) continue;  // refused by the daemon
-      out.plot = record.plot;
-      out.range_corrected_m = slots[s].range_corrected_m;
-      out.azimuth_corrected_rad = slots[s].azimuth_corrected_rad;
-      out.transponder_bias_m = slots[s].transponder_bias_m;
-      out.x_m = slots[s].x_m;
-      out.y_m = slots[s].y_m;
-      out.time_corrected_s = slots[s].time_corrected_s;
-      out.height_source = slots[s].height_source;
-      corrected_->Write(record.text, out);
-    }
-    corrected_->Close();
-  }
-
-  // Second pass over the recording, as the CSV's: rows in recording order.
-  void WriteCorrectedAsterix() {
-    AircraftRegistry again;
-    io::asterix::Reader reader(options_.asterix);
-    io::AsterixFeed feed(&reader, cfg_.pipeline.network, &again);
-    const auto& slots = rec_->corrected();
-    std::size_t i = 0;
-    CorrectedPlot out;
-    for (io::AsterixFeed::Kind kind; (kind = feed.Next()) != io::AsterixFeed::Kind::kEnd;) {
-      if (kind != io::AsterixFeed::Kind::kPlot) continue;
-      const io::AsterixPlot& ap = feed.plot();
-      const std::uint64_t s = i < plot_seq_.size() ? plot_seq_[i] : 0;
-      ++i;
-      if (!ap.use_for_estimation) {
-        corrected_->WriteAsMeasured(ap.record.text, "simulated_or_test");
+      if (kind == io::RecordingSource::Kind::kAsMeasured) {
+        outputs_->AsMeasured(*pass);
         continue;
       }
-      if (s == 0 || s >= slots.size() || !slots[s].has) continue;  // refused by the daemon
-      out.plot = ap.record.plot;
-      out.range_corrected_m = slots[s].range_corrected_m;
-      out.azimuth_corrected_rad = slots[s].azimuth_corrected_rad;
-      out.transponder_bias_m = slots[s].transponder_bias_m;
-      out.x_m = slots[s].x_m;
-      out.y_m = slots[s].y_m;
-      out.time_corrected_s = slots[s].time_corrected_s;
-      out.height_source = slots[s].height_source;
-      corrected_->Write(ap.record.text, out);
+      if (s == 0 || s >= slots.size() || !slots[s].has) continue;  // not published, or lost
+      CorrectedPlot out = slots[s].out;
+      out.plot = pass->plot().plot;
+      outputs_->Plot(*pass, out);
     }
-    corrected_->Close();
   }
 
   void WriteSummary(const msg::ServiceStatus& fin) {
@@ -899,15 +750,14 @@ class ReplaySession {
     summary.plot_file = result_.plot_file;
     summary.track_file = result_.track_file;
     AddAdsb(fin, &summary);
-    io::WriteSummaryJson(options_.summary, summary);
+    outputs_->WriteSummary(summary);
   }
 
   // The "adsb" block, as the offline run writes it (io::AddAdsbSummary) when
   // it had ADS-B (--adsb, or CAT021 in the recording): the daemon's ADS-B
   // section of its final status, and what this side refused before the wire.
   void AddAdsb(const msg::ServiceStatus& fin, io::Summary* summary) const {
-    const std::uint64_t cat021 = feed_ ? feed_->stats().cat021 : 0;
-    if (!adsb_ && cat021 == 0) return;
+    if (!source_->has_adsb()) return;
     summary->has_adsb = true;
     for (const msg::AdsbRadarStatus& a : fin.adsb_radars()) summary->adsb.push_back(FromMsg(a));
     summary->adsb_stats.plots_matched = fin.adsb_plots_matched();
@@ -917,9 +767,9 @@ class ReplaySession {
     summary->adsb_reports = fin.adsb_reports();
     // Refused: by the core, at the daemon's edge, here (not publishable), and
     // CAT021 records that gave no report (AsterixSkip), as offline counts them.
-    summary->adsb_reports_refused = fin.adsb_reports_refused() + fin.adsb_invalid() + static_cast<std::int64_t>(result_.adsb_not_published) +
-                                    (feed_ ? static_cast<std::int64_t>(cat021 - feed_->stats().adsb) : 0);
-    if (adsb_) summary->adsb_file = adsb_->stats();
+    summary->adsb_reports_refused = fin.adsb_reports_refused() + (fin.adsb_invalid() - adsb_invalid_before_) +
+                                    static_cast<std::int64_t>(result_.adsb_not_published) + source_->adsb_refused();
+    summary->adsb_file = source_->adsb_stats();
     summary->adsb_filter.reports = fin.adsb_reports();
     summary->adsb_filter.reports_refused = fin.adsb_reports_refused();
     summary->adsb_filter.members = fin.adsb_members();
@@ -940,15 +790,8 @@ class ReplaySession {
 
   // Files.
   AircraftRegistry aircraft_;
-  std::optional<io::PlotCsvReader> plots_;
-  std::optional<io::TrackCsvReader> tracks_;
-  std::optional<io::asterix::Reader> asterix_reader_;  // --asterix instead of plots_/tracks_
-  std::optional<io::AsterixFeed> feed_;
-  std::optional<io::AdsbCsvReader> adsb_;
-  io::AdsbRecord adsb_next_;
-  bool adsb_pending_ = false;
-  std::optional<io::EstimatesCsvWriter> estimates_;
-  std::optional<io::CorrectedCsvWriter> corrected_;
+  std::unique_ptr<io::RecordingSource> source_;
+  std::optional<io::OutputSet> outputs_;
 
   // DDS. Destroyed in reverse order: the participant (and its readers) before
   // the listeners, the listeners before the recording they write into.
@@ -962,6 +805,7 @@ class ReplaySession {
   std::vector<fdds::DataReader*> readers_;  // each must match the daemon's writer
   std::vector<std::string> reader_topics_;
   std::int64_t blocks_before_ = 0;
+  std::int64_t adsb_invalid_before_ = 0;  // the daemon's edge refusals before this stream (all-time counter)
 
   // Publishing.
   Clock::time_point publish_started_;

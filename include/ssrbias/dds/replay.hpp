@@ -3,19 +3,24 @@
 // into the same summary / estimates / corrected files as the offline mode.
 //
 // What makes the files equal to the offline run's:
-//  - plots and tracks are merged exactly as io::RunOffline merges them (a
-//    track whose time is <= a plot's is delivered before it; tracks after
-//    the last plot are not delivered) and numbered 1, 2, 3, ... (`seq`) under
-//    a random `stream` id; the daemon processes them in seq order;
+//  - the records are published in the order io::RecordingSource yields them,
+//    the order io::RunOffline processes (one source for both, including the
+//    track merge's horizon, the ADS-B read-ahead and the ASTERIX delay line),
+//    numbered 1, 2, 3, ... (`seq`) under a random `stream` id; the daemon
+//    processes them in seq order;
 //  - the azimuth travels as the degrees read from the file, so the daemon's
 //    deg → rad gives the reader's bits;
 //  - after the last sample the replay sends END_OF_STREAM; the daemon then
 //    runs Pipeline::Finish() (the last, partial block, as offline) and answers
 //    with the final counters, radar and transponder estimates;
 //  - the corrected file is written in file order from the plot text as read
-//    (a second pass over the plot file), the estimates file block by block.
-// Equality needs a daemon that starts with this stream (a long-running one
-// carries its state over, which is the point of an online estimator).
+//    (a second pass over the input through the same source, so the rows the
+//    offline run writes as measured are there too), through the offline
+//    run's io::OutputSet, the estimates file block by block.
+// A replay-mode daemon (--mode replay) starts every stream from its starting
+// state (a fresh pipeline, or the checkpoint it resumed at start-up), never
+// from the previous stream's: each replay of a file equals the offline run
+// when the daemon resumed nothing.
 //
 // Batches (issue 12): with batch > 0 (the default) the plots go out as
 // PlotBatch samples on ssr/plot_batches/<radar> — one batch per radar, each
