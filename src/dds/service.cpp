@@ -34,7 +34,9 @@
 #include <cmath>
 #include <condition_variable>
 #include <deque>
+#include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <variant>
@@ -241,6 +243,7 @@ struct Service::Impl {
   void ProcessAdsb(const msg::AdsbReport& m);
   void HandleControl(const msg::StreamControl& c);
   void StartStream(std::uint32_t stream);
+  void RestartPipeline() noexcept;
   void Pump(Clock::time_point now);
   void Drain();
   void FinishStream();
@@ -254,6 +257,7 @@ struct Service::Impl {
   ServiceOptions opt;
   const io::ServiceConfig& cfg;
   Pipeline pipeline;
+  std::optional<PipelineCheckpoint> start_state;  // resumed at start-up: each replayed stream starts from it
   std::atomic<std::int64_t> checkpoint_failures{0};
   std::atomic<bool> stopping{false};
   std::mutex stop_mutex;
@@ -359,6 +363,7 @@ Service::Impl::Impl(ServiceOptions o)
     bool refused = !cp && !error.empty();
     if (cp) {
       if (pipeline.Resume(*cp, &error)) {
+        start_state = *cp;
         if (pipeline.resumed_full_state()) {
           spdlog::info("resumed from {}: {} radars, {} transponders, block {} (full state)", cfg.state.checkpoint,
                        cp->radars.size(), cp->transponders.size(), cp->blocks);
@@ -640,6 +645,7 @@ void Service::Impl::StartStream(std::uint32_t s) {
     spdlog::warn("replayed stream {:08x} abandoned unfinished: stream {:08x} started", stream, s);
     finished_streams.push_back(stream);
   }
+  RestartPipeline();  // after an abandoned stream, or plots outside any stream
   stream = s;
   stream_idle = false;
   reorder.Reset(1);
@@ -912,6 +918,26 @@ void Service::Impl::FinishStream() {
   spdlog::info("replayed stream {:08x} finished: {} plots out, {} gaps; totals: plots {} rejected {} pairs {} blocks {}",
                stream, stream_plots_out, stream_gaps, n.plots_in, n.plots_rejected(), n.pairs,
                n.blocks);
+  // The final status is out: from now on the status shows the state the
+  // next stream starts from.
+  RestartPipeline();
+}
+
+// Replay mode: every stream starts from the daemon's starting state — a
+// fresh pipeline, or the checkpoint it resumed at start-up — never from the
+// previous stream's, so each replay of a file gives the offline run's
+// outputs (docs/design.md "dds.mode"). Live, the state goes on. The pipeline
+// is rebuilt in place with the options it was built with at start-up (they
+// were accepted then; Resume of the same checkpoint succeeds again).
+void Service::Impl::RestartPipeline() noexcept {
+  if (!replay_mode) return;
+  std::destroy_at(&pipeline);
+  std::construct_at(&pipeline, cfg.pipeline, opt.projection);
+  if (start_state) {
+    std::string error;
+    (void)pipeline.Resume(*start_state, &error);
+  }
+  last_block_time = kNaN;
 }
 
 void Service::Impl::PublishBlock(const BlockReport& report) {

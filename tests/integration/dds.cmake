@@ -58,6 +58,18 @@ if(TARGET ssrbiasd AND TARGET ssrbias-replay AND SSRBIAS_PYTHON)
         --profiles ${PROJECT_SOURCE_DIR}/config/dds_profiles_loopback.xml
         --work ${CMAKE_CURRENT_BINARY_DIR}/dds_adsb)
     set_tests_properties(dds.adsb_topic_loopback PROPERTIES RUN_SERIAL TRUE TIMEOUT 180 LABELS "dds;integration")
+
+    # One recording source (io/recording_source.hpp): offline = DDS replay on a
+    # file with wild time stamps, faults and ADS-B, twice in a row onto one
+    # --mode replay daemon (each stream starts from its starting state).
+    add_test(NAME dds.replay_equals_offline_wild_stamps
+      COMMAND ${SSRBIAS_PYTHON} ${SSRBIAS_DDS_TEST_DIR}/recording_source_dds_test.py
+        --daemon $<TARGET_FILE:ssrbiasd> --replay $<TARGET_FILE:ssrbias-replay> --sim $<TARGET_FILE:ssrbias-sim>
+        --scenario ${PROJECT_SOURCE_DIR}/config/scenarios/faults_2radar.yaml
+        --profiles ${PROJECT_SOURCE_DIR}/config/dds_profiles_loopback.xml
+        --work ${CMAKE_CURRENT_BINARY_DIR}/dds_recording_source)
+    set_tests_properties(dds.replay_equals_offline_wild_stamps PROPERTIES RUN_SERIAL TRUE TIMEOUT 300
+      LABELS "dds;integration")
   endif()
 
   # A bad config or profile is refused at start-up: one line, exit 2.
