@@ -57,13 +57,13 @@ class OfflineRun {
       switch (kind) {
         case RecordingSource::Kind::kPlot: OnPlot(); break;
         case RecordingSource::Kind::kAsMeasured: outputs_->AsMeasured(*source_); break;
-        case RecordingSource::Kind::kForward: outputs_->Forward(*source_); break;
-        case RecordingSource::Kind::kTrack: OnTrack(); break;
-        case RecordingSource::Kind::kAdsb: (void)pipeline_->OnAdsb(source_->adsb().report); break;  // refusals counted by the core
-        case RecordingSource::Kind::kEnd: break;
+        case RecordingSource::Kind::kForward: outputs_->Forward(*source_); continue;
+        case RecordingSource::Kind::kTrack: OnTrack(); continue;
+        case RecordingSource::Kind::kAdsb: (void)pipeline_->OnAdsb(source_->adsb().report); continue;  // refusals counted by the core
+        case RecordingSource::Kind::kEnd: continue;
       }
-      if (hooks_.on_progress && source_->progress().plots >= next_progress_) {
-        next_progress_ = source_->progress().plots + 65536;
+      if (hooks_.on_progress && ++plots_ >= next_progress_) {  // every 65536 plot lines
+        next_progress_ = plots_ + 65536;
         hooks_.on_progress(source_->progress());
       }
     }
@@ -115,7 +115,7 @@ class OfflineRun {
   CorrectedPlot out_;
   // Last accepted time per radar, only to word the time-backwards message.
   std::vector<double> last_time_;
-  std::uint64_t next_progress_ = 65536;
+  std::uint64_t plots_ = 0, next_progress_ = 65536;
 };
 
 std::unique_ptr<Pipeline> MakePipeline(const ServiceConfig& config, const OfflineFiles& files,

@@ -1,6 +1,7 @@
-// The plot and track files in data-time order: the one merge rule of the
-// offline run (io::RunOffline) and of the DDS replay (dds::RunReplayOverDds),
-// which must deliver the same sequence for their outputs to be equal.
+// The plot and track files in data-time order: the merge rule of the CSV
+// recording source (recording_source.hpp), which the offline run
+// (io::RunOffline) and the DDS replay (dds::RunReplayOverDds) both read, so
+// that they deliver the same sequence.
 //
 // A track whose time is <= the next plot's time comes before that plot
 // (stable: equal times keep file order, tracks first); tracks later than the
@@ -26,8 +27,9 @@ class TimeMerge {
   using Horizon = std::function<TimeS(const Plot&)>;
 
   /// `tracks` may be null (no track file). Reads the first track at once.
-  /// `horizon`: the offline run passes Pipeline::TrackHorizon, so that a plot
-  /// with a wild time stamp cannot pull the whole track file in ahead of it.
+  /// `horizon`: the recording source passes its network clock's
+  /// (TrackHorizonClock, NetworkClock::TrackHorizon), so that a plot with a
+  /// wild time stamp cannot pull the whole track file in ahead of it.
   TimeMerge(PlotCsvReader* plots, TrackCsvReader* tracks, Horizon horizon = {});
 
   /// The next record: plot() after kPlot, track() after kTrack; kEnd once
