@@ -35,7 +35,7 @@ class CsvSource final : public RecordingSource {
     if (!options.plots_only && !files.adsb.empty()) {
       adsb_reader_.emplace(CsvLineSource::OpenFile(files.adsb), options.geodetic_to_plane);
       if (options.on_issue) adsb_reader_->SetIssueCallback(options.on_issue);
-      adsb_pending_ = adsb_reader_->Next(&adsb_next_);
+      adsb_pending_ = adsb_reader_->Next(&adsb_slot_[next_]);
     }
     plots_.SetForwardInvalid(true);  // every parsed line leaves on the in-line output
     // Tracks go in up to the network clock's horizon: a wild plot time cannot
@@ -55,7 +55,7 @@ class CsvSource final : public RecordingSource {
       if (ended_) return NextAdsbUpTo(kInf) ? Kind::kAdsb : Kind::kEnd;  // the rest of the ADS-B file
       switch (merge_->Next()) {
         case TimeMerge::Kind::kEnd: ended_ = true; break;
-        case TimeMerge::Kind::kTrack: track_ = merge_->track(); return Kind::kTrack;
+        case TimeMerge::Kind::kTrack: track_ = &merge_->track(); return Kind::kTrack;
         case TimeMerge::Kind::kPlot: {
           const PlotRecord& r = merge_->plot();
           if (r.forward_only) {  // counted and reported by the reader
@@ -93,11 +93,13 @@ class CsvSource final : public RecordingSource {
   [[nodiscard]] ReadStats adsb_stats() const override { return adsb_reader_ ? adsb_reader_->stats() : ReadStats{}; }
 
  private:
+  // The reader reads into one slot while the other holds the report given
+  // out: no copy per report.
   bool NextAdsbUpTo(double t) {
-    if (!adsb_pending_ || !(adsb_next_.report.time_s <= t)) return false;
-    adsb_current_ = adsb_next_;
-    adsb_ = &adsb_current_;
-    adsb_pending_ = adsb_reader_->Next(&adsb_next_);
+    if (!adsb_pending_ || !(adsb_slot_[next_].report.time_s <= t)) return false;
+    adsb_ = &adsb_slot_[next_];
+    next_ ^= 1;
+    adsb_pending_ = adsb_reader_->Next(&adsb_slot_[next_]);
     return true;
   }
 
@@ -107,7 +109,8 @@ class CsvSource final : public RecordingSource {
   TrackHorizonClock clock_;
   std::optional<TimeMerge> merge_;
   const double adsb_ahead_s_;
-  AdsbRecord adsb_next_, adsb_current_;
+  std::array<AdsbRecord, 2> adsb_slot_;
+  std::size_t next_ = 0;  ///< the slot of the next report (read ahead)
   bool adsb_pending_ = false;
   bool plot_waiting_ = false;  ///< merge_->plot() goes out once the reports ahead of it have
   double adsb_until_s_ = 0.0;
@@ -206,7 +209,7 @@ class AsterixSource final : public RecordingSource {
   Kind FromFeed(AsterixFeed::Kind kind) {
     bytes_ = keep_bytes_ ? feed_.record().bytes : std::span<const std::uint8_t>();
     if (kind == AsterixFeed::Kind::kTrack) {
-      track_ = feed_.track().record;
+      track_ = &feed_.track().record;
       return Kind::kTrack;
     }
     if (kind == AsterixFeed::Kind::kForward) return Kind::kForward;
@@ -216,7 +219,8 @@ class AsterixSource final : public RecordingSource {
   Kind FromHeld(AsterixDelay::Held& h) {
     bytes_ = h.bytes;
     if (h.kind == AsterixFeed::Kind::kTrack) {
-      track_ = TrackRecord{h.track, h.track_line};
+      held_track_ = TrackRecord{h.track, h.track_line};
+      track_ = &held_track_;
       return Kind::kTrack;
     }
     if (h.kind == AsterixFeed::Kind::kForward) return Kind::kForward;
@@ -265,6 +269,7 @@ class AsterixSource final : public RecordingSource {
   bool popped_ = false;        ///< the delay line's front went out: pop it first
   bool ended_ = false;
   ReadStats plot_stats_;
+  TrackRecord held_track_;
 };
 
 }  // namespace

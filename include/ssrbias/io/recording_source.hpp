@@ -117,7 +117,7 @@ class RecordingSource {
 
   // The record Next() returned; valid until the next Next().
   [[nodiscard]] const PlotRecord& plot() const { return *plot_; }
-  [[nodiscard]] const TrackRecord& track() const { return track_; }
+  [[nodiscard]] const TrackRecord& track() const { return *track_; }
   [[nodiscard]] const AdsbRecord& adsb() const { return *adsb_; }
   /// ASTERIX with keep_bytes: the record's bytes; empty otherwise.
   [[nodiscard]] std::span<const std::uint8_t> bytes() const { return bytes_; }
@@ -147,7 +147,7 @@ class RecordingSource {
 
  protected:
   const PlotRecord* plot_ = nullptr;
-  TrackRecord track_;
+  const TrackRecord* track_ = nullptr;
   const AdsbRecord* adsb_ = nullptr;
   std::span<const std::uint8_t> bytes_;
 };
