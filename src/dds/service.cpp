@@ -926,7 +926,7 @@ void Service::Impl::FinishStream() {
 // Replay mode: every stream starts from the daemon's starting state — a
 // fresh pipeline, or the checkpoint it resumed at start-up — never from the
 // previous stream's, so each replay of a file gives the offline run's
-// outputs (docs/design.md "dds.mode"). Live, the state goes on. The pipeline
+// outputs (docs/design.md "DDS"). Live, the state goes on. The pipeline
 // is rebuilt in place with the options it was built with at start-up (they
 // were accepted then; Resume of the same checkpoint succeeds again).
 void Service::Impl::RestartPipeline() noexcept {
