@@ -241,12 +241,6 @@ class ReplaySession {
                        "or on another dds.domain_id");
       }
     }
-    if (blocks_before_ > 0) {
-      // A replay-mode daemon starts every stream from its starting state:
-      // here a checkpoint it resumed (state.checkpoint) at start-up.
-      spdlog::warn("ssrbiasd starts each stream from the state it resumed at start-up ({} block(s)): the outputs "
-                   "will not equal an offline run (start it without state.checkpoint for that)", blocks_before_);
-    }
     spdlog::info("replaying {} as stream {:08x} at {}", source_->plot_name(), result_.stream,
                  options_.speed > 0 ? io::FormatDouble(options_.speed) + "x real time" : std::string("full speed"));
   }
@@ -507,6 +501,14 @@ class ReplaySession {
     {
       std::lock_guard<std::mutex> lock(rec_->mutex());
       *fin = *rec_->end();
+      // A replay-mode daemon restarts each stream from its starting state:
+      // the blocks before this stream are those of that state, which its
+      // status at the stream's start gives (else the count before publishing).
+      if (rec_->base_blocks()) blocks_before_ = *rec_->base_blocks();
+    }
+    if (blocks_before_ > 0) {
+      spdlog::warn("ssrbiasd started this stream from the state it resumed at start-up ({} block(s)): the outputs "
+                   "do not equal an offline run (start it without state.checkpoint for that)", blocks_before_);
     }
     result_.corrected_expected = fin->stream_plots_out();
     result_.blocks_expected = fin->blocks() - blocks_before_;

@@ -67,6 +67,9 @@ class Recording {
     std::lock_guard<std::mutex> lock(mutex_);
     latest_ = s;
     if (s.stream() == stream_) {
+      // Nothing of this stream processed yet: the daemon's block count is
+      // the one the stream starts from.
+      if (!base_blocks_ && s.last_seq() == 0 && !s.end_of_stream()) base_blocks_ = s.blocks();
       processed_ = std::max<std::uint64_t>(processed_, s.last_seq());
       if (s.end_of_stream()) end_ = s;
     }
@@ -92,6 +95,9 @@ class Recording {
   [[nodiscard]] std::uint64_t processed() const { return processed_; }
   [[nodiscard]] const std::optional<msg::ServiceStatus>& latest() const { return latest_; }
   [[nodiscard]] const std::optional<msg::ServiceStatus>& end() const { return end_; }
+  /// The daemon's block count when this stream started (its status before
+  /// the stream's first sample), if that status was seen.
+  [[nodiscard]] const std::optional<std::int64_t>& base_blocks() const { return base_blocks_; }
   [[nodiscard]] std::int64_t received() const { return received_; }
   [[nodiscard]] std::int64_t duplicates() const { return duplicates_; }
   [[nodiscard]] const std::vector<Corrected>& corrected() const { return corrected_; }
@@ -147,6 +153,7 @@ class Recording {
   std::map<std::int64_t, Block> blocks_;
   std::optional<msg::ServiceStatus> latest_;
   std::optional<msg::ServiceStatus> end_;
+  std::optional<std::int64_t> base_blocks_;
   std::uint64_t processed_ = 0;
 };
 

@@ -645,7 +645,6 @@ void Service::Impl::StartStream(std::uint32_t s) {
     spdlog::warn("replayed stream {:08x} abandoned unfinished: stream {:08x} started", stream, s);
     finished_streams.push_back(stream);
   }
-  RestartPipeline();  // after an abandoned stream, or plots outside any stream
   stream = s;
   stream_idle = false;
   reorder.Reset(1);
@@ -655,6 +654,7 @@ void Service::Impl::StartStream(std::uint32_t s) {
   progress_at = Clock::now();
   progress_seq = 1;
   status_seq = 1;
+  RestartPipeline();
   spdlog::info("replayed stream {:08x} started", s);
 }
 
@@ -918,15 +918,13 @@ void Service::Impl::FinishStream() {
   spdlog::info("replayed stream {:08x} finished: {} plots out, {} gaps; totals: plots {} rejected {} pairs {} blocks {}",
                stream, stream_plots_out, stream_gaps, n.plots_in, n.plots_rejected(), n.pairs,
                n.blocks);
-  // The final status is out: from now on the status shows the state the
-  // next stream starts from.
-  RestartPipeline();
 }
 
 // Replay mode: every stream starts from the daemon's starting state — a
 // fresh pipeline, or the checkpoint it resumed at start-up — never from the
 // previous stream's, so each replay of a file gives the offline run's
-// outputs (docs/design.md "DDS"). Live, the state goes on. The pipeline
+// outputs (docs/design.md "DDS"). Live, the state goes on. Until the next
+// stream starts, the status and /metrics show the finished one. The pipeline
 // is rebuilt in place with the options it was built with at start-up (they
 // were accepted then; Resume of the same checkpoint succeeds again).
 void Service::Impl::RestartPipeline() noexcept {
@@ -938,6 +936,9 @@ void Service::Impl::RestartPipeline() noexcept {
     (void)pipeline.Resume(*start_state, &error);
   }
   last_block_time = kNaN;
+  // At once, before any of its samples: the replay reads the block count its
+  // stream starts from (this status's `blocks`, with last_seq 0).
+  PublishStatus(false);
 }
 
 void Service::Impl::PublishBlock(const BlockReport& report) {
