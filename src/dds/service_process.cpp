@@ -65,9 +65,20 @@ void Service::Impl::Process(const InputEvent& e) {
   }
 }
 
+// Replay mode: every stream starts from the daemon's starting state — a fresh
+// pipeline, or the checkpoint it resumed at start-up — never from the previous
+// stream's, so each replay of a file gives the offline run's outputs
+// (docs/design.md "DDS"). Live, the state goes on. Until the next stream
+// starts, the status and /metrics show the finished one.
 void Service::Impl::OnStreamStart(std::uint32_t /*stream*/) {
   stream_plots_out = 0;
   status_seq = 1;
+  if (!replay_mode) return;
+  warm_start.Restart(&pipeline, cfg.pipeline, opt.projection);
+  last_block_time = kNaN;
+  // At once, before any of its samples: the replay reads the block count its
+  // stream starts from (this status's `blocks`, with last_seq 0).
+  PublishStatus(false);
 }
 
 // Every seq of the stream is in: as the offline run at the end of the file.

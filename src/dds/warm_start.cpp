@@ -6,6 +6,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include <memory>
+
 namespace ssrbias::dds {
 
 WarmStart::Outcome WarmStart::Start(Pipeline* pipeline) {
@@ -17,6 +19,7 @@ WarmStart::Outcome WarmStart::Start(Pipeline* pipeline) {
   bool refused = !cp && !error.empty();
   if (cp) {
     if (pipeline->Resume(*cp, &error)) {
+      resumed_ = *cp;
       if (pipeline->resumed_full_state()) {
         outcome = Outcome::kResumedFull;
         spdlog::info("resumed from {}: {} radars, {} transponders, block {} (full state)", path_, cp->radars.size(),
@@ -42,6 +45,18 @@ WarmStart::Outcome WarmStart::Start(Pipeline* pipeline) {
   std::string werror;
   if (!io::SaveCheckpoint(path_, pipeline->Checkpoint(), &werror)) throw io::ConfigError(werror);
   return outcome;
+}
+
+void WarmStart::Restart(Pipeline* pipeline, const PipelineOptions& options,
+                        std::shared_ptr<const PlaneProjection> projection) const {
+  // In place: the options were accepted at start-up, so neither the
+  // construction nor the Resume of the same checkpoint can fail now.
+  std::destroy_at(pipeline);
+  std::construct_at(pipeline, options, std::move(projection));
+  if (resumed_) {
+    std::string error;
+    (void)pipeline->Resume(*resumed_, &error);
+  }
 }
 
 void WarmStart::Save(const Pipeline& pipeline) {

@@ -9,6 +9,7 @@ add_executable(io_tests
   checkpoint_test.cpp
   text_test.cpp
   time_merge_test.cpp
+  recording_source_test.cpp
 )
 target_link_libraries(io_tests PRIVATE ssrbias_io yaml-cpp GTest::gtest_main nlohmann_json::nlohmann_json)
 # config_keys_test reads the configuration reference it checks.

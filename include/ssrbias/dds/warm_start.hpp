@@ -9,6 +9,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <optional>
 #include <string>
 
 namespace ssrbias::dds {
@@ -27,6 +28,13 @@ class WarmStart {
   /// of data. Throws io::ConfigError when that first save fails.
   Outcome Start(Pipeline* pipeline);
 
+  /// Replay mode, at the start of each replayed stream: `pipeline` rebuilt as
+  /// at start-up (options, projection) and resumed from the checkpoint Start()
+  /// resumed, if it did: every stream starts from the daemon's starting state,
+  /// never from the previous stream's.
+  void Restart(Pipeline* pipeline, const PipelineOptions& options,
+               std::shared_ptr<const PlaneProjection> projection) const;
+
   /// Saves the pipeline's state; a failure is logged and counted.
   void Save(const Pipeline& pipeline);
 
@@ -36,6 +44,7 @@ class WarmStart {
 
  private:
   std::string path_;
+  std::optional<PipelineCheckpoint> resumed_;  ///< what Start() resumed (Restart resumes it again)
   std::atomic<std::int64_t> failures_{0};
 };
 
