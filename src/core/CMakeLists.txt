@@ -13,6 +13,7 @@ add_library(ssrbias_core
   pipeline_context.cpp
   radar_pairs.cpp
   aircraft_table.cpp
+  track_links.cpp
   manoeuvre_imm.cpp
   pair_filter_bank.cpp
   network_filter_bank.cpp

@@ -24,8 +24,10 @@ constexpr int kKinematicsFormat = 1;     // aircraft_kinematics section format
 }  // namespace
 
 void AircraftTable::Ensure(AircraftIndex a) {
-  if (static_cast<std::size_t>(a) >= state_.size())
+  if (static_cast<std::size_t>(a) >= state_.size()) {
     state_.resize(std::max<std::size_t>(a + 1, state_.size() * 2));
+    links_.Ensure(state_.size());
+  }
 }
 
 double AircraftTable::Height(AircraftIndex a, TimeS t, double mode_c_height_m, HeightSource* source) const {
@@ -80,6 +82,7 @@ bool AircraftTable::OnTrack(const TrackState& t) {
   ac.has_track = true;
   ac.track_t = t.time_s;
   ac.track_v = v;
+  links_.OnTrack(t.aircraft, t.mode_s, t.mode_3a, t.time_s);
   return true;
 }
 

@@ -128,6 +128,11 @@ void IdentityCheck::NoteCode(std::uint32_t address, std::uint16_t code, double t
   c.t[k] = t;
 }
 
+bool IdentityCheck::CodeUnambiguous(AircraftIndex a, std::uint16_t code, double t) const {
+  if (a >= 0 && static_cast<std::size_t>(a) < ambiguous_until_.size() && ambiguous_until_[a] >= t) return false;
+  return code == kNoMode3A || !CodeAmbiguous(code, t);
+}
+
 bool IdentityCheck::CodeAmbiguous(std::uint16_t code, double t) const {
   const Code& c = codes_[code];
   return c.address[0] != 0 && c.address[1] != 0 && c.address[0] != c.address[1] && Live(c.t[0], t) &&

@@ -91,7 +91,8 @@ struct Pipeline::Impl {
   // Every plot leaves with *out filled (the in-line guarantee): corrected and
   // estimated; corrected and kept out of estimation (the returned reason);
   // or, when its values cannot be corrected, as measured.
-  Reject Process(const Plot& plot, CorrectedPlot* out) {
+  Reject Process(const Plot& input, CorrectedPlot* out) {
+    const Plot plot = Linked(input);
     counters.plots_in++;
     CorrectedPlot* o = out != nullptr ? out : &scratch;
     const Reject bad = intake.CheckFields(plot);
@@ -136,6 +137,7 @@ struct Pipeline::Impl {
     }
     if (IdentityConflict(plot, o)) return Reject::kNone;
     aircraft.Seen(plot.aircraft, plot.time_s);
+    if (aircraft.TrackServes(plot.aircraft, plot.time_s)) health[plot.radar].plots_served_by_track++;
     transponders.filter().CountPlot(plot.aircraft);
     switch (screen.Judge(plot.aircraft, plot, Vec2(o->x_m, o->y_m))) {
       case PlotScreen::Verdict::kUse: break;
@@ -148,7 +150,8 @@ struct Pipeline::Impl {
     return Reject::kNone;
   }
 
-  Reject Shed(const Plot& plot, CorrectedPlot* out) {
+  Reject Shed(const Plot& input, CorrectedPlot* out) {
+    const Plot plot = Linked(input);
     counters.plots_in++;
     CorrectedPlot* o = out != nullptr ? out : &scratch;
     const Reject bad = intake.CheckFields(plot);
@@ -159,6 +162,28 @@ struct Pipeline::Impl {
     counters.plots_shed++;
     CorrectOnly(plot, PlotStatus::kShed, o);
     return Reject::kNone;
+  }
+
+  // The track that serves the plot (track_links.hpp): a plot carrying only
+  // the address (or an unambiguous code) of a tracker track is that track's
+  // from here on, exactly as if it carried the track number; a fixed
+  // transponder's plot keeps its own identity.
+  Plot Linked(const Plot& in) {
+    if (in.aircraft < 0 || in.identity_kind == IdentityKind::kTrack || in.identity_kind == IdentityKind::kNone)
+      return in;
+    // Only what the question needs: a linked plot's own identity reaches no
+    // stage (their arrays, sized by the identities they saw, stay as the
+    // track-number run's).
+    fixed.Ensure(static_cast<std::size_t>(in.aircraft) + 1);
+    if (fixed.Of(in.aircraft) >= 0) return in;
+    const bool code_usable = options.estimation.identity_check &&
+                             identity.CodeUnambiguous(in.aircraft, in.mode_3a, in.time_s);
+    const AircraftIndex t = aircraft.links().Serving(in, code_usable);
+    if (t == in.aircraft) return in;
+    Plot p = in;
+    p.aircraft = t;
+    p.identity_kind = IdentityKind::kTrack;
+    return p;
   }
 
   // The identity check (identity_check.hpp): a conflicting plot leaves
@@ -345,6 +370,7 @@ struct Pipeline::Impl {
   static constexpr const char* kSectionScreen = "plot_screen";
   static constexpr const char* kSectionFixed = "fixed_transponders";
   static constexpr const char* kSectionAdsb = "adsb";  // optional (issue 13)
+  static constexpr const char* kSectionLinks = "track_links";  // optional: absent before the linking rule
   [[nodiscard]] const char* BankSection() const {
     return options.estimation.UsesNetworkFilter() ? "bank.network" : "bank.pair";
   }
@@ -401,6 +427,10 @@ struct Pipeline::Impl {
     {
       StateOut o = section(kSectionKinematics);
       aircraft.SaveKinematics(&o);
+    }
+    {
+      StateOut o = section(kSectionLinks);
+      aircraft.links().Save(&o);
     }
     {
       StateOut o = section(kSectionScreen);
@@ -477,6 +507,8 @@ struct Pipeline::Impl {
         (find(kSectionKinematics) == nullptr
              ? (aircraft.SeedKinematicsFromCv(), true)  // an older checkpoint: from its cv state
              : load(kSectionKinematics, [&](StateIn* in) { return aircraft.LoadKinematics(in); })) &&
+        // Absent from checkpoints before the linking rule: the links are learnt from the next track states.
+        (find(kSectionLinks) == nullptr || load(kSectionLinks, [&](StateIn* in) { return aircraft.links().Load(in); })) &&
         // Absent from checkpoints written before the screen: it starts empty.
         (find(kSectionScreen) == nullptr || load(kSectionScreen, [&](StateIn* in) { return screen.Load(in); })) &&
         load(kSectionTransponders, [&](StateIn* in) { return transponders.Load(in, pairs.size()); }) &&

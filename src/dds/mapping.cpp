@@ -52,6 +52,14 @@ AircraftIndex Intern(AircraftRegistry* aircraft, std::string_view track_id, std:
   if (track_id.empty() && mode_s.empty() && mode_3a.empty()) return kNoAircraft;
   return aircraft->Intern(AircraftIdentity(track_id, mode_s, mode_3a));
 }
+std::uint32_t Address(std::string_view mode_s) {
+  std::uint32_t address = 0;
+  return io::ParseModeSAddress(mode_s, &address) ? address : 0;
+}
+std::uint16_t Code(std::string_view mode_3a) {
+  std::uint16_t code = kNoMode3A;
+  return io::ParseMode3ACode(mode_3a, &code) ? code : kNoMode3A;
+}
 }  // namespace
 
 // ---- Plot ------------------------------------------------------------------
@@ -88,10 +96,8 @@ EdgeError FromMsg(const msg::Plot& in, RadarIndex topic_radar, const NetworkOpti
   out->flight_level = in.flight_level();
   out->seq = in.seq();
   out->aircraft = Intern(aircraft, View(in.track_id()), View(in.mode_s()), View(in.mode_3a()));
-  std::uint32_t address = 0;
-  out->mode_s = io::ParseModeSAddress(View(in.mode_s()), &address) ? address : 0;  // ADS-B matching
-  std::uint16_t code = kNoMode3A;
-  out->mode_3a = io::ParseMode3ACode(View(in.mode_3a()), &code) ? code : kNoMode3A;  // identity check
+  out->mode_s = Address(View(in.mode_s()));  // ADS-B matching, the track link
+  out->mode_3a = Code(View(in.mode_3a()));   // identity check, the track link
   out->identity_kind = !View(in.track_id()).empty() ? IdentityKind::kTrack
                        : !View(in.mode_s()).empty()   ? IdentityKind::kModeS
                        : !View(in.mode_3a()).empty()  ? IdentityKind::kMode3A
@@ -122,6 +128,9 @@ void FromMsg(const msg::TrackState& in, AircraftRegistry* aircraft, TrackState* 
   out->vx_mps = in.vx_mps();
   out->vy_mps = in.vy_mps();
   out->aircraft = Intern(aircraft, View(in.track_id()), View(in.mode_s()), View(in.mode_3a()));
+  // What links the track to plots that carry only these (core/track_links.hpp).
+  out->mode_s = Address(View(in.mode_s()));
+  out->mode_3a = Code(View(in.mode_3a()));
 }
 
 // ---- AdsbReport ---------------------------------------------------------------

@@ -894,6 +894,7 @@ class ReplaySession {
       RadarHealth h;
       if (r < fin.radar_consistency().size()) h.consistency = fin.radar_consistency()[r];
       if (r < fin.radar_bias_jumps().size()) h.jumps = fin.radar_bias_jumps()[r];
+      if (r < fin.radar_plots_served_by_track().size()) h.plots_served_by_track = fin.radar_plots_served_by_track()[r];
       summary.health.push_back(h);
     }
     summary.plot_file = result_.plot_file;

@@ -1011,6 +1011,7 @@ void Service::Impl::PublishStatus(bool end_of_stream) {
   for (const RadarHealth& h : pipeline.radar_health()) {
     s.radar_consistency().push_back(h.consistency);
     s.radar_bias_jumps().push_back(h.jumps);
+    s.radar_plots_served_by_track().push_back(h.plots_served_by_track);
   }
   if (end_of_stream) {
     const auto& radars = cfg.pipeline.network.radars;
@@ -1042,6 +1043,7 @@ void Service::Impl::PublishStatus(bool end_of_stream) {
 
 void Service::Impl::PublishMetrics(Clock::time_point now, std::size_t batch) {
   metrics.LoopIteration(now, pipeline.counters(), batch, static_cast<std::int64_t>(queue.dropped()));
+  metrics.SetRadarHealth(pipeline.radar_health());
   ops::Metrics::ServiceCounters c;
   c.invalid_samples = invalid.load(std::memory_order_relaxed);
   c.write_retries = write_retries.load(std::memory_order_relaxed);

@@ -318,13 +318,17 @@ bool AsterixFeed::MakeTrack() {
     Skip(AsterixSkip::kNoVelocity);
     return false;
   }
+  // The track's identity as every path interns it (AircraftIdentity: its
+  // I062/040 track number first), with the address and code that link it to
+  // the CAT048 plots (core/track_links.hpp).
+  const bool mode_3a_usable = r.mode_3a && r.mode_3a->usable();
   AircraftIndex a = kNoAircraft;
-  if (r.aircraft_address) {
-    a = Identity(1, *r.aircraft_address);
-  } else if (r.mode_3a && r.mode_3a->usable()) {
-    a = Identity(2, r.mode_3a->code);
-  } else if (r.track_number) {
+  if (r.track_number) {
     a = Identity(0, *r.track_number);
+  } else if (r.aircraft_address) {
+    a = Identity(1, *r.aircraft_address);
+  } else if (mode_3a_usable) {
+    a = Identity(2, r.mode_3a->code);
   } else {
     Skip(AsterixSkip::kNoTrackIdentity);
     return false;
@@ -332,6 +336,8 @@ bool AsterixFeed::MakeTrack() {
   TrackState& s = track_.record.track;
   s.time_s = record_.time_s;
   s.aircraft = a;
+  s.mode_s = r.aircraft_address ? static_cast<std::uint32_t>(*r.aircraft_address) & 0xFFFFFFu : 0u;
+  s.mode_3a = mode_3a_usable ? static_cast<std::uint16_t>(r.mode_3a->code & 07777U) : kNoMode3A;
   s.vx_mps = *r.vx_mps;
   s.vy_mps = *r.vy_mps;
   track_.record.line = 0;

@@ -412,6 +412,8 @@ TrackCsvReader::TrackCsvReader(CsvLineSource source, AircraftRegistry* aircraft)
   for (const char* name : {"time_s", "track_id", "vx_mps", "vy_mps"}) header.Require(name, source_.name());
   time_ = header.Find("time_s");
   track_id_ = header.Find("track_id");
+  mode_s_ = header.Find("mode_s");
+  mode_3a_ = header.Find("mode_3a");
   vx_ = header.Find("vx_mps");
   vy_ = header.Find("vy_mps");
   field_count_ = header.size();
@@ -468,6 +470,22 @@ bool TrackCsvReader::ParseLine(std::string_view line, TrackRecord* out) {
   }
   if (!NumberField(fields_[vx_], "vx_mps", &s.vx_mps, skip)) return false;
   if (!NumberField(fields_[vy_], "vy_mps", &s.vy_mps, skip)) return false;
+  // The address and code the tracker gives the track: they link it to plots
+  // that carry only those (core/track_links.hpp). Checked as a plot's are.
+  const std::string_view mode_s = mode_s_ >= 0 ? fields_[mode_s_] : std::string_view();
+  const std::string_view mode_3a = mode_3a_ >= 0 ? fields_[mode_3a_] : std::string_view();
+  if (!mode_s.empty() && !IsHexDigits(mode_s, 6)) {
+    Skip(LineError::kBadModeS, "mode_s " + QuoteForMessage(mode_s) + " is not 6 hex digits");
+    return false;
+  }
+  if (!mode_3a.empty() && !IsOctalDigits(mode_3a, 4)) {
+    Skip(LineError::kBadMode3A, "mode_3a " + QuoteForMessage(mode_3a) + " is not 4 octal digits");
+    return false;
+  }
+  s.mode_s = 0;
+  if (!mode_s.empty()) (void)ParseModeSAddress(mode_s, &s.mode_s);
+  s.mode_3a = kNoMode3A;
+  if (!mode_3a.empty()) (void)ParseMode3ACode(mode_3a, &s.mode_3a);
   if (const auto it = identities_.find(id); it != identities_.end()) {
     s.aircraft = it->second;
   } else {

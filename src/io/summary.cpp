@@ -137,6 +137,8 @@ std::string SummaryToJson(const Summary& s) {
     AppendInt(&j, h.jumps);
     j += ", \"last_bias_jump_s\": ";
     Number(&j, h.last_jump_s);
+    j += ", \"plots_served_by_track\": ";
+    AppendInt(&j, h.plots_served_by_track);
     j += "}";
   }
   j += s.radars.empty() ? "},\n" : "\n  },\n";

@@ -246,6 +246,11 @@ void Metrics::PlotRejected(RadarIndex radar, int reason) {
   if (reason >= 0 && static_cast<std::size_t>(reason) < r.rejected.size()) r.rejected[static_cast<std::size_t>(reason)].Add();
 }
 
+void Metrics::SetRadarHealth(const std::vector<RadarHealth>& health) {
+  for (std::size_t r = 0; r < health.size() && r + 1 < radars_.size(); ++r)
+    radars_[r]->served.Set(health[r].plots_served_by_track);
+}
+
 void Metrics::LoopIteration(Clock::time_point now, const Counters& n, std::size_t queue_batch,
                             std::int64_t queue_dropped) {
   pipeline_plots_in_.Set(n.plots_in);
@@ -398,6 +403,9 @@ std::string Metrics::RenderPrometheus(Clock::time_point now) const {
             [](const Radar& r) { return r.in.Get(); });
   per_radar("ssrbias_plots_out_total", "Corrected plots published on the corrected-plot topic.",
             [](const Radar& r) { return r.out.Get(); });
+  per_radar("ssrbias_plots_served_by_track_total",
+            "Plots whose extrapolation had a recent tracker velocity (a linked track): 0 with tracks configured is a dead feed.",
+            [](const Radar& r) { return r.served.Get(); });
   w.Family("ssrbias_plots_rejected_total", "counter",
            "Plots refused, by radar and reason (edge_*: at the DDS edge; the others: by the pipeline's validation).");
   for (std::size_t r = 0; r <= n; ++r) {

@@ -4,6 +4,7 @@
 // and every type survives CDR serialisation by the generated PubSubTypes.
 #include "ssrbias/dds/mapping.hpp"
 
+#include "cdr_round_trip.hpp"
 #include "ssrbias_msgsPubSubTypes.h"
 
 #include <gtest/gtest.h>
@@ -26,16 +27,6 @@ NetworkOptions TwoRadars() {
   return n;
 }
 
-// Serialises with the generated type and reads it back.
-template <class PubSubType, class Msg>
-Msg CdrRoundTrip(const Msg& in) {
-  PubSubType type;
-  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(const_cast<Msg*>(&in))());
-  EXPECT_TRUE(type.serialize(const_cast<Msg*>(&in), &payload));
-  Msg out;
-  EXPECT_TRUE(type.deserialize(&payload, &out));
-  return out;
-}
 
 TEST(DdsMapping, AdsbReportRoundTripsAndEveryBadSampleIsRefused) {
   const io::GeodeticToPlane plane = [](double lat, double lon, Vec2* p) {
@@ -205,6 +196,14 @@ TEST(DdsMapping, TrackRoundTrip) {
   EXPECT_EQ(u.vx_mps, t.vx_mps);
   EXPECT_EQ(u.vy_mps, t.vy_mps);
   EXPECT_EQ(reg.Name(u.aircraft), "track:1001");
+  // The address and code the tracker gives the track: its link to plots.
+  EXPECT_EQ(u.mode_s, 0x3C4A21U);
+  EXPECT_EQ(u.mode_3a, kNoMode3A);
+  ASSERT_EQ(ToMsg(t, {"", "", "7421"}, &m, 1.0, 2.0), EdgeError::kNone);
+  FromMsg(m, &reg, &u);
+  EXPECT_EQ(reg.Name(u.aircraft), "mode_3a:7421");
+  EXPECT_EQ(u.mode_s, 0U);
+  EXPECT_EQ(u.mode_3a, 07421);
 }
 
 TEST(DdsMapping, CorrectedPlotRoundTrip) {
@@ -331,8 +330,10 @@ TEST(DdsMapping, ServiceStatusSequencesRoundTrip) {
   msg::BiasEstimate e;
   e.radar("R1");
   s.radars().push_back(e);
+  s.radar_plots_served_by_track({1496, 0});
   const msg::ServiceStatus w = CdrRoundTrip<msg::ServiceStatusPubSubType>(s);
   EXPECT_EQ(w.stream(), 0xdeadbeefu);
+  EXPECT_EQ(w.radar_plots_served_by_track(), (std::vector<std::int64_t>{1496, 0}));
   EXPECT_TRUE(w.end_of_stream());
   ASSERT_EQ(w.rejected().size(), 7u);
   EXPECT_EQ(w.rejected()[6], 6);

@@ -179,9 +179,14 @@ TEST(AsterixFeed, PlotsTracksAndEverySkipCounted) {
   EXPECT_LT(plots[6].record.plot.azimuth_rad, 2.0 * kPi);
   for (std::size_t i = 0; i < plots.size(); ++i) EXPECT_EQ(plots[i].record.plot.seq, i);
 
-  // Tracks: the address links the track to the plots of its aircraft.
+  // Tracks: a track without a number is interned under its address, the
+  // identity of its aircraft's plots; the address rides along for the link
+  // (core/track_links.hpp); a numbered track is interned under its number.
   ASSERT_EQ(tracks.size(), 2U);
   EXPECT_EQ(tracks[0].record.track.aircraft, plots[0].record.plot.aircraft);
+  EXPECT_EQ(tracks[0].record.track.mode_s, 0x400001U);
+  EXPECT_EQ(tracks[1].record.track.mode_s, 0U);
+  EXPECT_EQ(tracks[1].record.track.mode_3a, kNoMode3A);
   EXPECT_DOUBLE_EQ(tracks[0].record.track.time_s, 100.5);
   EXPECT_DOUBLE_EQ(tracks[0].record.track.vx_mps, 64.0);
   EXPECT_DOUBLE_EQ(tracks[0].record.track.vy_mps, -64.0);

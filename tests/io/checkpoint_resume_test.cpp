@@ -10,7 +10,10 @@
 //    smaller than the uninterrupted run's;
 //  - version 3 files written before the radar sets were widened (issue 12;
 //    tests/io/data) resume as exactly as the current format;
-//  - a network of 100 radars (radar sets wider than 64 bits) restarts exactly.
+//  - a network of 100 radars (radar sets wider than 64 bits) restarts exactly;
+//  - plots with only the Mode S address served by numbered tracks that carry
+//    it (core/track_links.hpp): the links are state, restored exactly; a
+//    checkpoint without them (an older version) is still resumed.
 #include "ssrbias/core/pipeline.hpp"
 #include "ssrbias/io/checkpoint.hpp"
 
@@ -76,6 +79,26 @@ void Name(const test::TestScenario& sc, Pipeline* p) {
   const std::size_t n_traffic = sc.aircraft.size() - sc.options.network.fixed_transponders.size();
   for (std::size_t a = 0; a < n_traffic; ++a) (void)p->aircraft().Intern("track:" + std::to_string(1000 + a));
   for (const auto& ft : sc.options.network.fixed_transponders) (void)p->aircraft().Intern(ft.identity);
+  // Address-only plots (AddressLinked): their identities after the tracks'.
+  if (!sc.plots.empty() && sc.plots.front().identity_kind == IdentityKind::kModeS)
+    for (std::size_t a = 0; a < n_traffic; ++a) {
+      char id[16];
+      std::snprintf(id, sizeof id, "mode_s:%06X", 0x400000u + static_cast<unsigned>(a));
+      (void)p->aircraft().Intern(id);
+    }
+}
+
+// The plots with only their aircraft's Mode S address (identities after the
+// tracks'), the tracks with their track number and that address.
+test::TestScenario AddressLinked(test::TestScenario sc) {
+  const auto n = static_cast<AircraftIndex>(sc.aircraft.size());
+  for (Plot& p : sc.plots) {
+    p.identity_kind = IdentityKind::kModeS;
+    p.mode_s = 0x400000u + static_cast<std::uint32_t>(p.aircraft);
+    p.aircraft += n;
+  }
+  for (TrackState& t : sc.tracks) t.mode_s = 0x400000u + static_cast<std::uint32_t>(t.aircraft);
+  return sc;
 }
 
 struct Final {
@@ -135,7 +158,7 @@ PipelineCheckpoint ThroughText(const PipelineCheckpoint& cp) {
 // boundary), then — `lost_s` of data later, those plots lost — a fresh
 // pipeline from the checkpoint gets the rest.
 Final Restarted(const test::TestScenario& sc, std::int64_t at_block, double lost_s, bool strip_state = false,
-                bool* full = nullptr) {
+                bool* full = nullptr, const char* drop_section = nullptr) {
   PipelineCheckpoint cp;
   std::size_t ti = 0, closing = 0;
   std::vector<BlockReport> blocks;
@@ -163,6 +186,10 @@ Final Restarted(const test::TestScenario& sc, std::int64_t at_block, double lost
     back.state.clear();
     back.aircraft.clear();
   }
+  if (drop_section != nullptr)  // as a version without that section
+    back.state.erase(std::remove_if(back.state.begin(), back.state.end(),
+                                    [&](const auto& sec) { return sec.name == drop_section; }),
+                     back.state.end());
   Pipeline q(sc.options);
   Name(sc, &q);
   std::string error;
@@ -282,6 +309,27 @@ const Case kCases[] = {
 };
 auto CaseName = [](const auto& info) { return std::string(info.param.name); };
 INSTANTIATE_TEST_SUITE_P(All, RestartAtBoundary, ::testing::ValuesIn(kCases), CaseName);
+
+TEST(RestartChecks, AddressLinkedTracksRestartExactly) {
+  const test::TestScenario numbered = ScenarioFor(kCases[0], 61);
+  const test::TestScenario sc = AddressLinked(numbered);
+  const Final u = Uninterrupted(sc);
+  // The link gives the track-number run's estimates.
+  const Final n = Uninterrupted(numbered);
+  for (std::size_t r = 0; r < u.radars.size(); ++r) {
+    EXPECT_EQ(u.radars[r].bias.vec(), n.radars[r].bias.vec()) << r;
+    EXPECT_EQ(u.radars[r].covariance, n.radars[r].covariance) << r;
+  }
+  bool full = false;
+  const Final r = Restarted(sc, 4, 0.0, false, &full);
+  EXPECT_TRUE(full);
+  EXPECT_LE(MaxDifference(u, r), 1e-12);
+  // Without the links (an older checkpoint) it resumes, and the plots before
+  // each track's next state miss their track's velocity: not the same run.
+  const Final old = Restarted(sc, 4, 0.0, false, &full, "track_links");
+  EXPECT_TRUE(full);
+  EXPECT_GT(MaxDifference(u, old), 1e-12);
+}
 INSTANTIATE_TEST_SUITE_P(All, RestartMidBlock, ::testing::ValuesIn(kCases), CaseName);
 
 // A file of an older version has the estimates only: resumed conservatively

@@ -416,6 +416,22 @@ TEST(PlotCsv, RandomGarbageIsAccountedFor) {
 
 // ---- tracks ---------------------------------------------------------------------
 
+// Every track of a track file's text, with the reader's messages and counts.
+struct TrackRead {
+  std::vector<TrackState> tracks;
+  std::vector<std::string> messages;
+  ReadStats stats;
+};
+TrackRead ReadTrackText(const std::string& text, AircraftRegistry* registry) {
+  TrackRead out;
+  TrackCsvReader reader(CsvLineSource::FromText(text, "tracks.csv"), registry);
+  reader.SetIssueCallback([&](const LineIssue& i) { out.messages.push_back(i.message); });
+  TrackRecord t;
+  while (reader.Next(&t)) out.tracks.push_back(t.track);
+  out.stats = reader.stats();
+  return out;
+}
+
 TEST(TrackCsv, ReadsTracksWithTheSameIdentitiesAsPlots) {
   AircraftRegistry registry;
   const ReadAll plots = ReadText("time_s,radar,range_m,azimuth_deg,track_id\n1,R1,100,10,T7\n", &registry);
@@ -431,35 +447,56 @@ TEST(TrackCsv, ReadsTracksWithTheSameIdentitiesAsPlots) {
   EXPECT_EQ(t.track.vy_mps, -2.5);
   EXPECT_EQ(t.track.aircraft, plots.records[0].plot.aircraft);
   EXPECT_EQ(t.line, 3u);
+  // The address the tracker gives the track (its link to address-only plots).
+  EXPECT_EQ(t.track.mode_s, 0x4CA2F1U);
+  EXPECT_EQ(t.track.mode_3a, kNoMode3A);
   ASSERT_TRUE(reader.Next(&t));
   EXPECT_EQ(registry.Name(t.track.aircraft), "track:T8");
+  EXPECT_EQ(t.track.mode_s, 0U);
   EXPECT_FALSE(reader.Next(&t));
+}
+
+TEST(TrackCsv, AddressAndCodeAreReadAndCheckedAsAPlotsAre) {
+  AircraftRegistry registry;
+  const TrackRead r = ReadTrackText("time_s,track_id,mode_s,mode_3a,vx_mps,vy_mps\n"
+                                    "1,T1,4ca2f1,7421,1,1\n"  // 2 good (hex in either case)
+                                    "2,T1,4CA2F,,1,1\n"      // 3 not 6 hex digits
+                                    "3,T1,,7481,1,1\n"       // 4 not octal
+                                    "4,T2,,0123,1,1\n",      // 5 good, code only
+                                    &registry);
+  ASSERT_EQ(r.tracks.size(), 2u);
+  EXPECT_EQ(registry.Name(r.tracks[0].aircraft), "track:T1");
+  EXPECT_EQ(r.tracks[0].mode_s, 0x4CA2F1U);
+  EXPECT_EQ(r.tracks[0].mode_3a, 07421);
+  EXPECT_EQ(registry.Name(r.tracks[1].aircraft), "track:T2");
+  EXPECT_EQ(r.tracks[1].mode_s, 0U);
+  EXPECT_EQ(r.tracks[1].mode_3a, 0123);
+  EXPECT_EQ(r.stats.count(LineError::kBadModeS), 1u);
+  EXPECT_EQ(r.stats.count(LineError::kBadMode3A), 1u);
+  ASSERT_EQ(r.messages.size(), 2u);
+  EXPECT_EQ(r.messages[0], "tracks.csv:3: mode_s \"4CA2F\" is not 6 hex digits");
+  EXPECT_EQ(r.messages[1], "tracks.csv:4: mode_3a \"7481\" is not 4 octal digits");
 }
 
 TEST(TrackCsv, BadLinesAreSkippedAndCounted) {
   AircraftRegistry registry;
-  TrackCsvReader reader(CsvLineSource::FromText("time_s,track_id,vx_mps,vy_mps\n"
-                                                "1,T1,nan,0\n"     // 2 not finite
-                                                "1,,1,1\n"         // 3 no track id
-                                                "x,T1,1,1\n"       // 4 malformed
-                                                "1,T1,1\n"         // 5 malformed
-                                                "2,T1,1,1e999\n"   // 6 not finite
-                                                "3,T1,10,20\n",    // 7 good
-                                                "tracks.csv"),
-                        &registry);
-  std::vector<std::string> messages;
-  reader.SetIssueCallback([&](const LineIssue& i) { messages.push_back(i.message); });
-  TrackRecord t;
-  ASSERT_TRUE(reader.Next(&t));
-  EXPECT_EQ(t.track.time_s, 3.0);
-  EXPECT_FALSE(reader.Next(&t));
-  EXPECT_EQ(reader.stats().count(LineError::kNotFinite), 2u);
-  EXPECT_EQ(reader.stats().count(LineError::kMissingTrackId), 1u);
-  EXPECT_EQ(reader.stats().count(LineError::kMalformed), 2u);
-  ASSERT_EQ(messages.size(), 5u);
-  EXPECT_EQ(messages[0], "tracks.csv:2: vx_mps \"nan\" is not finite");
-  EXPECT_EQ(messages[1], "tracks.csv:3: empty track_id");
-  EXPECT_EQ(messages[3], "tracks.csv:5: expected 4 fields, found 3");
+  const TrackRead r = ReadTrackText("time_s,track_id,vx_mps,vy_mps\n"
+                                    "1,T1,nan,0\n"     // 2 not finite
+                                    "1,,1,1\n"         // 3 no track id
+                                    "x,T1,1,1\n"       // 4 malformed
+                                    "1,T1,1\n"         // 5 malformed
+                                    "2,T1,1,1e999\n"   // 6 not finite
+                                    "3,T1,10,20\n",    // 7 good
+                                    &registry);
+  ASSERT_EQ(r.tracks.size(), 1u);
+  EXPECT_EQ(r.tracks[0].time_s, 3.0);
+  EXPECT_EQ(r.stats.count(LineError::kNotFinite), 2u);
+  EXPECT_EQ(r.stats.count(LineError::kMissingTrackId), 1u);
+  EXPECT_EQ(r.stats.count(LineError::kMalformed), 2u);
+  ASSERT_EQ(r.messages.size(), 5u);
+  EXPECT_EQ(r.messages[0], "tracks.csv:2: vx_mps \"nan\" is not finite");
+  EXPECT_EQ(r.messages[1], "tracks.csv:3: empty track_id");
+  EXPECT_EQ(r.messages[3], "tracks.csv:5: expected 4 fields, found 3");
 }
 
 TEST(TrackCsv, MissingRequiredColumnIsFatal) {

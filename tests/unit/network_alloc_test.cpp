@@ -47,12 +47,20 @@ TEST_P(SteadyState, PerPlotPathAllocatesNothing) {
     } else if (variant == 4) {
       pl.identity_kind = IdentityKind::kMode3A;
       pl.mode_3a = static_cast<std::uint16_t>(01000 + pl.aircraft);
+    } else if (variant == 5) {
+      // 5: plots with the address only, linked to the tracks (track numbers
+      // 0…29) that carry it (core/track_links.hpp).
+      pl.identity_kind = IdentityKind::kModeS;
+      pl.mode_s = 0x400000u + static_cast<std::uint32_t>(pl.aircraft);
+      pl.aircraft += 30;
     }
   }
+  if (variant == 5)
+    for (TrackState& t : sc.tracks) t.mode_s = 0x400000u + static_cast<std::uint32_t>(t.aircraft);
   o.estimation.scheme = variant == 2 ? 2 : 4;
   o.estimation.coupling = variant == 1 ? Coupling::kPair : Coupling::kAuto;
   // Allocations on the per-plot path in steady state, block path excluded.
-  const auto count = [&sc](const PipelineOptions& options, long* steady_plots) {
+  const auto count = [&sc, variant](const PipelineOptions& options, long* steady_plots) {
     Pipeline p(options);
     std::size_t ti = 0;
     CorrectedPlot c;
@@ -71,6 +79,9 @@ TEST_P(SteadyState, PerPlotPathAllocatesNothing) {
     }
     p.Finish();
     EXPECT_EQ(p.radar_estimate(0).status, EstimateStatus::kValid);
+    if (variant == 5) {
+      EXPECT_GT(p.radar_health()[0].plots_served_by_track, 1000);
+    }
     *steady_plots = plots;
     return g_allocations.load();
   };
@@ -86,10 +97,10 @@ TEST_P(SteadyState, PerPlotPathAllocatesNothing) {
 
 std::string VariantName(const ::testing::TestParamInfo<int>& i) {
   static const char* const kNames[] = {"network", "pair", "scheme2", "network_identity_track",
-                                       "network_identity_mode_3a"};
+                                       "network_identity_mode_3a", "network_address_linked_track"};
   return kNames[i.param];
 }
-INSTANTIATE_TEST_SUITE_P(Couplings, SteadyState, ::testing::Values(0, 1, 2, 3, 4), VariantName);
+INSTANTIATE_TEST_SUITE_P(Couplings, SteadyState, ::testing::Values(0, 1, 2, 3, 4, 5), VariantName);
 
 }  // namespace
 }  // namespace ssrbias

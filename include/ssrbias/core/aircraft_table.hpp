@@ -5,7 +5,9 @@
 //
 // Velocity, in order of preference:
 //  - the tracker's (TrackState), if recent, advanced by the acceleration seen
-//    between its last two states (turns);
+//    between its last two states (turns) — a plot that carries only the
+//    address (or code) of a track has taken that track's identity before it
+//    gets here (track_links.hpp);
 //  - else the service's own kinematics on the radar-corrected plots of every
 //    radar: estimation.own_kinematics = imm (default), an interacting
 //    multiple model for manoeuvring targets (manoeuvre_imm.hpp), or cv, the
@@ -20,6 +22,7 @@
 
 #include "ssrbias/core/manoeuvre_imm.hpp"
 #include "ssrbias/core/pipeline_context.hpp"
+#include "ssrbias/core/track_links.hpp"
 #include "ssrbias/core/types.hpp"
 
 #include <vector>
@@ -31,7 +34,8 @@ class StateIn;
 
 class AircraftTable {
  public:
-  explicit AircraftTable(const PipelineContext& ctx) : ctx_(ctx) {}
+  explicit AircraftTable(const PipelineContext& ctx)
+      : ctx_(ctx), links_(ctx.options.estimation.identity_window_s) {}
 
   /// Room for aircraft indices < n (grows by doubling; allocates only then).
   void Ensure(AircraftIndex a);
@@ -48,10 +52,16 @@ class AircraftTable {
   /// A traffic plot of the aircraft was seen (it is active until retired).
   void Seen(AircraftIndex a, TimeS t);
   [[nodiscard]] bool active(AircraftIndex a) const { return state_[a].active; }
+  /// The aircraft has a recent track state at t (≤ 30 s): its plot is served by a track.
+  [[nodiscard]] bool TrackServes(AircraftIndex a, TimeS t) const { return TrackRecent(state_[a], t); }
 
   /// Latest tracker velocity. False (not used) when not finite, faster than
   /// any aircraft (1500 m/s), or older than the aircraft's last track state.
+  /// An accepted state also (re)links the track's address and code.
   bool OnTrack(const TrackState& t);
+  /// Which track a plot that carries only an address or a code belongs to.
+  [[nodiscard]] TrackLinks& links() { return links_; }
+  [[nodiscard]] const TrackLinks& links() const { return links_; }
 
   /// Mean velocity over an extrapolation interval = velocity at its middle
   /// t_mid, with its variance per axis. False when there is none yet.
@@ -144,6 +154,7 @@ class AircraftTable {
 
   const PipelineContext& ctx_;
   std::vector<Aircraft> state_;
+  TrackLinks links_;
 };
 
 }  // namespace ssrbias

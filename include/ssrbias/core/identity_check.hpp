@@ -62,6 +62,11 @@ class IdentityCheck {
   /// The plot (its corrected position p) of aircraft plot.aircraft ≥ 0.
   [[nodiscard]] Verdict Judge(const Plot& plot, const Vec2& p);
 
+  /// Whether a plot of aircraft a whose identity is Mode 3/A `code` would be
+  /// judged unambiguous at t as things stand (rules 3 and 4), without
+  /// judging it: the track link's question (track_links.hpp).
+  [[nodiscard]] bool CodeUnambiguous(AircraftIndex a, std::uint16_t code, double t) const;
+
   /// Mode S addresses remembered now (bounded by the live ones + the sweep's lag).
   [[nodiscard]] std::size_t addresses() const { return used_; }
 

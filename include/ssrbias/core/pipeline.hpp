@@ -86,6 +86,10 @@ struct RadarHealth {
   double consistency = kNaN;
   std::int64_t jumps = 0;
   TimeS last_jump_s = kNaN;  ///< data time of the block that detected the last jump
+  /// Plots on the estimation path that a track served (a linked track with a
+  /// recent state, core/track_links.hpp): with a track feed, about all of the
+  /// radar's plots; 0 is a dead (or unlinked) feed.
+  std::int64_t plots_served_by_track = 0;
 };
 
 struct Counters {

@@ -97,12 +97,17 @@ struct Plot {
   IdentityKind identity_kind = IdentityKind::kNone;  ///< the column `aircraft` came from (kNone: not said)
 };
 
-/// Tracker state of one aircraft: velocity in the system plane.
+/// Tracker state of one aircraft: velocity in the system plane. `aircraft`
+/// is the track's own identity (its track number first, AircraftIdentity);
+/// the address and code are what the tracker associates with the track now:
+/// they link it to plots that carry only those (track_links.hpp).
 struct TrackState {
   TimeS time_s = 0.0;
   AircraftIndex aircraft = kNoAircraft;
   double vx_mps = 0.0;  ///< east
   double vy_mps = 0.0;  ///< north
+  std::uint32_t mode_s = 0;           ///< 24-bit Mode S address (0: none)
+  std::uint16_t mode_3a = kNoMode3A;  ///< Mode 3/A code (kNoMode3A: none)
 };
 
 /// Where the height used to place a plot came from (wgs84: slant range needs

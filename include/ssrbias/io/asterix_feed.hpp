@@ -14,9 +14,10 @@
 //    (I048/020 SIM/TST) are plots flagged `use_for_estimation = false`
 //    (forwarded, never estimated); field-monitor reports (RAB) are flagged.
 //  - CAT062 system tracks → tracks: time I062/070, velocity I062/185 (east,
-//    north); identity the I062/380 address, else a valid I062/060 Mode 3/A,
-//    else the I062/040 track number, so that a track serves the radar plots
-//    of its aircraft through the address they share.
+//    north); identity the I062/040 track number (else the I062/380 address,
+//    else a valid I062/060 Mode 3/A), as every path interns a track, with the
+//    address and code in the TrackState: a track serves the radar plots of
+//    its aircraft through the address they share (core/track_links.hpp).
 //  - CAT021 ADS-B reports → AdsbRecord (DESIGN `--adsb`; Cat021ToAdsb below):
 //    the target address I021/080 (I021/040 ATP must be 0, a 24-bit ICAO
 //    address), the position I021/131 else /130 (WGS-84, placed on the system

@@ -3,7 +3,8 @@
 // pipeline.hpp). Written after every block with a temporary name of its own
 // (path.tmp.<pid>.<n>), fsync of the file, rename, fsync of the directory:
 // a crash at any moment leaves the old or the new file, never a torn one.
-// Read at start. A line-oriented text format, version 4:
+// Read at start (the track links, core/track_links.hpp, are one state
+// section like the others: no format change). A line-oriented text format, version 4:
 //   ssrbias-checkpoint 4
 //   blocks <n> data_time <t>
 //   radar <id> <status> <ΔR m> <K> <Δθ rad> <9 covariance values, row-major>

@@ -228,8 +228,10 @@ struct TrackRecord {
 class TrackCsvReader {
  public:
   /// Throws IoError when the file is unusable. Required columns
-  /// time_s,track_id,vx_mps,vy_mps; mode_s,mode_3a,x_m,y_m are accepted and
-  /// not used (the core takes only the velocity).
+  /// time_s,track_id,vx_mps,vy_mps; optional mode_s, mode_3a: the address
+  /// and code the tracker gives the track, which link it to plots carrying
+  /// only those (core/track_links.hpp; checked as a plot's, kBadModeS /
+  /// kBadMode3A); x_m,y_m are accepted and not used.
   TrackCsvReader(CsvLineSource source, AircraftRegistry* aircraft);
   void SetIssueCallback(IssueCallback callback) { on_issue_ = std::move(callback); }
   [[nodiscard]] bool Next(TrackRecord* out);
@@ -243,7 +245,7 @@ class TrackCsvReader {
 
   CsvLineSource source_;
   AircraftRegistry* aircraft_;
-  int time_ = -1, track_id_ = -1, vx_ = -1, vy_ = -1;
+  int time_ = -1, track_id_ = -1, vx_ = -1, vy_ = -1, mode_s_ = -1, mode_3a_ = -1;
   std::size_t field_count_ = 0;
   std::vector<std::string_view> fields_;
   std::unordered_map<std::string, AircraftIndex, TransparentStringHash, std::equal_to<>> identities_;

@@ -112,6 +112,8 @@ class Metrics {
   /// Once per processing-loop iteration: the pipeline's counters, the queue.
   void LoopIteration(Clock::time_point now, const Counters& pipeline, std::size_t queue_batch,
                      std::int64_t queue_dropped);
+  /// Per radar, from the pipeline's radar health: the plots served by a track.
+  void SetRadarHealth(const std::vector<RadarHealth>& health);
   /// Service counters not in the pipeline's.
   struct ServiceCounters {
     std::int64_t invalid_samples = 0, write_retries = 0, write_failures = 0, sequence_gaps = 0,
@@ -142,6 +144,7 @@ class Metrics {
   struct Radar {
     std::atomic<std::int64_t> received{0};  // several listener threads: fetch_add
     Counter in, out;
+    Counter served;                 // plots served by a track (RadarHealth)
     std::vector<Counter> rejected;  // by reason
   };
   Radar& PerRadar(RadarIndex r) {
