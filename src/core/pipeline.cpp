@@ -176,7 +176,7 @@ struct Pipeline::Impl {
     // track-number run's).
     fixed.Ensure(static_cast<std::size_t>(in.aircraft) + 1);
     if (fixed.Of(in.aircraft) >= 0) return in;
-    const bool code_usable = options.estimation.identity_check &&
+    const bool code_usable = in.identity_kind == IdentityKind::kMode3A && options.estimation.identity_check &&
                              identity.CodeUnambiguous(in.aircraft, in.mode_3a, in.time_s);
     const AircraftIndex t = aircraft.links().Serving(in, code_usable);
     if (t == in.aircraft) return in;

@@ -68,6 +68,15 @@ TEST(Metrics, CountsPerRadarAndReason) {
   EXPECT_EQ(s.at("ssrbias_plots_rejected_total{radar=\"R2\",reason=\"not_finite\"}"), 1);
   EXPECT_EQ(s.at("ssrbias_plots_rejected_total{radar=\"R2\",reason=\"edge_radar_mismatch\"}"), 0);
   EXPECT_EQ(s.at("ssrbias_build_info{version=\"9.9.9\"}"), 1);
+  // Plots served by a track, per radar, from the pipeline's radar health.
+  EXPECT_EQ(s.at("ssrbias_plots_served_by_track_total{radar=\"R1\"}"), 0);
+  std::vector<RadarHealth> health(2);
+  health[0].plots_served_by_track = 17;
+  health[1].plots_served_by_track = 3;
+  m.SetRadarHealth(health);
+  const auto served = Samples(m.RenderPrometheus(Clock::now()));
+  EXPECT_EQ(served.at("ssrbias_plots_served_by_track_total{radar=\"R1\"}"), 17);
+  EXPECT_EQ(served.at("ssrbias_plots_served_by_track_total{radar=\"R2\"}"), 3);
   // A radar index outside the config lands in "unknown", shown only then.
   EXPECT_EQ(s.count("ssrbias_plots_in_total{radar=\"unknown\"}"), 0u);
   m.PlotIn(-1);
