@@ -167,7 +167,11 @@ struct Pipeline::Impl {
   // The track that serves the plot (track_links.hpp): a plot carrying only
   // the address (or an unambiguous code) of a tracker track is that track's
   // from here on, exactly as if it carried the track number; a fixed
-  // transponder's plot keeps its own identity.
+  // transponder's plot keeps its own identity. A linked code-only plot is
+  // then judged by the identity check as its track's (rule 4's position
+  // hypotheses follow the code only while it is unlinked): a second aircraft
+  // squawking the code shows as a second track claiming it (TrackLinks: no
+  // link for the window) or, untracked, as the track's kinematic outliers.
   Plot Linked(const Plot& in) {
     if (in.aircraft < 0 || in.identity_kind == IdentityKind::kTrack || in.identity_kind == IdentityKind::kNone)
       return in;

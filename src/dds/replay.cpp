@@ -24,6 +24,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <condition_variable>
 #include <limits>
 #include <map>
@@ -552,8 +553,9 @@ class ReplaySession {
   }
 
   void PublishTrack(const io::TrackRecord& track) {
-    // The reader interned "track:<id>" (CSV) or "mode_s:<hex>" / "mode_3a:<oct>"
-    // (a CAT062 track linked by address); the wire carries the bare value.
+    // The reader interned "track:<id>" (CSV, CAT062 with I062/040) or
+    // "mode_s:<hex>" / "mode_3a:<oct>" (a track without a number); the wire
+    // carries the bare value.
     Identity id;
     const std::string name = aircraft_.Name(track.track.aircraft);
     if (name.rfind("mode_s:", 0) == 0) {
@@ -562,6 +564,17 @@ class ReplaySession {
       id.mode_3a = name.substr(8);
     } else {
       id.track_id = name.rfind("track:", 0) == 0 ? name.substr(6) : name;
+    }
+    // With the address and code the tracker gives the track: its link to the
+    // plots that carry only those (core/track_links.hpp).
+    char text[8];
+    if (id.mode_s.empty() && track.track.mode_s != 0) {
+      std::snprintf(text, sizeof text, "%06X", static_cast<unsigned>(track.track.mode_s & 0xFFFFFFu));
+      id.mode_s = text;
+    }
+    if (id.mode_3a.empty() && track.track.mode_3a != kNoMode3A) {
+      std::snprintf(text, sizeof text, "%04o", static_cast<unsigned>(track.track.mode_3a & 07777u));
+      id.mode_3a = text;
     }
     if (batching()) FlushBatchesBefore(track.track.time_s);
     Pace(track.track.time_s);

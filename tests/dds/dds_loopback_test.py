@@ -18,7 +18,10 @@ What it shows:
   5. SIGTERM stops the daemon cleanly (exit 0); a paced replay (--speed) gives
      the same estimates as the full-speed one; with --scenario-wgs84 the
      equality holds for system.projection wgs84 too;
-  6. (--startup-errors-only) a bad profile / config is refused with one line,
+  6. plots that carry only the Mode S address with tracks that carry the
+     track number and the address: the daemon's estimates equal the offline
+     run's and every plot is served by a track (ServiceStatus);
+  7. (--startup-errors-only) a bad profile / config is refused with one line,
      exit 2; so are the replay's bad --batch / --batch-span values.
 """
 import argparse
@@ -465,6 +468,40 @@ def main():
         compare_csv("estimates (paced)", os.path.join(w, "offline_estimates.csv"),
                     os.path.join(w, "paced_estimates.csv"), key_columns={"block", "radar", "status"})
         d.stop()
+
+        # 7a. plots with only the Mode S address, as a CAT048-fed front-end
+        #     publishes them, and tracks with the track number and the
+        #     address, as the tracker does: the daemon links them exactly as
+        #     the offline run (core/track_links.hpp), and ServiceStatus says
+        #     every plot was served by a track.
+        if args.sim and args.scenario:
+            with open(os.path.join(data, "plots.csv")) as f:
+                rows = list(csv.reader(f))
+            ti, ri = rows[0].index("track_id"), rows[0].index("radar")
+            per_radar = {}
+            with open(os.path.join(w, "plots_address.csv"), "w", newline="") as f:
+                out = csv.writer(f, lineterminator="\n")
+                out.writerow(rows[0])
+                for r in rows[1:]:
+                    r[ti] = ""
+                    per_radar[r[ri]] = per_radar.get(r[ri], 0) + 1
+                    out.writerow(r)
+            ainputs = ["--config", cfg, "--plots", os.path.join(w, "plots_address.csv"), "--tracks",
+                       os.path.join(data, "tracks.csv")]
+            run([args.replay] + ainputs + outputs("offline_address"), env)
+            d = Daemon(args.daemon, cfg, env, os.path.join(w, "daemon_address.log"))
+            run([args.replay] + ainputs + outputs("dds_address") + ["--dds", "--speed", "0"], env, timeout=120)
+            d.stop()
+            compare_csv("estimates (address-only plots)", os.path.join(w, "offline_address_estimates.csv"),
+                        os.path.join(w, "dds_address_estimates.csv"), key_columns={"block", "radar", "status"})
+            sa = json.load(open(os.path.join(w, "dds_address_summary.json")))
+            compare_json("summary (address-only plots)",
+                         json.load(open(os.path.join(w, "offline_address_summary.json"))), sa)
+            for radar, e in sa["radars"].items():
+                if e.get("plots_served_by_track") != per_radar[radar]:
+                    fail("daemon, address-only plots: %s has %s plots served by a track of %d"
+                         % (radar, e.get("plots_served_by_track"), per_radar[radar]))
+            log("address-only plots: the daemon links them to the tracks; every plot served")
 
         # 7. system.projection wgs84 (the geo layer's projection in the daemon
         #    as in the offline replay): the same equality.
