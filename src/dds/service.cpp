@@ -200,6 +200,7 @@ void Service::Impl::PublishStatus(bool end_of_stream) {
 
 void Service::Impl::PublishMetrics(Clock::time_point now, std::size_t batch) {
   metrics.LoopIteration(now, pipeline.counters(), batch, static_cast<std::int64_t>(queue.dropped()));
+  metrics.SetRadarHealth(pipeline.radar_health());
   CopyExternalCounters();
 }
 

@@ -48,6 +48,7 @@ Json RadarJson(const RadarEstimate& e, const RadarHealth& h, double time_bias_pr
   j["consistency"] = Number(h.consistency);
   j["bias_jumps"] = h.jumps;
   j["last_bias_jump_s"] = Number(h.last_jump_s);
+  j["plots_served_by_track"] = h.plots_served_by_track;
   return j;
 }
 

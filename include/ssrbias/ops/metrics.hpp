@@ -120,6 +120,8 @@ class Metrics {
   /// by the service from any thread: the one copy /metrics renders.
   ServiceCounters& service_counters() { return service_; }
   [[nodiscard]] const ServiceCounters& service_counters() const { return service_; }
+  /// Per radar, from the pipeline's radar health: the plots served by a track.
+  void SetRadarHealth(const std::vector<RadarHealth>& health);
   /// After every block: the estimates, each pair's observability figures.
   void OnBlock(const BlockReport& report, Clock::time_point now);
 
@@ -142,6 +144,7 @@ class Metrics {
   struct Radar {
     std::atomic<std::int64_t> received{0};  // several listener threads: fetch_add
     Counter in, out;
+    Counter served;                 // plots served by a track (RadarHealth)
     std::vector<Counter> rejected;  // by reason
   };
   Radar& PerRadar(RadarIndex r) {
