@@ -1,5 +1,5 @@
 # ssrbias-asterix-bridge: live ASTERIX over UDP <-> the service's DDS topics
-# (issue 11). The Fast DDS side is src/dds/bridge.cpp; this file is the command line.
+# The Fast DDS side is src/dds/bridge.cpp; this file is the command line.
 if(TARGET ssrbias_dds)
   add_executable(ssrbias-asterix-bridge ${CMAKE_CURRENT_SOURCE_DIR}/bridge.cpp)
   target_link_libraries(ssrbias-asterix-bridge PRIVATE ssrbias_apps_common ssrbias_dds ssrbias_io spdlog::spdlog Threads::Threads)

@@ -1,5 +1,5 @@
 // What ssrbiasd, ssrbias-replay and ssrbias-sim share at the command line
-// (DESIGN "Command lines"): one CLI11 set-up with GNU conventions
+// (docs/design.md "Command lines"): one CLI11 set-up with GNU conventions
 // (`--opt value` and `--opt=value`), the same --help layout, --version, and
 // exit 2 with one line on stderr for any usage error.
 #pragma once

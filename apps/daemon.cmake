@@ -1,4 +1,4 @@
-# ssrbiasd: the deployed service on Fast DDS (DESIGN "Command lines", issue 5).
+# ssrbiasd: the deployed service on Fast DDS (docs/design.md "Command lines").
 if(TARGET ssrbias_dds)
   add_executable(ssrbiasd ${CMAKE_CURRENT_SOURCE_DIR}/daemon.cpp)
   target_link_libraries(ssrbiasd PRIVATE ssrbias_apps_common ssrbias_dds ssrbias_ops ssrbias_io spdlog::spdlog Threads::Threads)

@@ -1,5 +1,5 @@
 // ssrbiasd --config C.yaml: the deployed bias-correction service on Fast DDS
-// (DESIGN "Data flow", "DDS", "Command lines"). The service itself is
+// (docs/design.md "Data flow", "DDS", "Command lines"). The service itself is
 // ssrbias::dds::Service; this file is the command line, logging and signals.
 //
 // Exit status: 0 after SIGINT/SIGTERM (clean stop), 2 on bad usage, a bad
@@ -94,7 +94,7 @@ int Run(const DaemonArgs& args) {
   options.projection = projection;
   options.geodetic_to_plane = ssrbias::apps::MakeGeodeticToPlane(config);
   options.status_period_s = config.logging.status_period_s;
-  // Operations (issue 14): the watchdog is pinged from the processing loop;
+  // Operations: the watchdog is pinged from the processing loop;
   // the notifier exists before run() starts that loop.
   std::unique_ptr<ssrbias::ops::SystemdNotifier> notifier;
   std::unique_ptr<ssrbias::ops::MetricsServer> metrics_server;

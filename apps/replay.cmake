@@ -1,4 +1,4 @@
-# ssrbias-replay: offline, deterministic replay of a plot file (DESIGN "Command lines").
+# ssrbias-replay: offline, deterministic replay of a plot file (docs/design.md "Command lines").
 add_executable(ssrbias-replay ${CMAKE_CURRENT_SOURCE_DIR}/replay.cpp)
 target_link_libraries(ssrbias-replay PRIVATE ssrbias_apps_common ssrbias_io spdlog::spdlog)
 target_compile_options(ssrbias-replay PRIVATE ${SSRBIAS_WARNINGS})

@@ -1,5 +1,5 @@
 // ssrbias-replay: runs the bias-correction pipeline offline over a plot file,
-// deterministically (DESIGN "Command lines"), or with --dds publishes the file
+// deterministically (docs/design.md "Command lines"), or with --dds publishes the file
 // onto DDS. Exit 0 on success, 2 on bad usage or unusable input, 1 on an
 // internal error.
 #include "cli.hpp"
@@ -39,7 +39,7 @@ constexpr const char* kProgram = "ssrbias-replay";
 // One-line error on stderr, independent of the log level (--quiet included).
 void PrintError(const std::string& message) { std::fprintf(stderr, "%s: %s\n", kProgram, message.c_str()); }
 
-// The command line (DESIGN "Command lines"); the options as apps/replay_args.hpp.
+// The command line (docs/design.md "Command lines"); the options as apps/replay_args.hpp.
 void DefineOptions(ssrbias::apps::CommandLine* cli, ReplayArgs* args) {
   using ssrbias::apps::NonEmpty;
   CLI::App& app = cli->app();

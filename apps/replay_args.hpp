@@ -1,4 +1,4 @@
-// Command line of ssrbias-replay as a plain struct (DESIGN "Command lines"):
+// Command line of ssrbias-replay as a plain struct (docs/design.md "Command lines"):
 //   ssrbias-replay --config C.yaml --plots P.csv [--tracks T.csv]
 //                  [--summary S.json] [--estimates E.csv] [--corrected X.csv]
 //                  [--asterix-out FILE [--asterix-source SAC/SIC]]

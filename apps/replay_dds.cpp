@@ -1,4 +1,4 @@
-// ssrbias-replay --dds (DESIGN "Command lines"): publishes the plot file (and
+// ssrbias-replay --dds (docs/design.md "Command lines"): publishes the plot file (and
 // tracks) onto DDS at --speed F× real time and, with --summary / --estimates /
 // --corrected, records ssrbiasd's outputs into the same files as the offline
 // mode. The work is in the dds layer (ssrbias/dds/replay.hpp).

@@ -1,4 +1,4 @@
-# ssrbias-sim (DESIGN "Command lines"): scenario → config.yaml, plots.csv,
+# ssrbias-sim (docs/design.md "Command lines"): scenario → config.yaml, plots.csv,
 # tracks.csv, truth.json.
 if(TARGET ssrbias_sim_yaml)
   add_executable(ssrbias-sim ${CMAKE_CURRENT_LIST_DIR}/sim.cpp)

@@ -1,5 +1,5 @@
 // ssrbias-sim: scenario → DIR/{config.yaml, plots.csv, tracks.csv, truth.json}
-// (DESIGN "Command lines"). Exit 0 on success, 2 on bad usage or input, 1 on
+// (docs/design.md "Command lines"). Exit 0 on success, 2 on bad usage or input, 1 on
 // an I/O failure. The command line is the programs' shared one (apps/cli.hpp).
 #include "ssrbias/sim/scenario_yaml.hpp"
 #include "ssrbias/sim/adsb_sim.hpp"

@@ -1,4 +1,4 @@
-# core: Eigen + std only (DESIGN "Layers"). No I/O, no logging, no DDS.
+# core: Eigen + std only (docs/design.md "Layers"). No I/O, no logging, no DDS.
 add_library(ssrbias_core
   types.cpp
   options.cpp

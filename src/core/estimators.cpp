@@ -219,7 +219,7 @@ void SequentialEkf::Add(const PairSample& s) {
   Sinn = 0.5 * (Sinn + Sinn.transpose()).eval();
   // (3) gain, eq. (37).
   const Eigen::Matrix<double, Eigen::Dynamic, 2> G = PHt * Sinn.inverse();
-  // (4) state, eq. (39) as corrected in DESIGN: r̂_k = r̂_{k−1} + G (x_k − H r̂_{k−1}).
+  // (4) state, eq. (39) as corrected in docs/design.md: r̂_k = r̂_{k−1} + G (x_k − H r̂_{k−1}).
   Vec2 pred = s.H * x.head(6);
   if (k >= 0) pred += s.h * x[k];
   x.noalias() += G * (s.z - pred);

@@ -24,8 +24,8 @@ void CorrectMeasurement(double range_m, double azimuth_rad, const RadarBias& bia
 void ApplyBias(double range_m, double azimuth_rad, const RadarBias& bias,
                double transponder_bias_m, double* range_measured_m, double* azimuth_measured_rad) {
   // eq. (1) without noise: R_m = (1+K)(R + b) + ΔR is what the correction inverts;
-  // DESIGN writes R_m = (1+K)R + ΔR + b. The two differ by K·b (≈ 0.02 m for
-  // b = 50 m, K = 3e-4); we keep DESIGN's form for the forward model and
+  // docs/design.md writes R_m = (1+K)R + ΔR + b. The two differ by K·b (≈ 0.02 m for
+  // b = 50 m, K = 3e-4); we keep docs/design.md's form for the forward model and
   // correct exactly with its inverse below.
   *range_measured_m = (1.0 + bias.range_gain) * range_m + bias.range_bias_m + transponder_bias_m;
   *azimuth_measured_rad = WrapTwoPi(azimuth_rad + bias.azimuth_bias_rad);

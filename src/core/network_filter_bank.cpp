@@ -1,6 +1,6 @@
 // Block bank of the joint network filter (network_filter_bank.hpp); paper §6
 // scheme 4, built past the paper with plot groups (no plot counted twice)
-// and every aircraft's delay as a nuisance parameter (DESIGN).
+// and every aircraft's delay as a nuisance parameter (docs/design.md).
 #include "ssrbias/core/network_filter_bank.hpp"
 
 #include "ssrbias/core/adsb_stage.hpp"
@@ -790,7 +790,7 @@ void NetworkFilterBank::Save(StateOut* out) const {
     out->PutInt(static_cast<std::int64_t>(h.recent.size()));
     for (double v : h.recent) out->Put(v);
   }
-  // The open groups' ADS-B reference members (issue 13): optional at the
+  // The open groups' ADS-B reference members: optional at the
   // end, so that a checkpoint written before them still loads.
   std::int64_t refs = 0;
   for (const Aircraft& ac : aircraft_) refs += ac.group.ref_at != kNoReference;

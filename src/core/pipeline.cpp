@@ -1,5 +1,5 @@
 // The pipeline facade (pipeline.hpp): composes the stages in the order of
-// DESIGN's data flow and runs the block path when the block clock says so.
+// docs/design.md's data flow and runs the block path when the block clock says so.
 // Reference: the paper (types.hpp) §3–§7; the stages cite their equations.
 #include "ssrbias/core/pipeline.hpp"
 
@@ -369,11 +369,11 @@ struct Pipeline::Impl {
   static constexpr const char* kSectionPipeline = "pipeline";
   static constexpr const char* kSectionPublication = "publication";
   static constexpr const char* kSectionAircraft = "aircraft_table";
-  static constexpr const char* kSectionKinematics = "aircraft_kinematics";  // optional (issue 15)
+  static constexpr const char* kSectionKinematics = "aircraft_kinematics";  // optional
   static constexpr const char* kSectionTransponders = "transponders";
   static constexpr const char* kSectionScreen = "plot_screen";
   static constexpr const char* kSectionFixed = "fixed_transponders";
-  static constexpr const char* kSectionAdsb = "adsb";  // optional (issue 13)
+  static constexpr const char* kSectionAdsb = "adsb";  // optional
   static constexpr const char* kSectionLinks = "track_links";  // optional: absent before the linking rule
   [[nodiscard]] const char* BankSection() const {
     return options.estimation.UsesNetworkFilter() ? "bank.network" : "bank.pair";
@@ -518,7 +518,7 @@ struct Pipeline::Impl {
         load(kSectionTransponders, [&](StateIn* in) { return transponders.Load(in, pairs.size()); }) &&
         load(BankSection(), [&](StateIn* in) { return bank->Load(in); }) &&
         load(kSectionFixed, [&](StateIn* in) { return fixed.Load(in); }) &&
-        // Absent when the run had no ADS-B, and before issue 13: the stage starts empty.
+        // Absent when the run had no ADS-B, and in checkpoints written before ADS-B existed: the stage starts empty.
         (find(kSectionAdsb) == nullptr || load(kSectionAdsb, [&](StateIn* in) { return adsb.Load(in); }));
     if (!ok) return false;
     if (registry.size() > 0) EnsureAircraft(static_cast<AircraftIndex>(registry.size() - 1));

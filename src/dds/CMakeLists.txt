@@ -1,4 +1,4 @@
-# dds layer (DESIGN "Layers"): io + Fast DDS. IDL types generated at build time
+# dds layer (docs/design.md "Layers"): io + Fast DDS. IDL types generated at build time
 # by fastddsgen 2.3 (matches libfastrtps 2.9 / fastcdr 1.0). Everything that
 # includes a Fast DDS header lives here, in apps/daemon.cpp and in
 # apps/replay_dds.cpp: core and io never see it.

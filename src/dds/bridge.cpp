@@ -338,7 +338,7 @@ class Bridge {
 
   /// A CAT048 record the daemon has no use for (SIM/TST, or no plot) goes to
   /// the tracker unchanged, as the offline replay's --asterix-out copies it
-  /// (DESIGN "in-line guarantee"): through the sender queue, so it leaves in
+  /// (docs/design.md "in-line guarantee"): through the sender queue, so it leaves in
   /// order with the corrected records already queued.
   void ForwardUnchanged() {
     ++in_.records_not_published;

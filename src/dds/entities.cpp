@@ -250,7 +250,7 @@ fdds::DataWriter* Participant::MakeWriter(fdds::Topic* topic, const std::string&
                    topic->get_name() + "\")");
   }
   if (output && ownership_strength_ > 0) {
-    // DESIGN "Redundancy": the tracker reads the strongest live daemon. The
+    // docs/design.md "Redundancy": the tracker reads the strongest live daemon. The
     // lease bounds the failover: a writer that stops asserting (its process
     // died) loses ownership after it; assertions three times per lease.
     qos.ownership().kind = fdds::EXCLUSIVE_OWNERSHIP_QOS;

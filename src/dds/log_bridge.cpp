@@ -39,7 +39,7 @@ class SpdlogConsumer final : public flog::LogConsumer {
       spdlog::debug("fastdds [{}] {}", category, entry.message);
       return;
     }
-    // DDS Security (issue 16): the plugins report a refusal (a remote
+    // DDS Security: the plugins report a refusal (a remote
     // endpoint its permissions do not allow, a failed handshake or message
     // check) only through this log, category SECURITY: count each one,
     // before the rate limiter.

@@ -234,7 +234,7 @@ class ReplaySession {
       blocks_before_ = rec_->latest()->blocks();
       adsb_invalid_before_ = rec_->latest()->adsb_invalid();
       if (!rec_->latest()->replay_mode()) {
-        // Replay isolation (issue 9): never mix a replay into live estimates,
+        // Replay isolation: never mix a replay into live estimates,
         // the live checkpoint or the tracker's feed.
         throw DdsError("the ssrbiasd on DDS domain " + std::to_string(cfg_.dds.domain_id) +
                        " serves live traffic (dds.mode: live): a replay would mix its plots into the live "

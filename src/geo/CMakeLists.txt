@@ -1,4 +1,4 @@
-# geo: core + GeographicLib (DESIGN "Layers"): WGS-84 radar sites, the
+# geo: core + GeographicLib (docs/design.md "Layers"): WGS-84 radar sites, the
 # oblique stereographic system plane, slant range + Mode C height → plane.
 add_library(ssrbias_geo
   oblique_stereographic.cpp

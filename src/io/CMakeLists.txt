@@ -1,5 +1,5 @@
 # io: configuration, CSV files, summary JSON and the offline runner
-# (DESIGN "Layers": io may use core, geo, yaml-cpp, spdlog).
+# (docs/design.md "Layers": io may use core, geo, yaml-cpp, spdlog).
 add_library(ssrbias_io
   text.cpp
   config.cpp

@@ -251,7 +251,7 @@ AsterixFeed::Kind AsterixFeed::MakePlot() {
   p.mode_s = r.aircraft_address ? static_cast<std::uint32_t>(*r.aircraft_address) & 0xFFFFFFu : 0u;
   p.mode_3a = mode_3a_usable ? static_cast<std::uint16_t>(r.mode_3a->code & 07777U) : kNoMode3A;
   // I048/161 is the radar's own track number, one numbering per radar: not
-  // an identity across radars (DESIGN: the address is the usual link).
+  // an identity across radars (docs/design.md: the address is the usual link).
   if (r.aircraft_address) {
     p.aircraft = Identity(1, *r.aircraft_address);
     p.identity_kind = IdentityKind::kModeS;

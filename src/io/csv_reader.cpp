@@ -263,7 +263,7 @@ void PlotCsvReader::Skip(LineError reason, const std::string& what) {
 AircraftIndex PlotCsvReader::Identity(int kind, std::string_view value) {
   IdMap& cache = identities_[kind];
   if (const auto it = cache.find(value); it != cache.end()) return it->second;
-  // First sight of this text: the core decides the identity string (DESIGN
+  // First sight of this text: the core decides the identity string (docs/design.md
   // precedence is applied by the caller passing only the winning column).
   const std::string id = kind == 0 ? AircraftIdentity(value, {}, {})
                          : kind == 1 ? AircraftIdentity({}, value, {})
@@ -386,7 +386,7 @@ bool PlotCsvReader::ParseLine(std::string_view line, PlotRecord* out) {
   const std::string_view fl = t[static_cast<int>(PlotColumn::kFlightLevel)];
   if (!fl.empty() && !NumberField(fl, "flight_level", &p.flight_level, skip)) return out->forward_only;
 
-  // DESIGN precedence: track_id, else mode_s, else mode_3a; none → not paired.
+  // docs/design.md precedence: track_id, else mode_s, else mode_3a; none → not paired.
   const std::string_view track_id = t[static_cast<int>(PlotColumn::kTrackId)];
   if (!track_id.empty()) {
     p.aircraft = Identity(0, track_id);

@@ -1,4 +1,4 @@
-# ops layer (issue 14): metrics registry and Prometheus rendering, the HTTP
+# ops layer: metrics registry and Prometheus rendering, the HTTP
 # endpoint (cpp-httplib), systemd notifications and journald priorities
 # (libsystemd). Uses io (config types, the listen-address rule) and core types;
 # the dds layer feeds the registry, apps/daemon.cpp starts the endpoint.
@@ -6,7 +6,7 @@
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SSRBIAS_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 pkg_check_modules(SSRBIAS_LIBSYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
-# dds.security start-up check (issue 16): OpenSSL 3, the library Fast DDS's
+# dds.security start-up check: OpenSSL 3, the library Fast DDS's
 # security plugins link (Debian: libssl-dev).
 find_package(OpenSSL 3 REQUIRED)
 

@@ -170,7 +170,7 @@ bool Scenario::Validate(std::string* error) const {
     }
   }
 
-  // Identities after the column filter must be unique (DESIGN: track_id,
+  // Identities after the column filter must be unique (docs/design.md: track_id,
   // else mode_s, else mode_3a), or two aircraft would be paired as one.
   std::set<std::string> identities;
   for (std::size_t i = 0; i < aircraft.size(); ++i) {

@@ -28,7 +28,7 @@ if(TARGET ssrbias_io)
   add_executable(asterix_bench asterix_bench.cpp)
   target_link_libraries(asterix_bench PRIVATE ssrbias_io benchmark::benchmark)
   target_compile_options(asterix_bench PRIVATE ${SSRBIAS_WARNINGS})
-  # The per-plot path on the whole-loop benchmark's file (issue 12).
+  # The per-plot path on the whole-loop benchmark's file.
   add_executable(replay_bench replay_bench.cpp)
   target_link_libraries(replay_bench PRIVATE ssrbias_io ssrbias_core benchmark::benchmark)
   target_compile_options(replay_bench PRIVATE ${SSRBIAS_WARNINGS})

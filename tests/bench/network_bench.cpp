@@ -15,7 +15,7 @@
 //                  input included)
 //   realtime_cpu   the per-plot path's CPU share at the scenario's real plot
 //                  rate (plots / simulated time), one core
-// A national network (issue 12): 8 × 8 radars (the limit before the radar
+// A national network: 8 × 8 radars (the limit before the radar
 // sets were widened) and 10 × 10 (100 radars; the limit is now kMaxRadars,
 // 128), 150 km apart, 250 km coverage, each at its own scan period
 // 4–4.75 s, 10,000 aircraft, 180 s of data (three 60 s blocks): BM_National*.

@@ -1,4 +1,4 @@
-// Cost of the metrics on the per-plot path and of one scrape (issue 14).
+// Cost of the metrics on the per-plot path and of one scrape.
 //   build/tests/bench/ops_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include "ssrbias/ops/metrics.hpp"
 

@@ -1,4 +1,4 @@
-// The per-plot path on the whole-loop benchmark's file (issue 12): the
+// The per-plot path on the whole-loop benchmark's file: the
 // 200,000 plots of throughput_4radar (4 radars, 600 manoeuvring aircraft,
 // plots only, Mode S addresses: tools/bench_dds_replay.py) read once into
 // memory, then Pipeline::Process over all of them — the work the daemon and

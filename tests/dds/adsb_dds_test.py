@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""ADS-B over DDS (issue 13): the ssr/adsb topic, loopback only.
+"""ADS-B over DDS: the ssr/adsb topic, loopback only.
 
 The daemon and the replay use config/dds_profiles_loopback.xml on a random
 test domain; teardown stops every process started here and runs

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""ASTERIX over DDS and UDP, loopback only (issue 11).
+"""ASTERIX over DDS and UDP, loopback only.
 
 --part replay: `ssrbias-replay --asterix REC --dds` into a fresh ssrbiasd
     gives the offline `--asterix REC` run's estimates, corrected plots and

@@ -1,4 +1,4 @@
-// The daemon's batch path allocates nothing per plot in steady state (DESIGN:
+// The daemon's batch path allocates nothing per plot in steady state (docs/design.md:
 // the per-plot path is allocation-free), exercised without a DDS participant:
 // the steps ssrbiasd runs for a PlotBatch sample, in its order —
 //   CDR → msg::PlotBatch (the listener's take into its reused sample),

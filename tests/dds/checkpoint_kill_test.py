@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""kill -9 loop over DDS (issue 9, "restarts"): ssrbiasd with state.checkpoint,
+"""kill -9 loop over DDS: ssrbiasd with state.checkpoint,
 fed by ssrbias-replay --dds, killed at random moments and restarted.
 
 All DDS traffic stays on this host (config/dds_profiles_loopback.xml, a

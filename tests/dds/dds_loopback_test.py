@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Integration test of ssrbiasd and ssrbias-replay --dds over loopback (issue 5).
+"""Integration test of ssrbiasd and ssrbias-replay --dds over loopback.
 
 All DDS traffic stays on this host: the config written here loads
 config/dds_profiles_loopback.xml (builtin transports off, SHM + UDPv4 on

@@ -19,7 +19,7 @@
 //                            its reader matched; the test stops it with
 //                            SIGSTOP (a stuck tracker) to show the daemon's
 //                            writer is not blocked by it. Prints the count.
-// DDS Security (issue 16; tests/dds/security_test.py), credentials from the
+// DDS Security (tests/dds/security_test.py), credentials from the
 // config's dds.security (absent: none):
 //   publish-plots --radar R [--count N]  a live front-end: N plots on
 //                            ssr/plots/R once matched. Prints whether the

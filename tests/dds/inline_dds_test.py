@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The in-line guarantee over DDS (issue 9), loopback only.
+"""The in-line guarantee over DDS, loopback only.
 
   1. Replay isolation: a live daemon (dds.mode: live) with a checkpoint.
      ssrbias-replay --dds onto it is refused up front (exit 2, one line
@@ -15,7 +15,7 @@
      ownership) receives the primary's corrected plots; the primary is
      killed with SIGKILL mid-stream; the standby's take over within the
      liveliness lease: zero duplicates, loss within the lease's worth.
-  5. Batches (issue 12): plots published as PlotBatch samples come back as
+  5. Batches: plots published as PlotBatch samples come back as
      CorrectedPlotBatch samples, every one, in order, while a reader of the
      single-plot topic beside it receives every one too.
   4. Paced replay: one line stamped an hour ahead does not stall a

@@ -337,7 +337,7 @@ TEST(DdsMapping, ServiceStatusSequencesRoundTrip) {
   EXPECT_EQ(w.radars()[0].radar(), std::string("R1"));
 }
 
-// The ADS-B section (issue 13): counters and, per radar, the ADS-B reference
+// The ADS-B section: counters and, per radar, the ADS-B reference
 // estimate (covariance in BiasEstimate's wire units, Δθ in degrees) come back
 // as sent; what replay --dds --summary writes as the "adsb" block.
 TEST(DdsMapping, ServiceStatusAdsbSectionRoundTrip) {

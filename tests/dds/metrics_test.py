@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The metrics endpoint of a running ssrbiasd (issue 14), over loopback only.
+"""The metrics endpoint of a running ssrbiasd, over loopback only.
 
 The daemon listens for HTTP on 127.0.0.1 (a free port) and for DDS on the
 loopback profile (tests/dds/dds_loopback_test.py's set-up, whose helpers this

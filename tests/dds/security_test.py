@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""DDS Security over loopback (issue 16): only authorised participants feed,
+"""DDS Security over loopback: only authorised participants feed,
 steer or impersonate the service.
 
 A test PKI (tools/make-test-pki.sh: one CA, a certificate, key and signed

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""ssrbias-sim's config.yaml runs as written with ssrbiasd (issue 14).
+"""ssrbias-sim's config.yaml runs as written with ssrbiasd.
 
 The config the simulator writes has no dds.profiles_file, so the daemon takes
 the default profile (the installed one, or the source tree's from a build

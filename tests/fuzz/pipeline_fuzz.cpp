@@ -8,7 +8,7 @@
 // with any velocity, manoeuvres, clock jumps, duplicates — through
 // Process / TrackHorizon / OnTrack / TakeReports / Finish.
 //
-// The in-line invariant (DESIGN "Data flow"), checked for every plot:
+// The in-line invariant (docs/design.md "Data flow"), checked for every plot:
 //  - it leaves exactly once: *out is written, with the input plot unchanged
 //    and a status;
 //  - its position is finite whenever its input position is (a known radar,

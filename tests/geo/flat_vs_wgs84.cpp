@@ -16,7 +16,7 @@
 // Data: SimulateWgs84 on the scenario (exact ECEF forward model), N runs with
 // fixed seeds (noise and antenna phases redrawn). Transponder delays are set
 // to zero so that the table shows geometry only (a delay the prior pulls
-// towards 0 leaks into ΔR whatever the geometry: DESIGN, "What the paper's
+// towards 0 leaks into ΔR whatever the geometry: docs/design.md, "What the paper's
 // method leaves open").
 // Processing, the same plots and tracks each time:
 //   wgs84       the service's wgs84 projection (slant range, Mode C height,

@@ -78,7 +78,7 @@ TEST(Wgs84Scenario, ClimbingAndDescendingBetweenFl50And400) {
 
 // The exact forward model: a noise-free plot, corrected with the true biases,
 // projects (with the service's projection and its Mode C) onto the simulated
-// plane position to millimetres. Delays are zero here: DESIGN's forward model
+// plane position to millimetres. Delays are zero here: docs/design.md's forward model
 // (1+K)R + ΔR + b and the correction's inverse differ by K·b (≈ 1 cm, see
 // ApplyBias in measurement_model.cpp), which is not a geometry question.
 TEST(Wgs84Simulate, NoiselessPlotsProjectOntoTheTruth) {

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""CAT021 ADS-B in an ASTERIX recording (issue 13): ssrbias-sim --adsb
+"""CAT021 ADS-B in an ASTERIX recording: ssrbias-sim --adsb
 --asterix writes the simulated ADS-B reports as CAT021 beside the CAT048
 plots and CAT062 tracks; ssrbias-replay --asterix reads them as ADS-B reports.
 

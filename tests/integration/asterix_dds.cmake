@@ -1,4 +1,4 @@
-# ASTERIX over DDS and UDP (issue 11), loopback only: the configs the test
+# ASTERIX over DDS and UDP, loopback only: the configs the test
 # writes load config/dds_profiles_loopback.xml, UDP goes to 127.0.0.1, the
 # domain is random in [100, 230] (tests/dds/asterix_bridge_test.py).
 if(NOT (TARGET ssrbiasd AND TARGET ssrbias-replay AND TARGET ssrbias-sim AND TARGET ssrbias-dds-probe AND SSRBIAS_PYTHON))

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""ssrbias-replay --asterix and --asterix-out, ssrbias-sim --asterix (issue 11).
+"""ssrbias-replay --asterix and --asterix-out, ssrbias-sim --asterix.
 
 1. The paper scenario's plots written as CAT048 by the test converter
    (asterix_from_csv) and replayed give the CSV replay's estimates within

@@ -1,5 +1,5 @@
 # The command line shared by the three programs (apps/cli.hpp): --version,
-# --help and a usage error for each, with the exit codes of DESIGN
+# --help and a usage error for each, with the exit codes of docs/design.md
 # "Command lines" (0 success, 2 bad usage; one line on stderr).
 set(CLI_EXPECT ${CMAKE_CURRENT_LIST_DIR}/replay_expect.cmake)
 function(cli_expect program name exit_code args)
@@ -48,7 +48,7 @@ cli_expect(ssrbias-replay flag_with_value 2 "--config=c.yaml|--plots=p.csv|--qui
            "-DEXPECT_STDERR=quiet was given a disallowed flag override" -DONE_LINE=ON)
 cli_expect(ssrbias-replay negative_speed 2 "--config=c.yaml|--plots=p.csv|--dds|--speed=-1"
            "-DEXPECT_STDERR=--speed: -1: must be a number >= 0" -DONE_LINE=ON)
-# Batches (issue 12).
+# Batches.
 cli_expect(ssrbias-replay batch_too_large 2 "--config=c.yaml|--plots=p.csv|--dds|--batch=257"
            "-DEXPECT_STDERR=--batch.*257.*256" -DONE_LINE=ON)
 cli_expect(ssrbias-replay batch_negative 2 "--config=c.yaml|--plots=p.csv|--dds|--batch=-1"
@@ -59,7 +59,7 @@ cli_expect(ssrbias-replay negative_batch_span 2 "--config=c.yaml|--plots=p.csv|-
            "-DEXPECT_STDERR=--batch-span: -1: must be a number >= 0" -DONE_LINE=ON)
 cli_expect(ssrbias-asterix-bridge batch_too_large 2 "--config=c.yaml|--listen=127.0.0.1:8600|--batch=300"
            "-DEXPECT_STDERR=--batch.*300.*256" -DONE_LINE=ON)
-# ASTERIX options (issue 11).
+# ASTERIX options.
 cli_expect(ssrbias-replay asterix_out_with_dds 2 "--config=c.yaml|--plots=p.csv|--dds|--asterix-out=o.ast"
            "-DEXPECT_STDERR=excludes" -DONE_LINE=ON)
 cli_expect(ssrbias-replay asterix_source_alone 2 "--config=c.yaml|--plots=p.csv|--asterix-source=1/2"

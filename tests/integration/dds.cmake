@@ -1,4 +1,4 @@
-# DDS layer tests (issue 5). Everything stays on the loopback interface: the
+# DDS layer tests. Everything stays on the loopback interface: the
 # configs the tests write load config/dds_profiles_loopback.xml (builtin
 # transports off, SHM + UDPv4 on 127.0.0.1, unicast discovery). The DDS tests
 # run serially (RUN_SERIAL) and each run takes a random domain id in
@@ -55,7 +55,7 @@ if(TARGET ssrbiasd AND TARGET ssrbias-replay AND SSRBIAS_PYTHON)
   set_tests_properties(dds.loopback_daemon_replay PROPERTIES
     RUN_SERIAL TRUE TIMEOUT 300 LABELS "dds;integration")
 
-  # ADS-B over DDS (issue 13): ssr/adsb from ssrbias-replay --dds --adsb and
+  # ADS-B over DDS: ssr/adsb from ssrbias-replay --dds --adsb and
   # --asterix (CAT021); flat without system.origin: every report refused, counted.
   if(TARGET ssrbias-sim AND TARGET ssrbias_geo)
     add_test(NAME dds.adsb_topic_loopback
@@ -90,7 +90,7 @@ if(TARGET ssrbiasd AND TARGET ssrbias-replay AND SSRBIAS_PYTHON)
     RUN_SERIAL TRUE TIMEOUT 60 LABELS "dds;integration")
 endif()
 
-# DDS Security (issue 16): a test PKI (tools/make-test-pki.sh, openssl);
+# DDS Security: a test PKI (tools/make-test-pki.sh, openssl);
 # credentials refused at start with one line; the secured replay equals the
 # offline run; no plot in without credentials, a front-end only on its own
 # radar, rogue outputs and forged control not received (and received without
@@ -109,7 +109,7 @@ if(TARGET ssrbiasd AND TARGET ssrbias-replay AND SSRBIAS_PYTHON AND SSRBIAS_OPEN
     RUN_SERIAL TRUE TIMEOUT 300 LABELS "dds;integration")
 endif()
 
-# The metrics endpoint of a running daemon (issue 14): counters against a
+# The metrics endpoint of a running daemon: counters against a
 # replay's known counts, estimates against the offline run, /health 200 while
 # fed and 503 once the inputs stop, a taken port refused. HTTP and DDS on
 # loopback only.
@@ -126,7 +126,7 @@ if(TARGET ssrbiasd AND TARGET ssrbias-replay AND SSRBIAS_PYTHON)
     RUN_SERIAL TRUE TIMEOUT 120 LABELS "dds;integration")
 endif()
 
-# The in-line guarantee over DDS (issue 9): a live daemon refuses replays
+# The in-line guarantee over DDS: a live daemon refuses replays
 # (its checkpoint untouched), a frozen consumer costs the healthy one
 # nothing, and a hot standby takes over from a killed primary within the
 # liveliness lease with zero duplicates. Loopback only.
@@ -144,7 +144,7 @@ if(TARGET ssrbiasd AND TARGET ssrbias-replay AND SSRBIAS_PYTHON)
     RUN_SERIAL TRUE TIMEOUT 240 LABELS "dds;integration")
 endif()
 
-# Issue 14: the config.yaml ssrbias-sim writes (no dds.profiles_file) runs as
+# The config.yaml ssrbias-sim writes (no dds.profiles_file) runs as
 # written with ssrbiasd. The default profile uses multicast, so the daemon runs
 # in its own network namespace and /dev/shm (unshare): nothing leaves the host.
 if(TARGET ssrbiasd AND TARGET ssrbias-sim AND SSRBIAS_PYTHON)
@@ -157,7 +157,7 @@ if(TARGET ssrbiasd AND TARGET ssrbias-sim AND SSRBIAS_PYTHON)
     RUN_SERIAL TRUE TIMEOUT 90 SKIP_RETURN_CODE 77 LABELS "dds;integration")
 endif()
 
-# Issue 9 (restarts): ssrbiasd with state.checkpoint killed with SIGKILL 21
+# Restarts: ssrbiasd with state.checkpoint killed with SIGKILL 21
 # times at seeded random moments (inside checkpoint writes too) while
 # ssrbias-replay --dds feeds it: every restart resumes the full state, the
 # checkpoint is never torn, no σ ends below the uninterrupted run's; a file

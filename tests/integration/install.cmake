@@ -1,4 +1,4 @@
-# Install test (issue 14): cmake --install into a temporary prefix twice with
+# Install test: cmake --install into a temporary prefix twice with
 # an edited configuration in between; the installed daemon starts from the
 # installed configuration (DDS on the installed loopback profile); --prefix
 # /usr with DESTDIR; systemd-analyze verify / security on the installed unit;

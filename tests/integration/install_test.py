@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Install test (issue 14): `cmake --install` into a temporary prefix.
+"""Install test: `cmake --install` into a temporary prefix.
 
   1. the tree follows GNUInstallDirs: programs in bin/, configuration in
      etc/ssrbias/ (checkpoint on, under the unit's state directory), scenarios,

@@ -2,12 +2,12 @@
 # ssrbias_montecarlo_tests() is in tests/CMakeLists.txt).
 if(TARGET ssrbias_sim_yaml)
   set(mc ${PROJECT_SOURCE_DIR}/tests/montecarlo)
-  # The paper's 2-radar case (§5) and the ADS-B reference solve (issue 13).
+  # The paper's 2-radar case (§5) and the ADS-B reference solve.
   ssrbias_montecarlo_tests(montecarlo_tests SOURCES ${mc}/paper_montecarlo_test.cpp ${mc}/adsb_reference_test.cpp)
-  # Terminal-area traffic (issue 15): own kinematics vs the tracker's velocities.
+  # Terminal-area traffic: own kinematics vs the tracker's velocities.
   ssrbias_montecarlo_tests(terminal_montecarlo_tests SOURCES ${mc}/terminal_montecarlo_test.cpp)
-  # ADS-B inside the joint filter (issue 13), against its Cramér–Rao bound.
+  # ADS-B inside the joint filter, against its Cramér–Rao bound.
   ssrbias_montecarlo_tests(adsb_filter_tests SOURCES ${mc}/adsb_filter_test.cpp)
-  # Time-stamp bias (issue 13): the 4-term model at its bound, the 3-term model's bias.
+  # Time-stamp bias: the 4-term model at its bound, the 3-term model's bias.
   ssrbias_montecarlo_tests(time_bias_montecarlo_tests SOURCES ${mc}/time_bias_montecarlo_test.cpp)
 endif()

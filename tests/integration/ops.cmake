@@ -1,4 +1,4 @@
-# ops layer tests (issue 14): metrics registry and rendering, health verdict,
+# ops layer tests: metrics registry and rendering, health verdict,
 # listen-address rule, journald priorities, Fast DDS log rate limit. No network.
 if(NOT TARGET ssrbias_ops)
   return()

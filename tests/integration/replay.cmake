@@ -116,7 +116,7 @@ if(NOT TARGET ssrbias_dds)
                 "-DEXPECT_STDERR=built without DDS" -DONE_LINE=ON)
 endif()
 
-# --asterix (issue 11): the paper scenario written as CAT048 and replayed from
+# --asterix: the paper scenario written as CAT048 and replayed from
 # the recording gives the CSV replay's estimates within the format's
 # quantisation (tests/integration/asterix_replay_test.py).
 if(TARGET ssrbias-sim AND SSRBIAS_PYTHON)
@@ -132,7 +132,7 @@ if(TARGET ssrbias-sim AND SSRBIAS_PYTHON)
   set_tests_properties(replay.asterix_equals_csv PROPERTIES LABELS replay TIMEOUT 120)
 endif()
 
-# CAT021 (issue 13): ssrbias-sim --adsb --asterix writes the ADS-B reports as
+# CAT021: ssrbias-sim --adsb --asterix writes the ADS-B reports as
 # CAT021; replayed, they give the --adsb CSV replay's ADS-B section; flat
 # without system.origin and damaged CAT021 blocks are counted, never fatal
 # (tests/integration/asterix_adsb_test.py). CAT021 positions are WGS-84: the

@@ -6,7 +6,7 @@
 // Geometry (flat system plane, x east, y north): radar R1 at the origin, R2
 // 150 km east. Aircraft fly circles between and around them, so they stay in
 // coverage for any duration. Measurements come from ssrbias::FlatProjection::
-// Measure with the biases of DESIGN's model applied:
+// Measure with the biases of docs/design.md's model applied:
 //   R_m = (1 + K)·R + ΔR + b_aircraft + n_R,   θ_m = θ + Δθ + n_θ.
 // Each antenna rotates: a plot's time is the scan start plus the fraction of
 // the turn at the aircraft's azimuth. Noise from a seeded std::mt19937.

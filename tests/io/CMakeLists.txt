@@ -52,7 +52,7 @@ target_link_libraries(asterix_alloc_tests PRIVATE ssrbias_io GTest::gtest_main)
 target_compile_options(asterix_alloc_tests PRIVATE ${SSRBIAS_WARNINGS})
 gtest_discover_tests(asterix_alloc_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS io)
 
-# A restart through the checkpoint file against the uninterrupted run (issue 9):
+# A restart through the checkpoint file against the uninterrupted run:
 # core behaviour, through io's text form; "checkpoint." so that the restart
 # tests run with -R checkpoint.
 add_executable(checkpoint_resume_tests checkpoint_resume_test.cpp)

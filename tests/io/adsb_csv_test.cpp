@@ -1,4 +1,4 @@
-// The ADS-B CSV reader (DESIGN "Files", --adsb): columns, both position
+// The ADS-B CSV reader (docs/design.md "Files", --adsb): columns, both position
 // forms, every line rejection with its counter and message, fatal files.
 #include "ssrbias/io/adsb_csv.hpp"
 

@@ -1,4 +1,4 @@
-// The per-plot read path allocates nothing in steady state (DESIGN: the
+// The per-plot read path allocates nothing in steady state (docs/design.md: the
 // per-plot path is allocation-free). Counted with a replaced global operator
 // new, armed only around the measured loop. Its own executable: the
 // replacement must not reach the other tests.

@@ -1,4 +1,4 @@
-// The ASTERIX read path allocates nothing per record in steady state (DESIGN:
+// The ASTERIX read path allocates nothing per record in steady state (docs/design.md:
 // the per-plot path is allocation-free). Counted with a replaced global operator
 // new, armed only around the measured loop; its own executable.
 #include "ssrbias/io/asterix_encode.hpp"

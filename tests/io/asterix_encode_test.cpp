@@ -1,6 +1,6 @@
 // Encode → decode round trips of every CAT048, CAT021 and CAT063 field, bytes →
 // decode → encode identity, every refusal of the encoders, and CAT063's sign
-// conventions against DESIGN's measurement model.
+// conventions against docs/design.md's measurement model.
 #include "asterix_test_util.hpp"
 
 #include <gtest/gtest.h>
@@ -237,7 +237,7 @@ TEST(AsterixEncode, Cat063RoundTripsEveryFieldToItsLsb) {
 }
 
 TEST(AsterixEncode, Cat063SignConventionsAreTheMeasurementModel) {
-  // DESIGN: R_m = (1 + K)·R + ΔR, θ_m = θ + Δθ, t_m = t + Δt. CAT063 corrects
+  // docs/design.md: R_m = (1 + K)·R + ΔR, θ_m = θ + Δθ, t_m = t + Δt. CAT063 corrects
   // with ρ = (ρ_m − SRB)/(1 + SRG), θ = θ_m − bias: positive biases encode as
   // positive two's complement values, negative as negative.
   Cat063Status s;

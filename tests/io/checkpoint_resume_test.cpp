@@ -1,4 +1,4 @@
-// A restart through the checkpoint file (issue 9, "restarts"): the pipeline's
+// A restart through the checkpoint file: the pipeline's
 // full state → text → parse → resume into a fresh pipeline, then the rest of
 // the data, against the uninterrupted run.
 //  - at a block boundary: the same estimates and σ (bit for bit, checked to
@@ -8,8 +8,8 @@
 //    uninterrupted run and no σ smaller (σ_restart ≥ σ_uninterrupted·(1 − 1e-9));
 //  - an old-version file (estimates only): resumed conservatively, no σ
 //    smaller than the uninterrupted run's;
-//  - version 3 files written before the radar sets were widened (issue 12;
-//    tests/io/data) resume as exactly as the current format;
+//  - version 3 files written before the radar sets were widened
+//    (tests/io/data) resume as exactly as the current format;
 //  - a network of 100 radars (radar sets wider than 64 bits) restarts exactly;
 //  - plots with only the Mode S address served by numbered tracks that carry
 //    it (core/track_links.hpp): the links are state, restored exactly; a
@@ -388,13 +388,13 @@ TEST(RestartChecks, StateOfAnotherConfigurationFallsBackToTheEstimates) {
   EXPECT_FALSE(io::ParseCheckpoint(text, "cut", &error));
 }
 
-// Version 3 files, written by the code before issue 12 (radar sets of one
+// Version 3 files, written by the code before the radar sets were widened (radar sets of one
 // 64-bit mask; tests/io/data/gen_v3.cpp.txt made them, from this file's
 // scheme-4 delay cases, seed 61, at the boundary after block 4): read,
 // resumed with the full state, continued exactly as the uninterrupted run
 // (the pair bank, with robust_loss none as when the file was written — the
 // pair filters' Huber loss came later; the network bank's cold start has
-// changed since the files were written — issue 10's re-weighting — so its
+// changed since the files were written — the robust cold start's re-weighting — so its
 // file's continuation is compared with the continuation from its own
 // re-save: reading version 3 loses nothing), and saved again as version 4.
 TEST(RestartChecks, Version3FilesResumeExactly) {

@@ -121,7 +121,7 @@ TEST(Checkpoint, SaveReplacesAtomicallyAndLoadSaysWhenThereIsNone) {
     EXPECT_EQ(e.path().filename().string().find("state.tmp"), std::string::npos) << e.path();
 }
 
-// A file missing anything is refused, not resumed silently (issue 9 §5):
+// A file missing anything is refused, not resumed silently:
 // cut at a line boundary, a line removed, trailing bytes, a changed digit.
 TEST(Checkpoint, CompletenessCheckRefusesWhatIsMissing) {
   PipelineCheckpoint cp = Sample();
@@ -234,7 +234,7 @@ INSTANTIATE_TEST_SUITE_P(
         Bad{"tp", "ssrbias-checkpoint 1\ntransponder track:1 5\n", "malformed transponder line"},
         Bad{"tp_sigma", "ssrbias-checkpoint 1\ntransponder track:1 5 0 1 1\n", "not finite / not positive"},
         Bad{"unknown", "ssrbias-checkpoint 1\nplot 1 2 3\n", "unknown line \"plot\""},
-        // User text in the message arrives escaped (issue 9 §8): no ESC, no line break.
+        // User text in the message arrives escaped: no ESC, no line break.
         Bad{"unknown_escaped", "ssrbias-checkpoint 1\n\x1b[2Jplot 1 2 3\n", "unknown line \"\\x1b[2Jplot\""},
         Bad{"status_escaped", "ssrbias-checkpoint 1\nradar R1 \x1b]0;x\x07 1 2 3 1 0 0 0 1 0 0 0 1\n",
             "unknown status \"\\x1b]0;x\\x07\""},

@@ -583,7 +583,7 @@ const Rejection kRejections[] = {
     {"queue_too_small", WithSection("dds: {input_queue_capacity: 4}\n"), "dds.input_queue_capacity = 4: must be in [16, 16777216]"},
     {"shed_zero", WithSection("dds: {shed_backlog_s: 0}\n"), "dds.shed_backlog_s = 0: must be in [0.001, 3600]"},
     {"empty_profiles_file", WithSection("dds: {profiles_file: \"\"}\n"), "dds.profiles_file = \"\": must not be empty"},
-    // dds.security (issue 16): all six files or none.
+    // dds.security: all six files or none.
     {"security_not_map", WithSection("dds: {security: pki}\n"),
      "dds.security = pki: must be a mapping of identity_ca, certificate, private_key, permissions_ca, governance, permissions"},
     {"security_empty", WithSection("dds: {security: }\n"),
@@ -599,7 +599,7 @@ const Rejection kRejections[] = {
     {"adsb_topic_empty", WithSection("dds: {adsb_topic: \"\"}\n"), "dds.adsb_topic = \"\": must not be empty"},
     {"checkpoint_map", WithSection("state: {checkpoint: {a: 1}}\n"), "state.checkpoint = (a mapping): must be a string"},
     {"bad_log_level", WithSection("logging: {level: verbose}\n"), "logging.level = verbose: must be one of trace|debug|info|warn|error|critical|off"},
-    // Issue 9 §3: nonsense that used to be accepted (exit 0, no estimate or silent overflow).
+    // Nonsense that used to be accepted (exit 0, no estimate or silent overflow).
     {"block_period_milli", WithSection("estimation: {block_period_s: 1e-3}\n"),
      "config.yaml: estimation.block_period_s = 0.001: must be in [1, 86400]"},
     {"block_period_denormal", WithSection("estimation: {block_period_s: 1e-300}\n"),
@@ -633,7 +633,7 @@ const Rejection kRejections[] = {
     {"late_tolerance_over_window", WithSection("estimation: {clock_window_s: 20, late_tolerance_s: 30}\n"),
      "config.yaml: estimation.late_tolerance_s = 30: must be in [0, clock_window_s]"},  // the core's cross-field rule
     {"status_period_tiny", WithSection("logging: {status_period_s: 1e-9}\n"), "logging.status_period_s = 1e-9: must be in [0.1, 86400]"},
-    // Issue 9 §8: user text in a message is escaped (a key, a value, a radar id).
+    // User text in a message is escaped (a key, a value, a radar id).
     {"escaped_key", WithSection("estimation:\n  \"blo\\x1b[31mk\": 1\n"), "estimation.blo\\x1b[31mk: unknown key"},
     {"escaped_key_newline", WithSection("logging:\n  \"a\\nb\": 1\n"), "logging.a\\nb: unknown key"},
     {"escaped_radar_id", "radars:\n  - id: \"R\\n1\"\n    position: {x_m: 0, y_m: 0}\n",
@@ -696,7 +696,7 @@ TEST(Config, LoadConfigReadsAFileAndNamesIt) {
   std::filesystem::remove_all(dir);
 }
 
-// Issue 14: no dds.profiles_file = the installed profile (or, from the build
+// No dds.profiles_file = the installed profile (or, from the build
 // tree, the source tree's copy); a relative one is taken from the config's directory.
 TEST(Config, DdsProfilesFileDefaultAndRelative) {
   const ServiceConfig c = ParseConfig(kMinimal, "/srv/site/c.yaml");

@@ -347,7 +347,7 @@ TEST_F(OfflineTest, Wgs84NeedsAProjectionFromTheCaller) {
   EXPECT_GT(r.summary.plot_file.count(LineError::kUnknownRadar), 0u);
 }
 
-// The ADS-B stage is a run switch (issue 12): on only for an ADS-B source.
+// The ADS-B stage is a run switch: on only for an ADS-B source.
 // An ADS-B file with adsb.enabled false is refused, naming the key; an ADS-B
 // file without a report turns the stage on for plots that carry Mode S
 // addresses, and the run equals the plots-only one (stage off) byte for byte.

@@ -1,5 +1,5 @@
 // EscapeForMessage / QuoteForMessage: the one way user text enters a message
-// (issue 9 §8). Known answers for every class of byte.
+// Known answers for every class of byte.
 #include "ssrbias/io/text.hpp"
 
 #include <gtest/gtest.h>

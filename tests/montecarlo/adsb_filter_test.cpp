@@ -1,4 +1,4 @@
-// ADS-B inside the joint network filter (issue 13; adsb_stage.hpp,
+// ADS-B inside the joint network filter (adsb_stage.hpp,
 // plot_group.hpp reference members), against the Cramér–Rao bound of the
 // same model computed independently (network_cramer_rao.hpp with ADS-B):
 //  - mixed equipage (60 % of aircraft) and quality (NACp 7–10): RMSE within

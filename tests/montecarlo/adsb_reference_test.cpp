@@ -1,4 +1,4 @@
-// ADS-B as an absolute reference (core/adsb.hpp, issue 13 first part):
+// ADS-B as an absolute reference (core/adsb.hpp):
 //  - NACp → σ, and the report store's interpolation, order and quality rules;
 //  - exact recovery of every radar's ΔR, K, Δθ on noiseless data;
 //  - Monte Carlo on the paper's scenario (fixed seeds): error/σ RMS near 1

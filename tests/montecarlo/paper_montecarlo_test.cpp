@@ -1,6 +1,6 @@
 // Monte Carlo of the paper's §8 scenario (config/scenarios/paper_2radar.yaml)
 // with fixed seeds: accuracy against the Cramér–Rao bound of the model the
-// estimator uses (delays as nuisance parameters with their prior, DESIGN),
+// estimator uses (delays as nuisance parameters with their prior, docs/design.md),
 // consistency of the reported σ (NEES), and the crossing aircraft's delay.
 //
 // The nine other aircraft get delays drawn from the fleet distribution the
@@ -11,7 +11,7 @@
 //    every delay must sit in the 95% band;
 //  - the paper's case: the crossing aircraft keeps its 50 m (1.7σ of the
 //    prior): accuracy against the bound, and that aircraft's delay judged by
-//    its own σ (DESIGN) — the prior pulls it towards 0 by (σ_post/σ_b)²·50 m.
+//    its own σ (docs/design.md) — the prior pulls it towards 0 by (σ_post/σ_b)²·50 m.
 #include "ssrbias/core/cramer_rao.hpp"
 #include "ssrbias/core/pipeline.hpp"
 #include "ssrbias/sim/scenario_yaml.hpp"
@@ -101,7 +101,7 @@ INSTANTIATE_TEST_SUITE_P(Estimators, PaperMonteCarlo, ::testing::Values(Estimato
 namespace ssrbias {
 namespace {
 
-// DESIGN, measured fact: a transponder delay treated as white noise (the
+// docs/design.md, measured fact: a transponder delay treated as white noise (the
 // paper's §3) leaks into the radar biases; estimated as a nuisance it does not.
 TEST(PaperMonteCarloNuisance, DelayAsNoisePoisonsTheRangeBias) {
   sim::Scenario base = sim::LoadScenario(SSRBIAS_SOURCE_DIR "/config/scenarios/paper_2radar.yaml");

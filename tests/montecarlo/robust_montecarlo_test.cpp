@@ -1,4 +1,4 @@
-// Monte Carlo of the estimator on faulty plot streams (issue 10), fixed seeds:
+// Monte Carlo of the estimator on faulty plot streams, fixed seeds:
 // config/scenarios/faults_2radar.yaml and faults_4radar.yaml (40 min, 3.5%
 // faulty plots: reflections, mis-associations, garbled ranges), the final
 // estimate of every term judged by its own σ — RMS(error/σ) and the share of
@@ -143,7 +143,7 @@ void Print(const char* what, const Figures& f) {
                 f.rms_z(i), f.share3(i), f.rmse(i));
 }
 
-// The estimator as it was before issue 10: every robust defence off.
+// The estimator without its robust defences: every robust defence off.
 void Off(PipelineOptions* o) {
   EstimationOptions& e = o->estimation;
   e.plot_check_chi2 = 0.0;

@@ -1,4 +1,4 @@
-// Monte Carlo of terminal-area traffic (issue 15) on the shipped
+// Monte Carlo of terminal-area traffic on the shipped
 // config/scenarios/terminal_3radar.yaml: departures accelerating and turning,
 // arrivals, holds; three radars. The traffic layout is fixed, only the noise
 // changes with the seed, so an error that survives the average over seeds is

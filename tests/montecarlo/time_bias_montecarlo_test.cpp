@@ -1,4 +1,4 @@
-// Monte Carlo of the time-stamp bias (estimation.time_bias; DESIGN
+// Monte Carlo of the time-stamp bias (estimation.time_bias; docs/design.md
 // "Time-stamp bias") on config/scenarios/time_bias_4radar.yaml: four radars
 // with Δt = +40, −25, 0, +10 ms, fixed seeds, new traffic every run.
 //  - time_bias on: the twelve radar terms and the four relative time biases
@@ -199,7 +199,7 @@ TEST(TimeBiasMonteCarlo, AdsbMakesTheAbsoluteTimeBiasObservable) {
   EXPECT_LT(nees / nees_n, hi);
 }
 
-// Corrected plots carry the corrected time t = t_m − Δt̂ (issue 13). With
+// Corrected plots carry the corrected time t = t_m − Δt̂. With
 // ADS-B the absolute Δt is observed, so after convergence (the second half of
 // the data) every corrected plot's time_corrected_s is within 3σ of its true
 // detection time t_m − Δt (σ the published marginal σ of Δt̂, a few ms: far

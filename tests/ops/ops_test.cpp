@@ -1,4 +1,4 @@
-// ops layer (issue 14): the metrics registry and its Prometheus text, the
+// ops layer: the metrics registry and its Prometheus text, the
 // /health verdict, the listen-address rule, journald priorities and the
 // Fast DDS log rate limit. No network, no DDS participant.
 #include "ssrbias/dds/log_rate_limiter.hpp"

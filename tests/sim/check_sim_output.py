@@ -191,7 +191,7 @@ def main():
                 check(os.path.isfile(path) and os.path.getsize(path) > 5000, "figure without truth " + name)
 
     if a.replay:
-        # --adsb (issue 13): the simulated ADS-B file, and the replay's ADS-B
+        # --adsb: the simulated ADS-B file, and the replay's ADS-B
         # reference in the summary — every radar observable, within 3.5σ of the
         # truth; a bad line and a file without quality are counted, not fatal.
         adsb = os.path.join(out, "adsb.csv")

@@ -616,7 +616,7 @@ TEST(Simulate, TimeBiasStampsPlotsLater) {
 namespace ssrbias::sim {
 namespace {
 
-// Fault injection (issue 10): each kind at its rate (binomial 5σ bounds),
+// Fault injection: each kind at its rate (binomial 5σ bounds),
 // each faulty plot flagged in its truth and faulty as its kind says, every
 // other plot exactly the clean run's; a bias step enters the plots at its
 // time and TrueRadarBias.
@@ -700,7 +700,7 @@ TEST(Simulate, FaultsAtTheirRatesAndCleanPlotsUntouched) {
   EXPECT_EQ(error, "faults.misassociation_rate = 0.7: must be in [0, 0.5]");
 }
 
-// Identity faults (issue 10): a swapped plot keeps its own Mode S address
+// Identity faults: a swapped plot keeps its own Mode S address
 // and code under another aircraft's track number, at its rate; a Mode
 // A/C-only aircraft (no address, no track number) that squawks another's
 // code carries that one's identity; with the rates 0 every other plot is

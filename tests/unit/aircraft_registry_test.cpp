@@ -1,4 +1,4 @@
-// Aircraft identities (aircraft_registry.hpp): DESIGN's track_id > mode_s >
+// Aircraft identities (aircraft_registry.hpp): docs/design.md's track_id > mode_s >
 // mode_3a rule, namespaces kept apart by prefix, dense interning.
 #include "ssrbias/core/aircraft_registry.hpp"
 

@@ -175,7 +175,7 @@ TEST_F(Table, TrackerVelocityPreferredOverTheOwnEstimate) {
 }
 
 
-// ---- own kinematics: imm (issue 15)
+// ---- own kinematics: imm
 
 // A departure accelerating at 1.5 m/s² on a straight line, noisy plots of both
 // radars alternately every 2 s: the imm's mean velocity over the next 4 s

@@ -87,7 +87,7 @@ TEST(BlockAccumulator, UnweightedSumsAndMeat) {
   EXPECT_NEAR(acc.meat().slots[0].lbb, mbb0, 1e-12 * mbb0);
 }
 
-// Weighted and unweighted agree when every R is the identity (DESIGN: LSE
+// Weighted and unweighted agree when every R is the identity (docs/design.md: LSE
 // differs from MSE unless every R_j is the same).
 TEST(BlockAccumulator, WeightedEqualsUnweightedWithIdentityNoise) {
   auto samples = Samples(3, 20, 2);

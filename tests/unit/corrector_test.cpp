@@ -1,4 +1,4 @@
-// The correction path (corrector.hpp): DESIGN's convention
+// The correction path (corrector.hpp): docs/design.md's convention
 // R = (R_m − ΔR)/(1 + K) − b, θ = θ_m − Δθ (wrapped), the inverse of ApplyBias.
 #include "ssrbias/core/corrector.hpp"
 
@@ -73,7 +73,7 @@ TEST_F(CorrectorTest, InvertsApplyBias) {
     ApplyBias(R, az, table.bias[r], b, &p.range_m, &p.azimuth_rad);
     CorrectedPlot out;
     corrector.Apply(p, b, kNaN, HeightSource::kDefault, &out);
-    // DESIGN's forward model R_m = (1+K)R + ΔR + b is inverted up to K·b.
+    // docs/design.md's forward model R_m = (1+K)R + ΔR + b is inverted up to K·b.
     EXPECT_NEAR(out.range_corrected_m, R, std::abs(table.bias[r].range_gain * b) + 1e-8 * R);
     EXPECT_NEAR(std::remainder(out.azimuth_corrected_rad - az, 2.0 * kPi), 0.0, 1e-12);
     double R2, az2;

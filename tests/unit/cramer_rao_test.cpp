@@ -84,7 +84,7 @@ TEST(CramerRao, PairingRule) {
 }
 
 // More data, smaller bound, for every term of both radars; the nuisance
-// delays make it larger (DESIGN: judge against the bound of the model you estimate).
+// delays make it larger (docs/design.md: judge against the bound of the model you estimate).
 TEST(CramerRao, BoundShrinksWithMoreDataAndGrowsWithNuisanceDelays) {
   const test::TestScenario sc = test::PaperLike(false, 51);
   std::vector<Plot> half;

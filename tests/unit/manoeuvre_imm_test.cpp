@@ -1,5 +1,5 @@
 // The IMM's structured arithmetic (manoeuvre_imm.cpp) against the generic
-// Eigen products it replaced (issue 12): the old implementation is kept here
+// Eigen products it replaced: the old implementation is kept here
 // verbatim as the reference, and the two must agree bit for bit — state,
 // mode probabilities, NIS, Predict and MeanVelocity — over long random
 // sequences of plots (irregular intervals, manoeuvres, full 2×2 noise,
@@ -24,7 +24,7 @@
 namespace ssrbias {
 namespace {
 
-// ---- the reference: the implementation before issue 12's optimisation ----
+// ---- the reference: the implementation before its structured-product optimisation ----
 class ReferenceImm {
  public:
   static constexpr int kModes = 3;

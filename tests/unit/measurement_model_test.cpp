@@ -81,7 +81,7 @@ TEST(MeasurementModel, CorrectionInvertsTheModel) {
     const RadarBias b{std::uniform_real_distribution<double>(-300, 300)(rng),
                       std::uniform_real_distribution<double>(-1e-3, 1e-3)(rng),
                       std::uniform_real_distribution<double>(-0.2, 0.2)(rng) * kDegToRad};
-    // Eq. (1) as DESIGN writes it, R_m = (1+K)R + ΔR + b; its exact inverse
+    // Eq. (1) as docs/design.md writes it, R_m = (1+K)R + ΔR + b; its exact inverse
     // uses the delay in corrected-range units, b/(1+K).
     const double delay = std::uniform_real_distribution<double>(-100, 100)(rng);
     double Rm, azm, Rc, azc;
@@ -91,7 +91,7 @@ TEST(MeasurementModel, CorrectionInvertsTheModel) {
     CorrectMeasurement(Rm, azm, b, delay / (1.0 + b.range_gain), &Rc, &azc);
     EXPECT_NEAR(Rc, R, 1e-8 * R);
     EXPECT_NEAR(std::remainder(azc - az, 2 * kPi), 0.0, 1e-12);
-    // With b = 0 the DESIGN correction is exact.
+    // With b = 0 the docs/design.md correction is exact.
     ApplyBias(R, az, b, 0.0, &Rm, &azm);
     CorrectMeasurement(Rm, azm, b, 0.0, &Rc, &azc);
     EXPECT_NEAR(Rc, R, 1e-8 * R);

@@ -1,4 +1,4 @@
-// The per-plot path allocates nothing in steady state (DESIGN), also on a
+// The per-plot path allocates nothing in steady state (docs/design.md), also on a
 // radar network with the joint filter: counted with a replaced global
 // operator new, armed only around the Process() calls that do not close a
 // block (the block path may allocate). Its own executable: the replacement

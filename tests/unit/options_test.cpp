@@ -122,7 +122,7 @@ INSTANTIATE_TEST_SUITE_P(
                   "adsb.bad_delay_sigmas = 10000000: must be in [1, 1000000]"},
         Rejection{"tp_sigma", [](auto& o) { o.transponder.prior_sigma_m = 0; },
                   "transponder.prior_sigma_m = 0: must be in [0.001, 10000]"},
-        // Issue 9 §3: values that used to be accepted and ran to nonsense.
+        // Values that used to be accepted and ran to nonsense.
         Rejection{"block_tiny", [](auto& o) { o.estimation.block_period_s = 1e-3; },
                   "estimation.block_period_s = 0.001: must be in [1, 86400]"},
         Rejection{"block_denormal", [](auto& o) { o.estimation.block_period_s = 1e-300; },

@@ -1,4 +1,4 @@
-// The in-line guarantee through the whole pipeline (DESIGN "Data flow"):
+// The in-line guarantee through the whole pipeline (docs/design.md "Data flow"):
 // every plot leaves once with a status; wild clocks, duplicates, impossible
 // Mode C and late tracks cannot corrupt the estimate. Each case is a fault
 // a real site has, measured against the same data without the fault.

@@ -145,7 +145,7 @@ TEST(Pipeline, NoisyPaperScenarioWithinFourSigma) {
     const Vec3 err = e.bias.vec() - sc.truth[radar].vec();
     for (int k = 0; k < 3; ++k) EXPECT_LT(std::abs(err[k]), 4.0 * std::sqrt(e.covariance(k, k))) << radar << "," << k;
   }
-  // The crossing aircraft's delay, judged by its own σ (DESIGN).
+  // The crossing aircraft's delay, judged by its own σ (docs/design.md).
   const TransponderEstimate& t = r.transponders.back();
   EXPECT_GT(t.updates, 100);
   EXPECT_LT(std::abs(t.bias_m - 50.0), 4.0 * t.sigma_m) << t.bias_m << " ± " << t.sigma_m;
@@ -202,7 +202,7 @@ TEST(Pipeline, OneAircraftIsUnobservableAndMovesNothing) {
     }
   }
   // Why: the guard (blocks_unobservable), or — since the cold start re-weights
-  // the first block against its own solve (issue 10) — that ill-posed solve
+  // the first block against its own solve — that ill-posed solve
   // refusing the block's pairs (pairs_gated).
   EXPECT_GT(r.counters.blocks_unobservable + r.counters.pairs_gated, 0);
   // …and its plots are still corrected (with zero) and forwarded.
@@ -413,7 +413,7 @@ TEST(NetworkCoupling, EqualsThePairFilterWithTwoRadars) {
   net.estimation.coupling = Coupling::kNetwork;
   pair.estimation.coupling = Coupling::kPair;
   // The identity is that of the least-squares filters: the robust loss
-  // (issue 10) weighs each innovation against a different prediction in the
+  // weighs each innovation against a different prediction in the
   // two (the network's gate terms are its radars' marginals), and the jump
   // detection has no pair-filter counterpart.
   net.estimation.robust_loss = EstimationOptions::RobustLoss::kNone;
@@ -482,7 +482,7 @@ INSTANTIATE_TEST_SUITE_P(
 namespace ssrbias {
 namespace {
 
-// ---- The ADS-B stage switch (issue 12; AdsbOptions::enabled) -------------
+// ---- The ADS-B stage switch (AdsbOptions::enabled) -------------
 // Plots carry Mode S addresses; the run feeds `reports` by time, up to 1 s
 // ahead of the plots (as the offline replay reads them ahead).
 struct AdsbRun {

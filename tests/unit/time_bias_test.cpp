@@ -1,4 +1,4 @@
-// Time-stamp bias (estimation.time_bias, DESIGN "Time-stamp bias"): a plot
+// Time-stamp bias (estimation.time_bias, docs/design.md "Time-stamp bias"): a plot
 // stamped t_m = t + Δt shows the aircraft where it was at t_m − Δt; the
 // network filter's fourth per-radar term, with Jacobian column −v.
 //  - the column against finite differences of the measured plot position

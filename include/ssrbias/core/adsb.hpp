@@ -1,18 +1,19 @@
-// ADS-B as an absolute reference for the radar biases (issue 13, first part).
+// ADS-B as an absolute reference for the radar biases: the judge
+// of each radar beside the joint filter (adsb_stage.hpp puts ADS-B inside it).
 //
 // An ADS-B report is an aircraft's own GNSS position with a stated quality
 // (NACp: the 95 % horizontal accuracy bound, DO-260B §2.2.3.2.7.2.7). Matched
 // to a radar plot by the Mode S address and interpolated to the plot's time,
 // it gives the plot's true range R_a and azimuth θ_a (the projection's
 // Measure, at the plot's own Mode C height), and the measurement model of
-// DESIGN is linear in the radar's biases and the aircraft's delay b:
+// docs/design.md is linear in the radar's biases and the aircraft's delay b:
 //
 //   R_m − R_a = ΔR + K·R_a + b + n_R + ε_R        var σ_R² + σ_a²
 //   θ_m − θ_a = Δθ + n_θ + ε_θ                    var σ_θ² + σ_a²/R_a²
 //
 // (ε the ADS-B error projected, σ_a its per-axis σ from NACp.) The delay b
 // is shared by every radar that sees the aircraft and is eliminated as a
-// nuisance with the transponder prior N(0, σ_b²) (DESIGN "What the paper
+// nuisance with the transponder prior N(0, σ_b²) (docs/design.md "What the paper
 // leaves open"): for each aircraft, the radars' range normal equations are
 // coupled through b and its Schur complement is subtracted exactly. What ADS-B
 // cannot fix: the fleet-mean delay is confounded with ΔR (only the prior

@@ -1,4 +1,4 @@
-// ADS-B inside the pipeline (issue 13): the store of recent reports, the
+// ADS-B inside the pipeline: the store of recent reports, the
 // judge of every aircraft's avionics, and the positions the joint network
 // filter takes into its plot groups as reference members (plot_group.hpp,
 // network_filter_bank.cpp) — radar-vs-ADS-B information in the same joint

@@ -1,4 +1,4 @@
-// Interns aircraft identities (DESIGN: track_id if present, else mode_s, else
+// Interns aircraft identities (docs/design.md: track_id if present, else mode_s, else
 // mode_3a) to dense indices so the per-plot path indexes arrays, not maps.
 // Interning a new identity allocates; a known one does not.
 #pragma once
@@ -30,7 +30,7 @@ class AircraftRegistry {
   std::vector<std::string> names_;
 };
 
-/// Identity of a plot from its optional columns (DESIGN): the prefix keeps the
+/// Identity of a plot from its optional columns (docs/design.md): the prefix keeps the
 /// three namespaces apart ("track:1234", "mode_s:4CA2F1", "mode_3a:7421");
 /// empty when all three are empty.
 std::string AircraftIdentity(std::string_view track_id, std::string_view mode_s,

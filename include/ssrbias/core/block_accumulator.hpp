@@ -2,7 +2,7 @@
 //   Σ Hⱼᵀ Rⱼ⁻¹ Hⱼ and Σ Hⱼᵀ Rⱼ⁻¹ xⱼ  (eq. 34)     — MSE
 //   Σ Hⱼᵀ Hⱼ, Σ Hⱼᵀ xⱼ (eq. 27) and Σ Hⱼᵀ Rⱼ Hⱼ   — LSE and its covariance
 // over the pair's six biases r = (ΔR_i, K_i, Δθ_i, ΔR_j, K_j, Δθ_j), plus one
-// transponder-delay nuisance column per aircraft (DESIGN: delays as nuisance
+// transponder-delay nuisance column per aircraft (docs/design.md: delays as nuisance
 // parameters). The sums have an "arrow" structure — each measurement pair
 // touches r and one delay — so they are kept as a dense 6×6 block and, per
 // aircraft slot, a 6-vector and two scalars. Memory is O(1) per pair plus

@@ -1,6 +1,6 @@
 // The block clock: blocks close every T seconds of data time (plot time
 // stamps, never wall-clock), at multiples of T, so a replay at any speed
-// gives the same estimates (DESIGN "Data flow").
+// gives the same estimates (docs/design.md "Data flow").
 #pragma once
 
 #include "ssrbias/core/state_stream.hpp"

@@ -1,6 +1,6 @@
 // The correction path (the applying half, STYLE 9): a plot, the published
 // correction table and the transponder delay → the corrected plot
-// (DESIGN "Conventions": R = (R_m − ΔR)/(1 + K) − b, θ = θ_m − Δθ), placed
+// (docs/design.md "Conventions": R = (R_m − ΔR)/(1 + K) − b, θ = θ_m − Δθ), placed
 // in the system plane. Reads; never estimates, never waits.
 #pragma once
 
@@ -31,7 +31,7 @@ class Corrector {
     return P.reachable;
   }
 
-  /// The Δt a plot of radar r is corrected with (DESIGN: t = t_m − Δt), from
+  /// The Δt a plot of radar r is corrected with (docs/design.md: t = t_m − Δt), from
   /// the same table as its range and azimuth: 0 with estimation.time_bias off
   /// or before the radar's first Δt.
   [[nodiscard]] double TimeBias(RadarIndex r) const {

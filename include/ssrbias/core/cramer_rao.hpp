@@ -1,12 +1,12 @@
 // Cramér–Rao bound of the network's radar biases for a recorded or simulated
 // plot stream (the yardstick of the Monte Carlo tests and of the scheme
 // comparison). It is computed independently of the estimator: pairs are
-// formed by the DESIGN rule (latest plot of every other radar within the gap,
+// formed by the docs/design.md rule (latest plot of every other radar within the gap,
 // each plot once per radar pair), Jacobians are taken at the TRUE biases,
 // and the information is summed jointly over the 3N radar-bias parameters.
 // With transponder_nuisance, each aircraft's delay is a nuisance parameter
 // with its Gaussian prior N(0, σ_b²) — the Bayesian bound of the model the
-// estimator uses (DESIGN "judge accuracy against the bound of the model you
+// estimator uses (docs/design.md "judge accuracy against the bound of the model you
 // estimate") — marginalised by Schur complement.
 #pragma once
 

@@ -1,6 +1,6 @@
 // Identity consistency between Mode S address, Mode 3/A code and track
-// number (issue 10): a plot is checked against its own aircraft's identity
-// before it is paired. Plot::aircraft is one interned identity (DESIGN
+// number: a plot is checked against its own aircraft's identity
+// before it is paired. Plot::aircraft is one interned identity (docs/design.md
 // precedence track_id > mode_s > mode_3a); the plot also carries its
 // address and code (Plot::mode_s, Plot::mode_3a) and which of the three
 // its identity came from (Plot::identity_kind). The rules:

@@ -1,5 +1,5 @@
 // The service's own kinematics of one aircraft for the pair builder's
-// extrapolation when there is no (recent) tracker velocity (issue 15): an
+// extrapolation when there is no (recent) tracker velocity: an
 // interacting multiple model (IMM, Blom & Bar-Shalom) on the radar-corrected
 // plots of every radar that sees the aircraft. State x = [p; v; a] (2-D
 // position, velocity, acceleration in the system plane), three
@@ -21,7 +21,7 @@
 //
 // A constant-velocity filter lags accelerating and turning aircraft; that lag
 // is an extrapolation error correlated with the geometry, i.e. a bias of the
-// radars (issue 15). The acceleration state removes the lag of steady
+// radars. The acceleration state removes the lag of steady
 // manoeuvres; the onset mode's probability says when the estimate is not to
 // be trusted (the pair builder then leaves the plot out, counted).
 //

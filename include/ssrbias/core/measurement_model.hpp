@@ -1,5 +1,5 @@
 // Measurement model of the paper, eqs (1)–(2), and its linearisation
-// eqs (5)–(21), in the ATC convention of DESIGN.
+// eqs (5)–(21), in the ATC convention of docs/design.md.
 //
 // Correction (inverse of eqs 1–2) with the current estimate r̂ = (ΔR̂, K̂, Δθ̂)
 // and a transponder delay b̂:
@@ -10,7 +10,7 @@
 //     J = −∂g/∂r̂ = [ ∂P/∂R /(1+K̂) ,  (R_c + b̂)/(1+K̂)·∂P/∂R ,  ∂P/∂θ ]
 // (columns ΔR, K, Δθ: eqs 12–14/17–19 evaluated at the corrected point), and
 // −∂g/∂b̂ = ∂P/∂R for the delay (eq. 44). The noise Jacobian F (eqs 15–16,
-// 20–21, errata in DESIGN) is [ ∂P/∂R /(1+K̂) , ∂P/∂θ ].
+// 20–21, errata in docs/design.md) is [ ∂P/∂R /(1+K̂) , ∂P/∂θ ].
 #pragma once
 
 #include "ssrbias/core/projection.hpp"
@@ -28,7 +28,7 @@ struct Linearised {
   double azimuth_corrected_rad;
 };
 
-/// Corrected range and azimuth (DESIGN "Conventions"); azimuth wrapped to [0, 2π).
+/// Corrected range and azimuth (docs/design.md "Conventions"); azimuth wrapped to [0, 2π).
 void CorrectMeasurement(double range_m, double azimuth_rad, const RadarBias& bias,
                         double transponder_bias_m, double* range_corrected_m,
                         double* azimuth_corrected_rad);

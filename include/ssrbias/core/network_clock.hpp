@@ -1,4 +1,4 @@
-// The network clock: which plots are on time (DESIGN "time rules").
+// The network clock: which plots are on time (docs/design.md "time rules").
 //
 // The block path runs on data time, so a wrong time stamp must not be able to
 // move it: one plot stamped t = 1e5 in a ten-minute file would otherwise fire

@@ -3,7 +3,7 @@
 // network_filter.hpp, each group's unknown aircraft position eliminated, one
 // delay nuisance per aircraft with its prior N(0, σ_b²) and one per fixed
 // transponder with its calibration prior — the Bayesian bound of the model
-// the estimator uses (DESIGN "judge accuracy against the bound of the model
+// the estimator uses (docs/design.md "judge accuracy against the bound of the model
 // you estimate").
 //
 // Independent of the estimator's code: the groups are formed by the same

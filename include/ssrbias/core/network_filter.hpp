@@ -1,7 +1,7 @@
 // Joint time filter of a whole radar network (scheme 4, coupling "network"):
 // the paper's coupled filter (§6, Fig. 5) extended from the six biases of one
 // radar pair to the 3N biases of all radars, with one transponder-delay
-// nuisance per aircraft (DESIGN: delays as nuisance parameters) and one per
+// nuisance per aircraft (docs/design.md: delays as nuisance parameters) and one per
 // fixed transponder.
 //
 // Reference ("the paper"): A. Soto Jaramillo et al., "On-line Bias Estimation
@@ -31,7 +31,7 @@
 // Memory: Λ_rr is 3N×3N (O(radar pairs)); each delay slot keeps a sparse
 // coupling with at most kMaxSlotRadars radars (O(aircraft)).
 //
-// Time-stamp bias (estimation.time_bias, DESIGN "Time-stamp bias"): the
+// Time-stamp bias (estimation.time_bias, docs/design.md "Time-stamp bias"): the
 // radar state is then [3N biases; N time biases Δt_r] — the time block
 // appended after the 3N (index 3N + r), so that every 3-term index is the
 // same as without it and the off path is the unchanged 3N code. A delay

@@ -114,7 +114,7 @@ class NetworkFilterBank final : public BlockBank {
   void EnsureBlockSlots();
   void BootstrapNetwork(Eigen::VectorXd* lin);
 
-  /// Bias-jump detection and the consistency figure (issue 10).
+  /// Bias-jump detection and the consistency figure.
   /// A detected jump: the radar and what its covariance's diagonal gets.
   struct Jump {
     RadarIndex radar = -1;

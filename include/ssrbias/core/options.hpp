@@ -142,7 +142,7 @@ struct EstimationOptions {
   Coupling coupling = Coupling::kAuto;
 
   /// Largest time between the two plots of a pair; 0 = the larger of the two
-  /// radars' scan periods (DESIGN).
+  /// radars' scan periods (docs/design.md).
   double pair_max_gap_s = 0.0;
   /// χ² gate (2 dof) on a pair difference against its predicted covariance.
   /// 18.42 = 0.9999 quantile: keeps the statistics intact, rejects outliers.
@@ -163,7 +163,7 @@ struct EstimationOptions {
   /// manoeuvre onset) on all radars' corrected plots, pairs of manoeuvring
   /// aircraft left out (Counters::pairs_manoeuvre); cv = the constant-
   /// velocity filter of earlier versions (lags accelerating and turning
-  /// aircraft: biased on terminal traffic, issue 15).
+  /// aircraft: biased on terminal traffic).
   OwnKinematics own_kinematics = OwnKinematics::kImm;
   /// imm: leave out the pairs whose extrapolation the own model does not
   /// trust (AircraftTable::Judge); false = every pair in, with the imm's
@@ -171,13 +171,13 @@ struct EstimationOptions {
   bool manoeuvre_exclusion = true;
 
   /// Estimate each aircraft's transponder delay jointly as a nuisance parameter
-  /// (DESIGN "what the paper leaves open"): one aircraft's delay cannot then
+  /// (docs/design.md "what the paper leaves open"): one aircraft's delay cannot then
   /// poison the radar biases. false = the paper's assumption (delay as noise).
   bool transponder_nuisance = true;
   /// Prior σ of a transponder delay (m), zero mean.
   double transponder_prior_sigma_m = 30.0;
 
-  /// Time-stamp bias (DESIGN "Time-stamp bias"): a fourth term per radar,
+  /// Time-stamp bias (docs/design.md "Time-stamp bias"): a fourth term per radar,
   /// t_m = t + Δt, in the joint network filter only. Radar pairs observe the
   /// differences of the Δt (aircraft flying in different directions); the
   /// network-common Δt is not observable from pairs (every plot moves by
@@ -215,7 +215,7 @@ struct EstimationOptions {
   /// A radar with no pairs for this many blocks is reported stale.
   int stale_after_blocks = 3;
 
-  /// Time rules (DESIGN "Data flow", network_clock.hpp). A plot more than
+  /// Time rules (docs/design.md "Data flow", network_clock.hpp). A plot more than
   /// this far (s) from the network's current data time is a clock outlier:
   /// forwarded with the current corrections, kept out of estimation, and it
   /// never moves the block clock; the network's clock moves to a new epoch
@@ -234,7 +234,7 @@ struct EstimationOptions {
   /// the tropospheric range-gain errors.
   double fixed_transponder_range_gain_sigma = 1e-4;
 
-  // ---- Robustness to faulty plots (issue 10; README "Robustness").
+  // ---- Robustness to faulty plots (README "Robustness").
   /// Per-plot check against the aircraft's own kinematic state (before any
   /// pairing): χ² (2 dof) of the plot's corrected position against the
   /// predicted position with covariance P_pred + R_plot + floor²·I; a plot
@@ -335,7 +335,7 @@ struct NetworkOptions {
 
 /// ADS-B as an absolute reference (adsb.hpp; config section `adsb:`).
 struct AdsbOptions {
-  /// The ADS-B stage runs (issue 12): plots' Mode S addresses are stored and
+  /// The ADS-B stage runs: plots' Mode S addresses are stored and
   /// matched, reports go into the store. Off, a plot never reaches the stage
   /// (no address store, lookup or queue per plot) and every report is
   /// refused (AdsbTracks::Add::kOff, counted). A run switch, never inferred

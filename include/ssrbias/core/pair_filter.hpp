@@ -1,13 +1,13 @@
 // Time filter of one radar pair across blocks: the coupled six-state filter
 // of the paper's scheme 4 (§6, Fig. 5), in information form, extended with
-// one transponder-delay state per aircraft (DESIGN: delays as nuisance
+// one transponder-delay state per aircraft (docs/design.md: delays as nuisance
 // parameters, prior N(0, σ_b²)). The information keeps the arrow structure
 // of the block sums (each measurement touches r and one delay), so the
 // filter is exact for constant biases at O(aircraft) per block:
 //   prediction  Λ_rr ← Λ_rr − S + (S⁻¹ + Q)⁻¹           (random-walk drift)
 //   update      Λ ← Λ + Λ_k,  x ← x + Λ⁻¹ (η_k − Λ_k (x − x_lin))
 // The prediction adds Q to the marginal of r and keeps each delay's
-// conditional on r (exact when Q = 0; see DESIGN note in README).
+// conditional on r (exact when Q = 0; see docs/design.md note in README).
 // An aircraft no longer seen is marginalised out exactly (Λ_rr −= λλᵀ/d).
 #pragma once
 

@@ -1,7 +1,7 @@
 // Block bank of radar pairs (paper §4–§6): schemes 1–3, and scheme 4 with
 // coupling pair (the paper's Fig. 5).
 //
-// Per plot, the pair builder (DESIGN "pair builder"): the plot is paired with
+// Per plot, the pair builder (docs/design.md "pair builder"): the plot is paired with
 // the most recent plot of every other radar of the same aircraft within the
 // pair's gap, each plot used once per radar pair (eq. 32); the earlier plot
 // is extrapolated to the later one's time (§4); the pair's difference is

@@ -1,4 +1,4 @@
-// The whole per-plot pipeline of ssrbias (DESIGN "Data flow"): a thin facade
+// The whole per-plot pipeline of ssrbias (docs/design.md "Data flow"): a thin facade
 // over the stages, each a class with its own state in its own file:
 //
 //   plot ─▶ PlotIntake (plot_intake.hpp: validation, counted rejections)
@@ -58,7 +58,7 @@ struct RadarReport {
   /// ΔR and K were not separable (a single fixed transponder, no traffic):
   /// the estimate is published with K constrained to 0 ± fixed_transponder_range_gain_sigma.
   bool range_gain_constrained = false;
-  /// Consistency (issue 10): this block's normalised innovation statistic,
+  /// Consistency: this block's normalised innovation statistic,
   /// χ²/3 of the block-alone estimate of the radar against the filter's
   /// prediction with both covariances (≈ 1 when the model fits; NaN when the
   /// block did not test it), its mean over the last consistency_blocks
@@ -79,7 +79,7 @@ struct BlockReport {
   std::vector<RadarReport> radar_reports;  ///< indexed by RadarIndex
 };
 
-/// On-line health of a radar's estimate (issue 10), over the run: the
+/// On-line health of a radar's estimate, over the run: the
 /// consistency figure (mean normalised innovation statistic of the last
 /// consistency_blocks blocks, ≈ 1 when the model fits, NaN before the first
 /// tested block) and the bias jumps detected.
@@ -95,7 +95,7 @@ struct RadarHealth {
 
 // struct Counters: core/counters.hpp (the counter table).
 
-/// What a restart must not lose (DESIGN `state.checkpoint`): the whole state
+/// What a restart must not lose (docs/design.md `state.checkpoint`): the whole state
 /// the pipeline carries from one block to the next, taken at a block
 /// boundary — the joint filter's biases with their full covariance (every
 /// cross-radar block), each aircraft's delay state with its coupling to the

@@ -1,4 +1,4 @@
-// The plot screen (issue 10): a plot is checked where its faults are
+// The plot screen: a plot is checked where its faults are
 // cheapest to see, before it is paired.
 //
 //  - Against its own aircraft's kinematic state (AircraftTable::

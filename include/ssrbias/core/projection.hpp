@@ -1,5 +1,5 @@
 // Measurement → system plane. The flat projection is the paper's (eqs 9–11,
-// in the ATC azimuth convention of DESIGN); the WGS-84 one lives in the geo
+// in the ATC azimuth convention of docs/design.md); the WGS-84 one lives in the geo
 // layer and implements the same interface, so the estimator's Jacobians come
 // from whichever transform is configured (chain rule in measurement_model.hpp).
 #pragma once

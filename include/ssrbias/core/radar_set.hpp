@@ -12,7 +12,7 @@
 
 namespace ssrbias {
 
-/// Most radars one service takes (issue 12: a national network of 100).
+/// Most radars one service takes (a national network of 100).
 inline constexpr int kMaxRadars = 128;
 
 class RadarSet {

@@ -1,7 +1,7 @@
 // The transponder stage (paper §7): each aircraft's range delay as the
 // correction path applies it. The per-aircraft EKF (TransponderFilter) is
 // fed by the block banks with measurement pairs; with delays as nuisance
-// parameters (DESIGN) it restarts at every block from the joint posterior.
+// parameters (docs/design.md) it restarts at every block from the joint posterior.
 #pragma once
 
 #include "ssrbias/core/options.hpp"

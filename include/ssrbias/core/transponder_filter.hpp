@@ -2,7 +2,7 @@
 // plots. Each measurement pair of the aircraft gives (eq. 44–45)
 //     Δr = z − h·(b̂ − b_lin) ≈ h·(b − b̂) + H δr + n,   h = u_j − u_i,
 // a scalar-state EKF (the form of eqs 37–39 with a 1-state filter).
-// The radar-bias errors δr it inherits are not white (DESIGN): they are
+// The radar-bias errors δr it inherits are not white (docs/design.md): they are
 // carried as "consider" parameters — the estimate's sensitivity g to the
 // pair's six radar biases is accumulated, and the reported variance is
 //     σ_b² = P + gᵀ P_pair g.

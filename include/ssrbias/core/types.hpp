@@ -2,7 +2,7 @@
 //
 // Reference ("the paper"): A. Soto Jaramillo, J. A. Besada Portas, J. R. Casar
 // Corredera, J. I. Portillo García, "On-line Bias Estimation of Secondary Radar
-// Networks for ATC". Conventions are those of shared/DESIGN.md:
+// Networks for ATC". Conventions are those of docs/design.md:
 //   R_m = (1 + K)·R + ΔR + b_aircraft + n_R,   θ_m = θ + Δθ + n_θ    (eqs 1–2)
 //   azimuth clockwise from north; system plane x east, y north;
 //   x = D·sin(az), y = D·cos(az).
@@ -46,7 +46,7 @@ using AircraftIndex = std::int32_t;
 constexpr AircraftIndex kNoAircraft = -1;
 
 /// Order of the three radar bias terms in every Vec3 / 3-block of a state.
-/// (DESIGN names them range_bias_m, range_gain, azimuth_bias_deg.)
+/// (docs/design.md names them range_bias_m, range_gain, azimuth_bias_deg.)
 enum BiasTerm : int { kRangeBias = 0, kRangeGain = 1, kAzimuthBias = 2 };
 
 /// The three systematic errors of one radar, internal units (m, –, rad).
@@ -76,7 +76,7 @@ struct RadarSite {
   double scan_period_s = 4.0;
 };
 
-/// Which of the plot's identity columns gave Plot::aircraft (DESIGN
+/// Which of the plot's identity columns gave Plot::aircraft (docs/design.md
 /// precedence track_id > mode_s > mode_3a): the identity check
 /// (identity_check.hpp) knows what a plot's identity claims.
 enum class IdentityKind : std::uint8_t { kNone = 0, kTrack, kModeS, kMode3A };
@@ -111,7 +111,7 @@ struct TrackState {
 };
 
 /// Where the height used to place a plot came from (wgs84: slant range needs
-/// it; flat ignores it). DESIGN "plots without Mode C: a documented fallback,
+/// it; flat ignores it). docs/design.md "plots without Mode C: a documented fallback,
 /// flagged in the corrected plot".
 enum class HeightSource : std::uint8_t {
   kModeC = 0,      ///< the plot's own Mode C
@@ -120,7 +120,7 @@ enum class HeightSource : std::uint8_t {
 };
 const char* ToString(HeightSource s);
 
-/// What happened to a plot on its way to the tracker (DESIGN "in-line
+/// What happened to a plot on its way to the tracker (docs/design.md "in-line
 /// guarantee": every parsed plot leaves exactly once, with this status).
 enum class PlotStatus : std::uint8_t {
   kCorrected = 0,     ///< corrected, and used for estimation when it has an identity
@@ -155,7 +155,7 @@ struct CorrectedPlot {
   double transponder_bias_m = 0.0;    ///< b applied (0 when unknown)
   double x_m = 0.0;                   ///< corrected position, system plane
   double y_m = 0.0;
-  /// The corrected detection time t = t_m − Δt (DESIGN "Time-stamp bias"),
+  /// The corrected detection time t = t_m − Δt (docs/design.md "Time-stamp bias"),
   /// Δt the radar's published time bias (estimation.time_bias); = plot.time_s
   /// when time_bias is off, the radar has no Δt yet, or the plot is
   /// forwarded as measured. NaN until set (the correction path always sets
@@ -197,7 +197,7 @@ struct RadarEstimate {
   EstimateStatus status = EstimateStatus::kNoEstimate;
   int pairs_in_block = 0;          ///< measurement pairs this radar had in the block
   int blocks_without_data = 0;
-  /// Time-stamp bias Δt (estimation.time_bias; DESIGN: t_m = t + Δt), s.
+  /// Time-stamp bias Δt (estimation.time_bias; docs/design.md: t_m = t + Δt), s.
   /// time_bias_var is its marginal variance; without an absolute time
   /// reference only Δt − (network mean) is observable: its variance is
   /// relative_time_bias_var, and the network mean's (the prior's) is

@@ -45,7 +45,7 @@ struct ParticipantOptions {
   /// EXCLUSIVE (ownership kinds must match for a reader to match a writer).
   int ownership_strength = 0;
   double liveliness_lease_s = 0.5;
-  /// dds.security, paths resolved (issue 16). enabled: the files are checked
+  /// dds.security, paths resolved. enabled: the files are checked
   /// (ops::CheckSecurityFiles) and the participant is created with the
   /// builtin PKI-DH, Access-Permissions and AES-GCM-GMAC plugins.
   io::DdsSecurityConfig security;

@@ -3,7 +3,7 @@
 //
 // The queue has lanes — ssrbiasd gives each radar's plot topic its own, and
 // one to tracks and control — each with its own capacity: a flood on one
-// radar fills and drops only its own lane, never another radar's (issue 9).
+// radar fills and drops only its own lane, never another radar's.
 // Push never blocks the DDS thread: when a lane holds `capacity` items the
 // item is dropped and counted against that lane. PopAll hands the consumer
 // every pending item of every lane merged back into arrival order (a

@@ -1,4 +1,4 @@
-// Rate limit of Fast DDS's own log messages (issue 14: one run logged 545,650
+// Rate limit of Fast DDS's own log messages (one run logged 545,650
 // "Permission denied" lines in 18 s). No Fast DDS header: plain strings, so
 // the rule is unit-tested without a participant.
 //

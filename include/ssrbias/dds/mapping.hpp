@@ -2,7 +2,7 @@
 // core types. Units: the wire carries degrees, the core radians; everything
 // else is the same number. Identities travel as text (track_id, mode_s,
 // mode_3a) and are interned on the processing thread, the one that owns the
-// AircraftRegistry (DESIGN: track_id, else mode_s, else mode_3a).
+// AircraftRegistry (docs/design.md: track_id, else mode_s, else mode_3a).
 //
 // Azimuths: deg → rad is `deg * kDegToRad`, the same expression as the CSV
 // reader, so a plot replayed over DDS reaches the core with the same bits as

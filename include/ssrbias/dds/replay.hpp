@@ -22,7 +22,7 @@
 // from the previous stream's: each replay of a file equals the offline run
 // when the daemon resumed nothing.
 //
-// Batches (issue 12): with batch > 0 (the default) the plots go out as
+// Batches: with batch > 0 (the default) the plots go out as
 // PlotBatch samples on ssr/plot_batches/<radar> — one batch per radar, each
 // plot still numbered in the one merged sequence — and the corrected plots
 // are recorded from tracker/corrected_plot_batches. A radar's batch is

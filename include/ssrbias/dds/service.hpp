@@ -1,4 +1,4 @@
-// ssrbiasd, the deployed service (DESIGN "Data flow", "DDS"): Fast DDS in,
+// ssrbiasd, the deployed service (docs/design.md "Data flow", "DDS"): Fast DDS in,
 // the core Pipeline in the middle, Fast DDS out.
 //
 //   ssr/plots/<radar> ──┐  listeners only enqueue     one processing thread

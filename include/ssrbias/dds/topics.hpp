@@ -1,8 +1,8 @@
-// Topic and QoS-profile names of the DDS interface (DESIGN "DDS"). No Fast DDS
+// Topic and QoS-profile names of the DDS interface (docs/design.md "DDS"). No Fast DDS
 // header here: the names are plain strings.
 //
 // Topic names come from the config (io::DdsConfig), the two service topics
-// that are not in DESIGN's table included:
+// that are not in docs/design.md's table included:
 //   dds.control_topic (ssrbias/control)  StreamControl  replay -> daemon (end of a replayed stream)
 //   dds.status_topic  (ssrbias/status)   ServiceStatus  daemon -> anyone (counters; end-of-stream summary)
 //

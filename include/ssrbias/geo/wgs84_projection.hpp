@@ -1,4 +1,4 @@
-// WGS-84 plot geometry (`system.projection: wgs84`, DESIGN): slant range,
+// WGS-84 plot geometry (`system.projection: wgs84`, docs/design.md): slant range,
 // azimuth and aircraft height → system plane, and back.
 //
 // The paper works on a flat earth "for simplification" (§2). Here the radars
@@ -147,7 +147,7 @@ class Wgs84Projection final : public PlaneProjection {
                                                double h) const;
 };
 
-/// The factory of DESIGN: the system plane at (origin_lat, origin_lon), Mode C
+/// The factory of docs/design.md: the system plane at (origin_lat, origin_lon), Mode C
 /// heights as the core passes them (HeightInput::kPressureAltitude), no geoid
 /// offset, default height 6000 m. Throws std::invalid_argument.
 std::shared_ptr<const PlaneProjection> MakeWgs84Projection(const std::vector<RadarSite>& radars,

@@ -1,7 +1,7 @@
-// Reader of the ADS-B CSV (DESIGN "Files", `--adsb`): `time_s,mode_s` and the
+// Reader of the ADS-B CSV (docs/design.md "Files", `--adsb`): `time_s,mode_s` and the
 // position — `x_m,y_m` (system plane) or `lat_deg,lon_deg` (wgs84 mode,
 // converted by the caller's geodetic→plane function) — required; `nacp`,
-// `nic` optional (other optional columns of DESIGN are accepted and not used
+// `nic` optional (other optional columns of docs/design.md are accepted and not used
 // yet). A bad line is skipped, counted by reason (ReadStats, as the plot
 // reader) and reported "file:line: what"; only an unusable file is fatal.
 #pragma once

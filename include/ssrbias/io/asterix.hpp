@@ -225,7 +225,7 @@ struct Cat063Config {
 
 /// Sensor status of one radar as an SDPS (here: ssrbias) reports it.
 ///
-/// CAT063's conventions are DESIGN's measurement model:
+/// CAT063's conventions are docs/design.md's measurement model:
 ///   I063/080 SRG = K   and SRB = ΔR:  ρ_corrected = (ρ_measured − SRB)/(1 + SRG),
 ///     i.e. R_m = (1 + K)·R + ΔR;
 ///   I063/081     = Δθ:                 θ_corrected = θ_measured − bias, i.e. θ_m = θ + Δθ;

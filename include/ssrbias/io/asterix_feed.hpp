@@ -5,7 +5,7 @@
 //  - CAT048 target reports → plots. The radar is the configured radar whose
 //    `sac`/`sic` match I048/010; an unconfigured SAC/SIC is counted per source
 //    and reported once. Time = I048/140 unwrapped (Reader), range/azimuth =
-//    I048/040. Identity (DESIGN precedence; CAT048 carries no system track):
+//    I048/040. Identity (docs/design.md precedence; CAT048 carries no system track):
 //    the Mode S address I048/220, else a validated, ungarbled Mode 3/A
 //    (I048/070 V = G = 0), else none. Flight level I048/090 only when
 //    validated and ungarbled. Records without position (no I048/040), without
@@ -18,7 +18,7 @@
 //    else a valid I062/060 Mode 3/A), as every path interns a track, with the
 //    address and code in the TrackState: a track serves the radar plots of
 //    its aircraft through the address they share (core/track_links.hpp).
-//  - CAT021 ADS-B reports → AdsbRecord (DESIGN `--adsb`; Cat021ToAdsb below):
+//  - CAT021 ADS-B reports → AdsbRecord (docs/design.md `--adsb`; Cat021ToAdsb below):
 //    the target address I021/080 (I021/040 ATP must be 0, a 24-bit ICAO
 //    address), the position I021/131 else /130 (WGS-84, placed on the system
 //    plane by the caller's geodetic→plane function), the time of
@@ -121,7 +121,7 @@ class AsterixFeed {
  public:
   /// kForward: a CAT048 record that is no plot (an AsterixSkip reason), handed
   /// over only with SetForwardUnusable(true) so that the in-line output can
-  /// still carry it as measured (DESIGN "in-line guarantee").
+  /// still carry it as measured (docs/design.md "in-line guarantee").
   enum class Kind { kPlot, kTrack, kAdsb, kForward, kEnd };
 
   /// `reader` and `aircraft` must outlive the feed.

@@ -1,4 +1,4 @@
-// ASTERIX output stream (DESIGN `--asterix-out`, ssrbias-asterix-bridge):
+// ASTERIX output stream (docs/design.md `--asterix-out`, ssrbias-asterix-bridge):
 // the corrected plots as CAT048 and, after every block, one CAT063 sensor
 // status per radar, packed into data blocks.
 //
@@ -13,7 +13,7 @@
 //    corrected time t = t_m − Δt (CorrectedPlot::time_corrected_s, to the
 //    item's 1/128 s); without it (Δt = 0) the measured time, byte-identical;
 //  - a plot that cannot be corrected (forwarded as measured, PlotStatus) keeps
-//    its measured I048/040 and /140: DESIGN's in-line guarantee holds on this output too.
+//    its measured I048/040 and /140: docs/design.md's in-line guarantee holds on this output too.
 // CAT063: asterix_output.hpp (SensorStatusOf); I063/070 when the service
 // estimates the time-stamping bias (estimation.time_bias).
 //

@@ -1,4 +1,4 @@
-// What ssrbias sends as ASTERIX (DESIGN `--asterix-out`): CAT063 sensor
+// What ssrbias sends as ASTERIX (docs/design.md `--asterix-out`): CAT063 sensor
 // status per radar per block carrying the estimated biases, and the corrected
 // plots as CAT048. Values here; bytes by asterix_encode.hpp.
 #pragma once

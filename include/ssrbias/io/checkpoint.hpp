@@ -1,4 +1,4 @@
-// Checkpoint file (DESIGN `state.checkpoint`): what a restart must not lose,
+// Checkpoint file (docs/design.md `state.checkpoint`): what a restart must not lose,
 // the pipeline's whole state at the last block boundary (PipelineCheckpoint,
 // pipeline.hpp). Written after every block with a temporary name of its own
 // (path.tmp.<pid>.<n>), fsync of the file, rename, fsync of the directory:
@@ -22,11 +22,11 @@
 // kinematics, the open plot groups / last plots, the clocks. Numbers are
 // printed with 17 significant digits (nan, inf spelled so): a round trip is
 // exact. A file whose counts or checksum do not match is refused.
-// Version 4 widened the radar sets in the state lines (issue 12: a kept
+// Version 4 widened the radar sets in the state lines (a kept
 // plot's pair marks, a delay slot's radars, state_stream.hpp) to two 32-bit
 // halves per 64 radars of the network — a network of at most 64 has one
 // word, exactly as version 3 wrote it — and gave a radar line an optional
-// time_bias field (estimation.time_bias, issue 13). A version 3 file is read
+// time_bias field (estimation.time_bias). A version 3 file is read
 // as it is. Versions 1 (no end line) and 2 (end <radars> <transponders>
 // <sum>) are still read: they have no state lines, and Pipeline::Resume resumes them
 // conservatively (σ never smaller than the uninterrupted run's).

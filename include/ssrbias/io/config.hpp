@@ -1,4 +1,4 @@
-// Service configuration (DESIGN "Configuration"): YAML → plain structs.
+// Service configuration (docs/design.md "Configuration"): YAML → plain structs.
 // LoadConfig throws ConfigError whose what() is one line naming the key, the
 // value and the rule it breaks; main() turns it into a message and exit 2.
 #pragma once
@@ -31,11 +31,11 @@ struct SystemConfig {
   double default_height_m = 6000.0;
 };
 
-/// What a daemon serves (DESIGN "Replay isolation"): live traffic for the
+/// What a daemon serves (docs/design.md "Replay isolation"): live traffic for the
 /// tracker, or replayed streams (ssrbias-replay --dds) for a test or a study.
 enum class DaemonMode { kLive, kReplay };
 
-/// dds.security (DESIGN "Configuration", issue 16): DDS Security 1.1 with
+/// dds.security (docs/design.md "Configuration"): DDS Security 1.1 with
 /// Fast DDS's builtin PKI-DH, Access-Permissions and AES-GCM-GMAC plugins for
 /// every participant the program creates. Absent (`enabled` false): no
 /// security, as on a closed LAN. Present: all six files are required; paths
@@ -89,7 +89,7 @@ struct StateConfig {
   std::string checkpoint;  ///< empty = no checkpoint
 };
 
-/// Operations (issue 14): the metrics / health endpoint.
+/// Operations: the metrics / health endpoint.
 struct OpsConfig {
   std::string metrics_listen = "127.0.0.1:9464";  ///< host:port of /metrics and /health; "" = off
   double health_input_timeout_s = 30.0;  ///< /health: inputs live while a plot came within this

@@ -1,4 +1,4 @@
-// Streaming readers of the plot and track CSV files (DESIGN "Files").
+// Streaming readers of the plot and track CSV files (docs/design.md "Files").
 //
 // A header row names the columns (order free, unknown columns ignored); '#'
 // comment lines and blank lines are skipped. A bad data line never stops the

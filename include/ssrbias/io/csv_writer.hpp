@@ -1,4 +1,4 @@
-// Writers of the estimates CSV and the corrected-plots CSV (DESIGN "Files").
+// Writers of the estimates CSV and the corrected-plots CSV (docs/design.md "Files").
 // Doubles are written in their shortest round-trip form (std::to_chars), so a
 // reader gets back exactly the values the pipeline produced. Interface units:
 // metres, degrees; covariances in the same units as their two terms.
@@ -62,7 +62,7 @@ inline constexpr const char* kEstimatesHeader =
     "cov_range_bias_gain,cov_range_bias_azimuth,cov_gain_azimuth";
 /// Appended to the corrected plots with estimation.time_bias.
 inline constexpr const char* kCorrectedTimeColumn = ",time_corrected_s";
-/// Appended with estimation.time_bias (DESIGN "Time-stamp bias").
+/// Appended with estimation.time_bias (docs/design.md "Time-stamp bias").
 inline constexpr const char* kEstimatesTimeBiasColumns = ",time_bias_s,sigma_time_bias_s,sigma_relative_time_bias_s";
 
 /// One row per radar per block.

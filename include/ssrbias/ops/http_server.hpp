@@ -1,4 +1,4 @@
-// The metrics endpoint of ssrbiasd (DESIGN ops.metrics_listen): an HTTP server
+// The metrics endpoint of ssrbiasd (docs/design.md ops.metrics_listen): an HTTP server
 // on its own thread answering
 //   GET /metrics  Prometheus text exposition format 0.0.4 (Metrics::RenderPrometheus)
 //   GET /health   200 {"status": "ok", ...} or 503 {"status": "unhealthy", ...}

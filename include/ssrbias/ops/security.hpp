@@ -1,4 +1,4 @@
-// Start-up check of the dds.security files (issue 16), with OpenSSL's C API:
+// Start-up check of the dds.security files, with OpenSSL's C API:
 // Fast DDS would otherwise only say "cannot create participant", or worse,
 // start and reject every peer. One line naming the key, the file and the
 // reason, e.g.

@@ -1,4 +1,4 @@
-// systemd integration of ssrbiasd (issue 14): readiness, status and watchdog
+// systemd integration of ssrbiasd: readiness, status and watchdog
 // notifications (sd_notify, Type=notify units) and journald priorities.
 // Outside systemd (no NOTIFY_SOCKET, no JOURNAL_STREAM) every call is a no-op
 // and the log is plain text: the daemon runs the same from a terminal.

@@ -1,4 +1,4 @@
-// Simulated ADS-B reports of a simulated run (issue 13): each equipped
+// Simulated ADS-B reports of a simulated run: each equipped
 // aircraft broadcasts its true position every period_s with white noise of
 // its NACp's σ (core/adsb.hpp NacpSigmaM), optionally with a constant offset
 // (bad avionics: a wrong position source or a spoofer). Pure, deterministic

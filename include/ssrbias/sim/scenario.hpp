@@ -3,7 +3,7 @@
 //
 // Reference ("the paper"): A. Soto Jaramillo et al., "On-line Bias Estimation
 // of Secondary Radar Networks for ATC", §2 (measurement model, eqs 1–2) and §8
-// (the simulated scenario). Conventions of shared/DESIGN.md: system plane x
+// (the simulated scenario). Conventions of docs/design.md: system plane x
 // east, y north; azimuth and heading clockwise from north. Units here are the
 // core's internal ones (metres, seconds, radians); the YAML reader converts.
 //
@@ -48,7 +48,7 @@ struct SimRadar {
   /// Drift of the true biases per second: at scenario time t the radar's
   /// biases are bias + bias_rate·t (bias-ramp tests; default: constant).
   RadarBias bias_rate{0.0, 0.0, 0.0};
-  /// True time-stamp bias Δt (s; DESIGN "Time-stamp bias"): a plot detected
+  /// True time-stamp bias Δt (s; docs/design.md "Time-stamp bias"): a plot detected
   /// at t is stamped t + Δt (scenario key radars[].time_bias_s).
   double time_bias_s = 0.0;
   /// Steps of the true biases (maintenance, a changed range offset): from
@@ -86,7 +86,7 @@ struct Leg {
   double climb_rate_mps = 0.0;  ///< vertical speed (m/s, > 0 climbs)
 };
 
-/// One aircraft. Its identity columns are the plot CSV's (DESIGN "Files");
+/// One aircraft. Its identity columns are the plot CSV's (docs/design.md "Files");
 /// an empty string means the column is absent for this aircraft.
 struct AircraftSpec {
   std::string track_id;  ///< tracker track number
@@ -137,7 +137,7 @@ struct RandomAircraft {
 
 /// Terminal-area traffic around one runway (added after the random
 /// aircraft; scenario_yaml.hpp `terminal_area`): what straight lines hide
-/// from the service's own kinematics (issue 15).
+/// from the service's own kinematics.
 ///  - departures: from the runway threshold at 80 m/s, accelerating
 ///    (acceleration drawn in [accel_min, accel_max]) and climbing, then a
 ///    standard-rate turn (accelerating on) to a random departure heading,

@@ -55,7 +55,7 @@
 //     state: {...}, logging: {...}, dds: {...}   # optional, passed through
 //
 // `service` is read by the service's own config loader (io::ParseConfig), so
-// it takes exactly the keys of DESIGN "Configuration" and config.yaml always
+// it takes exactly the keys of docs/design.md "Configuration" and config.yaml always
 // loads; estimation.track_velocity_sigma_mps defaults to the feed's
 // track_velocity_sigma_mps. `system` and `radars` of config.yaml come from the
 // scenario (flat projection; the radars' sites and σ, never their biases).

@@ -1,7 +1,7 @@
 // Scenario → plots, tracks and truth, in memory (for the Monte Carlo tests
 // and for ssrbias-sim). Pure: Eigen + std, no files.
 //
-// Measurement model (paper eqs 1–2, DESIGN "Conventions"), flat projection
+// Measurement model (paper eqs 1–2, docs/design.md "Conventions"), flat projection
 // (paper eqs 9–11, the paper's 2-D model):
 //   R = |p − site|, θ = atan2(dx, dy) mod 2π        (true ground range, azimuth)
 //   R_m = (1 + K)·R + ΔR + b_aircraft + n_R,  n_R ~ N(0, σ_R²)

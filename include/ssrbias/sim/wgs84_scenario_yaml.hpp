@@ -63,7 +63,7 @@ void WriteWgs84PlotsCsv(const Wgs84SimOutput& out, const std::string& path,
                         std::size_t max_plots = std::numeric_limits<std::size_t>::max());
 
 /// `ssrbias-sim --scenario S --out DIR [--seed N]` for a wgs84 scenario:
-/// DIR/config.yaml, plots.csv, tracks.csv, truth.json (DESIGN "Command
+/// DIR/config.yaml, plots.csv, tracks.csv, truth.json (docs/design.md "Command
 /// lines"). Returns the exit code (0; 2 bad scenario; 1 write failure);
 /// messages on `err`, the one-line summary on `log`.
 int RunWgs84Simulator(const std::string& scenario_path, const std::string& out_dir,

@@ -1,4 +1,4 @@
-// Files of a simulated run (DESIGN "Files"): config.yaml, plots.csv,
+// Files of a simulated run (docs/design.md "Files"): config.yaml, plots.csv,
 // tracks.csv, truth.json. Buffered, std::to_chars (shortest round-trip
 // doubles), so a million plots take well under a second.
 #pragma once
@@ -16,7 +16,7 @@
 
 namespace ssrbias::sim {
 
-/// Service config for the scenario (DESIGN "Configuration"), written by the
+/// Service config for the scenario (docs/design.md "Configuration"), written by the
 /// service's own io::ConfigToYaml so that it loads with io::LoadConfig: flat
 /// projection, the radars as the service must be configured (never their
 /// true biases), the scenario's estimation/transponder options, and the other
@@ -30,7 +30,7 @@ void WritePlotsCsv(const SimOutput& out, const std::string& path,
                    std::size_t max_plots = std::numeric_limits<std::size_t>::max());
 /// tracks.csv: time_s,track_id,mode_s,mode_3a,vx_mps,vy_mps,x_m,y_m.
 void WriteTracksCsv(const SimOutput& out, const std::string& path);
-/// The run as an ASTERIX recording (DESIGN `ssrbias-sim --asterix`): CAT048
+/// The run as an ASTERIX recording (docs/design.md `ssrbias-sim --asterix`): CAT048
 /// target reports (I048/010 the radar's sac/sic, /140 time of day, /020 TYP 5
 /// Mode S roll-call or 2 SSR, /040, /070, /090, /220) and, when the run has a
 /// track feed, CAT062 system tracks (I062/010 `sdps`, /070, /100, /185,

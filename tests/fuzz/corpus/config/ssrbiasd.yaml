@@ -1,4 +1,4 @@
-# ssrbiasd example configuration (DESIGN "Configuration"): the paper's
+# ssrbiasd example configuration (docs/design.md "Configuration"): the paper's
 # network, two SSRs 200 km apart on a flat system plane, 4 s scans.
 #
 #   ssrbiasd --config config/ssrbiasd.yaml
