@@ -349,15 +349,7 @@ class Bridge {
 
   void PublishTrack() {
     const TrackState& t = feed_.track().record.track;
-    const std::string name = aircraft_.Name(t.aircraft);
-    Identity id;
-    if (name.rfind("mode_s:", 0) == 0) {
-      id.mode_s = name.substr(7);
-    } else if (name.rfind("mode_3a:", 0) == 0) {
-      id.mode_3a = name.substr(8);
-    } else {
-      id.track_id = name.rfind("track:", 0) == 0 ? name.substr(6) : name;
-    }
+    const Identity id = TrackIdentity(aircraft_, t);  // with the address: the daemon links address-only plots
     const auto& c = record_.cat062;
     if (ToMsg(t, id, &tm_, c.x_m.value_or(kNaN), c.y_m.value_or(kNaN)) != EdgeError::kNone) {
       ++in_.publish_failures;

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace ssrbias::dds {
 namespace {
@@ -44,6 +45,28 @@ Identity IdentityOf(const msg::Plot& in) {
 
 Identity IdentityOf(const msg::TrackState& in) {
   return {in.track_id().to_string(), in.mode_s().to_string(), in.mode_3a().to_string()};
+}
+
+Identity TrackIdentity(const AircraftRegistry& aircraft, const TrackState& track) {
+  Identity id;
+  const std::string& name = aircraft.Name(track.aircraft);
+  if (name.rfind("mode_s:", 0) == 0) {
+    id.mode_s = name.substr(7);
+  } else if (name.rfind("mode_3a:", 0) == 0) {
+    id.mode_3a = name.substr(8);
+  } else {
+    id.track_id = name.rfind("track:", 0) == 0 ? name.substr(6) : name;
+  }
+  char text[8];
+  if (id.mode_s.empty() && track.mode_s != 0) {
+    std::snprintf(text, sizeof text, "%06X", static_cast<unsigned>(track.mode_s & 0xFFFFFFu));
+    id.mode_s = text;
+  }
+  if (id.mode_3a.empty() && track.mode_3a != kNoMode3A) {
+    std::snprintf(text, sizeof text, "%04o", static_cast<unsigned>(track.mode_3a & 07777u));
+    id.mode_3a = text;
+  }
+  return id;
 }
 
 namespace {

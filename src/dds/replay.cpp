@@ -365,29 +365,7 @@ class ReplaySession {
   }
 
   void PublishTrack(const io::TrackRecord& track) {
-    // The reader interned "track:<id>" (CSV, CAT062 with I062/040) or
-    // "mode_s:<hex>" / "mode_3a:<oct>" (a track without a number); the wire
-    // carries the bare value.
-    Identity id;
-    const std::string name = aircraft_.Name(track.track.aircraft);
-    if (name.rfind("mode_s:", 0) == 0) {
-      id.mode_s = name.substr(7);
-    } else if (name.rfind("mode_3a:", 0) == 0) {
-      id.mode_3a = name.substr(8);
-    } else {
-      id.track_id = name.rfind("track:", 0) == 0 ? name.substr(6) : name;
-    }
-    // With the address and code the tracker gives the track: its link to the
-    // plots that carry only those (core/track_links.hpp).
-    char text[8];
-    if (id.mode_s.empty() && track.track.mode_s != 0) {
-      std::snprintf(text, sizeof text, "%06X", static_cast<unsigned>(track.track.mode_s & 0xFFFFFFu));
-      id.mode_s = text;
-    }
-    if (id.mode_3a.empty() && track.track.mode_3a != kNoMode3A) {
-      std::snprintf(text, sizeof text, "%04o", static_cast<unsigned>(track.track.mode_3a & 07777u));
-      id.mode_3a = text;
-    }
+    const Identity id = TrackIdentity(aircraft_, track.track);
     if (batching()) FlushBatchesBefore(track.track.time_s);
     Pace(track.track.time_s);
     Announce();

@@ -60,6 +60,13 @@ Identity IdentityOf(const msg::Plot& in);
 Identity IdentityOf(const msg::TrackState& in);
 /// Interned identity string ("track:1234", ...), empty when none.
 std::string IdentityString(const Identity& id);
+/// The wire identity of a track a reader interned in `aircraft`: its interned
+/// name as the bare value ("track:<id>" from a CSV or a CAT062 with I062/040;
+/// "mode_s:<hex>" / "mode_3a:<oct>" for a track without a number), with the
+/// address and code the tracker gives it besides, so that the daemon links it
+/// to plots that carry only those (core/track_links.hpp). The replay and the
+/// ASTERIX bridge publish their tracks with it.
+Identity TrackIdentity(const AircraftRegistry& aircraft, const TrackState& track);
 
 // ---- TrackState ------------------------------------------------------------
 
