@@ -73,7 +73,6 @@ bool CorrectedOutput::Forward(const CorrectedPlot& corrected, const msg::Plot& i
     if (!to_single) out = true;  // counted when the batch is written
     if (pending_.plots().size() >= kBatchPlots) Flush();
   }
-  if (out) plots_out_.fetch_add(1, std::memory_order_relaxed);
   return out;
 }
 

@@ -1,6 +1,7 @@
 // ssrbiasd: what each sample does on the processing thread (service_impl.hpp).
 #include "service_impl.hpp"
 
+#include "ssrbias/core/adsb_stage.hpp"
 #include "ssrbias/dds/topics.hpp"
 
 #include <algorithm>
@@ -90,7 +91,8 @@ void Service::Impl::OnStreamFinish(std::uint32_t stream) {
   // their ADS-B bracket drained, the judge and the reference solved once more,
   // so the final status's ADS-B section is the offline summary's. Only when
   // the stream brought ADS-B: without it nothing changes.
-  if (edge.Get(SC::adsb_accepted) > 0) pipeline.JudgeAdsb();
+  const AdsbCounters& adsb = pipeline.adsb().counters();  // this stream's: the pipeline starts fresh with it
+  if (adsb.reports + adsb.reports_refused > 0) pipeline.JudgeAdsb();
   PublishStatus(true);
   const Counters& n = pipeline.counters();
   spdlog::info("replayed stream {:08x} finished: {} plots out, {} gaps; totals: plots {} rejected {} pairs {} blocks {}",

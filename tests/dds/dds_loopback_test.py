@@ -47,6 +47,15 @@ def log(msg):
     print(msg, flush=True)
 
 
+def stop_all(domain):
+    """Kills every process a test started (PROCS) and cleans its domain's shared memory."""
+    for proc in PROCS:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    shm_clean(domain)
+
+
 def fail(msg):
     raise AssertionError(msg)
 
@@ -554,11 +563,7 @@ def main():
         log("PASS")
         return 0
     finally:
-        for proc in PROCS:
-            if proc.poll() is None:
-                proc.kill()
-                proc.wait()
-        shm_clean(args.domain)
+        stop_all(args.domain)
 
 
 if __name__ == "__main__":

@@ -178,11 +178,7 @@ def main():
         lt.log("PASS")
         return 0
     finally:
-        for proc in lt.PROCS:
-            if proc.poll() is None:
-                proc.kill()
-                proc.wait()
-        lt.shm_clean(domain)
+        lt.stop_all(domain)
 
 
 if __name__ == "__main__":

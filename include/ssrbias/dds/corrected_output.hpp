@@ -62,12 +62,11 @@ class CorrectedOutput {
   void Open(Participant& p);
 
   /// `corrected` of the plot `input` that came on the topic of `radar`
-  /// (-1: unknown). true: the plot went out (counted in plots_out()).
+  /// (-1: unknown). true: the plot went out (the caller counts it: Metrics::PlotOut).
   bool Forward(const CorrectedPlot& corrected, const msg::Plot& input, RadarIndex radar);
   /// Writes the pending batch, if any.
   void Flush();
 
-  [[nodiscard]] std::int64_t plots_out() const { return plots_out_.load(std::memory_order_relaxed); }
   [[nodiscard]] std::int64_t batches_out() const { return batches_out_.load(std::memory_order_relaxed); }
 
  private:
@@ -78,7 +77,7 @@ class CorrectedOutput {
   fdds::DataWriter* batch_ = nullptr;
   msg::CorrectedPlot sample_;       // scratch (processing thread)
   msg::CorrectedPlotBatch pending_;  // corrected plots of this loop pass
-  std::atomic<std::int64_t> plots_out_{0}, batches_out_{0};
+  std::atomic<std::int64_t> batches_out_{0};
 };
 
 }  // namespace ssrbias::dds
