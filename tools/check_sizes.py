@@ -23,9 +23,16 @@ TABLES = ('src/io/asterix_uap_tables.inc',)
 
 
 def sources(root):
-    out = subprocess.run(['git', '-C', root, 'ls-files', 'src', 'apps', 'include'],
-                         check=True, capture_output=True, text=True).stdout.split()
-    return [p for p in out if p.endswith(('.cpp', '.hpp', '.inc')) and p not in TABLES]
+    """The tracked sources (every file under the folders, outside a git checkout)."""
+    git = subprocess.run(['git', '-C', root, 'ls-files', 'src', 'apps', 'include'],
+                         capture_output=True, text=True)
+    if git.returncode == 0:
+        paths = git.stdout.split()
+    else:
+        paths = [os.path.relpath(os.path.join(base, n), root)
+                 for top in ('src', 'apps', 'include')
+                 for base, _, names in os.walk(os.path.join(root, top)) for n in names]
+    return sorted(p for p in paths if p.endswith(('.cpp', '.hpp', '.inc')) and p not in TABLES)
 
 
 def ctags_program():

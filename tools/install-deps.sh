@@ -14,6 +14,6 @@ $SUDO apt-get install -y -q --no-install-recommends \
   libcpp-httplib-dev libsystemd-dev libcli11-dev nlohmann-json3-dev \
   libssl-dev openssl \
   python3 python3-matplotlib python3-numpy \
-  tshark \
+  tshark universal-ctags \
   valgrind \
   clang libclang-rt-14-dev
