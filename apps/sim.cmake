@@ -10,3 +10,12 @@ if(TARGET ssrbias_sim_yaml)
   endif()
   install(TARGETS ssrbias-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
+
+# ssrbias-trajectories: a recording's CAT062 tracks → a scenario's aircraft
+# (needs the geo layer for the system plane).
+if(TARGET ssrbias_sim_yaml AND TARGET ssrbias_geo)
+  add_executable(ssrbias-trajectories ${CMAKE_CURRENT_LIST_DIR}/trajectories.cpp)
+  target_link_libraries(ssrbias-trajectories PRIVATE ssrbias_apps_common ssrbias_sim_yaml ssrbias_geo)
+  target_compile_options(ssrbias-trajectories PRIVATE ${SSRBIAS_WARNINGS})
+  install(TARGETS ssrbias-trajectories RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()

@@ -3,6 +3,7 @@
 add_library(ssrbias_sim
   scenario.cpp
   trajectory.cpp
+  recorded_track.cpp
   simulate.cpp
   adsb_sim.cpp
 )
@@ -17,6 +18,7 @@ set_target_properties(ssrbias_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)
 add_library(ssrbias_sim_yaml
   scenario_yaml.cpp
   writers.cpp
+  recorded_track_io.cpp
 )
 target_link_libraries(ssrbias_sim_yaml PUBLIC ssrbias_sim ssrbias_io PRIVATE yaml-cpp)
 target_compile_options(ssrbias_sim_yaml PRIVATE ${SSRBIAS_WARNINGS})

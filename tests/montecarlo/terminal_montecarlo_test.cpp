@@ -106,8 +106,14 @@ void ExpectUnbiased(const TermStats& st) {
   }
 }
 
+// SSRBIAS_TERMINAL_SCENARIO names another 3-radar scenario to run the same
+// tests on: tools/recorded_montecarlo.sh gives one flying recorded
+// trajectories (ssrbias-trajectories), which the repository does not hold.
 sim::Scenario Terminal() {
-  return sim::LoadScenario(SSRBIAS_SOURCE_DIR "/config/scenarios/terminal_3radar.yaml");
+  const char* other = std::getenv("SSRBIAS_TERMINAL_SCENARIO");
+  return sim::LoadScenario(other != nullptr && *other != '\0'
+                               ? std::string(other)
+                               : std::string(SSRBIAS_SOURCE_DIR "/config/scenarios/terminal_3radar.yaml"));
 }
 
 constexpr int kRuns = 40;  // ctest; tools/terminal_montecarlo.sh runs 100 (the README's figures)

@@ -1,0 +1,39 @@
+// Recorded trajectories from files, and the fitted aircraft to a scenario
+// file's `aircraft:` list (include/ssrbias/sim/scenario_yaml.hpp reads it).
+#pragma once
+
+#include "ssrbias/sim/recorded_track.hpp"
+
+#include <cstdint>
+#include <functional>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+namespace ssrbias::sim {
+
+/// What reading a recording found.
+struct RecordingTracks {
+  std::vector<RecordedTrack> tracks;  ///< one per (SDPS, track number), samples in file order
+  double first_time_s = 0.0;          ///< data time of the first sample: scenario time 0
+  std::uint64_t records = 0;          ///< CAT062 records read
+  std::uint64_t records_without_position = 0;  ///< no I062/105, no I062/040 or no time
+  double mean_lat_deg = 0.0;          ///< of every position read
+  double mean_lon_deg = 0.0;
+};
+
+/// Geodetic → system plane (metres); returns false for a point it refuses.
+using GeodeticProjection = std::function<bool(double lat_deg, double lon_deg, Vec2* plane_m)>;
+
+/// The CAT062 system tracks of an ASTERIX recording (raw blocks, final
+/// format, pcap or pcapng): I062/105 positions, I062/136 flight levels,
+/// I062/380 addresses and I062/060 codes, grouped by I062/010 and I062/040.
+/// `project` maps the positions; when it is empty, only the mean position is
+/// gathered (a first pass that picks the origin). Throws io::IoError.
+[[nodiscard]] RecordingTracks ReadCat062Tracks(const std::string& path, const GeodeticProjection& project);
+
+/// Writes the aircraft as a scenario file's `aircraft:` list, one flow-style
+/// entry each, every number in its shortest round-trip form.
+void WriteAircraftYaml(std::ostream& out, const std::vector<AircraftSpec>& aircraft);
+
+}  // namespace ssrbias::sim
