@@ -59,79 +59,97 @@ void SetUpLogging(const std::string& level) {
   ssrbias::dds::RouteFastDdsLogToSpdlog();
 }
 
-int Run(const DaemonArgs& args) {
-  ssrbias::io::ServiceConfig config;
+// ---- option checks: the config, its plane projection, --mode
+
+// false (one line printed) when the config or its projection is refused.
+bool PrepareConfig(const DaemonArgs& args, ssrbias::io::ServiceConfig* config,
+                   std::shared_ptr<const ssrbias::PlaneProjection>* projection) {
   try {
-    config = ssrbias::io::LoadConfig(args.config);
+    *config = ssrbias::io::LoadConfig(args.config);
   } catch (const ssrbias::io::ConfigError& e) {
     PrintError(e.what());
-    return kExitBadInput;
+    return false;
   }
   // system.projection wgs84: the plane projection comes from the geo layer,
   // prepared exactly as ssrbias-replay prepares it (same estimates).
-  std::shared_ptr<const ssrbias::PlaneProjection> projection;  // null: the core's flat one
   try {
-    projection = ssrbias::apps::MakePlaneProjection(&config);
+    *projection = ssrbias::apps::MakePlaneProjection(config);  // null: the core's flat one
   } catch (const ssrbias::io::ConfigError& e) {
     PrintError(e.what());
-    return kExitBadInput;
+    return false;
   }
   if (!args.mode.empty()) {
-    config.dds.mode = args.mode == "replay" ? ssrbias::io::DaemonMode::kReplay : ssrbias::io::DaemonMode::kLive;
+    config->dds.mode = args.mode == "replay" ? ssrbias::io::DaemonMode::kReplay : ssrbias::io::DaemonMode::kLive;
   }
-  SetUpLogging(args.log_level.empty() ? config.logging.level : args.log_level);
+  return true;
+}
 
-  // SIGINT/SIGTERM are taken by sigtimedwait on one thread: block them here,
-  // before any thread exists, so every DDS and worker thread inherits the mask.
+// SIGINT/SIGTERM are taken by sigtimedwait on one thread: block them here,
+// before any thread exists, so every DDS and worker thread inherits the mask.
+sigset_t BlockStopSignals() {
   sigset_t signals;
   sigemptyset(&signals);
   sigaddset(&signals, SIGINT);
   sigaddset(&signals, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  return signals;
+}
 
+// ---- the service and its operations side
+
+/// What runs beside the service: the systemd notifier (READY, watchdog,
+/// STOPPING) and the metrics endpoint.
+struct Operations {
+  std::unique_ptr<ssrbias::ops::SystemdNotifier> notifier;
+  std::unique_ptr<ssrbias::ops::MetricsServer> metrics_server;
+};
+
+// null (one line printed) when the service cannot be set up.
+std::unique_ptr<ssrbias::dds::Service> MakeService(const ssrbias::io::ServiceConfig& config,
+                                                   std::shared_ptr<const ssrbias::PlaneProjection> projection,
+                                                   Operations* ops) {
   ssrbias::dds::ServiceOptions options;
   options.config = config;
-  options.projection = projection;
+  options.projection = std::move(projection);
   options.geodetic_to_plane = ssrbias::apps::MakeGeodeticToPlane(config);
   options.status_period_s = config.logging.status_period_s;
   // Operations: the watchdog is pinged from the processing loop;
   // the notifier exists before run() starts that loop.
-  std::unique_ptr<ssrbias::ops::SystemdNotifier> notifier;
-  std::unique_ptr<ssrbias::ops::MetricsServer> metrics_server;
-  options.loop_hook = [&notifier](auto now, auto backlog) { notifier->Tick(now, backlog); };
-  std::unique_ptr<ssrbias::dds::Service> service;
+  options.loop_hook = [ops](auto now, auto backlog) { ops->notifier->Tick(now, backlog); };
   try {
-    service = std::make_unique<ssrbias::dds::Service>(std::move(options));
+    return std::make_unique<ssrbias::dds::Service>(std::move(options));
   } catch (const ssrbias::dds::DdsError& e) {
     PrintError(e.what());
-    return kExitBadInput;
   } catch (const ssrbias::io::ConfigError& e) {
     PrintError(e.what());
-    return kExitBadInput;
   } catch (const std::invalid_argument& e) {  // options the core refuses
     PrintError(config.path + ": " + e.what());
-    return kExitBadInput;
   }
-  notifier = std::make_unique<ssrbias::ops::SystemdNotifier>(service->metrics(), config.logging.status_period_s);
+  return nullptr;
+}
+
+// false (one line printed) when the metrics endpoint cannot listen.
+bool StartOperations(const ssrbias::io::ServiceConfig& config, ssrbias::dds::Service& service, Operations* ops) {
+  ops->notifier = std::make_unique<ssrbias::ops::SystemdNotifier>(service.metrics(), config.logging.status_period_s);
   if (!config.ops.metrics_listen.empty()) {
     try {
-      metrics_server = std::make_unique<ssrbias::ops::MetricsServer>(service->metrics(), config.ops.metrics_listen);
+      ops->metrics_server = std::make_unique<ssrbias::ops::MetricsServer>(service.metrics(), config.ops.metrics_listen);
     } catch (const ssrbias::ops::ListenError& e) {
       PrintError(config.path + ": " + e.what());
-      return kExitBadInput;
+      return false;
     }
-    spdlog::info("metrics on http://{}/metrics, health on /health", metrics_server->address());
+    spdlog::info("metrics on http://{}/metrics, health on /health", ops->metrics_server->address());
   }
-  if (notifier->watchdog_interval() > std::chrono::steady_clock::duration::zero()) {
+  if (ops->notifier->watchdog_interval() > std::chrono::steady_clock::duration::zero()) {
     spdlog::info("systemd watchdog: pinged every {} ms while the processing loop keeps up",
-                 std::chrono::duration_cast<std::chrono::milliseconds>(notifier->watchdog_interval()).count() / 2);
+                 std::chrono::duration_cast<std::chrono::milliseconds>(ops->notifier->watchdog_interval()).count() / 2);
   }
-  notifier->Ready();  // DDS entities and the metrics endpoint are up: READY=1 from the loop's first iteration
+  ops->notifier->Ready();  // DDS entities and the metrics endpoint are up: READY=1 from the loop's first iteration
+  return true;
+}
 
-  // After the set-up, so that a start-up failure stays the one line above.
-  spdlog::info("{} starting: config {}, DDS profiles {}", ssrbias::apps::VersionLine(kProgram), config.path,
-               ssrbias::io::ResolveDdsProfilesFile(config));
-
+// The service's loop until SIGINT/SIGTERM (taken on a waiter thread).
+int ServeUntilSignal(const sigset_t& signals, ssrbias::dds::Service& service, ssrbias::ops::SystemdNotifier& notifier) {
   std::atomic<bool> done{false};
   std::thread waiter([&] {
     const timespec tick{0, 200 * 1000 * 1000};
@@ -139,16 +157,33 @@ int Run(const DaemonArgs& args) {
       const int sig = sigtimedwait(&signals, nullptr, &tick);
       if (sig == SIGINT || sig == SIGTERM) {
         spdlog::info("{} received: stopping", sig == SIGINT ? "SIGINT" : "SIGTERM");
-        notifier->Stopping();
-        service->stop();
+        notifier.Stopping();
+        service.stop();
         return;
       }
     }
   });
-  const int rc = service->run();
+  const int rc = service.run();
   done.store(true);
   waiter.join();
-  metrics_server.reset();
+  return rc;
+}
+
+int Run(const DaemonArgs& args) {
+  ssrbias::io::ServiceConfig config;
+  std::shared_ptr<const ssrbias::PlaneProjection> projection;
+  if (!PrepareConfig(args, &config, &projection)) return kExitBadInput;
+  SetUpLogging(args.log_level.empty() ? config.logging.level : args.log_level);
+  const sigset_t signals = BlockStopSignals();
+
+  Operations ops;
+  std::unique_ptr<ssrbias::dds::Service> service = MakeService(config, std::move(projection), &ops);
+  if (!service || !StartOperations(config, *service, &ops)) return kExitBadInput;
+  // After the set-up, so that a start-up failure stays the one line above.
+  spdlog::info("{} starting: config {}, DDS profiles {}", ssrbias::apps::VersionLine(kProgram), config.path,
+               ssrbias::io::ResolveDdsProfilesFile(config));
+  const int rc = ServeUntilSignal(signals, *service, *ops.notifier);
+  ops.metrics_server.reset();
   service.reset();  // entities deleted before the logger goes
   spdlog::shutdown();
   return rc;

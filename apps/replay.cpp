@@ -142,32 +142,110 @@ std::shared_ptr<spdlog::logger> MakeLogger(const std::string& level) {
   return logger;
 }
 
-int Run(const ReplayArgs& args) {
-  ssrbias::io::ServiceConfig config;
-  try {
-    config = ssrbias::io::LoadConfig(args.config);
-  } catch (const ssrbias::io::ConfigError& e) {
-    PrintError(e.what());
-    return kExitBadInput;
-  }
-  const std::string level = args.quiet ? "error" : (args.log_level.empty() ? config.logging.level : args.log_level);
-  const auto log = MakeLogger(level);
+// ---- the offline path's outputs: what the run counted, decoded and estimated
 
-  if (args.dds) {
-#ifdef SSRBIAS_HAVE_DDS
-    return ssrbias::apps::RunReplayDds(args);
-#else
-    PrintError("--dds: built without DDS");
-    return kExitBadInput;
-#endif
+// Plots in, accepted and rejected (the reader's skipped lines with the
+// pipeline's refusals), and the rejections by reason.
+void LogCounts(const ssrbias::io::OfflineResult& result, spdlog::logger& log) {
+  const ssrbias::io::Summary& s = result.summary;
+  const auto reader_skipped = static_cast<std::int64_t>(s.plot_file.total_skipped());
+  const std::int64_t plots = s.counters.plots_in + reader_skipped;
+  const std::int64_t rejected = s.counters.plots_rejected() + reader_skipped;
+  log.info("{} plots ({} accepted, {} rejected), {} pairs, {} blocks, {} transponders in {:.3f} s ({:.0f} plots/s)",
+           plots, s.counters.plots_accepted, rejected, s.counters.pairs, s.counters.blocks, s.transponders.size(),
+           result.wall_seconds, result.wall_seconds > 0 ? static_cast<double>(plots) / result.wall_seconds : 0.0);
+  if (rejected == 0) return;
+  std::string by_reason;
+  for (int e = 0; e < static_cast<int>(ssrbias::io::LineError::kCount); ++e) {
+    if (const auto n = s.plot_file.skipped[e]) {
+      by_reason += std::string(by_reason.empty() ? "" : ", ") +
+                   ssrbias::io::ToString(static_cast<ssrbias::io::LineError>(e)) + " " + std::to_string(n);
+    }
   }
+  for (int r = 1; r < static_cast<int>(ssrbias::Reject::kCount); ++r) {
+    if (const auto n = s.counters.rejected[r]) {
+      by_reason += std::string(by_reason.empty() ? "" : ", ") + ssrbias::ToString(static_cast<ssrbias::Reject>(r)) +
+                   " " + std::to_string(n);
+    }
+  }
+  log.warn("rejected plots by reason: {}", by_reason);
+}
 
-  // Large files only: a bar that flashes for 50 ms is noise.
+// --asterix: the decode counters (records per category, malformed input)
+// and what the CAT021 records gave; --asterix-out: what was written.
+void LogAsterix(const ReplayArgs& args, const ssrbias::io::OfflineResult& result, spdlog::logger& log) {
+  if (!args.asterix.empty()) {
+    const auto& d = result.asterix_decode;
+    const auto& f = result.asterix_feed;
+    log.info("{}: {} data blocks, {} records (CAT048 {}, CAT062 {}, CAT021 {}, CAT034 {}, CAT063 {}), {} malformed",
+             args.asterix, d.blocks, d.records, d.records_by_category[48], d.records_by_category[62],
+             d.records_by_category[21], d.records_by_category[34], d.records_by_category[63], d.total_errors());
+    if (f.cat021 > 0) {
+      std::string skipped;
+      for (int k = static_cast<int>(ssrbias::io::AsterixSkip::kAdsbNoPosition);
+           k < static_cast<int>(ssrbias::io::AsterixSkip::kCount); ++k) {
+        if (const auto n = f.skipped[k]) {
+          skipped += std::string(skipped.empty() ? ", skipped: " : ", ") +
+                     ssrbias::io::ToString(static_cast<ssrbias::io::AsterixSkip>(k)) + " " + std::to_string(n);
+        }
+      }
+      log.info("{}: CAT021: {} ADS-B reports{}", args.asterix, f.adsb, skipped);
+    }
+  }
+  if (!args.asterix_out.empty()) {
+    const auto& o = result.asterix_out;
+    log.info("{}: {} corrected CAT048, {} CAT048 copied unchanged, {} CAT063, {} data blocks, {} bytes", args.asterix_out,
+             o.cat048, o.cat048_copied, o.cat063, o.blocks, o.bytes);
+    if (o.unencodable > 0) {
+      log.warn("{}: {} plot(s) not writable as CAT048 (a value outside its item), forwarded unchanged or left out",
+               args.asterix_out, o.unencodable);
+    }
+  }
+}
+
+// Each radar's final estimate, and the bias jumps detected.
+void LogEstimates(const ssrbias::io::Summary& s, spdlog::logger& log) {
+  for (const auto& r : s.radars) {
+    const auto& e = r.estimate;
+    log.info("radar {}: {} range_bias_m {:.2f} range_gain {:.3e} azimuth_bias_deg {:.4f}", r.id,
+             ssrbias::ToString(e.status), e.bias.range_bias_m, e.bias.range_gain,
+             e.bias.azimuth_bias_rad * ssrbias::kRadToDeg);
+  }
+  for (std::size_t i = 0; i < s.radars.size() && i < s.health.size(); ++i) {
+    const ssrbias::RadarHealth& h = s.health[i];
+    if (h.jumps > 0)
+      log.warn("radar {}: {} bias jump(s) detected, the last at t={:.1f} s (the estimate re-converged from the new "
+               "data; summary radars.{}.bias_jumps)", s.radars[i].id, h.jumps, h.last_jump_s, s.radars[i].id);
+  }
+}
+
+// ---- the offline path
+
+// Large files only, at a terminal: a bar that flashes for 50 ms is noise.
+bool ShowProgress(const ReplayArgs& args) {
   constexpr std::uintmax_t kProgressMinBytes = 64u << 20;
   std::error_code ec;
   const std::uintmax_t size = std::filesystem::file_size(args.asterix.empty() ? args.plots : args.asterix, ec);
-  ProgressBar bar(!args.quiet && ::isatty(STDERR_FILENO) && !ec && size >= kProgressMinBytes);
+  return !args.quiet && ::isatty(STDERR_FILENO) && !ec && size >= kProgressMinBytes;
+}
 
+// The run's files, as the command line names them.
+ssrbias::io::OfflineFiles OfflineFilesOf(const ReplayArgs& args) {
+  ssrbias::io::OfflineFiles files;
+  files.plots = args.plots;
+  files.tracks = args.tracks;
+  files.adsb = args.adsb;
+  files.summary = args.summary;
+  files.estimates = args.estimates;
+  files.corrected = args.corrected;
+  files.asterix = args.asterix;
+  files.asterix_out = args.asterix_out;
+  (void)ssrbias::io::asterix::ParseDataSource(args.asterix_source, &files.asterix_system);  // checked by the parser
+  return files;
+}
+
+int RunOfflinePath(const ReplayArgs& args, ssrbias::io::ServiceConfig* config, spdlog::logger& log) {
+  ProgressBar bar(ShowProgress(args));
   // Every bad line is counted in the summary; the log shows the first ones
   // only, so a garbage file cannot flood the terminal.
   constexpr std::uint64_t kMaxIssueMessages = 100;
@@ -175,40 +253,26 @@ int Run(const ReplayArgs& args) {
   ssrbias::io::OfflineHooks hooks;
   hooks.on_issue = [&](const ssrbias::io::LineIssue& issue) {
     ++issues;
-    if (issues > kMaxIssueMessages || !log->should_log(spdlog::level::warn)) return;
+    if (issues > kMaxIssueMessages || !log.should_log(spdlog::level::warn)) return;
     bar.Clear();
-    log->warn("{}", issue.message);
-    if (issues == kMaxIssueMessages) log->warn("further bad-line messages suppressed; the summary counts them all");
+    log.warn("{}", issue.message);
+    if (issues == kMaxIssueMessages) log.warn("further bad-line messages suppressed; the summary counts them all");
   };
   hooks.on_progress = [&](const ssrbias::io::OfflineProgress& p) { bar.Update(p); };
 
   std::shared_ptr<const ssrbias::PlaneProjection> projection;  // null: the core's flat one
   try {
-    projection = ssrbias::apps::MakePlaneProjection(&config);
+    projection = ssrbias::apps::MakePlaneProjection(config);
   } catch (const ssrbias::io::ConfigError& e) {
     PrintError(e.what());
     return kExitBadInput;
   }
-
-  ssrbias::io::OfflineFiles files;
-  files.plots = args.plots;
-  files.tracks = args.tracks;
-  files.adsb = args.adsb;
-  {
-    const ssrbias::EstimationOptions& e = config.pipeline.estimation;
-    if (const std::string note = e.PairRobustnessNote(); !note.empty()) log->info("{}", note);
-  }
+  if (const std::string note = config->pipeline.estimation.PairRobustnessNote(); !note.empty()) log.info("{}", note);
   // wgs84, or flat with system.origin: geodetic ADS-B (lat_deg/lon_deg, CAT021) is placed.
-  hooks.geodetic_to_plane = ssrbias::apps::MakeGeodeticToPlane(config);
-  files.summary = args.summary;
-  files.estimates = args.estimates;
-  files.corrected = args.corrected;
-  files.asterix = args.asterix;
-  files.asterix_out = args.asterix_out;
-  (void)ssrbias::io::asterix::ParseDataSource(args.asterix_source, &files.asterix_system);  // checked by the parser
+  hooks.geodetic_to_plane = ssrbias::apps::MakeGeodeticToPlane(*config);
   ssrbias::io::OfflineResult result;
   try {
-    result = ssrbias::io::RunOffline(config, files, hooks, projection);
+    result = ssrbias::io::RunOffline(*config, OfflineFilesOf(args), hooks, projection);
   } catch (const ssrbias::io::IoError& e) {
     bar.Clear();
     PrintError(e.what());
@@ -219,72 +283,33 @@ int Run(const ReplayArgs& args) {
     return kExitBadInput;
   }
   bar.Clear();
-
-  const ssrbias::io::Summary& s = result.summary;
-  const auto reader_skipped = static_cast<std::int64_t>(s.plot_file.total_skipped());
-  const std::int64_t plots = s.counters.plots_in + reader_skipped;
-  const std::int64_t rejected = s.counters.plots_rejected() + reader_skipped;
-  log->info("{} plots ({} accepted, {} rejected), {} pairs, {} blocks, {} transponders in {:.3f} s ({:.0f} plots/s)",
-            plots, s.counters.plots_accepted, rejected, s.counters.pairs, s.counters.blocks, s.transponders.size(),
-            result.wall_seconds, result.wall_seconds > 0 ? static_cast<double>(plots) / result.wall_seconds : 0.0);
-  if (rejected > 0) {
-    std::string by_reason;
-    for (int e = 0; e < static_cast<int>(ssrbias::io::LineError::kCount); ++e) {
-      if (const auto n = s.plot_file.skipped[e]) {
-        by_reason += std::string(by_reason.empty() ? "" : ", ") +
-                     ssrbias::io::ToString(static_cast<ssrbias::io::LineError>(e)) + " " + std::to_string(n);
-      }
-    }
-    for (int r = 1; r < static_cast<int>(ssrbias::Reject::kCount); ++r) {
-      if (const auto n = s.counters.rejected[r]) {
-        by_reason += std::string(by_reason.empty() ? "" : ", ") + ssrbias::ToString(static_cast<ssrbias::Reject>(r)) +
-                     " " + std::to_string(n);
-      }
-    }
-    log->warn("rejected plots by reason: {}", by_reason);
-  }
-  if (!args.asterix.empty()) {
-    // The decode counters: records per category, malformed input, and what
-    // the CAT021 records gave.
-    const auto& d = result.asterix_decode;
-    const auto& f = result.asterix_feed;
-    log->info("{}: {} data blocks, {} records (CAT048 {}, CAT062 {}, CAT021 {}, CAT034 {}, CAT063 {}), {} malformed",
-              args.asterix, d.blocks, d.records, d.records_by_category[48], d.records_by_category[62],
-              d.records_by_category[21], d.records_by_category[34], d.records_by_category[63], d.total_errors());
-    if (f.cat021 > 0) {
-      std::string skipped;
-      for (int k = static_cast<int>(ssrbias::io::AsterixSkip::kAdsbNoPosition);
-           k < static_cast<int>(ssrbias::io::AsterixSkip::kCount); ++k) {
-        if (const auto n = f.skipped[k]) {
-          skipped += std::string(skipped.empty() ? ", skipped: " : ", ") +
-                     ssrbias::io::ToString(static_cast<ssrbias::io::AsterixSkip>(k)) + " " + std::to_string(n);
-        }
-      }
-      log->info("{}: CAT021: {} ADS-B reports{}", args.asterix, f.adsb, skipped);
-    }
-  }
-  if (!args.asterix_out.empty()) {
-    const auto& o = result.asterix_out;
-    log->info("{}: {} corrected CAT048, {} CAT048 copied unchanged, {} CAT063, {} data blocks, {} bytes", args.asterix_out,
-              o.cat048, o.cat048_copied, o.cat063, o.blocks, o.bytes);
-    if (o.unencodable > 0) {
-      log->warn("{}: {} plot(s) not writable as CAT048 (a value outside its item), forwarded unchanged or left out",
-                args.asterix_out, o.unencodable);
-    }
-  }
-  for (const auto& r : s.radars) {
-    const auto& e = r.estimate;
-    log->info("radar {}: {} range_bias_m {:.2f} range_gain {:.3e} azimuth_bias_deg {:.4f}", r.id,
-              ssrbias::ToString(e.status), e.bias.range_bias_m, e.bias.range_gain,
-              e.bias.azimuth_bias_rad * ssrbias::kRadToDeg);
-  }
-  for (std::size_t i = 0; i < s.radars.size() && i < s.health.size(); ++i) {
-    const ssrbias::RadarHealth& h = s.health[i];
-    if (h.jumps > 0)
-      log->warn("radar {}: {} bias jump(s) detected, the last at t={:.1f} s (the estimate re-converged from the new "
-                "data; summary radars.{}.bias_jumps)", s.radars[i].id, h.jumps, h.last_jump_s, s.radars[i].id);
-  }
+  LogCounts(result, log);
+  LogAsterix(args, result, log);
+  LogEstimates(result.summary, log);
   return kExitOk;
+}
+
+// ---- the run: the config, the logger, then the DDS path or the offline one
+
+int Run(const ReplayArgs& args) {
+  ssrbias::io::ServiceConfig config;
+  try {
+    config = ssrbias::io::LoadConfig(args.config);
+  } catch (const ssrbias::io::ConfigError& e) {
+    PrintError(e.what());
+    return kExitBadInput;
+  }
+  const std::string level = args.quiet ? "error" : (args.log_level.empty() ? config.logging.level : args.log_level);
+  const auto log = MakeLogger(level);
+  if (args.dds) {
+#ifdef SSRBIAS_HAVE_DDS
+    return ssrbias::apps::RunReplayDds(args, config);
+#else
+    PrintError("--dds: built without DDS");
+    return kExitBadInput;
+#endif
+  }
+  return RunOfflinePath(args, &config, *log);
 }
 
 }  // namespace

@@ -6,6 +6,8 @@
 // parsed with CLI11 (apps/replay.cpp, apps/cli.hpp).
 #pragma once
 
+#include "ssrbias/io/config.hpp"
+
 #include <string>
 
 namespace ssrbias::apps {
@@ -30,7 +32,8 @@ struct ReplayArgs {
 };
 
 /// The --dds mode, implemented in apps/replay_dds.cpp when the build has DDS
-/// (SSRBIAS_HAVE_DDS). Returns the process exit code (0, or 2 on bad input).
-int RunReplayDds(const ReplayArgs& args);
+/// (SSRBIAS_HAVE_DDS), with the config apps/replay.cpp loaded. Returns the
+/// process exit code (0; 2 on bad input; 1 when the daemon did not answer).
+int RunReplayDds(const ReplayArgs& args, const io::ServiceConfig& config);
 
 }  // namespace ssrbias::apps

@@ -29,22 +29,7 @@ extern "C" void OnSignal(int) { g_stop.store(true); }
 
 void PrintError(const std::string& message) { std::fprintf(stderr, "ssrbias-replay: %s\n", message.c_str()); }
 
-}  // namespace
-
-int RunReplayDds(const ReplayArgs& args) {
-  io::ServiceConfig config;
-  try {
-    config = io::LoadConfig(args.config);
-  } catch (const io::ConfigError& e) {
-    PrintError(e.what());
-    return kExitBadInput;
-  }
-  // apps/replay.cpp made the program's logger: the dds layer logs through it.
-  if (auto logger = spdlog::get("ssrbias-replay")) spdlog::set_default_logger(logger);
-  dds::RouteFastDdsLogToSpdlog();
-  std::signal(SIGINT, OnSignal);
-  std::signal(SIGTERM, OnSignal);
-
+dds::ReplayDdsOptions OptionsOf(const ReplayArgs& args, const io::ServiceConfig& config, std::uint64_t* issues) {
   dds::ReplayDdsOptions options;
   options.config = config;
   options.plots = args.plots;
@@ -59,15 +44,46 @@ int RunReplayDds(const ReplayArgs& args) {
   options.speed = args.speed;
   options.batch = args.batch;
   options.batch_span_s = args.batch_span_s;
-  std::uint64_t issues = 0;
-  options.on_issue = [&issues](const io::LineIssue& issue) {
-    if (++issues <= 100) spdlog::warn("{}", issue.message);
-    if (issues == 100) spdlog::warn("further bad-line messages suppressed; the summary counts them all");
+  options.on_issue = [issues](const io::LineIssue& issue) {
+    if (++*issues <= 100) spdlog::warn("{}", issue.message);
+    if (*issues == 100) spdlog::warn("further bad-line messages suppressed; the summary counts them all");
   };
+  return options;
+}
 
+// One machine-readable line (tests and the benchmark read it).
+void PrintResultLine(const dds::ReplayDdsResult& r) {
+  std::printf(
+      "dds-replay: stream %08x plots_published %llu tracks_published %llu adsb_published %llu plots_not_published %llu "
+      "batches_published %llu "
+      "corrected_expected %lld "
+      "corrected_received %lld corrected_duplicates %lld blocks %lld estimates_missing %lld "
+      "daemon_gaps %lld daemon_dropped %lld publish_s %.3f loop_s %.3f wall_s %.3f complete %d\n",
+      r.stream, static_cast<unsigned long long>(r.plots_published),
+      static_cast<unsigned long long>(r.tracks_published), static_cast<unsigned long long>(r.adsb_published),
+      static_cast<unsigned long long>(r.plots_not_published),
+      static_cast<unsigned long long>(r.batches_published),
+      static_cast<long long>(r.corrected_expected),
+      static_cast<long long>(r.corrected_received), static_cast<long long>(r.corrected_duplicates),
+      static_cast<long long>(r.blocks_expected), static_cast<long long>(r.estimates_missing),
+      static_cast<long long>(r.daemon_gaps), static_cast<long long>(r.daemon_dropped), r.publish_seconds,
+      r.loop_seconds, r.wall_seconds, r.complete ? 1 : 0);
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+int RunReplayDds(const ReplayArgs& args, const io::ServiceConfig& config) {
+  // apps/replay.cpp made the program's logger: the dds layer logs through it.
+  if (auto logger = spdlog::get("ssrbias-replay")) spdlog::set_default_logger(logger);
+  dds::RouteFastDdsLogToSpdlog();
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+
+  std::uint64_t issues = 0;
   dds::ReplayDdsResult r;
   try {
-    r = dds::RunReplayOverDds(options, &g_stop);
+    r = dds::RunReplayOverDds(OptionsOf(args, config, &issues), &g_stop);
   } catch (const io::IoError& e) {
     PrintError(e.what());
     return kExitBadInput;
@@ -85,23 +101,7 @@ int RunReplayDds(const ReplayArgs& args) {
     PrintError("interrupted");
     return kExitFailed;
   }
-  // One machine-readable line (tests and the benchmark read it).
-  std::printf(
-      "dds-replay: stream %08x plots_published %llu tracks_published %llu adsb_published %llu plots_not_published %llu "
-      "batches_published %llu "
-      "corrected_expected %lld "
-      "corrected_received %lld corrected_duplicates %lld blocks %lld estimates_missing %lld "
-      "daemon_gaps %lld daemon_dropped %lld publish_s %.3f loop_s %.3f wall_s %.3f complete %d\n",
-      r.stream, static_cast<unsigned long long>(r.plots_published),
-      static_cast<unsigned long long>(r.tracks_published), static_cast<unsigned long long>(r.adsb_published),
-      static_cast<unsigned long long>(r.plots_not_published),
-      static_cast<unsigned long long>(r.batches_published),
-      static_cast<long long>(r.corrected_expected),
-      static_cast<long long>(r.corrected_received), static_cast<long long>(r.corrected_duplicates),
-      static_cast<long long>(r.blocks_expected), static_cast<long long>(r.estimates_missing),
-      static_cast<long long>(r.daemon_gaps), static_cast<long long>(r.daemon_dropped), r.publish_seconds,
-      r.loop_seconds, r.wall_seconds, r.complete ? 1 : 0);
-  std::fflush(stdout);
+  PrintResultLine(r);
   if (!r.complete) {
     PrintError("the daemon's outputs are incomplete: " + std::to_string(r.corrected_received) + "/" +
                std::to_string(r.corrected_expected) + " corrected plots, " +

@@ -1,7 +1,8 @@
 # dds layer (docs/design.md "Layers"): io + Fast DDS. IDL types generated at build time
 # by fastddsgen 2.3 (matches libfastrtps 2.9 / fastcdr 1.0). Everything that
 # includes a Fast DDS header lives here, in apps/daemon.cpp and in
-# apps/replay_dds.cpp: core and io never see it.
+# apps/replay_dds.cpp: core and io never see it. (The replay's publisher and
+# output parts use the generated message types only.)
 find_package(fastcdr REQUIRED)
 find_package(fastrtps 2.9 REQUIRED)
 find_program(SSRBIAS_FASTDDSGEN fastddsgen REQUIRED)
@@ -41,6 +42,8 @@ add_library(ssrbias_dds
   overload_shedder.cpp
   warm_start.cpp
   replay.cpp
+  replay_publisher.cpp
+  replay_outputs.cpp
   bridge.cpp
   log_bridge.cpp)
 target_include_directories(ssrbias_dds PUBLIC ${PROJECT_SOURCE_DIR}/include)

@@ -1,12 +1,12 @@
 // ssrbias-replay --dds: what the recorder collects of the daemon's outputs
-// (replay.cpp's ReplaySession reads it): corrected plots by seq, estimates by
+// (replay_outputs.hpp reads it): corrected plots by seq, estimates by
 // block, the daemon's status; and the final status's counters.
 #pragma once
 
 #include "ssrbias/core/pipeline.hpp"
 #include "ssrbias/dds/mapping.hpp"
 
-#include "ssrbias_msgsPubSubTypes.h"
+#include "ssrbias_msgs.h"
 
 #include <algorithm>
 #include <atomic>
@@ -21,6 +21,10 @@
 namespace ssrbias::dds::replay {
 
 using Clock = std::chrono::steady_clock;
+
+inline std::chrono::milliseconds Ms(double seconds) {
+  return std::chrono::milliseconds{static_cast<std::int64_t>(seconds * 1000.0)};
+}
 
 /// What the recorder's listeners collect. One mutex, taken once per sample
 /// (a corrected batch is stored under one lock); the publisher only reads the

@@ -22,7 +22,8 @@ What it shows:
      track number and the address: the daemon's estimates equal the offline
      run's and every plot is served by a track (ServiceStatus);
   7. (--startup-errors-only) a bad profile / config is refused with one line,
-     exit 2; so are the replay's bad --batch / --batch-span values.
+     exit 2; so are the replay's bad --batch / --batch-span values and a
+     participant it cannot make.
 """
 import argparse
 import csv
@@ -358,6 +359,17 @@ def startup_errors(args, env):
     p = run([args.replay, "--config", cfg, "--plots", plots, "--batch", "8"], env, timeout=30, check=False)
     if p.returncode != 2:
         fail("--batch without --dds: exit %d" % p.returncode)
+    # A participant the replay cannot make is refused as the daemon's is.
+    cfg = os.path.join(work, "bad_replay.yaml")
+    with open(cfg, "w") as f:
+        f.write(open(base).read() + "dds:\n  domain_id: %d\n  profiles_file: %s\n"
+                % (args.domain, os.path.join(work, "nope.xml")))
+    p = run([args.replay, "--config", cfg, "--plots", plots, "--dds"], env, timeout=30, check=False)
+    lines = [l for l in p.stderr.splitlines() if l.strip()]
+    if p.returncode != 2 or len(lines) != 1 or "dds.profiles_file" not in lines[0]:
+        fail("replay --dds, missing profile file: expected exit 2 and one line naming dds.profiles_file, "
+             "got exit %d: %r" % (p.returncode, lines))
+    log("replay --dds, missing profile file: refused, exit 2: %s" % lines[0])
 
 
 def main():

@@ -1,15 +1,21 @@
 // ServiceStatus fill (status_publisher.hpp), without a participant: every
 // counter comes from the pipeline or the service's counter table, and the
-// end-of-stream estimates are the pipeline's.
+// end-of-stream estimates are the pipeline's; the DDS replay reads that final
+// status back as the offline run's summary (replay_outputs.hpp).
 #include "ssrbias/dds/status_publisher.hpp"
 
 #include "ssrbias/dds/mapping.hpp"
+#include "ssrbias/io/summary.hpp"
 
+#include "../../src/dds/replay_outputs.hpp"  // the replay's internal part
 #include "../unit/test_scenario.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <string>
 
 namespace ssrbias::dds {
@@ -113,6 +119,55 @@ TEST_F(StatusFillTest, TheFinalStatusCarriesThePipelinesEstimates) {
     EXPECT_EQ(s.transponders()[a].bias_m(), t.bias_m);
     EXPECT_EQ(s.transponders()[a].plots(), t.plots);
   }
+}
+
+// What ServiceStatus does not carry (no IDL field): the common part of the
+// time-bias σ, and what it judges. (Nor the time of the last bias jump,
+// equal here only because no jump fires.)
+bool NotOnTheWire(const std::string& key) {
+  return key == "sigma_common_time_bias_s" || key == "common_time_bias_observable";
+}
+
+// Same shape and values; numbers to 1e-12 relative (the covariance travels in degrees).
+void ExpectSameJson(const nlohmann::json& a, const nlohmann::json& b, const std::string& where) {
+  if (a.is_number() && b.is_number()) {
+    const double x = a.get<double>();
+    EXPECT_NEAR(x, b.get<double>(), 1e-12 * std::max(1.0, std::abs(x))) << where;
+    return;
+  }
+  ASSERT_EQ(a.type(), b.type()) << where;
+  if (a.is_object()) {
+    ASSERT_EQ(a.size(), b.size()) << where;
+    for (auto it = a.begin(); it != a.end(); ++it) {
+      ASSERT_TRUE(b.contains(it.key())) << where << "/" << it.key();
+      if (!NotOnTheWire(it.key())) ExpectSameJson(it.value(), b[it.key()], where + "/" + it.key());
+    }
+  } else if (a.is_array()) {
+    ASSERT_EQ(a.size(), b.size()) << where;
+    for (std::size_t i = 0; i < a.size(); ++i) ExpectSameJson(a[i], b[i], where + "/" + std::to_string(i));
+  } else {
+    EXPECT_EQ(a, b) << where;
+  }
+}
+
+TEST_F(StatusFillTest, TheFinalStatusReadsBackAsTheOfflineSummary) {
+  cfg_.pipeline.estimation.time_bias = true;
+  cfg_.pipeline.estimation.time_bias_prior_sigma_s = 0.05;  // not the default: the prior is the config's
+  Pipeline pipeline(cfg_.pipeline);
+  for (std::size_t a = 0; a < sc_.aircraft.size(); ++a) pipeline.aircraft().Intern("aircraft " + std::to_string(a));
+  for (const auto& pl : sc_.plots) (void)pipeline.Process(pl, nullptr);
+  std::atomic<bool> stopping{false};
+  LogRateLimiter limiter;
+  CheckedWriter writer(&stopping, &limiter);
+  StatusPublisher publisher(cfg_, &writer);
+  msg::ServiceStatus s;
+  StatusPublisher::FillCounters(side_, pipeline, metrics_, &s);
+  publisher.FillEstimates(side_, pipeline, &s);
+  const io::Summary back = replay::SummaryFromStatus(s, cfg_.pipeline);
+  ASSERT_FALSE(back.transponders.empty());
+  ASSERT_GT(back.counters.blocks, 0);
+  ExpectSameJson(nlohmann::json::parse(io::SummaryToJson(io::MakeSummary(pipeline))),
+                 nlohmann::json::parse(io::SummaryToJson(back)), "");
 }
 
 }  // namespace

@@ -74,3 +74,39 @@ cli_expect(ssrbias-asterix-bridge bad_source 2 "--config=c.yaml|--listen=127.0.0
            "-DEXPECT_STDERR=expected SAC/SIC, each 0..255" -DONE_LINE=ON)
 cli_expect(ssrbias-asterix-bridge missing_config_file 2 "--config=missing.yaml|--listen=127.0.0.1:8600"
            "-DEXPECT_STDERR=^ssrbias-asterix-bridge: missing.yaml: cannot read: No such file or directory\n$" -DONE_LINE=ON)
+
+# What the programs refuse after the command line, before any DDS entity
+# exists (configs written here): one line, exit 2. ssrbias-replay offline
+# and --dds open the same recording and refuse it in the same words.
+set(_cli_radar "radars:\n  - id: R1\n    position: {x_m: 0, y_m: 0}\n")
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/cli_flat.yaml "${_cli_radar}")
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/cli_plots.csv "time_s,radar,range_m,azimuth_deg\n1.0,R1,100000,10\n")
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/cli_adsb_off.yaml "${_cli_radar}adsb:\n  enabled: false\n")
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/cli_state_unwritable.yaml "${_cli_radar}state:\n  checkpoint: no_such_dir/state.ckpt\n")
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/cli_origin_pole.yaml
+     "system:\n  projection: wgs84\n  origin: {lat_deg: 90, lon_deg: 0}\n"
+     "radars:\n  - id: R1\n    position: {lat_deg: 50, lon_deg: 4, alt_m: 10}\n")
+if(TARGET ssrbias_geo)
+  set(_cli_projection "system.origin = \\(90.000000, 0.000000\\): latitude must be in \\(-90, 90\\), longitude finite")
+else()
+  set(_cli_projection "system.projection = wgs84: this build has no geo layer")
+endif()
+cli_expect(ssrbias-replay projection_refused 2 "--config=cli_origin_pole.yaml|--plots=p.csv"
+           "-DEXPECT_STDERR=^ssrbias-replay: cli_origin_pole.yaml: ${_cli_projection}\n$" -DONE_LINE=ON)
+cli_expect(ssrbiasd projection_refused 2 "--config=cli_origin_pole.yaml"
+           "-DEXPECT_STDERR=^ssrbiasd: cli_origin_pole.yaml: ${_cli_projection}\n$" -DONE_LINE=ON)
+cli_expect(ssrbiasd state_unwritable 2 "--config=cli_state_unwritable.yaml"
+           "-DEXPECT_STDERR=^ssrbiasd: state.checkpoint [^ ]*no_such_dir/state.ckpt: cannot create [^ ]*: No such file or directory\n$"
+           -DONE_LINE=ON)
+set(_cli_adsb_off "^ssrbias-replay: cli_adsb_off.yaml: adsb.enabled = false: the ADS-B file a.csv would not be used \\(set adsb.enabled: true, or leave the file out\\)\n$")
+cli_expect(ssrbias-replay adsb_disabled 2 "--config=cli_adsb_off.yaml|--plots=p.csv|--adsb=a.csv"
+           "-DEXPECT_STDERR=${_cli_adsb_off}" -DONE_LINE=ON)
+cli_expect(ssrbias-replay asterix_out_without_sac_sic 2 "--config=cli_flat.yaml|--plots=cli_plots.csv|--asterix-out=o.ast"
+           "-DEXPECT_STDERR=^ssrbias-replay: cli_flat.yaml: radar \"R1\" has no sac/sic: --asterix-out needs them to write its plots as CAT048\n$"
+           -DONE_LINE=ON)
+if(TARGET ssrbias_dds)
+  cli_expect(ssrbias-replay dds_adsb_disabled 2 "--config=cli_adsb_off.yaml|--plots=p.csv|--adsb=a.csv|--dds"
+             "-DEXPECT_STDERR=${_cli_adsb_off}" -DONE_LINE=ON)
+  cli_expect(ssrbias-replay dds_missing_plots 2 "--config=cli_flat.yaml|--plots=missing.csv|--dds"
+             "-DEXPECT_STDERR=^ssrbias-replay: missing.csv: cannot open: No such file or directory\n$" -DONE_LINE=ON)
+endif()

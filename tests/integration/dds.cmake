@@ -12,7 +12,7 @@ set(SSRBIAS_DDS_TEST_DIR ${PROJECT_SOURCE_DIR}/tests/dds)
 
 # Unit tests: mapping round trips (CDR included), queue, re-sequencer, and the
 # service's parts that need no participant (stream sequencer, overload
-# shedder, warm start, status fill). No network.
+# shedder, warm start, status fill) and the replay's publisher. No network.
 add_executable(ssrbias_dds_tests
   ${SSRBIAS_DDS_TEST_DIR}/mapping_test.cpp
   ${SSRBIAS_DDS_TEST_DIR}/queue_test.cpp
@@ -20,7 +20,8 @@ add_executable(ssrbias_dds_tests
   ${SSRBIAS_DDS_TEST_DIR}/overload_shedder_test.cpp
   ${SSRBIAS_DDS_TEST_DIR}/warm_start_test.cpp
   ${SSRBIAS_DDS_TEST_DIR}/status_publisher_test.cpp
-  ${SSRBIAS_DDS_TEST_DIR}/counters_test.cpp)
+  ${SSRBIAS_DDS_TEST_DIR}/counters_test.cpp
+  ${SSRBIAS_DDS_TEST_DIR}/replay_publisher_test.cpp)
 target_link_libraries(ssrbias_dds_tests PRIVATE ssrbias_dds GTest::gtest_main Threads::Threads nlohmann_json::nlohmann_json)
 target_compile_options(ssrbias_dds_tests PRIVATE ${SSRBIAS_WARNINGS})
 gtest_discover_tests(ssrbias_dds_tests TEST_PREFIX "dds." DISCOVERY_TIMEOUT 30)
