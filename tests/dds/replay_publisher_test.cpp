@@ -4,7 +4,8 @@
 // sequence 1..n in the source's order, identities announced before the
 // samples that need them, per-radar batches closed when full or when a wild
 // time stamp leaves their span, the pending batches written before a
-// flow-control wait, and the batch options refused with their messages.
+// flow-control wait, a wild stamp not waited for by the pacing, and the batch
+// options refused with their messages.
 #include "ssrbias/dds/replay_publisher.hpp"
 
 #include "two_radars.hpp"
@@ -14,8 +15,11 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -210,6 +214,39 @@ TEST_F(ReplayPublisherTest, ADaemonThatStopsProcessingIsNamed) {
   } catch (const NoDaemonError& e) {
     EXPECT_STREQ(e.what(), "ssrbiasd stopped processing (no progress for 7 s at seq 4)");
   }
+}
+
+double SecondsSince(Pacer::Clock::time_point t) {
+  return std::chrono::duration<double>(Pacer::Clock::now() - t).count();
+}
+
+// At 100x, 1 s of data is 10 ms of wall time. The lower bounds are the sharp
+// ones (a sleep lasts at least its time); the upper bounds only catch a
+// 36-s wait for a wild stamp.
+TEST(ReplayPacer, AWildStampIsSentAtOnceAndTwoInARowRestartThePacing) {
+  Pacer pacer(100.0, nullptr);
+  const auto start = Pacer::Clock::now();
+  pacer.WaitUntilDue(0.0);
+  pacer.WaitUntilDue(3600.0);  // an hour ahead: 36 s of wall time, beyond the 10-s cap: not waited for
+  EXPECT_LT(SecondsSince(start), 5.0);
+  pacer.WaitUntilDue(5.0);  // the pacing goes on from data time 0: due 50 ms after the start
+  EXPECT_GE(SecondsSince(start), 0.05);
+  EXPECT_LT(SecondsSince(start), 5.0);
+  pacer.WaitUntilDue(7200.0);  // beyond the cap once more: sent at once...
+  const auto gap = Pacer::Clock::now();
+  pacer.WaitUntilDue(7201.0);  // ...and again: a real gap, the pacing restarts here
+  pacer.WaitUntilDue(7206.0);  // due 50 ms after the restart
+  EXPECT_GE(SecondsSince(gap), 0.05);
+  EXPECT_LT(SecondsSince(start), 5.0);
+}
+
+TEST(ReplayPacer, AStopEndsTheWaitAtOnce) {
+  const std::atomic<bool> stop{true};
+  Pacer pacer(1.0, &stop);
+  const auto start = Pacer::Clock::now();
+  pacer.WaitUntilDue(0.0);
+  pacer.WaitUntilDue(5.0);  // due in 5 s
+  EXPECT_LT(SecondsSince(start), 1.0);
 }
 
 TEST(ReplayBatching, EachBadBatchOptionIsRefusedWithItsMessage) {
