@@ -3,6 +3,7 @@ if(TARGET ssrbias_sim_yaml)
   add_executable(sim_tests
     ${PROJECT_SOURCE_DIR}/tests/sim/simulate_test.cpp
     ${PROJECT_SOURCE_DIR}/tests/sim/scenario_yaml_test.cpp
+    ${PROJECT_SOURCE_DIR}/tests/sim/scenario_validate_test.cpp
   )
   target_link_libraries(sim_tests PRIVATE ssrbias_sim_yaml ssrbias_io GTest::gtest_main)
   target_compile_definitions(sim_tests PRIVATE SSRBIAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
