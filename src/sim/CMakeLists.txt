@@ -2,6 +2,8 @@
 # fast enough for the Monte Carlo tests to call Simulate() hundreds of times.
 add_library(ssrbias_sim
   scenario.cpp
+  traffic.cpp
+  plot_generation.cpp
   trajectory.cpp
   simulate.cpp
   adsb_sim.cpp

@@ -1,6 +1,8 @@
 // WGS-84 forward model of the simulator; see wgs84_simulate.hpp.
 #include "ssrbias/sim/wgs84_simulate.hpp"
 
+#include "plot_generation.hpp"
+
 #include "ssrbias/geo/mode_c_height.hpp"
 #include "ssrbias/core/measurement_model.hpp"
 #include "ssrbias/sim/random_streams.hpp"
@@ -16,11 +18,7 @@
 namespace ssrbias::sim {
 namespace {
 
-constexpr double kTwoPi = 2.0 * kPi;
 constexpr double kEarthRadiusM = 6371000.0;  // radio-horizon rule of thumb only
-
-
-
 
 bool Fail(std::string* error, const std::string& field, double v, const std::string& rule) {
   if (error != nullptr) {
@@ -159,222 +157,165 @@ std::shared_ptr<const geo::Wgs84Projection> ServiceProjection(const Wgs84Scenari
 
 // ---- Simulation
 
+namespace {
+
+// The vertical profile of aircraft ai: an explicit aircraft's own legs, or
+// for random traffic one climb or descent after a random delay.
+VerticalProfile ProfileOf(const Wgs84Scenario& sc, std::uint64_t seed, AircraftIndex ai, const AircraftSpec& spec) {
+  const Scenario& base = sc.base;
+  std::vector<VerticalLeg> legs;
+  if (static_cast<std::size_t>(ai) < base.aircraft.size()) {
+    if (static_cast<std::size_t>(ai) < sc.vertical.size()) legs = sc.vertical[ai];
+  } else {
+    const RandomVertical& rv = sc.random_vertical;
+    const RandomAircraft& ra = base.random_aircraft;
+    std::mt19937_64 g = Stream(seed, kStreamVertical, static_cast<std::uint64_t>(ai));
+    const double u = U01(g);
+    const double delay = Uniform(g, 0.0, 0.5 * base.duration_s);
+    const double rate = Uniform(g, rv.rate_min_fl_per_s, rv.rate_max_fl_per_s);
+    const double fl = spec.flight_level;
+    const double v = U01(g);
+    if (u < rv.climbing_fraction && ra.flight_level_max > fl) {
+      const double to = fl + (0.3 + 0.7 * v) * (ra.flight_level_max - fl);
+      legs = {{0.0, delay, kNaN}, {rate, kNaN, to}};
+    } else if (u < rv.climbing_fraction + rv.descending_fraction && ra.flight_level_min < fl) {
+      const double to = fl - (0.3 + 0.7 * v) * (fl - ra.flight_level_min);
+      legs = {{0.0, delay, kNaN}, {-rate, kNaN, to}};
+    }
+  }
+  return VerticalProfile(spec.start_s, spec.flight_level, legs);
+}
+
+// The simulated world and what its radars see of the aircraft.
+class World {
+ public:
+  World(const Wgs84Scenario& sc, const std::vector<Trajectory>& paths, const std::vector<VerticalProfile>& profiles)
+      : sc_(sc), paths_(paths), profiles_(profiles), projection_(Sites(sc), Options(sc.wgs84)) {}
+
+  // Geometry of aircraft ai at scenario time t from radar ri.
+  [[nodiscard]] Seen See(RadarIndex ri, AircraftIndex ai, double t) const {
+    Seen s;
+    s.st = paths_[ai].At(t);
+    projection_.plane().Reverse(s.st.p, &s.lat_deg, &s.lon_deg);
+    s.flight_level = profiles_[ai].FlightLevelAt(t);
+    s.height_m = geo::EllipsoidHeightFromFlightLevel(s.flight_level, sc_.wgs84.geoid_undulation_m);
+    projection_.MeasureGeodetic(ri, s.lat_deg, s.lon_deg, s.height_m, &s.range_m, &s.azimuth_rad, &s.elevation_rad);
+    s.ground_m = (s.st.p - projection_.site_plane(ri)).norm();
+    return s;
+  }
+  // Above the radio horizon of a k-earth (always, for k = 0).
+  [[nodiscard]] bool Visible(RadarIndex ri, const Seen& s) const {
+    const Wgs84Settings& w = sc_.wgs84;
+    if (w.radar_horizon_k <= 0.0) return true;
+    const double kr2 = 2.0 * w.radar_horizon_k * kEarthRadiusM;
+    const double hr = std::max(0.0, sc_.base.radars[ri].site.alt_m - w.geoid_undulation_m);
+    const double ha = std::max(0.0, s.height_m - w.geoid_undulation_m);
+    return s.ground_m <= std::sqrt(kr2 * hr) + std::sqrt(kr2 * ha);
+  }
+  [[nodiscard]] Vec2 SitePlane(RadarIndex ri) const { return projection_.site_plane(ri); }
+
+ private:
+  static std::vector<RadarSite> Sites(const Wgs84Scenario& sc) {
+    std::vector<RadarSite> sites;
+    for (const SimRadar& r : sc.base.radars) sites.push_back(r.site);
+    return sites;
+  }
+  // Exact geometry, the simulated geoid.
+  static geo::Wgs84Options Options(const Wgs84Settings& w) {
+    geo::Wgs84Options wo;
+    wo.origin_lat_deg = w.origin_lat_deg;
+    wo.origin_lon_deg = w.origin_lon_deg;
+    wo.height_input = geo::HeightInput::kEllipsoidal;
+    return wo;
+  }
+  const Wgs84Scenario& sc_;
+  const std::vector<Trajectory>& paths_;
+  const std::vector<VerticalProfile>& profiles_;
+  const geo::Wgs84Projection projection_;
+};
+
+// The plots of one radar, with their 3-D truth (raw_3d, parallel to the
+// factory's generated plots).
+void ScanRadar(const Wgs84Scenario& sc, std::uint64_t seed, RadarIndex ri, const World& world,
+               const std::vector<Trajectory>& paths, const std::vector<bool>& reports_mode_c,
+               generation::PlotFactory* plots, std::vector<Wgs84PlotTruth>* raw_3d) {
+  const SimRadar& radar = sc.base.radars[ri];
+  const RadarSite& site = radar.site;
+  const generation::RadarScan rs = generation::MakeRadarScan(radar, ri, seed);
+  const auto n_aircraft = static_cast<AircraftIndex>(paths.size());
+  for (AircraftIndex ai = 0; ai < n_aircraft; ++ai) {
+    double lo = 0.0, hi = 0.0;
+    // Slant range ≥ ground distance / plane scale (≤ 1.003 here): 1 % margin.
+    if (!generation::ScanWindow(paths[ai], sc.base.duration_s, world.SitePlane(ri), 1.01 * site.max_range_m,
+                                rs.period_s, &lo, &hi))
+      continue;
+    std::mt19937_64 g = Stream(seed, kStreamPlots, static_cast<std::uint64_t>(ri), static_cast<std::uint64_t>(ai));
+    generation::PlotFactory::Streams streams = plots->StreamsFor(ri, ai);
+    auto see = [&](double t) { return world.See(ri, ai, t); };
+    auto accept = [&](double t, const Seen& s, const generation::ScanDraws& draws) {
+      if (s.ground_m < radar.min_range_m || s.range_m > site.max_range_m) return;
+      if (!world.Visible(ri, s)) return;
+      // Eqs (1)–(2) on the slant range; Mode C quantised (or absent).
+      double mode_c = kNaN;
+      if (reports_mode_c[ai]) {
+        const double q = sc.wgs84.mode_c_resolution_fl;
+        mode_c = q > 0.0 ? q * std::round(s.flight_level / q) : s.flight_level;
+      }
+      const std::size_t before = plots->size();
+      plots->Emit(rs, generation::Detection{ai, t, s.range_m, s.azimuth_rad, s.st.p, s.st.v, mode_c}, draws, &streams);
+      for (std::size_t i = before; i < plots->size(); ++i)
+        raw_3d->push_back(Wgs84PlotTruth{s.lat_deg, s.lon_deg, s.height_m, s.flight_level, s.elevation_rad});
+    };
+    generation::ForEachScan(rs, lo, hi, g, see, accept);
+  }
+}
+
+}  // namespace
+
 Wgs84SimOutput SimulateWgs84(const Wgs84Scenario& sc, std::uint64_t seed) {
   std::string error;
   if (!sc.Validate(&error)) throw std::invalid_argument("invalid wgs84 scenario: " + error);
   const Scenario& base = sc.base;
-  const Wgs84Settings& w = sc.wgs84;
-
-  // World model: exact geometry, the simulated geoid.
-  geo::Wgs84Options wo;
-  wo.origin_lat_deg = w.origin_lat_deg;
-  wo.origin_lon_deg = w.origin_lon_deg;
-  wo.height_input = geo::HeightInput::kEllipsoidal;
-  std::vector<RadarSite> sites;
-  for (const SimRadar& r : base.radars) sites.push_back(r.site);
-  const geo::Wgs84Projection world(sites, wo);
 
   Wgs84SimOutput result;
-  result.wgs84 = w;
+  result.wgs84 = sc.wgs84;
   SimOutput& out = result.sim;
-  out.seed = seed;
   // True flight levels even when the plots carry no Mode C column.
   Scenario resolve = base;
   resolve.columns.flight_level = true;
-  out.aircraft = ResolveAircraft(resolve, seed);
-  const auto n_aircraft = static_cast<AircraftIndex>(out.aircraft.size());
-  const auto n_radars = static_cast<RadarIndex>(base.radars.size());
-
-  out.options.estimation = base.estimation;
-  out.options.transponder = base.transponder;
-  for (const SimRadar& r : base.radars) {
-    out.options.network.radars.push_back(r.site);
-    out.radar_biases.push_back(r.bias);
-  }
   std::vector<Trajectory> paths;
+  generation::StartOutput(base, seed, ResolveAircraft(resolve, seed), &out, &paths);
+  const auto n_aircraft = static_cast<AircraftIndex>(out.aircraft.size());
   std::vector<bool> reports_mode_c(out.aircraft.size(), base.columns.flight_level);
   for (AircraftIndex ai = 0; ai < n_aircraft; ++ai) {
-    SimAircraft& a = out.aircraft[ai];
-    out.aircraft_ids.push_back(a.identity);
-    out.transponder_bias_m.push_back(a.spec.transponder_bias_m);
-    paths.emplace_back(a.spec);
-    std::vector<VerticalLeg> legs;
-    if (static_cast<std::size_t>(ai) < base.aircraft.size()) {
-      if (static_cast<std::size_t>(ai) < sc.vertical.size()) legs = sc.vertical[ai];
-      if (static_cast<std::size_t>(ai) < sc.mode_c.size() && !sc.mode_c[ai]) reports_mode_c[ai] = false;
-    } else {
-      // Random aircraft: one climb or descent after a random delay.
-      const RandomVertical& rv = sc.random_vertical;
-      const RandomAircraft& ra = base.random_aircraft;
-      std::mt19937_64 g = Stream(seed, kStreamVertical, static_cast<std::uint64_t>(ai));
-      const double u = U01(g);
-      const double delay = Uniform(g, 0.0, 0.5 * base.duration_s);
-      const double rate = Uniform(g, rv.rate_min_fl_per_s, rv.rate_max_fl_per_s);
-      const double fl = a.spec.flight_level;
-      const double v = U01(g);
-      if (u < rv.climbing_fraction && ra.flight_level_max > fl) {
-        const double to = fl + (0.3 + 0.7 * v) * (ra.flight_level_max - fl);
-        legs = {{0.0, delay, kNaN}, {rate, kNaN, to}};
-      } else if (u < rv.climbing_fraction + rv.descending_fraction && ra.flight_level_min < fl) {
-        const double to = fl - (0.3 + 0.7 * v) * (fl - ra.flight_level_min);
-        legs = {{0.0, delay, kNaN}, {-rate, kNaN, to}};
-      }
-    }
-    result.profiles.emplace_back(a.spec.start_s, a.spec.flight_level, legs);
-    if (!reports_mode_c[ai]) a.spec.flight_level = kNaN;  // as ResolveAircraft does for the column
+    AircraftSpec& spec = out.aircraft[ai].spec;
+    const auto i = static_cast<std::size_t>(ai);
+    if (i < base.aircraft.size() && i < sc.mode_c.size() && !sc.mode_c[i]) reports_mode_c[i] = false;
+    result.profiles.push_back(ProfileOf(sc, seed, ai, spec));
+    if (!reports_mode_c[i]) spec.flight_level = kNaN;  // as ResolveAircraft does for the column
   }
+  const World world(sc, paths, result.profiles);
 
-  // Geometry of aircraft ai at scenario time t from radar ri.
-  auto see = [&](RadarIndex ri, AircraftIndex ai, double t) {
-    Seen s;
-    s.st = paths[ai].At(t);
-    world.plane().Reverse(s.st.p, &s.lat_deg, &s.lon_deg);
-    s.flight_level = result.profiles[ai].FlightLevelAt(t);
-    s.height_m = geo::EllipsoidHeightFromFlightLevel(s.flight_level, w.geoid_undulation_m);
-    world.MeasureGeodetic(ri, s.lat_deg, s.lon_deg, s.height_m, &s.range_m, &s.azimuth_rad, &s.elevation_rad);
-    s.ground_m = (s.st.p - world.site_plane(ri)).norm();
-    return s;
-  };
-  auto visible = [&](RadarIndex ri, const Seen& s) {
-    if (w.radar_horizon_k <= 0.0) return true;
-    const double kr2 = 2.0 * w.radar_horizon_k * kEarthRadiusM;
-    const double hr = std::max(0.0, base.radars[ri].site.alt_m - w.geoid_undulation_m);
-    const double ha = std::max(0.0, s.height_m - w.geoid_undulation_m);
-    return s.ground_m <= std::sqrt(kr2 * hr) + std::sqrt(kr2 * ha);
-  };
-
-  // ---- Plots: per radar, per aircraft, per antenna revolution (simulate.cpp).
-  std::vector<Plot> raw;
-  std::vector<PlotTruth> raw_truth;
+  // ---- Plots: per radar, per aircraft, per antenna revolution.
+  generation::PlotFactory plots(base, seed, &out);
   std::vector<Wgs84PlotTruth> raw_3d;
-  for (RadarIndex ri = 0; ri < n_radars; ++ri) {
-    const SimRadar& radar = base.radars[ri];
-    const RadarSite& site = radar.site;
-    const double P = site.scan_period_s;
-    const double phi = AntennaPhase(radar.antenna_phase, seed, static_cast<std::uint64_t>(ri));
-    const double sigma_r = radar.noise_sigma_range_m.value_or(site.sigma_range_m);
-    const double sigma_t = radar.noise_sigma_azimuth_rad.value_or(site.sigma_azimuth_rad);
-    const RadarBias& b = radar.bias;
-    const Vec2 site_p = world.site_plane(ri);
+  for (RadarIndex ri = 0; ri < static_cast<RadarIndex>(base.radars.size()); ++ri)
+    ScanRadar(sc, seed, ri, world, paths, reports_mode_c, &plots, &raw_3d);
+  const std::vector<std::uint32_t> order = plots.Finish();
+  result.truth3d.resize(order.size());
+  for (std::size_t i = 0; i < order.size(); ++i) result.truth3d[i] = raw_3d[order[i]];
 
-    for (AircraftIndex ai = 0; ai < n_aircraft; ++ai) {
-      const Trajectory& path = paths[ai];
-      const AircraftSpec& spec = out.aircraft[ai].spec;
-      const double lo = std::max(0.0, path.start_s());
-      double hi = std::isnan(path.end_s()) ? base.duration_s : std::min(base.duration_s, path.end_s());
-      // Slant range ≥ ground distance / plane scale (≤ 1.003 here): 1 % margin.
-      const double leaves = path.LeavesRangeAt(site_p, 1.01 * site.max_range_m);
-      hi = std::min(hi, std::max(leaves, lo) + P);
-      if (!(hi > lo)) continue;
-      std::mt19937_64 g = Stream(seed, kStreamPlots, static_cast<std::uint64_t>(ri), static_cast<std::uint64_t>(ai));
-      std::normal_distribution<double> normal(0.0, 1.0);
-      const auto k_lo = static_cast<std::int64_t>(std::floor(lo / P + phi));
-      const auto k_hi = static_cast<std::int64_t>(std::ceil(hi / P + phi));
-      for (std::int64_t k = k_lo; k <= k_hi; ++k) {
-        const double u = radar.detection_probability < 1.0 ? U01(g) : 0.0;
-        const double z_r = normal(g);
-        const double z_t = normal(g);
-
-        const double tn = (static_cast<double>(k) - phi) * P;
-        Seen s = see(ri, ai, tn);
-        double theta = s.azimuth_rad;
-        // The antenna points at the aircraft at t = t_k + θ(t)/(2π)·P (fixed point).
-        double t = tn + theta / kTwoPi * P;
-        bool next_scan = false;
-        for (int it = 0; it < 2; ++it) {
-          s = see(ri, ai, t);
-          if (std::abs(s.azimuth_rad - theta) >= kPi) {
-            next_scan = s.azimuth_rad < theta;
-            break;
-          }
-          t = tn + s.azimuth_rad / kTwoPi * P;
-          theta = s.azimuth_rad;
-        }
-        if (next_scan) continue;
-        s = see(ri, ai, t);
-
-        if (!(t >= lo && t < hi)) continue;
-        bool in_outage = false;
-        for (const Interval& o : radar.outages) in_outage = in_outage || (t >= o.start_s && t < o.end_s);
-        if (in_outage) continue;
-        if (s.ground_m < radar.min_range_m || s.range_m > site.max_range_m) continue;
-        if (!visible(ri, s)) continue;
-        if (u >= radar.detection_probability) continue;
-
-        // Paper eqs (1)–(2) on the slant range.
-        const double n_r = sigma_r * z_r;
-        const double n_t = sigma_t * z_t;
-        const double Rm = (1.0 + b.range_gain) * s.range_m + b.range_bias_m + spec.transponder_bias_m + n_r;
-        const double theta_m = WrapTwoPi(s.azimuth_rad + b.azimuth_bias_rad + n_t);
-        if (!(Rm > 0.0) || Rm > site.max_range_m) continue;
-
-        Plot plot;
-        plot.time_s = base.start_time_s + t;
-        plot.radar = ri;
-        plot.range_m = Rm;
-        plot.azimuth_rad = theta_m;
-        plot.aircraft = ai;
-        if (reports_mode_c[ai]) {
-          const double q = w.mode_c_resolution_fl;
-          plot.flight_level = q > 0.0 ? q * std::round(s.flight_level / q) : s.flight_level;
-        }
-        raw.push_back(plot);
-        raw_truth.push_back(PlotTruth{s.st.p, s.st.v, s.range_m, s.azimuth_rad, n_r, n_t});
-        raw_3d.push_back(Wgs84PlotTruth{s.lat_deg, s.lon_deg, s.height_m, s.flight_level, s.elevation_rad});
-      }
-    }
-  }
-
-  // Sort by (time, radar, aircraft), as the flat simulator.
-  std::vector<std::uint32_t> order(raw.size());
-  for (std::size_t i = 0; i < raw.size(); ++i) order[i] = static_cast<std::uint32_t>(i);
-  std::sort(order.begin(), order.end(), [&](std::uint32_t x, std::uint32_t y) {
-    if (raw[x].time_s != raw[y].time_s) return raw[x].time_s < raw[y].time_s;
-    if (raw[x].radar != raw[y].radar) return raw[x].radar < raw[y].radar;
-    return raw[x].aircraft < raw[y].aircraft;
-  });
-  out.plots.resize(raw.size());
-  out.plot_truth.resize(raw.size());
-  result.truth3d.resize(raw.size());
-  for (std::size_t i = 0; i < order.size(); ++i) {
-    out.plots[i] = raw[order[i]];
-    out.plots[i].seq = i;
-    out.plot_truth[i] = raw_truth[order[i]];
-    result.truth3d[i] = raw_3d[order[i]];
-    ++out.aircraft[out.plots[i].aircraft].plots;
-  }
-
-  // ---- Track feed (simulate.cpp), coverage = slant range within max range.
+  // ---- Track feed: covered = slant range within a radar's max range.
   if (base.generate_tracks) {
-    std::vector<std::mt19937_64> gens;
-    for (AircraftIndex ai = 0; ai < n_aircraft; ++ai) gens.push_back(Stream(seed, kStreamTracks, static_cast<std::uint64_t>(ai)));
-    std::normal_distribution<double> normal(0.0, 1.0);
-    const auto steps = static_cast<std::int64_t>(std::ceil(base.duration_s / base.track_period_s));
-    for (std::int64_t j = 0; j < steps; ++j) {
-      const double t = static_cast<double>(j) * base.track_period_s;
-      if (t >= base.duration_s) break;
-      for (AircraftIndex ai = 0; ai < n_aircraft; ++ai) {
-        if (!paths[ai].Exists(t)) continue;
-        std::mt19937_64& g = gens[ai];
-        normal.reset();
-        const std::array<double, 4> z{normal(g), normal(g), normal(g), normal(g)};
-        bool covered = false;
-        KinematicState st;
-        for (RadarIndex ri = 0; ri < n_radars && !covered; ++ri) {
-          const Seen s = see(ri, ai, t);
-          st = s.st;
-          covered = s.range_m <= base.radars[ri].site.max_range_m;
-        }
-        if (!covered) continue;
-        TrackState ts;
-        ts.time_s = base.start_time_s + t;
-        ts.aircraft = ai;
-        ts.vx_mps = st.v.x() + base.track_velocity_sigma_mps * z[0];
-        ts.vy_mps = st.v.y() + base.track_velocity_sigma_mps * z[1];
-        out.tracks.push_back(ts);
-        out.track_positions.push_back(st.p + base.track_position_sigma_m * Vec2(z[2], z[3]));
+    auto covered = [&](AircraftIndex ai, double t, KinematicState* st) {
+      for (RadarIndex ri = 0; ri < static_cast<RadarIndex>(base.radars.size()); ++ri) {
+        const Seen s = world.See(ri, ai, t);
+        *st = s.st;
+        if (s.range_m <= base.radars[ri].site.max_range_m) return true;
       }
-    }
+      return false;
+    };
+    generation::GenerateTracks(base, seed, paths, covered, &out);
   }
   return result;
 }
