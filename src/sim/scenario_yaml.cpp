@@ -2,6 +2,8 @@
 // only; the generator (simulate.cpp) never sees YAML.
 #include "ssrbias/sim/scenario_yaml.hpp"
 
+#include "scenario_yaml_common.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -13,10 +15,9 @@
 #include <sstream>
 
 namespace ssrbias::sim {
-namespace {
+namespace scenario_yaml {
 
-[[noreturn]] void Throw(const std::string& source, const std::string& path, const std::string& value,
-                        const std::string& rule) {
+void Throw(const std::string& source, const std::string& path, const std::string& value, const std::string& rule) {
   throw ScenarioError(source + ": " + path + " = " + value + ": " + rule);
 }
 
@@ -26,6 +27,37 @@ std::string Show(const YAML::Node& n) {
   if (n.IsSequence()) return "[...]";
   return "{...}";
 }
+
+std::string Index(const std::string& key, std::size_t i) { return key + "[" + std::to_string(i) + "]"; }
+
+YAML::Node Load(const std::string& yaml_text, const std::string& source) {
+  try {
+    return YAML::Load(yaml_text);
+  } catch (const YAML::Exception& ex) {
+    throw ScenarioError(source + ":" + std::to_string(ex.mark.line + 1) + ":" + std::to_string(ex.mark.column + 1) +
+                        ": YAML syntax: " + ex.msg);
+  }
+}
+
+void Rethrow(const YAML::Exception& ex, const std::string& source) {
+  throw ScenarioError(source + ":" + std::to_string(ex.mark.line + 1) + ": " + ex.msg);
+}
+
+std::string ReadScenarioText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ScenarioError(path + ": cannot open scenario file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace scenario_yaml
+
+namespace {
+
+using scenario_yaml::Index;
+using scenario_yaml::Show;
+using scenario_yaml::Throw;
 
 // One YAML mapping with its key path; remembers which keys were read so that
 // Done() can refuse the unknown ones (typos must not silently become defaults).
@@ -143,10 +175,6 @@ class Map {
   const std::string* source_;
   std::set<std::string> seen_;
 };
-
-std::string Index(const std::string& key, std::size_t i) {
-  return key + "[" + std::to_string(i) + "]";
-}
 
 void ParseRadar(Map& m, SimRadar* r) {
   RadarSite& s = r->site;
@@ -361,101 +389,106 @@ io::ServiceConfig ParseService(Map& m, const Scenario& sc) {
   }
 }
 
+// The run's own keys: times, the track feed, the identity columns.
+void ParseRun(Map& top, Scenario* sc) {
+  top.Str("name");
+  top.Str("description");
+  sc->seed = top.U64("seed", sc->seed);
+  sc->duration_s = top.Num("duration_s", sc->duration_s);
+  sc->start_time_s = top.Num("start_time_s", sc->start_time_s);
+  sc->track_period_s = top.Num("track_period_s", sc->track_period_s);
+  sc->track_velocity_sigma_mps = top.Num("track_velocity_sigma_mps", sc->track_velocity_sigma_mps);
+  sc->track_velocity_correlation_s = top.Num("track_velocity_correlation_s", sc->track_velocity_correlation_s);
+  sc->track_position_sigma_m = top.Num("track_position_sigma_m", sc->track_position_sigma_m);
+  sc->generate_tracks = top.Bool("generate_tracks", sc->generate_tracks);
+  Map cols = top.Sub("columns");
+  sc->columns.track_id = cols.Bool("track_id", true);
+  sc->columns.mode_s = cols.Bool("mode_s", true);
+  sc->columns.mode_3a = cols.Bool("mode_3a", true);
+  sc->columns.flight_level = cols.Bool("flight_level", true);
+  cols.Done();
+}
+
+void ParseFixedTransponder(Map& m, SimFixedTransponder* f) {
+  f->id = m.StrReq("id");
+  f->mode_s = m.Str("mode_s").value_or("");
+  f->mode_3a = m.Str("mode_3a").value_or("");
+  if (!m.Has("position")) Throw(m.source(), m.Key("position"), "<missing>", "required");
+  Map pos = m.Sub("position");
+  f->position_m = Vec2(pos.NumReq("x_m"), pos.NumReq("y_m"));
+  pos.Done();
+  f->delay_m = m.Num("delay_m", 0.0);
+  if (m.Has("configured_delay_m")) f->configured_delay_m = m.Num("configured_delay_m", 0.0);
+  f->sigma_delay_m = m.Num("sigma_delay_m", f->sigma_delay_m);
+  m.Done();
+}
+
+void ParseFaults(Map& f, FaultOptions* fo) {
+  fo->reflection_rate = f.Num("reflection_rate", fo->reflection_rate);
+  f.Range("reflection_azimuth_deg", &fo->reflection_azimuth_min_deg, &fo->reflection_azimuth_max_deg);
+  fo->reflection_range_m = f.Num("reflection_range_m", fo->reflection_range_m);
+  fo->misassociation_rate = f.Num("misassociation_rate", fo->misassociation_rate);
+  fo->range_garble_rate = f.Num("range_garble_rate", fo->range_garble_rate);
+  f.Range("range_garble_m", &fo->range_garble_min_m, &fo->range_garble_max_m);
+  fo->split_rate = f.Num("split_rate", fo->split_rate);
+  f.Range("split_range_m", &fo->split_range_min_m, &fo->split_range_max_m);
+  fo->split_azimuth_max_deg = f.Num("split_azimuth_max_deg", fo->split_azimuth_max_deg);
+  fo->identity_swap_rate = f.Num("identity_swap_rate", fo->identity_swap_rate);
+  fo->duplicate_squawk_rate = f.Num("duplicate_squawk_rate", fo->duplicate_squawk_rate);
+  f.Done();
+}
+
+// Each item of the list `key` as a Map, through parse(map, index, item).
+template <class T, class Parse>
+void ParseList(Map& top, const char* key, const std::string& source, std::vector<T>* out, Parse parse) {
+  const auto items = top.Seq(key);
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    Map m(items[i], Index(key, i), &source);
+    T item;
+    parse(m, i, &item);
+    out->push_back(std::move(item));
+  }
+}
+
+// Every section but `service`, which is returned unread.
+Map ParseSections(Map& top, const std::string& source, Scenario* sc) {
+  ParseRun(top, sc);
+  if (!top.Has("radars")) throw ScenarioError(source + ": radars = <missing>: required");
+  ParseList(top, "radars", source, &sc->radars, [](Map& m, std::size_t, SimRadar* r) { ParseRadar(m, r); });
+  ParseList(top, "aircraft", source, &sc->aircraft, ParseAircraft);
+  ParseList(top, "fixed_transponders", source, &sc->fixed_transponders,
+            [](Map& m, std::size_t, SimFixedTransponder* f) { ParseFixedTransponder(m, f); });
+  Map random = top.Sub("random_aircraft");
+  ParseRandom(random, &sc->random_aircraft);
+  Map terminal = top.Sub("terminal_area");
+  ParseTerminal(terminal, &sc->terminal_area);
+  if (top.Has("faults")) {
+    Map f = top.Sub("faults");
+    ParseFaults(f, &sc->faults);
+  }
+  Map service = top.Sub("service");
+  top.Done();
+  return service;
+}
+
 }  // namespace
 
 ScenarioFile ParseScenarioFile(const std::string& yaml_text, const std::string& source) {
   ScenarioFile file;
   file.source = source;
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& ex) {
-    throw ScenarioError(source + ":" + std::to_string(ex.mark.line + 1) + ":" +
-                        std::to_string(ex.mark.column + 1) + ": YAML syntax: " + ex.msg);
-  }
+  const YAML::Node root = scenario_yaml::Load(yaml_text, source);
   if (!root.IsDefined() || root.IsNull()) throw ScenarioError(source + ": empty scenario file");
   Scenario& sc = file.scenario;
   try {
     Map top(root, "", &file.source);
-    top.Str("name");
-    top.Str("description");
-    sc.seed = top.U64("seed", sc.seed);
-    sc.duration_s = top.Num("duration_s", sc.duration_s);
-    sc.start_time_s = top.Num("start_time_s", sc.start_time_s);
-    sc.track_period_s = top.Num("track_period_s", sc.track_period_s);
-    sc.track_velocity_sigma_mps = top.Num("track_velocity_sigma_mps", sc.track_velocity_sigma_mps);
-    sc.track_velocity_correlation_s =
-        top.Num("track_velocity_correlation_s", sc.track_velocity_correlation_s);
-    sc.track_position_sigma_m = top.Num("track_position_sigma_m", sc.track_position_sigma_m);
-    sc.generate_tracks = top.Bool("generate_tracks", sc.generate_tracks);
-    Map cols = top.Sub("columns");
-    sc.columns.track_id = cols.Bool("track_id", true);
-    sc.columns.mode_s = cols.Bool("mode_s", true);
-    sc.columns.mode_3a = cols.Bool("mode_3a", true);
-    sc.columns.flight_level = cols.Bool("flight_level", true);
-    cols.Done();
-
-    if (!top.Has("radars")) throw ScenarioError(source + ": radars = <missing>: required");
-    const auto radars = top.Seq("radars");
-    for (std::size_t i = 0; i < radars.size(); ++i) {
-      Map m(radars[i], Index("radars", i), &file.source);
-      SimRadar r;
-      ParseRadar(m, &r);
-      sc.radars.push_back(std::move(r));
-    }
-    const auto aircraft = top.Seq("aircraft");
-    for (std::size_t i = 0; i < aircraft.size(); ++i) {
-      Map m(aircraft[i], Index("aircraft", i), &file.source);
-      AircraftSpec a;
-      ParseAircraft(m, i, &a);
-      sc.aircraft.push_back(std::move(a));
-    }
-    const auto fixed = top.Seq("fixed_transponders");
-    for (std::size_t i = 0; i < fixed.size(); ++i) {
-      Map m(fixed[i], Index("fixed_transponders", i), &file.source);
-      SimFixedTransponder f;
-      f.id = m.StrReq("id");
-      f.mode_s = m.Str("mode_s").value_or("");
-      f.mode_3a = m.Str("mode_3a").value_or("");
-      if (!m.Has("position")) Throw(m.source(), m.Key("position"), "<missing>", "required");
-      Map pos = m.Sub("position");
-      f.position_m = Vec2(pos.NumReq("x_m"), pos.NumReq("y_m"));
-      pos.Done();
-      f.delay_m = m.Num("delay_m", 0.0);
-      if (m.Has("configured_delay_m")) f.configured_delay_m = m.Num("configured_delay_m", 0.0);
-      f.sigma_delay_m = m.Num("sigma_delay_m", f.sigma_delay_m);
-      m.Done();
-      sc.fixed_transponders.push_back(std::move(f));
-    }
-    Map random = top.Sub("random_aircraft");
-    ParseRandom(random, &sc.random_aircraft);
-    Map terminal = top.Sub("terminal_area");
-    ParseTerminal(terminal, &sc.terminal_area);
-    if (top.Has("faults")) {
-      Map f = top.Sub("faults");
-      FaultOptions& fo = sc.faults;
-      fo.reflection_rate = f.Num("reflection_rate", fo.reflection_rate);
-      f.Range("reflection_azimuth_deg", &fo.reflection_azimuth_min_deg, &fo.reflection_azimuth_max_deg);
-      fo.reflection_range_m = f.Num("reflection_range_m", fo.reflection_range_m);
-      fo.misassociation_rate = f.Num("misassociation_rate", fo.misassociation_rate);
-      fo.range_garble_rate = f.Num("range_garble_rate", fo.range_garble_rate);
-      f.Range("range_garble_m", &fo.range_garble_min_m, &fo.range_garble_max_m);
-      fo.split_rate = f.Num("split_rate", fo.split_rate);
-      f.Range("split_range_m", &fo.split_range_min_m, &fo.split_range_max_m);
-      fo.split_azimuth_max_deg = f.Num("split_azimuth_max_deg", fo.split_azimuth_max_deg);
-      fo.identity_swap_rate = f.Num("identity_swap_rate", fo.identity_swap_rate);
-      fo.duplicate_squawk_rate = f.Num("duplicate_squawk_rate", fo.duplicate_squawk_rate);
-      f.Done();
-    }
-    Map service = top.Sub("service");
-    top.Done();
+    Map service = ParseSections(top, file.source, &sc);
     // Scenario rules first: the service's loader would name radar errors
     // after config.yaml's keys, not the scenario's.
     std::string error;
     if (!sc.Validate(&error)) throw ScenarioError(source + ": " + error);
     file.service = ParseService(service, sc);
   } catch (const YAML::Exception& ex) {
-    throw ScenarioError(source + ":" + std::to_string(ex.mark.line + 1) + ": " + ex.msg);
+    scenario_yaml::Rethrow(ex, source);
   }
   sc.estimation = file.service.pipeline.estimation;
   sc.transponder = file.service.pipeline.transponder;
@@ -465,11 +498,7 @@ ScenarioFile ParseScenarioFile(const std::string& yaml_text, const std::string& 
 }
 
 ScenarioFile LoadScenarioFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ScenarioError(path + ": cannot open scenario file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ParseScenarioFile(ss.str(), path);
+  return ParseScenarioFile(scenario_yaml::ReadScenarioText(path), path);
 }
 
 Scenario LoadScenario(const std::string& path) { return LoadScenarioFile(path).scenario; }

@@ -6,6 +6,8 @@
 #include "ssrbias/geo/wgs84_projection.hpp"
 #include "ssrbias/sim/writers.hpp"
 
+#include "scenario_yaml_common.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <array>
@@ -24,16 +26,9 @@ namespace {
 
 constexpr double kFpmToFlPerS = 1.0 / 6000.0;  // 1 ft/min = 0.01 FL/min
 
-[[noreturn]] void Throw(const std::string& source, const std::string& key, const std::string& value,
-                        const std::string& rule) {
-  throw ScenarioError(source + ": " + key + " = " + value + ": " + rule);
-}
-
-std::string Show(const YAML::Node& n) {
-  if (!n.IsDefined() || n.IsNull()) return "null";
-  if (n.IsScalar()) return "'" + n.Scalar() + "'";
-  return n.IsSequence() ? "[...]" : "{...}";
-}
+using scenario_yaml::Index;
+using scenario_yaml::Show;
+using scenario_yaml::Throw;
 
 double Number(const YAML::Node& n, const std::string& source, const std::string& key) {
   double v = 0.0;
@@ -51,8 +46,6 @@ void OnlyKeys(const YAML::Node& n, const std::string& source, const std::string&
     if (allowed.count(k) == 0) Throw(source, key + "." + k, Show(kv.second), "unknown key");
   }
 }
-
-std::string Index(const char* list, std::size_t i) { return std::string(list) + "[" + std::to_string(i) + "]"; }
 
 void ParseSystem(const YAML::Node& sys, const std::string& source, Wgs84Settings* w) {
   OnlyKeys(sys, source, "system",
@@ -123,6 +116,91 @@ std::string AzimuthDegText(double rad) {
   return ToText(d >= 360.0 ? 0.0 : d);
 }
 
+// Radars: {lat_deg, lon_deg, alt_m} → {x_m, y_m} of the system plane, in
+// place; returns (lat, lon, alt) per radar.
+std::vector<std::array<double, 3>> PlaneRadars(YAML::Node radars, const geo::ObliqueStereographic& plane,
+                                               const std::string& source) {
+  std::vector<std::array<double, 3>> geodetic;
+  if (!radars.IsDefined() || !radars.IsSequence()) return geodetic;
+  for (std::size_t i = 0; i < radars.size(); ++i) {
+    YAML::Node r = radars[i];
+    const std::string k = Index("radars", i) + ".position";
+    if (!r.IsMap() || !r["position"].IsDefined()) continue;  // the flat parser names it
+    YAML::Node pos = r["position"];
+    OnlyKeys(pos, source, k, {"lat_deg", "lon_deg", "alt_m"});
+    for (const char* f : {"lat_deg", "lon_deg", "alt_m"})
+      if (!pos[f].IsDefined()) Throw(source, k + "." + f, "<missing>", "required with system.projection wgs84");
+    const double lat = Number(pos["lat_deg"], source, k + ".lat_deg");
+    const double lon = Number(pos["lon_deg"], source, k + ".lon_deg");
+    const double alt = Number(pos["alt_m"], source, k + ".alt_m");
+    if (!(std::abs(lat) < 90.0)) Throw(source, k + ".lat_deg", Show(pos["lat_deg"]), "must be in (-90, 90)");
+    if (!(std::abs(lon) <= 180.0)) Throw(source, k + ".lon_deg", Show(pos["lon_deg"]), "must be in [-180, 180]");
+    if (!(alt >= -500.0 && alt <= 9000.0)) Throw(source, k + ".alt_m", Show(pos["alt_m"]), "must be in [-500, 9000]");
+    geodetic.push_back({lat, lon, alt});
+    const Vec2 p = plane.Forward(lat, lon);
+    YAML::Node xy;
+    xy["x_m"] = p.x();
+    xy["y_m"] = p.y();
+    r["position"] = xy;
+  }
+  return geodetic;
+}
+
+// Aircraft: vertical profiles and the Mode C switch taken out, geodetic
+// starts converted in place.
+void Wgs84Aircraft(YAML::Node aircraft, const geo::ObliqueStereographic& plane, const std::string& source,
+                   Wgs84Scenario* sc) {
+  if (!aircraft.IsDefined() || !aircraft.IsSequence()) return;
+  for (std::size_t i = 0; i < aircraft.size(); ++i) {
+    YAML::Node a = aircraft[i];
+    if (!a.IsMap()) continue;
+    const std::string k = Index("aircraft", i);
+    std::vector<VerticalLeg> legs;
+    if (a["vertical"].IsDefined()) {
+      legs = ParseVertical(a["vertical"], source, k + ".vertical");
+      a.remove("vertical");
+    }
+    sc->vertical.push_back(std::move(legs));
+    bool mode_c = true;
+    if (a["mode_c"].IsDefined()) {
+      if (!a["mode_c"].IsScalar() || !YAML::convert<bool>::decode(a["mode_c"], mode_c))
+        Throw(source, k + ".mode_c", Show(a["mode_c"]), "must be true or false");
+      a.remove("mode_c");
+    }
+    sc->mode_c.push_back(mode_c);
+    if (a["start"].IsDefined()) PlaneStart(a["start"], plane, source, k + ".start");
+  }
+}
+
+// random_aircraft.vertical, taken out.
+void ParseRandomVertical(YAML::Node random, const std::string& source, RandomVertical* rv) {
+  if (!random.IsDefined() || !random.IsMap() || !random["vertical"].IsDefined()) return;
+  const YAML::Node v = random["vertical"];
+  OnlyKeys(v, source, "random_aircraft.vertical", {"climbing", "descending", "rate_fpm"});
+  if (v["climbing"].IsDefined()) rv->climbing_fraction = Number(v["climbing"], source, "random_aircraft.vertical.climbing");
+  if (v["descending"].IsDefined())
+    rv->descending_fraction = Number(v["descending"], source, "random_aircraft.vertical.descending");
+  if (v["rate_fpm"].IsDefined()) {
+    const YAML::Node r = v["rate_fpm"];
+    if (!r.IsSequence() || r.size() != 2) Throw(source, "random_aircraft.vertical.rate_fpm", Show(r), "must be [min, max]");
+    rv->rate_min_fl_per_s = Number(r[0], source, "random_aircraft.vertical.rate_fpm[0]") * kFpmToFlPerS;
+    rv->rate_max_fl_per_s = Number(r[1], source, "random_aircraft.vertical.rate_fpm[1]") * kFpmToFlPerS;
+  }
+  random.remove("vertical");
+}
+
+// The service config of a wgs84 run: the flat parser's, on the wgs84
+// projection at the scenario's origin, the radars with their geodetic sites.
+void Wgs84Service(const Wgs84Scenario& sc, io::ServiceConfig* service) {
+  service->system.projection = io::Projection::kWgs84;
+  service->system.origin_lat_deg = sc.wgs84.origin_lat_deg;
+  service->system.origin_lon_deg = sc.wgs84.origin_lon_deg;
+  service->system.origin_given = true;  // required with wgs84, so always written
+  service->system.default_height_m = sc.wgs84.default_height_m;
+  service->pipeline.network.radars.clear();
+  for (const SimRadar& r : sc.base.radars) service->pipeline.network.radars.push_back(r.site);
+}
+
 }  // namespace
 
 bool IsWgs84ScenarioText(const std::string& yaml_text) {
@@ -137,24 +215,18 @@ bool IsWgs84ScenarioText(const std::string& yaml_text) {
 }
 
 bool IsWgs84ScenarioFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return false;
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return IsWgs84ScenarioText(ss.str());
+  try {
+    return IsWgs84ScenarioText(scenario_yaml::ReadScenarioText(path));
+  } catch (const ScenarioError&) {
+    return false;  // the flat parser reports it
+  }
 }
 
 Wgs84ScenarioFile ParseWgs84ScenarioFile(const std::string& yaml_text, const std::string& source) {
   Wgs84ScenarioFile file;
   file.source = source;
   Wgs84Scenario& sc = file.scenario;
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& ex) {
-    throw ScenarioError(source + ":" + std::to_string(ex.mark.line + 1) + ":" + std::to_string(ex.mark.column + 1) +
-                        ": YAML syntax: " + ex.msg);
-  }
+  YAML::Node root = scenario_yaml::Load(yaml_text, source);
   if (!root.IsMap()) throw ScenarioError(source + ": empty scenario file");
   std::vector<std::array<double, 3>> geodetic;  // lat, lon, alt per radar
   try {
@@ -162,73 +234,11 @@ Wgs84ScenarioFile ParseWgs84ScenarioFile(const std::string& yaml_text, const std
     ParseSystem(root["system"], source, &sc.wgs84);
     root.remove("system");
     const geo::ObliqueStereographic plane(sc.wgs84.origin_lat_deg, sc.wgs84.origin_lon_deg);
-
-    // Radars: {lat_deg, lon_deg, alt_m} → {x_m, y_m} of the system plane.
-    YAML::Node radars = root["radars"];
-    if (radars.IsDefined() && radars.IsSequence()) {
-      for (std::size_t i = 0; i < radars.size(); ++i) {
-        YAML::Node r = radars[i];
-        const std::string k = Index("radars", i) + ".position";
-        if (!r.IsMap() || !r["position"].IsDefined()) continue;  // the flat parser names it
-        YAML::Node pos = r["position"];
-        OnlyKeys(pos, source, k, {"lat_deg", "lon_deg", "alt_m"});
-        for (const char* f : {"lat_deg", "lon_deg", "alt_m"})
-          if (!pos[f].IsDefined()) Throw(source, k + "." + f, "<missing>", "required with system.projection wgs84");
-        const double lat = Number(pos["lat_deg"], source, k + ".lat_deg");
-        const double lon = Number(pos["lon_deg"], source, k + ".lon_deg");
-        const double alt = Number(pos["alt_m"], source, k + ".alt_m");
-        if (!(std::abs(lat) < 90.0)) Throw(source, k + ".lat_deg", Show(pos["lat_deg"]), "must be in (-90, 90)");
-        if (!(std::abs(lon) <= 180.0)) Throw(source, k + ".lon_deg", Show(pos["lon_deg"]), "must be in [-180, 180]");
-        if (!(alt >= -500.0 && alt <= 9000.0)) Throw(source, k + ".alt_m", Show(pos["alt_m"]), "must be in [-500, 9000]");
-        geodetic.push_back({lat, lon, alt});
-        const Vec2 p = plane.Forward(lat, lon);
-        YAML::Node xy;
-        xy["x_m"] = p.x();
-        xy["y_m"] = p.y();
-        r["position"] = xy;
-      }
-    }
-    // Aircraft: vertical profiles, Mode C switch, geodetic starts.
-    YAML::Node aircraft = root["aircraft"];
-    if (aircraft.IsDefined() && aircraft.IsSequence()) {
-      for (std::size_t i = 0; i < aircraft.size(); ++i) {
-        YAML::Node a = aircraft[i];
-        if (!a.IsMap()) continue;
-        const std::string k = Index("aircraft", i);
-        std::vector<VerticalLeg> legs;
-        if (a["vertical"].IsDefined()) {
-          legs = ParseVertical(a["vertical"], source, k + ".vertical");
-          a.remove("vertical");
-        }
-        sc.vertical.push_back(std::move(legs));
-        bool mode_c = true;
-        if (a["mode_c"].IsDefined()) {
-          if (!a["mode_c"].IsScalar() || !YAML::convert<bool>::decode(a["mode_c"], mode_c))
-            Throw(source, k + ".mode_c", Show(a["mode_c"]), "must be true or false");
-          a.remove("mode_c");
-        }
-        sc.mode_c.push_back(mode_c);
-        if (a["start"].IsDefined()) PlaneStart(a["start"], plane, source, k + ".start");
-      }
-    }
-    YAML::Node random = root["random_aircraft"];
-    if (random.IsDefined() && random.IsMap() && random["vertical"].IsDefined()) {
-      const YAML::Node v = random["vertical"];
-      OnlyKeys(v, source, "random_aircraft.vertical", {"climbing", "descending", "rate_fpm"});
-      RandomVertical& rv = sc.random_vertical;
-      if (v["climbing"].IsDefined()) rv.climbing_fraction = Number(v["climbing"], source, "random_aircraft.vertical.climbing");
-      if (v["descending"].IsDefined())
-        rv.descending_fraction = Number(v["descending"], source, "random_aircraft.vertical.descending");
-      if (v["rate_fpm"].IsDefined()) {
-        const YAML::Node r = v["rate_fpm"];
-        if (!r.IsSequence() || r.size() != 2) Throw(source, "random_aircraft.vertical.rate_fpm", Show(r), "must be [min, max]");
-        rv.rate_min_fl_per_s = Number(r[0], source, "random_aircraft.vertical.rate_fpm[0]") * kFpmToFlPerS;
-        rv.rate_max_fl_per_s = Number(r[1], source, "random_aircraft.vertical.rate_fpm[1]") * kFpmToFlPerS;
-      }
-      random.remove("vertical");
-    }
+    geodetic = PlaneRadars(root["radars"], plane, source);
+    Wgs84Aircraft(root["aircraft"], plane, source, &sc);
+    ParseRandomVertical(root["random_aircraft"], source, &sc.random_vertical);
   } catch (const YAML::Exception& ex) {
-    throw ScenarioError(source + ":" + std::to_string(ex.mark.line + 1) + ": " + ex.msg);
+    scenario_yaml::Rethrow(ex, source);
   }
 
   // Everything else: the flat parser.
@@ -246,23 +256,14 @@ Wgs84ScenarioFile ParseWgs84ScenarioFile(const std::string& yaml_text, const std
     s.lon_deg = geodetic[i][1];
     s.alt_m = geodetic[i][2];
   }
-  file.service.system.projection = io::Projection::kWgs84;
-  file.service.system.origin_lat_deg = sc.wgs84.origin_lat_deg;
-  file.service.system.origin_lon_deg = sc.wgs84.origin_lon_deg;
-  file.service.system.default_height_m = sc.wgs84.default_height_m;
-  file.service.pipeline.network.radars.clear();
-  for (const SimRadar& r : sc.base.radars) file.service.pipeline.network.radars.push_back(r.site);
+  Wgs84Service(sc, &file.service);
   std::string error;
   if (!sc.Validate(&error)) throw ScenarioError(source + ": " + error);
   return file;
 }
 
 Wgs84ScenarioFile LoadWgs84ScenarioFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ScenarioError(path + ": cannot open scenario file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ParseWgs84ScenarioFile(ss.str(), path);
+  return ParseWgs84ScenarioFile(scenario_yaml::ReadScenarioText(path), path);
 }
 
 std::string Wgs84ServiceConfigYaml(const Wgs84ScenarioFile& file, const std::string& header_comment) {
