@@ -103,19 +103,6 @@ void PlaneStart(YAML::Node start, const geo::ObliqueStereographic& plane, const 
   start["y_m"] = p.y();
 }
 
-std::string ToText(double v) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-
-std::string AzimuthDegText(double rad) {
-  double d = rad * kRadToDeg;
-  if (d >= 360.0) d -= 360.0;
-  if (d < 0.0) d += 360.0;
-  return ToText(d >= 360.0 ? 0.0 : d);
-}
-
 // Radars: {lat_deg, lon_deg, alt_m} → {x_m, y_m} of the system plane, in
 // place; returns (lat, lon, alt) per radar.
 std::vector<std::array<double, 3>> PlaneRadars(YAML::Node radars, const geo::ObliqueStereographic& plane,
@@ -273,34 +260,10 @@ std::string Wgs84ServiceConfigYaml(const Wgs84ScenarioFile& file, const std::str
 }
 
 void WriteWgs84PlotsCsv(const Wgs84SimOutput& out, const std::string& path, std::size_t max_plots) {
-  std::ofstream f(path, std::ios::binary);
-  if (!f) throw std::runtime_error(path + ": cannot open for writing");
-  const SimOutput& s = out.sim;
-  const auto& radars = s.options.network.radars;
-  std::vector<std::string> ids;
-  for (const SimAircraft& a : s.aircraft) ids.push_back("," + a.spec.track_id + "," + a.spec.mode_s + "," + a.spec.mode_3a + ",");
-  std::string buf = "time_s,radar,range_m,azimuth_deg,track_id,mode_s,mode_3a,flight_level\n";
-  const std::size_t n = std::min(max_plots, s.plots.size());
-  for (std::size_t i = 0; i < n; ++i) {
-    const Plot& p = s.plots[i];
-    buf += ToText(p.time_s);
-    buf += ',';
-    buf += radars[p.radar].id;
-    buf += ',';
-    buf += ToText(p.range_m);
-    buf += ',';
-    buf += AzimuthDegText(p.azimuth_rad);
-    buf += ids[p.aircraft];
-    if (!std::isnan(p.flight_level)) buf += ToText(p.flight_level);
-    buf += '\n';
-    if (buf.size() > (1u << 20)) {
-      f << buf;
-      buf.clear();
-    }
-  }
-  f << buf;
-  f.close();
-  if (!f) throw std::runtime_error(path + ": write failed");
+  PlotsCsvStyle style;
+  style.plot_mode_c = true;
+  style.general_numbers = true;
+  WritePlotsCsv(out.sim, path, max_plots, style);
 }
 
 int RunWgs84Simulator(const std::string& scenario_path, const std::string& out_dir, std::optional<std::uint64_t> seed,

@@ -45,7 +45,10 @@ double AzimuthDeg(double rad) {
 // Minimal buffered file writer (1 MiB chunks).
 class Out {
  public:
-  explicit Out(const std::string& path) : path_(path), f_(std::fopen(path.c_str(), "wb")) {
+  /// general: numbers in the shortest round-trip form std::to_chars picks
+  /// ("1e+05"), else in fixed notation ("100000").
+  explicit Out(const std::string& path, bool general = false)
+      : path_(path), f_(std::fopen(path.c_str(), "wb")), general_(general) {
     if (f_ == nullptr) throw std::runtime_error(path + ": cannot open for writing");
     buf_ = std::make_unique<char[]>(kSize);
   }
@@ -70,7 +73,9 @@ class Out {
   }
   void Num(double v) {
     if (n_ + 400 > kSize) Flush();  // fixed notation of any double fits in 400
-    n_ = static_cast<std::size_t>(ToChars(buf_.get() + n_, buf_.get() + kSize, v) - buf_.get());
+    char* end = general_ ? std::to_chars(buf_.get() + n_, buf_.get() + kSize, v).ptr
+                         : ToChars(buf_.get() + n_, buf_.get() + kSize, v);
+    n_ = static_cast<std::size_t>(end - buf_.get());
   }
   void Int(long long v) {
     if (n_ + 24 > kSize) Flush();
@@ -96,6 +101,7 @@ class Out {
   }
   std::string path_;
   std::FILE* f_;
+  bool general_ = false;
   std::unique_ptr<char[]> buf_;
   std::size_t n_ = 0;
 };
@@ -151,32 +157,27 @@ struct OwnColumns {
   }
 };
 
-// ",track,mode_s,mode_3a,fl\n" of a plot whose address or code is not its
+// ",track,mode_s,mode_3a," of a plot whose address or code is not its
 // identity's aircraft's: the track number (if its identity is one) and the
 // plot's own address and code.
-std::string FaultTail(const SimOutput& out, const Plot& p) {
+std::string FaultColumns(const SimOutput& out, const Plot& p) {
   const AircraftSpec& a = out.aircraft[static_cast<std::size_t>(p.aircraft)].spec;
-  char ms[8] = "", m3[8] = "";
+  char ms[12] = "", m3[12] = "";
   if (p.mode_s != 0) std::snprintf(ms, sizeof ms, "%06X", static_cast<unsigned>(p.mode_s));
   if (p.mode_3a != kNoMode3A) std::snprintf(m3, sizeof m3, "%04o", static_cast<unsigned>(p.mode_3a));
-  std::string s = "," + (p.identity_kind == IdentityKind::kTrack ? a.track_id : std::string()) + "," + ms + "," + m3 + ",";
-  if (!std::isnan(a.flight_level)) s += Shortest(a.flight_level);
-  return s + "\n";
+  return "," + (p.identity_kind == IdentityKind::kTrack ? a.track_id : std::string()) + "," + ms + "," + m3 + ",";
 }
 }  // namespace
 
-void WritePlotsCsv(const SimOutput& out, const std::string& path, std::size_t max_plots) {
-  Out f(path);
+void WritePlotsCsv(const SimOutput& out, const std::string& path, std::size_t max_plots, const PlotsCsvStyle& style) {
+  Out f(path, style.general_numbers);
   f.Put("time_s,radar,range_m,azimuth_deg,track_id,mode_s,mode_3a,flight_level\n");
   const auto& radars = out.options.network.radars;
-  // Per-aircraft tail ",track,mode_s,mode_3a,fl\n" is the same on every plot.
-  std::vector<std::string> tails;
-  tails.reserve(out.aircraft.size());
-  for (const SimAircraft& a : out.aircraft) {
-    std::string s = "," + a.spec.track_id + "," + a.spec.mode_s + "," + a.spec.mode_3a + ",";
-    if (!std::isnan(a.spec.flight_level)) s += Shortest(a.spec.flight_level);
-    tails.push_back(s + "\n");
-  }
+  // Per-aircraft ",track,mode_s,mode_3a," is the same on every plot.
+  std::vector<std::string> columns;
+  columns.reserve(out.aircraft.size());
+  for (const SimAircraft& a : out.aircraft)
+    columns.push_back("," + a.spec.track_id + "," + a.spec.mode_s + "," + a.spec.mode_3a + ",");
   const OwnColumns own(out);
   const std::size_t n = std::min(max_plots, out.plots.size());
   for (std::size_t i = 0; i < n; ++i) {
@@ -188,9 +189,16 @@ void WritePlotsCsv(const SimOutput& out, const std::string& path, std::size_t ma
     f.Num(p.range_m);
     f.Put(',');
     f.Num(AzimuthDeg(p.azimuth_rad));
-    f.Put(own(p) ? tails[p.aircraft] : FaultTail(out, p));
+    f.Put(own(p) ? columns[p.aircraft] : FaultColumns(out, p));
+    const double fl = style.plot_mode_c ? p.flight_level : out.aircraft[p.aircraft].spec.flight_level;
+    if (!std::isnan(fl)) f.Num(fl);
+    f.Put('\n');
   }
   f.Close();
+}
+
+void WritePlotsCsv(const SimOutput& out, const std::string& path, std::size_t max_plots) {
+  WritePlotsCsv(out, path, max_plots, PlotsCsvStyle{});
 }
 
 void WriteTracksCsv(const SimOutput& out, const std::string& path) {
@@ -216,114 +224,177 @@ void WriteTracksCsv(const SimOutput& out, const std::string& path) {
   f.Close();
 }
 
+namespace {
+
+namespace ax = io::asterix;
+
+double TimeOfDay(double t) { return t - ax::kSecondsPerDay * std::floor(t / ax::kSecondsPerDay); }
+
+// A decimal, hex or octal identity column as a number (false: empty or not one).
+bool ParseColumn(const std::string& s, int base, std::uint32_t* v) {
+  if (s.empty()) return false;
+  char* end = nullptr;
+  const unsigned long x = std::strtoul(s.c_str(), &end, base);
+  if (*end != '\0' || x > 0xFFFFFFUL) return false;
+  *v = static_cast<std::uint32_t>(x);
+  return true;
+}
+
+// The records of a recording in data blocks (one per category, radar and
+// second, at most 1400 bytes), framed by the file name: ".pcap", ".pcapng"
+// or raw blocks.
+class BlockWriter {
+ public:
+  explicit BlockWriter(const std::string& path) : path_(path) {
+    auto ends = [&path](std::string_view suffix) {
+      return path.size() >= suffix.size() && path.compare(path.size() - suffix.size(), suffix.size(), suffix) == 0;
+    };
+    if (ends(".pcap")) framing_ = Framing::kPcap;
+    if (ends(".pcapng")) framing_ = Framing::kPcapng;
+    if (framing_ == Framing::kPcap) ax::AppendPcapHeader(&file_);
+    if (framing_ == Framing::kPcapng) ax::AppendPcapngHeader(&file_);
+  }
+  // One record of category `cat` from `radar` (-1 tracks, -3 ADS-B) at time t.
+  void Add(int cat, int radar, double t, const std::vector<std::uint8_t>& rec) {
+    const double s = std::floor(t);
+    if (cat != cat_ || radar != radar_ || s != second_ || records_.size() + rec.size() + 3 > 1400) {
+      Flush();
+      cat_ = cat;
+      radar_ = radar;
+      second_ = s;
+      block_time_ = t;
+    }
+    records_.insert(records_.end(), rec.begin(), rec.end());
+  }
+  void Close() {
+    Flush();
+    Out f(path_);
+    f.Put(std::string_view(reinterpret_cast<const char*>(file_.data()), file_.size()));
+    f.Close();
+  }
+
+ private:
+  enum class Framing { kRaw, kPcap, kPcapng };
+  void Flush() {
+    if (records_.empty()) return;
+    block_.clear();
+    if (!ax::AppendDataBlock(cat_, records_, &block_)) throw std::runtime_error(path_ + ": data block too long");
+    if (framing_ == Framing::kRaw) file_.insert(file_.end(), block_.begin(), block_.end());
+    if (framing_ == Framing::kPcap) ax::AppendPcapUdp(block_time_, block_, &file_);
+    if (framing_ == Framing::kPcapng) ax::AppendPcapngUdp(block_time_, block_, &file_);
+    records_.clear();
+  }
+  std::string path_;
+  Framing framing_ = Framing::kRaw;
+  std::vector<std::uint8_t> file_, records_, block_;
+  int cat_ = -1, radar_ = -2;  // pending block: category, radar
+  double second_ = kNaN, block_time_ = 0.0;
+};
+
+// CAT062 of track update i.
+void EncodeTrack(const SimOutput& out, std::size_t i, int sdps_sac, int sdps_sic, const std::string& path,
+                 std::vector<std::uint8_t>* rec) {
+  const TrackState& t = out.tracks[i];
+  const AircraftSpec& a = out.aircraft[static_cast<std::size_t>(t.aircraft)].spec;
+  ax::Cat062Track r;
+  r.source = ax::DataSource{static_cast<std::uint8_t>(sdps_sac), static_cast<std::uint8_t>(sdps_sic)};
+  r.time_of_day_s = TimeOfDay(t.time_s);
+  r.x_m = out.track_positions[i].x();
+  r.y_m = out.track_positions[i].y();
+  r.vx_mps = t.vx_mps;
+  r.vy_mps = t.vy_mps;
+  std::uint32_t v = 0;
+  if (ParseColumn(a.mode_s, 16, &v)) r.aircraft_address = v;
+  if (ParseColumn(a.mode_3a, 8, &v) && v <= 07777) r.mode_3a = ax::Mode3A{static_cast<std::uint16_t>(v)};
+  if (ParseColumn(a.track_id, 10, &v) && v <= 0xFFFF) r.track_number = static_cast<std::uint16_t>(v);
+  rec->clear();
+  std::string error;
+  if (!ax::EncodeCat062(r, rec, &error)) throw std::runtime_error(path + ": track " + a.track_id + ": " + error);
+}
+
+// CAT021 of one ADS-B report.
+void EncodeAdsb(const AdsbReport& a, const AsterixAdsb& adsb, const std::string& path, std::vector<std::uint8_t>* rec) {
+  ax::Cat021Report r;
+  r.source = ax::DataSource{static_cast<std::uint8_t>(adsb.sac), static_cast<std::uint8_t>(adsb.sic)};
+  r.descriptor = ax::Cat021Descriptor{};  // ATP 0: 24-bit ICAO address
+  r.time_of_applicability_position_s = TimeOfDay(a.time_s);
+  r.time_of_reception_position_s = TimeOfDay(a.time_s);
+  double lat = 0.0, lon = 0.0;
+  if (!adsb.plane_to_geodetic(a.p, &lat, &lon)) {
+    throw std::runtime_error(path + ": ADS-B report at " + Shortest(a.time_s) + " s: position cannot be placed");
+  }
+  r.lat_deg = lat;
+  r.lon_deg = lon;
+  r.high_resolution_position = true;
+  r.target_address = a.address;
+  if (a.nacp >= 0 || a.nic >= 0) {
+    ax::Cat021Quality k;
+    k.nucp_nic = static_cast<std::uint8_t>(a.nic >= 0 ? a.nic : 0);
+    k.has_second_octet = true;
+    k.nacp = static_cast<std::uint8_t>(a.nacp >= 0 ? a.nacp : 0);
+    r.quality = k;
+  }
+  r.mops = ax::Cat021Mops{false, 2, 2};
+  rec->clear();
+  std::string error;
+  if (!ax::EncodeCat021(r, rec, &error)) {
+    throw std::runtime_error(path + ": ADS-B report at " + Shortest(a.time_s) + " s: " + error);
+  }
+}
+
+// CAT048 of one plot: its aircraft's address and code, or the plot's own
+// after an identity fault.
+void EncodePlot(const SimOutput& out, const Plot& p, const OwnColumns& own_columns, const std::string& path,
+                std::vector<std::uint8_t>* rec) {
+  const AircraftSpec& a = out.aircraft[static_cast<std::size_t>(p.aircraft)].spec;
+  const RadarSite& site = out.options.network.radars[static_cast<std::size_t>(p.radar)];
+  ax::Cat048Report r;
+  r.source = ax::DataSource{static_cast<std::uint8_t>(site.sac), static_cast<std::uint8_t>(site.sic)};
+  r.time_of_day_s = TimeOfDay(p.time_s);
+  ax::Cat048Descriptor d;
+  std::uint32_t v = 0;
+  const bool own = own_columns(p);
+  const bool has_address = own ? ParseColumn(a.mode_s, 16, &v) : (v = p.mode_s) != 0;
+  if (has_address) r.aircraft_address = v;
+  d.typ = has_address ? 5 : 2;
+  r.descriptor = d;
+  r.range_m = p.range_m;
+  r.azimuth_deg = AzimuthDeg(p.azimuth_rad);
+  if (own ? ParseColumn(a.mode_3a, 8, &v) && v <= 07777 : p.mode_3a != kNoMode3A) {
+    r.mode_3a = ax::Mode3A{static_cast<std::uint16_t>(own ? v : p.mode_3a)};
+  }
+  if (!std::isnan(p.flight_level)) r.flight_level = p.flight_level;
+  rec->clear();
+  std::string error;
+  if (!ax::EncodeCat048(r, rec, &error)) {
+    throw std::runtime_error(path + ": plot at " + Shortest(p.time_s) + " s of radar " + site.id + ": " + error);
+  }
+}
+
+}  // namespace
+
 std::pair<std::size_t, std::size_t> WriteAsterixRecording(const SimOutput& out, const std::string& path,
                                                           int sdps_sac, int sdps_sic, AsterixAdsb* adsb) {
-  namespace ax = io::asterix;
-  const auto& radars = out.options.network.radars;
-  for (const RadarSite& r : radars) {
+  for (const RadarSite& r : out.options.network.radars) {
     if (r.sac < 0 || r.sac > 255 || r.sic < 0 || r.sic > 255)
       throw std::runtime_error("radar " + r.id + " has no sac/sic: cannot write it as ASTERIX");
   }
-  enum class Framing { kRaw, kPcap, kPcapng } framing = Framing::kRaw;
-  auto ends = [&path](std::string_view suffix) {
-    return path.size() >= suffix.size() && path.compare(path.size() - suffix.size(), suffix.size(), suffix) == 0;
-  };
-  if (ends(".pcap")) framing = Framing::kPcap;
-  if (ends(".pcapng")) framing = Framing::kPcapng;
-
-  std::vector<std::uint8_t> file, records, block;
-  if (framing == Framing::kPcap) ax::AppendPcapHeader(&file);
-  if (framing == Framing::kPcapng) ax::AppendPcapngHeader(&file);
-  // Pending data block: category, radar (-1 for tracks), second, first time.
-  int cat = -1, radar = -2;
-  double second = kNaN, block_time = 0.0;
-  auto flush = [&] {
-    if (records.empty()) return;
-    block.clear();
-    if (!ax::AppendDataBlock(cat, records, &block)) throw std::runtime_error(path + ": data block too long");
-    if (framing == Framing::kRaw) file.insert(file.end(), block.begin(), block.end());
-    if (framing == Framing::kPcap) ax::AppendPcapUdp(block_time, block, &file);
-    if (framing == Framing::kPcapng) ax::AppendPcapngUdp(block_time, block, &file);
-    records.clear();
-  };
-  auto start = [&](int c, int r, double t, std::size_t next_size) {
-    const double s = std::floor(t);
-    if (c != cat || r != radar || s != second || records.size() + next_size + 3 > 1400) {
-      flush();
-      cat = c;
-      radar = r;
-      second = s;
-      block_time = t;
-    }
-  };
-  auto tod = [](double t) { return t - ax::kSecondsPerDay * std::floor(t / ax::kSecondsPerDay); };
-  auto parse = [](const std::string& s, int base, std::uint32_t* v) {
-    if (s.empty()) return false;
-    char* end = nullptr;
-    const unsigned long x = std::strtoul(s.c_str(), &end, base);
-    if (*end != '\0' || x > 0xFFFFFFUL) return false;
-    *v = static_cast<std::uint32_t>(x);
-    return true;
-  };
-  std::vector<std::uint8_t> rec;
-  std::string error;
-  std::size_t n48 = 0, n62 = 0, ti = 0;
-  auto write_track = [&](std::size_t i) {
-    const TrackState& t = out.tracks[i];
-    const AircraftSpec& a = out.aircraft[static_cast<std::size_t>(t.aircraft)].spec;
-    ax::Cat062Track r;
-    r.source = ax::DataSource{static_cast<std::uint8_t>(sdps_sac), static_cast<std::uint8_t>(sdps_sic)};
-    r.time_of_day_s = tod(t.time_s);
-    r.x_m = out.track_positions[i].x();
-    r.y_m = out.track_positions[i].y();
-    r.vx_mps = t.vx_mps;
-    r.vy_mps = t.vy_mps;
-    std::uint32_t v = 0;
-    if (parse(a.mode_s, 16, &v)) r.aircraft_address = v;
-    if (parse(a.mode_3a, 8, &v) && v <= 07777) r.mode_3a = ax::Mode3A{static_cast<std::uint16_t>(v)};
-    if (parse(a.track_id, 10, &v) && v <= 0xFFFF) r.track_number = static_cast<std::uint16_t>(v);
-    rec.clear();
-    if (!ax::EncodeCat062(r, &rec, &error)) throw std::runtime_error(path + ": track " + a.track_id + ": " + error);
-    start(62, -1, t.time_s, rec.size());
-    records.insert(records.end(), rec.begin(), rec.end());
-    ++n62;
-  };
-  // CAT021: one data block per second (radar key -3), like the tracks.
-  std::size_t ai = 0;
   const std::vector<AdsbReport>* adsb_reports = adsb != nullptr ? adsb->reports : nullptr;
   if (adsb_reports != nullptr && (adsb->sac < 0 || adsb->sac > 255 || adsb->sic < 0 || adsb->sic > 255 ||
                                   !adsb->plane_to_geodetic)) {
     throw std::runtime_error(path + ": ADS-B as CAT021 needs a ground station sac/sic and a plane → geodetic function");
   }
-  auto write_adsb = [&](std::size_t i) {
-    const AdsbReport& a = (*adsb_reports)[i];
-    ax::Cat021Report r;
-    r.source = ax::DataSource{static_cast<std::uint8_t>(adsb->sac), static_cast<std::uint8_t>(adsb->sic)};
-    r.descriptor = ax::Cat021Descriptor{};  // ATP 0: 24-bit ICAO address
-    r.time_of_applicability_position_s = tod(a.time_s);
-    r.time_of_reception_position_s = tod(a.time_s);
-    double lat = 0.0, lon = 0.0;
-    if (!adsb->plane_to_geodetic(a.p, &lat, &lon)) {
-      throw std::runtime_error(path + ": ADS-B report at " + Shortest(a.time_s) + " s: position cannot be placed");
-    }
-    r.lat_deg = lat;
-    r.lon_deg = lon;
-    r.high_resolution_position = true;
-    r.target_address = a.address;
-    if (a.nacp >= 0 || a.nic >= 0) {
-      ax::Cat021Quality k;
-      k.nucp_nic = static_cast<std::uint8_t>(a.nic >= 0 ? a.nic : 0);
-      k.has_second_octet = true;
-      k.nacp = static_cast<std::uint8_t>(a.nacp >= 0 ? a.nacp : 0);
-      r.quality = k;
-    }
-    r.mops = ax::Cat021Mops{false, 2, 2};
-    rec.clear();
-    if (!ax::EncodeCat021(r, &rec, &error)) {
-      throw std::runtime_error(path + ": ADS-B report at " + Shortest(a.time_s) + " s: " + error);
-    }
-    start(21, -3, a.time_s, rec.size());
-    records.insert(records.end(), rec.begin(), rec.end());
+  BlockWriter blocks(path);
+  std::vector<std::uint8_t> rec;
+  std::size_t n48 = 0, n62 = 0, ti = 0, ai = 0;
+  auto write_track = [&](std::size_t i) {
+    EncodeTrack(out, i, sdps_sac, sdps_sic, path, &rec);
+    blocks.Add(62, -1, out.tracks[i].time_s, rec);
+    ++n62;
+  };
+  auto write_adsb = [&](std::size_t i) {  // one data block per second (radar key -3), like the tracks
+    EncodeAdsb((*adsb_reports)[i], *adsb, path, &rec);
+    blocks.Add(21, -3, (*adsb_reports)[i].time_s, rec);
     ++adsb->written;
   };
   const std::size_t n_adsb = adsb_reports != nullptr ? adsb_reports->size() : 0;
@@ -331,38 +402,13 @@ std::pair<std::size_t, std::size_t> WriteAsterixRecording(const SimOutput& out, 
   for (const Plot& p : out.plots) {
     for (; ti < out.tracks.size() && out.tracks[ti].time_s <= p.time_s; ++ti) write_track(ti);
     for (; ai < n_adsb && (*adsb_reports)[ai].time_s <= p.time_s; ++ai) write_adsb(ai);
-    const AircraftSpec& a = out.aircraft[static_cast<std::size_t>(p.aircraft)].spec;
-    const RadarSite& site = radars[static_cast<std::size_t>(p.radar)];
-    ax::Cat048Report r;
-    r.source = ax::DataSource{static_cast<std::uint8_t>(site.sac), static_cast<std::uint8_t>(site.sic)};
-    r.time_of_day_s = tod(p.time_s);
-    ax::Cat048Descriptor d;
-    std::uint32_t v = 0;
-    const bool own = own_columns(p);  // else the plot's own address and code (an identity fault)
-    const bool has_address = own ? parse(a.mode_s, 16, &v) : (v = p.mode_s) != 0;
-    if (has_address) r.aircraft_address = v;
-    d.typ = has_address ? 5 : 2;
-    r.descriptor = d;
-    r.range_m = p.range_m;
-    r.azimuth_deg = AzimuthDeg(p.azimuth_rad);
-    if (own ? parse(a.mode_3a, 8, &v) && v <= 07777 : p.mode_3a != kNoMode3A) {
-      r.mode_3a = ax::Mode3A{static_cast<std::uint16_t>(own ? v : p.mode_3a)};
-    }
-    if (!std::isnan(p.flight_level)) r.flight_level = p.flight_level;
-    rec.clear();
-    if (!ax::EncodeCat048(r, &rec, &error)) {
-      throw std::runtime_error(path + ": plot at " + Shortest(p.time_s) + " s of radar " + site.id + ": " + error);
-    }
-    start(48, p.radar, p.time_s, rec.size());
-    records.insert(records.end(), rec.begin(), rec.end());
+    EncodePlot(out, p, own_columns, path, &rec);
+    blocks.Add(48, p.radar, p.time_s, rec);
     ++n48;
   }
   for (; ti < out.tracks.size(); ++ti) write_track(ti);
   for (; ai < n_adsb; ++ai) write_adsb(ai);
-  flush();
-  Out f(path);
-  f.Put(std::string_view(reinterpret_cast<const char*>(file.data()), file.size()));
-  f.Close();
+  blocks.Close();
   return {n48, n62};
 }
 

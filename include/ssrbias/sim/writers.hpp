@@ -28,6 +28,14 @@ std::string ServiceConfigYaml(const Scenario& scenario, const io::ServiceConfig*
 /// (at most max_plots rows). Throws std::runtime_error on I/O failure.
 void WritePlotsCsv(const SimOutput& out, const std::string& path,
                    std::size_t max_plots = std::numeric_limits<std::size_t>::max());
+/// How plots.csv writes a run: the flat one writes each aircraft's Mode C
+/// and numbers in fixed notation; the WGS-84 one each plot's own Mode C (a
+/// climbing aircraft's, quantised) and numbers in the shortest form.
+struct PlotsCsvStyle {
+  bool plot_mode_c = false;
+  bool general_numbers = false;
+};
+void WritePlotsCsv(const SimOutput& out, const std::string& path, std::size_t max_plots, const PlotsCsvStyle& style);
 /// tracks.csv: time_s,track_id,mode_s,mode_3a,vx_mps,vy_mps,x_m,y_m.
 void WriteTracksCsv(const SimOutput& out, const std::string& path);
 /// The run as an ASTERIX recording (docs/design.md `ssrbias-sim --asterix`): CAT048
