@@ -67,7 +67,14 @@ const Table<SystemConfig>& SystemTable() {
          p.Map(v, k, Bind(p, OriginTable(), ctx, s));
          s->origin_given = true;
        },
-       [](const SystemConfig& s, const Context& ctx) { return Inline(OriginTable(), s, ctx); }, MappingInfo(),
+       // Written only when given (always with wgs84, which requires it): a
+       // flat config without one stays without one, so that geodetic inputs
+       // are refused as they were, not placed at the default origin.
+       [](const SystemConfig& s, const Context& ctx) {
+         const bool given = s.origin_given || s.projection == Projection::kWgs84;
+         return given ? Inline(OriginTable(), s, ctx) : std::string();
+       },
+       MappingInfo(),
        [](const std::string& prefix, std::vector<ConfigKeyInfo>* out) { ListKeys(OriginTable(), prefix, "", out); }},
       RealKey("default_height_m", &SystemConfig::default_height_m, limits::kDefaultHeightM),
   };

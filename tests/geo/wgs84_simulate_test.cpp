@@ -12,7 +12,9 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
+#include <tuple>
 #include <sstream>
 
 namespace ssrbias::sim {
@@ -230,6 +232,58 @@ TEST(Wgs84Simulator, RunWritesTheFilesOfDesign) {
   EXPECT_EQ(RunWgs84Simulator(kPaper + ".missing", dir.string(), {}, log2, err2), 2);
   EXPECT_NE(err2.str().find("cannot open"), std::string::npos);
   fs::remove_all(dir);
+}
+
+// The WGS-84 run forms its plots with the flat simulator's plot model
+// (sim/plot_generation.hpp): a time-stamp bias stamps the same measurements
+// later, and fault injection adds or alters plots from its own streams while
+// the clean plots stay those of the clean run, each with its 3-D truth.
+TEST(Wgs84Simulate, SharesTheFlatPlotModel) {
+  const Wgs84Scenario sc = LoadWgs84ScenarioFile(kPaper).scenario;
+  const Wgs84SimOutput clean = SimulateWgs84(sc, 7);
+  ASSERT_GT(clean.sim.plots.size(), 1000u);
+  using Key = std::tuple<RadarIndex, AircraftIndex, double, double>;  // radar, aircraft, range, azimuth
+  auto keyed = [](const Wgs84SimOutput& w, bool clean_only) {
+    std::map<Key, double> m;  // → time
+    for (std::size_t i = 0; i < w.sim.plots.size(); ++i) {
+      const Plot& p = w.sim.plots[i];
+      if (!clean_only || w.sim.plot_truth[i].fault == PlotFault::kNone)
+        m[Key{p.radar, p.aircraft, p.range_m, p.azimuth_rad}] = p.time_s;
+    }
+    return m;
+  };
+  const std::map<Key, double> ref = keyed(clean, false);
+
+  Wgs84Scenario biased = sc;
+  biased.base.radars[1].time_bias_s = 0.25;
+  const Wgs84SimOutput b = SimulateWgs84(biased, 7);
+  ASSERT_EQ(b.sim.plots.size(), clean.sim.plots.size());
+  int shifted = 0;
+  for (const auto& [key, time] : keyed(b, false)) {
+    ASSERT_EQ(ref.count(key), 1u);
+    const double expect = std::get<0>(key) == 1 ? 0.25 : 0.0;
+    ASSERT_NEAR(time - ref.at(key), expect, 1e-9);
+    shifted += std::get<0>(key) == 1 ? 1 : 0;
+  }
+  EXPECT_GT(shifted, 0);
+
+  Wgs84Scenario faulty = sc;
+  faulty.base.faults.reflection_rate = 0.1;
+  faulty.base.faults.range_garble_rate = 0.1;
+  const Wgs84SimOutput f = SimulateWgs84(faulty, 7);
+  const auto& n = f.sim.faults;
+  EXPECT_GT(n[static_cast<int>(PlotFault::kReflection)], 0);
+  EXPECT_GT(n[static_cast<int>(PlotFault::kRangeGarble)], 0);
+  EXPECT_EQ(f.sim.plots.size(), clean.sim.plots.size() + static_cast<std::size_t>(n[static_cast<int>(PlotFault::kReflection)]));
+  ASSERT_EQ(f.truth3d.size(), f.sim.plots.size());
+  const std::map<Key, double> unfaulted = keyed(f, true);
+  EXPECT_EQ(unfaulted.size() + static_cast<std::size_t>(n[static_cast<int>(PlotFault::kReflection)] +
+                                                        n[static_cast<int>(PlotFault::kRangeGarble)]),
+            f.sim.plots.size());
+  for (const auto& [key, time] : unfaulted) {
+    ASSERT_EQ(ref.count(key), 1u);
+    EXPECT_EQ(ref.at(key), time);
+  }
 }
 
 }  // namespace

@@ -212,6 +212,32 @@ TEST(ConfigKeys, ProjectionIsWrittenAndCompared) {
   }
 }
 
+// system.origin is written only when the file gave it: a flat config
+// without one round-trips without one (geodetic inputs stay unplaceable), one
+// with it keeps it, and the two are different configs.
+TEST(ConfigKeys, FlatOriginRoundTripsAsGiven) {
+  const ServiceConfig without = ParseConfig(kFlatBase, "flat.yaml");
+  ASSERT_FALSE(without.system.origin_given);
+  const std::string text = ConfigToYaml(without);
+  EXPECT_EQ(text.find("origin"), std::string::npos) << text;
+  const ServiceConfig back = ParseConfig(text, "written.yaml");
+  EXPECT_FALSE(back.system.origin_given);
+  std::string diff;
+  EXPECT_TRUE(SameConfig(without, back, &diff)) << diff;
+
+  std::string with_text = kFlatBase;
+  with_text.insert(with_text.find("radars:"), "  origin: {lat_deg: 41.5, lon_deg: 2.25}\n");
+  const ServiceConfig with = ParseConfig(with_text, "with.yaml");
+  ASSERT_TRUE(with.system.origin_given);
+  const ServiceConfig with_back = ParseConfig(ConfigToYaml(with), "written.yaml");
+  EXPECT_TRUE(with_back.system.origin_given);
+  EXPECT_EQ(with_back.system.origin_lat_deg, 41.5);
+  EXPECT_EQ(with_back.system.origin_lon_deg, 2.25);
+  EXPECT_TRUE(SameConfig(with, with_back, &diff)) << diff;
+  EXPECT_FALSE(SameConfig(without, with, &diff));
+  EXPECT_EQ(diff.rfind("system.origin: (absent) != ", 0), 0u) << diff;
+}
+
 TEST(ConfigKeys, AdsbSectionIsWrittenAndCompared) {
   ServiceConfig a = ParseConfig(kFlatBase, "a.yaml");
   ServiceConfig b = a;

@@ -291,7 +291,10 @@ TEST(Config, SameConfigNamesEveryKeyOfTheTable) {
   };
   const Change changes[] = {
       {"system.projection", [](auto& c) { c.system.projection = Projection::kWgs84; }},
-      {"system.origin", [](auto& c) { c.system.origin_lon_deg = 2.0; }},
+      {"system.origin", [](auto& c) {
+         c.system.origin_given = true;
+         c.system.origin_lon_deg = 2.0;
+       }},
       {"system.default_height_m", [](auto& c) { c.system.default_height_m = 1.0; }},
       {"radars (count)", [](auto& c) { c.pipeline.network.radars.pop_back(); }},
       {"radars[0].id", [](auto& c) { c.pipeline.network.radars[0].id = std::string("X"); }},
@@ -347,6 +350,7 @@ TEST(Config, WrittenKeysAreTheParsedOnes) {
   c.pipeline.network.radars[0].sic = 2;
   c.state.checkpoint = "/var/lib/ssrbias/state";
   c.dds.profiles_file = "p.xml";
+  c.system.origin_given = true;  // written only when given
   const std::string text = ConfigToYaml(c);
   for (const char* key : {"block_period_s:", "fixed_transponder_range_gain_sigma:", "apply_below_sigma_m:",
                           "bias_topic_prefix:", "checkpoint:", "status_period_s:", "sac: 1", "sic: 2",
