@@ -165,6 +165,24 @@ class PlotFactory {
   std::vector<PlotTruth> raw_truth_;
 };
 
+/// One radar over every aircraft: each one's window (ScanWindow with `site`
+/// and `reach_m`), its plot stream and fault streams, then ForEachScan with
+/// see(ai, t) and accept(ai, t, seen, draws, streams).
+template <class See, class Accept>
+void ScanRadar(const RadarScan& rs, std::uint64_t seed, double duration_s, const std::vector<Trajectory>& paths,
+               const Vec2& site, double reach_m, const PlotFactory& plots, See see, Accept accept) {
+  const auto n_aircraft = static_cast<AircraftIndex>(paths.size());
+  for (AircraftIndex ai = 0; ai < n_aircraft; ++ai) {
+    double lo = 0.0, hi = 0.0;
+    if (!ScanWindow(paths[ai], duration_s, site, reach_m, rs.period_s, &lo, &hi)) continue;
+    std::mt19937_64 g = Stream(seed, kStreamPlots, static_cast<std::uint64_t>(rs.index), static_cast<std::uint64_t>(ai));
+    PlotFactory::Streams streams = plots.StreamsFor(rs.index, ai);
+    ForEachScan(
+        rs, lo, hi, g, [&](double t) { return see(ai, t); },
+        [&](double t, const auto& seen, const ScanDraws& draws) { accept(ai, t, seen, draws, &streams); });
+  }
+}
+
 /// Where aircraft `ai` is at scenario time t if some radar covers it there
 /// (*st), or false.
 using CoverageFn = std::function<bool(AircraftIndex ai, double t, KinematicState* st)>;

@@ -37,29 +37,21 @@ void ScanRadar(const Scenario& sc, std::uint64_t seed, RadarIndex ri, const std:
   const SimRadar& radar = sc.radars[ri];
   const RadarSite& site = radar.site;
   const generation::RadarScan rs = generation::MakeRadarScan(radar, ri, seed);
-  const auto n_aircraft = static_cast<AircraftIndex>(paths.size());
-  for (AircraftIndex ai = 0; ai < n_aircraft; ++ai) {
-    const Trajectory& path = paths[ai];
-    double lo = 0.0, hi = 0.0;
-    if (!generation::ScanWindow(path, sc.duration_s, Vec2(site.x_m, site.y_m), site.max_range_m, rs.period_s, &lo,
-                                &hi))
-      continue;
-    std::mt19937_64 g = Stream(seed, kStreamPlots, static_cast<std::uint64_t>(ri), static_cast<std::uint64_t>(ai));
-    generation::PlotFactory::Streams streams = plots->StreamsFor(ri, ai);
-    auto see = [&](double t) {
-      FlatSeen s;
-      s.st = path.At(t);
-      RangeAzimuth(s.st.p, site, &s.range_m, &s.azimuth_rad);
-      return s;
-    };
-    auto accept = [&](double t, const FlatSeen& s, const generation::ScanDraws& draws) {
-      if (s.range_m < radar.min_range_m || s.range_m > site.max_range_m) return;
-      // Mode C: the spec's level, or as it climbs.
-      const generation::Detection d{ai, t, s.range_m, s.azimuth_rad, s.st.p, s.st.v, s.st.flight_level};
-      plots->Emit(rs, d, draws, &streams);
-    };
-    generation::ForEachScan(rs, lo, hi, g, see, accept);
-  }
+  auto see = [&](AircraftIndex ai, double t) {
+    FlatSeen s;
+    s.st = paths[ai].At(t);
+    RangeAzimuth(s.st.p, site, &s.range_m, &s.azimuth_rad);
+    return s;
+  };
+  auto accept = [&](AircraftIndex ai, double t, const FlatSeen& s, const generation::ScanDraws& draws,
+                    generation::PlotFactory::Streams* streams) {
+    if (s.range_m < radar.min_range_m || s.range_m > site.max_range_m) return;
+    // Mode C: the spec's level, or as it climbs.
+    plots->Emit(rs, generation::Detection{ai, t, s.range_m, s.azimuth_rad, s.st.p, s.st.v, s.st.flight_level}, draws,
+                streams);
+  };
+  generation::ScanRadar(rs, seed, sc.duration_s, paths, Vec2(site.x_m, site.y_m), site.max_range_m, *plots, see,
+                        accept);
 }
 
 }  // namespace

@@ -242,32 +242,25 @@ void ScanRadar(const Wgs84Scenario& sc, std::uint64_t seed, RadarIndex ri, const
   const SimRadar& radar = sc.base.radars[ri];
   const RadarSite& site = radar.site;
   const generation::RadarScan rs = generation::MakeRadarScan(radar, ri, seed);
-  const auto n_aircraft = static_cast<AircraftIndex>(paths.size());
-  for (AircraftIndex ai = 0; ai < n_aircraft; ++ai) {
-    double lo = 0.0, hi = 0.0;
-    // Slant range ≥ ground distance / plane scale (≤ 1.003 here): 1 % margin.
-    if (!generation::ScanWindow(paths[ai], sc.base.duration_s, world.SitePlane(ri), 1.01 * site.max_range_m,
-                                rs.period_s, &lo, &hi))
-      continue;
-    std::mt19937_64 g = Stream(seed, kStreamPlots, static_cast<std::uint64_t>(ri), static_cast<std::uint64_t>(ai));
-    generation::PlotFactory::Streams streams = plots->StreamsFor(ri, ai);
-    auto see = [&](double t) { return world.See(ri, ai, t); };
-    auto accept = [&](double t, const Seen& s, const generation::ScanDraws& draws) {
-      if (s.ground_m < radar.min_range_m || s.range_m > site.max_range_m) return;
-      if (!world.Visible(ri, s)) return;
-      // Eqs (1)–(2) on the slant range; Mode C quantised (or absent).
-      double mode_c = kNaN;
-      if (reports_mode_c[ai]) {
-        const double q = sc.wgs84.mode_c_resolution_fl;
-        mode_c = q > 0.0 ? q * std::round(s.flight_level / q) : s.flight_level;
-      }
-      const std::size_t before = plots->size();
-      plots->Emit(rs, generation::Detection{ai, t, s.range_m, s.azimuth_rad, s.st.p, s.st.v, mode_c}, draws, &streams);
-      for (std::size_t i = before; i < plots->size(); ++i)
-        raw_3d->push_back(Wgs84PlotTruth{s.lat_deg, s.lon_deg, s.height_m, s.flight_level, s.elevation_rad});
-    };
-    generation::ForEachScan(rs, lo, hi, g, see, accept);
-  }
+  auto see = [&](AircraftIndex ai, double t) { return world.See(ri, ai, t); };
+  auto accept = [&](AircraftIndex ai, double t, const Seen& s, const generation::ScanDraws& draws,
+                    generation::PlotFactory::Streams* streams) {
+    if (s.ground_m < radar.min_range_m || s.range_m > site.max_range_m) return;
+    if (!world.Visible(ri, s)) return;
+    // Eqs (1)–(2) on the slant range; Mode C quantised (or absent).
+    double mode_c = kNaN;
+    if (reports_mode_c[ai]) {
+      const double q = sc.wgs84.mode_c_resolution_fl;
+      mode_c = q > 0.0 ? q * std::round(s.flight_level / q) : s.flight_level;
+    }
+    const std::size_t before = plots->size();
+    plots->Emit(rs, generation::Detection{ai, t, s.range_m, s.azimuth_rad, s.st.p, s.st.v, mode_c}, draws, streams);
+    for (std::size_t i = before; i < plots->size(); ++i)
+      raw_3d->push_back(Wgs84PlotTruth{s.lat_deg, s.lon_deg, s.height_m, s.flight_level, s.elevation_rad});
+  };
+  // Slant range ≥ ground distance / plane scale (≤ 1.003 here): 1 % margin.
+  generation::ScanRadar(rs, seed, sc.base.duration_s, paths, world.SitePlane(ri), 1.01 * site.max_range_m, *plots,
+                        see, accept);
 }
 
 }  // namespace
