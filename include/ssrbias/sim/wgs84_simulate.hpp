@@ -23,8 +23,10 @@
 //   - radar horizon: a plot only when the aircraft is above the radio horizon
 //     of a k-earth (k = 4/3 by default): D ≤ √(2kR h_r) + √(2kR h_a), heights
 //     above MSL. (Refraction's effect on the measured range is what K models.)
-// Antenna timing, detection, outages, noise streams, identities and the
-// track feed are those of sim/simulate.hpp (same seeds → same draws).
+// Antenna timing, detection, outages, noise streams, the biases (drift,
+// steps, time-stamp bias), fault injection, identities and the track feed
+// are the flat simulator's own code (src/sim/plot_generation.hpp, shared by
+// both; same seeds → same draws): only what a radar sees differs.
 #pragma once
 
 #include "ssrbias/geo/wgs84_projection.hpp"
