@@ -34,6 +34,7 @@ struct Args {
   double transponder_sigma_m = 0.0;
   std::uint64_t seed = 1;
   double max_error_m = 500.0;
+  bool cartesian = false;
 };
 
 void AddOptions(apps::CommandLine* cli, Args* a) {
@@ -47,6 +48,9 @@ void AddOptions(apps::CommandLine* cli, Args* a) {
       ->check(CLI::ExistingFile)->option_text("BASE.yaml");
   app.add_option("--origin", a->origin, "system plane's tangent point (default: the recording's mean position)")
       ->expected(2)->delimiter(',')->option_text("LAT,LON");
+  app.add_flag("--cartesian", a->cartesian, "take I062/100 x/y as the system plane (a recording of ssrbias-sim, or "
+                                            "an SDPS whose plane is the site's) instead of I062/105 through --origin")
+      ->excludes("--origin");
   app.add_option("--leg-s", a->fit.leg_s, "length of a flown leg (default 4: every update of a 4–5 s track)")
       ->check(CLI::Range(2.0, 600.0))->option_text("S");
   app.add_option("--min-duration-s", a->fit.min_duration_s, "shortest track kept (default 120)")
@@ -69,18 +73,25 @@ double Quantile(std::vector<double> v, double q) {
 }
 
 int Run(const Args& a, const apps::CommandLine& cli) {
-  const sim::RecordingTracks first = sim::ReadCat062Tracks(a.asterix, {});
+  if (!a.origin.empty() && !(std::abs(a.origin[0]) < 90.0 && std::abs(a.origin[1]) <= 180.0)) {
+    cli.PrintError("--origin: latitude must be within (-90, 90) and longitude within [-180, 180] (see --help)");
+    return apps::kExitBadInput;
+  }
+  const sim::TrackPosition kind = a.cartesian ? sim::TrackPosition::kCartesian : sim::TrackPosition::kGeodetic;
+  const sim::RecordingTracks first = sim::ReadCat062Tracks(a.asterix, kind, {});
   if (first.records == first.records_without_position) {
-    cli.PrintError(a.asterix + ": no CAT062 record with a track number, a time and an I062/105 position");
+    cli.PrintError(a.asterix + ": no CAT062 record with a track number, a time and an " +
+                   (a.cartesian ? "I062/100" : "I062/105") + " position");
     return apps::kExitBadInput;
   }
   const double lat = a.origin.empty() ? first.mean_lat_deg : a.origin[0];
   const double lon = a.origin.empty() ? first.mean_lon_deg : a.origin[1];
   const geo::ObliqueStereographic plane(lat, lon);
-  const sim::RecordingTracks rec = sim::ReadCat062Tracks(a.asterix, [&plane](double la, double lo, Vec2* p) {
-    *p = plane.Forward(la, lo);
-    return p->allFinite();
-  });
+  const sim::RecordingTracks rec =
+      a.cartesian ? first : sim::ReadCat062Tracks(a.asterix, kind, [&plane](double la, double lo, Vec2* p) {
+        *p = plane.Forward(la, lo);
+        return p->allFinite();
+      });
   std::vector<sim::AircraftSpec> aircraft;
   std::vector<double> rms, rms_fit;
   std::size_t pieces = 0, too_far = 0;
@@ -109,10 +120,17 @@ int Run(const Args& a, const apps::CommandLine& cli) {
     text << base.rdbuf() << "\n";
   }
   char line[512];
-  std::snprintf(line, sizeof line,
-                "# %zu aircraft flown from the CAT062 tracks of %s (ssrbias-trajectories):\n"
-                "# system plane tangent at %.6f, %.6f; time 0 = data time %.3f s; last aircraft ends at %.0f s.\n",
-                aircraft.size(), a.asterix.c_str(), lat, lon, rec.first_time_s, end_s);
+  std::snprintf(line, sizeof line, "# %zu aircraft flown from the CAT062 tracks of %s (ssrbias-trajectories):\n",
+                aircraft.size(), a.asterix.c_str());
+  text << line;
+  if (a.cartesian) {
+    text << "# positions: the recording's I062/100 plane;";
+  } else {
+    std::snprintf(line, sizeof line, "# system plane tangent at %.6f, %.6f;", lat, lon);
+    text << line;
+  }
+  std::snprintf(line, sizeof line, " time 0 = data time %.3f s; last aircraft ends at %.0f s.\n", rec.first_time_s,
+                end_s);
   text << line;
   sim::WriteAircraftYaml(text, aircraft);
   std::ofstream out(a.out, std::ios::binary);

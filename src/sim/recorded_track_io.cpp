@@ -14,7 +14,9 @@
 
 namespace ssrbias::sim {
 
-RecordingTracks ReadCat062Tracks(const std::string& path, const GeodeticProjection& project) {
+RecordingTracks ReadCat062Tracks(const std::string& path, TrackPosition position,
+                                 const GeodeticProjection& project) {
+  const bool geodetic = position == TrackPosition::kGeodetic;
   io::asterix::Reader reader(path);
   io::asterix::Record rec;
   RecordingTracks out;
@@ -26,19 +28,24 @@ RecordingTracks ReadCat062Tracks(const std::string& path, const GeodeticProjecti
     if (rec.category != io::asterix::Category::kCat062) continue;
     ++out.records;
     const io::asterix::Cat062Track& c = rec.cat062;
-    if (!c.track_number || !c.lat_deg || !c.lon_deg || !std::isfinite(rec.time_s)) {
+    const bool has_position = geodetic ? (c.lat_deg && c.lon_deg) : (c.x_m && c.y_m);
+    if (!c.track_number || !has_position || !std::isfinite(rec.time_s)) {
       ++out.records_without_position;
       continue;
     }
-    lat_sum += *c.lat_deg;
-    lon_sum += *c.lon_deg;
+    if (geodetic) {
+      lat_sum += *c.lat_deg;
+      lon_sum += *c.lon_deg;
+    }
     ++positions;
     if (!started) out.first_time_s = rec.time_s;
     started = true;
-    if (!project) continue;
+    if (geodetic && !project) continue;
     TrackSample s;
     s.time_s = rec.time_s - out.first_time_s;
-    if (!project(*c.lat_deg, *c.lon_deg, &s.position_m)) {
+    if (!geodetic) {
+      s.position_m = Vec2(*c.x_m, *c.y_m);
+    } else if (!project(*c.lat_deg, *c.lon_deg, &s.position_m)) {
       ++out.records_without_position;
       continue;
     }

@@ -28,3 +28,12 @@ if(TARGET ssrbias-sim AND SSRBIAS_PYTHON)
   add_test(NAME sim.paper_scenario_files COMMAND ${_sim_check})
   set_tests_properties(sim.paper_scenario_files PROPERTIES TIMEOUT 300)
 endif()
+
+if(TARGET ssrbias-sim AND TARGET ssrbias-trajectories AND SSRBIAS_PYTHON)
+  # A simulated recording's CAT062 tracks flown again by ssrbias-trajectories.
+  add_test(NAME cli.trajectories
+           COMMAND ${SSRBIAS_PYTHON} ${PROJECT_SOURCE_DIR}/tests/sim/trajectories_cli_test.py
+                   --sim $<TARGET_FILE:ssrbias-sim> --trajectories $<TARGET_FILE:ssrbias-trajectories>
+                   --work ${CMAKE_CURRENT_BINARY_DIR}/trajectories_cli)
+  set_tests_properties(cli.trajectories PROPERTIES TIMEOUT 120 LABELS cli)
+endif()

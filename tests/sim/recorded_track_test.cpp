@@ -236,14 +236,17 @@ TEST(RecordedTrack, Cat062RecordingReadsBackAsTracks) {
     std::ofstream f(path, std::ios::binary);
     f.write(reinterpret_cast<const char*>(file.data()), static_cast<std::streamsize>(file.size()));
   }
-  const RecordingTracks mean_only = ReadCat062Tracks(path, {});
+  const RecordingTracks mean_only = ReadCat062Tracks(path, TrackPosition::kGeodetic, {});
   EXPECT_TRUE(mean_only.tracks.empty());
   EXPECT_NEAR(mean_only.mean_lat_deg, (41.045 + 41.5) / 2.0, 1e-6);
-  const RecordingTracks r = ReadCat062Tracks(path, [](double lat, double lon, Vec2* p) {
+  const RecordingTracks r = ReadCat062Tracks(path, TrackPosition::kGeodetic, [](double lat, double lon, Vec2* p) {
     *p = Vec2(lon * 1000.0, lat * 1000.0);
     return true;
   });
+  const RecordingTracks none = ReadCat062Tracks(path, TrackPosition::kCartesian, {});
   std::filesystem::remove(path);
+  EXPECT_EQ(none.records_without_position, 20u) << "no I062/100 in these records";
+  EXPECT_TRUE(none.tracks.empty());
   EXPECT_EQ(r.records, 20u);
   EXPECT_EQ(r.records_without_position, 0u);
   EXPECT_DOUBLE_EQ(r.first_time_s, 36000.0);

@@ -17,7 +17,7 @@ struct RecordingTracks {
   std::vector<RecordedTrack> tracks;  ///< one per (SDPS, track number), samples in file order
   double first_time_s = 0.0;          ///< data time of the first sample: scenario time 0
   std::uint64_t records = 0;          ///< CAT062 records read
-  std::uint64_t records_without_position = 0;  ///< no I062/105, no I062/040 or no time
+  std::uint64_t records_without_position = 0;  ///< no position of the kind asked, no I062/040 or no time
   double mean_lat_deg = 0.0;          ///< of every position read
   double mean_lon_deg = 0.0;
 };
@@ -25,12 +25,19 @@ struct RecordingTracks {
 /// Geodetic → system plane (metres); returns false for a point it refuses.
 using GeodeticProjection = std::function<bool(double lat_deg, double lon_deg, Vec2* plane_m)>;
 
+/// Which position of a CAT062 record a track sample takes.
+enum class TrackPosition {
+  kGeodetic,   ///< I062/105 latitude and longitude, through the caller's projection
+  kCartesian,  ///< I062/100 x and y as they are: the SDPS's plane is the system plane
+};
+
 /// The CAT062 system tracks of an ASTERIX recording (raw blocks, final
-/// format, pcap or pcapng): I062/105 positions, I062/136 flight levels,
-/// I062/380 addresses and I062/060 codes, grouped by I062/010 and I062/040.
-/// `project` maps the positions; when it is empty, only the mean position is
-/// gathered (a first pass that picks the origin). Throws io::IoError.
-[[nodiscard]] RecordingTracks ReadCat062Tracks(const std::string& path, const GeodeticProjection& project);
+/// format, pcap or pcapng): positions, I062/136 flight levels, I062/380
+/// addresses and I062/060 codes, grouped by I062/010 and I062/040. For
+/// kGeodetic, `project` maps the positions; when it is empty, only the mean
+/// position is gathered (a first pass that picks the origin). Throws io::IoError.
+[[nodiscard]] RecordingTracks ReadCat062Tracks(const std::string& path, TrackPosition position,
+                                               const GeodeticProjection& project);
 
 /// Writes the aircraft as a scenario file's `aircraft:` list, one flow-style
 /// entry each, every number in its shortest round-trip form.
