@@ -138,6 +138,111 @@ inline Mat2 PredictBlock(const Mat6d& P, double dt, int b, double q_diag) {
   A << c0[0] + q_diag, c1[0], c0[1], c1[1] + q_diag;
   return A;
 }
+
+// The steps of ManoeuvreImm::Update (BLK §11.6.6), each inlined into it.
+constexpr int kModes = ManoeuvreImm::kModes;
+template <class T>
+using Modes = std::array<T, kModes>;
+
+// (1) Mixing probabilities: c_j = Σ_i p_ij μ_i, w[j][i] = μ_i|j = p_ij μ_i / c_j,
+// with p_jj = e^(−dt/τ) (τ the mean sojourn) and the rest shared evenly.
+inline void MixingWeights(const Modes<double>& mu, double dt, Modes<double>* c, Modes<Modes<double>>* w) {
+  const double stay = std::exp(-dt / kSojournS);
+  const double move = (1.0 - stay) / (kModes - 1);
+  *c = {};
+  *w = {};
+  for (int j = 0; j < kModes; ++j) {
+    for (int i = 0; i < kModes; ++i) (*c)[j] += (i == j ? stay : move) * mu[i];
+    for (int i = 0; i < kModes; ++i) (*w)[j][i] = (*c)[j] > 0.0 ? (i == j ? stay : move) * mu[i] / (*c)[j] : 0.0;
+  }
+}
+
+// x0_j = Σ_i μ_i|j x_i.
+inline void MixedMeans(const Modes<Modes<double>>& w, const Modes<Vec6d>& x, Modes<Vec6d>* x0) {
+  for (int j = 0; j < kModes; ++j) {
+    (*x0)[j].setZero();
+    for (int i = 0; i < kModes; ++i) (*x0)[j] += w[j][i] * x[i];
+  }
+}
+
+// P0_j = Σ_i μ_i|j (P_i + d dᵀ), d = x_i − x0_j, entry by entry as the
+// matrix expression sums it (from 0, i = 0, 1, 2), two rows at a time,
+// each P_i's rows loaded once for the three j. (Every entry is formed:
+// with P_i exactly symmetric, as each update leaves it, the upper triangle
+// comes out equal to the lower's mirror, products commuting; a seed's R
+// may differ from its transpose in the last bit.)
+inline void MixedCovariances(const Modes<Modes<double>>& w, const Modes<Vec6d>& x, const Modes<Vec6d>& x0,
+                             const Modes<Mat6d>& P, Modes<Mat6d>* P0) {
+  Modes<Modes<Vec6d>> d;  // d[j][i]
+  Lanes wl[kModes][kModes];
+  for (int j = 0; j < kModes; ++j)
+    for (int i = 0; i < kModes; ++i) {
+      d[j][i] = x[i] - x0[j];
+      wl[j][i] = Splat(w[j][i]);
+    }
+  for (int col = 0; col < 6; ++col) {
+    for (int k = 0; k < 3; ++k) {
+      const Lanes Pk[kModes] = {LoadLanes(At(P[0], k, col)), LoadLanes(At(P[1], k, col)),
+                                LoadLanes(At(P[2], k, col))};
+      for (int j = 0; j < kModes; ++j) {
+        Lanes acc = Splat(0.0);
+        for (int i = 0; i < kModes; ++i)
+          acc = acc + wl[j][i] * (Pk[i] + LoadLanes(d[j][i].data() + 2 * k) * Splat(d[j][i](col)));
+        StoreLanes(At((*P0)[j], k, col), acc);
+      }
+    }
+  }
+}
+
+// The updated covariance: P − K·P(0:2, :) as Eigen's lazy product sums it
+// (K(:,0)·P(0,c) + K(:,1)·P(1,c)), two rows at a time, in place; then
+// ½(P + Pᵀ) into out, row pairs plus the matching pairs of the transpose
+// (exactly symmetric: the sum commutes).
+inline void UpdatedCovariance(const Eigen::Matrix<double, 6, 2>& K, Mat6d* P, Mat6d* out) {
+  Mat6d& U = *P;
+  const Lanes K0[3] = {LoadLanes(K.data()), LoadLanes(K.data() + 2), LoadLanes(K.data() + 4)};
+  const Lanes K1[3] = {LoadLanes(K.data() + 6), LoadLanes(K.data() + 8), LoadLanes(K.data() + 10)};
+  for (int col = 0; col < 6; ++col) {
+    const Lanes b0 = Splat(U(0, col)), b1 = Splat(U(1, col));  // read before rows 0, 1 of this column change
+    for (int k = 0; k < 3; ++k) StoreLanes(At(U, k, col), LoadLanes(At(U, k, col)) - (K0[k] * b0 + K1[k] * b1));
+  }
+  const Lanes half = Splat(0.5);
+  for (int col = 0; col < 6; ++col)
+    for (int k = 0; k < 3; ++k)
+      StoreLanes(At(*out, k, col), half * (LoadLanes(At(U, k, col)) + Lanes{U(col, 2 * k), U(col, 2 * k + 1)}));
+}
+
+// (2) Mode j's Kalman filter from its mixed state (x0, P0) to (x, P), its
+// likelihood Λ_j = N(ν_j; 0, S_j); returns the innovation's χ² ν_jᵀ S_j⁻¹ ν_j.
+inline double ModeMatchedUpdate(int j, const Vec6d& x0, const Mat6d& P0, double dt, const Vec2& z, const Mat2& R,
+                                Vec6d* x_out, Mat6d* P_out, double* lik) {
+  Vec6d x = PredictMean(x0, dt);
+  Mat6d P;
+  PredictCovariance(P0, dt, NoiseOf(j, dt), &P);
+  const Vec2 nu = z - x.head<2>();
+  const Mat2 S = P.block<2, 2>(0, 0) + R;
+  const Mat2 Si = S.inverse();
+  const Eigen::Matrix<double, 6, 2> K = P.block<6, 2>(0, 0) * Si;
+  x += K * nu;
+  UpdatedCovariance(K, &P, P_out);
+  *x_out = x;
+  const double d2 = nu.dot(Si * nu);
+  const double det = S.determinant();
+  *lik = det > 0.0 ? std::exp(-0.5 * std::min(d2, 700.0)) / (2.0 * kPi * std::sqrt(det)) : 0.0;
+  return d2;
+}
+
+// (3) Mode probabilities μ_j ∝ Λ_j c_j (kept away from 0 so that a mode can
+// come back); unchanged when no mode explains the plot at all.
+inline void UpdateModeProbabilities(const Modes<double>& lik, const Modes<double>& c, Modes<double>* mu) {
+  double sum = 0.0;
+  for (int j = 0; j < kModes; ++j) sum += lik[j] * c[j];
+  if (sum > 0.0 && std::isfinite(sum)) {
+    for (int j = 0; j < kModes; ++j) (*mu)[j] = std::max(lik[j] * c[j] / sum, 1e-6);
+    const double s = (*mu)[0] + (*mu)[1] + (*mu)[2];
+    for (double& m : *mu) m /= s;
+  }
+}
 }  // namespace
 
 void ManoeuvreImm::Seed(TimeS t, const Vec2& p, const Vec2& v, const Mat2& var_p, const Mat2& var_v, int n) {
@@ -163,87 +268,23 @@ void ManoeuvreImm::Update(TimeS t, const Vec2& z, const Mat2& R) {
   }
   const double dt = t - t_;
   if (!(dt >= 0.0)) return;  // a late plot: the filter does not run backwards
-  // (1) mixing: c_j = Σ_i p_ij μ_i, μ_i|j = p_ij μ_i / c_j.
-  const double stay = std::exp(-dt / kSojournS);
-  const double move = (1.0 - stay) / (kModes - 1);
-  std::array<double, kModes> c{};
-  std::array<std::array<double, kModes>, kModes> w{};  // w[j][i] = μ_i|j
-  for (int j = 0; j < kModes; ++j) {
-    for (int i = 0; i < kModes; ++i) c[j] += (i == j ? stay : move) * mu_[i];
-    for (int i = 0; i < kModes; ++i) w[j][i] = c[j] > 0.0 ? (i == j ? stay : move) * mu_[i] / c[j] : 0.0;
-  }
-  std::array<Vec6d, kModes> x0;
-  for (int j = 0; j < kModes; ++j) {
-    x0[j].setZero();
-    for (int i = 0; i < kModes; ++i) x0[j] += w[j][i] * x_[i];
-  }
-  // P0_j = Σ_i μ_i|j (P_i + d dᵀ), d = x_i − x0_j, entry by entry as the
-  // matrix expression sums it (from 0, i = 0, 1, 2), two rows at a time,
-  // each P_i's rows loaded once for the three j. (Every entry is formed:
-  // with P_i exactly symmetric, as each update leaves it, the upper triangle
-  // comes out equal to the lower's mirror, products commuting; a seed's R
-  // may differ from its transpose in the last bit.)
-  std::array<Mat6d, kModes> P0;
-  std::array<std::array<Vec6d, kModes>, kModes> d;  // d[j][i]
-  Lanes wl[kModes][kModes];
-  for (int j = 0; j < kModes; ++j)
-    for (int i = 0; i < kModes; ++i) {
-      d[j][i] = x_[i] - x0[j];
-      wl[j][i] = Splat(w[j][i]);
-    }
-  for (int col = 0; col < 6; ++col) {
-    for (int k = 0; k < 3; ++k) {
-      const Lanes Pk[kModes] = {LoadLanes(At(P_[0], k, col)), LoadLanes(At(P_[1], k, col)),
-                                LoadLanes(At(P_[2], k, col))};
-      for (int j = 0; j < kModes; ++j) {
-        Lanes acc = Splat(0.0);
-        for (int i = 0; i < kModes; ++i)
-          acc = acc + wl[j][i] * (Pk[i] + LoadLanes(d[j][i].data() + 2 * k) * Splat(d[j][i](col)));
-        StoreLanes(At(P0[j], k, col), acc);
-      }
-    }
-  }
+  // (1) mixing.
+  Modes<double> c;
+  Modes<Modes<double>> w;
+  MixingWeights(mu_, dt, &c, &w);
+  Modes<Vec6d> x0;
+  MixedMeans(w, x_, &x0);
+  Modes<Mat6d> P0;
+  MixedCovariances(w, x_, x0, P_, &P0);
   // (2) mode-matched filters, likelihoods Λ_j = N(ν_j; 0, S_j).
-  std::array<double, kModes> lik{};
+  Modes<double> lik{};
   double nis_mix = 0.0;
   for (int j = 0; j < kModes; ++j) {
-    Vec6d x = PredictMean(x0[j], dt);
-    Mat6d P;
-    PredictCovariance(P0[j], dt, NoiseOf(j, dt), &P);
-    const Vec2 nu = z - x.head<2>();
-    const Mat2 S = P.block<2, 2>(0, 0) + R;
-    const Mat2 Si = S.inverse();
-    const Eigen::Matrix<double, 6, 2> K = P.block<6, 2>(0, 0) * Si;
-    x += K * nu;
-    // P − K·P(0:2, :) as Eigen's lazy product sums it (K(:,0)·P(0,c) +
-    // K(:,1)·P(1,c)), two rows at a time; then ½(P + Pᵀ), row pairs plus
-    // the matching pairs of the transpose (exactly symmetric: the sum commutes).
-    Mat6d& U = P;
-    const Lanes K0[3] = {LoadLanes(K.data()), LoadLanes(K.data() + 2), LoadLanes(K.data() + 4)};
-    const Lanes K1[3] = {LoadLanes(K.data() + 6), LoadLanes(K.data() + 8), LoadLanes(K.data() + 10)};
-    for (int col = 0; col < 6; ++col) {
-      const Lanes b0 = Splat(P(0, col)), b1 = Splat(P(1, col));  // read before rows 0, 1 of this column change
-      for (int k = 0; k < 3; ++k) StoreLanes(At(U, k, col), LoadLanes(At(U, k, col)) - (K0[k] * b0 + K1[k] * b1));
-    }
-    const Lanes half = Splat(0.5);
-    for (int col = 0; col < 6; ++col)
-      for (int k = 0; k < 3; ++k)
-        StoreLanes(At(P_[j], k, col), half * (LoadLanes(At(U, k, col)) + Lanes{U(col, 2 * k), U(col, 2 * k + 1)}));
-    x_[j] = x;
-    const double d2 = nu.dot(Si * nu);
-    const double det = S.determinant();
-    lik[j] = det > 0.0 ? std::exp(-0.5 * std::min(d2, 700.0)) / (2.0 * kPi * std::sqrt(det)) : 0.0;
+    const double d2 = ModeMatchedUpdate(j, x0[j], P0[j], dt, z, R, &x_[j], &P_[j], &lik[j]);
     nis_mix += c[j] * d2;
   }
-  // (3) mode probabilities μ_j ∝ Λ_j c_j (kept away from 0 so that a mode
-  // can come back).
-  double sum = 0.0;
-  for (int j = 0; j < kModes; ++j) sum += lik[j] * c[j];
-  if (sum > 0.0 && std::isfinite(sum)) {
-    for (int j = 0; j < kModes; ++j) mu_[j] = std::max(lik[j] * c[j] / sum, 1e-6);
-    const double s = mu_[0] + mu_[1] + mu_[2];
-    for (double& m : mu_) m /= s;
-  }
+  // (3) mode probabilities.
+  UpdateModeProbabilities(lik, c, &mu_);
   nis_ = nis_mix;
   t_ = t;
   ++n_;
