@@ -85,8 +85,7 @@ GroupPrediction PlotGroup::Predict(const Linearised& L, const Vec2& shift, doubl
 // The time-bias rows of Flush (see header): with A_k = [J_k  j_t,k] the same
 // F(n) − F(c), e(n) − e(c) as the 3-term code, restricted to the rows of the
 // members' time biases (the block mirrors them into the columns).
-void PlotGroup::FlushTime(int c, const Mat2& Uc, const Vec2& Wy_c, const Vec2& Wjb_c, NetworkBlock::Slot* sl,
-                          NetworkBlock* block) const {
+void PlotGroup::FlushTime(int c, const Fusion& fc, NetworkBlock::Slot* sl, NetworkBlock* block) const {
   const int n = m_;
   const int toff = block->time_offset();
   Eigen::MatrixXd& L = block->Lrr;
@@ -100,7 +99,7 @@ void PlotGroup::FlushTime(int c, const Mat2& Uc, const Vec2& Wy_c, const Vec2& W
     const bool in_c = k < c;
     const Eigen::RowVector2d wt = (W_[k] * jt_[k]).transpose();  // (W_k j_t,k)ᵀ
     const Eigen::RowVector2d tn = wt * U_;
-    const Eigen::RowVector2d tc = in_c ? Eigen::RowVector2d(wt * Uc) : Eigen::RowVector2d::Zero();
+    const Eigen::RowVector2d tc = in_c ? Eigen::RowVector2d(wt * fc.U) : Eigen::RowVector2d::Zero();
     const int row = toff + radar_[k];
     for (int l = 0; l < n; ++l) {
       if (radar_[l] == kReferenceMember) continue;
@@ -117,12 +116,12 @@ void PlotGroup::FlushTime(int c, const Mat2& Uc, const Vec2& Wy_c, const Vec2& W
       L(row, toff + radar_[l]) += ft;
     }
     double ek = -tn.dot(Wy_);
-    if (in_c) ek += tc.dot(Wy_c);
+    if (in_c) ek += tc.dot(fc.Wy);
     else ek += wt.dot(y_[k]);
     er[row] += ek;
     if (sl != nullptr) {
       double lk = -tn.dot(Wjb_);
-      if (in_c) lk += tc.dot(Wjb_c);
+      if (in_c) lk += tc.dot(fc.Wjb);
       else lk += wt.dot(jb_[k]);
       const int idx = sl->lrb.Insert(radar_[k]);
       if (idx >= 0) sl->lrb.t[idx] += lk;
@@ -130,32 +129,63 @@ void PlotGroup::FlushTime(int c, const Mat2& Uc, const Vec2& Wy_c, const Vec2& W
   }
 }
 
+// A member linearised where its noise is singular (a Jacobian that
+// degenerates far from the data, e.g. at a diverged bootstrap iterate) has
+// no information to give: the group says nothing rather than inf/NaN
+// (fuzz: tests/fuzz/corpus/pipeline/regression_bootstrap_diverges.bin).
+bool PlotGroup::Degenerate() const {
+  for (int k = 0; k < m_; ++k)
+    if (!PositiveDefinite2(W_[k])) return true;
+  return !PositiveDefinite2(U_);
+}
+
+PlotGroup::Fusion PlotGroup::FusionOfFirst(int c) const {
+  Fusion f;
+  if (c >= 2) {
+    Mat2 Wc = Mat2::Zero();
+    for (int k = 0; k < c; ++k) {
+      Wc += W_[k];
+      f.Wy.noalias() += W_[k] * y_[k];
+      f.Wjb.noalias() += W_[k] * jb_[k];
+    }
+    f.U = Inverse2(Wc);
+  }
+  return f;
+}
+
+// The delay's own terms, l_bb and e_b, of F(n) − F(c), e(n) − e(c).
+void PlotGroup::FlushDelay(int c, const Fusion& fc, NetworkBlock::Slot* sl) const {
+  double lbb = -Wjb_.dot(U_ * Wjb_), eb = -Wjb_.dot(U_ * Wy_);
+  if (c >= 2) {
+    lbb += fc.Wjb.dot(fc.U * fc.Wjb);
+    eb += fc.Wjb.dot(fc.U * fc.Wy);
+  }
+  for (int k = c; k < m_; ++k) {
+    lbb += jb_[k].dot(W_[k] * jb_[k]);
+    eb += jb_[k].dot(W_[k] * y_[k]);
+  }
+  sl->lbb += lbb;
+  sl->eb += eb;
+}
+
+// Innovations in this flush (members max(c, 1)..n−1): each touches every member so far.
+void PlotGroup::CountInnovations(int c, NetworkBlock* block) const {
+  const int n = m_;
+  const int first = c < 1 ? 1 : c;
+  for (int k = 0; k < n; ++k)
+    if (radar_[k] != kReferenceMember) block->AddCount(radar_[k], n - std::max(first, k));
+  block->AddSamples(n - first);
+}
+
 void PlotGroup::Flush(int counted, int slot, NetworkBlock* block) const {
   const int n = m_;
-  if (n < 2 || counted >= n) return;
-  // A member linearised where its noise is singular (a Jacobian that
-  // degenerates far from the data, e.g. at a diverged bootstrap iterate)
-  // has no information to give: the group says nothing rather than inf/NaN
-  // (fuzz: tests/fuzz/corpus/pipeline/regression_bootstrap_diverges.bin).
-  for (int k = 0; k < n; ++k)
-    if (!PositiveDefinite2(W_[k])) return;
-  if (!PositiveDefinite2(U_)) return;
+  if (n < 2 || counted >= n || Degenerate()) return;
   const int c = counted < 1 ? 0 : counted;  // F(0) = F(1) = 0: one plot alone says nothing
   // Members' terms: Σ_{c≤k<n} A_kᵀ W_k A_k and A_kᵀ W_k y_k (only member k's blocks).
   // Fusion terms: − Bᵀ U B over all n members, + the same over the first c.
   std::array<Eigen::Matrix<double, 3, 2>, kMaxGroupRadars> WJt;  // (W_k J_k)ᵀ
   for (int k = 0; k < n; ++k) WJt[k].noalias() = (W_[k] * J_[k]).transpose();
-  Mat2 Uc = Mat2::Zero();
-  Vec2 Wy_c = Vec2::Zero(), Wjb_c = Vec2::Zero();
-  if (c >= 2) {
-    Mat2 Wc = Mat2::Zero();
-    for (int k = 0; k < c; ++k) {
-      Wc += W_[k];
-      Wy_c.noalias() += W_[k] * y_[k];
-      Wjb_c.noalias() += W_[k] * jb_[k];
-    }
-    Uc = Inverse2(Wc);
-  }
+  const Fusion fc = FusionOfFirst(c);
   Eigen::MatrixXd& L = block->Lrr;
   Eigen::VectorXd& er = block->er;
   NetworkBlock::Slot* sl = slot >= 0 ? &block->TouchSlot(slot) : nullptr;
@@ -166,7 +196,7 @@ void PlotGroup::Flush(int counted, int slot, NetworkBlock* block) const {
   std::array<M32, kMaxGroupRadars> Tn, Td;  // Td = T_c − T_n for k < c
   for (int k = 0; k < n; ++k) {
     Tn[k].noalias() = WJt[k] * U_;
-    if (k < c) Td[k].noalias() = WJt[k] * Uc - Tn[k];
+    if (k < c) Td[k].noalias() = WJt[k] * fc.U - Tn[k];
   }
   const Eigen::Index ld = L.outerStride();
   double* base = L.data();
@@ -187,36 +217,20 @@ void PlotGroup::Flush(int counted, int slot, NetworkBlock* block) const {
       if (l == k && !in_c) blk.noalias() += WJt[k] * J_[k];
     }
     Vec3 ek = -(Tn[k] * Wy_);
-    if (in_c) ek.noalias() += (Td[k] + Tn[k]) * Wy_c;
+    if (in_c) ek.noalias() += (Td[k] + Tn[k]) * fc.Wy;
     else ek.noalias() += WJt[k] * y_[k];
     er.segment<3>(a) += ek;
     if (sl != nullptr) {
       Vec3 lk = -(Tn[k] * Wjb_);
-      if (in_c) lk.noalias() += (Td[k] + Tn[k]) * Wjb_c;
+      if (in_c) lk.noalias() += (Td[k] + Tn[k]) * fc.Wjb;
       else lk.noalias() += WJt[k] * jb_[k];
       const int idx = sl->lrb.Insert(radar_[k]);
       if (idx >= 0) sl->lrb.v[idx] += lk;
     }
   }
-  if (sl != nullptr) {
-    double lbb = -Wjb_.dot(U_ * Wjb_), eb = -Wjb_.dot(U_ * Wy_);
-    if (c >= 2) {
-      lbb += Wjb_c.dot(Uc * Wjb_c);
-      eb += Wjb_c.dot(Uc * Wy_c);
-    }
-    for (int k = c; k < n; ++k) {
-      lbb += jb_[k].dot(W_[k] * jb_[k]);
-      eb += jb_[k].dot(W_[k] * y_[k]);
-    }
-    sl->lbb += lbb;
-    sl->eb += eb;
-  }
-  if (has_time_ && block->time_offset() > 0) FlushTime(c, Uc, Wy_c, Wjb_c, sl, block);
-  // Innovations in this flush (members max(c, 1)..n−1): each touches every member so far.
-  const int first = c < 1 ? 1 : c;
-  for (int k = 0; k < n; ++k)
-    if (radar_[k] != kReferenceMember) block->AddCount(radar_[k], n - std::max(first, k));
-  block->AddSamples(n - first);
+  if (sl != nullptr) FlushDelay(c, fc, sl);
+  if (has_time_ && block->time_offset() > 0) FlushTime(c, fc, sl, block);
+  CountInnovations(c, block);
 }
 
 }  // namespace ssrbias

@@ -101,8 +101,19 @@ class PlotGroup {
   [[nodiscard]] const Mat23& J(int k) const { return J_[k]; }
 
  private:
-  void FlushTime(int c, const Mat2& Uc, const Vec2& Wy_c, const Vec2& Wjb_c, NetworkBlock::Slot* sl,
-                 NetworkBlock* block) const;
+  /// The fusion of the first c members, U_c = (Σ W_k)⁻¹, Σ W_k y_k and
+  /// Σ W_k j_k (zero for c < 2: F(0) = F(1) = 0).
+  struct Fusion {
+    Mat2 U = Mat2::Zero();
+    Vec2 Wy = Vec2::Zero();
+    Vec2 Wjb = Vec2::Zero();
+  };
+  /// The steps of Flush.
+  [[nodiscard]] bool Degenerate() const;
+  [[nodiscard]] Fusion FusionOfFirst(int c) const;
+  void FlushDelay(int c, const Fusion& fc, NetworkBlock::Slot* sl) const;
+  void FlushTime(int c, const Fusion& fc, NetworkBlock::Slot* sl, NetworkBlock* block) const;
+  void CountInnovations(int c, NetworkBlock* block) const;
   int m_ = 0;
   std::array<RadarIndex, kMaxGroupRadars> radar_{};
   std::array<Mat23, kMaxGroupRadars> J_{};
