@@ -74,6 +74,48 @@ std::vector<std::uint32_t> SortedKeys(const Map& m) {
   return k;
 }
 constexpr std::int64_t kMaxAddresses = 1 << 24;
+
+// The range normal equations A u = c over [ΔR_r, K_r] of every radar (the
+// delays eliminated), solved on the radars that have range information at
+// all (seen): u and its covariance, for K′ = K·10⁵ (metres at 100 km) so that
+// the conditioning check is fair; ok false when ill-conditioned.
+constexpr double kScale = 1e5;
+struct RangeSolution {
+  std::vector<int> seen;
+  Eigen::MatrixXd cov;
+  Eigen::VectorXd u;
+  bool ok = false;
+};
+RangeSolution SolveRanges(const Eigen::MatrixXd& A, const Eigen::VectorXd& c, int n) {
+  RangeSolution sol;
+  for (int r = 0; r < n; ++r)
+    if (A(2 * r, 2 * r) > 0.0) sol.seen.push_back(r);
+  const int m = static_cast<int>(sol.seen.size());
+  Eigen::MatrixXd As(2 * m, 2 * m);
+  Eigen::VectorXd cs(2 * m);
+  for (int i = 0; i < 2 * m; ++i) {
+    const int gi = 2 * sol.seen[i / 2] + i % 2;
+    const double si = i % 2 ? 1.0 / kScale : 1.0;
+    cs(i) = c(gi) * si;
+    for (int j = 0; j < 2 * m; ++j) {
+      const int gj = 2 * sol.seen[j / 2] + j % 2;
+      As(i, j) = A(gi, gj) * si * (j % 2 ? 1.0 / kScale : 1.0);
+    }
+  }
+  sol.cov = Eigen::MatrixXd::Zero(2 * m, 2 * m);
+  sol.u = Eigen::VectorXd::Zero(2 * m);
+  if (m > 0) {
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(As);
+    const Eigen::VectorXd ev = eig.eigenvalues();
+    const double top = ev.maxCoeff();
+    if (top > 0.0 && ev.minCoeff() > 1e-12 * top) {
+      sol.cov = eig.eigenvectors() * ev.cwiseInverse().asDiagonal() * eig.eigenvectors().transpose();
+      sol.u = sol.cov * cs;
+      sol.ok = true;
+    }
+  }
+  return sol;
+}
 }  // namespace
 
 TimeS AdsbTracks::Newest(std::uint32_t address) const {
@@ -197,54 +239,24 @@ void AdsbReference::SolveOnce() {
     A.noalias() -= (g / ca) * g.transpose();
     c -= g * (da / ca);
   }
-  // Solve on the radars that have range information at all.
-  std::vector<int> seen;
-  for (int r = 0; r < n; ++r)
-    if (A(2 * r, 2 * r) > 0.0) seen.push_back(r);
-  const int m = static_cast<int>(seen.size());
-  Eigen::MatrixXd As(2 * m, 2 * m);
-  Eigen::VectorXd cs(2 * m);
-  // Solve for K′ = K·10⁵ (metres at 100 km) so the conditioning check is fair.
-  constexpr double kScale = 1e5;
-  for (int i = 0; i < 2 * m; ++i) {
-    const int gi = 2 * seen[i / 2] + i % 2;
-    const double si = i % 2 ? 1.0 / kScale : 1.0;
-    cs(i) = c(gi) * si;
-    for (int j = 0; j < 2 * m; ++j) {
-      const int gj = 2 * seen[j / 2] + j % 2;
-      As(i, j) = A(gi, gj) * si * (j % 2 ? 1.0 / kScale : 1.0);
-    }
-  }
-  Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(2 * m, 2 * m);
-  Eigen::VectorXd u = Eigen::VectorXd::Zero(2 * m);
-  std::vector<bool> range_ok(n, false);
-  if (m > 0) {
-    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(As);
-    const Eigen::VectorXd ev = eig.eigenvalues();
-    const double top = ev.maxCoeff();
-    if (top > 0.0 && ev.minCoeff() > 1e-12 * top) {
-      cov = eig.eigenvectors() * ev.cwiseInverse().asDiagonal() * eig.eigenvectors().transpose();
-      u = cov * cs;
-      for (int r : seen) range_ok[r] = true;
-    }
-  }
+  const RangeSolution sol = SolveRanges(A, c, n);
   for (int r = 0; r < n; ++r) {
     AdsbRadarEstimate& e = estimates_[r];
     e = AdsbRadarEstimate{};
     e.plots = plots[r];
     e.aircraft = aircraft[r];
   }
-  for (int i = 0; i < m; ++i) {
-    const int r = seen[i];
-    if (!range_ok[r] || !(aw[r] > 0.0)) continue;
+  for (int i = 0; i < static_cast<int>(sol.seen.size()); ++i) {
+    const int r = sol.seen[i];
+    if (!sol.ok || !(aw[r] > 0.0)) continue;
     AdsbRadarEstimate& e = estimates_[r];
     e.observable = true;
-    e.bias.range_bias_m = u(2 * i);
-    e.bias.range_gain = u(2 * i + 1) / kScale;
+    e.bias.range_bias_m = sol.u(2 * i);
+    e.bias.range_gain = sol.u(2 * i + 1) / kScale;
     e.bias.azimuth_bias_rad = awy[r] / aw[r];
-    e.covariance(0, 0) = cov(2 * i, 2 * i);
-    e.covariance(0, 1) = e.covariance(1, 0) = cov(2 * i, 2 * i + 1) / kScale;
-    e.covariance(1, 1) = cov(2 * i + 1, 2 * i + 1) / (kScale * kScale);
+    e.covariance(0, 0) = sol.cov(2 * i, 2 * i);
+    e.covariance(0, 1) = e.covariance(1, 0) = sol.cov(2 * i, 2 * i + 1) / kScale;
+    e.covariance(1, 1) = sol.cov(2 * i + 1, 2 * i + 1) / (kScale * kScale);
     e.covariance(2, 2) = 1.0 / aw[r];
   }
 }
