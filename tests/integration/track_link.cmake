@@ -1,6 +1,7 @@
-# One track-linking rule on every input path (core/track_links.hpp): the
-# rule itself and the ASTERIX feed (track_link_tests), the DDS mapping
-# (track_link_dds_tests), the CSV replay (track_link.csv_replay).
+# One track-linking rule on every input path (core/track_links.hpp; the rule
+# itself: tests/unit/track_links_test.cpp): the ASTERIX feed
+# (track_link_tests), the DDS mapping (track_link_dds_tests), the CSV replay
+# (track_link.csv_replay).
 if(TARGET ssrbias_sim_yaml)
   add_executable(track_link_tests ${PROJECT_SOURCE_DIR}/tests/integration/track_link_test.cpp)
   target_link_libraries(track_link_tests PRIVATE ssrbias_sim_yaml ssrbias_io GTest::gtest_main)

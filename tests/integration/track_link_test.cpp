@@ -1,14 +1,13 @@
-// The track-linking rule (core/track_links.hpp): its rules one by one, and
-// the ASTERIX path end to end — CAT048 plots that carry only the Mode S
-// address and CAT062 tracks that carry the track number and the address give
-// the estimates of a run whose plots carry the track number, and the
-// served-plot counter equals the plot count. Data: the shipped
+// The track-linking rule (core/track_links.hpp) on the ASTERIX path end to
+// end (the rule itself: tests/unit/track_links_test.cpp): CAT048 plots that
+// carry only the Mode S address and CAT062 tracks that carry the track number
+// and the address give the estimates of a run whose plots carry the track
+// number, and the served-plot counter equals the plot count. Data: the shipped
 // time_bias_4radar scenario, simulated.
 #include "ssrbias/core/track_links.hpp"
 
 #include "../common/track_link_feed.hpp"
 #include "ssrbias/core/aircraft_registry.hpp"
-#include "ssrbias/core/state_stream.hpp"
 #include "ssrbias/io/asterix_feed.hpp"
 
 #include <gtest/gtest.h>
@@ -17,92 +16,6 @@
 
 namespace ssrbias {
 namespace {
-
-Plot PlotOf(AircraftIndex a, IdentityKind kind, std::uint32_t address, std::uint16_t code, TimeS t) {
-  Plot p;
-  p.aircraft = a;
-  p.identity_kind = kind;
-  p.mode_s = address;
-  p.mode_3a = code;
-  p.time_s = t;
-  return p;
-}
-
-TEST(TrackLinks, TrackNumberThenAddressThenUnambiguousCode) {
-  TrackLinks links(60.0);
-  // Track 0 (a track number) carries address A and code 1234; plot
-  // identities: 1 = address A, 2 = code 1234, 3 = the track number of track 0.
-  links.OnTrack(0, 0x4CA2F1, 01234, 10.0);
-  EXPECT_EQ(links.Serving(PlotOf(1, IdentityKind::kModeS, 0x4CA2F1, kNoMode3A, 11.0), true), 0);
-  EXPECT_EQ(links.Serving(PlotOf(2, IdentityKind::kMode3A, 0, 01234, 11.0), true), 0);
-  // The code only while the identity check holds it unambiguous.
-  EXPECT_EQ(links.Serving(PlotOf(2, IdentityKind::kMode3A, 0, 01234, 11.0), false), 2);
-  // A plot with the tracker's number is its own track's, whatever its address.
-  EXPECT_EQ(links.Serving(PlotOf(3, IdentityKind::kTrack, 0x111111, 01234, 11.0), true), 3);
-  // Nothing links: the plot's own identity.
-  EXPECT_EQ(links.Serving(PlotOf(4, IdentityKind::kModeS, 0x222222, kNoMode3A, 11.0), true), 4);
-  EXPECT_EQ(links.Serving(PlotOf(5, IdentityKind::kNone, 0x4CA2F1, kNoMode3A, 11.0), true), 5);
-  EXPECT_EQ(links.relinks(), 0);
-}
-
-TEST(TrackLinks, RelinksWhenTheTrackerMovesAnAddressOrCode) {
-  TrackLinks links(60.0);
-  links.OnTrack(0, 0x4CA2F1, 01234, 10.0);
-  const Plot by_address = PlotOf(7, IdentityKind::kModeS, 0x4CA2F1, kNoMode3A, 11.0);
-  EXPECT_EQ(links.Serving(by_address, true), 0);
-  // The tracker gives the address to track 1: it serves the plot from now on.
-  links.OnTrack(1, 0x4CA2F1, 01235, 12.0);
-  EXPECT_EQ(links.Serving(by_address, true), 1);
-  EXPECT_EQ(links.relinks(), 1);
-  // Track 0 coming back with the address takes it back (the tracker's latest word).
-  links.OnTrack(0, 0x4CA2F1, 01234, 13.0);
-  EXPECT_EQ(links.Serving(by_address, true), 0);
-  // Track 0 changes address: the old address links to no track.
-  links.OnTrack(0, 0x4CA2F2, 01234, 14.0);
-  EXPECT_EQ(links.Serving(by_address, true), 7);
-  EXPECT_EQ(links.Serving(PlotOf(7, IdentityKind::kModeS, 0x4CA2F2, kNoMode3A, 15.0), true), 0);
-  // Two tracks claiming one code within the window: ambiguous for the window.
-  links.OnTrack(2, 0, 01234, 20.0);
-  const Plot by_code = PlotOf(8, IdentityKind::kMode3A, 0, 01234, 21.0);
-  EXPECT_EQ(links.Serving(by_code, true), 8);
-  Plot later = by_code;
-  later.time_s = 81.0;  // the window after the second claim
-  EXPECT_EQ(links.Serving(later, true), 2);
-  // A squawk change leaves the old code at once.
-  links.OnTrack(2, 0, 01236, 82.0);
-  later.time_s = 83.0;
-  EXPECT_EQ(links.Serving(later, true), 8);
-}
-
-TEST(TrackLinks, CheckpointRoundTripKeepsEveryLink) {
-  TrackLinks links(60.0);
-  links.OnTrack(0, 0x4CA2F1, 01234, 10.0);
-  links.OnTrack(3, 0x400000, kNoMode3A, 10.0);
-  links.OnTrack(5, 0, 07000, 10.0);
-  links.OnTrack(6, 0x4CA2F1, 07000, 11.0);  // moves the address and makes 7000 ambiguous
-  std::vector<double> v;
-  StateOut out(&v);
-  links.Save(&out);
-  TrackLinks back(60.0);
-  StateIn in(v);
-  ASSERT_TRUE(back.Load(&in));
-  EXPECT_TRUE(in.done());
-  EXPECT_EQ(back.relinks(), links.relinks());
-  for (const Plot& p : {PlotOf(9, IdentityKind::kModeS, 0x4CA2F1, kNoMode3A, 12.0),
-                        PlotOf(9, IdentityKind::kModeS, 0x400000, kNoMode3A, 12.0),
-                        PlotOf(9, IdentityKind::kMode3A, 0, 07000, 12.0),
-                        PlotOf(9, IdentityKind::kMode3A, 0, 07000, 80.0),
-                        PlotOf(9, IdentityKind::kMode3A, 0, 01234, 12.0)})
-    EXPECT_EQ(back.Serving(p, true), links.Serving(p, true));
-  EXPECT_EQ(back.Serving(PlotOf(9, IdentityKind::kModeS, 0x4CA2F1, kNoMode3A, 12.0), true), 6);
-  // A damaged section is refused whole.
-  std::vector<double> bad = v;
-  bad[0] = 99.0;
-  StateIn in_bad(bad);
-  EXPECT_FALSE(back.Load(&in_bad));
-}
-
-// ---- ASTERIX path ----------------------------------------------------------
 
 std::uint32_t Parse(const std::string& text, int base) {
   std::uint32_t v = 0;

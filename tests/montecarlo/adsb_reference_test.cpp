@@ -1,5 +1,6 @@
-// ADS-B as an absolute reference (core/adsb.hpp):
-//  - NACp → σ, and the report store's interpolation, order and quality rules;
+// ADS-B as an absolute reference (core/adsb.hpp) on the simulator's paper
+// scenario (the unit tests, on the core's own geometry:
+// tests/unit/adsb_test.cpp):
 //  - exact recovery of every radar's ΔR, K, Δθ on noiseless data;
 //  - Monte Carlo on the paper's scenario (fixed seeds): error/σ RMS near 1
 //    and NEES in its 95 % band per radar, delays drawn from the prior;
@@ -21,64 +22,6 @@
 
 namespace ssrbias {
 namespace {
-
-TEST(Adsb, NacpSigmaIsTheEpuOverTwoPointFourFour) {
-  EXPECT_NEAR(NacpSigmaM(9), 30.0 / 2.448, 1e-12);
-  EXPECT_NEAR(NacpSigmaM(7), 185.2 / 2.448, 1e-12);
-  EXPECT_NEAR(NacpSigmaM(11), 3.0 / 2.448, 1e-12);
-  EXPECT_TRUE(std::isnan(NacpSigmaM(0)));
-  EXPECT_TRUE(std::isnan(NacpSigmaM(-1)));
-  EXPECT_TRUE(std::isnan(NacpSigmaM(12)));
-  for (int n = 1; n < 11; ++n) EXPECT_GT(NacpSigmaM(n), NacpSigmaM(n + 1)) << n;
-}
-
-TEST(Adsb, TracksInterpolateLinearMotionExactlyAndRefuseWhatTheyCannotVouchFor) {
-  AdsbOptions o;
-  AdsbTracks tracks(o);
-  const Vec2 p0(1000.0, -2000.0), v(210.0, -35.0);
-  for (int k = 0; k < 40; ++k) {
-    AdsbReport r;
-    r.time_s = 100.0 + 0.9 * k;
-    r.address = 0xABCDEF;
-    r.p = p0 + v * (r.time_s - 100.0);
-    r.nacp = 9;
-    ASSERT_EQ(tracks.Push(r), AdsbTracks::Add::kAccepted);
-  }
-  Vec2 p;
-  double var = 0.0;
-  ASSERT_TRUE(tracks.At(0xABCDEF, 130.37, &p, &var));
-  EXPECT_NEAR((p - (p0 + v * 30.37)).norm(), 0.0, 1e-9);
-  EXPECT_NEAR(var, std::pow(NacpSigmaM(9), 2), 1e-12);
-  EXPECT_FALSE(tracks.At(0xABCDEF, 100.0 + 0.9 * 39 + 0.1, &p, &var));  // no extrapolation
-  EXPECT_FALSE(tracks.At(0xABCDEF, 101.0, &p, &var));                   // older than the ring
-  EXPECT_FALSE(tracks.At(0x123456, 130.0, &p, &var));                   // unknown address
-  AdsbReport late;
-  late.time_s = 120.0;
-  late.address = 0xABCDEF;
-  late.nacp = 9;
-  EXPECT_EQ(tracks.Push(late), AdsbTracks::Add::kOutOfOrder);
-  AdsbReport poor = late;
-  poor.address = 0x111111;
-  poor.nacp = 5;
-  EXPECT_EQ(tracks.Push(poor), AdsbTracks::Add::kPoorQuality);
-  poor.nacp = -1;
-  EXPECT_EQ(tracks.Push(poor), AdsbTracks::Add::kNoQuality);
-  poor.nacp = 9;
-  poor.p.x() = kNaN;
-  EXPECT_EQ(tracks.Push(poor), AdsbTracks::Add::kNotFinite);
-  // A gap longer than max_gap_s is not bridged.
-  AdsbTracks gappy(o);
-  for (double t : {0.0, 1.0, 6.0, 7.0}) {
-    AdsbReport r;
-    r.time_s = t;
-    r.address = 7;
-    r.nacp = 9;
-    ASSERT_EQ(gappy.Push(r), AdsbTracks::Add::kAccepted);
-  }
-  EXPECT_TRUE(gappy.At(7, 0.5, &p, &var));
-  EXPECT_FALSE(gappy.At(7, 3.0, &p, &var));
-  EXPECT_TRUE(gappy.At(7, 6.5, &p, &var));
-}
 
 struct RefRun {
   std::vector<AdsbRadarEstimate> est;

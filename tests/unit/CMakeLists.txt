@@ -1,6 +1,8 @@
 # Unit tests of the core: they link the core only (Eigen + std). One file per
 # src/core/X.cpp (and per header-only stage): tests/unit/X_test.cpp.
 add_executable(core_tests
+  adsb_test.cpp
+  adsb_stage_test.cpp
   aircraft_registry_test.cpp
   aircraft_table_test.cpp
   block_accumulator_test.cpp
@@ -27,12 +29,14 @@ add_executable(core_tests
   pipeline_context_test.cpp
   plot_group_test.cpp
   plot_intake_test.cpp
+  plot_screen_test.cpp
   projection_test.cpp
   publication_test.cpp
   radar_filter_test.cpp
   radar_pairs_test.cpp
   radar_set_test.cpp
   time_bias_test.cpp
+  track_links_test.cpp
   transponder_delays_test.cpp
   transponder_filter_test.cpp
   types_test.cpp
