@@ -6,7 +6,8 @@ the UAPs ssrbias reads, from the asterix-specs JSON definitions
 Usage: /usr/bin/python3 tools/gen_asterix_uap.py ../shared/asterix-specs > src/io/asterix_uap_tables.inc
 
 Only the lengths are generated (how to step over an item); the fields ssrbias
-decodes are written by hand in src/io/asterix_decode.cpp.
+decodes are written by hand in src/io/asterix_cat048.cpp (CAT048, CAT034),
+src/io/asterix_cat021.cpp and src/io/asterix_cat062.cpp (CAT062, CAT063).
 """
 import json
 import pathlib

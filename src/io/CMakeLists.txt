@@ -15,6 +15,10 @@ add_library(ssrbias_io
   recording_source.cpp
   checkpoint.cpp
   time_merge.cpp
+  asterix_uap.cpp
+  asterix_cat048.cpp
+  asterix_cat021.cpp
+  asterix_cat062.cpp
   asterix_decode.cpp
   asterix_encode.cpp
   asterix_reader.cpp
