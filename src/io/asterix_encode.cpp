@@ -1,16 +1,22 @@
 // ASTERIX encoders (see ssrbias/io/asterix_encode.hpp).
 #include "ssrbias/io/asterix_encode.hpp"
 
+#include "asterix_fields.hpp"
+
 #include <array>
 #include <cmath>
 
 namespace ssrbias::io::asterix {
 namespace {
 
-constexpr double kTodLsb = 1.0 / 128.0;
-constexpr double kRhoLsb = kMetresPerNm / 256.0;
-constexpr double kAngle16Lsb = 360.0 / 65536.0;
-constexpr double kSpeedLsb = kMetresPerNm / 16384.0;
+using detail::kAngle16Lsb;
+using detail::kLat23Lsb;
+using detail::kLat25Lsb;
+using detail::kLat30Lsb;
+using detail::kRhoLsb;
+using detail::kSpeedLsb;
+using detail::kTodLsb;
+using detail::Mode3ABits;
 
 /// FSPEC and items of one record under construction.
 class RecordBuilder {
@@ -67,16 +73,21 @@ bool Fail(std::string* error, const std::string& what) {
   return false;
 }
 
+/// A signed 16-bit item `frn`: value/lsb, nearest, in [-32768, 32767];
+/// `fault` is the error otherwise.
+bool PutSigned16(RecordBuilder* b, int frn, double value, double lsb, std::string* error, const char* fault) {
+  std::int64_t raw = 0;
+  if (!Quantise(value, lsb, -32768, 32767, &raw)) return Fail(error, fault);
+  b->Item(frn);
+  b->U16(static_cast<std::uint32_t>(raw) & 0xFFFFU);
+  return true;
+}
+
 bool TimeOfDay(double t, std::uint32_t* raw) {
   std::int64_t v = 0;
   if (!Quantise(t, kTodLsb, 0, static_cast<std::int64_t>(kSecondsPerDay * 128.0) - 1, &v)) return false;
   *raw = static_cast<std::uint32_t>(v);
   return true;
-}
-
-std::uint32_t Mode3ABits(const Mode3A& m) {
-  return (m.not_validated ? 0x8000U : 0U) | (m.garbled ? 0x4000U : 0U) | (m.smoothed ? 0x2000U : 0U) |
-         (m.code & 0x0FFFU);
 }
 
 void PutU16(std::uint32_t v, std::vector<std::uint8_t>* out) {
@@ -223,9 +234,8 @@ bool EncodeCat062(const Cat062Track& t, std::vector<std::uint8_t>* out, std::str
   if (t.lat_deg || t.lon_deg) {  // I062/105, 180/2^25 °
     if (!t.lat_deg || !t.lon_deg) return Fail(error, "I062/105: latitude and longitude go together");
     std::int64_t lat = 0, lon = 0;
-    constexpr double kLsb = 180.0 / 33554432.0;
-    if (!Quantise(*t.lat_deg, kLsb, -(std::int64_t{1} << 31), (std::int64_t{1} << 31) - 1, &lat) ||
-        !Quantise(*t.lon_deg, kLsb, -(std::int64_t{1} << 31), (std::int64_t{1} << 31) - 1, &lon)) {
+    if (!Quantise(*t.lat_deg, kLat25Lsb, -(std::int64_t{1} << 31), (std::int64_t{1} << 31) - 1, &lat) ||
+        !Quantise(*t.lon_deg, kLat25Lsb, -(std::int64_t{1} << 31), (std::int64_t{1} << 31) - 1, &lon)) {
       return Fail(error, "I062/105: position not finite");
     }
     b.Item(5);
@@ -270,15 +280,86 @@ bool EncodeCat062(const Cat062Track& t, std::vector<std::uint8_t>* out, std::str
   }
   b.Item(13);  // I062/080: confirmed, multisensor, no extension
   b.Byte(0x00U);
-  if (t.flight_level) {  // I062/136
-    std::int64_t fl = 0;
-    if (!Quantise(*t.flight_level, 0.25, -32768, 32767, &fl)) return Fail(error, "I062/136: flight level out of range");
-    b.Item(17);
-    b.U16(static_cast<std::uint32_t>(fl) & 0xFFFFU);
+  if (t.flight_level && !PutSigned16(&b, 17, *t.flight_level, 0.25, error, "I062/136: flight level out of range")) {
+    return false;
   }
   b.AppendTo(out);
   return true;
 }
+
+namespace {
+
+void PutDescriptor021(const Cat021Descriptor& d, RecordBuilder* b) {  // I021/040
+  b->Item(2);
+  b->Byte((std::uint32_t{d.atp} << 5) | (std::uint32_t{d.arc} << 3) | (d.rc ? 0x04U : 0U) | (d.rab ? 0x02U : 0U) |
+          (d.has_second_octet ? 1U : 0U));
+  if (d.has_second_octet) {
+    b->Byte((d.dcr ? 0x80U : 0U) | (d.gbs ? 0x40U : 0U) | (d.sim ? 0x20U : 0U) | (d.tst ? 0x10U : 0U) |
+            (d.saa ? 0x08U : 0U) | (std::uint32_t{d.cl} << 1));
+  }
+}
+
+/// I021/131 (180/2^30 °) or, without high_resolution_position, I021/130
+/// (180/2^23 °).
+bool PutPosition021(const Cat021Report& r, RecordBuilder* b, std::string* error) {
+  if (!r.lat_deg || !r.lon_deg) return Fail(error, "I021/130: latitude and longitude go together");
+  if (!(std::abs(*r.lat_deg) <= 90.0) || !(*r.lon_deg >= -180.0 && *r.lon_deg < 180.0)) {
+    return Fail(error, "I021/130: latitude outside [-90, 90] or longitude outside [-180, 180)");
+  }
+  const int bits = r.high_resolution_position ? 32 : 24;
+  const double lsb = r.high_resolution_position ? kLat30Lsb : kLat23Lsb;
+  const std::int64_t lo = -(std::int64_t{1} << (bits - 1)), hi = (std::int64_t{1} << (bits - 1)) - 1;
+  std::int64_t lat = 0, lon = 0;
+  // A longitude just below 180° that rounds to +180° is written as −180°.
+  const double lon_deg = std::nearbyint(*r.lon_deg / lsb) > static_cast<double>(hi) ? *r.lon_deg - 360.0 : *r.lon_deg;
+  if (!Quantise(*r.lat_deg, lsb, lo, hi, &lat) || !Quantise(lon_deg, lsb, lo, hi, &lon)) {
+    return Fail(error, "I021/130: position does not fit");
+  }
+  const auto la = static_cast<std::uint32_t>(lat), ln = static_cast<std::uint32_t>(lon);
+  if (r.high_resolution_position) {
+    b->Item(7);
+    b->U16(la >> 16); b->U16(la);
+    b->U16(ln >> 16); b->U16(ln);
+  } else {
+    b->Item(6);
+    b->U24(la & 0xFFFFFFU);
+    b->U24(ln & 0xFFFFFFU);
+  }
+  return true;
+}
+
+bool PutQuality021(const Cat021Quality& k, RecordBuilder* b, std::string* error) {  // I021/090
+  if (k.nucr_nacv > 7 || k.nucp_nic > 15 || k.nic_baro > 1 || k.sil > 3 || k.nacp > 15 || k.sil_supplement > 1 ||
+      k.sda > 3 || k.gva > 3 || (k.has_third_octet && !k.has_second_octet)) {
+    return Fail(error, "I021/090: a quality indicator beyond its bits (or a third octet without the second)");
+  }
+  b->Item(17);
+  b->Byte((std::uint32_t{k.nucr_nacv} << 5) | (std::uint32_t{k.nucp_nic} << 1) | (k.has_second_octet ? 1U : 0U));
+  if (k.has_second_octet) {
+    b->Byte((std::uint32_t{k.nic_baro} << 7) | (std::uint32_t{k.sil} << 5) | (std::uint32_t{k.nacp} << 1) |
+            (k.has_third_octet ? 1U : 0U));
+  }
+  if (k.has_third_octet) {
+    b->Byte((std::uint32_t{k.sil_supplement} << 5) | (std::uint32_t{k.sda} << 3) | (std::uint32_t{k.gva} << 1));
+  }
+  return true;
+}
+
+bool PutGroundVector021(const Cat021Report& r, RecordBuilder* b, std::string* error) {  // I021/160
+  if (!r.ground_speed_mps || !r.track_angle_deg) return Fail(error, "I021/160: speed and track angle go together");
+  std::int64_t gs = 0;
+  std::uint32_t ta = 0;
+  if (!Quantise(*r.ground_speed_mps, kSpeedLsb, 0, 32767, &gs)) {
+    return Fail(error, "I021/160: ground speed outside [0, 2) NM/s");
+  }
+  if (!Angle16(*r.track_angle_deg, &ta)) return Fail(error, "I021/160: track angle not finite");
+  b->Item(26);
+  b->U16((r.ground_speed_range_exceeded ? 0x8000U : 0U) | static_cast<std::uint32_t>(gs));
+  b->U16(ta);
+  return true;
+}
+
+}  // namespace
 
 bool EncodeCat021(const Cat021Report& r, std::vector<std::uint8_t>* out, std::string* error) {
   RecordBuilder b;
@@ -290,13 +371,7 @@ bool EncodeCat021(const Cat021Report& r, std::vector<std::uint8_t>* out, std::st
   if (r.descriptor) {  // I021/040
     const Cat021Descriptor& d = *r.descriptor;
     if (d.atp > 7 || d.arc > 3 || d.cl > 3) return Fail(error, "I021/040: ATP > 7, ARC > 3 or CL > 3");
-    b.Item(2);
-    b.Byte((std::uint32_t{d.atp} << 5) | (std::uint32_t{d.arc} << 3) | (d.rc ? 0x04U : 0U) | (d.rab ? 0x02U : 0U) |
-           (d.has_second_octet ? 1U : 0U));
-    if (d.has_second_octet) {
-      b.Byte((d.dcr ? 0x80U : 0U) | (d.gbs ? 0x40U : 0U) | (d.sim ? 0x20U : 0U) | (d.tst ? 0x10U : 0U) |
-             (d.saa ? 0x08U : 0U) | (std::uint32_t{d.cl} << 1));
-    }
+    PutDescriptor021(d, &b);
   }
   if (r.time_of_applicability_position_s) {  // I021/071
     std::uint32_t raw = 0;
@@ -306,31 +381,7 @@ bool EncodeCat021(const Cat021Report& r, std::vector<std::uint8_t>* out, std::st
     b.Item(5);
     b.U24(raw);
   }
-  if (r.lat_deg || r.lon_deg) {  // I021/131 (180/2^30 °) or /130 (180/2^23 °)
-    if (!r.lat_deg || !r.lon_deg) return Fail(error, "I021/130: latitude and longitude go together");
-    if (!(std::abs(*r.lat_deg) <= 90.0) || !(*r.lon_deg >= -180.0 && *r.lon_deg < 180.0)) {
-      return Fail(error, "I021/130: latitude outside [-90, 90] or longitude outside [-180, 180)");
-    }
-    const int bits = r.high_resolution_position ? 32 : 24;
-    const double lsb = r.high_resolution_position ? 180.0 / 1073741824.0 : 180.0 / 8388608.0;  // 2^30, 2^23
-    const std::int64_t lo = -(std::int64_t{1} << (bits - 1)), hi = (std::int64_t{1} << (bits - 1)) - 1;
-    std::int64_t lat = 0, lon = 0;
-    // A longitude just below 180° that rounds to +180° is written as −180°.
-    const double lon_deg = std::nearbyint(*r.lon_deg / lsb) > static_cast<double>(hi) ? *r.lon_deg - 360.0 : *r.lon_deg;
-    if (!Quantise(*r.lat_deg, lsb, lo, hi, &lat) || !Quantise(lon_deg, lsb, lo, hi, &lon)) {
-      return Fail(error, "I021/130: position does not fit");
-    }
-    const auto la = static_cast<std::uint32_t>(lat), ln = static_cast<std::uint32_t>(lon);
-    if (r.high_resolution_position) {
-      b.Item(7);
-      b.U16(la >> 16); b.U16(la);
-      b.U16(ln >> 16); b.U16(ln);
-    } else {
-      b.Item(6);
-      b.U24(la & 0xFFFFFFU);
-      b.U24(ln & 0xFFFFFFU);
-    }
-  }
+  if ((r.lat_deg || r.lon_deg) && !PutPosition021(r, &b, error)) return false;  // I021/130, /131
   if (r.target_address) {  // I021/080
     if (*r.target_address > 0xFFFFFFU) return Fail(error, "I021/080: address beyond 24 bits");
     b.Item(11);
@@ -344,30 +395,11 @@ bool EncodeCat021(const Cat021Report& r, std::vector<std::uint8_t>* out, std::st
     b.Item(12);
     b.U24(raw);
   }
-  if (r.geometric_height_m) {  // I021/140, 6.25 ft
-    std::int64_t h = 0;
-    if (!Quantise(*r.geometric_height_m, 6.25 * kMetresPerFoot, -32768, 32767, &h)) {
-      return Fail(error, "I021/140: geometric height outside ±204800 ft");
-    }
-    b.Item(16);
-    b.U16(static_cast<std::uint32_t>(h) & 0xFFFFU);
+  if (r.geometric_height_m && !PutSigned16(&b, 16, *r.geometric_height_m, 6.25 * kMetresPerFoot, error,
+                                           "I021/140: geometric height outside ±204800 ft")) {  // 6.25 ft
+    return false;
   }
-  if (r.quality) {  // I021/090
-    const Cat021Quality& k = *r.quality;
-    if (k.nucr_nacv > 7 || k.nucp_nic > 15 || k.nic_baro > 1 || k.sil > 3 || k.nacp > 15 || k.sil_supplement > 1 ||
-        k.sda > 3 || k.gva > 3 || (k.has_third_octet && !k.has_second_octet)) {
-      return Fail(error, "I021/090: a quality indicator beyond its bits (or a third octet without the second)");
-    }
-    b.Item(17);
-    b.Byte((std::uint32_t{k.nucr_nacv} << 5) | (std::uint32_t{k.nucp_nic} << 1) | (k.has_second_octet ? 1U : 0U));
-    if (k.has_second_octet) {
-      b.Byte((std::uint32_t{k.nic_baro} << 7) | (std::uint32_t{k.sil} << 5) | (std::uint32_t{k.nacp} << 1) |
-             (k.has_third_octet ? 1U : 0U));
-    }
-    if (k.has_third_octet) {
-      b.Byte((std::uint32_t{k.sil_supplement} << 5) | (std::uint32_t{k.sda} << 3) | (std::uint32_t{k.gva} << 1));
-    }
-  }
+  if (r.quality && !PutQuality021(*r.quality, &b, error)) return false;  // I021/090
   if (r.mops) {  // I021/210
     if (r.mops->vn > 7 || r.mops->ltt > 7) return Fail(error, "I021/210: VN or LTT > 7");
     b.Item(18);
@@ -378,11 +410,8 @@ bool EncodeCat021(const Cat021Report& r, std::vector<std::uint8_t>* out, std::st
     b.Item(19);
     b.U16(r.mode_3a->code);
   }
-  if (r.flight_level) {  // I021/145
-    std::int64_t fl = 0;
-    if (!Quantise(*r.flight_level, 0.25, -32768, 32767, &fl)) return Fail(error, "I021/145: flight level out of range");
-    b.Item(21);
-    b.U16(static_cast<std::uint32_t>(fl) & 0xFFFFU);
+  if (r.flight_level && !PutSigned16(&b, 21, *r.flight_level, 0.25, error, "I021/145: flight level out of range")) {
+    return false;
   }
   if (r.barometric_vertical_rate_mps) {  // I021/155, 6.25 ft/min, 15-bit signed
     std::int64_t v = 0;
@@ -392,18 +421,7 @@ bool EncodeCat021(const Cat021Report& r, std::vector<std::uint8_t>* out, std::st
     b.Item(24);
     b.U16(static_cast<std::uint32_t>(v) & 0x7FFFU);
   }
-  if (r.ground_speed_mps || r.track_angle_deg) {  // I021/160
-    if (!r.ground_speed_mps || !r.track_angle_deg) return Fail(error, "I021/160: speed and track angle go together");
-    std::int64_t gs = 0;
-    std::uint32_t ta = 0;
-    if (!Quantise(*r.ground_speed_mps, kSpeedLsb, 0, 32767, &gs)) {
-      return Fail(error, "I021/160: ground speed outside [0, 2) NM/s");
-    }
-    if (!Angle16(*r.track_angle_deg, &ta)) return Fail(error, "I021/160: track angle not finite");
-    b.Item(26);
-    b.U16((r.ground_speed_range_exceeded ? 0x8000U : 0U) | static_cast<std::uint32_t>(gs));
-    b.U16(ta);
-  }
+  if ((r.ground_speed_mps || r.track_angle_deg) && !PutGroundVector021(r, &b, error)) return false;  // I021/160
   b.AppendTo(out);
   return true;
 }
@@ -441,13 +459,9 @@ bool EncodeCat063(const Cat063Status& s, std::vector<std::uint8_t>* out, std::st
              (c.tsv ? 0x08U : 0U) | (c.npw ? 0x04U : 0U));
     }
   }
-  if (s.time_bias_s) {  // I063/070: t_m = t + Δt, ms
-    std::int64_t ms = 0;
-    if (!Quantise(*s.time_bias_s, 1e-3, -32768, 32767, &ms)) {
-      return Fail(error, "I063/070: time stamping bias outside ±32.767 s");
-    }
-    b.Item(6);
-    b.U16(static_cast<std::uint32_t>(ms) & 0xFFFFU);
+  if (s.time_bias_s && !PutSigned16(&b, 6, *s.time_bias_s, 1e-3, error,
+                                    "I063/070: time stamping bias outside ±32.767 s")) {  // t_m = t + Δt, ms
+    return false;
   }
   if (s.range_gain || s.range_bias_m) {  // I063/080: R_m = (1 + SRG)·R + SRB
     if (!s.range_gain || !s.range_bias_m) return Fail(error, "I063/080: range gain and range bias go together");
@@ -463,13 +477,9 @@ bool EncodeCat063(const Cat063Status& s, std::vector<std::uint8_t>* out, std::st
     b.U16(static_cast<std::uint32_t>(srg) & 0xFFFFU);
     b.U16(static_cast<std::uint32_t>(srb) & 0xFFFFU);
   }
-  if (s.azimuth_bias_deg) {  // I063/081: θ_m = θ + Δθ
-    std::int64_t az = 0;
-    if (!Quantise(*s.azimuth_bias_deg, kAngle16Lsb, -32768, 32767, &az)) {
-      return Fail(error, "I063/081: azimuth bias outside ±180°");
-    }
-    b.Item(8);
-    b.U16(static_cast<std::uint32_t>(az) & 0xFFFFU);
+  if (s.azimuth_bias_deg && !PutSigned16(&b, 8, *s.azimuth_bias_deg, kAngle16Lsb, error,
+                                         "I063/081: azimuth bias outside ±180°")) {  // θ_m = θ + Δθ
+    return false;
   }
   b.AppendTo(out);
   return true;
