@@ -202,6 +202,62 @@ AsterixFeed::Kind AsterixFeed::Classify() {
   return Kind::kEnd;
 }
 
+namespace {
+
+[[gnu::cold]] void ReportUnconfiguredSource(const std::string& name, std::uint64_t offset,
+                                            const asterix::DataSource& source, const IssueCallback& on_issue) {
+  LineIssue issue;
+  issue.file = name;
+  issue.reason = ToString(AsterixSkip::kUnconfiguredSource);
+  issue.message = name + ": byte " + std::to_string(offset) + ": CAT048 from SAC " + std::to_string(source.sac) +
+                  " SIC " + std::to_string(source.sic) +
+                  " matches no configured radar (sac/sic); its plots are skipped (reported once per source)";
+  on_issue(issue);
+}
+
+/// Text of each column of a CAT048 plot: the decoded values, as a CSV of the
+/// same plots reads (the numbers only with number_text), written into `text`.
+void WritePlotText(const asterix::Cat048Report& r, const Plot& p, std::string_view radar_id, bool number_text,
+                   bool mode_3a_usable, std::array<char, 128>* text,
+                   std::array<std::string_view, kPlotColumnCount>* columns) {
+  auto& t = *columns;
+  t.fill(std::string_view());
+  char* out = text->data();
+  char* const end = text->data() + text->size();
+  auto put = [&out, end](PlotColumn c, auto&& write, std::array<std::string_view, kPlotColumnCount>* texts) {
+    char* const begin = out;
+    out = write(out, end);
+    (*texts)[static_cast<int>(c)] = std::string_view(begin, static_cast<std::size_t>(out - begin));
+  };
+  auto number = [](double v) {
+    return [v](char* b, char* e) { return std::to_chars(b, e, v).ptr; };
+  };
+  t[static_cast<int>(PlotColumn::kRadar)] = radar_id;
+  if (number_text) {
+    put(PlotColumn::kTime, number(p.time_s), &t);
+    put(PlotColumn::kRange, number(p.range_m), &t);
+    put(PlotColumn::kAzimuth, number(*r.azimuth_deg), &t);
+  }
+  if (r.aircraft_address) {
+    const std::uint32_t a = *r.aircraft_address;
+    put(PlotColumn::kModeS, [a](char* b, char*) {
+      static constexpr char kHex[] = "0123456789ABCDEF";
+      for (int i = 0; i < 6; ++i) b[i] = kHex[(a >> (20 - 4 * i)) & 0xFU];
+      return b + 6;
+    }, &t);
+  }
+  if (mode_3a_usable) {
+    const std::uint32_t code = r.mode_3a->code;
+    put(PlotColumn::kMode3A, [code](char* b, char*) {
+      for (int i = 0; i < 4; ++i) b[i] = static_cast<char>('0' + ((code >> (9 - 3 * i)) & 7U));
+      return b + 4;
+    }, &t);
+  }
+  if (number_text && std::isfinite(p.flight_level)) put(PlotColumn::kFlightLevel, number(p.flight_level), &t);
+}
+
+}  // namespace
+
 AsterixFeed::Kind AsterixFeed::MakePlot() {
   const asterix::Cat048Report& r = record_.cat048;
   if (!r.source) {
@@ -212,13 +268,7 @@ AsterixFeed::Kind AsterixFeed::MakePlot() {
   if (radar < 0) {
     Skip(AsterixSkip::kUnconfiguredSource);
     if (stats_.unconfigured_sources[source]++ == 0 && on_issue_) {
-      LineIssue issue;
- issue.file = name_;
-      issue.reason = ToString(AsterixSkip::kUnconfiguredSource);
-      issue.message = name_ + ": byte " + std::to_string(record_.offset) + ": CAT048 from SAC " +
-                      std::to_string(r.source->sac) + " SIC " + std::to_string(r.source->sic) +
-                      " matches no configured radar (sac/sic); its plots are skipped (reported once per source)";
-      on_issue_(issue);
+      ReportUnconfiguredSource(name_, record_.offset, *r.source, on_issue_);
     }
     return Kind::kEnd;
   }
@@ -270,41 +320,8 @@ AsterixFeed::Kind AsterixFeed::MakePlot() {
   if (!plot_.use_for_estimation) ++stats_.simulated_or_test;
   if (plot_.field_monitor) ++stats_.field_monitor;
 
-  // Text of each column: the decoded values, as a CSV of the same plots reads.
-  auto& t = plot_.record.text;
-  t.fill(std::string_view());
-  char* out = text_.data();
-  char* const end = text_.data() + text_.size();
-  auto put = [&out, end](PlotColumn c, auto&& write, std::array<std::string_view, kPlotColumnCount>* texts) {
-    char* const begin = out;
-    out = write(out, end);
-    (*texts)[static_cast<int>(c)] = std::string_view(begin, static_cast<std::size_t>(out - begin));
-  };
-  auto number = [](double v) {
-    return [v](char* b, char* e) { return std::to_chars(b, e, v).ptr; };
-  };
-  t[static_cast<int>(PlotColumn::kRadar)] = radar_ids_[static_cast<std::size_t>(radar)];
-  if (number_text_) {
-    put(PlotColumn::kTime, number(p.time_s), &t);
-    put(PlotColumn::kRange, number(p.range_m), &t);
-    put(PlotColumn::kAzimuth, number(*r.azimuth_deg), &t);
-  }
-  if (r.aircraft_address) {
-    const std::uint32_t a = *r.aircraft_address;
-    put(PlotColumn::kModeS, [a](char* b, char*) {
-      static constexpr char kHex[] = "0123456789ABCDEF";
-      for (int i = 0; i < 6; ++i) b[i] = kHex[(a >> (20 - 4 * i)) & 0xFU];
-      return b + 6;
-    }, &t);
-  }
-  if (mode_3a_usable) {
-    const std::uint32_t code = r.mode_3a->code;
-    put(PlotColumn::kMode3A, [code](char* b, char*) {
-      for (int i = 0; i < 4; ++i) b[i] = static_cast<char>('0' + ((code >> (9 - 3 * i)) & 7U));
-      return b + 4;
-    }, &t);
-  }
-  if (number_text_ && std::isfinite(p.flight_level)) put(PlotColumn::kFlightLevel, number(p.flight_level), &t);
+  WritePlotText(r, p, radar_ids_[static_cast<std::size_t>(radar)], number_text_, mode_3a_usable, &text_,
+                &plot_.record.text);
   return Kind::kPlot;
 }
 
