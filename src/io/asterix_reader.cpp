@@ -71,6 +71,45 @@ bool LooksRaw(std::span<const std::uint8_t> b) {
   return !b.empty() && BlocksChain(b.data(), b.size(), 16, &known) && known;
 }
 
+// Where the IP header of a link-layer frame starts (*ip) and the EtherType it
+// carries (*ethertype, left 0 when the frame is shorter than its link header);
+// false for a link type not read here.
+bool LinkHeader(int link_type, std::span<const std::uint8_t> f, std::size_t* ip, std::uint32_t* ethertype) {
+  switch (link_type) {
+    case 1:  // Ethernet, with up to two 802.1Q / 802.1ad tags
+      if (f.size() < 14) return true;
+      *ethertype = Be16(f.data() + 12);
+      *ip = 14;
+      for (int tags = 0; tags < 2 && (*ethertype == 0x8100 || *ethertype == 0x88A8) && f.size() >= *ip + 4; ++tags) {
+        *ethertype = Be16(f.data() + *ip + 2);
+        *ip += 4;
+      }
+      return true;
+    case 113:  // Linux cooked capture
+      if (f.size() < 16) return true;
+      *ethertype = Be16(f.data() + 14);
+      *ip = 16;
+      return true;
+    case 276:  // Linux cooked capture v2
+      if (f.size() < 20) return true;
+      *ethertype = Be16(f.data());
+      *ip = 20;
+      return true;
+    case 0:  // BSD loopback: address family in host byte order
+      if (f.size() < 4) return true;
+      if (f[0] == 2 || f[3] == 2) *ethertype = 0x0800;
+      *ip = 4;
+      return true;
+    case 12:
+    case 101:
+    case 228:  // raw IPv4
+      *ethertype = 0x0800;
+      *ip = 0;
+      return true;
+    default: return false;
+  }
+}
+
 }  // namespace
 
 const char* ToString(Framing f) {
@@ -383,8 +422,83 @@ bool Reader::NextPcapFrame() {
   return false;
 }
 
-bool Reader::NextPcapngFrame() {
+// A section header block: its byte-order magic sets the byte order of the
+// section, whose interfaces start afresh. false (reading stops) without it.
+bool Reader::StartPcapngSection(const std::uint8_t* p) {
+  if (Le32(p + 8) == kPcapngByteOrder) {
+    big_endian_ = false;
+  } else if (Be32(p + 8) == kPcapngByteOrder) {
+    big_endian_ = true;
+  } else {
+    Stop(Error::kFrameCorrupt, pos_, "pcapng section header without its byte-order magic");
+    return false;
+  }
+  interfaces_.clear();
+  return true;
+}
+
+// An interface description block: the link type and the time-stamp
+// resolution (option if_tsresol) of the section's next interface.
+void Reader::AddPcapngInterface(std::span<const std::uint8_t> body) {
   const auto r16 = [this](const std::uint8_t* p) { return big_endian_ ? Be16(p) : Le16(p); };
+  if (body.size() < 8) return;
+  Interface iface;
+  iface.link_type = static_cast<int>(r16(body.data()));
+  std::size_t o = 8;
+  while (o + 4 <= body.size()) {
+    const std::uint32_t code = r16(body.data() + o);
+    const std::uint32_t len = r16(body.data() + o + 2);
+    if (code == 0 || o + 4 + len > body.size()) break;
+    if (code == 9 && len >= 1) {  // if_tsresol
+      const std::uint8_t v = body[o + 4];
+      const int e = v & 0x7F;
+      iface.ticks_per_second = (v & 0x80U) ? std::ldexp(1.0, e) : std::pow(10.0, e);
+    }
+    o += 4 + ((len + 3U) & ~3U);
+  }
+  if (interfaces_.size() < static_cast<std::size_t>(kMaxInterfaces)) interfaces_.push_back(iface);
+}
+
+// The captured frame of an enhanced (type 6) or simple (type 3) packet block,
+// its interface and time stamp; false (reported) when the block is unusable.
+bool Reader::PcapngPacket(std::uint32_t type, std::span<const std::uint8_t> body, std::size_t block_at,
+                          std::uint32_t block_len, PcapngFrame* out) {
+  const auto r32 = [this](const std::uint8_t* p) { return big_endian_ ? Be32(p) : Le32(p); };
+  if (type == 6) {  // enhanced packet block
+    if (body.size() < 20) {
+      decoder_.Report(Error::kFrameCorrupt, block_at, -1, "pcapng packet block too short");
+      return false;
+    }
+    out->interface = r32(body.data());
+    const std::uint32_t cap = r32(body.data() + 12);
+    if (cap > body.size() - 20) {
+      decoder_.Report(Error::kFrameTruncated, block_at, -1,
+                      "pcapng packet of " + std::to_string(cap) + " bytes in a block of " + std::to_string(block_len));
+      return false;
+    }
+    if (out->interface >= interfaces_.size()) {
+      decoder_.Report(Error::kFrameCorrupt, block_at, -1,
+                      "pcapng packet on undeclared interface " + std::to_string(out->interface));
+      return false;
+    }
+    const std::uint64_t ticks = (std::uint64_t{r32(body.data() + 4)} << 32) | r32(body.data() + 8);
+    out->time_s = static_cast<double>(ticks) / interfaces_[out->interface].ticks_per_second;
+    out->frame = body.subspan(20, cap);
+    out->offset = block_at + 8 + 20;
+    return true;
+  }
+  // simple packet block: interface 0, no time stamp
+  if (body.size() < 4 || interfaces_.empty()) {
+    decoder_.Report(Error::kFrameCorrupt, block_at, -1, "pcapng simple packet block without interface");
+    return false;
+  }
+  const std::size_t orig = r32(body.data());
+  out->frame = body.subspan(4, std::min(orig, body.size() - 4));
+  out->offset = block_at + 8 + 4;
+  return true;
+}
+
+bool Reader::NextPcapngFrame() {
   const auto r32 = [this](const std::uint8_t* p) { return big_endian_ ? Be32(p) : Le32(p); };
   while (pos_ < data_.size()) {
     const std::size_t rem = data_.size() - pos_;
@@ -393,17 +507,7 @@ bool Reader::NextPcapngFrame() {
       Stop(Error::kFrameTruncated, pos_, "pcapng block cut short (" + std::to_string(rem) + " bytes left)");
       return false;
     }
-    if (Le32(p) == kPcapngShb) {
-      if (Le32(p + 8) == kPcapngByteOrder) {
-        big_endian_ = false;
-      } else if (Be32(p + 8) == kPcapngByteOrder) {
-        big_endian_ = true;
-      } else {
-        Stop(Error::kFrameCorrupt, pos_, "pcapng section header without its byte-order magic");
-        return false;
-      }
-      interfaces_.clear();
-    }
+    if (Le32(p) == kPcapngShb && !StartPcapngSection(p)) return false;
     const std::uint32_t type = r32(p);
     const std::uint32_t block_len = r32(p + 4);
     if (block_len < 12 || block_len % 4 != 0) {
@@ -419,65 +523,17 @@ bool Reader::NextPcapngFrame() {
     const auto body = data_.subspan(pos_ + 8, block_len - 12);
     pos_ += block_len;
     if (type == 1) {  // interface description
-      if (body.size() < 8) continue;
-      Interface iface;
-      iface.link_type = static_cast<int>(r16(body.data()));
-      std::size_t o = 8;
-      while (o + 4 <= body.size()) {
-        const std::uint32_t code = r16(body.data() + o);
-        const std::uint32_t len = r16(body.data() + o + 2);
-        if (code == 0 || o + 4 + len > body.size()) break;
-        if (code == 9 && len >= 1) {  // if_tsresol
-          const std::uint8_t v = body[o + 4];
-          const int e = v & 0x7F;
-          iface.ticks_per_second = (v & 0x80U) ? std::ldexp(1.0, e) : std::pow(10.0, e);
-        }
-        o += 4 + ((len + 3U) & ~3U);
-      }
-      if (interfaces_.size() < static_cast<std::size_t>(kMaxInterfaces)) interfaces_.push_back(iface);
+      AddPcapngInterface(body);
       continue;
     }
     if (type != 6 && type != 3) continue;  // not a packet block
     ++stats_.frames;
-    std::span<const std::uint8_t> frame;
-    std::size_t frame_at = 0;
-    double time_s = std::numeric_limits<double>::quiet_NaN();
-    std::size_t iface_id = 0;
-    if (type == 6) {  // enhanced packet block
-      if (body.size() < 20) {
-        decoder_.Report(Error::kFrameCorrupt, block_at, -1, "pcapng packet block too short");
-        continue;
-      }
-      iface_id = r32(body.data());
-      const std::uint32_t cap = r32(body.data() + 12);
-      if (cap > body.size() - 20) {
-        decoder_.Report(Error::kFrameTruncated, block_at, -1,
-                        "pcapng packet of " + std::to_string(cap) + " bytes in a block of " +
-                            std::to_string(block_len));
-        continue;
-      }
-      if (iface_id >= interfaces_.size()) {
-        decoder_.Report(Error::kFrameCorrupt, block_at, -1,
-                        "pcapng packet on undeclared interface " + std::to_string(iface_id));
-        continue;
-      }
-      const std::uint64_t ticks = (std::uint64_t{r32(body.data() + 4)} << 32) | r32(body.data() + 8);
-      time_s = static_cast<double>(ticks) / interfaces_[iface_id].ticks_per_second;
-      frame = body.subspan(20, cap);
-      frame_at = block_at + 8 + 20;
-    } else {  // simple packet block: interface 0, no time stamp
-      if (body.size() < 4 || interfaces_.empty()) {
-        decoder_.Report(Error::kFrameCorrupt, block_at, -1, "pcapng simple packet block without interface");
-        continue;
-      }
-      const std::size_t orig = r32(body.data());
-      frame = body.subspan(4, std::min(orig, body.size() - 4));
-      frame_at = block_at + 8 + 4;
-    }
+    PcapngFrame packet;
+    if (!PcapngPacket(type, body, block_at, block_len, &packet)) continue;
     std::span<const std::uint8_t> payload;
     std::uint64_t payload_offset = 0;
-    if (UdpPayload(interfaces_[iface_id].link_type, frame, frame_at, &payload, &payload_offset)) {
-      decoder_.Reset(payload, payload_offset, time_s);
+    if (UdpPayload(interfaces_[packet.interface].link_type, packet.frame, packet.offset, &payload, &payload_offset)) {
+      decoder_.Reset(payload, payload_offset, packet.time_s);
       return true;
     }
   }
@@ -488,44 +544,12 @@ bool Reader::UdpPayload(int link_type, std::span<const std::uint8_t> f, std::uin
                         std::span<const std::uint8_t>* payload, std::uint64_t* payload_offset) {
   std::size_t ip = 0;
   std::uint32_t ethertype = 0;
-  switch (link_type) {
-    case 1:  // Ethernet, with up to two 802.1Q / 802.1ad tags
-      if (f.size() < 14) break;
-      ethertype = Be16(f.data() + 12);
-      ip = 14;
-      for (int tags = 0; tags < 2 && (ethertype == 0x8100 || ethertype == 0x88A8) && f.size() >= ip + 4; ++tags) {
-        ethertype = Be16(f.data() + ip + 2);
-        ip += 4;
-      }
-      break;
-    case 113:  // Linux cooked capture
-      if (f.size() < 16) break;
-      ethertype = Be16(f.data() + 14);
-      ip = 16;
-      break;
-    case 276:  // Linux cooked capture v2
-      if (f.size() < 20) break;
-      ethertype = Be16(f.data());
-      ip = 20;
-      break;
-    case 0:  // BSD loopback: address family in host byte order
-      if (f.size() < 4) break;
-      if (f[0] == 2 || f[3] == 2) ethertype = 0x0800;
-      ip = 4;
-      break;
-    case 12:
-    case 101:
-    case 228:  // raw IPv4
-      ethertype = 0x0800;
-      ip = 0;
-      break;
-    default: {
-      decoder_.Report(Error::kFrameCorrupt, offset, -1,
-                      "link type " + std::to_string(link_type) + " not supported; reading stops");
-      done_ = true;
-      pos_ = data_.size();
-      return false;
-    }
+  if (!LinkHeader(link_type, f, &ip, &ethertype)) {
+    decoder_.Report(Error::kFrameCorrupt, offset, -1,
+                    "link type " + std::to_string(link_type) + " not supported; reading stops");
+    done_ = true;
+    pos_ = data_.size();
+    return false;
   }
   if (ethertype != 0x0800 || f.size() < ip + 20 || (f[ip] >> 4) != 4) {
     ++stats_.frames_not_udp;

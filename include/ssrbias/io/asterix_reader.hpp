@@ -142,6 +142,18 @@ class Reader {
   bool NextFinalFrame();
   bool NextPcapFrame();
   bool NextPcapngFrame();
+  /// pcapng: the captured frame of a packet block, where it starts, its
+  /// interface and time stamp (NaN in a simple packet block).
+  struct PcapngFrame {
+    std::span<const std::uint8_t> frame;
+    std::uint64_t offset = 0;
+    std::size_t interface = 0;
+    double time_s = std::numeric_limits<double>::quiet_NaN();
+  };
+  bool StartPcapngSection(const std::uint8_t* block);
+  void AddPcapngInterface(std::span<const std::uint8_t> body);
+  bool PcapngPacket(std::uint32_t type, std::span<const std::uint8_t> body, std::size_t block_at,
+                    std::uint32_t block_len, PcapngFrame* out);
   /// Link-layer frame → UDP payload; false (counted) when it is not one.
   bool UdpPayload(int link_type, std::span<const std::uint8_t> frame, std::uint64_t offset,
                   std::span<const std::uint8_t>* payload, std::uint64_t* payload_offset);
