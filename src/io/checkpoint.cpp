@@ -149,6 +149,120 @@ std::string CheckpointToText(const PipelineCheckpoint& cp) {
   return body;
 }
 
+namespace {
+
+// One line of each kind of a checkpoint, read into cp: "" when it is good,
+// else why not (ParseCheckpoint adds the file and line).
+
+// The end line (starting at byte line_start of text): the counts of the
+// lines before it, and their checksum.
+std::string ParseEndLine(std::istringstream& ls, const std::string& line, const std::string& text,
+                         std::size_t line_start, int version, const PipelineCheckpoint& cp) {
+  std::size_t radars = 0, transponders = 0, aircraft = 0, states = 0;
+  std::string sum;
+  if (version < 2 || !(ls >> radars >> transponders)) return "malformed end line";
+  if (version >= 3 && !(ls >> aircraft >> states)) return "malformed end line";
+  if (!(ls >> sum)) return "malformed end line";
+  if (radars != cp.radars.size() || transponders != cp.transponders.size() || aircraft != cp.aircraft.size() ||
+      states != cp.state.size())
+    return "incomplete: " + std::to_string(cp.radars.size()) + " radar, " + std::to_string(cp.transponders.size()) +
+           " transponder, " + std::to_string(cp.aircraft.size()) + " aircraft and " +
+           std::to_string(cp.state.size()) + " state lines, the end line says " + std::to_string(radars) + ", " +
+           std::to_string(transponders) + ", " + std::to_string(aircraft) + " and " + std::to_string(states);
+  const std::string body = text.substr(0, line_start);
+  const std::string expect = version >= 3 ? EndLine3(body, radars, transponders, aircraft, states)
+                                          : EndLine(body, radars, transponders);
+  if (expect != line + "\n") return "checksum mismatch (the file was altered or torn)";
+  return {};
+}
+
+std::string ParseBlocksLine(std::istringstream& ls, PipelineCheckpoint* cp) {
+  std::string dt, tv;
+  if (!(ls >> cp->blocks >> dt >> tv) || dt != "data_time" || cp->blocks < 0 || !ParseDouble(tv, &cp->data_time) ||
+      std::isnan(cp->data_time))
+    return "malformed blocks line";
+  return {};
+}
+
+// The optional time-stamp bias after a radar's covariance (version 4).
+std::string ParseRadarTimeBias(std::istringstream& ls, const std::string& tb, RadarEstimate* e) {
+  if (tb != "time_bias" ||
+      !(ls >> e->time_bias_s >> e->time_bias_var >> e->relative_time_bias_var >> e->common_time_bias_var))
+    return "malformed radar time bias";
+  if (!std::isfinite(e->time_bias_s) || !(e->time_bias_var >= 0.0) || !(e->relative_time_bias_var >= 0.0) ||
+      !(e->common_time_bias_var >= 0.0) || !std::isfinite(e->time_bias_var))
+    return "radar time bias: not finite / negative variance";
+  e->has_time_bias = true;
+  return {};
+}
+
+std::string ParseRadarLine(std::istringstream& ls, int version, PipelineCheckpoint* cp) {
+  std::string id, status;
+  PipelineCheckpoint::Radar r;
+  RadarEstimate& e = r.estimate;
+  if (!(ls >> id >> status >> e.bias.range_bias_m >> e.bias.range_gain >> e.bias.azimuth_bias_rad))
+    return "malformed radar line";
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      if (!(ls >> e.covariance(i, j))) return "malformed radar covariance";
+  std::string tb;
+  if (ls >> tb) {
+    if (version < 4) return "malformed radar line: " + QuoteForMessage(tb) + " after the covariance";
+    if (std::string why = ParseRadarTimeBias(ls, tb, &e); !why.empty()) return why;
+  }
+  bool ok = false;
+  e.status = StatusFrom(status, &ok);
+  if (!ok) return "unknown status " + QuoteForMessage(status);
+  if (!Unescape(id, &r.id) || r.id.empty()) return "bad radar id";
+  if (!e.bias.vec().allFinite() || !e.covariance.allFinite()) return "radar " + QuoteForMessage(r.id) + ": not finite";
+  cp->radars.push_back(std::move(r));
+  return {};
+}
+
+std::string ParseTransponderLine(std::istringstream& ls, PipelineCheckpoint* cp) {
+  std::string id;
+  PipelineCheckpoint::Transponder t;
+  if (!(ls >> id >> t.estimate.bias_m >> t.estimate.sigma_m >> t.estimate.plots >> t.estimate.updates))
+    return "malformed transponder line";
+  if (!Unescape(id, &t.aircraft) || t.aircraft.empty()) return "bad aircraft id";
+  if (!std::isfinite(t.estimate.bias_m) || !(t.estimate.sigma_m > 0.0) || !std::isfinite(t.estimate.sigma_m))
+    return "transponder " + QuoteForMessage(t.aircraft) + ": bias or sigma not finite / not positive";
+  cp->transponders.push_back(std::move(t));
+  return {};
+}
+
+std::string ParseAircraftLine(std::istringstream& ls, PipelineCheckpoint* cp) {
+  std::size_t index = 0;
+  std::string id, name;
+  if (!(ls >> index >> id) || index != cp->aircraft.size()) return "malformed aircraft line (index out of order)";
+  if (!Unescape(id, &name) || name.empty()) return "bad aircraft id";
+  cp->aircraft.push_back(std::move(name));
+  return {};
+}
+
+// A state section: its name, its count of values (at most one per byte of
+// the file), and the values.
+std::string ParseStateLine(std::istringstream& ls, std::size_t text_size, PipelineCheckpoint* cp) {
+  std::string id, tok;
+  std::size_t count = 0;
+  PipelineCheckpoint::Section sec;
+  if (!(ls >> id >> count) || !Unescape(id, &sec.name) || sec.name.empty()) return "malformed state line";
+  if (count > text_size) return "malformed state line (count)";
+  sec.values.reserve(count);
+  while (ls >> tok) {
+    double v = 0.0;
+    if (!ParseDouble(tok, &v)) return "state " + QuoteForMessage(sec.name) + ": not a number " + QuoteForMessage(tok);
+    sec.values.push_back(v);
+  }
+  if (sec.values.size() != count)
+    return "state " + QuoteForMessage(sec.name) + ": " + std::to_string(sec.values.size()) +
+           " values, the line says " + std::to_string(count);
+  cp->state.push_back(std::move(sec));
+  return {};
+}
+
+}  // namespace
+
 std::optional<PipelineCheckpoint> ParseCheckpoint(const std::string& text, const std::string& source,
                                                   std::string* error) {
   std::istringstream in(text);
@@ -178,91 +292,24 @@ std::optional<PipelineCheckpoint> ParseCheckpoint(const std::string& text, const
       header = true;
       continue;
     }
+    std::string why;
     if (kind == "end") {
-      std::size_t radars = 0, transponders = 0, aircraft = 0, states = 0;
-      std::string sum;
-      if (version < 2 || !(ls >> radars >> transponders)) return fail("malformed end line");
-      if (version >= 3 && !(ls >> aircraft >> states)) return fail("malformed end line");
-      if (!(ls >> sum)) return fail("malformed end line");
-      if (radars != cp.radars.size() || transponders != cp.transponders.size() || aircraft != cp.aircraft.size() ||
-          states != cp.state.size())
-        return fail("incomplete: " + std::to_string(cp.radars.size()) + " radar, " +
-                    std::to_string(cp.transponders.size()) + " transponder, " + std::to_string(cp.aircraft.size()) +
-                    " aircraft and " + std::to_string(cp.state.size()) + " state lines, the end line says " +
-                    std::to_string(radars) + ", " + std::to_string(transponders) + ", " + std::to_string(aircraft) +
-                    " and " + std::to_string(states));
-      const std::string body = text.substr(0, line_start);
-      const std::string expect = version >= 3 ? EndLine3(body, radars, transponders, aircraft, states)
-                                              : EndLine(body, radars, transponders);
-      if (expect != line + "\n") return fail("checksum mismatch (the file was altered or torn)");
-      ended = true;
-      continue;
-    }
-    if (kind == "blocks") {
-      std::string dt, tv;
-      if (!(ls >> cp.blocks >> dt >> tv) || dt != "data_time" || cp.blocks < 0 || !ParseDouble(tv, &cp.data_time) ||
-          std::isnan(cp.data_time))
-        return fail("malformed blocks line");
+      why = ParseEndLine(ls, line, text, line_start, version, cp);
+      ended = why.empty();
+    } else if (kind == "blocks") {
+      why = ParseBlocksLine(ls, &cp);
     } else if (kind == "radar") {
-      std::string id, status;
-      PipelineCheckpoint::Radar r;
-      RadarEstimate& e = r.estimate;
-      if (!(ls >> id >> status >> e.bias.range_bias_m >> e.bias.range_gain >> e.bias.azimuth_bias_rad))
-        return fail("malformed radar line");
-      for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j)
-          if (!(ls >> e.covariance(i, j))) return fail("malformed radar covariance");
-      std::string tb;
-      if (ls >> tb) {  // optional (version 4): the time-stamp bias
-        if (version < 4) return fail("malformed radar line: " + QuoteForMessage(tb) + " after the covariance");
-        if (tb != "time_bias" || !(ls >> e.time_bias_s >> e.time_bias_var >> e.relative_time_bias_var >>
-                                   e.common_time_bias_var))
-          return fail("malformed radar time bias");
-        if (!std::isfinite(e.time_bias_s) || !(e.time_bias_var >= 0.0) || !(e.relative_time_bias_var >= 0.0) ||
-            !(e.common_time_bias_var >= 0.0) || !std::isfinite(e.time_bias_var))
-          return fail("radar time bias: not finite / negative variance");
-        e.has_time_bias = true;
-      }
-      bool ok = false;
-      e.status = StatusFrom(status, &ok);
-      if (!ok) return fail("unknown status " + QuoteForMessage(status));
-      if (!Unescape(id, &r.id) || r.id.empty()) return fail("bad radar id");
-      if (!e.bias.vec().allFinite() || !e.covariance.allFinite()) return fail("radar " + QuoteForMessage(r.id) + ": not finite");
-      cp.radars.push_back(std::move(r));
+      why = ParseRadarLine(ls, version, &cp);
     } else if (kind == "transponder") {
-      std::string id;
-      PipelineCheckpoint::Transponder t;
-      if (!(ls >> id >> t.estimate.bias_m >> t.estimate.sigma_m >> t.estimate.plots >> t.estimate.updates))
-        return fail("malformed transponder line");
-      if (!Unescape(id, &t.aircraft) || t.aircraft.empty()) return fail("bad aircraft id");
-      if (!std::isfinite(t.estimate.bias_m) || !(t.estimate.sigma_m > 0.0) || !std::isfinite(t.estimate.sigma_m))
-        return fail("transponder " + QuoteForMessage(t.aircraft) + ": bias or sigma not finite / not positive");
-      cp.transponders.push_back(std::move(t));
+      why = ParseTransponderLine(ls, &cp);
     } else if (kind == "aircraft" && version >= 3) {
-      std::size_t index = 0;
-      std::string id, name;
-      if (!(ls >> index >> id) || index != cp.aircraft.size()) return fail("malformed aircraft line (index out of order)");
-      if (!Unescape(id, &name) || name.empty()) return fail("bad aircraft id");
-      cp.aircraft.push_back(std::move(name));
+      why = ParseAircraftLine(ls, &cp);
     } else if (kind == "state" && version >= 3) {
-      std::string id, tok;
-      std::size_t count = 0;
-      PipelineCheckpoint::Section sec;
-      if (!(ls >> id >> count) || !Unescape(id, &sec.name) || sec.name.empty()) return fail("malformed state line");
-      if (count > text.size()) return fail("malformed state line (count)");
-      sec.values.reserve(count);
-      while (ls >> tok) {
-        double v = 0.0;
-        if (!ParseDouble(tok, &v)) return fail("state " + QuoteForMessage(sec.name) + ": not a number " + QuoteForMessage(tok));
-        sec.values.push_back(v);
-      }
-      if (sec.values.size() != count)
-        return fail("state " + QuoteForMessage(sec.name) + ": " + std::to_string(sec.values.size()) +
-                    " values, the line says " + std::to_string(count));
-      cp.state.push_back(std::move(sec));
+      why = ParseStateLine(ls, text.size(), &cp);
     } else {
-      return fail("unknown line " + QuoteForMessage(kind));
+      why = "unknown line " + QuoteForMessage(kind);
     }
+    if (!why.empty()) return fail(why);
   }
   if (!header) return fail("empty file");
   // Version 1 files (before the end line) are read as they are, once; versions
