@@ -32,36 +32,18 @@ AdsbCsvReader::AdsbCsvReader(CsvLineSource source, GeodeticToPlane to_plane)
 }
 
 void AdsbCsvReader::Skip(LineError reason, const std::string& what) {
-  stats_.skipped[static_cast<int>(reason)]++;
-  if (!on_issue_) return;
-  LineIssue issue;
-  issue.file = source_.name();
-  issue.line = source_.line_number();
-  issue.reason = ToString(reason);
-  issue.message = source_.name() + ":" + std::to_string(issue.line) + ": " + what;
-  on_issue_(issue);
+  SkipCsvLine(source_, &stats_, on_issue_, reason, what);
 }
 
 bool AdsbCsvReader::Next(AdsbRecord* out) {
   std::string_view line;
-  for (;;) {
-    switch (source_.Next(&line)) {
-      case CsvLineSource::Status::kLine:
-        stats_.data_lines++;
-        if (ParseLine(line, out)) {
-          stats_.records++;
-          return true;
-        }
-        break;
-      case CsvLineSource::Status::kTooLong:
-        stats_.data_lines++;
-        Skip(LineError::kMalformed, "line longer than " + std::to_string(CsvLineSource::kMaxLineBytes) + " bytes");
-        break;
-      case CsvLineSource::Status::kEnd:
-      case CsvLineSource::Status::kReadError:
-        return false;
+  while (NextCsvDataLine(&source_, &stats_, on_issue_, &line)) {
+    if (ParseLine(line, out)) {
+      stats_.records++;
+      return true;
     }
   }
+  return false;
 }
 
 bool AdsbCsvReader::ParseLine(std::string_view line, AdsbRecord* out) {

@@ -219,6 +219,38 @@ std::string LinePrefix(const std::string& file, std::uint64_t line) {
 
 }  // namespace
 
+// ---------------------------------------------------------------- data lines
+
+void SkipCsvLine(const CsvLineSource& source, ReadStats* stats, const IssueCallback& on_issue, LineError reason,
+                 const std::string& what) {
+  stats->skipped[static_cast<int>(reason)]++;
+  if (!on_issue) return;
+  LineIssue issue;
+  issue.file = source.name();
+  issue.line = source.line_number();
+  issue.reason = ToString(reason);
+  issue.message = LinePrefix(source.name(), issue.line) + what;
+  on_issue(issue);
+}
+
+bool NextCsvDataLine(CsvLineSource* source, ReadStats* stats, const IssueCallback& on_issue, std::string_view* line) {
+  for (;;) {
+    switch (source->Next(line)) {
+      case CsvLineSource::Status::kLine:
+        stats->data_lines++;
+        return true;
+      case CsvLineSource::Status::kTooLong:
+        stats->data_lines++;
+        SkipCsvLine(*source, stats, on_issue, LineError::kMalformed,
+                    "line longer than " + std::to_string(CsvLineSource::kMaxLineBytes) + " bytes");
+        break;
+      case CsvLineSource::Status::kEnd:
+      case CsvLineSource::Status::kReadError:
+        return false;
+    }
+  }
+}
+
 // ---------------------------------------------------------------- plots
 
 const char* ColumnName(PlotColumn c) {
@@ -250,14 +282,7 @@ PlotCsvReader::PlotCsvReader(CsvLineSource source, const NetworkOptions& network
 }
 
 void PlotCsvReader::Skip(LineError reason, const std::string& what) {
-  stats_.skipped[static_cast<int>(reason)]++;
-  if (!on_issue_) return;
-  LineIssue issue;
-  issue.file = source_.name();
-  issue.line = source_.line_number();
-  issue.reason = ToString(reason);
-  issue.message = LinePrefix(source_.name(), issue.line) + what;
-  on_issue_(issue);
+  SkipCsvLine(source_, &stats_, on_issue_, reason, what);
 }
 
 AircraftIndex PlotCsvReader::Identity(int kind, std::string_view value) {
@@ -275,24 +300,13 @@ AircraftIndex PlotCsvReader::Identity(int kind, std::string_view value) {
 
 bool PlotCsvReader::Next(PlotRecord* out) {
   std::string_view line;
-  for (;;) {
-    switch (source_.Next(&line)) {
-      case CsvLineSource::Status::kLine:
-        stats_.data_lines++;
-        if (ParseLine(line, out)) {
-          if (!out->forward_only) out->plot.seq = stats_.records++;
-          return true;
-        }
-        break;
-      case CsvLineSource::Status::kTooLong:
-        stats_.data_lines++;
-        Skip(LineError::kMalformed, "line longer than " + std::to_string(CsvLineSource::kMaxLineBytes) + " bytes");
-        break;
-      case CsvLineSource::Status::kEnd:
-      case CsvLineSource::Status::kReadError:
-        return false;
+  while (NextCsvDataLine(&source_, &stats_, on_issue_, &line)) {
+    if (ParseLine(line, out)) {
+      if (!out->forward_only) out->plot.seq = stats_.records++;
+      return true;
     }
   }
+  return false;
 }
 
 namespace {
@@ -315,6 +329,68 @@ bool NumberField(std::string_view text, const char* column, double* value, SkipF
 
 }  // namespace
 
+void PlotCsvReader::Refuse(LineError reason, const std::string& what, PlotRecord* out) {
+  Skip(reason, what);
+  if (forward_invalid_ && reason != LineError::kMalformed) {
+    out->forward_only = true;
+    out->reason = reason;
+    out->plot.radar = -1;
+    out->plot.aircraft = kNoAircraft;
+  }
+}
+
+bool PlotCsvReader::ParsePosition(PlotRecord* out) {
+  const auto skip = [this, out](LineError e, const std::string& what) { Refuse(e, what, out); };
+  const auto& t = out->text;
+  Plot& p = out->plot;
+  if (!NumberField(t[static_cast<int>(PlotColumn::kTime)], "time_s", &p.time_s, skip)) return false;
+
+  const std::string_view radar = t[static_cast<int>(PlotColumn::kRadar)];
+  const auto r = radars_.find(radar);
+  if (r == radars_.end()) {
+    skip(LineError::kUnknownRadar, "unknown radar " + QuoteForMessage(radar));
+    return false;
+  }
+  p.radar = r->second;
+
+  double range = 0.0;
+  if (!NumberField(t[static_cast<int>(PlotColumn::kRange)], "range_m", &range, skip)) return false;
+  if (range < 0.0) {
+    skip(LineError::kNegativeRange, "range_m " + FormatDouble(range) + " is negative");
+    return false;
+  }
+  p.range_m = range;
+
+  double azimuth_deg = 0.0;
+  if (!NumberField(t[static_cast<int>(PlotColumn::kAzimuth)], "azimuth_deg", &azimuth_deg, skip)) return false;
+  if (!(azimuth_deg >= 0.0 && azimuth_deg < 360.0)) {
+    skip(LineError::kAzimuthOutOfRange, "azimuth_deg " + FormatDouble(azimuth_deg) + " is outside [0, 360)");
+    return false;
+  }
+  p.azimuth_rad = azimuth_deg * kDegToRad;
+  // A value just below 360 can round to 2π in radians; the core wants [0, 2π).
+  if (p.azimuth_rad >= 2.0 * kPi) p.azimuth_rad = std::nextafter(2.0 * kPi, 0.0);
+  return true;
+}
+
+void PlotCsvReader::AssignIdentity(std::string_view track_id, std::string_view mode_s, std::string_view mode_3a,
+                                   Plot* p) {
+  // docs/design.md precedence: track_id, else mode_s, else mode_3a; none → not paired.
+  if (!track_id.empty()) {
+    p->aircraft = Identity(0, track_id);
+    p->identity_kind = IdentityKind::kTrack;
+  } else if (!mode_s.empty()) {
+    p->aircraft = Identity(1, mode_s);
+    p->identity_kind = IdentityKind::kModeS;
+  } else if (!mode_3a.empty()) {
+    p->aircraft = Identity(2, mode_3a);
+    p->identity_kind = IdentityKind::kMode3A;
+  } else {
+    p->aircraft = kNoAircraft;
+    p->identity_kind = IdentityKind::kNone;
+  }
+}
+
 bool PlotCsvReader::ParseLine(std::string_view line, PlotRecord* out) {
   const std::size_t n = SplitCsvLine(line, &fields_);
   if (n != field_count_) {
@@ -324,49 +400,14 @@ bool PlotCsvReader::ParseLine(std::string_view line, PlotRecord* out) {
   out->forward_only = false;
   // A value that parsed but cannot be used: skipped, or (SetForwardInvalid)
   // delivered as a forward_only record. Malformed text is always skipped.
-  const auto skip = [this, out](LineError e, const std::string& what) {
-    Skip(e, what);
-    if (forward_invalid_ && e != LineError::kMalformed) {
-      out->forward_only = true;
-      out->reason = e;
-      out->plot.radar = -1;
-      out->plot.aircraft = kNoAircraft;
-    }
-  };
+  const auto skip = [this, out](LineError e, const std::string& what) { Refuse(e, what, out); };
   for (int c = 0; c < kPlotColumnCount; ++c) {
     out->text[c] = column_[c] >= 0 ? fields_[column_[c]] : std::string_view();
   }
   const auto& t = out->text;
   Plot& p = out->plot;
   out->line = source_.line_number();
-
-  if (!NumberField(t[static_cast<int>(PlotColumn::kTime)], "time_s", &p.time_s, skip)) return out->forward_only;
-
-  const std::string_view radar = t[static_cast<int>(PlotColumn::kRadar)];
-  const auto r = radars_.find(radar);
-  if (r == radars_.end()) {
-    skip(LineError::kUnknownRadar, "unknown radar " + QuoteForMessage(radar));
-    return out->forward_only;
-  }
-  p.radar = r->second;
-
-  double range = 0.0;
-  if (!NumberField(t[static_cast<int>(PlotColumn::kRange)], "range_m", &range, skip)) return out->forward_only;
-  if (range < 0.0) {
-    skip(LineError::kNegativeRange, "range_m " + FormatDouble(range) + " is negative");
-    return out->forward_only;
-  }
-  p.range_m = range;
-
-  double azimuth_deg = 0.0;
-  if (!NumberField(t[static_cast<int>(PlotColumn::kAzimuth)], "azimuth_deg", &azimuth_deg, skip)) return out->forward_only;
-  if (!(azimuth_deg >= 0.0 && azimuth_deg < 360.0)) {
-    skip(LineError::kAzimuthOutOfRange, "azimuth_deg " + FormatDouble(azimuth_deg) + " is outside [0, 360)");
-    return out->forward_only;
-  }
-  p.azimuth_rad = azimuth_deg * kDegToRad;
-  // A value just below 360 can round to 2π in radians; the core wants [0, 2π).
-  if (p.azimuth_rad >= 2.0 * kPi) p.azimuth_rad = std::nextafter(2.0 * kPi, 0.0);
+  if (!ParsePosition(out)) return out->forward_only;
 
   const std::string_view mode_s = t[static_cast<int>(PlotColumn::kModeS)];
   if (!mode_s.empty() && !IsHexDigits(mode_s, 6)) {
@@ -386,21 +427,7 @@ bool PlotCsvReader::ParseLine(std::string_view line, PlotRecord* out) {
   const std::string_view fl = t[static_cast<int>(PlotColumn::kFlightLevel)];
   if (!fl.empty() && !NumberField(fl, "flight_level", &p.flight_level, skip)) return out->forward_only;
 
-  // docs/design.md precedence: track_id, else mode_s, else mode_3a; none → not paired.
-  const std::string_view track_id = t[static_cast<int>(PlotColumn::kTrackId)];
-  if (!track_id.empty()) {
-    p.aircraft = Identity(0, track_id);
-    p.identity_kind = IdentityKind::kTrack;
-  } else if (!mode_s.empty()) {
-    p.aircraft = Identity(1, mode_s);
-    p.identity_kind = IdentityKind::kModeS;
-  } else if (!mode_3a.empty()) {
-    p.aircraft = Identity(2, mode_3a);
-    p.identity_kind = IdentityKind::kMode3A;
-  } else {
-    p.aircraft = kNoAircraft;
-    p.identity_kind = IdentityKind::kNone;
-  }
+  AssignIdentity(t[static_cast<int>(PlotColumn::kTrackId)], mode_s, mode_3a, &p);
   return true;
 }
 
@@ -421,36 +448,18 @@ TrackCsvReader::TrackCsvReader(CsvLineSource source, AircraftRegistry* aircraft)
 }
 
 void TrackCsvReader::Skip(LineError reason, const std::string& what) {
-  stats_.skipped[static_cast<int>(reason)]++;
-  if (!on_issue_) return;
-  LineIssue issue;
-  issue.file = source_.name();
-  issue.line = source_.line_number();
-  issue.reason = ToString(reason);
-  issue.message = LinePrefix(source_.name(), issue.line) + what;
-  on_issue_(issue);
+  SkipCsvLine(source_, &stats_, on_issue_, reason, what);
 }
 
 bool TrackCsvReader::Next(TrackRecord* out) {
   std::string_view line;
-  for (;;) {
-    switch (source_.Next(&line)) {
-      case CsvLineSource::Status::kLine:
-        stats_.data_lines++;
-        if (ParseLine(line, out)) {
-          stats_.records++;
-          return true;
-        }
-        break;
-      case CsvLineSource::Status::kTooLong:
-        stats_.data_lines++;
-        Skip(LineError::kMalformed, "line longer than " + std::to_string(CsvLineSource::kMaxLineBytes) + " bytes");
-        break;
-      case CsvLineSource::Status::kEnd:
-      case CsvLineSource::Status::kReadError:
-        return false;
+  while (NextCsvDataLine(&source_, &stats_, on_issue_, &line)) {
+    if (ParseLine(line, out)) {
+      stats_.records++;
+      return true;
     }
   }
+  return false;
 }
 
 bool TrackCsvReader::ParseLine(std::string_view line, TrackRecord* out) {

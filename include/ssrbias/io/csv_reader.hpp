@@ -130,6 +130,16 @@ class CsvLineSource {
 /// which case only the first fields->size() are stored).
 std::size_t SplitCsvLine(std::string_view line, std::vector<std::string_view>* fields);
 
+/// The data-line loop every CSV reader shares: the next data line of `source`
+/// to parse, counted in stats->data_lines; a line longer than kMaxLineBytes is
+/// counted and skipped (SkipCsvLine, malformed) on the way. false at the end of
+/// the input or on a read error (then source->error() is not empty).
+bool NextCsvDataLine(CsvLineSource* source, ReadStats* stats, const IssueCallback& on_issue, std::string_view* line);
+/// A skipped line of `source` (its current line): counted in
+/// stats->skipped[reason] and reported as "<file>:<line>: <what>".
+void SkipCsvLine(const CsvLineSource& source, ReadStats* stats, const IssueCallback& on_issue, LineError reason,
+                 const std::string& what);
+
 /// Column positions of a header row.
 class CsvHeader {
  public:
@@ -204,6 +214,13 @@ class PlotCsvReader {
   using IdMap = std::unordered_map<std::string, std::int32_t, TransparentStringHash, std::equal_to<>>;
 
   bool ParseLine(std::string_view line, PlotRecord* out);
+  /// time_s, radar, range_m and azimuth_deg; false when the line is refused.
+  bool ParsePosition(PlotRecord* out);
+  /// A value that parsed but cannot be used: skipped, or (SetForwardInvalid)
+  /// out becomes a forward_only record.
+  void Refuse(LineError reason, const std::string& what, PlotRecord* out);
+  /// The aircraft of a plot by the docs/design.md precedence of its columns.
+  void AssignIdentity(std::string_view track_id, std::string_view mode_s, std::string_view mode_3a, Plot* p);
   void Skip(LineError reason, const std::string& what);
   AircraftIndex Identity(int kind, std::string_view value);
 
