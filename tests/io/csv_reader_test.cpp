@@ -1,7 +1,10 @@
 // Plot and track CSV readers: column order, comments, identities, every kind
 // of bad line (counted, with a file:line message), fatal header errors, chunk
-// boundaries, over-long lines and random garbage.
+// boundaries, over-long lines and random garbage; the data-line loop the
+// plot, track and ADS-B readers share.
 #include "ssrbias/io/csv_reader.hpp"
+
+#include "ssrbias/io/adsb_csv.hpp"
 
 #include <gtest/gtest.h>
 
@@ -512,6 +515,68 @@ TEST(TrackCsv, MissingRequiredColumnIsFatal) {
     ADD_FAILURE();
   } catch (const IoError& e) {
     EXPECT_STREQ(e.what(), "tracks.csv: no header row (empty track file)");
+  }
+}
+
+// ---- the shared data-line loop ---------------------------------------------------
+
+// What a reader saw of a file: its counts and messages, and the line of each
+// record it delivered.
+struct LoopRead {
+  ReadStats stats;
+  std::vector<LineIssue> issues;
+  std::vector<std::uint64_t> lines;
+};
+
+template <class Reader, class Record>
+LoopRead ReadLoop(Reader& reader) {
+  LoopRead out;
+  reader.SetIssueCallback([&](const LineIssue& i) { out.issues.push_back(i); });
+  Record r;
+  while (reader.Next(&r)) out.lines.push_back(r.line);
+  out.stats = reader.stats();
+  return out;
+}
+
+// The plot, track and ADS-B readers walk their files with one loop: the same
+// comment, blank, over-long and bad lines around the same good ones give each
+// the same counts, the same lines and the same messages (the file name aside).
+TEST(CsvReaders, ShareOneDataLineLoop) {
+  const std::string too_long(CsvLineSource::kMaxLineBytes + 1, '7');
+  auto file = [&](const std::string& header, const std::string& good, const std::string& bad) {
+    return "# comment\n" + header + "\n\n" + good + "\n" + too_long + "\n# another\n" + bad + "\n" + good + "\n";
+  };
+  AircraftRegistry registry;
+  PlotCsvReader plots(CsvLineSource::FromText(file("time_s,radar,range_m,azimuth_deg", "1,R1,100,10", "2,R1,100"),
+                                              "f.csv"),
+                      TwoRadars(), &registry);
+  TrackCsvReader tracks(CsvLineSource::FromText(file("time_s,track_id,vx_mps,vy_mps", "1,T1,10,20", "2,T1,10"),
+                                                "f.csv"),
+                        &registry);
+  AdsbCsvReader adsb(CsvLineSource::FromText(file("time_s,mode_s,x_m,y_m", "1,4CA2F1,10,20", "2,4CA2F1,10"), "f.csv"),
+                     GeodeticToPlane{});
+  const LoopRead p = ReadLoop<PlotCsvReader, PlotRecord>(plots);
+  const LoopRead t = ReadLoop<TrackCsvReader, TrackRecord>(tracks);
+  const LoopRead a = ReadLoop<AdsbCsvReader, AdsbRecord>(adsb);
+  EXPECT_EQ(p.stats.data_lines, 4u);
+  EXPECT_EQ(p.stats.records, 2u);
+  EXPECT_EQ(p.stats.count(LineError::kMalformed), 2u);
+  EXPECT_EQ(p.lines, (std::vector<std::uint64_t>{4, 8}));
+  ASSERT_EQ(p.issues.size(), 2u);
+  EXPECT_EQ(p.issues[0].message, "f.csv:5: line longer than 65536 bytes");
+  EXPECT_EQ(p.issues[1].message, "f.csv:7: expected 4 fields, found 3");
+  for (const LoopRead* other : {&t, &a}) {
+    EXPECT_EQ(other->stats.data_lines, p.stats.data_lines);
+    EXPECT_EQ(other->stats.records, p.stats.records);
+    EXPECT_EQ(other->stats.skipped, p.stats.skipped);
+    EXPECT_EQ(other->lines, p.lines);
+    ASSERT_EQ(other->issues.size(), p.issues.size());
+    for (std::size_t i = 0; i < p.issues.size(); ++i) {
+      EXPECT_EQ(other->issues[i].message, p.issues[i].message);
+      EXPECT_EQ(other->issues[i].line, p.issues[i].line);
+      EXPECT_STREQ(other->issues[i].reason, p.issues[i].reason);
+      EXPECT_EQ(other->issues[i].file, p.issues[i].file);
+    }
   }
 }
 
