@@ -1,8 +1,9 @@
 // The fixed-transponder stage (fixed_transponder_stage.hpp); paper end of §4.
 #include "ssrbias/core/fixed_transponder_stage.hpp"
 
+#include "ssrbias/core/counters.hpp"
 #include "ssrbias/core/fixed_transponder.hpp"
-#include "ssrbias/core/pipeline.hpp"
+#include "ssrbias/core/reports.hpp"
 #include "ssrbias/core/state_stream.hpp"
 
 #include <cmath>
