@@ -21,6 +21,7 @@ add_library(ssrbias_core
   publication.cpp
   network_clock.cpp
   pipeline.cpp
+  pipeline_checkpoint.cpp
   cramer_rao.cpp
   network_filter.cpp
   plot_group.cpp

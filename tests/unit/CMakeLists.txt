@@ -23,6 +23,7 @@ add_executable(core_tests
   pair_filter_test.cpp
   pair_filter_bank_test.cpp
   pipeline_test.cpp
+  pipeline_checkpoint_test.cpp
   pipeline_inline_test.cpp
   pipeline_context_test.cpp
   plot_group_test.cpp
