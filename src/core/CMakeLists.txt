@@ -17,6 +17,12 @@ add_library(ssrbias_core
   manoeuvre_imm.cpp
   pair_filter_bank.cpp
   network_filter_bank.cpp
+  network_filter_bank_checkpoint.cpp
+  network_group.cpp
+  network_cold_start.cpp
+  observability_guard.cpp
+  jump_detector.cpp
+  time_bias_shift.cpp
   fixed_transponder_stage.cpp
   publication.cpp
   network_clock.cpp

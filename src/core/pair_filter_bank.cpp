@@ -3,7 +3,8 @@
 
 #include "ssrbias/core/arrow_solver.hpp"
 #include "ssrbias/core/combination.hpp"
-#include "ssrbias/core/pipeline.hpp"
+#include "ssrbias/core/counters.hpp"
+#include "ssrbias/core/reports.hpp"
 #include "ssrbias/core/state_stream.hpp"
 
 #include <cmath>
@@ -39,14 +40,7 @@ void PairFilterBank::AddPlot(AircraftIndex aircraft, const StoredPlot& plot) {
     if (q.used.Has(cur.radar)) continue;  // one use per radar pair (eq. 32)
     Vec2 v = Vec2::Zero();
     double var_v = 0.0;
-    if (!env_.aircraft.Velocity(aircraft, 0.5 * (cur.t + q.t), &v, &var_v)) {
-      env_.counters.pairs_no_velocity++;
-      continue;
-    }
-    if (env_.aircraft.Judge(aircraft, q.t, cur.t) != AircraftTable::Verdict::kTrusted) {
-      env_.counters.pairs_manoeuvre++;  // a biased extrapolation is kept out, not down-weighted
-      continue;
-    }
+    if (!env_.PairingVelocity(aircraft, q.t, cur.t, &v, &var_v)) continue;
     const bool cur_is_i = cur.radar == pr.i;
     const StoredPlot& pi_plot = cur_is_i ? cur : q;
     const StoredPlot& pj_plot = cur_is_i ? q : cur;
@@ -236,10 +230,7 @@ BlockEstimate PairFilterBank::Bootstrap(Pair& pr, BlockEstimate est, Vec6* lin) 
     const BlockEstimate next = SolveBlock(pr);
     if (!next.observable) break;
     est = next;
-    // Converged when the step is negligible against the block's own σ.
-    bool small = true;
-    for (int k = 0; k < 6; ++k) small = small && std::abs(step[k]) < 1e-9 * std::sqrt(est.cov(k, k)) + 1e-15;
-    if (small) break;
+    if (NegligibleStep(step, est.cov)) break;
   }
   *lin = x;
   return est;
@@ -247,109 +238,129 @@ BlockEstimate PairFilterBank::Bootstrap(Pair& pr, BlockEstimate est, Vec6* lin) 
 
 void PairFilterBank::Fire(double dt, BlockReport* report, std::vector<char>* updated, std::vector<Candidate>* cand) {
   const int n = env_.ctx.n_radars;
-  const int scheme = e_.scheme;
-  const Vec6& q = env_.ctx.q_per_s;
-  const Vec3 q3 = q.head<3>();
   // Schemes 1–2: per radar, the pairs' block estimates of this block.
-  std::vector<std::vector<Contribution>> block_contrib(scheme <= 2 ? n : 0);
-  for (auto& pp : pairs_) {
-    Pair& pr = *pp;
-    BlockEstimate est = SolveBlock(pr);
-    if (scheme == 4) pr.filter.Predict(q, dt);
-    if (scheme == 3) {
-      pr.fi.Predict(q3, dt);
-      pr.fj.Predict(q3, dt);
-    }
-    Vec6 lin = LinR(pr);
-    const Vec6 lin0 = lin;
-    if (est.observable) {
-      if (!Initialised(pr) && !pr.bootstrap.empty()) est = Bootstrap(pr, est, &lin);
-      const Vec6 total = lin + est.delta;
-      switch (scheme) {
-        case 4:
-          if (est.use_arrow)
-            pr.filter.UpdateArrow(e_.estimator == Estimator::kEkf ? pr.ekf.arrow() : pr.acc.info(), lin);
-          else
-            pr.filter.UpdatePseudo(est.info, est.info_vec, lin);
-          break;
-        case 3:
-          pr.fi.Update(total.head<3>(), est.cov.topLeftCorner<3, 3>());
-          pr.fj.Update(total.tail<3>(), est.cov.bottomRightCorner<3, 3>());
-          break;
-        default:
-          // Scheme 1 combines the totals, scheme 2 the differential
-          // corrections over the radar's current correction lin0.
-          if (pr.for_i)
-            block_contrib[pr.i].push_back({scheme == 1 ? Vec3(total.head<3>()) : Vec3(total.head<3>() - lin0.head<3>()),
-                                           est.cov.topLeftCorner<3, 3>()});
-          if (pr.for_j)
-            block_contrib[pr.j].push_back({scheme == 1 ? Vec3(total.tail<3>()) : Vec3(total.tail<3>() - lin0.tail<3>()),
-                                           est.cov.bottomRightCorner<3, 3>()});
-          break;
-      }
-      pr.bootstrapped = true;
-      report->pair_filters_updated++;
-      if (pr.for_i) (*updated)[pr.i] = 1;
-      if (pr.for_j) (*updated)[pr.j] = 1;
-    } else if (pr.block_pairs > 0) {
-      env_.counters.blocks_unobservable++;
-    }
-    PairReport rep;
-    rep.i = pr.i;
-    rep.j = pr.j;
-    rep.pairs = pr.block_pairs;
-    rep.observable = est.observable;
-    rep.reason = est.reason;
-    rep.condition = est.condition;
-    if (est.observable) {
-      rep.block_estimate = lin + est.delta;
-      rep.block_sigma = est.cov.diagonal().cwiseSqrt();
-    }
-    report->pair_reports.push_back(rep);
-    pr.acc.Clear();
-    if (Initialised(pr)) std::vector<RawPair>().swap(pr.bootstrap);
-    else pr.bootstrap.clear();
-    pr.ekf_ready = false;
-    if (e_.estimator == Estimator::kEkf) ResetEkf(pr);
-    pr.block_pairs = 0;
-  }
+  std::vector<std::vector<Contribution>> block_contrib(e_.scheme <= 2 ? n : 0);
+  for (auto& pp : pairs_) FirePair(*pp, dt, report, updated, &block_contrib);
   std::vector<Contribution> contrib;
   for (int r = 0; r < n; ++r) {
     Candidate& c = (*cand)[r];
-    if (scheme <= 2) {
-      // Combination of this block's estimates, then the radar's time filter.
-      RadarFilter& f = radar_filter_[r];
-      f.Predict(q3, dt);
-      Vec3 m;
-      Mat3 C;
-      if (Combine(block_contrib[r], e_.combination, &m, &C)) {
-        if (scheme == 2) m += env_.table.bias[r].vec();  // measured totals = correction + combined δ
-        f.Update(m, C);
-      }
-      if (f.initialised()) c = {true, f.x(), f.P(), Mat3::Zero()};
+    if (e_.scheme <= 2) {
+      RadarTimeFilter(r, dt, block_contrib[r], &c);
     } else {
-      // Per-radar combination of the pair filters (paper §5–6).
-      contrib.clear();
-      for (auto& pp : pairs_) {
-        const Pair& pr = *pp;
-        if (!Initialised(pr)) continue;
-        if (scheme == 4) {
-          if (pr.i == r && pr.for_i) contrib.push_back({pr.filter.x().head<3>(), pr.filter.P().topLeftCorner<3, 3>()});
-          if (pr.j == r && pr.for_j)
-            contrib.push_back({pr.filter.x().tail<3>(), pr.filter.P().bottomRightCorner<3, 3>()});
-        } else {
-          if (pr.i == r && pr.for_i && pr.fi.initialised()) contrib.push_back({pr.fi.x(), pr.fi.P()});
-          if (pr.j == r && pr.for_j && pr.fj.initialised()) contrib.push_back({pr.fj.x(), pr.fj.P()});
-        }
-      }
-      Vec3 x;
-      Mat3 P;
-      if (Combine(contrib, e_.combination, &x, &P)) c = {true, x, P, Mat3::Zero()};
+      CombinePairs(r, &contrib, &c);
     }
     // The pairs' guard already judged observability: the combined
     // information passes the publication guard.
     if (c.have && !InvertSpd3(c.P, &c.info)) c.have = false;
   }
+}
+
+// One pair's block: solved (cold start on its first observable block), the
+// pair's filters predicted and updated by scheme, reported, and the
+// accumulators made ready for the next block.
+void PairFilterBank::FirePair(Pair& pr, double dt, BlockReport* report, std::vector<char>* updated,
+                              std::vector<std::vector<Contribution>>* block_contrib) {
+  const int scheme = e_.scheme;
+  const Vec6& q = env_.ctx.q_per_s;
+  BlockEstimate est = SolveBlock(pr);
+  if (scheme == 4) pr.filter.Predict(q, dt);
+  if (scheme == 3) {
+    pr.fi.Predict(q.head<3>(), dt);
+    pr.fj.Predict(q.head<3>(), dt);
+  }
+  Vec6 lin = LinR(pr);
+  const Vec6 lin0 = lin;
+  if (est.observable) {
+    if (!Initialised(pr) && !pr.bootstrap.empty()) est = Bootstrap(pr, est, &lin);
+    UpdatePair(pr, est, lin, lin0, block_contrib);
+    pr.bootstrapped = true;
+    report->pair_filters_updated++;
+    if (pr.for_i) (*updated)[pr.i] = 1;
+    if (pr.for_j) (*updated)[pr.j] = 1;
+  } else if (pr.block_pairs > 0) {
+    env_.counters.blocks_unobservable++;
+  }
+  PairReport rep;
+  rep.i = pr.i;
+  rep.j = pr.j;
+  rep.pairs = pr.block_pairs;
+  rep.observable = est.observable;
+  rep.reason = est.reason;
+  rep.condition = est.condition;
+  if (est.observable) {
+    rep.block_estimate = lin + est.delta;
+    rep.block_sigma = est.cov.diagonal().cwiseSqrt();
+  }
+  report->pair_reports.push_back(rep);
+  pr.acc.Clear();
+  if (Initialised(pr)) std::vector<RawPair>().swap(pr.bootstrap);
+  else pr.bootstrap.clear();
+  pr.ekf_ready = false;
+  if (e_.estimator == Estimator::kEkf) ResetEkf(pr);
+  pr.block_pairs = 0;
+}
+
+// The pair's observable block estimate (at lin; lin0: the radars' current
+// corrections) into its filters by scheme.
+void PairFilterBank::UpdatePair(Pair& pr, const BlockEstimate& est, const Vec6& lin, const Vec6& lin0,
+                                std::vector<std::vector<Contribution>>* block_contrib) {
+  const int scheme = e_.scheme;
+  const Vec6 total = lin + est.delta;
+  switch (scheme) {
+    case 4:
+      if (est.use_arrow)
+        pr.filter.UpdateArrow(e_.estimator == Estimator::kEkf ? pr.ekf.arrow() : pr.acc.info(), lin);
+      else
+        pr.filter.UpdatePseudo(est.info, est.info_vec, lin);
+      break;
+    case 3:
+      pr.fi.Update(total.head<3>(), est.cov.topLeftCorner<3, 3>());
+      pr.fj.Update(total.tail<3>(), est.cov.bottomRightCorner<3, 3>());
+      break;
+    default:
+      // Scheme 1 combines the totals, scheme 2 the differential
+      // corrections over the radar's current correction lin0.
+      if (pr.for_i)
+        (*block_contrib)[pr.i].push_back({scheme == 1 ? Vec3(total.head<3>()) : Vec3(total.head<3>() - lin0.head<3>()),
+                                          est.cov.topLeftCorner<3, 3>()});
+      if (pr.for_j)
+        (*block_contrib)[pr.j].push_back({scheme == 1 ? Vec3(total.tail<3>()) : Vec3(total.tail<3>() - lin0.tail<3>()),
+                                          est.cov.bottomRightCorner<3, 3>()});
+      break;
+  }
+}
+
+// Schemes 1–2: the combination of this block's estimates of radar r, then
+// the radar's time filter.
+void PairFilterBank::RadarTimeFilter(int r, double dt, const std::vector<Contribution>& block, Candidate* c) {
+  RadarFilter& f = radar_filter_[r];
+  f.Predict(env_.ctx.q_per_s.head<3>(), dt);
+  Vec3 m;
+  Mat3 C;
+  if (Combine(block, e_.combination, &m, &C)) {
+    if (e_.scheme == 2) m += env_.table.bias[r].vec();  // measured totals = correction + combined δ
+    f.Update(m, C);
+  }
+  if (f.initialised()) *c = {true, f.x(), f.P(), Mat3::Zero()};
+}
+
+// Schemes 3–4: the per-radar combination of the pair filters (paper §5–6).
+void PairFilterBank::CombinePairs(int r, std::vector<Contribution>* contrib, Candidate* c) const {
+  contrib->clear();
+  for (const auto& pp : pairs_) {
+    const Pair& pr = *pp;
+    if (!Initialised(pr)) continue;
+    if (e_.scheme == 4) {
+      if (pr.i == r && pr.for_i) contrib->push_back({pr.filter.x().head<3>(), pr.filter.P().topLeftCorner<3, 3>()});
+      if (pr.j == r && pr.for_j) contrib->push_back({pr.filter.x().tail<3>(), pr.filter.P().bottomRightCorner<3, 3>()});
+    } else {
+      if (pr.i == r && pr.for_i && pr.fi.initialised()) contrib->push_back({pr.fi.x(), pr.fi.P()});
+      if (pr.j == r && pr.for_j && pr.fj.initialised()) contrib->push_back({pr.fj.x(), pr.fj.P()});
+    }
+  }
+  Vec3 x;
+  Mat3 P;
+  if (Combine(*contrib, e_.combination, &x, &P)) *c = {true, x, P, Mat3::Zero()};
 }
 
 void PairFilterBank::RestartTransponders(TransponderDelays* t) {

@@ -1,8 +1,10 @@
 // The publication stage (publication.hpp).
 #include "ssrbias/core/publication.hpp"
 
+#include "ssrbias/core/counters.hpp"
 #include "ssrbias/core/fixed_transponder.hpp"
-#include "ssrbias/core/pipeline.hpp"
+#include "ssrbias/core/observability_guard.hpp"
+#include "ssrbias/core/reports.hpp"
 #include "ssrbias/core/state_stream.hpp"
 
 namespace ssrbias {
@@ -44,11 +46,8 @@ void Publication::PublishRadar(RadarIndex r, Candidate c, const Candidate& ftc, 
       publish = true;
     } else if (ft_plots >= e.min_pairs_per_block) {
       // Single-transponder rule: ΔR and K not separable, K constrained.
-      Mat3 ic = c.info;
-      const double sk = e.fixed_transponder_range_gain_sigma;
-      ic(kRangeGain, kRangeGain) += 1.0 / (sk * sk);
-      if (ScaledConditionNumber3(ic) < e.max_condition_number) {
-        ConstrainRangeGain(sk, &c.x, &c.P);
+      if (ObservabilityGuard(e).ObservableWithRangeGainPrior(c.info)) {
+        ConstrainRangeGain(e.fixed_transponder_range_gain_sigma, &c.x, &c.P);
         publish = constrained = ctx_.WithinPrior(c.P);
       }
     }

@@ -13,12 +13,17 @@ add_executable(core_tests
   fixed_transponder_stage_test.cpp
   fifo_ring_test.cpp
   identity_check_test.cpp
+  jump_detector_test.cpp
   manoeuvre_imm_test.cpp
   measurement_model_test.cpp
   network_clock_test.cpp
+  network_cold_start_test.cpp
   network_cramer_rao_test.cpp
   network_filter_test.cpp
   network_filter_bank_test.cpp
+  network_filter_bank_checkpoint_test.cpp
+  network_group_test.cpp
+  observability_guard_test.cpp
   options_test.cpp
   pair_filter_test.cpp
   pair_filter_bank_test.cpp
@@ -34,6 +39,7 @@ add_executable(core_tests
   radar_pairs_test.cpp
   radar_set_test.cpp
   time_bias_test.cpp
+  time_bias_shift_test.cpp
   transponder_delays_test.cpp
   transponder_filter_test.cpp
   types_test.cpp

@@ -12,6 +12,7 @@
 
 #include "ssrbias/core/aircraft_table.hpp"
 #include "ssrbias/core/correction_table.hpp"
+#include "ssrbias/core/counters.hpp"
 #include "ssrbias/core/pipeline_context.hpp"
 #include "ssrbias/core/radar_pairs.hpp"
 #include "ssrbias/core/transponder_delays.hpp"
@@ -23,7 +24,6 @@ namespace ssrbias {
 
 class AdsbStage;
 
-struct Counters;
 struct BlockReport;
 class StateOut;
 class StateIn;
@@ -66,6 +66,23 @@ struct BankEnvironment {
   Counters& counters;
   BlockTally& tally;
   AdsbStage* adsb = nullptr;  ///< ADS-B reference positions (network filter), nullptr: none
+
+  /// The velocity that extrapolates aircraft a's plot at t to its plot at
+  /// t_other (the pair builder's and the plot group's rule): false, counted,
+  /// when the aircraft has none, or when its own model judges the
+  /// extrapolation between them untrustworthy (a manoeuvre: a biased
+  /// extrapolation is kept out, not down-weighted).
+  bool PairingVelocity(AircraftIndex a, TimeS t_other, TimeS t, Vec2* v, double* var_v) const {
+    if (!aircraft.Velocity(a, 0.5 * (t + t_other), v, var_v)) {
+      counters.pairs_no_velocity++;
+      return false;
+    }
+    if (aircraft.Judge(a, t_other, t) != AircraftTable::Verdict::kTrusted) {
+      counters.pairs_manoeuvre++;
+      return false;
+    }
+    return true;
+  }
 };
 
 class BlockBank {

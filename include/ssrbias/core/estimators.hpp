@@ -13,6 +13,7 @@
 #include "ssrbias/core/types.hpp"
 
 #include <Eigen/Dense>
+#include <cmath>
 #include <vector>
 
 namespace ssrbias {
@@ -37,6 +38,16 @@ struct BlockEstimate {
 Mat6 PairPriorInformation(const EstimationOptions& o);
 /// Per-measurement plant noise of the EKF (diagonal, internal units).
 Vec6 EkfPlantNoise(const EstimationOptions& o);
+
+/// The cold starts' stop rule (Gauss–Newton over a first block, in the pair
+/// and the network banks): the step is negligible against the block's own σ.
+template <class Step, class Cov>
+[[nodiscard]] bool NegligibleStep(const Step& step, const Cov& cov) {
+  bool small = true;
+  for (Eigen::Index k = 0; k < step.size(); ++k)
+    small = small && std::abs(step[k]) < 1e-9 * std::sqrt(cov(k, k)) + 1e-15;
+  return small;
+}
 
 /// MSE, eq. (34), with delay nuisance (Schur complement over the slots).
 /// prior_rr: information of a prior on δr (zero matrix for the pure eq. 34).

@@ -13,11 +13,22 @@
 // aircraft) updates one joint filter; the first block is Gauss–Newton
 // iterated over its own groups (cold start). Fixed transponders, centralised,
 // add their samples to the same information with their own delay slots.
+//
+// The bank wires its parts, each in its own file: the open plot group
+// (network_group.hpp), the cold start (network_cold_start.hpp), the
+// observability guard (observability_guard.hpp), the jump detector
+// (jump_detector.hpp) and the time-bias shift (time_bias_shift.hpp); it keeps
+// the joint filter, the gate's terms, and save/load.
 #pragma once
 
 #include "ssrbias/core/block_bank.hpp"
+#include "ssrbias/core/jump_detector.hpp"
+#include "ssrbias/core/network_cold_start.hpp"
 #include "ssrbias/core/network_filter.hpp"
+#include "ssrbias/core/network_group.hpp"
+#include "ssrbias/core/observability_guard.hpp"
 #include "ssrbias/core/plot_group.hpp"
+#include "ssrbias/core/time_bias_shift.hpp"
 
 #include <array>
 #include <memory>
@@ -45,31 +56,8 @@ class NetworkFilterBank final : public BlockBank {
   void AddFixedTransponderPlot(int slot, const StoredPlot& p, const FixedTransponderSite& site) override;
 
  private:
-  /// A plot of a group, with its extrapolation to the group's first time.
-  struct GroupMember {
-    StoredPlot plot;
-    Vec2 shift = Vec2::Zero();  ///< v·(t₀ − t)
-    double q = 0.0;             ///< extrapolation variance to t₀ (per axis)
-    double w = 1.0;             ///< robust-loss weight of its innovation (noise × 1/w)
-    Vec2 v = Vec2::Zero();      ///< time_bias: the velocity it is extrapolated with (member 0: the first join's)
-  };
-  /// The aircraft's open plot group: its plots and, once the ADS-B stage
-  /// gives one, its ADS-B position at the first plot's time (a reference
-  /// member, plot_group.hpp), at position ref_at of `fused`.
-  struct Group {
-    int n = 0;        ///< plots
-    int counted = 0;  ///< members (plots and reference) whose information is already in a block
-    int slot = -1;    ///< delay slot of the group's information
-    int ref_at = kNoReference;
-    Vec2 ref_y = Vec2::Zero();  ///< the reference position and its per-axis variance
-    double ref_var = 0.0;
-    std::array<GroupMember, kMaxGroupRadars> m{};
-    PlotGroup fused;          ///< the members, linearised at epoch
-    std::uint64_t epoch = 0;  ///< linearisation epoch of `fused`
-    [[nodiscard]] int size() const { return n + (ref_at >= 0 ? 1 : 0); }
-  };
-  static constexpr int kNoReference = -1;       ///< not tried yet
-  static constexpr int kReferenceRefused = -2;  ///< tried: gated out, or the address not usable
+  using Group = NetworkGroup;
+  using Jump = JumpDetector::Jump;
   struct Aircraft {
     Group group;
     int net_slot = -1;
@@ -78,48 +66,44 @@ class NetworkFilterBank final : public BlockBank {
     double slot_var = 0.0;          ///< cached net->slot_variance(net_slot)
     std::uint64_t slot_var_epoch = 0;
   };
-  /// A plot group's information as flushed during the network's first block
-  /// (cold start): its members, and how many were counted before.
-  struct BootGroup {
-    int slot = -1;
-    int counted = 0;
-    std::vector<GroupMember> members;
-    int ref_at = kNoReference;
-    Vec2 ref_y = Vec2::Zero();
-    double ref_var = 0.0;
-  };
 
-  /// Weight of an innovation with this χ² under the robust loss (1: none).
-  [[nodiscard]] double RobustWeight(double chi2) const;
-  /// L with its noise inflated by 1/w.
-  static Linearised Weighted(Linearised L, double w);
+  // Per plot.
+  /// The plot joins the open group if the gate passes (true), counted.
+  bool Join(AircraftIndex a, Aircraft& ac, const Linearised& L, GroupMember member, double b_lin);
+  /// The plot starts a new group (the open one flushed before).
+  void StartGroup(Aircraft& ac, const StoredPlot& plot, int slot, const Linearised& L);
+  /// χ² of a joining plot's innovation against the group's prediction.
+  [[nodiscard]] double GateChi2(const Group& G, const GroupPrediction& pred, const Linearised& L, RadarIndex r,
+                                const Vec2& v, double delay_var, Mat3* P, Vec3* d) const;
+  /// The counts of a plot that joined a group (one innovation = one measurement pair's worth).
+  void CountJoin(const Group& G, RadarIndex r);
   void FlushGroup(AircraftIndex a, Group& G);
   /// The group's ADS-B reference member, if the ADS-B stage has one for it.
   void TryReference(AircraftIndex a, Group& G);
-
-  /// time_bias: member k's extrapolation from its corrected time,
-  /// v_k·(Δt̂_k − Δt̂_0), at the filter's time biases (x: at these instead).
-  [[nodiscard]] Vec2 TimeShift(const Group& G, int k, const Eigen::VectorXd* x = nullptr) const;
+  /// time_bias: member k's extrapolation from its corrected time at the
+  /// filter's time biases (TimeBiasShift::Member).
+  [[nodiscard]] Vec2 TimeShift(const Group& G, int k) const;
   /// time_bias: the ADS-B reference moved from member 0's stamp to its corrected time.
   [[nodiscard]] Vec2 RefShift(const Group& G) const;
   double SlotVariance(Aircraft& ac, int slot) const;
   void Relinearise(Group& G) const;
-  int ReplayBoot(const BootGroup& bg, const Eigen::VectorXd& x, NetworkBlock* block) const;
   [[nodiscard]] bool GateNetwork(const NetSample& s, double delay_var) const;
   void GateTerms(RadarIndex r, Mat3* P, Vec3* d) const;
   void TransponderUpdateFromGroup(AircraftIndex a, const Group& G, RadarIndex r, const Linearised& L,
                                   const GroupPrediction& pred, double b_lin);
-  [[nodiscard]] Eigen::VectorXd LinNetwork() const;
   int NetSlotOf(Aircraft& ac);
-  void EnsureBlockSlots();
-  void BootstrapNetwork(Eigen::VectorXd* lin);
+  /// Delay variance for the gate and the robust weight: a fresh slot without
+  /// prior (TakeJumps) is bounded by the prior σ of any delay.
+  [[nodiscard]] double GateDelayVariance(Aircraft& ac, int slot) const;
 
-  /// Bias-jump detection and the consistency figure.
-  /// A detected jump: the radar and what its covariance's diagonal gets.
-  struct Jump {
-    RadarIndex radar = -1;
-    Vec3 add = Vec3::Zero();
-  };
+  // Per block.
+  [[nodiscard]] Eigen::VectorXd LinNetwork() const;
+  void EnsureBlockSlots();
+  /// The open groups' information so far, and the blocks completed.
+  void FlushAll();
+  /// Cold start (network_cold_start.hpp) over the first block.
+  void ColdStart(Eigen::VectorXd* lin);
+  /// The block alone against the prediction, per radar (jump_detector.hpp).
   void CheckConsistency(const Eigen::VectorXd& lin, const std::vector<char>& updated, BlockReport* report,
                         std::vector<Jump>* jumped);
   /// jump_sized: before the alarm block's update, the aircraft coupled with
@@ -127,28 +111,25 @@ class NetworkFilterBank final : public BlockBank {
   /// exactly; the block's sums move with them) without a second prior, and
   /// the radars' covariances are inflated by the sized amounts.
   void TakeJumps(const std::vector<Jump>& jumps);
-  static Jump SizeJump(RadarIndex r, const Vec3& nu, const Mat3& S);
-  /// Delay variance for the gate and the robust weight: a fresh slot without
-  /// prior (TakeJumps) is bounded by the prior σ of any delay.
-  [[nodiscard]] double GateDelayVariance(Aircraft& ac, int slot) const;
-  struct Health {
-    double cusum = 0.0;
-    std::vector<double> recent;  ///< last consistency_blocks NIS values, oldest first
-  };
-  std::vector<Health> health_;
+  void ReportPairs(const std::vector<char>& updated, BlockReport* report);
+  void SetCandidates(std::vector<Candidate>* cand);
+  /// After the update: aircraft whose slot's coupling filled up (or, without
+  /// jump_sized, coupled with a jumped radar) get fresh slots; unsized jumps
+  /// inflate their radars.
+  void FreshSlots(const std::vector<Jump>& jumped);
 
   BankEnvironment env_;
   const EstimationOptions& e_;
   std::unique_ptr<NetworkFilter> net_;
-  NetworkBlock block_, ft_block_, scratch_;
+  NetworkBlock block_, ft_block_;
   Eigen::VectorXd diffuse_diag_;
-  std::vector<BootGroup> boot_;
+  NetworkColdStart cold_;
+  ObservabilityGuard guard_;
+  JumpDetector jumps_;
+  TimeBiasShift time_;  ///< time_bias on: the shifts' gate terms
   std::uint64_t lin_epoch_ = 1;
   std::vector<Aircraft> aircraft_;
   std::vector<int> pair_block_pairs_;  ///< group innovations of each radar pair in the block (reports)
-  /// time_bias: each radar's Δt variance for the gate (the configured prior
-  /// before the first block, then that of Δt minus the network mean).
-  std::vector<double> time_gate_var_;
 };
 
 }  // namespace ssrbias

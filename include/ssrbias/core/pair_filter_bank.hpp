@@ -21,6 +21,7 @@
 
 #include "ssrbias/core/block_accumulator.hpp"
 #include "ssrbias/core/block_bank.hpp"
+#include "ssrbias/core/combination.hpp"
 #include "ssrbias/core/estimators.hpp"
 #include "ssrbias/core/pair_filter.hpp"
 #include "ssrbias/core/radar_filter.hpp"
@@ -105,6 +106,12 @@ class PairFilterBank final : public BlockBank {
   void ResetEkf(Pair& pr);
   BlockEstimate SolveBlock(Pair& pr);
   BlockEstimate Bootstrap(Pair& pr, BlockEstimate est, Vec6* lin);
+  void FirePair(Pair& pr, double dt, BlockReport* report, std::vector<char>* updated,
+                std::vector<std::vector<Contribution>>* block_contrib);
+  void UpdatePair(Pair& pr, const BlockEstimate& est, const Vec6& lin, const Vec6& lin0,
+                  std::vector<std::vector<Contribution>>* block_contrib);
+  void RadarTimeFilter(int r, double dt, const std::vector<Contribution>& block, Candidate* c);
+  void CombinePairs(int r, std::vector<Contribution>* contrib, Candidate* c) const;
 
   BankEnvironment env_;
   const EstimationOptions& e_;
