@@ -4,7 +4,6 @@
 #include "ssrbias/core/network_filter_bank.hpp"
 
 #include "ssrbias/core/adsb_stage.hpp"
-#include "ssrbias/core/arrow_solver.hpp"
 #include "ssrbias/core/counters.hpp"
 #include "ssrbias/core/fixed_transponder.hpp"
 #include "ssrbias/core/reports.hpp"
@@ -92,8 +91,8 @@ void NetworkFilterBank::AddPlot(AircraftIndex aircraft, const StoredPlot& cur) {
   double var_v = 0.0;
   if (G.CanJoin(r, slot, cur.t, env_.ctx) && env_.PairingVelocity(aircraft, G.m[0].plot.t, cur.t, &v, &var_v)) {
     const double dt = G.m[0].plot.t - cur.t;  // to the group's first time
-    const GroupMember m{cur, v * dt, env_.ctx.ExtrapolationVariance(var_v, dt), 1.0, v};
-    if (Join(aircraft, ac, L, m, b_lin)) return;
+    if (Join(aircraft, ac, L, GroupMember{cur, v * dt, env_.ctx.ExtrapolationVariance(var_v, dt), 1.0, v}, b_lin))
+      return;
   }
   FlushGroup(aircraft, G);
   StartGroup(ac, cur, slot, L);

@@ -72,9 +72,6 @@ class NetworkFilterBank final : public BlockBank {
   bool Join(AircraftIndex a, Aircraft& ac, const Linearised& L, GroupMember member, double b_lin);
   /// The plot starts a new group (the open one flushed before).
   void StartGroup(Aircraft& ac, const StoredPlot& plot, int slot, const Linearised& L);
-  /// χ² of a joining plot's innovation against the group's prediction.
-  [[nodiscard]] double GateChi2(const Group& G, const GroupPrediction& pred, const Linearised& L, RadarIndex r,
-                                const Vec2& v, double delay_var, Mat3* P, Vec3* d) const;
   /// The counts of a plot that joined a group (one innovation = one measurement pair's worth).
   void CountJoin(const Group& G, RadarIndex r);
   void FlushGroup(AircraftIndex a, Group& G);
