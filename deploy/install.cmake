@@ -1,7 +1,7 @@
 # Install rules of ssrbias, GNUInstallDirs throughout. Included
 # from the top-level CMakeLists.txt after the applications.
 #
-#   <prefix>/bin/                      ssrbiasd, ssrbias-replay, ssrbias-sim
+#   <prefix>/bin/                      ssrbiasd, ssrbias-replay, ssrbias-sim, ssrbias-trajectories, ssrbias-asterix-bridge
 #   <sysconfdir>/ssrbias/              ssrbiasd.yaml, dds_profiles.xml, dds_profiles_loopback.xml
 #                                      (/etc/ssrbias for the /usr prefix; an edited file is kept and
 #                                      the new one installed beside it as <file>.example)
