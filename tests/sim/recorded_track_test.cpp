@@ -262,5 +262,65 @@ TEST(RecordedTrack, Cat062RecordingReadsBackAsTracks) {
   EXPECT_DOUBLE_EQ(r.tracks[0].samples[0].flight_level, 120.0);
 }
 
+// A position list reads as the same tracks: grouped by track_id in the
+// file's order, time 0 at the earliest line wherever it stands, the
+// optional columns carried, every bad line counted and reported with its
+// line number, and a missing column refused with what the list must have.
+TEST(RecordedTrack, PositionListReadsBackAsTracks) {
+  const std::string path = (std::filesystem::temp_directory_path() / "ssrbias_recorded_track_test.csv").string();
+  {
+    std::ofstream f(path);
+    f << "# a comment\n"
+         "time_s,track_id,lat_deg,lon_deg,flight_level,mode_s,mode_3a\n"
+         "100.5,AB1,41.0,2.0,120,3C4A5B,1234\n"
+         "98.5,XY2,41.5,2.5,,,\n"
+         "104.5,AB1,41.01,2.0,121,3C4A5B,1234\n"
+         "105,AB1,not-a-number,2.0,121,,\n"
+         "106,AB1,41.02,2.0,121,3C4A5G,\n"
+         "102.5,XY2,41.5,2.51,,,7777\n"
+         "107,AB1,41.03\n";
+  }
+  std::vector<std::string> issues;
+  const auto on_issue = [&issues](const io::LineIssue& i) { issues.push_back(i.message); };
+  const RecordingTracks mean_only = ReadPositionCsv(path, TrackPosition::kGeodetic, {}, on_issue);
+  EXPECT_NEAR(mean_only.mean_lat_deg, (41.0 + 41.5 + 41.01 + 41.5) / 4.0, 1e-12);
+  issues.clear();
+  const RecordingTracks r =
+      ReadPositionCsv(path, TrackPosition::kGeodetic, [](double lat, double lon, Vec2* p) {
+        *p = Vec2(lon * 1000.0, lat * 1000.0);
+        return lat < 41.4 || lon < 2.505;  // the plane refuses one point
+      }, on_issue);
+  EXPECT_EQ(r.records, 7u);
+  EXPECT_EQ(r.records_without_position, 4u);
+  ASSERT_EQ(issues.size(), 4u);
+  EXPECT_NE(issues[0].find(":6:"), std::string::npos) << issues[0];
+  EXPECT_NE(issues[1].find(":7:"), std::string::npos) << issues[1];
+  EXPECT_NE(issues[2].find(":8:"), std::string::npos) << issues[2];
+  EXPECT_NE(issues[2].find("outside the system plane"), std::string::npos) << issues[2];
+  EXPECT_NE(issues[3].find(":9:"), std::string::npos) << issues[3];
+  EXPECT_DOUBLE_EQ(r.first_time_s, 98.5);
+  ASSERT_EQ(r.tracks.size(), 2u);
+  EXPECT_EQ(r.tracks[0].track_id, "AB1");
+  EXPECT_EQ(r.tracks[0].mode_s, "3C4A5B");
+  EXPECT_EQ(r.tracks[0].mode_3a, "1234");
+  ASSERT_EQ(r.tracks[0].samples.size(), 2u);
+  EXPECT_DOUBLE_EQ(r.tracks[0].samples[0].time_s, 2.0);
+  EXPECT_DOUBLE_EQ(r.tracks[0].samples[1].time_s, 6.0);
+  EXPECT_DOUBLE_EQ(r.tracks[0].samples[1].position_m.y(), 41010.0);
+  EXPECT_DOUBLE_EQ(r.tracks[0].samples[1].flight_level, 121.0);
+  EXPECT_EQ(r.tracks[1].track_id, "XY2");
+  EXPECT_EQ(r.tracks[1].mode_s, "");
+  ASSERT_EQ(r.tracks[1].samples.size(), 1u);
+  EXPECT_DOUBLE_EQ(r.tracks[1].samples[0].time_s, 0.0);
+  EXPECT_TRUE(std::isnan(r.tracks[1].samples[0].flight_level));
+  try {
+    (void)ReadPositionCsv(path, TrackPosition::kCartesian, {}, on_issue);
+    ADD_FAILURE() << "a list without x_m, y_m read as a cartesian one";
+  } catch (const io::IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("missing required column \"x_m\""), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(path);
+}
+
 }  // namespace
 }  // namespace ssrbias::sim

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
-"""ssrbias-trajectories end to end: a simulated recording's CAT062 tracks
-flown again.
+"""ssrbias-trajectories end to end: a simulated recording's CAT062 tracks,
+and a position list, flown again.
 
 ssrbias-sim flies a scenario of manoeuvring aircraft (a climbing turn, an
 accelerating departure, a hold) with a 4 s track feed and writes it as
@@ -9,7 +9,8 @@ ssrbias-trajectories --cartesian turns the CAT062 tracks back into aircraft.
 Checks: one aircraft per scenario aircraft, with its identity; the
 straight one starts on its line; the written scenario runs through
 ssrbias-sim again, and its noiseless track feed (the flown truth) stays
-within metres of the recorded tracks at the same times; and every
+within metres of the recorded tracks at the same times; the same for the
+simulator's tracks.csv read as a position list (--positions); and every
 rejection exits 2 with one line naming the problem.
 """
 import argparse
@@ -123,10 +124,39 @@ def main():
         if rms > 15.0 or max(d) > 60.0:
             fail("%s strays from the recording" % tid)
 
+    # A position list: the simulator's tracks.csv (time_s, track_id, mode_s,
+    # mode_3a, x_m, y_m) flown again through --positions --cartesian.
+    p = run([o.trajectories, "--positions", w("sim/tracks.csv"), "--cartesian", "--scenario", w("base.yaml"),
+             "--out", w("listed.yaml"), "--min-duration-s", "60"], 0)
+    if "3 flown" not in p.stdout or "0 without a usable position" not in p.stdout:
+        fail("position list: expected 3 aircraft flown from every line:\n" + p.stdout)
+    listed = aircraft_of(open(w("listed.yaml")).read())
+    if sorted(listed) != ["101", "102", "103"] or listed["101"][0] != "4CA001" or listed["102"][1] != "1002":
+        fail("position list identities: %s" % listed)
+    run([o.sim, "--scenario", w("listed.yaml"), "--out", w("listed")], 0)
+    flown_again = track_positions(w("listed/tracks.csv"))
+    for tid in ("101", "102", "103"):
+        common = sorted(set(orig[tid]) & set(flown_again[tid]))
+        d = [math.hypot(orig[tid][t][0] - flown_again[tid][t][0], orig[tid][t][1] - flown_again[tid][t][1])
+             for t in common]
+        rms = math.sqrt(sum(x * x for x in d) / max(1, len(d)))
+        print("%s: flown from the position list vs its positions over %d updates: RMS %.1f m, max %.1f m"
+              % (tid, len(d), rms, max(d) if d else float("nan")))
+        if len(common) < 100 or rms > 15.0 or max(d) > 60.0:
+            fail("%s strays from the position list" % tid)
+
     # Rejections: one line, exit 2.
+    with open(w("bad.csv"), "w") as f:
+        f.write("a,b\n1,2\n")
     empty = w("empty.ast")
     open(empty, "wb").close()
-    for args, words in (([], "--asterix"),
+    for args, words in (([], "--out"),
+                        (["--out", w("x.yaml")], "--positions"),
+                        (["--asterix", w("rec.ast"), "--positions", w("sim/tracks.csv"), "--out", w("x.yaml")],
+                         "excludes"),
+                        (["--positions", w("sim/tracks.csv"), "--out", w("x.yaml")], "lat_deg"),
+                        (["--positions", w("bad.csv"), "--cartesian", "--out", w("x.yaml")], "time_s"),
+                        (["--positions", w("missing.csv"), "--out", w("x.yaml")], "missing.csv"),
                         (["--asterix", w("rec.ast")], "--out"),
                         (["--asterix", w("rec.ast"), "--out", w("x.yaml"), "--origin", "41"], "--origin"),
                         (["--asterix", w("rec.ast"), "--out", w("x.yaml"), "--origin", "91,12"], "latitude"),

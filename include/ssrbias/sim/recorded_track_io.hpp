@@ -2,6 +2,7 @@
 // file's `aircraft:` list (include/ssrbias/sim/scenario_yaml.hpp reads it).
 #pragma once
 
+#include "ssrbias/io/csv_reader.hpp"
 #include "ssrbias/sim/recorded_track.hpp"
 
 #include <cstdint>
@@ -14,10 +15,10 @@ namespace ssrbias::sim {
 
 /// What reading a recording found.
 struct RecordingTracks {
-  std::vector<RecordedTrack> tracks;  ///< one per (SDPS, track number), samples in file order
-  double first_time_s = 0.0;          ///< data time of the first sample: scenario time 0
-  std::uint64_t records = 0;          ///< CAT062 records read
-  std::uint64_t records_without_position = 0;  ///< no position of the kind asked, no I062/040 or no time
+  std::vector<RecordedTrack> tracks;  ///< one per (SDPS, track number) or track_id, samples in file order
+  double first_time_s = 0.0;          ///< data time of the earliest sample: scenario time 0
+  std::uint64_t records = 0;          ///< CAT062 records, or data lines of a position list, read
+  std::uint64_t records_without_position = 0;  ///< no position of the kind asked, no I062/040 or no time; skipped lines
   double mean_lat_deg = 0.0;          ///< of every position read
   double mean_lon_deg = 0.0;
 };
@@ -38,6 +39,16 @@ enum class TrackPosition {
 /// position is gathered (a first pass that picks the origin). Throws io::IoError.
 [[nodiscard]] RecordingTracks ReadCat062Tracks(const std::string& path, TrackPosition position,
                                                const GeodeticProjection& project);
+
+/// A time-stamped position list (CSV, docs/reference/file-formats.md): one
+/// line per position, columns time_s (s, any epoch), track_id, and lat_deg,
+/// lon_deg (kGeodetic, through `project`) or x_m, y_m (kCartesian: the
+/// system plane); optional flight_level, mode_s (6 hex digits), mode_3a (4
+/// octal digits). Lines are grouped by track_id; a bad line is counted in
+/// records_without_position and reported through `on_issue`. Throws
+/// io::IoError when the file cannot be read or lacks a required column.
+[[nodiscard]] RecordingTracks ReadPositionCsv(const std::string& path, TrackPosition position,
+                                              const GeodeticProjection& project, const io::IssueCallback& on_issue);
 
 /// Writes the aircraft as a scenario file's `aircraft:` list, one flow-style
 /// entry each, every number in its shortest round-trip form.
