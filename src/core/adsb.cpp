@@ -64,6 +64,32 @@ bool AdsbTracks::At(std::uint32_t address, TimeS t, Vec2* p, double* var) const 
   return false;
 }
 
+bool AdsbTracks::Velocity(std::uint32_t address, TimeS t, Vec2* v) const {
+  const auto it = rings_.find(address);
+  if (it == rings_.end() || !std::isfinite(t)) return false;
+  const Ring& ring = it->second;
+  // Σw, Σw·τ, Σw·τ², Σw·p, Σw·τ·p with τ = t_k − t (centred at t: well conditioned).
+  double sw = 0.0, st = 0.0, stt = 0.0;
+  Vec2 sp = Vec2::Zero(), stp = Vec2::Zero();
+  int used = 0;
+  for (int k = 0; k < ring.n; ++k) {
+    const int i = (ring.head + kKeep - 1 - k) % kKeep;
+    const double tau = ring.r[i].time_s - t;
+    if (std::abs(tau) > kVelocitySpanS) continue;
+    const double w = 1.0 / ring.var[i];
+    sw += w;
+    st += w * tau;
+    stt += w * tau * tau;
+    sp += w * ring.r[i].p;
+    stp += w * tau * ring.r[i].p;
+    ++used;
+  }
+  const double d = sw * stt - st * st;
+  if (used < 2 || !(d > 1e-12 * sw * stt)) return false;
+  *v = (sw * stp - st * sp) / d;
+  return true;
+}
+
 namespace {
 template <class Map>
 std::vector<std::uint32_t> SortedKeys(const Map& m) {

@@ -75,6 +75,12 @@ AdsbStage::Match AdsbStage::ReferenceAt(AircraftIndex a, TimeS t, Vec2* p, doubl
   return Match::kNone;
 }
 
+bool AdsbStage::VelocityAt(AircraftIndex a, TimeS t, Vec2* v) const {
+  if (a < 0 || static_cast<std::size_t>(a) >= address_of_.size()) return false;
+  const std::uint32_t address = address_of_[static_cast<std::size_t>(a)];
+  return address != 0 && tracks_.Velocity(address, t, v);
+}
+
 void AdsbStage::Judge() {
   if (judged_since_data_) return;
   reference_.Solve();

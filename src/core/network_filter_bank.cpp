@@ -187,6 +187,13 @@ void NetworkFilterBank::TryReference(AircraftIndex a, Group& G) {
     case AdsbStage::Match::kRefused: G.ref_at = Group::kReferenceRefused; return;
     case AdsbStage::Match::kUse: break;
   }
+  if (e_.time_bias) {
+    // Against the reference, member 0's −v·δΔt₀ is seen whole (time_bias_shift.hpp):
+    // its column and the reference's shift take the reference's own velocity.
+    Vec2 v;
+    if (!env_.adsb->VelocityAt(a, G.m[0].plot.t, &v)) return;  // none: the next flush tries again
+    G.TakeReferenceVelocity(v);
+  }
   if (G.epoch != lin_epoch_) Relinearise(G);
   const GroupPrediction pred = G.fused.PredictReference(y + RefShift(G), var);
   const double delay_var = G.slot >= 0 ? SlotVariance(aircraft_[a], G.slot) : env_.ctx.PriorDelayVariance();

@@ -31,6 +31,11 @@ bool NetworkGroup::TakeFirstVelocity(const Vec2& v) {
   return true;
 }
 
+void NetworkGroup::TakeReferenceVelocity(const Vec2& v) {
+  m[0].v = v;
+  fused.SetTimeColumn(0, -v);  // member 0 is the fused group's first (the reference comes after it)
+}
+
 void NetworkGroup::Join(const GroupMember& member, const Linearised& Lw, const Vec2& tshift, const Mat3& P,
                         const Vec3& d, bool time_bias) {
   fused.Add(member.plot.radar, Lw, member.shift + tshift, member.q / member.w, P, d);

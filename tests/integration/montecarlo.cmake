@@ -10,4 +10,6 @@ if(TARGET ssrbias_sim_yaml)
   ssrbias_montecarlo_tests(adsb_filter_tests SOURCES ${mc}/adsb_filter_test.cpp)
   # Time-stamp bias: the 4-term model at its bound, the 3-term model's bias.
   ssrbias_montecarlo_tests(time_bias_montecarlo_tests SOURCES ${mc}/time_bias_montecarlo_test.cpp)
+  # A radar only ADS-B sees: all four terms, time bias included, at the bound.
+  ssrbias_montecarlo_tests(time_bias_isolated_tests SOURCES ${mc}/time_bias_isolated_test.cpp)
 endif()

@@ -103,6 +103,19 @@ TEST_F(Stage, AnAddressIsOnProbationUntilJudgedGoodThenItsPositionIsUsed) {
   }
 }
 
+// The velocity of an aircraft's reports, by its index once a plot has named
+// its address (what a reference member's time column takes).
+TEST_F(Stage, TheVelocityOfAnAircraftsReports) {
+  AdsbStage s(sc.options, proj);
+  Feed(&s, 300.0);
+  Vec2 v;
+  ASSERT_TRUE(s.VelocityAt(0, 295.5, &v));
+  EXPECT_NEAR((v - sc.aircraft[0].v).norm(), 0.0, 1e-6);  // linear motion: exact
+  EXPECT_FALSE(s.VelocityAt(kNoAircraft, 295.5, &v));
+  EXPECT_FALSE(s.VelocityAt(static_cast<AircraftIndex>(sc.aircraft.size() + 5), 295.5, &v));  // no address known
+  EXPECT_FALSE(s.VelocityAt(0, 400.0, &v));  // no report near
+}
+
 TEST_F(Stage, BadAvionicsAreRefusedCountedAndTheOthersUsed) {
   AdsbStage s(sc.options, proj);
   Feed(&s, 300.0, /*bad=*/4);

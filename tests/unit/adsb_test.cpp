@@ -88,6 +88,63 @@ TEST(Adsb, TracksInterpolateLinearMotionExactlyAndRefuseWhatTheyCannotVouchFor) 
   EXPECT_TRUE(gappy.At(7, 6.5, &p, &var));
 }
 
+// The velocity from an aircraft's own reports (the time-bias column of an
+// ADS-B reference, network_group.hpp): the weighted least-squares slope of
+// the reports within kVelocitySpanS — exact for linear motion, noisy
+// reports averaged, nothing from fewer than two reports.
+TEST(Adsb, TracksGiveTheVelocityOfTheirOwnReports) {
+  AdsbOptions o;
+  AdsbTracks tracks(o);
+  const Vec2 p0(1000.0, -2000.0), v(210.0, -35.0);
+  for (int k = 0; k < 12; ++k) {
+    AdsbReport r;
+    r.time_s = 100.0 + 0.9 * k;
+    r.address = 0xABCDEF;
+    r.p = p0 + v * (r.time_s - 100.0);
+    r.nacp = k % 2 == 0 ? 9 : 8;  // unequal weights: still exact
+    ASSERT_EQ(tracks.Push(r), AdsbTracks::Add::kAccepted);
+  }
+  Vec2 w;
+  ASSERT_TRUE(tracks.Velocity(0xABCDEF, 104.3, &w));
+  EXPECT_NEAR((w - v).norm(), 0.0, 1e-9);
+  ASSERT_TRUE(tracks.Velocity(0xABCDEF, 100.0, &w));  // at the oldest report: the reports after it
+  EXPECT_NEAR((w - v).norm(), 0.0, 1e-9);
+  EXPECT_FALSE(tracks.Velocity(0xABCDEF, 100.0 + 0.9 * 11 + AdsbTracks::kVelocitySpanS + 0.1, &w));  // none near
+  EXPECT_FALSE(tracks.Velocity(0x123456, 104.0, &w));  // unknown address
+  EXPECT_FALSE(tracks.Velocity(0xABCDEF, kNaN, &w));
+  // One report in the span: no slope.
+  AdsbTracks one(o);
+  AdsbReport r;
+  r.time_s = 10.0;
+  r.address = 7;
+  r.nacp = 9;
+  ASSERT_EQ(one.Push(r), AdsbTracks::Add::kAccepted);
+  EXPECT_FALSE(one.Velocity(7, 10.0, &w));
+  // Noisy reports (NACp 9, every second): the slope over ±5 s has the σ of a
+  // least-squares slope, σ_a/√Στ² = 12.3 m / √110 ≈ 1.2 m/s per axis —
+  // against 17 m/s from the two reports bracketing t.
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  const double sa = NacpSigmaM(9);
+  double se = 0.0;
+  constexpr int kRuns = 400;
+  for (int run = 0; run < kRuns; ++run) {
+    AdsbTracks noisy(o);
+    for (int k = 0; k <= 10; ++k) {
+      AdsbReport q;
+      q.time_s = 50.0 + k;
+      q.address = 9;
+      q.nacp = 9;
+      q.p = p0 + v * q.time_s + sa * Vec2(n01(rng), n01(rng));
+      ASSERT_EQ(noisy.Push(q), AdsbTracks::Add::kAccepted);
+    }
+    ASSERT_TRUE(noisy.Velocity(9, 55.0, &w));
+    se += (w - v).squaredNorm() / 2.0;
+  }
+  const double expected = sa / std::sqrt(110.0);
+  EXPECT_NEAR(std::sqrt(se / kRuns), expected, 0.1 * expected);
+}
+
 TEST(Adsb, TracksAssumeTheConfiguredQualityAndCheckNicWhenAsked) {
   AdsbOptions o;
   o.assumed_nacp = 8;

@@ -118,5 +118,24 @@ TEST(NetworkGroup, FirstMemberTakesTheFirstJoinsVelocityOnce) {
   EXPECT_EQ(G.m[0].v, Vec2(150.0, -20.0));
 }
 
+// time_bias: an ADS-B reference gives member 0 its own velocity, in place
+// of the first join's; a later join keeps it.
+TEST(NetworkGroup, AReferenceGivesTheFirstMemberItsVelocity) {
+  Fixture f(3);
+  NetworkGroup G;
+  const StoredPlot first = f.Plot(0, 10.0);
+  G.Start(first, -1, f.L(first), Mat3::Identity(), Vec3::Zero(), 1);
+  ASSERT_TRUE(G.TakeFirstVelocity(Vec2(150.0, -20.0)));
+  G.TakeReferenceVelocity(Vec2(148.0, -21.0));
+  EXPECT_EQ(G.m[0].v, Vec2(148.0, -21.0));
+  EXPECT_EQ(G.fused.time_column(0), Vec2(-148.0, 21.0));
+  // A group of one plot: the reference's velocity first, and a join keeps it.
+  G.Start(first, -1, f.L(first), Mat3::Identity(), Vec3::Zero(), 2);
+  G.TakeReferenceVelocity(Vec2(100.0, 5.0));
+  EXPECT_EQ(G.fused.time_column(0), Vec2(-100.0, -5.0));
+  EXPECT_FALSE(G.TakeFirstVelocity(Vec2(150.0, -20.0)));
+  EXPECT_EQ(G.m[0].v, Vec2(100.0, 5.0));
+}
+
 }  // namespace
 }  // namespace ssrbias

@@ -9,6 +9,7 @@
 //  - the Cramér–Rao bound: the network-common time bias carries only its
 //    prior (not observable from radar pairs);
 //  - the filter's checkpoint round trip, and a 3-term state refused.
+#include "ssrbias/core/adsb_stage.hpp"
 #include "ssrbias/core/network_cramer_rao.hpp"
 #include "ssrbias/core/network_filter.hpp"
 #include "ssrbias/core/network_filter_bank.hpp"
@@ -176,6 +177,86 @@ TEST(TimeBias, NoiselessRecoveryOfTheRelativeTimeBiases) {
   }
   std::printf("noiseless, time_bias off: worst relative error %.3g\n", worst_off);
   EXPECT_GT(worst_off, 1e-3);
+}
+
+// Two radars 1,000 km apart (no radar partner for either), noiseless plots
+// and noiseless ADS-B every second at GNSS time (a track feed: the exact
+// velocities). A group of one plot and its reference has the time column of
+// the reference's own velocity (network_group.hpp), so each radar's Δt
+// comes from its plots against the reports alone.
+std::vector<RadarEstimate> TwoRadarsWithoutPartner(const double* dt, std::int64_t* members) {
+  test::TestScenario sc;
+  sc.options = test::TwoRadarOptions();
+  sc.options.network.radars[1].x_m = 1000e3;
+  for (RadarSite& r : sc.options.network.radars) r.max_range_m = 300e3;
+  sc.truth = {RadarBias{80.0, 2e-4, 0.04 * kDegToRad}, RadarBias{-50.0, -1.5e-4, -0.03 * kDegToRad}};
+  for (int k = 0; k < 12; ++k) {  // six aircraft over each radar, flying in varied directions
+    const double h = 0.52 * k, v = 150.0 + 8.0 * k;
+    const Vec2 at((k % 2) * 1000e3 + 120e3 * std::cos(1.1 * k), 120e3 * std::sin(1.1 * k));
+    sc.aircraft.push_back({at, Vec2(v * std::sin(h), v * std::cos(h)), 0.0});
+  }
+  test::Generate(&sc, false, 3);
+  sc = WithTimeBias(sc, dt);
+  const PipelineOptions o = TimeBiasOptions(sc, true);
+  Pipeline p(o);
+  std::size_t ti = 0;
+  double t_report = 0.0;
+  CorrectedPlot c;
+  for (Plot pl : sc.plots) {
+    for (; t_report <= pl.time_s + o.adsb.max_gap_s; t_report += 1.0)
+      for (std::size_t a = 0; a < sc.aircraft.size(); ++a) {
+        AdsbReport r;
+        r.time_s = t_report;
+        r.address = static_cast<std::uint32_t>(0x400000 + a);
+        r.p = sc.aircraft[a].p0 + sc.aircraft[a].v * t_report;
+        r.nacp = 9;
+        EXPECT_EQ(p.OnAdsb(r), AdsbTracks::Add::kAccepted);
+      }
+    while (ti < sc.tracks.size() && sc.tracks[ti].time_s <= pl.time_s) p.OnTrack(sc.tracks[ti++]);
+    pl.mode_s = static_cast<std::uint32_t>(0x400000 + pl.aircraft);
+    (void)p.Process(pl, &c);
+    (void)p.TakeReports();
+  }
+  p.Finish();
+  *members = p.adsb().counters().members;
+  std::vector<RadarEstimate> e;
+  for (int r = 0; r < 2; ++r) {
+    e.push_back(p.radar_estimate(r));
+    EXPECT_EQ(e.back().status, EstimateStatus::kValid) << r;
+    EXPECT_TRUE(e.back().has_time_bias) << r;
+    EXPECT_LT(test::RelErr(e.back().bias, sc.truth[r]), 1e-3) << r;  // the ADS-B-alone path's own accuracy here
+  }
+  return e;
+}
+
+// The same noiseless data stamped +50 and −50 ms, and not at all: each Δt̂
+// moves by exactly its radar's Δt and nothing else moves — the time model is
+// exact for a radar ADS-B alone sees — and the Δt's σ and the network-common
+// σ are the data's, far below the prior's. (Without the reference's time
+// column both Δt stayed at 0 with σ 71 s, and the unmodelled stamps moved
+// the other terms by up to 49 %.)
+TEST(TimeBias, RadarsWithNoPartnerGetTheirTimeBiasesFromAdsbAlone) {
+  const double dt[2] = {0.050, -0.050}, none[2] = {0.0, 0.0};  // network mean 0: the common prior pulls nowhere
+  std::int64_t members = 0, members0 = 0;
+  const std::vector<RadarEstimate> on = TwoRadarsWithoutPartner(dt, &members);
+  const std::vector<RadarEstimate> zero = TwoRadarsWithoutPartner(none, &members0);
+  EXPECT_GT(members, 1000);
+  EXPECT_EQ(members, members0);
+  const double prior = EstimationOptions{}.time_bias_prior_sigma_s;
+  double worst_dt = 0.0, worst_rel = 0.0;
+  for (int r = 0; r < 2; ++r) {
+    worst_dt = std::max(worst_dt, std::abs(on[r].time_bias_s - zero[r].time_bias_s - dt[r]));
+    worst_rel = std::max(worst_rel, test::RelErr(on[r].bias, zero[r].bias));
+    EXPECT_LT(std::abs(on[r].time_bias_s - dt[r]), 1e-4) << r;
+    EXPECT_LT(std::sqrt(on[r].time_bias_var), 0.25 * prior) << r;         // the data's, not the prior's
+    EXPECT_LT(std::sqrt(on[r].common_time_bias_var), 0.25 * prior) << r;  // the common part observed
+  }
+  std::printf("two radars without partner, ADS-B alone: time biases %+.9f, %+.9f s (truth %+.3f, %+.3f), sigma "
+              "%.2g, %.2g s; against the unstamped data: worst |shift - dt| %.3g s, worst relative change %.3g\n",
+              on[0].time_bias_s, on[1].time_bias_s, dt[0], dt[1], std::sqrt(on[0].time_bias_var),
+              std::sqrt(on[1].time_bias_var), worst_dt, worst_rel);
+  EXPECT_LT(worst_dt, 1e-8);
+  EXPECT_LT(worst_rel, 1e-7);
 }
 
 // The network bound with time biases: along the network-common direction

@@ -72,6 +72,12 @@ class AdsbTracks {
   /// Position at t and its per-axis variance: linear between the two reports
   /// bracketing t, if at most max_gap_s apart. False when there are none.
   bool At(std::uint32_t address, TimeS t, Vec2* p, double* var) const;
+  /// The aircraft's velocity at t from its own reports: the weighted
+  /// least-squares slope of the kept reports within kVelocitySpanS of t
+  /// (GNSS positions and time: independent of any radar's plots and time
+  /// stamps). False with fewer than two reports there.
+  bool Velocity(std::uint32_t address, TimeS t, Vec2* v) const;
+  static constexpr double kVelocitySpanS = 5.0;
   /// Time of the address's newest report (-inf when none).
   [[nodiscard]] TimeS Newest(std::uint32_t address) const;
   /// Checkpoint (state_stream.hpp): the kept reports, by address.

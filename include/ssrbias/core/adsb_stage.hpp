@@ -50,6 +50,9 @@ class AdsbStage {
   /// in the filter).
   enum class Match { kNone, kRefused, kUse };
   Match ReferenceAt(AircraftIndex a, TimeS t, Vec2* p, double* var);
+  /// The aircraft's velocity at t from its reports (AdsbTracks::Velocity),
+  /// for a reference ReferenceAt gave: false when there is none.
+  bool VelocityAt(AircraftIndex a, TimeS t, Vec2* v) const;
   void CountMember(bool gated) { ++(gated ? counters_.members_gated : counters_.members); }
   /// At every block: the judge.
   void Judge();

@@ -75,6 +75,11 @@ struct NetworkGroup {
   /// time_bias: member 0 takes the first joining plot's velocity (its
   /// extrapolation from the corrected time, TimeBiasShift). True when it did.
   bool TakeFirstVelocity(const Vec2& v);
+  /// time_bias, an ADS-B reference joining: member 0's time column and the
+  /// reference's shift take the reference's own velocity v (ADS-B: not
+  /// estimated from member 0's plot, whose noise the column would otherwise
+  /// correlate with), in place of the first join's. A later join keeps it.
+  void TakeReferenceVelocity(const Vec2& v);
   /// The member joins, weighted (Lw, member.w) and shifted by
   /// member.shift + tshift (tshift: the time-bias shift, zero without).
   void Join(const GroupMember& member, const Linearised& Lw, const Vec2& tshift, const Mat3& P, const Vec3& d,
