@@ -408,7 +408,8 @@ void NetworkFilterBank::SetCandidates(std::vector<Candidate>* cand) {
   const int n = env_.ctx.n_radars;
   for (int r = 0; r < n; ++r)
     (*cand)[r] = {true, net_->RadarMean(r), net_->RadarCovariance(r), net_->RadarDataInformation(r)};
-  if (net_->time_bias()) time_.SetCandidates(net_->x().tail(n), net_->P().bottomRightCorner(n, n), cand);
+  if (net_->time_bias())
+    time_.SetCandidates(net_->x().tail(n), net_->P().bottomRightCorner(n, n), env_.table.estimated, cand);
 }
 
 // A radar whose biases jumped, without jump_sized: the delays learnt with its

@@ -7,11 +7,17 @@ TimeBiasShift::TimeBiasShift(int n_radars, double prior_sigma_s)
     : gate_var_(static_cast<std::size_t>(n_radars), prior_sigma_s * prior_sigma_s) {}
 
 void TimeBiasShift::SetCandidates(const Eigen::Ref<const Eigen::VectorXd>& mean, const Eigen::MatrixXd& Ptt,
-                                  std::vector<Candidate>* cand) {
+                                  const std::vector<char>& estimated, std::vector<Candidate>* cand) {
   const auto n = static_cast<int>(Ptt.rows());
-  const Eigen::MatrixXd C = Eigen::MatrixXd::Identity(n, n) - Eigen::MatrixXd::Constant(n, n, 1.0 / n);
+  // s: the radars of the network mean (indicator), m of them; a = s/m.
+  Eigen::VectorXd s = Eigen::VectorXd::Zero(n);
+  for (int r = 0; r < n; ++r) s[r] = estimated[r] ? 1.0 : 0.0;
+  if (s.sum() == 0.0) s.setOnes();
+  const double m = s.sum();
+  // Rows e_r − a: Δt_r minus the network mean (every radar: I − 11ᵀ/n).
+  const Eigen::MatrixXd C = Eigen::MatrixXd::Identity(n, n) - Eigen::VectorXd::Ones(n) * (s.transpose() / m);
   const Eigen::MatrixXd Prel = C * Ptt * C.transpose();
-  const double common = Ptt.sum() / (static_cast<double>(n) * n);
+  const double common = (s.asDiagonal() * Ptt * s.asDiagonal()).sum() / (m * m);
   for (int r = 0; r < n; ++r) {
     Candidate& c = (*cand)[r];
     c.has_time = true;

@@ -46,7 +46,7 @@ TEST(TimeBiasShift, CandidatesSplitRelativeAndCommonVariance) {
   const Eigen::VectorXd mean = Eigen::VectorXd::LinSpaced(n, -0.1, 0.2);
   TimeBiasShift t(n, 0.1);
   std::vector<Candidate> cand(n);
-  t.SetCandidates(mean, Ptt, &cand);
+  t.SetCandidates(mean, Ptt, std::vector<char>(n, 1), &cand);
   for (int r = 0; r < n; ++r) {
     EXPECT_TRUE(cand[r].has_time);
     EXPECT_EQ(cand[r].time_bias_s, mean[r]);
@@ -55,6 +55,29 @@ TEST(TimeBiasShift, CandidatesSplitRelativeAndCommonVariance) {
     EXPECT_NEAR(cand[r].time_common_var, c + s / n, 1e-15);
     EXPECT_EQ(t.gate_variance(r), cand[r].time_rel_var);  // the gate follows the relative part
   }
+}
+
+// The network mean is over the radars with an estimate: a radar with no
+// time information (a huge variance of its own) leaves the others' relative
+// and common variances what their data say; with none estimated yet, all.
+TEST(TimeBiasShift, TheNetworkMeanIsOverTheRadarsWithAnEstimate) {
+  const int n = 3;
+  const double s = 1e-4, silent = 1e4;
+  Eigen::MatrixXd Ptt = s * Eigen::MatrixXd::Identity(n, n);
+  Ptt(2, 2) = silent;
+  const Eigen::VectorXd mean = Eigen::VectorXd::Zero(n);
+  TimeBiasShift t(n, 0.1);
+  std::vector<Candidate> cand(n);
+  t.SetCandidates(mean, Ptt, {1, 1, 0}, &cand);
+  for (int r = 0; r < 2; ++r) {
+    EXPECT_NEAR(cand[r].time_rel_var, s / 2.0, 1e-15);  // Δt_r − (Δt_0 + Δt_1)/2
+    EXPECT_NEAR(cand[r].time_common_var, s / 2.0, 1e-15);
+  }
+  EXPECT_NEAR(cand[2].time_rel_var, silent + s / 2.0, 1e-9);  // the silent one against that mean
+  // Nobody estimated yet: the mean of all three, the silent one's variance in it.
+  t.SetCandidates(mean, Ptt, {0, 0, 0}, &cand);
+  EXPECT_NEAR(cand[0].time_common_var, (2.0 * s + silent) / 9.0, 1e-12);
+  EXPECT_NEAR(cand[0].time_rel_var, s * 4.0 / 9.0 + (s + silent) / 9.0, 1e-12);
 }
 
 }  // namespace

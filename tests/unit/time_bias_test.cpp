@@ -184,12 +184,21 @@ TEST(TimeBias, NoiselessRecoveryOfTheRelativeTimeBiases) {
 // velocities). A group of one plot and its reference has the time column of
 // the reference's own velocity (network_group.hpp), so each radar's Δt
 // comes from its plots against the reports alone.
-std::vector<RadarEstimate> TwoRadarsWithoutPartner(const double* dt, std::int64_t* members) {
+// silent: a third radar configured that sends no plots (no aircraft in its
+// coverage, 4,000 km away).
+std::vector<RadarEstimate> TwoRadarsWithoutPartner(const double* dt, std::int64_t* members, bool silent = false) {
   test::TestScenario sc;
   sc.options = test::TwoRadarOptions();
   sc.options.network.radars[1].x_m = 1000e3;
-  for (RadarSite& r : sc.options.network.radars) r.max_range_m = 300e3;
   sc.truth = {RadarBias{80.0, 2e-4, 0.04 * kDegToRad}, RadarBias{-50.0, -1.5e-4, -0.03 * kDegToRad}};
+  if (silent) {
+    RadarSite far = sc.options.network.radars[1];
+    far.id = "R3";
+    far.x_m = 4000e3;
+    sc.options.network.radars.push_back(far);
+    sc.truth.push_back(RadarBias{});
+  }
+  for (RadarSite& r : sc.options.network.radars) r.max_range_m = 300e3;
   for (int k = 0; k < 12; ++k) {  // six aircraft over each radar, flying in varied directions
     const double h = 0.52 * k, v = 150.0 + 8.0 * k;
     const Vec2 at((k % 2) * 1000e3 + 120e3 * std::cos(1.1 * k), 120e3 * std::sin(1.1 * k));
@@ -220,6 +229,7 @@ std::vector<RadarEstimate> TwoRadarsWithoutPartner(const double* dt, std::int64_
   p.Finish();
   *members = p.adsb().counters().members;
   std::vector<RadarEstimate> e;
+  if (silent) EXPECT_EQ(p.radar_estimate(2).status, EstimateStatus::kNoEstimate);
   for (int r = 0; r < 2; ++r) {
     e.push_back(p.radar_estimate(r));
     EXPECT_EQ(e.back().status, EstimateStatus::kValid) << r;
@@ -257,6 +267,22 @@ TEST(TimeBias, RadarsWithNoPartnerGetTheirTimeBiasesFromAdsbAlone) {
               std::sqrt(on[1].time_bias_var), worst_dt, worst_rel);
   EXPECT_LT(worst_dt, 1e-8);
   EXPECT_LT(worst_rel, 1e-7);
+}
+
+// A third radar configured that sends no plots has no time information: the
+// network mean (the summary's relative and common parts) is over the radars
+// with an estimate, so the two others stay observed — absolute Δt, common
+// and relative parts alike — as without it.
+TEST(TimeBias, ARadarThatSendsNoPlotsDoesNotHideTheOthersTimeBiases) {
+  const double dt[2] = {0.050, -0.050};
+  std::int64_t members = 0;
+  const std::vector<RadarEstimate> with = TwoRadarsWithoutPartner(dt, &members, /*silent=*/true);
+  const double half = 0.5 * EstimationOptions{}.time_bias_prior_sigma_s;
+  for (int r = 0; r < 2; ++r) {
+    EXPECT_LT(std::abs(with[r].time_bias_s - dt[r]), 1e-4) << r;
+    EXPECT_LT(with[r].relative_time_bias_var, half * half) << r;  // relative_time_bias_observable
+    EXPECT_LT(with[r].common_time_bias_var, half * half) << r;    // common_time_bias_observable
+  }
 }
 
 // The network bound with time biases: along the network-common direction

@@ -42,9 +42,13 @@ class TimeBiasShift {
   /// covariance Ptt of the N time biases: the marginal (its σ holds the
   /// prior's network-common part, which no pair observes), the σ of Δt
   /// relative to the network mean (the observable part) and that of the
-  /// mean. The gate takes the relative variances from here on.
+  /// mean. The network mean is over the radars with an estimate
+  /// (estimated[r]; all of them while none has one): a radar that sends no
+  /// plots has no time information, and in the mean it would hide what the
+  /// others' data (ADS-B: their absolute Δt) say. The gate takes the
+  /// relative variances from here on.
   void SetCandidates(const Eigen::Ref<const Eigen::VectorXd>& mean, const Eigen::MatrixXd& Ptt,
-                     std::vector<Candidate>* cand);
+                     const std::vector<char>& estimated, std::vector<Candidate>* cand);
 
   [[nodiscard]] double gate_variance(RadarIndex r) const { return gate_var_[r]; }
 
