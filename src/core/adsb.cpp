@@ -72,10 +72,11 @@ bool AdsbTracks::Velocity(std::uint32_t address, TimeS t, Vec2* v) const {
   double sw = 0.0, st = 0.0, stt = 0.0;
   Vec2 sp = Vec2::Zero(), stp = Vec2::Zero();
   int used = 0;
-  for (int k = 0; k < ring.n; ++k) {
+  for (int k = 0; k < ring.n; ++k) {  // newest first
     const int i = (ring.head + kKeep - 1 - k) % kKeep;
     const double tau = ring.r[i].time_s - t;
-    if (std::abs(tau) > kVelocitySpanS) continue;
+    if (tau > kVelocitySpanS) continue;
+    if (tau < -kVelocitySpanS) break;  // the rest are older still
     const double w = 1.0 / ring.var[i];
     sw += w;
     st += w * tau;

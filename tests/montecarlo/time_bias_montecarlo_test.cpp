@@ -43,7 +43,8 @@ struct Stats {
 };
 
 // One configuration (time_bias on or off) over the same simulated runs.
-Stats RunMonteCarlo(const sim::Scenario& base, int runs, std::uint64_t seed0, bool time_bias) {
+// tracks false: without the track feed (the service's own kinematics).
+Stats RunMonteCarlo(const sim::Scenario& base, int runs, std::uint64_t seed0, bool time_bias, bool tracks = true) {
   const int n = static_cast<int>(base.radars.size());
   Stats st;
   st.runs = runs;
@@ -56,7 +57,7 @@ Stats RunMonteCarlo(const sim::Scenario& base, int runs, std::uint64_t seed0, bo
     EXPECT_TRUE(o.estimation.time_bias);  // the scenario's service config
     o.estimation.time_bias = time_bias;
     Pipeline p(o);
-    test::Feed(out.aircraft_ids, out.plots, out.tracks, &p);
+    test::Feed(out.aircraft_ids, out.plots, tracks ? out.tracks : std::vector<TrackState>{}, &p);
     const CramerRaoResult crb = NetworkCramerRaoBound(o, out.radar_biases, out.plots, out.tracks, &out.aircraft_ids);
     EXPECT_TRUE(crb.ok());
     for (int r = 0; r < n; ++r) {
@@ -145,6 +146,30 @@ TEST(TimeBiasMonteCarlo, FourRadarsAtTheBoundAndTheThreeTermModelBiased) {
   // Off, the 3-term model is biased by the time stamps: some term's mean
   // error is many standard errors (bound/√runs) from 0.
   EXPECT_GT(worst_off, 5.0 / std::sqrt(static_cast<double>(runs)));
+}
+
+// Kept as a measurement of what is left (docs/results/time-bias.md, "A
+// radar only ADS-B sees"): without a track feed the relative time biases are
+// biased. The own kinematics' velocity that extrapolates a plot joining a
+// group has already taken the group's first plot, and is correlated with its
+// noise. The same runs with the track feed are unbiased (the test above).
+TEST(TimeBiasMonteCarlo, WithoutATrackFeedTheRelativeTimeBiasesAreBiased) {
+  const sim::Scenario base =
+      sim::LoadScenario(std::string(SSRBIAS_SOURCE_DIR "/config/scenarios/") + "time_bias_4radar.yaml");
+  const int n = static_cast<int>(base.radars.size());
+  const int runs = 40;
+  const Stats st = RunMonteCarlo(base, runs, 5000, true, /*tracks=*/false);
+  std::printf("time_bias on, no track feed, %d runs: RMSE / CRLB, mean error in units of the bound\n", runs);
+  double worst = 0.0;
+  for (int i = 3 * n; i < 4 * n; ++i) {
+    const double rmse = std::sqrt(st.se[i] / runs), bound = std::sqrt(st.crlb[i] / runs);
+    const double mean = st.err[i] / runs / bound;
+    worst = std::max(worst, std::abs(mean));
+    std::printf("R%d %-13s RMSE %.4g s  CRLB %.4g s  ratio %.3f   bias %+.2f sigma\n", RadarOf(i, n), Name(i, n), rmse,
+                bound, rmse / bound, mean);
+  }
+  std::printf("relative time-bias NEES %.3f; worst |mean error| %.2f of the bound\n", st.nees_t / st.nees_t_n, worst);
+  EXPECT_GT(worst, 5.0 / std::sqrt(static_cast<double>(runs)));  // beyond 5 standard errors: biased
 }
 
 // With ADS-B (GNSS time: its reference members have no time column) the
