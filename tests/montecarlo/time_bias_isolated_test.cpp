@@ -16,6 +16,8 @@
 //    errors; without it within 0.75σ (RB's Δt keeps +0.5σ: the own
 //    kinematics' velocity that extrapolates a joining plot has seen the
 //    group's first plot, docs/results/time-bias.md).
+// And a restart at a block boundary continues exactly (the velocity the
+// reference gave member 0 is in the bank's checkpoint).
 // Printed figures are docs/results/time-bias.md's ("A radar only ADS-B sees").
 #include "ssrbias/core/adsb_stage.hpp"
 #include "ssrbias/core/network_cramer_rao.hpp"
@@ -210,6 +212,62 @@ TEST(TimeBiasIsolatedMonteCarlo, WithATrackFeedNoTermIsBiased) {
   const sim::Scenario base = Isolated();
   const int runs = Runs();
   Check(base, RunMonteCarlo(base, runs, 7100, /*tracks=*/true), "track feed", 4.0 / std::sqrt(static_cast<double>(runs)));
+}
+
+// A restart at a block boundary: the groups' members keep the velocity an
+// ADS-B reference gave member 0 (the bank's checkpoint section), so the
+// resumed run continues exactly as the uninterrupted one, time biases
+// included.
+TEST(TimeBiasIsolated, ACheckpointContinuesExactly) {
+  const RunData d = Simulated(Isolated(), 7900);
+  Pipeline u(d.out.options);
+  Feed(d, /*tracks=*/false, &u);
+  ASSERT_GT(u.adsb().counters().members, 1000);
+  const double ahead = d.out.options.adsb.max_gap_s;
+  CorrectedPlot c;
+  auto step = [&](Pipeline* p, std::size_t i, std::size_t* k) {
+    for (; *k < d.reports.size() && d.reports[*k].time_s <= d.plots[i].time_s + ahead; ++*k)
+      (void)p->OnAdsb(d.reports[*k]);
+    (void)p->Process(d.plots[i], &c);
+    (void)p->TakeReports();
+  };
+  PipelineCheckpoint cp;
+  std::size_t closing = 0, k_c = 0;
+  {
+    Pipeline p(d.out.options);
+    for (const auto& id : d.out.aircraft_ids) p.aircraft().Intern(id);
+    (void)p.Checkpoint();  // as the daemon: boundary states kept from the start
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < d.plots.size(); ++i) {
+      const std::size_t k0 = k;
+      step(&p, i, &k);
+      if (p.blocks_fired() == 5) {
+        closing = i;
+        k_c = k0;
+        break;
+      }
+    }
+    ASSERT_GT(closing, 0u);
+    cp = p.Checkpoint();
+  }
+  Pipeline q(d.out.options);
+  for (const auto& id : d.out.aircraft_ids) q.aircraft().Intern(id);
+  std::string error;
+  ASSERT_TRUE(q.Resume(cp, &error)) << error;
+  EXPECT_TRUE(q.resumed_full_state()) << q.resume_note();
+  std::size_t k = k_c;
+  for (std::size_t i = closing; i < d.plots.size(); ++i) step(&q, i, &k);
+  for (; k < d.reports.size(); ++k) (void)q.OnAdsb(d.reports[k]);
+  q.Finish();
+  q.JudgeAdsb();
+  for (int r = 0; r < 3; ++r) {
+    const RadarEstimate& a = u.radar_estimate(r);
+    const RadarEstimate& b = q.radar_estimate(r);
+    for (int t = 0; t < 3; ++t) EXPECT_NEAR(a.bias.vec()[t], b.bias.vec()[t], 1e-12 * std::abs(a.bias.vec()[t])) << r;
+    EXPECT_NEAR(a.time_bias_s, b.time_bias_s, 1e-12 * std::abs(a.time_bias_s)) << r;
+    EXPECT_NEAR(a.time_bias_var, b.time_bias_var, 1e-12 * a.time_bias_var) << r;
+  }
+  EXPECT_EQ(u.adsb().counters().members, q.adsb().counters().members);
 }
 
 }  // namespace
