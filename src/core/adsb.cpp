@@ -20,6 +20,16 @@ double NacpSigmaM(int nacp) {
   return kEpuM[nacp] / 2.448;
 }
 
+double AdsbCorrelationInflation(double dt_s, double tau_s) {
+  if (!(tau_s > 0.0) || !(dt_s < std::numeric_limits<double>::infinity())) return 1.0;
+  // A report at (or before) the previous one's time adds nothing new: bounded
+  // by a millisecond's interval, (1+ρ)/(1−ρ) ≈ 2τ/dt.
+  constexpr double kMinDtS = 1e-3;
+  const double x = std::max(dt_s, kMinDtS) / tau_s;
+  const double one_minus_rho = -std::expm1(-x);  // 1 − ρ, exact for small x
+  return (2.0 - one_minus_rho) / one_minus_rho;
+}
+
 // ---------------------------------------------------------------- AdsbTracks
 
 AdsbTracks::Add AdsbTracks::Push(const AdsbReport& r) {

@@ -177,7 +177,9 @@ void NetworkFilterBank::FlushGroup(AircraftIndex a, Group& G) {
 // has usually arrived by then; at a block's end it may not have: the next
 // flush tries again). Gated against the group's radar fusion with the
 // radars' covariance and the delay's, and weighted by the robust loss, as a
-// plot joining the group is.
+// plot joining the group is. The gate takes the report's marginal variance
+// (one innovation); its information is inflated for the error's correlation
+// with the aircraft's previous reference member (AdsbCorrelationInflation).
 void NetworkFilterBank::TryReference(AircraftIndex a, Group& G) {
   if (env_.adsb == nullptr || G.ref_at != Group::kNoReference || G.size() >= kMaxGroupRadars) return;
   Vec2 y;
@@ -196,7 +198,10 @@ void NetworkFilterBank::TryReference(AircraftIndex a, Group& G) {
     env_.adsb->CountMember(true);
     return;
   }
-  var /= env_.ctx.RobustWeight(chi2);
+  Aircraft& ac = aircraft_[a];
+  const TimeS t = G.m[0].plot.t;
+  var *= AdsbCorrelationInflation(t - ac.ref_t, env_.ctx.options.adsb.error_tau_s) / env_.ctx.RobustWeight(chi2);
+  ac.ref_t = t;
   G.ref_at = G.size();
   G.ref_y = y;
   G.ref_var = var;

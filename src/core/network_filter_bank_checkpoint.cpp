@@ -48,6 +48,8 @@ void NetworkFilterBank::Save(StateOut* out) const {
     out->PutMatrix(G.ref_y);
     out->Put(G.ref_var);
   }
+  // Each aircraft's last reference time (ADS-B error correlation), optional after them.
+  for (const Aircraft& ac : aircraft_) out->Put(ac.ref_t);
 }
 
 bool NetworkFilterBank::Load(StateIn* in) {
@@ -89,6 +91,11 @@ bool NetworkFilterBank::Load(StateIn* in) {
       if (G.ref_at >= 0 && !(G.ref_var > 0.0 && std::isfinite(G.ref_var))) return false;
     }
   }
+  if (!in->done())
+    for (Aircraft& ac : aircraft_) {
+      ac.ref_t = in->Get();
+      if (std::isnan(ac.ref_t)) return false;
+    }
   if (!in->ok()) return false;
   for (const Aircraft& ac : aircraft_)
     if (ac.group.counted > ac.group.size() || ac.group.size() > kMaxGroupRadars) return false;

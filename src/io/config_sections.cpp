@@ -84,6 +84,7 @@ const Table<AdsbOptions>& AdsbTable() {
       CoreKey(fields::adsb::kBadDelaySigmas),
       BoolKey("in_filter", &A::in_filter),
       CoreKey(fields::adsb::kJudgeWindow),
+      CoreKey(fields::adsb::kErrorTau),
   };
   return t;
 }

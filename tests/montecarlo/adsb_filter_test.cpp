@@ -10,7 +10,8 @@
 //  - one aircraft with bad ADS-B (1 km off, NACp 9) is judged bad and
 //    cannot pull any radar; without the judge it does;
 //  - ADS-B errors correlated over minutes (the simulator's Gauss–Markov
-//    error; the filter takes them as white): the NEES they produce.
+//    error): with the default assumed correlation time the NEES stays in
+//    its band from white to τ = 300 s; taken as white, it does not.
 #include "ssrbias/core/adsb_stage.hpp"
 #include "ssrbias/core/network_cramer_rao.hpp"
 #include "ssrbias/core/pipeline.hpp"
@@ -25,10 +26,13 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <random>
+#include <utility>
 
 namespace ssrbias {
 namespace {
@@ -84,9 +88,13 @@ void AtTheBound(bool full) {
       ao.nacp_of.clear();
     }
     const std::vector<AdsbReport> reports = sim::SimulateAdsb(base, out, ao);
+    // The simulated errors are white: the filter assumes so (adsb.error_tau_s
+    // 0), the model the bound is of.
+    PipelineOptions o = out.options;
+    o.adsb.error_tau_s = 0.0;
     for (Stats* s : {&with, &without}) {
       const bool use = s == &with;
-      Pipeline p(out.options);
+      Pipeline p(o);
       FeedWithAdsb(out, plots, use ? reports : std::vector<AdsbReport>{}, &p);
       const CramerRaoResult crb = NetworkCramerRaoBound(out.options, out.radar_biases, plots, out.tracks,
                                                         &out.aircraft_ids, nullptr, use ? &reports : nullptr);
@@ -128,59 +136,108 @@ void AtTheBound(bool full) {
 
 TEST(AdsbFilterMonteCarlo, MixedEquipageAndQualityAtTheBound) { AtTheBound(false); }
 
-// The filter takes ADS-B errors as white from report to report; real GNSS
-// errors are correlated over minutes (NACp is a 95 % bound on a slowly
-// wandering error). The simulator's first-order Gauss–Markov error
-// (AdsbSimOptions::error_tau_s, same stationary σ) measures what that does:
-// NEES and RMSE/σ of the final estimates, all equipped, NACp 9, reports every
-// second, for τ = 0 (white: the model), 10 s, 60 s and 300 s. Printed for the
-// README ("ADS-B errors are taken as white").
-TEST(AdsbFilterMonteCarlo, CorrelatedAdsbErrorAndTheNees) {
-  const sim::Scenario base = Paper();
-  constexpr int kRuns = 40;
+// Real GNSS errors are correlated over minutes (NACp is a 95 % bound on a
+// slowly wandering error). The simulator's first-order Gauss–Markov error
+// (AdsbSimOptions::error_tau_s, same stationary σ) for τ = 0, 10, 60 and
+// 300 s, all equipped, reports every second, NACp 9, 8 and 7: with the default
+// assumed τ (adsb.error_tau_s) the NEES of the final estimates stays in its
+// band for every τ; the filter that takes the errors as white (assumed τ 0)
+// leaves it. Printed for docs/results/adsb.md ("Correlated ADS-B errors"):
+// NEES, RMSE/σ per term, and the RMSE of the default against the white
+// filter's on the same data (what the default costs).
+struct CorrelatedRuns {
+  std::vector<sim::SimOutput> outs;
+  std::vector<std::vector<Plot>> plots;
+};
+
+// The radar estimates of the runs with ADS-B of one NACp and true τ, fed to
+// filters assuming each τ of `assumed` (one statistic per assumed τ).
+std::vector<test::RadarErrorStats> CorrelatedCase(const sim::Scenario& base, const CorrelatedRuns& runs, int nacp,
+                                                  double tau, const std::vector<double>& assumed) {
   const int n = static_cast<int>(base.radars.size());
-  const double taus[] = {0.0, 10.0, 60.0, 300.0};
-  std::vector<double> nees_of;
-  std::printf("correlated ADS-B error, paper scenario, %d runs, all equipped, NACp 9:\n", kRuns);
-  std::printf("tau_s   NEES (3 dof)   RMSE/sigma ΔR R1 R2   K R1 R2   Δθ R1 R2\n");
-  for (const double tau : taus) {
-    test::RadarErrorStats st(n);
-    for (int run = 0; run < kRuns; ++run) {
-      const sim::SimOutput out = Simulated(base, 8700 + run);
-      const std::vector<Plot> plots = PlotsWithAddress(out);
-      sim::AdsbSimOptions ao;
-      ao.seed = 8800 + run;
-      ao.error_tau_s = tau;
-      const std::vector<AdsbReport> reports = sim::SimulateAdsb(base, out, ao);
-      Pipeline p(out.options);
-      FeedWithAdsb(out, plots, reports, &p);
+  std::vector<test::RadarErrorStats> st(assumed.size(), test::RadarErrorStats(n));
+  for (std::size_t run = 0; run < runs.outs.size(); ++run) {
+    const sim::SimOutput& out = runs.outs[run];
+    sim::AdsbSimOptions ao;
+    ao.seed = 8800 + run;
+    ao.nacp = nacp;
+    ao.error_tau_s = tau;
+    const std::vector<AdsbReport> reports = sim::SimulateAdsb(base, out, ao);
+    for (std::size_t a = 0; a < assumed.size(); ++a) {
+      PipelineOptions o = out.options;
+      o.adsb.error_tau_s = assumed[a];
+      Pipeline p(o);
+      FeedWithAdsb(out, runs.plots[run], reports, &p);
       for (int r = 0; r < n; ++r) {
         const RadarEstimate& e = p.radar_estimate(r);
-        ASSERT_EQ(e.status, EstimateStatus::kValid) << "tau " << tau << " run " << run;
-        st.Add(r, e, out.radar_biases[r]);
+        EXPECT_EQ(e.status, EstimateStatus::kValid) << "tau " << tau << " run " << run;
+        if (e.status == EstimateStatus::kValid) st[a].Add(r, e, out.radar_biases[r]);
       }
     }
-    nees_of.push_back(st.Nees());
-    std::printf("%5.0f   %12.3f  ", tau, st.Nees());
-    for (int k = 0; k < 3; ++k) {
-      for (int r = 0; r < n; ++r) std::printf(" %6.3f", std::sqrt(st.se[3 * r + k] / st.sigma2[3 * r + k]));
-      std::printf("  ");
-    }
-    std::printf("\n");
+  }
+  return st;
+}
+
+// A case's row: NEES of the default and of the white filter, then per term
+// (ΔR, K, Δθ; R1 R2 each) RMSE/σ of the default, and the default's RMSE and
+// σ over the white filter's on the same data.
+void PrintCorrelatedRow(int nacp, double tau, const test::RadarErrorStats& d, const test::RadarErrorStats& w, int n) {
+  std::printf("%4d %5.0f  %5.2f %5.2f |", nacp, tau, d.Nees(), w.Nees());
+  auto group = [&](auto value) {
+    for (int k = 0; k < 3; ++k)
+      for (int r = 0; r < n; ++r) std::printf(" %5.2f", value(3 * r + k));
+    std::printf(" |");
+  };
+  group([&](int i) { return std::sqrt(d.se[i] / d.sigma2[i]); });
+  group([&](int i) { return std::sqrt(d.se[i] / w.se[i]); });
+  group([&](int i) { return std::sqrt(d.sigma2[i] / w.sigma2[i]); });
+  std::printf("\n");
+}
+
+TEST(AdsbFilterMonteCarlo, CorrelatedAdsbErrorAndTheNees) {
+  const sim::Scenario base = Paper();
+  // SSRBIAS_ADSB_CORR_RUNS: another number of runs (docs/results/adsb.md
+  // quotes 200 as well; the asserts stay those of the band of that many).
+  const char* env = std::getenv("SSRBIAS_ADSB_CORR_RUNS");
+  const int kRuns = env != nullptr ? std::max(2, std::atoi(env)) : 40;
+  const int n = static_cast<int>(base.radars.size());
+  const double tau_default = AdsbOptions{}.error_tau_s;
+  CorrelatedRuns runs;
+  for (int run = 0; run < kRuns; ++run) {
+    runs.outs.push_back(Simulated(base, 8700 + run));
+    runs.plots.push_back(PlotsWithAddress(runs.outs.back()));
+    ASSERT_EQ(runs.outs.back().options.adsb.error_tau_s, tau_default);
   }
   const auto [lo, hi] = test::NeesBand(kRuns * n, 3);
-  std::printf("95%% NEES band [%.3f, %.3f]\n", lo, hi);
-  // White errors: the model, NEES in its band.
-  EXPECT_GT(nees_of[0], lo);
-  EXPECT_LT(nees_of[0], hi);
-  // Correlated over minutes: the filter counts one wandering error as many
-  // independent ones, and is overconfident.
-  EXPECT_GT(nees_of[3], hi);
-  EXPECT_GT(nees_of[3], nees_of[0]);
+  std::printf("correlated ADS-B error, paper scenario, %d runs, all equipped, 1 Hz; assumed tau %.0f s (default) "
+              "and 0 (white); NEES band [%.3f, %.3f]\n",
+              kRuns, tau_default, lo, hi);
+  std::printf("NACp tau_s  NEES white | RMSE/sigma: dR R1 R2, K R1 R2, dTheta R1 R2 | RMSE/RMSE(white): same |"
+              " sigma/sigma(white): same\n");
+  for (const int nacp : {9, 8, 7}) {
+    for (const double tau : {0.0, 10.0, 60.0, 300.0}) {
+      const std::vector<test::RadarErrorStats> st = CorrelatedCase(base, runs, nacp, tau, {tau_default, 0.0});
+      PrintCorrelatedRow(nacp, tau, st[0], st[1], n);
+      EXPECT_GT(st[0].Nees(), lo) << "NACp " << nacp << " tau " << tau;
+      EXPECT_LT(st[0].Nees(), hi) << "NACp " << nacp << " tau " << tau;
+      if (nacp == 9 && tau == 0.0) {  // white errors: the white model is right too
+        EXPECT_GT(st[1].Nees(), lo);
+        EXPECT_LT(st[1].Nees(), hi);
+      }
+      // Correlated over minutes, the white model counts one wandering error
+      // as many independent ones, and is overconfident.
+      if (nacp == 9 && tau == 300.0) {
+        EXPECT_GT(st[1].Nees(), hi);
+      }
+    }
+  }
 }
 TEST(AdsbFilterMonteCarlo, FullEquipageAtTheBound) { AtTheBound(true); }
 
-TEST(AdsbFilter, ARadarWithNoPartnerIsEstimatedFromAdsbAlone) {
+// R2's plots alone, with ADS-B whose error has correlation time `tau` and a
+// filter assuming `tau_assumed`: estimated from ADS-B alone; the NEES (its
+// 95 % band `band`).
+double AloneWithAdsb(double tau, double tau_assumed, std::pair<double, double>* band) {
   const sim::Scenario base = Paper();
   int in3 = 0, total = 0;
   double nees = 0.0;
@@ -190,14 +247,20 @@ TEST(AdsbFilter, ARadarWithNoPartnerIsEstimatedFromAdsbAlone) {
     const std::vector<Plot> plots = PlotsWithAddress(out, /*only_radar=*/1);
     sim::AdsbSimOptions ao;
     ao.seed = 8600 + run;
+    ao.error_tau_s = tau;
     const std::vector<AdsbReport> reports = sim::SimulateAdsb(base, out, ao);
-    Pipeline alone(out.options);
+    PipelineOptions o = out.options;
+    o.adsb.error_tau_s = tau_assumed;
+    Pipeline alone(o);
     FeedWithAdsb(out, plots, {}, &alone);
     EXPECT_NE(alone.radar_estimate(1).status, EstimateStatus::kValid);  // no partner, no ADS-B: nothing
-    Pipeline p(out.options);
+    Pipeline p(o);
     FeedWithAdsb(out, plots, reports, &p);
     const RadarEstimate& e = p.radar_estimate(1);
-    ASSERT_EQ(e.status, EstimateStatus::kValid) << run;
+    if (e.status != EstimateStatus::kValid) {
+      ADD_FAILURE() << "no estimate, run " << run;
+      return kNaN;
+    }
     EXPECT_NE(p.radar_estimate(0).status, EstimateStatus::kValid);
     const Vec3 err = e.bias.vec() - out.radar_biases[1].vec();
     nees += err.dot(e.covariance.ldlt().solve(err));
@@ -206,16 +269,29 @@ TEST(AdsbFilter, ARadarWithNoPartnerIsEstimatedFromAdsbAlone) {
       ++total;
     }
     if (run == 0)
-      std::printf("R2 alone with ADS-B: sigma dR %.2f m, K %.3g, dTheta %.5f deg\n", std::sqrt(e.covariance(0, 0)),
-                  std::sqrt(e.covariance(1, 1)), std::sqrt(e.covariance(2, 2)) * kRadToDeg);
+      std::printf("R2 alone with ADS-B (tau %.0f s, assumed %.0f s): sigma dR %.2f m, K %.3g, dTheta %.5f deg\n", tau,
+                  tau_assumed, std::sqrt(e.covariance(0, 0)), std::sqrt(e.covariance(1, 1)),
+                  std::sqrt(e.covariance(2, 2)) * kRadToDeg);
     EXPECT_LT(std::sqrt(e.covariance(2, 2)) * kRadToDeg, 0.005);
   }
   const auto [lo, hi] = test::NeesBand(kRuns, 3);
   std::printf("R2 alone: NEES %.2f band [%.2f, %.2f], %d of %d terms within 3 sigma\n", nees / kRuns, lo, hi, in3,
               total);
   EXPECT_GE(in3, total - 1);
-  EXPECT_GT(nees / kRuns, lo);
-  EXPECT_LT(nees / kRuns, hi);
+  *band = {lo, hi};
+  return nees / kRuns;
+}
+
+// White errors with the white model: NEES in band. Errors correlated over
+// 300 s with the default assumed τ: not overconfident (the inflation's bound
+// is loose over tracks of only 2τ, docs/results/adsb.md: conservative).
+TEST(AdsbFilter, ARadarWithNoPartnerIsEstimatedFromAdsbAlone) {
+  std::pair<double, double> band;
+  const double white = AloneWithAdsb(0.0, 0.0, &band);
+  EXPECT_GT(white, band.first);
+  EXPECT_LT(white, band.second);
+  const double correlated = AloneWithAdsb(300.0, AdsbOptions{}.error_tau_s, &band);
+  EXPECT_LT(correlated, band.second);
 }
 
 TEST(AdsbFilter, BadAvionicsAreJudgedOutAndCannotPullAnyRadar) {

@@ -167,7 +167,9 @@ TEST(TimeBiasMonteCarlo, AdsbMakesTheAbsoluteTimeBiasObservable) {
     ao.seed = 6100 + run;
     const std::vector<AdsbReport> reports = sim::SimulateAdsb(base, out, ao);
     ASSERT_FALSE(reports.empty());
-    Pipeline p(out.options);
+    PipelineOptions o = out.options;  // the simulated ADS-B errors are white: so is the model (and the bound's)
+    o.adsb.error_tau_s = 0.0;
+    Pipeline p(o);
     test::FeedWithAdsb(out, plots, reports, &p);
     const CramerRaoResult crb = NetworkCramerRaoBound(out.options, out.radar_biases, plots, out.tracks,
                                                       &out.aircraft_ids, nullptr, &reports);
@@ -226,6 +228,7 @@ TEST(TimeBiasMonteCarlo, CorrectedPlotsCarryTheCorrectedTime) {
     for (const bool on : {true, false}) {
       PipelineOptions o = out.options;
       o.estimation.time_bias = on;
+      o.adsb.error_tau_s = 0.0;  // the simulated ADS-B errors are white: so is the model
       Pipeline p(o);
       for (const auto& id : out.aircraft_ids) p.aircraft().Intern(id);
       const double ahead = p.options().adsb.max_gap_s;

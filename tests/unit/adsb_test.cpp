@@ -1,6 +1,9 @@
 // ADS-B as an absolute reference (adsb.hpp), on the core's own test
 // geometry (test_scenario.hpp: the paper's two radars, straight flights):
 //  - NACp → σ, and the report store's interpolation, order and quality rules;
+//  - the correlated-error weighting: (1+ρ)/(1−ρ), and the information it
+//    leaves a sequence of Gauss–Markov errors equals the exact generalised
+//    least squares' on a constant, for regular and irregular intervals;
 //  - exact recovery of every radar's ΔR, K, Δθ on noiseless data;
 //  - a fixed-seed Monte Carlo (radar noise, ADS-B noise of the stated
 //    quality, delays drawn from the prior): NEES in its 95 % band and each
@@ -22,6 +25,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <random>
 #include <vector>
@@ -37,6 +41,55 @@ TEST(Adsb, NacpSigmaIsTheEpuOverTwoPointFourFour) {
   EXPECT_TRUE(std::isnan(NacpSigmaM(-1)));
   EXPECT_TRUE(std::isnan(NacpSigmaM(12)));
   for (int n = 1; n < 11; ++n) EXPECT_GT(NacpSigmaM(n), NacpSigmaM(n + 1)) << n;
+}
+
+TEST(Adsb, CorrelationInflationIsOnePlusRhoOverOneMinusRho) {
+  const double tau = 300.0;
+  for (const double dt : {0.5, 4.0, 60.0, 300.0, 3000.0}) {
+    const double rho = std::exp(-dt / tau);
+    EXPECT_NEAR(AdsbCorrelationInflation(dt, tau), (1.0 + rho) / (1.0 - rho), 1e-9 * (1.0 + rho) / (1.0 - rho)) << dt;
+  }
+  EXPECT_NEAR(AdsbCorrelationInflation(1e-3, 1.0) * 1e-3 / 2.0, 1.0, 1e-6);  // short intervals: 2τ/Δt
+  // White errors, a first report (no previous), an interval of many τ: 1.
+  EXPECT_EQ(AdsbCorrelationInflation(4.0, 0.0), 1.0);
+  EXPECT_EQ(AdsbCorrelationInflation(std::numeric_limits<double>::infinity(), tau), 1.0);
+  EXPECT_EQ(AdsbCorrelationInflation(kNaN, tau), 1.0);
+  EXPECT_NEAR(AdsbCorrelationInflation(1e300, tau), 1.0, 1e-15);
+  EXPECT_NEAR(AdsbCorrelationInflation(100.0 * tau, tau), 1.0, 1e-40 + 1e-15);
+  // A report at or before the previous one's time: bounded, finite.
+  for (const double dt : {0.0, -5.0}) {
+    const double f = AdsbCorrelationInflation(dt, tau);
+    EXPECT_TRUE(std::isfinite(f)) << dt;
+    EXPECT_NEAR(f, AdsbCorrelationInflation(1e-3, tau), 1e-9 * f) << dt;
+  }
+  // Monotone: a longer interval, or a shorter τ, leaves a report more of its weight.
+  EXPECT_GT(AdsbCorrelationInflation(4.0, tau), AdsbCorrelationInflation(8.0, tau));
+  EXPECT_GT(AdsbCorrelationInflation(4.0, tau), AdsbCorrelationInflation(4.0, 60.0));
+}
+
+// The information on a constant (a bias) of reports whose errors are a
+// Gauss–Markov sequence: 1ᵀΣ⁻¹1 of the exact covariance, σ = 1, against the
+// sum of 1/inflation the filter gives them (the first report 1, each next
+// one 1/inflation of its interval to the previous).
+TEST(Adsb, CorrelationInflationLeavesTheExactInformationOnAConstant) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> gap(0.5, 20.0);
+  for (const double tau : {10.0, 60.0, 300.0}) {
+    for (const bool regular : {true, false}) {
+      constexpr int kN = 150;
+      std::vector<double> t(kN);
+      for (int i = 1; i < kN; ++i) t[i] = t[i - 1] + (regular ? 4.0 : gap(rng));
+      Eigen::MatrixXd S(kN, kN);
+      for (int i = 0; i < kN; ++i)
+        for (int j = 0; j < kN; ++j) S(i, j) = std::exp(-std::abs(t[i] - t[j]) / tau);
+      const Eigen::VectorXd one = Eigen::VectorXd::Ones(kN);
+      const double exact = one.dot(S.ldlt().solve(one));
+      double filter = 1.0 / AdsbCorrelationInflation(std::numeric_limits<double>::infinity(), tau);
+      for (int i = 1; i < kN; ++i) filter += 1.0 / AdsbCorrelationInflation(t[i] - t[i - 1], tau);
+      EXPECT_NEAR(filter, exact, 1e-6 * exact) << tau << (regular ? " regular" : " irregular");
+      EXPECT_LT(filter, 0.5 * kN) << tau;  // far less than white's kN
+    }
+  }
 }
 
 TEST(Adsb, TracksInterpolateLinearMotionExactlyAndRefuseWhatTheyCannotVouchFor) {

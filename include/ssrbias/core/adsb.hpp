@@ -59,6 +59,18 @@ struct AdsbReport {
 /// range (no stated accuracy: not a reference).
 double NacpSigmaM(int nacp);
 
+/// How much a report's variance is inflated when the aircraft's ADS-B error
+/// is a first-order Gauss–Markov process of correlation time tau_s (s) and
+/// the aircraft's previous report that the filter used is dt_s (s) earlier:
+/// (1+ρ)/(1−ρ), ρ = exp(−dt/τ). Whitening the sequence (e_k − ρ e_{k−1} is
+/// white, variance σ²(1−ρ²)) leaves each report (1−ρ)/(1+ρ) of the
+/// information a white one has on anything constant over the interval — a
+/// radar's biases, the aircraft's delay — and the first report (dt infinite)
+/// all of it: the information of the exact (generalised) least squares. The
+/// report's own position (its plot group's, one report per group) is
+/// informed by its marginal σ², which is what its gate uses. τ = 0: 1 (white).
+double AdsbCorrelationInflation(double dt_s, double tau_s);
+
 
 /// Recent ADS-B reports per address, for interpolation to a plot's time.
 class AdsbTracks {

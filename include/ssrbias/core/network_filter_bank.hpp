@@ -65,6 +65,7 @@ class NetworkFilterBank final : public BlockBank {
     bool reslot = false;            ///< coupling full: fresh slot at the next block
     double slot_var = 0.0;          ///< cached net->slot_variance(net_slot)
     std::uint64_t slot_var_epoch = 0;
+    TimeS ref_t = -1e300;  ///< time of its last ADS-B reference member (the correlation's interval)
   };
 
   // Per plot.

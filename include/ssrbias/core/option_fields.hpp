@@ -132,7 +132,8 @@ inline constexpr Real<A> kBadChi2{"bad_chi2_per_dof", &A::bad_chi2_per_dof, limi
 inline constexpr Integer<A> kBadMinPlots{"bad_min_plots", &A::bad_min_plots, limits::kAdsbBadMinPlots};
 inline constexpr Real<A> kBadDelaySigmas{"bad_delay_sigmas", &A::bad_delay_sigmas, limits::kAdsbBadDelaySigmas};
 inline constexpr Real<A> kJudgeWindow{"judge_window_s", &A::judge_window_s, limits::kAdsbJudgeWindowS};
-inline constexpr std::array kReals{kMaxGap, kBadChi2, kBadDelaySigmas, kJudgeWindow};
+inline constexpr Real<A> kErrorTau{"error_tau_s", &A::error_tau_s, limits::kAdsbErrorTauS};
+inline constexpr std::array kReals{kMaxGap, kBadChi2, kBadDelaySigmas, kJudgeWindow, kErrorTau};
 inline constexpr std::array kIntegers{kMinNacp, kMinNic, kAssumedNacp, kBadMinPlots};
 }  // namespace adsb
 

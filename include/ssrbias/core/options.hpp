@@ -85,6 +85,7 @@ inline constexpr Range kAdsbMinNacp{1.0, 11.0};          ///< integer
 inline constexpr Range kAdsbMinNic{0.0, 11.0};           ///< integer; 0 = not checked
 inline constexpr Range kAdsbAssumedNacp{-1.0, 11.0};     ///< integer; -1 = reports without NACp left out
 inline constexpr Range kAdsbBadMinPlots{2.0, 1e6};       ///< integer
+inline constexpr Range kAdsbErrorTauS{0.0, 3600.0};      ///< GNSS errors wander over minutes; 0 = white
 inline constexpr Range kBlockPeriodS{1.0, 86400.0};      ///< at least a scan's worth, at most a day
 inline constexpr Range kScheme{1.0, 4.0};                ///< integer: paper §6 schemes 1..4
 inline constexpr Range kMinPairsPerBlock{1.0, 1e9};      ///< integer
@@ -359,6 +360,12 @@ struct AdsbOptions {
   /// verdict): bounded memory in a service that runs for months; a
   /// returning aircraft is judged again.
   double judge_window_s = 21600.0;
+  /// Assumed correlation time τ (s) of each aircraft's ADS-B position error,
+  /// a first-order Gauss–Markov process: the filter counts a report only for
+  /// what it adds to the aircraft's previous one (AdsbCorrelationInflation,
+  /// adsb.hpp). It should be at least the true τ (then the σ stays honest);
+  /// 0 takes the errors as white. GNSS errors correlate over minutes.
+  double error_tau_s = 300.0;
 
   [[nodiscard]] bool Validate(std::string* error) const;
 };
