@@ -200,7 +200,8 @@ void NetworkFilterBank::TryReference(AircraftIndex a, Group& G) {
   }
   Aircraft& ac = aircraft_[a];
   const TimeS t = G.m[0].plot.t;
-  var *= AdsbCorrelationInflation(t - ac.ref_t, env_.ctx.options.adsb.error_tau_s) / env_.ctx.RobustWeight(chi2);
+  var *= AdsbCorrelationInflation(t - ac.ref_t, env_.ctx.options.adsb.error_tau_s);
+  var /= env_.ctx.RobustWeight(chi2);  // separately: error_tau_s 0 leaves the white model bit for bit
   ac.ref_t = t;
   G.ref_at = G.size();
   G.ref_y = y;

@@ -194,28 +194,44 @@ void PrintCorrelatedRow(int nacp, double tau, const test::RadarErrorStats& d, co
   std::printf("\n");
 }
 
+// A comma-separated list of numbers from the environment, or `fallback`.
+std::vector<double> EnvNumbers(const char* name, std::vector<double> fallback) {
+  const char* env = std::getenv(name);
+  if (env == nullptr) return fallback;
+  std::vector<double> v;
+  for (const char* p = env; *p != '\0';) {
+    char* end = nullptr;
+    v.push_back(std::strtod(p, &end));
+    if (end == p) return fallback;
+    p = *end == ',' ? end + 1 : end;
+  }
+  return v.empty() ? fallback : v;
+}
+
+// docs/results/adsb.md also quotes other settings, from the environment (the
+// asserts then hold for those): SSRBIAS_ADSB_CORR_RUNS (runs, and the band
+// of that many), SSRBIAS_ADSB_CORR_TAUS (the true τ list) and
+// SSRBIAS_ADSB_CORR_ASSUMED (the assumed τ in place of the default).
 TEST(AdsbFilterMonteCarlo, CorrelatedAdsbErrorAndTheNees) {
   const sim::Scenario base = Paper();
-  // SSRBIAS_ADSB_CORR_RUNS: another number of runs (docs/results/adsb.md
-  // quotes 200 as well; the asserts stay those of the band of that many).
-  const char* env = std::getenv("SSRBIAS_ADSB_CORR_RUNS");
-  const int kRuns = env != nullptr ? std::max(2, std::atoi(env)) : 40;
+  const int kRuns = std::max(2, static_cast<int>(EnvNumbers("SSRBIAS_ADSB_CORR_RUNS", {40.0})[0]));
+  const std::vector<double> taus = EnvNumbers("SSRBIAS_ADSB_CORR_TAUS", {0.0, 10.0, 60.0, 300.0});
   const int n = static_cast<int>(base.radars.size());
-  const double tau_default = AdsbOptions{}.error_tau_s;
+  const double tau_default = EnvNumbers("SSRBIAS_ADSB_CORR_ASSUMED", {AdsbOptions{}.error_tau_s})[0];
   CorrelatedRuns runs;
   for (int run = 0; run < kRuns; ++run) {
     runs.outs.push_back(Simulated(base, 8700 + run));
     runs.plots.push_back(PlotsWithAddress(runs.outs.back()));
-    ASSERT_EQ(runs.outs.back().options.adsb.error_tau_s, tau_default);
+    ASSERT_EQ(runs.outs.back().options.adsb.error_tau_s, AdsbOptions{}.error_tau_s);  // the scenario keeps the default
   }
   const auto [lo, hi] = test::NeesBand(kRuns * n, 3);
-  std::printf("correlated ADS-B error, paper scenario, %d runs, all equipped, 1 Hz; assumed tau %.0f s (default) "
+  std::printf("correlated ADS-B error, paper scenario, %d runs, all equipped, 1 Hz; assumed tau %.0f s "
               "and 0 (white); NEES band [%.3f, %.3f]\n",
               kRuns, tau_default, lo, hi);
   std::printf("NACp tau_s  NEES white | RMSE/sigma: dR R1 R2, K R1 R2, dTheta R1 R2 | RMSE/RMSE(white): same |"
               " sigma/sigma(white): same\n");
   for (const int nacp : {9, 8, 7}) {
-    for (const double tau : {0.0, 10.0, 60.0, 300.0}) {
+    for (const double tau : taus) {
       const std::vector<test::RadarErrorStats> st = CorrelatedCase(base, runs, nacp, tau, {tau_default, 0.0});
       PrintCorrelatedRow(nacp, tau, st[0], st[1], n);
       EXPECT_GT(st[0].Nees(), lo) << "NACp " << nacp << " tau " << tau;
