@@ -120,6 +120,7 @@ INSTANTIATE_TEST_SUITE_P(
                   "adsb.bad_chi2_per_dof = 0.5: must be in [1, 1000000]"},
         Rejection{"adsb_delay", [](auto& o) { o.adsb.bad_delay_sigmas = 1e7; },
                   "adsb.bad_delay_sigmas = 10000000: must be in [1, 1000000]"},
+        Rejection{"adsb_error_tau", [](auto& o) { o.adsb.error_tau_s = -1; }, "adsb.error_tau_s = -1: must be in [0, 3600]"},
         Rejection{"tp_sigma", [](auto& o) { o.transponder.prior_sigma_m = 0; },
                   "transponder.prior_sigma_m = 0: must be in [0.001, 10000]"},
         // Values that used to be accepted and ran to nonsense.
