@@ -76,6 +76,10 @@ std::uint32_t BusiestOf(const RunData& d, int r, std::uint32_t but) {
 RunData Simulated(const sim::Scenario& base, std::uint64_t seed) {
   RunData d;
   d.out = sim::Simulate(base, seed);
+  // The simulated ADS-B errors are white, and so is the model the bound is
+  // computed for: the default adsb.error_tau_s (safe for real, slowly
+  // wandering GNSS errors) would discard information this test measures.
+  d.out.options.adsb.error_tau_s = 0.0;
   d.plots = test::PlotsWithAddress(d.out);
   sim::AdsbSimOptions ao;
   ao.seed = seed + 500;
