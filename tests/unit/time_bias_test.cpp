@@ -206,7 +206,10 @@ std::vector<RadarEstimate> TwoRadarsWithoutPartner(const double* dt, std::int64_
   }
   test::Generate(&sc, false, 3);
   sc = WithTimeBias(sc, dt);
-  const PipelineOptions o = TimeBiasOptions(sc, true);
+  PipelineOptions o = TimeBiasOptions(sc, true);
+  // The reports' errors here are white (none at all): so is the model, or the
+  // default adsb.error_tau_s would decorrelate away the information measured.
+  o.adsb.error_tau_s = 0.0;
   Pipeline p(o);
   std::size_t ti = 0;
   double t_report = 0.0;
