@@ -334,6 +334,8 @@ void ToMsg(const RadarEstimate& estimate, std::string_view radar_id, std::int64_
   out->sigma_time_bias_s(estimate.has_time_bias ? std::sqrt(std::max(estimate.time_bias_var, 0.0)) : 0.0);
   out->sigma_relative_time_bias_s(
       estimate.has_time_bias ? std::sqrt(std::max(estimate.relative_time_bias_var, 0.0)) : 0.0);
+  out->sigma_common_time_bias_s(
+      estimate.has_time_bias ? std::sqrt(std::max(estimate.common_time_bias_var, 0.0)) : 0.0);
 }
 
 RadarEstimate FromMsg(const msg::BiasEstimate& in, std::int64_t* block, TimeS* time_s) {
@@ -350,6 +352,7 @@ RadarEstimate FromMsg(const msg::BiasEstimate& in, std::int64_t* block, TimeS* t
     e.time_bias_s = in.time_bias_s();
     e.time_bias_var = in.sigma_time_bias_s() * in.sigma_time_bias_s();
     e.relative_time_bias_var = in.sigma_relative_time_bias_s() * in.sigma_relative_time_bias_s();
+    e.common_time_bias_var = in.sigma_common_time_bias_s() * in.sigma_common_time_bias_s();
   }
   if (block != nullptr) *block = in.block();
   if (time_s != nullptr) *time_s = in.time_s();

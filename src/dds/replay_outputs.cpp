@@ -52,6 +52,7 @@ io::Summary SummaryFromStatus(const msg::ServiceStatus& fin, const PipelineOptio
     RadarHealth h;
     if (r < fin.radar_consistency().size()) h.consistency = fin.radar_consistency()[r];
     if (r < fin.radar_bias_jumps().size()) h.jumps = fin.radar_bias_jumps()[r];
+    if (r < fin.radar_last_bias_jump_s().size()) h.last_jump_s = fin.radar_last_bias_jump_s()[r];
     if (r < fin.radar_plots_served_by_track().size()) h.plots_served_by_track = fin.radar_plots_served_by_track()[r];
     summary.health.push_back(h);
   }

@@ -43,6 +43,7 @@ void StatusPublisher::FillCounters(const ServiceSide& side, const Pipeline& pipe
   for (const RadarHealth& h : pipeline.radar_health()) {
     s->radar_consistency().push_back(h.consistency);
     s->radar_bias_jumps().push_back(h.jumps);
+    s->radar_last_bias_jump_s().push_back(h.last_jump_s);
     s->radar_plots_served_by_track().push_back(h.plots_served_by_track);
   }
 }

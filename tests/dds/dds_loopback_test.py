@@ -191,10 +191,13 @@ def write_config(base_yaml, path, domain, profiles, status_period=1.0, checkpoin
 # ---------------------------------------------------------------- comparisons
 
 def close(a, b):
-    """Equal to 1e-9 both absolutely and relatively (the DDS run differs from
-    the offline one only by the deg<->rad conversions at the interface, ~1 ulp)."""
+    """Equal to 1e-9 relatively (1e-15 absolutely at 0): the DDS run differs
+    from the offline one by the deg<->rad conversions at the interface, ~1 ulp,
+    and by the order of a few floating-point sums (a range bias of 82 m was
+    measured 1.0e-9 m apart, 1.2e-11 relative, on the time-bias network with
+    ADS-B). Relative, so that a range gain of 3e-4 is held to 3e-13."""
     d = abs(a - b)
-    return a == b or (d <= TOL and d <= TOL * max(abs(a), abs(b)))
+    return a == b or d <= TOL * max(abs(a), abs(b)) or d <= 1e-15
 
 
 def to_float(s):
@@ -231,6 +234,17 @@ def compare_csv(name, a_path, b_path, key_columns=None):
     return A, B
 
 
+# A transponder delay near 0 is known to its σ (metres), not to a nanometre:
+# its difference is judged against this scale. Measured: 8e-10 m with ADS-B
+# taken as white, 1.6e-9 m with the default adsb.error_tau_s, 1.1e-9 m on
+# the bias-step network.
+DELAY_SCALE_M = 10.0
+
+
+def delay_close(a, b):
+    return a == b or abs(a - b) <= TOL * max(DELAY_SCALE_M, abs(a), abs(b))
+
+
 def compare_json(name, a, b, path=""):
     if isinstance(a, dict):
         if set(a) != set(b):
@@ -243,7 +257,8 @@ def compare_json(name, a, b, path=""):
         for i, (x, y) in enumerate(zip(a, b)):
             compare_json(name, x, y, "%s[%d]" % (path, i))
     elif isinstance(a, (int, float)) and not isinstance(a, bool):
-        if not close(float(a), float(b)):
+        same = delay_close if ".transponders." in path and path.endswith(".bias_m") else close
+        if not same(float(a), float(b)):
             fail("%s%s: %r offline, %r over DDS" % (name, path, a, b))
     elif a != b:
         fail("%s%s: %r offline, %r over DDS" % (name, path, a, b))

@@ -295,6 +295,31 @@ TEST(DdsMapping, BiasEstimateRoundTripWithCovarianceInDegrees) {
   EXPECT_FALSE(m.valid());
 }
 
+// The time-stamp bias and its three σ (the estimate's, the relative part's,
+// the common part's) come back as sent, so the DDS replay's summary says
+// what the offline one says of Δt and whether its parts are observable.
+TEST(DdsMapping, BiasEstimateTimeBiasRoundTrip) {
+  RadarEstimate e;
+  e.has_time_bias = true;
+  e.time_bias_s = 0.0371;
+  e.time_bias_var = 0.012 * 0.012;
+  e.relative_time_bias_var = 0.004 * 0.004;
+  e.common_time_bias_var = 0.0113 * 0.0113;
+  msg::BiasEstimate m;
+  ToMsg(e, "R1", 3, 180.0, &m);
+  const RadarEstimate f = FromMsg(CdrRoundTrip<msg::BiasEstimatePubSubType>(m), nullptr, nullptr);
+  EXPECT_TRUE(f.has_time_bias);
+  EXPECT_EQ(f.time_bias_s, 0.0371);
+  EXPECT_NEAR(f.time_bias_var, e.time_bias_var, 1e-18);
+  EXPECT_NEAR(f.relative_time_bias_var, e.relative_time_bias_var, 1e-18);
+  EXPECT_NEAR(f.common_time_bias_var, e.common_time_bias_var, 1e-18);
+  RadarEstimate off;  // estimation.time_bias off: nothing sent, nothing read
+  ToMsg(off, "R1", 3, 180.0, &m);
+  EXPECT_FALSE(m.time_bias_estimated());
+  EXPECT_EQ(m.sigma_common_time_bias_s(), 0.0);
+  EXPECT_FALSE(FromMsg(m, nullptr, nullptr).has_time_bias);
+}
+
 TEST(DdsMapping, BiasEstimateIsKeyedByRadar) {
   msg::BiasEstimatePubSubType type;
   msg::BiasEstimate a, b;
@@ -324,7 +349,11 @@ TEST(DdsMapping, ServiceStatusSequencesRoundTrip) {
   e.radar("R1");
   s.radars().push_back(e);
   s.radar_plots_served_by_track({1496, 0});
+  s.radar_last_bias_jump_s({1260.0, std::numeric_limits<double>::quiet_NaN()});
   const msg::ServiceStatus w = CdrRoundTrip<msg::ServiceStatusPubSubType>(s);
+  ASSERT_EQ(w.radar_last_bias_jump_s().size(), 2u);
+  EXPECT_EQ(w.radar_last_bias_jump_s()[0], 1260.0);
+  EXPECT_TRUE(std::isnan(w.radar_last_bias_jump_s()[1])) << "no jump: NaN, as the summary's null";
   EXPECT_EQ(w.stream(), 0xdeadbeefu);
   EXPECT_EQ(w.radar_plots_served_by_track(), (std::vector<std::int64_t>{1496, 0}));
   EXPECT_TRUE(w.end_of_stream());

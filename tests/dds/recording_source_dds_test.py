@@ -54,12 +54,6 @@ def add_wild_stamps(path):
     return len(WILD) + 2
 
 
-# A delay estimate near 0 is known to its σ (metres), not to a nanometre:
-# its difference is judged against this scale, not 1 m. Measured: 8e-10 m
-# with ADS-B taken as white, 1.6e-9 m with the default adsb.error_tau_s.
-DELAY_SCALE_M = 10.0
-
-
 def compare_rows(name, a_path, b_path):
     """Row by row, every text column (status, identities) equal, every number
     within 1e-9 relative (1e-9 absolute near 0; 1e-8 m for a delay): a
@@ -81,7 +75,7 @@ def compare_rows(name, a_path, b_path):
                 continue
             if fu == fv or (math.isnan(fu) and math.isnan(fv)):
                 continue
-            d = abs(fu - fv) / max(DELAY_SCALE_M if col == "transponder_bias_m" else 1.0, abs(fu), abs(fv))
+            d = abs(fu - fv) / max(lt.DELAY_SCALE_M if col == "transponder_bias_m" else 1.0, abs(fu), abs(fv))
             if not d <= 1e-9:
                 lt.fail("%s line %d column %s: %r offline, %r over DDS" % (name, i, col, u, v))
             worst = max(worst, d)

@@ -92,6 +92,12 @@ TEST_F(StatusFillTest, CountersComeFromThePipelineAndTheServiceTable) {
   EXPECT_EQ(std::vector<std::int64_t>(s.rejected().begin(), s.rejected().end()),
             std::vector<std::int64_t>(n.rejected.begin(), n.rejected.end()));
   EXPECT_EQ(s.radar_consistency().size(), 2u);
+  ASSERT_EQ(s.radar_last_bias_jump_s().size(), 2u);
+  for (std::size_t r = 0; r < 2; ++r) {
+    const double want = pipeline_.radar_health()[r].last_jump_s;
+    const double got = s.radar_last_bias_jump_s()[r];
+    EXPECT_TRUE(got == want || (std::isnan(got) && std::isnan(want))) << "radar " << r;
+  }
   EXPECT_FALSE(s.end_of_stream());
   EXPECT_TRUE(s.radars().empty());  // the estimates only at the end of a stream
 }

@@ -78,6 +78,26 @@ if(TARGET ssrbiasd AND TARGET ssrbias-replay AND SSRBIAS_PYTHON)
         --work ${CMAKE_CURRENT_BINARY_DIR}/dds_recording_source)
     set_tests_properties(dds.replay_equals_offline_wild_stamps PROPERTIES RUN_SERIAL TRUE TIMEOUT 300
       LABELS "dds;integration")
+    # The same on a time-stamp-bias network with ADS-B and a radar only ADS-B
+    # sees: the summary's Δt, its relative and common σ and their
+    # observability equal the offline run's.
+    add_test(NAME dds.replay_equals_offline_time_bias
+      COMMAND ${SSRBIAS_PYTHON} ${SSRBIAS_DDS_TEST_DIR}/recording_source_dds_test.py
+        --daemon $<TARGET_FILE:ssrbiasd> --replay $<TARGET_FILE:ssrbias-replay> --sim $<TARGET_FILE:ssrbias-sim>
+        --scenario ${PROJECT_SOURCE_DIR}/config/scenarios/time_bias_isolated_3radar.yaml
+        --profiles ${PROJECT_SOURCE_DIR}/config/dds_profiles_loopback.xml
+        --work ${CMAKE_CURRENT_BINARY_DIR}/dds_recording_source_time_bias)
+    set_tests_properties(dds.replay_equals_offline_time_bias PROPERTIES RUN_SERIAL TRUE TIMEOUT 300
+      LABELS "dds;integration")
+    # And on a network whose radar's bias jumps: the jump's count and data time.
+    add_test(NAME dds.replay_equals_offline_bias_jump
+      COMMAND ${SSRBIAS_PYTHON} ${SSRBIAS_DDS_TEST_DIR}/recording_source_dds_test.py
+        --daemon $<TARGET_FILE:ssrbiasd> --replay $<TARGET_FILE:ssrbias-replay> --sim $<TARGET_FILE:ssrbias-sim>
+        --scenario ${PROJECT_SOURCE_DIR}/config/scenarios/bias_step_4radar.yaml
+        --profiles ${PROJECT_SOURCE_DIR}/config/dds_profiles_loopback.xml
+        --work ${CMAKE_CURRENT_BINARY_DIR}/dds_recording_source_bias_jump)
+    set_tests_properties(dds.replay_equals_offline_bias_jump PROPERTIES RUN_SERIAL TRUE TIMEOUT 300
+      LABELS "dds;integration")
   endif()
 
   # A bad config or profile is refused at start-up: one line, exit 2.
