@@ -57,15 +57,8 @@ Identity TrackIdentity(const AircraftRegistry& aircraft, const TrackState& track
   } else {
     id.track_id = name.rfind("track:", 0) == 0 ? name.substr(6) : name;
   }
-  char text[8];
-  if (id.mode_s.empty() && track.mode_s != 0) {
-    std::snprintf(text, sizeof text, "%06X", static_cast<unsigned>(track.mode_s & 0xFFFFFFu));
-    id.mode_s = text;
-  }
-  if (id.mode_3a.empty() && track.mode_3a != kNoMode3A) {
-    std::snprintf(text, sizeof text, "%04o", static_cast<unsigned>(track.mode_3a & 07777u));
-    id.mode_3a = text;
-  }
+  if (id.mode_s.empty() && track.mode_s != 0) id.mode_s = io::FormatModeSAddress(track.mode_s);
+  if (id.mode_3a.empty() && track.mode_3a != kNoMode3A) id.mode_3a = io::FormatMode3ACode(track.mode_3a);
   return id;
 }
 

@@ -1,5 +1,6 @@
 // ASTERIX records → pipeline inputs (see ssrbias/io/asterix_feed.hpp).
 #include "ssrbias/io/asterix_feed.hpp"
+#include "ssrbias/io/text.hpp"
 
 #include <charconv>
 #include <cmath>
@@ -154,11 +155,9 @@ AircraftIndex AsterixFeed::Identity(int kind, std::uint32_t value) {
     std::snprintf(buf, sizeof buf, "%u", value);
     id = AircraftIdentity(buf, {}, {});
   } else if (kind == 1) {
-    std::snprintf(buf, sizeof buf, "%06X", value);
-    id = AircraftIdentity({}, buf, {});
+    id = AircraftIdentity({}, FormatModeSAddress(value), {});
   } else {
-    std::snprintf(buf, sizeof buf, "%04o", value);
-    id = AircraftIdentity({}, {}, buf);
+    id = AircraftIdentity({}, {}, FormatMode3ACode(static_cast<std::uint16_t>(value)));
   }
   const AircraftIndex a = aircraft_->Intern(id);
   cache.emplace(value, a);

@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <system_error>
 
 namespace ssrbias::io {
@@ -105,6 +106,18 @@ bool ParseMode3ACode(std::string_view text, std::uint16_t* code) {
   for (const char c : text) v = static_cast<std::uint16_t>(v * 8 + (c - '0'));
   *code = v;
   return true;
+}
+
+std::string FormatModeSAddress(std::uint32_t address) {
+  char buf[8];
+  std::snprintf(buf, sizeof buf, "%06X", static_cast<unsigned>(address & 0xFFFFFFu));
+  return buf;
+}
+
+std::string FormatMode3ACode(std::uint16_t code) {
+  char buf[8];
+  std::snprintf(buf, sizeof buf, "%04o", static_cast<unsigned>(code & 07777u));
+  return buf;
 }
 
 bool IsOctalDigits(std::string_view text, std::size_t digits) {

@@ -82,18 +82,6 @@ class TrackCollector {
   std::uint64_t positions_ = 0;
 };
 
-std::string Hex6(std::uint32_t address) {
-  char buf[16];
-  std::snprintf(buf, sizeof buf, "%06X", static_cast<unsigned>(address & 0xFFFFFFu));
-  return buf;
-}
-
-std::string Octal4(std::uint16_t code) {
-  char buf[16];
-  std::snprintf(buf, sizeof buf, "%04o", static_cast<unsigned>(code & 07777u));
-  return buf;
-}
-
 }  // namespace
 
 RecordingTracks ReadCat062Tracks(const std::string& path, TrackPosition position,
@@ -117,8 +105,8 @@ RecordingTracks ReadCat062Tracks(const std::string& path, TrackPosition position
                             std::to_string(*c.track_number);
     const bool added = tracks.Add(key, std::to_string(*c.track_number), rec.time_s,
                                   geodetic ? *c.lat_deg : *c.x_m, geodetic ? *c.lon_deg : *c.y_m,
-                                  c.flight_level.value_or(kNaN), c.aircraft_address ? Hex6(*c.aircraft_address) : "",
-                                  c.mode_3a && c.mode_3a->usable() ? Octal4(c.mode_3a->code) : "");
+                                  c.flight_level.value_or(kNaN), c.aircraft_address ? io::FormatModeSAddress(*c.aircraft_address) : "",
+                                  c.mode_3a && c.mode_3a->usable() ? io::FormatMode3ACode(c.mode_3a->code) : "");
     if (!added) ++without_position;
   }
   return tracks.Finish(records, without_position);
@@ -190,7 +178,8 @@ RecordingTracks ReadPositionCsv(const std::string& path, TrackPosition position,
       continue;
     }
     const std::string id(f[c.track]);
-    if (tracks.Add(id, id, t, a, b, fl, s_text.empty() ? "" : Hex6(address), a_text.empty() ? "" : Octal4(code))) {
+    if (tracks.Add(id, id, t, a, b, fl, s_text.empty() ? "" : io::FormatModeSAddress(address),
+                   a_text.empty() ? "" : io::FormatMode3ACode(code))) {
       ++stats.records;
     } else {
       io::SkipCsvLine(source, &stats, on_issue, io::LineError::kMalformed, "position outside the system plane");

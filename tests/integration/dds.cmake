@@ -68,36 +68,26 @@ if(TARGET ssrbiasd AND TARGET ssrbias-replay AND SSRBIAS_PYTHON)
     set_tests_properties(dds.adsb_topic_loopback PROPERTIES RUN_SERIAL TRUE TIMEOUT 180 LABELS "dds;integration")
 
     # One recording source (io/recording_source.hpp): offline = DDS replay on a
-    # file with wild time stamps, faults and ADS-B, twice in a row onto one
-    # --mode replay daemon (each stream starts from its starting state).
-    add_test(NAME dds.replay_equals_offline_wild_stamps
-      COMMAND ${SSRBIAS_PYTHON} ${SSRBIAS_DDS_TEST_DIR}/recording_source_dds_test.py
-        --daemon $<TARGET_FILE:ssrbiasd> --replay $<TARGET_FILE:ssrbias-replay> --sim $<TARGET_FILE:ssrbias-sim>
-        --scenario ${PROJECT_SOURCE_DIR}/config/scenarios/faults_2radar.yaml
-        --profiles ${PROJECT_SOURCE_DIR}/config/dds_profiles_loopback.xml
-        --work ${CMAKE_CURRENT_BINARY_DIR}/dds_recording_source)
-    set_tests_properties(dds.replay_equals_offline_wild_stamps PROPERTIES RUN_SERIAL TRUE TIMEOUT 300
-      LABELS "dds;integration")
-    # The same on a time-stamp-bias network with ADS-B and a radar only ADS-B
-    # sees: the summary's Δt, its relative and common σ and their
-    # observability equal the offline run's.
-    add_test(NAME dds.replay_equals_offline_time_bias
-      COMMAND ${SSRBIAS_PYTHON} ${SSRBIAS_DDS_TEST_DIR}/recording_source_dds_test.py
-        --daemon $<TARGET_FILE:ssrbiasd> --replay $<TARGET_FILE:ssrbias-replay> --sim $<TARGET_FILE:ssrbias-sim>
-        --scenario ${PROJECT_SOURCE_DIR}/config/scenarios/time_bias_isolated_3radar.yaml
-        --profiles ${PROJECT_SOURCE_DIR}/config/dds_profiles_loopback.xml
-        --work ${CMAKE_CURRENT_BINARY_DIR}/dds_recording_source_time_bias)
-    set_tests_properties(dds.replay_equals_offline_time_bias PROPERTIES RUN_SERIAL TRUE TIMEOUT 300
-      LABELS "dds;integration")
-    # And on a network whose radar's bias jumps: the jump's count and data time.
-    add_test(NAME dds.replay_equals_offline_bias_jump
-      COMMAND ${SSRBIAS_PYTHON} ${SSRBIAS_DDS_TEST_DIR}/recording_source_dds_test.py
-        --daemon $<TARGET_FILE:ssrbiasd> --replay $<TARGET_FILE:ssrbias-replay> --sim $<TARGET_FILE:ssrbias-sim>
-        --scenario ${PROJECT_SOURCE_DIR}/config/scenarios/bias_step_4radar.yaml
-        --profiles ${PROJECT_SOURCE_DIR}/config/dds_profiles_loopback.xml
-        --work ${CMAKE_CURRENT_BINARY_DIR}/dds_recording_source_bias_jump)
-    set_tests_properties(dds.replay_equals_offline_bias_jump PROPERTIES RUN_SERIAL TRUE TIMEOUT 300
-      LABELS "dds;integration")
+    # scenario's file, edited with wild time stamps, a NaN time and an unknown
+    # radar, twice in a row onto one --mode replay daemon (each stream starts
+    # from its starting state); the summaries, estimates and corrected rows equal.
+    function(ssrbias_replay_equals_offline name scenario)
+      add_test(NAME dds.replay_equals_offline_${name}
+        COMMAND ${SSRBIAS_PYTHON} ${SSRBIAS_DDS_TEST_DIR}/recording_source_dds_test.py
+          --daemon $<TARGET_FILE:ssrbiasd> --replay $<TARGET_FILE:ssrbias-replay> --sim $<TARGET_FILE:ssrbias-sim>
+          --scenario ${PROJECT_SOURCE_DIR}/config/scenarios/${scenario}.yaml
+          --profiles ${PROJECT_SOURCE_DIR}/config/dds_profiles_loopback.xml
+          --work ${CMAKE_CURRENT_BINARY_DIR}/dds_recording_source_${name})
+      set_tests_properties(dds.replay_equals_offline_${name} PROPERTIES RUN_SERIAL TRUE TIMEOUT 300
+        LABELS "dds;integration")
+    endfunction()
+    # Faults and ADS-B.
+    ssrbias_replay_equals_offline(wild_stamps faults_2radar)
+    # A time-stamp-bias network with ADS-B and a radar only ADS-B sees: the
+    # summary's Δt, its relative and common σ and their observability.
+    ssrbias_replay_equals_offline(time_bias time_bias_isolated_3radar)
+    # A network whose radar's bias jumps: the jump's count and data time.
+    ssrbias_replay_equals_offline(bias_jump bias_step_4radar)
   endif()
 
   # A bad config or profile is refused at start-up: one line, exit 2.

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <string>
 
 namespace ssrbias::io {
@@ -55,6 +56,26 @@ TEST(QuoteForMessage, QuotesAndEscapes) {
   EXPECT_EQ(QuoteForMessage("x\ny"), "\"x\\ny\"");
   EXPECT_EQ(QuoteForMessage("\x01\x02\xff"), "\"\\x01\\x02\\xff\"");
   EXPECT_EQ(QuoteForMessage(std::string(50, 'z')), "\"" + std::string(40, 'z') + "...\"");  // default 40
+}
+
+// An address and a code are written as they are read: every value round-trips
+// through its text, the text has its fixed width, and only the low bits count.
+TEST(IdentityText, ModeSAndMode3ARoundTrip) {
+  EXPECT_EQ(FormatModeSAddress(0x3C4A5B), "3C4A5B");
+  EXPECT_EQ(FormatModeSAddress(0xA), "00000A");
+  EXPECT_EQ(FormatModeSAddress(0x1FFFFFF), "FFFFFF");
+  EXPECT_EQ(FormatMode3ACode(01234), "1234");
+  EXPECT_EQ(FormatMode3ACode(07), "0007");
+  for (std::uint32_t a = 0; a <= 0xFFFFFFu; a += 0x10F1) {
+    std::uint32_t back = 0;
+    ASSERT_TRUE(ParseModeSAddress(FormatModeSAddress(a), &back));
+    EXPECT_EQ(back, a);
+  }
+  for (std::uint16_t c = 0; c <= 07777; ++c) {
+    std::uint16_t back = 0;
+    ASSERT_TRUE(ParseMode3ACode(FormatMode3ACode(c), &back));
+    EXPECT_EQ(back, c);
+  }
 }
 
 }  // namespace

@@ -29,6 +29,10 @@ enum class NumberParse { kOk, kNotANumber, kNotFinite };
 /// A 12-bit Mode 3/A code from exactly 4 octal digits; false (and *code
 /// untouched) otherwise.
 [[nodiscard]] bool ParseMode3ACode(std::string_view text, std::uint16_t* code);
+/// The texts those two read: 6 upper-case hex digits of the address's low
+/// 24 bits, 4 octal digits of the code's low 12 bits.
+[[nodiscard]] std::string FormatModeSAddress(std::uint32_t address);
+[[nodiscard]] std::string FormatMode3ACode(std::uint16_t code);
 
 /// Removes leading and trailing spaces, tabs and carriage returns.
 [[nodiscard]] std::string_view Trim(std::string_view text);
