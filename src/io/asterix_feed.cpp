@@ -229,7 +229,7 @@ void WritePlotText(const asterix::Cat048Report& r, const Plot& p, std::string_vi
     (*texts)[static_cast<int>(c)] = std::string_view(begin, static_cast<std::size_t>(out - begin));
   };
   auto number = [](double v) {
-    return [v](char* b, char* e) { return std::to_chars(b, e, v).ptr; };
+    return [v](char* b, char* e) { return std::isfinite(v) && e - b >= 32 ? ToCharsShortest(b, v) : std::to_chars(b, e, v).ptr; };
   };
   t[static_cast<int>(PlotColumn::kRadar)] = radar_id;
   if (number_text) {

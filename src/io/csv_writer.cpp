@@ -22,7 +22,7 @@ char* PutDouble(char* p, double v) {
     std::memcpy(p, t, n);
     return p + n;
   }
-  return std::to_chars(p, p + 32, v).ptr;
+  return ToCharsShortest(p, v);
 }
 
 char* PutText(char* p, std::string_view s) {

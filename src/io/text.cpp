@@ -1,8 +1,12 @@
 #include "ssrbias/io/text.hpp"
 
+#include <fmt/format.h>  // fmt::detail::dragonbox (spdlog's {fmt})
+
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <system_error>
 
 namespace ssrbias::io {
@@ -146,9 +150,127 @@ void AppendDouble(std::string* out, double value) {
     return;
   }
   char buf[32];
-  const auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, value);
-  (void)ec;  // 32 bytes always suffice for the shortest form of a double
-  out->append(buf, static_cast<std::size_t>(ptr - buf));
+  const char* end = ToCharsShortest(buf, value);
+  out->append(buf, static_cast<std::size_t>(end - buf));
+}
+
+namespace {
+constexpr char kDigitPairs[] =
+    "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+    "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+    "8081828384858687888990919293949596979899";
+
+// Decimal digits of v > 0.
+int DecimalLength(std::uint64_t v) {
+  static constexpr std::uint64_t kPow10[20] = {1ull, 10ull, 100ull, 1000ull, 10000ull, 100000ull, 1000000ull,
+                                               10000000ull, 100000000ull, 1000000000ull, 10000000000ull,
+                                               100000000000ull, 1000000000000ull, 10000000000000ull,
+                                               100000000000000ull, 1000000000000000ull, 10000000000000000ull,
+                                               100000000000000000ull, 1000000000000000000ull,
+                                               10000000000000000000ull};
+  const int t = ((64 - __builtin_clzll(v)) * 1233) >> 12;  // ⌊log10 2^bits⌋, at most one short
+  return t + (v >= kPow10[t] ? 1 : 0);
+}
+
+// The `n` decimal digits of v at d (v < 10^n): eight at a time in 32 bits.
+void PutDigits(char* d, std::uint64_t v, int n) {
+  char* q = d + n;
+  auto pairs = [&q](std::uint32_t u, bool all) {
+    for (int i = 0; i < 4 && (all || u >= 100); ++i) {
+      q -= 2;
+      std::memcpy(q, kDigitPairs + 2 * (u % 100), 2);
+      u /= 100;
+    }
+    return u;
+  };
+  std::uint32_t u;
+  if (v >= 100000000) {
+    pairs(static_cast<std::uint32_t>(v % 100000000), true);
+    v /= 100000000;
+    if (v >= 100000000) {
+      pairs(static_cast<std::uint32_t>(v % 100000000), true);
+      v /= 100000000;
+    }
+  }
+  u = static_cast<std::uint32_t>(v);
+  while (u >= 100) {
+    q -= 2;
+    std::memcpy(q, kDigitPairs + 2 * (u % 100), 2);
+    u /= 100;
+  }
+  if (u >= 10) {
+    q -= 2;
+    std::memcpy(q, kDigitPairs + 2 * u, 2);
+  } else {
+    *--q = static_cast<char>('0' + u);
+  }
+}
+
+// The text of −/+ m·10^e by to_chars's plain rule (libstdc++
+// floating_to_chars.cc) at b, 64 bytes of room, built with fixed-size copies;
+// returns its length (at most 24).
+int LayOut(char* b, bool negative, std::uint64_t m, int e) {
+  const int len = DecimalLength(m);
+  const bool one = len == 1;
+  // Fixed when e is in [−(len + 3), 5] ([−(len + 2), 4] for a single digit).
+  const bool fixed = e >= -(len + 3) + (one ? 1 : 0) && e <= 5 - (one ? 1 : 0);
+  char d[48];
+  PutDigits(d, m, len);
+  char* q = b;
+  if (negative) *q++ = '-';
+  if (!fixed) {  // d.ddde±xx
+    q[0] = d[0];
+    q[1] = '.';
+    std::memcpy(q + 2, d + 1, 16);
+    q += one ? 1 : len + 1;
+    int x = e + len - 1;
+    *q++ = 'e';
+    *q++ = x < 0 ? '-' : '+';
+    if (x < 0) x = -x;
+    if (x >= 100) {
+      *q++ = static_cast<char>('0' + x / 100);
+      x %= 100;
+    }
+    std::memcpy(q, kDigitPairs + 2 * x, 2);
+    return static_cast<int>(q + 2 - b);
+  }
+  if (e >= 0) {  // ddd000 (e ≤ 5)
+    std::memcpy(q, d, 24);
+    std::memset(q + len, '0', 8);
+    return static_cast<int>(q + len + e - b);
+  }
+  if (len <= -e) {  // 0.000ddd (at most 3 zeros)
+    q[0] = '0';
+    q[1] = '.';
+    std::memset(q + 2, '0', 4);
+    const int zeros = -e - len;
+    std::memcpy(q + 2 + zeros, d, 24);
+    return static_cast<int>(q + 2 + zeros + len - b);
+  }
+  const int whole = len + e;  // ddd.ddd
+  std::memcpy(q, d, 24);
+  q[whole] = '.';
+  std::memcpy(q + whole + 1, d + whole, 24);
+  return static_cast<int>(q + len + 1 - b);
+}
+}  // namespace
+
+char* ToCharsShortest(char* p, double value) {
+  if (value == 0.0) return std::to_chars(p, p + 32, value).ptr;
+  const auto fd = fmt::detail::dragonbox::to_decimal(value);  // |value| = m·10^e, m without trailing zeros
+  const std::uint64_t m = fd.significand;
+  const int e = fd.exponent;
+  if (e >= 0 && e <= 5) {
+    // A whole number, written in fixed notation: m and e zeros when m·10^e is
+    // exactly representable (libstdc++'s bound); otherwise to_chars prints its
+    // exact digits, as printf.
+    const int log2_m = 63 - __builtin_clzll(m);
+    if (!(log2_m + (e * 10 + 2) / 3 < 52 - 2)) return std::to_chars(p, p + 32, value).ptr;
+  }
+  char b[64];
+  const int n = LayOut(b, std::signbit(value), m, e);
+  std::memcpy(p, b, 32);
+  return p + n;
 }
 
 void AppendInt(std::string* out, std::int64_t value) {

@@ -11,8 +11,11 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -69,6 +72,38 @@ TEST(Text, ShortestRoundTrip) {
   }
   EXPECT_EQ(FormatDouble(0.1), "0.1");
   EXPECT_EQ(FormatDouble(kNaN), "nan");
+}
+
+// The fast formatter writes std::to_chars's text, byte for byte: random bit
+// patterns (every exponent), the magnitudes of plots and estimates, whole
+// numbers around the fixed/scientific switch and the exactly printed large
+// integers, powers of ten, subnormals and the extremes.
+TEST(Text, ToCharsShortestIsToCharsByteForByte) {
+  std::mt19937_64 rng(20261225);
+  std::vector<double> values = {1.0, -1.0, 0.1, 1e5, 1e-5, 123456.0, 1234567.0, 1e16, 1e22, 1e23, 5e-324,
+                                2.2250738585072014e-308, 1.7976931348623157e308, 9007199254740993.0,
+                                12300000000000001048576.0, 0.000123, 1.5e-7, 100.0, 1e15, 999999.0};
+  for (int k = -325; k <= 308; ++k) {
+    values.push_back(std::pow(10.0, k));
+    values.push_back(-std::pow(10.0, k) * 3.0);
+  }
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int i = 0; i < 300000; ++i) {
+    std::uint64_t bits = rng();
+    double v;
+    std::memcpy(&v, &bits, sizeof v);
+    if (std::isfinite(v)) values.push_back(v);
+    values.push_back(unit(rng) * std::pow(10.0, static_cast<int>(rng() % 14) - 6));  // 1e-6 … 1e8
+    values.push_back(std::round(unit(rng) * 1e7) * std::pow(10.0, static_cast<int>(rng() % 24) - 6));
+    values.push_back(static_cast<double>(rng() >> (rng() % 64)));
+  }
+  for (const double v : values) {
+    if (!std::isfinite(v)) continue;
+    char want[64], got[64];
+    char* we = std::to_chars(want, want + sizeof want, v).ptr;
+    char* ge = ToCharsShortest(got, v);
+    ASSERT_EQ(std::string(got, ge), std::string(want, we)) << "bits " << std::hexfloat << v;
+  }
 }
 
 TEST(Text, ParseDoubleIsStrict) {

@@ -41,6 +41,14 @@ enum class NumberParse { kOk, kNotANumber, kNotFinite };
 /// ("nan", "inf", "-inf" for non-finite values).
 void AppendDouble(std::string* out, double value);
 void AppendInt(std::string* out, std::int64_t value);
+/// Writes exactly what `std::to_chars(p, p + 32, value)` writes for a finite
+/// value (its plain form: the shortest digits that read back as `value`, in
+/// fixed or scientific notation, whichever is shorter, fixed on a tie) and
+/// returns the end; at about a fifth of libstdc++'s cost: Dragonbox's
+/// shortest digits ({fmt}'s, the same digits as Ryu's) laid out by
+/// to_chars's rule, std::to_chars itself for the whole numbers it prints
+/// exactly and for zero. `p` has 32 bytes of room. Not for NaN or infinity.
+char* ToCharsShortest(char* p, double value);
 /// Shortest round-trip text of a double as a new string.
 [[nodiscard]] std::string FormatDouble(double value);
 
