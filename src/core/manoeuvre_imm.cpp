@@ -157,6 +157,14 @@ inline void MixingWeights(const Modes<double>& mu, double dt, Modes<double>* c, 
   }
 }
 
+// The 2×2 blocks above the diagonal from those below it: M(r, c) = M(c, r).
+inline void MirrorUpperBlocks(Mat6d* M) {
+#pragma GCC unroll 6
+  for (int col = 2; col < 6; ++col)
+#pragma GCC unroll 4
+    for (int row = 0; row < 2 * (col / 2); ++row) (*M)(row, col) = (*M)(col, row);
+}
+
 // x0_j = Σ_i μ_i|j x_i.
 inline void MixedMeans(const Modes<Modes<double>>& w, const Modes<Vec6d>& x, Modes<Vec6d>* x0) {
   for (int j = 0; j < kModes; ++j) {
@@ -167,12 +175,14 @@ inline void MixedMeans(const Modes<Modes<double>>& w, const Modes<Vec6d>& x, Mod
 
 // P0_j = Σ_i μ_i|j (P_i + d dᵀ), d = x_i − x0_j, entry by entry as the
 // matrix expression sums it (from 0, i = 0, 1, 2), two rows at a time,
-// each P_i's rows loaded once for the three j. (Every entry is formed:
-// with P_i exactly symmetric, as each update leaves it, the upper triangle
-// comes out equal to the lower's mirror, products commuting; a seed's R
-// may differ from its transpose in the last bit.)
+// each P_i's rows loaded once for the three j. With every P_i exactly
+// symmetric (`symmetric`: as each update leaves it) the upper 2×2 blocks are
+// the lower ones' mirror, bit for bit (the same terms in the same order,
+// products commuting), and are copied; otherwise (a seed's R may differ from
+// its transpose in the last bit, a checkpoint's P is as read) every entry is
+// formed.
 inline void MixedCovariances(const Modes<Modes<double>>& w, const Modes<Vec6d>& x, const Modes<Vec6d>& x0,
-                             const Modes<Mat6d>& P, Modes<Mat6d>* P0) {
+                             const Modes<Mat6d>& P, bool symmetric, Modes<Mat6d>* P0) {
   Modes<Modes<Vec6d>> d;  // d[j][i]
   Lanes wl[kModes][kModes];
   for (int j = 0; j < kModes; ++j)
@@ -180,8 +190,10 @@ inline void MixedCovariances(const Modes<Modes<double>>& w, const Modes<Vec6d>& 
       d[j][i] = x[i] - x0[j];
       wl[j][i] = Splat(w[j][i]);
     }
+#pragma GCC unroll 6
   for (int col = 0; col < 6; ++col) {
-    for (int k = 0; k < 3; ++k) {
+#pragma GCC unroll 3
+    for (int k = symmetric ? col / 2 : 0; k < 3; ++k) {
       const Lanes Pk[kModes] = {LoadLanes(At(P[0], k, col)), LoadLanes(At(P[1], k, col)),
                                 LoadLanes(At(P[2], k, col))};
       for (int j = 0; j < kModes; ++j) {
@@ -192,6 +204,8 @@ inline void MixedCovariances(const Modes<Modes<double>>& w, const Modes<Vec6d>& 
       }
     }
   }
+  if (symmetric)
+    for (Mat6d& M : *P0) MirrorUpperBlocks(&M);
 }
 
 // The updated covariance: P − K·P(0:2, :) as Eigen's lazy product sums it
@@ -206,10 +220,15 @@ inline void UpdatedCovariance(const Eigen::Matrix<double, 6, 2>& K, Mat6d* P, Ma
     const Lanes b0 = Splat(U(0, col)), b1 = Splat(U(1, col));  // read before rows 0, 1 of this column change
     for (int k = 0; k < 3; ++k) StoreLanes(At(U, k, col), LoadLanes(At(U, k, col)) - (K0[k] * b0 + K1[k] * b1));
   }
+  // ½(U(r, c) + U(c, r)) is ½(U(c, r) + U(r, c)) bit for bit: the blocks on
+  // and below the diagonal, then their mirror.
   const Lanes half = Splat(0.5);
+#pragma GCC unroll 6
   for (int col = 0; col < 6; ++col)
-    for (int k = 0; k < 3; ++k)
+#pragma GCC unroll 3
+    for (int k = col / 2; k < 3; ++k)
       StoreLanes(At(*out, k, col), half * (LoadLanes(At(U, k, col)) + Lanes{U(col, 2 * k), U(col, 2 * k + 1)}));
+  MirrorUpperBlocks(out);
 }
 
 // (2) Mode j's Kalman filter from its mixed state (x0, P0) to (x, P), its
@@ -259,6 +278,7 @@ void ManoeuvreImm::Seed(TimeS t, const Vec2& p, const Vec2& v, const Mat2& var_p
   }
   mu_ = {0.8, 0.15, 0.05};
   nis_ = 0.0;
+  symmetric_ = false;
 }
 
 void ManoeuvreImm::Update(TimeS t, const Vec2& z, const Mat2& R) {
@@ -275,7 +295,7 @@ void ManoeuvreImm::Update(TimeS t, const Vec2& z, const Mat2& R) {
   Modes<Vec6d> x0;
   MixedMeans(w, x_, &x0);
   Modes<Mat6d> P0;
-  MixedCovariances(w, x_, x0, P_, &P0);
+  MixedCovariances(w, x_, x0, P_, symmetric_, &P0);
   // (2) mode-matched filters, likelihoods Λ_j = N(ν_j; 0, S_j).
   Modes<double> lik{};
   double nis_mix = 0.0;
@@ -288,6 +308,7 @@ void ManoeuvreImm::Update(TimeS t, const Vec2& z, const Mat2& R) {
   nis_ = nis_mix;
   t_ = t;
   ++n_;
+  symmetric_ = true;  // UpdatedCovariance's ½(P + Pᵀ)
 }
 
 void ManoeuvreImm::Combined(Vec6d* x, Mat6d* P) const {

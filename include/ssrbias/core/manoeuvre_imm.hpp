@@ -81,6 +81,10 @@ class ManoeuvreImm {
   std::array<Mat6d, kModes> P_{};
   std::array<double, kModes> mu_{0.8, 0.15, 0.05};
   double nis_ = 0.0;
+  // Every P_ exactly equal to its transpose (after an update; not after a
+  // seed or a checkpoint's load): the mixing forms half of each and mirrors.
+  // Not saved: a loaded filter's first update forms them whole.
+  bool symmetric_ = false;
 };
 
 }  // namespace ssrbias
