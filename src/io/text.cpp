@@ -172,38 +172,27 @@ int DecimalLength(std::uint64_t v) {
   return t + (v >= kPow10[t] ? 1 : 0);
 }
 
-// The `n` decimal digits of v at d (v < 10^n): eight at a time in 32 bits.
-void PutDigits(char* d, std::uint64_t v, int n) {
-  char* q = d + n;
-  auto pairs = [&q](std::uint32_t u, bool all) {
-    for (int i = 0; i < 4 && (all || u >= 100); ++i) {
-      q -= 2;
-      std::memcpy(q, kDigitPairs + 2 * (u % 100), 2);
-      u /= 100;
-    }
-    return u;
-  };
-  std::uint32_t u;
-  if (v >= 100000000) {
-    pairs(static_cast<std::uint32_t>(v % 100000000), true);
-    v /= 100000000;
-    if (v >= 100000000) {
-      pairs(static_cast<std::uint32_t>(v % 100000000), true);
-      v /= 100000000;
-    }
-  }
-  u = static_cast<std::uint32_t>(v);
-  while (u >= 100) {
-    q -= 2;
-    std::memcpy(q, kDigitPairs + 2 * (u % 100), 2);
-    u /= 100;
-  }
-  if (u >= 10) {
-    q -= 2;
-    std::memcpy(q, kDigitPairs + 2 * u, 2);
-  } else {
-    *--q = static_cast<char>('0' + u);
-  }
+// The eight decimal digits of u < 10^8 (leading zeros kept) at d, all at
+// once in one 64-bit word: two 4-digit halves, four 2-digit quarters, eight
+// digits (each division by 100 or 10 a multiply and shift, exact in range).
+void PutEightDigits(char* d, std::uint32_t u) {
+  std::uint64_t x = (u / 10000) | (static_cast<std::uint64_t>(u % 10000) << 32);
+  const std::uint64_t h = ((x * 5243) >> 19) & 0x0000007F0000007Full;  // /100 in each 32-bit half
+  x = h | ((x - h * 100) << 16);
+  const std::uint64_t t = ((x * 103) >> 10) & 0x000F000F000F000Full;  // /10 in each 16-bit quarter
+  x = (t | ((x - t * 10) << 8)) | 0x3030303030303030ull;
+  std::memcpy(d, &x, 8);  // little-endian: the leading digit in the first byte
+}
+
+// The 24 decimal digits of v < 10^17 (leading zeros kept) at d; returns the
+// first of its `n` significant digits.
+const char* PutDigits(char* d, std::uint64_t v, int n) {
+  const auto lo = static_cast<std::uint32_t>(v % 100000000);
+  v /= 100000000;
+  PutEightDigits(d + 16, lo);
+  PutEightDigits(d + 8, static_cast<std::uint32_t>(v % 100000000));
+  PutEightDigits(d, static_cast<std::uint32_t>(v / 100000000));
+  return d + 24 - n;
 }
 
 // The text of −/+ m·10^e by to_chars's plain rule (libstdc++
@@ -214,8 +203,9 @@ int LayOut(char* b, bool negative, std::uint64_t m, int e) {
   const bool one = len == 1;
   // Fixed when e is in [−(len + 3), 5] ([−(len + 2), 4] for a single digit).
   const bool fixed = e >= -(len + 3) + (one ? 1 : 0) && e <= 5 - (one ? 1 : 0);
-  char d[48];
-  PutDigits(d, m, len);
+  char buf[48];
+  std::memset(buf + 24, '0', 24);  // read by the fixed-size copies, never written out as digits
+  const char* d = PutDigits(buf, m, len);
   char* q = b;
   if (negative) *q++ = '-';
   if (!fixed) {  // d.ddde±xx
