@@ -409,20 +409,19 @@ bool PlotCsvReader::ParseLine(std::string_view line, PlotRecord* out) {
   out->line = source_.line_number();
   if (!ParsePosition(out)) return out->forward_only;
 
+  // The parsers check the digits (and leave the value untouched otherwise).
   const std::string_view mode_s = t[static_cast<int>(PlotColumn::kModeS)];
-  if (!mode_s.empty() && !IsHexDigits(mode_s, 6)) {
+  p.mode_s = 0;
+  if (!mode_s.empty() && !ParseModeSAddress(mode_s, &p.mode_s)) {
     skip(LineError::kBadModeS, "mode_s " + QuoteForMessage(mode_s) + " is not 6 hex digits");
     return out->forward_only;
   }
   const std::string_view mode_3a = t[static_cast<int>(PlotColumn::kMode3A)];
-  if (!mode_3a.empty() && !IsOctalDigits(mode_3a, 4)) {
+  p.mode_3a = kNoMode3A;
+  if (!mode_3a.empty() && !ParseMode3ACode(mode_3a, &p.mode_3a)) {
     skip(LineError::kBadMode3A, "mode_3a " + QuoteForMessage(mode_3a) + " is not 4 octal digits");
     return out->forward_only;
   }
-  p.mode_s = 0;
-  if (!mode_s.empty()) (void)ParseModeSAddress(mode_s, &p.mode_s);  // 6 hex digits: checked above
-  p.mode_3a = kNoMode3A;
-  if (!mode_3a.empty()) (void)ParseMode3ACode(mode_3a, &p.mode_3a);  // 4 octal digits: checked above
   p.flight_level = kNaN;
   const std::string_view fl = t[static_cast<int>(PlotColumn::kFlightLevel)];
   if (!fl.empty() && !NumberField(fl, "flight_level", &p.flight_level, skip)) return out->forward_only;

@@ -132,14 +132,6 @@ bool IsOctalDigits(std::string_view text, std::size_t digits) {
   return true;
 }
 
-std::string_view Trim(std::string_view text) {
-  std::size_t b = 0;
-  std::size_t e = text.size();
-  while (b < e && (text[b] == ' ' || text[b] == '\t' || text[b] == '\r')) ++b;
-  while (e > b && (text[e - 1] == ' ' || text[e - 1] == '\t' || text[e - 1] == '\r')) --e;
-  return text.substr(b, e - b);
-}
-
 void AppendDouble(std::string* out, double value) {
   if (std::isnan(value)) {
     out->append("nan");

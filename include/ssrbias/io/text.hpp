@@ -34,8 +34,16 @@ enum class NumberParse { kOk, kNotANumber, kNotFinite };
 [[nodiscard]] std::string FormatModeSAddress(std::uint32_t address);
 [[nodiscard]] std::string FormatMode3ACode(std::uint16_t code);
 
-/// Removes leading and trailing spaces, tabs and carriage returns.
-[[nodiscard]] std::string_view Trim(std::string_view text);
+/// Removes leading and trailing spaces, tabs and carriage returns. (Inline:
+/// the CSV readers trim every field of every line.)
+[[nodiscard]] inline std::string_view Trim(std::string_view text) {
+  const auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r'; };
+  std::size_t b = 0;
+  std::size_t e = text.size();
+  while (b < e && blank(text[b])) ++b;
+  while (e > b && blank(text[e - 1])) --e;
+  return text.substr(b, e - b);
+}
 
 /// Appends the shortest decimal text that reads back as exactly `value`
 /// ("nan", "inf", "-inf" for non-finite values).
