@@ -6,8 +6,10 @@
 # DATA_DIR: `ssrbias-sim --scenario config/scenarios/throughput_4radar.yaml
 #   --out DATA_DIR --plots-only N --asterix DATA_DIR/plots.ast` (plots.csv,
 #   plots.ast, config.yaml). Outputs as tools/bench_replay.sh: --summary and
-#   --estimates, no corrected plots. Timing is for benchmarks and notes, never
-#   for CI (tools/perf_budget.py counts instructions instead).
+#   --estimates, no corrected plots; CORRECTED=1 also writes the corrected-plot
+#   CSV (--corrected), as tools/perf_budget.py's replay figures do. Timing is
+#   for benchmarks and notes, never for CI (tools/perf_budget.py counts
+#   instructions instead).
 set -euo pipefail
 DATA=$1
 RUNS=$2
@@ -17,6 +19,8 @@ trap 'rm -rf "$OUT"' EXIT
 n=$(($(wc -l <"$DATA/plots.csv") - 1))
 median() { printf "%s\n" "$@" | sort -g | sed -n "$(( ($# + 1) / 2 ))p"; }
 declare -A wall cpu
+corrected=()
+[ "${CORRECTED:-0}" = 1 ] && corrected=(--corrected "$OUT/c.csv")
 for ((i = 0; i < RUNS; i++)); do
   b=0
   for bin in "$@"; do
@@ -24,7 +28,7 @@ for ((i = 0; i < RUNS; i++)); do
       if [ $input = csv ]; then src=(--plots "$DATA/plots.csv"); else src=(--asterix "$DATA/plots.ast"); fi
       start=$(date +%s.%N)
       /usr/bin/time -f "%U %S" -o "$OUT/time.txt" "$bin" --config "$DATA/config.yaml" "${src[@]}" \
-        --summary "$OUT/s.json" --estimates "$OUT/e.csv" --quiet
+        --summary "$OUT/s.json" --estimates "$OUT/e.csv" "${corrected[@]}" --quiet
       end=$(date +%s.%N)
       wall[$b,$input]+="$(awk -v a="$start" -v b="$end" 'BEGIN{printf "%.3f", b-a}') "
       cpu[$b,$input]+="$(awk '{printf "%.2f", $1 + $2}' "$OUT/time.txt") "
