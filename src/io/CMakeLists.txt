@@ -1,5 +1,5 @@
 # io: configuration, CSV files, summary JSON and the offline runner
-# (docs/design.md "Layers": io may use core, geo, yaml-cpp, spdlog).
+# (docs/design.md "Layers": io may use core, geo, yaml-cpp, spdlog and its {fmt}).
 add_library(ssrbias_io
   text.cpp
   config.cpp
@@ -28,7 +28,7 @@ add_library(ssrbias_io
   udp.cpp
 )
 target_include_directories(ssrbias_io PUBLIC ${PROJECT_SOURCE_DIR}/include)
-target_link_libraries(ssrbias_io PUBLIC ssrbias_core PRIVATE yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json)
+target_link_libraries(ssrbias_io PUBLIC ssrbias_core PRIVATE yaml-cpp spdlog::spdlog fmt::fmt nlohmann_json::nlohmann_json)
 target_compile_features(ssrbias_io PUBLIC cxx_std_20)
 target_compile_options(ssrbias_io PRIVATE ${SSRBIAS_WARNINGS})
 set_target_properties(ssrbias_io PROPERTIES POSITION_INDEPENDENT_CODE ON)
