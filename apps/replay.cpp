@@ -196,6 +196,8 @@ void LogAsterix(const ReplayArgs& args, const ssrbias::io::OfflineResult& result
     const auto& o = result.asterix_out;
     log.info("{}: {} corrected CAT048, {} CAT048 copied unchanged, {} CAT063, {} data blocks, {} bytes", args.asterix_out,
              o.cat048, o.cat048_copied, o.cat063, o.blocks, o.bytes);
+    log.info("{}: {} input data blocks passed through unchanged (by category {})", args.asterix_out, o.passed,
+             ssrbias::io::asterix::FormatByCategory(o.passed_by_category));
     if (o.unencodable > 0) {
       log.warn("{}: {} plot(s) not writable as CAT048 (a value outside its item), forwarded unchanged or left out",
                args.asterix_out, o.unencodable);

@@ -116,6 +116,7 @@ void Publisher::Run() {
         ++result_->plots_not_published;
         break;
       case Kind::kForward:
+      case Kind::kPassBlock:  // the ASTERIX output only (not with --dds)
       case Kind::kEnd: break;
     }
   }

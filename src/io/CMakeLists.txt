@@ -21,6 +21,7 @@ add_library(ssrbias_io
   asterix_cat062.cpp
   asterix_decode.cpp
   asterix_encode.cpp
+  asterix_framing.cpp
   asterix_reader.cpp
   asterix_feed.cpp
   asterix_output.cpp

@@ -87,6 +87,7 @@ bool DecodeRecord(Category category, std::span<const std::uint8_t> bytes, Record
 }
 
 std::optional<double> Record::time_of_day_s() const {
+  if (whole_block) return std::nullopt;
   switch (category) {
     case Category::kCat048: return cat048.time_of_day_s;
     case Category::kCat034: return cat034.time_of_day_s;
@@ -135,6 +136,7 @@ void BlockDecoder::Reset(std::span<const std::uint8_t> bytes, std::uint64_t offs
   block_end_ = 0;
   rec_pos_ = 0;
   category_ = -1;
+  pass_end_ = 0;
 }
 
 void BlockDecoder::Report(Error e, std::uint64_t offset, int category, const std::string& what) {
@@ -178,6 +180,10 @@ bool BlockDecoder::StartBlock() {
     return false;
   }
   ++stats_.blocks;
+  if (pass_blocks_ && cat != static_cast<int>(Category::kCat048)) {
+    pass_begin_ = pos_;
+    pass_end_ = pos_ + len;
+  }
   if (!KnownCategory(cat)) {
     ++stats_.blocks_skipped_by_category[static_cast<std::size_t>(cat)];
     ++stats_.errors[static_cast<std::size_t>(Error::kUnknownCategory)];
@@ -189,7 +195,8 @@ bool BlockDecoder::StartBlock() {
         issue.offset = at;
         issue.category = cat;
         issue.message = name_ + ": byte " + std::to_string(at) + ": data block of category " +
-                        std::to_string(cat) + " not decoded here; its blocks are skipped by LEN (reported once)";
+                        std::to_string(cat) + " not decoded here; its blocks are " +
+                        (pass_blocks_ ? "passed through unchanged" : "skipped by LEN") + " (reported once)";
         on_issue_(issue);
       }
     }
@@ -210,6 +217,16 @@ bool BlockDecoder::StartBlock() {
 
 bool BlockDecoder::Next(Record* out) {
   for (;;) {
+    if (pass_end_ != 0) {  // the whole block first, then its records
+      out->category = static_cast<Category>(frame_[pass_begin_]);
+      out->whole_block = true;
+      out->offset = frame_offset_ + pass_begin_;
+      out->bytes = frame_.subspan(pass_begin_, pass_end_ - pass_begin_);
+      out->frame_time_s = frame_time_s_;
+      out->time_s = std::numeric_limits<double>::quiet_NaN();
+      pass_end_ = 0;
+      return true;
+    }
     if (block_end_ == 0 || rec_pos_ >= block_end_) {
       if (!StartBlock()) return false;
       continue;
@@ -225,6 +242,7 @@ bool BlockDecoder::Next(Record* out) {
       rec_pos_ = block_end_;
       continue;
     }
+    out->whole_block = false;
     out->offset = frame_offset_ + rec_pos_;
     out->bytes = bytes.first(used);
     out->frame_time_s = frame_time_s_;

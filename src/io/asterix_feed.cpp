@@ -178,6 +178,7 @@ AsterixFeed::Kind AsterixFeed::Take(const asterix::Record& record) {
 }
 
 AsterixFeed::Kind AsterixFeed::Classify() {
+  if (record_.whole_block) return Kind::kPassBlock;
   switch (record_.category) {
     case asterix::Category::kCat048: {
       const Kind k = MakePlot();

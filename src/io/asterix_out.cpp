@@ -145,6 +145,16 @@ void OutputStream::Flush() {
   records_.clear();
 }
 
+void OutputStream::PassBlock(std::span<const std::uint8_t> block) {
+  if (block.size() < 3) return;
+  Flush();  // what came before it leaves before it
+  ++stats_.passed;
+  ++stats_.passed_by_category[block[0]];
+  ++stats_.blocks;
+  stats_.bytes += block.size();
+  sink_(block);
+}
+
 void OutputStream::CopyRecord(std::span<const std::uint8_t> input_record) {
   ++stats_.cat048_copied;
   Add(48, input_record);
@@ -262,6 +272,18 @@ bool ParseDataSource(std::string_view text, DataSource* out) {
   }
   *out = DataSource{static_cast<std::uint8_t>(sac), static_cast<std::uint8_t>(sic)};
   return true;
+}
+
+std::string FormatByCategory(const std::array<std::uint64_t, 256>& counts) {
+  std::string s;
+  for (std::size_t c = 0; c < counts.size(); ++c) {
+    if (counts[c] == 0) continue;
+    if (!s.empty()) s += ' ';
+    s += std::to_string(c);
+    s += ':';
+    s += std::to_string(counts[c]);
+  }
+  return s.empty() ? "-" : s;
 }
 
 }  // namespace ssrbias::io::asterix

@@ -32,45 +32,6 @@ std::uint32_t Le32(const std::uint8_t* p) { return (Le16(p + 2) << 16) | Le16(p)
 
 bool IsTrailer(const std::uint8_t* p) { return p[0] == 0xA5 && p[1] == 0xA5 && p[2] == 0xA5 && p[3] == 0xA5; }
 
-/// Data blocks chain exactly over [p, p+n): 3 <= LEN, never past n.
-bool BlocksChain(const std::uint8_t* p, std::size_t n, int max_blocks, bool* known) {
-  std::size_t pos = 0;
-  for (int i = 0; i < max_blocks && pos < n; ++i) {
-    if (n - pos < 3) return false;
-    const std::size_t len = Be16(p + pos + 1);
-    if (len < 3 || len > n - pos) return false;
-    if (KnownCategory(p[pos])) *known = true;
-    pos += len;
-  }
-  return true;
-}
-
-// The first records carry the final header and trailer around data blocks
-// that chain exactly (a later bad record is the reader's business, not the
-// detector's).
-bool LooksFinal(std::span<const std::uint8_t> b) {
-  std::size_t pos = 0;
-  int records = 0;
-  bool known = false;
-  while (pos < b.size() && records < 4) {
-    if (b.size() - pos < kFinalHeader + kFinalTrailer) break;
-    const std::size_t len = Be16(b.data() + pos);
-    if (len < kFinalHeader + kFinalTrailer + 3 || len > b.size() - pos) break;
-    if (!IsTrailer(b.data() + pos + len - kFinalTrailer)) break;
-    if (!BlocksChain(b.data() + pos + kFinalHeader, len - kFinalHeader - kFinalTrailer, 1 << 30, &known)) {
-      break;
-    }
-    pos += len;
-    ++records;
-  }
-  return records > 0 && known;
-}
-
-bool LooksRaw(std::span<const std::uint8_t> b) {
-  bool known = false;
-  return !b.empty() && BlocksChain(b.data(), b.size(), 16, &known) && known;
-}
-
 // Where the IP header of a link-layer frame starts (*ip) and the EtherType it
 // carries (*ethertype, left 0 when the frame is shorter than its link header);
 // false for a link type not read here.
@@ -111,35 +72,6 @@ bool LinkHeader(int link_type, std::span<const std::uint8_t> f, std::size_t* ip,
 }
 
 }  // namespace
-
-const char* ToString(Framing f) {
-  switch (f) {
-    case Framing::kRaw: return "raw";
-    case Framing::kFinal: return "final";
-    case Framing::kPcap: return "pcap";
-    case Framing::kPcapng: return "pcapng";
-    case Framing::kUnknown: break;
-  }
-  return "unknown";
-}
-
-Framing DetectFraming(std::span<const std::uint8_t> b) {
-  if (b.size() >= 24) {
-    const std::uint32_t m = Le32(b.data());
-    if (m == kPcapMagicUs || m == kPcapMagicNs || Be32(b.data()) == kPcapMagicUs ||
-        Be32(b.data()) == kPcapMagicNs) {
-      return Framing::kPcap;
-    }
-  }
-  if (b.size() >= 12 && Le32(b.data()) == kPcapngShb &&
-      (Le32(b.data() + 8) == kPcapngByteOrder || Be32(b.data() + 8) == kPcapngByteOrder)) {
-    return Framing::kPcapng;
-  }
-  // The final trailer is the stronger signature: test it before raw blocks.
-  if (LooksFinal(b)) return Framing::kFinal;
-  if (LooksRaw(b)) return Framing::kRaw;
-  return Framing::kUnknown;
-}
 
 // ------------------------------------------------------------ hashing, duplicates
 
@@ -287,10 +219,14 @@ void Reader::Init() {
         map_ = nullptr;
       }
       throw IoError(decoder_.name() + ": not an ASTERIX recording (" + std::to_string(data_.size()) +
-                    " bytes; neither raw data blocks, final records, pcap nor pcapng)");
+                    " bytes; neither pcap, pcapng, final records, nor a run of " + std::to_string(kRunBlocks) +
+                    " valid data blocks in its first " + std::to_string(kRunSearchBytes >> 20) + " MiB)");
     }
     framing_ = Framing::kRaw;
+  } else if (framing_ == Framing::kRaw) {
+    raw_start_ = FirstBlockRun(data_);
   }
+  decoder_.SetPassBlocks(options_.pass_blocks);
   if (framing_ == Framing::kPcap) {
     const std::uint32_t m = Le32(data_.data());
     big_endian_ = !(m == kPcapMagicUs || m == kPcapMagicNs);
@@ -311,6 +247,10 @@ void Reader::Stop(Error e, std::uint64_t offset, const std::string& what) {
 bool Reader::Next(Record* out) {
   for (;;) {
     if (decoder_.Next(out)) {
+      if (out->whole_block) {
+        if (PassBlockSeen(*out)) continue;
+        return true;
+      }
       if (const auto tod = out->time_of_day_s()) out->time_s = clock_.Unwrap(*tod);
       double now = last_now_s_;
       if (std::isfinite(out->frame_time_s)) {
@@ -336,11 +276,30 @@ bool Reader::Next(Record* out) {
   }
 }
 
+// A whole block: its duplicate key is its bytes and its category (+256, apart
+// from any record's), its time the frame's, else the latest record's.
+bool Reader::PassBlockSeen(const Record& block) {
+  const double now = std::isfinite(block.frame_time_s) ? block.frame_time_s : last_now_s_;
+  if (options_.duplicate_window_s > 0.0 &&
+      duplicates_.Seen(block.bytes, 256 + static_cast<int>(block.category), now)) {
+    ++stats_.duplicate_blocks;
+    return true;
+  }
+  ++stats_.blocks_passed;
+  return false;
+}
+
 bool Reader::NextFrame() {
   switch (framing_) {
     case Framing::kRaw:
       if (pos_ != 0 || data_.empty()) return false;
-      decoder_.Reset(data_, 0);
+      if (raw_start_ > 0) {  // reported here: the issue callback is set by now
+        stats_.bytes_skipped_at_start = raw_start_;
+        decoder_.Report(Error::kFrameCorrupt, 0, -1,
+                        std::to_string(raw_start_) + " byte(s) before the first run of data blocks (byte " +
+                            std::to_string(raw_start_) + ") skipped");
+      }
+      decoder_.Reset(data_.subspan(raw_start_), raw_start_);
       pos_ = data_.size();
       ++stats_.frames;
       return true;

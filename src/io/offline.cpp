@@ -58,6 +58,7 @@ class OfflineRun {
         case RecordingSource::Kind::kPlot: OnPlot(); break;
         case RecordingSource::Kind::kAsMeasured: outputs_->AsMeasured(*source_); break;
         case RecordingSource::Kind::kForward: outputs_->Forward(*source_); continue;
+        case RecordingSource::Kind::kPassBlock: outputs_->PassBlock(*source_); continue;
         case RecordingSource::Kind::kTrack: OnTrack(); continue;
         case RecordingSource::Kind::kAdsb: (void)pipeline_->OnAdsb(source_->adsb().report); continue;  // refusals counted by the core
         case RecordingSource::Kind::kEnd: continue;

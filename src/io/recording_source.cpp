@@ -118,11 +118,18 @@ class CsvSource final : public RecordingSource {
 };
 
 // ---------------------------------------------------------------- ASTERIX
+// The ASTERIX output passes every block that is not CAT048 through whole.
+asterix::ReaderOptions ReaderOptionsOf(const RecordingOptions& options) {
+  asterix::ReaderOptions r;
+  r.pass_blocks = options.keep_bytes;
+  return r;
+}
+
 class AsterixSource final : public RecordingSource {
  public:
   AsterixSource(const ServiceConfig& config, const RecordingFiles& files, AircraftRegistry* aircraft,
                 const RecordingOptions& options)
-      : reader_(files.asterix),
+      : reader_(files.asterix, ReaderOptionsOf(options)),
         feed_(&reader_, config.pipeline.network, aircraft),
         delay_(config.pipeline.adsb.max_gap_s),
         keep_bytes_(options.keep_bytes),
@@ -213,6 +220,7 @@ class AsterixSource final : public RecordingSource {
       return Kind::kTrack;
     }
     if (kind == AsterixFeed::Kind::kForward) return Kind::kForward;
+    if (kind == AsterixFeed::Kind::kPassBlock) return Kind::kPassBlock;
     return YieldPlot(feed_.plot().record, feed_.plot().use_for_estimation);
   }
 
@@ -224,6 +232,7 @@ class AsterixSource final : public RecordingSource {
       return Kind::kTrack;
     }
     if (h.kind == AsterixFeed::Kind::kForward) return Kind::kForward;
+    if (h.kind == AsterixFeed::Kind::kPassBlock) return Kind::kPassBlock;
     return YieldPlot(h.plot, h.use_for_estimation);
   }
 
@@ -347,6 +356,10 @@ void OutputSet::AsMeasured(const RecordingSource& source) {
 
 void OutputSet::Forward(const RecordingSource& source) {
   if (asterix_out_) asterix_out_->stream().CopyRecord(source.bytes());
+}
+
+void OutputSet::PassBlock(const RecordingSource& source) {
+  if (asterix_out_) asterix_out_->stream().PassBlock(source.bytes());
 }
 
 void OutputSet::Close() {

@@ -255,6 +255,11 @@ struct Record {
   /// The record's time of day unwrapped to one continuous clock (set by the
   /// Reader; NaN when the record carries no time or before unwrapping).
   double time_s = std::numeric_limits<double>::quiet_NaN();
+  /// A whole data block handed over for pass-through (BlockDecoder::SetPassBlocks):
+  /// `bytes` is the block (CAT, LEN, records), `category` its CAT (any value,
+  /// decoded here or not), no member below is filled. Its records, when the
+  /// category is decoded here, follow as records of their own.
+  bool whole_block = false;
   Cat048Report cat048;
   Cat034Message cat034;
   Cat062Track cat062;
@@ -297,7 +302,7 @@ struct DecodeStats {
   std::uint64_t blocks = 0;   ///< data blocks seen (any category)
   std::uint64_t records = 0;  ///< records decoded (all categories here)
   std::array<std::uint64_t, 256> records_by_category{};
-  std::array<std::uint64_t, 256> blocks_skipped_by_category{};  ///< kUnknownCategory, per CAT
+  std::array<std::uint64_t, 256> blocks_skipped_by_category{};  ///< kUnknownCategory, per CAT (passed through with SetPassBlocks)
   std::array<std::uint64_t, static_cast<int>(Error::kCount)> errors{};
   [[nodiscard]] std::uint64_t count(Error e) const { return errors[static_cast<int>(e)]; }
   [[nodiscard]] std::uint64_t total_errors() const;
@@ -312,6 +317,10 @@ class BlockDecoder {
   explicit BlockDecoder(std::string name = "asterix");
 
   void SetIssueCallback(IssueCallback callback) { on_issue_ = std::move(callback); }
+  /// Hand every well-formed data block of a category other than CAT048 (the
+  /// one category whose records are corrected) over first as a whole block
+  /// (Record::whole_block), for the in-line output's pass-through.
+  void SetPassBlocks(bool on) { pass_blocks_ = on; }
 
   /// Starts on a frame; `offset` is the input offset of bytes[0]. The bytes
   /// must stay valid while records are read from them.
@@ -342,6 +351,8 @@ class BlockDecoder {
   std::size_t block_end_ = 0;  // end of the current block (0: none)
   std::size_t rec_pos_ = 0;    // next record within the current block
   int category_ = -1;
+  bool pass_blocks_ = false;
+  std::size_t pass_begin_ = 0, pass_end_ = 0;  // a whole block to hand over first (pass_end_ 0: none)
   std::array<bool, 256> unknown_reported_{};
 };
 

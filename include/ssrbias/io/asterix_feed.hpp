@@ -122,7 +122,9 @@ class AsterixFeed {
   /// kForward: a CAT048 record that is no plot (an AsterixSkip reason), handed
   /// over only with SetForwardUnusable(true) so that the in-line output can
   /// still carry it as measured (docs/design.md "in-line guarantee").
-  enum class Kind { kPlot, kTrack, kAdsb, kForward, kEnd };
+  /// kPassBlock: a whole data block (Record::whole_block, from a reader or
+  /// decoder in pass-block mode) for the in-line output to pass through.
+  enum class Kind { kPlot, kTrack, kAdsb, kForward, kPassBlock, kEnd };
 
   /// `reader` and `aircraft` must outlive the feed.
   AsterixFeed(asterix::Reader* reader, const NetworkOptions& network, AircraftRegistry* aircraft);

@@ -17,6 +17,9 @@
 // CAT063: asterix_output.hpp (SensorStatusOf); I063/070 when the service
 // estimates the time-stamping bias (estimation.time_bias).
 //
+// Pass-through: an input data block of any other category (decoded here or
+// not: CAT034, CAT021, CAT062, CAT001/002, CAT008, ...) goes out whole and
+// byte-identical, in its place in the input order (PassBlock).
 // Packing: consecutive records of one category share a data block of at most
 // `max_block_bytes` (1400 by default: one block fits one Ethernet datagram,
 // so a file written here can be sent as it is, block by block, over UDP).
@@ -68,9 +71,16 @@ struct OutputStats {
   std::uint64_t cat048_copied = 0; ///< CAT048 records without a usable position, copied unchanged
   std::uint64_t cat063 = 0;        ///< sensor status records written
   std::uint64_t unencodable = 0;   ///< plots that could not be written (value outside its item), counted
-  std::uint64_t blocks = 0;        ///< data blocks handed to the sink
+  std::uint64_t blocks = 0;        ///< data blocks handed to the sink (passed ones included)
   std::uint64_t bytes = 0;
+  std::uint64_t passed = 0;        ///< input data blocks passed through whole (PassBlock)
+  /// ... per category: the one per-category count of the pass-through (the
+  /// offline replay's log and summary, the bridge's counters line).
+  std::array<std::uint64_t, 256> passed_by_category{};
 };
+
+/// "CAT:N" for each category with a count, space-separated ("8:3 34:12"); "-" when none.
+[[nodiscard]] std::string FormatByCategory(const std::array<std::uint64_t, 256>& counts);
 
 /// Packs records into data blocks and hands each finished block to a sink.
 class OutputStream {
@@ -89,6 +99,9 @@ class OutputStream {
                            double azimuth_corrected_deg, double time_shift_s = 0.0);
   /// An input CAT048 record that gave no plot (forwarded unchanged).
   void CopyRecord(std::span<const std::uint8_t> input_record);
+  /// An input data block not corrected here (any category but CAT048): the
+  /// pending block goes out first, then this one, byte-identical.
+  void PassBlock(std::span<const std::uint8_t> block);
   /// A corrected plot read from CSV: encoded fully.
   void CorrectedFromCsv(const std::array<std::string_view, kPlotColumnCount>& text, const CorrectedPlot& corrected);
   /// One CAT063 per radar of the block (radars without sac/sic are skipped).

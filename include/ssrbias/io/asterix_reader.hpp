@@ -2,7 +2,9 @@
 // decoded, A/B duplicates dropped, time of day unwrapped to one clock.
 //
 // Framings (DetectFraming):
-//  - raw: data blocks concatenated (CAT, LEN, records; LEN chains to the end);
+//  - raw: data blocks concatenated (CAT, LEN, records; LEN chains to the end),
+//    read from the first run of valid blocks (FirstBlockRun): bytes before
+//    it are skipped, counted and reported with their offset;
 //  - "final": per-record 8-byte header (length incl. header and trailer,
 //    board, line, recording day, time of day in 1/100 s) + data blocks +
 //    A5A5A5A5 trailer;
@@ -41,8 +43,26 @@ namespace ssrbias::io::asterix {
 enum class Framing { kRaw, kFinal, kPcap, kPcapng, kUnknown };
 const char* ToString(Framing f);
 
-/// Framing of a recording from its content (the first frames).
+/// Framing of a recording from its content (the first frames): pcap and
+/// pcapng by their magic, "final" by its first records' trailers, raw when
+/// FirstBlockRun finds a run.
 [[nodiscard]] Framing DetectFraming(std::span<const std::uint8_t> bytes);
+
+/// A run of data blocks (raw framing): kRunBlocks consecutive valid blocks —
+/// CAT ≠ 0, 4 ≤ LEN, each LEN landing on the next block, never past the end;
+/// of a category decoded here, the first record decodes — that use at most
+/// kRunBlocks / 2 distinct categories (real feeds repeat a few; bytes that
+/// are no ASTERIX give a new category nearly every block), or fewer valid
+/// blocks that chain exactly to the end of the file. Any category counts.
+inline constexpr int kRunBlocks = 16;
+/// FirstBlockRun looks for the start of a run in the first this many bytes.
+inline constexpr std::size_t kRunSearchBytes = std::size_t{4} << 20;
+/// Whether a run starts at bytes[at].
+[[nodiscard]] bool BlockRunAt(std::span<const std::uint8_t> bytes, std::size_t at);
+/// Offset of the first run (resynchronisation after a damaged start: foreign
+/// bytes in front, a bad first LEN); bytes.size() when there is none within
+/// kRunSearchBytes.
+[[nodiscard]] std::size_t FirstBlockRun(std::span<const std::uint8_t> bytes);
 
 struct ReaderOptions {
   /// Identical records within this many seconds are one (A/B). 0: keep all.
@@ -58,6 +78,11 @@ struct ReaderOptions {
   std::uint16_t udp_port = 0;
   /// Refuse the file when its framing is not recognised (else: read as raw).
   bool require_known_framing = true;
+  /// Hand every data block of a category other than CAT048 over whole
+  /// (Record::whole_block) before its records: the in-line output passes it
+  /// through. A/B duplicates among them: a block byte-identical to one seen
+  /// within duplicate_window_s is dropped (counted in duplicate_blocks).
+  bool pass_blocks = false;
 };
 
 struct ReaderStats {
@@ -68,6 +93,11 @@ struct ReaderStats {
   std::uint64_t clock_jumps = 0;      ///< records whose time did not move the clock
   std::uint64_t day_wraps = 0;        ///< midnight crossings of the unwrapped clock
   std::uint64_t records = 0;          ///< records delivered
+  std::uint64_t blocks_passed = 0;    ///< whole blocks delivered (pass_blocks)
+  std::uint64_t duplicate_blocks = 0; ///< whole blocks dropped as A/B duplicates (pass_blocks)
+  /// Raw framing: bytes before the first run of data blocks (skipped,
+  /// reported with their offset 0); 0 when the file starts with one.
+  std::uint64_t bytes_skipped_at_start = 0;
 };
 
 /// 64-bit hash of a record's bytes (duplicate detection).
@@ -138,6 +168,7 @@ class Reader {
 
  private:
   void Init();
+  bool PassBlockSeen(const Record& block);
   bool NextFrame();
   bool NextFinalFrame();
   bool NextPcapFrame();
@@ -166,6 +197,7 @@ class Reader {
   std::span<const std::uint8_t> data_;
   Framing framing_ = Framing::kUnknown;
   std::size_t pos_ = 0;
+  std::size_t raw_start_ = 0;  // raw: where the first run of blocks starts
   bool done_ = false;
   // pcap / pcapng state
   bool big_endian_ = false;

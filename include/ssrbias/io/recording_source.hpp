@@ -14,9 +14,10 @@
 //    finite time t, the reports up to t + max_gap_s; the rest after the last
 //    plot. Lines the reader could parse but the pipeline cannot use come out
 //    as kAsMeasured (PlotCsvReader::SetForwardInvalid).
-//  - ASTERIX (CAT048 plots, CAT062 tracks, CAT021 ADS-B): recording order,
-//    except that from the first CAT021 report on, plots, tracks and forwarded
-//    records wait in the delay line (io/asterix_delay.hpp) until the
+//  - ASTERIX (CAT048 plots, CAT062 tracks, CAT021 ADS-B; with keep_bytes
+//    every data block of another category, whole, before its records):
+//    recording order, except that from the first CAT021 report on, plots,
+//    tracks, forwarded records and passed blocks wait in the delay line (io/asterix_delay.hpp) until the
 //    recording has passed their time by adsb.max_gap_s. SIM/TST reports come
 //    out as kAsMeasured.
 // OutputSet holds the estimates CSV, the corrected CSV, the summary and the
@@ -60,8 +61,9 @@ struct RecordingOptions {
   /// ASTERIX: CAT021 reports handed over geodetic, unplaced (the DDS replay
   /// puts them on the wire; the daemon places them).
   bool adsb_geodetic_only = false;
-  /// ASTERIX: keep each record's bytes (bytes()) and hand CAT048 records
-  /// that are no plot over as kForward (the ASTERIX output needs both).
+  /// ASTERIX: keep each record's bytes (bytes()), hand CAT048 records that
+  /// are no plot over as kForward and every data block of another category
+  /// as kPassBlock (the ASTERIX output needs all three).
   bool keep_bytes = false;
   /// ASTERIX: the number texts of the plots (the corrected CSV writes them).
   bool number_text = false;
@@ -107,6 +109,7 @@ class RecordingSource {
     kPlot,        ///< plot(): for the pipeline
     kAsMeasured,  ///< plot(): leaves as measured, status as_measured_status()
     kForward,     ///< bytes(): an ASTERIX record that is no plot, copied out unchanged
+    kPassBlock,   ///< bytes(): an ASTERIX data block not corrected here (keep_bytes), passed through whole
     kTrack,       ///< track()
     kAdsb,        ///< adsb()
   };
@@ -190,6 +193,8 @@ class OutputSet {
   void AsMeasured(const RecordingSource& source);
   /// The source's current kForward record.
   void Forward(const RecordingSource& source);
+  /// The source's current kPassBlock block.
+  void PassBlock(const RecordingSource& source);
   /// Closes the files (the summary is written on its own: WriteSummary).
   void Close();
   void WriteSummary(const Summary& summary) const;
