@@ -42,6 +42,7 @@ struct Args {
   std::string source = "0/0";
   int ttl = 1;
   double duplicate_window_s = 1.0;
+  double pass_hold_s = 1.0;
   double wait_for_daemon_s = 0.0;
   double stats_period_s = 10.0;
   int batch = 256;
@@ -82,7 +83,15 @@ std::string Line(const ssrbias::dds::BridgeStats& s) {
                 static_cast<unsigned long long>(s.estimates_in), static_cast<unsigned long long>(s.status_sent),
                 static_cast<unsigned long long>(s.datagrams_sent), static_cast<unsigned long long>(s.send_failures),
                 static_cast<unsigned long long>(s.unencodable));
-  return buf;
+  std::string line = buf;
+  line += " duplicate_blocks " + std::to_string(s.duplicate_blocks) + " passed " + std::to_string(s.blocks_passed);
+  for (std::size_t c = 0; c < s.passed_by_category.size(); ++c) {  // "passed_cat034 12": one key per category
+    if (s.passed_by_category[c] == 0) continue;
+    char key[32];
+    std::snprintf(key, sizeof key, " passed_cat%03zu ", c);
+    line += key + std::to_string(s.passed_by_category[c]);
+  }
+  return line;
 }
 
 int Run(const Args& args) {
@@ -114,6 +123,7 @@ int Run(const Args& args) {
   o.multicast_interface = args.interface;
   o.multicast_ttl = args.ttl;
   o.duplicate_window_s = args.duplicate_window_s;
+  o.pass_hold_s = args.pass_hold_s;
   o.wait_for_daemon_s = args.wait_for_daemon_s;
   o.stats_period_s = args.stats_period_s;
   o.batch = args.batch;
@@ -147,14 +157,16 @@ int main(int argc, char** argv) {
       kProgram,
       "--config C.yaml --listen ADDR:PORT [--listen ADDR:PORT ...] [--interface IP]\n"
       "                      [--send-corrected ADDR:PORT] [--send-status ADDR:PORT] [--source SAC/SIC]\n"
-      "                      [--ttl N] [--duplicate-window S] [--wait-for-daemon S] [--stats-period S] [--batch N]\n"
+      "                      [--ttl N] [--duplicate-window S] [--pass-hold S] [--wait-for-daemon S] [--stats-period S]\n"
+      "                      [--batch N]\n"
       "                      [--log-level L] [--help] [--version]",
       "Receives ASTERIX over UDP (CAT048 plots, CAT062 tracks; unicast or multicast groups,\n"
       "per-radar or shared ports), maps SAC/SIC to the config's radars and publishes the\n"
       "plots onto ssr/plot_batches/<radar> (one PlotBatch per data block and radar; --batch 0:\n"
       "one sample per plot on ssr/plots/<radar>) and the tracks onto tracker/tracks for ssrbiasd;\n"
       "optionally sends ssrbiasd's corrected plots back out as CAT048 (the input record with\n"
-      "I048/040 corrected) and its estimates as CAT063.",
+      "I048/040 corrected), every data block of another category unchanged, and its estimates\n"
+      "as CAT063.",
       "Malformed datagrams are counted and skipped. Runs until SIGINT/SIGTERM; then prints\n"
       "one 'asterix-bridge:' line of counters on stdout.\n"
       "Exit status: 0 clean stop, 2 bad usage, config, socket or DDS set-up, 1 internal error.");
@@ -183,6 +195,10 @@ int main(int argc, char** argv) {
   app.add_option("--duplicate-window", args.duplicate_window_s,
                  "identical records within S seconds are one (A/B redundant feeds; 0 = keep all; default 1)")
       ->type_name("S")->check(ssrbias::apps::NonNegativeNumber("keep every record"));
+  app.add_option("--pass-hold", args.pass_hold_s,
+                 "a data block passed through (any category but CAT048) or a CAT048 record forwarded unchanged "
+                 "waits up to S seconds for the corrected plots received before it (default 1)")
+      ->type_name("S")->check(ssrbias::apps::NonNegativeNumber("do not wait"));
   app.add_option("--wait-for-daemon", args.wait_for_daemon_s,
                  "at start, wait up to S seconds for ssrbiasd's endpoints before receiving (default 0)")
       ->type_name("S")->check(ssrbias::apps::NonNegativeNumber("do not wait"));

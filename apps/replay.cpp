@@ -180,6 +180,10 @@ void LogAsterix(const ReplayArgs& args, const ssrbias::io::OfflineResult& result
     log.info("{}: {} data blocks, {} records (CAT048 {}, CAT062 {}, CAT021 {}, CAT034 {}, CAT063 {}), {} malformed",
              args.asterix, d.blocks, d.records, d.records_by_category[48], d.records_by_category[62],
              d.records_by_category[21], d.records_by_category[34], d.records_by_category[63], d.total_errors());
+    if (d.bytes_skipped_at_start > 0) {
+      log.warn("{}: byte 0: {} byte(s) before the first run of data blocks (byte {}) skipped", args.asterix,
+               d.bytes_skipped_at_start, d.bytes_skipped_at_start);
+    }
     if (f.cat021 > 0) {
       std::string skipped;
       for (int k = static_cast<int>(ssrbias::io::AsterixSkip::kAdsbNoPosition);

@@ -100,6 +100,7 @@ class Bridge {
     feed_.SetIssueCallback([](const io::LineIssue& issue) { spdlog::warn("{}", issue.message); });
     feed_.SetForwardUnusable(true);  // CAT048 records that are no plot still reach the tracker
     feed_.SetAdsbGeodeticOnly(true);  // CAT021 → ssr/adsb, geodetic: the daemon places it
+    decoder_.SetPassBlocks(options.corrected_to.port != 0);  // every other category to the tracker, whole
   }
 
   BridgeStats Run(const std::function<void(const BridgeStats&)>& on_stats) {
@@ -247,6 +248,10 @@ class Bridge {
         FlushBatches();
         block_ = b;
       }
+      if (record_.whole_block) {
+        PassBlock(now_s);
+        continue;
+      }
       ++in_.records;
       if (o_.duplicate_window_s > 0 &&
           duplicates_.Seen(record_.bytes, static_cast<int>(record_.category), now_s)) {
@@ -344,7 +349,28 @@ class Bridge {
     ++in_.records_not_published;
     if (!corrected_out_ || o_.corrected_to.port == 0) return;
     ++in_.records_forwarded;
-    Enqueue(Item{Unchanged{std::vector<std::uint8_t>(record_.bytes.begin(), record_.bytes.end())}});
+    Enqueue(Item{Unchanged{std::vector<std::uint8_t>(record_.bytes.begin(), record_.bytes.end()), false,
+                           PlotsSoFar(), Clock::now()}});
+  }
+
+  /// A data block of a category other than CAT048 (docs/design.md
+  /// "pass-through"): dropped when byte-identical to one seen within the
+  /// duplicate window (A/B), else to the corrected output whole.
+  void PassBlock(double now_s) {
+    if (o_.duplicate_window_s > 0 &&
+        duplicates_.Seen(record_.bytes, 256 + static_cast<int>(record_.category), now_s)) {
+      ++in_.duplicate_blocks;
+      return;
+    }
+    Enqueue(Item{Unchanged{std::vector<std::uint8_t>(record_.bytes.begin(), record_.bytes.end()), true,
+                           PlotsSoFar(), Clock::now()}});
+  }
+
+  /// Plots published so far, those waiting in this block's batches included.
+  [[nodiscard]] std::uint64_t PlotsSoFar() const {
+    std::uint64_t n = in_.plots_published;
+    for (const msg::PlotBatch& b : pending_) n += b.plots().size();
+    return n;
   }
 
   void PublishTrack() {
@@ -373,8 +399,15 @@ class Bridge {
     int radar = -1;
     msg::BiasEstimate sample;
   };
+  /// What leaves unchanged: a CAT048 record (SIM/TST, no plot) or a whole
+  /// data block of another category. It waits (held_) until the corrected
+  /// plots of the plots published before it have gone out, or
+  /// pass_hold_s has passed: its order relative to the plots is kept.
   struct Unchanged {
-    std::vector<std::uint8_t> record;  // rare (SIM/TST, no plot): a copy is fine
+    std::vector<std::uint8_t> bytes;  // a copy: a block every few plots at most
+    bool block = false;
+    std::uint64_t plots_before = 0;   // plots published when it arrived
+    Clock::time_point at;
   };
   using Item = std::variant<msg::CorrectedPlot, Estimate, Unchanged>;
 
@@ -400,16 +433,24 @@ class Bridge {
     while (true) {
       {
         std::unique_lock<std::mutex> lock(mutex_);
-        cv_.wait(lock, [this] { return quit_ || !queue_.empty(); });
+        const auto ready = [this] { return quit_ || !queue_.empty(); };
+        if (held_.empty()) {
+          cv_.wait(lock, ready);
+        } else {
+          cv_.wait_until(lock, held_.front().at + hold_, ready);
+        }
         if (queue_.empty() && quit_) break;
         batch.swap(queue_);
       }
+      ReleaseHeld(Clock::now());
       for (Item& item : batch) {
         if (auto* c = std::get_if<msg::CorrectedPlot>(&item)) {
           SendCorrected(*c, &bytes);
+          ++plots_back_;
+          ReleaseHeld(Clock::now());
         } else if (auto* u = std::get_if<Unchanged>(&item)) {
-          std::lock_guard<std::mutex> lock(out_mutex_);
-          corrected_out_->CopyRecord(u->record);
+          held_.push_back(std::move(*u));
+          ReleaseHeld(Clock::now());
         } else {
           const Estimate& e = std::get<Estimate>(item);
           std::int64_t block = 0;
@@ -425,9 +466,26 @@ class Bridge {
       corrected_out_->Flush();  // the batch leaves now: latency over packing
       status_out_->Flush();
     }
+    ReleaseHeld(Clock::time_point::max());  // stopping: what waits goes now
     std::lock_guard<std::mutex> lock(out_mutex_);
     corrected_out_->Flush();
     status_out_->Flush();
+  }
+
+  /// Held records and blocks whose earlier plots are back (or that waited
+  /// pass_hold_s) go out, in their order.
+  void ReleaseHeld(Clock::time_point now) {
+    while (!held_.empty() &&
+           (held_.front().plots_before <= plots_back_ || now >= held_.front().at + hold_)) {
+      Unchanged& u = held_.front();
+      std::lock_guard<std::mutex> lock(out_mutex_);
+      if (u.block) {
+        corrected_out_->PassBlock(u.bytes);
+      } else {
+        corrected_out_->CopyRecord(u.bytes);
+      }
+      held_.pop_front();
+    }
   }
 
   void SendCorrected(const msg::CorrectedPlot& c, std::vector<std::uint8_t>* bytes) {
@@ -473,6 +531,10 @@ class Bridge {
     s.send_failures = out_.send_failures;
     s.corrected_sent = corrected_out_ ? corrected_out_->stats().cat048 : 0;
     s.status_sent = status_out_ ? status_out_->stats().cat063 : 0;
+    if (corrected_out_) {
+      s.blocks_passed = corrected_out_->stats().passed;
+      s.passed_by_category = corrected_out_->stats().passed_by_category;
+    }
     s.unencodable = (corrected_out_ ? corrected_out_->stats().unencodable : 0) +
                     (status_out_ ? status_out_->stats().unencodable : 0);
     return s;
@@ -504,6 +566,9 @@ class Bridge {
   std::condition_variable cv_;
   std::deque<Item> queue_;
   bool quit_ = false;
+  std::deque<Unchanged> held_;     // sender thread only
+  std::uint64_t plots_back_ = 0;   // corrected plots the sender has handled
+  Clock::duration hold_ = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o_.pass_hold_s));
   std::mutex out_mutex_;
   BridgeStats out_;
   std::unique_ptr<io::UdpSender> corrected_sender_;

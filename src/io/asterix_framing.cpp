@@ -56,39 +56,59 @@ bool LooksFinal(std::span<const std::uint8_t> b) {
   return records > 0;
 }
 
-/// A data block at b[at] that can belong to a run: CAT ≠ 0, 4 ≤ LEN ≤ what
-/// is left; of a category decoded here, its first record decodes.
-bool ValidBlock(std::span<const std::uint8_t> b, std::size_t at, Record* scratch, std::size_t* len) {
-  if (b.size() - at < 4) return false;
-  const int cat = b[at];
-  *len = Be16(b.data() + at + 1);
-  if (cat == 0 || *len < 4 || *len > b.size() - at) return false;
-  if (!KnownCategory(cat)) return true;
-  std::size_t used = 0;
-  Error error = Error::kCount;
+/// Where the block at b[at] ends (0: no block can start there: CAT 0, LEN < 4
+/// or past the end).
+std::size_t BlockEnd(std::span<const std::uint8_t> b, std::size_t at) {
+  if (b.size() - at < 4 || b[at] == 0) return 0;
+  const std::size_t len = Be16(b.data() + at + 1);
+  return len < 4 || len > b.size() - at ? 0 : at + len;
+}
+
+/// Every record of the block [at, end) of a category decoded here decodes,
+/// and they fill it exactly.
+bool DecodesWhole(std::span<const std::uint8_t> b, std::size_t at, std::size_t end, Record* scratch) {
+  const auto cat = static_cast<Category>(b[at]);
   std::string what;
-  return DecodeRecord(static_cast<Category>(cat), b.subspan(at + 3, *len - 3), scratch, &used, &error, &what);
+  for (std::size_t pos = at + 3; pos < end;) {
+    std::size_t used = 0;
+    Error error = Error::kCount;
+    if (!DecodeRecord(cat, b.subspan(pos, end - pos), scratch, &used, &error, &what) || used == 0) return false;
+    pos += used;
+  }
+  return true;
 }
 
 }  // namespace
 
 bool BlockRunAt(std::span<const std::uint8_t> b, std::size_t at) {
-  auto scratch = std::make_unique<Record>();
-  std::array<bool, 256> seen{};
-  int blocks = 0, distinct = 0;
+  // The chain: up to kRunChain blocks, LEN landing on the next block.
+  std::array<std::size_t, kRunChain + 1> starts{};
+  std::array<int, 256> count{};
+  int n = 0;
   std::size_t pos = at;
-  while (blocks < kRunBlocks) {
-    if (pos == b.size()) return blocks > 0;  // chains exactly to the end
-    std::size_t len = 0;
-    if (!ValidBlock(b, pos, scratch.get(), &len)) return false;
-    if (!seen[b[pos]]) {
-      seen[b[pos]] = true;
-      ++distinct;
-    }
-    ++blocks;
-    pos += len;
+  while (n < kRunChain && pos < b.size()) {
+    const std::size_t end = BlockEnd(b, pos);
+    if (end == 0) break;
+    starts[static_cast<std::size_t>(n++)] = pos;
+    ++count[b[pos]];
+    pos = end;
   }
-  return pos == b.size() || 2 * distinct <= kRunBlocks;
+  const bool to_end = pos == b.size();
+  const int run = std::min(n, kRunBlocks);
+  if (n == 0 || (n < kRunBlocks && !to_end)) return false;  // the chain breaks within the run
+  if (at == 0 && to_end && n <= kRunBlocks) return true;     // a small file that chains exactly
+  // Strong blocks: a category decoded here whose records fill it exactly, or
+  // one not decoded here that recurs in the chain.
+  auto scratch = std::make_unique<Record>();
+  int strong = 0;
+  for (int i = 0; i < run; ++i) {
+    const std::size_t s = starts[static_cast<std::size_t>(i)];
+    const std::size_t e = i + 1 < n ? starts[static_cast<std::size_t>(i + 1)] : pos;
+    const bool ok = KnownCategory(b[s]) ? DecodesWhole(b, s, e, scratch.get()) : count[b[s]] >= 2;
+    if (i < 2 && !ok) return false;  // the run starts with two strong blocks
+    strong += ok;
+  }
+  return 2 * strong >= run;
 }
 
 std::size_t FirstBlockRun(std::span<const std::uint8_t> b) {

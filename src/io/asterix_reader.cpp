@@ -294,7 +294,7 @@ bool Reader::NextFrame() {
     case Framing::kRaw:
       if (pos_ != 0 || data_.empty()) return false;
       if (raw_start_ > 0) {  // reported here: the issue callback is set by now
-        stats_.bytes_skipped_at_start = raw_start_;
+        decoder_.mutable_stats()->bytes_skipped_at_start = raw_start_;
         decoder_.Report(Error::kFrameCorrupt, 0, -1,
                         std::to_string(raw_start_) + " byte(s) before the first run of data blocks (byte " +
                             std::to_string(raw_start_) + ") skipped");

@@ -30,3 +30,17 @@ if(TARGET ssrbias-asterix-bridge)
             --part bridge --work ${CMAKE_CURRENT_BINARY_DIR}/asterix_dds_bridge_single)
   set_tests_properties(dds.asterix_bridge_single_loopback PROPERTIES RUN_SERIAL TRUE TIMEOUT 180 LABELS "dds;integration")
 endif()
+# Pass-through: a recording of CAT048, CAT062, CAT021 with CAT034, CAT001 and
+# CAT008 blocks mixed in — every block that is not CAT048 comes back once,
+# byte for byte, in its place; through the bridge the same as offline
+# (tests/dds/asterix_passthrough_test.py; the offline part: replay.cmake).
+if(TARGET ssrbias-asterix-bridge)
+  add_test(NAME dds.asterix_passthrough_loopback
+    COMMAND ${SSRBIAS_PYTHON} ${PROJECT_SOURCE_DIR}/tests/dds/asterix_passthrough_test.py
+            --daemon $<TARGET_FILE:ssrbiasd> --replay $<TARGET_FILE:ssrbias-replay> --sim $<TARGET_FILE:ssrbias-sim>
+            --bridge $<TARGET_FILE:ssrbias-asterix-bridge>
+            --scenario ${PROJECT_SOURCE_DIR}/config/scenarios/paper_2radar.yaml
+            --profiles ${PROJECT_SOURCE_DIR}/config/dds_profiles_loopback.xml
+            --part bridge --work ${CMAKE_CURRENT_BINARY_DIR}/asterix_passthrough_bridge)
+  set_tests_properties(dds.asterix_passthrough_loopback PROPERTIES RUN_SERIAL TRUE TIMEOUT 180 LABELS "dds;integration")
+endif()

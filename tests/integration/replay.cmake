@@ -144,4 +144,14 @@ if(TARGET ssrbias-sim AND TARGET ssrbias_geo AND SSRBIAS_PYTHON)
                    --scenario ${PROJECT_SOURCE_DIR}/config/scenarios/paper_2radar.yaml
                    --work ${CMAKE_CURRENT_BINARY_DIR}/asterix_adsb)
   set_tests_properties(replay.asterix_cat021_equals_adsb_csv PROPERTIES LABELS replay TIMEOUT 120)
+  # Pass-through: every block that is not CAT048 (CAT034, CAT021, CAT062,
+  # CAT001, CAT008) in --asterix-out once, byte for byte, in its place; a
+  # recording with 7 foreign bytes in front, or a bad first LEN, still read
+  # (tests/dds/asterix_passthrough_test.py --part offline).
+  add_test(NAME replay.asterix_passthrough
+           COMMAND ${SSRBIAS_PYTHON} ${PROJECT_SOURCE_DIR}/tests/dds/asterix_passthrough_test.py --part offline
+                   --sim $<TARGET_FILE:ssrbias-sim> --replay $<TARGET_FILE:ssrbias-replay>
+                   --scenario ${PROJECT_SOURCE_DIR}/config/scenarios/paper_2radar.yaml
+                   --work ${CMAKE_CURRENT_BINARY_DIR}/asterix_passthrough)
+  set_tests_properties(replay.asterix_passthrough PROPERTIES LABELS replay TIMEOUT 120)
 endif()

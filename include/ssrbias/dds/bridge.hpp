@@ -19,6 +19,15 @@
 //       plot whose input is no longer remembered is encoded fully. Each
 //       `ssr/bias/<radar>` sample → one CAT063 (asterix_out.hpp). Sent as UDP
 //       datagrams of whole data blocks.
+//  pass-through (with a corrected output): every data block of a category
+//       other than CAT048 (CAT034, CAT021, CAT062, CAT001/002, CAT008, ...)
+//       goes to the corrected output whole and byte-identical, whatever port
+//       it came on (one output for all input ports); it and each CAT048
+//       record forwarded unchanged wait until the corrected plots of the
+//       plots received before it have gone out (at most pass_hold_s), so
+//       north markers keep their place among the plots. A block
+//       byte-identical to one seen within duplicate_window_s is an A/B
+//       duplicate: dropped once.
 // A malformed datagram (any decoder error) is counted and its bad part
 // skipped; the rest of the datagram and the stream go on.
 //
@@ -29,6 +38,7 @@
 #include "ssrbias/io/config.hpp"
 #include "ssrbias/io/udp.hpp"
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -48,6 +58,10 @@ struct BridgeOptions {
   io::asterix::DataSource system{};        ///< I063/010 of the CAT063 sent
   double duplicate_window_s = 1.0;         ///< A/B duplicates (0 = keep all)
   std::size_t remember_records = 65536;    ///< input records kept for the corrected output
+  /// What leaves unchanged (a data block of another category than CAT048, a
+  /// CAT048 record that is no plot) waits for the corrected plots of the
+  /// plots before it at most this long (the daemon's round trip).
+  double pass_hold_s = 1.0;
   double wait_for_daemon_s = 0.0;          ///< at start: wait this long for ssrbiasd's endpoints (0 = don't)
   double stats_period_s = 10.0;            ///< a counters line in the log (0 = never)
   /// Plots per PlotBatch (1..256): the plots of one data block and radar go
@@ -80,6 +94,9 @@ struct BridgeStats {
   std::uint64_t datagrams_sent = 0;
   std::uint64_t send_failures = 0;
   std::uint64_t unencodable = 0;
+  std::uint64_t duplicate_blocks = 0;       ///< whole blocks dropped as A/B duplicates (byte-identical)
+  std::uint64_t blocks_passed = 0;          ///< data blocks of other categories sent whole
+  std::array<std::uint64_t, 256> passed_by_category{};  ///< ... per category (OutputStats')
 };
 
 /// A DDS entity could not be created (DdsError, without its Fast DDS header).

@@ -304,6 +304,9 @@ struct DecodeStats {
   std::array<std::uint64_t, 256> records_by_category{};
   std::array<std::uint64_t, 256> blocks_skipped_by_category{};  ///< kUnknownCategory, per CAT (passed through with SetPassBlocks)
   std::array<std::uint64_t, static_cast<int>(Error::kCount)> errors{};
+  /// Raw framing: bytes before the first run of data blocks, skipped from
+  /// byte 0 (also counted as one kFrameCorrupt); 0 when the file starts with one.
+  std::uint64_t bytes_skipped_at_start = 0;
   [[nodiscard]] std::uint64_t count(Error e) const { return errors[static_cast<int>(e)]; }
   [[nodiscard]] std::uint64_t total_errors() const;
 };

@@ -48,13 +48,18 @@ const char* ToString(Framing f);
 /// FirstBlockRun finds a run.
 [[nodiscard]] Framing DetectFraming(std::span<const std::uint8_t> bytes);
 
-/// A run of data blocks (raw framing): kRunBlocks consecutive valid blocks —
-/// CAT ≠ 0, 4 ≤ LEN, each LEN landing on the next block, never past the end;
-/// of a category decoded here, the first record decodes — that use at most
-/// kRunBlocks / 2 distinct categories (real feeds repeat a few; bytes that
-/// are no ASTERIX give a new category nearly every block), or fewer valid
-/// blocks that chain exactly to the end of the file. Any category counts.
+/// A run of data blocks (raw framing) starting at an offset: the chain from
+/// there (CAT ≠ 0, 4 ≤ LEN, each LEN landing on the next block, never past
+/// the end) holds kRunBlocks blocks — or fewer ending exactly at the end of
+/// the file — and of those, the first two and at least half are strong: of
+/// a category decoded here, its records fill it exactly; of any other
+/// category, that category recurs among the chain's first kRunChain blocks.
+/// (A chain begun inside a block soon lands on a true block boundary and
+/// follows the true chain from there: its first blocks are what tell it
+/// apart.) At offset 0, a chain of at most kRunBlocks blocks that ends
+/// exactly at the end of the file is a run as it is (a short file).
 inline constexpr int kRunBlocks = 16;
+inline constexpr int kRunChain = 256;
 /// FirstBlockRun looks for the start of a run in the first this many bytes.
 inline constexpr std::size_t kRunSearchBytes = std::size_t{4} << 20;
 /// Whether a run starts at bytes[at].
@@ -95,9 +100,6 @@ struct ReaderStats {
   std::uint64_t records = 0;          ///< records delivered
   std::uint64_t blocks_passed = 0;    ///< whole blocks delivered (pass_blocks)
   std::uint64_t duplicate_blocks = 0; ///< whole blocks dropped as A/B duplicates (pass_blocks)
-  /// Raw framing: bytes before the first run of data blocks (skipped,
-  /// reported with their offset 0); 0 when the file starts with one.
-  std::uint64_t bytes_skipped_at_start = 0;
 };
 
 /// 64-bit hash of a record's bytes (duplicate detection).

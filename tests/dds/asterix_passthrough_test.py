@@ -1,0 +1,269 @@
+#!/usr/bin/python3
+"""ASTERIX pass-through: every data block the service does not correct leaves
+on the corrected output byte-identical, in arrival order, exactly once.
+
+The recording: the paper scenario written by ssrbias-sim --adsb --asterix
+(CAT048 plots, CAT062 tracks, CAT021 ADS-B), with blocks built here mixed
+in: CAT034 north markers of the first radar (SAC/SIC and the time of the
+plot before), CAT001 and CAT008 blocks (categories not decoded here), and
+an A/B copy of a CAT034 and of a CAT008 block right after the original.
+
+--part offline (no DDS):
+  - ssrbias-replay --asterix REC --asterix-out OUT: every input block that
+    is not CAT048 is in OUT once, byte for byte, in input order, with as
+    many CAT048 records before it as in the input (the north markers keep
+    their place among the plots); the A/B copies are not; every CAT048
+    record is there; the pass-through counts per category are logged;
+  - the same recording with 7 foreign bytes in front, and with a bad LEN in
+    its first block: read (the skipped bytes reported with their offset),
+    the same plots (the second: all but the first block's).
+--part bridge (DDS on loopback, UDP on 127.0.0.1): the recording sent block
+  by block through ssrbias-asterix-bridge into ssrbiasd (first radar's
+  CAT048 on one port, the rest on another: one output port for both):
+  the blocks that come back on --send-corrected are the offline run's
+  passed blocks, in the same order and byte for byte, the CAT048 records as
+  many as in the input, the CAT021 reports published to the ADS-B topic,
+  the bridge's per-category counters the recording's.
+"""
+import argparse
+import os
+import random
+import re
+import shutil
+import signal
+import socket
+import subprocess
+import sys
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+sys.path.insert(0, os.path.join(HERE, "..", "integration"))
+import asterix_py as ax  # noqa: E402
+import dds_loopback_test as dl  # noqa: E402
+from asterix_bridge_test import Collector, bridge_line, free_udp_port  # noqa: E402
+from dds_loopback_test import log, fail, run, Daemon, write_config  # noqa: E402
+
+
+def split(data):
+    out, i = [], 0
+    while i < len(data):
+        n = int.from_bytes(data[i + 1:i + 3], "big")
+        out.append(data[i:i + n])
+        i += n
+    return out
+
+
+def block(cat, payload):
+    return bytes([cat]) + (3 + len(payload)).to_bytes(2, "big") + payload
+
+
+def mixed_recording(clean):
+    """The clean recording's blocks with CAT034, CAT001, CAT008 blocks and two
+    A/B copies mixed in; (blocks, indices of the copies)."""
+    blocks = split(clean)
+    first = next(b for b in blocks if b[0] == 48)
+    _, items = ax.records(first[3:], ax.CAT048)[0]
+    sac_sic = bytes(items[1])
+    out, copies, tod, k = [], [], b"\x00\x00\x00", 0
+    for b in blocks:
+        out.append(b)
+        if b[0] == 48:
+            tod = bytes(ax.records(b[3:], ax.CAT048)[-1][1][2])  # I048/140 of the block's last plot
+        k += 1
+        if k % 9 == 0:  # north marker: I034/010, /000 = 1, /030
+            out.append(block(34, bytes([0xE0]) + sac_sic + b"\x01" + tod))
+        if k % 13 == 0:  # CAT001: bytes this build does not decode, unique per block
+            out.append(block(1, bytes([0xF4]) + sac_sic + bytes([0x20, k & 0xFF, k >> 8, 0x11, 0x22, 0x33])))
+        if k % 17 == 0:  # CAT008 (weather), not decoded here
+            out.append(block(8, bytes([0xC0]) + sac_sic + bytes([k & 0xFF, k >> 8, 7])))
+    for cat in (34, 8):  # A/B copies, right after their original
+        i = next(j for j in range(len(out) // 2, len(out)) if out[j][0] == cat)
+        out.insert(i + 1, out[i])
+        copies.append(i + 1)
+    return out, copies
+
+
+def expected(blocks, copies):
+    """[(CAT048 records before it, block)] of the blocks that must pass; CAT048 record count."""
+    passed, n048 = [], 0
+    for i, b in enumerate(blocks):
+        if b[0] == 48:
+            n048 += len(ax.records(b[3:], ax.CAT048))
+        elif i not in copies:
+            passed.append((n048, b))
+    return passed, n048
+
+
+def passed_of(stream_blocks):
+    """The same of an output stream (our own CAT063 aside: the input has none)."""
+    passed, n048 = [], 0
+    for b in stream_blocks:
+        if b[0] == 48:
+            n048 += len(ax.records(b[3:], ax.CAT048))
+        elif b[0] != 63:
+            passed.append((n048, b))
+    return passed, n048
+
+
+def check_passed(label, got, want, n048_got, n048_want):
+    if n048_got != n048_want:
+        fail("%s: %d CAT048 records out, %d in" % (label, n048_got, n048_want))
+    if [b for _, b in got] != [b for _, b in want]:
+        extra = len(got) - len(want)
+        fail("%s: %d blocks passed through, %d expected (%+d), or not byte for byte in order"
+             % (label, len(got), len(want), extra))
+    moved = sum(1 for g, w in zip(got, want) if g[0] != w[0])
+    if moved:
+        fail("%s: %d passed blocks not at their place among the CAT048 records" % (label, moved))
+    by_cat = {}
+    for _, b in want:
+        by_cat[b[0]] = by_cat.get(b[0], 0) + 1
+    log("%s: %d blocks passed through byte for byte in input order, each after as many CAT048 records as in "
+        "the input (by category %s), the 2 A/B copies dropped; %d CAT048 records" %
+        (label, len(got), " ".join("%d:%d" % kv for kv in sorted(by_cat.items())), n048_got))
+    return by_cat
+
+
+def replay(a, cfg, rec, out, w, name):
+    p = run([a.replay, "--config", cfg, "--asterix", rec, "--summary", os.path.join(w, name + "_summary.json"),
+             "--asterix-out", out, "--asterix-source", "7/9"], dict(os.environ))
+    return p.stdout + p.stderr
+
+
+def part_offline(a, cfg, clean, blocks, copies, w):
+    rec = os.path.join(w, "mixed.ast")
+    open(rec, "wb").write(b"".join(blocks))
+    want, n048 = expected(blocks, copies)
+    text = replay(a, cfg, rec, os.path.join(w, "offline_out.ast"), w, "mixed")
+    got, got048 = passed_of(split(open(os.path.join(w, "offline_out.ast"), "rb").read()))
+    by_cat = check_passed("offline --asterix-out", got, want, got048, n048)
+    m = re.search(r"(\d+) input data blocks passed through unchanged \(by category ([^)]*)\)", text)
+    if not m or int(m.group(1)) != len(want):
+        fail("the replay log does not count %d passed blocks:\n%s" % (len(want), text))
+    logged = dict(tuple(int(x) for x in kv.split(":")) for kv in m.group(2).split())
+    if logged != by_cat:
+        fail("the replay logs the passed blocks by category as %s, the recording has %s" % (logged, by_cat))
+    plots = dl.json.load(open(os.path.join(w, "mixed_summary.json")))["counts"]["plots"]
+    m = re.search(r"CAT021: (\d+) ADS-B reports", text)
+    n021 = int(m.group(1)) if m else 0
+
+    # A damaged start: 7 foreign bytes in front; a bad LEN in the first block.
+    first_records = len(ax.records(blocks[0][3:], ax.CAT048)) if blocks[0][0] == 48 else 0
+    bad = bytearray(b"".join(blocks))
+    bad[1:3] = (0xFFF0).to_bytes(2, "big")
+    for name, data, skipped, want_plots in (("foreign7", b"\x12\x34\x56\x00\x07\xAB\xCD" + b"".join(blocks), 7, plots),
+                                            ("badlen", bytes(bad), len(blocks[0]), plots - first_records)):
+        path = os.path.join(w, name + ".ast")
+        open(path, "wb").write(data)
+        text = replay(a, cfg, path, os.path.join(w, name + "_out.ast"), w, name)
+        if not re.search(r"byte 0: %d byte\(s\) before the first run of data blocks \(byte %d\) skipped"
+                         % (skipped, skipped), text):
+            fail("%s: no message of %d bytes skipped at byte 0:\n%s" % (name, skipped, text))
+        n = dl.json.load(open(os.path.join(w, name + "_summary.json")))["counts"]["plots"]
+        if n != want_plots:
+            fail("%s: %d plots read, %d expected" % (name, n, want_plots))
+        log("%s: read from byte %d (%d bytes skipped, reported at byte 0), %d plots" % (name, skipped, skipped, n))
+    return want, n048, n021
+
+
+def part_bridge(a, env, cfg, blocks, copies, want, n048, n021, w):
+    d = Daemon(a.daemon, cfg, env, os.path.join(w, "daemon.log"))
+    corrected = Collector()
+    port, port2 = free_udp_port(), free_udp_port()
+    blog = open(os.path.join(w, "bridge.log"), "w")
+    cmd = [a.bridge, "--config", cfg, "--listen", "127.0.0.1:%d" % port, "--listen", "127.0.0.1:%d" % port2,
+           "--send-corrected", "127.0.0.1:%d" % corrected.port, "--wait-for-daemon", "15", "--stats-period", "0"]
+    log("$ " + " ".join(cmd) + " &")
+    bridge = subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=blog, text=True)
+    dl.PROCS.append(bridge)
+    deadline = time.time() + 30
+    while "ssrbias-asterix-bridge running" not in open(os.path.join(w, "bridge.log")).read():
+        if bridge.poll() is not None or time.time() > deadline:
+            fail("the bridge did not start:\n" + open(os.path.join(w, "bridge.log")).read())
+        time.sleep(0.05)
+    def source(b):
+        return bytes(ax.records(b[3:], ax.CAT048)[0][1][1]) if b[0] == 48 else None
+
+    first = source(next(b for b in blocks if b[0] == 48))
+    tx = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    for b in blocks:
+        tx.sendto(b, ("127.0.0.1", port if source(b) == first else port2))
+        time.sleep(0.0015)
+    deadline = time.time() + 60
+    while time.time() < deadline:
+        got, got048 = passed_of([b for dg in list(corrected.datagrams) for b in split(dg)])
+        if got048 >= n048 and len(got) >= len(want):
+            break
+        time.sleep(0.1)
+    time.sleep(1.5)  # nothing more should come (the hold is 1 s)
+    bridge.send_signal(signal.SIGTERM)
+    out, _ = bridge.communicate(timeout=20)
+    blog.close()
+    if bridge.returncode != 0:
+        fail("bridge exit %d:\n%s" % (bridge.returncode, open(os.path.join(w, "bridge.log")).read()))
+    log(out.strip())
+    s = bridge_line(out)
+    got, got048 = passed_of([b for dg in list(corrected.datagrams) for b in split(dg)])
+    corrected.close()
+    by_cat = check_passed("bridge (UDP out)", got, want, got048, n048)
+    if s["passed"] != len(want) or s["duplicate_blocks"] != len(copies):
+        fail("bridge counted %d passed, %d duplicate blocks; %d and %d sent" % (s["passed"], s["duplicate_blocks"],
+                                                                                len(want), len(copies)))
+    for cat, n in by_cat.items():
+        if s.get("passed_cat%03d" % cat) != n:
+            fail("bridge passed_cat%03d = %s, %d sent" % (cat, s.get("passed_cat%03d" % cat), n))
+    if n021 == 0 or s["adsb_published"] != n021:
+        fail("bridge published %d ADS-B reports, the offline run read %d" % (s["adsb_published"], n021))
+    log("bridge: the offline run's passed blocks, same order, byte for byte; its %d CAT021 reports also "
+        "published to the ADS-B stage" % n021)
+    d.stop()
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    for k in ("--replay", "--sim", "--scenario", "--work"):
+        ap.add_argument(k, required=True)
+    for k in ("--daemon", "--bridge", "--profiles"):
+        ap.add_argument(k)
+    ap.add_argument("--part", choices=("offline", "bridge"), required=True)
+    a = ap.parse_args()
+    shutil.rmtree(a.work, ignore_errors=True)
+    os.makedirs(a.work)
+    w = a.work
+    data = os.path.join(w, "data")
+    rec = os.path.join(data, "run.ast")
+    run([a.sim, "--scenario", a.scenario, "--out", data, "--adsb", os.path.join(data, "adsb.csv"), "--asterix", rec],
+        dict(os.environ))
+    clean = open(rec, "rb").read()
+    blocks, copies = mixed_recording(clean)
+    domain = random.SystemRandom().randint(100, 230)
+    env = dict(os.environ)
+    try:
+        cfg = os.path.join(w, "config.yaml")
+        if a.part == "offline":
+            shutil.copy(os.path.join(data, "config.yaml"), cfg)
+            part_offline(a, cfg, clean, blocks, copies, w)
+        else:
+            a.profiles = os.path.realpath(a.profiles)
+            env["FASTRTPS_DEFAULT_PROFILES_FILE"] = a.profiles
+            write_config(os.path.join(data, "config.yaml"), cfg, domain, a.profiles, mode="live")
+            want, n048, n021 = part_offline(a, cfg, clean, blocks, copies, w)
+            part_bridge(a, env, cfg, blocks, copies, want, n048, n021, w)
+        log("PASS")
+        return 0
+    finally:
+        for proc in dl.PROCS:
+            if proc.poll() is None:
+                proc.kill()
+                proc.wait()
+        if a.part == "bridge":
+            dl.shm_clean(domain)
+
+
+if __name__ == "__main__":
+    try:
+        sys.exit(main())
+    except AssertionError as e:
+        print("FAIL: %s" % e, flush=True)
+        sys.exit(1)
