@@ -84,43 +84,47 @@ def mixed_recording(clean):
     return out, copies
 
 
-def expected(blocks, copies):
-    """[(CAT048 records before it, block)] of the blocks that must pass; CAT048 record count."""
-    passed, n048 = [], 0
-    for i, b in enumerate(blocks):
-        if b[0] == 48:
-            n048 += len(ax.records(b[3:], ax.CAT048))
-        elif i not in copies:
-            passed.append((n048, b))
-    return passed, n048
+def expected(blocks, copies, group=None):
+    """[(CAT048 records before it, block)] of the blocks that must pass; CAT048 record count.
+    group(block or SAC/SIC) → the group (UDP port) it travels in: only the CAT048
+    records of the block's group are counted before it (None: one group)."""
+    return passed_of([b for i, b in enumerate(blocks) if i not in copies], group)
 
 
-def passed_of(stream_blocks):
+def passed_of(stream_blocks, group=None):
     """The same of an output stream (our own CAT063 aside: the input has none)."""
-    passed, n048 = [], 0
+    group = group or (lambda x: 0)
+    passed, n048, before = [], 0, {}
     for b in stream_blocks:
         if b[0] == 48:
-            n048 += len(ax.records(b[3:], ax.CAT048))
+            for _, items in ax.records(b[3:], ax.CAT048):
+                g = group(bytes(items[1]))
+                before[g] = before.get(g, 0) + 1
+                n048 += 1
         elif b[0] != 63:
-            passed.append((n048, b))
+            passed.append((before.get(group(b), 0), b))
     return passed, n048
 
 
-def check_passed(label, got, want, n048_got, n048_want):
+def check_passed(label, got, want, n048_got, n048_want, group=None):
+    """Byte for byte, in order (per port: group), each at its place among the plots."""
     if n048_got != n048_want:
         fail("%s: %d CAT048 records out, %d in" % (label, n048_got, n048_want))
+    if group:  # a stable sort by port: each port's order kept, the ports' interleaving not compared
+        got = sorted(got, key=lambda x: group(x[1]))
+        want = sorted(want, key=lambda x: group(x[1]))
     if [b for _, b in got] != [b for _, b in want]:
-        extra = len(got) - len(want)
         fail("%s: %d blocks passed through, %d expected (%+d), or not byte for byte in order"
-             % (label, len(got), len(want), extra))
-    moved = sum(1 for g, w in zip(got, want) if g[0] != w[0])
+             % (label, len(got), len(want), len(got) - len(want)))
+    moved = [(i, g[0], w[0], g[1][0]) for i, (g, w) in enumerate(zip(got, want)) if g[0] != w[0]]
     if moved:
-        fail("%s: %d passed blocks not at their place among the CAT048 records" % (label, moved))
+        fail("%s: %d passed blocks not at their place among the CAT048 records; the first (index, CAT048 records "
+             "before it out, in, category): %s" % (label, len(moved), moved[:8]))
     by_cat = {}
     for _, b in want:
         by_cat[b[0]] = by_cat.get(b[0], 0) + 1
-    log("%s: %d blocks passed through byte for byte in input order, each after as many CAT048 records as in "
-        "the input (by category %s), the 2 A/B copies dropped; %d CAT048 records" %
+    log("%s: %d blocks passed through byte for byte in input order, each after as many CAT048 records (of its "
+        "port) as in the input (by category %s), the 2 A/B copies dropped; %d CAT048 records" %
         (label, len(got), " ".join("%d:%d" % kv for kv in sorted(by_cat.items())), n048_got))
     return by_cat
 
@@ -182,13 +186,22 @@ def part_bridge(a, env, cfg, blocks, copies, want, n048, n021, w):
         if bridge.poll() is not None or time.time() > deadline:
             fail("the bridge did not start:\n" + open(os.path.join(w, "bridge.log")).read())
         time.sleep(0.05)
-    def source(b):
-        return bytes(ax.records(b[3:], ax.CAT048)[0][1][1]) if b[0] == 48 else None
+    # Port 1: the first radar's CAT048 and its north markers (CAT034); port 2:
+    # the rest. The order across two ports is the receiver's; within one, the
+    # datagrams'. So a passed block's place is checked among its port's plots.
+    first = bytes(ax.records(next(b for b in blocks if b[0] == 48)[3:], ax.CAT048)[0][1][1])
 
-    first = source(next(b for b in blocks if b[0] == 48))
+    def group(x):  # a block, or the SAC/SIC of a CAT048 record
+        if isinstance(x, bytes) and len(x) == 2:
+            return 1 if x == first else 2
+        if x[0] == 48:
+            return group(bytes(ax.records(x[3:], ax.CAT048)[0][1][1]))
+        return 1 if x[0] == 34 else 2
+
+    want, _ = expected(blocks, copies, group)
     tx = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
     for b in blocks:
-        tx.sendto(b, ("127.0.0.1", port if source(b) == first else port2))
+        tx.sendto(b, ("127.0.0.1", port if group(b) == 1 else port2))
         time.sleep(0.0015)
     deadline = time.time() + 60
     while time.time() < deadline:
@@ -204,9 +217,11 @@ def part_bridge(a, env, cfg, blocks, copies, want, n048, n021, w):
         fail("bridge exit %d:\n%s" % (bridge.returncode, open(os.path.join(w, "bridge.log")).read()))
     log(out.strip())
     s = bridge_line(out)
-    got, got048 = passed_of([b for dg in list(corrected.datagrams) for b in split(dg)])
+    stream = [b for dg in list(corrected.datagrams) for b in split(dg)]
+    open(os.path.join(w, "bridge_out.ast"), "wb").write(b"".join(stream))
+    got, got048 = passed_of(stream, group)
     corrected.close()
-    by_cat = check_passed("bridge (UDP out)", got, want, got048, n048)
+    by_cat = check_passed("bridge (UDP out)", got, want, got048, n048, group)
     if s["passed"] != len(want) or s["duplicate_blocks"] != len(copies):
         fail("bridge counted %d passed, %d duplicate blocks; %d and %d sent" % (s["passed"], s["duplicate_blocks"],
                                                                                 len(want), len(copies)))

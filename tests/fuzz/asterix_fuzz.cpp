@@ -7,10 +7,12 @@
 // properties: a record's span lies inside the input, and every decoded CAT048
 // record re-encodes (unless its time of day is beyond 24 h, which the encoder
 // refuses) and decodes back to the same fields; so does every CAT021 record,
-// which also becomes an ADS-B report or a counted reason (Cat021ToAdsb).
+// which also becomes an ADS-B report or a counted reason (Cat021ToAdsb);
+// (3) checks the raw framing's run search and the pass-through (PassThrough).
 #include "ssrbias/io/asterix.hpp"
 #include "ssrbias/io/asterix_encode.hpp"
 #include "ssrbias/io/asterix_feed.hpp"
+#include "ssrbias/io/asterix_out.hpp"
 #include "ssrbias/io/asterix_reader.hpp"
 
 #include <cmath>
@@ -100,6 +102,34 @@ void RoundTrip021(const Record& rec) {
   }
 }
 
+// Framing and pass-through: where FirstBlockRun says a run starts, one does;
+// in pass-block mode every whole block is one well-formed data block of the
+// input (CAT, LEN = its size) other than CAT048, and goes out of the
+// in-line output byte-identical.
+void PassThrough(std::span<const std::uint8_t> input) {
+  const std::size_t start = FirstBlockRun(input);
+  Check(start <= input.size());
+  if (start < input.size()) Check(BlockRunAt(input, start));
+  ReaderOptions options;
+  options.require_known_framing = false;
+  options.duplicate_window_s = 0.0;
+  options.pass_blocks = true;
+  Reader reader(std::vector<std::uint8_t>(input.begin(), input.end()), "fuzz", options);
+  std::vector<std::uint8_t> in, out;
+  OutputStream stream({}, DataSource{}, [&out](std::span<const std::uint8_t> b) { out.insert(out.end(), b.begin(), b.end()); });
+  Record r;
+  std::size_t n = 0;
+  while (reader.Next(&r)) {
+    Check(++n <= input.size());
+    if (!r.whole_block) continue;
+    Check(r.bytes.size() >= 3 && r.bytes[0] == static_cast<std::uint8_t>(r.category) && r.bytes[0] != 48);
+    Check(((std::size_t{r.bytes[1]} << 8) | r.bytes[2]) == r.bytes.size());
+    in.insert(in.end(), r.bytes.begin(), r.bytes.end());
+    stream.PassBlock(r.bytes);
+  }
+  Check(in == out && stream.stats().passed == reader.stats().blocks_passed);
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -127,5 +157,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     while (reader.Next(&r)) Check(++records <= size);
     Check(reader.bytes_consumed() <= size);
   }
+  PassThrough(input);
   return 0;
 }
