@@ -5,6 +5,7 @@
 // on its own thread).
 #include "ssrbias/dds/take_listener.hpp"
 #include "ssrbias/dds/bridge.hpp"
+#include "record_memory.hpp"
 
 #include "ssrbias/dds/entities.hpp"
 #include "ssrbias/dds/mapping.hpp"
@@ -37,54 +38,6 @@ using Clock = std::chrono::steady_clock;
 using ReturnCode = eprosima::fastrtps::types::ReturnCode_t;
 
 double Seconds(Clock::time_point t) { return std::chrono::duration<double>(t.time_since_epoch()).count(); }
-
-/// What a corrected plot is looked up by: its input as it travelled.
-struct PlotKey {
-  int radar = -1;
-  std::uint64_t time = 0, range = 0, azimuth = 0;  // the doubles' bits
-  friend bool operator==(const PlotKey&, const PlotKey&) = default;
-};
-struct PlotKeyHash {
-  std::size_t operator()(const PlotKey& k) const {
-    std::uint64_t h = static_cast<std::uint64_t>(k.radar) * 0x9E3779B97F4A7C15ULL;
-    for (std::uint64_t v : {k.time, k.range, k.azimuth}) h = (h ^ v) * 0xBF58476D1CE4E5B9ULL + (h >> 29);
-    return static_cast<std::size_t>(h);
-  }
-};
-PlotKey KeyOf(int radar, double time_s, double range_m, double azimuth_deg) {
-  return {radar, std::bit_cast<std::uint64_t>(time_s), std::bit_cast<std::uint64_t>(range_m),
-          std::bit_cast<std::uint64_t>(azimuth_deg)};
-}
-
-/// The last N input CAT048 records by PlotKey (receive thread writes, sender reads).
-class RecordMemory {
- public:
-  explicit RecordMemory(std::size_t capacity) : capacity_(std::max<std::size_t>(capacity, 1)) {}
-  void Put(const PlotKey& key, std::span<const std::uint8_t> bytes) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (order_.size() >= capacity_) {
-      map_.erase(order_.front());
-      order_.pop_front();
-    }
-    map_[key].assign(bytes.begin(), bytes.end());
-    order_.push_back(key);
-  }
-  /// Copies the record into *out; false when forgotten.
-  bool Get(const PlotKey& key, std::vector<std::uint8_t>* out) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    const auto it = map_.find(key);
-    if (it == map_.end()) return false;
-    *out = it->second;
-    return true;
-  }
-
- private:
-  std::size_t capacity_;
-  std::mutex mutex_;
-  std::unordered_map<PlotKey, std::vector<std::uint8_t>, PlotKeyHash> map_;
-  std::deque<PlotKey> order_;
-};
-
 
 class Bridge {
  public:

@@ -32,6 +32,7 @@ import re
 import shutil
 import signal
 import socket
+import struct
 import subprocess
 import sys
 import time
@@ -129,6 +130,33 @@ def check_passed(label, got, want, n048_got, n048_want, group=None):
     return by_cat
 
 
+def pcap(blocks, path, port=8600):
+    """One UDP datagram per block (Ethernet, IPv4, 127.0.0.1 → port), for tshark."""
+    out = [struct.pack("<IHHiIII", 0xA1B2C3D4, 2, 4, 0, 0, 65535, 1)]
+    for i, b in enumerate(blocks):
+        udp = struct.pack(">HHHH", 40000, port, 8 + len(b), 0) + b
+        ip = struct.pack(">BBHHHBBH4s4s", 0x45, 0, 20 + len(udp), i & 0xFFFF, 0, 64, 17, 0, b"\x7f\0\0\1",
+                         b"\x7f\0\0\1")
+        frame = b"\0" * 12 + b"\x08\x00" + ip + udp
+        out.append(struct.pack("<IIII", 1000 + i, 0, len(frame), len(frame)) + frame)
+    open(path, "wb").write(b"".join(out))
+
+
+def tshark_categories(blocks, path):
+    """{category: blocks} as Wireshark's ASTERIX dissector reads them; None without tshark."""
+    exe = shutil.which("tshark")
+    if not exe:
+        return None
+    pcap(blocks, path)
+    p = subprocess.run([exe, "-r", path, "-d", "udp.port==8600,asterix", "-T", "fields", "-e", "asterix.category"],
+                       stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True, check=True)
+    counts = {}
+    for line in p.stdout.split():
+        for c in line.split(","):
+            counts[int(c)] = counts.get(int(c), 0) + 1
+    return counts
+
+
 def replay(a, cfg, rec, out, w, name):
     p = run([a.replay, "--config", cfg, "--asterix", rec, "--summary", os.path.join(w, name + "_summary.json"),
              "--asterix-out", out, "--asterix-source", "7/9"], dict(os.environ))
@@ -148,6 +176,12 @@ def part_offline(a, cfg, clean, blocks, copies, w):
     logged = dict(tuple(int(x) for x in kv.split(":")) for kv in m.group(2).split())
     if logged != by_cat:
         fail("the replay logs the passed blocks by category as %s, the recording has %s" % (logged, by_cat))
+    ts = tshark_categories(split(open(os.path.join(w, "offline_out.ast"), "rb").read()), os.path.join(w, "out.pcap"))
+    if ts is not None:
+        ts_passed = {c: n for c, n in ts.items() if c not in (48, 63)}
+        if ts_passed != by_cat:
+            fail("tshark reads the passed blocks of --asterix-out by category as %s, expected %s" % (ts_passed, by_cat))
+        log("tshark (Wireshark's dissector) reads --asterix-out: %s" % " ".join("%d:%d" % kv for kv in sorted(ts.items())))
     plots = dl.json.load(open(os.path.join(w, "mixed_summary.json")))["counts"]["plots"]
     m = re.search(r"CAT021: (\d+) ADS-B reports", text)
     n021 = int(m.group(1)) if m else 0
