@@ -31,6 +31,7 @@ add_executable(asterix_tests
   asterix_feed_test.cpp
   asterix_output_test.cpp
   asterix_out_test.cpp
+  asterix_passthrough_test.cpp
 )
 target_link_libraries(asterix_tests PRIVATE ssrbias_io GTest::gtest_main)
 target_compile_options(asterix_tests PRIVATE ${SSRBIAS_WARNINGS})
