@@ -3,6 +3,8 @@
 // blocks by the first run of consecutive valid blocks.
 #include "ssrbias/io/asterix_reader.hpp"
 
+#include "asterix_framing.hpp"
+
 #include <algorithm>
 #include <array>
 #include <memory>
@@ -11,20 +13,7 @@
 namespace ssrbias::io::asterix {
 namespace {
 
-constexpr std::uint32_t kPcapMagicUs = 0xA1B2C3D4U;
-constexpr std::uint32_t kPcapMagicNs = 0xA1B23C4DU;
-constexpr std::uint32_t kPcapngShb = 0x0A0D0D0AU;
-constexpr std::uint32_t kPcapngByteOrder = 0x1A2B3C4DU;
-constexpr std::size_t kFinalHeader = 8;
-constexpr std::size_t kFinalTrailer = 4;
-
-std::uint32_t Be16(const std::uint8_t* p) { return (std::uint32_t{p[0]} << 8) | p[1]; }
-std::uint32_t Be32(const std::uint8_t* p) { return (Be16(p) << 16) | Be16(p + 2); }
-std::uint32_t Le32(const std::uint8_t* p) {
-  return (std::uint32_t{p[3]} << 24) | (std::uint32_t{p[2]} << 16) | (std::uint32_t{p[1]} << 8) | p[0];
-}
-
-bool IsTrailer(const std::uint8_t* p) { return p[0] == 0xA5 && p[1] == 0xA5 && p[2] == 0xA5 && p[3] == 0xA5; }
+using namespace detail;  // the framings' signatures and byte readers
 
 /// Data blocks chain exactly over [p, p+n): 3 <= LEN, never past n.
 bool BlocksChain(const std::uint8_t* p, std::size_t n) {

@@ -96,6 +96,30 @@ def bridge_line(text):
     fail("no asterix-bridge line in:\n" + text)
 
 
+def start_bridge(cmd, env, logpath, wait=True):
+    """The bridge running (its log line seen when `wait`); (process, log file)."""
+    blog = open(logpath, "w")
+    log("$ " + " ".join(cmd) + " &")
+    bridge = subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=blog, text=True)
+    dl.PROCS.append(bridge)
+    deadline = time.time() + 30
+    while wait and "ssrbias-asterix-bridge running" not in open(logpath).read():
+        if bridge.poll() is not None or time.time() > deadline:
+            fail("the bridge did not start:\n" + open(logpath).read())
+        time.sleep(0.05)
+    return bridge, blog
+
+
+def stop_bridge(bridge, blog, logpath):
+    """SIGTERM, exit 0 checked; its stdout (the counters line)."""
+    bridge.send_signal(signal.SIGTERM)
+    out, _ = bridge.communicate(timeout=20)
+    blog.close()
+    if bridge.returncode != 0:
+        fail("bridge exit %d:\n%s" % (bridge.returncode, open(logpath).read()))
+    return out
+
+
 def part_replay(a, env, cfg, rec, w):
     d = Daemon(a.daemon, cfg, env, os.path.join(w, "daemon_replay.log"))
     p = run([a.replay, "--config", cfg, "--asterix", rec, "--summary", os.path.join(w, "dds_summary.json"),
@@ -182,18 +206,10 @@ def part_bridge(a, env, cfg, rec, w):
     # radar, the tracks) on another — per-radar ports and a shared one at once.
     port, port2 = free_udp_port(), free_udp_port()
     first_source = next(tuple(ax.records(b[3:], ax.CAT048)[0][1][1]) for b in blocks if b[0] == 48)
-    blog = open(os.path.join(w, "bridge.log"), "w")
     cmd = [a.bridge, "--config", cfg, "--listen", "127.0.0.1:%d" % port, "--listen", "127.0.0.1:%d" % port2,
            "--send-corrected", "127.0.0.1:%d" % corrected.port, "--send-status", "127.0.0.1:%d" % status.port,
            "--source", "7/9", "--wait-for-daemon", "15", "--stats-period", "0", "--batch", str(a.batch)]
-    log("$ " + " ".join(cmd) + " &")
-    bridge = subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=blog, text=True)
-    dl.PROCS.append(bridge)
-    deadline = time.time() + 30
-    while "ssrbias-asterix-bridge running" not in open(os.path.join(w, "bridge.log")).read():
-        if bridge.poll() is not None or time.time() > deadline:
-            fail("the bridge did not start:\n" + open(os.path.join(w, "bridge.log")).read())
-        time.sleep(0.05)
+    bridge, blog = start_bridge(cmd, env, os.path.join(w, "bridge.log"))
 
     tx = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
     sent = malformed = 0
@@ -236,11 +252,7 @@ def part_bridge(a, env, cfg, rec, w):
             break
         time.sleep(0.1)
     time.sleep(0.5)  # nothing more should come
-    bridge.send_signal(signal.SIGTERM)
-    out, _ = bridge.communicate(timeout=20)
-    blog.close()
-    if bridge.returncode != 0:
-        fail("bridge exit %d:\n%s" % (bridge.returncode, open(os.path.join(w, "bridge.log")).read()))
+    out = stop_bridge(bridge, blog, os.path.join(w, "bridge.log"))
     log(out.strip())
     s = bridge_line(out)
     got048 = corrected.records(48, ax.CAT048)

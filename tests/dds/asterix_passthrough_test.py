@@ -30,7 +30,6 @@ import os
 import random
 import re
 import shutil
-import signal
 import socket
 import struct
 import subprocess
@@ -42,7 +41,7 @@ sys.path.insert(0, HERE)
 sys.path.insert(0, os.path.join(HERE, "..", "integration"))
 import asterix_py as ax  # noqa: E402
 import dds_loopback_test as dl  # noqa: E402
-from asterix_bridge_test import Collector, bridge_line, free_udp_port  # noqa: E402
+from asterix_bridge_test import Collector, bridge_line, free_udp_port, start_bridge, stop_bridge  # noqa: E402
 from dds_loopback_test import log, fail, run, Daemon, write_config  # noqa: E402
 
 
@@ -209,17 +208,9 @@ def part_bridge(a, env, cfg, blocks, copies, want, n048, n021, w):
     d = Daemon(a.daemon, cfg, env, os.path.join(w, "daemon.log"))
     corrected = Collector()
     port, port2 = free_udp_port(), free_udp_port()
-    blog = open(os.path.join(w, "bridge.log"), "w")
     cmd = [a.bridge, "--config", cfg, "--listen", "127.0.0.1:%d" % port, "--listen", "127.0.0.1:%d" % port2,
            "--send-corrected", "127.0.0.1:%d" % corrected.port, "--wait-for-daemon", "15", "--stats-period", "0"]
-    log("$ " + " ".join(cmd) + " &")
-    bridge = subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=blog, text=True)
-    dl.PROCS.append(bridge)
-    deadline = time.time() + 30
-    while "ssrbias-asterix-bridge running" not in open(os.path.join(w, "bridge.log")).read():
-        if bridge.poll() is not None or time.time() > deadline:
-            fail("the bridge did not start:\n" + open(os.path.join(w, "bridge.log")).read())
-        time.sleep(0.05)
+    bridge, blog = start_bridge(cmd, env, os.path.join(w, "bridge.log"))
     # Port 1: the first radar's CAT048 and its north markers (CAT034); port 2:
     # the rest. The order across two ports is the receiver's; within one, the
     # datagrams'. So a passed block's place is checked among its port's plots.
@@ -244,11 +235,7 @@ def part_bridge(a, env, cfg, blocks, copies, want, n048, n021, w):
             break
         time.sleep(0.1)
     time.sleep(1.5)  # nothing more should come (the hold is 1 s)
-    bridge.send_signal(signal.SIGTERM)
-    out, _ = bridge.communicate(timeout=20)
-    blog.close()
-    if bridge.returncode != 0:
-        fail("bridge exit %d:\n%s" % (bridge.returncode, open(os.path.join(w, "bridge.log")).read()))
+    out = stop_bridge(bridge, blog, os.path.join(w, "bridge.log"))
     log(out.strip())
     s = bridge_line(out)
     stream = [b for dg in list(corrected.datagrams) for b in split(dg)]

@@ -17,6 +17,7 @@ using testing::Block;
 using testing::Bytes;
 using testing::Concat;
 using testing::Encode048;
+using testing::Join;
 using testing::Plot048;
 using testing::ReadBytes;
 
@@ -47,12 +48,6 @@ std::vector<Bytes> Seconds(int n) {
     out.push_back(Plots048(36000.0 + i + 0.5, 3));
   }
   return out;
-}
-
-Bytes Join(const std::vector<Bytes>& blocks) {
-  Bytes f;
-  for (const Bytes& b : blocks) f.insert(f.end(), b.begin(), b.end());
-  return f;
 }
 
 TEST(AsterixPassThrough, DecoderHandsEveryOtherBlockOverWholeBeforeItsRecords) {

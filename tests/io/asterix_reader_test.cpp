@@ -62,11 +62,7 @@ Bytes AsFinal(const std::vector<Bytes>& dgrams, double t0) {
   for (std::size_t i = 0; i < dgrams.size(); ++i) AppendFinalRecord(t0 + i, dgrams[i], &f);
   return f;
 }
-Bytes AsRaw(const std::vector<Bytes>& dgrams) {
-  Bytes f;
-  for (const auto& d : dgrams) f.insert(f.end(), d.begin(), d.end());
-  return f;
-}
+Bytes AsRaw(const std::vector<Bytes>& dgrams) { return testing::Join(dgrams); }
 
 TEST(AsterixReader, EveryFramingDetectedAndDecodedAlike) {
   const auto dgrams = Datagrams(5, 4, 36000.0);

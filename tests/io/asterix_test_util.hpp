@@ -32,6 +32,13 @@ inline Bytes Concat(std::initializer_list<Bytes> parts) {
   return out;
 }
 
+/// Blocks (or datagrams) one after the other: a raw recording.
+inline Bytes Join(const std::vector<Bytes>& parts) {
+  Bytes out;
+  for (const auto& p : parts) out.insert(out.end(), p.begin(), p.end());
+  return out;
+}
+
 struct Decoded {
   std::vector<Record> records;
   std::vector<Issue> issues;
