@@ -84,7 +84,8 @@ std::string Line(const ssrbias::dds::BridgeStats& s) {
                 static_cast<unsigned long long>(s.datagrams_sent), static_cast<unsigned long long>(s.send_failures),
                 static_cast<unsigned long long>(s.unencodable));
   std::string line = buf;
-  line += " duplicate_blocks " + std::to_string(s.duplicate_blocks) + " passed " + std::to_string(s.blocks_passed);
+  line += " duplicate_blocks " + std::to_string(s.duplicate_blocks) + " passed " + std::to_string(s.blocks_passed) +
+          " held_timeouts " + std::to_string(s.held_timeouts);
   for (std::size_t c = 0; c < s.passed_by_category.size(); ++c) {  // "passed_cat034 12": one key per category
     if (s.passed_by_category[c] == 0) continue;
     char key[32];

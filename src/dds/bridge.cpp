@@ -426,12 +426,18 @@ class Bridge {
   }
 
   /// Held records and blocks whose earlier plots are back (or that waited
-  /// pass_hold_s) go out, in their order.
+  /// pass_hold_s) go out, in their order. One released by the timeout
+  /// counts the plots it waited for as back (lost or shed), so that one
+  /// missing plot does not make every later block wait the timeout.
   void ReleaseHeld(Clock::time_point now) {
     while (!held_.empty() &&
            (held_.front().plots_before <= plots_back_ || now >= held_.front().at + hold_)) {
       Unchanged& u = held_.front();
       std::lock_guard<std::mutex> lock(out_mutex_);
+      if (u.plots_before > plots_back_) {
+        ++out_.held_timeouts;
+        plots_back_ = u.plots_before;
+      }
       if (u.block) {
         corrected_out_->PassBlock(u.bytes);
       } else {
@@ -484,6 +490,7 @@ class Bridge {
     s.send_failures = out_.send_failures;
     s.corrected_sent = corrected_out_ ? corrected_out_->stats().cat048 : 0;
     s.status_sent = status_out_ ? status_out_->stats().cat063 : 0;
+    s.held_timeouts = out_.held_timeouts;
     if (corrected_out_) {
       s.blocks_passed = corrected_out_->stats().passed;
       s.passed_by_category = corrected_out_->stats().passed_by_category;

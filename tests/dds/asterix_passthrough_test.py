@@ -243,6 +243,8 @@ def part_bridge(a, env, cfg, blocks, copies, want, n048, n021, w):
     got, got048 = passed_of(stream, group)
     corrected.close()
     by_cat = check_passed("bridge (UDP out)", got, want, got048, n048, group)
+    if s["held_timeouts"] != 0:
+        fail("bridge: %d passed blocks released by the hold's timeout, not by their plots" % s["held_timeouts"])
     if s["passed"] != len(want) or s["duplicate_blocks"] != len(copies):
         fail("bridge counted %d passed, %d duplicate blocks; %d and %d sent" % (s["passed"], s["duplicate_blocks"],
                                                                                 len(want), len(copies)))
@@ -254,6 +256,32 @@ def part_bridge(a, env, cfg, blocks, copies, want, n048, n021, w):
     log("bridge: the offline run's passed blocks, same order, byte for byte; its %d CAT021 reports also "
         "published to the ADS-B stage" % n021)
     d.stop()
+    without_daemon(a, env, cfg, blocks[:300], w)
+
+
+def without_daemon(a, env, cfg, blocks, w):
+    """No daemon: no corrected plot comes back, yet every passed block and
+    no CAT048 leaves once, in order, after the hold (--pass-hold 0.2)."""
+    corrected = Collector()
+    port = free_udp_port()
+    cmd = [a.bridge, "--config", cfg, "--listen", "127.0.0.1:%d" % port, "--send-corrected",
+           "127.0.0.1:%d" % corrected.port, "--pass-hold", "0.2", "--stats-period", "0"]
+    bridge, blog = start_bridge(cmd, env, os.path.join(w, "bridge_alone.log"))
+    tx = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    for b in blocks:
+        tx.sendto(b, ("127.0.0.1", port))
+        time.sleep(0.0015)
+    time.sleep(1.0)
+    s = bridge_line(stop_bridge(bridge, blog, os.path.join(w, "bridge_alone.log")))
+    got = [b for dg in list(corrected.datagrams) for b in split(dg)]
+    corrected.close()
+    want = [b for b in blocks if b[0] != 48]
+    if got != want:
+        fail("without a daemon: %d blocks out, %d passed blocks sent (or not in order)" % (len(got), len(want)))
+    if s["held_timeouts"] == 0:
+        fail("without a daemon: no block released by the hold's timeout")
+    log("without a daemon: %d passed blocks out once, in order, after the hold (held_timeouts %d); no CAT048"
+        % (len(got), s["held_timeouts"]))  # the plots wait for a daemon to correct them
 
 
 def main():

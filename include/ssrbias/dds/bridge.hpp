@@ -96,6 +96,7 @@ struct BridgeStats {
   std::uint64_t unencodable = 0;
   std::uint64_t duplicate_blocks = 0;       ///< whole blocks dropped as A/B duplicates (byte-identical)
   std::uint64_t blocks_passed = 0;          ///< data blocks of other categories sent whole
+  std::uint64_t held_timeouts = 0;          ///< ... or CAT048 forwarded, released by pass_hold_s, not by their plots
   std::array<std::uint64_t, 256> passed_by_category{};  ///< ... per category (OutputStats')
 };
 
