@@ -137,6 +137,7 @@ void BlockDecoder::Reset(std::span<const std::uint8_t> bytes, std::uint64_t offs
   rec_pos_ = 0;
   category_ = -1;
   pass_end_ = 0;
+  stopped_at_ = kNotStopped;
 }
 
 void BlockDecoder::Report(Error e, std::uint64_t offset, int category, const std::string& what) {
@@ -160,6 +161,7 @@ bool BlockDecoder::StartBlock() {
   if (remaining < 3) {
     Report(Error::kBlockTooShort, at, -1,
            std::to_string(remaining) + " trailing byte(s) cannot hold a data block; skipped");
+    stopped_at_ = pos_;
     pos_ = frame_.size();
     return false;
   }
@@ -169,6 +171,7 @@ bool BlockDecoder::StartBlock() {
     Report(Error::kBlockLengthTooSmall, at, cat,
            "data block CAT " + std::to_string(cat) + " with LEN " + std::to_string(len) +
                " (< 3); rest of the frame (" + std::to_string(remaining) + " bytes) skipped");
+    stopped_at_ = pos_;
     pos_ = frame_.size();
     return false;
   }
@@ -176,6 +179,7 @@ bool BlockDecoder::StartBlock() {
     Report(Error::kBlockLengthPastEnd, at, cat,
            "data block CAT " + std::to_string(cat) + " LEN " + std::to_string(len) + " runs past the end (" +
                std::to_string(remaining) + " bytes left); skipped");
+    stopped_at_ = pos_;
     pos_ = frame_.size();
     return false;
   }

@@ -100,9 +100,9 @@ bool BlockRunAt(std::span<const std::uint8_t> b, std::size_t at) {
   return 2 * strong >= run;
 }
 
-std::size_t FirstBlockRun(std::span<const std::uint8_t> b) {
-  const std::size_t last = std::min(b.size(), kRunSearchBytes);
-  for (std::size_t at = 0; at < last; ++at) {
+std::size_t FirstBlockRun(std::span<const std::uint8_t> b, std::size_t from) {
+  const std::size_t last = from + std::min(b.size() - std::min(from, b.size()), kRunSearchBytes);
+  for (std::size_t at = from; at < last; ++at) {
     if (BlockRunAt(b, at)) return at;
   }
   return b.size();

@@ -280,20 +280,36 @@ bool Reader::PassBlockSeen(const Record& block) {
   return false;
 }
 
+// Raw blocks: the file from its first run on, as one frame; when the decoder
+// gives up inside it (a LEN it cannot follow), the rest from the next run.
+bool Reader::NextRawFrame() {
+  if (data_.empty()) return false;
+  std::size_t from = raw_start_;
+  if (!raw_started_) {
+    raw_started_ = true;
+    if (raw_start_ > 0) {  // reported here: the issue callback is set by now
+      decoder_.mutable_stats()->bytes_skipped_at_start = raw_start_;
+      decoder_.Report(Error::kFrameCorrupt, 0, -1,
+                      std::to_string(raw_start_) + " byte(s) before the first run of data blocks (byte " +
+                          std::to_string(raw_start_) + ") skipped");
+    }
+  } else {
+    const std::uint64_t stop = decoder_.stopped_at();
+    if (stop >= data_.size()) return false;
+    from = FirstBlockRun(data_, static_cast<std::size_t>(stop) + 1);
+    if (from >= data_.size()) return false;
+    decoder_.Report(Error::kFrameCorrupt, stop, -1,
+                    "reading resumes at the next run of data blocks (byte " + std::to_string(from) + ")");
+  }
+  decoder_.Reset(data_.subspan(from), from);
+  pos_ = data_.size();
+  ++stats_.frames;
+  return true;
+}
+
 bool Reader::NextFrame() {
   switch (framing_) {
-    case Framing::kRaw:
-      if (pos_ != 0 || data_.empty()) return false;
-      if (raw_start_ > 0) {  // reported here: the issue callback is set by now
-        decoder_.mutable_stats()->bytes_skipped_at_start = raw_start_;
-        decoder_.Report(Error::kFrameCorrupt, 0, -1,
-                        std::to_string(raw_start_) + " byte(s) before the first run of data blocks (byte " +
-                            std::to_string(raw_start_) + ") skipped");
-      }
-      decoder_.Reset(data_.subspan(raw_start_), raw_start_);
-      pos_ = data_.size();
-      ++stats_.frames;
-      return true;
+    case Framing::kRaw: return NextRawFrame();
     case Framing::kFinal: return NextFinalFrame();
     case Framing::kPcap: return NextPcapFrame();
     case Framing::kPcapng: return NextPcapngFrame();

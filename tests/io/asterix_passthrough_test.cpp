@@ -142,6 +142,25 @@ TEST(AsterixFraming, ABadLengthInTheFirstBlockSkipsThatBlockOnly) {
   EXPECT_EQ(all.decode.records_by_category[48], 27U);  // 30 plots but the first block's 3
 }
 
+TEST(AsterixFraming, ALenPastTheEndFurtherOnResumesAtTheNextRun) {
+  std::vector<Bytes> blocks = Seconds(20);
+  std::size_t at = 0;
+  for (int i = 0; i < 30; ++i) at += blocks[static_cast<std::size_t>(i)].size();
+  ASSERT_EQ(blocks[30][0], 34);
+  Bytes file = Join(blocks);
+  file[at + 1] = 0xFF;  // the north marker's LEN runs past the end of the file
+  const auto all = ReadBytes(file);
+  EXPECT_EQ(all.decode.records_by_category[48], 60U);  // every plot: the decoder does not give up the rest
+  EXPECT_EQ(all.decode.records_by_category[34], 19U);  // the damaged marker's record only lost
+  EXPECT_EQ(all.decode.count(Error::kBlockLengthPastEnd), 1U);
+  bool resumed = false;
+  for (const Issue& i : all.issues) {
+    resumed |= i.offset == at && i.message.find("reading resumes at the next run of data blocks (byte " +
+                                                std::to_string(at + blocks[30].size()) + ")") != std::string::npos;
+  }
+  EXPECT_TRUE(resumed);
+}
+
 TEST(AsterixFraming, CategoriesNotDecodedHereAreARecordingToo) {
   std::vector<Bytes> blocks;
   for (int i = 0; i < 40; ++i) {

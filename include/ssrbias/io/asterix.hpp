@@ -337,6 +337,13 @@ class BlockDecoder {
   [[nodiscard]] const DecodeStats& stats() const { return stats_; }
   [[nodiscard]] DecodeStats* mutable_stats() { return &stats_; }
   [[nodiscard]] const std::string& name() const { return name_; }
+  /// Input offset where the decoder gave up the rest of the frame (a block
+  /// header it cannot step over: LEN < 3, LEN past the end, < 3 bytes left);
+  /// kNotStopped when it read the frame to its end.
+  static constexpr std::uint64_t kNotStopped = ~std::uint64_t{0};
+  [[nodiscard]] std::uint64_t stopped_at() const {
+    return stopped_at_ == kNotStopped ? kNotStopped : frame_offset_ + stopped_at_;
+  }
 
   /// Counts `e` and reports it at `offset` (also used by the framing layer).
   void Report(Error e, std::uint64_t offset, int category, const std::string& what);
@@ -355,6 +362,7 @@ class BlockDecoder {
   std::size_t rec_pos_ = 0;    // next record within the current block
   int category_ = -1;
   bool pass_blocks_ = false;
+  std::uint64_t stopped_at_ = kNotStopped;  // within frame_
   std::size_t pass_begin_ = 0, pass_end_ = 0;  // a whole block to hand over first (pass_end_ 0: none)
   std::array<bool, 256> unknown_reported_{};
 };

@@ -4,7 +4,9 @@
 // Framings (DetectFraming):
 //  - raw: data blocks concatenated (CAT, LEN, records; LEN chains to the end),
 //    read from the first run of valid blocks (FirstBlockRun): bytes before
-//    it are skipped, counted and reported with their offset;
+//    it are skipped, counted and reported with their offset; a block header
+//    the decoder cannot step over further on (a bad LEN) is resynchronised
+//    the same way, from the next run;
 //  - "final": per-record 8-byte header (length incl. header and trailer,
 //    board, line, recording day, time of day in 1/100 s) + data blocks +
 //    A5A5A5A5 trailer;
@@ -64,10 +66,10 @@ inline constexpr int kRunChain = 256;
 inline constexpr std::size_t kRunSearchBytes = std::size_t{4} << 20;
 /// Whether a run starts at bytes[at].
 [[nodiscard]] bool BlockRunAt(std::span<const std::uint8_t> bytes, std::size_t at);
-/// Offset of the first run (resynchronisation after a damaged start: foreign
-/// bytes in front, a bad first LEN); bytes.size() when there is none within
-/// kRunSearchBytes.
-[[nodiscard]] std::size_t FirstBlockRun(std::span<const std::uint8_t> bytes);
+/// Offset of the first run at or after `from` (resynchronisation after a
+/// damaged start — foreign bytes in front, a bad first LEN — or a bad LEN
+/// further on); bytes.size() when there is none within kRunSearchBytes of `from`.
+[[nodiscard]] std::size_t FirstBlockRun(std::span<const std::uint8_t> bytes, std::size_t from = 0);
 
 struct ReaderOptions {
   /// Identical records within this many seconds are one (A/B). 0: keep all.
@@ -171,6 +173,7 @@ class Reader {
  private:
   void Init();
   bool PassBlockSeen(const Record& block);
+  bool NextRawFrame();
   bool NextFrame();
   bool NextFinalFrame();
   bool NextPcapFrame();
@@ -200,6 +203,7 @@ class Reader {
   Framing framing_ = Framing::kUnknown;
   std::size_t pos_ = 0;
   std::size_t raw_start_ = 0;  // raw: where the first run of blocks starts
+  bool raw_started_ = false;
   bool done_ = false;
   // pcap / pcapng state
   bool big_endian_ = false;
