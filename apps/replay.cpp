@@ -180,6 +180,10 @@ void LogAsterix(const ReplayArgs& args, const ssrbias::io::OfflineResult& result
     log.info("{}: {} data blocks, {} records (CAT048 {}, CAT062 {}, CAT021 {}, CAT034 {}, CAT063 {}), {} malformed",
              args.asterix, d.blocks, d.records, d.records_by_category[48], d.records_by_category[62],
              d.records_by_category[21], d.records_by_category[34], d.records_by_category[63], d.total_errors());
+    if (d.bytes_skipped_at_start > 0) {
+      log.warn("{}: byte 0: {} byte(s) before the first run of data blocks (byte {}) skipped", args.asterix,
+               d.bytes_skipped_at_start, d.bytes_skipped_at_start);
+    }
     if (f.cat021 > 0) {
       std::string skipped;
       for (int k = static_cast<int>(ssrbias::io::AsterixSkip::kAdsbNoPosition);
@@ -196,6 +200,8 @@ void LogAsterix(const ReplayArgs& args, const ssrbias::io::OfflineResult& result
     const auto& o = result.asterix_out;
     log.info("{}: {} corrected CAT048, {} CAT048 copied unchanged, {} CAT063, {} data blocks, {} bytes", args.asterix_out,
              o.cat048, o.cat048_copied, o.cat063, o.blocks, o.bytes);
+    log.info("{}: {} input data blocks passed through unchanged (by category {})", args.asterix_out, o.passed,
+             ssrbias::io::asterix::FormatByCategory(o.passed_by_category));
     if (o.unencodable > 0) {
       log.warn("{}: {} plot(s) not writable as CAT048 (a value outside its item), forwarded unchanged or left out",
                args.asterix_out, o.unencodable);

@@ -5,6 +5,7 @@
 // on its own thread).
 #include "ssrbias/dds/take_listener.hpp"
 #include "ssrbias/dds/bridge.hpp"
+#include "record_memory.hpp"
 
 #include "ssrbias/dds/entities.hpp"
 #include "ssrbias/dds/mapping.hpp"
@@ -38,54 +39,6 @@ using ReturnCode = eprosima::fastrtps::types::ReturnCode_t;
 
 double Seconds(Clock::time_point t) { return std::chrono::duration<double>(t.time_since_epoch()).count(); }
 
-/// What a corrected plot is looked up by: its input as it travelled.
-struct PlotKey {
-  int radar = -1;
-  std::uint64_t time = 0, range = 0, azimuth = 0;  // the doubles' bits
-  friend bool operator==(const PlotKey&, const PlotKey&) = default;
-};
-struct PlotKeyHash {
-  std::size_t operator()(const PlotKey& k) const {
-    std::uint64_t h = static_cast<std::uint64_t>(k.radar) * 0x9E3779B97F4A7C15ULL;
-    for (std::uint64_t v : {k.time, k.range, k.azimuth}) h = (h ^ v) * 0xBF58476D1CE4E5B9ULL + (h >> 29);
-    return static_cast<std::size_t>(h);
-  }
-};
-PlotKey KeyOf(int radar, double time_s, double range_m, double azimuth_deg) {
-  return {radar, std::bit_cast<std::uint64_t>(time_s), std::bit_cast<std::uint64_t>(range_m),
-          std::bit_cast<std::uint64_t>(azimuth_deg)};
-}
-
-/// The last N input CAT048 records by PlotKey (receive thread writes, sender reads).
-class RecordMemory {
- public:
-  explicit RecordMemory(std::size_t capacity) : capacity_(std::max<std::size_t>(capacity, 1)) {}
-  void Put(const PlotKey& key, std::span<const std::uint8_t> bytes) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (order_.size() >= capacity_) {
-      map_.erase(order_.front());
-      order_.pop_front();
-    }
-    map_[key].assign(bytes.begin(), bytes.end());
-    order_.push_back(key);
-  }
-  /// Copies the record into *out; false when forgotten.
-  bool Get(const PlotKey& key, std::vector<std::uint8_t>* out) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    const auto it = map_.find(key);
-    if (it == map_.end()) return false;
-    *out = it->second;
-    return true;
-  }
-
- private:
-  std::size_t capacity_;
-  std::mutex mutex_;
-  std::unordered_map<PlotKey, std::vector<std::uint8_t>, PlotKeyHash> map_;
-  std::deque<PlotKey> order_;
-};
-
-
 class Bridge {
  public:
   Bridge(const BridgeOptions& options, const std::atomic<bool>* stop)
@@ -100,6 +53,7 @@ class Bridge {
     feed_.SetIssueCallback([](const io::LineIssue& issue) { spdlog::warn("{}", issue.message); });
     feed_.SetForwardUnusable(true);  // CAT048 records that are no plot still reach the tracker
     feed_.SetAdsbGeodeticOnly(true);  // CAT021 → ssr/adsb, geodetic: the daemon places it
+    decoder_.SetPassBlocks(options.corrected_to.port != 0);  // every other category to the tracker, whole
   }
 
   BridgeStats Run(const std::function<void(const BridgeStats&)>& on_stats) {
@@ -247,6 +201,10 @@ class Bridge {
         FlushBatches();
         block_ = b;
       }
+      if (record_.whole_block) {
+        PassBlock(now_s);
+        continue;
+      }
       ++in_.records;
       if (o_.duplicate_window_s > 0 &&
           duplicates_.Seen(record_.bytes, static_cast<int>(record_.category), now_s)) {
@@ -344,7 +302,28 @@ class Bridge {
     ++in_.records_not_published;
     if (!corrected_out_ || o_.corrected_to.port == 0) return;
     ++in_.records_forwarded;
-    Enqueue(Item{Unchanged{std::vector<std::uint8_t>(record_.bytes.begin(), record_.bytes.end())}});
+    Enqueue(Item{Unchanged{std::vector<std::uint8_t>(record_.bytes.begin(), record_.bytes.end()), false,
+                           PlotsSoFar(), Clock::now()}});
+  }
+
+  /// A data block of a category other than CAT048 (docs/design.md
+  /// "pass-through"): dropped when byte-identical to one seen within the
+  /// duplicate window (A/B), else to the corrected output whole.
+  void PassBlock(double now_s) {
+    if (o_.duplicate_window_s > 0 &&
+        duplicates_.Seen(record_.bytes, 256 + static_cast<int>(record_.category), now_s)) {
+      ++in_.duplicate_blocks;
+      return;
+    }
+    Enqueue(Item{Unchanged{std::vector<std::uint8_t>(record_.bytes.begin(), record_.bytes.end()), true,
+                           PlotsSoFar(), Clock::now()}});
+  }
+
+  /// Plots published so far, those waiting in this block's batches included.
+  [[nodiscard]] std::uint64_t PlotsSoFar() const {
+    std::uint64_t n = in_.plots_published;
+    for (const msg::PlotBatch& b : pending_) n += b.plots().size();
+    return n;
   }
 
   void PublishTrack() {
@@ -373,8 +352,15 @@ class Bridge {
     int radar = -1;
     msg::BiasEstimate sample;
   };
+  /// What leaves unchanged: a CAT048 record (SIM/TST, no plot) or a whole
+  /// data block of another category. It waits (held_) until the corrected
+  /// plots of the plots published before it have gone out, or
+  /// pass_hold_s has passed: its order relative to the plots is kept.
   struct Unchanged {
-    std::vector<std::uint8_t> record;  // rare (SIM/TST, no plot): a copy is fine
+    std::vector<std::uint8_t> bytes;  // a copy: a block every few plots at most
+    bool block = false;
+    std::uint64_t plots_before = 0;   // plots published when it arrived
+    Clock::time_point at;
   };
   using Item = std::variant<msg::CorrectedPlot, Estimate, Unchanged>;
 
@@ -400,16 +386,24 @@ class Bridge {
     while (true) {
       {
         std::unique_lock<std::mutex> lock(mutex_);
-        cv_.wait(lock, [this] { return quit_ || !queue_.empty(); });
+        const auto ready = [this] { return quit_ || !queue_.empty(); };
+        if (held_.empty()) {
+          cv_.wait(lock, ready);
+        } else {
+          cv_.wait_until(lock, held_.front().at + hold_, ready);
+        }
         if (queue_.empty() && quit_) break;
         batch.swap(queue_);
       }
+      ReleaseHeld(Clock::now());
       for (Item& item : batch) {
         if (auto* c = std::get_if<msg::CorrectedPlot>(&item)) {
           SendCorrected(*c, &bytes);
+          ++plots_back_;
+          ReleaseHeld(Clock::now());
         } else if (auto* u = std::get_if<Unchanged>(&item)) {
-          std::lock_guard<std::mutex> lock(out_mutex_);
-          corrected_out_->CopyRecord(u->record);
+          held_.push_back(std::move(*u));
+          ReleaseHeld(Clock::now());
         } else {
           const Estimate& e = std::get<Estimate>(item);
           std::int64_t block = 0;
@@ -425,9 +419,32 @@ class Bridge {
       corrected_out_->Flush();  // the batch leaves now: latency over packing
       status_out_->Flush();
     }
+    ReleaseHeld(Clock::time_point::max());  // stopping: what waits goes now
     std::lock_guard<std::mutex> lock(out_mutex_);
     corrected_out_->Flush();
     status_out_->Flush();
+  }
+
+  /// Held records and blocks whose earlier plots are back (or that waited
+  /// pass_hold_s) go out, in their order. One released by the timeout
+  /// counts the plots it waited for as back (lost or shed), so that one
+  /// missing plot does not make every later block wait the timeout.
+  void ReleaseHeld(Clock::time_point now) {
+    while (!held_.empty() &&
+           (held_.front().plots_before <= plots_back_ || now >= held_.front().at + hold_)) {
+      Unchanged& u = held_.front();
+      std::lock_guard<std::mutex> lock(out_mutex_);
+      if (u.plots_before > plots_back_) {
+        ++out_.held_timeouts;
+        plots_back_ = u.plots_before;
+      }
+      if (u.block) {
+        corrected_out_->PassBlock(u.bytes);
+      } else {
+        corrected_out_->CopyRecord(u.bytes);
+      }
+      held_.pop_front();
+    }
   }
 
   void SendCorrected(const msg::CorrectedPlot& c, std::vector<std::uint8_t>* bytes) {
@@ -473,6 +490,11 @@ class Bridge {
     s.send_failures = out_.send_failures;
     s.corrected_sent = corrected_out_ ? corrected_out_->stats().cat048 : 0;
     s.status_sent = status_out_ ? status_out_->stats().cat063 : 0;
+    s.held_timeouts = out_.held_timeouts;
+    if (corrected_out_) {
+      s.blocks_passed = corrected_out_->stats().passed;
+      s.passed_by_category = corrected_out_->stats().passed_by_category;
+    }
     s.unencodable = (corrected_out_ ? corrected_out_->stats().unencodable : 0) +
                     (status_out_ ? status_out_->stats().unencodable : 0);
     return s;
@@ -504,6 +526,9 @@ class Bridge {
   std::condition_variable cv_;
   std::deque<Item> queue_;
   bool quit_ = false;
+  std::deque<Unchanged> held_;     // sender thread only
+  std::uint64_t plots_back_ = 0;   // corrected plots the sender has handled
+  Clock::duration hold_ = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o_.pass_hold_s));
   std::mutex out_mutex_;
   BridgeStats out_;
   std::unique_ptr<io::UdpSender> corrected_sender_;

@@ -3,6 +3,8 @@
 
 #include "ssrbias/io/csv_reader.hpp"
 
+#include "asterix_framing.hpp"
+
 #include <fcntl.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
@@ -16,60 +18,10 @@
 namespace ssrbias::io::asterix {
 namespace {
 
-constexpr std::uint32_t kPcapMagicUs = 0xA1B2C3D4U;
-constexpr std::uint32_t kPcapMagicNs = 0xA1B23C4DU;
-constexpr std::uint32_t kPcapngShb = 0x0A0D0D0AU;
-constexpr std::uint32_t kPcapngByteOrder = 0x1A2B3C4DU;
 /// Larger than any snap length in use: a pcap record claiming more is corrupt.
 constexpr std::uint32_t kMaxCaptureBytes = 262144;
-constexpr std::size_t kFinalHeader = 8;
-constexpr std::size_t kFinalTrailer = 4;
 
-std::uint32_t Be16(const std::uint8_t* p) { return (std::uint32_t{p[0]} << 8) | p[1]; }
-std::uint32_t Be32(const std::uint8_t* p) { return (Be16(p) << 16) | Be16(p + 2); }
-std::uint32_t Le16(const std::uint8_t* p) { return (std::uint32_t{p[1]} << 8) | p[0]; }
-std::uint32_t Le32(const std::uint8_t* p) { return (Le16(p + 2) << 16) | Le16(p); }
-
-bool IsTrailer(const std::uint8_t* p) { return p[0] == 0xA5 && p[1] == 0xA5 && p[2] == 0xA5 && p[3] == 0xA5; }
-
-/// Data blocks chain exactly over [p, p+n): 3 <= LEN, never past n.
-bool BlocksChain(const std::uint8_t* p, std::size_t n, int max_blocks, bool* known) {
-  std::size_t pos = 0;
-  for (int i = 0; i < max_blocks && pos < n; ++i) {
-    if (n - pos < 3) return false;
-    const std::size_t len = Be16(p + pos + 1);
-    if (len < 3 || len > n - pos) return false;
-    if (KnownCategory(p[pos])) *known = true;
-    pos += len;
-  }
-  return true;
-}
-
-// The first records carry the final header and trailer around data blocks
-// that chain exactly (a later bad record is the reader's business, not the
-// detector's).
-bool LooksFinal(std::span<const std::uint8_t> b) {
-  std::size_t pos = 0;
-  int records = 0;
-  bool known = false;
-  while (pos < b.size() && records < 4) {
-    if (b.size() - pos < kFinalHeader + kFinalTrailer) break;
-    const std::size_t len = Be16(b.data() + pos);
-    if (len < kFinalHeader + kFinalTrailer + 3 || len > b.size() - pos) break;
-    if (!IsTrailer(b.data() + pos + len - kFinalTrailer)) break;
-    if (!BlocksChain(b.data() + pos + kFinalHeader, len - kFinalHeader - kFinalTrailer, 1 << 30, &known)) {
-      break;
-    }
-    pos += len;
-    ++records;
-  }
-  return records > 0 && known;
-}
-
-bool LooksRaw(std::span<const std::uint8_t> b) {
-  bool known = false;
-  return !b.empty() && BlocksChain(b.data(), b.size(), 16, &known) && known;
-}
+using namespace detail;  // the framings' signatures and byte readers
 
 // Where the IP header of a link-layer frame starts (*ip) and the EtherType it
 // carries (*ethertype, left 0 when the frame is shorter than its link header);
@@ -111,35 +63,6 @@ bool LinkHeader(int link_type, std::span<const std::uint8_t> f, std::size_t* ip,
 }
 
 }  // namespace
-
-const char* ToString(Framing f) {
-  switch (f) {
-    case Framing::kRaw: return "raw";
-    case Framing::kFinal: return "final";
-    case Framing::kPcap: return "pcap";
-    case Framing::kPcapng: return "pcapng";
-    case Framing::kUnknown: break;
-  }
-  return "unknown";
-}
-
-Framing DetectFraming(std::span<const std::uint8_t> b) {
-  if (b.size() >= 24) {
-    const std::uint32_t m = Le32(b.data());
-    if (m == kPcapMagicUs || m == kPcapMagicNs || Be32(b.data()) == kPcapMagicUs ||
-        Be32(b.data()) == kPcapMagicNs) {
-      return Framing::kPcap;
-    }
-  }
-  if (b.size() >= 12 && Le32(b.data()) == kPcapngShb &&
-      (Le32(b.data() + 8) == kPcapngByteOrder || Be32(b.data() + 8) == kPcapngByteOrder)) {
-    return Framing::kPcapng;
-  }
-  // The final trailer is the stronger signature: test it before raw blocks.
-  if (LooksFinal(b)) return Framing::kFinal;
-  if (LooksRaw(b)) return Framing::kRaw;
-  return Framing::kUnknown;
-}
 
 // ------------------------------------------------------------ hashing, duplicates
 
@@ -287,10 +210,14 @@ void Reader::Init() {
         map_ = nullptr;
       }
       throw IoError(decoder_.name() + ": not an ASTERIX recording (" + std::to_string(data_.size()) +
-                    " bytes; neither raw data blocks, final records, pcap nor pcapng)");
+                    " bytes; neither pcap, pcapng, final records, nor a run of " + std::to_string(kRunBlocks) +
+                    " valid data blocks in its first " + std::to_string(kRunSearchBytes >> 20) + " MiB)");
     }
     framing_ = Framing::kRaw;
+  } else if (framing_ == Framing::kRaw) {
+    raw_start_ = FirstBlockRun(data_);
   }
+  decoder_.SetPassBlocks(options_.pass_blocks);
   if (framing_ == Framing::kPcap) {
     const std::uint32_t m = Le32(data_.data());
     big_endian_ = !(m == kPcapMagicUs || m == kPcapMagicNs);
@@ -311,6 +238,10 @@ void Reader::Stop(Error e, std::uint64_t offset, const std::string& what) {
 bool Reader::Next(Record* out) {
   for (;;) {
     if (decoder_.Next(out)) {
+      if (out->whole_block) {
+        if (PassBlockSeen(*out)) continue;
+        return true;
+      }
       if (const auto tod = out->time_of_day_s()) out->time_s = clock_.Unwrap(*tod);
       double now = last_now_s_;
       if (std::isfinite(out->frame_time_s)) {
@@ -336,14 +267,49 @@ bool Reader::Next(Record* out) {
   }
 }
 
+// A whole block: its duplicate key is its bytes and its category (+256, apart
+// from any record's), its time the frame's, else the latest record's.
+bool Reader::PassBlockSeen(const Record& block) {
+  const double now = std::isfinite(block.frame_time_s) ? block.frame_time_s : last_now_s_;
+  if (options_.duplicate_window_s > 0.0 &&
+      duplicates_.Seen(block.bytes, 256 + static_cast<int>(block.category), now)) {
+    ++stats_.duplicate_blocks;
+    return true;
+  }
+  ++stats_.blocks_passed;
+  return false;
+}
+
+// Raw blocks: the file from its first run on, as one frame; when the decoder
+// gives up inside it (a LEN it cannot follow), the rest from the next run.
+bool Reader::NextRawFrame() {
+  if (data_.empty()) return false;
+  std::size_t from = raw_start_;
+  if (!raw_started_) {
+    raw_started_ = true;
+    if (raw_start_ > 0) {  // reported here: the issue callback is set by now
+      decoder_.mutable_stats()->bytes_skipped_at_start = raw_start_;
+      decoder_.Report(Error::kFrameCorrupt, 0, -1,
+                      std::to_string(raw_start_) + " byte(s) before the first run of data blocks (byte " +
+                          std::to_string(raw_start_) + ") skipped");
+    }
+  } else {
+    const std::uint64_t stop = decoder_.stopped_at();
+    if (stop >= data_.size()) return false;
+    from = FirstBlockRun(data_, static_cast<std::size_t>(stop) + 1);
+    if (from >= data_.size()) return false;
+    decoder_.Report(Error::kFrameCorrupt, stop, -1,
+                    "reading resumes at the next run of data blocks (byte " + std::to_string(from) + ")");
+  }
+  decoder_.Reset(data_.subspan(from), from);
+  pos_ = data_.size();
+  ++stats_.frames;
+  return true;
+}
+
 bool Reader::NextFrame() {
   switch (framing_) {
-    case Framing::kRaw:
-      if (pos_ != 0 || data_.empty()) return false;
-      decoder_.Reset(data_, 0);
-      pos_ = data_.size();
-      ++stats_.frames;
-      return true;
+    case Framing::kRaw: return NextRawFrame();
     case Framing::kFinal: return NextFinalFrame();
     case Framing::kPcap: return NextPcapFrame();
     case Framing::kPcapng: return NextPcapngFrame();

@@ -2,7 +2,11 @@
 // decoded, A/B duplicates dropped, time of day unwrapped to one clock.
 //
 // Framings (DetectFraming):
-//  - raw: data blocks concatenated (CAT, LEN, records; LEN chains to the end);
+//  - raw: data blocks concatenated (CAT, LEN, records; LEN chains to the end),
+//    read from the first run of valid blocks (FirstBlockRun): bytes before
+//    it are skipped, counted and reported with their offset; a block header
+//    the decoder cannot step over further on (a bad LEN) is resynchronised
+//    the same way, from the next run;
 //  - "final": per-record 8-byte header (length incl. header and trailer,
 //    board, line, recording day, time of day in 1/100 s) + data blocks +
 //    A5A5A5A5 trailer;
@@ -41,8 +45,31 @@ namespace ssrbias::io::asterix {
 enum class Framing { kRaw, kFinal, kPcap, kPcapng, kUnknown };
 const char* ToString(Framing f);
 
-/// Framing of a recording from its content (the first frames).
+/// Framing of a recording from its content (the first frames): pcap and
+/// pcapng by their magic, "final" by its first records' trailers, raw when
+/// FirstBlockRun finds a run.
 [[nodiscard]] Framing DetectFraming(std::span<const std::uint8_t> bytes);
+
+/// A run of data blocks (raw framing) starting at an offset: the chain from
+/// there (CAT ≠ 0, 4 ≤ LEN, each LEN landing on the next block, never past
+/// the end) holds kRunBlocks blocks — or fewer ending exactly at the end of
+/// the file — and of those, the first two and at least half are strong: of
+/// a category decoded here, its records fill it exactly; of any other
+/// category, that category recurs among the chain's first kRunChain blocks.
+/// (A chain begun inside a block soon lands on a true block boundary and
+/// follows the true chain from there: its first blocks are what tell it
+/// apart.) At offset 0, a chain of at most kRunBlocks blocks that ends
+/// exactly at the end of the file is a run as it is (a short file).
+inline constexpr int kRunBlocks = 16;
+inline constexpr int kRunChain = 256;
+/// FirstBlockRun looks for the start of a run in the first this many bytes.
+inline constexpr std::size_t kRunSearchBytes = std::size_t{4} << 20;
+/// Whether a run starts at bytes[at].
+[[nodiscard]] bool BlockRunAt(std::span<const std::uint8_t> bytes, std::size_t at);
+/// Offset of the first run at or after `from` (resynchronisation after a
+/// damaged start — foreign bytes in front, a bad first LEN — or a bad LEN
+/// further on); bytes.size() when there is none within kRunSearchBytes of `from`.
+[[nodiscard]] std::size_t FirstBlockRun(std::span<const std::uint8_t> bytes, std::size_t from = 0);
 
 struct ReaderOptions {
   /// Identical records within this many seconds are one (A/B). 0: keep all.
@@ -58,6 +85,11 @@ struct ReaderOptions {
   std::uint16_t udp_port = 0;
   /// Refuse the file when its framing is not recognised (else: read as raw).
   bool require_known_framing = true;
+  /// Hand every data block of a category other than CAT048 over whole
+  /// (Record::whole_block) before its records: the in-line output passes it
+  /// through. A/B duplicates among them: a block byte-identical to one seen
+  /// within duplicate_window_s is dropped (counted in duplicate_blocks).
+  bool pass_blocks = false;
 };
 
 struct ReaderStats {
@@ -68,6 +100,8 @@ struct ReaderStats {
   std::uint64_t clock_jumps = 0;      ///< records whose time did not move the clock
   std::uint64_t day_wraps = 0;        ///< midnight crossings of the unwrapped clock
   std::uint64_t records = 0;          ///< records delivered
+  std::uint64_t blocks_passed = 0;    ///< whole blocks delivered (pass_blocks)
+  std::uint64_t duplicate_blocks = 0; ///< whole blocks dropped as A/B duplicates (pass_blocks)
 };
 
 /// 64-bit hash of a record's bytes (duplicate detection).
@@ -138,6 +172,8 @@ class Reader {
 
  private:
   void Init();
+  bool PassBlockSeen(const Record& block);
+  bool NextRawFrame();
   bool NextFrame();
   bool NextFinalFrame();
   bool NextPcapFrame();
@@ -166,6 +202,8 @@ class Reader {
   std::span<const std::uint8_t> data_;
   Framing framing_ = Framing::kUnknown;
   std::size_t pos_ = 0;
+  std::size_t raw_start_ = 0;  // raw: where the first run of blocks starts
+  bool raw_started_ = false;
   bool done_ = false;
   // pcap / pcapng state
   bool big_endian_ = false;
