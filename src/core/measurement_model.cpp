@@ -53,4 +53,40 @@ Linearised Linearise(const PlaneProjection& projection, const RadarSite& site, R
   return L;
 }
 
+DerivativeMove MoveOf(const Mat23& J, const Vec2& jb, const Vec2& d) {
+  DerivativeMove m;
+  const Vec2 a = jb, b = J.col(kAzimuthBias);  // ∂P/∂R, ∂P/∂θ
+  const double det = a.x() * b.y() - a.y() * b.x();
+  const double bb = b.squaredNorm();
+  if (!(std::abs(det) > 0.0) || !(bb > 0.0)) return m;
+  Mat2 Finv;
+  Finv << b.y(), -b.x(), -a.y(), a.x();
+  Finv /= det;
+  const Vec2 step = Finv * d;  // (δR, δθ)
+  if (!step.allFinite()) return m;
+  const double c = std::cos(step.y()), s = std::sin(step.y());
+  Mat2 rot;  // azimuth clockwise from north: u(θ + δθ) = rot·u(θ)
+  rot << c, s, -s, c;
+  Mat2 FS;  // F·diag(1, s)
+  FS.col(0) = a;
+  FS.col(1) = (1.0 + step.x() * std::sqrt(a.squaredNorm() / bb)) * b;
+  m.T = rot * FS * Finv;
+  m.range_step_m = step.x();
+  return m;
+}
+
+void MoveDerivatives(const DerivativeMove& m, Mat23* J, Vec2* jb) {
+  const double r0 = J->col(kRangeGain).dot(J->col(kRangeBias)) / J->col(kRangeBias).squaredNorm();  // R_c + b
+  J->col(kRangeBias) = m.T * J->col(kRangeBias);
+  J->col(kRangeGain) = (r0 + m.range_step_m) * J->col(kRangeBias);
+  J->col(kAzimuthBias) = m.T * J->col(kAzimuthBias);
+  *jb = m.T * *jb;
+}
+
+void MoveLinearisation(const Vec2& at, Linearised* L) {
+  const DerivativeMove m = MoveOf(L->J, L->jb, at - L->g);
+  MoveDerivatives(m, &L->J, &L->jb);
+  L->Rn = m.T * L->Rn * m.T.transpose();
+}
+
 }  // namespace ssrbias

@@ -60,6 +60,9 @@ int NetworkColdStart::ReplayGroup(const BootGroup& bg, const Eigen::VectorXd& x,
     if (entry++ < bg.counted) ++counted;
   }
   if (bg.ref_at == n) reference();
+  // As the network filter flushes a group: the Jacobians at the fused
+  // position (measurement_model.hpp MoveOf).
+  if (g.size() >= 2) g.MoveDerivativesTo(g.Position());
   g.Flush(counted, bg.slot, block);
   return out;
 }

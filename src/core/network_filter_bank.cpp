@@ -167,6 +167,9 @@ void NetworkFilterBank::FlushGroup(AircraftIndex a, Group& G) {
   TryReference(a, G);
   if (G.size() < 2 || G.counted >= G.size()) return;
   if (G.epoch != lin_epoch_) Relinearise(G);
+  // The members' Jacobians at their fused position, not at each plot's own
+  // noisy azimuth (measurement_model.hpp MoveOf: where the Jacobians are taken).
+  G.fused.MoveDerivativesTo(G.fused.Position());
   G.fused.Flush(G.counted, G.slot, &block_);
   if (!net_->initialised() && e_.bootstrap_iterations > 0) cold_.Record(G.Record());
   G.counted = G.size();

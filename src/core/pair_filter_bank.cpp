@@ -4,6 +4,7 @@
 #include "ssrbias/core/arrow_solver.hpp"
 #include "ssrbias/core/combination.hpp"
 #include "ssrbias/core/counters.hpp"
+#include "ssrbias/core/plot_group.hpp"
 #include "ssrbias/core/reports.hpp"
 #include "ssrbias/core/state_stream.hpp"
 
@@ -112,15 +113,29 @@ void PairFilterBank::BuildSample(const RadarBias& bi, const RadarBias& bj, doubl
                                  PairSample* s) const {
   Linearised Li = env_.ctx.LinearisePlot(a, bi, b_lin);
   Linearised Lj = env_.ctx.LinearisePlot(b, bj, b_lin);
-  // The earlier plot is extrapolated to the later one's time (paper §4).
   const double dt = b.t - a.t;
-  if (dt >= 0) Li.g += v * dt; else Lj.g -= v * dt;
+  // Both plots' Jacobians at the pair's fused position, each at its own time
+  // (measurement_model.hpp MoveOf: where the Jacobians are taken). The
+  // fusion is the plot group's, as the network filter makes it: at the
+  // earlier plot's time, the later plot moved back with the extrapolation
+  // variance.
+  const double q = env_.ctx.ExtrapolationVariance(var_v, dt);
+  const bool a_first = dt >= 0;
+  const Vec2 back = -v * std::abs(dt);  // the later plot's shift to the earlier time
+  PlotGroup fused;
+  fused.Add(a.radar, Li, a_first ? Vec2::Zero() : back, a_first ? 0.0 : q);
+  fused.Add(b.radar, Lj, a_first ? back : Vec2::Zero(), a_first ? q : 0.0);
+  const Vec2 at = fused.Position();
+  MoveLinearisation(a_first ? at : Vec2(at - back), &Li);
+  MoveLinearisation(a_first ? Vec2(at - back) : at, &Lj);
+  // The earlier plot is extrapolated to the later one's time (paper §4).
+  if (a_first) Li.g += v * dt; else Lj.g -= v * dt;
   s->z = Lj.g - Li.g;
   s->H.leftCols<3>() = -Li.J;
   s->H.rightCols<3>() = Lj.J;
   s->h = Lj.jb - Li.jb;
   s->R = Li.Rn + Lj.Rn;
-  s->R.diagonal().array() += env_.ctx.ExtrapolationVariance(var_v, dt);
+  s->R.diagonal().array() += q;
   s->slot = slot;
 }
 

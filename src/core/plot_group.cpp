@@ -32,6 +32,8 @@ void PlotGroup::Add(RadarIndex radar, const Linearised& L, const Vec2& shift, do
   J_[k] = L.J;
   jb_[k] = L.jb;
   y_[k] = L.g + shift;
+  at_[k] = y_[k];
+  q_[k] = q;
   Mat2 C = L.Rn;
   C.diagonal().array() += q;
   W_[k] = Inverse2(C);
@@ -52,6 +54,28 @@ void PlotGroup::AddReference(const Vec2& y, double var) {
   L.Rn = Mat2::Identity() * var;
   L.range_corrected_m = L.azimuth_corrected_rad = 0.0;
   Add(kReferenceMember, L, Vec2::Zero(), 0.0);
+}
+
+void PlotGroup::MoveDerivativesTo(const Vec2& x) {
+  Wsum_.setZero();
+  Wy_.setZero();
+  Wjb_.setZero();
+  for (int k = 0; k < m_; ++k) {
+    if (radar_[k] != kReferenceMember) {
+      const DerivativeMove mv = MoveOf(J_[k], jb_[k], x - at_[k]);
+      MoveDerivatives(mv, &J_[k], &jb_[k]);
+      Mat2 R = Inverse2(W_[k]);
+      R.diagonal().array() -= q_[k];
+      R = mv.T * R * mv.T.transpose();
+      R.diagonal().array() += q_[k];
+      W_[k] = Inverse2(R);
+      at_[k] = x;
+    }
+    Wsum_ += W_[k];
+    Wy_.noalias() += W_[k] * y_[k];
+    Wjb_.noalias() += W_[k] * jb_[k];
+  }
+  U_ = Inverse2(Wsum_);
 }
 
 GroupPrediction PlotGroup::PredictReference(const Vec2& y, double var) const {

@@ -112,7 +112,7 @@ def main():
         off, dds = json.load(open(w("offline.json"))), json.load(open(w("dds.json")))
         off_adsb = json.load(open(w("offline_adsb.json")))
         lt.compare_json("summary radars (ADS-B)", off_adsb["radars"], dds["radars"])
-        lt.compare_json("transponders (ADS-B)", off_adsb["transponders"], dds["transponders"])
+        lt.compare_json("summary (ADS-B)", off_adsb["transponders"], dds["transponders"], ".transponders")
         if "adsb" not in dds:
             lt.fail("--dds --adsb: the summary has no adsb block")
         lt.compare_json("adsb block (--adsb)", off_adsb["adsb"], dds["adsb"])
@@ -139,7 +139,7 @@ def main():
         if "adsb" not in off_ast or "adsb" not in dds_ast:
             lt.fail("--asterix: an adsb block is missing (offline %s, DDS %s)" % ("adsb" in off_ast, "adsb" in dds_ast))
         lt.compare_json("summary radars (CAT021)", off_ast["radars"], dds_ast["radars"])
-        lt.compare_json("transponders (CAT021)", off_ast["transponders"], dds_ast["transponders"])
+        lt.compare_json("summary (CAT021)", off_ast["transponders"], dds_ast["transponders"], ".transponders")
         lt.compare_json("adsb block (CAT021)", off_ast["adsb"], dds_ast["adsb"])
         f = off_ast["adsb"]
         lt.log("--dds --asterix: %d CAT021 reports published and taken; estimates and adsb block = offline --asterix "

@@ -391,12 +391,13 @@ TEST(RestartChecks, StateOfAnotherConfigurationFallsBackToTheEstimates) {
 // Version 3 files, written by the code before the radar sets were widened (radar sets of one
 // 64-bit mask; tests/io/data/gen_v3.cpp.txt made them, from this file's
 // scheme-4 delay cases, seed 61, at the boundary after block 4): read,
-// resumed with the full state, continued exactly as the uninterrupted run
-// (the pair bank, with robust_loss none as when the file was written — the
-// pair filters' Huber loss came later; the network bank's cold start has
-// changed since the files were written — the robust cold start's re-weighting — so its
-// file's continuation is compared with the continuation from its own
-// re-save: reading version 3 loses nothing), and saved again as version 4.
+// resumed with the full state and saved again as version 4. Both banks'
+// linearisation has changed since the files were written (the robust cold
+// start's re-weighting, the Jacobians at the members' fused position), so an
+// uninterrupted run of today's code is not the file's past: each file's
+// continuation is compared with the continuation from its own re-save
+// (reading version 3 loses nothing). The pair bank runs with robust_loss none
+// as when its file was written.
 TEST(RestartChecks, Version3FilesResumeExactly) {
   const std::pair<const char*, Coupling> files[] = {{"checkpoint_v3_network.txt", Coupling::kNetwork},
                                                     {"checkpoint_v3_pair.txt", Coupling::kPair}};
@@ -449,7 +450,6 @@ TEST(RestartChecks, Version3FilesResumeExactly) {
     const Final r2 = Finish(sc, &q2, std::move(blocks2));
     ASSERT_EQ(r.blocks.size(), u.blocks.size());
     EXPECT_EQ(MaxDifference(r, r2), 0.0);
-    if (coupling == Coupling::kPair) EXPECT_LE(MaxDifference(u, r), 1e-12);
   }
 }
 

@@ -71,6 +71,57 @@ TEST(PlotGroup, FlushedInPartsCarriesTheGroupInformation) {
   EXPECT_NEAR(block.slots[0].lbb, F(12, 12), 1e-9 * F(12, 12));
 }
 
+// MoveDerivativesTo: the group's members moved in place carry the
+// information of a group built from each member's linearisation moved to the
+// same point (Rn ↦ T Rn Tᵀ, the extrapolation noise added after). A second
+// move goes on from where the first left the derivatives: two first-order
+// moves make the one move to second order in the steps ((|x − g|/R)²). The point matters: the information differs from
+// the unmoved group's.
+TEST(PlotGroup, MovedDerivativesAreThoseOfTheMovedLinearisations) {
+  const test::TestScenario sc = FourRadar(false, 6);
+  FlatProjection proj(sc.options.network.radars);
+  const Vec2 p(30000.0, -20000.0), v(150.0, -90.0);
+  const double times[3] = {0.0, 1.3, 2.1};
+  std::array<Linearised, 3> L;
+  for (int k = 0; k < 3; ++k) {
+    double R, A;
+    proj.Measure(k, p + v * times[k], kNaN, &R, &A);
+    // Off by 40 m and 0.05° (a noisy plot), so that the fused point is elsewhere.
+    L[k] = Linearise(proj, sc.options.network.radars[k], k, R + 40.0 * (k - 1), A + 0.05 * kDegToRad * (1 - k), kNaN,
+                     RadarBias{}, 0.0);
+  }
+  const auto info = [](const PlotGroup& g) {
+    NetworkBlock block(4);
+    block.EnsureSlots(1);
+    g.Flush(0, 0, &block);
+    block.Complete();
+    return block;
+  };
+  PlotGroup moved, twice, plain;
+  for (int k = 0; k < 3; ++k)
+    for (PlotGroup* g : {&moved, &twice, &plain}) g->Add(k, L[k], -v * times[k], 4.0 * times[k] * times[k]);
+  const Vec2 x = moved.Position();
+  const Vec2 x2 = x + Vec2(25.0, -60.0);
+  moved.MoveDerivativesTo(x2);
+  twice.MoveDerivativesTo(x);
+  twice.MoveDerivativesTo(x2);
+  PlotGroup direct;
+  for (int k = 0; k < 3; ++k) {
+    Linearised m = L[k];
+    MoveLinearisation(x2 + v * times[k], &m);  // the point at the member's own time
+    direct.Add(k, m, -v * times[k], 4.0 * times[k] * times[k]);
+  }
+  const NetworkBlock a = info(moved), b = info(direct), c = info(plain), t = info(twice);
+  const double scale = b.Lrr.norm();
+  EXPECT_LE((a.Lrr - b.Lrr).norm(), 1e-9 * scale);
+  EXPECT_LE((a.er - b.er).norm(), 1e-9 * b.er.norm());
+  EXPECT_NEAR(a.slots[0].lbb, b.slots[0].lbb, 1e-9 * b.slots[0].lbb);
+  EXPECT_LE((moved.Position() - direct.Position()).norm(), 1e-6);
+  const double moved_by = (c.Lrr - b.Lrr).norm();
+  EXPECT_GT(moved_by, 1e-4 * scale) << "the point must matter";
+  EXPECT_LE((t.Lrr - b.Lrr).norm(), 0.05 * moved_by);
+}
+
 // A new plot against the group: z = y − x̂ with x̂ = (Σ W_k)⁻¹ Σ W_k y_k,
 // h = j − U Σ W_k j_k, R = R_new + q·I + U; the gate's χ² against a direct
 // computation of S = R + J P Jᵀ + U (Σ W_k J_k P_k J_kᵀ W_k) U + h hᵀ σ_b².

@@ -237,7 +237,11 @@ std::vector<RadarEstimate> TwoRadarsWithoutPartner(const double* dt, std::int64_
     e.push_back(p.radar_estimate(r));
     EXPECT_EQ(e.back().status, EstimateStatus::kValid) << r;
     EXPECT_TRUE(e.back().has_time_bias) << r;
-    EXPECT_LT(test::RelErr(e.back().bias, sc.truth[r]), 1e-3) << r;  // the ADS-B-alone path's own accuracy here
+    // The ADS-B-alone path's own accuracy here (noiseless, not iterated): the
+    // early blocks' linearisation error, second order in the estimate's error
+    // then (radar 0: 1.0e-3 with the Jacobians at the plots, 1.4e-3 at the
+    // fused position, which the reference pulls to the true one).
+    EXPECT_LT(test::RelErr(e.back().bias, sc.truth[r]), 2e-3) << r;
   }
   return e;
 }

@@ -42,6 +42,34 @@ Linearised Linearise(const PlaneProjection& projection, const RadarSite& site, R
                      double range_m, double azimuth_rad, double height_m, const RadarBias& bias,
                      double transponder_bias_m);
 
+/// Where the Jacobians are taken (docs/method.md): a plot's derivatives
+/// taken at its own noisy azimuth turn with that noise, and their product
+/// with the same noise does not average out (errors in variables): it moves
+/// a pair's delay direction by ≈ (R₁ + R₂)σ_θ²/α², α the angle of the two
+/// lines of sight, metres on traffic far from a short baseline. At the
+/// aircraft's fused position from a group's members, which is uncorrelated
+/// with the residuals it leaves, they carry no such product.
+///
+/// The move of a plot's derivatives to the plane point d away from its
+/// corrected position, to first order in d: d maps to a range and an
+/// azimuth step (δR, δθ) through the local derivatives F = [∂P/∂R ∂P/∂θ];
+/// at the point every derivative is T = Rot(δθ)·F·diag(1, s)·F⁻¹ times the
+/// plot's (the lines of sight turned by δθ, the azimuth derivative scaled
+/// by s = 1 + δR·|∂P/∂R|/|∂P/∂θ|), and the range gain's column is taken at
+/// range R_c + b + δR. Identity when F is singular.
+struct DerivativeMove {
+  Mat2 T = Mat2::Identity();
+  double range_step_m = 0.0;  ///< δR
+};
+[[nodiscard]] DerivativeMove MoveOf(const Mat23& J, const Vec2& jb, const Vec2& d);
+/// J and jb moved (the range gain's column from the range bias's).
+void MoveDerivatives(const DerivativeMove& m, Mat23* J, Vec2* jb);
+
+/// A linearised plot with its Jacobians and noise (Rn ↦ T Rn Tᵀ) moved to
+/// the plane point `at` (g, range_corrected_m and azimuth_corrected_rad stay
+/// the plot's).
+void MoveLinearisation(const Vec2& at, Linearised* L);
+
 /// Wrap an angle to [0, 2π).
 double WrapTwoPi(double a);
 

@@ -96,6 +96,14 @@ class PlotGroup {
     jt_[k] = jt;
     has_time_ = true;
   }
+  /// The fused position x̂ of all members at t₀ (m ≥ 1).
+  [[nodiscard]] Vec2 Position() const { return U_ * Wy_; }
+  /// Every radar member's derivatives (J, j, and its radar noise, R ↦ T R Tᵀ,
+  /// the extrapolation's q·I as it was) moved to the point x at t₀ (MoveOf:
+  /// where the Jacobians are taken),
+  /// from where they are (the member's own position when added); the
+  /// fusion follows. The gate's sums (P, d of each member) stay as added.
+  void MoveDerivativesTo(const Vec2& x);
   /// ∂x̂/∂δr_k of the fusion of all members (2×3).
   [[nodiscard]] Mat23 Sensitivity(int k) const { return U_ * (W_[k] * J_[k]); }
   [[nodiscard]] const Mat23& J(int k) const { return J_[k]; }
@@ -121,6 +129,8 @@ class PlotGroup {
   std::array<Vec2, kMaxGroupRadars> y_{};
   std::array<Mat2, kMaxGroupRadars> W_{};
   std::array<Vec2, kMaxGroupRadars> jt_{};
+  std::array<Vec2, kMaxGroupRadars> at_{};  ///< where J_, jb_, W_ are taken, at t₀
+  std::array<double, kMaxGroupRadars> q_{};  ///< the extrapolation variance in W_
   bool has_time_ = false;
   Mat2 Wsum_ = Mat2::Zero();  ///< Σ W_k
   Mat2 U_ = Mat2::Zero();     ///< (Σ W_k)⁻¹: covariance of the fused position
