@@ -7,13 +7,15 @@ Usage: /usr/bin/python3 tools/gen_asterix_uap.py ../shared/asterix-specs > src/i
 
 Only the lengths are generated (how to step over an item); the fields ssrbias
 decodes are written by hand in src/io/asterix_cat048.cpp (CAT048, CAT034),
+src/io/asterix_cat001.cpp (CAT001: one table per UAP variation, kCat001PlotUap
+and kCat001TrackUap; the RFS FRN is Absent, random field sequencing is refused),
 src/io/asterix_cat021.cpp and src/io/asterix_cat062.cpp (CAT062, CAT063).
 """
 import json
 import pathlib
 import sys
 
-EDITIONS = [("021", "2.7"), ("034", "1.29"), ("048", "1.32"), ("062", "1.21"), ("063", "1.7")]
+EDITIONS = [("001", "1.4"), ("021", "2.7"), ("034", "1.29"), ("048", "1.32"), ("062", "1.21"), ("063", "1.7")]
 
 
 def rule_of(r):
@@ -92,23 +94,31 @@ def main():
     for cat, ed in EDITIONS:
         d = json.loads((spec_dir / f"cat{cat}-{ed}.definition.json").read_text())["contents"]
         catalogue = {i["name"]: i for i in d["catalogue"]}
-        assert d["uap"]["tag"] == "Uap"
         prefix = f"kCat{cat}"
-        subtables, entries = [], []
-        for u in d["uap"]["contents"]:
-            if u["tag"] != "UapItem":
-                entries.append('{"", Absent()}')
-                continue
-            name = u["contents"]
-            r = rule(rule_of(catalogue[name]["rule"]), name, subtables, prefix)
-            entries.append(f'{{"{name}", {r}}}')
+        if d["uap"]["tag"] == "Uap":
+            variations = [("", d["uap"]["contents"])]
+        else:
+            assert d["uap"]["tag"] == "Uaps"
+            variations = [(v.capitalize(), items) for v, items in d["uap"]["contents"]["cases"]]
+        subtables, tables = [], []
+        for variation, items in variations:
+            entries = []
+            for u in items:
+                if u["tag"] != "UapItem":
+                    entries.append('{"", Absent()}')
+                    continue
+                name = u["contents"]
+                r = rule(rule_of(catalogue[name]["rule"]), name, subtables, prefix)
+                entries.append(f'{{"{name}", {r}}}')
+            tables.append((variation, entries))
         print(f"\n// CAT{cat} edition {ed}")
-        for s in subtables:
+        for s in dict.fromkeys(subtables):
             print(s)
-        print(f"constexpr UapEntry {prefix}Uap[] = {{")
-        for e in entries:
-            print(f"    {e},")
-        print("};")
+        for variation, entries in tables:
+            print(f"constexpr UapEntry {prefix}{variation}Uap[] = {{")
+            for e in entries:
+                print(f"    {e},")
+            print("};")
 
 
 if __name__ == "__main__":

@@ -16,11 +16,13 @@ add_library(ssrbias_io
   checkpoint.cpp
   time_merge.cpp
   asterix_uap.cpp
+  asterix_cat001.cpp
   asterix_cat048.cpp
   asterix_cat021.cpp
   asterix_cat062.cpp
   asterix_decode.cpp
   asterix_encode.cpp
+  asterix_encode_cat001.cpp
   asterix_framing.cpp
   asterix_reader.cpp
   asterix_feed.cpp

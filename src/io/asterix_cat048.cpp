@@ -30,16 +30,9 @@ void Item048(int frn, const std::uint8_t* q, std::size_t len, Cat048Report* r) {
     case 1: r->source = DataSource{q[0], q[1]}; break;                  // I048/010
     case 2: r->time_of_day_s = U24(q) * kTodLsb; break;                 // I048/140
     case 3: r->descriptor = Descriptor048(q, len); break;               // I048/020
-    case 4:                                                             // I048/040
-      r->range_m = U16(q) * kRhoLsb;
-      r->azimuth_deg = U16(q + 2) * kAngle16Lsb;
-      break;
+    case 4: ReadPolar(q, kRhoLsb, r); break;                          // I048/040
     case 5: r->mode_3a = Mode3AWithBits(q); break;                      // I048/070
-    case 6:                                                             // I048/090
-      r->flight_level = Signed(U16(q), 14) * 0.25;
-      r->flight_level_not_validated = (q[0] & 0x80U) != 0;
-      r->flight_level_garbled = (q[0] & 0x40U) != 0;
-      break;
+    case 6: ReadModeC(q, r); break;                                   // I048/090
     case 8: r->aircraft_address = U24(q); break;                        // I048/220
     case 11: r->track_number = static_cast<std::uint16_t>(U16(q) & 0x0FFFU); break;  // I048/161
     case 13:                                                            // I048/200

@@ -6,6 +6,7 @@
 #include "asterix_fields.hpp"
 #include "asterix_uap.hpp"
 
+#include <cstdio>
 #include <string>
 
 namespace ssrbias::io::asterix {
@@ -16,7 +17,9 @@ using detail::U16;
 using detail::Uap;
 
 std::string ItemName(const Uap& uap, int frn) {
-  std::string s = "I0" + std::to_string(uap.category) + "/";
+  char cat[8];
+  std::snprintf(cat, sizeof cat, "I%03d/", uap.category);
+  std::string s = cat;
   if (frn >= 1 && frn <= uap.frns && uap.entries[frn - 1].name[0] != '\0') {
     s += uap.entries[frn - 1].name;
   } else {
@@ -46,6 +49,7 @@ std::string ItemName(const Uap& uap, int frn) {
 
 const char* CategoryName(int cat) {
   switch (cat) {
+    case 1: return "CAT001";
     case 21: return "CAT021";
     case 34: return "CAT034";
     case 48: return "CAT048";
@@ -63,6 +67,7 @@ bool DecodeRecord(Category category, std::span<const std::uint8_t> bytes, Record
                   std::size_t* used, Error* error, std::string* what) {
   const int cat = static_cast<int>(category);
   const Uap* uap = detail::UapOf(cat);
+  if (category == Category::kCat001 && uap != nullptr) uap = &detail::Cat001UapOf(bytes.data(), bytes.size());
   if (uap == nullptr) {
     *error = Error::kUnknownCategory;
     *what = "no UAP for category " + std::to_string(cat);
@@ -74,6 +79,7 @@ bool DecodeRecord(Category category, std::span<const std::uint8_t> bytes, Record
   Fault fault;
   bool ok = false;
   switch (category) {
+    case Category::kCat001: ok = detail::DecodeCat001(*uap, p, n, used, &fault, &out->cat001); break;
     case Category::kCat048: ok = detail::DecodeCat048(*uap, p, n, used, &fault, &out->cat048); break;
     case Category::kCat034: ok = detail::DecodeCat034(*uap, p, n, used, &fault, &out->cat034); break;
     case Category::kCat062: ok = detail::DecodeCat062(*uap, p, n, used, &fault, &out->cat062); break;
@@ -89,6 +95,7 @@ bool DecodeRecord(Category category, std::span<const std::uint8_t> bytes, Record
 std::optional<double> Record::time_of_day_s() const {
   if (whole_block) return std::nullopt;
   switch (category) {
+    case Category::kCat001: return std::nullopt;  // I001/141 is truncated: expanded by the feed
     case Category::kCat048: return cat048.time_of_day_s;
     case Category::kCat034: return cat034.time_of_day_s;
     case Category::kCat062: return cat062.time_of_day_s;

@@ -2,6 +2,7 @@
 #include "ssrbias/io/asterix_encode.hpp"
 
 #include "asterix_fields.hpp"
+#include "asterix_record_builder.hpp"
 
 #include <array>
 #include <cmath>
@@ -16,62 +17,13 @@ using detail::kLat30Lsb;
 using detail::kRhoLsb;
 using detail::kSpeedLsb;
 using detail::kTodLsb;
+using detail::Angle16;
+using detail::Fail;
 using detail::Mode3ABits;
-
-/// FSPEC and items of one record under construction.
-class RecordBuilder {
- public:
-  /// Starts item `frn`; items must be started in increasing FRN order.
-  void Item(int frn) { fspec_bits_[static_cast<std::size_t>(frn - 1)] = true; }
-  void Byte(std::uint32_t v) { items_.push_back(static_cast<std::uint8_t>(v & 0xFFU)); }
-  void U16(std::uint32_t v) { Byte(v >> 8); Byte(v); }
-  void U24(std::uint32_t v) { Byte(v >> 16); Byte(v >> 8); Byte(v); }
-
-  void AppendTo(std::vector<std::uint8_t>* out) const {
-    int last = -1;
-    for (int i = 0; i < kMaxFrn; ++i) {
-      if (fspec_bits_[static_cast<std::size_t>(i)]) last = i;
-    }
-    const int octets = last < 0 ? 1 : last / 7 + 1;
-    for (int o = 0; o < octets; ++o) {
-      std::uint8_t b = 0;
-      for (int bit = 0; bit < 7; ++bit) {
-        if (fspec_bits_[static_cast<std::size_t>(o * 7 + bit)]) b = static_cast<std::uint8_t>(b | (0x80U >> bit));
-      }
-      if (o + 1 < octets) b |= 1U;
-      out->push_back(b);
-    }
-    out->insert(out->end(), items_.begin(), items_.end());
-  }
-
- private:
-  static constexpr int kMaxFrn = 35;
-  std::array<bool, kMaxFrn> fspec_bits_{};
-  std::vector<std::uint8_t> items_;
-};
-
-/// Nearest integer of value/lsb when it lies in [lo, hi]; false otherwise.
-bool Quantise(double value, double lsb, std::int64_t lo, std::int64_t hi, std::int64_t* raw) {
-  if (!std::isfinite(value)) return false;
-  const double q = std::nearbyint(value / lsb);
-  if (q < static_cast<double>(lo) || q > static_cast<double>(hi)) return false;
-  *raw = static_cast<std::int64_t>(q);
-  return true;
-}
-
-/// An angle in degrees as a 16-bit fraction of a turn (wrapped into [0, 360)).
-bool Angle16(double deg, std::uint32_t* raw) {
-  if (!std::isfinite(deg)) return false;
-  const double q = std::nearbyint(deg / kAngle16Lsb);
-  const double wrapped = q - 65536.0 * std::floor(q / 65536.0);
-  *raw = static_cast<std::uint32_t>(wrapped) & 0xFFFFU;
-  return true;
-}
-
-bool Fail(std::string* error, const std::string& what) {
-  if (error != nullptr) *error = what;
-  return false;
-}
+using detail::PutModeC;
+using detail::PutPolar;
+using detail::Quantise;
+using detail::RecordBuilder;
 
 /// A signed 16-bit item `frn`: value/lsb, nearest, in [-32768, 32767];
 /// `fault` is the error otherwise.
@@ -164,29 +116,17 @@ bool EncodeCat048(const Cat048Report& r, std::vector<std::uint8_t>* out, std::st
              (d.mi ? 0x08U : 0U) | (std::uint32_t{d.foefri} << 1));
     }
   }
-  if (r.range_m || r.azimuth_deg) {  // I048/040
-    if (!r.range_m || !r.azimuth_deg) return Fail(error, "I048/040: range and azimuth go together");
-    std::int64_t rho = 0;
-    std::uint32_t theta = 0;
-    if (!Quantise(*r.range_m, kRhoLsb, 0, 65535, &rho)) return Fail(error, "I048/040: range outside [0, 256) NM");
-    if (!Angle16(*r.azimuth_deg, &theta)) return Fail(error, "I048/040: azimuth not finite");
-    b.Item(4);
-    b.U16(static_cast<std::uint32_t>(rho));
-    b.U16(theta);
+  if ((r.range_m || r.azimuth_deg) && !PutPolar(&b, 4, r.range_m, r.azimuth_deg, kRhoLsb, "I048/040", error)) {
+    return false;
   }
   if (r.mode_3a) {  // I048/070
     if (r.mode_3a->code > 07777) return Fail(error, "I048/070: Mode 3/A code beyond 7777 octal");
     b.Item(5);
     b.U16(Mode3ABits(*r.mode_3a));
   }
-  if (r.flight_level) {  // I048/090
-    std::int64_t fl = 0;
-    if (!Quantise(*r.flight_level, 0.25, -8192, 8191, &fl)) {
-      return Fail(error, "I048/090: flight level outside [-2048, 2048)");
-    }
-    b.Item(6);
-    b.U16((r.flight_level_not_validated ? 0x8000U : 0U) | (r.flight_level_garbled ? 0x4000U : 0U) |
-          (static_cast<std::uint32_t>(fl) & 0x3FFFU));
+  if (r.flight_level &&
+      !PutModeC(&b, 6, *r.flight_level, r.flight_level_not_validated, r.flight_level_garbled, "I048/090", error)) {
+    return false;
   }
   if (r.aircraft_address) {  // I048/220
     if (*r.aircraft_address > 0xFFFFFFU) return Fail(error, "I048/220: address beyond 24 bits");

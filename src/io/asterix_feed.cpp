@@ -198,6 +198,8 @@ AsterixFeed::Kind AsterixFeed::Classify() {
     case asterix::Category::kCat063:
       ++stats_.sensor_status;
       break;
+    case asterix::Category::kCat001:  // decoded, not yet a plot here: its block passes through whole
+      break;
   }
   return Kind::kEnd;
 }

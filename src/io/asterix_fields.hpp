@@ -11,6 +11,7 @@ namespace ssrbias::io::asterix::detail {
 
 inline constexpr double kTodLsb = 1.0 / 128.0;                    // s
 inline constexpr double kRhoLsb = kMetresPerNm / 256.0;           // m (1/256 NM)
+inline constexpr double kRho128Lsb = kMetresPerNm / 128.0;        // m (1/128 NM, I001/040)
 inline constexpr double kAngle16Lsb = 360.0 / 65536.0;            // deg
 inline constexpr double kSpeedLsb = kMetresPerNm / 16384.0;       // m/s (2^-14 NM/s)
 inline constexpr double kLat23Lsb = 180.0 / 8388608.0;            // deg (180/2^23)
@@ -37,6 +38,23 @@ inline Mode3A Mode3AWithBits(const std::uint8_t* q) {
   m.garbled = (q[0] & 0x40U) != 0;
   m.smoothed = (q[0] & 0x20U) != 0;
   return m;
+}
+
+/// A polar position item (I048/040, I001/040): RHO of `rho_lsb`, THETA.
+template <class Report>
+void ReadPolar(const std::uint8_t* q, double rho_lsb, Report* r) {
+  r->range_m = U16(q) * rho_lsb;
+  r->azimuth_deg = U16(q + 2) * kAngle16Lsb;
+}
+
+inline constexpr double kFlightLevelLsb = 0.25;  // FL (Mode C, 14 signed bits)
+
+/// A Mode C item (I048/090, I001/090): V, G and the flight level.
+template <class Report>
+void ReadModeC(const std::uint8_t* q, Report* r) {
+  r->flight_level = Signed(U16(q), 14) * kFlightLevelLsb;
+  r->flight_level_not_validated = (q[0] & 0x80U) != 0;
+  r->flight_level_garbled = (q[0] & 0x40U) != 0;
 }
 
 /// The two octets of a Mode 3/A item from its code and bits (the inverse of

@@ -7,6 +7,8 @@ namespace ssrbias::io::asterix::detail {
 #include "asterix_uap_tables.inc"
 
 namespace {
+constexpr Uap kUap001{1, kCat001PlotUap, static_cast<int>(std::size(kCat001PlotUap))};
+constexpr Uap kUap001Track{1, kCat001TrackUap, static_cast<int>(std::size(kCat001TrackUap))};
 constexpr Uap kUap021{21, kCat021Uap, static_cast<int>(std::size(kCat021Uap))};
 constexpr Uap kUap034{34, kCat034Uap, static_cast<int>(std::size(kCat034Uap))};
 constexpr Uap kUap048{48, kCat048Uap, static_cast<int>(std::size(kCat048Uap))};
@@ -16,6 +18,7 @@ constexpr Uap kUap063{63, kCat063Uap, static_cast<int>(std::size(kCat063Uap))};
 
 const Uap* UapOf(int category) {
   switch (category) {
+    case 1: return &kUap001;
     case 21: return &kUap021;
     case 34: return &kUap034;
     case 48: return &kUap048;
@@ -24,6 +27,8 @@ const Uap* UapOf(int category) {
     default: return nullptr;
   }
 }
+
+const Uap& Cat001TrackUap() { return kUap001Track; }
 
 namespace {
 

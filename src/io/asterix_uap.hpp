@@ -2,7 +2,7 @@
 // over any item of the UAPs in asterix_uap_tables.inc, generated from the
 // asterix-specs definitions by tools/gen_asterix_uap.py; the FSPEC walk over a
 // record's items (WalkRecord), and the per-category decoders built on it
-// (asterix_cat048.cpp, asterix_cat021.cpp, asterix_cat062.cpp).
+// (asterix_cat001.cpp, asterix_cat048.cpp, asterix_cat021.cpp, asterix_cat062.cpp).
 #pragma once
 
 #include "ssrbias/io/asterix.hpp"
@@ -54,8 +54,12 @@ constexpr ItemRule Compound(const ItemRule (&sub)[N]) {
   return {Rule::kCompound, 0, 0, static_cast<std::uint8_t>(N), sub};
 }
 
-/// The UAP of a category here, nullptr for others.
+/// The UAP of a category here, nullptr for others (CAT001: the plot UAP).
 const Uap* UapOf(int category);
+/// CAT001's track UAP, and the UAP of the CAT001 record at p (n bytes) by
+/// its I001/020 TYP bit (the plot UAP when the record is too short to tell).
+const Uap& Cat001TrackUap();
+const Uap& Cat001UapOf(const std::uint8_t* p, std::size_t n);
 
 /// Length of the item at p (n bytes available) by its rule; 0 on failure with
 /// *error set (kItemTruncated, kUndefinedItem, kBadExplicitLength) and *need
@@ -148,7 +152,10 @@ bool DecodeWith(const Uap& uap, const std::uint8_t* p, std::size_t n, std::size_
                     [out](int frn, const std::uint8_t* q, std::size_t len) { Item(frn, q, len, out); });
 }
 
-/// One record of each category (DecodeWith its item decoder).
+/// One record of each category (DecodeWith its item decoder; CAT001 by the
+/// variation `uap` is, from Cat001UapOf).
+bool DecodeCat001(const Uap& uap, const std::uint8_t* p, std::size_t n, std::size_t* used, Fault* fault,
+                  Cat001Report* out);
 bool DecodeCat048(const Uap& uap, const std::uint8_t* p, std::size_t n, std::size_t* used, Fault* fault,
                   Cat048Report* out);
 bool DecodeCat034(const Uap& uap, const std::uint8_t* p, std::size_t n, std::size_t* used, Fault* fault,

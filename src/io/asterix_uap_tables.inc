@@ -2,6 +2,55 @@
 // (https://github.com/zoranbosnjak/asterix-specs, BSD-3-Clause). Do not edit.
 // One ItemRule per FRN (index = FRN - 1); compound items list their subfields.
 
+// CAT001 edition 1.4
+constexpr UapEntry kCat001PlotUap[] = {
+    {"010", Fixed(2)},
+    {"020", Extended(1, 1)},
+    {"040", Fixed(4)},
+    {"070", Fixed(2)},
+    {"090", Fixed(2)},
+    {"130", RepetitiveFx(1)},
+    {"141", Fixed(2)},
+    {"050", Fixed(2)},
+    {"120", Fixed(1)},
+    {"131", Fixed(1)},
+    {"080", Fixed(2)},
+    {"100", Fixed(4)},
+    {"060", Fixed(2)},
+    {"030", RepetitiveFx(1)},
+    {"150", Fixed(1)},
+    {"", Absent()},
+    {"", Absent()},
+    {"", Absent()},
+    {"", Absent()},
+    {"SP", Explicit()},
+    {"", Absent()},
+};
+constexpr UapEntry kCat001TrackUap[] = {
+    {"010", Fixed(2)},
+    {"020", Extended(1, 1)},
+    {"161", Fixed(2)},
+    {"040", Fixed(4)},
+    {"042", Fixed(4)},
+    {"200", Fixed(4)},
+    {"070", Fixed(2)},
+    {"090", Fixed(2)},
+    {"141", Fixed(2)},
+    {"130", RepetitiveFx(1)},
+    {"131", Fixed(1)},
+    {"120", Fixed(1)},
+    {"170", Extended(1, 1)},
+    {"210", RepetitiveFx(1)},
+    {"050", Fixed(2)},
+    {"080", Fixed(2)},
+    {"100", Fixed(4)},
+    {"060", Fixed(2)},
+    {"030", RepetitiveFx(1)},
+    {"SP", Explicit()},
+    {"", Absent()},
+    {"150", Fixed(1)},
+};
+
 // CAT021 edition 2.7
 constexpr ItemRule kCat021_220[] = {Fixed(2), Fixed(2), Fixed(2), Fixed(1)};
 constexpr ItemRule kCat021_110[] = {Extended(1, 1), Repetitive(15)};

@@ -7,7 +7,8 @@
 // properties: a record's span lies inside the input, and every decoded CAT048
 // record re-encodes (unless its time of day is beyond 24 h, which the encoder
 // refuses) and decodes back to the same fields; so does every CAT021 record,
-// which also becomes an ADS-B report or a counted reason (Cat021ToAdsb);
+// which also becomes an ADS-B report or a counted reason (Cat021ToAdsb), and
+// every CAT001 plot (RoundTrip001);
 // (3) checks the raw framing's run search and the pass-through (PassThrough).
 #include "ssrbias/io/asterix.hpp"
 #include "ssrbias/io/asterix_encode.hpp"
@@ -31,6 +32,18 @@ void Check(bool ok) {
   if (!ok) __builtin_trap();
 }
 
+/// One encoded record of `cat` decoded back (it must decode).
+Record DecodeBack(int cat, const std::vector<std::uint8_t>& rec) {
+  std::vector<std::uint8_t> block;
+  Check(AppendDataBlock(cat, rec, &block));
+  BlockDecoder decoder("roundtrip");
+  decoder.Reset(block, 0);
+  Record back;
+  Check(decoder.Next(&back));
+  back.bytes = {};  // the block is gone
+  return back;
+}
+
 void RoundTrip048(const Cat048Report& r) {
   std::vector<std::uint8_t> rec;
   std::string error;
@@ -39,12 +52,7 @@ void RoundTrip048(const Cat048Report& r) {
     return;
   }
   if (rec.size() == 1 && rec[0] == 0) return;  // nothing to encode
-  std::vector<std::uint8_t> block;
-  Check(AppendDataBlock(48, rec, &block));
-  BlockDecoder decoder("roundtrip");
-  decoder.Reset(block, 0);
-  Record back;
-  Check(decoder.Next(&back));
+  const Record back = DecodeBack(48, rec);
   const Cat048Report& b = back.cat048;
   Check(b.source == r.source);
   Check(b.time_of_day_s == r.time_of_day_s);
@@ -56,6 +64,27 @@ void RoundTrip048(const Cat048Report& r) {
   Check(b.ground_speed_mps == r.ground_speed_mps && b.heading_deg == r.heading_deg);
   Check(b.descriptor.has_value() == r.descriptor.has_value());
   if (r.descriptor) Check(*b.descriptor == *r.descriptor);
+}
+
+// CAT001: a plot re-encodes to the same fields (a track is not encoded) and
+// its I001/141 expands to a time of day in the period nearest any reference.
+void RoundTrip001(const Cat001Report& r) {
+  if (r.is_track()) return;
+  std::vector<std::uint8_t> rec;
+  std::string error;
+  Check(EncodeCat001(r, &rec, &error));  // every decoded plot field fits its item
+  if (rec.size() == 1 && rec[0] == 0) return;
+  const Record back = DecodeBack(1, rec);
+  const Cat001Report& b = back.cat001;
+  Check(b.source == r.source && b.descriptor == r.descriptor);
+  Check(b.range_m == r.range_m && b.azimuth_deg == r.azimuth_deg);
+  Check(b.mode_3a == r.mode_3a && b.flight_level == r.flight_level);
+  Check(b.truncated_time_s == r.truncated_time_s);
+  if (r.truncated_time_s) {
+    const double reference = r.range_m ? *r.range_m : 0.0;  // any reference, from the record itself
+    const double t = ExpandTruncatedTime(*r.truncated_time_s, reference);
+    Check(t >= 0.0 && t < kSecondsPerDay);
+  }
 }
 
 // CAT021: re-encodes (unless a time of day is beyond 24 h or the position is
@@ -145,6 +174,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       Check(++records <= size);
       if (r.category == Category::kCat048) RoundTrip048(r.cat048);
       if (r.category == Category::kCat021) RoundTrip021(r);
+      if (r.category == Category::kCat001) RoundTrip001(r.cat001);
     }
   }
   {

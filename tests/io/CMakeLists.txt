@@ -26,6 +26,7 @@ gtest_discover_tests(io_alloc_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS io)
 # ASTERIX decoder, encoders, framings (link io only).
 add_executable(asterix_tests
   asterix_decode_test.cpp
+  asterix_cat001_test.cpp
   asterix_encode_test.cpp
   asterix_reader_test.cpp
   asterix_feed_test.cpp

@@ -38,13 +38,13 @@ Bytes NorthMarker(double tod) {
                     static_cast<std::uint8_t>(t)});
 }
 
-/// n seconds of one radar: a north marker, a CAT001 block (not decoded
-/// here, its bytes unique per second), 3 CAT048 plots.
+/// n seconds of one radar: a north marker, a CAT001 plot (passed through
+/// whole, its bytes unique per second), 3 CAT048 plots.
 std::vector<Bytes> Seconds(int n) {
   std::vector<Bytes> out;
   for (int i = 0; i < n; ++i) {
     out.push_back(NorthMarker(36000.0 + i));
-    out.push_back(Block(1, {0xF0, 25, 11, 0x20, static_cast<std::uint8_t>(i), 0x11}));
+    out.push_back(Block(1, {0xE0, 25, 11, 0x20, 0x11, static_cast<std::uint8_t>(i), 0x40, 0x00}));
     out.push_back(Plots048(36000.0 + i + 0.5, 3));
   }
   return out;
@@ -164,13 +164,13 @@ TEST(AsterixFraming, ALenPastTheEndFurtherOnResumesAtTheNextRun) {
 TEST(AsterixFraming, CategoriesNotDecodedHereAreARecordingToo) {
   std::vector<Bytes> blocks;
   for (int i = 0; i < 40; ++i) {
-    blocks.push_back(Block(i % 8 == 0 ? 2 : 1, {0xF0, 25, 11, 0x20, static_cast<std::uint8_t>(i), 0x11}));
+    blocks.push_back(Block(i % 8 == 0 ? 2 : 8, {0xF0, 25, 11, 0x20, static_cast<std::uint8_t>(i), 0x11}));
   }
   const Bytes file = Join(blocks);
   EXPECT_EQ(DetectFraming(file), Framing::kRaw);
   EXPECT_EQ(FirstBlockRun(file), 0U);
   const auto all = ReadBytes(file);
-  EXPECT_EQ(all.decode.blocks_skipped_by_category[1], 35U);
+  EXPECT_EQ(all.decode.blocks_skipped_by_category[8], 35U);
   EXPECT_EQ(all.decode.blocks_skipped_by_category[2], 5U);
   EXPECT_EQ(all.decode.total_errors(), 0U);
 }

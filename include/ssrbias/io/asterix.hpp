@@ -1,6 +1,7 @@
 // EUROCONTROL ASTERIX: decoded values and the data-block decoder.
 //
-// Editions (shared/asterix-specs): CAT021 2.7 (ADS-B target reports), CAT034
+// Editions (shared/asterix-specs): CAT001 1.4 (monoradar plots; tracks are
+// recognised and stepped over), CAT021 2.7 (ADS-B target reports), CAT034
 // 1.29 (monoradar service messages), CAT048 1.32 (monoradar target reports),
 // CAT062 1.21 (system tracks), CAT063 1.7 (sensor status).
 //
@@ -36,7 +37,7 @@ inline constexpr double kSecondsPerDay = 86400.0;
 
 /// Categories with a UAP in this decoder.
 enum class Category : std::uint8_t {
-  kCat021 = 21, kCat034 = 34, kCat048 = 48, kCat062 = 62, kCat063 = 63
+  kCat001 = 1, kCat021 = 21, kCat034 = 34, kCat048 = 48, kCat062 = 62, kCat063 = 63
 };
 
 /// I0xx/010 (and I063/050): the data source.
@@ -104,6 +105,58 @@ struct Cat048Report {
   [[nodiscard]] bool field_monitor() const { return descriptor && descriptor->rab; }
   [[nodiscard]] bool has_position() const { return range_m.has_value(); }
 };
+
+// ------------------------------------------------------------------ CAT001
+
+/// I001/020 target report descriptor (both octets of edition 1.4).
+struct Cat001Descriptor {
+  bool track = false;        ///< TYP: the record follows the track UAP
+  bool sim = false;          ///< simulated plot or track
+  std::uint8_t ssrpsr = 0;   ///< 0 none, 1 sole PSR, 2 sole SSR, 3 combined
+  bool ant2 = false;         ///< ANT: from antenna 2
+  bool spi = false;
+  bool rab = false;          ///< from a fixed transponder
+  bool has_second_octet = false;
+  bool tst = false;          ///< test target
+  std::uint8_t ds1ds2 = 0;   ///< 1 code 7500, 2 code 7600, 3 code 7700
+  bool me = false;
+  bool mi = false;
+  /// A secondary detection (sole SSR or combined): a range the bias model covers.
+  [[nodiscard]] bool secondary() const { return ssrpsr >= 2; }
+  friend bool operator==(const Cat001Descriptor&, const Cat001Descriptor&) = default;
+};
+
+/// A CAT001 record. Plots (TYP 0) are decoded by the plot UAP; a track record
+/// (TYP 1) is stepped over by the track UAP and only its source and
+/// descriptor are filled.
+struct Cat001Report {
+  std::optional<DataSource> source;            ///< I001/010
+  std::optional<Cat001Descriptor> descriptor;  ///< I001/020
+  std::optional<double> range_m;               ///< I001/040 RHO, LSB 1/128 NM
+  std::optional<double> azimuth_deg;           ///< I001/040 THETA, LSB 360/2^16 °
+  std::optional<Mode3A> mode_3a;               ///< I001/070 (L: smoothed code)
+  std::optional<double> flight_level;          ///< I001/090, LSB 1/4 FL, signed
+  bool flight_level_not_validated = false;     ///< I001/090 V
+  bool flight_level_garbled = false;           ///< I001/090 G
+  /// I001/141 truncated time of day, [0, 512) s, LSB 1/128 s; expanded to a
+  /// time of day by ExpandTruncatedTime.
+  std::optional<double> truncated_time_s;
+
+  [[nodiscard]] bool is_track() const { return descriptor && descriptor->track; }
+  [[nodiscard]] bool simulated_or_test() const { return descriptor && (descriptor->sim || descriptor->tst); }
+  [[nodiscard]] bool field_monitor() const { return descriptor && descriptor->rab; }
+  [[nodiscard]] bool has_position() const { return range_m.has_value(); }
+};
+
+/// Period of I001/141's truncated time (16 bits of 1/128 s).
+inline constexpr double kTruncatedTimePeriodS = 512.0;
+
+/// The time of day of a truncated time `truncated_s` in [0, 512): of the
+/// times of day whose I001/141 it is (t mod 512 within the day, the day's last
+/// period being 384 s), the one nearest `reference_s` (a time of day of the
+/// same clock), across midnight either way. Exact while the reference is
+/// within ±256 s of the plot (±192 s across midnight).
+[[nodiscard]] double ExpandTruncatedTime(double truncated_s, double reference_s);
 
 // ------------------------------------------------------------------ CAT034
 
@@ -261,6 +314,7 @@ struct Record {
   /// category is decoded here, follow as records of their own.
   bool whole_block = false;
   Cat048Report cat048;
+  Cat001Report cat001;
   Cat034Message cat034;
   Cat062Track cat062;
   Cat021Report cat021;

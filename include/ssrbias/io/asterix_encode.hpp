@@ -1,4 +1,4 @@
-// ASTERIX encoders: CAT048 target reports (every field the decoder reads, so
+// ASTERIX encoders: CAT048 target reports, CAT001 plots (every field the decoder reads, so
 // encode → decode round trips exist for each), CAT021 ADS-B reports (the
 // same), CAT062 system tracks and CAT063 sensor status (the
 // bias estimates per radar), data blocks, and the framings the reader accepts
@@ -23,6 +23,12 @@ namespace ssrbias::io::asterix {
 /// heading. false (nothing appended) with *error set when a value does not fit.
 [[nodiscard]] bool EncodeCat048(const Cat048Report& report, std::vector<std::uint8_t>* out,
                                 std::string* error);
+
+/// Appends one CAT001 (edition 1.4) plot record by the plot UAP: I001/010,
+/// /020 (one or two octets as has_second_octet says), /040 (1/128 NM),
+/// /070, /090 and /141 (truncated_time_s in [0, 512)), each when present.
+/// A descriptor with TYP track is refused: tracks are not encoded here.
+[[nodiscard]] bool EncodeCat001(const Cat001Report& report, std::vector<std::uint8_t>* out, std::string* error);
 
 /// Appends one CAT062 system track record: I062/010, /015, /070, /105 or
 /// /100, /185, /060, /380 (subfield ADR only), /040, /080 (one octet: a
