@@ -1,5 +1,5 @@
 // Independent check against Wireshark's ASTERIX dissector: a pcap written by
-// our CAT048, CAT021 and CAT063 encoders, and one of CAT062/021/034 records of random
+// our CAT048, CAT021, CAT063 and CAT001 encoders, and one of CAT062/021/034 records of random
 // raw field values, are decoded by `tshark -T fields` and every field compared
 // with our decoder's. Skipped where tshark is absent (SSRBIAS_TSHARK empty).
 #include "asterix_test_util.hpp"
@@ -29,8 +29,12 @@ namespace {
 
 using testing::Bytes;
 
-std::vector<std::vector<std::string>> RunTshark(const std::string& pcap, const std::vector<std::string>& fields) {
-  std::string cmd = std::string(SSRBIAS_TSHARK) + " -n -r '" + pcap + "' -T fields -E separator=/t -E occurrence=f";
+/// Fields per frame; of a field that occurs twice in a frame, the first
+/// (occurrence "f") or the last ("l").
+std::vector<std::vector<std::string>> RunTshark(const std::string& pcap, const std::vector<std::string>& fields,
+                                                const char* occurrence = "f") {
+  std::string cmd = std::string(SSRBIAS_TSHARK) + " -n -r '" + pcap + "' -T fields -E separator=/t -E occurrence=" +
+                    occurrence;
   for (const auto& f : fields) cmd += " -e " + f;
   cmd += " 2>/dev/null";
   std::vector<std::vector<std::string>> rows;
@@ -334,6 +338,68 @@ TEST_F(AsterixTshark, Cat021EncoderAgreesWithWireshark) {
     EXPECT_NEAR(Num(t[35]) * 1852.0, *r.ground_speed_mps, 1e-6);
     EXPECT_NEAR(Num(t[36]), *r.track_angle_deg, 1e-9);
   }
+}
+
+// CAT001 plots from our encoder, one datagram each. Plots only: Wireshark 4.0
+// dissects every CAT001 record by the plot UAP, a track record (TYP 1, the
+// track UAP) included, which it then reports malformed; the track UAP is
+// checked against the specification's bytes (asterix_cat001_test.cpp).
+TEST_F(AsterixTshark, Cat001PlotsAgreeWithWireshark) {
+  std::mt19937 rng(1001);
+  auto u = [&rng](std::uint32_t n) { return static_cast<std::uint32_t>(rng() % n); };
+  Bytes pcap;
+  AppendPcapHeader(&pcap);
+  for (int i = 0; i < 200; ++i) {
+    Cat001Report r;
+    r.source = DataSource{static_cast<std::uint8_t>(u(256)), static_cast<std::uint8_t>(u(256))};
+    r.descriptor = Cat001Descriptor{};
+    r.descriptor->sim = u(2);
+    r.descriptor->ssrpsr = static_cast<std::uint8_t>(u(4));
+    r.descriptor->spi = u(2);
+    r.descriptor->has_second_octet = true;
+    r.descriptor->tst = u(2);
+    r.descriptor->ds1ds2 = static_cast<std::uint8_t>(u(4));
+    r.range_m = u(65536) * (1852.0 / 128.0);
+    r.azimuth_deg = u(65536) * (360.0 / 65536.0);
+    r.mode_3a = Mode3A{static_cast<std::uint16_t>(u(4096)), u(2) == 1, u(2) == 1, u(2) == 1};
+    r.flight_level = (static_cast<int>(u(16384)) - 8192) * 0.25;
+    r.flight_level_not_validated = u(2);
+    r.flight_level_garbled = u(2);
+    r.truncated_time_s = u(65536) / 128.0;
+    Bytes records;
+    std::string error;
+    ASSERT_TRUE(EncodeCat001(r, &records, &error)) << error;
+    Bytes block;
+    ASSERT_TRUE(AppendDataBlock(1, records, &block));
+    AppendPcapUdp(1000.0 + i, block, &pcap);
+  }
+  const std::string path = Write("cat001.pcap", pcap);
+  const auto rows = RunTshark(path, {"asterix.001_010_SIC", "asterix.001_020_SSRPSR", "asterix.001_020_DS1DS2",
+                                     "asterix.001_040_RHO", "asterix.001_040_THETA", "asterix.001_070_MODE3A",
+                                     "asterix.001_070_L", "asterix.001_090_HGT", "asterix.001_141_VALUE",
+                                     "asterix.001_020_SPI", "asterix.001_020_TYP"});
+  ASSERT_EQ(rows.size(), 200U) << "tshark output";
+  const auto ours = testing::ReadBytes(pcap);
+  ASSERT_EQ(ours.records.size(), 200U);
+  int negative_levels = 0;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const auto& t = rows[i];
+    const Cat001Report& r = ours.records[i].cat001;
+    SCOPED_TRACE("datagram " + std::to_string(i));
+    EXPECT_EQ(Int(t[9]), r.descriptor->spi ? 1 : 0);
+    EXPECT_EQ(Int(t[10]), 0);
+    EXPECT_EQ(Int(t[0]), r.source->sic);
+    EXPECT_EQ(Int(t[1]), r.descriptor->ssrpsr);
+    EXPECT_EQ(Int(t[2]), r.descriptor->ds1ds2);
+    EXPECT_NEAR(Num(t[3]) * 1852.0, *r.range_m, 1e-6);
+    EXPECT_NEAR(Num(t[4]), *r.azimuth_deg, 1e-9);
+    EXPECT_EQ(Int(t[5]), r.mode_3a->code) << t[5];
+    EXPECT_EQ(Int(t[6]), r.mode_3a->smoothed ? 1 : 0);
+    EXPECT_NEAR(Num(t[7]), *r.flight_level, 1e-9);  // signed here, as in the specification
+    negative_levels += *r.flight_level < 0.0;
+    EXPECT_NEAR(Num(t[8]), *r.truncated_time_s, 1e-9);
+  }
+  EXPECT_GT(negative_levels, 0);
 }
 
 }  // namespace
