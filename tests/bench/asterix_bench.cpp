@@ -1,5 +1,5 @@
-// ASTERIX decoding throughput (README "ASTERIX"): CAT048 records through the
-// block decoder, and whole recordings (pcap framing, A/B duplicate filter,
+// ASTERIX decoding throughput (README "ASTERIX"): CAT048 and CAT001 records
+// through the block decoder, and whole recordings (pcap framing, A/B duplicate filter,
 // midnight unwrapping) through the Reader.
 //   build/tests/bench/asterix_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include "ssrbias/io/asterix.hpp"
@@ -84,6 +84,39 @@ Bytes Blocks(int records, bool rich) {
   return out;
 }
 
+/// The same plots as CAT001 plots: I001/010, 020, 040, 070, 090, 130 (two
+/// octets, stepped over), 141.
+Bytes Blocks001(int records) {
+  std::mt19937 rng(7);
+  Bytes out;
+  Bytes block;
+  for (int i = 0; i < records; ++i) {
+    const Cat048Report p = Plot(&rng, i);
+    Cat001Report r;
+    r.source = p.source;
+    r.descriptor = Cat001Descriptor{};
+    r.descriptor->ssrpsr = 2;
+    r.range_m = p.range_m;
+    r.azimuth_deg = p.azimuth_deg;
+    r.mode_3a = p.mode_3a;
+    r.flight_level = p.flight_level;
+    r.truncated_time_s = std::fmod(*p.time_of_day_s, 512.0);
+    Bytes rec;
+    std::string error;
+    if (!EncodeCat001(r, &rec, &error)) std::abort();
+    rec[0] |= 0x04;  // FRN 6, I001/130, before I001/141's two octets at the end
+    rec.insert(rec.end() - 2, {0x03, 0x40});
+    block.insert(block.end(), rec.begin(), rec.end());
+    if ((i + 1) % kRecordsPerBlock == 0 || i + 1 == records) {
+      if (!AppendDataBlock(1, block, &out)) std::abort();
+      block.clear();
+    }
+  }
+  return out;
+}
+
+double Range(const Record& r) { return r.category == Category::kCat001 ? *r.cat001.range_m : *r.cat048.range_m; }
+
 void DecodeAll(benchmark::State& state, const Bytes& data, int records) {
   BlockDecoder decoder("bench");
   Record r;
@@ -92,7 +125,7 @@ void DecodeAll(benchmark::State& state, const Bytes& data, int records) {
   for (auto _ : state) {
     decoder.Reset(data, 0);
     while (decoder.Next(&r)) {
-      sum += *r.cat048.range_m;
+      sum += Range(r);
       ++decoded;
     }
     benchmark::DoNotOptimize(sum);
@@ -118,6 +151,13 @@ void BM_DecodeCat048ModeSItems(benchmark::State& state) {
   DecodeAll(state, data, records);
 }
 BENCHMARK(BM_DecodeCat048ModeSItems)->Unit(benchmark::kMillisecond);
+
+void BM_DecodeCat001(benchmark::State& state) {
+  const int records = 100000;
+  const Bytes data = Blocks001(records);
+  DecodeAll(state, data, records);
+}
+BENCHMARK(BM_DecodeCat001)->Unit(benchmark::kMillisecond);
 
 /// Whole recording: pcap framing, duplicate filter (every datagram twice,
 /// A and B), time unwrapping.
