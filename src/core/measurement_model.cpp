@@ -57,8 +57,7 @@ DerivativeMove MoveOf(const Mat23& J, const Vec2& jb, const Vec2& d) {
   DerivativeMove m;
   const Vec2 a = jb, b = J.col(kAzimuthBias);  // ∂P/∂R, ∂P/∂θ
   const double det = a.x() * b.y() - a.y() * b.x();
-  const double bb = b.squaredNorm();
-  if (!(std::abs(det) > 0.0) || !(bb > 0.0)) return m;
+  if (!(std::abs(det) > 0.0)) return m;  // b ≠ 0 with it
   Mat2 Finv;
   Finv << b.y(), -b.x(), -a.y(), a.x();
   Finv /= det;
@@ -69,7 +68,7 @@ DerivativeMove MoveOf(const Mat23& J, const Vec2& jb, const Vec2& d) {
   rot << c, s, -s, c;
   Mat2 FS;  // F·diag(1, s)
   FS.col(0) = a;
-  FS.col(1) = (1.0 + step.x() * std::sqrt(a.squaredNorm() / bb)) * b;
+  FS.col(1) = (1.0 + step.x() * std::sqrt(a.squaredNorm() / b.squaredNorm())) * b;
   m.T = rot * FS * Finv;
   m.range_step_m = step.x();
   return m;

@@ -302,8 +302,7 @@ class Bridge {
     ++in_.records_not_published;
     if (!corrected_out_ || o_.corrected_to.port == 0) return;
     ++in_.records_forwarded;
-    Enqueue(Item{Unchanged{std::vector<std::uint8_t>(record_.bytes.begin(), record_.bytes.end()), false,
-                           PlotsSoFar(), Clock::now()}});
+    HoldUnchanged(false);
   }
 
   /// A data block of a category other than CAT048 (docs/design.md
@@ -315,7 +314,13 @@ class Bridge {
       ++in_.duplicate_blocks;
       return;
     }
-    Enqueue(Item{Unchanged{std::vector<std::uint8_t>(record_.bytes.begin(), record_.bytes.end()), true,
+    HoldUnchanged(true);
+  }
+
+  /// The current record's (or whole block's) bytes to the sender, to wait
+  /// for the plots published before it.
+  void HoldUnchanged(bool block) {
+    Enqueue(Item{Unchanged{std::vector<std::uint8_t>(record_.bytes.begin(), record_.bytes.end()), block,
                            PlotsSoFar(), Clock::now()}});
   }
 

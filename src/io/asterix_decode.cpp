@@ -95,7 +95,7 @@ bool DecodeRecord(Category category, std::span<const std::uint8_t> bytes, Record
 std::optional<double> Record::time_of_day_s() const {
   if (whole_block) return std::nullopt;
   switch (category) {
-    case Category::kCat001: return std::nullopt;  // I001/141 is truncated: expanded by the feed
+    case Category::kCat001: return std::nullopt;  // I001/141 is truncated (ExpandTruncatedTime needs a reference)
     case Category::kCat048: return cat048.time_of_day_s;
     case Category::kCat034: return cat034.time_of_day_s;
     case Category::kCat062: return cat062.time_of_day_s;

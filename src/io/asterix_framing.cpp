@@ -119,7 +119,7 @@ const char* ToString(Framing f) {
   return "unknown";
 }
 
-Framing DetectFraming(std::span<const std::uint8_t> b) {
+Framing DetectFraming(std::span<const std::uint8_t> b, std::size_t* raw_start) {
   if (b.size() >= 24) {
     const std::uint32_t m = Le32(b.data());
     if (m == kPcapMagicUs || m == kPcapMagicNs || Be32(b.data()) == kPcapMagicUs ||
@@ -133,8 +133,10 @@ Framing DetectFraming(std::span<const std::uint8_t> b) {
   }
   // The final trailer is the stronger signature: test it before raw blocks.
   if (LooksFinal(b)) return Framing::kFinal;
-  if (FirstBlockRun(b) < b.size()) return Framing::kRaw;
-  return Framing::kUnknown;
+  const std::size_t start = FirstBlockRun(b);
+  if (start >= b.size()) return Framing::kUnknown;
+  if (raw_start != nullptr) *raw_start = start;
+  return Framing::kRaw;
 }
 
 }  // namespace ssrbias::io::asterix

@@ -202,7 +202,7 @@ Reader::~Reader() {
 }
 
 void Reader::Init() {
-  framing_ = DetectFraming(data_);
+  framing_ = DetectFraming(data_, &raw_start_);
   if (framing_ == Framing::kUnknown) {
     if (options_.require_known_framing) {
       if (map_ != nullptr) {
@@ -214,8 +214,6 @@ void Reader::Init() {
                     " valid data blocks in its first " + std::to_string(kRunSearchBytes >> 20) + " MiB)");
     }
     framing_ = Framing::kRaw;
-  } else if (framing_ == Framing::kRaw) {
-    raw_start_ = FirstBlockRun(data_);
   }
   decoder_.SetPassBlocks(options_.pass_blocks);
   if (framing_ == Framing::kPcap) {

@@ -317,12 +317,7 @@ def main():
         log("PASS")
         return 0
     finally:
-        for proc in dl.PROCS:
-            if proc.poll() is None:
-                proc.kill()
-                proc.wait()
-        if a.part == "bridge":
-            dl.shm_clean(domain)
+        dl.stop_all(domain)
 
 
 if __name__ == "__main__":

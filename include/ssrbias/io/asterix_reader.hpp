@@ -48,7 +48,8 @@ const char* ToString(Framing f);
 /// Framing of a recording from its content (the first frames): pcap and
 /// pcapng by their magic, "final" by its first records' trailers, raw when
 /// FirstBlockRun finds a run.
-[[nodiscard]] Framing DetectFraming(std::span<const std::uint8_t> bytes);
+/// With kRaw, *raw_start (when given) is where that run starts.
+[[nodiscard]] Framing DetectFraming(std::span<const std::uint8_t> bytes, std::size_t* raw_start = nullptr);
 
 /// A run of data blocks (raw framing) starting at an offset: the chain from
 /// there (CAT ≠ 0, 4 ≤ LEN, each LEN landing on the next block, never past
